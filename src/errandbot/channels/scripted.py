@@ -1,0 +1,46 @@
+"""Answers given up front (``--yes``, ``--choose VAR=TEXT``, the demo's scripted person).
+
+When an answer is missing the channel raises ``WaitingForAnswer``: a scripted person never
+invents a choice. Rejected alternative: picking the first option, which would make an unanswered
+question indistinguishable from an answered one.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from errandbot.channels.base import Decision, Event, Question
+from errandbot.errors import WaitingForAnswer
+
+
+class ScriptedChannel:
+    """A channel whose person answers from a dict given up front."""
+
+    def __init__(
+        self,
+        approve: bool = True,
+        choices: dict[str, str] | None = None,
+        on_event: Callable[[Event], None] | None = None,
+    ) -> None:
+        self.approve = approve
+        self.choices = dict(choices or {})
+        self.on_event = on_event
+        self.asked: list[Question] = []
+
+    def confirm(self, instruction: str, steps: list[str], eus: str) -> Decision:
+        """Approve if told to up front, otherwise wait for the person."""
+        if self.approve:
+            return Decision("approve")
+        raise WaitingForAnswer("the plan needs approval (use --yes)")
+
+    def choose(self, question: Question) -> str:
+        """The scripted answer for the question's variable, or wait."""
+        self.asked.append(question)
+        if question.variable in self.choices:
+            return self.choices[question.variable]
+        raise WaitingForAnswer(f"a choice for @{question.variable}@ is needed")
+
+    def notify(self, event: Event) -> None:
+        """Forward progress to the callback, if any."""
+        if self.on_event is not None:
+            self.on_event(event)

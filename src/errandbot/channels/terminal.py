@@ -1,0 +1,57 @@
+"""The terminal channel: the person confirms the plan and chooses options at a prompt.
+
+Answers given up front (``--choose``) are used first so that a person can script some choices and
+be asked the rest. Rejected alternative: a full-screen TUI, which would not survive being run
+over ssh on a robot's computer or piped into a log.
+"""
+
+from __future__ import annotations
+
+from rich.console import Console
+from rich.prompt import Prompt
+
+from errandbot.channels.base import Decision, Event, Question
+from errandbot.transcript import Transcript
+
+
+class TerminalChannel:
+    """Asks on the terminal; shows progress through a transcript."""
+
+    def __init__(self, transcript: Transcript, choices: dict[str, str] | None = None,
+                 approve: bool = False, console: Console | None = None) -> None:
+        self.transcript = transcript
+        self.choices = dict(choices or {})
+        self.approve = approve
+        self.console = console or transcript.console
+
+    def confirm(self, instruction: str, steps: list[str], eus: str) -> Decision:
+        """Ask to approve, reject or correct the plan."""
+        if self.approve:
+            return Decision("approve")
+        answer = Prompt.ask(
+            "Run this plan? [bold]y[/]es / [bold]n[/]o / or type a correction",
+            console=self.console, default="y",
+        ).strip()
+        if answer.lower() in {"y", "yes", "ok", ""}:
+            return Decision("approve")
+        if answer.lower() in {"n", "no", "reject"}:
+            return Decision("reject")
+        return Decision("correct", answer)
+
+    def choose(self, question: Question) -> str:
+        """Show the numbered options and read a number or a name."""
+        if question.variable in self.choices:
+            return self.choices[question.variable]
+        for i, option in enumerate(question.options, 1):
+            price = f"  {option.price}" if option.price else ""
+            desc = f"  ({option.description})" if option.description else ""
+            self.console.print(f"  [bold]{i}[/]. {option.item}{price}{desc}")
+        answer = Prompt.ask(f"Which {question.variable}? (number or name)",
+                            console=self.console).strip()
+        if answer.isdigit() and 1 <= int(answer) <= len(question.options):
+            return question.options[int(answer) - 1].item
+        return answer
+
+    def notify(self, event: Event) -> None:
+        """Print progress."""
+        self.transcript.event(event)

@@ -1,0 +1,53 @@
+"""What a planner backend is asked and what it must answer.
+
+A backend receives a ``PlanRequest`` that already carries everything the plan may mention (the
+action verbs, the place names, the instruction's own variables, retrieved examples, and the reasons
+a previous attempt failed) and returns plain step sentences. Decision: the request is a plain data
+object built by the caller, so every backend (local model, OpenAI-compatible server) sees the same
+facts and can be tested alone. Rejected alternative: backends that read the skill library and the
+place map themselves, which would tie each backend to those modules and hide what the model saw.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Protocol
+
+
+@dataclass(frozen=True)
+class ActionSpec:
+    """One action a step may start with: the verb, the kind of argument it takes, a description.
+
+    ``argument`` is ``"place"``, ``"object"``, ``"item"``, ``"person"``, ``"text"`` or ``None``
+    (the verb stands alone, as in "Pass").
+    """
+
+    verb: str
+    argument: str | None
+    description: str
+
+
+@dataclass
+class PlanRequest:
+    """Everything a backend needs to plan one instruction (and, optionally, to repair a plan)."""
+
+    instruction: str
+    variables: list[str]
+    actions: list[ActionSpec]
+    places: list[str]
+    examples: list[tuple[str, list[str]]] = field(default_factory=list)
+    feedback: list[str] = field(default_factory=list)
+    correction: str | None = None
+    previous: list[str] | None = None
+
+
+class PlanBackend(Protocol):
+    """A planner backend: started once, then asked for the steps of many requests."""
+
+    name: str
+
+    def start(self) -> None:
+        """Load models or open connections; never done in the constructor."""
+
+    def plan_steps(self, request: PlanRequest) -> list[str]:
+        """The plan's steps as plain sentences, without numbering."""

@@ -1,0 +1,88 @@
+"""Template variables: ``@name@`` in an instruction marks what the robot fills in on site.
+
+A variable name is letters, digits, ``_`` and ``-``. An ``@`` that does not open a valid variable
+(as in an e-mail address, ``tanaka@jsk.imi``) is plain text, because people type addresses into
+errands; only an ``@`` followed by a name and then the end of the text (``buy @drink``) is an
+error, since that is a variable someone forgot to close. Rejected alternative: a stricter grammar
+that treats every ``@`` as markup, which would turn ordinary text into errors.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from errandbot.errors import InputError
+
+USER = "user"
+"""The reserved variable for the place of the person who asked."""
+
+_NAME = r"[A-Za-z0-9_-]+"
+_VAR = re.compile(rf"@({_NAME})@")
+_WORD_CHAR = re.compile(r"[A-Za-z0-9_.]")
+
+
+class TemplateError(InputError):
+    """An instruction with a malformed variable; the message names the column (1-based)."""
+
+    def __init__(self, text: str, column: int, reason: str) -> None:
+        super().__init__(f"column {column}: {reason} in {text!r}")
+        self.column = column
+
+
+@dataclass(frozen=True)
+class Template:
+    """A text with ``@name@`` variables, parsed once."""
+
+    text: str
+    variables: tuple[str, ...]
+
+    @classmethod
+    def parse(cls, text: str) -> Template:
+        """Parse ``text``; raise ``TemplateError`` on an unclosed variable."""
+        names: list[str] = []
+        i = 0
+        while i < len(text):
+            if text[i] != "@":
+                i += 1
+                continue
+            match = _VAR.match(text, i)
+            if match:
+                if match.group(1) not in names:
+                    names.append(match.group(1))
+                i = match.end()
+                continue
+            tail = re.match(rf"@({_NAME})", text[i:])
+            prev = text[i - 1] if i > 0 else " "
+            if tail and not _WORD_CHAR.match(prev):
+                rest = text[i + tail.end():]
+                if rest.strip(" .,!?;:") == "" or rest[:1] in " ,.!?;:":
+                    raise TemplateError(text, i + 1, f"unclosed variable '@{tail.group(1)}'")
+            i += 1
+        return cls(text=text, variables=tuple(names))
+
+    def render(self, bindings: dict[str, str]) -> str:
+        """Replace bound variables by their values; unbound ones stay as ``@name@``."""
+        return _VAR.sub(lambda m: bindings.get(m.group(1), m.group(0)), self.text)
+
+
+def variables_in(text: str) -> list[str]:
+    """The variable names in ``text`` in order of first appearance (no validation)."""
+    seen: list[str] = []
+    for name in _VAR.findall(text):
+        if name not in seen:
+            seen.append(name)
+    return seen
+
+
+def is_variable(value: str) -> bool:
+    """Whether ``value`` is exactly one ``@name@`` variable."""
+    return _VAR.fullmatch(value) is not None
+
+
+def var_name(value: str) -> str:
+    """The name inside ``@name@``."""
+    match = _VAR.fullmatch(value)
+    if not match:
+        raise ValueError(f"not a variable: {value!r}")
+    return match.group(1)

@@ -1,0 +1,1 @@
+"""Vision backends: image + prompt -> text, the role of the vision-language model."""

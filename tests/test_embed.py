@@ -1,0 +1,89 @@
+"""The real MiniLM int8 embedder: shape, unit rows, meaning, and speed."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from errandbot.embed import DIM, Embedder
+
+
+@pytest.fixture(scope="module")
+def embedder() -> Embedder:
+    e = Embedder()
+    e.start()
+    return e
+
+
+def test_constructor_loads_nothing() -> None:
+    assert not Embedder().started
+
+
+def test_embed_starts_on_demand() -> None:
+    e = Embedder()
+    out = e.embed(["hello robot"])
+    assert e.started
+    assert out.shape == (1, DIM)
+
+
+def test_shape_dtype_and_unit_rows(embedder: Embedder) -> None:
+    out = embedder.embed(["Go to the fridge", "Buy a sandwich at the Subway", "x"])
+    assert out.shape == (3, DIM)
+    assert out.dtype == np.float32
+    np.testing.assert_allclose(np.linalg.norm(out, axis=1), 1.0, atol=1e-5)
+    assert np.all(np.isfinite(out))
+
+
+def test_empty_input(embedder: Embedder) -> None:
+    assert embedder.embed([]).shape == (0, DIM)
+
+
+def test_single_string_is_refused(embedder: Embedder) -> None:
+    with pytest.raises(TypeError):
+        embedder.embed("Go to the fridge")
+
+
+def test_batch_equals_single(embedder: Embedder) -> None:
+    texts = ["Go to the fridge and give me something to drink", "hi"]
+    batch = embedder.embed(texts)
+    for i, t in enumerate(texts):
+        np.testing.assert_allclose(batch[i], embedder.embed([t])[0], atol=1e-4)
+
+
+def test_case_insensitive_uncased_tokenizer(embedder: Embedder) -> None:
+    a, b = embedder.embed(["Go to the SUBWAY", "go to the subway"])
+    assert float(a @ b) > 0.999
+
+
+def test_paraphrase_closer_than_unrelated(embedder: Embedder) -> None:
+    v = embedder.embed(
+        [
+            "Go to the fridge and give me something to drink",
+            "Bring me something to drink from the fridge",
+            "Say hello to the visitor at the entrance",
+        ]
+    )
+    para = float(v[0] @ v[1])
+    other = float(v[0] @ v[2])
+    assert para > 0.75
+    assert other < 0.5
+
+
+def test_long_input_is_truncated(embedder: Embedder) -> None:
+    out = embedder.embed(["go to the fridge " * 200])
+    assert out.shape == (1, DIM)
+    assert abs(float(np.linalg.norm(out[0])) - 1.0) < 1e-5
+
+
+def test_latency_per_sentence(embedder: Embedder) -> None:
+    sentence = ["Go to the Subway and buy something to eat"]
+    embedder.embed(sentence)
+    n = 50
+    start = time.perf_counter()
+    for _ in range(n):
+        embedder.embed(sentence)
+    per = (time.perf_counter() - start) / n
+    print(f"embed latency: {per * 1000:.2f} ms/sentence")
+    assert per < 0.05

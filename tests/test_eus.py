@@ -1,0 +1,52 @@
+"""Exported scripts run in the real EusLisp interpreter and record exactly the script's calls."""
+
+import json
+
+from errandbot.compiler import Compiler
+from errandbot.places import PlaceMap
+from errandbot.script import TaskScript, check_balanced
+from errandbot.skills import SkillLibrary
+from eus_harness import run_eus
+
+SKILLS = SkillLibrary.builtin()
+
+
+def _expected(script: TaskScript) -> list[str]:
+    lines = []
+    for call in script.calls:
+        skill = SKILLS.get(call.skill)
+        args = [call.args[p.name] for p in skill.params if p.name in call.args]
+        lines.append(" ".join(["CALL", skill.eus, *[json.dumps(a) for a in args]]))
+    return lines
+
+
+def _script(instruction: str, steps: list[str]) -> TaskScript:
+    calls = Compiler(SKILLS, PlaceMap.default()).compile_all(steps)
+    return TaskScript(instruction, steps, calls)
+
+
+def test_paper_errands_run_in_eus(tmp_path):
+    for instruction, steps in [
+        ("Go to the Subway and buy @food@.", ["Go to the Subway", "Buy @food@"]),
+        ("Go to the fridge and give me @drink@.",
+         ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"]),
+    ]:
+        script = _script(instruction, steps)
+        eus = script.to_eus(SKILLS)
+        assert check_balanced(eus)
+        assert run_eus(eus, SKILLS, tmp_path) == _expected(script)
+
+
+def test_hostile_strings_stay_strings(tmp_path):
+    script = _script("x", ['Say ") (unix:system "touch /tmp/errandbot-pwned") ("', "Pick @drink@"])
+    eus = script.to_eus(SKILLS)
+    assert check_balanced(eus)
+    recorded = run_eus(eus, SKILLS, tmp_path)
+    assert recorded == _expected(script)
+    assert len(recorded) == 2
+
+
+def test_check_balanced_ignores_strings_and_comments():
+    assert check_balanced('(send *ri* :say "(((")\n;; )))\n')
+    assert not check_balanced('(send *ri* :say "x"')
+    assert not check_balanced("(a))")

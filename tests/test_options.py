@@ -1,0 +1,198 @@
+"""Format, verify and choose options, with real OCR evidence from rendered scenes."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from errandbot.errors import ChoiceError, ErrandError
+from errandbot.options import (
+    FormatError,
+    Option,
+    format_options,
+    format_prompt,
+    match_option,
+    parse_answer_text,
+    parse_options_json,
+    verify_options,
+)
+from errandbot.robot.scenes import render_fridge, render_menu
+from errandbot.vision.base import VisionAnswer
+from errandbot.vision.reader import NOTHING_READ, ReaderVision
+
+MENU = [
+    {"item": "Chili Chicken", "price": "¥580", "description": "Spicy grilled chicken"},
+    {"item": "Chicken Teriyaki", "price": "¥620", "description": None},
+    {"item": "Roast Beef", "price": "¥690", "description": None},
+    {"item": "Egg", "price": "¥450", "description": "Egg salad"},
+    {"item": "BLT", "price": "¥520", "description": None},
+    {"item": "Avocado Veggie", "price": "¥500", "description": None},
+]
+DRINKS = [
+    {"item": "Georgia Emerald Mountain Blend", "price": None, "description": "Canned coffee"},
+    {"item": "Wonda Wonderful Coffee Morning Shot", "price": None, "description": "Canned coffee"},
+    {"item": "Boss Coffee", "price": None, "description": None},
+    {"item": "Oi Ocha Green Tea", "price": None, "description": "Green tea"},
+    {"item": "Pocari Sweat", "price": None, "description": "Sports drink"},
+]
+KEYS = ("item", "price", "description")
+PROMPT = "List the food on the menu with name and price."
+
+
+@pytest.fixture(scope="module")
+def menu_answer() -> VisionAnswer:
+    vision = ReaderVision()
+    vision.start()
+    return vision.ask(render_menu("SUBWAY", MENU, seed=0), PROMPT)
+
+
+@pytest.fixture(scope="module")
+def fridge_answer() -> VisionAnswer:
+    vision = ReaderVision()
+    vision.start()
+    return vision.ask(render_fridge(DRINKS, seed=0), "List every drink you can see.")
+
+
+def test_format_options_from_reader_entries(menu_answer: VisionAnswer) -> None:
+    options = format_options(menu_answer, KEYS)
+    assert [(o.item, o.price, o.description) for o in options] == [
+        (m["item"], m["price"], m["description"]) for m in MENU
+    ]
+    verified = verify_options(options, menu_answer.boxes)
+    assert all(o.verified and o.reason is None and o.box is not None for o in verified)
+    assert [o.price for o in verified] == [m["price"] for m in MENU]
+
+
+def test_keys_without_price_leave_prices_out(fridge_answer: VisionAnswer) -> None:
+    options = format_options(fridge_answer, ("item", "description"))
+    assert [o.item for o in options] == [d["item"] for d in DRINKS]
+    assert all(o.price is None for o in options)
+    verified = verify_options(options, fridge_answer.boxes)
+    wonda = next(o for o in verified if o.item.startswith("Wonda"))
+    assert wonda.verified and wonda.box is not None
+    lines = [b for b in fridge_answer.boxes if b.text in ("Wonda Wonderful", "Coffee Morning Shot")]
+    assert len(lines) == 2
+    assert wonda.box[1] <= min(b.box[1] for b in lines)
+    assert wonda.box[3] >= max(b.box[3] for b in lines)
+
+
+def test_format_from_free_text_answer() -> None:
+    text = (
+        "Here are the items on the menu:\n"
+        "1. **Chili Chicken** - 580 yen (spicy)\n"
+        "2. Roast Beef: ¥690\n"
+        "3. unknown - ¥100\n"
+        "4. BLT – ¥520 – bacon, lettuce, tomato\n"
+        "Let me know if you need anything else."
+    )
+    options = format_options(VisionAnswer(text=text, boxes=[]), KEYS)
+    assert [(o.item, o.price, o.description) for o in options] == [
+        ("Chili Chicken", "¥580", "spicy"),
+        ("Roast Beef", "¥690", None),
+        ("BLT", "¥520", "bacon, lettuce, tomato"),
+    ]
+
+
+def test_nothing_readable_gives_no_options() -> None:
+    assert format_options(VisionAnswer(text=NOTHING_READ, boxes=[]), KEYS) == []
+    refusal = VisionAnswer(text="Sorry, I can't see any drinks in this image.", boxes=[])
+    assert format_options(refusal, KEYS) == []
+    assert parse_answer_text("") == []
+
+
+def test_schema_is_enforced() -> None:
+    good = '```json\n[{"item": "Egg", "price": "450 yen", "description": "unknown"}]\n```'
+    assert parse_options_json(good, KEYS) == [Option(item="Egg", price="¥450")]
+    assert parse_options_json('{"options": [{"item": "Egg"}]}', ["item"]) == [Option("Egg")]
+    with pytest.raises(FormatError, match="expected exactly"):
+        parse_options_json('[{"item": "Egg", "cost": "1"}]', ["item", "price"])
+    with pytest.raises(FormatError, match="string or null"):
+        parse_options_json('[{"item": "Egg", "price": 450}]', ["item", "price"])
+    with pytest.raises(FormatError, match="not valid JSON"):
+        parse_options_json("[{item: Egg}]", ["item"])
+    with pytest.raises(FormatError, match="unsupported"):
+        parse_options_json("[]", ["item", "calories"])
+    assert issubclass(FormatError, ErrandError)
+
+
+def test_format_prompt_carries_question_answer_and_keys() -> None:
+    prompt = format_prompt(PROMPT, "1. Egg - ¥450", KEYS)
+    assert PROMPT in prompt and "1. Egg - ¥450" in prompt
+    assert all(f'"{key}"' in prompt for key in KEYS)
+    assert prompt.rstrip().endswith("JSON:")
+
+
+def test_verify_marks_hallucinations_and_corrects_prices(menu_answer: VisionAnswer) -> None:
+    claimed = (
+        "1. Chili Chicken - ¥600\n"
+        "2. Tuna Melt - ¥550\n"
+        "3. Roast Beef - ¥690\n"
+        "4. roast beef\n"
+        "5. Chicken Teriyaky - ¥620\n"
+        "6. Chicken - ¥580\n"
+    )
+    options = format_options(VisionAnswer(text=claimed, boxes=[]), KEYS)
+    checked = {o.item: o for o in verify_options(options, menu_answer.boxes)}
+    assert set(checked) == {
+        "Chili Chicken",
+        "Tuna Melt",
+        "Roast Beef",
+        "Chicken Teriyaky",
+        "Chicken",
+    }
+    chili = checked["Chili Chicken"]
+    assert chili.verified and chili.price == "¥580" and "¥600" in (chili.reason or "")
+    tuna = checked["Tuna Melt"]
+    assert not tuna.verified and tuna.reason == "not found in the image" and tuna.box is None
+    beef = checked["Roast Beef"]
+    assert beef.verified and beef.price == "¥690" and beef.reason is None and beef.box
+    assert checked["Chicken Teriyaky"].verified
+    assert not checked["Chicken"].verified
+    as_dict = chili.to_dict()
+    assert set(as_dict) == {"item", "price", "description", "verified", "reason", "box"}
+    json.dumps(as_dict, ensure_ascii=False)
+
+
+def test_verify_drops_a_price_that_is_not_read(fridge_answer: VisionAnswer) -> None:
+    options = [Option("Boss Coffee", price="¥140"), Option("Pocari Sweat")]
+    boss, pocari = verify_options(options, fridge_answer.boxes)
+    assert boss.verified and boss.price is None and "not found" in (boss.reason or "")
+    assert pocari.verified and pocari.price is None and pocari.reason is None
+
+
+def test_verify_without_evidence_marks_everything() -> None:
+    checked = verify_options([Option("Egg", "¥450")], [])
+    assert [(o.verified, o.reason) for o in checked] == [(False, "not found in the image")]
+
+
+OPTIONS = [Option("Chili Chicken"), Option("Chicken Teriyaki"), Option("Roast Beef"), Option("BLT")]
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("chili chicken", "Chili Chicken"),
+        ("  BLT ", "BLT"),
+        ("Chicken", "Chicken Teriyaki"),
+        ("roast", "Roast Beef"),
+        ("beef", "Roast Beef"),
+        ("teriyaki", "Chicken Teriyaki"),
+        ("3", "Roast Beef"),
+    ],
+)
+def test_match_option(text: str, expected: str) -> None:
+    assert match_option(OPTIONS, text).item == expected
+
+
+@pytest.mark.parametrize("text", ["ch", "c", "e"])
+def test_match_option_ambiguous(text: str) -> None:
+    with pytest.raises(ChoiceError, match="several"):
+        match_option(OPTIONS, text)
+
+
+@pytest.mark.parametrize("text", ["pizza", "", "9"])
+def test_match_option_none(text: str) -> None:
+    with pytest.raises(ChoiceError) as info:
+        match_option(OPTIONS, text)
+    assert "Chili Chicken" in str(info.value) and "BLT" in str(info.value)
