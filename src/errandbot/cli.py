@@ -226,7 +226,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if not args.instruction.strip():
         raise InputError("empty instruction")
     choices = _parse_choices(args.choose, template)
-    console = Console(stderr=args.json)
+    console = Console(stderr=args.json, soft_wrap=True)
     transcript = None if args.json else Transcript(console, app.world)
     channel = _make_channel(args, choices, transcript)
     holder: list[RunReport] = []
@@ -371,7 +371,8 @@ DEMO_ERRANDS: list[tuple[str, dict[str, str]]] = [
 
 def cmd_demo(args: argparse.Namespace) -> int:
     """``errandbot demo``: the paper's two errands in the simulated world."""
-    console = Console()
+    console = Console(soft_wrap=True)
+    args.yes = args.auto or not sys.stdin.isatty()
     with tempfile.TemporaryDirectory(prefix="errandbot-demo-") as tmp:
         app = _app(args)
         app.db = args.db or str(Path(tmp) / "demo.sqlite3")

@@ -22,17 +22,25 @@ examples:
     steps: [Go to the storage room, Close the door]
   - instruction: Go to the printer and pick up @paper@.
     steps: [Go to the printer, Pick @paper@]
-  - instruction: Go to the vending machine and buy @juice@.
-    steps: [Go to the vending machine, Buy @juice@]
   - instruction: Go to the locker and give me @key@.
     steps: [Go to the locker, Pick @key@, Go to the @user@, Pass]
+  - instruction: Go to the lobby and find @guest@.
+    steps: [Go to the lobby, Find @guest@]
 
 # Shown only when the person corrects a plan (PlanRequest.correction).
 corrections:
+  - instruction: Go to the shelf and give me @book@.
+    previous: [Go to the shelf, Pick @book@, Go to the @user@, Pass]
+    correction: no, bring it to the library
+    steps: [Go to the shelf, Pick @book@, Go to the library, Place]
   - instruction: Go to the kitchen and give me @cup@.
     previous: [Go to the kitchen, Pick @cup@, Go to the @user@, Pass]
     correction: no, put it on the table in the lab
     steps: [Go to the kitchen, Pick @cup@, Go to the lab, Place]
+  - instruction: Go to the locker and give me @key@.
+    previous: [Go to the locker, Pick @key@, Go to the @user@, Pass]
+    correction: no, get it from the office
+    steps: [Go to the office, Pick @key@, Go to the @user@, Pass]
   - instruction: Go to the bakery and buy @bread@.
     previous: [Go to the bakery, Buy @bread@]
     correction: bring it to me afterwards

@@ -50,10 +50,16 @@ def action_specs(skills: SkillLibrary) -> list[ActionSpec]:
     return specs
 
 
-def place_names(world: PlaceMap) -> list[str]:
-    """Every name people use for a place of the world (names and aliases), without repeats."""
+def place_names(world: PlaceMap, text: str | None = None) -> list[str]:
+    """Names people use for places (names and aliases), without repeats.
+
+    With ``text``, only the places that text mentions: the grammar then offers a handful of
+    places instead of every alias in the building, which keeps constrained decoding fast and
+    keeps the model from sending the robot somewhere the person never named.
+    """
+    places = world.mentions(text) if text is not None else world.places()
     names: list[str] = []
-    for place in world.places():
+    for place in places:
         for name in (place.name, *place.aliases):
             if place.aliases and name and name not in names:
                 names.append(name)
@@ -89,7 +95,7 @@ class Planner:
             instruction=instruction.strip(),
             variables=list(template.variables),
             actions=action_specs(self.skills),
-            places=place_names(self.world),
+            places=place_names(self.world, f"{instruction} {correction or ''}"),
             examples=self.examples(instruction) if self.examples else [],
             correction=correction,
             previous=previous,
@@ -104,6 +110,7 @@ class Planner:
                             attempts=attempt, rejected=rejected)
             rejected.append(steps)
             request.feedback = reasons
+            request.previous = steps
         raise PlanError(
             f"no valid plan for {instruction.strip()!r} after {self.max_retries + 1} attempts: "
             + "; ".join(reasons)
