@@ -33,17 +33,18 @@ def test_schema_error_names_the_line_of_the_entry(tmp_path):
         "    verb: Go\n"
         "    description: move\n"
         "    eus: go\n"
+        "    robot: navigate\n"
         "    params: [{name: place, kind: planet}]\n"
         "    phrases: ['go to {place}']\n"
     )
     with pytest.raises(SkillFileError) as exc:
         SkillLibrary.load(bad)
-    assert f"{bad}:6:" in str(exc.value)
+    assert f"{bad}:7:" in str(exc.value)
 
 
 def test_phrase_with_unknown_slot_is_refused():
     text = (
-        "skills:\n  - name: go\n    verb: Go\n    description: move\n    eus: go\n"
+        "skills:\n  - name: go\n    verb: Go\n    description: move\n    eus: go\n    robot: navigate\n"
         "    phrases: ['go to {where}']\n"
     )
     with pytest.raises(SkillFileError, match="unknown parameter"):

@@ -27,20 +27,6 @@ from errandbot.skills import SkillLibrary
 from errandbot.template import USER, is_variable, var_name
 from errandbot.vision.base import Vision
 
-# skill name -> (robot method, the parameter passed as its first argument, or None)
-ACTIONS: dict[str, tuple[str, str | None]] = {
-    "go_to": ("navigate", "place"),
-    "buy": ("buy", "item"),
-    "pick": ("pick", "object"),
-    "place": ("place", "target"),
-    "pass": ("hand_over", "person"),
-    "open": ("open", "target"),
-    "close": ("close", "target"),
-    "say": ("say", "text"),
-    "find": ("find", "object"),
-}
-
-
 class CallRejected(ErrandError):
     """A call that fails the runtime's own check; the robot did not move."""
 
@@ -104,7 +90,7 @@ class RunReport:
 
 def check_call(call: Call, skills: SkillLibrary, world: PlaceMap) -> None:
     """Refuse a call that is not a registered skill with declared, resolved arguments."""
-    if call.skill not in skills or call.skill not in ACTIONS:
+    if call.skill not in skills:
         raise CallRejected(f"refused call: {call.skill!r} is not a registered skill")
     skill = skills.get(call.skill)
     declared = {p.name: p for p in skill.params}
@@ -269,10 +255,10 @@ class Runner:
         return chosen.item
 
     def _act(self, call: Call, key: str) -> ActionResult:
-        method_name, first = ACTIONS[call.skill]
-        method = getattr(self.robot, method_name)
-        if first is None:
-            result: ActionResult = method(key=key)
-        else:
-            result = method(call.args.get(first), key=key)
+        """Carry out a checked call: the skill's robot method, its parameters in order."""
+        skill = self.skills.get(call.skill)
+        method = getattr(self.robot, skill.robot, None)
+        if method is None:
+            raise CallRejected(f"refused call {call.skill}: the robot cannot {skill.robot}")
+        result: ActionResult = method(*[call.args.get(p.name) for p in skill.params], key=key)
         return result

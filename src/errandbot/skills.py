@@ -70,6 +70,8 @@ class Skill(BaseModel):
     verb: str
     description: str
     eus: str = Field(pattern=r"^[a-z][a-z0-9-]*$")
+    robot: str = Field(pattern=r"^[a-z][a-z0-9_]*$",
+                       description="the Robot method that carries it out, given the params in order")
     approval: Literal["none", "confirm"] = "none"
     params: list[Param] = Field(default_factory=list)
     phrases: list[str] = Field(min_length=1)

@@ -1,7 +1,7 @@
 # The built-in skill library: the robot's registered functions.
 #
 # Each skill has a name, the verb the planner writes a step with, a description for the planner,
-# the EusLisp method it calls, an approval level, parameters with kinds, and training phrases for
+# the EusLisp method it calls, the robot backend's method, an approval level, parameters with kinds, and training phrases for
 # the compiler, where {param} marks where an argument stands. A parameter that may hold an
 # @variable@ says how the variable is expanded on site under `expand`.
 # The schema is documented in docs/skills.md.
@@ -11,6 +11,7 @@ skills:
     verb: Go to
     description: Move to a place in the building, riding the elevator when the floor changes.
     eus: go-to
+    robot: navigate
     params:
       - {name: place, kind: place}
     phrases:
@@ -34,6 +35,7 @@ skills:
     verb: Buy
     description: Buy an item at the shop where the robot is, asking the staff and paying.
     eus: buy
+    robot: buy
     approval: confirm
     params:
       - name: item
@@ -54,6 +56,7 @@ skills:
     verb: Pick
     description: Pick up an object where the robot is (from an open container or a surface).
     eus: pick
+    robot: pick
     params:
       - name: object
         kind: object
@@ -80,6 +83,7 @@ skills:
     verb: Place
     description: Put the held object down on a surface here.
     eus: place
+    robot: place
     params:
       - {name: target, kind: text, required: false}
     phrases:
@@ -98,6 +102,7 @@ skills:
     verb: Pass
     description: Hand the held object over to the person in front of the robot.
     eus: pass
+    robot: hand_over
     approval: confirm
     params:
       - {name: person, kind: person, required: false}
@@ -119,6 +124,7 @@ skills:
     verb: Open
     description: Open a container or door here (the fridge, a cabinet).
     eus: open
+    robot: open
     params:
       - {name: target, kind: text, required: false}
     phrases:
@@ -130,6 +136,7 @@ skills:
     verb: Close
     description: Close a container or door here.
     eus: close
+    robot: close
     params:
       - {name: target, kind: text, required: false}
     phrases:
@@ -142,6 +149,7 @@ skills:
     verb: Say
     description: Say something aloud to the people here.
     eus: say
+    robot: say
     params:
       - {name: text, kind: text}
     phrases:
@@ -155,6 +163,7 @@ skills:
     verb: Find
     description: Look for an object where the robot is.
     eus: find
+    robot: find
     params:
       - {name: object, kind: object}
     phrases:
