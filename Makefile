@@ -8,7 +8,8 @@ demo: setup
 	.venv/bin/errandbot demo --auto
 
 test: setup
-	.venv/bin/ruff check src tests
+	@bash scripts/ros-deps.sh
+	.venv/bin/ruff check src tests benchmarks
 	.venv/bin/mypy
 	.venv/bin/python -m pytest -q
 

@@ -50,3 +50,32 @@ def test_check_balanced_ignores_strings_and_comments():
     assert check_balanced('(send *ri* :say "(((")\n;; )))\n')
     assert not check_balanced('(send *ri* :say "x"')
     assert not check_balanced("(a))")
+
+
+def test_fifty_gpsr_scripts_run_in_eus(tmp_path):
+    import sys
+    from pathlib import Path
+
+    bench = Path(__file__).resolve().parents[1] / "benchmarks"
+    sys.path.insert(0, str(bench))
+    from compile import PHRASINGS, SAY_TEXT, _person
+    from worlds import GPSR, gpsr_world, read_jsonl
+
+    rows = read_jsonl(GPSR)[:60]
+    world = gpsr_world(rows, tmp_path)
+    compiler = Compiler(SKILLS, world)
+    scripts = []
+    for row in rows:
+        steps = []
+        for step in row["expected_steps"]:
+            action, arg = step["action"], step.get("arg")
+            key = {"go": "go_operator" if arg == "operator" else "go",
+                   "follow": "follow" if arg else "follow_none"}.get(action, action)
+            arg = SAY_TEXT.get(arg, arg) if action == "say" else arg
+            steps.append(PHRASINGS[key][row["id"] % 3].format(a=arg, p=_person(arg or "person")))
+        scripts.append(TaskScript(row["text"], steps, compiler.compile_all(steps)))
+    assert len(scripts) >= 50
+    for script in scripts:
+        eus = script.to_eus(SKILLS)
+        assert check_balanced(eus)
+        assert run_eus(eus, SKILLS, tmp_path) == _expected(script), script.plan

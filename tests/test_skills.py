@@ -44,8 +44,8 @@ def test_schema_error_names_the_line_of_the_entry(tmp_path):
 
 def test_phrase_with_unknown_slot_is_refused():
     text = (
-        "skills:\n  - name: go\n    verb: Go\n    description: move\n    eus: go\n    robot: navigate\n"
-        "    phrases: ['go to {where}']\n"
+        "skills:\n  - name: go\n    verb: Go\n    description: move\n    eus: go\n"
+        "    robot: navigate\n    phrases: ['go to {where}']\n"
     )
     with pytest.raises(SkillFileError, match="unknown parameter"):
         SkillLibrary.parse(text, "x.yaml")

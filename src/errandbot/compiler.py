@@ -24,7 +24,12 @@ from errandbot.template import USER, is_variable, variables_in
 
 _PRONOUNS = {"it", "them", "this", "that", "these", "those", "one"}
 _ARTICLES = re.compile(r"^(the|a|an|some|any)\s+", re.IGNORECASE)
-_POLITE = re.compile(r"^(please|kindly|then|and|now)\s+|\s+(please|now)$", re.IGNORECASE)
+_POLITE = re.compile(
+    r"^(please|kindly|then|and|now|also|just|quickly|slowly|carefully|gently)\s+"
+    r"|\s+(please|now|quickly|slowly|carefully|gently)$",
+    re.IGNORECASE,
+)
+_ADVERB = re.compile(r"^(\w+)\s+(quickly|slowly|carefully|gently)\s+", re.IGNORECASE)
 _TRAIL = " .,!?;:"
 _VAR_IN_TEXT = re.compile(r"@[A-Za-z0-9_-]+@")
 
@@ -97,7 +102,8 @@ class Compiler:
         return calls
 
     def _match(self, text: str) -> tuple[_Pattern, dict[str, str]] | None:
-        best: tuple[int, _Pattern, dict[str, str]] | None = None
+        """The best pattern for ``text``: most literal words, then slots that fit their kinds."""
+        best: tuple[tuple[int, int], _Pattern, dict[str, str]] | None = None
         for pattern in self._patterns:
             m = pattern.regex.fullmatch(text)
             if m is None:
@@ -105,20 +111,44 @@ class Compiler:
             slots = {k: v.strip(_TRAIL) for k, v in m.groupdict().items() if v is not None}
             if any(not v for v in slots.values()):
                 continue
-            if best is None or pattern.literal > best[0]:
-                best = (pattern.literal, pattern, slots)
+            fit = sum(self._fits(pattern.skill.param(k).kind, v) for k, v in slots.items())
+            score = (pattern.literal, fit)
+            if best is None or score > best[0]:
+                best = (score, pattern, slots)
         return None if best is None else (best[1], best[2])
 
+    def _fits(self, kind: str, value: str) -> int:
+        """+1 when ``value`` looks like its slot's kind, -1 when it looks like another kind."""
+        bare = _ARTICLES.sub("", value).strip()
+        personish = _looks_like_person(bare)
+        if kind == "person":
+            return 1 if personish else -1
+        if kind in {"object", "item"}:
+            return -1 if personish and not bare.startswith("@") else 0
+        if kind == "place":
+            return 1 if self._place_or_none(value) is not None else 0
+        return 0
+
+    def _place_or_none(self, value: str) -> str | None:
+        try:
+            return self._resolve_place(value)
+        except InputError:
+            return None
+
     def _fix_typo(self, text: str) -> str | None:
-        """Correct a misspelt leading verb ("Pcik @drink@") against the phrases' leading words."""
+        """Correct a misspelt leading verb ("Pcik @drink@") against the phrases' first words.
+
+        Only one word, of four letters or more, with the same first letter: "turn on" must not
+        become "return to".
+        """
         words = text.split()
-        for n in (2, 1):
-            if len(words) < n:
-                continue
-            head = " ".join(words[:n]).lower()
-            close = difflib.get_close_matches(head, self._leads, n=1, cutoff=0.75)
-            if close and close[0] != head:
-                return " ".join([close[0], *words[n:]])
+        if not words or len(words[0]) < 4:
+            return None
+        head = words[0].lower()
+        firsts = sorted({lead.split()[0] for lead in self._leads if lead[:1] == head[:1]})
+        close = difflib.get_close_matches(head, firsts, n=1, cutoff=0.75)
+        if close and close[0] != head:
+            return " ".join([close[0], *words[1:]])
         return None
 
     def _resolve(
@@ -128,18 +158,8 @@ class Compiler:
         bare = _ARTICLES.sub("", value).strip()
         variables = _VAR_IN_TEXT.findall(value)
         if kind == "place":
-            if variables:
-                if len(variables) > 1 or _ARTICLES.sub("", value).strip() != variables[0]:
-                    if not re.fullmatch(r"(the\s+)?(place of\s+)?" + re.escape(variables[0]),
-                                        value, re.IGNORECASE):
-                        raise CompileError(step, f"cannot read a place from {value!r}", index)
-                return variables[0]
-            if bare.lower() in {"me", "you", "user", "the user"}:
-                return f"@{USER}@"
             try:
-                return self.world.resolve(value).symbol
-            except AmbiguousPlaceError as exc:
-                raise CompileError(step, str(exc), index) from exc
+                return self._resolve_place(value)
             except InputError as exc:
                 raise CompileError(step, str(exc), index) from exc
         if variables:
@@ -159,9 +179,70 @@ class Compiler:
         return value
 
 
+    def _resolve_place(self, value: str) -> str:
+        """A place phrase to a symbol (or ``@user@``): prepositions dropped, then qualifiers.
+
+        "on the table in the kitchen" tries "the table in the kitchen", then "the table"; the
+        first phrase the world resolves wins, and an ambiguity or an unknown place is raised.
+        """
+        phrase = _PREPOSITION.sub("", value.strip(_TRAIL)).strip()
+        variables = _VAR_IN_TEXT.findall(phrase)
+        if variables:
+            rest = re.sub(r"^(the\s+)?(place\s+of\s+)?", "", phrase, flags=re.IGNORECASE)
+            if len(variables) == 1 and rest == variables[0]:
+                return variables[0]
+            raise InputError(f"cannot read a place from {value!r}")
+        if _ARTICLES.sub("", phrase).strip().lower() in _USER_WORDS:
+            return f"@{USER}@"
+        first: InputError | None = None
+        for candidate in _shorter(phrase):
+            try:
+                return self.world.resolve(candidate).symbol
+            except AmbiguousPlaceError:
+                raise
+            except InputError as exc:
+                first = first or exc
+        assert first is not None
+        raise first
+
+
+_USER_WORDS = {"me", "you", "user", "the user", "operator", "the operator", "my place"}
+_PREPOSITION = re.compile(
+    r"^(?:(?:in front of|next to|close to|near to|on top of|inside of|into|onto|towards|toward|"
+    r"to|on|in|at|near|by|inside|from|behind|beside|(?:the\s+)?(?:left|right|front|back|side|"
+    r"top|middle|center|centre|corner|edge)\s+of)\s+)+",
+    re.IGNORECASE,
+)
+_QUALIFIER = re.compile(
+    r"\s+(?:in|on|at|near|next to|by|of|from|inside|behind|beside|that|which|with|through|"
+    r"where|under|above|below|close to)\s+",
+    re.IGNORECASE,
+)
+_PERSON_WORDS = re.compile(
+    r"\b(person|persons|people|man|woman|men|women|someone|somebody|guest|visitor|operator|"
+    r"wearing|sitting|standing|lying|waving|raising|pointing|child|kid|boy|girl)\b",
+    re.IGNORECASE,
+)
+
+
+def _shorter(phrase: str) -> list[str]:
+    """``phrase`` and its prefixes before each qualifier ("in the kitchen"), longest first."""
+    cuts = [m.start() for m in _QUALIFIER.finditer(phrase)]
+    return [phrase] + [phrase[:at] for at in reversed(cuts) if phrase[:at].strip()]
+
+
+def _looks_like_person(text: str) -> bool:
+    """A name ("Sophie") or a description of a person ("the person wearing a red shirt")."""
+    if _PERSON_WORDS.search(text):
+        return True
+    words = text.split()
+    return len(words) == 1 and words[0][:1].isupper() and words[0][1:].islower()
+
+
 def _normalise(step: str) -> str:
     """A step without numbering, politeness and final punctuation."""
     text = re.sub(r"^\s*\d+[.)]\s*", "", step).strip().strip(_TRAIL)
+    text = _ADVERB.sub(r"\1 ", text)
     prev = None
     while prev != text:
         prev = text

@@ -71,8 +71,9 @@ class Skill(BaseModel):
     description: str
     eus: str = Field(pattern=r"^[a-z][a-z0-9-]*$")
     robot: str = Field(pattern=r"^[a-z][a-z0-9_]*$",
-                       description="the Robot method that carries it out, given the params in order")
+                       description="the Robot method that carries it out; params in order")
     approval: Literal["none", "confirm"] = "none"
+    planner: bool = Field(True, description="offered to the planner (compound skills are not)")
     params: list[Param] = Field(default_factory=list)
     phrases: list[str] = Field(min_length=1)
 

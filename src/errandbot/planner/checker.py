@@ -44,6 +44,8 @@ def action_specs(skills: SkillLibrary) -> list[ActionSpec]:
     """The planner's view of the skill library: verb, argument kind, description."""
     specs = []
     for skill in skills:
+        if not skill.planner:
+            continue
         required = [p for p in skill.params if p.required]
         arg = required[0].kind if required else None
         specs.append(ActionSpec(verb=skill.verb, argument=arg, description=skill.description))

@@ -47,8 +47,9 @@ class Robot(Protocol):
     def pick(self, item: str, key: str | None = None) -> ActionResult:
         """Pick ``item`` from what is here; fails with a reason if it is not here."""
 
-    def place(self, target: str | None = None, key: str | None = None) -> ActionResult:
-        """Put what the robot holds down here (on ``target`` if given)."""
+    def place(self, target: str | None = None, item: str | None = None,
+              key: str | None = None) -> ActionResult:
+        """Put what the robot holds (``item``, if named) down here, on ``target`` if given."""
 
     def hand_over(self, person: str | None = None, key: str | None = None) -> ActionResult:
         """Hand what the robot holds to the person in front of it."""
@@ -56,8 +57,8 @@ class Robot(Protocol):
     def buy(self, item: str, key: str | None = None) -> ActionResult:
         """Buy ``item`` from the shop here (the robot asks the staff, pays, and holds it)."""
 
-    def say(self, text: str, key: str | None = None) -> ActionResult:
-        """Say ``text`` aloud."""
+    def say(self, text: str, person: str | None = None, key: str | None = None) -> ActionResult:
+        """Say ``text`` aloud (to ``person`` if given)."""
 
     def find(self, thing: str, key: str | None = None) -> ActionResult:
         """Look for an object or a person here; ``detail["found"]`` says whether it was seen."""

@@ -394,13 +394,20 @@ class SimRobot:
 
         return self._act("pick", {"item": item}, key, body)
 
-    def place(self, target: str | None = None, key: str | None = None) -> ActionResult:
+    def place(self, target: str | None = None, item: str | None = None,
+              key: str | None = None) -> ActionResult:
         """Put down what is held: into the open container if named, else on the spot."""
+        wanted = item
 
         def body() -> ActionResult:
             place = self._here()
             if self._holding is None:
                 return ActionResult(False, error="nothing to place: the robot holds nothing")
+            held = str(self._holding["item"])
+            if wanted is not None and not match_items(wanted, [held]):
+                return ActionResult(
+                    False, error=f"cannot place {wanted!r}: the robot holds {held!r}"
+                )
             box = self._containers.get(place.symbol)
             if (
                 target is not None
@@ -421,7 +428,7 @@ class SimRobot:
             self._holding = None
             return ActionResult(True, {"item": item, "on": on, "at": place.symbol})
 
-        return self._act("place", {"target": target}, key, body)
+        return self._act("place", {"target": target, "item": item}, key, body)
 
     def hand_over(self, person: str | None = None, key: str | None = None) -> ActionResult:
         """Give what the robot holds to ``person`` or to whoever's place this is."""
@@ -476,9 +483,118 @@ class SimRobot:
 
         return self._act("buy", {"item": item}, key, body)
 
-    def say(self, text: str, key: str | None = None) -> ActionResult:
-        """Say ``text`` (recorded in the log)."""
-        return self._act("say", {"text": text}, key, lambda: ActionResult(True, {"text": text}))
+    def say(self, text: str, person: str | None = None, key: str | None = None) -> ActionResult:
+        """Say ``text`` (to ``person`` if given); recorded in the log."""
+        detail: dict[str, Any] = {"text": text}
+        if person:
+            detail["to"] = person
+        return self._act("say", {"text": text, "person": person}, key,
+                         lambda: ActionResult(True, detail))
+
+    def find_person(self, person: str, key: str | None = None) -> ActionResult:
+        """Look for a person here: found at a person's place or when it names who is here."""
+
+        def body() -> ActionResult:
+            place = self._here()
+            words = set(_words(person))
+            known = set(_words(place.person or "")) - {"the"}
+            found = bool(place.people and (words & known or words & _PEOPLE_WORDS))
+            return ActionResult(True, {"person": person, "at": place.symbol, "found": found,
+                                       "who": (place.person or place.name) if found else None})
+
+        return self._act("find_person", {"person": person}, key, body)
+
+    def greet(self, person: str | None = None, key: str | None = None) -> ActionResult:
+        """Greet the person here."""
+        to = person or "everyone here"
+        return self._act("greet", {"person": person}, key,
+                         lambda: ActionResult(True, {"text": f"Hello, {to}!", "to": to}))
+
+    def answer(self, question: str | None = None, key: str | None = None) -> ActionResult:
+        """Listen for a question and answer it; the simulation has nobody asking, so it says so."""
+        return self._act("answer", {"question": question}, key, lambda: ActionResult(
+            True, {"question": question, "heard": None,
+                   "text": "I am ready for your question, but I did not hear one."}))
+
+    def observe(self, thing: str, key: str | None = None) -> ActionResult:
+        """Look at ``thing`` here and report what is there (what can be seen at this place)."""
+
+        def body() -> ActionResult:
+            place = self._here()
+            seen = self._visible(place)
+            return ActionResult(True, {"thing": thing, "at": place.symbol, "seen": seen})
+
+        return self._act("observe", {"thing": thing}, key, body)
+
+    def count(self, thing: str, key: str | None = None) -> ActionResult:
+        """Count the visible things here that match ``thing``."""
+
+        def body() -> ActionResult:
+            place = self._here()
+            seen = self._visible(place)
+            matches = match_items(thing, seen) if seen else []
+            return ActionResult(True, {"thing": thing, "at": place.symbol,
+                                       "count": len(matches), "matches": matches})
+
+        return self._act("count", {"thing": thing}, key, body)
+
+    def follow(self, person: str | None = None, place: str | None = None,
+               key: str | None = None) -> ActionResult:
+        """Follow a person; with a place, the robot ends up there."""
+
+        def body() -> ActionResult:
+            detail: dict[str, Any] = {"person": person or "the person", "from": self._location}
+            if place is not None:
+                detail["route"] = [leg.to_dict() for leg in self.world.route(self._location, place)]
+                self._location = place
+            detail["to"] = self._location
+            return ActionResult(True, detail)
+
+        return self._act("follow", {"person": person, "place": place}, key, body)
+
+    def guide(self, person: str | None, place: str, key: str | None = None) -> ActionResult:
+        """Lead a person to ``place``; the robot ends up there."""
+
+        def body() -> ActionResult:
+            route = [leg.to_dict() for leg in self.world.route(self._location, place)]
+            start = self._location
+            self._location = place
+            return ActionResult(True, {"person": person or "the person", "from": start,
+                                       "to": place, "route": route})
+
+        return self._act("guide", {"person": person, "place": place}, key, body)
+
+    def bring(self, thing: str, place: str | None = None, key: str | None = None) -> ActionResult:
+        """Pick ``thing`` here and carry it to ``place`` (held if no place is given)."""
+
+        def body() -> ActionResult:
+            picked = self.pick(thing)
+            if not picked.ok:
+                return picked
+            detail: dict[str, Any] = {"item": picked.detail.get("item"), "from": self._location}
+            if place is not None:
+                detail["route"] = [leg.to_dict() for leg in self.world.route(self._location, place)]
+                self._location = place
+                put = self.place()
+                if not put.ok:
+                    return put
+            detail["to"] = self._location
+            return ActionResult(True, detail)
+
+        return self._act("bring", {"thing": thing, "place": place}, key, body)
+
+    def _visible(self, place: Place) -> list[str]:
+        """Names of what can be seen here: open container, menu, things put down, the person."""
+        seen: list[str] = []
+        box = self._containers.get(place.symbol)
+        if box is not None and not box["closed"]:
+            seen += [str(i["item"]) for i in box["items"]]
+        if place.menu is not None:
+            seen += [i.item for i in place.menu.items]
+        seen += [str(i["item"]) for i in self._placed.get(place.symbol, [])]
+        if place.people and place.person:
+            seen.append(place.person)
+        return seen
 
     def find(self, thing: str, key: str | None = None) -> ActionResult:
         """Look for an object (in the open container, on the menu, put down here) or a person."""

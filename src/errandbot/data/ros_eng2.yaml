@@ -1,0 +1,95 @@
+# ROS 1 wiring of the eng2 robot for the ros1 backend (`robot = "ros1"`), and what
+# `errandbot sim-ros` serves. Schema and how to wire your own robot: docs/ros.md.
+#
+# Placeholders in goal fields: {here} {floor} {frame} {x} {y} {z} {yaw} (degrees) {qx} {qy} {qz}
+# {qw} {pose} (a whole Pose/PoseStamped field) {key} {goal_id} {args_json} {arg}, and the call's
+# own argument ({item} for pick and buy, {target} for open, close and place, {person} for pass,
+# {thing} for find; {view} for camera.look; {from_floor} {to_floor} {start} {end} for elevator
+# steps). A field given exactly one placeholder keeps its value's type (numbers stay numbers).
+# errandbot_msgs/SkillAction is errandbot's own action, generated at run time (no catkin):
+#   goal: skill, target, place, pose (PoseStamped), args_json; result: success, message,
+#   detail_json; feedback: state.
+
+version: 1
+world: eng2
+node: errandbot                 # this process's node name (made unique with a suffix)
+server_timeout: 5               # seconds to wait for an action server, service or listener
+                                # (a step may set its own server_timeout)
+
+navigation:
+  action: /move_base
+  type: move_base_msgs/MoveBaseAction
+  timeout: 300                  # a goal not done by then is cancelled and the step fails
+  frames: {}                    # floor -> frame id, if your maps are not named like the world's
+
+pose:                           # where the robot is when it connects (nearest spot)
+  topic: /amcl_pose             # geometry_msgs/PoseWithCovarianceStamped
+  timeout: 2
+
+elevator:                       # run in order for every floor change on a route
+  - name: call                  # press the call button at the boarding spot
+    service: /errandbot/elevator/call
+    type: std_srvs/Trigger
+    timeout: 60
+  - name: ride                  # board, ride to the other floor, get off
+    action: /errandbot/elevator/ride
+    type: errandbot_msgs/SkillAction
+    timeout: 180
+    goal:
+      skill: ride_elevator
+      target: "{to_floor}"
+      place: "{start}"
+      pose: "{pose}"
+      args_json: "{args_json}"
+
+camera:
+  topic: /head_camera/rgb/image_raw
+  type: sensor_msgs/Image       # or sensor_msgs/CompressedImage (e.g. .../image_raw/compressed)
+  timeout: 10                   # for a frame stamped after the request
+  look:                         # point the head at the skill's view ("menu", "container")
+    action: /errandbot/look
+    type: errandbot_msgs/SkillAction
+    timeout: 10
+    goal: {skill: look, target: "{view}", place: "{here}", pose: "{pose}"}
+
+speech:
+  topic: /errandbot/say         # std_msgs/String
+  buy: "Could I have {item}, please?"
+
+skills:
+  open:
+    action: /errandbot/open
+    type: errandbot_msgs/SkillAction
+    goal: {skill: open, target: "{target}", place: "{here}", pose: "{pose}",
+           args_json: "{args_json}"}
+  close:
+    action: /errandbot/close
+    type: errandbot_msgs/SkillAction
+    goal: {skill: close, target: "{target}", place: "{here}", pose: "{pose}",
+           args_json: "{args_json}"}
+  pick:
+    action: /errandbot/pick
+    type: errandbot_msgs/SkillAction
+    goal: {skill: pick, target: "{item}", place: "{here}", pose: "{pose}",
+           args_json: "{args_json}"}
+  place:
+    action: /errandbot/place
+    type: errandbot_msgs/SkillAction
+    goal: {skill: place, target: "{target}", place: "{here}", pose: "{pose}",
+           args_json: "{args_json}"}
+  pass:
+    action: /errandbot/pass
+    type: errandbot_msgs/SkillAction
+    goal: {skill: pass, target: "{person}", place: "{here}", pose: "{pose}",
+           args_json: "{args_json}"}
+  buy:
+    action: /errandbot/buy
+    type: errandbot_msgs/SkillAction
+    timeout: 300
+    goal: {skill: buy, target: "{item}", place: "{here}", pose: "{pose}",
+           args_json: "{args_json}"}
+  find:
+    action: /errandbot/find
+    type: errandbot_msgs/SkillAction
+    goal: {skill: find, target: "{thing}", place: "{here}", pose: "{pose}",
+           args_json: "{args_json}"}
