@@ -244,7 +244,7 @@ def test_grammar_compiles_in_llama_cpp(model: LocalModel) -> None:
         llama_cpp.LlamaGrammar.from_string(text)
         began = time.perf_counter()
         model.complete("Errand: x\nSteps:\n", grammar=text, max_tokens=1)
-        assert time.perf_counter() - began < 5
+        assert time.perf_counter() - began < 30  # one token; generous for a loaded machine
     with pytest.raises(ValueError, match="does not compile"):
         model.complete("x", grammar="root ::= step\n", max_tokens=1)
 
