@@ -27,6 +27,7 @@ from errandbot.skills import SkillLibrary
 from errandbot.template import USER, is_variable, var_name
 from errandbot.vision.base import Vision
 
+
 class CallRejected(ErrandError):
     """A call that fails the runtime's own check; the robot did not move."""
 
