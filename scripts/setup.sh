@@ -17,7 +17,7 @@ sys.exit(0 if sys.version_info >= (3, 11) else 1)
 PYEOF
 
 # System packages the demo and the tests use, installed only when missing.
-SYSTEM_PACKAGES=(fonts-dejavu-core euslisp cmake build-essential)
+SYSTEM_PACKAGES=(fonts-dejavu-core euslisp cmake build-essential postgresql)
 missing=()
 for pkg in "${SYSTEM_PACKAGES[@]}"; do
     dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")

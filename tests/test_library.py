@@ -1,12 +1,16 @@
-"""The task library on a real SQLite file with the real embedder: storage and recall rules."""
+"""The task library with the real embedder, on a SQLite file and on a real PostgreSQL server:
+storage, recall rules, the in-memory index and its refresh when another process changes the table.
+"""
 
 from __future__ import annotations
 
 import re
+import socket
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 from errandbot.embed import Embedder
@@ -18,6 +22,7 @@ from errandbot.library import (
     canonical_text,
     rename_script,
 )
+from pg import BACKENDS, database_for
 
 FRIDGE = "Go to the fridge and give me @drink@"
 SUBWAY = "Go to the Subway and buy @food@"
@@ -43,9 +48,17 @@ def embedder() -> Embedder:
     return e
 
 
+@pytest.fixture(params=BACKENDS)
+def target(request: pytest.FixtureRequest, tmp_path: Path) -> str:
+    """A fresh database of each backend (a file in a folder that does not exist yet)."""
+    if request.param == "sqlite":
+        return str(tmp_path / "sub" / "tasks.db")
+    return database_for(request.param, tmp_path)
+
+
 @pytest.fixture
-def lib(tmp_path: Path, embedder: Embedder) -> Iterator[TaskLibrary]:
-    library = TaskLibrary(tmp_path / "sub" / "tasks.db", embedder)
+def lib(target: str, embedder: Embedder) -> Iterator[TaskLibrary]:
+    library = TaskLibrary(target, embedder)
     library.open()
     yield library
     library.close()
@@ -243,8 +256,8 @@ def test_update_unknown_id_refused(lib: TaskLibrary) -> None:
         lib.save(task)
 
 
-def test_persistence_across_reopen(tmp_path: Path, embedder: Embedder) -> None:
-    path = tmp_path / "tasks.db"
+def test_persistence_across_reopen(target: str, embedder: Embedder) -> None:
+    path = target
     first = TaskLibrary(path, embedder)
     first.open()
     fid = first.save(fridge_task())
@@ -279,3 +292,82 @@ def test_open_refuses_a_file_that_is_not_a_database(tmp_path: Path, embedder: Em
     path.write_text("these are not the tasks you are looking for\n" * 100)
     with pytest.raises(InputError, match="cannot open task library"):
         TaskLibrary(path, embedder).open()
+
+
+def kitchen_task(thing: str) -> StoredTask:
+    return StoredTask(
+        instruction=f"Bring me the {thing} from the kitchen",
+        variables=[],
+        plan=["Go to the kitchen.", f"Pick the {thing}.", "Go to @user@.", "Pass."],
+        script={"calls": [{"skill": "go_to", "args": {"place": "/eng2/3f/small-kitchen"}},
+                          {"skill": "pick", "args": {"item": thing}},
+                          {"skill": "go_to", "args": {"place": "@user@"}},
+                          {"skill": "pass", "args": {}}]},
+    )
+
+
+def test_objects_of_the_script_must_be_mentioned(lib: TaskLibrary) -> None:
+    cid = lib.save(kitchen_task("red cup"))
+    hit = lib.recall("Could you fetch the red cup from the kitchen for me", places=places)
+    assert hit is not None and hit.task.id == cid
+    assert lib.recall("Bring me the blue cup from the kitchen", places=places) is None
+    [refused] = lib.candidates("Bring me the blue cup from the kitchen", k=1, places=places)
+    assert refused.score >= 0.72 and not refused.accepted
+    assert "objects differ" in refused.reason and "'red cup'" in refused.reason
+    assert "below threshold" not in refused.reason
+
+
+def test_index_follows_changes_made_by_another_library(target: str, embedder: Embedder) -> None:
+    first = TaskLibrary(target, embedder)
+    second = TaskLibrary(target, embedder)
+    try:
+        assert first.recall("Bring me @drink@ from the fridge") is None
+        fid = second.save(fridge_task())
+        hit = first.recall("Bring me @drink@ from the fridge")
+        assert hit is not None and hit.task.id == fid
+        second.forget(fid)
+        assert first.recall("Bring me @drink@ from the fridge") is None
+        task = fridge_task(approved=False)
+        second.save(task)
+        assert first.recall(FRIDGE) is None
+        task.approved = True
+        second.save(task)
+        again = first.recall(FRIDGE)
+        assert again is not None and again.task.id == task.id
+    finally:
+        first.close()
+        second.close()
+
+
+def test_large_library_ranks_like_a_full_scan(lib: TaskLibrary, embedder: Embedder) -> None:
+    rng = np.random.default_rng(7)
+    real = [fridge_task(), subway_task(), kitchen_task("banana"), kitchen_task("apple")]
+    real_vectors = embedder.embed([canonical_text(t.instruction) for t in real])
+    near = real_vectors[rng.integers(0, len(real), 1500)]
+    noise = rng.standard_normal(near.shape).astype(np.float32) * 0.05
+    fake = near + noise
+    fake /= np.linalg.norm(fake, axis=1, keepdims=True)
+    fillers = [StoredTask(f"Errand number {i}", [], [], {}) for i in range(len(fake))]
+    ids = lib.save_many(fillers, fake)
+    real_ids = lib.save_many(real, real_vectors)
+    assert len(ids) == 1500 and ids == sorted(ids) and real_ids[0] > ids[-1]
+    assert lib.count() == 1504
+    hit = lib.recall("Bring me @snack@ from the fridge", places=places)
+    assert hit is not None and hit.task.id == real_ids[0] and hit.renames == {"drink": "snack"}
+    query = embedder.embed([canonical_text("Bring me the apple from the kitchen")])[0]
+    full = np.concatenate([fake, real_vectors]) @ query
+    best = [ids + real_ids][0][int(np.argmax(full))]
+    [top] = lib.candidates("Bring me the apple from the kitchen", k=1)
+    assert top.task.id == best
+    assert abs(top.score - float(full.max())) < 1e-4
+    assert 0 < lib.index_bytes < 1504 * 700
+
+
+def test_unreachable_postgresql_is_a_clean_error(embedder: Embedder) -> None:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        port = sock.getsockname()[1]
+    library = TaskLibrary(f"postgresql://nobody:secret@127.0.0.1:{port}/x", embedder)
+    with pytest.raises(InputError, match="cannot open task library") as info:
+        library.open()
+    assert "secret" not in str(info.value)

@@ -8,13 +8,16 @@ import pytest
 
 from errandbot.errors import ChoiceError, ErrandError
 from errandbot.options import (
+    NO_PRICE_REASON,
     FormatError,
     Option,
     format_options,
     format_prompt,
     match_option,
+    outline,
     parse_answer_text,
     parse_options_json,
+    perceive,
     verify_options,
 )
 from errandbot.robot.scenes import render_fridge, render_menu
@@ -196,3 +199,46 @@ def test_match_option_none(text: str) -> None:
     with pytest.raises(ChoiceError) as info:
         match_option(OPTIONS, text)
     assert "Chili Chicken" in str(info.value) and "BLT" in str(info.value)
+
+
+def test_missing_prices_are_filled_from_the_row(menu_answer: VisionAnswer) -> None:
+    claimed = [Option("Roast Beef"), Option("BLT", price="¥999")]
+    beef, blt = verify_options(claimed, menu_answer.boxes, fill_prices=True)
+    assert beef.price == "¥690" and beef.reason is None
+    assert blt.price == "¥520" and "corrected" in (blt.reason or "")
+    unfilled = verify_options([Option("Roast Beef")], menu_answer.boxes)
+    assert unfilled[0].price is None
+
+
+def test_unpriced_line_on_a_priced_list_is_not_an_item() -> None:
+    vision = ReaderVision()
+    vision.start()
+    menu = [*MENU[:3], {"item": "Tax included", "price": None, "description": None}]
+    answer = vision.ask(render_menu("SUBWAY", menu, seed=5), PROMPT)
+    checked = {o.item: o for o in verify_options(format_options(answer, KEYS), answer.boxes)}
+    assert not checked["Tax included"].verified
+    assert checked["Tax included"].reason == NO_PRICE_REASON
+    assert checked["Tax included"].box is not None
+    assert all(checked[m["item"]].verified for m in MENU[:3])
+
+
+def test_outline_marks_verified_and_unverified_regions(menu_answer: VisionAnswer) -> None:
+    image = render_menu("SUBWAY", MENU, seed=0)
+    options = verify_options(
+        format_options(menu_answer, KEYS) + [Option("Tuna Melt")], menu_answer.boxes
+    )
+    drawn = outline(image, options)
+    assert drawn.size == image.size and drawn is not image
+    pixels = drawn.load()
+    chili = options[0].box
+    assert chili is not None
+    assert pixels[chili[0] - 3, (chili[1] + chili[3]) // 2] == (20, 170, 60)
+    assert image.tobytes() == render_menu("SUBWAY", MENU, seed=0).tobytes()
+
+
+def test_perceive_is_the_whole_stage() -> None:
+    vision = ReaderVision()
+    vision.start()
+    seen = perceive(vision, render_menu("SUBWAY", MENU, seed=0), PROMPT, KEYS)
+    assert [(o.item, o.price) for o in seen.choosable()] == [(m["item"], m["price"]) for m in MENU]
+    assert seen.evidence == seen.answer.boxes and seen.seconds > 0

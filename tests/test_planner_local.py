@@ -11,10 +11,17 @@ import time
 
 import pytest
 
+from errandbot.config import PlannerConfig
+from errandbot.errors import InputError, PlanError
+from errandbot.places import PlaceMap
 from errandbot.planner.base import ActionSpec, PlanRequest
+from errandbot.planner.checker import Planner, action_specs, place_names
+from errandbot.planner.factory import make_backend
 from errandbot.planner.grammar import build_grammar, clauses, correction_goals
 from errandbot.planner.local import LocalModel, LocalPlanner, redirect, without_repeats
 from errandbot.planner.prompt import align, build_prompt, load_builtin_examples, parse_steps
+from errandbot.planner.rules import RulesFirst, parse_plan
+from errandbot.skills import SkillLibrary
 from errandbot.template import variables_in
 
 ACTIONS = [
@@ -244,7 +251,7 @@ def test_grammar_compiles_in_llama_cpp(model: LocalModel) -> None:
         llama_cpp.LlamaGrammar.from_string(text)
         began = time.perf_counter()
         model.complete("Errand: x\nSteps:\n", grammar=text, max_tokens=1)
-        assert time.perf_counter() - began < 30  # one token; generous for a loaded machine
+        assert time.perf_counter() - began < 20  # loose: other jobs share the two cores
     with pytest.raises(ValueError, match="does not compile"):
         model.complete("x", grammar="root ::= step\n", max_tokens=1)
 
@@ -262,3 +269,90 @@ def test_constrained_output_has_only_the_instruction_variables(model: LocalModel
     grammar = build_grammar(request(instruction))
     constrained = model.complete(prompt, grammar=grammar, max_tokens=64, stop=["\n\n"])
     assert set(variables_in(constrained)) == {"food"}, constrained
+
+
+# ---------------------------------------------------------------- the default: rules, then model
+
+SKILLS = SkillLibrary.builtin()
+
+
+def _rules(instruction: str, places: list[str] | None = None) -> list[str] | None:
+    """The deterministic parser's plan with the built-in skills."""
+    world = PlaceMap.default()
+    return parse_plan(PlanRequest(instruction, variables_in(instruction), action_specs(SKILLS),
+                                  places if places is not None
+                                  else place_names(world, instruction)))
+
+
+@pytest.mark.parametrize(("instruction", "expected"), PAPER)
+def test_rules_write_the_paper_plans(instruction: str, expected: list[str]) -> None:
+    assert _rules(instruction) == expected
+
+
+def test_rules_read_several_clauses_and_people() -> None:
+    places = ["the kitchen", "kitchen", "the shelf", "shelf", "the office", "office"]
+    assert _rules("Take a cup from the shelf and deliver it to Emma in the office", places) == [
+        "Go to the shelf", "Find the cup", "Pick the cup", "Go to the office",
+        "Find the person Emma", "Pass",
+    ]
+    assert _rules("Tell me how many bottles there are on the shelf", places) == [
+        "Go to the shelf", "Count the bottles", "Go to the @user@", "Say how many there are",
+    ]
+    assert _rules("Meet Emma in the kitchen and lead them to the office", places) == [
+        "Go to the kitchen", "Find the person Emma", "Guide them to the office",
+    ]
+    assert _rules("could you please bring me the mug from the kitchen", places) == [
+        "Go to the kitchen", "Find the mug", "Pick the mug", "Go to the @user@", "Pass",
+    ]
+    assert _rules("Go to the fridge and give me @drink@ and @snack@.") == [
+        "Go to the fridge", "Pick @drink@", "Pick @snack@", "Go to the @user@", "Pass",
+    ]
+
+
+def test_rules_leave_what_they_do_not_read_to_the_model() -> None:
+    assert _rules("Turn on the TV in the kitchen.") is None
+    assert _rules("Go to the fridge and give me @drink@.") is not None
+    request = PlanRequest(PAPER[1][0], ["drink"], action_specs(SKILLS), ["the fridge"],
+                          correction="no, bring it to the kitchen", previous=PAPER[1][1])
+    assert parse_plan(request) is None
+
+
+@pytest.fixture(scope="module")
+def default_planner(model: LocalModel) -> Planner:
+    """The default configuration's checked planner (rules first, then the shared model)."""
+    backend = make_backend(PlannerConfig())
+    assert isinstance(backend, RulesFirst) and isinstance(backend.backend, LocalPlanner)
+    backend.backend.model = model
+    return Planner(backend, SKILLS, PlaceMap.default())
+
+
+@pytest.mark.parametrize(("instruction", "expected"), PAPER)
+def test_default_planner_on_the_paper_errands(
+    default_planner: Planner, instruction: str, expected: list[str]
+) -> None:
+    plan = default_planner.plan(instruction)
+    assert plan.steps == expected and plan.attempts == 1
+    assert [c.skill for c in plan.calls][:1] == ["go_to"]
+
+
+def test_default_planner_hands_the_rest_to_the_model(default_planner: Planner) -> None:
+    backend = default_planner.backend
+    assert isinstance(backend, RulesFirst)
+    plan = default_planner.plan(
+        PAPER[1][0], correction="no, get it from the Subway", previous=PAPER[1][1]
+    )
+    assert backend.last_source == "model"
+    assert plan.steps == ["Go to the Subway", "Pick @drink@", "Go to the @user@", "Pass"]
+    once = Planner(backend, SKILLS, PlaceMap.default(), max_retries=0)
+    try:
+        other = once.plan("Wait at the Subway.")
+    except PlanError as exc:
+        assert "\n" not in str(exc)
+    else:
+        assert backend.last_source == "model" and other.steps
+
+
+def test_default_planner_refuses_an_unknown_place_at_once(default_planner: Planner) -> None:
+    with pytest.raises(InputError) as info:
+        default_planner.plan("Go to the moon and buy @food@.")
+    assert "moon" in str(info.value)

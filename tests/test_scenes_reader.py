@@ -154,7 +154,7 @@ def test_layout_groups_by_geometry_not_by_our_renderer() -> None:
         TextBox("Katsu Curry ..... ¥900", 0.99, (100, 150, 700, 190)),
         TextBox("Pork cutlet, rice", 0.99, (104, 194, 300, 214)),
         TextBox("Salmon Teriyaki", 0.99, (800, 150, 1100, 190)),
-        TextBox("Bento", 0.99, (800, 192, 900, 232)),
+        TextBox("Bento", 0.99, (800, 192, 914, 232)),
         TextBox("¥1,050", 0.99, (1120, 150, 1240, 190)),
     ]
     entries, headings = group_entries(lines)
@@ -163,3 +163,69 @@ def test_layout_groups_by_geometry_not_by_our_renderer() -> None:
         {"item": "Katsu Curry", "price": "¥900", "description": "Pork cutlet, rice"},
         {"item": "Salmon Teriyaki Bento", "price": "¥1,050", "description": None},
     ]
+
+
+def _tilted(text: str, x0: float, y0: float, width: float, height: float, slope: float) -> TextBox:
+    """A line of text on a row tilted by ``slope`` (dy/dx), as the detector's rotated box."""
+    quad = (
+        (x0, y0),
+        (x0 + width, y0 + slope * width),
+        (x0 + width, y0 + slope * width + height),
+        (x0, y0 + height),
+    )
+    xs, ys = [p[0] for p in quad], [p[1] for p in quad]
+    box = (int(min(xs)), int(min(ys)), int(max(xs)), int(max(ys)))
+    return TextBox(text, 0.99, box, quad)
+
+
+def test_prices_before_names_in_two_columns() -> None:
+    lines = [
+        TextBox("¥580 Chili Chicken", 0.99, (100, 100, 420, 140)),
+        TextBox("¥620", 0.99, (620, 100, 700, 140)),
+        TextBox("Roast Beef", 0.99, (716, 100, 900, 140)),
+        TextBox("$4.50", 0.99, (100, 170, 190, 210)),
+        TextBox("BLT", 0.99, (204, 170, 270, 210)),
+    ]
+    entries, _ = group_entries(lines)
+    assert [(e["item"], e["price"]) for e in entries] == [
+        ("Chili Chicken", "¥580"), ("Roast Beef", "¥620"), ("BLT", "$4.50")
+    ]
+
+
+def test_a_tilted_row_keeps_its_price() -> None:
+    """A board turned by about 4 degrees: the price at the end of a row sits 40 px lower than
+    its name's start, and lower than the next row's name; the rows still pair up."""
+    slope = 0.07
+    lines = [
+        _tilted("Katsu Curry", 100, 100, 240, 36, slope),
+        _tilted("¥900", 660, 100 + slope * 560, 90, 36, slope),
+        _tilted("Gyoza", 100, 150, 120, 36, slope),
+        _tilted("¥450", 660, 150 + slope * 560, 90, 36, slope),
+    ]
+    entries, _ = group_entries(lines)
+    assert [(e["item"], e["price"]) for e in entries] == [("Katsu Curry", "¥900"),
+                                                          ("Gyoza", "¥450")]
+
+
+def test_words_cut_apart_are_joined_and_run_together_words_split() -> None:
+    lines = [
+        TextBox("Gummy", 0.99, (425, 800, 525, 828)),
+        TextBox("Bears", 0.99, (524, 799, 606, 831)),
+        TextBox("$5.50", 0.99, (669, 798, 751, 830)),
+        TextBox("¥2020 BanhMi", 0.99, (100, 900, 417, 940)),
+        TextBox("1,960 yenChili Chicken", 0.99, (639, 900, 1119, 940)),
+    ]
+    entries, _ = group_entries(lines)
+    assert ("Gummy Bears", "$5.50") in [(e["item"], e["price"]) for e in entries]
+    assert ("Banh Mi", "¥2020") in [(e["item"], e["price"]) for e in entries]
+    assert ("Chili Chicken", "¥1,960") in [(e["item"], e["price"]) for e in entries]
+
+
+def test_no_letters_no_name_and_a_blurred_yen_sign() -> None:
+    lines = [
+        TextBox("888", 0.8, (100, 50, 160, 80)),
+        TextBox("1:0", 0.8, (300, 50, 360, 80)),
+        TextBox("V560 Katsu Curry", 0.99, (100, 100, 400, 140)),
+    ]
+    entries, _ = group_entries(lines)
+    assert entries == [{"item": "Katsu Curry", "price": "¥560", "description": None}]

@@ -1,7 +1,8 @@
 """The command line, and the only place that wires the parts together from configuration.
 
 Each stage of the flow has its own subcommand (plan, compile, perceive, export, library, run) so
-that it can be run, tested and benchmarked alone; ``run`` and ``demo`` chain them. Backends are
+that it can be run, tested and benchmarked alone; ``run`` and ``demo`` chain them, and ``runs``
+answers, resumes and cancels the durable runs that ``run`` leaves in the database. Backends are
 created here by name from the configuration and started only when a command needs them (the
 model is not loaded for ``compile``). Rejected alternative: a click/typer app, one more
 dependency for what argparse does with subcommands already.
@@ -14,6 +15,7 @@ import json
 import os
 import sys
 import tempfile
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,14 +25,16 @@ from rich.console import Console
 
 from errandbot.channels.base import Channel, Decision
 from errandbot.channels.scripted import ScriptedChannel
-from errandbot.config import Config, data_dir, default_db, load_config
-from errandbot.errors import ChoiceError, ErrandError, InputError
+from errandbot.config import ROBOTS, Config, data_dir, default_db, load_config
+from errandbot.errors import ChoiceError, ErrandError, InputError, WaitingForAnswer
 from errandbot.library import RecallHit, StoredTask, TaskLibrary, rename_script
 from errandbot.places import PlaceMap
 from errandbot.planner.checker import Plan, Planner
+from errandbot.runs import APPROVE, FINISHED, RunRecord, RunStore, answer_timeout
 from errandbot.runtime import Runner, RunReport
 from errandbot.script import TaskScript
 from errandbot.skills import SkillLibrary
+from errandbot.store import Database
 from errandbot.template import USER, Template
 from errandbot.transcript import Transcript
 
@@ -44,10 +48,13 @@ class App:
     config: Config
     db: str | None = None
     world_name: str | None = None
+    answer_timeout: float | None = None
     _world: PlaceMap | None = None
     _skills: SkillLibrary | None = None
     _planner: Planner | None = None
+    _database: Database | None = None
     _library: TaskLibrary | None = None
+    _runs: RunStore | None = None
     _vision: Any = None
     _embedder: Any = None
     extra: dict[str, Any] = field(default_factory=dict)
@@ -77,35 +84,60 @@ class App:
         return self._embedder
 
     @property
+    def database(self) -> Database:
+        """The database of tasks and runs: ``--db``, the configuration, or the default file."""
+        if self._database is None:
+            self._database = Database(self.db or self.config.db or str(default_db()))
+            self._database.open()
+        return self._database
+
+    @property
     def library(self) -> TaskLibrary:
-        """The task library (SQLite file)."""
+        """The task library, in the database."""
         if self._library is None:
-            path = self.db or self.config.db or str(default_db())
-            if "://" in path:
-                raise InputError(f"database URL {path!r} is not supported yet; give a file path")
-            self._library = TaskLibrary(path, self.embedder)
+            self._library = TaskLibrary(self.database, self.embedder)
             self._library.open()
         return self._library
 
     @property
-    def planner(self) -> Planner:
-        """The checked planner over the configured backend."""
-        if self._planner is None:
-            from errandbot.planner.local import LocalModel, LocalPlanner
+    def runs(self) -> RunStore:
+        """The durable runs, in the database."""
+        if self._runs is None:
+            self._runs = RunStore(self.database)
+        return self._runs
 
-            backend = LocalPlanner(LocalModel(self.config.planner.model_path,
-                                              n_ctx=self.config.planner.n_ctx))
+    @property
+    def timeout(self) -> float:
+        """Seconds a question may stay unanswered before its run is ``waiting-expired``."""
+        return answer_timeout(self.answer_timeout)
+
+    @property
+    def planner(self) -> Planner:
+        """The checked planner over the configured backend (``[planner] backend``), started."""
+        if self._planner is None:
+            from errandbot.planner.factory import make_backend
+
+            backend = make_backend(self.config.planner)
             backend.start()
             self._planner = Planner(backend, self.skills, self.world, examples=self._examples)
         return self._planner
 
     @property
     def vision(self) -> Any:
-        """The configured vision backend, started."""
+        """The configured vision backend (``[vision] backend``), started."""
         if self._vision is None:
-            from errandbot.vision.reader import ReaderVision
+            cfg = self.config.vision
+            if cfg.backend == "openai":
+                from errandbot.vision.openai import OpenAIVision
 
-            self._vision = ReaderVision()
+                assert cfg.base_url is not None  # validate() refuses openai without it
+                self._vision = OpenAIVision(cfg.base_url, model=cfg.model,
+                                            api_key_env=cfg.api_key_env, timeout=cfg.timeout,
+                                            retries=cfg.retries, max_side=cfg.max_side)
+            else:
+                from errandbot.vision.reader import ReaderVision
+
+                self._vision = ReaderVision()
             self._vision.start()
         return self._vision
 
@@ -118,13 +150,39 @@ class App:
         hits = self.library.candidates(instruction, k=3)
         return [(h.task.instruction, h.task.plan) for h in hits if h.score >= 0.5]
 
-    def robot(self) -> Any:
-        """A fresh simulated robot at the world's start."""
-        from errandbot.robot.sim import SimRobot
+    def robot(self, state: dict[str, Any] | None = None,
+              on_progress: Callable[[dict[str, Any]], None] | None = None) -> Any:
+        """The configured robot, connected: the simulated one fresh at the world's start or as a
+        run left it (``state``), or a ROS 1 robot (which keeps its own state)."""
+        robot: Any
+        if self.config.robot == "ros1":
+            from errandbot.robot.ros1 import Ros1Robot
 
-        robot = SimRobot(self.world)
+            site = self.config.ros_site
+            robot = (Ros1Robot.from_state(self.world, state, site, on_progress=on_progress)
+                     if state else Ros1Robot(self.world, site, on_progress=on_progress))
+        else:
+            from errandbot.robot.sim import SimRobot
+
+            robot = SimRobot.from_state(self.world, state) if state else SimRobot(self.world)
         robot.connect()
         return robot
+
+
+class _LazyVision:
+    """The app's vision backend, started only when a run first looks at something (a resumed
+    run whose options are stored never loads OCR)."""
+
+    def __init__(self, app: App) -> None:
+        self.app = app
+
+    def start(self) -> None:
+        """Start the backend."""
+        self.app.vision.start()
+
+    def ask(self, image: Any, prompt: str) -> Any:
+        """Ask the backend, starting it first."""
+        return self.app.vision.ask(image, prompt)
 
 
 def _parse_choices(pairs: list[str], template: Template) -> dict[str, str]:
@@ -151,61 +209,147 @@ def _recall(app: App, instruction: str) -> tuple[TaskScript | None, RecallHit | 
 
 
 def plan_and_confirm(app: App, instruction: str, channel: Channel,
-                     transcript: Transcript | None) -> tuple[TaskScript, Plan]:
-    """Plan, show, and loop on the person's corrections until approved or rejected."""
-    plan = app.planner.plan(instruction)
+                     transcript: Transcript | None,
+                     correction: tuple[str, list[str]] | None = None
+                     ) -> tuple[TaskScript, Plan, bool]:
+    """Plan, show, and loop on the person's corrections until approved or rejected.
+
+    Returns the script, the plan and whether it was approved; ``False`` means nobody can be
+    asked now (the run is kept waiting for ``errandbot runs approve``). ``correction`` (the
+    person's words and the steps they corrected) makes the first plan a corrected one.
+    """
+    plan = (app.planner.plan(instruction, correction=correction[0], previous=correction[1])
+            if correction else app.planner.plan(instruction))
     while True:
         script = plan.script()
         eus = script.to_eus(app.skills, app.config.receiver)
         if transcript:
             transcript.plan(plan.steps, plan.attempts)
             transcript.eus(eus)
-        decision: Decision = channel.confirm(instruction, plan.steps, eus)
+        try:
+            decision: Decision = channel.confirm(instruction, plan.steps, eus)
+        except WaitingForAnswer:
+            return script, plan, False
         if decision.action == "approve":
-            return script, plan
+            return script, plan, True
         if decision.action == "reject":
             raise InputError("plan rejected; nothing was stored and the robot did not move")
         plan = app.planner.plan(instruction, correction=decision.text, previous=plan.steps)
 
 
+def _report_for(run_id: str, instruction: str, script: TaskScript, reused: bool,
+                recall: dict[str, Any] | None) -> RunReport:
+    return RunReport(run_id=run_id, instruction=instruction, reused=reused,
+                     plan=list(script.plan), script=[c.to_dict() for c in script.calls],
+                     recall=recall)
+
+
 def errand(app: App, instruction: str, channel: Channel, transcript: Transcript | None,
            choices: dict[str, str], robot: Any | None = None,
-           reports: list[RunReport] | None = None) -> RunReport:
-    """One errand: recall or plan, confirm, run, store. The caller handles exit codes."""
+           reports: list[RunReport] | None = None, approve: bool = False,
+           run_id: str | None = None, confirm_recalled: bool = False,
+           correction: tuple[str, list[str]] | None = None) -> RunReport:
+    """One errand: recall or plan, confirm, store the run, run it. The caller handles exit codes.
+
+    The run is in the database before the robot moves; answers given up front (``choices``,
+    ``approve``) are stored with it, so ``errandbot runs resume`` uses them after a crash.
+    ``confirm_recalled`` makes a recalled script with an approval-level skill (buy, pass) wait
+    for the person's approval like a planned one (the web server); ``correction`` plans afresh
+    with the person's correction of an earlier plan instead of recalling.
+    """
     if not instruction.strip():
         raise InputError("empty instruction")
     Template.parse(instruction)
-    script, hit = _recall(app, instruction)
+    script, hit = (None, None) if correction else _recall(app, instruction)
     recall_info = None
+    approved = True
     if script is not None and hit is not None:
         recall_info = {"task_id": hit.task.id, "score": round(hit.score, 3), "reason": hit.reason}
         if transcript:
             transcript.instruction(instruction, recall_info)
             transcript.plan(script.plan)
             transcript.eus(script.to_eus(app.skills, app.config.receiver))
+        if confirm_recalled and not approve and any(
+                app.skills.get(c.skill).approval != "none" for c in script.calls):
+            approved = False
     else:
         if transcript:
             transcript.instruction(instruction)
-        script, _ = plan_and_confirm(app, instruction, channel, transcript)
-    robot = robot if robot is not None else app.robot()
-    images = data_dir() / "images"
-    runner = Runner(robot, app.vision, app.skills, app.world, channel,
-                    user_place=app.config.user_place,
-                    images_dir=images, on_look=transcript.look if transcript else None)
-    report = RunReport(run_id=os.urandom(6).hex(), instruction=instruction,
-                       reused=hit is not None, plan=list(script.plan),
-                       script=[c.to_dict() for c in script.calls], recall=recall_info)
-    bindings = {USER: choices[USER]} if USER in choices else {}
+        script, _, approved = plan_and_confirm(app, instruction, channel, transcript,
+                                               correction)
+    robot = robot if robot is not None else app.robot(
+        on_progress=transcript.progress if transcript else None)
+    run_id = run_id or os.urandom(6).hex()
+    report = _report_for(run_id, instruction, script, hit is not None, recall_info)
     if reports is not None:
         reports.append(report)
-    runner.run(script, report, bindings)
+    state = robot.state() if callable(getattr(robot, "state", None)) else None
+    record = RunRecord(
+        run_id=run_id, instruction=instruction, status="running" if approved else "waiting",
+        script=script.to_dict(), world=app.world.name, reused=hit is not None,
+        task_id=hit.task.id if hit is not None else None, recall=recall_info,
+        bindings={USER: choices[USER]} if USER in choices else {},
+        approve=approve or approved, choices=dict(choices), robot_state=state,
+        answer_timeout=app.timeout,
+    )
+    app.runs.create(record)
     if hit is not None and hit.task.id is not None:
         app.library.mark_used(hit.task.id)
-    elif report.status != "failed" or report.trace:
-        app.library.save(StoredTask(instruction=instruction, variables=script.variables,
-                                    plan=list(script.plan), script=script.to_dict(),
-                                    approved=True))
+    if not approved:
+        report.status = "waiting"
+        report.error = f"the plan needs approval (errandbot runs approve {run_id})"
+        app.runs.set_status(run_id, "waiting", report.error)
+        report.question = app.runs.ask_approval(run_id, app.timeout)
+        return report
+    return execute(app, record, report, channel, transcript, robot)
+
+
+def execute(app: App, record: RunRecord, report: RunReport, channel: Channel,
+            transcript: Transcript | None, robot: Any) -> RunReport:
+    """Run (or go on running) a stored run on ``robot``, recording as it goes; stores the
+    task in the library once the run has got somewhere, if it was planned for this run."""
+    script = record.task_script()
+    images = data_dir() / "images"
+    runner = Runner(robot, _LazyVision(app), app.skills, app.world, channel,
+                    user_place=app.config.user_place, images_dir=images,
+                    on_look=transcript.look if transcript else None,
+                    journal=app.runs.journal(record.run_id))
+    runner.run(script, report, dict(record.bindings))
+    if report.status == "waiting":
+        report.question = app.runs.question(record.run_id) or report.question
+    if not record.reused and record.task_id is None and (
+            report.status != "failed" or report.trace):
+        task = StoredTask(instruction=record.instruction, variables=script.variables,
+                          plan=list(script.plan), script=script.to_dict(), approved=True)
+        record.task_id = app.library.save(task)
+        app.runs.set_task(record.run_id, record.task_id)
     return report
+
+
+def resume(app: App, run_id: str, channel_for: Callable[[dict[str, str]], Channel],
+           transcript: Transcript | None) -> RunReport:
+    """Resume a stored run where it stopped (after a crash, an answer, or an expired question)."""
+    record = app.runs.claim(run_id)
+    if record.status in FINISHED:
+        return app.runs.report(record.run_id)
+    report = app.runs.report(record.run_id)
+    if not record.approve:
+        decision = app.runs.approval(record.run_id)
+        if decision is None:
+            report.status = "waiting"
+            report.error = f"the plan needs approval (errandbot runs approve {record.run_id})"
+            app.runs.set_status(record.run_id, "waiting", report.error)
+            report.question = app.runs.ask_approval(record.run_id, app.timeout)
+            return report
+        if decision != APPROVE:
+            app.runs.cancel(record.run_id)
+            return app.runs.report(record.run_id)
+    if transcript:
+        transcript.instruction(record.instruction, record.recall)
+        transcript.heading(f"Resuming run {record.run_id} at step {len(report.trace) + 1}")
+    robot = app.robot(record.robot_state,
+                      on_progress=transcript.progress if transcript else None)
+    return execute(app, record, report, channel_for(record.choices), transcript, robot)
 
 
 def _make_channel(args: argparse.Namespace, choices: dict[str, str],
@@ -231,22 +375,30 @@ def cmd_run(args: argparse.Namespace) -> int:
     channel = _make_channel(args, choices, transcript)
     holder: list[RunReport] = []
     try:
-        report = errand(app, args.instruction, channel, transcript, choices, reports=holder)
+        report = errand(app, args.instruction, channel, transcript, choices, reports=holder,
+                        approve=args.yes)
     except ChoiceError:
         if args.json and holder:
             print(json.dumps(holder[0].to_dict(), ensure_ascii=False))
         raise
+    return _finish(report, args.json, transcript)
+
+
+def _finish(report: RunReport, as_json: bool, transcript: Transcript | None,
+            extra: dict[str, Any] | None = None) -> int:
+    """Print the report and return the exit code of ``run``: 0 succeeded, 4 waiting, else 1."""
     data = report.to_dict()
-    if args.json:
+    if extra:
+        data.update(extra)
+    if as_json:
         print(json.dumps(data, ensure_ascii=False))
-    else:
-        assert transcript is not None
+    elif transcript is not None:
         transcript.summary(data)
-    if report.status == "waiting":
-        if not args.json:
+    if report.status in ("waiting", "waiting-expired"):
+        if not as_json:
             q = report.question or {}
             names = ", ".join(o["item"] for o in q.get("options", []))
-            print(f"run {report.run_id} is waiting: {report.error}; options: {names}")
+            print(f"run {report.run_id} is {report.status}: {report.error}; options: {names}")
         return EXIT_WAITING
     return 0 if report.status == "succeeded" else 1
 
@@ -363,6 +515,83 @@ def _task_dict(task: StoredTask) -> dict[str, Any]:
             "created_at": task.created_at, "uses": task.uses}
 
 
+def _run_summary(app: App, record: RunRecord) -> dict[str, Any]:
+    question = app.runs.question(record.run_id)
+    return {"run_id": record.run_id, "status": record.status,
+            "instruction": record.instruction, "created_at": record.created_at,
+            "updated_at": record.updated_at, "error": record.error,
+            "question": question}
+
+
+def cmd_runs(args: argparse.Namespace) -> int:
+    """``errandbot runs list|show|answer|approve|resume|cancel``: the durable runs."""
+    app = _app(args)
+    store = app.runs
+    if args.action == "list":
+        records = store.list(limit=args.limit)
+        if args.json:
+            print(json.dumps([_run_summary(app, r) for r in records], ensure_ascii=False))
+        else:
+            for r in records:
+                when = time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(r.created_at))
+                print(f"{r.run_id}\t{r.status:15}\t{when}\t{r.instruction}")
+        return 0
+    if not args.run_id:
+        raise InputError(f"runs {args.action} needs a run id (errandbot runs list shows them)")
+    if args.action == "show":
+        record = store.get(args.run_id)
+        data = store.report(record.run_id).to_dict()
+        data["robot_log"] = store.robot_log(record.run_id)
+        data["questions"] = store.questions(record.run_id)
+        data["answers"] = store.answers(record.run_id)
+        print(json.dumps(data, ensure_ascii=False, indent=None if args.json else 2))
+        return 0
+    if args.action in ("answer", "approve"):
+        if args.action == "approve":
+            if args.pairs:
+                raise InputError("runs approve takes only a run id")
+            results = [store.answer(args.run_id, None, APPROVE, args.options_hash,
+                                    kind="approve")]
+        else:
+            if not args.pairs:
+                raise InputError("runs answer needs VAR=TEXT")
+            results = []
+            for pair in args.pairs:
+                if "=" not in pair:
+                    raise InputError(f"runs answer {pair!r}: expected VAR=TEXT")
+                name, text = pair.split("=", 1)
+                results.append(store.answer(args.run_id, name.strip().strip("@"),
+                                            text.strip(), args.options_hash))
+        if args.json:
+            print(json.dumps([{"outcome": a.outcome, "question_id": a.question_id,
+                               "variable": a.variable, "item": a.item,
+                               "message": a.message} for a in results], ensure_ascii=False))
+        else:
+            for a in results:
+                print(a.message)
+        return 0
+    if args.action == "cancel":
+        record = store.cancel(args.run_id)
+        deadline = time.monotonic() + args.wait
+        while record.status not in FINISHED and time.monotonic() < deadline:
+            time.sleep(0.2)
+            record = store.get(record.run_id)
+        if args.json:
+            print(json.dumps(_run_summary(app, record), ensure_ascii=False))
+        elif record.status == "cancelled":
+            print(f"run {record.run_id} cancelled")
+        elif record.status in FINISHED:
+            print(f"run {record.run_id} had already ended: {record.status}")
+        else:
+            print(f"run {record.run_id}: cancel requested; it stops at its next safe point")
+        return 0
+    console = Console(stderr=args.json, soft_wrap=True)
+    transcript = None if args.json else Transcript(console, app.world)
+    report = resume(app, args.run_id,
+                    lambda choices: _make_channel(args, choices, transcript), transcript)
+    return _finish(report, args.json, transcript)
+
+
 DEMO_ERRANDS: list[tuple[str, dict[str, str]]] = [
     ("Go to the Subway and buy @food@.", {"food": "Chili Chicken"}),
     ("Go to the fridge and give me @drink@.", {"drink": "Georgia"}),
@@ -381,7 +610,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
         for n, (instruction, choices) in enumerate(DEMO_ERRANDS, 1):
             transcript.heading(f"Errand {n}")
             channel = _make_channel(args, choices, transcript)
-            report = errand(app, instruction, channel, transcript, choices)
+            report = errand(app, instruction, channel, transcript, choices, approve=args.yes)
             transcript.summary(report.to_dict())
             reports.append(report)
         ok = all(r.status == "succeeded" for r in reports)
@@ -432,7 +661,10 @@ def cmd_config(args: argparse.Namespace) -> int:
 
 def _app(args: argparse.Namespace) -> App:
     cfg = load_config(getattr(args, "config", None))
-    return App(cfg, db=getattr(args, "db", None), world_name=getattr(args, "world", None))
+    if getattr(args, "robot", None):
+        cfg.robot = args.robot
+    return App(cfg, db=getattr(args, "db", None), world_name=getattr(args, "world", None),
+               answer_timeout=getattr(args, "answer_timeout", None))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -442,20 +674,40 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     def add(name: str, func: Callable[[argparse.Namespace], int], help_: str,
-            db: bool = False, world: bool = True) -> argparse.ArgumentParser:
+            db: bool = False, world: bool = True, robot: bool = False) -> argparse.ArgumentParser:
         p = sub.add_parser(name, help=help_)
         p.set_defaults(func=func)
+        if robot:
+            p.add_argument("--robot", choices=ROBOTS,
+                           help="robot backend (default: the configuration's, else sim)")
         if db:
-            p.add_argument("--db", help="task library: a SQLite file path")
+            p.add_argument("--db", metavar="PATH_OR_URL",
+                           help="tasks and runs: a SQLite file path or a postgresql:// URL")
         if world:
             p.add_argument("--world", help="world name (eng2) or a world YAML file")
         return p
 
-    p = add("run", cmd_run, "run an errand", db=True)
+    p = add("run", cmd_run, "run an errand", db=True, robot=True)
     p.add_argument("instruction")
     p.add_argument("--yes", action="store_true", help="approve the plan")
     p.add_argument("--choose", action="append", default=[], metavar="VAR=TEXT")
     p.add_argument("--json", action="store_true")
+    p.add_argument("--answer-timeout", type=float, metavar="SECONDS",
+                   help="how long a question waits before the run is waiting-expired "
+                        "(default: ERRANDBOT_ANSWER_TIMEOUT or 3600)")
+    p = add("runs", cmd_runs, "durable runs: list, show, answer, approve, resume, cancel",
+            db=True, robot=True)
+    p.add_argument("action", choices=["list", "show", "answer", "approve", "resume", "cancel"])
+    p.add_argument("run_id", nargs="?")
+    p.add_argument("pairs", nargs="*", metavar="VAR=TEXT")
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--options-hash", metavar="HASH",
+                   help="answer only if the options still have this hash (runs show gives it)")
+    p.add_argument("--answer-timeout", type=float, metavar="SECONDS")
+    p.add_argument("--limit", type=int, default=100, help="runs list: how many")
+    p.add_argument("--wait", type=float, default=10.0,
+                   help="runs cancel: seconds to wait for a running run to stop")
+    p.add_argument("--auto", action="store_true", help=argparse.SUPPRESS)
     p = add("plan", cmd_plan, "plan an instruction")
     p.add_argument("instruction")
     p.add_argument("--json", action="store_true")
@@ -484,13 +736,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("arg", nargs="?")
     p = add("config", cmd_config, "the configuration", world=False)
     p.add_argument("action", choices=["show"])
+    p = sub.add_parser("sim-ros", add_help=False,
+                       help="serve the simulated world as ROS nodes (errandbot sim-ros --help)")
+    p.set_defaults(func=lambda _args: _sim_ros([]))
     return parser
+
+
+def _sim_ros(argv: list[str]) -> int:
+    """``errandbot sim-ros``: its own options and ROS remappings go to the simulator node."""
+    from errandbot.robot.sim_ros import main as sim_ros_main
+
+    return sim_ros_main(argv)
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: run a subcommand; errors are one line on stderr with the exit code."""
+    raw = sys.argv[1:] if argv is None else list(argv)
+    if raw[:1] == ["sim-ros"]:
+        return _sim_ros(raw[1:])
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(raw)
     try:
         code: int = args.func(args)
         return code

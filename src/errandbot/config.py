@@ -1,14 +1,17 @@
 """Configuration: which backends, which world, where the data lives.
 
 One TOML file (``errandbot.toml`` in the working directory, else in the user config directory,
-or ``--config PATH``), then environment variables, then command-line flags, later ones winning.
-Secrets never live in the file: a backend names the environment variable that holds its key.
-Rejected alternative: YAML configuration, which would be a second syntax beside the skills and
-world files for no gain, while TOML is read by the standard library.
+or ``--config PATH``), then environment variables (``ERRANDBOT_PLANNER_BACKEND``,
+``ERRANDBOT_VISION_BASE_URL``, ...), then command-line flags, later ones winning. Secrets never
+live in the file: a network backend names the environment variable that holds its key
+(``api_key_env``), the key is read only when the backend connects, and ``masked`` shows only
+whether that variable is set. Rejected alternative: YAML configuration, which would be a second
+syntax beside the skills and world files for no gain, while TOML is read by the standard library.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import tomllib
 from dataclasses import asdict, dataclass, field
@@ -19,36 +22,60 @@ from platformdirs import user_config_dir, user_data_dir
 
 from errandbot.errors import InputError
 
-PLANNERS = ("local",)
-VISIONS = ("reader",)
-ROBOTS = ("sim",)
+PLANNERS = ("local", "openai")
+VISIONS = ("reader", "openai")
+ROBOTS = ("sim", "ros1")
+MASK = "***"
+"""What ``masked`` prints in place of a secret value."""
 
 
 @dataclass
 class PlannerConfig:
-    """The planner backend and its model."""
+    """The planner backend: a local GGUF model, or an OpenAI-compatible server.
+
+    ``parser`` puts the deterministic parser (``errandbot.planner.rules``) before the model:
+    what it can read exactly is planned without the model, the rest goes to the model.
+    """
 
     backend: str = "local"
     model_path: str | None = None
     n_ctx: int = 2048
+    parser: bool = True
+    base_url: str | None = None
+    model: str | None = None
+    api_key_env: str | None = None
+    timeout: float = 30.0
+    retries: int = 3
 
 
 @dataclass
 class VisionConfig:
-    """The vision backend."""
+    """The vision backend: the offline OCR reader, or an OpenAI-compatible vision model."""
 
     backend: str = "reader"
+    base_url: str | None = None
+    model: str | None = None
+    api_key_env: str | None = None
+    max_side: int = 1024
+    timeout: float = 60.0
+    retries: int = 3
 
 
 @dataclass
 class Config:
-    """The effective configuration."""
+    """The effective configuration.
+
+    ``robot`` is ``sim`` (the simulated world in this process) or ``ros1`` (a ROS 1 robot on the
+    master ``ROS_MASTER_URI`` names, wired by ``ros_site``: a packaged name or a YAML path,
+    default the one that ships for the world; see docs/ros.md).
+    """
 
     world: str = "eng2"
     skills: str | None = None
     db: str | None = None
     user_place: str | None = None
     robot: str = "sim"
+    ros_site: str | None = None
     receiver: str = "*ri*"
     planner: PlannerConfig = field(default_factory=PlannerConfig)
     vision: VisionConfig = field(default_factory=VisionConfig)
@@ -71,24 +98,29 @@ def default_db() -> Path:
 
 
 def find_config_file(explicit: str | None = None) -> Path | None:
-    """The configuration file to read, if any."""
+    """The configuration file to read, if any: ``explicit``, ``ERRANDBOT_CONFIG``, the working
+    directory's ``errandbot.toml``, then the user config directory's."""
     if explicit:
         path = Path(explicit)
         if not path.is_file():
             raise InputError(f"configuration file {explicit} does not exist")
         return path
     env = os.environ.get("ERRANDBOT_CONFIG")
-    candidates = [Path(env)] if env else []
-    candidates.append(Path.cwd() / "errandbot.toml")
-    candidates.append(Path(user_config_dir("errandbot")) / "errandbot.toml")
-    for path in candidates:
+    if env:
+        if not Path(env).is_file():
+            raise InputError(f"configuration file {env} (ERRANDBOT_CONFIG) does not exist")
+        return Path(env)
+    for path in (
+        Path.cwd() / "errandbot.toml",
+        Path(user_config_dir("errandbot")) / "errandbot.toml",
+    ):
         if path.is_file():
             return path
     return None
 
 
 def load_config(explicit: str | None = None) -> Config:
-    """Read the file (if any) and the environment into a ``Config``."""
+    """Read the file (if any) and the environment into a validated ``Config``."""
     cfg = Config()
     path = find_config_file(explicit)
     if path is not None:
@@ -98,39 +130,89 @@ def load_config(explicit: str | None = None) -> Config:
             raise InputError(f"{path}: {exc}") from exc
         _apply(cfg, data, str(path))
         cfg.source = str(path)
-    env = {
-        "world": os.environ.get("ERRANDBOT_WORLD"),
-        "db": os.environ.get("ERRANDBOT_DB"),
-        "user_place": os.environ.get("ERRANDBOT_USER_PLACE"),
-    }
-    for key, value in env.items():
-        if value:
-            setattr(cfg, key, value)
-    if os.environ.get("ERRANDBOT_MODEL"):
-        cfg.planner.model_path = os.environ["ERRANDBOT_MODEL"]
+    _apply_env(cfg)
     validate(cfg)
     return cfg
 
 
 def _apply(cfg: Config, data: dict[str, Any], source: str) -> None:
-    sections = {"planner": cfg.planner, "vision": cfg.vision}
+    """Copy the settings of a parsed file onto ``cfg``, refusing unknown keys and wrong types."""
+    sections: dict[str, Any] = {"planner": cfg.planner, "vision": cfg.vision}
     for key, value in data.items():
         if key in sections:
             if not isinstance(value, dict):
                 raise InputError(f"{source}: [{key}] must be a table")
             target = sections[key]
             for sub, subval in value.items():
-                if not hasattr(target, sub):
-                    raise InputError(f"{source}: unknown setting {key}.{sub}")
-                setattr(target, sub, subval)
-        elif hasattr(cfg, key) and key != "source":
-            setattr(cfg, key, value)
+                _set(target, sub, subval, source, f"{key}.{sub}")
         else:
-            raise InputError(f"{source}: unknown setting {key!r}")
+            _set(cfg, key, value, source, key)
+
+
+def _fields(obj: Any) -> dict[str, dataclasses.Field[Any]]:
+    """The dataclass fields of ``obj`` by name."""
+    return {f.name: f for f in dataclasses.fields(obj)}
+
+
+def _set(target: Any, key: str, value: Any, source: str, name: str) -> None:
+    """Set one setting after checking that it exists and has the field's type; ``source`` (a
+    file or an environment variable) and the setting's ``name`` go into the message."""
+    fields = _fields(target)
+    if key not in fields or key in {"planner", "vision", "source"}:
+        raise InputError(f"{source}: unknown setting {name}")
+    setattr(target, key, _typed(fields[key], value, f"{source}: {name}"))
+
+
+def _typed(f: dataclasses.Field[Any], value: Any, where: str) -> Any:
+    """``value`` checked (and, from environment text, converted) against the field's type."""
+    kind = str(f.type)
+    from_env = isinstance(value, str)
+    if kind.startswith("bool"):
+        if isinstance(value, bool):
+            return value
+        if from_env and value.strip().lower() in {"1", "true", "yes", "on", "0", "false", "no",
+                                                  "off"}:
+            return value.strip().lower() in {"1", "true", "yes", "on"}
+        raise InputError(f"{where} must be true or false, not {value!r}")
+    if kind.startswith(("int", "float")):
+        number: Any = value
+        if from_env:
+            try:
+                number = int(value) if kind.startswith("int") else float(value)
+            except ValueError:
+                raise InputError(f"{where} must be a number, not {value!r}") from None
+        if isinstance(number, bool) or not isinstance(number, int | float):
+            raise InputError(f"{where} must be a number, not {value!r}")
+        if kind.startswith("int") and not isinstance(number, int):
+            raise InputError(f"{where} must be a whole number, not {value!r}")
+        return float(number) if kind.startswith("float") else number
+    if value is None or isinstance(value, str):
+        return value
+    raise InputError(f"{where} must be text, not {value!r}")
+
+
+def _apply_env(cfg: Config) -> None:
+    """``ERRANDBOT_<SETTING>`` and ``ERRANDBOT_<SECTION>_<SETTING>`` override the file."""
+    for key in ("world", "db", "user_place", "skills", "robot", "ros_site", "receiver"):
+        value = os.environ.get(f"ERRANDBOT_{key.upper()}")
+        if value:
+            _set(cfg, key, value, f"ERRANDBOT_{key.upper()}", key)
+    if os.environ.get("ERRANDBOT_MODEL"):
+        cfg.planner.model_path = os.environ["ERRANDBOT_MODEL"]
+    for section, target in (("PLANNER", cfg.planner), ("VISION", cfg.vision)):
+        for name in _fields(target):
+            var = f"ERRANDBOT_{section}_{name.upper()}"
+            value = os.environ.get(var)
+            if value:
+                _set(target, name, value, var, f"{section.lower()}.{name}")
 
 
 def validate(cfg: Config) -> None:
-    """Refuse unknown backends with a one-line message."""
+    """Refuse unknown backends, and network backends without a server, with a one-line message.
+
+    A key variable that is not set is not refused here (``config show`` must still work); the
+    backend refuses it when it connects.
+    """
     for what, value, known in (
         ("planner", cfg.planner.backend, PLANNERS),
         ("vision", cfg.vision.backend, VISIONS),
@@ -138,3 +220,42 @@ def validate(cfg: Config) -> None:
     ):
         if value not in known:
             raise InputError(f"unknown {what} backend {value!r} (known: {', '.join(known)})")
+    for what, section in (("planner", cfg.planner), ("vision", cfg.vision)):
+        if section.backend == "openai" and not section.base_url:
+            raise InputError(
+                f"{what} backend 'openai' needs base_url (in [{what}] or "
+                f"ERRANDBOT_{what.upper()}_BASE_URL)"
+            )
+        if section.timeout <= 0:
+            raise InputError(f"{what}.timeout must be more than 0 seconds")
+        if section.retries < 0:
+            raise InputError(f"{what}.retries must be 0 or more")
+    if cfg.vision.max_side < 64:
+        raise InputError("vision.max_side must be at least 64 pixels")
+
+
+def masked(cfg: Config) -> dict[str, Any]:
+    """The configuration for printing (``errandbot config show``), secrets masked.
+
+    Each backend's ``api_key_env`` is shown by name with ``api_key_set`` (whether the variable is
+    set); the key itself never appears: any setting whose text contains the value of such a
+    variable (a key pasted into a URL) is replaced by ``***``.
+    """
+    data = cfg.to_dict()
+    secrets: list[str] = []
+    for section in ("planner", "vision"):
+        name = data[section].get("api_key_env")
+        value = os.environ.get(name) if name else None
+        data[section]["api_key_set"] = bool(value) if name else None
+        if value:
+            secrets.append(value)
+
+    def hide(obj: Any) -> Any:
+        if isinstance(obj, dict):
+            return {k: hide(v) for k, v in obj.items()}
+        if isinstance(obj, str) and any(s in obj for s in secrets):
+            return MASK
+        return obj
+
+    result: dict[str, Any] = hide(data)
+    return result

@@ -2,7 +2,11 @@
 
 This is the paper's "format the VLM's answer as JSON" step followed by what the paper lacked: a
 check of every option against the text actually read in the image (its GPT-4V listed dishes that
-were not on the menu and got prices wrong), and a strict reading of the person's choice.
+were not on the menu and got prices wrong), and a strict reading of the person's choice. Every
+option must match read text; its price is the one read on its row; on a list whose items carry
+prices, a line without one (a notice, a heading, injected text) is marked unverified; options
+naming one item are merged. A backend without OCR evidence (a remote model) is verified against
+the offline reader's reading of the same image. ``outline`` draws the options' regions.
 
 Design decision: the default formatter is deterministic (the backend's structured entries, else a
 parse of the numbered answer), and its output goes through the same JSON schema check that a
@@ -16,22 +20,27 @@ from __future__ import annotations
 import difflib
 import json
 import re
+import time
 import unicodedata
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from typing import Any
 
+from PIL import Image, ImageDraw, ImageFont
+
 from errandbot.errors import ChoiceError, ErrandError
-from errandbot.vision.base import TextBox, VisionAnswer
+from errandbot.vision.base import TextBox, Vision, VisionAnswer
 from errandbot.vision.reader import (
+    NEXT_LINE,
     NOTHING_READ,
     Segment,
     assign_prices,
     clean_name,
     find_prices,
+    line_step,
     same_column,
-    same_row,
-    split_line,
+    segments,
+    share_row,
 )
 
 Box = tuple[int, int, int, int]
@@ -219,9 +228,10 @@ def _chains(names: list[Segment]) -> list[list[int]]:
     """Runs of up to three adjacent name pieces (below in a column, or right on a row)."""
 
     def follows(a: Segment, b: Segment) -> bool:
-        height = a.box[3] - a.box[1]
-        below = same_column(a.box, b.box) and -0.4 * height <= b.box[1] - a.box[3] <= height
-        right = same_row(a.box, b.box) and 0 <= b.box[0] - a.box[2] <= 2 * height
+        em = max(1.0, a.size)
+        step = line_step(a, b)
+        below = same_column(a.box, b.box) and NEXT_LINE * em <= step <= 2.0 * em
+        right = share_row(a, b) and -0.5 * a.height <= b.box[0] - a.box[2] <= 2 * a.height
         return below or right
 
     chains = [[i] for i in range(len(names))]
@@ -247,19 +257,34 @@ def _same_price(a: str, b: str) -> bool:
     return key(a) == key(b)
 
 
-def verify_options(options: list[Option], evidence: list[TextBox]) -> list[Option]:
+NO_PRICE_REASON = "no price read on its row (a heading, notice or sign, not an item for sale)"
+PRICED_SHARE = 0.5
+
+
+def verify_options(
+    options: list[Option],
+    evidence: list[TextBox],
+    *,
+    fill_prices: bool = False,
+    require_prices: bool = False,
+) -> list[Option]:
     """Check each option against the text read in the image; mark, correct and merge.
 
     An item must fuzzy-match (ratio >= 0.85) a read line or a join of adjacent lines; its price
     must be read on the item's row, else it is replaced by the price read there or set to None,
-    with ``reason`` saying so. Options not found stay, with ``verified=False`` and a reason.
+    with ``reason`` saying so (``fill_prices``: a missing price is filled in from the row).
+    Where most matched items have a price read on their row (or always, with
+    ``require_prices``: the skill asks for prices), one without is a heading, a notice or
+    injected text, and is marked unverified. Options not found stay, with ``verified=False``
+    and a reason. Options naming the same item are merged.
     """
-    segs = [seg for line in evidence for seg in split_line(line)]
+    segs = segments(evidence)
     names = [seg for seg in segs if not seg.price]
     prices = [seg for seg in segs if seg.price]
     row_price = assign_prices(names, prices)
     texts = [(chain, _norm(" ".join(names[i].text for i in chain))) for chain in _chains(names)]
     checked: list[Option] = []
+    has_price: list[bool] = []
     for option in options:
         wanted = _norm(option.item)
         best: list[int] | None = None
@@ -272,11 +297,14 @@ def verify_options(options: list[Option], evidence: list[TextBox]) -> list[Optio
             checked.append(
                 replace(option, verified=False, reason="not found in the image", box=None)
             )
+            has_price.append(False)
             continue
         box = _union([names[i].box for i in best])
         read = next((row_price[i] for i in best if i in row_price), None)
         price, reason = option.price, None
-        if option.price is not None and (read is None or not _same_price(option.price, read)):
+        if option.price is None and fill_prices:
+            price = read
+        elif option.price is not None and (read is None or not _same_price(option.price, read)):
             price = read
             reason = (
                 f"price {option.price} not found in the image"
@@ -284,6 +312,14 @@ def verify_options(options: list[Option], evidence: list[TextBox]) -> list[Optio
                 else f"price {option.price} corrected to {read} as read in the image"
             )
         checked.append(replace(option, price=price, verified=True, reason=reason, box=box))
+        has_price.append(read is not None)
+    matched = sum(o.verified for o in checked)
+    priced = sum(has_price)
+    if require_prices or (priced >= 2 and priced >= PRICED_SHARE * matched):
+        checked = [
+            replace(o, verified=False, reason=NO_PRICE_REASON) if o.verified and not p else o
+            for o, p in zip(checked, has_price, strict=True)
+        ]
     return _merge(checked)
 
 
@@ -328,3 +364,80 @@ def match_option(options: list[Option], text: str) -> Option:
                 f"{text!r} matches several options ({several}); the options are: {listing}"
             )
     raise ChoiceError(f"{text!r} is not among the options: {listing}")
+
+
+def verify_with_reader(
+    options: list[Option], image: Image.Image, reader: Vision, *, fill_prices: bool = False
+) -> list[Option]:
+    """Verify options from a backend without OCR evidence (a remote vision-language model)
+    against the offline reader's reading of the same image: a second, independent source."""
+    evidence = reader.ask(image, "").boxes
+    return verify_options(options, evidence, fill_prices=fill_prices)
+
+
+@dataclass
+class Perception:
+    """One look's result: the backend's answer, the evidence used, the checked options."""
+
+    answer: VisionAnswer
+    evidence: list[TextBox]
+    options: list[Option]
+    seconds: float
+
+    def choosable(self) -> list[Option]:
+        """The options the image backs."""
+        return [o for o in self.options if o.verified]
+
+
+def perceive(
+    vision: Vision,
+    image: Image.Image,
+    prompt: str,
+    keys: Sequence[str],
+    reader: Vision | None = None,
+) -> Perception:
+    """The whole vision stage: ask, format with ``keys``, verify. A backend that returns no
+    text boxes is verified against ``reader``'s reading of the image; without a reader its
+    options stay unverified. When ``keys`` has "price", prices are filled in from the reading
+    and an option with no price read beside it is not offered (a title, a notice, a sign)."""
+    started = time.perf_counter()
+    answer = vision.ask(image, prompt)
+    options = format_options(answer, keys)
+    evidence = answer.boxes
+    if not evidence and reader is not None and options:
+        evidence = reader.ask(image, "").boxes
+    priced = "price" in keys
+    checked = verify_options(options, evidence, fill_prices=priced, require_prices=priced)
+    return Perception(answer, evidence, checked, time.perf_counter() - started)
+
+
+_GOOD = (20, 170, 60)
+_BAD = (220, 120, 0)
+
+
+def outline(image: Image.Image, options: Sequence[Option]) -> Image.Image:
+    """A copy of ``image`` with each option's region outlined and labelled with its number in
+    the list: green for a verified option, orange for one marked unverified. Options without a
+    region (not found in the image) are not drawn."""
+    canvas = image.convert("RGB").copy()
+    draw = ImageDraw.Draw(canvas)
+    size = max(14, canvas.height // 48)
+    font: ImageFont.FreeTypeFont | ImageFont.ImageFont
+    try:
+        font = ImageFont.truetype("DejaVuSans-Bold.ttf", size)
+    except OSError:
+        font = ImageFont.load_default(size=size)
+    for number, option in enumerate(options, start=1):
+        if option.box is None:
+            continue
+        color = _GOOD if option.verified else _BAD
+        x0, y0, x1, y1 = option.box
+        draw.rectangle((x0 - 3, y0 - 3, x1 + 3, y1 + 3), outline=color, width=3)
+        label = f"{number}" if option.verified else f"{number} ?"
+        left, top, right, bottom = draw.textbbox((0, 0), label, font=font)
+        ty = y0 - 3 - (bottom - top) - 6
+        if ty < 0:
+            ty = y1 + 4
+        draw.rectangle((x0 - 3, ty, x0 + (right - left) + 5, ty + (bottom - top) + 6), fill=color)
+        draw.text((x0 + 1 - left, ty + 3 - top), label, font=font, fill=(255, 255, 255))
+    return canvas

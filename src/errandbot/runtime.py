@@ -6,6 +6,13 @@ the compiler made it: a stored script may be old, edited, or recalled from anoth
 Variables are bound lazily, at the step that needs them, because what is on the menu is only
 known in front of the menu. Rejected alternative: expanding every variable before the robot
 leaves, which would ask the person about a menu the robot has not seen.
+
+Durability goes through a ``Journal`` (``errandbot.runs.RunJournal`` keeps it in the database):
+a step is recorded before the robot acts and after, the robot's own state (its action log with
+the idempotency keys) right after each action, the options as soon as they are read, and an
+answer before it is applied. A resumed run skips the finished steps, re-issues an unfinished
+one with the same key (the robot replays it if it had already done it) and reuses stored
+options and answers instead of looking and asking again.
 """
 
 from __future__ import annotations
@@ -14,9 +21,9 @@ import uuid
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
-from errandbot.channels.base import Channel, Event
+from errandbot.channels.base import Channel, Event, Question
 from errandbot.errors import ChoiceError, ErrandError, InputError, RobotError, WaitingForAnswer
 from errandbot.expansion import Expander, Looked
 from errandbot.options import Option, match_option
@@ -89,6 +96,35 @@ class RunReport:
         return data
 
 
+class Journal(Protocol):
+    """Where a run records its progress as it goes, so that it can be resumed after a crash."""
+
+    def step_started(self, index: int, call: Call) -> None:
+        """Step ``index`` is about to run (before any robot action of it)."""
+
+    def acted(self, index: int, robot_state: dict[str, Any] | None) -> None:
+        """The robot finished an action of step ``index``; ``robot_state`` is its state now."""
+
+    def looked(self, variable: str, report: RunReport,
+               robot_state: dict[str, Any] | None) -> None:
+        """The options for ``variable`` were read (they are in ``report.options``)."""
+
+    def stored_answer(self, question: Question, index: int) -> str | None:
+        """Register ``question`` as asked at step ``index``; its stored answer, if it has one."""
+
+    def answered(self, question: Question, text: str, item: str, source: str) -> None:
+        """Store the person's answer ``text`` (the option ``item``); returns once committed."""
+
+    def step_finished(self, index: int, entry: TraceEntry, report: RunReport) -> None:
+        """Step ``index`` ended as ``entry`` (with the bindings made so far)."""
+
+    def ended(self, report: RunReport) -> None:
+        """The run stopped: succeeded, failed, cancelled or waiting for an answer."""
+
+    def cancel_requested(self) -> bool:
+        """Whether someone asked to cancel the run (checked at each safe point)."""
+
+
 def check_call(call: Call, skills: SkillLibrary, world: PlaceMap) -> None:
     """Refuse a call that is not a registered skill with declared, resolved arguments."""
     if call.skill not in skills:
@@ -109,6 +145,18 @@ def check_call(call: Call, skills: SkillLibrary, world: PlaceMap) -> None:
             raise CallRejected(f"refused call {call.skill}: missing argument {param.name!r}")
 
 
+class _Cancelled(Exception):
+    """Raised inside a step when a cancel request is seen before asking the person."""
+
+
+def option_from_dict(data: dict[str, Any]) -> Option:
+    """An ``Option`` from its stored form."""
+    box = data.get("box")
+    return Option(item=str(data["item"]), price=data.get("price"),
+                  description=data.get("description"), verified=bool(data.get("verified", True)),
+                  reason=data.get("reason"), box=tuple(box) if box else None)
+
+
 class Runner:
     """Runs scripts on one robot, asking the person through one channel."""
 
@@ -122,7 +170,9 @@ class Runner:
         user_place: str | None = None,
         images_dir: Path | None = None,
         on_look: Callable[[Looked], None] | None = None,
+        journal: Journal | None = None,
     ) -> None:
+        self.journal = journal
         self.robot = robot
         self.skills = skills
         self.world = world
@@ -138,7 +188,10 @@ class Runner:
         report: RunReport | None = None,
         bindings: dict[str, str] | None = None,
     ) -> RunReport:
-        """Run ``script`` to the end, a failure, or a question nobody can answer now."""
+        """Run ``script`` to the end, a failure, a cancel, or a question nobody can answer now.
+
+        Steps already in ``report.trace`` (a resumed run) are finished and are not run again.
+        """
         if report is None:
             report = RunReport(
                 run_id=uuid.uuid4().hex[:12],
@@ -149,48 +202,107 @@ class Runner:
             )
         report.bindings.update(bindings or {})
         report.status = "running"
+        report.error = None
         for index, call in enumerate(script.calls):
+            if index < len(report.trace):
+                continue
+            if self._cancelled(report, script, index):
+                return report
             self.channel.notify(Event("step", {"index": index, "skill": call.skill,
                                                "args": call.args}))
+            if self.journal is not None:
+                self.journal.step_started(index, call)
             try:
                 resolved = self._bind(call, index, report)
                 check_call(resolved, self.skills, self.world)
                 result = self._act(resolved, f"{report.run_id}:{index}")
+                if self.journal is not None:
+                    self.journal.acted(index, self._robot_state())
             except WaitingForAnswer as exc:
                 report.status = "waiting"
                 report.error = str(exc)
+                self._end(report)
+                return report
+            except _Cancelled:
+                self._cancel(report, script, index)
                 return report
             except ChoiceError as exc:
-                report.status = "failed"
-                report.error = str(exc)
-                report.trace.append(TraceEntry(call.skill, dict(call.args), "failed",
-                                               {"error": str(exc)}))
-                for rest in script.calls[index + 1:]:
-                    report.trace.append(TraceEntry(rest.skill, dict(rest.args), "skipped"))
+                self._fail(report, script, index, call, str(exc))
                 raise
             except (InputError, RobotError, CallRejected) as exc:
-                report.trace.append(TraceEntry(call.skill, dict(call.args), "failed",
-                                               {"error": str(exc)}))
-                report.status = "failed"
-                report.error = str(exc)
+                self._fail(report, script, index, call, str(exc), skip_rest=False)
                 return report
             entry = TraceEntry(resolved.skill, dict(resolved.args),
                                "done" if result.ok else "failed", dict(result.detail))
             if not result.ok:
                 entry.detail["error"] = result.error
             report.trace.append(entry)
+            if self.journal is not None:
+                self.journal.step_finished(index, entry, report)
             self.channel.notify(Event("action", entry.to_dict()))
             if not result.ok:
                 report.status = "failed"
                 report.error = f"step {index + 1} ({call.skill}) failed: {result.error}"
-                for rest in script.calls[index + 1:]:
-                    report.trace.append(TraceEntry(rest.skill, dict(rest.args), "skipped"))
+                self._skip_rest(report, script, index)
+                self._end(report)
                 return report
         report.status = "succeeded"
         report.question = None
         report.error = None
+        self._end(report)
         self.channel.notify(Event("done", {"status": report.status}))
         return report
+
+    def _robot_state(self) -> dict[str, Any] | None:
+        state = getattr(self.robot, "state", None)
+        if not callable(state):
+            return None
+        data: dict[str, Any] = state()
+        return data
+
+    def _end(self, report: RunReport) -> None:
+        if self.journal is not None:
+            self.journal.ended(report)
+
+    def _skip_rest(self, report: RunReport, script: TaskScript, index: int) -> None:
+        for rest_index in range(index + 1, len(script.calls)):
+            rest = script.calls[rest_index]
+            entry = TraceEntry(rest.skill, dict(rest.args), "skipped")
+            report.trace.append(entry)
+            if self.journal is not None:
+                self.journal.step_finished(rest_index, entry, report)
+
+    def _fail(self, report: RunReport, script: TaskScript, index: int, call: Call,
+              error: str, skip_rest: bool = True) -> None:
+        entry = TraceEntry(call.skill, dict(call.args), "failed", {"error": error})
+        report.trace.append(entry)
+        if self.journal is not None:
+            self.journal.step_finished(index, entry, report)
+        report.status = "failed"
+        report.error = error
+        if skip_rest:
+            self._skip_rest(report, script, index)
+        self._end(report)
+
+    def _cancelled(self, report: RunReport, script: TaskScript, index: int) -> bool:
+        """At a safe point (before a step): end the run as cancelled if that was asked."""
+        if self.journal is None or not self.journal.cancel_requested():
+            return False
+        self._cancel(report, script, index)
+        return True
+
+    def _cancel(self, report: RunReport, script: TaskScript, index: int) -> None:
+        report.status = "cancelled"
+        report.error = f"cancelled before step {index + 1} ({script.calls[index].skill})"
+        report.question = None
+        for rest_index in range(index, len(script.calls)):
+            rest = script.calls[rest_index]
+            entry = TraceEntry(rest.skill, dict(rest.args), "skipped")
+            report.trace.append(entry)
+            if self.journal is not None:
+                self.journal.step_finished(rest_index, entry, report)
+        self._end(report)
+        self.channel.notify(Event("done", {"status": report.status}))
 
     def _bind(self, call: Call, index: int, report: RunReport) -> Call:
         """The call with every variable argument bound, expanding on site where needed."""
@@ -230,27 +342,46 @@ class Runner:
             raise InputError(
                 f"@{variable}@ in step {index + 1} ({call.skill}) cannot be looked up on site"
             )
-        looked = self.expander.look(variable, spec, tag=f"{report.run_id}-{index}")
-        report.options[variable] = [
-            {"item": o.item, "price": o.price, "description": o.description,
-             "verified": o.verified, "reason": o.reason, "box": o.box}
-            for o in looked.options
-        ]
-        report.looks.append({"variable": variable, "prompt": looked.prompt,
-                             "answer": looked.answer, "image": looked.image_path,
-                             "actions": looked.actions})
-        if self.on_look is not None:
-            self.on_look(looked)
-        choosable = looked.choosable()
+        if variable in report.options:
+            choosable = [option_from_dict(o) for o in report.options[variable]
+                         if o.get("verified", True)]
+            look = next((lk for lk in report.looks if lk.get("variable") == variable), {})
+            question = Question(variable=variable, prompt=f"Which {variable.replace('_', ' ')}?",
+                                options=choosable, image_path=look.get("image"))
+        else:
+            looked = self.expander.look(variable, spec, tag=f"{report.run_id}-{index}")
+            report.options[variable] = [
+                {"item": o.item, "price": o.price, "description": o.description,
+                 "verified": o.verified, "reason": o.reason,
+                 "box": list(o.box) if o.box is not None else None}
+                for o in looked.options
+            ]
+            report.looks.append({"variable": variable, "prompt": looked.prompt,
+                                 "answer": looked.answer, "image": looked.image_path,
+                                 "actions": looked.actions})
+            if self.journal is not None:
+                self.journal.looked(variable, report, self._robot_state())
+            if self.on_look is not None:
+                self.on_look(looked)
+            choosable = looked.choosable()
+            question = looked.question()
+            question.options = choosable
         if not choosable:
             self.robot.say(f"I could not find any {variable.replace('_', ' ')} here.",
                            key=f"{report.run_id}:{index}:none")
             raise RobotError(f"no {variable} found on site at step {index + 1} ({call.skill})")
-        question = looked.question()
-        question.options = choosable
         report.question = question.to_dict()
-        answer = self.channel.choose(question)
-        chosen = match_option(choosable, answer)
+        answer = self.journal.stored_answer(question, index) if self.journal else None
+        if answer is None:
+            if self.journal is not None and self.journal.cancel_requested():
+                raise _Cancelled()
+            answer = self.channel.choose(question)
+            chosen = match_option(choosable, answer)
+            if self.journal is not None:
+                self.journal.answered(question, answer, chosen.item,
+                                      getattr(self.channel, "source", "channel"))
+        else:
+            chosen = match_option(choosable, answer)
         report.question = None
         self.channel.notify(Event("chosen", {"variable": variable, "item": chosen.item}))
         return chosen.item

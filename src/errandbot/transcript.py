@@ -8,6 +8,7 @@ logging, whose timestamps and levels bury the story for the person who sent the 
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 from rich.console import Console
@@ -23,6 +24,19 @@ class Transcript:
     def __init__(self, console: Console, world: PlaceMap | None = None) -> None:
         self.console = console
         self.world = world
+        self._last_progress = 0.0
+
+    def progress(self, event: dict[str, Any]) -> None:
+        """Feedback from a robot backend (a ROS action's), at most one line every 2 seconds."""
+        now = time.monotonic()
+        if now - self._last_progress < 2.0:
+            return
+        self._last_progress = now
+        if "remaining_m" in event:
+            line = f"driving to {event.get('to')}: {event['remaining_m']:.1f} m to go"
+        else:
+            line = f"{event.get('action')}: {event.get('feedback')}"
+        self.console.print(f"    [dim]{line}[/]", highlight=False)
 
     def heading(self, text: str) -> None:
         """A section heading."""

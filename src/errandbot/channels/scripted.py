@@ -16,6 +16,9 @@ from errandbot.errors import WaitingForAnswer
 class ScriptedChannel:
     """A channel whose person answers from a dict given up front."""
 
+    source = "up-front"
+    """How answers from this channel are labelled in a run's answers log."""
+
     def __init__(
         self,
         approve: bool = True,

@@ -17,6 +17,9 @@ from errandbot.transcript import Transcript
 class TerminalChannel:
     """Asks on the terminal; shows progress through a transcript."""
 
+    source = "terminal"
+    """How answers from this channel are labelled in a run's answers log."""
+
     def __init__(self, transcript: Transcript, choices: dict[str, str] | None = None,
                  approve: bool = False, console: Console | None = None) -> None:
         self.transcript = transcript

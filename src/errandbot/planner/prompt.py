@@ -112,6 +112,17 @@ def _adapt(steps: list[str], actions: list[ActionSpec]) -> list[str] | None:
     return out
 
 
+def adapt_steps(steps: list[str], actions: list[ActionSpec]) -> list[str] | None:
+    """``steps`` rewritten for ``actions`` (see ``_adapt``): how every backend fits an example
+    written for the built-in skills to the skills a site has."""
+    return _adapt(steps, actions)
+
+
+def similarity(a: str, b: str) -> float:
+    """Word overlap of two instructions (see ``_similarity``), for ordering examples."""
+    return _similarity(a, b)
+
+
 def _bag(instruction: str) -> set[str]:
     """The lowercased words of an instruction, every variable counted as the same word."""
     return {"@" if w.startswith("@") else w for w in _TOKEN.findall(instruction.lower())}

@@ -14,14 +14,21 @@ from typing import Protocol
 
 from PIL import Image
 
+Point = tuple[float, float]
+
 
 @dataclass(frozen=True)
 class TextBox:
-    """One line of text read from an image: ``text``, OCR ``score``, ``box`` (x0, y0, x1, y1)."""
+    """One line of text read from an image: ``text``, OCR ``score``, ``box`` (x0, y0, x1, y1).
+
+    ``quad`` is the line's rotated rectangle (top-left, top-right, bottom-right, bottom-left)
+    when the reader knows it, so that a tilted line keeps its slope; None means axis-aligned.
+    """
 
     text: str
     score: float
     box: tuple[int, int, int, int]
+    quad: tuple[Point, Point, Point, Point] | None = None
 
 
 @dataclass
@@ -31,11 +38,15 @@ class VisionAnswer:
     ``text`` is the answer as a vision-language model would phrase it ("1. Chili Chicken - ¥580");
     ``boxes`` is the OCR evidence (empty for a remote model); ``entries`` is the backend's
     structured reading, dicts with ``item``, ``price`` and ``description`` (values may be None).
+    ``image_sent`` is the encoded image a remote backend sent (kept with the run), with its
+    ``image_type`` ("image/jpeg"); None for a backend that reads the pixels in process.
     """
 
     text: str
     boxes: list[TextBox]
     entries: list[dict[str, str | None]] = field(default_factory=list)
+    image_sent: bytes | None = None
+    image_type: str | None = None
 
 
 class Vision(Protocol):

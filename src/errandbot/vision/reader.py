@@ -2,13 +2,18 @@
 
 It plays the vision-language model's part without a network or a GPU: rapidocr finds and reads the
 text lines, and a small layout pass groups them into entries the way a person reads a menu or a
-shelf label: a price belongs to the name on its row, a smaller line right under a name is its
-description, a same-size line right under a name is the rest of a wrapped name.
+shelf label: a price belongs to the name on its row (rows follow the slope of the text, so a
+tilted or foreshortened board still lines up; each row's prices stand after or before the names,
+whichever pairs more), words the detector cut apart are joined, a smaller line right under a name
+is its description, a same-size line right under a name is the rest of a wrapped name unless it
+sits a full row below. When the text is small for the detector, or a price was read with no name
+beside it, the text region is read a second time, contrast-stretched and enlarged.
 
-Design decision: group by geometry that holds for any printed list (rows by vertical overlap,
-columns by horizontal overlap, relative text size), not by the pixel layout of our own rendered
-scenes, so that a photographed menu reads the same way. Rejected: a small local VLM, which on two
-CPU cores takes tens of seconds per image and invents items, the failure the paper reports.
+Design decision: group by geometry that holds for any printed list (rows by overlap along the
+text's slope, columns by horizontal overlap, relative text size), not by the pixel layout of our
+own rendered scenes, so that a photographed menu reads the same way. Rejected: a small local VLM,
+which on two CPU cores takes tens of seconds per image and invents items, the failure the paper
+reports.
 """
 
 from __future__ import annotations
@@ -20,20 +25,31 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-from PIL import Image
+from PIL import Image, ImageOps
 
 from errandbot.errors import ErrandError
 from errandbot.vision.base import TextBox, VisionAnswer
 
 NOTHING_READ = "I cannot read any items in this image."
+NEXT_LINE = 0.6
+"""A line whose middle is at least this many ems below another's is on the next line."""
+BOX_PADDING = 0.45
+"""The detector's box runs past the ink at both ends by about this fraction of its height."""
+SMALL_TEXT_PX = 14.0
+"""Text lines lower than this, in the detector's pixels, get a second, enlarged look."""
 
 _PRICE = re.compile(
     r"[¥￥]\s?\d[\d,]*(?:\.\d+)?"
     r"|\$\s?\d[\d,]*(?:\.\d{1,2})?"
-    r"|\b\d[\d,]*\s?(?:[Yy][Ee][Nn]\b|円)"
+    r"|\b\d[\d,]*\s?(?:[Yy][Ee][Nn](?![a-z])|円)"
     r"|(?<![A-Za-z])Y\d{2,}[\d,]*\b"
+    r"|(?<![A-Za-z])V\d[\d,]{2,}\b"
 )
 _EDGE = " \t.·•…:;|_-–—=*~,"
+_CAMEL = re.compile(r"(?<=[a-z])(?=[A-Z][a-z])")
+
+Box = tuple[int, int, int, int]
+Quad = tuple[tuple[float, float], tuple[float, float], tuple[float, float], tuple[float, float]]
 
 
 def normalize_price(raw: str) -> str:
@@ -51,38 +67,14 @@ def find_prices(text: str) -> list[tuple[int, int, str]]:
 
 
 def clean_name(text: str) -> str:
-    """A name without leader dots, separators and surrounding spaces."""
-    return re.sub(r"\s+", " ", text).strip(_EDGE)
+    """A name without leader dots, separators and surrounding spaces; words the OCR ran
+    together at a case change ("BanhMi") are split again."""
+    return _CAMEL.sub(" ", re.sub(r"\s+", " ", text)).strip(_EDGE)
 
 
-def _alnum_count(text: str) -> int:
-    """How many letters and digits ``text`` has."""
-    return sum(ch.isalnum() for ch in text)
-
-
-@dataclass
-class Segment:
-    """A piece of one OCR line: a name part or a price part, with its (approximate) box."""
-
-    text: str
-    box: tuple[int, int, int, int]
-    price: bool
-
-    @property
-    def height(self) -> int:
-        """Box height in px."""
-        return self.box[3] - self.box[1]
-
-    @property
-    def size(self) -> float:
-        """Estimated font size: box width over the text's width in ems; box height blends in
-        for short texts, whose width says little. Box height alone varies with descenders and
-        the detector's padding more than with the font."""
-        ems = sum(_char_width(ch) for ch in self.text) or 1.0
-        by_width = (self.box[2] - self.box[0]) / ems
-        if len(self.text) >= 5:
-            return by_width
-        return math.sqrt(by_width * self.height)
+def _letter_count(text: str) -> int:
+    """How many letters ``text`` has."""
+    return sum(ch.isalpha() for ch in text)
 
 
 def _char_width(ch: str) -> float:
@@ -98,6 +90,246 @@ def _char_width(ch: str) -> float:
     if ch.isdigit():
         return 0.6
     return 0.56
+
+
+def _quad_of(line: TextBox) -> Quad:
+    """The line's rotated rectangle, or its box's corners when none was read."""
+    if line.quad is not None:
+        return line.quad
+    x0, y0, x1, y1 = line.box
+    return ((x0, y0), (x1, y0), (x1, y1), (x0, y1))
+
+
+def _lerp(a: tuple[float, float], b: tuple[float, float], t: float) -> tuple[float, float]:
+    """The point a fraction ``t`` of the way from ``a`` to ``b``."""
+    return (a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t)
+
+
+@dataclass
+class Segment:
+    """A piece of one OCR line: a name part or a price part.
+
+    ``box`` is its axis-aligned box in image pixels (approximate: cut by estimated text width);
+    ``slope`` (dy/dx), ``length`` (along the line) and ``thickness`` (across it) describe the
+    line it was read on, so that rows are found on a tilted or foreshortened board too.
+    """
+
+    text: str
+    box: Box
+    price: bool
+    slope: float = 0.0
+    length: float = 0.0
+    thickness: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not self.length:
+            self.length = float(self.box[2] - self.box[0])
+        if not self.thickness:
+            self.thickness = float(self.box[3] - self.box[1])
+
+    @property
+    def height(self) -> float:
+        """Line height in px, across the text."""
+        return self.thickness
+
+    @property
+    def center(self) -> tuple[float, float]:
+        """The middle of the box."""
+        return ((self.box[0] + self.box[2]) / 2, (self.box[1] + self.box[3]) / 2)
+
+    @property
+    def size(self) -> float:
+        """Estimated font size: the length, less the detector's padding at the ends (about
+        0.45 of the line height), over the text's width in ems. The padding varies, so a word
+        under five letters takes half of it, and for one or two letters height blends in.
+        Height alone varies with ascenders and descenders more than with the font."""
+        ems = sum(_char_width(ch) for ch in self.text) or 1.0
+        by_width = max(1.0, self.length - BOX_PADDING * self.thickness) / ems
+        if len(self.text) >= 5:
+            return by_width
+        halfway = (by_width + self.length / ems) / 2
+        if len(self.text) >= 3:
+            return halfway
+        return math.sqrt(halfway * self.height)
+
+
+def split_line(line: TextBox) -> list[Segment]:
+    """Cut one OCR line into name and price parts, along the line by estimated text width."""
+    tl, tr, br, bl = _quad_of(line)
+    text = line.text
+    run = tr[0] - tl[0]
+    slope = (tr[1] - tl[1]) / run if abs(run) > 1e-6 else 0.0
+    length = math.dist(tl, tr)
+    thickness = (math.dist(tl, bl) + math.dist(tr, br)) / 2
+    offsets = [0.0]
+    for ch in text:
+        offsets.append(offsets[-1] + _char_width(ch))
+    total = offsets[-1] or 1.0
+
+    def part(piece: str, start: int, end: int, price: bool) -> Segment:
+        begin = text.find(piece, start, end)
+        if begin >= 0:
+            start, end = begin, begin + len(piece)
+        f0, f1 = offsets[start] / total, offsets[end] / total
+        corners = [_lerp(tl, tr, f0), _lerp(tl, tr, f1), _lerp(bl, br, f1), _lerp(bl, br, f0)]
+        xs = [p[0] for p in corners]
+        ys = [p[1] for p in corners]
+        box = (round(min(xs)), round(min(ys)), round(max(xs)), round(max(ys)))
+        box = (box[0], box[1], max(box[2], box[0] + 1), max(box[3], box[1] + 1))
+        return Segment(piece, box, price, slope, max(1.0, length * (f1 - f0)), thickness)
+
+    segs: list[Segment] = []
+    cursor = 0
+    for start, end, price in find_prices(text):
+        name = clean_name(text[cursor:start])
+        if _letter_count(name) >= 2:
+            segs.append(part(name, cursor, start, False))
+        segs.append(part(price, start, end, True))
+        cursor = end
+    rest = clean_name(text[cursor:])
+    if _letter_count(rest) >= 2:
+        segs.append(part(rest, cursor, len(text), False))
+    return segs
+
+
+def same_row(a: Box, b: Box) -> bool:
+    """Whether two axis-aligned boxes share a text row: they overlap by half the smaller height."""
+    overlap = min(a[3], b[3]) - max(a[1], b[1])
+    return overlap >= 0.5 * min(a[3] - a[1], b[3] - b[1])
+
+
+def row_overlap(a: Segment, b: Segment) -> float:
+    """How much ``b`` overlaps ``a``'s text row, as a fraction of the thinner line (<= 0: none).
+
+    The row follows the slope of the longer of the two, so a tilted row still lines up.
+    """
+    slope = a.slope if a.length >= b.length else b.slope
+    (ax, ay), (bx, by) = a.center, b.center
+    shifted = by - slope * (bx - ax)
+    top = max(ay - a.height / 2, shifted - b.height / 2)
+    bottom = min(ay + a.height / 2, shifted + b.height / 2)
+    return (bottom - top) / max(1.0, min(a.height, b.height))
+
+
+def share_row(a: Segment, b: Segment) -> bool:
+    """Whether two segments are on one text row (overlap of at least half the thinner line)."""
+    return row_overlap(a, b) >= 0.5
+
+
+def same_column(a: Box, b: Box) -> bool:
+    """Whether ``b`` sits under ``a``: left edges close, or widths overlapping by half."""
+    overlap = min(a[2], b[2]) - max(a[0], b[0])
+    near_left = abs(a[0] - b[0]) <= 0.6 * (a[3] - a[1])
+    return near_left or overlap >= 0.5 * min(a[2] - a[0], b[2] - b[0])
+
+
+def line_step(upper: Segment, lower: Segment) -> float:
+    """How far ``lower``'s middle lies below ``upper``'s row line, in px (negative: above).
+    Centre to centre, so the detector's padding, which makes the boxes of consecutive lines
+    overlap on small text, does not matter."""
+    (ux, uy), (lx, ly) = upper.center, lower.center
+    return ly - (uy + upper.slope * (lx - ux))
+
+
+def _between(price: Segment, left: Segment, right: Segment) -> bool:
+    """Whether ``price`` stands on the row between ``left`` and ``right``."""
+    return share_row(left, price) and left.box[2] - 2 <= price.center[0] <= right.box[0] + 2
+
+
+def join_words(segs: list[Segment]) -> list[Segment]:
+    """Name pieces the detector cut apart on one row ("Gummy" | "Bears") joined into one, when
+    they are a word space apart, of one size, and no price stands between them."""
+    prices = [s for s in segs if s.price]
+    chains: list[Segment] = []
+    for seg in sorted((s for s in segs if not s.price), key=lambda s: s.box[0]):
+        for k, last in enumerate(chains):
+            gap = seg.box[0] - last.box[2]
+            height = min(last.height, seg.height)
+            ratio = seg.height / max(1.0, last.height)
+            if (
+                -0.5 * height <= gap <= 0.8 * height
+                and 0.75 <= ratio <= 1.33
+                and seg.box[0] > last.box[0]
+                and share_row(last, seg)
+                and not any(_between(p, last, seg) for p in prices)
+            ):
+                box = (min(last.box[0], seg.box[0]), min(last.box[1], seg.box[1]),
+                       max(last.box[2], seg.box[2]), max(last.box[3], seg.box[3]))
+                chains[k] = Segment(f"{last.text} {seg.text}", box, False, last.slope,
+                                    last.length + seg.length + max(0, gap),
+                                    max(last.thickness, seg.thickness))
+                break
+        else:
+            chains.append(seg)
+    return chains + prices
+
+
+def segments(lines: list[TextBox]) -> list[Segment]:
+    """Every name and price piece of the lines read, with pieces of one name joined."""
+    return join_words([seg for line in lines for seg in split_line(line)])
+
+
+def _assign(names: list[Segment], prices: list[Segment], after: bool) -> dict[int, int]:
+    """Name index -> price index: each price to the nearest name on its row, the price
+    standing after the name (or before it); a name keeps the first price it gets."""
+    result: dict[int, int] = {}
+    for p_index, price in enumerate(prices):
+        pool = []
+        for i, seg in enumerate(names):
+            overlap = row_overlap(seg, price)
+            if overlap < 0.5:
+                continue
+            gap = price.box[0] - seg.box[2] if after else seg.box[0] - price.box[2]
+            if gap >= -0.5 * seg.height:
+                pool.append((gap / max(1.0, seg.height) + 2.0 * (1.0 - min(1.0, overlap)), i))
+        if pool:
+            result.setdefault(min(pool)[1], p_index)
+    return result
+
+
+def assign_prices(names: list[Segment], prices: list[Segment]) -> dict[int, str]:
+    """Map name index -> price: each price goes to the nearest name on its row, on the side
+    the row prints its prices (after the names, or before them), whichever pairs more there;
+    a row where both pair equally follows the side that pairs more in the whole image."""
+    after = _assign(names, prices, after=True)
+    before = _assign(names, prices, after=False)
+    prefer_after = len(after) >= len(before)
+    rows: list[list[int]] = []
+    for i in sorted(range(len(names)), key=lambda k: names[k].box[1]):
+        for row in rows:
+            if share_row(names[row[0]], names[i]):
+                row.append(i)
+                break
+        else:
+            rows.append([i])
+    result: dict[int, str] = {}
+    used: set[int] = set()
+    for row in rows:
+        a = {i: after[i] for i in row if i in after}
+        b = {i: before[i] for i in row if i in before}
+        use_after = len(a) > len(b) or (len(a) == len(b) and prefer_after)
+        for i, p_index in (a if use_after else b).items():
+            if p_index not in used:
+                used.add(p_index)
+                result[i] = prices[p_index].text
+    return result
+
+
+def orphan_prices(lines: list[TextBox]) -> int:
+    """How many prices were read with no name on their row to go with."""
+    segs = segments(lines)
+    names = [seg for seg in segs if not seg.price]
+    prices = [seg for seg in segs if seg.price]
+    return len(prices) - len(assign_prices(names, prices))
+
+
+def _name_reference(names: list[Segment], priced: dict[int, str]) -> float:
+    """The typical size of item names in this image: the priced names' median, else the
+    upper quartile of all name pieces (descriptions are smaller, headings rarer)."""
+    if priced:
+        return statistics.median(names[i].size for i in priced)
+    sizes = sorted(seg.size for seg in names)
+    return sizes[(3 * len(sizes)) // 4]
 
 
 @dataclass
@@ -128,133 +360,96 @@ class _Entry:
         }
 
 
-def split_line(line: TextBox) -> list[Segment]:
-    """Cut one OCR line into name and price parts; boxes are split by estimated text width."""
-    x0, y0, x1, y1 = line.box
-    text = line.text
-    offsets = [0.0]
-    for ch in text:
-        offsets.append(offsets[-1] + _char_width(ch))
-    total = offsets[-1] or 1.0
-
-    def part(piece: str, start: int, end: int, price: bool) -> Segment:
-        begin = text.find(piece, start, end)
-        if begin >= 0:
-            start, end = begin, begin + len(piece)
-        left = x0 + round((x1 - x0) * offsets[start] / total)
-        right = x0 + round((x1 - x0) * offsets[end] / total)
-        return Segment(piece, (left, y0, max(right, left + 1), y1), price)
-
-    segs: list[Segment] = []
-    cursor = 0
-    for start, end, price in find_prices(text):
-        name = clean_name(text[cursor:start])
-        if _alnum_count(name) >= 2:
-            segs.append(part(name, cursor, start, False))
-        segs.append(part(price, start, end, True))
-        cursor = end
-    rest = clean_name(text[cursor:])
-    if _alnum_count(rest) >= 2:
-        segs.append(part(rest, cursor, len(text), False))
-    return segs
-
-
-def same_row(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> bool:
-    """Whether two boxes share a text row: they overlap by half the smaller height."""
-    overlap = min(a[3], b[3]) - max(a[1], b[1])
-    return overlap >= 0.5 * min(a[3] - a[1], b[3] - b[1])
-
-
-def same_column(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> bool:
-    """Whether ``b`` sits under ``a``: left edges close, or widths overlapping by half."""
-    overlap = min(a[2], b[2]) - max(a[0], b[0])
-    near_left = abs(a[0] - b[0]) <= 0.6 * (a[3] - a[1])
-    return near_left or overlap >= 0.5 * min(a[2] - a[0], b[2] - b[0])
-
-
-def assign_prices(names: list[Segment], prices: list[Segment]) -> dict[int, str]:
-    """Map name index -> price: each price goes to the nearest name on its row, left first."""
-    result: dict[int, str] = {}
-    for price in prices:
-        row = [i for i, seg in enumerate(names) if same_row(seg.box, price.box)]
-        left = [i for i in row if names[i].box[2] <= price.box[0] + 4]
-        pool = left or row
-        if not pool:
-            continue
-        best = min(pool, key=lambda i: abs(price.box[0] - names[i].box[2]))
-        result.setdefault(best, price.text)
-    return result
-
-
-def _heading_limit(names: list[Segment], priced: dict[int, str]) -> float:
-    """Text at least this large, with no price, is a heading (a shop's title), not an item."""
-    if priced:
-        reference = statistics.median(names[i].size for i in priced)
-    else:
-        sizes = sorted(seg.size for seg in names)
-        reference = sizes[(3 * len(sizes)) // 4]
-    return 1.25 * reference
-
-
 def group_entries(lines: list[TextBox]) -> tuple[list[dict[str, str | None]], list[str]]:
     """Group OCR lines into item entries; also return the headings that were left out."""
-    segs = [seg for line in lines for seg in split_line(line)]
+    segs = segments(lines)
     names = [seg for seg in segs if not seg.price]
     prices = [seg for seg in segs if seg.price]
     if not names:
         return [], []
     priced = assign_prices(names, prices)
-    limit = _heading_limit(names, priced) if len(names) > 1 else float("inf")
+    reference = _name_reference(names, priced)
+    pitch = _row_pitch([names[i] for i in priced])
+    limit = 1.25 * reference if len(names) > 1 else float("inf")
     order = sorted(range(len(names)), key=lambda i: (names[i].box[1], names[i].box[0]))
     entries: list[_Entry] = []
     headings: list[str] = []
     for index in order:
         seg = names[index]
         price = priced.get(index)
-        if price is None and seg.size >= limit:
+        parent = None if price else _parent(entries, seg, reference, pitch)
+        if parent is None and price is None and seg.size >= limit:
             headings.append(seg.text)
             continue
-        parent = None if price else _parent(entries, seg)
         if parent is None:
             entries.append(_Entry([seg], price=price))
-        elif seg.size < 0.85 * parent.name_size:
+        elif parent.descriptions or _smaller(seg, parent, reference):
             parent.descriptions.append(seg)
         else:
             parent.names.append(seg)
     return [entry.as_dict() for entry in _reading_order(entries)], headings
 
 
+def _smaller(seg: Segment, entry: _Entry, reference: float) -> bool:
+    """Whether ``seg`` is set smaller than the entry's name and than item names in general (a
+    description line); the second test keeps a short wrapped word, whose size estimate is
+    noisy, from passing for a description when the entry's first line was estimated large."""
+    return seg.size < 0.85 * entry.name_size and seg.size < 0.85 * reference
+
+
 def _reading_order(entries: list[_Entry]) -> list[_Entry]:
     """Entries row by row (first name lines sharing a row), left to right within a row."""
     rows: list[list[_Entry]] = []
     for entry in sorted(entries, key=lambda e: e.names[0].box[1]):
-        if rows and same_row(rows[-1][0].names[0].box, entry.names[0].box):
+        if rows and share_row(rows[-1][0].names[0], entry.names[0]):
             rows[-1].append(entry)
         else:
             rows.append([entry])
     return [entry for row in rows for entry in sorted(row, key=lambda e: e.names[0].box[0])]
 
 
-def _parent(entries: list[_Entry], seg: Segment) -> _Entry | None:
-    """The entry ``seg`` continues (wrapped name or description line under it), if any."""
+def _row_pitch(priced: list[Segment]) -> float | None:
+    """The step from one priced row to the next in a column (centre to centre; the lower
+    quartile, as a row left unpriced doubles a step), when at least two steps are seen: a line
+    under a name that far down is the next row."""
+    steps = []
+    for upper in priced:
+        below = [
+            line_step(upper, other)
+            for other in priced
+            if other is not upper and same_column(upper.box, other.box)
+            and line_step(upper, other) >= NEXT_LINE * max(1.0, upper.size)
+        ]
+        if below:
+            steps.append(min(below))
+    return sorted(steps)[len(steps) // 4] if len(steps) >= 2 else None
+
+
+def _parent(
+    entries: list[_Entry], seg: Segment, reference: float, pitch: float | None = None
+) -> _Entry | None:
+    """The entry ``seg`` continues (wrapped name or description line under it), if any; a
+    same-size line as far below as the list's row pitch starts a row of its own."""
     best: _Entry | None = None
-    best_gap = float("inf")
+    best_step = float("inf")
     for entry in entries:
         last = entry.last
         if not same_column(last.box, seg.box):
             continue
-        gap = seg.box[1] - last.box[3]
-        if gap < -0.4 * last.height:
+        step = line_step(last, seg)
+        em = max(1.0, last.size)
+        if step < NEXT_LINE * em:
             continue
-        smaller = seg.size < 0.85 * entry.name_size
-        if smaller:
-            allowed = 0.8 * last.height if not entry.descriptions else 0.4 * last.height
+        if _smaller(seg, entry, reference):
+            limit = 2.0 * em if not entry.descriptions else 1.6 * em
         elif not entry.descriptions:
-            allowed = 0.45 * last.height
+            limit = 1.7 * em
+            if pitch is not None and step >= 0.85 * pitch:
+                continue
         else:
             continue
-        if gap <= allowed and gap < best_gap:
-            best, best_gap = entry, gap
+        if step <= limit and step < best_step:
+            best, best_step = entry, step
     return best
 
 
@@ -278,17 +473,48 @@ def answer_text(entries: list[dict[str, str | None]], prices: bool) -> str:
     return "\n".join(lines)
 
 
+def _thickness(line: TextBox) -> float:
+    """The line's height across the text, in px."""
+    tl, tr, br, bl = _quad_of(line)
+    return (math.dist(tl, bl) + math.dist(tr, br)) / 2
+
+
+def _overlaps(a: Box, b: Box) -> bool:
+    """Whether two boxes overlap by at least half of the smaller one's area."""
+    w = min(a[2], b[2]) - max(a[0], b[0])
+    h = min(a[3], b[3]) - max(a[1], b[1])
+    if w <= 0 or h <= 0:
+        return False
+    smaller = min((a[2] - a[0]) * (a[3] - a[1]), (b[2] - b[0]) * (b[3] - b[1]))
+    return w * h >= 0.5 * max(1, smaller)
+
+
 class ReaderVision:
-    """The offline default vision backend (name "reader"): rapidocr plus a layout reading."""
+    """The offline default vision backend (name "reader"): rapidocr plus a layout reading.
+
+    ``second_look``: when the text found is small for the detector (a board far away in a wide
+    frame), the region holding it is cropped, enlarged and read again, and that reading is the
+    evidence (lines only the first look found are kept).
+    """
 
     name = "reader"
 
-    def __init__(self, min_score: float = 0.6, det_side: int = 960, upright: bool = True) -> None:
+    def __init__(
+        self,
+        min_score: float = 0.6,
+        det_side: int = 960,
+        upright: bool = True,
+        second_look: bool = True,
+        small_text: float = SMALL_TEXT_PX,
+    ) -> None:
         self.min_score = min_score
         self.det_side = det_side
         self.upright = upright
+        self.second_look = second_look
+        self.small_text = small_text
         self._engine: Any = None
-        self.last_seconds: float | None = None  # the last OCR call, for transcripts and benchmarks
+        self.last_seconds: float | None = None  # the last ask's OCR time, for benchmarks
+        self.last_looks = 0  # how many readings the last ask took
 
     def start(self) -> None:
         """Create the OCR engine (models ship in the rapidocr wheel; nothing is downloaded)."""
@@ -325,11 +551,69 @@ class ReaderVision:
             xs = [float(p[0]) for p in points]
             ys = [float(p[1]) for p in points]
             box = (int(min(xs)), int(min(ys)), int(max(xs)), int(max(ys)))
-            boxes.append(TextBox(str(text).strip(), float(score), box))
+            quad = ((xs[0], ys[0]), (xs[1], ys[1]), (xs[2], ys[2]), (xs[3], ys[3]))
+            boxes.append(TextBox(str(text).strip(), float(score), box, quad))
         return boxes
+
+    def closer_region(self, image: Image.Image, lines: list[TextBox]) -> Box | None:
+        """The region worth a second, enlarged look, or None. It is worth one when the text is
+        small for the detector, or when a price was read with no name beside it (a name that
+        was there but not read)."""
+        if not lines:
+            return None
+        heights = sorted(_thickness(line) for line in lines)
+        median = heights[len(heights) // 2]
+        width, height = image.size
+        shrink = min(1.0, self.det_side / max(width, height))
+        small = median * shrink < self.small_text
+        if not small and not orphan_prices(lines):
+            return None
+        pad = max(3 * median, 0.12 * max(width, height))
+        x0 = max(0, int(min(b.box[0] for b in lines) - pad))
+        y0 = max(0, int(min(b.box[1] for b in lines) - pad))
+        x1 = min(width, int(max(b.box[2] for b in lines) + pad))
+        y1 = min(height, int(max(b.box[3] for b in lines) + pad))
+        if small and max(x1 - x0, y1 - y0) * shrink >= 0.9 * self.det_side:
+            return None
+        return (x0, y0, x1, y1)
+
+    def look_closer(self, image: Image.Image, lines: list[TextBox]) -> list[TextBox]:
+        """Read the text region again, contrast stretched and enlarged towards the detector's
+        size (at most 3x); the new reading in image pixels, plus first-look lines it did not
+        cover. Returns ``lines`` itself when no second look is worth taking."""
+        region = self.closer_region(image, lines)
+        if region is None:
+            return lines
+        first_seconds = self.last_seconds or 0.0
+        x0, y0, x1, y1 = region
+        factor = max(1.0, min(3.0, self.det_side / max(x1 - x0, y1 - y0)))
+        crop = image.crop(region).convert("RGB")
+        crop = ImageOps.autocontrast(crop, cutoff=1).resize(
+            (round((x1 - x0) * factor), round((y1 - y0) * factor)), Image.Resampling.BICUBIC
+        )
+        closer = []
+        for line in self.read(crop):
+            quad = line.quad or _quad_of(line)
+            mapped = tuple((x0 + x / factor, y0 + y / factor) for x, y in quad)
+            xs = [p[0] for p in mapped]
+            ys = [p[1] for p in mapped]
+            box = (int(min(xs)), int(min(ys)), int(max(xs)), int(max(ys)))
+            closer.append(TextBox(line.text, line.score, box, mapped))  # type: ignore[arg-type]
+        self.last_seconds = first_seconds + (self.last_seconds or 0.0)
+        self.last_looks = 2
+        kept = [old for old in lines if not any(_overlaps(old.box, new.box) for new in closer)]
+        return closer + kept
 
     def ask(self, image: Image.Image, prompt: str) -> VisionAnswer:
         """Read ``image`` and answer ``prompt`` with the items listed (prices when asked)."""
         boxes = self.read(image)
-        entries, _ = group_entries(boxes)
-        return VisionAnswer(answer_text(entries, wants_prices(prompt)), boxes, entries)
+        self.last_looks = 1
+        if self.second_look:
+            boxes = self.look_closer(image, boxes)
+        return answer_from(boxes, prompt)
+
+
+def answer_from(boxes: list[TextBox], prompt: str) -> VisionAnswer:
+    """The reader's answer to ``prompt`` from the lines read: entries, text and the evidence."""
+    entries, _ = group_entries(boxes)
+    return VisionAnswer(answer_text(entries, wants_prices(prompt)), boxes, entries)

@@ -1,0 +1,222 @@
+"""The database behind the task library and the durable runs: a SQLite file or PostgreSQL.
+
+``Database`` turns what the person gave (``--db PATH``, ``--db postgresql://...``, the
+configuration) into a SQLAlchemy engine, migrates it to the current schema with the Alembic
+scripts shipped in this package, and hands out transactions: ``read()`` and ``write()``. On
+SQLite the file runs in WAL mode with ``synchronous=FULL`` and a busy timeout, and every write
+transaction starts with ``BEGIN IMMEDIATE``, so a writer takes the lock before it reads what it
+is about to change and a commit is on disk when it returns. On PostgreSQL writes that decide on
+what they read lock the rows they read (``SELECT ... FOR UPDATE``).
+
+Design decision: migrations run at open, on the caller's own write transaction, and are skipped
+without importing Alembic when the stored revision is already the head. Rejected alternative: a
+separate ``errandbot db upgrade`` step, which every user would have to remember after an update.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+from sqlalchemy import Connection, Engine, create_engine, event, text
+from sqlalchemy.exc import DBAPIError, SQLAlchemyError
+from sqlalchemy.pool import StaticPool
+
+from errandbot.errors import InputError
+
+HEAD = "0001_initial"
+"""The newest migration revision; ``tests/test_store.py`` checks it against the scripts."""
+
+BUSY_TIMEOUT_S = 30.0
+"""How long a SQLite writer waits for another one to finish before giving up."""
+
+_MIGRATION_LOCK = 7_272_201
+"""PostgreSQL advisory lock key held while migrating."""
+
+__all__ = ["BUSY_TIMEOUT_S", "Database", "HEAD", "database_url", "redact"]
+
+
+def database_url(target: str | Path) -> str:
+    """The SQLAlchemy URL for a file path, ``:memory:``, or a ``sqlite://``/``postgresql://`` URL.
+
+    ``postgresql://`` and ``postgres://`` select the psycopg 3 driver.
+    """
+    raw = str(target)
+    if raw == ":memory:":
+        return "sqlite://"
+    for prefix in ("postgresql+psycopg://", "postgresql://", "postgres://"):
+        if raw.startswith(prefix):
+            return "postgresql+psycopg://" + raw[len(prefix):]
+    if raw.startswith("sqlite:"):
+        return raw
+    if "://" in raw:
+        scheme = raw.split("://", 1)[0]
+        raise InputError(
+            f"database URL scheme {scheme!r} is not supported (use a file path or postgresql://)"
+        )
+    return "sqlite:///" + str(Path(raw).expanduser())
+
+
+def redact(url: str) -> str:
+    """``url`` with any password replaced by ``***``, for messages."""
+    if "://" not in url or "@" not in url:
+        return url
+    scheme, rest = url.split("://", 1)
+    creds, host = rest.rsplit("@", 1)
+    if ":" in creds:
+        creds = creds.split(":", 1)[0] + ":***"
+    return f"{scheme}://{creds}@{host}"
+
+
+class Database:
+    """One errandbot database, opened and migrated on ``open()``; nothing connects before."""
+
+    def __init__(self, target: str | Path, busy_timeout: float = BUSY_TIMEOUT_S) -> None:
+        """Remember the target (a path or URL); nothing is opened yet."""
+        self.target = str(target)
+        self.url = database_url(target)
+        self.busy_timeout = busy_timeout
+        self._engine: Engine | None = None
+
+    @property
+    def dialect(self) -> str:
+        """``sqlite`` or ``postgresql``."""
+        return "postgresql" if self.url.startswith("postgresql") else "sqlite"
+
+    @property
+    def path(self) -> Path | None:
+        """The SQLite file, or None for PostgreSQL and in-memory databases."""
+        prefix = "sqlite:///"
+        if self.url.startswith(prefix) and len(self.url) > len(prefix):
+            return Path(self.url[len(prefix):].split("?", 1)[0])
+        return None
+
+    @property
+    def engine(self) -> Engine:
+        """The engine, opening the database first if needed."""
+        self.open()
+        assert self._engine is not None
+        return self._engine
+
+    def open(self) -> None:
+        """Connect, configure and migrate; a second call does nothing."""
+        if self._engine is not None:
+            return
+        engine = self._sqlite_engine() if self.dialect == "sqlite" else self._pg_engine()
+        try:
+            self._migrate(engine)
+        except (SQLAlchemyError, OSError) as exc:
+            engine.dispose()
+            reason = exc.orig if isinstance(exc, DBAPIError) else exc
+            raise InputError(
+                f"cannot open task library {redact(self.target)}: {reason}".splitlines()[0]
+            ) from exc
+        self._engine = engine
+
+    def close(self) -> None:
+        """Close every pooled connection; the database can be opened again."""
+        if self._engine is not None:
+            self._engine.dispose()
+            self._engine = None
+
+    def _sqlite_engine(self) -> Engine:
+        path = self.path
+        if path is not None:
+            path.parent.mkdir(parents=True, exist_ok=True)
+        kwargs: dict[str, Any] = {}
+        if path is None:
+            kwargs["poolclass"] = StaticPool
+        engine = create_engine(
+            self.url,
+            connect_args={"timeout": self.busy_timeout, "check_same_thread": False},
+            **kwargs,
+        )
+        busy_ms = int(self.busy_timeout * 1000)
+        file_backed = path is not None
+
+        @event.listens_for(engine, "connect")
+        def _connect(dbapi_connection: Any, _record: Any) -> None:
+            dbapi_connection.isolation_level = None
+            cursor = dbapi_connection.cursor()
+            try:
+                cursor.execute(f"PRAGMA busy_timeout = {busy_ms}")
+                if file_backed:
+                    cursor.execute("PRAGMA journal_mode = WAL")
+                cursor.execute("PRAGMA synchronous = FULL")
+                cursor.execute("PRAGMA foreign_keys = ON")
+            finally:
+                cursor.close()
+
+        @event.listens_for(engine, "begin")
+        def _begin(conn: Connection) -> None:
+            write = conn.get_execution_options().get("errandbot_write", False)
+            conn.exec_driver_sql("BEGIN IMMEDIATE" if write else "BEGIN")
+
+        return engine
+
+    def _pg_engine(self) -> Engine:
+        return create_engine(
+            self.url,
+            pool_pre_ping=True,
+            connect_args={"connect_timeout": max(1, int(self.busy_timeout))},
+        )
+
+    def _current_revision(self, conn: Connection) -> str | None:
+        try:
+            with conn.begin():
+                row = conn.execute(text("SELECT version_num FROM alembic_version")).first()
+        except SQLAlchemyError:
+            return None
+        return str(row[0]) if row else None
+
+    def _migrate(self, engine: Engine) -> None:
+        with engine.connect() as conn:
+            if self._current_revision(conn) == HEAD:
+                return
+        from alembic import command
+        from alembic.config import Config
+
+        config = Config()
+        config.set_main_option("script_location", str(Path(__file__).parent / "migrations"))
+        with engine.connect() as conn:
+            conn.execution_options(errandbot_write=True)
+            with conn.begin():
+                if self.dialect == "postgresql":
+                    conn.execute(text("SELECT pg_advisory_xact_lock(:k)"), {"k": _MIGRATION_LOCK})
+                config.attributes["connection"] = conn
+                command.upgrade(config, "head")
+
+    @contextmanager
+    def read(self) -> Iterator[Connection]:
+        """A read transaction (SQLite: a deferred ``BEGIN``; readers do not block writers)."""
+        with self.engine.connect() as conn, conn.begin():
+            yield conn
+
+    @contextmanager
+    def write(self) -> Iterator[Connection]:
+        """A write transaction, committed on leaving the block (SQLite: ``BEGIN IMMEDIATE``).
+
+        Code after the block may tell the person that what it wrote is stored.
+        """
+        with self.engine.connect() as conn:
+            conn.execution_options(errandbot_write=True)
+            with conn.begin():
+                yield conn
+
+    def integrity_check(self) -> str:
+        """``ok``, or what SQLite's ``PRAGMA integrity_check`` found (PostgreSQL: ``ok``)."""
+        if self.dialect != "sqlite":
+            with self.read() as conn:
+                conn.execute(text("SELECT 1"))
+            return "ok"
+        with self.read() as conn:
+            rows = conn.exec_driver_sql("PRAGMA integrity_check").fetchall()
+        return "; ".join(str(r[0]) for r in rows)
+
+
+def owner_id() -> str:
+    """Who runs a run: ``host:pid`` of this process."""
+    return f"{os.uname().nodename}:{os.getpid()}"

@@ -1,0 +1,1 @@
+"""Alembic migrations of errandbot's database, run by ``errandbot.store.Database.open()``."""
