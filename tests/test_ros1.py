@@ -8,6 +8,7 @@ Without a ROS install these tests skip, except under ``CI=true``, where they fai
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -94,21 +95,15 @@ def _stop(proc: subprocess.Popen[Any]) -> None:
 # ---------------------------------------------------------------------------- fixtures
 
 
-@pytest.fixture(scope="module")
-def master(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
-    _need_ros()
-    home = tmp_path_factory.mktemp("ros")
+@contextlib.contextmanager
+def _rosmaster(home: Path) -> Iterator[str]:
+    """A real ``rosmaster`` on a free loopback port, stopped afterwards; yields its URI."""
     port = _free_port()
-    uri = f"http://127.0.0.1:{port}/"
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setenv("ROS_MASTER_URI", uri)
-        mp.setenv("ROS_HOME", str(home))
-        mp.setenv("ROS_LOG_DIR", str(home / "log"))
-        mp.setenv("ROS_IP", "127.0.0.1")
-        mp.delenv("ROS_HOSTNAME", raising=False)
-        log = open(home / "master.log", "w")  # noqa: SIM115 - closed in teardown
+    with open(home / "master.log", "w") as log:
         proc = subprocess.Popen(["rosmaster", "--core", "-p", str(port)], stdout=log,
-                                stderr=subprocess.STDOUT, env=dict(os.environ))
+                                stderr=subprocess.STDOUT,
+                                env={**os.environ, "ROS_HOME": str(home),
+                                     "ROS_LOG_DIR": str(home / "log")})
         try:
             deadline = time.monotonic() + 15
             while True:
@@ -119,6 +114,22 @@ def master(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
                     if proc.poll() is not None or time.monotonic() > deadline:
                         pytest.fail(f"rosmaster did not start: {(home / 'master.log').read_text()}")
                     time.sleep(0.05)
+            yield f"http://127.0.0.1:{port}/"
+        finally:
+            _stop(proc)
+
+
+@pytest.fixture(scope="module")
+def master(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    _need_ros()
+    home = tmp_path_factory.mktemp("ros")
+    with pytest.MonkeyPatch.context() as mp, _rosmaster(home) as uri:
+        mp.setenv("ROS_MASTER_URI", uri)
+        mp.setenv("ROS_HOME", str(home))
+        mp.setenv("ROS_LOG_DIR", str(home / "log"))
+        mp.setenv("ROS_IP", "127.0.0.1")
+        mp.delenv("ROS_HOSTNAME", raising=False)
+        try:
             yield uri
         finally:
             try:
@@ -128,8 +139,6 @@ def master(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
                     rospy.signal_shutdown("errandbot ROS tests are done")
             except ImportError:
                 pass
-            _stop(proc)
-            log.close()
 
 
 @pytest.fixture(scope="module")
@@ -508,3 +517,78 @@ def test_nothing_is_opened_before_connect(world: PlaceMap) -> None:
     assert not result.ok and result.error == "pick: robot not connected (call connect())"
     with pytest.raises(RobotError, match="not connected"):
         robot.capture("menu")
+
+
+# ---------------------------------------------------------------------------- GPSR skills, CLI
+
+
+def test_gpsr_skills_go_to_their_action_servers(robot: Ros1Robot, world: PlaceMap) -> None:
+    greet = robot.greet("Inoue", key="g:0")
+    assert greet.ok, greet.error
+    guide = robot.guide("Inoue", FRIDGE, key="g:1")
+    assert guide.ok, guide.error
+    assert robot.location() == FRIDGE and robot.location_source == "guide"
+    counted = robot.count("drinks", key="g:2")
+    assert counted.ok, counted.error
+    by_server = {g["server"]: g for g in sim_state()["goals"]}
+    assert by_server["/errandbot/greet"]["target"] == "Inoue"
+    sent = by_server["/errandbot/guide"]
+    assert (sent["target"], sent["goal_id"]) == ("Inoue", "g:1")
+    assert sent["args"] == {"person": "Inoue", "place": FRIDGE}
+    assert sim_state()["location"] == FRIDGE
+
+
+def _cli(args: list[str], env: dict[str, str], timeout: float = 240) -> Any:
+    return subprocess.run([sys.executable, "-m", "errandbot", *args], capture_output=True,
+                          text=True, env=env, timeout=timeout)
+
+
+@contextlib.contextmanager
+def _sim_ros_cli(env: dict[str, str]) -> Iterator[None]:
+    """``errandbot sim-ros`` (the CLI entry) serving a fresh eng2 world until the block ends."""
+    sim = subprocess.Popen([sys.executable, "-m", "errandbot", "sim-ros", "--speed", "300",
+                            "--ride-seconds", "0.05"], stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, text=True, env=env)
+    try:
+        assert sim.stdout is not None
+        first = sim.stdout.readline()
+        assert first.startswith(READY), first
+        yield
+    finally:
+        _stop(sim)
+
+
+def test_cli_runs_the_paper_errands_with_robot_ros1(tmp_path: Path) -> None:
+    """``errandbot run --robot ros1`` runs the Subway errand, and ``robot = "ros1"`` in the
+    configuration the fridge errand, each in a fresh simulated world served over a master of
+    the test's own (the module's simulator stays out of it)."""
+    _need_ros()
+    with _rosmaster(tmp_path) as uri:
+        env = {**os.environ, "ERRANDBOT_DATA_DIR": str(tmp_path / "data"), "ROS_MASTER_URI": uri,
+               "ROS_HOME": str(tmp_path), "ROS_LOG_DIR": str(tmp_path / "log")}
+        env.pop("ERRANDBOT_ROBOT", None)
+        db = str(tmp_path / "runs.sqlite3")
+        with _sim_ros_cli(env):
+            sub = _cli(["run", "--robot", "ros1", "--db", db, "--yes", "--json", "--choose",
+                        "food=Chili Chicken", "Go to the Subway and buy @food@."], env)
+        assert sub.returncode == 0, sub.stderr
+        report = json.loads(sub.stdout)
+        assert report["status"] == "succeeded", report
+        assert report["bindings"] == {"food": "Chili Chicken"}
+        assert report["trace"][0]["detail"]["floors"] == ["7F", "2F"]
+        config = tmp_path / "errandbot.toml"
+        config.write_text('robot = "ros1"\n')
+        with _sim_ros_cli(env):
+            fridge = _cli(["--config", str(config), "run", "--db", db, "--yes", "--json",
+                           "--choose", "drink=Georgia", "Go to the fridge and give me @drink@."],
+                          env)
+        assert fridge.returncode == 0, fridge.stderr
+        run = json.loads(fridge.stdout)
+        assert run["status"] == "succeeded", run
+        goals = [g["server"] for t in run["trace"] for g in t["detail"].get("goals", [])]
+        assert goals == ["/move_base", "/move_base"]
+        shown = _cli(["runs", "show", run["run_id"], "--db", db, "--json"], env)
+        log = json.loads(shown.stdout)["robot_log"]
+        moves = [e["action"] for e in log if e["action"] in {"navigate", "pick", "hand_over"}]
+        assert moves == ["navigate", "pick", "navigate", "hand_over"], log
+        assert all(e["key"].startswith(run["run_id"]) for e in log if e.get("key")), log

@@ -3,8 +3,9 @@
 #
 # Placeholders in goal fields: {here} {floor} {frame} {x} {y} {z} {yaw} (degrees) {qx} {qy} {qz}
 # {qw} {pose} (a whole Pose/PoseStamped field) {key} {goal_id} {args_json} {arg}, and the call's
-# own argument ({item} for pick and buy, {target} for open, close and place, {person} for pass,
-# {thing} for find; {view} for camera.look; {from_floor} {to_floor} {start} {end} for elevator
+# own arguments ({item} for pick, buy and place, {target} for open, close and place, {person}
+# for pass, find_person, greet, follow and guide, {thing} for find, observe, count and bring,
+# {question} for answer, {place} for follow, guide and bring); {view} for camera.look; {from_floor} {to_floor} {start} {end} for elevator
 # steps). A field given exactly one placeholder keeps its value's type (numbers stay numbers).
 # errandbot_msgs/SkillAction is errandbot's own action, generated at run time (no catkin):
 #   goal: skill, target, place, pose (PoseStamped), args_json; result: success, message,
@@ -92,4 +93,47 @@ skills:
     action: /errandbot/find
     type: errandbot_msgs/SkillAction
     goal: {skill: find, target: "{thing}", place: "{here}", pose: "{pose}",
+           args_json: "{args_json}"}
+  find_person:
+    action: /errandbot/find_person
+    type: errandbot_msgs/SkillAction
+    goal: {skill: find_person, target: "{person}", place: "{here}", pose: "{pose}",
+           args_json: "{args_json}"}
+  greet:
+    action: /errandbot/greet
+    type: errandbot_msgs/SkillAction
+    goal: {skill: greet, target: "{person}", place: "{here}", pose: "{pose}",
+           args_json: "{args_json}"}
+  answer:
+    action: /errandbot/answer
+    type: errandbot_msgs/SkillAction
+    goal: {skill: answer, target: "{question}", place: "{here}", pose: "{pose}",
+           args_json: "{args_json}"}
+  observe:
+    action: /errandbot/observe
+    type: errandbot_msgs/SkillAction
+    goal: {skill: observe, target: "{thing}", place: "{here}", pose: "{pose}",
+           args_json: "{args_json}"}
+  count:
+    action: /errandbot/count
+    type: errandbot_msgs/SkillAction
+    goal: {skill: count, target: "{thing}", place: "{here}", pose: "{pose}",
+           args_json: "{args_json}"}
+  follow:
+    action: /errandbot/follow
+    type: errandbot_msgs/SkillAction
+    timeout: 600
+    goal: {skill: follow, target: "{person}", place: "{here}", pose: "{pose}",
+           args_json: "{args_json}"}
+  guide:
+    action: /errandbot/guide
+    type: errandbot_msgs/SkillAction
+    timeout: 600
+    goal: {skill: guide, target: "{person}", place: "{here}", pose: "{pose}",
+           args_json: "{args_json}"}
+  bring:
+    action: /errandbot/bring
+    type: errandbot_msgs/SkillAction
+    timeout: 600
+    goal: {skill: bring, target: "{thing}", place: "{here}", pose: "{pose}",
            args_json: "{args_json}"}

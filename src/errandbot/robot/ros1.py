@@ -54,7 +54,7 @@ import yaml
 from PIL import Image
 
 from errandbot.errors import InputError, RobotError
-from errandbot.places import Leg, Place, PlaceMap
+from errandbot.places import Leg, Place, PlaceMap, UnknownPlaceError
 from errandbot.robot.base import ActionResult
 
 if TYPE_CHECKING:
@@ -90,16 +90,27 @@ DEFAULT_SITE = "ros_eng2"
 
 SKILL_ACTION = "errandbot_msgs/SkillAction"
 
-SKILLS: dict[str, tuple[str, str]] = {
-    "open": ("open", "target"),
-    "close": ("close", "target"),
-    "pick": ("pick", "item"),
-    "place": ("place", "target"),
-    "pass": ("hand_over", "person"),
-    "buy": ("buy", "item"),
-    "find": ("find", "thing"),
+SKILLS: dict[str, tuple[str, tuple[str, ...]]] = {
+    "open": ("open", ("target",)),
+    "close": ("close", ("target",)),
+    "pick": ("pick", ("item",)),
+    "place": ("place", ("target", "item")),
+    "pass": ("hand_over", ("person",)),
+    "buy": ("buy", ("item",)),
+    "find": ("find", ("thing",)),
+    "find_person": ("find_person", ("person",)),
+    "greet": ("greet", ("person",)),
+    "answer": ("answer", ("question",)),
+    "observe": ("observe", ("thing",)),
+    "count": ("count", ("thing",)),
+    "follow": ("follow", ("person", "place")),
+    "guide": ("guide", ("person", "place")),
+    "bring": ("bring", ("thing", "place")),
 }
-"""Skill name in the site YAML -> (robot method, its argument's name)."""
+"""Skill name in the site YAML -> (robot method, its arguments' names in the method's order)."""
+
+_MOVING_SKILLS = frozenset({"follow", "guide", "bring"})
+"""Skills whose ``place`` argument is where the robot is when they succeed."""
 
 _DEBIAN_PACKAGES = {
     "rospy": "python3-rospy",
@@ -531,7 +542,7 @@ class _SiteParser:
         for skill, raw in raw_skills.items():
             if skill not in SKILLS:
                 raise self.fail(f"skills: unknown skill {skill!r} (known: {', '.join(SKILLS)})")
-            skills[skill] = self.endpoint(raw, skill, _COMMON_KEYS | {SKILLS[skill][1]}, 60.0)
+            skills[skill] = self.endpoint(raw, skill, _COMMON_KEYS | set(SKILLS[skill][1]), 60.0)
 
         return SiteConfig(
             source=self.source, world=world,
@@ -1208,9 +1219,10 @@ class Ros1Robot:
 
     # ------------------------------------------------------------------ skills
 
-    def _skill(self, skill: str, value: str | None, key: str | None) -> ActionResult:
-        method, arg = SKILLS[skill]
-        args = {arg: value}
+    def _skill(self, skill: str, key: str | None, *values: str | None) -> ActionResult:
+        method, names = SKILLS[skill]
+        args = dict(zip(names, values, strict=False))
+        value = values[0] if values else None
 
         def body(goal_id: str) -> ActionResult:
             ep = self.site.skills.get(skill)
@@ -1226,38 +1238,78 @@ class Ros1Robot:
             detail = {**outcome.detail, **extra}
             if not outcome.ok:
                 return ActionResult(False, detail, error=outcome.error)
+            end = args.get("place") if skill in _MOVING_SKILLS else None
+            if end:
+                try:
+                    self._location = self.world.get(end).symbol
+                    self.location_source = skill
+                except UnknownPlaceError:
+                    pass
             return ActionResult(True, detail)
 
         return self._act(method, args, key, body)
 
     def open(self, target: str | None = None, key: str | None = None) -> ActionResult:
         """Open a container or door here through the site's ``open`` action."""
-        return self._skill("open", target, key)
+        return self._skill("open", key, target)
 
     def close(self, target: str | None = None, key: str | None = None) -> ActionResult:
         """Close a container or door here through the site's ``close`` action."""
-        return self._skill("close", target, key)
+        return self._skill("close", key, target)
 
     def pick(self, item: str, key: str | None = None) -> ActionResult:
         """Pick ``item`` here through the site's ``pick`` action."""
-        return self._skill("pick", item, key)
+        return self._skill("pick", key, item)
 
     def place(self, target: str | None = None, item: str | None = None,
               key: str | None = None) -> ActionResult:
         """Put what is held down here (on ``target``) through the site's ``place`` action."""
-        return self._skill("place", target, key)
+        return self._skill("place", key, target, item)
 
     def hand_over(self, person: str | None = None, key: str | None = None) -> ActionResult:
         """Hand what is held over through the site's ``pass`` action."""
-        return self._skill("pass", person, key)
+        return self._skill("pass", key, person)
 
     def buy(self, item: str, key: str | None = None) -> ActionResult:
         """Tell the staff (speech topic) and buy ``item`` through the site's ``buy`` action."""
-        return self._skill("buy", item, key)
+        return self._skill("buy", key, item)
 
     def find(self, thing: str, key: str | None = None) -> ActionResult:
         """Look for ``thing`` here through the site's ``find`` action (``detail["found"]``)."""
-        return self._skill("find", thing, key)
+        return self._skill("find", key, thing)
+
+    def find_person(self, person: str, key: str | None = None) -> ActionResult:
+        """Look for ``person`` here through the site's ``find_person`` action."""
+        return self._skill("find_person", key, person)
+
+    def greet(self, person: str | None = None, key: str | None = None) -> ActionResult:
+        """Greet ``person`` through the site's ``greet`` action."""
+        return self._skill("greet", key, person)
+
+    def answer(self, question: str | None = None, key: str | None = None) -> ActionResult:
+        """Answer a question through the site's ``answer`` action."""
+        return self._skill("answer", key, question)
+
+    def observe(self, thing: str, key: str | None = None) -> ActionResult:
+        """Describe ``thing`` here through the site's ``observe`` action."""
+        return self._skill("observe", key, thing)
+
+    def count(self, thing: str, key: str | None = None) -> ActionResult:
+        """Count ``thing`` here through the site's ``count`` action."""
+        return self._skill("count", key, thing)
+
+    def follow(self, person: str | None = None, place: str | None = None,
+               key: str | None = None) -> ActionResult:
+        """Follow ``person`` (to ``place``) through the site's ``follow`` action."""
+        return self._skill("follow", key, person, place)
+
+    def guide(self, person: str | None, place: str, key: str | None = None) -> ActionResult:
+        """Guide ``person`` to ``place`` through the site's ``guide`` action."""
+        return self._skill("guide", key, person, place)
+
+    def bring(self, thing: str, place: str | None = None, key: str | None = None) -> ActionResult:
+        """Bring ``thing`` (from ``place``) through the site's ``bring`` action."""
+        return self._skill("bring", key, thing, place)
 
 
 def _read_result(ep: Endpoint, result: Any) -> tuple[bool, str | None, dict[str, Any]]:

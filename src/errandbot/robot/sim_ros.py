@@ -355,13 +355,15 @@ class SimWorldNode:
         return True, f"looking at {self.view or 'what is ahead'}", {"view": self.view, "at": here}
 
     def _skill_handler(self, skill: str) -> Callable[[Any, str], tuple[bool, str, dict[str, Any]]]:
-        method, param = SKILLS[skill]
+        method, params = SKILLS[skill]
 
         def handle(goal: Any, goal_id: str) -> tuple[bool, str, dict[str, Any]]:
             args = _args(goal) if goal is not None else {}
-            value = args[param] if param in args else (goal.target or None if goal else None)
+            values = [args.get(p) for p in params]
+            if params[0] not in args and goal is not None:
+                values[0] = goal.target or None
             with self.lock:
-                result = getattr(self.sim, method)(value, key=goal_id or None)
+                result = getattr(self.sim, method)(*values, key=goal_id or None)
             return result.ok, result.error or "", result.detail
 
         return handle
