@@ -201,3 +201,66 @@ def test_demo_runs_both_errands(tmp_path: Path) -> None:
                  "List the food on the menu with name and price.", "Chili Chicken",
                  "Georgia Emerald Mountain Blend", "elevator 7F→2F", "succeeded"]:
         assert text in out, text
+
+
+def _converse(args: list[str], data: Path, replies: list[tuple[str, str]],
+              timeout: float = 300) -> tuple[int, str]:
+    """Run ``errandbot`` on a pseudo-terminal (so it asks, as for a person at a terminal) and
+    type each reply after its prompt appears; returns the exit code and everything shown."""
+    import pty
+    import select
+    import time
+
+    leader, follower = pty.openpty()
+    env = {**os.environ, "ERRANDBOT_DATA_DIR": str(data), "COLUMNS": "200", "TERM": "dumb"}
+    proc = subprocess.Popen([sys.executable, "-m", "errandbot.cli", *args], stdin=follower,
+                            stdout=follower, stderr=follower, env=env, close_fds=True)
+    os.close(follower)
+    shown = ""
+    mark = 0
+    pending = list(replies)
+    deadline = time.monotonic() + timeout
+    try:
+        while time.monotonic() < deadline:
+            ready, _, _ = select.select([leader], [], [], 0.2)
+            if ready:
+                try:
+                    chunk = os.read(leader, 4096).decode(errors="replace")
+                except OSError:
+                    break
+                if not chunk:
+                    break
+                shown += chunk
+            if pending and pending[0][0] in shown[mark:]:
+                os.write(leader, (pending.pop(0)[1] + "\n").encode())
+                mark = len(shown)
+            elif proc.poll() is not None and not ready:
+                break
+        code = proc.wait(timeout=max(1.0, deadline - time.monotonic()))
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        os.close(leader)
+    assert not pending, f"never asked {pending[0][0]!r}:\n{shown[-3000:]}"
+    return code, shown
+
+
+def test_a_person_corrects_the_plan_at_the_terminal(tmp_path: Path) -> None:
+    """Without --yes, on a terminal: a correction in words re-plans, then approval runs it."""
+    code, shown = _converse(
+        ["run", "Go to the fridge and give me @drink@."], tmp_path,
+        [("Run this plan?", "no, bring it to Inaba's desk"), ("Run this plan?", "y"),
+         ("Which drink?", "1")])
+    assert code == 0, shown[-3000:]
+    assert "/eng2/3f/room-31A-inaba-front" in shown, shown[-3000:]
+    assert "succeeded" in shown
+    with sqlite3.connect(tmp_path / "errandbot.sqlite3") as conn:
+        plans = [row[0] for row in conn.execute("select plan from tasks")]
+    assert len(plans) == 1 and "Inaba" in plans[0], plans
+
+
+def test_a_person_rejects_the_plan_at_the_terminal(tmp_path: Path) -> None:
+    code, shown = _converse(["run", "Go to the Subway and buy @food@."], tmp_path,
+                            [("Run this plan?", "n")])
+    assert code == 2 and "plan rejected" in shown, shown[-2000:]
+    assert _tasks(tmp_path) == 0

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import json
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -147,6 +149,28 @@ def test_masked_never_shows_the_key(clean: Path, monkeypatch: pytest.MonkeyPatch
     assert shown["vision"]["api_key_env"] == "VISION_KEY"
     assert shown["vision"]["api_key_set"] is False
     assert masked(Config())["planner"]["api_key_set"] is None
+
+
+def test_config_show_prints_the_masked_configuration(clean: Path,
+                                                     monkeypatch: pytest.MonkeyPatch) -> None:
+    secret = "sk-test-fedcba9876543210"
+    monkeypatch.setenv("LAB_KEY", secret)
+    (clean / "errandbot.toml").write_text(
+        f'robot = "ros1"\n[planner]\nbackend = "openai"\napi_key_env = "LAB_KEY"\n'
+        f'base_url = "http://127.0.0.1:9/v1?k={secret}"\n', encoding="utf-8")
+    proc = subprocess.run([sys.executable, "-m", "errandbot", "config", "show"], cwd=clean,
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert secret not in proc.stdout
+    shown = json.loads(proc.stdout)
+    assert shown["robot"] == "ros1" and shown["planner"]["api_key_set"] is True
+    assert shown["source"] == str(clean / "errandbot.toml")
+    bad = subprocess.run([sys.executable, "-m", "errandbot", "config", "show"], cwd=clean,
+                         capture_output=True, text=True, timeout=60,
+                         env={**os.environ, "ERRANDBOT_ROBOT": "pr2"})
+    assert bad.returncode == 2
+    assert bad.stderr.strip() == ("errandbot: ERRANDBOT_ROBOT: unknown robot backend 'pr2' "
+                                  "(known: sim, ros1)")
 
 
 def test_factory_builds_each_backend_without_starting_it() -> None:

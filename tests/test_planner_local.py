@@ -356,3 +356,17 @@ def test_default_planner_refuses_an_unknown_place_at_once(default_planner: Plann
     with pytest.raises(InputError) as info:
         default_planner.plan("Go to the moon and buy @food@.")
     assert "moon" in str(info.value)
+
+
+def test_the_checker_names_a_dropped_variable_and_the_model_repairs_it(
+        planner: LocalPlanner) -> None:
+    """A plan that drops ``@food@`` is refused with the reason; sent back with that reason (as
+    the repair loop does), the real model's next plan keeps the variable and passes the checks."""
+    checker = Planner(planner, SkillLibrary.builtin(), PlaceMap.default())
+    dropped = ["Go to the Subway", "Buy a sandwich"]
+    _, reasons = checker.check(PAPER[0][0], ["food"], dropped)
+    assert reasons == ["variable @food@ of the instruction is not used by any step"]
+    repaired = planner.plan_steps(request(PAPER[0][0], feedback=reasons, previous=dropped))
+    calls, again = checker.check(PAPER[0][0], ["food"], repaired)
+    assert again == [] and "@food@" in " ".join(repaired)
+    assert [c.skill for c in calls] == ["go_to", "buy"]

@@ -25,7 +25,7 @@ from rich.console import Console
 
 from errandbot.channels.base import Channel, Decision
 from errandbot.channels.scripted import ScriptedChannel
-from errandbot.config import ROBOTS, Config, data_dir, default_db, load_config
+from errandbot.config import ROBOTS, Config, data_dir, default_db, load_config, masked
 from errandbot.errors import ChoiceError, ErrandError, InputError, WaitingForAnswer
 from errandbot.library import RecallHit, StoredTask, TaskLibrary, rename_script
 from errandbot.places import PlaceMap
@@ -655,7 +655,7 @@ def cmd_world(args: argparse.Namespace) -> int:
 def cmd_config(args: argparse.Namespace) -> int:
     """``errandbot config show``: the effective configuration."""
     cfg = load_config(args.config)
-    print(json.dumps(cfg.to_dict(), indent=2))
+    print(json.dumps(masked(cfg), indent=2))
     return 0
 
 

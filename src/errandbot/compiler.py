@@ -2,11 +2,15 @@
 
 This is the job Dialogflow does in the paper, done deterministically: each skill's training
 phrases become anchored patterns with a slot per parameter; the step matches the pattern with
-the most literal words, and each slot is resolved by its kind (places through the world's
-aliases, variables kept verbatim, pronouns to the previous step's object). Nothing a model or a
-camera wrote can name a function: the skill comes from the library and a place from the map, or
-the step is refused with the reason. Rejected alternative: asking the LLM for a function name
-and arguments as JSON, which is exactly how a hallucinated call would reach the robot.
+the most literal words (phrasings of one skill that fill the same slots split the step at its
+first preposition), ties go to the reading whose slots fit their kinds (a person, a place the
+world names, a pronoun that refers to a person or an object of the previous steps), and each
+slot is resolved by its kind (places through the world's names, then the phrase's head noun;
+variables kept verbatim; "it" to the previous step's object, "there" to its place). Nothing a
+model or a camera wrote can name a function: the skill comes from the library and a place from
+the map, or the step is refused with the reason. Rejected alternative: asking the LLM for a
+function name and arguments as JSON, which is exactly how a hallucinated call would reach the
+robot.
 """
 
 from __future__ import annotations
@@ -14,22 +18,29 @@ from __future__ import annotations
 import difflib
 import re
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from errandbot.errors import CompileError, InputError
-from errandbot.places import AmbiguousPlaceError, PlaceMap
+from errandbot.places import AmbiguousPlaceError, PlaceMap, normalize
 from errandbot.script import Call
 from errandbot.skills import Skill, SkillLibrary
 from errandbot.template import USER, is_variable, variables_in
 
-_PRONOUNS = {"it", "them", "this", "that", "these", "those", "one"}
+_PRONOUNS = {"it", "them", "this", "that", "these", "those", "one", "ones", "some", "both"}
+_PERSON_PRONOUNS = {"him", "her", "they"}
+_PLACE_WORDS = {"from", "on", "in", "at", "near", "under", "inside", "off", "out", "over",
+                "there", "here", "behind", "beside", "by", "next", "up", "down"}
 _ARTICLES = re.compile(r"^(the|a|an|some|any)\s+", re.IGNORECASE)
+_MANNER = (r"quickly|slowly|carefully|gently|straight|directly|immediately|fast|closely|fully|"
+           r"completely|halfway")
 _POLITE = re.compile(
-    r"^(please|kindly|then|and|now|also|just|quickly|slowly|carefully|gently)\s+"
-    r"|\s+(please|now|quickly|slowly|carefully|gently)$",
+    r"^(please|kindly|then|and|now|also|just|let\s*'s|let\s+us(?!\s+know)|"
+    rf"{_MANNER})\s+"
+    rf"|\s+(please|now|right away|at once|{_MANNER})$",
     re.IGNORECASE,
 )
-_ADVERB = re.compile(r"^(\w+)\s+(quickly|slowly|carefully|gently)\s+", re.IGNORECASE)
+_ADVERB = re.compile(rf"^(\w+)\s+({_MANNER})\s+", re.IGNORECASE)
+_PARTICLE = re.compile(r"^(off|on)\b", re.IGNORECASE)
 _TRAIL = " .,!?;:"
 _VAR_IN_TEXT = re.compile(r"@[A-Za-z0-9_-]+@")
 
@@ -41,15 +52,20 @@ class _Pattern:
     regex: re.Pattern[str]
     literal: int
     lead: str
+    after_lead: str | None
+    first_slot: str | None
 
 
 def _compile_phrase(skill: Skill, phrase: str) -> _Pattern:
     parts: list[str] = []
     literal = 0
     lead_words: list[str] = []
+    after_lead: str | None = None
     for token in phrase.split():
         slot = re.fullmatch(r"\{(\w+)\}", token)
         if slot:
+            if parts and len(lead_words) == len(parts):
+                after_lead = slot.group(1)
             parts.append(f"(?P<{slot.group(1)}>.+?)")
         else:
             parts.append(re.escape(token))
@@ -57,7 +73,9 @@ def _compile_phrase(skill: Skill, phrase: str) -> _Pattern:
             if len(lead_words) == len(parts) - 1:
                 lead_words.append(token)
     regex = re.compile(r"\s+".join(parts), re.IGNORECASE)
-    return _Pattern(skill, phrase, regex, literal, " ".join(lead_words).lower())
+    first = re.search(r"\{(\w+)\}", phrase)
+    return _Pattern(skill, phrase, regex, literal, " ".join(lead_words).lower(), after_lead,
+                    first.group(1) if first else None)
 
 
 class Compiler:
@@ -68,16 +86,26 @@ class Compiler:
         self.world = world
         self._patterns = [_compile_phrase(s, p) for s in skills for p in s.phrases]
         self._leads = sorted({p.lead for p in self._patterns if p.lead})
+        self._labels: dict[str, set[str]] = {}
+        self._head_index: dict[str, set[str]] = {}
+        for place in world.places():
+            if place.kind == "floor":
+                continue
+            for label in (place.name, *place.aliases):
+                key = normalize(label)
+                if key:
+                    self._labels.setdefault(key, set()).add(place.symbol)
+                    self._head_index.setdefault(key.split()[-1], set()).add(place.symbol)
 
     def compile(self, step: str, previous: Sequence[Call] = (), index: int | None = None) -> Call:
         """Compile one step; ``previous`` calls resolve pronouns. Raises ``CompileError``."""
         text = _normalise(step)
         if not text:
             raise CompileError(step, "empty step", index)
-        match = self._match(text)
+        match = self._match(text, previous)
         if match is None:
             fixed = self._fix_typo(text)
-            match = self._match(fixed) if fixed else None
+            match = self._match(fixed, previous) if fixed else None
         if match is None:
             raise CompileError(step, "no action recognised", index)
         pattern, slots = match
@@ -101,9 +129,13 @@ class Compiler:
             calls.append(self.compile(step, calls, i))
         return calls
 
-    def _match(self, text: str) -> tuple[_Pattern, dict[str, str]] | None:
+    def _match(
+        self, text: str, previous: Sequence[Call] = ()
+    ) -> tuple[_Pattern, dict[str, str]] | None:
         """The best pattern for ``text``: most literal words, then slots that fit their kinds."""
-        best: tuple[tuple[int, int], _Pattern, dict[str, str]] | None = None
+        referent = _referent(previous)
+        found: list[tuple[_Pattern, dict[str, str]]] = []
+        split: dict[int, int] = {}
         for pattern in self._patterns:
             m = pattern.regex.fullmatch(text)
             if m is None:
@@ -111,29 +143,75 @@ class Compiler:
             slots = {k: v.strip(_TRAIL) for k, v in m.groupdict().items() if v is not None}
             if any(not v for v in slots.values()):
                 continue
-            fit = sum(self._fits(pattern.skill.param(k).kind, v) for k, v in slots.items())
-            score = (pattern.literal, fit)
-            if best is None or score > best[0]:
-                best = (score, pattern, slots)
-        return None if best is None else (best[1], best[2])
+            if (pattern.after_lead and pattern.skill.param(pattern.after_lead).kind != "place"
+                    and _PARTICLE.match(slots[pattern.after_lead])):
+                continue    # "shut off the boiler" is switching, not "shut {target}"
+            found.append((pattern, slots))
+            split[id(pattern)] = m.end(pattern.first_slot) if pattern.first_slot else 0
+        if not found:
+            return None
+        # Phrasings of one skill that fill the same slots compete by where they split the
+        # step, leftmost first: "put them on the table next to the couch" puts them on the
+        # table (the target is the rest), as "put {object} on {target}" reads it, rather than
+        # "put {object} next to {target}" with "them on the table" as the object. The group
+        # keeps the most literal words any of its phrasings matched.
+        groups: dict[tuple[str, frozenset[str]], list[tuple[_Pattern, dict[str, str]]]] = {}
+        for pattern, slots in found:
+            groups.setdefault((pattern.skill.name, frozenset(slots)), []).append((pattern, slots))
+        found = []
+        for members in groups.values():
+            literal = max(pattern.literal for pattern, _ in members)
+            pattern, slots = min(members, key=lambda m: (split[id(m[0])], -m[0].literal))
+            found.append((replace(pattern, literal=literal), slots))
+        most = max(pattern.literal for pattern, _ in found)
+        best: tuple[int, _Pattern, dict[str, str]] | None = None
+        fits: dict[tuple[str, str], int] = {}
+        for pattern, slots in found:
+            if pattern.literal < most:
+                continue
+            fit = 0
+            for k, v in slots.items():
+                kind = pattern.skill.param(k).kind
+                if (kind, v) not in fits:
+                    fits[kind, v] = self._fits(kind, v, referent, previous)
+                fit += fits[kind, v]
+            if best is None or fit > best[0]:
+                best = (fit, pattern, slots)
+        assert best is not None
+        return best[1], best[2]
 
-    def _fits(self, kind: str, value: str) -> int:
-        """+1 when ``value`` looks like its slot's kind, -1 when it looks like another kind."""
+    def _fits(
+        self, kind: str, value: str, referent: str | None, previous: Sequence[Call]
+    ) -> int:
+        """+1 when ``value`` looks like its slot's kind, -1 when it looks like another kind.
+
+        A pronoun fits the kind of what the previous steps were about (``referent``): "take
+        them to the door" is guiding after "find the guests" and carrying after "pick the cups".
+        """
         bare = _ARTICLES.sub("", value).strip()
+        if _pronoun(bare) or bare.lower() in _PERSON_PRONOUNS:
+            if kind == "person":
+                return 1 if referent == "person" else -1
+            if kind in {"object", "item"}:
+                return -1 if referent == "person" else 0
         personish = _looks_like_person(bare)
         if kind == "person":
             return 1 if personish else -1
         if kind in {"object", "item"}:
             return -1 if personish and not bare.startswith("@") else 0
         if kind == "place":
-            return 1 if self._place_or_none(value) is not None else 0
+            return self._place_fit(value, previous)
         return 0
 
-    def _place_or_none(self, value: str) -> str | None:
+    def _place_fit(self, value: str, previous: Sequence[Call] = ()) -> int:
+        """+1 when the words name a place of the world (even ambiguously), else -1."""
         try:
-            return self._resolve_place(value)
+            self._resolve_place(value, previous)
+        except AmbiguousPlaceError:
+            return 1
         except InputError:
-            return None
+            return -1
+        return 1
 
     def _fix_typo(self, text: str) -> str | None:
         """Correct a misspelt leading verb ("Pcik @drink@") against the phrases' first words.
@@ -159,7 +237,7 @@ class Compiler:
         variables = _VAR_IN_TEXT.findall(value)
         if kind == "place":
             try:
-                return self._resolve_place(value)
+                return self._resolve_place(value, previous)
             except InputError as exc:
                 raise CompileError(step, str(exc), index) from exc
         if variables:
@@ -168,7 +246,8 @@ class Compiler:
             if len(variables) == 1 and is_variable(bare.split()[-1]):
                 return bare.split()[-1]
             raise CompileError(step, f"cannot read one argument from {value!r}", index)
-        if kind in {"object", "item"} and bare.lower() in _PRONOUNS:
+        if kind in {"object", "item"} and _pronoun(bare):
+            bare = _pronoun(bare) or bare
             for call in reversed(previous):
                 for key in ("object", "item"):
                     if key in call.args:
@@ -179,23 +258,35 @@ class Compiler:
         return value
 
 
-    def _resolve_place(self, value: str) -> str:
+    def _resolve_place(self, value: str, previous: Sequence[Call]) -> str:
         """A place phrase to a symbol (or ``@user@``): prepositions dropped, then qualifiers.
 
         "on the table in the kitchen" tries "the table in the kitchen", then "the table"; the
         first phrase the world resolves wins, and an ambiguity or an unknown place is raised.
+        "there" is the place of the latest earlier call that has one. When nothing matches, the
+        head noun is tried alone ("the dinner table" -> "table", "the tv set" -> "tv"), but only
+        where the world gives that head to one place and the dropped words do not identify a
+        place (a name, a possessive, a number: "Tanaka's desk" is not "my desk").
         """
         phrase = _PREPOSITION.sub("", value.strip(_TRAIL)).strip()
+        phrase = _DEMONSTRATIVE.sub("the ", phrase)
         variables = _VAR_IN_TEXT.findall(phrase)
         if variables:
             rest = re.sub(r"^(the\s+)?(place\s+of\s+)?", "", phrase, flags=re.IGNORECASE)
             if len(variables) == 1 and rest == variables[0]:
                 return variables[0]
             raise InputError(f"cannot read a place from {value!r}")
-        if _ARTICLES.sub("", phrase).strip().lower() in _USER_WORDS:
+        bare = _ARTICLES.sub("", phrase).strip().lower()
+        if bare in _USER_WORDS:
             return f"@{USER}@"
+        if bare in _THERE:
+            for call in reversed(previous):
+                if call.args.get("place"):
+                    return call.args["place"]
+            raise InputError(f"{bare!r} refers to no earlier place")
+        candidates = _shorter(phrase)
         first: InputError | None = None
-        for candidate in _shorter(phrase):
+        for candidate in candidates:
             try:
                 return self.world.resolve(candidate).symbol
             except AmbiguousPlaceError:
@@ -203,24 +294,60 @@ class Compiler:
             except InputError as exc:
                 first = first or exc
         assert first is not None
+        several = [part for part in _CONJUNCTION.split(phrase) if part.strip()]
+        if len(several) > 1 and sum(self._place_fit(part) > 0 for part in several) > 1:
+            raise InputError(f"{value.strip()!r} names more than one place; one step goes to one")
+        for symbols in self._heads(candidates[-1]):
+            if len(symbols) > 1:
+                raise AmbiguousPlaceError(phrase, [self.world.get(s) for s in sorted(symbols)])
+            return next(iter(symbols))
         raise first
 
+    def _heads(self, phrase: str) -> list[set[str]]:
+        """The places named by shorter readings of a noun phrase that keep its head noun.
 
-_USER_WORDS = {"me", "you", "user", "the user", "operator", "the operator", "my place"}
+        A reading counts only when it is a name in the world and every place whose names end in
+        that head noun is among the places it names, so dropping words cannot pick one place
+        over another of its kind ("the side table" -> "table" only where "table" is all tables).
+        """
+        words = _ARTICLES.sub("", phrase.strip()).split()
+        readings = [words[i:] for i in range(1, len(words))]
+        if len(words) > 1 and words[-1].lower() in _FILLER_HEADS:
+            readings.insert(0, words[:-1])
+        found: list[set[str]] = []
+        for reading in readings:
+            dropped = [w for w in words if w not in reading]
+            if any(_identifying(w) for w in dropped):
+                continue
+            key = normalize(" ".join(reading))
+            symbols = self._labels.get(key)
+            if symbols and self._head_index.get(key.split()[-1]) == symbols:
+                found.append(symbols)
+        return found
+
+
+_USER_WORDS = {"me", "you", "user", "the user", "operator", "the operator", "my place", "here"}
+_THERE = {"there", "over there", "that place"}
+_DEMONSTRATIVE = re.compile(r"^(?:this|that)\s+", re.IGNORECASE)
+_CONJUNCTION = re.compile(r"\s+(?:and then|and|then)\s+", re.IGNORECASE)
+_FILLER_HEADS = {"set", "area", "zone", "spot", "region", "unit"}
 _PREPOSITION = re.compile(
     r"^(?:(?:in front of|next to|close to|near to|on top of|inside of|into|onto|towards|toward|"
-    r"to|on|in|at|near|by|inside|from|behind|beside|(?:the\s+)?(?:left|right|front|back|side|"
-    r"top|middle|center|centre|corner|edge)\s+of)\s+)+",
+    r"to|on|in|at|near|by|inside|from|behind|beside|(?:the\s+)?(?:(?:far|other|near)\s+)?"
+    r"(?:left|right|front|back|side|top|middle|center|centre|corner|edge|end)\s+of)\s+)+",
     re.IGNORECASE,
 )
 _QUALIFIER = re.compile(
     r"\s+(?:in|on|at|near|next to|by|of|from|inside|behind|beside|that|which|with|through|"
-    r"where|under|above|below|close to)\s+",
+    r"where|under|above|below|close to|to|via|by way of)\s+",
     re.IGNORECASE,
 )
 _PERSON_WORDS = re.compile(
-    r"\b(person|persons|people|man|woman|men|women|someone|somebody|guest|visitor|operator|"
-    r"wearing|sitting|standing|lying|waving|raising|pointing|child|kid|boy|girl)\b",
+    r"\b(person|persons|people|man|woman|men|women|someone|somebody|guests?|visitors?|operator|"
+    r"wearing|sitting|standing|lying|waving|raising|pointing|child|children|kids?|boys?|girls?|"
+    r"guys?|lady|ladies|gentlem[ae]n|friends?|father|mother|dad|mum|mom|parents?|sister|"
+    r"brother|son|daughter|wife|husband|grand(?:mother|father|ma|pa)|postman|waiter|waitress|"
+    r"customers?|colleagues?|professor|doctor|nurse)\b",
     re.IGNORECASE,
 )
 
@@ -229,6 +356,32 @@ def _shorter(phrase: str) -> list[str]:
     """``phrase`` and its prefixes before each qualifier ("in the kitchen"), longest first."""
     cuts = [m.start() for m in _QUALIFIER.finditer(phrase)]
     return [phrase] + [phrase[:at] for at in reversed(cuts) if phrase[:at].strip()]
+
+
+def _pronoun(text: str) -> str | None:
+    """The pronoun that ``text`` stands for: "it", or "one" in "one from the fridge"."""
+    words = text.lower().split()
+    if not words or words[0] not in _PRONOUNS:
+        return None
+    if len(words) == 1 or words[1] in _PLACE_WORDS or words[1:] == ["one"]:
+        return words[0]
+    return None
+
+
+def _referent(previous: Sequence[Call]) -> str | None:
+    """Whether the latest earlier call that acted on something acted on a person or an object."""
+    for call in reversed(previous):
+        if "object" in call.args or "item" in call.args:
+            return "object"
+        if "person" in call.args:
+            return "person"
+    return None
+
+
+def _identifying(word: str) -> bool:
+    """A modifier that picks out one place among its kind: a name, a possessive, a number."""
+    return (word[:1].isupper() or any(c.isdigit() for c in word)
+            or word.endswith(("'s", "s'", "\u2019s")))
 
 
 def _looks_like_person(text: str) -> bool:

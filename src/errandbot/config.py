@@ -160,7 +160,16 @@ def _set(target: Any, key: str, value: Any, source: str, name: str) -> None:
     fields = _fields(target)
     if key not in fields or key in {"planner", "vision", "source"}:
         raise InputError(f"{source}: unknown setting {name}")
-    setattr(target, key, _typed(fields[key], value, f"{source}: {name}"))
+    typed = _typed(fields[key], value, f"{source}: {name}")
+    known = _CHOICES.get(name)
+    if known is not None and typed not in known:
+        what = name.split(".")[0]
+        raise InputError(f"{source}: unknown {what} backend {typed!r} (known: {', '.join(known)})")
+    setattr(target, key, typed)
+
+
+_CHOICES = {"robot": ROBOTS, "planner.backend": PLANNERS, "vision.backend": VISIONS}
+"""Settings whose value must be one of a few names, checked where they are read."""
 
 
 def _typed(f: dataclasses.Field[Any], value: Any, where: str) -> Any:

@@ -48,6 +48,23 @@ skills:
       - come near {place}
       - enter {place}
       - reach {place}
+      - go {place}
+      - come {place}
+      - head towards {place}
+      - head for {place}
+      - make your way to {place}
+      - find your way to {place}
+      - walk into {place}
+      - walk over to {place}
+      - run to {place}
+      - hurry to {place}
+      - go up to {place}
+      - go down to {place}
+      - get over to {place}
+      - step into {place}
+      - move over to {place}
+      - go round to {place}
+      - travel to {place}
 
   - name: buy
     verb: Buy
@@ -83,7 +100,7 @@ skills:
           open: true
           prompt: List every {variable} you can see, with its name and a short description.
           keys: [item, description]
-          present: buttons
+          present: placement
     phrases:
       - pick {object}
       - pick up {object}
@@ -97,6 +114,14 @@ skills:
       - catch {object}
       - collect {object}
       - retrieve {object}
+      - remove {object}
+      - take away {object}
+      - pick out {object}
+      - lift {object}
+      - lift up {object}
+      - get hold of {object}
+      - take hold of {object}
+      - grab hold of {object}
 
   - name: place
     verb: Place
@@ -141,6 +166,28 @@ skills:
       - release it
       - release {object}
       - release {object} on {target}
+      - put down {object}
+      - set down {object}
+      - lay down {object}
+      - put {object} down
+      - set {object} down
+      - drop it
+      - drop {object}
+      - let go of {object}
+      - let go of it
+      - let go
+      - lay {object} on {target}
+      - set {object} on {target}
+      - place {object} at {target}
+      - put {object} at {target}
+      - place {object} next to {target}
+      - put {object} next to {target}
+      - place {object} near {target}
+      - put {object} near {target}
+      - put {object} back on {target}
+      - put {object} back in {target}
+      - put it back
+      - stand {object} on {target}
 
   - name: pass
     verb: Pass
@@ -163,6 +210,16 @@ skills:
       - deliver it to {person}
       - hand it
       - pass the object
+      - give it
+      - give it over
+      - give it back
+      - hand it back
+      - give it back to {person}
+      - hand it back to {person}
+      - pass it on to {person}
+      - hand it over to {person}
+      - give the object to {person}
+      - hand the object to {person}
 
   - name: open
     verb: Open
@@ -175,6 +232,8 @@ skills:
       - open {target}
       - open it
       - open the door of {target}
+      - open up {target}
+      - pull open {target}
 
   - name: close
     verb: Close
@@ -188,6 +247,11 @@ skills:
       - close it
       - shut {target}
       - shut it
+      - lower {target}
+      - pull down {target}
+      - seal {target}
+      - push {target} shut
+      - pull {target} shut
 
   - name: say
     verb: Say
@@ -211,6 +275,14 @@ skills:
       - inform {person} that {text}
       - report {text}
       - tell me {text}
+      - remind {person} that {text}
+      - notify {person} that {text}
+      - tell everyone {text}
+      - tell everybody {text}
+      - say out loud {text}
+      - give {person} the message {text}
+      - pass on the message {text}
+      - let everyone know {text}
 
   - name: find
     verb: Find
@@ -227,6 +299,12 @@ skills:
       - spot {object}
       - search {object}
       - look around for {object}
+      - try to find {object}
+      - hunt for {object}
+      - seek {object}
+      - track down {object}
+      - search around for {object}
+      - check where {object} is
 
   - name: find_person
     verb: Find the person
@@ -292,6 +370,21 @@ skills:
       - find out {object}
       - determine {object}
       - tell me {object}
+      - watch {object}
+      - examine {object}
+      - take a look at {object}
+      - have a look at {object}
+      - look over {object}
+      - check on {object}
+      - see if {object}
+      - see whether {object}
+      - check if {object}
+      - check whether {object}
+      - find out if {object}
+      - find out whether {object}
+      - look closely at {object}
+      - study {object}
+      - scan {object}
 
   - name: count
     verb: Count
@@ -323,7 +416,6 @@ skills:
       - follow {person}
       - follow {person} to {place}
       - follow them
-      - come with me
       - come along
       - go along with {person}
       - go with {person}
@@ -331,6 +423,20 @@ skills:
       - follow {person} into {place}
       - go after {person}
       - accompany {person}
+      - come with me to {place}
+      - follow me to {place}
+      - walk with me
+      - walk with me to {place}
+      - walk with {person}
+      - keep up with {person}
+      - stay with {person}
+      - stay behind {person}
+      - walk behind {person}
+      - go along with {person} to {place}
+      - tag along
+      - come along with me
+      - come along to {place}
+      - come with me
 
   - name: guide
     verb: Guide
@@ -350,9 +456,14 @@ skills:
       - show {person} the way to {place}
       - show them the way to {place}
       - take {person} to {place}
-      - take them to {place}
       - accompany {person} to {place}
       - bring {person} to {place}
+      - walk {person} to {place}
+      - walk them to {place}
+      - direct {person} to {place}
+      - usher {person} to {place}
+      - conduct {person} to {place}
+      - help {person} get to {place}
 
   - name: bring
     verb: Bring
@@ -385,3 +496,20 @@ skills:
       - deliver {object} to {place}
       - fetch {object} to {place}
       - get {object} to {place}
+      - pass me {object}
+      - hand me {object}
+      - carry me {object}
+      - grab me {object}
+      - fetch {object} for me
+      - get {object} for me
+      - bring {object} for me
+      - bring back {object}
+      - bring {object} back
+      - bring {object} back to {place}
+      - bring {object} over
+      - bring over {object}
+      - bring {object} over to {place}
+      - carry {object} over to {place}
+      - bring {object} up to {place}
+      - bring {object} down to {place}
+      - return {object} to {place}
