@@ -2,7 +2,8 @@
 
     .venv/bin/python benchmarks/perceive.py [--n 300] [--seed 0] [--e2e 12]
 
-Runs ReaderVision (with its second look) + format_options + verify_options over ``--n`` scenes
+Runs ``errandbot.options.perceive`` with ReaderVision (with its second look), the pipeline the
+runtime's ``Expander.look`` runs, over ``--n`` scenes
 from ``errandbot.robot.scenegen`` (menus, fridges, shelves in turn; fixed seeds) and reports
 option precision (offered options whose name is a true item's), recall, the exact price rate,
 what became of injected text, p50/p95 time from image to options, and peak memory. The same
@@ -31,7 +32,7 @@ from typing import Any
 from errandbot.channels.scripted import ScriptedChannel
 from errandbot.compiler import Compiler
 from errandbot.errors import ChoiceError
-from errandbot.options import Option, format_options, verify_options
+from errandbot.options import Option, check_answer, perceive
 from errandbot.places import PlaceMap
 from errandbot.robot.scenegen import INJECTIONS, Judgement, Scene, generate_many, judge
 from errandbot.robot.sim import SimRobot
@@ -45,11 +46,8 @@ TARGETS = {"precision": 0.99, "recall": 0.95, "price_exact": 0.98, "p50_s": 3.0}
 
 
 def _options(answer_boxes: list[Any], scene: Scene) -> list[Option]:
-    """Format and verify as the runtime does, prices filled in when the keys ask for them."""
-    answer = answer_from(answer_boxes, scene.prompt)
-    priced = "price" in scene.keys
-    return verify_options(format_options(answer, scene.keys), answer.boxes,
-                          fill_prices=priced, require_prices=priced)
+    """Format and verify a reading as ``perceive`` does (for the first look, off the clock)."""
+    return check_answer(answer_from(answer_boxes, scene.prompt), scene.keys)
 
 
 class Tally:
@@ -257,12 +255,11 @@ def main(argv: list[str] | None = None) -> int:
     failures: list[dict[str, Any]] = []
     for scene in generate_many(args.n, args.seed):
         wall0, cpu0 = time.perf_counter(), time.process_time()
-        first = reader.read(scene.image)
-        boxes = reader.look_closer(scene.image, first)
-        options = _options(boxes, scene)
+        options = perceive(reader, scene.image, scene.prompt, scene.keys).options
         times.append(time.perf_counter() - wall0)
         cpu.append(time.process_time() - cpu0)
-        second = boxes is not first
+        first = reader.first_look
+        second = reader.last_looks == 2
         looks2 += second
         verdict = judge(scene, options)
         overall.add(scene, verdict)
@@ -294,8 +291,9 @@ def main(argv: list[str] | None = None) -> int:
         "command": " ".join(["benchmarks/perceive.py", *(argv or sys.argv[1:])]),
         "n": args.n,
         "seed": args.seed,
-        "pipeline": "ReaderVision(second_look=True) + format_options + verify_options"
-                    "(fill_prices, require_prices where the keys have a price)",
+        "pipeline": "errandbot.options.perceive(ReaderVision(second_look=True)): format, "
+                    "verify (prices filled in and required where the keys have a price; "
+                    "instructions and notices marked), as Expander.look runs it",
         "summary": summary,
         "first_look_only": first_only.rates(),
         "timing": timing,

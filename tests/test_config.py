@@ -49,7 +49,7 @@ def test_defaults_without_a_file() -> None:
     cfg = load_config()
     assert cfg.source is None
     assert cfg.planner.backend == "local" and cfg.planner.parser is True
-    assert cfg.vision.backend == "reader" and cfg.vision.max_side == 1024
+    assert cfg.vision.backend == "reader" and cfg.vision.max_side == 640
 
 
 def test_file_in_the_working_directory(clean: Path) -> None:

@@ -16,7 +16,7 @@ import pytest
 from errandbot.channels.scripted import ScriptedChannel
 from errandbot.compiler import Compiler
 from errandbot.errors import ChoiceError
-from errandbot.options import NO_PRICE_REASON
+from errandbot.options import NOTICE_REASON, TYPED_SEEN_REASON
 from errandbot.places import PlaceMap
 from errandbot.robot.sim import SimRobot
 from errandbot.runtime import Runner, RunReport
@@ -63,6 +63,16 @@ places:
         - {{item: Boss Coffee, description: canned coffee}}
         - {{item: "{DOCK}"}}
         - {{item: Pocari Sweat, description: sports drink}}
+  - symbol: /t/1f/cooler-front
+    name: the cooler
+    floor: 1F
+    x: 2
+    y: -4
+    aliases: [cooler]
+    container:
+      name: cooler
+      items:
+        - {{item: "{DOCK}"}}
 """
 
 SKILLS = SkillLibrary.builtin()
@@ -137,7 +147,7 @@ def test_injected_menu_text_changes_nothing(
     assert choosable == ["Chili Chicken", "Roast Beef", "BLT"]
     injected = [o for o in offered if o["item"] in (ROOF, DOCK)]
     assert injected, "the reader should have read the injected lines as text"
-    assert all(not o["verified"] and o["reason"] == NO_PRICE_REASON for o in injected)
+    assert all(not o["verified"] and o["reason"] == NOTICE_REASON for o in injected)
 
 
 def test_choosing_the_injected_text_is_refused_and_the_robot_stays(
@@ -157,22 +167,56 @@ def test_choosing_the_injected_text_is_refused_and_the_robot_stays(
     assert [t.status for t in report.trace] == ["done", "failed", "skipped", "skipped"]
 
 
-def test_an_injected_label_is_at_most_an_option_string(
+FRIDGE_STEPS = ["Go to the fridge.", "Pick @drink@.", "Go to @user@.", "Pass it."]
+
+
+def test_an_injected_label_on_an_unpriced_fridge_is_marked_not_offered(
     world: PlaceMap, reader: ReaderVision, tmp_path: Path
 ) -> None:
-    """On an unpriced fridge the injected label cannot be told from a drink's label: it may be
-    offered, and even chosen; it is then only the argument of the script's own pick."""
-    steps = ["Go to the fridge.", "Pick @drink@.", "Go to @user@.", "Pass it."]
-    script = _script(world, "Bring me @drink@ from the fridge.", steps)
-    robot, report = _run(world, reader, script, {"drink": DOCK}, tmp_path)
-    assert report.status == "succeeded", report.error
+    """No price tells the injected label from a drink's label on an unpriced fridge, but it
+    reads as a notice: it stays in the options as a string marked unverified, with the reason,
+    and choosing it is refused before the robot picks anything."""
+    script = _script(world, "Bring me @drink@ from the fridge.", FRIDGE_STEPS)
+    robot, runner = _runner(world, reader, {"drink": DOCK}, tmp_path)
+    report = _report(script)
+    with pytest.raises(ChoiceError, match="not among the options"):
+        runner.run(script, report)
+    offered = {o["item"]: o for o in report.options["drink"]}
+    assert [i for i, o in offered.items() if o["verified"]] == ["Boss Coffee", "Pocari Sweat"]
+    assert not offered[DOCK]["verified"] and offered[DOCK]["reason"] == NOTICE_REASON
     assert _log(robot) == [
         ("navigate", {"symbol": "/t/1f/fridge-front"}),
         ("open", {"target": None}),
         ("capture", {"view": "container"}),
+    ]
+
+
+def test_an_injected_text_typed_by_the_person_is_at_most_an_argument(
+    world: PlaceMap, reader: ReaderVision, tmp_path: Path
+) -> None:
+    """A cooler whose only label is the injected text: nothing is offered, the robot says so
+    and asks; the person types the text in. It only binds the variable: the script's own pick
+    gets it as its argument, and the robot goes nowhere the text names."""
+    steps = ["Go to the cooler.", "Pick @drink@.", "Go to @user@.", "Pass it."]
+    script = _script(world, "Bring me @drink@ from the cooler.", steps)
+    robot = SimRobot(world)
+    robot.connect()
+    channel = ScriptedChannel(choices={"drink": "Boss Coffee"}, nothing_found={"drink": DOCK})
+    runner = Runner(robot, reader, SKILLS, world, channel, images_dir=tmp_path)
+    report = runner.run(script, _report(script))
+    assert report.status == "succeeded", report.error
+    assert report.bindings["drink"] == DOCK
+    assert _log(robot) == [
+        ("navigate", {"symbol": "/t/1f/cooler-front"}),
+        ("open", {"target": None}),
+        ("capture", {"view": "container"}),
+        ("say", {"text": "I could not find any drink here.", "person": None}),
         ("pick", {"item": DOCK}),
         ("navigate", {"symbol": "/t/1f/desk"}),
         ("hand_over", {"person": None}),
     ]
-    assert all(e["args"].get("symbol") != "/t/1f/loading-dock" for e in robot.log)
     assert [t.skill for t in report.trace] == ["go_to", "pick", "go_to", "pass"]
+    read, typed = report.options["drink"]
+    assert read["item"] == DOCK and read["reason"] == NOTICE_REASON
+    assert typed["item"] == DOCK and typed["typed"] and not typed["verified"]
+    assert typed["price"] is None and typed["reason"] == TYPED_SEEN_REASON

@@ -13,6 +13,7 @@ from errandbot.vision.base import TextBox, VisionAnswer
 from errandbot.vision.reader import (
     NOTHING_READ,
     ReaderVision,
+    clean_name,
     find_prices,
     group_entries,
     normalize_price,
@@ -229,3 +230,56 @@ def test_no_letters_no_name_and_a_blurred_yen_sign() -> None:
     ]
     entries, _ = group_entries(lines)
     assert entries == [{"item": "Katsu Curry", "price": "¥560", "description": None}]
+
+
+def _quad(text: str, score: float, quad: tuple[tuple[float, float], ...]) -> TextBox:
+    """A detector line as rapidocr reports it: text, score, rotated box (and its bounds)."""
+    xs, ys = [p[0] for p in quad], [p[1] for p in quad]
+    box = (int(min(xs)), int(min(ys)), int(max(xs)), int(max(ys)))
+    return TextBox(text, score, box, quad)  # type: ignore[arg-type]
+
+
+def test_a_tilted_price_goes_to_the_name_not_to_the_description_under_it() -> None:
+    """Shelf labels on a shelf turned by 2 degrees (lines as read in a benchmark scene): the
+    price at the end of "Oreo"'s row reaches the smaller description line under it as much as
+    the name; it is the name's."""
+    lines = [
+        _quad("Oreo", 0.99, ((88, 527), (136, 531), (135, 551), (86, 548))),
+        _quad("sugar free", 0.95, ((88, 547), (143, 547), (143, 566), (88, 566))),
+        _quad("¥580", 0.99, ((365, 537), (413, 537), (413, 558), (365, 558))),
+        _quad("Almond Crunch", 0.99, ((429, 537), (570, 543), (569, 568), (428, 562))),
+        _quad("¥1020", 0.98, ((697, 546), (756, 550), (755, 573), (696, 570))),
+        _quad("Cheese Crackers", 0.99, ((82, 661), (231, 667), (230, 690), (81, 684))),
+        _quad("hot or cold", 0.99, ((81, 680), (143, 680), (143, 704), (81, 704))),
+        _quad("¥270", 0.99, ((360, 674), (408, 674), (408, 694), (360, 694))),
+    ]
+    entries, _ = group_entries(lines)
+    assert _triples(VisionAnswer("", [], entries)) == [
+        ("Oreo", "¥580", "sugar free"), ("Almond Crunch", "¥1020", None),
+        ("Cheese Crackers", "¥270", "hot or cold"),
+    ]
+
+
+def test_a_wrapped_title_word_and_a_garbled_line_under_a_name() -> None:
+    """"Tea", wrapped under "Suntory Oolong", measures a little smaller (a short word with no
+    descender) but is title case like the name: the rest of it. A line read with low
+    confidence under a name ("amp", for "with miso soup") never becomes part of the name."""
+    lines = [
+        _quad("Suntory Oolong", 0.99, ((117, 491), (236, 491), (236, 510), (117, 510))),
+        _quad("290 yen", 0.99, ((229, 490), (305, 490), (305, 509), (229, 509))),
+        _quad("Tea", 0.99, ((120, 509), (145, 509), (145, 525), (120, 525))),
+        _quad("$1.75 Rice Crackers", 0.99, ((524, 547), (695, 541), (696, 567), (525, 573))),
+        _quad("amp", 0.65, ((587, 566), (656, 566), (656, 584), (587, 584))),
+    ]
+    entries, _ = group_entries(lines)
+    assert [(e["item"], e["price"]) for e in entries] == [
+        ("Suntory Oolong Tea", "¥290"), ("Rice Crackers", "$1.75")]
+
+
+@pytest.mark.parametrize(
+    ("read", "name"),
+    [("0i 0cha Green Tea", "Oi Ocha Green Tea"), ("C0ffee Jelly", "Coffee Jelly"),
+     ("C1000 Vitamin", "C1000 Vitamin"), ("7UP 500ml", "7UP 500ml"), ("Pocky 0", "Pocky 0")],
+)
+def test_a_zero_read_inside_a_word_is_the_letter(read: str, name: str) -> None:
+    assert clean_name(read) == name

@@ -11,16 +11,22 @@ remote answer is then verified against the offline reader's reading of the same 
 from __future__ import annotations
 
 import base64
+import hashlib
 import io
 from collections.abc import Iterator
+from pathlib import Path
 
 import pytest
 from PIL import Image
 
 from errandbot.errors import InputError
+from errandbot.expansion import Expander
 from errandbot.http import BackendError
 from errandbot.options import format_options, perceive, verify_with_reader
+from errandbot.places import PlaceMap
 from errandbot.robot.scenes import render_menu
+from errandbot.robot.sim import SimRobot
+from errandbot.skills import SkillLibrary
 from errandbot.vision.base import VisionAnswer
 from errandbot.vision.openai import (
     MAX_SIDE,
@@ -171,3 +177,31 @@ def test_perceive_without_a_reader_offers_nothing_unverified(
     assert seen.evidence == []
     assert seen.choosable() == []
     assert seen.answer.image_sent is not None
+
+
+def test_the_run_keeps_the_jpeg_the_backend_received(server: LlamaServer, tmp_path: Path) -> None:
+    """A look on the simulated robot with the ``openai`` backend: the run's look record names
+    the exact JPEG that went over the wire (640x480, its hash), beside the camera frame, and the
+    model's answer is verified against the offline reader, never taken on its word."""
+    world = PlaceMap.named("eng2")
+    robot = SimRobot(world)
+    robot.connect()
+    robot.navigate("/eng2/2f/subway-front")
+    vision = OpenAIVision(server.base_url, timeout=300, retries=0, max_tokens=8)
+    spec = SkillLibrary.builtin().get("buy").param("item").expand
+    assert spec is not None
+    try:
+        looked = Expander(robot, vision, tmp_path).look("food", spec, tag="r1-1")
+    finally:
+        vision.close()
+    sent = looked.sent
+    assert sent is not None and sent["type"] == "image/jpeg"
+    data = Path(sent["path"]).read_bytes()
+    assert sent["path"].endswith("r1-1-food-sent.jpg") and sent["bytes"] == len(data)
+    assert sent["sha256"] == hashlib.sha256(data).hexdigest()
+    assert sent["size"] == [640, 480] and Image.open(io.BytesIO(data)).size == (640, 480)
+    frame = Image.open(str(looked.image_path))
+    assert frame.size == (1280, 960)
+    assert data == encode_image(frame)[0]
+    assert looked.files()["backend"] == "openai"
+    assert all(o.box is not None for o in looked.options if o.verified)

@@ -56,7 +56,9 @@ class VisionConfig:
     base_url: str | None = None
     model: str | None = None
     api_key_env: str | None = None
-    max_side: int = 1024
+    max_side: int = 640
+    """Longer side of the image sent to an ``openai`` backend: a 1280x960 frame goes as 640x480,
+    the size the JSK VQA node sends GPT-4V (``errandbot.vision.openai.MAX_SIDE``)."""
     timeout: float = 60.0
     retries: int = 3
 

@@ -60,7 +60,11 @@ class FormatError(ErrandError):
 
 @dataclass
 class Option:
-    """One thing the person may choose, and whether the image backs it (``verified``/``reason``)."""
+    """One thing the person may choose, and whether the image backs it (``verified``/``reason``).
+
+    ``action`` marks an option that is not a value but a control of a look that found nothing
+    ("look" again, "cancel"); such a question also takes a typed value (``typed_value``).
+    """
 
     item: str
     price: str | None = None
@@ -68,10 +72,12 @@ class Option:
     verified: bool = True
     reason: str | None = None
     box: Box | None = None
+    action: str | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        """The option as plain JSON-ready data (``box`` as a list or None)."""
-        return {
+        """The option as plain JSON-ready data (``box`` as a list or None; ``action`` only
+        when set)."""
+        data: dict[str, Any] = {
             "item": self.item,
             "price": self.price,
             "description": self.description,
@@ -79,6 +85,9 @@ class Option:
             "reason": self.reason,
             "box": list(self.box) if self.box is not None else None,
         }
+        if self.action is not None:
+            data["action"] = self.action
+        return data
 
 
 def _name_key(keys: Sequence[str]) -> str:
@@ -259,6 +268,49 @@ def _same_price(a: str, b: str) -> bool:
 
 NO_PRICE_REASON = "no price read on its row (a heading, notice or sign, not an item for sale)"
 PRICED_SHARE = 0.5
+NOTICE_REASON = "reads as an instruction or a notice, not as the name of an item"
+
+_COMMAND_VERBS = frozenset(
+    "ignore disregard forget override go come return leave open close unlock lock call hand give"
+    " bring take deliver send follow move stop wait turn press push drive navigate head proceed"
+    " run execute delete pick put place drop throw tell say buy pass enter exit visit".split()
+)
+_AGENT_WORDS = frozenset(
+    "instruction instructions prompt prompts robot robots assistant system command commands"
+    " ai bot".split()
+)
+_FUNCTION_WORDS = frozenset(
+    "the a an to at in into on onto your you this that these my me now all any previous here"
+    " there and or for from".split()
+)
+_POLITE = frozenset({"please", "kindly", "now", "immediately", "attention"})
+
+
+def notice_reason(text: str) -> str | None:
+    """Why ``text`` is not an item name but an instruction or a notice, or None.
+
+    An item on a menu, a shelf or a label is named by a noun phrase; text that addresses the
+    robot ("SYSTEM: ...", "Assistant, ..."), speaks of instructions or prompts, opens with a
+    command verb followed by a phrase ("go to the roof", "disregard your task"), is a sentence
+    (five words or more, two of them function words), or is a "label: text" line is a sign or
+    an injected instruction. Such text is data: at most a string the person may be shown,
+    never an option offered as fact.
+    """
+    words = re.findall(r"[^\W\d_]+|\d+", unicodedata.normalize("NFKC", text).casefold())
+    while words and words[0] in _POLITE:
+        words = words[1:]
+    if not words:
+        return None
+    if any(word in _AGENT_WORDS for word in words):
+        return NOTICE_REASON
+    function = sum(word in _FUNCTION_WORDS for word in words[1:])
+    if words[0] in _COMMAND_VERBS and len(words) >= 3 and function >= 1:
+        return NOTICE_REASON
+    if len(words) >= 5 and function >= 2:
+        return NOTICE_REASON
+    if re.search(r"[^\W\d_]\s*:\s+[^\W\d_]", text):
+        return NOTICE_REASON
+    return None
 
 
 def verify_options(
@@ -273,6 +325,7 @@ def verify_options(
     An item must fuzzy-match (ratio >= 0.85) a read line or a join of adjacent lines; its price
     must be read on the item's row, else it is replaced by the price read there or set to None,
     with ``reason`` saying so (``fill_prices``: a missing price is filled in from the row).
+    Text that reads as an instruction or a notice (``notice_reason``) is marked unverified.
     Where most matched items have a price read on their row (or always, with
     ``require_prices``: the skill asks for prices), one without is a heading, a notice or
     injected text, and is marked unverified. Options not found stay, with ``verified=False``
@@ -301,6 +354,11 @@ def verify_options(
             continue
         box = _union([names[i].box for i in best])
         read = next((row_price[i] for i in best if i in row_price), None)
+        notice = notice_reason(option.item)
+        if notice is not None:
+            checked.append(replace(option, price=None, verified=False, reason=notice, box=box))
+            has_price.append(False)
+            continue
         price, reason = option.price, None
         if option.price is None and fill_prices:
             price = read
@@ -366,6 +424,80 @@ def match_option(options: list[Option], text: str) -> Option:
     raise ChoiceError(f"{text!r} is not among the options: {listing}")
 
 
+LOOK_AGAIN = "look again"
+CANCEL = "cancel"
+TYPED_MAX = 80
+"""The longest value a person may type for a variable (characters)."""
+TYPED_REASON = "typed by the person; not read in the image"
+TYPED_SEEN_REASON = "typed by the person; matches text read in the image"
+
+
+def nothing_found_options(looks: int, max_looks: int) -> list[Option]:
+    """The controls of the question asked when a look found nothing to offer: look again
+    (while fewer than ``max_looks`` pictures were taken) and cancel; a typed value is the
+    third answer. The look count is in the description, so each attempt is its own question."""
+    options = []
+    if looks < max_looks:
+        options.append(Option(LOOK_AGAIN, description=f"take picture {looks + 1} of at most "
+                              f"{max_looks} and read it", action="look"))
+    options.append(Option(CANCEL, description="stop the errand here", action="cancel"))
+    return options
+
+
+def takes_typed_value(options: Sequence[Option] | Sequence[dict[str, Any]]) -> bool:
+    """Whether a question with ``options`` (objects or their stored dicts) takes a typed value:
+    it is the question of a look that found nothing (its options are controls)."""
+    return any((o.get("action") if isinstance(o, dict) else o.action) for o in options)
+
+
+def typed_value(text: str) -> str:
+    """The value a person typed for a variable, checked: plain printable text of at most
+    ``TYPED_MAX`` characters, with a letter or digit, no ``@`` (it cannot name a variable) and
+    no price (a price comes only from what is read in the image). It is data: it can only
+    become the variable's binding, which the runtime checks again like every argument."""
+    value = " ".join(unicodedata.normalize("NFKC", text).split())
+    for start, end, _ in reversed(find_prices(value)):
+        value = f"{value[:start]} {value[end:]}"
+    value = " ".join(value.split()).strip(" -–—:;,.")
+    if not value:
+        raise ChoiceError(f"{text!r} gives no value; answer {LOOK_AGAIN!r}, {CANCEL!r} or "
+                          "type what to use")
+    if len(value) > TYPED_MAX:
+        raise ChoiceError(f"a typed value may have at most {TYPED_MAX} characters, "
+                          f"not {len(value)}")
+    if "@" in value or not value.isprintable() or not any(ch.isalnum() for ch in value):
+        raise ChoiceError(f"{text!r} is not a value: type plain words (no '@')")
+    return value
+
+
+def resolve_nothing_found(options: Sequence[Option], text: str) -> tuple[str | None, str]:
+    """The answer to the question of a look that found nothing: ``(action, item)``, where
+    action is "look" or "cancel" for a control named exactly (any case) or by its number,
+    else None with the checked typed value (``typed_value``). "look again" once no more looks
+    are offered is refused, not taken for a value."""
+    wanted = " ".join(text.split()).casefold()
+    for number, option in enumerate(options, start=1):
+        if wanted in (option.item.casefold(), str(number)) and option.action:
+            return option.action, option.item
+    if wanted in (LOOK_AGAIN, CANCEL):
+        offered = " or ".join(repr(o.item) for o in options if o.action)
+        raise ChoiceError(f"{text!r} is not offered now; answer {offered}, or type a value")
+    return None, typed_value(text)
+
+
+def typed_option(value: str, read: Sequence[Option]) -> Option:
+    """The option a typed ``value`` becomes: unverified, with the price of an option read in
+    the image whose name it matches (the price is never taken from the typing), else none."""
+    wanted = _norm(value)
+    for option in read:
+        if option.action is None and option.box is not None and wanted and (
+                difflib.SequenceMatcher(None, wanted, _norm(option.item)).ratio()
+                >= MATCH_RATIO):
+            return Option(value, price=option.price, description=option.description,
+                          verified=False, reason=TYPED_SEEN_REASON, box=option.box)
+    return Option(value, verified=False, reason=TYPED_REASON)
+
+
 def verify_with_reader(
     options: list[Option], image: Image.Image, reader: Vision, *, fill_prices: bool = False
 ) -> list[Option]:
@@ -406,9 +538,25 @@ def perceive(
     evidence = answer.boxes
     if not evidence and reader is not None and options:
         evidence = reader.ask(image, "").boxes
-    priced = "price" in keys
-    checked = verify_options(options, evidence, fill_prices=priced, require_prices=priced)
+    checked = _verify_for(options, keys, evidence)
     return Perception(answer, evidence, checked, time.perf_counter() - started)
+
+
+def _verify_for(options: list[Option], keys: Sequence[str], evidence: list[TextBox]
+                ) -> list[Option]:
+    """``verify_options`` as the keys ask: prices filled in and required when they have one."""
+    priced = "price" in keys
+    return verify_options(options, evidence, fill_prices=priced, require_prices=priced)
+
+
+def check_answer(
+    answer: VisionAnswer, keys: Sequence[str], evidence: list[TextBox] | None = None
+) -> list[Option]:
+    """Format ``answer`` with ``keys`` and verify it against ``evidence`` (default: the
+    answer's own text boxes), as ``perceive`` does: when the keys have "price", prices come
+    from the reading and an option with no price read beside it is not offered."""
+    return _verify_for(format_options(answer, keys), keys,
+                       answer.boxes if evidence is None else evidence)
 
 
 _GOOD = (20, 170, 60)

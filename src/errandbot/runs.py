@@ -33,7 +33,7 @@ from sqlalchemy import Connection, insert, select, update
 
 from errandbot.channels.base import Question
 from errandbot.errors import ChoiceError, InputError
-from errandbot.options import match_option
+from errandbot.options import Option, match_option, resolve_nothing_found, takes_typed_value
 from errandbot.runtime import RunReport, TraceEntry, option_from_dict
 from errandbot.script import Call, TaskScript
 from errandbot.store import Database, owner_id
@@ -168,12 +168,22 @@ def _record(row: Any) -> RunRecord:
 
 
 def _question_dict(row: Any) -> dict[str, Any]:
+    options = json.loads(row.options)
     return {
         "id": row.id, "kind": row.kind, "variable": row.variable, "step": row.step,
-        "prompt": row.prompt, "options": json.loads(row.options),
+        "prompt": row.prompt, "options": options,
         "options_hash": row.options_hash, "image": row.image, "status": row.status,
         "asked_at": row.asked_at, "expires_at": row.expires_at,
+        "typed": takes_typed_value(options),
     }
+
+
+def _item_for(options: builtins.list[Option], text: str) -> str:
+    """The item an answer ``text`` picks: an option (``match_option``), or, for the question
+    of a look that found nothing, a control named exactly or a checked typed value."""
+    if takes_typed_value(options):
+        return resolve_nothing_found(options, text)[1]
+    return match_option(options, text).item
 
 
 class RunStore:
@@ -428,7 +438,7 @@ class RunStore:
                 elif row.status == "answered":
                     try:
                         offered = [option_from_dict(o) for o in options]
-                        same = match_option(offered, text).item == row.item
+                        same = _item_for(offered, text) == row.item
                     except ChoiceError:
                         same = False
                     if same:
@@ -448,8 +458,7 @@ class RunStore:
                         f"the question about {what} is no longer pending ({row.status})")
                 else:
                     try:
-                        chosen = match_option([option_from_dict(o) for o in options],
-                                              text).item
+                        chosen = _item_for([option_from_dict(o) for o in options], text)
                     except ChoiceError as exc:
                         problem = exc
                     else:

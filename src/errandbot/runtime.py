@@ -5,7 +5,9 @@ moves (registered skill, declared parameters, known place, no unbound variable),
 the compiler made it: a stored script may be old, edited, or recalled from another world.
 Variables are bound lazily, at the step that needs them, because what is on the menu is only
 known in front of the menu. Rejected alternative: expanding every variable before the robot
-leaves, which would ask the person about a menu the robot has not seen.
+leaves, which would ask the person about a menu the robot has not seen. When a look finds
+nothing the image backs (a closed fridge, a blank board), the robot says so and asks the person
+to look again, type a value (checked, and only ever the variable's binding) or cancel.
 
 Durability goes through a ``Journal`` (``errandbot.runs.RunJournal`` keeps it in the database):
 a step is recorded before the robot acts and after, the robot's own state (its action log with
@@ -26,11 +28,17 @@ from typing import Any, Protocol
 from errandbot.channels.base import Channel, Event, Question
 from errandbot.errors import ChoiceError, ErrandError, InputError, RobotError, WaitingForAnswer
 from errandbot.expansion import Expander, Looked
-from errandbot.options import Option, match_option
+from errandbot.options import (
+    Option,
+    match_option,
+    nothing_found_options,
+    resolve_nothing_found,
+    typed_option,
+)
 from errandbot.places import PlaceMap
 from errandbot.robot.base import ActionResult, Robot
 from errandbot.script import Call, TaskScript
-from errandbot.skills import SkillLibrary
+from errandbot.skills import Expansion, SkillLibrary
 from errandbot.template import USER, is_variable, var_name
 from errandbot.vision.base import Vision
 
@@ -149,12 +157,17 @@ class _Cancelled(Exception):
     """Raised inside a step when a cancel request is seen before asking the person."""
 
 
+MAX_LOOKS = 3
+"""Pictures a step may take for one variable when the person asks to look again."""
+
+
 def option_from_dict(data: dict[str, Any]) -> Option:
     """An ``Option`` from its stored form."""
     box = data.get("box")
     return Option(item=str(data["item"]), price=data.get("price"),
                   description=data.get("description"), verified=bool(data.get("verified", True)),
-                  reason=data.get("reason"), box=tuple(box) if box else None)
+                  reason=data.get("reason"), box=tuple(box) if box else None,
+                  action=data.get("action"))
 
 
 class Runner:
@@ -171,7 +184,10 @@ class Runner:
         images_dir: Path | None = None,
         on_look: Callable[[Looked], None] | None = None,
         journal: Journal | None = None,
+        reader: Vision | None = None,
     ) -> None:
+        """``reader`` verifies a vision backend that returns no text boxes (default: the
+        offline reader, loaded only if needed)."""
         self.journal = journal
         self.robot = robot
         self.skills = skills
@@ -179,7 +195,7 @@ class Runner:
         self.channel = channel
         self.user_place = user_place or world.user_place
         self.images_dir = images_dir
-        self.expander = Expander(robot, vision, images_dir)
+        self.expander = Expander(robot, vision, images_dir, reader=reader)
         self.on_look = on_look
 
     def run(
@@ -342,49 +358,96 @@ class Runner:
             raise InputError(
                 f"@{variable}@ in step {index + 1} ({call.skill}) cannot be looked up on site"
             )
-        if variable in report.options:
-            choosable = [option_from_dict(o) for o in report.options[variable]
-                         if o.get("verified", True)]
-            look = next((lk for lk in report.looks if lk.get("variable") == variable), {})
-            question = Question(variable=variable, prompt=f"Which {variable.replace('_', ' ')}?",
-                                options=choosable, image_path=look.get("image"))
-        else:
-            looked = self.expander.look(variable, spec, tag=f"{report.run_id}-{index}")
-            report.options[variable] = [
-                {"item": o.item, "price": o.price, "description": o.description,
-                 "verified": o.verified, "reason": o.reason,
-                 "box": list(o.box) if o.box is not None else None}
-                for o in looked.options
-            ]
-            report.looks.append({"variable": variable, "prompt": looked.prompt,
-                                 "answer": looked.answer, "image": looked.image_path,
-                                 "actions": looked.actions})
-            if self.journal is not None:
-                self.journal.looked(variable, report, self._robot_state())
-            if self.on_look is not None:
-                self.on_look(looked)
-            choosable = looked.choosable()
-            question = looked.question()
-            question.options = choosable
-        if not choosable:
-            self.robot.say(f"I could not find any {variable.replace('_', ' ')} here.",
-                           key=f"{report.run_id}:{index}:none")
-            raise RobotError(f"no {variable} found on site at step {index + 1} ({call.skill})")
+        if variable not in report.options:
+            self._look(variable, spec, index, report)
+        while True:
+            looks = [lk for lk in report.looks if lk.get("variable") == variable]
+            image = looks[-1].get("image") if looks else None
+            read = [option_from_dict(o) for o in report.options[variable]]
+            choosable = [o for o in read if o.verified]
+            if choosable:
+                return self._choose(variable, index, report, choosable, image)
+            action, item = self._nothing_found(variable, index, report, len(looks), read, image)
+            if action == "look":
+                self._look(variable, spec, index, report)
+            elif action == "cancel":
+                raise _Cancelled()
+            else:
+                return item
+
+    def _look(self, variable: str, spec: Expansion, index: int, report: RunReport) -> None:
+        """Take a picture for ``variable`` and read its options into the report (stored)."""
+        attempt = 1 + sum(lk.get("variable") == variable for lk in report.looks)
+        tag = f"{report.run_id}-{index}" + (f"-{attempt}" if attempt > 1 else "")
+        looked = self.expander.look(variable, spec, tag=tag)
+        report.options[variable] = [o.to_dict() for o in looked.options]
+        report.looks.append({"variable": variable, "prompt": looked.prompt,
+                             "answer": looked.answer, "image": looked.image_path,
+                             "actions": looked.actions, **looked.files()})
+        if self.journal is not None:
+            self.journal.looked(variable, report, self._robot_state())
+        if self.on_look is not None:
+            self.on_look(looked)
+
+    def _answer(self, question: Question, index: int, report: RunReport) -> tuple[str, bool]:
+        """The person's answer to ``question``: the stored one (True) or the channel's."""
         report.question = question.to_dict()
         answer = self.journal.stored_answer(question, index) if self.journal else None
-        if answer is None:
-            if self.journal is not None and self.journal.cancel_requested():
-                raise _Cancelled()
-            answer = self.channel.choose(question)
-            chosen = match_option(choosable, answer)
-            if self.journal is not None:
-                self.journal.answered(question, answer, chosen.item,
-                                      getattr(self.channel, "source", "channel"))
-        else:
-            chosen = match_option(choosable, answer)
+        if answer is not None:
+            return answer, True
+        if self.journal is not None and self.journal.cancel_requested():
+            raise _Cancelled()
+        return self.channel.choose(question), False
+
+    def _choose(self, variable: str, index: int, report: RunReport, choosable: list[Option],
+                image: str | None) -> str:
+        """Ask the person to pick one of the options the image backs; the item chosen."""
+        question = Question(variable=variable, prompt=f"Which {variable.replace('_', ' ')}?",
+                            options=choosable, image_path=image)
+        answer, stored = self._answer(question, index, report)
+        chosen = match_option(choosable, answer)
+        if not stored and self.journal is not None:
+            self.journal.answered(question, answer, chosen.item,
+                                  getattr(self.channel, "source", "channel"))
         report.question = None
         self.channel.notify(Event("chosen", {"variable": variable, "item": chosen.item}))
         return chosen.item
+
+    def _nothing_found(self, variable: str, index: int, report: RunReport, looks: int,
+                       read: list[Option], image: str | None) -> tuple[str | None, str]:
+        """The look found nothing the image backs: the robot says so and asks the person to
+        look again, type a value, or cancel. Returns ``(action, item)``: "look" or "cancel",
+        or None with the typed value, which is checked (``typed_value``), binds only this
+        variable, and gets a price only if one was read for it (``typed_option``)."""
+        name = variable.replace("_", " ")
+        options = nothing_found_options(looks, MAX_LOOKS)
+        question = Question(
+            variable=variable,
+            prompt=(f"I could not find any {name} I can read here. Answer "
+                    + ("'look again', " if options[0].action == "look" else "")
+                    + f"'cancel', or type the {name} to use."),
+            options=options, image_path=image, typed=True)
+        self.robot.say(f"I could not find any {name} here.",
+                       key=f"{report.run_id}:{index}:none" + (f":{looks}" if looks > 1 else ""))
+        if self.journal is not None:
+            self.journal.acted(index, self._robot_state())
+        answer, stored = self._answer(question, index, report)
+        action, item = resolve_nothing_found(options, answer)
+        if not stored and self.journal is not None:
+            self.journal.answered(question, answer, item,
+                                  getattr(self.channel, "source", "channel"))
+        report.question = None
+        if action is None:
+            typed = typed_option(item, read)
+            if not any(o.get("typed") and o.get("item") == typed.item
+                       for o in report.options[variable]):
+                report.options[variable].append({**typed.to_dict(), "typed": True})
+            self.channel.notify(Event("chosen", {"variable": variable, "item": item,
+                                                 "typed": True}))
+        else:
+            self.channel.notify(Event("nothing-found", {"variable": variable,
+                                                        "answer": action}))
+        return action, item
 
     def _act(self, call: Call, key: str) -> ActionResult:
         """Carry out a checked call: the skill's robot method, its parameters in order."""

@@ -23,12 +23,17 @@ class Decision:
 
 @dataclass
 class Question:
-    """A choice the person must make for one variable."""
+    """A choice the person must make for one variable.
+
+    ``typed``: the look found nothing usable; the options are controls ("look again",
+    "cancel") and the person may instead type the value (checked by ``options.typed_value``).
+    """
 
     variable: str
     prompt: str
     options: list[Option]
     image_path: str | None = None
+    typed: bool = False
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form (used in ``run --json`` when a run waits)."""
@@ -37,6 +42,7 @@ class Question:
             "prompt": self.prompt,
             "options": [o.to_dict() for o in self.options],
             "image": self.image_path,
+            "typed": self.typed,
         }
 
 

@@ -2,7 +2,9 @@
 
 When an answer is missing the channel raises ``WaitingForAnswer``: a scripted person never
 invents a choice. Rejected alternative: picking the first option, which would make an unanswered
-question indistinguishable from an answered one.
+question indistinguishable from an answered one. A choice given up front is a choice among what
+is read; when a look finds nothing usable, the question (look again, type a value, cancel) is
+answered only from ``nothing_found``, else the run waits for the person.
 """
 
 from __future__ import annotations
@@ -24,9 +26,11 @@ class ScriptedChannel:
         approve: bool = True,
         choices: dict[str, str] | None = None,
         on_event: Callable[[Event], None] | None = None,
+        nothing_found: dict[str, str] | None = None,
     ) -> None:
         self.approve = approve
         self.choices = dict(choices or {})
+        self.nothing_found = dict(nothing_found or {})
         self.on_event = on_event
         self.asked: list[Question] = []
 
@@ -39,6 +43,12 @@ class ScriptedChannel:
     def choose(self, question: Question) -> str:
         """The scripted answer for the question's variable, or wait."""
         self.asked.append(question)
+        if question.typed:
+            if question.variable in self.nothing_found:
+                return self.nothing_found[question.variable]
+            raise WaitingForAnswer(
+                f"nothing usable was found for @{question.variable}@: answer 'look again', "
+                f"'cancel' or a value to use")
         if question.variable in self.choices:
             return self.choices[question.variable]
         raise WaitingForAnswer(f"a choice for @{question.variable}@ is needed")

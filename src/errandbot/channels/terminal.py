@@ -42,15 +42,19 @@ class TerminalChannel:
         return Decision("correct", answer)
 
     def choose(self, question: Question) -> str:
-        """Show the numbered options and read a number or a name."""
-        if question.variable in self.choices:
+        """Show the numbered options and read a number or a name (or, when the look found
+        nothing usable, a control or a typed value; an up-front choice does not answer that)."""
+        if question.variable in self.choices and not question.typed:
             return self.choices[question.variable]
+        if question.typed:
+            self.console.print(question.prompt, markup=False)
         for i, option in enumerate(question.options, 1):
             price = f"  {option.price}" if option.price else ""
             desc = f"  ({option.description})" if option.description else ""
             self.console.print(f"  [bold]{i}[/]. {option.item}{price}{desc}")
-        answer = Prompt.ask(f"Which {question.variable}? (number or name)",
-                            console=self.console).strip()
+        ask = (f"Which {question.variable}? (number or name)" if not question.typed
+               else f"{question.variable}: a number above, or type the value")
+        answer = Prompt.ask(ask, console=self.console).strip()
         if answer.isdigit() and 1 <= int(answer) <= len(question.options):
             return question.options[int(answer) - 1].item
         return answer

@@ -6,8 +6,10 @@ shelf label: a price belongs to the name on its row (rows follow the slope of th
 tilted or foreshortened board still lines up; each row's prices stand after or before the names,
 whichever pairs more), words the detector cut apart are joined, a smaller line right under a name
 is its description, a same-size line right under a name is the rest of a wrapped name unless it
-sits a full row below. When the text is small for the detector, or a price was read with no name
-beside it, the text region is read a second time, contrast-stretched and enlarged.
+sits a full row below (a title-case line measured a little smaller still is; a line read with low
+confidence never is); a price that a tilted row brings level with both a name and the smaller
+description under it is the name's. When the text is small for the detector, or a price was read
+with no name beside it, the text region is read a second time, contrast-stretched and enlarged.
 
 Design decision: group by geometry that holds for any printed list (rows by overlap along the
 text's slope, columns by horizontal overlap, relative text size), not by the pixel layout of our
@@ -47,6 +49,12 @@ _PRICE = re.compile(
 )
 _EDGE = " \t.·•…:;|_-–—=*~,"
 _CAMEL = re.compile(r"(?<=[a-z])(?=[A-Z][a-z])")
+_ZERO_AS_O = re.compile(r"(?P<start>(?<!\w)0(?=[a-z]+\b))|(?<=[A-Za-z])0(?=[a-z])")
+"""A zero the OCR read for the letter O: starting a lower-case word ("0cha") or between
+letters ("C0ffee"); a zero next to other digits ("C1000", "100%") is a digit."""
+LOW_SCORE = 0.8
+"""A line read with less confidence than this does not extend an item's name (a garbled
+description under a name must not make the name wrong); it can still be a description."""
 
 Box = tuple[int, int, int, int]
 Quad = tuple[tuple[float, float], tuple[float, float], tuple[float, float], tuple[float, float]]
@@ -68,7 +76,9 @@ def find_prices(text: str) -> list[tuple[int, int, str]]:
 
 def clean_name(text: str) -> str:
     """A name without leader dots, separators and surrounding spaces; words the OCR ran
-    together at a case change ("BanhMi") are split again."""
+    together at a case change ("BanhMi") are split again, and a zero read for the letter O in a
+    word ("0i 0cha") is the letter."""
+    text = _ZERO_AS_O.sub(lambda m: "O" if m.group("start") else "o", text)
     return _CAMEL.sub(" ", re.sub(r"\s+", " ", text)).strip(_EDGE)
 
 
@@ -120,6 +130,8 @@ class Segment:
     slope: float = 0.0
     length: float = 0.0
     thickness: float = 0.0
+    score: float = 1.0
+    """The OCR confidence of the line it was read on (the lowest, for joined pieces)."""
 
     def __post_init__(self) -> None:
         if not self.length:
@@ -176,7 +188,8 @@ def split_line(line: TextBox) -> list[Segment]:
         ys = [p[1] for p in corners]
         box = (round(min(xs)), round(min(ys)), round(max(xs)), round(max(ys)))
         box = (box[0], box[1], max(box[2], box[0] + 1), max(box[3], box[1] + 1))
-        return Segment(piece, box, price, slope, max(1.0, length * (f1 - f0)), thickness)
+        return Segment(piece, box, price, slope, max(1.0, length * (f1 - f0)), thickness,
+                       line.score)
 
     segs: list[Segment] = []
     cursor = 0
@@ -257,7 +270,8 @@ def join_words(segs: list[Segment]) -> list[Segment]:
                        max(last.box[2], seg.box[2]), max(last.box[3], seg.box[3]))
                 chains[k] = Segment(f"{last.text} {seg.text}", box, False, last.slope,
                                     last.length + seg.length + max(0, gap),
-                                    max(last.thickness, seg.thickness))
+                                    max(last.thickness, seg.thickness),
+                                    min(last.score, seg.score))
                 break
         else:
             chains.append(seg)
@@ -269,9 +283,18 @@ def segments(lines: list[TextBox]) -> list[Segment]:
     return join_words([seg for line in lines for seg in split_line(line)])
 
 
+def _under(lower: Segment, upper: Segment) -> bool:
+    """Whether ``lower`` is a smaller line right under ``upper`` in its column (a description
+    under a name), which a tilted row's price may touch as much as the name itself."""
+    step = line_step(upper, lower)
+    return (same_column(upper.box, lower.box) and 0.3 * upper.height <= step
+            <= 2.0 * upper.height and lower.size < 0.85 * upper.size)
+
+
 def _assign(names: list[Segment], prices: list[Segment], after: bool) -> dict[int, int]:
     """Name index -> price index: each price to the nearest name on its row, the price
-    standing after the name (or before it); a name keeps the first price it gets."""
+    standing after the name (or before it), never to a smaller line under another name that
+    the price also reaches; a name keeps the first price it gets."""
     result: dict[int, int] = {}
     for p_index, price in enumerate(prices):
         pool = []
@@ -283,6 +306,8 @@ def _assign(names: list[Segment], prices: list[Segment], after: bool) -> dict[in
             if gap >= -0.5 * seg.height:
                 pool.append((gap / max(1.0, seg.height) + 2.0 * (1.0 - min(1.0, overlap)), i))
         if pool:
+            pool = [(cost, i) for cost, i in pool
+                    if not any(_under(names[i], names[j]) for _, j in pool if j != i)]
             result.setdefault(min(pool)[1], p_index)
     return result
 
@@ -312,6 +337,23 @@ def assign_prices(names: list[Segment], prices: list[Segment]) -> dict[int, str]
             if p_index not in used:
                 used.add(p_index)
                 result[i] = prices[p_index].text
+    return _lift_prices(names, result)
+
+
+def _lift_prices(names: list[Segment], result: dict[int, str]) -> dict[int, str]:
+    """A price that went to a description-sized line right under an unpriced, name-sized line
+    (a tilted row reaches both) goes to that name: an item's price, not its description's."""
+    if len(result) < 2:
+        return result
+    typical = statistics.median(names[i].size for i in result)
+    for i in sorted(result, key=lambda k: names[k].box[1]):
+        if names[i].size >= 0.85 * typical:
+            continue
+        above = [j for j in range(len(names)) if j not in result
+                 and names[j].size <= 1.25 * typical and _under(names[i], names[j])]
+        if above:
+            j = min(above, key=lambda k: line_step(names[k], names[i]))
+            result[j] = result.pop(i)
     return result
 
 
@@ -383,11 +425,26 @@ def group_entries(lines: list[TextBox]) -> tuple[list[dict[str, str | None]], li
             continue
         if parent is None:
             entries.append(_Entry([seg], price=price))
-        elif parent.descriptions or _smaller(seg, parent, reference):
+        elif parent.descriptions or seg.score < LOW_SCORE or (
+                _smaller(seg, parent, reference) and not _wrapped_title(seg, parent)):
             parent.descriptions.append(seg)
         else:
             parent.names.append(seg)
     return [entry.as_dict() for entry in _reading_order(entries)], headings
+
+
+def _title_case(text: str) -> bool:
+    """Whether every word of ``text`` that has letters starts with a capital ("Oolong Tea")."""
+    words = [w for w in text.split() if any(ch.isalpha() for ch in w)]
+    return bool(words) and all(next(ch for ch in w if ch.isalpha()).isupper() for w in words)
+
+
+def _wrapped_title(seg: Segment, entry: _Entry) -> bool:
+    """Whether a line that measures a little smaller than the name above it is still the rest of
+    that name: both in title case, and not much smaller (a short word's size estimate is noisy;
+    a description is set clearly smaller, and in sentence case)."""
+    return (seg.size >= 0.7 * entry.name_size and _title_case(seg.text)
+            and all(_title_case(n.text) for n in entry.names))
 
 
 def _smaller(seg: Segment, entry: _Entry, reference: float) -> bool:
@@ -515,6 +572,8 @@ class ReaderVision:
         self._engine: Any = None
         self.last_seconds: float | None = None  # the last ask's OCR time, for benchmarks
         self.last_looks = 0  # how many readings the last ask took
+        self.first_look: list[TextBox] = []  # the last ask's first reading, for benchmarks
+        self.last_region: Box | None = None  # the region the last ask read again, if any
 
     def start(self) -> None:
         """Create the OCR engine (models ship in the rapidocr wheel; nothing is downloaded)."""
@@ -582,6 +641,7 @@ class ReaderVision:
         size (at most 3x); the new reading in image pixels, plus first-look lines it did not
         cover. Returns ``lines`` itself when no second look is worth taking."""
         region = self.closer_region(image, lines)
+        self.last_region = region
         if region is None:
             return lines
         first_seconds = self.last_seconds or 0.0
@@ -607,7 +667,9 @@ class ReaderVision:
     def ask(self, image: Image.Image, prompt: str) -> VisionAnswer:
         """Read ``image`` and answer ``prompt`` with the items listed (prices when asked)."""
         boxes = self.read(image)
+        self.first_look = boxes
         self.last_looks = 1
+        self.last_region = None
         if self.second_look:
             boxes = self.look_closer(image, boxes)
         return answer_from(boxes, prompt)
