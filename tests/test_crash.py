@@ -31,7 +31,7 @@ from errandbot.compiler import Compiler
 from errandbot.embed import Embedder
 from errandbot.library import StoredTask, TaskLibrary
 from errandbot.places import PlaceMap
-from errandbot.runs import RunStore
+from errandbot.runs import REJECT, RunStore
 from errandbot.script import TaskScript
 from errandbot.skills import SkillLibrary
 from errandbot.store import Database
@@ -338,4 +338,19 @@ def test_plan_approval_answer_and_resume(tmp_path: Path) -> None:
     assert done["status"] == "succeeded" and done["bindings"]["drink"] == "Boss Coffee"
     tasks = json.loads(site.cli("library", "list", "--json", check=0).stdout)
     assert [t["instruction"] for t in tasks] == [FRIDGE.instruction]
+    site.database.close()
+
+
+def test_a_rejected_plan_ends_the_run_cancelled_on_resume(tmp_path: Path) -> None:
+    """A rejection stored for a waiting approval (as the web page sends it) ends the run as
+    cancelled when it is resumed, without the robot moving."""
+    site = Site(str(tmp_path / "db.sqlite3"), tmp_path, Database(tmp_path / "db.sqlite3"))
+    report = json.loads(site.cli("run", FRIDGE.instruction, "--json", check=4).stdout)
+    run_id = report["run_id"]
+    store = RunStore(site.database)
+    store.answer(run_id, None, REJECT, kind="approve", source="web")
+    ended = json.loads(site.cli("runs", "resume", run_id, "--json", check=1).stdout)
+    assert ended["status"] == "cancelled", ended
+    shown = json.loads(site.cli("runs", "show", run_id, "--json", check=0).stdout)
+    assert shown["robot_log"] == []
     site.database.close()

@@ -176,6 +176,11 @@ class _LazyVision:
     def __init__(self, app: App) -> None:
         self.app = app
 
+    @property
+    def name(self) -> str:
+        """The configured backend's name (``[vision] backend``), for the run's record."""
+        return str(self.app.config.vision.backend)
+
     def start(self) -> None:
         """Start the backend."""
         self.app.vision.start()
@@ -237,6 +242,28 @@ def plan_and_confirm(app: App, instruction: str, channel: Channel,
         plan = app.planner.plan(instruction, correction=decision.text, previous=plan.steps)
 
 
+def _confirm_recalled(app: App, instruction: str, script: TaskScript, channel: Channel,
+                      transcript: Transcript | None,
+                      defer: bool) -> tuple[TaskScript, bool, bool]:
+    """Ask the person to approve a recalled script (or leave the run waiting when ``defer`` or
+    nobody can be asked now); returns the script, whether it is approved, and whether the person
+    corrected it (then it is planned afresh and is no longer a recall)."""
+    if defer:
+        return script, False, False
+    try:
+        decision = channel.confirm(instruction, list(script.plan),
+                                   script.to_eus(app.skills, app.config.receiver))
+    except WaitingForAnswer:
+        return script, False, False
+    if decision.action == "reject":
+        raise InputError("plan rejected; nothing was stored and the robot did not move")
+    if decision.action == "correct":
+        planned, _, approved = plan_and_confirm(app, instruction, channel, transcript,
+                                                (decision.text or "", list(script.plan)))
+        return planned, approved, True
+    return script, True, False
+
+
 def _report_for(run_id: str, instruction: str, script: TaskScript, reused: bool,
                 recall: dict[str, Any] | None) -> RunReport:
     return RunReport(run_id=run_id, instruction=instruction, reused=reused,
@@ -269,9 +296,13 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
             transcript.instruction(instruction, recall_info)
             transcript.plan(script.plan)
             transcript.eus(script.to_eus(app.skills, app.config.receiver))
-        if confirm_recalled and not approve and any(
-                app.skills.get(c.skill).approval != "none" for c in script.calls):
-            approved = False
+        if not approve and any(app.skills.get(c.skill).approval != "none"
+                               for c in script.calls):
+            # A recalled script that buys or hands over still needs this person's approval.
+            script, approved, corrected = _confirm_recalled(app, instruction, script, channel,
+                                                            transcript, confirm_recalled)
+            if corrected:
+                hit, recall_info = None, None
     else:
         if transcript:
             transcript.instruction(instruction)
@@ -342,6 +373,8 @@ def resume(app: App, run_id: str, channel_for: Callable[[dict[str, str]], Channe
             report.question = app.runs.ask_approval(record.run_id, app.timeout)
             return report
         if decision != APPROVE:
+            # Release the claim first: a run this process holds would only get a cancel request.
+            app.runs.set_status(record.run_id, "waiting")
             app.runs.cancel(record.run_id)
             return app.runs.report(record.run_id)
     if transcript:
@@ -433,7 +466,8 @@ def cmd_perceive(args: argparse.Namespace) -> int:
     """``errandbot perceive``: the vision stage on one image file."""
     from PIL import Image, UnidentifiedImageError
 
-    from errandbot.options import format_options, verify_options
+    from errandbot.options import perceive
+    from errandbot.vision.reader import ReaderVision
 
     app = _app(args)
     skill = app.skills.get(args.skill)
@@ -448,8 +482,8 @@ def cmd_perceive(args: argparse.Namespace) -> int:
     spec = specs[0].expand
     assert spec is not None
     prompt = spec.render_prompt(args.var)
-    answer = app.vision.ask(image, prompt)
-    options = verify_options(format_options(answer, spec.keys), answer.boxes)
+    seen = perceive(app.vision, image, prompt, spec.keys, reader=ReaderVision())
+    answer, options = seen.answer, seen.options
     out = {"prompt": prompt, "answer": answer.text, "options": [o.to_dict() for o in options]}
     if args.json:
         print(json.dumps(out, ensure_ascii=False))
@@ -659,6 +693,96 @@ def cmd_config(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_serve(args: argparse.Namespace) -> int:
+    """``errandbot serve``: the chat page, the spatial view, the HTTP API and live events."""
+    import threading
+
+    from errandbot.web import require_web
+
+    require_web()
+    from errandbot.web.server import allowed_origins, bind, create_app, serve
+    from errandbot.web.service import OnOneThread, Serialized, Wiring
+
+    sock = bind(args.host, args.port)
+    port = int(sock.getsockname()[1])
+    origins = allowed_origins(args.host, port, args.allow_origin)
+    app = _app(args)
+    app.embedder.start()
+    # Worker threads share these; the library's in-memory index is not thread-safe.
+    app._library = Serialized(app.library, threading.RLock())  # type: ignore[assignment]
+    # The models run on threads of their own at a lower CPU priority than answers and events.
+    app._planner = OnOneThread(lambda: app.planner, "planner")  # type: ignore[assignment]
+    app._vision = OnOneThread(lambda: app.vision, "vision")
+
+    def start(run_id: str, instruction: str, channel: Channel,
+              correction: tuple[str, list[str]] | None) -> RunReport:
+        return errand(app, instruction, channel, None, {}, run_id=run_id,
+                      confirm_recalled=True, correction=correction)
+
+    def go_on(run_id: str, channel: Channel) -> RunReport:
+        return resume(app, run_id, lambda _choices: channel, None)
+
+    wiring = Wiring(runs=app.runs, database=app.database, world=app.world, skills=app.skills,
+                    user_place=app.config.user_place or app.world.user_place,
+                    images_dir=data_dir() / "images", start=start, resume=go_on)
+    web = create_app(wiring, origins, workers=args.workers)
+    shown = f"[{args.host}]" if ":" in args.host else args.host
+    print(f"errandbot: serving http://{shown}:{port}/ (a token: errandbot users add NAME)",
+          file=sys.stderr, flush=True)
+    if args.host not in ("127.0.0.1", "localhost", "::1"):
+        print("errandbot: listening beyond this machine over plain HTTP; put TLS in front "
+              "(tokens travel in every request)", file=sys.stderr, flush=True)
+    serve(web, sock, log_level=args.log_level)
+    return 0
+
+
+def cmd_users(args: argparse.Namespace) -> int:
+    """``errandbot users add|list|revoke|token|audit``: who may use ``errandbot serve``."""
+    from errandbot.web.audit import AuditLog
+    from errandbot.web.auth import UserStore
+
+    app = _app(args)
+    store = UserStore(app.database)
+    if args.action == "list":
+        found = store.list()
+        if args.json:
+            print(json.dumps([{"name": u.name, "created_at": u.created_at,
+                               "revoked": u.revoked_at is not None} for u in found]))
+        else:
+            for u in found:
+                print(f"{u.name}\t{'revoked' if u.revoked_at else 'active'}")
+        return 0
+    if args.action == "audit":
+        entries = AuditLog(app.database).entries(user=args.name, limit=args.limit)
+        if args.json:
+            print(json.dumps([e.to_dict() for e in entries], ensure_ascii=False))
+        else:
+            for e in entries:
+                when = time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(e.at))
+                print(f"{when}\t{e.user or '-'}\t{e.action}\t{e.outcome}\t{e.run_id or '-'}\t"
+                      + json.dumps(e.detail, ensure_ascii=False))
+        return 0
+    if not args.name:
+        raise InputError(f"users {args.action} needs a user name")
+    if args.action == "revoke":
+        store.revoke(args.name)
+        AuditLog(app.database).record(None, "user", outcome="revoked", name=args.name)
+        print(json.dumps({"name": args.name, "revoked": True}) if args.json
+              else f"user {args.name}: token revoked")
+        return 0
+    if args.action == "add":
+        user, token = store.add(args.name)
+        AuditLog(app.database).record(None, "user", outcome="added", name=user.name)
+    else:
+        token = store.new_token(args.name)
+        AuditLog(app.database).record(None, "user", outcome="new-token", name=args.name)
+    if args.json:
+        print(json.dumps({"name": args.name, "token": token}))
+    else:
+        print(f"user {args.name}: token (shown once, stored hashed): {token}")
+    return 0
+
+
 def _app(args: argparse.Namespace) -> App:
     cfg = load_config(getattr(args, "config", None))
     if getattr(args, "robot", None):
@@ -736,6 +860,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("arg", nargs="?")
     p = add("config", cmd_config, "the configuration", world=False)
     p.add_argument("action", choices=["show"])
+    p = add("serve", cmd_serve, "the web chat and spatial view (HTTP API, WebSocket)",
+            db=True, robot=True)
+    p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")
+    p.add_argument("--port", type=int, default=8000, help="port (default 8000; 0: any free one)")
+    p.add_argument("--allow-origin", action="append", default=[], metavar="ORIGIN",
+                   help="another allowed page origin (also ERRANDBOT_ALLOWED_ORIGINS)")
+    p.add_argument("--workers", type=int, default=16, help="threads that run errands")
+    p.add_argument("--log-level", default="info",
+                   choices=["critical", "error", "warning", "info", "debug"])
+    p.add_argument("--answer-timeout", type=float, metavar="SECONDS")
+    p = add("users", cmd_users, "who may use errandbot serve: add, list, revoke, token, audit",
+            db=True, world=False)
+    p.add_argument("action", choices=["add", "list", "revoke", "token", "audit"])
+    p.add_argument("name", nargs="?")
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--limit", type=int, default=100, help="users audit: how many entries")
     p = sub.add_parser("sim-ros", add_help=False,
                        help="serve the simulated world as ROS nodes (errandbot sim-ros --help)")
     p.set_defaults(func=lambda _args: _sim_ros([]))

@@ -27,7 +27,7 @@ from sqlalchemy.pool import StaticPool
 
 from errandbot.errors import InputError
 
-HEAD = "0001_initial"
+HEAD = "0002_web"
 """The newest migration revision; ``tests/test_store.py`` checks it against the scripts."""
 
 BUSY_TIMEOUT_S = 30.0

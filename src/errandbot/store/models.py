@@ -128,3 +128,64 @@ answers = Table(
     Index("ix_answers_run", "run_id"),
 )
 """Every answer received, applied or not, so that nothing the person said is lost."""
+
+users = Table(
+    "users",
+    metadata,
+    Column("id", Integer, primary_key=True, autoincrement=True),
+    Column("name", String(64), nullable=False, unique=True),
+    Column("token_hash", String(64), nullable=False, unique=True),
+    Column("created_at", Float, nullable=False),
+    Column("revoked_at", Float, nullable=True),
+)
+"""People who may use the web server; a token is stored only as its SHA-256 (``web.auth``)."""
+
+web_runs = Table(
+    "web_runs",
+    metadata,
+    Column("run_id", String(32), primary_key=True),
+    Column("user_id", Integer, ForeignKey("users.id"), nullable=False),
+    Column("instruction", Text, nullable=False),
+    Column("status", String(20), nullable=False),
+    Column("error", Text, nullable=True),
+    Column("corrects", String(32), nullable=True),
+    Column("correction", Text, nullable=True),
+    Column("created_at", Float, nullable=False),
+    Index("ix_web_runs_user", "user_id", "created_at"),
+)
+"""Whose run is whose; ``status`` is the web's own (``planning``, ``started``, ``refused``) until
+the run is in ``runs``, whose status wins from then on."""
+
+placements = Table(
+    "placements",
+    metadata,
+    Column("id", Integer, primary_key=True, autoincrement=True),
+    Column("run_id", String(32), nullable=False),
+    Column("question_id", String(32), nullable=False),
+    Column("variable", String(200), nullable=False),
+    Column("item", Text, nullable=False),
+    Column("frame", String(200), nullable=False),
+    Column("x", Float, nullable=False),
+    Column("y", Float, nullable=False),
+    Column("z", Float, nullable=False),
+    Column("yaw", Float, nullable=False),
+    Column("user_id", Integer, nullable=False),
+    Column("placed_at", Float, nullable=False),
+    Index("ix_placements_run", "run_id"),
+)
+"""Where the person placed a chosen object in the spatial view (metres and degrees, in the frame
+of the destination's surface)."""
+
+audit = Table(
+    "audit",
+    metadata,
+    Column("id", Integer, primary_key=True, autoincrement=True),
+    Column("at", Float, nullable=False),
+    Column("user", String(64), nullable=True),
+    Column("action", String(40), nullable=False),
+    Column("run_id", String(32), nullable=True),
+    Column("outcome", String(20), nullable=False),
+    Column("detail", Text, nullable=False),
+    Index("ix_audit_user", "user", "at"),
+)
+"""Append-only: every errand, approval, choice, cancel and robot action, with who and when."""

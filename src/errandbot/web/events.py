@@ -1,0 +1,90 @@
+"""Live events: from the worker threads that run errands to each person's open WebSockets.
+
+A run's channel (``web.channel.WebChannel``) publishes from a worker thread; the hub hands each
+message to the event loop with ``call_soon_threadsafe`` and puts it on the queue of every
+connection of the run's owner, and only theirs. Messages are serialised once, in the publishing
+thread. A connection whose queue is full (a client that stopped reading) is dropped rather than
+let the server's memory grow; the page re-reads the run's state when it reconnects, so a dropped
+event loses nothing. Design decision: events are a notification, the database is the state: the
+page re-reads ``GET /api/runs/{id}`` on each event for that run, so a reload, a second tab or a
+missed event all show the same thing. Rejected alternative: replaying an event history to late
+subscribers, a second source of truth beside the durable runs.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import time
+from typing import Any
+
+QUEUE_SIZE = 1000
+"""Messages a connection may have waiting before it is dropped."""
+
+
+class Subscription:
+    """One WebSocket's queue of messages (JSON text), or None once it must close."""
+
+    def __init__(self, user_id: int, size: int = QUEUE_SIZE) -> None:
+        """A subscription for ``user_id`` holding at most ``size`` waiting messages."""
+        self.user_id = user_id
+        self.queue: asyncio.Queue[str | None] = asyncio.Queue(size)
+        self.dropped = False
+
+
+class EventHub:
+    """Routes messages to the connections of one person."""
+
+    def __init__(self, queue_size: int = QUEUE_SIZE) -> None:
+        """An empty hub; ``bind`` it to the server's event loop before publishing."""
+        self.queue_size = queue_size
+        self._subs: dict[int, set[Subscription]] = {}
+        self._loop: asyncio.AbstractEventLoop | None = None
+
+    def bind(self, loop: asyncio.AbstractEventLoop) -> None:
+        """Deliver on ``loop`` (the server's)."""
+        self._loop = loop
+
+    def subscribe(self, user_id: int) -> Subscription:
+        """A new subscription to ``user_id``'s messages (call on the event loop)."""
+        sub = Subscription(user_id, self.queue_size)
+        self._subs.setdefault(user_id, set()).add(sub)
+        return sub
+
+    def unsubscribe(self, sub: Subscription) -> None:
+        """Stop delivering to ``sub`` (call on the event loop)."""
+        subs = self._subs.get(sub.user_id)
+        if subs is not None:
+            subs.discard(sub)
+            if not subs:
+                del self._subs[sub.user_id]
+
+    def connections(self, user_id: int | None = None) -> int:
+        """How many connections are subscribed (to ``user_id``, or in all)."""
+        if user_id is not None:
+            return len(self._subs.get(user_id, ()))
+        return sum(len(s) for s in self._subs.values())
+
+    def publish(self, user_id: int, message: dict[str, Any]) -> None:
+        """Send ``message`` to every connection of ``user_id``; safe from any thread."""
+        loop = self._loop
+        if loop is None or loop.is_closed():
+            return
+        message.setdefault("at", time.time())
+        text = json.dumps(message, ensure_ascii=False, default=str)
+        try:
+            loop.call_soon_threadsafe(self._deliver, user_id, text)
+        except RuntimeError:
+            pass
+
+    def _deliver(self, user_id: int, text: str) -> None:
+        for sub in list(self._subs.get(user_id, ())):
+            if sub.dropped:
+                continue
+            try:
+                sub.queue.put_nowait(text)
+            except asyncio.QueueFull:
+                sub.dropped = True
+                while not sub.queue.empty():
+                    sub.queue.get_nowait()
+                sub.queue.put_nowait(None)

@@ -1,0 +1,75 @@
+"""Rate limits per person: a token bucket for each (person, kind of request).
+
+``RATE`` strings are ``COUNT/SECONDS`` ("10/60": ten errands a minute, all ten at once if the
+bucket is full). Defaults: errands 10/60, answers 60/60, failed logins per client address 20/60;
+``ERRANDBOT_RATE_ERRANDS``, ``ERRANDBOT_RATE_ANSWERS`` and ``ERRANDBOT_RATE_AUTH`` override them.
+Design decision: in memory, in the server process, because the limits protect this process's
+robot and workers and a restart that forgets them loses nothing. Rejected alternative: counting
+in the database, one more write on every request, for limits that need no durability.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import threading
+import time
+from dataclasses import dataclass
+
+from errandbot.errors import InputError
+
+DEFAULTS = {"errands": "10/60", "answers": "60/60", "auth": "20/60"}
+"""Kind of request -> default rate."""
+
+
+@dataclass(frozen=True)
+class Rate:
+    """``count`` requests per ``seconds``, with bursts of up to ``count``."""
+
+    count: int
+    seconds: float
+
+    @classmethod
+    def parse(cls, text: str, what: str = "rate") -> Rate:
+        """``"10/60"`` -> ``Rate(10, 60.0)``; a bad string is an ``InputError``."""
+        count, sep, seconds = text.strip().partition("/")
+        try:
+            rate = cls(int(count), float(seconds)) if sep else None
+        except ValueError:
+            rate = None
+        if rate is None or rate.count < 1 or not rate.seconds > 0 or math.isinf(rate.seconds):
+            raise InputError(f"{what} {text!r}: expected COUNT/SECONDS, e.g. 10/60")
+        return rate
+
+
+def rates_from_env() -> dict[str, Rate]:
+    """The rates in force: the defaults, overridden by ``ERRANDBOT_RATE_<KIND>``."""
+    out = {}
+    for kind, default in DEFAULTS.items():
+        env = f"ERRANDBOT_RATE_{kind.upper()}"
+        out[kind] = Rate.parse(os.environ.get(env) or default, env)
+    return out
+
+
+class RateLimiter:
+    """Token buckets keyed by (kind, who)."""
+
+    def __init__(self, rates: dict[str, Rate]) -> None:
+        """Use ``rates`` (kind -> rate)."""
+        self.rates = dict(rates)
+        self._buckets: dict[tuple[str, str], tuple[float, float]] = {}
+        self._lock = threading.Lock()
+
+    def take(self, kind: str, who: str) -> float:
+        """Spend one request of ``kind`` for ``who``: 0.0 if allowed, else the seconds to wait."""
+        rate = self.rates[kind]
+        per_second = rate.count / rate.seconds
+        now = time.monotonic()
+        with self._lock:
+            tokens, since = self._buckets.get((kind, who), (float(rate.count), now))
+            tokens = min(float(rate.count), tokens + (now - since) * per_second)
+            if tokens >= 1.0:
+                self._buckets[(kind, who)] = (tokens - 1.0, now)
+                return 0.0
+            self._buckets[(kind, who)] = (tokens, now)
+            return (1.0 - tokens) / per_second

@@ -1,0 +1,657 @@
+"""The web server's errands: who owns which run, and the durable path every answer takes.
+
+An errand posted over HTTP gets its run id at once, is recorded as the person's (``web_runs``),
+and is planned and run in a worker thread through the same ``errand()`` the command line uses,
+with a ``WebChannel``: the plan and every choice make the run wait in the database. An answer is
+stored with ``RunStore.answer`` (checked against the pending question and its options hash,
+committed, duplicates applied once, stale ones refused) and only then acknowledged; the run is
+resumed with ``resume()`` in a worker. At most one worker runs a given run at a time: an answer
+that arrives while its run is still being worked on is resumed right after that work ends.
+
+The service gets its parts through ``Wiring`` (built by ``errandbot.cli``, the only place that
+wires the parts together). Design decision: a bounded thread pool, because the runtime, the robot
+backends and the models are synchronous code. Rejected alternative: one process per run, which
+would load the models once per run on a 2-core machine.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import os
+import threading
+import time
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from sqlalchemy import insert, select, update
+
+from errandbot.channels.base import Channel
+from errandbot.errors import ChoiceError, ErrandError, InputError
+from errandbot.places import PlaceMap
+from errandbot.runs import FINISHED, REJECT, WAITING, AnswerRejected, RunStore
+from errandbot.runtime import RunReport
+from errandbot.skills import SkillLibrary
+from errandbot.store import Database, owner_id
+from errandbot.store.models import placements, runs, web_runs
+from errandbot.template import USER, Template, is_variable, var_name
+from errandbot.web.audit import AuditLog
+from errandbot.web.auth import User
+from errandbot.web.channel import WebChannel, lower_priority
+from errandbot.web.events import EventHub
+
+log = logging.getLogger("errandbot.web")
+
+MAX_INSTRUCTION = 500
+"""Longest instruction accepted, in characters."""
+
+POSE_Z_TOLERANCE = 0.05
+"""How far (metres) a pose's z may be from the surface height."""
+
+Correction = tuple[str, list[str]]
+"""A correction of a plan: the person's words and the steps they corrected."""
+
+
+@dataclass
+class Wiring:
+    """What the web server needs from the rest of errandbot (built in ``errandbot.cli``)."""
+
+    runs: RunStore
+    database: Database
+    world: PlaceMap
+    skills: SkillLibrary
+    user_place: str
+    images_dir: Path
+    start: Callable[[str, str, Channel, Correction | None], RunReport]
+    """``start(run_id, instruction, channel, correction)``: recall or plan, store, run."""
+    resume: Callable[[str, Channel], RunReport]
+    """``resume(run_id, channel)``: go on with a stored run."""
+
+
+class NotFound(InputError):
+    """No such run of this person (another person's run is not found either)."""
+
+
+class Conflict(InputError):
+    """The request does not fit the run's state now (no such question pending, options changed)."""
+
+
+class Unprocessable(InputError):
+    """The request is well-formed but cannot be applied (not among the options, a bad pose)."""
+
+
+@dataclass
+class Pose:
+    """Where the person placed the chosen object: metres and degrees in ``frame``."""
+
+    frame: str
+    x: float
+    y: float
+    z: float | None
+    yaw: float
+
+
+class RunService:
+    """Starts, answers, corrects, cancels and shows the runs of the web server's people."""
+
+    def __init__(self, wiring: Wiring, audit: AuditLog, hub: EventHub,
+                 workers: int = 16) -> None:
+        """Use ``wiring``; log to ``audit``; publish on ``hub``; run work on ``workers`` threads."""
+        self.wiring = wiring
+        self.runs = wiring.runs
+        self.db: Database = wiring.database
+        self.audit = audit
+        self.hub = hub
+        self._slots = threading.BoundedSemaphore(workers)
+        self._threads: set[threading.Thread] = set()
+        self._lock = threading.Lock()
+        self._active: dict[str, bool] = {}
+        self._cancel_planning: set[str] = set()
+        self._robot_audit: dict[int, list[dict[str, Any]]] = {}
+
+    def close(self) -> None:
+        """Wait for the work in progress to reach a stop."""
+        while True:
+            with self._lock:
+                threads = list(self._threads)
+            if not threads:
+                return
+            for thread in threads:
+                thread.join()
+
+    # ------------------------------------------------------------------ ownership
+
+    def _owned(self, user: User, run_id: str) -> Any:
+        """The ``web_runs`` row of ``run_id`` if ``user`` owns it; ``NotFound`` otherwise."""
+        with self.db.read() as conn:
+            row = conn.execute(select(web_runs).where(web_runs.c.run_id == run_id,
+                                                      web_runs.c.user_id == user.id)).first()
+        if row is None:
+            raise NotFound(f"no run {run_id!r} of yours")
+        return row
+
+    def _in_store(self, run_id: str) -> bool:
+        with self.db.read() as conn:
+            return conn.execute(select(runs.c.run_id).where(runs.c.run_id == run_id)).first() \
+                is not None
+
+    def _set_web_status(self, run_id: str, status: str, error: str | None = None) -> None:
+        with self.db.write() as conn:
+            conn.execute(update(web_runs).where(web_runs.c.run_id == run_id)
+                         .values(status=status, error=error))
+
+    # ------------------------------------------------------------------ errands
+
+    def start(self, user: User, instruction: str, correction: Correction | None = None,
+              corrects: str | None = None) -> dict[str, Any]:
+        """Record a new errand of ``user`` and start planning it in a worker; returns at once."""
+        instruction = instruction.strip()
+        if not instruction:
+            raise InputError("empty instruction: type what the robot should do")
+        if len(instruction) > MAX_INSTRUCTION:
+            raise InputError(f"the instruction is {len(instruction)} characters long; "
+                             f"at most {MAX_INSTRUCTION} are accepted")
+        if not instruction.isprintable():
+            raise InputError("the instruction contains control characters")
+        Template.parse(instruction)
+        run_id = os.urandom(6).hex()
+        now = time.time()
+        with self.db.write() as conn:
+            conn.execute(insert(web_runs).values(
+                run_id=run_id, user_id=user.id, instruction=instruction, status="planning",
+                error=None, corrects=corrects, correction=correction[0] if correction else None,
+                created_at=now))
+            self.audit.add(conn, user.name, "errand", run_id, instruction=instruction,
+                           corrects=corrects, correction=correction[0] if correction else None)
+
+        def job() -> RunReport:
+            # Recalling or planning is not what someone's answer waits for: it yields the CPU.
+            lower_priority()
+            channel = self._channel(user, run_id)
+            channel.lowered = True
+            return self.wiring.start(run_id, instruction, channel, correction)
+
+        self._kick(user, run_id, job)
+        return {"run_id": run_id, "status": "planning", "instruction": instruction,
+                "corrects": corrects}
+
+    def _channel(self, user: User, run_id: str) -> WebChannel:
+        """The channel of one job; its robot actions are audited when the job stops."""
+        def publish(message: dict[str, Any]) -> None:
+            self.hub.publish(user.id, message)
+
+        pending: list[dict[str, Any]] = []
+        self._robot_audit[threading.get_ident()] = pending
+
+        def on_action(data: dict[str, Any]) -> None:
+            pending.append(AuditLog.entry(user.name, "robot", run_id,
+                                          outcome=str(data.get("status")),
+                                          skill=data.get("skill"), args=data.get("args")))
+
+        return WebChannel(run_id, publish, on_action)
+
+    def _kick(self, user: User, run_id: str, job: Callable[[], RunReport] | None = None) -> None:
+        """Run ``job`` (default: resume) for ``run_id`` in a worker, one worker per run."""
+        with self._lock:
+            if run_id in self._active:
+                self._active[run_id] = True
+                return
+            self._active[run_id] = False
+        self._spawn(user, run_id, job or self._resume_job(user, run_id))
+
+    def _spawn(self, user: User, run_id: str, job: Callable[[], RunReport]) -> None:
+        """A fresh thread for one job (its CPU priority starts high; see ``WebChannel``)."""
+        thread = threading.Thread(target=self._work, args=(user, run_id, job),
+                                  name=f"run-{run_id}", daemon=True)
+        with self._lock:
+            self._threads.add(thread)
+        thread.start()
+
+    def _resume_job(self, user: User, run_id: str) -> Callable[[], RunReport]:
+        def job() -> RunReport:
+            return self.wiring.resume(run_id, self._channel(user, run_id))
+        return job
+
+    def _work(self, user: User, run_id: str, job: Callable[[], RunReport]) -> None:
+        try:
+            with self._slots:
+                self._run_job(user, run_id, job)
+            with self._lock:
+                again = self._active.get(run_id, False)
+                if not again:
+                    self._active.pop(run_id, None)
+                else:
+                    self._active[run_id] = False
+            if again:
+                self._spawn(user, run_id, self._resume_job(user, run_id))
+        finally:
+            with self._lock:
+                self._threads.discard(threading.current_thread())
+
+    def _run_job(self, user: User, run_id: str, job: Callable[[], RunReport]) -> None:
+        try:
+            self._job(user, run_id, job)
+        finally:
+            # The robot's actions are in the run's steps as they happen; their audit entries
+            # are written together when the job stops, one write instead of one per action.
+            self.audit.record_many(self._robot_audit.pop(threading.get_ident(), []))
+
+    def _job(self, user: User, run_id: str, job: Callable[[], RunReport]) -> None:
+        try:
+            report = job()
+        except ErrandError as exc:
+            message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            if self._in_store(run_id):
+                record = self.runs.get(run_id)
+                if record.status == "running" and record.owner == owner_id():
+                    self.runs.set_status(run_id, "failed", message)
+            else:
+                self._set_web_status(run_id, "refused", message)
+            self.audit.record(user.name, "run", run_id, outcome="refused", error=message)
+            self.hub.publish(user.id, {"type": "run", "run_id": run_id, "status": "refused",
+                                       "error": message})
+            return
+        except Exception as exc:  # a bug: keep serving, record what happened
+            log.exception("run %s failed inside the server", run_id)
+            message = f"internal error: {type(exc).__name__}"
+            if self._in_store(run_id):
+                if self.runs.get(run_id).owner in (owner_id(), None):
+                    self.runs.set_status(run_id, "failed", message)
+            else:
+                self._set_web_status(run_id, "refused", message)
+            self.hub.publish(user.id, {"type": "run", "run_id": run_id, "status": "failed",
+                                       "error": message})
+            return
+        if run_id in self._cancel_planning:
+            self._cancel_planning.discard(run_id)
+            record = self.runs.cancel(run_id)
+            self.audit.record(user.name, "cancel", run_id, outcome=record.status)
+            report = self.runs.report(run_id)
+        if report.status in FINISHED:
+            self.audit.record(user.name, "run", run_id, outcome=report.status)
+        self.hub.publish(user.id, {"type": "run", "run_id": run_id, "status": report.status,
+                                   "error": report.error})
+
+    # ------------------------------------------------------------------ answers
+
+    def answer(self, user: User, run_id: str, variable: str | None, text: str,
+               options_hash: str | None, pose: Pose | None = None) -> dict[str, Any]:
+        """Store the person's answer through the durable runtime, then resume the run."""
+        self._owned(user, run_id)
+        if not self._in_store(run_id):
+            raise Conflict(f"run {run_id} is still being planned; it has asked nothing yet")
+        text = text.strip()
+        if not text:
+            raise InputError("empty answer")
+        if len(text) > MAX_INSTRUCTION or not text.isprintable():
+            raise InputError(f"the answer must be printable text of at most "
+                             f"{MAX_INSTRUCTION} characters")
+        kind = "approve" if variable is None else "choose"
+        variable = variable.strip().strip("@") if variable is not None else None
+        question = self.runs.question(run_id)
+        checked: Pose | None = None
+        if pose is not None:
+            if kind != "choose":
+                raise Unprocessable("a pose answers a placement question only, not the plan")
+            if question is not None and question.get("kind") == "choose" \
+                    and question.get("variable") == variable:
+                checked = self.check_pose(run_id, question, pose)
+        try:
+            result = self.runs.answer(run_id, variable, text, options_hash, source="web",
+                                      kind=kind)
+        except AnswerRejected as exc:
+            self.audit.record(user.name, self._action(kind, text), run_id, outcome="stale",
+                              variable=variable, answer=text, error=str(exc))
+            raise Conflict(str(exc)) from exc
+        except ChoiceError as exc:
+            self.audit.record(user.name, self._action(kind, text), run_id, outcome="refused",
+                              variable=variable, answer=text, error=str(exc))
+            raise Unprocessable(str(exc)) from exc
+        placed = None
+        if checked is not None and result.outcome == "applied":
+            placed = self._store_pose(user, run_id, result.question_id, variable or "",
+                                      result.item, checked)
+        audited = AuditLog.entry(user.name, self._action(kind, result.item), run_id,
+                                 outcome=result.outcome, variable=variable, item=result.item,
+                                 question_id=result.question_id, pose=placed)
+        # The run goes on first; the notice and the audit entry follow (both after the commit).
+        if kind == "approve" and result.item == REJECT:
+            # A rejected plan ends the run here (resume() would claim it first, and a claimed
+            # run's cancel waits for a runner that is not running).
+            record = self.runs.get(run_id)
+            if record.status in WAITING:
+                record = self.runs.cancel(run_id)
+                self.hub.publish(user.id, {"type": "run", "run_id": run_id,
+                                           "status": record.status})
+        elif result.outcome == "applied" or self.runs.get(run_id).status in WAITING:
+            self._kick(user, run_id)
+        self.hub.publish(user.id, {"type": "answer", "run_id": run_id,
+                                   "outcome": result.outcome, "variable": variable,
+                                   "item": result.item})
+        self.audit.record_many([audited])
+        return {"outcome": result.outcome, "question_id": result.question_id,
+                "variable": variable, "item": result.item, "message": result.message,
+                "pose": placed}
+
+    @staticmethod
+    def _action(kind: str, item: str) -> str:
+        if kind == "approve":
+            return "reject" if item == REJECT else "approve"
+        return "choose"
+
+    def _store_pose(self, user: User, run_id: str, question_id: str, variable: str, item: str,
+                    pose: Pose) -> dict[str, Any]:
+        now = time.time()
+        with self.db.write() as conn:
+            conn.execute(insert(placements).values(
+                run_id=run_id, question_id=question_id, variable=variable, item=item,
+                frame=pose.frame, x=pose.x, y=pose.y, z=pose.z, yaw=pose.yaw, user_id=user.id,
+                placed_at=now))
+        return {"variable": variable, "item": item, "frame": pose.frame, "x": pose.x,
+                "y": pose.y, "z": pose.z, "yaw": pose.yaw}
+
+    def check_pose(self, run_id: str, question: dict[str, Any], pose: Pose) -> Pose:
+        """The pose if it lies on the destination's surface (z snapped to it), else an error."""
+        view = self.presentation(run_id, question)
+        dest = view.get("destination")
+        if view.get("present") != "placement" or dest is None:
+            raise Unprocessable(f"@{question.get('variable')}@ is not placed in a spatial view")
+        if pose.frame != dest["symbol"]:
+            raise Unprocessable(f"the pose is in {pose.frame!r}; place the object on "
+                                f"{dest['name']} ({dest['symbol']})")
+        values = [pose.x, pose.y, pose.yaw] + ([pose.z] if pose.z is not None else [])
+        if not all(math.isfinite(v) for v in values):
+            raise Unprocessable("the pose has a number that is not finite")
+        surface = dest["surface"]
+        half_w, half_d = surface["width"] / 2, surface["depth"] / 2
+        if abs(pose.x) > half_w or abs(pose.y) > half_d:
+            raise Unprocessable(
+                f"the pose ({pose.x:.2f}, {pose.y:.2f}) m is off {dest['name']}, which is "
+                f"{surface['width']} x {surface['depth']} m (x within ±{half_w:g}, "
+                f"y within ±{half_d:g})")
+        height = float(surface["height"])
+        if pose.z is not None and abs(pose.z - height) > POSE_Z_TOLERANCE:
+            raise Unprocessable(f"the pose's z {pose.z:.2f} m is not on the surface "
+                                f"({height:g} m high)")
+        yaw = (pose.yaw + 180.0) % 360.0 - 180.0
+        return Pose(pose.frame, round(pose.x, 4), round(pose.y, 4), height, round(yaw, 2))
+
+    def correct(self, user: User, run_id: str, text: str,
+                options_hash: str | None) -> dict[str, Any]:
+        """Reject the plan waiting for approval and plan the errand again with the correction."""
+        row = self._owned(user, run_id)
+        text = text.strip()
+        if not text:
+            raise InputError("empty correction: say what to change")
+        if len(text) > MAX_INSTRUCTION or not text.isprintable():
+            raise InputError(f"the correction must be printable text of at most "
+                             f"{MAX_INSTRUCTION} characters")
+        question = self.runs.question(run_id) if self._in_store(run_id) else None
+        if question is None or question.get("kind") != "approve":
+            raise Conflict(f"run {run_id} has no plan waiting for approval to correct")
+        previous = list(self.runs.get(run_id).script.get("plan", []))
+        try:
+            self.runs.answer(run_id, None, REJECT, options_hash, source="web", kind="approve")
+        except AnswerRejected as exc:
+            raise Conflict(str(exc)) from exc
+        self.runs.cancel(run_id)
+        self.audit.record(user.name, "correct", run_id, correction=text, previous=previous)
+        started = self.start(user, row.instruction, correction=(text, previous), corrects=run_id)
+        self.hub.publish(user.id, {"type": "run", "run_id": run_id, "status": "cancelled",
+                                   "corrected_by": started["run_id"]})
+        return started
+
+    def cancel(self, user: User, run_id: str) -> dict[str, Any]:
+        """Cancel the run: at once if it waits, at its next safe point if it is running."""
+        self._owned(user, run_id)
+        if not self._in_store(run_id):
+            self._cancel_planning.add(run_id)
+            self.audit.record(user.name, "cancel", run_id, outcome="requested")
+            return {"run_id": run_id, "status": "planning",
+                    "message": "cancel requested; the errand stops once it is planned"}
+        record = self.runs.cancel(run_id)
+        self.audit.record(user.name, "cancel", run_id, outcome=record.status)
+        self.hub.publish(user.id, {"type": "run", "run_id": run_id, "status": record.status})
+        message = ("cancelled" if record.status == "cancelled" else
+                   f"had already ended: {record.status}" if record.status in FINISHED else
+                   "cancel requested; the robot stops at its next safe point")
+        return {"run_id": run_id, "status": record.status, "message": message}
+
+    # ------------------------------------------------------------------ views
+
+    def runs_of(self, user: User, limit: int = 50) -> list[dict[str, Any]]:
+        """The person's runs, newest first, with their status."""
+        self.runs.expire_due()
+        query = (select(web_runs, runs.c.status.label("run_status"),
+                        runs.c.error.label("run_error"), runs.c.updated_at)
+                 .select_from(web_runs.outerjoin(runs, runs.c.run_id == web_runs.c.run_id))
+                 .where(web_runs.c.user_id == user.id)
+                 .order_by(web_runs.c.created_at.desc()).limit(limit))
+        with self.db.read() as conn:
+            rows = conn.execute(query).all()
+        corrected = {r.corrects: r.run_id for r in rows if r.corrects}
+        return [{"run_id": r.run_id, "instruction": r.instruction,
+                 "status": "corrected" if r.run_id in corrected else r.run_status or r.status,
+                 "error": r.run_error or r.error, "created_at": r.created_at,
+                 "updated_at": r.updated_at or r.created_at, "corrects": r.corrects,
+                 "corrected_by": corrected.get(r.run_id)} for r in rows]
+
+    def view(self, user: User, run_id: str) -> dict[str, Any]:
+        """The run's report (the shape of ``errandbot run --json``) with what the page shows."""
+        row = self._owned(user, run_id)
+        base = {"run_id": run_id, "instruction": row.instruction, "created_at": row.created_at,
+                "corrects": row.corrects, "correction": row.correction}
+        with self.db.read() as conn:
+            later = conn.execute(select(web_runs.c.run_id).where(
+                web_runs.c.corrects == run_id)).scalar()
+        base["corrected_by"] = later
+        if not self._in_store(run_id):
+            return {**base, "status": row.status, "error": row.error, "plan": [],
+                    "script": [], "trace": [], "options": {}, "bindings": {}, "looks": []}
+        report = self.runs.report(run_id)
+        data = {**report.to_dict(), **base}
+        record = self.runs.get(run_id)
+        if report.question is not None:
+            data["question"] = {**report.question,
+                                **self.presentation(run_id, report.question, record.options)}
+        data["placements"] = self.placements(run_id)
+        data["where"] = self._where(record.robot_state)
+        data["steps"] = self._steps(report)
+        data["updated_at"] = record.updated_at
+        return data
+
+    def placements(self, run_id: str) -> list[dict[str, Any]]:
+        """The poses placed for the run, oldest first."""
+        with self.db.read() as conn:
+            rows = conn.execute(select(placements).where(placements.c.run_id == run_id)
+                                .order_by(placements.c.id)).all()
+        return [{"variable": r.variable, "item": r.item, "frame": r.frame, "x": r.x, "y": r.y,
+                 "z": r.z, "yaw": r.yaw, "placed_at": r.placed_at} for r in rows]
+
+    def _where(self, state: dict[str, Any] | None) -> dict[str, Any] | None:
+        symbol = (state or {}).get("location")
+        if not symbol:
+            return None
+        return self.place_info(str(symbol))
+
+    def place_info(self, symbol: str) -> dict[str, Any] | None:
+        """Name, floor and surface of the place ``symbol`` (None if the world has no such place)."""
+        try:
+            place = self.wiring.world.get(symbol)
+        except InputError:
+            return None
+        return {"symbol": place.symbol, "name": place.name, "floor": place.floor,
+                "surface": dict(place.surface) if place.surface else None}
+
+    @staticmethod
+    def _steps(report: RunReport) -> list[dict[str, Any]]:
+        """One entry per plan step: its call and how far it got."""
+        out = []
+        for index, call in enumerate(report.script):
+            entry = report.trace[index] if index < len(report.trace) else None
+            status = entry.status if entry is not None else (
+                "current" if index == len(report.trace) and report.status in
+                ("running", "waiting", "waiting-expired") else "pending")
+            out.append({"index": index,
+                        "text": report.plan[index] if index < len(report.plan) else "",
+                        "skill": call["skill"],
+                        "args": entry.args if entry is not None else call["args"],
+                        "status": status,
+                        "detail": entry.detail if entry is not None else {}})
+        return out
+
+    def presentation(self, run_id: str, question: dict[str, Any],
+                     offered: dict[str, list[dict[str, Any]]] | None = None) -> dict[str, Any]:
+        """How the page shows ``question``: buttons or placement, with what it needs for that."""
+        if question.get("kind") == "approve":
+            return {"present": "plan"}
+        variable = str(question.get("variable"))
+        record = self.runs.get(run_id)
+        calls = record.script.get("calls", [])
+        step = question.get("step")
+        present = "buttons"
+        if isinstance(step, int) and 0 <= step < len(calls):
+            call = calls[step]
+            skill = self.wiring.skills.get(call["skill"])
+            for param in skill.params:
+                value = call.get("args", {}).get(param.name)
+                if value and is_variable(value) and var_name(value) == variable \
+                        and param.expand is not None:
+                    present = param.expand.present
+        out: dict[str, Any] = {"present": present, "image_url":
+                               f"/api/runs/{run_id}/image/{variable}"
+                               if question.get("image") else None}
+        options = (offered if offered is not None else record.options).get(variable)
+        if options is not None:
+            out["offered"] = options
+        if present == "placement":
+            dest = self._destination(record.script, record.bindings,
+                                     step if isinstance(step, int) else -1)
+            if dest is None or not dest.get("surface"):
+                out["present"] = "buttons"
+                out["placement_unavailable"] = (
+                    "the destination has no known surface; choose with the buttons")
+            else:
+                out["destination"] = dest
+        return out
+
+    def _destination(self, script: dict[str, Any], bindings: dict[str, str],
+                     step: int) -> dict[str, Any] | None:
+        """Where the object chosen at ``step`` goes: the next place the script moves to."""
+        calls = script.get("calls", [])
+        for call in calls[step + 1:]:
+            skill = self.wiring.skills.get(call["skill"])
+            for param in skill.params:
+                if param.kind != "place":
+                    continue
+                value = call.get("args", {}).get(param.name)
+                if not value:
+                    continue
+                if is_variable(value):
+                    name = var_name(value)
+                    value = bindings.get(name) or (self.wiring.user_place if name == USER
+                                                   else None)
+                    if value is None:
+                        return None
+                return self.place_info(value)
+        return None
+
+    def image_path(self, user: User, run_id: str, variable: str) -> Path:
+        """The camera image the run took for ``variable`` (only under the images folder)."""
+        self._owned(user, run_id)
+        if not self._in_store(run_id):
+            raise NotFound(f"run {run_id} has no image yet")
+        record = self.runs.get(run_id)
+        look = next((lk for lk in reversed(record.looks) if lk.get("variable") == variable),
+                    None)
+        if look is None or not look.get("image"):
+            raise NotFound(f"run {run_id} took no image for @{variable}@")
+        path = Path(str(look["image"])).resolve()
+        root = self.wiring.images_dir.resolve()
+        if root not in path.parents or not path.is_file():
+            raise NotFound(f"the image for @{variable}@ is not available")
+        return path
+
+    # ------------------------------------------------------------------ restart
+
+    def recover(self) -> int:
+        """After a restart: refuse errands lost while planning, resume runs a crash stopped."""
+        with self.db.read() as conn:
+            rows = conn.execute(
+                select(web_runs, runs.c.status.label("run_status"))
+                .select_from(web_runs.outerjoin(runs, runs.c.run_id == web_runs.c.run_id))
+                .where((runs.c.status.is_(None) & (web_runs.c.status == "planning"))
+                       | runs.c.status.in_(("running", "waiting")))).all()
+        resumed = 0
+        for row in rows:
+            if row.run_status is None:
+                self._set_web_status(row.run_id, "refused",
+                                     "the server stopped while planning; send the errand again")
+                continue
+            if row.run_status == "waiting" and self.runs.question(row.run_id) is not None:
+                continue
+            user = User(id=row.user_id, name=self._user_name(row.user_id), created_at=0.0)
+            self._kick(user, row.run_id)
+            resumed += 1
+        return resumed
+
+    def _user_name(self, user_id: int) -> str:
+        from errandbot.web.auth import UserStore
+
+        found = UserStore(self.db).get(user_id)
+        return found.name if found is not None else f"user-{user_id}"
+
+
+class Serialized:
+    """An object whose method calls all take one lock: for a part that is not thread-safe
+    (the task library's in-memory index, a model) shared by the server's worker threads."""
+
+    def __init__(self, target: Any, lock: threading.RLock | None = None) -> None:
+        """Wrap ``target``; calls hold ``lock`` (a new one by default)."""
+        object.__setattr__(self, "_target", target)
+        object.__setattr__(self, "_lock", lock or threading.RLock())
+
+    def __getattr__(self, name: str) -> Any:
+        """The target's attribute; a method comes back wrapped in the lock."""
+        value = getattr(self._target, name)
+        if not callable(value):
+            return value
+        lock = self._lock
+
+        def call(*args: Any, **kwargs: Any) -> Any:
+            with lock:
+                return value(*args, **kwargs)
+
+        return call
+
+
+class OnOneThread:
+    """A part (a model) made and called on one thread of its own, of lower CPU priority.
+
+    Calls from any thread wait their turn on that thread, so the part is never used by two
+    threads at once, and the threads it creates for inference (ONNX Runtime's, llama.cpp's)
+    inherit its priority (Linux keeps a nice value per thread): a model busy reading a menu
+    yields the CPU to answers and live events. Where the priority cannot be lowered it is left.
+    """
+
+    def __init__(self, make: Callable[[], Any], name: str = "model") -> None:
+        """Make the part with ``make()`` on the new thread."""
+        pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix=name,
+                                  initializer=lower_priority)
+        object.__setattr__(self, "_pool", pool)
+        object.__setattr__(self, "_target", pool.submit(make).result())
+
+    def __getattr__(self, name: str) -> Any:
+        """The part's attribute; a method comes back as a call on the part's thread."""
+        value = getattr(self._target, name)
+        if not callable(value):
+            return value
+        pool = self._pool
+
+        def call(*args: Any, **kwargs: Any) -> Any:
+            return pool.submit(value, *args, **kwargs).result()
+
+        return call

@@ -1,0 +1,60 @@
+"""The event hub (``errandbot.web.events``) and the web channel on a real asyncio loop, fed from
+worker threads as the server does."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import threading
+
+import pytest
+
+from errandbot.channels.base import Event, Question
+from errandbot.errors import WaitingForAnswer
+from errandbot.options import Option
+from errandbot.web.channel import WebChannel
+from errandbot.web.events import EventHub
+
+
+def test_messages_reach_only_their_person() -> None:
+    async def main() -> tuple[list[str], bool]:
+        hub = EventHub()
+        hub.bind(asyncio.get_running_loop())
+        alice, bob = hub.subscribe(1), hub.subscribe(2)
+        channel = WebChannel("run1", lambda m: hub.publish(1, m))
+        worker = threading.Thread(target=lambda: [
+            channel.notify(Event("step", {"index": i})) for i in range(3)])
+        worker.start()
+        worker.join()
+        got = [await asyncio.wait_for(alice.queue.get(), 5) for _ in range(3)]
+        await asyncio.sleep(0.05)
+        hub.unsubscribe(alice)
+        hub.unsubscribe(bob)
+        return [t for t in got if t], bob.queue.empty() and hub.connections() == 0
+
+    got, bob_empty = asyncio.run(main())
+    data = [json.loads(t) for t in got]
+    assert [d["data"]["index"] for d in data] == [0, 1, 2]
+    assert all(d["run_id"] == "run1" and d["kind"] == "step" for d in data)
+    assert bob_empty
+
+
+def test_a_client_that_stops_reading_is_dropped() -> None:
+    async def main() -> list[str | None]:
+        hub = EventHub(queue_size=3)
+        hub.bind(asyncio.get_running_loop())
+        sub = hub.subscribe(7)
+        for i in range(5):
+            hub.publish(7, {"i": i})
+        await asyncio.sleep(0.05)
+        return [sub.queue.get_nowait() for _ in range(sub.queue.qsize())]
+
+    assert asyncio.run(main()) == [None]
+
+
+def test_the_channel_never_blocks_for_the_person() -> None:
+    channel = WebChannel("run1", lambda m: None)
+    with pytest.raises(WaitingForAnswer):
+        channel.confirm("x", ["Go to the Subway"], "")
+    with pytest.raises(WaitingForAnswer, match="@food@"):
+        channel.choose(Question("food", "Which food?", [Option("Egg")]))

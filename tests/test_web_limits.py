@@ -1,0 +1,31 @@
+"""Rate limits (``errandbot.web.limits``) with the real clock."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+
+from errandbot.errors import InputError
+from errandbot.web.limits import Rate, RateLimiter, rates_from_env
+
+
+def test_a_bucket_allows_a_burst_then_refills() -> None:
+    limiter = RateLimiter({"errands": Rate(3, 0.3)})
+    assert [limiter.take("errands", "alice") for _ in range(3)] == [0.0, 0.0, 0.0]
+    wait = limiter.take("errands", "alice")
+    assert 0 < wait <= 0.1 + 1e-6
+    assert limiter.take("errands", "bob") == 0.0
+    time.sleep(wait + 0.02)
+    assert limiter.take("errands", "alice") == 0.0
+
+
+def test_rates_from_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("ERRANDBOT_RATE_ERRANDS", "5/10")
+    monkeypatch.delenv("ERRANDBOT_RATE_ANSWERS", raising=False)
+    rates = rates_from_env()
+    assert rates["errands"] == Rate(5, 10.0) and rates["answers"] == Rate(60, 60.0)
+    for bad in ["5", "x/10", "0/10", "5/0", "5/inf"]:
+        monkeypatch.setenv("ERRANDBOT_RATE_ERRANDS", bad)
+        with pytest.raises(InputError, match="ERRANDBOT_RATE_ERRANDS"):
+            rates_from_env()
