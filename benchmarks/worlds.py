@@ -8,6 +8,7 @@ semantic map, each entity a place whose aliases are the entity's names.
 from __future__ import annotations
 
 import json
+import os
 import re
 import tempfile
 from pathlib import Path
@@ -17,7 +18,9 @@ import yaml
 
 from errandbot.places import PlaceMap
 
-CORPORA = Path(__file__).resolve().parents[2] / "shared" / "corpora"
+CORPORA = Path(os.environ.get("ERRANDBOT_CORPORA")
+               or Path(__file__).resolve().parents[2] / "shared" / "corpora")
+"""The project's corpora: ``../shared/corpora`` beside the checkout, or ``ERRANDBOT_CORPORA``."""
 GPSR = CORPORA / "gpsr-eindhoven2024.jsonl"
 HURIC = CORPORA / "huric-en.jsonl"
 PLACE_KINDS = {"room", "plcmtLoc", "loc", "plcmtLoc2", "loc2", "room2"}
