@@ -1,7 +1,7 @@
 """Recall benchmark: does the task library find the right stored script, and only the right one,
 fast enough and in little memory, with 1k, 10k and 100k stored tasks?
 
-    .venv/bin/python benchmarks/recall.py [--sizes 1000,10000,100000] [--out FILE]
+    .venv/bin/python benchmarks/recall.py [--sizes 1000,10000,100000] [--repeat 3] [--out FILE]
 
 Stored tasks: the RoboCup@Home GPSR commands and HuRIC sentences of ``../shared/corpora`` (their
 scripts built from the corpora's own step and frame annotations, places as symbols), a few
@@ -12,8 +12,9 @@ tasks (their text, so the recall rules judge them as such) whose embeddings are 
 plus Gaussian noise (cosine 0.8-0.96 to it), inserted with ``TaskLibrary.save_many`` and
 precomputed vectors, since embedding 100k sentences takes an hour on two busy cores. The copies
 add density around every stored errand except the ones queried; they never score above their
-original, so accuracy at 100k is an upper bound, while latency and memory are what 100k real
-rows would cost.
+original, so accuracy at 100k is an upper bound, while latency and memory are close to what
+100k real rows would cost (the library judges tasks with the same instruction and script once
+per recall, which the copies profit from).
 
 Queries, in this benchmark's own phrasings (nothing is copied into the package): paraphrases of
 stored tasks (a polite frame, another verb for the same action, the clause moved) that must
@@ -23,7 +24,15 @@ accuracy on paraphrases, false reuse (a different errand recalled; over all quer
 near misses), misses, p50/p95 of the whole ``recall()`` call and of the query embedding alone,
 agreement of the in-memory ranking with an exact float32 scan, and the resident memory of a
 fresh process that opened the library and answered the queries (VmHWM). The machine is shared,
-so ``os.getloadavg()`` is recorded before and after.
+so each size is measured ``--repeat`` times in fresh processes, the timings and memory are the
+medians of those runs, and ``os.getloadavg()`` is recorded around each run.
+
+What counts as the same errand is the corpus's own reading (GPSR: command type, follow-ups and
+slot values; HuRIC: the sentence), so a recall of "Look for a dubbelfris in the office then ..."
+for "Go to the office then find a dubbelfris and ..." counts as false reuse though it runs the
+same reference script; ``false_reuse_other_script_rate`` is the share of queries whose false
+reuse ran a script other than the query's reference script (or one with none), to tell the two
+apart. It does not change what is scored.
 """
 
 from __future__ import annotations
@@ -48,11 +57,17 @@ import numpy as np
 from errandbot.embed import Embedder
 from errandbot.library import StoredTask, TaskLibrary, canonical_text
 
-CORPORA = Path(__file__).resolve().parents[1].parent / "shared" / "corpora"
+CORPORA = Path(os.environ.get("ERRANDBOT_CORPORA")
+               or Path(__file__).resolve().parents[2] / "shared" / "corpora")
+"""The project's corpora: ``../shared/corpora`` beside the checkout, or ``ERRANDBOT_CORPORA``."""
 PLACE_ACTIONS = {"go", "guide", "place"}
 PLACE_KINDS = {"plcmtLoc", "plcmtLoc2", "loc", "loc2", "room", "room2"}
 THING_KINDS = {"obj", "singCat", "plurCat", "name", "colorClothe", "colorClothes", "talk"}
 HURIC_PLACE_ROLES = {"Goal", "Source", "Location", "Ground", "Area"}
+NOT_PLACES = {"it", "here", "there", "right", "left", "item", "me", "a", "an", "the", "he", "she",
+              "out", "over", "down", "up", "around"}
+"""HuRIC place-role heads that are no place: pronouns, articles and particles the annotation
+took for a head ("the", "a" and "out" were read as places in every sentence before)."""
 HURIC_THING_ROLES = {"Theme", "Sought_entity", "Item", "Phenomenon"}
 
 OWN_ERRANDS = [
@@ -102,6 +117,9 @@ class Query:
     errand: str | None = None
     """What the query asks for (``Corpus.identity``): recalling any stored task that asks for
     the same is right, since the corpus states some errands in several ways."""
+    script: str | None = None
+    """The corpus's reference script for what the query asks (``key``), where there is one: not
+    used to score, only to tell which false reuses ran the very script the query needs."""
 
 
 @dataclass
@@ -155,8 +173,7 @@ def place_finder() -> PlaceFinder:
         for frame in row["frames"]:
             for e in frame["elements"]:
                 head = (e.get("head") or "").lower()
-                if e["type"] in HURIC_PLACE_ROLES and head.isalpha() and head not in {
-                        "it", "here", "there", "right", "left", "item", "me"}:
+                if e["type"] in HURIC_PLACE_ROLES and head.isalpha() and head not in NOT_PLACES:
                     phrases[head] = "/huric/" + head
     from errandbot.places import PlaceMap
 
@@ -266,8 +283,8 @@ def build(n_targets: int, n_variants: int, seed: int) -> Corpus:
         tasks[instruction] = {"calls": [{"skill": "go_to", "args": {"place": symbol}},
                                         {"skill": "act", "args": {"object": "@x@"}}]}
         identity[instruction] = "text:" + norm(instruction)
-        own_queries += [Query(p, "paraphrase", instruction, identity[instruction])
-                        for p in paraphrases]
+        own_queries += [Query(p, "paraphrase", instruction, identity[instruction],
+                              key(tasks[instruction])) for p in paraphrases]
         own_queries += [Query(m, "near miss", None, "text:" + norm(m)) for m in misses]
     known = {norm(t): t for t in tasks}
 
@@ -295,11 +312,13 @@ def build(n_targets: int, n_variants: int, seed: int) -> Corpus:
         huric_texts, n_targets - int(n_targets * 0.75))
     queries = list(own_queries)
     for text in chosen:
-        queries.append(Query(paraphrase(text, rng), "paraphrase", text, identity[text]))
+        queries.append(Query(paraphrase(text, rng), "paraphrase", text, identity[text],
+                             key(tasks[text])))
     for text in rng.sample(gpsr_texts, n_targets // 2):
         made = recombine(by_text[text])
         if made is not None:
-            queries.append(Query(made[0], "near miss", known.get(norm(made[0])), made[1]))
+            queries.append(Query(made[0], "near miss", known.get(norm(made[0])), made[1],
+                                 key(script_of(by_text[text], made[0]))))
     targets = sorted({q.expected for q in queries if q.expected} | {e[0] for e in OWN_ERRANDS})
     variants: dict[str, dict[str, Any]] = {}
     attempts = 0
@@ -380,7 +399,7 @@ def _status_mb(field: str) -> float:
     return 0.0
 
 
-def measure(db: str, queries_file: str) -> dict[str, Any]:
+def measure(db: str, queries_file: str, agreement: bool = True) -> dict[str, Any]:
     """In a fresh process: open the library, answer every query, report figures."""
     queries = [Query(**q) for q in json.loads(Path(queries_file).read_text())]
     finder: Callable[[str], list[str]] = place_finder()
@@ -391,8 +410,8 @@ def measure(db: str, queries_file: str) -> dict[str, Any]:
     library.open()
     library.refresh()
     load_s = time.perf_counter() - start
-    for q in queries[:5]:
-        library.recall(q.text, places=finder)
+    for i in range(5):   # not the queries: the library keeps the embeddings of recent ones
+        library.recall(f"Warm up errand number {i}", places=finder)
     total, embed_only, results = [], [], []
     for q in queries:
         t0 = time.perf_counter()
@@ -404,7 +423,7 @@ def measure(db: str, queries_file: str) -> dict[str, Any]:
         results.append([hit.task.instruction, key(hit.task.script)] if hit else None)
     rss = {"rss_mb": round(_status_mb("VmRSS"), 1), "peak_rss_mb": round(_status_mb("VmHWM"), 1),
            "index_mb": round(library.index_bytes / 2**20, 1)}
-    agree = _agreement(library, queries[:150])
+    agree = _agreement(library, queries[:150]) if agreement else None
     library.close()
     return {"results": results, "recall_ms": [round(x * 1000, 3) for x in total],
             "embed_ms": [round(x * 1000, 3) for x in embed_only], "load_s": round(load_s, 2),
@@ -430,6 +449,10 @@ def _agreement(library: TaskLibrary, queries: list[Query]) -> float:
     return round(same / max(1, len(queries)), 4)
 
 
+TIMINGS = ("recall_p50_ms", "recall_p95_ms", "embed_p50_ms", "search_p50_ms")
+"""The figures that vary from run to run on a shared machine; reported as medians of runs."""
+
+
 def score(queries: list[Query], m: dict[str, Any], identity: dict[str, str]) -> dict[str, Any]:
     """Accuracy and false reuse from a measurement."""
     pairs = list(zip(queries, m["results"], strict=True))
@@ -445,6 +468,7 @@ def score(queries: list[Query], m: dict[str, Any], identity: dict[str, str]) -> 
 
     correct = sum(1 for q, r in paras if right(q, r))
     false = [(q, r) for q, r in pairs if wrong(q, r)]
+    other_script = [(q, r) for q, r in false if r is None or q.script is None or r[1] != q.script]
     total = np.array(m["recall_ms"])
     embed = np.array(m["embed_ms"])
     return {
@@ -453,13 +477,16 @@ def score(queries: list[Query], m: dict[str, Any], identity: dict[str, str]) -> 
         "false_reuse_rate": round(len(false) / max(1, len(queries)), 4),
         "near_miss_false_reuse_rate": round(sum(wrong(q, r) for q, r in misses)
                                             / max(1, len(misses)), 4),
+        "false_reuse_other_script_rate": round(len(other_script) / max(1, len(queries)), 4),
         "paraphrase_missed": sum(1 for _, r in paras if r is None),
         "recall_p50_ms": round(float(np.percentile(total, 50)), 2),
         "recall_p95_ms": round(float(np.percentile(total, 95)), 2),
         "embed_p50_ms": round(float(np.percentile(embed, 50)), 2),
         "search_p50_ms": round(float(np.percentile(total - embed, 50)), 2),
         "examples_false_reuse": [{"query": q.text, "expected": q.expected,
-                                  "got": r[0] if r else None} for q, r in false[:5]],
+                                  "got": r[0] if r else None,
+                                  "same_reference_script": bool(r and r[1] == q.script)}
+                                 for q, r in false[:12]],
         "examples_missed": [{"query": q.text, "expected": q.expected}
                             for q, r in paras if r is None][:5],
     }
@@ -472,10 +499,14 @@ def main() -> int:
     parser.add_argument("--targets", type=int, default=400, help="paraphrased stored tasks")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--out", help="also write the JSON here")
+    parser.add_argument("--repeat", type=int, default=3,
+                        help="measurements per size (fresh processes); timings are their medians")
     parser.add_argument("--measure", nargs=2, metavar=("DB", "QUERIES"), help=argparse.SUPPRESS)
+    parser.add_argument("--no-agreement", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.measure:
-        print(json.dumps(measure(*args.measure)))
+        db, queries = args.measure
+        print(json.dumps(measure(db, queries, agreement=not args.no_agreement)))
         return 0
     load_before = os.getloadavg()
     sizes = [int(s) for s in args.sizes.split(",")]
@@ -496,19 +527,36 @@ def main() -> int:
             path = Path(tmp) / f"lib-{size}.sqlite3"
             print(f"building a library of {size} tasks", file=sys.stderr, flush=True)
             built = library_for(size, corpus, vectors, path, rng)
-            proc = subprocess.run([sys.executable, __file__, "--measure", str(path), str(qfile)],
-                                  capture_output=True, text=True, check=True)
-            m = json.loads(proc.stdout)
-            entry = {**built, **score(corpus.queries, m, corpus.identity), "load_s": m["load_s"],
-                     "rss_mb": m["rss_mb"], "peak_rss_mb": m["peak_rss_mb"],
-                     "index_mb": m["index_mb"],
-                     "ranking_agrees_with_exact_scan": m["ranking_agrees_with_exact_scan"],
-                     "loadavg": [round(x, 2) for x in os.getloadavg()]}
+            runs: list[dict[str, Any]] = []
+            first: dict[str, Any] | None = None
+            for run in range(args.repeat):
+                load = os.getloadavg()[0]
+                command = [sys.executable, __file__, "--measure", str(path), str(qfile)]
+                proc = subprocess.run(command + ([] if run == 0 else ["--no-agreement"]),
+                                      capture_output=True, text=True, check=True)
+                m = json.loads(proc.stdout)
+                scored = score(corpus.queries, m, corpus.identity)
+                if first is None:
+                    first = {**m, **scored}
+                elif m["results"] != first["results"]:
+                    raise SystemExit(f"recall results differ between runs at {size} tasks")
+                runs.append({k: scored[k] for k in TIMINGS} | {
+                    "peak_rss_mb": m["peak_rss_mb"], "loadavg_1m_before": round(load, 2),
+                    "loadavg_1m_after": round(os.getloadavg()[0], 2)})
+            assert first is not None
+            entry = {**built, **{k: v for k, v in first.items()
+                                 if k not in {"results", "recall_ms", "embed_ms"}}}
+            for k in [*TIMINGS, "peak_rss_mb"]:
+                entry[k] = round(float(np.median([r[k] for r in runs])), 2)
+            entry["rss_mb"] = first["rss_mb"]
+            entry["runs"] = runs
+            entry["loadavg"] = [round(x, 2) for x in os.getloadavg()]
             report["sizes"][str(size)] = entry
             print(f"{size:>7} tasks: top-1 {entry['top1_accuracy']:.3f}  false reuse "
                   f"{entry['false_reuse_rate']:.4f}  p50 {entry['recall_p50_ms']} ms "
                   f"(search {entry['search_p50_ms']} ms)  p95 {entry['recall_p95_ms']} ms  "
-                  f"peak RSS {entry['peak_rss_mb']} MB  load {entry['loadavg'][0]}",
+                  f"peak RSS {entry['peak_rss_mb']} MB  (medians of {len(runs)} runs, load "
+                  + ", ".join(str(r["loadavg_1m_before"]) for r in runs) + ")",
                   file=sys.stderr, flush=True)
             path.unlink()
     report["loadavg_after"] = [round(x, 2) for x in os.getloadavg()]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -87,3 +88,30 @@ def test_latency_per_sentence(embedder: Embedder) -> None:
     per = (time.perf_counter() - start) / n
     print(f"embed latency: {per * 1000:.2f} ms/sentence")
     assert per < 0.05
+
+
+def test_optimised_copy_keeps_its_weights_in_a_file_of_their_own(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, embedder: Embedder) -> None:
+    """The first start writes the optimised model with its weights beside it (which
+    onnxruntime maps rather than copies); a later start loads that copy; both embed alike."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    sentence = ["Go to the fridge and give me something"]
+    first = Embedder()
+    vector = first.embed(sentence)
+    [folder] = (tmp_path / "errandbot" / "models").iterdir()
+    assert sorted(p.name for p in folder.iterdir()) == ["model.data", "model.onnx"]
+    assert (folder / "model.data").stat().st_size > 50 * 2**20
+    assert (folder / "model.onnx").stat().st_size < 2**20
+    second = Embedder()
+    np.testing.assert_allclose(second.embed(sentence), vector, atol=1e-6)
+    np.testing.assert_allclose(embedder.embed(sentence), vector, atol=1e-5)
+
+
+def test_damaged_copy_is_rebuilt(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    Embedder().start()
+    [folder] = (tmp_path / "errandbot" / "models").iterdir()
+    (folder / "model.data").write_bytes(b"not weights")
+    out = Embedder().embed(["hello robot"])
+    assert out.shape == (1, DIM) and abs(float(np.linalg.norm(out[0])) - 1.0) < 1e-5
+    assert (folder / "model.data").stat().st_size > 50 * 2**20

@@ -184,18 +184,23 @@ def test_familymart_refused_for_places(lib: TaskLibrary) -> None:
     assert "places differ" in hit.reason
     assert "/eng2/2f/subway-front" in hit.reason and "/eng2/2f/familymart" in hit.reason
     print(f"subway vs familymart score: {hit.score:.3f}")
-    assert lib.recall(ask, threshold=0.3) is not None
+    # without a place finder the names still differ as words
+    assert lib.recall(ask, threshold=0.3) is None
+    [blind] = lib.candidates(ask, threshold=0.3)
+    assert "words differ: stored says subway, asked says familymart" in blind.reason
 
 
 def test_places_refuse_above_threshold(lib: TaskLibrary) -> None:
     lib.save(fridge_task())
     ask = "Go to the kitchen and give me @drink@"
-    without = lib.recall(ask)
-    assert without is not None and without.score >= 0.72
+    [without] = lib.candidates(ask)
+    assert without.score >= 0.72 and not without.accepted
+    assert "words differ: stored says fridge, asked says kitchen" in without.reason
     assert lib.recall(ask, places=places) is None
     [hit] = lib.candidates(ask, places=places)
     assert not hit.accepted and "places differ" in hit.reason
     assert "below threshold" not in hit.reason
+    assert "words differ" not in hit.reason   # place names are compared as places
 
 
 def test_variable_count_must_match(lib: TaskLibrary) -> None:
@@ -371,3 +376,125 @@ def test_unreachable_postgresql_is_a_clean_error(embedder: Embedder) -> None:
     with pytest.raises(InputError, match="cannot open task library") as info:
         library.open()
     assert "secret" not in str(info.value)
+
+
+# --- what an errand asks for beyond its wording (errandbot.gist) ------------------------------
+
+HOUSE = {"tv table": "/h/tv-table", "living room": "/h/living-room", "office": "/h/office",
+         "kitchen": "/h/kitchen", "lamp": "/h/lamp", "fridge": "/h/fridge",
+         "refrigerator": "/h/fridge"}
+_HOUSE = re.compile(r"\b(" + "|".join(sorted(HOUSE, key=len, reverse=True)) + r")\b")
+
+
+def house(sentence: str) -> list[str]:
+    """Place symbols of a small house, found by phrase (two names for the fridge)."""
+    return [HOUSE[m.group(1)] for m in _HOUSE.finditer(sentence.lower())]
+
+
+def plain(instruction: str) -> StoredTask:
+    return StoredTask(instruction, [], [], {"calls": []})
+
+
+@pytest.fixture
+def errands(lib: TaskLibrary) -> dict[str, int]:
+    stored = ["Follow Liam from the TV table to the living room",
+              "Could you pick up the telephone",
+              "Lead the person wearing a white coat from the lamp to the kitchen",
+              "Take the red cup to the kitchen",
+              "Locate a lying person in the office and follow them"]
+    return {text: lib.save(plain(text)) for text in stored}
+
+
+@pytest.mark.parametrize("ask, stored, why", [
+    ("Escort Liam from the TV table to the living room",
+     "Follow Liam from the TV table to the living room",
+     "actions differ: stored follow to a place, asked guide to a place"),
+    ("Can you bring me the telephone", "Could you pick up the telephone",
+     "actions differ: stored pick, asked bring/guide"),
+    ("Locate a lying person in the office and follow them to the office",
+     "Locate a lying person in the office and follow them",
+     "actions differ: stored find/find_person, follow, asked find/find_person, follow to a place"),
+    ("Lead the person wearing a white shirt from the lamp to the kitchen",
+     "Lead the person wearing a white coat from the lamp to the kitchen",
+     "words differ: stored says coat, asked says shirt"),
+])
+def test_another_errand_that_reads_alike_is_refused(lib: TaskLibrary, errands: dict[str, int],
+                                                    ask: str, stored: str, why: str) -> None:
+    assert lib.recall(ask, places=house) is None
+    [hit] = lib.candidates(ask, k=1, places=house)
+    assert hit.task.id == errands[stored] and not hit.accepted
+    assert hit.score >= 0.75, "the embedding alone would have taken it"
+    assert why in hit.reason and "below threshold" not in hit.reason
+
+
+@pytest.mark.parametrize("ask, stored", [
+    ("Could you please carry the red cup to the kitchen for me", "Take the red cup to the kitchen"),
+    ("Please follow Liam from the TV table to the living room",
+     "Follow Liam from the TV table to the living room"),
+    ("I need you to find a lying person in the office and follow them",
+     "Locate a lying person in the office and follow them"),
+])
+def test_other_wording_of_the_same_errand_is_recalled(lib: TaskLibrary, errands: dict[str, int],
+                                                       ask: str, stored: str) -> None:
+    hit = lib.recall(ask, places=house)
+    assert hit is not None and hit.task.id == errands[stored], lib.candidates(ask, places=house)
+
+
+def test_place_names_are_compared_as_places(lib: TaskLibrary) -> None:
+    fid = lib.save(fridge_task())
+    ask = "Fetch @snack@ from the refrigerator for me"
+    hit = lib.recall(ask, places=house)
+    assert hit is not None and hit.task.id == fid and hit.renames == {"drink": "snack"}
+    [blind] = lib.candidates(ask, k=1)   # no place finder: "refrigerator" is just a word
+    assert not blind.accepted and "asked says refrigerator" in blind.reason
+
+
+def test_query_embedding_is_reused(lib: TaskLibrary, monkeypatch: pytest.MonkeyPatch) -> None:
+    lib.save(fridge_task())
+    calls: list[list[str]] = []
+    real = lib.embedder.embed
+
+    def counting(texts: Any) -> np.ndarray:
+        calls.append(list(texts))
+        return real(texts)
+
+    monkeypatch.setattr(lib.embedder, "embed", counting)
+    first = lib.recall("Bring me @drink@ from the fridge")
+    again = lib.candidates("Bring me @snack@ from the fridge", k=1)
+    assert first is not None and again[0].task.id == first.task.id
+    assert calls == [["Bring me something from the fridge"]]
+
+
+def test_one_blas_thread_is_restored() -> None:
+    from errandbot.library import _openblas, one_blas_thread
+
+    blas = _openblas()
+    if blas is None:   # numpy on another BLAS: the block runs as it is
+        with one_blas_thread():
+            assert float(np.ones(3) @ np.ones(3)) == 3.0
+        return
+    getter, _ = blas
+    before = getter()
+    with one_blas_thread():
+        assert getter() == 1
+    assert getter() == before
+
+
+def test_recall_judges_only_the_best_few(lib: TaskLibrary, embedder: Embedder,
+                                         monkeypatch: pytest.MonkeyPatch) -> None:
+    """Lookalikes that are all refused keep recall from looking further than ``DEPTH``."""
+    import errandbot.library
+
+    ask = "Bring me @snack@ from the fridge"
+    query = embedder.embed([canonical_text(ask)])[0]
+    fid = lib.save(fridge_task())
+    rng = np.random.default_rng(3)
+    near = query + rng.standard_normal((12, query.shape[0])).astype(np.float32) * 0.005
+    near /= np.linalg.norm(near, axis=1, keepdims=True)
+    lib.save_many([plain(f"Errand number {i}") for i in range(12)], near)
+    monkeypatch.setattr(errandbot.library, "DEPTH", 16)
+    hit = lib.recall(ask, places=places)
+    assert hit is not None and hit.task.id == fid
+    monkeypatch.setattr(errandbot.library, "DEPTH", 8)
+    assert lib.recall(ask, places=places) is None
+    assert fid in [h.task.id for h in lib.candidates(ask, k=13, places=places)]

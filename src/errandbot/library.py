@@ -2,30 +2,41 @@
 
 Each task keeps its instruction, a canonical text in which every ``@name@`` is replaced by a
 neutral word (so "give me @drink@" and "give me @snack@" embed alike), and that text's
-embedding. Recall ranks the approved tasks by cosine similarity, then accepts a hit only if it
-also has the same number of variables, the same places (when the caller supplies a place
-finder: "buy @food@ at the FamilyMart" and "... at the Subway" score close, and only the place
-check keeps one from running the other's script), and mentions every object the stored script
-acts on by name ("bring me the apple" does not run the stored "bring me the banana").
+embedding. Recall ranks the approved tasks by cosine similarity, then accepts a hit only if its
+score passes ``THRESHOLD`` and it also has the same number of variables, the same places (when
+the caller supplies a place finder: "buy @food@ at the FamilyMart" and "... at the Subway" score
+close, and only the place check keeps one from running the other's script), mentions every
+object the stored script acts on by name ("bring me the apple" does not run the stored "bring me
+the banana"), and asks for the same actions and names the same things (``errandbot.gist``:
+"escort Ken to the lab" is not "follow Ken to the lab", "the man in the grey jacket" is not
+"... in the grey coat"). Every check that fails is given in the hit's reason. Those checks, not
+the score, are what refuse a different errand that reads alike, so the threshold is lower than a
+score-only rule would need. Recall judges at most the ``DEPTH`` best-scoring tasks.
 
 Design decision: the ranking runs on an in-memory index refreshed from the database when the
 table changes (new rows are appended; an update or delete reloads it): every embedding as int8
 with a per-row scale (384 bytes a task), and a 64-wide projection onto the stored vectors'
 principal directions (256 bytes a task). A query scores the projection (one small matrix-vector
-product), re-scores the best few hundred on the int8 rows, and the rows it judges are read back
-with their float32 embeddings for the exact score it reports. At 100k tasks that is about 65 MB
-and a few milliseconds. Rejected alternatives: a float32 scan of every row (150 MB, tens of
-milliseconds at 100k on a busy machine), and a vector index (FAISS, pgvector), a native
-dependency that PostgreSQL 15 here does not even package.
+product, on one BLAS thread), re-scores the best few hundred on the int8 rows, and the rows it
+judges are read back with their float32 embeddings for the exact score it reports, in chunks
+that grow while candidates are refused; tasks stored with the same instruction and script are
+judged once a query. At 100k tasks that is about 65 MB and a few milliseconds. Rejected
+alternatives: a float32 scan of every row (150 MB, tens of milliseconds at 100k on a busy
+machine), and a vector index (FAISS, pgvector), a native dependency that PostgreSQL 15 here does
+not even package.
 """
 
 from __future__ import annotations
 
 import builtins
+import contextlib
+import ctypes
 import itertools
 import json
 import re
-from collections.abc import Callable, Iterable, Iterator, Sequence
+import threading
+from collections import OrderedDict
+from collections.abc import Callable, Generator, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
@@ -34,11 +45,24 @@ from typing import Any
 import numpy as np
 from sqlalchemy import Connection, bindparam, delete, func, insert, select, update
 
-from errandbot.embed import DIM, Embedder
+from errandbot.embed import DIM, Embedder, release_freed_memory
 from errandbot.errors import ErrandError, InputError
+from errandbot.gist import GistReader, action_difference, word_difference
+from errandbot.skills import SkillLibrary
 from errandbot.store import Database
 from errandbot.store.models import library_meta, tasks
 from errandbot.template import USER, is_variable, variables_in
+
+THRESHOLD = 0.65
+"""The score a stored task needs before the other checks are asked; the checks of places,
+objects, actions and words (``errandbot.gist``) are what refuse a different errand that reads
+alike, so the score only has to keep out what reads differently."""
+
+DEPTH = 128
+"""How many of the best-scoring tasks recall judges before it gives up. A large library holds
+many tasks that read like any instruction (1,800 above the threshold for some GPSR commands among
+100k tasks), all refused when the errand is new; judging them all took 100 ms. The task recall
+takes was never below the 17th in the benchmark at 100k tasks."""
 
 NEUTRAL = "something"
 """The word that stands in for an ordinary variable in the canonical text."""
@@ -56,6 +80,8 @@ _FILLER = frozenset({"a", "an", "the", "some", "of", "to", "me", "my", "your", "
 _FIT_ROWS = 8192
 _LOAD_CHUNK = 4096
 _JUDGE_CHUNK = 8
+_JUDGE_CHUNK_MAX = 64
+_QUERY_CACHE = 256
 
 _COLUMNS = (tasks.c.id, tasks.c.instruction, tasks.c.variables, tasks.c.plan, tasks.c.script,
             tasks.c.approved, tasks.c.created_at, tasks.c.uses)
@@ -148,6 +174,62 @@ def _now() -> str:
     return datetime.now(UTC).isoformat(timespec="seconds")
 
 
+_BLAS_LOCK = threading.Lock()
+_BLAS_THREADS: tuple[Any, Any] | None | bool = False   # False: not looked up yet
+
+
+def _openblas() -> tuple[Any, Any] | None:
+    """The (get, set) thread-count functions of the OpenBLAS that numpy loaded, if any."""
+    global _BLAS_THREADS
+    if _BLAS_THREADS is not False:
+        return _BLAS_THREADS  # type: ignore[return-value]
+    found: tuple[Any, Any] | None = None
+    try:
+        with open("/proc/self/maps", encoding="utf-8", errors="replace") as fh:
+            paths = sorted({fields[-1] for fields in (line.split() for line in fh)
+                            if len(fields) >= 6 and fields[-1].startswith("/")
+                            and "openblas" in Path(fields[-1]).name.lower()})
+        for path in paths:
+            lib = ctypes.CDLL(path)
+            for name in ("scipy_openblas", "openblas"):
+                for suffix in ("64_", ""):
+                    getter = getattr(lib, f"{name}_get_num_threads{suffix}", None)
+                    setter = getattr(lib, f"{name}_set_num_threads{suffix}", None)
+                    if getter is not None and setter is not None and found is None:
+                        setter.argtypes = [ctypes.c_int]
+                        getter.restype = ctypes.c_int
+                        found = (getter, setter)
+    except OSError:
+        found = None
+    _BLAS_THREADS = found
+    return found
+
+
+@contextlib.contextmanager
+def one_blas_thread() -> Iterator[None]:
+    """Run the block with numpy's OpenBLAS on one thread (elsewhere a no-op).
+
+    The scans here are matrix-vector products of a few megabytes: one thread does them in about
+    a millisecond, while OpenBLAS's own pool of two threads took 12 ms on two cores that other
+    processes kept busy (it waits for a core for each half). The setting is process-wide, so it
+    is held under a lock and restored.
+    """
+    blas = _openblas()
+    if blas is None:
+        yield
+        return
+    getter, setter = blas
+    with _BLAS_LOCK:
+        before = int(getter())
+        if before != 1:
+            setter(1)
+        try:
+            yield
+        finally:
+            if before != 1:
+                setter(before)
+
+
 class _Index:
     """The in-memory ranking index over the approved tasks (see the module docstring)."""
 
@@ -231,28 +313,29 @@ class _Index:
             proj[i:i + _LOAD_CHUNK] = self._project(self.dequantised(slice(i, i + _LOAD_CHUNK)))
         self.proj = proj
 
-    def ranked(self, query: np.ndarray) -> Iterator[tuple[int, float]]:
-        """(task id, approximate score) pairs, best first, widening the shortlist as it goes."""
+    def ranked(self, query: np.ndarray) -> Iterator[np.ndarray]:
+        """Task ids, best approximate score first, in rounds that widen the shortlist."""
         n = len(self)
         if n == 0:
             return
         if n <= 2 * SHORTLIST:
-            rows = np.arange(n)
-            scores = self.dequantised(rows) @ query
-            for i in np.argsort(-scores, kind="stable"):
-                yield int(self.ids[rows[i]]), float(scores[i])
+            with one_blas_thread():
+                scores = self.dequantised(slice(0, n)) @ query
+            yield self.ids[np.argsort(-scores, kind="stable")]
             return
         assert self.basis is not None
-        coarse = self.proj @ (query @ self.basis)
+        with one_blas_thread():
+            coarse = self.proj @ (query @ self.basis)
+        coarse = np.negative(coarse, out=coarse)
         seen = np.zeros(n, dtype=bool)
         size = SHORTLIST
         while True:
-            top = np.argpartition(-coarse, size - 1)[:size] if size < n else np.arange(n)
+            top = np.argpartition(coarse, size - 1)[:size] if size < n else np.arange(n)
             rows = top[~seen[top]]
             seen[rows] = True
-            scores = self.dequantised(rows) @ query
-            for i in np.argsort(-scores, kind="stable"):
-                yield int(self.ids[rows[i]]), float(scores[i])
+            with one_blas_thread():
+                scores = self.dequantised(rows) @ query
+            yield self.ids[rows[np.argsort(-scores, kind="stable")]]
             if size >= n:
                 return
             size = min(n, size * 4)
@@ -266,12 +349,29 @@ class _Index:
 class TaskLibrary:
     """Stored tasks in a database; ``recall`` finds a stored task that fits an instruction."""
 
-    def __init__(self, db: str | Path | Database, embedder: Embedder | None = None) -> None:
-        """Remember the database (a path, URL or shared ``Database``); nothing is opened yet."""
+    def __init__(self, db: str | Path | Database, embedder: Embedder | None = None,
+                 skills: SkillLibrary | None = None) -> None:
+        """Remember the database (a path, URL or shared ``Database``); nothing is opened yet.
+
+        ``skills`` (the built-in library by default) gives the phrases that recall reads an
+        instruction's actions with.
+        """
         self._owns_db = not isinstance(db, Database)
         self.db = db if isinstance(db, Database) else Database(db)
         self.embedder = embedder if embedder is not None else Embedder()
+        self._skills = skills
+        self._reader: GistReader | None = None
         self._index = _Index()
+        self._queries: OrderedDict[str, np.ndarray] = OrderedDict()
+        self._queries_lock = threading.Lock()
+
+    @property
+    def reader(self) -> GistReader:
+        """What reads an instruction's actions and naming words (built on first use)."""
+        if self._reader is None:
+            self._reader = GistReader(self._skills if self._skills is not None
+                                      else SkillLibrary.builtin())
+        return self._reader
 
     @property
     def path(self) -> str:
@@ -443,6 +543,8 @@ class TaskLibrary:
             last = int(rows[-1].id)
         index.shrink(start + filled)
         index.fit_if_grown()
+        if count >= _LOAD_CHUNK:
+            release_freed_memory()   # the read buffers, so a loaded library keeps only its index
 
     def refresh(self, conn: Connection | None = None) -> None:
         """Bring the in-memory index up to date with the table (cheap when nothing changed)."""
@@ -464,34 +566,27 @@ class TaskLibrary:
         """Memory the recall index holds now."""
         return self._index.nbytes
 
-    def _fetch(self, conn: Connection,
-               ids: Iterable[int]) -> dict[int, tuple[StoredTask, np.ndarray]]:
+    def _fetch(self, conn: Connection, ids: Iterable[int]) -> dict[int, Any]:
         wanted = builtins.list(ids)
         rows = conn.execute(
             select(*_COLUMNS, tasks.c.embedding)
             .where(tasks.c.id.in_(bindparam("ids", expanding=True))), {"ids": wanted}
         ).all()
-        return {int(r.id): (self._task(r), np.frombuffer(bytes(r.embedding), np.float32))
-                for r in rows}
+        return {int(r.id): r for r in rows}
 
-    def _judge(
+    def _problems(
         self,
-        task: StoredTask,
-        score: float,
+        stored: str,
+        script: dict[str, Any],
         instruction: str,
         places: Callable[[str], builtins.list[str]] | None,
-        threshold: float,
-        asked: builtins.list[str] | None = None,
-    ) -> RecallHit:
-        """Decide whether ``task`` may run for ``instruction``; every failed check is reported.
-
-        ``asked`` is ``places(instruction)`` when the caller has it already.
-        """
-        old_vars = variables_in(task.instruction)
+    ) -> tuple[builtins.list[str], dict[str, str]]:
+        """What keeps the task stored as ``stored`` with ``script`` from running for
+        ``instruction`` apart from its score (variables, places, objects, actions, words), and
+        the variable renames."""
+        old_vars = variables_in(stored)
         new_vars = variables_in(instruction)
         problems: builtins.list[str] = []
-        if score < threshold:
-            problems.append(f"score {score:.2f} below threshold {threshold:.2f}")
         renames: dict[str, str] = {}
         if len(old_vars) != len(new_vars):
             problems.append(
@@ -505,9 +600,8 @@ class TaskLibrary:
                 elif old != new:
                     renames[old] = new
         if places is not None:
-            stored_order = builtins.list(dict.fromkeys(places(task.instruction)))
-            asked_order = builtins.list(dict.fromkeys(
-                places(instruction) if asked is None else asked))
+            stored_order = builtins.list(dict.fromkeys(places(stored)))
+            asked_order = builtins.list(dict.fromkeys(places(instruction)))
             stored_places, asked_places = set(stored_order), set(asked_order)
             if stored_places != asked_places:
                 problems.append(
@@ -520,53 +614,101 @@ class TaskLibrary:
                     f" asked {' then '.join(asked_order)}"
                 )
         asked_words = set(_words(instruction))
-        missing = [o for o in script_objects(task.script, task.instruction)
+        missing = [o for o in script_objects(script, stored)
                    if not {w for w in _words(o) if w not in _FILLER} <= asked_words]
         if missing:
             problems.append("objects differ: the stored script acts on "
                             + ", ".join(repr(m) for m in missing) + ", which the asked one"
                             " does not mention")
+        stored_gist, asked_gist = self.reader.read(stored), self.reader.read(instruction)
+        for difference in (action_difference(stored_gist, asked_gist, places),
+                           word_difference(stored_gist, asked_gist, places)):
+            if difference is not None:
+                problems.append(difference)
+        return problems, renames
+
+    @staticmethod
+    def _verdict(task: StoredTask, score: float, threshold: float,
+                 problems: builtins.list[str], renames: dict[str, str]) -> RecallHit:
+        """The hit for ``task``: accepted when its score passes and nothing else is wrong."""
+        if score < threshold:
+            problems = [f"score {score:.2f} below threshold {threshold:.2f}", *problems]
         if problems:
             reason = f"refused task {task.id} {task.instruction!r}: " + "; ".join(problems)
-            return RecallHit(task, score, renames, accepted=False, reason=reason)
+            return RecallHit(task, score, dict(renames), accepted=False, reason=reason)
         reason = f"matched task {task.id} {task.instruction!r} (score {score:.2f})"
-        return RecallHit(task, score, renames, accepted=True, reason=reason)
+        return RecallHit(task, score, dict(renames), accepted=True, reason=reason)
 
-    def _search(
+    def _query(self, instruction: str) -> np.ndarray:
+        """The embedding of ``instruction``'s canonical text, from a small cache of recent ones
+        (an errand is recalled, then its few-shot examples are looked up with the same text)."""
+        text = canonical_text(instruction)
+        with self._queries_lock:
+            vector = self._queries.get(text)
+            if vector is not None:
+                self._queries.move_to_end(text)
+                return vector
+        vector = self.embedder.embed([text])[0].astype(np.float32)
+        with self._queries_lock:
+            self._queries[text] = vector
+            while len(self._queries) > _QUERY_CACHE:
+                self._queries.popitem(last=False)
+        return vector
+
+    def _judged(
         self,
         instruction: str,
         places: Callable[[str], builtins.list[str]] | None,
-        threshold: float,
-        enough: Callable[[builtins.list[RecallHit]], bool],
-    ) -> builtins.list[RecallHit]:
-        """Judged candidates, best first, until ``enough`` says so: ranked in memory, then read
-        back and scored exactly in small chunks, all in one read transaction."""
-        query = self.embedder.embed([canonical_text(instruction)])[0].astype(np.float32)
-        asked = places(instruction) if places is not None else None
-        hits: builtins.list[RecallHit] = []
+    ) -> Generator[tuple[float, Any, builtins.list[str], dict[str, str]], None, None]:
+        """(exact score, row, problems apart from the score, renames) of the approved tasks, best
+        first: ranked in memory, then read back and scored exactly in chunks (each sorted by the
+        exact score), all in one read transaction.
+
+        Tasks stored with the same instruction and script are judged once, every text is given
+        to ``places`` once, and a task's plan is not parsed until a hit is made of it.
+        """
+        query = self._query(instruction)
+        if places is not None:
+            found_places: dict[str, builtins.list[str]] = {}
+            finder = places
+
+            def places(text: str) -> builtins.list[str]:
+                if text not in found_places:
+                    found_places[text] = finder(text)
+                return found_places[text]
+
+        judged: dict[tuple[str, str], tuple[builtins.list[str], dict[str, str]]] = {}
         with self.db.read() as conn:
             self.refresh(conn)
-            ranked = self._index.ranked(query)
-            while not enough(hits):
-                chunk = builtins.list(itertools.islice(ranked, _JUDGE_CHUNK))
-                if not chunk:
-                    break
-                found = self._fetch(conn, (t for t, _ in chunk))
-                scored = [(float(found[t][1] @ query), found[t][0])
-                          for t, _ in chunk if t in found]
-                scored.sort(key=lambda pair: -pair[0])
-                for score, task in scored:
-                    if task.approved:
-                        hits.append(self._judge(task, score, instruction, places, threshold,
-                                                asked))
-        return hits
+            size = _JUDGE_CHUNK
+            for ids in self._index.ranked(query):
+                for at in range(0, len(ids), size):
+                    wanted = [int(t) for t in ids[at:at + size]]
+                    rows = self._fetch(conn, wanted)
+                    scored = sorted(
+                        ((float(np.frombuffer(bytes(rows[t].embedding), np.float32) @ query),
+                          rows[t]) for t in wanted if t in rows),
+                        key=lambda pair: -pair[0])
+                    for score, row in scored:
+                        if not row.approved:
+                            continue
+                        key = (row.instruction, row.script)
+                        if key not in judged:
+                            judged[key] = self._problems(row.instruction, json.loads(row.script),
+                                                         instruction, places)
+                        yield score, row, *judged[key]
+                    size = min(size * 2, _JUDGE_CHUNK_MAX)
+
+    def _hit(self, row: Any, score: float, threshold: float, problems: builtins.list[str],
+             renames: dict[str, str]) -> RecallHit:
+        return self._verdict(self._task(row), score, threshold, problems, renames)
 
     def candidates(
         self,
         instruction: str,
         k: int = 5,
         places: Callable[[str], builtins.list[str]] | None = None,
-        threshold: float = 0.72,
+        threshold: float = THRESHOLD,
     ) -> builtins.list[RecallHit]:
         """The ``k`` best-scoring approved tasks, each marked accepted or refused with a reason.
 
@@ -574,23 +716,24 @@ class TaskLibrary:
         """
         if k <= 0:
             return []
-        return self._search(instruction, places, threshold, lambda hits: len(hits) >= k)[:k]
+        judged = self._judged(instruction, places)
+        with contextlib.closing(judged):
+            return [self._hit(row, score, threshold, problems, renames)
+                    for score, row, problems, renames in itertools.islice(judged, k)]
 
     def recall(
         self,
         instruction: str,
         places: Callable[[str], builtins.list[str]] | None = None,
-        threshold: float = 0.72,
+        threshold: float = THRESHOLD,
     ) -> RecallHit | None:
-        """The best-scoring accepted task for ``instruction``, or ``None`` if none passes."""
-
-        def enough(hits: builtins.list[RecallHit]) -> bool:
-            return bool(hits) and (hits[-1].score < threshold
-                                   or any(h.accepted for h in hits))
-
-        for hit in self._search(instruction, places, threshold, enough):
-            if hit.score < threshold:
-                return None
-            if hit.accepted:
-                return hit
+        """The best-scoring accepted task for ``instruction``, or ``None`` if none passes among
+        the ``DEPTH`` best-scoring ones."""
+        judged = self._judged(instruction, places)
+        with contextlib.closing(judged):
+            for score, row, problems, renames in itertools.islice(judged, DEPTH):
+                if score < threshold:
+                    return None
+                if not problems:
+                    return self._hit(row, score, threshold, problems, renames)
         return None
