@@ -26,6 +26,15 @@ class BackendError(ErrandError):
     exit_code = 7
 
 
+def chat_content(data: Any, where: str) -> Any:
+    """The ``content`` of a chat completion's first choice, as the server sent it; a
+    ``BackendError`` naming ``where`` when the answer has no message at all."""
+    try:
+        return data["choices"][0]["message"]["content"]
+    except (KeyError, IndexError, TypeError):
+        raise BackendError(f"{where} answered without a message") from None
+
+
 class HttpClient:
     """JSON over HTTP to one server, with retries; ``connect()`` before ``post_json``."""
 

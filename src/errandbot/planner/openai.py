@@ -18,7 +18,7 @@ import json
 import re
 from typing import Any
 
-from errandbot.http import BackendError, HttpClient
+from errandbot.http import BackendError, HttpClient, chat_content
 from errandbot.planner.base import PlanRequest
 from errandbot.planner.grammar import MAX_STEPS
 from errandbot.planner.prompt import adapt_steps, load_builtin_examples, parse_steps, similarity
@@ -208,10 +208,5 @@ class OpenAIPlanner:
         if self.model:
             payload["model"] = self.model
         data = self._post(payload)
-        try:
-            content = data["choices"][0]["message"]["content"]
-        except (KeyError, IndexError, TypeError):
-            raise BackendError(
-                f"{self.client.base_url}/chat/completions answered without a message"
-            ) from None
+        content = chat_content(data, f"{self.client.base_url}/chat/completions")
         return read_steps(content if isinstance(content, str) else "")

@@ -21,7 +21,7 @@ from typing import Any, Literal
 
 from PIL import Image
 
-from errandbot.http import BackendError, HttpClient
+from errandbot.http import BackendError, HttpClient, chat_content
 from errandbot.vision.base import VisionAnswer
 
 SYSTEM_PROMPT = (
@@ -82,10 +82,7 @@ def chat_payload(
 
 def answer_content(data: dict[str, Any], where: str) -> str:
     """The text of the first choice; a string, or the text parts of a list of parts."""
-    try:
-        content = data["choices"][0]["message"]["content"]
-    except (KeyError, IndexError, TypeError):
-        raise BackendError(f"{where} answered without a message") from None
+    content = chat_content(data, where)
     if isinstance(content, list):
         content = "".join(
             str(part.get("text", "")) for part in content if isinstance(part, dict)
