@@ -6,13 +6,14 @@ from __future__ import annotations
 import asyncio
 import json
 import threading
+import time
 
 import pytest
 
 from errandbot.channels.base import Event, Question
 from errandbot.errors import WaitingForAnswer
 from errandbot.options import Option
-from errandbot.web.channel import WebChannel
+from errandbot.web.channel import Turns, WebChannel
 from errandbot.web.events import EventHub
 
 
@@ -58,3 +59,40 @@ def test_the_channel_never_blocks_for_the_person() -> None:
         channel.confirm("x", ["Go to the Subway"], "")
     with pytest.raises(WaitingForAnswer, match="@food@"):
         channel.choose(Question("food", "Which food?", [Option("Egg")]))
+
+
+def test_background_work_takes_turns() -> None:
+    turns = Turns(2)
+    lock = threading.Lock()
+    running = [0]
+    most = [0]
+
+    def job() -> None:
+        turns.take()
+        turns.take()  # a thread that has a turn keeps it: taking it again is once
+        with lock:
+            running[0] += 1
+            most[0] = max(most[0], running[0])
+        time.sleep(0.05)
+        with lock:
+            running[0] -= 1
+        turns.give_back()
+        turns.give_back()
+
+    threads = [threading.Thread(target=job) for _ in range(6)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join(10)
+    assert not any(t.is_alive() for t in threads)
+    assert most[0] == 2
+
+
+def test_the_channel_goes_to_the_background_after_its_first_event() -> None:
+    calls: list[str] = []
+    sent: list[dict[str, object]] = []
+    channel = WebChannel("run1", sent.append, background=lambda: calls.append("background"))
+    channel.notify(Event("step", {"index": 0}))
+    assert calls == ["background"] and sent[0]["kind"] == "step"
+    channel.notify(Event("step", {"index": 1}))
+    assert calls == ["background"]

@@ -244,14 +244,19 @@ class RunStore:
                                  error="the question was not answered in time; the robot is"
                                        " idle (errandbot runs resume asks again)"))
 
-    def _has_due(self, run_id: str | None = None) -> bool:
+    @staticmethod
+    def _due(conn: Connection, run_id: str | None = None) -> bool:
+        """Whether a pending question (of ``run_id``, or of any run) is past its time."""
         query = select(questions.c.id).where(
             questions.c.status == "pending", questions.c.expires_at.is_not(None),
             questions.c.expires_at < time.time())
         if run_id is not None:
             query = query.where(questions.c.run_id == run_id)
+        return conn.execute(query.limit(1)).first() is not None
+
+    def _has_due(self, run_id: str | None = None) -> bool:
         with self.db.read() as conn:
-            return conn.execute(query.limit(1)).first() is not None
+            return self._due(conn, run_id)
 
     def expire_due(self, run_id: str | None = None) -> None:
         """Move runs whose question timed out to ``waiting-expired`` (cheap when none did)."""
@@ -263,6 +268,8 @@ class RunStore:
         """The run ``run_id`` (a unique prefix will do); ``InputError`` when there is none."""
         with self.db.read() as conn:
             full = self._resolve(conn, run_id)
+            if not self._due(conn, full):
+                return _record(conn.execute(select(runs).where(runs.c.run_id == full)).one())
         self.expire_due(full)
         with self.db.read() as conn:
             row = conn.execute(select(runs).where(runs.c.run_id == full)).one()
@@ -279,11 +286,15 @@ class RunStore:
     def question(self, run_id: str) -> dict[str, Any] | None:
         """The run's open question (pending, or expired while the run waits), if any."""
         with self.db.read() as conn:
-            row = conn.execute(
-                select(questions).where(questions.c.run_id == run_id,
-                                        questions.c.status.in_(("pending", "expired")))
-                .order_by(questions.c.asked_at.desc()).limit(1)).first()
-            status = conn.execute(select(runs.c.status).where(runs.c.run_id == run_id)).scalar()
+            return self._question(conn, run_id)
+
+    @staticmethod
+    def _question(conn: Connection, run_id: str) -> dict[str, Any] | None:
+        row = conn.execute(
+            select(questions).where(questions.c.run_id == run_id,
+                                    questions.c.status.in_(("pending", "expired")))
+            .order_by(questions.c.asked_at.desc()).limit(1)).first()
+        status = conn.execute(select(runs.c.status).where(runs.c.run_id == run_id)).scalar()
         if row is None or status not in WAITING | {"running"}:
             return None
         if row.status == "expired" and status != "waiting-expired":
@@ -313,6 +324,7 @@ class RunStore:
         with self.db.read() as conn:
             steps = conn.execute(select(run_steps).where(run_steps.c.run_id == record.run_id)
                                  .order_by(run_steps.c.idx)).all()
+            question = self._question(conn, record.run_id)
         trace = [TraceEntry(s.skill, json.loads(s.args), s.status, json.loads(s.detail))
                  for s in steps if s.status in ("done", "failed", "skipped")]
         script = record.script
@@ -325,7 +337,7 @@ class RunStore:
             status=record.status, error=record.error, recall=record.recall,
             looks=record.looks,
         )
-        report.question = self.question(record.run_id)
+        report.question = question
         return report
 
     def robot_log(self, run_id: str) -> builtins.list[dict[str, Any]]:
@@ -341,8 +353,8 @@ class RunStore:
 
         A finished run is returned as it is; a run that a live process is running is refused.
         """
-        self.expire_due()
         with self.db.write() as conn:
+            self._expire(conn)
             full = self._resolve(conn, run_id)
             row = conn.execute(select(runs).where(runs.c.run_id == full).with_for_update()).one()
             if row.status in FINISHED:
@@ -407,11 +419,11 @@ class RunStore:
         longer pending, options changed) or ``ChoiceError`` (not among the options); the answer
         is stored in the answers log either way.
         """
-        self.expire_due()
         now = time.time()
         problem: InputError | ChoiceError | None = None
         result: AnswerResult | None = None
         with self.db.write() as conn:
+            self._expire(conn)
             full = self._resolve(conn, run_id)
             run = conn.execute(select(runs).where(runs.c.run_id == full).with_for_update()).one()
             query = select(questions).where(questions.c.run_id == full,

@@ -6,7 +6,12 @@ scripts shipped in this package, and hands out transactions: ``read()`` and ``wr
 SQLite the file runs in WAL mode with ``synchronous=FULL`` and a busy timeout, and every write
 transaction starts with ``BEGIN IMMEDIATE``, so a writer takes the lock before it reads what it
 is about to change and a commit is on disk when it returns. On PostgreSQL writes that decide on
-what they read lock the rows they read (``SELECT ... FOR UPDATE``).
+what they read lock the rows they read (``SELECT ... FOR UPDATE``). Within one process, SQLite
+writers also queue in ``WriteQueue`` before ``BEGIN IMMEDIATE``: the next one starts the moment
+the last commits, where SQLite's busy handler would have each of them sleep and retry (for up to
+100 ms a try), so a busy server's answers waited seconds for the write lock; and a thread running
+at a lowered CPU priority (background work) lets those at normal priority (a person's answer)
+write first.
 
 Design decision: migrations run at open, on the caller's own write transaction, and are skipped
 without importing Alembic when the stored revision is already the head. Rejected alternative: a
@@ -16,6 +21,7 @@ separate ``errandbot db upgrade`` step, which every user would have to remember 
 from __future__ import annotations
 
 import os
+import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -36,7 +42,71 @@ BUSY_TIMEOUT_S = 30.0
 _MIGRATION_LOCK = 7_272_201
 """PostgreSQL advisory lock key held while migrating."""
 
-__all__ = ["BUSY_TIMEOUT_S", "Database", "HEAD", "database_url", "redact"]
+__all__ = ["BUSY_TIMEOUT_S", "Database", "HEAD", "WriteQueue", "database_url", "redact"]
+
+
+def _background() -> bool:
+    """Whether the calling thread runs at a lowered CPU priority (a positive nice value)."""
+    try:
+        return os.getpriority(os.PRIO_PROCESS, threading.get_native_id()) > 0
+    except (AttributeError, OSError):
+        return False
+
+
+class WriteQueue:
+    """A re-entrant lock for the writers of one process, granted in turn: a waiting thread of
+    normal CPU priority before any of lowered priority; one waiter is woken per release."""
+
+    def __init__(self) -> None:
+        """A free lock."""
+        self._lock = threading.Lock()
+        self._urgent = threading.Condition(self._lock)
+        self._later = threading.Condition(self._lock)
+        self._owner: int | None = None
+        self._depth = 0
+        self._urgent_waiting = 0
+        self._later_waiting = 0
+
+    def acquire(self) -> None:
+        """Wait for the lock (a thread that holds it takes it again at once)."""
+        me = threading.get_ident()
+        with self._lock:
+            if self._owner == me:
+                self._depth += 1
+                return
+            if self._owner is not None or self._urgent_waiting:
+                if _background():
+                    self._later_waiting += 1
+                    while self._owner is not None or self._urgent_waiting:
+                        self._later.wait()
+                    self._later_waiting -= 1
+                else:
+                    self._urgent_waiting += 1
+                    while self._owner is not None:
+                        self._urgent.wait()
+                    self._urgent_waiting -= 1
+            self._owner, self._depth = me, 1
+
+    def release(self) -> None:
+        """Let the lock go once; on the last release, wake the next waiter."""
+        with self._lock:
+            if self._owner != threading.get_ident():
+                raise RuntimeError("release of a write lock this thread does not hold")
+            self._depth -= 1
+            if self._depth:
+                return
+            self._owner = None
+            if self._urgent_waiting:
+                self._urgent.notify()
+            elif self._later_waiting:
+                self._later.notify()
+
+    def __enter__(self) -> WriteQueue:
+        self.acquire()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.release()
 
 
 def database_url(target: str | Path) -> str:
@@ -80,6 +150,7 @@ class Database:
         self.url = database_url(target)
         self.busy_timeout = busy_timeout
         self._engine: Engine | None = None
+        self._writers = WriteQueue()
 
     @property
     def dialect(self) -> str:
@@ -126,9 +197,11 @@ class Database:
         path = self.path
         if path is not None:
             path.parent.mkdir(parents=True, exist_ok=True)
-        kwargs: dict[str, Any] = {}
+        # Room for every thread of a busy server (its workers and request lanes) to hold a
+        # connection, so none waits for another to give one back.
+        kwargs: dict[str, Any] = {"pool_size": 8, "max_overflow": 120}
         if path is None:
-            kwargs["poolclass"] = StaticPool
+            kwargs = {"poolclass": StaticPool}
         engine = create_engine(
             self.url,
             connect_args={"timeout": self.busy_timeout, "check_same_thread": False},
@@ -201,6 +274,15 @@ class Database:
 
         Code after the block may tell the person that what it wrote is stored.
         """
+        if self.dialect == "sqlite":
+            with self._writers, self._write() as conn:
+                yield conn
+        else:
+            with self._write() as conn:
+                yield conn
+
+    @contextmanager
+    def _write(self) -> Iterator[Connection]:
         with self.engine.connect() as conn:
             conn.execution_options(errandbot_write=True)
             with conn.begin():

@@ -8,10 +8,14 @@ WebSockets and writes every robot action to the audit log. Rejected alternative:
 blocks its worker thread on a ``threading.Event`` until the answer arrives, which loses the
 question when the process restarts and holds a thread per waiting person.
 
-Each job runs on a fresh thread. A resume runs at the server's normal CPU priority until its
-first event is out, so that what the person waits for after an answer comes first; the rest of
-the job (moving, rendering the camera view, reading it) then runs at a lower priority and yields
-the CPU to other people's answers, as does recalling or planning a new errand.
+Each job runs on a fresh thread. A resume runs at once, at the server's normal CPU priority,
+until its first event is out, so that what the person waits for after an answer comes first; the
+rest of the job (moving, rendering the camera view, reading it), like recalling or planning a new
+errand, is background work: it runs at a lower priority and only when it has one of a few turns
+(``Turns``). The turns matter more than the priority: Python runs one thread at a time, and a
+thread that wants to run waits for every other runnable thread in turn, so fifty errands working
+at once would hold an answer up for seconds whatever their priority; with two turns it waits for
+at most two. Rejected alternative: a process per job, which would load the models per job.
 """
 
 from __future__ import annotations
@@ -35,6 +39,34 @@ def lower_priority() -> None:
         os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), LOW_PRIORITY)
 
 
+class Turns:
+    """At most ``n`` threads do background work at once; a thread keeps its turn until it leaves.
+
+    A job's thread takes a turn (waiting for one if need be) when it goes to the background and
+    gives it back when the job stops; the turn belongs to the thread, so taking it twice is once.
+    """
+
+    def __init__(self, n: int = 2) -> None:
+        """``n`` turns (at least one)."""
+        self.n = max(1, n)
+        self._free = threading.BoundedSemaphore(self.n)
+        self._mine = threading.local()
+
+    def take(self) -> None:
+        """Lower this thread's priority and wait for a turn, unless it has one."""
+        if getattr(self._mine, "held", False):
+            return
+        lower_priority()
+        self._free.acquire()
+        self._mine.held = True
+
+    def give_back(self) -> None:
+        """Give this thread's turn back, if it has one."""
+        if getattr(self._mine, "held", False):
+            self._mine.held = False
+            self._free.release()
+
+
 class WebChannel:
     """The channel of one run, owned by one person."""
 
@@ -42,11 +74,14 @@ class WebChannel:
     """How answers through this channel are labelled in a run's answers log."""
 
     def __init__(self, run_id: str, publish: Callable[[dict[str, Any]], None],
-                 on_action: Callable[[dict[str, Any]], None] | None = None) -> None:
-        """Publish the events of run ``run_id``; ``on_action`` sees each finished robot step."""
+                 on_action: Callable[[dict[str, Any]], None] | None = None,
+                 background: Callable[[], None] = lower_priority) -> None:
+        """Publish the events of run ``run_id``; ``on_action`` sees each finished robot step;
+        ``background()`` is called once, after the first event (``Turns.take``)."""
         self.run_id = run_id
         self.publish = publish
         self.on_action = on_action
+        self.background = background
         self.lowered = False
 
     def confirm(self, instruction: str, steps: list[str], eus: str) -> Decision:
@@ -65,4 +100,4 @@ class WebChannel:
                       "data": event.data})
         if not self.lowered:
             self.lowered = True
-            lower_priority()
+            self.background()

@@ -11,6 +11,13 @@ rate-limited per person. The page is static, hand-written HTML, CSS and JavaScri
 Design decision: the token goes in a header or the WebSocket's first message, never in a URL, so
 that no access log, browser history or ``Referer`` can carry it. Rejected alternative: a session
 cookie, which would need CSRF protection on every POST and does not fit non-browser clients.
+
+Requests do their work on threads in three lanes (``Lanes``): answers (and cancels, corrections),
+new errands, and reads of the state (a run, the list, the audit, an image). Each lane lets a few
+requests work at once and queues the rest in order of arrival, so that fifty pages re-reading their
+runs after an event, or fifty errands posted in the same second, do not share Python's one running
+thread with a person's answer fifty ways. Rejected alternative: every request on the shared pool of
+forty threads, where an answer in a burst waited several hundred milliseconds.
 """
 
 from __future__ import annotations
@@ -21,10 +28,12 @@ import json
 import logging
 import os
 import socket
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any
 
+from anyio import CapacityLimiter, to_thread
 from fastapi import Depends, FastAPI, Query, Request, WebSocket, WebSocketDisconnect
 from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import FileResponse, JSONResponse
@@ -187,6 +196,20 @@ class Guard:
         await self.app(scope, receive, send_with_headers)
 
 
+@dataclass
+class Lanes:
+    """How many requests of each kind work at once (the rest wait their turn, in order)."""
+
+    answers: CapacityLimiter = field(default_factory=lambda: CapacityLimiter(4))
+    errands: CapacityLimiter = field(default_factory=lambda: CapacityLimiter(2))
+    reads: CapacityLimiter = field(default_factory=lambda: CapacityLimiter(2))
+
+
+async def _in(lane: CapacityLimiter, func: Callable[..., Any], *args: Any) -> Any:
+    """``func(*args)`` on a worker thread once ``lane`` has room."""
+    return await to_thread.run_sync(func, *args, limiter=lane)
+
+
 def _status_of(exc: ErrandError) -> int:
     if isinstance(exc, NotFound):
         return 404
@@ -231,6 +254,7 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
     audit = AuditLog(wiring.database)
     hub = EventHub()
     service = RunService(wiring, audit, hub, workers=workers)
+    lanes = Lanes()
     limits = limiter or RateLimiter(rates_from_env())
     allowed = frozenset(o.rstrip("/") for o in allowed_origins)
 
@@ -298,54 +322,68 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
         return {"name": user.name}
 
     @app.get("/api/world", summary="the places of the world (names, floors, surfaces)")
-    def world(user: Person) -> dict[str, Any]:
-        places = [service.place_info(p.symbol) for p in wiring.world.places()]
+    async def world(user: Person) -> dict[str, Any]:
+        def places() -> list[dict[str, Any]]:
+            found = [service.place_info(p.symbol) for p in wiring.world.places()]
+            return [p for p in found if p is not None]
         return {"name": wiring.world.name, "user_place": wiring.user_place,
-                "places": [p for p in places if p is not None]}
+                "places": await _in(lanes.reads, places)}
 
     @app.post("/api/errands", status_code=202, response_model=ErrandOut,
               summary="start an errand (recalled or planned in the background)")
-    def post_errand(body: ErrandIn, user: Person) -> dict[str, Any]:
+    async def post_errand(body: ErrandIn, user: Person) -> dict[str, Any]:
         throttle("errands", user, "errands")
-        return service.start(user, body.instruction)
+        started: dict[str, Any] = await _in(lanes.errands, service.start, user, body.instruction)
+        return started
 
     @app.get("/api/runs", summary="the person's runs, newest first")
-    def list_runs(user: Person, limit: Annotated[int, Query(ge=1, le=200)] = 50
-                  ) -> list[dict[str, Any]]:
-        return service.runs_of(user, limit=limit)
+    async def list_runs(user: Person, limit: Annotated[int, Query(ge=1, le=200)] = 50
+                        ) -> list[dict[str, Any]]:
+        found: list[dict[str, Any]] = await _in(lanes.reads, service.runs_of, user, limit)
+        return found
 
     @app.get("/api/runs/{run_id}",
              summary="the run report (the shape of `errandbot run --json`, with the question "
                      "as the page shows it, steps, where the robot is, placements)")
-    def get_run(run_id: str, user: Person) -> dict[str, Any]:
-        return service.view(user, run_id)
+    async def get_run(run_id: str, user: Person) -> dict[str, Any]:
+        view: dict[str, Any] = await _in(lanes.reads, service.view, user, run_id)
+        return view
 
     @app.post("/api/runs/{run_id}/answer", response_model=AnswerOut,
               summary="answer the pending question (stored before this returns)")
-    def post_answer(run_id: str, body: AnswerIn, user: Person) -> dict[str, Any]:
+    async def post_answer(run_id: str, body: AnswerIn, user: Person) -> dict[str, Any]:
         throttle("answers", user, "answers")
         pose = Pose(**body.pose.model_dump()) if body.pose is not None else None
-        return service.answer(user, run_id, body.variable, body.answer, body.options_hash, pose)
+        done: dict[str, Any] = await _in(lanes.answers, service.answer, user, run_id,
+                                         body.variable, body.answer, body.options_hash, pose)
+        return done
 
     @app.post("/api/runs/{run_id}/correct", status_code=202, response_model=ErrandOut,
               summary="reject the plan waiting for approval and plan again with a correction")
-    def post_correct(run_id: str, body: CorrectIn, user: Person) -> dict[str, Any]:
+    async def post_correct(run_id: str, body: CorrectIn, user: Person) -> dict[str, Any]:
         throttle("errands", user, "errands")
-        return service.correct(user, run_id, body.text, body.options_hash)
+        started: dict[str, Any] = await _in(lanes.answers, service.correct, user, run_id,
+                                            body.text, body.options_hash)
+        return started
 
     @app.post("/api/runs/{run_id}/cancel", summary="cancel a run (at its next safe point)")
-    def post_cancel(run_id: str, user: Person) -> dict[str, Any]:
+    async def post_cancel(run_id: str, user: Person) -> dict[str, Any]:
         throttle("answers", user, "requests")
-        return service.cancel(user, run_id)
+        done: dict[str, Any] = await _in(lanes.answers, service.cancel, user, run_id)
+        return done
 
     @app.get("/api/runs/{run_id}/image/{variable}", response_class=FileResponse,
              summary="the camera image the run read the options of a variable from")
-    def get_image(run_id: str, variable: str, user: Person) -> FileResponse:
-        return FileResponse(service.image_path(user, run_id, variable), media_type="image/png")
+    async def get_image(run_id: str, variable: str, user: Person) -> FileResponse:
+        path: Path = await _in(lanes.reads, service.image_path, user, run_id, variable)
+        return FileResponse(path, media_type="image/png")
 
     @app.get("/api/audit", summary="the person's own audit log, newest first")
-    def get_audit(user: Person, run_id: str | None = None) -> list[dict[str, Any]]:
-        return [e.to_dict() for e in audit.entries(user=user.name, run_id=run_id)]
+    async def get_audit(user: Person, run_id: str | None = None) -> list[dict[str, Any]]:
+        def entries() -> list[dict[str, Any]]:
+            return [e.to_dict() for e in audit.entries(user=user.name, run_id=run_id)]
+        found: list[dict[str, Any]] = await _in(lanes.reads, entries)
+        return found
 
     # ------------------------------------------------------------------ live events
 

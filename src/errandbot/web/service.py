@@ -40,7 +40,7 @@ from errandbot.store.models import placements, runs, web_runs
 from errandbot.template import USER, Template, is_variable, var_name
 from errandbot.web.audit import AuditLog
 from errandbot.web.auth import User
-from errandbot.web.channel import WebChannel, lower_priority
+from errandbot.web.channel import Turns, WebChannel, lower_priority
 from errandbot.web.events import EventHub
 
 log = logging.getLogger("errandbot.web")
@@ -98,14 +98,16 @@ class RunService:
     """Starts, answers, corrects, cancels and shows the runs of the web server's people."""
 
     def __init__(self, wiring: Wiring, audit: AuditLog, hub: EventHub,
-                 workers: int = 16) -> None:
-        """Use ``wiring``; log to ``audit``; publish on ``hub``; run work on ``workers`` threads."""
+                 workers: int = 16, turns: int = 2) -> None:
+        """Use ``wiring``; log to ``audit``; publish on ``hub``; run work on ``workers`` threads,
+        of which ``turns`` at a time do background work (see ``web.channel``)."""
         self.wiring = wiring
         self.runs = wiring.runs
         self.db: Database = wiring.database
         self.audit = audit
         self.hub = hub
         self._slots = threading.BoundedSemaphore(workers)
+        self.turns = Turns(turns)
         self._threads: set[threading.Thread] = set()
         self._lock = threading.Lock()
         self._active: dict[str, bool] = {}
@@ -132,6 +134,18 @@ class RunService:
         if row is None:
             raise NotFound(f"no run {run_id!r} of yours")
         return row
+
+    def _owned_stored(self, user: User, run_id: str) -> bool:
+        """Whether ``user``'s run ``run_id`` is in the run store yet (``NotFound`` if it is not
+        theirs): ``_owned`` and ``_in_store`` in one read."""
+        with self.db.read() as conn:
+            row = conn.execute(
+                select(web_runs.c.run_id, runs.c.run_id.label("stored"))
+                .select_from(web_runs.outerjoin(runs, runs.c.run_id == web_runs.c.run_id))
+                .where(web_runs.c.run_id == run_id, web_runs.c.user_id == user.id)).first()
+        if row is None:
+            raise NotFound(f"no run {run_id!r} of yours")
+        return row.stored is not None
 
     def _in_store(self, run_id: str) -> bool:
         with self.db.read() as conn:
@@ -168,8 +182,8 @@ class RunService:
                            corrects=corrects, correction=correction[0] if correction else None)
 
         def job() -> RunReport:
-            # Recalling or planning is not what someone's answer waits for: it yields the CPU.
-            lower_priority()
+            # Recalling or planning is not what someone's answer waits for: background work.
+            self.turns.take()
             channel = self._channel(user, run_id)
             channel.lowered = True
             return self.wiring.start(run_id, instruction, channel, correction)
@@ -191,7 +205,7 @@ class RunService:
                                           outcome=str(data.get("status")),
                                           skill=data.get("skill"), args=data.get("args")))
 
-        return WebChannel(run_id, publish, on_action)
+        return WebChannel(run_id, publish, on_action, background=self.turns.take)
 
     def _kick(self, user: User, run_id: str, job: Callable[[], RunReport] | None = None) -> None:
         """Run ``job`` (default: resume) for ``run_id`` in a worker, one worker per run."""
@@ -235,6 +249,7 @@ class RunService:
         try:
             self._job(user, run_id, job)
         finally:
+            self.turns.give_back()
             # The robot's actions are in the run's steps as they happen; their audit entries
             # are written together when the job stops, one write instead of one per action.
             self.audit.record_many(self._robot_audit.pop(threading.get_ident(), []))
@@ -280,8 +295,7 @@ class RunService:
     def answer(self, user: User, run_id: str, variable: str | None, text: str,
                options_hash: str | None, pose: Pose | None = None) -> dict[str, Any]:
         """Store the person's answer through the durable runtime, then resume the run."""
-        self._owned(user, run_id)
-        if not self._in_store(run_id):
+        if not self._owned_stored(user, run_id):
             raise Conflict(f"run {run_id} is still being planned; it has asked nothing yet")
         text = text.strip()
         if not text:
@@ -291,11 +305,11 @@ class RunService:
                              f"{MAX_INSTRUCTION} characters")
         kind = "approve" if variable is None else "choose"
         variable = variable.strip().strip("@") if variable is not None else None
-        question = self.runs.question(run_id)
         checked: Pose | None = None
         if pose is not None:
             if kind != "choose":
                 raise Unprocessable("a pose answers a placement question only, not the plan")
+            question = self.runs.question(run_id)
             if question is not None and question.get("kind") == "choose" \
                     and question.get("variable") == variable:
                 checked = self.check_pose(run_id, question, pose)
