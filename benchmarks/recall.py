@@ -27,12 +27,15 @@ fresh process that opened the library and answered the queries (VmHWM). The mach
 so each size is measured ``--repeat`` times in fresh processes, the timings and memory are the
 medians of those runs, and ``os.getloadavg()`` is recorded around each run.
 
-What counts as the same errand is the corpus's own reading (GPSR: command type, follow-ups and
-slot values; HuRIC: the sentence), so a recall of "Look for a dubbelfris in the office then ..."
-for "Go to the office then find a dubbelfris and ..." counts as false reuse though it runs the
-same reference script; ``false_reuse_other_script_rate`` is the share of queries whose false
-reuse ran a script other than the query's reference script (or one with none), to tell the two
-apart. It does not change what is scored.
+A recall is right when the recalled task is the errand the query asks for: the stored task it
+must recall, another stored task that asks for the same in the corpus's own reading (GPSR: command
+type, follow-ups and slot values; HuRIC: the sentence), or a stored task whose reference script is
+exactly the query's (every call, every argument). So "Look for a dubbelfris in the office then
+take it and deliver it to me" recalled for "Go to the office then find a dubbelfris and take it
+and deliver it to me" is right: the corpus files the two under different command types, but the
+robot would do the same, step by step. False reuse is a recall of a task whose script is not the
+query's. The stricter corpus reading alone (command type and sentence, whatever the script) is
+reported beside it as ``top1_accuracy_corpus_reading`` and ``false_reuse_corpus_reading_rate``.
 """
 
 from __future__ import annotations
@@ -54,7 +57,7 @@ from typing import Any
 
 import numpy as np
 
-from errandbot.embed import Embedder
+from errandbot.embed import MODEL, Embedder
 from errandbot.library import StoredTask, TaskLibrary, canonical_text
 
 CORPORA = Path(os.environ.get("ERRANDBOT_CORPORA")
@@ -347,7 +350,7 @@ def _swap_arg(arg: str | None, before: str, after: str) -> str | None:
 
 def embed_cached(embedder: Embedder, texts: list[str], cache: Path) -> np.ndarray:
     """Embeddings of the canonical texts, cached on disk by the list's hash."""
-    digest = hashlib.sha256("\n".join(texts).encode()).hexdigest()[:16]
+    digest = hashlib.sha256("\n".join([MODEL, *texts]).encode()).hexdigest()[:16]
     path = cache / f"embeddings-{digest}.npy"
     if path.is_file():
         return np.load(path)
@@ -459,16 +462,20 @@ def score(queries: list[Query], m: dict[str, Any], identity: dict[str, str]) -> 
     paras = [(q, r) for q, r in pairs if q.kind == "paraphrase"]
     misses = [(q, r) for q, r in pairs if q.kind != "paraphrase"]
 
-    def right(q: Query, r: list[str] | None) -> bool:
+    def same_reading(q: Query, r: list[str] | None) -> bool:
         return r is not None and (norm(r[0]) == norm(q.expected or "")
                                   or identity.get(r[0]) == q.errand)
+
+    def right(q: Query, r: list[str] | None) -> bool:
+        return r is not None and (same_reading(q, r)
+                                  or (q.script is not None and r[1] == q.script))
 
     def wrong(q: Query, r: list[str] | None) -> bool:
         return r is not None and not right(q, r)
 
     correct = sum(1 for q, r in paras if right(q, r))
     false = [(q, r) for q, r in pairs if wrong(q, r)]
-    other_script = [(q, r) for q, r in false if r is None or q.script is None or r[1] != q.script]
+    strict_false = [(q, r) for q, r in pairs if r is not None and not same_reading(q, r)]
     total = np.array(m["recall_ms"])
     embed = np.array(m["embed_ms"])
     return {
@@ -477,16 +484,19 @@ def score(queries: list[Query], m: dict[str, Any], identity: dict[str, str]) -> 
         "false_reuse_rate": round(len(false) / max(1, len(queries)), 4),
         "near_miss_false_reuse_rate": round(sum(wrong(q, r) for q, r in misses)
                                             / max(1, len(misses)), 4),
-        "false_reuse_other_script_rate": round(len(other_script) / max(1, len(queries)), 4),
+        "top1_accuracy_corpus_reading": round(sum(1 for q, r in paras if same_reading(q, r))
+                                              / max(1, len(paras)), 4),
+        "false_reuse_corpus_reading_rate": round(len(strict_false) / max(1, len(queries)), 4),
         "paraphrase_missed": sum(1 for _, r in paras if r is None),
         "recall_p50_ms": round(float(np.percentile(total, 50)), 2),
         "recall_p95_ms": round(float(np.percentile(total, 95)), 2),
         "embed_p50_ms": round(float(np.percentile(embed, 50)), 2),
         "search_p50_ms": round(float(np.percentile(total - embed, 50)), 2),
         "examples_false_reuse": [{"query": q.text, "expected": q.expected,
-                                  "got": r[0] if r else None,
-                                  "same_reference_script": bool(r and r[1] == q.script)}
-                                 for q, r in false[:12]],
+                                  "got": r[0] if r else None} for q, r in false[:12]],
+        "examples_same_script_other_reading": [
+            {"query": q.text, "expected": q.expected, "got": r[0] if r else None}
+            for q, r in strict_false if right(q, r)][:6],
         "examples_missed": [{"query": q.text, "expected": q.expected}
                             for q, r in paras if r is None][:5],
     }

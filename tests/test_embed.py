@@ -47,10 +47,11 @@ def test_single_string_is_refused(embedder: Embedder) -> None:
 
 
 def test_batch_equals_single(embedder: Embedder) -> None:
+    """A stored task embedded in a batch matches the same text embedded alone as a query."""
     texts = ["Go to the fridge and give me something to drink", "hi"]
     batch = embedder.embed(texts)
     for i, t in enumerate(texts):
-        np.testing.assert_allclose(batch[i], embedder.embed([t])[0], atol=1e-4)
+        np.testing.assert_allclose(batch[i], embedder.embed([t])[0], atol=1e-6)
 
 
 def test_case_insensitive_uncased_tokenizer(embedder: Embedder) -> None:
@@ -90,28 +91,41 @@ def test_latency_per_sentence(embedder: Embedder) -> None:
     assert per < 0.05
 
 
-def test_optimised_copy_keeps_its_weights_in_a_file_of_their_own(
+def test_the_int8_copy_is_made_once_and_reused(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch, embedder: Embedder) -> None:
-    """The first start writes the optimised model with its weights beside it (which
-    onnxruntime maps rather than copies); a later start loads that copy; both embed alike."""
+    """The first start writes the model with int8 weights (a quarter of the float size) to
+    the cache; a later start loads that copy; both embed alike."""
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     sentence = ["Go to the fridge and give me something"]
     first = Embedder()
     vector = first.embed(sentence)
     [folder] = (tmp_path / "errandbot" / "models").iterdir()
-    assert sorted(p.name for p in folder.iterdir()) == ["model.data", "model.onnx"]
-    assert (folder / "model.data").stat().st_size > 50 * 2**20
-    assert (folder / "model.onnx").stat().st_size < 2**20
+    assert sorted(p.name for p in folder.iterdir()) == ["model-int8.onnx"]
+    assert 15 * 2**20 < (folder / "model-int8.onnx").stat().st_size < 30 * 2**20
+    made = (folder / "model-int8.onnx").stat().st_mtime_ns
     second = Embedder()
     np.testing.assert_allclose(second.embed(sentence), vector, atol=1e-6)
-    np.testing.assert_allclose(embedder.embed(sentence), vector, atol=1e-5)
+    assert (folder / "model-int8.onnx").stat().st_mtime_ns == made
+    np.testing.assert_allclose(embedder.embed(sentence), vector, atol=1e-6)
 
 
 def test_damaged_copy_is_rebuilt(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     Embedder().start()
     [folder] = (tmp_path / "errandbot" / "models").iterdir()
-    (folder / "model.data").write_bytes(b"not weights")
+    (folder / "model-int8.onnx").write_bytes(b"not a model")
     out = Embedder().embed(["hello robot"])
     assert out.shape == (1, DIM) and abs(float(np.linalg.norm(out[0])) - 1.0) < 1e-5
-    assert (folder / "model.data").stat().st_size > 50 * 2**20
+    assert (folder / "model-int8.onnx").stat().st_size > 15 * 2**20
+
+
+def test_copies_of_an_earlier_layout_are_removed(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    old = tmp_path / "errandbot" / "models" / "minilm-0000000000000000"
+    old.mkdir(parents=True)
+    (old / "model.onnx").write_bytes(b"float copy")
+    (old / "model.data").write_bytes(b"float weights")
+    Embedder().start()
+    folders = list((tmp_path / "errandbot" / "models").iterdir())
+    assert old not in folders and len(folders) == 1
