@@ -101,9 +101,29 @@ def test_environment_overrides_the_file(clean: Path, monkeypatch: pytest.MonkeyP
     assert "ERRANDBOT_PLANNER_RETRIES" in _one_line(info.value)
 
 
+def test_the_serve_section(clean: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    (clean / "errandbot.toml").write_text(
+        '[serve]\nhost = "0.0.0.0"\nport = 8443\nworkers = 4\nrate_answers = "30/60"\n'
+        'allowed_origins = ["https://robot.example:8443", "https://lab.example"]\n',
+        encoding="utf-8")
+    cfg = load_config()
+    assert (cfg.serve.host, cfg.serve.port, cfg.serve.workers) == ("0.0.0.0", 8443, 4)
+    assert cfg.serve.allowed_origins == ["https://robot.example:8443", "https://lab.example"]
+    assert cfg.serve.rate_answers == "30/60" and cfg.serve.rate_errands is None
+    monkeypatch.setenv("ERRANDBOT_SERVE_ALLOWED_ORIGINS", "https://a.example, https://b.example")
+    monkeypatch.setenv("ERRANDBOT_SERVE_WORKERS", "2")
+    cfg = load_config()
+    assert cfg.serve.allowed_origins == ["https://a.example", "https://b.example"]
+    assert cfg.serve.workers == 2
+
+
 @pytest.mark.parametrize(
     ("text", "words"),
     [
+        ('[serve]\nworkers = 0\n', ["serve.workers must be at least 1"]),
+        ('[serve]\nport = 70000\n', ["serve.port 70000"]),
+        ('[serve]\nallowed_origins = [5]\n', ["serve.allowed_origins must be a list of text"]),
+        ('[serve]\nthreads = 3\n', ["unknown setting serve.threads"]),
         ('[planner]\nbackend = "gpt5"\n', ["unknown planner backend 'gpt5'", "local, openai"]),
         ('[vision]\nbackend = "eyes"\n', ["unknown vision backend 'eyes'"]),
         ('[planner]\nbackend = "openai"\n', ["needs base_url"]),

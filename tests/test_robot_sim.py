@@ -220,6 +220,27 @@ def test_hand_over(robot: SimRobot) -> None:
     assert robot.hand_over("the cashier").detail["to"] == "the cashier"
 
 
+def test_a_hand_over_with_a_pose_sets_the_item_down_there(robot: SimRobot) -> None:
+    pose = {"frame": DESK, "x": 0.25, "y": -0.1, "z": 0.72, "yaw": 30.0}
+    robot.navigate(SUBWAY)
+    robot.buy("BLT")
+    robot.navigate(FRIDGE)
+    wrong_place = robot.hand_over(pose=pose, key="r:1")
+    assert not wrong_place.ok and "placed on /eng2/7f/room73B2-desk-front" in str(
+        wrong_place.error)
+    robot.navigate(DESK)
+    off = robot.hand_over(pose={**pose, "x": 5.0})
+    assert not off.ok and "is off" in str(off.error) and robot.holding == "BLT"
+    done = robot.hand_over(pose=pose, key="r:2")
+    assert done.ok and done.detail["pose"] == pose and done.detail["item"] == "BLT"
+    assert robot.holding is None
+    assert robot.state()["placed"][DESK] == [{**robot.state()["placed"][DESK][0], "pose": pose}]
+    assert robot.log[-1]["args"]["pose"] == pose and robot.log[-1]["key"] == "r:2"
+    again = robot.hand_over(pose=pose, key="r:2")   # the same step after a crash: done once
+    assert again.ok and again.detail["replayed"] is True
+    assert robot.pick("BLT").ok and "pose" not in robot.state()["holding"]
+
+
 def test_plain_scene_elsewhere(robot: SimRobot) -> None:
     robot.navigate(TV)
     image = robot.capture()

@@ -169,8 +169,10 @@ def test_answer_later_then_resume(store: RunStore, world: PlaceMap, skills: Skil
     assert keyed(log) == [f"{run_id}:0", f"{run_id}:1"]
     assert [e["action"] for e in log].count("capture") == 1
     assert store.get(run_id).looks == looks_before
+    # a retried request that arrives after the run ended is still the same answer, applied once
+    assert store.answer(run_id, "food", "Egg").outcome == "duplicate"
     with pytest.raises(AnswerRejected, match="succeeded"):
-        store.answer(run_id, "food", "Egg")
+        store.answer(run_id, "food", "BLT")
 
 
 def test_an_action_done_before_a_crash_is_replayed(store: RunStore, world: PlaceMap,

@@ -181,6 +181,8 @@ def test_fridge_errand_through_the_spatial_view(browser: Any, server: Server) ->
     assert placed["frame"] == DESK and placed["z"] == 0.72 and placed["yaw"] == 30.0
     assert abs(placed["x"]) < 0.6 and abs(placed["y"]) < 0.35
     assert view["trace"][2]["args"] == {"place": DESK} and view["trace"][3]["skill"] == "pass"
+    assert view["trace"][3]["detail"]["pose"] == {k: placed[k] for k in
+                                                  ("frame", "x", "y", "z", "yaw")}
     assert page.errors == []
 
 

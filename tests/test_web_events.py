@@ -96,3 +96,41 @@ def test_the_channel_goes_to_the_background_after_its_first_event() -> None:
     assert calls == ["background"] and sent[0]["kind"] == "step"
     channel.notify(Event("step", {"index": 1}))
     assert calls == ["background"]
+
+
+def test_a_job_waiting_for_a_model_lends_its_turn() -> None:
+    from errandbot.web.service import OnOneThread
+
+    turns = Turns(1)
+    release = threading.Event()
+
+    class Model:
+        def read(self) -> str:
+            release.wait(10)
+            return "read"
+
+    model = OnOneThread(Model, "model", turns)
+    got: list[str] = []
+
+    def job() -> None:
+        turns.take()
+        got.append(model.read())
+        got.append("job went on")   # it has a turn again here
+        turns.give_back()
+
+    waiting = threading.Thread(target=job)
+    waiting.start()
+    other_ran = threading.Event()
+
+    def other() -> None:
+        turns.take()        # free: the first job lent its turn while the model works
+        other_ran.set()
+        turns.give_back()
+
+    second = threading.Thread(target=other)
+    second.start()
+    assert other_ran.wait(10), "the turn was not lent while the model worked"
+    release.set()
+    waiting.join(10)
+    second.join(10)
+    assert got == ["read", "job went on"]

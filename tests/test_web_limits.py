@@ -29,3 +29,16 @@ def test_rates_from_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:
         monkeypatch.setenv("ERRANDBOT_RATE_ERRANDS", bad)
         with pytest.raises(InputError, match="ERRANDBOT_RATE_ERRANDS"):
             rates_from_env()
+
+
+def test_configured_rates_sit_between_the_defaults_and_the_environment(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("ERRANDBOT_RATE_ERRANDS", raising=False)
+    monkeypatch.delenv("ERRANDBOT_RATE_ANSWERS", raising=False)
+    rates = rates_from_env({"errands": "3/30", "answers": None})
+    assert rates["errands"] == Rate(3, 30.0) and rates["answers"] == Rate(60, 60.0)
+    monkeypatch.setenv("ERRANDBOT_RATE_ERRANDS", "5/10")
+    assert rates_from_env({"errands": "3/30"})["errands"] == Rate(5, 10.0)
+    monkeypatch.delenv("ERRANDBOT_RATE_ERRANDS")
+    with pytest.raises(InputError, match="serve.rate_errands"):
+        rates_from_env({"errands": "often"})

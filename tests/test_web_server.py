@@ -22,10 +22,19 @@ SUBWAY = "Go to the Subway and buy @food@."
 DESK = "/eng2/7f/room73B2-desk-front"
 
 
+LAB = "https://robot.example:8443"
+"""A page origin allowed by the server's configuration file."""
+
+
 @pytest.fixture(scope="module")
 def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Server]:
-    with running_server(tmp_path_factory.mktemp("serve"),
-                        {"ERRANDBOT_RATE_ERRANDS": "30/60"},
+    """A server set up by a configuration file's ``[serve]``: the errands' rate and one more
+    allowed origin."""
+    tmp = tmp_path_factory.mktemp("serve")
+    config = tmp / "errandbot.toml"
+    config.write_text(f'[serve]\nrate_errands = "30/60"\nallowed_origins = ["{LAB}"]\n',
+                      encoding="utf-8")
+    with running_server(tmp, {"ERRANDBOT_CONFIG": str(config)},
                         users=("alice", "bob", "carol", "dave")) as srv:
         yield srv
 
@@ -113,6 +122,7 @@ def test_a_wrong_origin_is_refused(server: Server) -> None:
                    headers={"Origin": "http://evil.example"})
         assert r.status_code == 403
         assert c.get("/api/me", headers={"Origin": server.url}).status_code == 200
+        assert c.get("/api/me", headers={"Origin": LAB}).status_code == 200
     with pytest.raises(InvalidStatus) as refused:
         connect(server.ws_url, origin="http://evil.example")
     assert refused.value.response.status_code == 403
@@ -205,13 +215,16 @@ def test_fridge_errand_over_the_api_placed_on_the_desk(server: Server) -> None:
             assert body["pose"] == {"variable": "drink", "item": body["item"], "frame": DESK,
                                     "x": 0.25, "y": -0.1, "z": 0.72, "yaw": 30.0}
             again = c.post(f"/api/runs/{run_id}/answer", json={**base, "pose": pose})
-            # A duplicate, or refused once the run has already finished: never applied twice.
-            assert (again.status_code, again.json().get("outcome")) == (200, "duplicate") or (
-                again.status_code == 409 and "takes no more answers" in again.json()["detail"])
+            # A duplicate (whether or not the run has finished meanwhile): applied once.
+            assert (again.status_code, again.json().get("outcome")) == (200, "duplicate"), \
+                again.text
         view = server.wait_for("alice", run_id, lambda v: v["status"] == "succeeded")
         assert view["bindings"] == {"drink": "Georgia Emerald Mountain Blend", "user": DESK}
         assert [t["skill"] for t in view["trace"]] == ["go_to", "pick", "go_to", "pass"]
         assert view["trace"][2]["args"] == {"place": DESK}
+        # the robot set the drink down where it was placed, not just somewhere at the desk
+        assert view["trace"][3]["detail"]["pose"] == {"frame": DESK, "x": 0.25, "y": -0.1,
+                                                      "z": 0.72, "yaw": 30.0}
         assert view["where"]["symbol"] == DESK
         assert [(p["item"], p["yaw"]) for p in view["placements"]] == [(body["item"], 30.0)]
         time.sleep(0.3)

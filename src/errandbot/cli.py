@@ -344,7 +344,8 @@ def execute(app: App, record: RunRecord, report: RunReport, channel: Channel,
     runner = Runner(robot, _LazyVision(app), app.skills, app.world, channel,
                     user_place=app.config.user_place, images_dir=images,
                     on_look=transcript.look if transcript else None,
-                    journal=app.runs.journal(record.run_id))
+                    journal=app.runs.journal(record.run_id),
+                    placements=app.runs.placements(record.run_id))
     runner.run(script, report, dict(record.bindings))
     if report.status == "waiting":
         report.question = app.runs.question(record.run_id) or report.question
@@ -700,19 +701,31 @@ def cmd_serve(args: argparse.Namespace) -> int:
     from errandbot.web import require_web
 
     require_web()
+    from errandbot.web.channel import Turns
+    from errandbot.web.limits import RateLimiter, rates_from_env
     from errandbot.web.server import allowed_origins, bind, create_app, serve
     from errandbot.web.service import OnOneThread, Serialized, Wiring
 
-    sock = bind(args.host, args.port)
+    settings = load_config(args.config).serve
+    host = args.host if args.host is not None else settings.host
+    workers = args.workers if args.workers is not None else settings.workers
+    if workers < 1:
+        raise InputError(f"--workers {workers}: at least 1")
+    limits = RateLimiter(rates_from_env({"errands": settings.rate_errands,
+                                         "answers": settings.rate_answers,
+                                         "auth": settings.rate_auth}))
+    sock = bind(host, args.port if args.port is not None else settings.port)
     port = int(sock.getsockname()[1])
-    origins = allowed_origins(args.host, port, args.allow_origin)
+    origins = allowed_origins(host, port, settings.allowed_origins + args.allow_origin)
     app = _app(args)
     app.embedder.start()
     # Worker threads share these; the library's in-memory index is not thread-safe.
     app._library = Serialized(app.library, threading.RLock())  # type: ignore[assignment]
-    # The models run on threads of their own at a lower CPU priority than answers and events.
-    app._planner = OnOneThread(lambda: app.planner, "planner")  # type: ignore[assignment]
-    app._vision = OnOneThread(lambda: app.vision, "vision")
+    # The models run on threads of their own at a lower CPU priority than answers and events;
+    # a job waiting for one lends its turn at background work to another.
+    turns = Turns()
+    app._planner = OnOneThread(lambda: app.planner, "planner", turns)  # type: ignore[assignment]
+    app._vision = OnOneThread(lambda: app.vision, "vision", turns)
 
     def start(run_id: str, instruction: str, channel: Channel,
               correction: tuple[str, list[str]] | None) -> RunReport:
@@ -725,11 +738,11 @@ def cmd_serve(args: argparse.Namespace) -> int:
     wiring = Wiring(runs=app.runs, database=app.database, world=app.world, skills=app.skills,
                     user_place=app.config.user_place or app.world.user_place,
                     images_dir=data_dir() / "images", start=start, resume=go_on)
-    web = create_app(wiring, origins, workers=args.workers)
-    shown = f"[{args.host}]" if ":" in args.host else args.host
+    web = create_app(wiring, origins, limiter=limits, workers=workers, turns=turns)
+    shown = f"[{host}]" if ":" in host else host
     print(f"errandbot: serving http://{shown}:{port}/ (a token: errandbot users add NAME)",
           file=sys.stderr, flush=True)
-    if args.host not in ("127.0.0.1", "localhost", "::1"):
+    if host not in ("127.0.0.1", "localhost", "::1"):
         print("errandbot: listening beyond this machine over plain HTTP; put TLS in front "
               "(tokens travel in every request)", file=sys.stderr, flush=True)
     serve(web, sock, log_level=args.log_level)
@@ -862,11 +875,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("action", choices=["show"])
     p = add("serve", cmd_serve, "the web chat and spatial view (HTTP API, WebSocket)",
             db=True, robot=True)
-    p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")
-    p.add_argument("--port", type=int, default=8000, help="port (default 8000; 0: any free one)")
+    p.add_argument("--host", help="address to listen on (default: serve.host, 127.0.0.1)")
+    p.add_argument("--port", type=int,
+                   help="port (default: serve.port, 8000; 0: any free one)")
     p.add_argument("--allow-origin", action="append", default=[], metavar="ORIGIN",
-                   help="another allowed page origin (also ERRANDBOT_ALLOWED_ORIGINS)")
-    p.add_argument("--workers", type=int, default=16, help="threads that run errands")
+                   help="another allowed page origin (also serve.allowed_origins, "
+                        "ERRANDBOT_ALLOWED_ORIGINS)")
+    p.add_argument("--workers", type=int,
+                   help="threads that run errands (default: serve.workers, 16)")
     p.add_argument("--log-level", default="info",
                    choices=["critical", "error", "warning", "info", "debug"])
     p.add_argument("--answer-timeout", type=float, metavar="SECONDS")

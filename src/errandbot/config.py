@@ -64,6 +64,24 @@ class VisionConfig:
 
 
 @dataclass
+class ServeConfig:
+    """``errandbot serve``: where it listens, which pages may call it, how much it takes on.
+
+    ``allowed_origins`` are page origins besides the server's own (``https://robot.example``);
+    ``rate_errands``, ``rate_answers`` and ``rate_auth`` are ``COUNT/SECONDS`` per person (failed
+    logins: per address); unset ones keep the defaults of ``errandbot.web.limits``.
+    """
+
+    host: str = "127.0.0.1"
+    port: int = 8000
+    allowed_origins: list[str] = field(default_factory=list)
+    workers: int = 16
+    rate_errands: str | None = None
+    rate_answers: str | None = None
+    rate_auth: str | None = None
+
+
+@dataclass
 class Config:
     """The effective configuration.
 
@@ -81,6 +99,7 @@ class Config:
     receiver: str = "*ri*"
     planner: PlannerConfig = field(default_factory=PlannerConfig)
     vision: VisionConfig = field(default_factory=VisionConfig)
+    serve: ServeConfig = field(default_factory=ServeConfig)
     source: str | None = None
 
     def to_dict(self) -> dict[str, Any]:
@@ -139,7 +158,7 @@ def load_config(explicit: str | None = None) -> Config:
 
 def _apply(cfg: Config, data: dict[str, Any], source: str) -> None:
     """Copy the settings of a parsed file onto ``cfg``, refusing unknown keys and wrong types."""
-    sections: dict[str, Any] = {"planner": cfg.planner, "vision": cfg.vision}
+    sections: dict[str, Any] = {"planner": cfg.planner, "vision": cfg.vision, "serve": cfg.serve}
     for key, value in data.items():
         if key in sections:
             if not isinstance(value, dict):
@@ -160,7 +179,7 @@ def _set(target: Any, key: str, value: Any, source: str, name: str) -> None:
     """Set one setting after checking that it exists and has the field's type; ``source`` (a
     file or an environment variable) and the setting's ``name`` go into the message."""
     fields = _fields(target)
-    if key not in fields or key in {"planner", "vision", "source"}:
+    if key not in fields or key in {"planner", "vision", "serve", "source"}:
         raise InputError(f"{source}: unknown setting {name}")
     typed = _typed(fields[key], value, f"{source}: {name}")
     known = _CHOICES.get(name)
@@ -178,6 +197,11 @@ def _typed(f: dataclasses.Field[Any], value: Any, where: str) -> Any:
     """``value`` checked (and, from environment text, converted) against the field's type."""
     kind = str(f.type)
     from_env = isinstance(value, str)
+    if kind.startswith("list"):
+        items = [v.strip() for v in value.split(",") if v.strip()] if from_env else value
+        if not isinstance(items, list) or not all(isinstance(v, str) for v in items):
+            raise InputError(f"{where} must be a list of text, not {value!r}")
+        return items
     if kind.startswith("bool"):
         if isinstance(value, bool):
             return value
@@ -210,7 +234,8 @@ def _apply_env(cfg: Config) -> None:
             _set(cfg, key, value, f"ERRANDBOT_{key.upper()}", key)
     if os.environ.get("ERRANDBOT_MODEL"):
         cfg.planner.model_path = os.environ["ERRANDBOT_MODEL"]
-    for section, target in (("PLANNER", cfg.planner), ("VISION", cfg.vision)):
+    for section, target in (("PLANNER", cfg.planner), ("VISION", cfg.vision),
+                            ("SERVE", cfg.serve)):
         for name in _fields(target):
             var = f"ERRANDBOT_{section}_{name.upper()}"
             value = os.environ.get(var)
@@ -243,6 +268,10 @@ def validate(cfg: Config) -> None:
             raise InputError(f"{what}.retries must be 0 or more")
     if cfg.vision.max_side < 64:
         raise InputError("vision.max_side must be at least 64 pixels")
+    if cfg.serve.workers < 1:
+        raise InputError("serve.workers must be at least 1")
+    if not 0 <= cfg.serve.port < 65536:
+        raise InputError(f"serve.port {cfg.serve.port}: expected 1-65535 (or 0 for any free one)")
 
 
 def masked(cfg: Config) -> dict[str, Any]:

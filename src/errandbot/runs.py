@@ -37,7 +37,7 @@ from errandbot.options import Option, match_option, resolve_nothing_found, takes
 from errandbot.runtime import RunReport, TraceEntry, option_from_dict
 from errandbot.script import Call, TaskScript
 from errandbot.store import Database, owner_id
-from errandbot.store.models import answers, questions, run_steps, runs
+from errandbot.store.models import answers, placements, questions, run_steps, runs
 
 FINISHED = frozenset({"succeeded", "failed", "cancelled"})
 """Statuses a run does not leave."""
@@ -340,6 +340,15 @@ class RunStore:
         report.question = question
         return report
 
+    def placements(self, run_id: str) -> dict[str, dict[str, Any]]:
+        """Where the person placed each chosen object of the run (variable -> frame, x, y, z,
+        yaw and the item), the latest placement of each variable."""
+        with self.db.read() as conn:
+            rows = conn.execute(select(placements).where(placements.c.run_id == run_id)
+                                .order_by(placements.c.id)).all()
+        return {r.variable: {"frame": r.frame, "x": r.x, "y": r.y, "z": r.z, "yaw": r.yaw,
+                             "item": r.item} for r in rows}
+
     def robot_log(self, run_id: str) -> builtins.list[dict[str, Any]]:
         """The actions the robot backend carried out, from its stored log (with their keys)."""
         state = self.get(run_id).robot_state or {}
@@ -433,7 +442,7 @@ class RunStore:
             row = conn.execute(query.order_by(questions.c.asked_at.desc()).limit(1)
                                .with_for_update()).first()
             what = "the plan" if kind == "approve" else f"@{variable}@"
-            if run.status in FINISHED:
+            if run.status in FINISHED and not (row is not None and row.status == "answered"):
                 problem = AnswerRejected(f"run {full} is {run.status}; it takes no more answers")
             elif row is None:
                 asked = self._pending_names(conn, full)
@@ -457,6 +466,9 @@ class RunStore:
                         result = AnswerResult("duplicate", row.id, variable, row.item,
                                               f"already answered {what} = {row.item}; "
                                               "applied once")
+                    elif run.status in FINISHED:
+                        problem = AnswerRejected(
+                            f"run {full} is {run.status}; it takes no more answers")
                     else:
                         problem = AnswerRejected(
                             f"the question about {what} is no longer pending: it was answered "

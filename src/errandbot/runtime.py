@@ -185,10 +185,13 @@ class Runner:
         on_look: Callable[[Looked], None] | None = None,
         journal: Journal | None = None,
         reader: Vision | None = None,
+        placements: dict[str, dict[str, Any]] | None = None,
     ) -> None:
         """``reader`` verifies a vision backend that returns no text boxes (default: the
-        offline reader, loaded only if needed)."""
+        offline reader, loaded only if needed); ``placements`` are the poses the person placed
+        chosen objects at (variable -> frame, x, y, z, yaw, item; the web's spatial view)."""
         self.journal = journal
+        self.placements = dict(placements or {})
         self.robot = robot
         self.skills = skills
         self.world = world
@@ -231,7 +234,8 @@ class Runner:
             try:
                 resolved = self._bind(call, index, report)
                 check_call(resolved, self.skills, self.world)
-                result = self._act(resolved, f"{report.run_id}:{index}")
+                result = self._act(resolved, f"{report.run_id}:{index}",
+                                   self._placement(resolved, report))
                 if self.journal is not None:
                     self.journal.acted(index, self._robot_state())
             except WaitingForAnswer as exc:
@@ -449,11 +453,25 @@ class Runner:
                                                         "answer": action}))
         return action, item
 
-    def _act(self, call: Call, key: str) -> ActionResult:
-        """Carry out a checked call: the skill's robot method, its parameters in order."""
+    def _act(self, call: Call, key: str, pose: dict[str, Any] | None = None) -> ActionResult:
+        """Carry out a checked call: the skill's robot method, its parameters in order (and,
+        for a hand-over, where the person placed the object)."""
         skill = self.skills.get(call.skill)
         method = getattr(self.robot, skill.robot, None)
         if method is None:
             raise CallRejected(f"refused call {call.skill}: the robot cannot {skill.robot}")
-        result: ActionResult = method(*[call.args.get(p.name) for p in skill.params], key=key)
+        extra = {"pose": pose} if pose is not None else {}
+        result: ActionResult = method(*[call.args.get(p.name) for p in skill.params], key=key,
+                                      **extra)
         return result
+
+    def _placement(self, call: Call, report: RunReport) -> dict[str, Any] | None:
+        """The pose the person placed the object of a hand-over at, if they placed the chosen
+        item on the surface of the place the robot is at; else None (an ordinary hand-over)."""
+        if not self.placements or self.skills.get(call.skill).robot != "hand_over":
+            return None
+        here = self.robot.location()
+        for variable, pose in self.placements.items():
+            if pose.get("frame") == here and report.bindings.get(variable) == pose.get("item"):
+                return dict(pose)
+        return None

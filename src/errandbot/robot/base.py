@@ -51,8 +51,11 @@ class Robot(Protocol):
               key: str | None = None) -> ActionResult:
         """Put what the robot holds (``item``, if named) down here, on ``target`` if given."""
 
-    def hand_over(self, person: str | None = None, key: str | None = None) -> ActionResult:
-        """Hand what the robot holds to the person in front of it."""
+    def hand_over(self, person: str | None = None, key: str | None = None,
+                  pose: dict[str, Any] | None = None) -> ActionResult:
+        """Hand what the robot holds to the person in front of it; with ``pose`` (where the
+        person placed it in the spatial view: ``frame`` the place here, ``x``/``y`` metres from
+        the surface's centre, ``z`` its height, ``yaw`` degrees), set it down there instead."""
 
     def buy(self, item: str, key: str | None = None) -> ActionResult:
         """Buy ``item`` from the shop here (the robot asks the staff, pays, and holds it)."""

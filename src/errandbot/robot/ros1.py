@@ -1219,9 +1219,12 @@ class Ros1Robot:
 
     # ------------------------------------------------------------------ skills
 
-    def _skill(self, skill: str, key: str | None, *values: str | None) -> ActionResult:
+    def _skill(self, skill: str, key: str | None, *values: str | None,
+               placement: dict[str, Any] | None = None) -> ActionResult:
         method, names = SKILLS[skill]
-        args = dict(zip(names, values, strict=False))
+        args: dict[str, Any] = dict(zip(names, values, strict=False))
+        if placement is not None:
+            args["placement"] = dict(placement)
         value = values[0] if values else None
 
         def body(goal_id: str) -> ActionResult:
@@ -1266,9 +1269,11 @@ class Ros1Robot:
         """Put what is held down here (on ``target``) through the site's ``place`` action."""
         return self._skill("place", key, target, item)
 
-    def hand_over(self, person: str | None = None, key: str | None = None) -> ActionResult:
-        """Hand what is held over through the site's ``pass`` action."""
-        return self._skill("pass", key, person)
+    def hand_over(self, person: str | None = None, key: str | None = None,
+                  pose: dict[str, Any] | None = None) -> ActionResult:
+        """Hand what is held over through the site's ``pass`` action; a pose the person placed
+        it at goes with the goal as ``placement`` in ``{args_json}``."""
+        return self._skill("pass", key, person, placement=pose)
 
     def buy(self, item: str, key: str | None = None) -> ActionResult:
         """Tell the staff (speech topic) and buy ``item`` through the site's ``buy`` action."""

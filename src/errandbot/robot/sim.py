@@ -104,7 +104,7 @@ class SimRobot:
             for p in world.places()
             if p.container is not None
         }
-        self._placed: dict[str, list[dict[str, str | None]]] = {}
+        self._placed: dict[str, list[dict[str, Any]]] = {}
         self.log: list[dict[str, Any]] = []
         self.last_view: dict[str, Any] = {}
         self.connected = False
@@ -379,6 +379,7 @@ class SimRobot:
                 for index, entry in enumerate(items):
                     if entry["item"] == found[0]:
                         self._holding = dict(items.pop(index))
+                        self._holding.pop("pose", None)   # where it stood: no longer
                         if place.symbol in self._placed and not self._placed[place.symbol]:
                             del self._placed[place.symbol]
                         return ActionResult(
@@ -430,13 +431,17 @@ class SimRobot:
 
         return self._act("place", {"target": target, "item": item}, key, body)
 
-    def hand_over(self, person: str | None = None, key: str | None = None) -> ActionResult:
-        """Give what the robot holds to ``person`` or to whoever's place this is."""
+    def hand_over(self, person: str | None = None, key: str | None = None,
+                  pose: dict[str, Any] | None = None) -> ActionResult:
+        """Give what the robot holds to ``person`` or to whoever's place this is; with ``pose``,
+        set it down on this place's surface where the person placed it."""
 
         def body() -> ActionResult:
             place = self._here()
             if self._holding is None:
                 return ActionResult(False, error="nothing to hand over: the robot holds nothing")
+            if pose is not None:
+                return self._set_down(place, pose)
             if person is None and not place.people:
                 return ActionResult(
                     False, error=f"nobody to hand it to at {place.name} (not a person's place)"
@@ -446,7 +451,29 @@ class SimRobot:
             self._holding = None
             return ActionResult(True, {"item": item, "to": to, "at": place.symbol})
 
-        return self._act("hand_over", {"person": person}, key, body)
+        args: dict[str, Any] = {"person": person}
+        if pose is not None:
+            args["pose"] = dict(pose)
+        return self._act("hand_over", args, key, body)
+
+    def _set_down(self, place: Place, pose: dict[str, Any]) -> ActionResult:
+        """Put what is held on ``place``'s surface at ``pose`` (checked: this place, on it)."""
+        assert self._holding is not None
+        if pose.get("frame") != place.symbol:
+            return ActionResult(False, error=f"the object was placed on {pose.get('frame')}, "
+                                f"but the robot is at {place.symbol}")
+        surface = place.surface
+        if not surface:
+            return ActionResult(False, error=f"{place.name} has no surface to set it down on")
+        x, y = float(pose.get("x", 0.0)), float(pose.get("y", 0.0))
+        if abs(x) > float(surface["width"]) / 2 or abs(y) > float(surface["depth"]) / 2:
+            return ActionResult(False, error=f"({x:.2f}, {y:.2f}) m is off {place.name}")
+        item = self._holding["item"]
+        at = {k: pose[k] for k in ("frame", "x", "y", "z", "yaw") if k in pose}
+        self._placed.setdefault(place.symbol, []).append({**self._holding, "pose": at})
+        self._holding = None
+        return ActionResult(True, {"item": item, "on": place.name, "at": place.symbol,
+                                   "pose": at})
 
     def buy(self, item: str, key: str | None = None) -> ActionResult:
         """Buy ``item`` at the shop here; it must be on the menu and the hands must be free."""

@@ -362,8 +362,10 @@ class SimWorldNode:
             values = [args.get(p) for p in params]
             if params[0] not in args and goal is not None:
                 values[0] = goal.target or None
+            extra = ({"pose": args["placement"]}
+                     if method == "hand_over" and isinstance(args.get("placement"), dict) else {})
             with self.lock:
-                result = getattr(self.sim, method)(*values, key=goal_id or None)
+                result = getattr(self.sim, method)(*values, key=goal_id or None, **extra)
             return result.ok, result.error or "", result.detail
 
         return handle

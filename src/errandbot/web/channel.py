@@ -23,7 +23,7 @@ from __future__ import annotations
 import contextlib
 import os
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any
 
 from errandbot.channels.base import Decision, Event, Question
@@ -65,6 +65,19 @@ class Turns:
         if getattr(self._mine, "held", False):
             self._mine.held = False
             self._free.release()
+
+    @contextlib.contextmanager
+    def lent(self) -> Iterator[None]:
+        """Lend this thread's turn (if it has one) while it waits for something that needs no
+        Python of its own (a model busy on its thread); take a turn again after."""
+        if not getattr(self._mine, "held", False):
+            yield
+            return
+        self.give_back()
+        try:
+            yield
+        finally:
+            self.take()
 
 
 class WebChannel:

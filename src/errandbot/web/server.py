@@ -44,6 +44,7 @@ from starlette.websockets import WebSocketState
 from errandbot.errors import ChoiceError, ErrandError, InputError
 from errandbot.web.audit import AuditLog
 from errandbot.web.auth import User, UserStore
+from errandbot.web.channel import Turns
 from errandbot.web.events import EventHub
 from errandbot.web.limits import RateLimiter, rates_from_env
 from errandbot.web.service import (
@@ -248,12 +249,13 @@ Person = Annotated[User, Depends(current_user)]
 
 
 def create_app(wiring: Wiring, allowed_origins: list[str],
-               limiter: RateLimiter | None = None, workers: int = 16) -> FastAPI:
-    """The FastAPI application of ``errandbot serve``."""
+               limiter: RateLimiter | None = None, workers: int = 16,
+               turns: Turns | None = None) -> FastAPI:
+    """The FastAPI application of ``errandbot serve``; background work takes ``turns``."""
     users = UserStore(wiring.database)
     audit = AuditLog(wiring.database)
     hub = EventHub()
-    service = RunService(wiring, audit, hub, workers=workers)
+    service = RunService(wiring, audit, hub, workers=workers, turns=turns)
     lanes = Lanes()
     limits = limiter or RateLimiter(rates_from_env())
     allowed = frozenset(o.rstrip("/") for o in allowed_origins)

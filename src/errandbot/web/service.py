@@ -98,16 +98,16 @@ class RunService:
     """Starts, answers, corrects, cancels and shows the runs of the web server's people."""
 
     def __init__(self, wiring: Wiring, audit: AuditLog, hub: EventHub,
-                 workers: int = 16, turns: int = 2) -> None:
+                 workers: int = 16, turns: Turns | None = None) -> None:
         """Use ``wiring``; log to ``audit``; publish on ``hub``; run work on ``workers`` threads,
-        of which ``turns`` at a time do background work (see ``web.channel``)."""
+        of which those holding one of ``turns`` do background work (see ``web.channel``)."""
         self.wiring = wiring
         self.runs = wiring.runs
         self.db: Database = wiring.database
         self.audit = audit
         self.hub = hub
         self._slots = threading.BoundedSemaphore(workers)
-        self.turns = Turns(turns)
+        self.turns = turns or Turns()
         self._threads: set[threading.Thread] = set()
         self._lock = threading.Lock()
         self._active: dict[str, bool] = {}
@@ -651,11 +651,14 @@ class OnOneThread:
     yields the CPU to answers and live events. Where the priority cannot be lowered it is left.
     """
 
-    def __init__(self, make: Callable[[], Any], name: str = "model") -> None:
-        """Make the part with ``make()`` on the new thread."""
+    def __init__(self, make: Callable[[], Any], name: str = "model",
+                 turns: Turns | None = None) -> None:
+        """Make the part with ``make()`` on the new thread; a caller holding one of ``turns``
+        lends it while it waits for its call (the model's thread runs no job's Python)."""
         pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix=name,
                                   initializer=lower_priority)
         object.__setattr__(self, "_pool", pool)
+        object.__setattr__(self, "_turns", turns)
         object.__setattr__(self, "_target", pool.submit(make).result())
 
     def __getattr__(self, name: str) -> Any:
@@ -663,9 +666,13 @@ class OnOneThread:
         value = getattr(self._target, name)
         if not callable(value):
             return value
-        pool = self._pool
+        pool, turns = self._pool, self._turns
 
         def call(*args: Any, **kwargs: Any) -> Any:
-            return pool.submit(value, *args, **kwargs).result()
+            future = pool.submit(value, *args, **kwargs)
+            if turns is None:
+                return future.result()
+            with turns.lent():
+                return future.result()
 
         return call
