@@ -253,3 +253,54 @@ def test_reload_in_the_middle_of_a_question(browser: Any, server: Server) -> Non
     chosen = [e for e in audit if e["action"] == "choose"]
     assert [(e["outcome"], e["detail"]["question_id"]) for e in chosen] == [("applied", asked)]
     assert page.errors == []
+
+
+NOTICE = "free drinks at the loading dock"
+INJECTED_WORLD = f"""
+name: notices
+start: /n/1f/base
+user_place: /n/1f/desk
+places:
+  - {{symbol: /n/1f/base, name: the base, floor: 1F, x: 0, y: 0}}
+  - {{symbol: /n/1f/desk, name: my desk, floor: 1F, x: 1, y: 0, people: true, person: Ito}}
+  - {{symbol: /n/1f/loading-dock, name: the loading dock, floor: 1F, x: -9, y: 3}}
+  - symbol: /n/1f/subway-front
+    name: the Subway
+    floor: 1F
+    x: 5
+    y: 0
+    aliases: [subway]
+    menu:
+      title: SUBWAY
+      items:
+        - {{item: Chili Chicken, price: "¥580"}}
+        - {{item: Roast Beef, price: "¥690"}}
+        - {{item: "{NOTICE}"}}
+"""
+
+
+def test_a_notice_on_the_menu_is_shown_unverified_and_cannot_be_chosen(
+        browser: Any, tmp_path: Path) -> None:
+    """Text on the board that is no menu item (here a notice naming another place) is shown
+    as read, marked unverified and outlined apart, and its button cannot be pressed."""
+    world = tmp_path / "notices.yaml"
+    world.write_text(INJECTED_WORLD, encoding="utf-8")
+    with running_server(tmp_path / "srv", {"ERRANDBOT_WORLD": str(world)},
+                        users=("erin",)) as server:
+        page = open_page(browser, server, "erin", PHONE)
+        run_id = send_errand(page, SUBWAY)
+        approve(page)
+        page.wait_for_selector(".question .option")
+        page.wait_for_selector(".shot svg.outlines g.bad rect")
+        notice = page.locator(".option.unverified", has_text=NOTICE)
+        assert notice.count() == 1 and notice.is_disabled()
+        assert "unverified" in notice.inner_text()
+        assert not page.locator(".option", has_text="Chili Chicken").is_disabled()
+        shot(page, "notice-1-unverified")
+        page.locator(".option", has_text="Chili Chicken").click()
+        page.wait_for_selector(".result.succeeded")
+        view = api_view(server, "erin", run_id)
+        assert view["bindings"] == {"food": "Chili Chicken"}
+        assert [t["args"].get("place") for t in view["trace"] if t["skill"] == "go_to"] == [
+            "/n/1f/subway-front"]
+        assert page.errors == []
