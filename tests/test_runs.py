@@ -287,3 +287,30 @@ def test_plan_approval_question(store: RunStore, world: PlaceMap, skills: SkillL
     store.answer(record.run_id, None, "approve", kind="approve")
     assert store.approval(record.run_id) == "approve"
     assert store.answer(record.run_id, None, "approve", kind="approve").outcome == "duplicate"
+
+
+@pytest.mark.parametrize(("x", "outcome"), [(0.25, "done"), (3.0, "failed")])
+def test_a_placed_pose_goes_to_the_hand_over_checked_again(
+        world: PlaceMap, skills: SkillLibrary, vision: ReaderVision, tmp_path: Path,
+        x: float, outcome: str) -> None:
+    """The pose the person placed the drink at (the web's spatial view) is given to the pass
+    step at the desk; one off the desk's surface is refused before the robot moves."""
+    desk = "/eng2/7f/room73B2-desk-front"
+    calls = Compiler(skills, world).compile_all(FRIDGE["plan"])
+    script = TaskScript(FRIDGE["instruction"], FRIDGE["plan"], calls)
+    robot = SimRobot(world)
+    robot.connect()
+    item = "Georgia Emerald Mountain Blend"
+    pose = {"frame": desk, "x": x, "y": -0.1, "z": 0.72, "yaw": 30.0, "item": item}
+    runner = Runner(robot, vision, skills, world, ScriptedChannel(choices={"drink": "Georgia"}),
+                    images_dir=tmp_path / "images", placements={"drink": pose})
+    report = runner.run(script)
+    assert report.bindings["drink"] == item
+    last = report.trace[-1]
+    assert last.skill == "pass" and last.status == outcome
+    if outcome == "done":
+        assert last.detail["pose"] == {k: pose[k] for k in ("frame", "x", "y", "z", "yaw")}
+        assert robot.state()["placed"][desk][0]["item"] == item
+    else:
+        assert "refused placement" in str(last.detail.get("error"))
+        assert robot.holding == item and robot.log[-1]["action"] != "hand_over"

@@ -19,6 +19,7 @@ options and answers instead of looking and asking again.
 
 from __future__ import annotations
 
+import math
 import uuid
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -473,5 +474,18 @@ class Runner:
         here = self.robot.location()
         for variable, pose in self.placements.items():
             if pose.get("frame") == here and report.bindings.get(variable) == pose.get("item"):
-                return dict(pose)
+                return self._checked_pose(here, pose)
         return None
+
+    def _checked_pose(self, here: str, pose: dict[str, Any]) -> dict[str, Any]:
+        """``pose`` if it lies on the surface of the place ``here`` (checked again here, before
+        the robot moves, whoever stored it); ``CallRejected`` otherwise."""
+        surface = self.world.get(here).surface
+        try:
+            x, y, yaw = float(pose["x"]), float(pose["y"]), float(pose["yaw"])
+        except (KeyError, TypeError, ValueError):
+            raise CallRejected(f"refused placement {pose!r}: x, y and yaw are needed") from None
+        if not surface or not all(math.isfinite(v) for v in (x, y, yaw)) \
+                or abs(x) > float(surface["width"]) / 2 or abs(y) > float(surface["depth"]) / 2:
+            raise CallRejected(f"refused placement at ({x}, {y}) on {here}: not on its surface")
+        return dict(pose)
