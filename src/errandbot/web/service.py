@@ -127,25 +127,16 @@ class RunService:
     # ------------------------------------------------------------------ ownership
 
     def _owned(self, user: User, run_id: str) -> Any:
-        """The ``web_runs`` row of ``run_id`` if ``user`` owns it; ``NotFound`` otherwise."""
-        with self.db.read() as conn:
-            row = conn.execute(select(web_runs).where(web_runs.c.run_id == run_id,
-                                                      web_runs.c.user_id == user.id)).first()
-        if row is None:
-            raise NotFound(f"no run {run_id!r} of yours")
-        return row
-
-    def _owned_stored(self, user: User, run_id: str) -> bool:
-        """Whether ``user``'s run ``run_id`` is in the run store yet (``NotFound`` if it is not
-        theirs): ``_owned`` and ``_in_store`` in one read."""
+        """The ``web_runs`` row of ``run_id`` if ``user`` owns it, with ``stored`` (not None
+        once the run is in the run store), in one read; ``NotFound`` otherwise."""
         with self.db.read() as conn:
             row = conn.execute(
-                select(web_runs.c.run_id, runs.c.run_id.label("stored"))
+                select(web_runs, runs.c.run_id.label("stored"))
                 .select_from(web_runs.outerjoin(runs, runs.c.run_id == web_runs.c.run_id))
                 .where(web_runs.c.run_id == run_id, web_runs.c.user_id == user.id)).first()
         if row is None:
             raise NotFound(f"no run {run_id!r} of yours")
-        return row.stored is not None
+        return row
 
     def _in_store(self, run_id: str) -> bool:
         with self.db.read() as conn:
@@ -295,7 +286,7 @@ class RunService:
     def answer(self, user: User, run_id: str, variable: str | None, text: str,
                options_hash: str | None, pose: Pose | None = None) -> dict[str, Any]:
         """Store the person's answer through the durable runtime, then resume the run."""
-        if not self._owned_stored(user, run_id):
+        if self._owned(user, run_id).stored is None:
             raise Conflict(f"run {run_id} is still being planned; it has asked nothing yet")
         text = text.strip()
         if not text:
@@ -403,7 +394,7 @@ class RunService:
         if len(text) > MAX_INSTRUCTION or not text.isprintable():
             raise InputError(f"the correction must be printable text of at most "
                              f"{MAX_INSTRUCTION} characters")
-        question = self.runs.question(run_id) if self._in_store(run_id) else None
+        question = self.runs.question(run_id) if row.stored is not None else None
         if question is None or question.get("kind") != "approve":
             raise Conflict(f"run {run_id} has no plan waiting for approval to correct")
         previous = list(self.runs.get(run_id).script.get("plan", []))
@@ -420,8 +411,7 @@ class RunService:
 
     def cancel(self, user: User, run_id: str) -> dict[str, Any]:
         """Cancel the run: at once if it waits, at its next safe point if it is running."""
-        self._owned(user, run_id)
-        if not self._in_store(run_id):
+        if self._owned(user, run_id).stored is None:
             self._cancel_planning.add(run_id)
             self.audit.record(user.name, "cancel", run_id, outcome="requested")
             return {"run_id": run_id, "status": "planning",
@@ -462,7 +452,7 @@ class RunService:
             later = conn.execute(select(web_runs.c.run_id).where(
                 web_runs.c.corrects == run_id)).scalar()
         base["corrected_by"] = later
-        if not self._in_store(run_id):
+        if row.stored is None:
             return {**base, "status": row.status, "error": row.error, "plan": [],
                     "script": [], "trace": [], "options": {}, "bindings": {}, "looks": []}
         report = self.runs.report(run_id)
@@ -575,8 +565,7 @@ class RunService:
 
     def image_path(self, user: User, run_id: str, variable: str) -> Path:
         """The camera image the run took for ``variable`` (only under the images folder)."""
-        self._owned(user, run_id)
-        if not self._in_store(run_id):
+        if self._owned(user, run_id).stored is None:
             raise NotFound(f"run {run_id} has no image yet")
         record = self.runs.get(run_id)
         look = next((lk for lk in reversed(record.looks) if lk.get("variable") == variable),
