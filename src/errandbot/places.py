@@ -15,6 +15,7 @@ return *some* place (the moon would resolve to the nearest spot) and cannot tell
 from __future__ import annotations
 
 import difflib
+import math
 import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -108,6 +109,14 @@ class Place:
     surface: dict[str, float] | None = field(default=None, hash=False)
     person: str | None = None
     kind: str = "spot"
+
+    def on_surface(self, x: float, y: float) -> bool:
+        """Whether (``x``, ``y``) metres from the centre of this place's surface lie on it
+        (False where the place has no surface or a number is not finite)."""
+        if not self.surface or not (math.isfinite(x) and math.isfinite(y)):
+            return False
+        return abs(x) <= float(self.surface["width"]) / 2 \
+            and abs(y) <= float(self.surface["depth"]) / 2
 
 
 @dataclass(frozen=True)

@@ -480,12 +480,10 @@ class Runner:
     def _checked_pose(self, here: str, pose: dict[str, Any]) -> dict[str, Any]:
         """``pose`` if it lies on the surface of the place ``here`` (checked again here, before
         the robot moves, whoever stored it); ``CallRejected`` otherwise."""
-        surface = self.world.get(here).surface
         try:
             x, y, yaw = float(pose["x"]), float(pose["y"]), float(pose["yaw"])
         except (KeyError, TypeError, ValueError):
             raise CallRejected(f"refused placement {pose!r}: x, y and yaw are needed") from None
-        if not surface or not all(math.isfinite(v) for v in (x, y, yaw)) \
-                or abs(x) > float(surface["width"]) / 2 or abs(y) > float(surface["depth"]) / 2:
+        if not math.isfinite(yaw) or not self.world.get(here).on_surface(x, y):
             raise CallRejected(f"refused placement at ({x}, {y}) on {here}: not on its surface")
         return dict(pose)

@@ -462,11 +462,10 @@ class SimRobot:
         if pose.get("frame") != place.symbol:
             return ActionResult(False, error=f"the object was placed on {pose.get('frame')}, "
                                 f"but the robot is at {place.symbol}")
-        surface = place.surface
-        if not surface:
+        if not place.surface:
             return ActionResult(False, error=f"{place.name} has no surface to set it down on")
         x, y = float(pose.get("x", 0.0)), float(pose.get("y", 0.0))
-        if abs(x) > float(surface["width"]) / 2 or abs(y) > float(surface["depth"]) / 2:
+        if not place.on_surface(x, y):
             return ActionResult(False, error=f"({x:.2f}, {y:.2f}) m is off {place.name}")
         item = self._holding["item"]
         at = {k: pose[k] for k in ("frame", "x", "y", "z", "yaw") if k in pose}

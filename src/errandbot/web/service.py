@@ -372,7 +372,7 @@ class RunService:
             raise Unprocessable("the pose has a number that is not finite")
         surface = dest["surface"]
         half_w, half_d = surface["width"] / 2, surface["depth"] / 2
-        if abs(pose.x) > half_w or abs(pose.y) > half_d:
+        if not self.wiring.world.get(dest["symbol"]).on_surface(pose.x, pose.y):
             raise Unprocessable(
                 f"the pose ({pose.x:.2f}, {pose.y:.2f}) m is off {dest['name']}, which is "
                 f"{surface['width']} x {surface['depth']} m (x within ±{half_w:g}, "
