@@ -706,7 +706,8 @@ def cmd_serve(args: argparse.Namespace) -> int:
     from errandbot.web.server import allowed_origins, bind, create_app, serve
     from errandbot.web.service import OnOneThread, Serialized, Wiring
 
-    settings = load_config(args.config).serve
+    app = _app(args)
+    settings = app.config.serve
     host = args.host if args.host is not None else settings.host
     workers = args.workers if args.workers is not None else settings.workers
     if workers < 1:
@@ -717,7 +718,6 @@ def cmd_serve(args: argparse.Namespace) -> int:
     sock = bind(host, args.port if args.port is not None else settings.port)
     port = int(sock.getsockname()[1])
     origins = allowed_origins(host, port, settings.allowed_origins + args.allow_origin)
-    app = _app(args)
     app.embedder.start()
     # Worker threads share these; the library's in-memory index is not thread-safe.
     app._library = Serialized(app.library, threading.RLock())  # type: ignore[assignment]

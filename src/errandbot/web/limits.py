@@ -45,13 +45,14 @@ class Rate:
 def rates_from_env(configured: dict[str, str | None] | None = None) -> dict[str, Rate]:
     """The rates in force: the defaults, then ``configured`` (kind -> ``COUNT/SECONDS``, from
     the configuration's ``[serve]``), then ``ERRANDBOT_RATE_<KIND>``."""
+    given = configured or {}
     out = {}
     for kind, default in DEFAULTS.items():
         env = f"ERRANDBOT_RATE_{kind.upper()}"
         if os.environ.get(env):
             out[kind] = Rate.parse(os.environ[env], env)
-        elif (configured or {}).get(kind):
-            out[kind] = Rate.parse(str((configured or {})[kind]), f"serve.rate_{kind}")
+        elif given.get(kind):
+            out[kind] = Rate.parse(str(given[kind]), f"serve.rate_{kind}")
         else:
             out[kind] = Rate.parse(default)
     return out
