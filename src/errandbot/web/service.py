@@ -83,6 +83,18 @@ class Unprocessable(InputError):
     """The request is well-formed but cannot be applied (not among the options, a bad pose)."""
 
 
+def _printable(text: str, what: str, empty: str) -> str:
+    """``text`` stripped; ``InputError`` (``empty`` if there is none) unless it is printable
+    text of at most ``MAX_INSTRUCTION`` characters."""
+    text = text.strip()
+    if not text:
+        raise InputError(empty)
+    if len(text) > MAX_INSTRUCTION or not text.isprintable():
+        raise InputError(f"the {what} must be printable text of at most "
+                         f"{MAX_INSTRUCTION} characters")
+    return text
+
+
 @dataclass
 class Pose:
     """Where the person placed the chosen object: metres and degrees in ``frame``."""
@@ -288,12 +300,7 @@ class RunService:
         """Store the person's answer through the durable runtime, then resume the run."""
         if self._owned(user, run_id).stored is None:
             raise Conflict(f"run {run_id} is still being planned; it has asked nothing yet")
-        text = text.strip()
-        if not text:
-            raise InputError("empty answer")
-        if len(text) > MAX_INSTRUCTION or not text.isprintable():
-            raise InputError(f"the answer must be printable text of at most "
-                             f"{MAX_INSTRUCTION} characters")
+        text = _printable(text, "answer", "empty answer")
         kind = "approve" if variable is None else "choose"
         variable = variable.strip().strip("@") if variable is not None else None
         checked: Pose | None = None
@@ -388,12 +395,7 @@ class RunService:
                 options_hash: str | None) -> dict[str, Any]:
         """Reject the plan waiting for approval and plan the errand again with the correction."""
         row = self._owned(user, run_id)
-        text = text.strip()
-        if not text:
-            raise InputError("empty correction: say what to change")
-        if len(text) > MAX_INSTRUCTION or not text.isprintable():
-            raise InputError(f"the correction must be printable text of at most "
-                             f"{MAX_INSTRUCTION} characters")
+        text = _printable(text, "correction", "empty correction: say what to change")
         question = self.runs.question(run_id) if row.stored is not None else None
         if question is None or question.get("kind") != "approve":
             raise Conflict(f"run {run_id} has no plan waiting for approval to correct")
