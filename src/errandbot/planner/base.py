@@ -10,8 +10,9 @@ place map themselves, which would tie each backend to those modules and hide wha
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Any, Protocol
 
 
 @dataclass(frozen=True)
@@ -39,6 +40,27 @@ class PlanRequest:
     feedback: list[str] = field(default_factory=list)
     correction: str | None = None
     previous: list[str] | None = None
+    example_source: Callable[[], list[tuple[str, list[str]]]] | None = None
+
+    def retrieved(self) -> list[tuple[str, list[str]]]:
+        """The retrieved examples, fetched from ``example_source`` on first use: a plan the
+        parser reads alone never embeds the instruction or opens the task library."""
+        if self.example_source is not None:
+            self.examples = [*self.examples, *self.example_source()]
+            self.example_source = None
+        return self.examples
+
+
+@dataclass(frozen=True)
+class NotDone:
+    """A part of the instruction the plan does not do, in the person's words, and why."""
+
+    text: str
+    reason: str
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON form (``plan --json``'s and the run report's ``not_done`` entries)."""
+        return {"text": self.text, "reason": self.reason}
 
 
 class PlanBackend(Protocol):

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from errandbot.compiler import Compiler
 from errandbot.errors import CompileError, InputError, PlanError
 from errandbot.places import PlaceMap, UnknownPlaceError
-from errandbot.planner.base import ActionSpec, PlanBackend, PlanRequest
+from errandbot.planner.base import ActionSpec, NotDone, PlanBackend, PlanRequest
 from errandbot.script import Call, TaskScript
 from errandbot.skills import SkillLibrary
 from errandbot.template import USER, Template, variables_in
@@ -34,6 +34,7 @@ class Plan:
     variables: list[str]
     attempts: int = 1
     rejected: list[list[str]] = field(default_factory=list)
+    not_done: list[NotDone] = field(default_factory=list)
 
     def script(self) -> TaskScript:
         """The task script this plan compiles to."""
@@ -98,7 +99,7 @@ class Planner:
             variables=list(template.variables),
             actions=action_specs(self.skills),
             places=place_names(self.world, f"{instruction} {correction or ''}"),
-            examples=self.examples(instruction) if self.examples else [],
+            example_source=self._examples_for(instruction),
             correction=correction,
             previous=previous,
         )
@@ -117,6 +118,13 @@ class Planner:
             f"no valid plan for {instruction.strip()!r} after {self.max_retries + 1} attempts: "
             + "; ".join(reasons)
         )
+
+    def _examples_for(self, instruction: str) -> Callable[[], list[tuple[str, list[str]]]] | None:
+        """A deferred look-up of the stored examples for ``instruction`` (None without any)."""
+        source = self.examples
+        if source is None:
+            return None
+        return lambda: source(instruction)
 
     def check(
         self, instruction: str, variables: list[str], steps: list[str]

@@ -87,7 +87,7 @@ def messages(request: PlanRequest, shots: int = 8) -> list[dict[str, str]]:
     builtin = sorted(load_builtin_examples(), key=lambda e: -similarity(request.instruction, e[0]))
     seen = {request.instruction.strip()}
     chosen: list[tuple[str, list[str]]] = []
-    for instruction, steps in [*request.examples, *builtin]:
+    for instruction, steps in [*request.retrieved(), *builtin]:
         fitted = adapt_steps(list(steps), request.actions) if steps else None
         if fitted is None or instruction.strip() in seen or len(chosen) >= shots:
             continue

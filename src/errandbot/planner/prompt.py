@@ -244,7 +244,7 @@ def build_prompt(request: PlanRequest) -> str:
             builtin.append((instruction, adapted))
     seen = {i for i, _ in builtin} | {request.instruction.strip()}
     retrieved: list[tuple[str, list[str]]] = []
-    for instruction, steps in request.examples:
+    for instruction, steps in request.retrieved():
         fitted = _adapt(list(steps), request.actions) if steps else None
         if instruction.strip() not in seen and fitted is not None:
             seen.add(instruction.strip())

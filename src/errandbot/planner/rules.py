@@ -835,8 +835,8 @@ class RulesFirst:
         self.last_source = ""
 
     def start(self) -> None:
-        """Start the backend behind (the rules need nothing)."""
-        self.backend.start()
+        """Nothing: the backend behind is started on the first errand the rules do not read,
+        so a parser-planned errand never loads the model."""
 
     def plan_steps(self, request: PlanRequest) -> list[str]:
         """The rules' plan, or the backend's; ``last_source`` says which ("rules"/"model")."""
@@ -845,4 +845,5 @@ class RulesFirst:
             self.last_source = "rules"
             return steps
         self.last_source = "model"
+        self.backend.start()
         return self.backend.plan_steps(request)
