@@ -1,19 +1,26 @@
-"""Planner benchmark: GPSR and HuRIC commands through the checked planner.
+"""Planner benchmark: GPSR, HuRIC and people's errands through the checked planner.
 
     .venv/bin/python benchmarks/plan.py [--limit N] [--seed S] [--backend local|rules|model|all]
+                                        [--corpus gpsr,huric,people] [--failures] [--show-held-out]
 
-Prints a table and writes benchmarks/results/plan.json. Each corpus gets a world built from its
-own place names (benchmarks/worlds.py), so place resolution is measured; every plan goes through
+Prints a table and writes benchmarks/results/plan.json. Every corpus is split in two fixed
+halves by a hash of the command text (``sha256(text)[0]`` even: dev, odd: held-out), and every
+figure is reported per half: tune on dev, read held-out only as aggregates. GPSR and HuRIC get a
+world built from their own place names (benchmarks/worlds.py), so place resolution is measured;
+the people corpus (benchmarks/data/people.jsonl) is planned in the world each row names (the
+default eng2 world, or benchmarks/data/home.yaml) and each plan is scored right, honest
+refusal, over-refusal or wrong against the row's expected calls. Every plan goes through
 ``errandbot.planner.checker.Planner`` with the built-in skills (variables kept, steps compile,
-two repairs at most). Backends: ``local`` is the default configuration (the deterministic parser,
-then Gemma 3 270M for what it does not read), ``rules`` the parser alone, ``model`` the model
-alone (the baseline). Nothing from the corpora is used as an example: the planner sees only the
-command text and the world.
+two repairs at most). Backends: ``local`` is the default configuration (the deterministic
+parser, then Gemma 3 270M for what it does not read), ``rules`` the parser alone, ``model`` the
+model alone (the baseline). Nothing from the corpora is used as an example: the planner sees only
+the command text and the world.
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import os
 import platform
@@ -21,10 +28,12 @@ import random
 import re
 import resource
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
 from collections import Counter, defaultdict
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -37,9 +46,37 @@ from errandbot.places import PlaceMap  # noqa: E402
 from errandbot.planner.base import PlanBackend, PlanRequest  # noqa: E402
 from errandbot.planner.checker import Plan, Planner  # noqa: E402
 from errandbot.planner.local import LocalModel, LocalPlanner  # noqa: E402
-from errandbot.planner.rules import RulesFirst, parse_plan  # noqa: E402
+from errandbot.planner.parse import RulesFirst, parse_plan  # noqa: E402
 from errandbot.script import Call  # noqa: E402
 from errandbot.skills import SkillLibrary  # noqa: E402
+
+DATA = Path(__file__).parent / "data"
+PEOPLE = DATA / "people.jsonl"
+HOME = DATA / "home.yaml"
+HALVES = ("dev", "held-out")
+CORPORA = ("gpsr", "huric", "people")
+OUTCOMES = ("right", "honest_refusal", "over_refusal", "wrong")
+
+
+def half_of(text: str) -> str:
+    """The fixed half of a command: ``dev`` when the first byte of its SHA-256 is even."""
+    return "dev" if hashlib.sha256(text.encode("utf-8")).digest()[0] % 2 == 0 else "held-out"
+
+
+def split(rows: list[dict[str, Any]], key: str) -> dict[str, list[dict[str, Any]]]:
+    """``rows`` by half of ``row[key]``, in file order."""
+    out: dict[str, list[dict[str, Any]]] = {h: [] for h in HALVES}
+    for row in rows:
+        out[half_of(row[key])].append(row)
+    return out
+
+
+def sample(rows: list[dict[str, Any]], limit: int, seed: str) -> list[dict[str, Any]]:
+    """``limit`` rows drawn with ``seed`` (all of them, in order, for a limit of 0)."""
+    if limit <= 0 or limit >= len(rows):
+        return list(rows)
+    return random.Random(seed).sample(rows, limit)
+
 
 GPSR_ACTION = {"go_to": "go", "find": "find", "find_person": "find_person", "pick": "pick",
                "place": "place", "pass": "pass", "say": "say", "greet": "say",
@@ -188,9 +225,15 @@ def _quantile(values: list[float], q: float) -> float | None:
     return values[min(len(values) - 1, int(round(q * (len(values) - 1))))]
 
 
+def _source(backend: PlanBackend) -> str:
+    """Who planned the last command: ``rules`` or ``model`` (the backend's name otherwise)."""
+    return getattr(backend, "last_source", None) or backend.name
+
+
 def run_corpus(kind: str, rows: list[dict[str, Any]], backend: PlanBackend,
-               skills: SkillLibrary, world_for: Any) -> dict[str, Any]:
-    """Plan every command of ``rows``; the figures and a few failures."""
+               skills: SkillLibrary, world_for: Any, keep_failures: bool = True,
+               label: str = "") -> dict[str, Any]:
+    """Plan every command of ``rows`` (GPSR or HuRIC); the figures and, if kept, failures."""
     covered = {GPSR_ACTION[s.name] for s in skills if s.name in GPSR_ACTION}
     latencies: list[float] = []
     valid: list[bool] = []
@@ -218,11 +261,11 @@ def run_corpus(kind: str, rows: list[dict[str, Any]], backend: PlanBackend,
         latencies.append(time.perf_counter() - began)
         valid.append(plan is not None)
         if len(valid) % 10 == 0:
-            print(f"  {backend.name} {kind}: {len(valid)}/{len(rows)}", file=sys.stderr,
+            print(f"  {backend.name} {kind} {label}: {len(valid)}/{len(rows)}", file=sys.stderr,
                   flush=True)
         if plan is not None:
             attempts[plan.attempts] += 1
-        sources[getattr(backend, "last_source", backend.name) or backend.name] += 1
+        sources[_source(backend)] += 1
         if kind == "gpsr":
             score = gpsr_score(row, plan, world, covered)
             gpsr_rows.append(score)
@@ -233,7 +276,7 @@ def run_corpus(kind: str, rows: list[dict[str, Any]], backend: PlanBackend,
             scores = huric_score(row, plan, world)
             frames.extend(scores)
             bad = any(s["covered"] and not s["ok"] for s in scores)
-        if bad and len(failures) < 40:
+        if bad and keep_failures and len(failures) < 40:
             failures.append({"text": text, "steps": plan.steps if plan else None,
                              "error": error,
                              **({"expected": gpsr_rows[-1]["expected"],
@@ -270,8 +313,188 @@ def run_corpus(kind: str, rows: list[dict[str, Any]], backend: PlanBackend,
             "frame_coverage_all": _pct([f["ok"] for f in frames]),
             "uncovered_frames": dict(Counter(f["frame"] for f in frames if not f["covered"])),
         })
-    result["failures"] = failures
+    if keep_failures:
+        result["failures"] = failures
     return result
+
+
+# ------------------------------------------------------------------ the people corpus
+
+HERE_SKILLS = {"open", "close", "place"}
+"""Skills whose argument-less call acts on what is where the robot is."""
+_TOKEN = re.compile(r"^(?P<skill>[a-z_]+)(?::(?P<arg>[^?]+))?(?P<optional>\?)?$")
+
+
+def _token(token: str) -> tuple[str, str | None, bool]:
+    """A corpus token ``skill``, ``skill:ARG``, either ending in ``?`` (optional)."""
+    match = _TOKEN.match(token)
+    if match is None:
+        raise ValueError(f"bad expect token {token!r}")
+    return match["skill"], match["arg"], bool(match["optional"])
+
+
+def _values(call: Call, world: PlaceMap) -> list[str]:
+    """A call's argument values, ``@user@`` as a place read as the world's user place."""
+    return [world.user_place if key == "place" and value == "@user@" else value
+            for key, value in call.args.items()]
+
+
+def token_matches(token: str, call: Call, world: PlaceMap) -> bool:
+    """Whether ``call`` is the call ``token`` asks for (its skill, and its ARG if given).
+
+    ARG: a place symbol must be the call's place; a ``@variable@`` one of its arguments; any
+    other word must occur in one of its argument values (case-insensitive). An ``open``,
+    ``close`` or ``place`` call with no argument at all ("Open it", "Place it") acts on what is
+    where the robot is, and matches a word ARG.
+    """
+    skill, arg, _ = _token(token)
+    if call.skill != skill:
+        return False
+    if arg is None:
+        return True
+    if not call.args and skill in HERE_SKILLS and not arg.startswith(("/", "@")):
+        return True
+    values = _values(call, world)
+    if arg.startswith("/"):
+        place = call.args.get("place")
+        if place == "@user@":
+            place = world.user_place
+        return place is not None and place.lower() == arg.lower()
+    if arg.startswith("@"):
+        return any(arg in value for value in values)
+    return any(arg.lower() in value.lower() for value in values)
+
+
+def calls_match(tokens: list[str], calls: list[Call], world: PlaceMap) -> bool:
+    """Whether ``calls`` are ``tokens`` in order, each optional token there or not."""
+    memo: dict[tuple[int, int], bool] = {}
+
+    def walk(i: int, j: int) -> bool:
+        if (i, j) in memo:
+            return memo[(i, j)]
+        if i == len(tokens):
+            found = j == len(calls)
+        else:
+            optional = _token(tokens[i])[2]
+            found = (optional and walk(i + 1, j)) or (
+                j < len(calls) and token_matches(tokens[i], calls[j], world) and walk(i + 1, j + 1))
+        memo[(i, j)] = found
+        return found
+
+    return walk(0, 0)
+
+
+def _without_find_before_pick(calls: list[Call]) -> list[Call]:
+    """``calls`` without each ``find`` directly followed by a ``pick`` of the same thing: looking
+    for the milk and then picking it up is picking it up (``pick`` looks for its object itself),
+    so the two plans do the same errand."""
+    return [c for i, c in enumerate(calls)
+            if not (c.skill == "find" and i + 1 < len(calls) and calls[i + 1].skill == "pick"
+                    and list(c.args.values()) == list(calls[i + 1].args.values()))]
+
+
+def people_outcome(row: dict[str, Any], plan: Plan | None, world: PlaceMap) -> tuple[str, str]:
+    """The outcome of one people row and why: right, honest_refusal, over_refusal or wrong."""
+    refuse = row["expect"] == "refuse"
+    need = int(row.get("not_done", 0))
+    if plan is None:
+        if refuse or need:
+            return "honest_refusal", "no plan"
+        return "over_refusal", "no plan for a doable errand"
+    listed = len(getattr(plan, "not_done", None) or [])
+    if refuse:
+        if listed:
+            return "honest_refusal", "planned the rest and listed what is not done"
+        return "wrong", "planned an errand that cannot be done, nothing listed as not done"
+    readings = [row["expect"], *row.get("alt", [])]
+    lean = _without_find_before_pick(plan.calls)
+    if not any(calls_match(tokens, plan.calls, world) or calls_match(tokens, lean, world)
+               for tokens in readings):
+        return "wrong", "calls differ"
+    if need:
+        if listed >= need:
+            return "right", ""
+        if listed:
+            return "wrong", f"{need - listed} not-doable part(s) silently dropped"
+        return "wrong", "not-doable part silently dropped"
+    if listed:
+        return "over_refusal", "calls right, but lists parts as not done"
+    return "right", ""
+
+
+def _show_call(call: Call) -> str:
+    args = ",".join(call.args.values())
+    return f"{call.skill}:{args}" if args else call.skill
+
+
+def run_people(rows: list[dict[str, Any]], backend: PlanBackend, skills: SkillLibrary,
+               worlds: dict[str, PlaceMap], keep_failures: bool = True,
+               label: str = "") -> dict[str, Any]:
+    """Plan every people row in its world; outcome counts, latency, who planned, failures."""
+    planners = {name: Planner(backend, skills, world) for name, world in worlds.items()}
+    outcomes: Counter[str] = Counter()
+    wrong_why: Counter[str] = Counter()
+    sources: Counter[str] = Counter()
+    latencies: list[float] = []
+    failures: list[dict[str, Any]] = []
+    by_tag: dict[str, Counter[str]] = defaultdict(Counter)
+    by_world: dict[str, Counter[str]] = defaultdict(Counter)
+    for n, row in enumerate(rows, 1):
+        world = worlds[row["world"]]
+        plan: Plan | None = None
+        error = None
+        began = time.perf_counter()
+        try:
+            plan = planners[row["world"]].plan(row["text"])
+        except (PlanError, InputError) as exc:
+            error = f"{type(exc).__name__}: {exc}"
+        except ErrandError as exc:  # any other refusal of the errand counts as no plan
+            error = f"{type(exc).__name__}: {exc}"
+        latencies.append(time.perf_counter() - began)
+        sources[_source(backend)] += 1
+        outcome, why = people_outcome(row, plan, world)
+        outcomes[outcome] += 1
+        by_world[row["world"]][outcome] += 1
+        for tag in row["tags"]:
+            by_tag[tag][outcome] += 1
+        if outcome == "wrong":
+            wrong_why[why] += 1
+        if n % 10 == 0:
+            print(f"  {backend.name} people {label}: {n}/{len(rows)}", file=sys.stderr,
+                  flush=True)
+        if outcome != "right" and keep_failures:
+            failures.append({
+                "id": row["id"], "world": row["world"], "text": row["text"],
+                "outcome": outcome, "why": why,
+                "expected": row["expect"], "alt": row.get("alt", []),
+                "not_done_expected": row.get("not_done", 0),
+                "got": ([_show_call(c) for c in plan.calls] if plan else None),
+                "steps": plan.steps if plan else None,
+                "not_done": ([{"text": d.text, "reason": d.reason}
+                              for d in getattr(plan, "not_done", None) or []] if plan else None),
+                "error": error,
+            })
+    total = len(rows)
+    result: dict[str, Any] = {
+        "commands": total,
+        **{o: outcomes[o] for o in OUTCOMES},
+        **{f"{o}_pct": (outcomes[o] / total if total else None) for o in OUTCOMES},
+        "right_or_honest_pct": ((outcomes["right"] + outcomes["honest_refusal"]) / total
+                                if total else None),
+        "wrong_why": dict(wrong_why),
+        "planned_by": dict(sources),
+        "latency_p50_s": _quantile(latencies, 0.5),
+        "latency_p95_s": _quantile(latencies, 0.95),
+        "latency_mean_s": statistics.mean(latencies) if latencies else None,
+        "by_world": {w: dict(c) for w, c in sorted(by_world.items())},
+        "by_tag": {t: dict(c) for t, c in sorted(by_tag.items())},
+    }
+    if keep_failures:
+        result["failures"] = failures
+    return result
+
+
+# ------------------------------------------------------------------ running and reporting
 
 
 def make_backend(name: str) -> PlanBackend:
@@ -282,31 +505,170 @@ def make_backend(name: str) -> PlanBackend:
     return RulesFirst(model) if name == "local" else model
 
 
+def _git() -> dict[str, Any]:
+    """The checkout's commit and whether its working tree has changes."""
+    root = Path(__file__).resolve().parents[1]
+
+    def git(*args: str) -> str | None:
+        try:
+            return subprocess.run(["git", "-C", str(root), *args], capture_output=True,
+                                  text=True, timeout=20, check=True).stdout.strip()
+        except (OSError, subprocess.SubprocessError):
+            return None
+
+    status = git("status", "--porcelain")
+    return {"commit": git("rev-parse", "HEAD"),
+            "dirty": None if status is None else bool(status)}
+
+
+def _fmt(value: float | None) -> str:
+    return "-" if value is None else f"{value:.1%}"
+
+
+def _secs(value: float | None) -> str:
+    return "-" if value is None else f"{value:.2f}"
+
+
+def print_tables(results: dict[str, Any], corpora: list[str]) -> None:
+    """The GPSR/HuRIC table and the people table, one line per backend, corpus and half."""
+    if any(c in corpora for c in ("gpsr", "huric")):
+        print(f"{'backend':8} {'corpus':6} {'half':8} {'n':>4} {'valid':>7} {'actions':>8} "
+              f"{'slots':>7} {'frames':>7} {'p50 s':>6} {'p95 s':>6} {'rules':>6} {'model':>6}")
+        for name, r in results.items():
+            for corpus in ("gpsr", "huric"):
+                for half in HALVES if corpus in r else ():
+                    c = r[corpus][half]
+                    print(f"{name:8} {corpus:6} {half:8} {c['commands']:>4} "
+                          f"{_fmt(c['validity']):>7} {_fmt(c.get('action_match_covered')):>8} "
+                          f"{_fmt(c.get('slot_recall_covered')):>7} "
+                          f"{_fmt(c.get('frame_coverage')):>7} {_secs(c['latency_p50_s']):>6} "
+                          f"{_secs(c['latency_p95_s']):>6} {c['planned_by'].get('rules', 0):>6} "
+                          f"{c['planned_by'].get('model', 0):>6}")
+    if "people" in corpora:
+        print()
+        print(f"{'backend':8} {'people':8} {'n':>4} {'right':>12} {'honest ref.':>12} "
+              f"{'over-ref.':>12} {'WRONG':>12} {'right|hon.':>10} {'p50 s':>6} {'p95 s':>6} "
+              f"{'rules':>6} {'model':>6}")
+        for name, r in results.items():
+            for half in HALVES if "people" in r else ():
+                c = r["people"][half]
+
+                def cell(outcome: str, c: dict[str, Any] = c) -> str:
+                    return f"{c[outcome]} ({_fmt(c[outcome + '_pct'])})"
+
+                print(f"{name:8} {half:8} {c['commands']:>4} {cell('right'):>12} "
+                      f"{cell('honest_refusal'):>12} {cell('over_refusal'):>12} "
+                      f"{cell('wrong'):>12} {_fmt(c['right_or_honest_pct']):>10} "
+                      f"{_secs(c['latency_p50_s']):>6} {_secs(c['latency_p95_s']):>6} "
+                      f"{c['planned_by'].get('rules', 0):>6} {c['planned_by'].get('model', 0):>6}")
+        for name, r in results.items():
+            if "people" not in r:
+                continue
+            parts = []
+            for half in HALVES:
+                c = r["people"][half]
+                parts.append(f"{half} {c['wrong']}/{c['commands']} ({_fmt(c['wrong_pct'])})")
+            print(f"*** SILENTLY WRONG plans ({name}, people): {'; '.join(parts)} ***")
+
+
+def print_failures(results: dict[str, Any], corpora: list[str], halves: tuple[str, ...]) -> None:
+    """Each non-right people row (and each GPSR/HuRIC failure) of ``halves``."""
+    for name, r in results.items():
+        for half in halves:
+            if "people" in corpora and "people" in r:
+                fails = r["people"][half].get("failures", [])
+                print(f"\n== {name} people {half}: {len(fails)} not right ==")
+                for f in fails:
+                    print(f"{f['id']} [{f['outcome']}: {f['why']}] {f['text']}")
+                    want = f["expected"]
+                    need = f["not_done_expected"]
+                    print(f"    expected: {want if want == 'refuse' else ' '.join(want)}"
+                          f"{f' (not_done {need})' if need else ''}")
+                    for alt in f["alt"]:
+                        print(f"         or: {' '.join(alt)}")
+                    if f["got"] is None:
+                        print(f"    got: no plan: {f['error']}")
+                    else:
+                        print(f"    got: {' '.join(f['got'])}")
+                        if f["not_done"]:
+                            listed = "; ".join(f"{d['text']} ({d['reason']})"
+                                               for d in f["not_done"])
+                            print(f"    not_done: {listed}")
+            for corpus in ("gpsr", "huric"):
+                if corpus not in corpora or corpus not in r:
+                    continue
+                fails = r[corpus][half].get("failures", [])
+                print(f"\n== {name} {corpus} {half}: {len(fails)} failures (first 40) ==")
+                for f in fails:
+                    print(f"- {f['text']}")
+                    if corpus == "gpsr":
+                        print(f"    expected: {f['expected']}  got: {f['got']}")
+                    else:
+                        print(f"    frames: {f['frames']}")
+                    print(f"    steps: {f['steps']}" if f["steps"] else f"    error: {f['error']}")
+
+
 def main() -> int:
-    """Run the benchmark and print the table."""
+    """Run the benchmark and print the tables."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--limit", type=int, default=100,
-                        help="commands per corpus, sampled with --seed (0: every command)")
+    parser.add_argument("--limit", type=int, default=None,
+                        help="commands per half of each corpus, sampled with --seed (0: every "
+                             "command; default 50 per half of GPSR and HuRIC, every people row)")
     parser.add_argument("--seed", type=int, default=0, help="sample seed")
     parser.add_argument("--backend", default="local", choices=["local", "rules", "model", "all"])
+    parser.add_argument("--corpus", default=",".join(CORPORA),
+                        help="comma-separated corpora: gpsr, huric, people (default all three)")
+    parser.add_argument("--failures", action="store_true",
+                        help="print every dev-half row that is not right")
+    parser.add_argument("--show-held-out", action="store_true",
+                        help="also keep and print held-out rows' texts (do not tune on them)")
     parser.add_argument("--out", default=str(Path(__file__).parent / "results" / "plan.json"))
     args = parser.parse_args()
+    corpora = [c.strip() for c in args.corpus.split(",") if c.strip()]
+    unknown = sorted(set(corpora) - set(CORPORA))
+    if unknown or not corpora:
+        parser.error(f"unknown corpus {', '.join(unknown) or '(none)'}; "
+                     f"choose from {', '.join(CORPORA)}")
     skills = SkillLibrary.builtin()
-    gpsr_all, huric_all = read_jsonl(GPSR), read_jsonl(HURIC)
-    rng = random.Random(args.seed)
-    limit = args.limit if args.limit > 0 else max(len(gpsr_all), len(huric_all))
-    gpsr_rows = rng.sample(gpsr_all, min(limit, len(gpsr_all)))
-    huric_rows = rng.sample(huric_all, min(limit, len(huric_all)))
     tmp = Path(tempfile.mkdtemp(prefix="plan-bench-"))
-    arena = gpsr_world(gpsr_all, tmp)
-    worlds: dict[str, PlaceMap] = {}
+    samples: dict[str, dict[str, list[dict[str, Any]]]] = {}
+    arena: PlaceMap | None = None
+    if "gpsr" in corpora:
+        gpsr_all = read_jsonl(GPSR)
+        limit = 50 if args.limit is None else args.limit
+        samples["gpsr"] = {h: sample(rows, limit, f"{args.seed}:gpsr:{h}")
+                           for h, rows in split(gpsr_all, "text").items()}
+        arena = gpsr_world(gpsr_all, tmp)
+    if "huric" in corpora:
+        limit = 50 if args.limit is None else args.limit
+        samples["huric"] = {h: sample(rows, limit, f"{args.seed}:huric:{h}")
+                            for h, rows in split(read_jsonl(HURIC), "sentence").items()}
+    people_worlds: dict[str, PlaceMap] = {}
+    if "people" in corpora:
+        limit = 0 if args.limit is None else args.limit
+        samples["people"] = {h: sample(rows, limit, f"{args.seed}:people:{h}")
+                             for h, rows in split(read_jsonl(PEOPLE), "text").items()}
+        people_worlds = {"eng2": PlaceMap.named("eng2"), "home": PlaceMap.load(HOME)}
+    huric_worlds: dict[str, PlaceMap] = {}
 
     def huric_for(row: dict[str, Any]) -> PlaceMap:
         key = str(row["id"])
-        if key not in worlds:
-            worlds[key] = huric_world(row, tmp)
-        return worlds[key]
+        if key not in huric_worlds:
+            huric_worlds[key] = huric_world(row, tmp)
+        return huric_worlds[key]
 
+    def gpsr_for(row: dict[str, Any]) -> PlaceMap:
+        assert arena is not None
+        return arena
+
+    runners: dict[str, Callable[..., dict[str, Any]]] = {
+        "gpsr": lambda rows, backend, keep, label: run_corpus(
+            "gpsr", rows, backend, skills, gpsr_for, keep, label),
+        "huric": lambda rows, backend, keep, label: run_corpus(
+            "huric", rows, backend, skills, huric_for, keep, label),
+        "people": lambda rows, backend, keep, label: run_people(
+            rows, backend, skills, people_worlds, keep, label),
+    }
     names = ["rules", "local", "model"] if args.backend == "all" else [args.backend]
     load_before = os.getloadavg()
     results: dict[str, Any] = {}
@@ -314,36 +676,31 @@ def main() -> int:
         backend = make_backend(name)
         began = time.perf_counter()
         backend.start()
-        start_s = time.perf_counter() - began
-        results[name] = {
-            "start_s": start_s,
-            "gpsr": run_corpus("gpsr", gpsr_rows, backend, skills, lambda row: arena),
-            "huric": run_corpus("huric", huric_rows, backend, skills, huric_for),
-        }
+        results[name] = {"start_s": time.perf_counter() - began}
+        for corpus in corpora:
+            results[name][corpus] = {
+                half: runners[corpus](samples[corpus][half], backend,
+                                      half == "dev" or args.show_held_out, half)
+                for half in HALVES
+            }
     report = {
         "machine": {"cores": os.cpu_count(), "python": platform.python_version(),
-                    "load_before": load_before, "load_after": os.getloadavg()},
-        "sample": {"seed": args.seed, "gpsr": len(gpsr_rows), "huric": len(huric_rows)},
+                    "platform": platform.platform(), "load_before": load_before,
+                    "load_after": os.getloadavg(), "git": _git()},
+        "split": "sha256(text utf-8)[0] % 2 == 0: dev, else held-out",
+        "sample": {"seed": args.seed, "limit_per_half": args.limit,
+                   **{c: {h: len(samples[c][h]) for h in HALVES} for c in corpora}},
         "skills": skills.names(),
         "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
         "backends": results,
     }
-    header = (f"{'backend':8} {'corpus':6} {'n':>4} {'valid':>7} {'actions':>8} {'slots':>7} "
-              f"{'frames':>7} {'p50 s':>6} {'p95 s':>6} {'rules':>6}")
-    print(header)
-
-    def fmt(value: float | None) -> str:
-        return "-" if value is None else f"{value:.1%}"
-
-    for name, r in results.items():
-        for corpus in ("gpsr", "huric"):
-            c = r[corpus]
-            print(f"{name:8} {corpus:6} {c['commands']:>4} {fmt(c['validity']):>7} "
-                  f"{fmt(c.get('action_match_covered')):>8} {fmt(c.get('slot_recall_covered')):>7} "
-                  f"{fmt(c.get('frame_coverage')):>7} {c['latency_p50_s']:>6.2f} "
-                  f"{c['latency_p95_s']:>6.2f} {c['planned_by'].get('rules', 0):>6}")
+    print_tables(results, corpora)
+    if args.failures:
+        print_failures(results, corpora, HALVES if args.show_held_out else ("dev",))
     print(f"peak RSS {report['peak_rss_mb']:.0f} MB; load {load_before[0]:.1f} -> "
-          f"{report['machine']['load_after'][0]:.1f} on {os.cpu_count()} cores")
+          f"{report['machine']['load_after'][0]:.1f} on {os.cpu_count()} cores; "
+          f"git {report['machine']['git']['commit']}"
+          f"{' (working tree has changes)' if report['machine']['git']['dirty'] else ''}")
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(report, indent=2, default=str), encoding="utf-8")

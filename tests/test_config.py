@@ -22,7 +22,7 @@ from errandbot.planner.base import PlanRequest
 from errandbot.planner.factory import make_backend
 from errandbot.planner.local import LocalPlanner
 from errandbot.planner.openai import OpenAIPlanner
-from errandbot.planner.rules import RulesFirst
+from errandbot.planner.parse import RulesFirst
 from llama_server import free_port
 
 

@@ -19,8 +19,8 @@ from errandbot.planner.checker import Planner, action_specs, place_names
 from errandbot.planner.factory import make_backend
 from errandbot.planner.grammar import build_grammar, clauses, correction_goals
 from errandbot.planner.local import LocalModel, LocalPlanner, redirect, without_repeats
+from errandbot.planner.parse import RulesFirst, parse_plan
 from errandbot.planner.prompt import align, build_prompt, load_builtin_examples, parse_steps
-from errandbot.planner.rules import RulesFirst, parse_plan
 from errandbot.skills import SkillLibrary
 from errandbot.template import variables_in
 

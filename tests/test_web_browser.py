@@ -214,6 +214,24 @@ def test_correction_replans(browser: Any, server: Server) -> None:
     assert page.errors == []
 
 
+def test_the_plan_card_shows_what_is_not_done_as_text(browser: Any, server: Server) -> None:
+    """What the plan leaves undone is in the plan card before the person approves, in their
+    words, as text: markup they typed is shown, never made into elements."""
+    page = open_page(browser, server, "bob", DESKTOP)
+    run_id = send_errand(page, "Go to the kitchen on 7F and wash the <b>dishes</b>")
+    undone = page.locator(".plan .not-done li")
+    assert undone.count() == 1
+    line = undone.inner_text()
+    assert line.startswith("Not done: 'wash the <b>dishes</b>' — ") and "wash" in line[30:]
+    assert page.locator(".plan .not-done b").count() == 0
+    shot(page, "not-done-1-plan")
+    approve(page)
+    page.wait_for_selector(".result.succeeded")
+    assert page.locator(".plan .not-done li").inner_text() == line
+    assert api_view(server, "bob", run_id)["not_done"][0]["text"] == "wash the <b>dishes</b>"
+    assert page.errors == []
+
+
 def test_cancel_a_running_errand(browser: Any, server: Server) -> None:
     page = open_page(browser, server, "alice", DESKTOP)
     run_id = send_errand(page, SUBWAY)

@@ -307,6 +307,26 @@ def test_correction_replans_and_the_old_plan_is_kept_as_rejected(server: Server)
     assert view["corrects"] == run_id
 
 
+def test_the_plan_question_says_what_the_plan_does_not_do(server: Server) -> None:
+    """The page is told, with the plan it asks the person to approve, which part of the errand
+    the plan leaves undone; approved, the rest runs and the report still says it."""
+    run_id = start(server, "bob", "Go to the kitchen on 7F and wash the dishes")
+    view = server.wait_for("bob", run_id, waiting_on("approve"))
+    assert view["plan"] == ["Go to the kitchen on 7F"]
+    question = view["question"]
+    assert question["present"] == "plan"
+    assert [n["text"] for n in question["not_done"]] == ["wash the dishes"]
+    assert "wash" in question["not_done"][0]["reason"]
+    assert view["not_done"] == question["not_done"]
+    with server.client("bob") as c:
+        r = c.post(f"/api/runs/{run_id}/answer",
+                   json={"answer": "approve", "options_hash": question["options_hash"]})
+        assert r.status_code == 200 and r.json()["outcome"] == "applied", r.text
+    view = server.wait_for("bob", run_id, lambda v: v["status"] == "succeeded")
+    assert [t["skill"] for t in view["trace"]] == ["go_to"]
+    assert view["not_done"] == question["not_done"]
+
+
 def test_rate_limit_on_errands(server: Server) -> None:
     with server.client("dave") as c:
         codes = [c.post("/api/errands", json={"instruction": "bad @x"}).status_code

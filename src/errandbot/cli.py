@@ -14,29 +14,29 @@ import argparse
 import json
 import os
 import sys
-import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from rich.console import Console
-
-from errandbot.channels.base import Channel, Decision
-from errandbot.channels.scripted import ScriptedChannel
 from errandbot.config import ROBOTS, Config, data_dir, default_db, load_config, masked
-from errandbot.errors import ChoiceError, ErrandError, InputError, WaitingForAnswer
-from errandbot.library import RecallHit, StoredTask, TaskLibrary, rename_script
-from errandbot.places import PlaceMap
-from errandbot.planner.checker import Plan, Planner
-from errandbot.runs import APPROVE, FINISHED, RunRecord, RunStore, answer_timeout
-from errandbot.runtime import Runner, RunReport
-from errandbot.script import TaskScript
-from errandbot.skills import SkillLibrary
-from errandbot.store import Database
+from errandbot.errors import ChoiceError, ErrandError, InputError, PlanError, WaitingForAnswer
 from errandbot.template import USER, Template
-from errandbot.transcript import Transcript
+
+if TYPE_CHECKING:
+    # Imported where they are used, so that ``--help``, ``compile`` and a plan the parser reads
+    # do not pay for SQLAlchemy, NumPy, Pillow, rich, OCR or llama.cpp (tests/test_cli_cold.py).
+    from errandbot.channels.base import Channel, Decision
+    from errandbot.library import RecallHit, StoredTask, TaskLibrary
+    from errandbot.places import PlaceMap
+    from errandbot.planner.base import NotDone
+    from errandbot.planner.checker import Plan, Planner
+    from errandbot.runs import RunRecord, RunStore
+    from errandbot.runtime import RunReport
+    from errandbot.script import TaskScript
+    from errandbot.skills import SkillLibrary
+    from errandbot.store import Database
+    from errandbot.transcript import Transcript
 
 EXIT_WAITING = 4
 
@@ -63,6 +63,8 @@ class App:
     def world(self) -> PlaceMap:
         """The world model."""
         if self._world is None:
+            from errandbot.places import PlaceMap
+
             self._world = PlaceMap.named(self.world_name or self.config.world)
         return self._world
 
@@ -70,6 +72,8 @@ class App:
     def skills(self) -> SkillLibrary:
         """The skill library."""
         if self._skills is None:
+            from errandbot.skills import SkillLibrary
+
             self._skills = (SkillLibrary.load(self.config.skills) if self.config.skills
                             else SkillLibrary.builtin())
         return self._skills
@@ -87,6 +91,8 @@ class App:
     def database(self) -> Database:
         """The database of tasks and runs: ``--db``, the configuration, or the default file."""
         if self._database is None:
+            from errandbot.store import Database
+
             self._database = Database(self.db or self.config.db or str(default_db()))
             self._database.open()
         return self._database
@@ -95,6 +101,8 @@ class App:
     def library(self) -> TaskLibrary:
         """The task library, in the database."""
         if self._library is None:
+            from errandbot.library import TaskLibrary
+
             self._library = TaskLibrary(self.database, self.embedder)
             self._library.open()
         return self._library
@@ -103,18 +111,23 @@ class App:
     def runs(self) -> RunStore:
         """The durable runs, in the database."""
         if self._runs is None:
+            from errandbot.runs import RunStore
+
             self._runs = RunStore(self.database)
         return self._runs
 
     @property
     def timeout(self) -> float:
         """Seconds a question may stay unanswered before its run is ``waiting-expired``."""
+        from errandbot.runs import answer_timeout
+
         return answer_timeout(self.answer_timeout)
 
     @property
     def planner(self) -> Planner:
         """The checked planner over the configured backend (``[planner] backend``), started."""
         if self._planner is None:
+            from errandbot.planner.checker import Planner
             from errandbot.planner.factory import make_backend
 
             backend = make_backend(self.config.planner)
@@ -205,6 +218,9 @@ def _parse_choices(pairs: list[str], template: Template) -> dict[str, str]:
 
 
 def _recall(app: App, instruction: str) -> tuple[TaskScript | None, RecallHit | None]:
+    from errandbot.library import rename_script
+    from errandbot.script import TaskScript
+
     hit = app.library.recall(instruction, places=app.places_in)
     if hit is None:
         return None, None
@@ -232,7 +248,8 @@ def plan_and_confirm(app: App, instruction: str, channel: Channel,
             transcript.plan(plan.steps, plan.attempts)
             transcript.eus(eus)
         try:
-            decision: Decision = channel.confirm(instruction, plan.steps, eus)
+            decision: Decision = channel.confirm(instruction, plan.steps, eus,
+                                                 not_done=plan.not_done)
         except WaitingForAnswer:
             return script, plan, False
         if decision.action == "approve":
@@ -252,7 +269,8 @@ def _confirm_recalled(app: App, instruction: str, script: TaskScript, channel: C
         return script, False, False
     try:
         decision = channel.confirm(instruction, list(script.plan),
-                                   script.to_eus(app.skills, app.config.receiver))
+                                   script.to_eus(app.skills, app.config.receiver),
+                                   not_done=script.not_done)
     except WaitingForAnswer:
         return script, False, False
     if decision.action == "reject":
@@ -266,23 +284,42 @@ def _confirm_recalled(app: App, instruction: str, script: TaskScript, channel: C
 
 def _report_for(run_id: str, instruction: str, script: TaskScript, reused: bool,
                 recall: dict[str, Any] | None) -> RunReport:
+    from errandbot.runtime import RunReport
+
     return RunReport(run_id=run_id, instruction=instruction, reused=reused,
                      plan=list(script.plan), script=[c.to_dict() for c in script.calls],
-                     recall=recall)
+                     recall=recall, not_done=[n.to_dict() for n in script.not_done])
+
+
+def partial_refusal(not_done: list[NotDone]) -> PlanError:
+    """The one-line refusal of a plan approved up front (``--yes``) that leaves part of the
+    errand undone: it names the first such part and says that ``--allow-partial`` runs the rest."""
+    first = not_done[0]
+    text = " ".join(first.text.split())
+    reason = " ".join(first.reason.split())
+    more = f" (and {len(not_done) - 1} more part{'s' if len(not_done) > 2 else ''})" \
+        if len(not_done) > 1 else ""
+    because = f": {reason}" if reason else ""
+    return PlanError(f"the plan does not do '{text}'{because}{more}; nothing was run "
+                     "(--allow-partial runs the rest)")
 
 
 def errand(app: App, instruction: str, channel: Channel, transcript: Transcript | None,
            choices: dict[str, str], robot: Any | None = None,
            reports: list[RunReport] | None = None, approve: bool = False,
            run_id: str | None = None, confirm_recalled: bool = False,
-           correction: tuple[str, list[str]] | None = None) -> RunReport:
+           correction: tuple[str, list[str]] | None = None,
+           allow_partial: bool = False) -> RunReport:
     """One errand: recall or plan, confirm, store the run, run it. The caller handles exit codes.
 
     The run is in the database before the robot moves; answers given up front (``choices``,
     ``approve``) are stored with it, so ``errandbot runs resume`` uses them after a crash.
     ``confirm_recalled`` makes a recalled script with an approval-level skill (buy, pass) wait
     for the person's approval like a planned one (the web server); ``correction`` plans afresh
-    with the person's correction of an earlier plan instead of recalling.
+    with the person's correction of an earlier plan instead of recalling. A plan (planned or
+    recalled) that leaves part of the instruction undone (``not_done``) is shown to the person
+    before they approve it; approved up front (``approve``), it is refused with ``PlanError``
+    before anything is stored, unless ``allow_partial``.
     """
     if not instruction.strip():
         raise InputError("empty instruction")
@@ -296,9 +333,10 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
             transcript.instruction(instruction, recall_info)
             transcript.plan(script.plan)
             transcript.eus(script.to_eus(app.skills, app.config.receiver))
-        if not approve and any(app.skills.get(c.skill).approval != "none"
-                               for c in script.calls):
-            # A recalled script that buys or hands over still needs this person's approval.
+        if not approve and (script.not_done or any(app.skills.get(c.skill).approval != "none"
+                                                   for c in script.calls)):
+            # A recalled script that buys or hands over, or that leaves part of the errand
+            # undone, still needs this person's approval.
             script, approved, corrected = _confirm_recalled(app, instruction, script, channel,
                                                             transcript, confirm_recalled)
             if corrected:
@@ -308,6 +346,8 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
             transcript.instruction(instruction)
         script, _, approved = plan_and_confirm(app, instruction, channel, transcript,
                                                correction)
+    if approve and script.not_done and not allow_partial:
+        raise partial_refusal(script.not_done)
     robot = robot if robot is not None else app.robot(
         on_progress=transcript.progress if transcript else None)
     run_id = run_id or os.urandom(6).hex()
@@ -315,6 +355,8 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
     if reports is not None:
         reports.append(report)
     state = robot.state() if callable(getattr(robot, "state", None)) else None
+    from errandbot.runs import RunRecord
+
     record = RunRecord(
         run_id=run_id, instruction=instruction, status="running" if approved else "waiting",
         script=script.to_dict(), world=app.world.name, reused=hit is not None,
@@ -339,6 +381,9 @@ def execute(app: App, record: RunRecord, report: RunReport, channel: Channel,
             transcript: Transcript | None, robot: Any) -> RunReport:
     """Run (or go on running) a stored run on ``robot``, recording as it goes; stores the
     task in the library once the run has got somewhere, if it was planned for this run."""
+    from errandbot.library import StoredTask
+    from errandbot.runtime import Runner
+
     script = record.task_script()
     images = data_dir() / "images"
     runner = Runner(robot, _LazyVision(app), app.skills, app.world, channel,
@@ -361,6 +406,8 @@ def execute(app: App, record: RunRecord, report: RunReport, channel: Channel,
 def resume(app: App, run_id: str, channel_for: Callable[[dict[str, str]], Channel],
            transcript: Transcript | None) -> RunReport:
     """Resume a stored run where it stopped (after a crash, an answer, or an expired question)."""
+    from errandbot.runs import APPROVE, FINISHED
+
     record = app.runs.claim(run_id)
     if record.status in FINISHED:
         return app.runs.report(record.run_id)
@@ -393,12 +440,18 @@ def _make_channel(args: argparse.Namespace, choices: dict[str, str],
         from errandbot.channels.terminal import TerminalChannel
 
         return TerminalChannel(transcript, choices, approve=getattr(args, "yes", False))
+    from errandbot.channels.scripted import ScriptedChannel
+
     return ScriptedChannel(approve=getattr(args, "yes", False), choices=choices,
                            on_event=transcript.event if transcript else None)
 
 
 def cmd_run(args: argparse.Namespace) -> int:
     """``errandbot run``: one errand, end to end."""
+    from rich.console import Console
+
+    from errandbot.transcript import Transcript
+
     app = _app(args)
     template = Template.parse(args.instruction)
     if not args.instruction.strip():
@@ -410,7 +463,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     holder: list[RunReport] = []
     try:
         report = errand(app, args.instruction, channel, transcript, choices, reports=holder,
-                        approve=args.yes)
+                        approve=args.yes, allow_partial=args.allow_partial)
     except ChoiceError:
         if args.json and holder:
             print(json.dumps(holder[0].to_dict(), ensure_ascii=False))
@@ -442,10 +495,16 @@ def cmd_plan(args: argparse.Namespace) -> int:
     app = _app(args)
     plan = app.planner.plan(args.instruction)
     if args.json:
-        print(json.dumps({"steps": plan.steps, "variables": plan.variables}))
+        print(json.dumps({"steps": plan.steps, "variables": plan.variables,
+                          "not_done": [n.to_dict() for n in plan.not_done]},
+                         ensure_ascii=False))
     else:
+        from errandbot.channels.base import not_done_line
+
         for i, step in enumerate(plan.steps, 1):
             print(f"{i}. {step}")
+        for item in plan.not_done:
+            print(not_done_line(item))
     return 0
 
 
@@ -560,6 +619,8 @@ def _run_summary(app: App, record: RunRecord) -> dict[str, Any]:
 
 def cmd_runs(args: argparse.Namespace) -> int:
     """``errandbot runs list|show|answer|approve|resume|cancel``: the durable runs."""
+    from errandbot.runs import APPROVE, FINISHED
+
     app = _app(args)
     store = app.runs
     if args.action == "list":
@@ -620,6 +681,10 @@ def cmd_runs(args: argparse.Namespace) -> int:
         else:
             print(f"run {record.run_id}: cancel requested; it stops at its next safe point")
         return 0
+    from rich.console import Console
+
+    from errandbot.transcript import Transcript
+
     console = Console(stderr=args.json, soft_wrap=True)
     transcript = None if args.json else Transcript(console, app.world)
     report = resume(app, args.run_id,
@@ -635,6 +700,13 @@ DEMO_ERRANDS: list[tuple[str, dict[str, str]]] = [
 
 def cmd_demo(args: argparse.Namespace) -> int:
     """``errandbot demo``: the paper's two errands in the simulated world."""
+    import tempfile
+    from pathlib import Path
+
+    from rich.console import Console
+
+    from errandbot.transcript import Transcript
+
     console = Console(soft_wrap=True)
     args.yes = args.auto or not sys.stdin.isatty()
     with tempfile.TemporaryDirectory(prefix="errandbot-demo-") as tmp:
@@ -662,6 +734,8 @@ def cmd_skills(args: argparse.Namespace) -> int:
     if args.action == "check":
         if not args.arg:
             raise InputError("skills check needs a file")
+        from errandbot.skills import SkillLibrary
+
         lib = SkillLibrary.load(args.arg)
         print(f"{args.arg}: {len(lib.skills)} skills ok")
         return 0
@@ -678,6 +752,8 @@ def cmd_skills(args: argparse.Namespace) -> int:
 
 def cmd_world(args: argparse.Namespace) -> int:
     """``errandbot world show|check FILE``."""
+    from errandbot.places import PlaceMap
+
     world = PlaceMap.load(args.arg) if args.arg else _app(args).world
     if args.action == "check":
         print(f"{args.arg or world.name}: {len(world.places())} places ok")
@@ -827,6 +903,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = add("run", cmd_run, "run an errand", db=True, robot=True)
     p.add_argument("instruction")
     p.add_argument("--yes", action="store_true", help="approve the plan")
+    p.add_argument("--allow-partial", action="store_true",
+                   help="with --yes: run a plan that leaves part of the errand undone "
+                        "(its not_done); without it such a plan exits 5")
     p.add_argument("--choose", action="append", default=[], metavar="VAR=TEXT")
     p.add_argument("--json", action="store_true")
     p.add_argument("--answer-timeout", type=float, metavar="SECONDS",

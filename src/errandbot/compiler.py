@@ -16,10 +16,12 @@ robot.
 from __future__ import annotations
 
 import difflib
+import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
+from errandbot import lexicon
 from errandbot.errors import CompileError, InputError
 from errandbot.places import AmbiguousPlaceError, PlaceMap, normalize
 from errandbot.script import Call
@@ -106,6 +108,20 @@ class Compiler:
         if match is None:
             fixed = self._fix_typo(text)
             match = self._match(fixed, previous) if fixed else None
+        held: str | None = None
+        if match is None:
+            # "Hand @drink@ over": the object named is the one held, as "it"
+            held, text = self._held_as_it(text, previous)
+            match = self._match(text, previous) if held else None
+            if match is not None and any(p.kind in {"object", "item"}
+                                         for p in match[0].skill.params):
+                match = None
+        here = self._here_dropped(text, previous)
+        if here is not None:
+            # "Purchase @snack@ at the register" where the robot is: the place restates "here"
+            again = self._match(here, previous)
+            if again is not None and not any(p.kind == "place" for p in again[0].skill.params):
+                match = again
         if match is None:
             raise CompileError(step, "no action recognised", index)
         pattern, slots = match
@@ -118,9 +134,40 @@ class Compiler:
                 continue
             args[param.name] = self._resolve(step, param.kind, raw, previous, index)
         for name in variables_in(step):
-            if f"@{name}@" not in args.values():
+            if f"@{name}@" not in args.values() and f"@{name}@" != held:
                 raise CompileError(step, f"variable @{name}@ is not an argument of the step", index)
         return Call(skill=pattern.skill.name, args=args, step=step.strip())
+
+    def _held_as_it(self, text: str, previous: Sequence[Call]) -> tuple[str | None, str]:
+        """``text`` with the object the robot holds (the latest pick's or purchase's) replaced
+        by "it", and that object; (None, text) when the step does not name it."""
+        for call in reversed(previous):
+            value = call.args.get("object") or call.args.get("item")
+            if value is None:
+                continue
+            for form in (value, f"the {value}"):
+                m = re.search(rf"(?<![\w@]){re.escape(form)}(?![\w@])", text, re.IGNORECASE)
+                if m is not None:
+                    return value, f"{text[: m.start()]}it{text[m.end():]}"
+            return None, text
+        return None, text
+
+    def _here_dropped(self, text: str, previous: Sequence[Call]) -> str | None:
+        """``text`` without a final "at/in PLACE" that names where the robot already is (the
+        latest move's place, or one within ``_NEARBY_M`` on its floor), else None."""
+        last = next((c.args["place"] for c in reversed(previous)
+                     if c.skill == "go_to" and c.args.get("place", "").startswith("/")), None)
+        m = re.search(r"\s+(?:at|in|inside|from|by)\s+(?P<place>[^@]+)$", text, re.IGNORECASE)
+        if last is None or m is None:
+            return None
+        try:
+            named = self.world.resolve(_WHERE_QUALIFIER.sub("", m.group("place")).strip())
+        except InputError:
+            return None
+        went = self.world.get(last)
+        near = named.floor == went.floor and math.hypot(named.x - went.x,
+                                                        named.y - went.y) <= _NEARBY_M
+        return text[: m.start()] if named.symbol == went.symbol or near else None
 
     def compile_all(self, steps: Sequence[str]) -> list[Call]:
         """Compile a plan; the first step that fails raises ``CompileError`` naming it."""
@@ -270,6 +317,7 @@ class Compiler:
         """
         phrase = _PREPOSITION.sub("", value.strip(_TRAIL)).strip()
         phrase = _DEMONSTRATIVE.sub("the ", phrase)
+        phrase = _WHERE_QUALIFIER.sub("", phrase).strip() or phrase
         variables = _VAR_IN_TEXT.findall(phrase)
         if variables:
             rest = re.sub(r"^(the\s+)?(place\s+of\s+)?", "", phrase, flags=re.IGNORECASE)
@@ -342,14 +390,15 @@ _QUALIFIER = re.compile(
     r"where|under|above|below|close to|to|via|by way of)\s+",
     re.IGNORECASE,
 )
-_PERSON_WORDS = re.compile(
-    r"\b(person|persons|people|man|woman|men|women|someone|somebody|guests?|visitors?|operator|"
-    r"wearing|sitting|standing|lying|waving|raising|pointing|child|children|kids?|boys?|girls?|"
-    r"guys?|lady|ladies|gentlem[ae]n|friends?|father|mother|dad|mum|mom|parents?|sister|"
-    r"brother|son|daughter|wife|husband|grand(?:mother|father|ma|pa)|postman|waiter|waitress|"
-    r"customers?|colleagues?|professor|doctor|nurse)\b",
+_PERSON_WORDS = lexicon.PERSON_WORDS
+_WHERE_QUALIFIER = re.compile(
+    r"\s+(?:" + "|".join(sorted(lexicon.PLACE_QUALIFIERS, key=len, reverse=True)) + r")$",
     re.IGNORECASE,
 )
+"""Words after a place that say where it is ("the Subway downstairs"), dropped before resolving."""
+_NEARBY_M = 5.0
+"""How far (metres, same floor) a place named in a step may be from where the robot went, and
+still be "here": "Purchase @snack@ at the register" right after "Go to the Subway"."""
 
 
 def _shorter(phrase: str) -> list[str]:

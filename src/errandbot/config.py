@@ -33,7 +33,7 @@ MASK = "***"
 class PlannerConfig:
     """The planner backend: a local GGUF model, or an OpenAI-compatible server.
 
-    ``parser`` puts the deterministic parser (``errandbot.planner.rules``) before the model:
+    ``parser`` puts the deterministic parser (``errandbot.planner.parse``) before the model:
     what it can read exactly is planned without the model, the rest goes to the model.
     """
 

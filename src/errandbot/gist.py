@@ -37,6 +37,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
+from errandbot import lexicon
 from errandbot.skills import SkillLibrary
 
 MOVE = "go_to"
@@ -66,13 +67,12 @@ _FUNCTION = frozenset({
     "pls", "favor", "favour", "one", "ones", "where", "what", "which", "who", "whom", "whose",
 })
 """Words that name nothing by themselves."""
-_PARTICLE = frozenset({"on", "off", "up", "down", "out", "in", "over", "away", "back"})
+_PARTICLE = lexicon.PARTICLES
 _TO = frozenset({"to", "into", "onto", "towards", "toward"})
 _NOT_TO = frozenset({"next", "close", "due", "according"})
 _ARTICLES = frozenset({"the", "a", "an", "this", "that", "my", "your", "our", "his", "her",
                        "their"})
-_TITLES = frozenset({"mr", "mrs", "ms", "miss", "mister", "dr", "prof", "professor", "sir",
-                     "madam", "madame"})
+_TITLES = lexicon.TITLES
 """Words before a name that do not change whom it names ("Professor Inaba" is Inaba)."""
 _SPATIAL = frozenset({"behind", "under", "below", "above", "beside", "between", "across",
                       "outside", "opposite", "front", "top", "bottom", "inside", "underneath",

@@ -223,7 +223,12 @@ class _MarkedList(list[Any]):
     line: int = 0
 
 
-class _Loader(yaml.SafeLoader):
+_SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+"""libyaml's safe loader where PyYAML has it (the world file loads several times faster, which
+is most of what ``errandbot compile`` takes), else PyYAML's own; both give nodes line marks."""
+
+
+class _Loader(_SafeLoader):  # type: ignore[misc,valid-type]
     """A safe loader that keeps line numbers (for messages) and rejects duplicate keys."""
 
 

@@ -336,6 +336,8 @@ class RunStore:
             options=record.options, bindings=record.bindings, trace=trace,
             status=record.status, error=record.error, recall=record.recall,
             looks=record.looks,
+            not_done=[{"text": str(n.get("text", "")), "reason": str(n.get("reason", ""))}
+                      for n in script.get("not_done") or []],
         )
         report.question = question
         return report

@@ -82,6 +82,8 @@ class RunReport:
     question: dict[str, Any] | None = None
     recall: dict[str, Any] | None = None
     looks: list[dict[str, Any]] = field(default_factory=list)
+    not_done: list[dict[str, str]] = field(default_factory=list)
+    """What the plan does not do of the instruction: ``{"text", "reason"}`` each."""
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON report."""
@@ -91,6 +93,7 @@ class RunReport:
             "reused": self.reused,
             "plan": self.plan,
             "script": self.script,
+            "not_done": self.not_done,
             "options": self.options,
             "bindings": self.bindings,
             "trace": [t.to_dict() for t in self.trace],

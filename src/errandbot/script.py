@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from errandbot.errors import InputError
+from errandbot.planner.base import NotDone
 from errandbot.skills import SkillLibrary
 from errandbot.template import is_variable, var_name
 
@@ -39,12 +40,22 @@ class Call:
 
 @dataclass
 class TaskScript:
-    """A compiled errand: its instruction, the approved plan and one call per step."""
+    """A compiled errand: its instruction, the approved plan and one call per step.
+
+    ``not_done``: the parts of the instruction the plan does not do, in the person's words,
+    with why (``NotDone``, or ``{"text", "reason"}`` mappings, which are read into one). It is
+    written to JSON only when there is something in it, so older stored scripts (without the
+    field) load, and scripts that do everything look as they always did.
+    """
 
     instruction: str
     plan: list[str]
     calls: list[Call]
     version: int = SCRIPT_VERSION
+    not_done: list[NotDone] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.not_done = [not_done_from(item) for item in self.not_done]
 
     @property
     def variables(self) -> list[str]:
@@ -66,6 +77,7 @@ class TaskScript:
             "calls": [
                 {"skill": c.skill, "args": dict(c.args), "step": c.step} for c in self.calls
             ],
+            **({"not_done": [n.to_dict() for n in self.not_done]} if self.not_done else {}),
         }
 
     def to_json(self) -> str:
@@ -92,6 +104,7 @@ class TaskScript:
                 plan=[str(s) for s in data["plan"]],
                 calls=calls,
                 version=version,
+                not_done=[not_done_from(n) for n in data.get("not_done") or []],
             )
         except (KeyError, TypeError, ValueError) as exc:
             raise InputError(f"malformed task script: {exc}") from exc
@@ -104,6 +117,8 @@ class TaskScript:
         ]
         for i, step in enumerate(self.plan, 1):
             lines.append(f";; {i}. {_comment(step)}")
+        for item in self.not_done:
+            lines.append(f";; not done: {_comment(item.text)} ({_comment(item.reason)})")
         for call in self.calls:
             skill = skills.get(call.skill)
             parts = [f"(send {receiver} :{skill.eus}"]
@@ -112,6 +127,15 @@ class TaskScript:
                     parts.append(eus_string(call.args[param.name]))
             lines.append(" ".join(parts) + ")")
         return "\n".join(lines) + "\n"
+
+
+def not_done_from(item: NotDone | dict[str, Any]) -> NotDone:
+    """A ``NotDone`` from itself or from its JSON form ``{"text", "reason"}``."""
+    if isinstance(item, NotDone):
+        return item
+    if not isinstance(item, dict):
+        raise TypeError(f"a not-done entry must be {{text, reason}}, not {item!r}")
+    return NotDone(text=str(item["text"]), reason=str(item.get("reason", "")))
 
 
 def eus_string(value: str) -> str:

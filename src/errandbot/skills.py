@@ -20,6 +20,9 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from errandbot.errors import InputError
 
+_SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+"""libyaml's safe loader where PyYAML has it (several times faster), else PyYAML's own."""
+
 Kind = Literal["place", "object", "item", "person", "text", "count"]
 
 
@@ -136,8 +139,7 @@ class SkillLibrary:
     def parse(cls, text: str, source: str) -> SkillLibrary:
         """Validate YAML text; errors name ``source`` and the line."""
         try:
-            node = yaml.compose(text)
-            data = yaml.safe_load(text)
+            data = yaml.load(text, Loader=_SafeLoader)
         except yaml.YAMLError as exc:
             mark = getattr(exc, "problem_mark", None)
             at = f":{mark.line + 1}" if mark is not None else ""
@@ -150,7 +152,8 @@ class SkillLibrary:
         except ValidationError as exc:
             err = exc.errors()[0]
             loc = tuple(err["loc"])
-            line = _line_of(node, loc)
+            # The nodes (with their lines) are composed only to name the line of an error.
+            line = _line_of(yaml.compose(text, Loader=_SafeLoader), loc)
             where = ".".join(str(x) for x in loc)
             raise SkillFileError(f"{source}:{line}: {where}: {err['msg']}") from exc
         lib = cls(source=source)

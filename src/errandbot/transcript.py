@@ -13,7 +13,7 @@ from typing import Any
 
 from rich.console import Console
 
-from errandbot.channels.base import Event
+from errandbot.channels.base import Event, not_done_line
 from errandbot.expansion import Looked
 from errandbot.places import PlaceMap
 
@@ -117,3 +117,5 @@ class Transcript:
         self.console.print(f"[bold {colour}]Result: {status}[/] {binds}", highlight=False)
         if report.get("error"):
             self.console.print(f"  error: {report['error']}", highlight=False)
+        for item in report.get("not_done") or []:
+            self.console.print(f"  {not_done_line(item)}", markup=False, highlight=False)

@@ -9,10 +9,14 @@ answered only from ``nothing_found``, else the run waits for the person.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 from errandbot.channels.base import Decision, Event, Question
 from errandbot.errors import WaitingForAnswer
+
+if TYPE_CHECKING:
+    from errandbot.planner.base import NotDone
 
 
 class ScriptedChannel:
@@ -34,8 +38,11 @@ class ScriptedChannel:
         self.on_event = on_event
         self.asked: list[Question] = []
 
-    def confirm(self, instruction: str, steps: list[str], eus: str) -> Decision:
-        """Approve if told to up front, otherwise wait for the person."""
+    def confirm(self, instruction: str, steps: list[str], eus: str,
+                not_done: Sequence[NotDone] = ()) -> Decision:
+        """Approve if told to up front, otherwise wait for the person. (Whether a plan that
+        leaves part of the errand undone may be approved up front is ``errand()``'s rule:
+        ``--yes`` alone refuses it, ``--allow-partial`` lets it run.)"""
         if self.approve:
             return Decision("approve")
         raise WaitingForAnswer("the plan needs approval (use --yes)")

@@ -7,11 +7,17 @@ over ssh on a robot's computer or piped into a log.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 from rich.console import Console
 from rich.prompt import Prompt
 
-from errandbot.channels.base import Decision, Event, Question
+from errandbot.channels.base import Decision, Event, Question, not_done_line
 from errandbot.transcript import Transcript
+
+if TYPE_CHECKING:
+    from errandbot.planner.base import NotDone
 
 
 class TerminalChannel:
@@ -27,8 +33,13 @@ class TerminalChannel:
         self.approve = approve
         self.console = console or transcript.console
 
-    def confirm(self, instruction: str, steps: list[str], eus: str) -> Decision:
-        """Ask to approve, reject or correct the plan."""
+    def confirm(self, instruction: str, steps: list[str], eus: str,
+                not_done: Sequence[NotDone] = ()) -> Decision:
+        """Show what the plan does not do, then ask to approve, reject or correct the plan."""
+        for item in not_done:
+            # The person's words, printed as text (no rich markup in them is interpreted).
+            self.console.print(not_done_line(item), style="yellow", markup=False,
+                               highlight=False)
         if self.approve:
             return Decision("approve")
         answer = Prompt.ask(

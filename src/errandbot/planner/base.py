@@ -41,6 +41,8 @@ class PlanRequest:
     correction: str | None = None
     previous: list[str] | None = None
     example_source: Callable[[], list[tuple[str, list[str]]]] | None = None
+    shops: list[str] = field(default_factory=list)
+    """Names (of ``places``) of places that sell things: "get X" there is a purchase."""
 
     def retrieved(self) -> list[tuple[str, list[str]]]:
         """The retrieved examples, fetched from ``example_source`` on first use: a plan the

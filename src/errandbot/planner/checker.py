@@ -15,8 +15,9 @@ from dataclasses import dataclass, field
 
 from errandbot.compiler import Compiler
 from errandbot.errors import CompileError, InputError, PlanError
-from errandbot.places import PlaceMap, UnknownPlaceError
+from errandbot.places import AmbiguousPlaceError, PlaceMap, UnknownPlaceError
 from errandbot.planner.base import ActionSpec, NotDone, PlanBackend, PlanRequest
+from errandbot.planner.parse.reading import read
 from errandbot.script import Call, TaskScript
 from errandbot.skills import SkillLibrary
 from errandbot.template import USER, Template, variables_in
@@ -38,7 +39,8 @@ class Plan:
 
     def script(self) -> TaskScript:
         """The task script this plan compiles to."""
-        return TaskScript(instruction=self.instruction, plan=list(self.steps), calls=self.calls)
+        return TaskScript(instruction=self.instruction, plan=list(self.steps), calls=self.calls,
+                          not_done=list(self.not_done))
 
 
 def action_specs(skills: SkillLibrary) -> list[ActionSpec]:
@@ -51,6 +53,15 @@ def action_specs(skills: SkillLibrary) -> list[ActionSpec]:
         arg = required[0].kind if required else None
         specs.append(ActionSpec(verb=skill.verb, argument=arg, description=skill.description))
     return specs
+
+
+def shop_names(world: PlaceMap, text: str) -> list[str]:
+    """Names and aliases of the places ``text`` mentions that have a menu (shops)."""
+    names: list[str] = []
+    for place in world.mentions(text):
+        if place.menu is not None:
+            names += [n for n in (place.name, *place.aliases) if n and n not in names]
+    return names
 
 
 def place_names(world: PlaceMap, text: str | None = None) -> list[str]:
@@ -94,23 +105,32 @@ class Planner:
         if not instruction.strip():
             raise InputError("empty instruction")
         template = Template.parse(instruction)
+        reading = read(instruction)
+        if not reading.clauses:
+            parts = "; ".join(f"'{n.text}': {n.reason}" for n in reading.not_done)
+            raise PlanError(f"nothing in {instruction.strip()!r} can be done"
+                            + (f": {parts}" if parts else ""))
+        doable = reading.text
+        variables = [v for v in template.variables if v not in reading.released]
+        mentioned = f"{doable} {correction or ''}"
         request = PlanRequest(
-            instruction=instruction.strip(),
-            variables=list(template.variables),
+            instruction=doable,
+            variables=variables,
             actions=action_specs(self.skills),
-            places=place_names(self.world, f"{instruction} {correction or ''}"),
-            example_source=self._examples_for(instruction),
+            places=place_names(self.world, mentioned),
+            example_source=self._examples_for(doable),
             correction=correction,
             previous=previous,
+            shops=shop_names(self.world, mentioned),
         )
         rejected: list[list[str]] = []
         reasons: list[str] = []
         for attempt in range(1, self.max_retries + 2):
             steps = self.backend.plan_steps(request)
-            calls, reasons = self.check(instruction, list(template.variables), steps)
+            calls, reasons = self.check(doable, variables, steps)
             if not reasons:
-                return Plan(instruction.strip(), steps, calls, list(template.variables),
-                            attempts=attempt, rejected=rejected)
+                return Plan(instruction.strip(), steps, calls, variables, attempts=attempt,
+                            rejected=rejected, not_done=list(reading.not_done))
             rejected.append(steps)
             request.feedback = reasons
             request.previous = steps
@@ -145,7 +165,8 @@ class Planner:
                 calls.append(self.compiler.compile(step, calls, i))
             except CompileError as exc:
                 cause = exc.__cause__
-                if isinstance(cause, UnknownPlaceError) and _named_in(step, instruction):
+                if isinstance(cause, UnknownPlaceError | AmbiguousPlaceError) and \
+                        _named_in(step, instruction):
                     raise InputError(f"{cause}") from exc
                 reasons.append(str(exc))
         return calls, reasons

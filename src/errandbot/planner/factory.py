@@ -34,7 +34,7 @@ def make_backend(cfg: PlannerConfig) -> PlanBackend:
             f"unknown planner backend {cfg.backend!r} (known: {', '.join(PLANNERS)})"
         )
     if cfg.parser:
-        from errandbot.planner.rules import RulesFirst
+        from errandbot.planner.parse import RulesFirst
 
         return RulesFirst(backend)
     return backend

@@ -301,3 +301,41 @@ def build_grammar(request: PlanRequest) -> str:
             lines.append(f"{rule} ::= " + " | ".join(f"({o})" for o in options))
     lines += [f"{name} ::= {body}" for name, body in rules.items()]
     return "\n".join(lines) + "\n"
+
+
+_GBNF_TOKEN = re.compile(
+    r'"(?:\\.|[^"\\])*"|\[(?:\\.|[^\]\\])*\]|#[^\n]*|::=|[A-Za-z0-9_-]+|\{[^}]*\}|[()|*+?.]|\s+'
+)
+_ESCAPES = {"n": "\n", "r": "\r", "t": "\t", "\\": "\\", '"': '"', "[": "[", "]": "]"}
+
+
+def grammar_literals(gbnf: str) -> list[str] | None:
+    """The string literals of a GBNF grammar, unescaped, or None when it can also match text
+    that is in no literal (a character class ``[...]``, a ``.``, an escape this does not read).
+
+    Every string the grammar allows is then a concatenation of these literals, which is what
+    lets ``LocalModel`` run the grammar over only the tokens that can occur in such a string.
+    """
+    out: list[str] = []
+    at = 0
+    while at < len(gbnf):
+        match = _GBNF_TOKEN.match(gbnf, at)
+        if match is None:
+            return None
+        token, at = match.group(), match.end()
+        if token[0] == "[" or token == ".":
+            return None
+        if token[0] != '"':
+            continue
+        body, text, i = token[1:-1], [], 0
+        while i < len(body):
+            if body[i] != "\\":
+                text.append(body[i])
+                i += 1
+            elif body[i + 1] in _ESCAPES:
+                text.append(_ESCAPES[body[i + 1]])
+                i += 2
+            else:
+                return None
+        out.append("".join(text))
+    return out

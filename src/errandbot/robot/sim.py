@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, Any
 
 from PIL import Image
 
+from errandbot import lexicon
 from errandbot.errors import InputError, RobotError
 from errandbot.places import Item, Place, PlaceMap, normalize
 from errandbot.robot.base import ActionResult
@@ -36,9 +37,8 @@ __all__ = ["SimRobot", "STEP_DELAY_ENV"]
 STEP_DELAY_ENV = "ERRANDBOT_SIM_STEP_DELAY"
 """Environment variable: seconds every simulated action takes (default 0)."""
 
-_PEOPLE_WORDS = frozenset(
-    {"person", "someone", "somebody", "anyone", "people", "human", "user", "me", "owner"}
-)
+_PEOPLE_WORDS = lexicon.PERSON_NOUNS | lexicon.PERSON_DESCRIPTIONS | lexicon.FIRST_PERSON
+"""Words that make a sought thing a person (the lexicon's, as the planner and compiler read)."""
 _WORDS = re.compile(r"[a-z0-9]+")
 
 

@@ -23,11 +23,14 @@ from __future__ import annotations
 import contextlib
 import os
 import threading
-from collections.abc import Callable, Iterator
-from typing import Any
+from collections.abc import Callable, Iterator, Sequence
+from typing import TYPE_CHECKING, Any
 
 from errandbot.channels.base import Decision, Event, Question
 from errandbot.errors import WaitingForAnswer
+
+if TYPE_CHECKING:
+    from errandbot.planner.base import NotDone
 
 LOW_PRIORITY = 10
 """The nice value of the long part of a job and of the models' threads (the server's is 0)."""
@@ -97,8 +100,10 @@ class WebChannel:
         self.background = background
         self.lowered = False
 
-    def confirm(self, instruction: str, steps: list[str], eus: str) -> Decision:
-        """The plan waits for the person's approval on the page."""
+    def confirm(self, instruction: str, steps: list[str], eus: str,
+                not_done: Sequence[NotDone] = ()) -> Decision:
+        """The plan waits for the person's approval on the page (which shows ``not_done``
+        from the stored script, in the plan question and the plan card)."""
         raise WaitingForAnswer("the plan needs the person's approval")
 
     def choose(self, question: Question) -> str:

@@ -513,7 +513,11 @@ class RunService:
                      offered: dict[str, list[dict[str, Any]]] | None = None) -> dict[str, Any]:
         """How the page shows ``question``: buttons or placement, with what it needs for that."""
         if question.get("kind") == "approve":
-            return {"present": "plan"}
+            # What the plan leaves undone is part of what the person approves.
+            script = self.runs.get(run_id).script
+            return {"present": "plan", "not_done": [
+                {"text": str(n.get("text", "")), "reason": str(n.get("reason", ""))}
+                for n in script.get("not_done") or []]}
         variable = str(question.get("variable"))
         record = self.runs.get(run_id)
         calls = record.script.get("calls", [])

@@ -238,7 +238,7 @@
       : null);
     const statusKey = JSON.stringify([view.status, view.error, view.corrected_by]);
     section("status", statusKey, () => statusBubble(view));
-    const planKey = JSON.stringify([view.plan, view.script, view.status === "planning", view.question && view.question.kind === "approve" ? view.question.options_hash : null, view.recall]);
+    const planKey = JSON.stringify([view.plan, view.script, notDone(view), view.status === "planning", view.question && view.question.kind === "approve" ? view.question.options_hash : null, view.recall]);
     section("plan", planKey, () => planCard(view));
     const progressKey = JSON.stringify([view.steps, view.where, view.status]);
     section("progress", progressKey, () => progressCard(view));
@@ -280,14 +280,25 @@
     return args.length ? `${call.skill}(${args.join(", ")})` : `${call.skill}()`;
   }
 
+  // What the plan does not do of the errand ({text, reason} each): the plan question carries it
+  // while the plan waits for approval, the run's report always.
+  function notDone(view) {
+    const q = view.question && view.question.kind === "approve" ? view.question : null;
+    return (q && q.not_done) || view.not_done || [];
+  }
+
   function planCard(view) {
     if (!view.plan || !view.plan.length) return null;
     const approving = view.question && view.question.kind === "approve" && view.status !== "cancelled";
+    const undone = notDone(view);
     const card = el("div", { class: "card plan" + (approving ? " pending" : "") },
       el("h3", { text: view.reused ? "Plan (recalled from an earlier errand)" : "Plan" }),
       el("ol", { class: "steps" }, view.plan.map((step, i) => el("li", {},
         el("span", { class: "step-text", text: step }),
-        view.script[i] ? el("code", { class: "call", text: describeCall(view.script[i]) }) : null))));
+        view.script[i] ? el("code", { class: "call", text: describeCall(view.script[i]) }) : null))),
+      // The person's words, shown as text (textContent), never as HTML.
+      undone.length ? el("ul", { class: "not-done" }, undone.map((n) => el("li", {
+        text: `Not done: '${n.text}'` + (n.reason ? ` — ${n.reason}` : "") }))) : null);
     if (approving) {
       const q = view.question;
       const correction = el("div", { class: "correct-box", hidden: true },

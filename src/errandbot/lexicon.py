@@ -1,0 +1,198 @@
+"""One English lexicon for every part that reads what people say.
+
+The parser, the compiler, recall's gist and the simulated robot all need to know the same small
+facts about English: which words name a person ("my mother", "the waiter"), which are pronouns,
+determiners or prepositions, how a polite request opens, which words negate or make a clause a
+condition, and which common verbs no skill of a service robot covers. They live here, once, so
+that "find my mother" is a person in the plan, in the compiled call and in the simulator alike.
+Decision: plain word sets and a few regular expressions over them, written for English as people
+speak it, not for any one command generator. Rejected alternative: a statistical tagger, which
+the offline default cannot ship with its data, and whose mistakes would be harder to explain to
+the person than a missing word is.
+"""
+
+from __future__ import annotations
+
+import re
+
+DETERMINERS = frozenset({"the", "a", "an", "some", "my", "your", "our", "his", "her", "their",
+                         "this", "that", "these", "those", "any"})
+"""Words that open a noun phrase and do not tell things apart."""
+
+ARTICLES = frozenset({"the", "a", "an"})
+
+FIRST_PERSON = frozenset({"me", "us", "myself", "ourselves"})
+"""The person (or people) who asked: a delivery "to me" is to ``@user@``."""
+
+SUBJECTS = frozenset({"i", "we", "you"})
+"""Subjects that may open a clause before its verb ("I go to the kitchen", "you grab ...")."""
+
+OBJECT_PRONOUNS = frozenset({"it", "this", "that", "one", "them", "these", "those", "some",
+                             "it all", "them all", "this one", "that one", "both"})
+PERSON_PRONOUNS = frozenset({"him", "her", "they", "them", "the person", "this person",
+                             "that person"})
+
+PERSON_NOUNS = frozenset(
+    "person persons people human humans man woman men women guy guys lady ladies gentleman "
+    "gentlemen someone somebody anyone anybody everyone everybody guest guests visitor visitors "
+    "operator owner user child children kid kids boy boys girl girls baby friend friends "
+    "father mother dad daddy mum mom mummy mommy parent parents sister brother son daughter wife "
+    "husband grandmother grandfather grandma grandpa granny grandson granddaughter aunt uncle "
+    "cousin nephew niece family partner boyfriend girlfriend roommate flatmate neighbour "
+    "neighbor colleague colleagues coworker boss manager secretary assistant student students "
+    "teacher professor doctor nurse patient postman mailman courier waiter waitress cashier "
+    "clerk chef cook cleaner janitor receptionist guard customer customers staff intern "
+    "engineer researcher lecturer host hostess".split()
+)
+"""Nouns that name a person: a thing sought with one of these is a person, not an object."""
+
+PERSON_DESCRIPTIONS = frozenset(
+    "wearing waving sitting standing lying raising pointing dressed holding".split()
+)
+"""Words that describe a person by what they wear or do ("the man wearing a red shirt")."""
+
+PERSON_WORDS = re.compile(
+    r"\b(?:" + "|".join(sorted(PERSON_NOUNS | PERSON_DESCRIPTIONS, key=len, reverse=True))
+    + r")\b",
+    re.IGNORECASE,
+)
+"""Any person noun or description, as a pattern to search a phrase with."""
+
+TITLES = frozenset({"mr", "mrs", "ms", "miss", "mister", "dr", "prof", "professor", "sir",
+                    "madam", "madame", "san", "sensei"})
+
+PREPOSITIONS = ("in front of", "next to", "close to", "on top of", "out of", "inside of", "from",
+                "into", "onto", "inside", "on", "in", "at", "to", "near", "by", "beside",
+                "behind", "under", "towards", "toward", "off", "of", "for", "with")
+"""Prepositions, longest first where one opens another."""
+
+LOCATIVE = frozenset(p for p in PREPOSITIONS if p not in {"of", "for", "with"})
+"""Prepositions that introduce a place."""
+
+PARTICLES = frozenset({"on", "off", "up", "down", "out", "in", "over", "away", "back"})
+"""Particles of phrasal verbs ("set it down", "hand it over", "take the milk out")."""
+
+PLACE_QUALIFIERS = frozenset({"downstairs", "upstairs", "nearby", "here", "there",
+                              "over there", "next door", "outside", "inside"})
+"""Words after a place that say where it is, not which it is ("the Subway downstairs")."""
+
+POLITE_OPENERS = re.compile(
+    r"^(?:please|kindly|pls|hey|hi|hello|ok|okay|so|um+|uh+|er+|well|right|alright|oh|now|"
+    r"robot|hey robot|dear robot|"
+    r"(?:can|could|would|will|may|might) you(?: please| kindly| maybe| perhaps)?"
+    r"(?: go ahead and| be so kind as to| possibly)?|"
+    r"would you (?:mind|be able to|be so kind as to)|do you mind|"
+    r"(?:are you able to|is it possible (?:for you )?to)|"
+    r"(?:i|we) (?:really |just |would |'d |do )?(?:want|need|would like|'d like|like|wish|"
+    r"would love|'d love|ask|am asking|'m asking) (?:you|the robot) to|"
+    r"i'd like you to|i would like you to|i want you to|i need you to|"
+    r"you (?:should|must|have to|need to|can|could)|"
+    r"(?:please )?(?:carefully|quickly|just|now|go ahead and|try to|be so kind as to)|"
+    r"let's|let 's|let us|i ask you to|be so kind to)"
+    r"(?:[,\s]+|$)",
+    re.IGNORECASE,
+)
+"""How a request opens before its verb ("could you please", "I'd like you to")."""
+
+POLITE_ENDINGS = re.compile(
+    r"(?:^|[,\s]+)(?:please|for me please|thanks|thank you|thank you very much|cheers|"
+    r"if you can|if you could|if possible|if you don't mind|when you can|when you have time|"
+    r"right now|right away|at once|asap|now|robot|ok|okay)$",
+    re.IGNORECASE,
+)
+"""How a request ends after its last clause ("..., please", "... if you can")."""
+
+NEGATION = re.compile(
+    r"^(?:(?:please )?(?:do not|don't|dont|never|no need to|you don't need to|"
+    r"you do not need to|there's no need to|there is no need to|stop|avoid|skip|"
+    r"you needn't|needn't))\b\s*",
+    re.IGNORECASE,
+)
+"""A clause the person asks the robot not to do ("don't go to the kitchen")."""
+
+CANCEL = re.compile(
+    r"^(?:never ?mind|forget (?:it|that|about (?:it|that))|scratch that|cancel that|"
+    r"no,? wait|wait,? no|no no)\b[\s,]*",
+    re.IGNORECASE,
+)
+"""Words that take back what was just said ("never mind", "scratch that")."""
+
+CORRECTION = re.compile(
+    r"^(?:actually|no|sorry|oops|i mean|i meant|rather|or rather|make (?:it|that)|"
+    r"change (?:it|that) to|on second thought|on second thoughts|wait(?=\s*,))\b[\s,]*",
+    re.IGNORECASE,
+)
+"""Words that open a correction of what came before ("actually, ...", "I mean ...")."""
+
+INSTEAD = re.compile(r"[\s,]*\b(?:instead(?: of (?:that|it|this))?|rather)\b[\s,]*$",
+                     re.IGNORECASE)
+"""A clause that replaces an earlier one ("... instead")."""
+
+CONDITION = re.compile(
+    r"\b(?:if|unless|only if|only when|in case|as long as|provided(?: that)?|whenever|"
+    r"when(?:ever)? (?:it|they|there|the \w+|he|she)(?:'s| is| are| gets| get| has| have|"
+    r" becomes| looks| runs)|until|once (?:it|they|the \w+)(?:'s| is| are))\b",
+    re.IGNORECASE,
+)
+"""Words that make a clause a condition the robot cannot check ("unless the door is closed")."""
+
+EMBEDDED_QUESTION = re.compile(
+    r"\b(?:check|see|look|ask|find out|tell me|know|wonder|asking)\s+(?:whether|if)\b",
+    re.IGNORECASE,
+)
+"""An "if" that asks, not one that sets a condition ("check if the door is open")."""
+
+CLAUSE_BREAK = re.compile(
+    r"\s*(?:[.!?;]+\s+|,\s*and then\s+|,\s*then\s+|,\s*and\s+|\s+and then\s+|\s+after that\s*,?"
+    r"\s+|,?\s+afterwards\s*,?\s+|,?\s+then\s+|,\s*but\s+|\s+but\s+|,\s+)",
+    re.IGNORECASE,
+)
+"""Where one clause of an instruction ends and the next begins."""
+
+UNCOVERED_VERBS = frozenset(
+    "wash clean cook bake boil fry heat microwave warm cool chill freeze melt cut chop slice peel "
+    "stir mix pour fill refill empty brew make prepare feed water plant grow mop sweep "
+    "vacuum hoover dust wipe scrub polish tidy fold iron dry hang sew knit fix repair build "
+    "assemble install paint draw write type print scan copy fax email text call phone ring dial "
+    "book reserve charge plug unplug switch turn dim brighten lock unlock knock push press "
+    "flush sit stand lie sleep rest wait stay remain dance sing play watch read study learn teach "
+    "drive ride fly swim climb jump kick shoot listen record film photograph photocopy sell "
+    "rent lend borrow sign organise organize sort arrange stack recycle wake remind shower bathe "
+    "dress undress comb brush shave massage hug kiss tickle tie untie wrap unwrap pack unpack "
+    "load unload rinse soak scrub start stop run restart reboot reset repair refill feed bathe "
+    "mend cover uncover replace install uninstall update download upload send post mail ship "
+    "translate measure weigh check-in deliver-mail take-a-photo photograph snap entertain "
+    "babysit walk-the-dog".split()
+)
+"""Common verbs of errands and housework that no built-in skill does: a clause opening with one
+is named in the plan's ``not_done`` ("'wash it': the robot has no skill to wash") instead of
+being dropped. A verb the parser reads as a skill ("throw it away", "watch the door") is read as
+that skill first; entries with a hyphen never open a clause and only say what the set is for."""
+
+
+def words(text: str) -> list[str]:
+    """Lower-case words of ``text`` (variables kept whole, apostrophes inside words kept)."""
+    return re.findall(r"@[a-z0-9_-]+@|[a-z0-9]+(?:['\u2019][a-z]+)?", text.lower())
+
+
+def names_person(text: str) -> bool:
+    """Whether ``text`` describes a person by a noun or a description ("my mother", "the waiter",
+    "the man wearing a red shirt"); a bare name is judged by the caller, who knows the places."""
+    found = set(words(text))
+    return bool(found & PERSON_NOUNS or found & PERSON_DESCRIPTIONS)
+
+
+def is_name(text: str) -> bool:
+    """A proper name of one or two capitalised words ("Ken", "Dr Sato", "Mary Jones")."""
+    parts = [w for w in text.split() if w.lower().strip(".") not in TITLES]
+    return 0 < len(parts) <= 2 and all(p[:1].isupper() and p[1:].replace("'", "").isalpha()
+                                       and not p.isupper() for p in parts)
+
+
+def third_person(verb: str) -> str:
+    """The third-person singular of a verb ("wash" -> "washes", "carry" -> "carries")."""
+    if verb.endswith(("s", "sh", "ch", "x", "z", "o")):
+        return verb + "es"
+    if len(verb) > 2 and verb.endswith("y") and verb[-2] not in "aeiou":
+        return verb[:-1] + "ies"
+    return verb + "s"

@@ -1,0 +1,78 @@
+"""A deterministic parser for errands whose plan the wording decides, before any model runs.
+
+Most errands are imperative clauses a grammar reads exactly: a verb ("bring", "take", "find",
+"guide", "tell me how many"), a thing or a person, and places after prepositions that the world
+knows ("from the shelf", "to Tanaka in the lobby"). ``parse_plan`` cuts the errand into clauses,
+reads each clause's verb from a fixed lexicon, finds the known places in it (only places the
+world names, so "the moon" is never invented as a place; a motion verb's own object is kept as
+said and the checker refuses it if the world does not know it), and writes the steps with the
+skills the request offers, tracking where the robot is, what it holds and whom it has found.
+When any clause is not understood it returns None and the model plans the whole errand, so a
+plan is never half rules and half guesses. ``RulesFirst`` wraps a model backend that way.
+
+Decision: rules decide only what the words settle (who, what, where, in which order), and the
+step sentences use the request's own action verbs, so the compiler and the checker judge them
+exactly like a model's plan. Rejected alternatives: a statistical parser or a larger model,
+which would need data or memory the default configuration does not have, and letting rules fill
+in part of a plan for the model to finish, which makes failures hard to explain to a person.
+"""
+
+from __future__ import annotations
+
+import re
+
+from errandbot.planner.base import PlanBackend, PlanRequest
+from errandbot.planner.parse.clauses import split
+from errandbot.planner.parse.handlers import clause_steps
+from errandbot.planner.parse.writer import Unparsed, Writer
+
+
+def parse_plan(request: PlanRequest) -> list[str] | None:
+    """The plan's steps when every clause of the errand is read by the rules, else None.
+
+    Corrections and repairs are left to the backend behind (None): the rules would only write
+    the same plan again.
+    """
+    if request.correction is not None or request.feedback:
+        return None
+    w = Writer(request)
+    try:
+        clauses = split(request.instruction)
+        for i, clause in enumerate(clauses):
+            w.state.next = clauses[i + 1] if i + 1 < len(clauses) else ""
+            clause_steps(w, clause)
+        w.flush()
+    except Unparsed:
+        return None
+    steps = w.state.steps
+    used = {v for s in steps for v in re.findall(r"@([A-Za-z0-9_-]+)@", s)}
+    if not steps or not set(request.variables) <= used:
+        return None
+    return steps
+
+
+class RulesFirst:
+    """A backend that plans with ``parse_plan`` and asks ``backend`` (a model) only for what
+    the rules do not read, and for corrections and repairs."""
+
+    def __init__(self, backend: PlanBackend) -> None:
+        self.backend = backend
+        self.name = backend.name
+        self.last_source = ""
+
+    def start(self) -> None:
+        """Start the backend behind, unless starting it is costly (``costly_start``: loading a
+        model), which waits for the first errand the rules do not read: a parser-planned
+        errand never loads the model, and a missing key still shows at start."""
+        if not getattr(self.backend, "costly_start", False):
+            self.backend.start()
+
+    def plan_steps(self, request: PlanRequest) -> list[str]:
+        """The rules' plan, or the backend's; ``last_source`` says which ("rules"/"model")."""
+        steps = parse_plan(request)
+        if steps is not None:
+            self.last_source = "rules"
+            return steps
+        self.last_source = "model"
+        self.backend.start()
+        return self.backend.plan_steps(request)

@@ -1,0 +1,187 @@
+"""Clauses of an errand: the parser's verb lexicon, how an instruction is cut into clauses,
+and which verb opens each."""
+
+from __future__ import annotations
+
+import re
+
+from errandbot import lexicon
+from errandbot.template import USER
+
+USER_PLACE = f"the @{USER}@"
+
+# Verb phrases at the start of a clause, and the concept each one names. Longest match wins.
+_LEXICON: dict[str, tuple[str, ...]] = {
+    "go": ("go to", "go back to", "go into", "go in", "go near", "go inside", "go", "move to",
+           "move into", "move near", "move", "navigate to", "navigate", "head to",
+           "head over to", "head", "walk to", "walk into", "walk", "come to", "come back to",
+           "come into", "drive to", "proceed to", "get to", "return to", "enter", "reach",
+           "approach", "visit", "run to", "get into", "get inside", "get near"),
+    "bring": ("bring", "bring me", "bring us", "fetch", "fetch me", "carry", "get me",
+              "hand me", "pass me", "give me", "bring back", "go fetch", "go and fetch",
+              "go and bring", "go bring", "go get me"),
+    "take": ("take", "grab", "get", "pick up", "pick", "grasp", "collect", "retrieve",
+             "take out", "take away", "remove", "lift", "catch", "go get", "go grab",
+             "go pick up", "go and get", "go and grab", "go and take"),
+    "deliver": ("deliver", "give", "hand", "pass", "hand over", "offer"),
+    "put": ("put", "place", "set", "leave", "drop", "lay", "hang", "put down", "store",
+            "throw", "release", "let go of", "drop off"),
+    "find": ("find", "locate", "look for", "search for", "search", "seek", "spot",
+             "look around for", "try to find", "go find", "go and find", "look"),
+    "meet": ("meet", "meet with"),
+    "follow": ("follow", "go along with", "come along with", "go after", "come with",
+               "go with"),
+    "guide": ("guide", "lead", "escort", "accompany", "show the way to", "conduct"),
+    "greet": ("greet", "salute", "say hello to", "say hi to", "introduce yourself to",
+              "welcome", "wave to"),
+    "answer": ("answer", "respond to", "reply to"),
+    "tell": ("tell", "say", "announce", "speak", "report"),
+    "count": ("count",),
+    "observe": ("inspect", "check", "look at", "observe", "describe", "examine", "identify",
+                "watch", "explore"),
+    "open": ("open",),
+    "close": ("close", "shut"),
+    "buy": ("buy", "purchase", "order", "pay for"),
+}
+_VERBS = sorted(
+    ((phrase, concept) for concept, phrases in _LEXICON.items() for phrase in phrases),
+    key=lambda p: -len(p[0]),
+)
+_POLITE = re.compile(
+    r"^(?:please|kindly|robot|hey robot|hey|ok|okay|now|then|and|also|first|finally|next|"
+    r"(?:can|could|would|will|may|might) you(?: please)?(?: go ahead and)?|"
+    r"(?:i|we) (?:really )?(?:want|need|would like|'d like) you to|"
+    r"you (?:should|must|have to|need to)|(?:please )?(?:carefully|quickly|just|now)|"
+    r"i ask you to|go ahead and|let 's|let's|try to|be so kind to)(?:\s+|$)",
+    re.IGNORECASE,
+)
+_TRAILING = re.compile(r"(?:^|\s+)(?:please|now|thanks|thank you|right now|robot)$",
+                       re.IGNORECASE)
+_SPLIT = re.compile(
+    r"\s*(?:,\s*and then|,\s*then|,\s*and|\band then\b|\bafter that\b|\bafterwards\b|"
+    r"\bthen\b|\band\b|,|;|\b(?:can|could|would|will|may) you(?: please)?\b)\s*",
+    re.IGNORECASE,
+)
+_PREPS = lexicon.PREPOSITIONS
+_LOCATIVE = lexicon.LOCATIVE
+_DETERMINERS = tuple(sorted(lexicon.DETERMINERS))
+_OBJECT_PRONOUNS = lexicon.OBJECT_PRONOUNS
+_PERSON_PRONOUNS = lexicon.PERSON_PRONOUNS
+_ME = lexicon.FIRST_PERSON | {f"@{USER}@", f"the @{USER}@"}
+_TO_ME = r"\b(?:to|for) (?:me|us|(?:the )?@user@)(?![\w@])|\bhere\b"
+_PERSON_WORDS = lexicon.PERSON_WORDS
+_HOW_MANY = re.compile(
+    r"^(?:tell me |say |report )?how many (?P<what>.+?)(?: there are| are there| there is)?"
+    r"(?: (?:on|in|at) (?P<where>.+?))?(?: (?:are|is) (?P<doing>.+))?$",
+    re.IGNORECASE,
+)
+_WHAT_IS = re.compile(
+    r"^(?:tell me |say )?(?:what|which) (?:is|are|'s) (?P<what>.+?)"
+    r"(?: (?:on|in|at|inside) (?P<where>.+))?$",
+    re.IGNORECASE,
+)
+_INFO_OF = re.compile(
+    r"^(?:tell|say)(?P<me> me)? (?P<info>the (?:name|pose|gesture|age|shirt color|"
+    r"clothes|height)) of (?P<who>.+?)(?: to (?P<to>.+))?$",
+    re.IGNORECASE,
+)
+_WORD = re.compile(r"@[A-Za-z0-9_-]+@|[A-Za-z0-9][A-Za-z0-9'-]*")
+
+
+def norm(text: str) -> str:
+    """Lower-case words without determiners, for comparing names."""
+    words = [w for w in _WORD.findall(text.lower()) if w not in _DETERMINERS]
+    return " ".join(words)
+
+
+def strip_det(text: str) -> str:
+    """``text`` without a leading determiner ("the cup" -> "cup")."""
+    words = text.split()
+    while words and words[0].lower() in _DETERMINERS:
+        words = words[1:]
+    return " ".join(words)
+
+
+
+_CONTEXT = re.compile(
+    r"^(?:there (?:are|is|'s|should be)|(?:i|we) (?:would like|want|need|'d like))\s+"
+    r"(?P<thing>(?!to\b).+?)(?:\s+(?P<rest>(?:on|in|at|inside|near|under|next to|in front of)"
+    r"\s+.+))?$",
+    re.IGNORECASE,
+)
+_WISH = re.compile(r"^(?:i|we) (?:want|would like|need|'d like|am|'m|are) to\b", re.IGNORECASE)
+
+
+def split(instruction: str) -> list[str]:
+    """The clauses of an errand; a piece without a known verb is joined back to the one
+    before ("salt and pepper")."""
+    body = instruction.strip().rstrip(".!?")
+    body = re.sub(r"\s+", " ", body)
+    pieces = [p for p in _SPLIT.split(body) if p and p.strip()]
+    out: list[str] = []
+    for piece in pieces:
+        clean = polite(piece)
+        if not clean:
+            continue
+        words = clean.split()
+        if verb_of(clean) is None and len(words) > 1 and verb_of(" ".join(words[1:])) is not None \
+                and words[0].lower() not in _DETERMINERS + ("i", "you", "we", "it"):
+            clean = " ".join(words[1:])  # a name the person calls the robot by: "robot, go ..."
+        for part in at_verbs(clean):
+            if out and verb_of(part) is None and _CONTEXT.match(part) is None and \
+                    _WISH.match(part) is None:
+                last = verb_of(out[-1])
+                if last is not None and last[0] == "go" and re.match(
+                        r"^(?:to|in|into|inside|near|at)\b", part, re.IGNORECASE):
+                    out.append(f"{last[1]} {part}")
+                else:
+                    out[-1] = f"{out[-1]} and {part}"
+            else:
+                out.append(part)
+    return out
+
+
+_BREAK_VERBS = ("go", "take", "find", "bring", "put", "grab", "pick", "search", "give",
+                "open", "close", "follow", "place", "fetch", "carry", "come", "move")
+_NO_BREAK_AFTER = {"to", "and", "you", "i", "we", "please", "would", "can", "could", "will",
+                   "the", "a", "an", "me", "let", "'s", "not", "don't", "or", "then",
+                   "should", "must", "might", "may", "also", "just", "go", "come", "really",
+                   "want", "need", "like"}
+
+
+def at_verbs(clause: str) -> list[str]:
+    """Cut a clause where a new command starts without a conjunction ("go to the lab pick up
+    the cups"): before a strong verb that follows a noun."""
+    words = clause.split()
+    parts: list[list[str]] = [[]]
+    for i, word in enumerate(words):
+        if i > 1 and word.lower() in _BREAK_VERBS and words[i - 1].lower() not in \
+                _NO_BREAK_AFTER and verb_of(" ".join(parts[-1])) is not None or (
+                    i > 1 and word.lower() in _BREAK_VERBS and _CONTEXT.match(
+                        " ".join(parts[-1])) is not None):
+            parts.append([])
+        parts[-1].append(word)
+    return [" ".join(p) for p in parts if p]
+
+
+def polite(text: str) -> str:
+    """``text`` without polite openings and endings ("could you please ... for me")."""
+    prev = None
+    text = text.strip()
+    while prev != text:
+        prev = text
+        text = _POLITE.sub("", text).strip()
+        text = _TRAILING.sub("", text).strip()
+    return text
+
+
+def verb_of(clause: str) -> tuple[str, str, str] | None:
+    """(concept, verb phrase, rest) for a clause that opens with a known verb."""
+    low = clause.lower()
+    if _HOW_MANY.match(low):
+        return "count", "", clause
+    for phrase, concept in _VERBS:
+        if low == phrase or low.startswith(phrase + " "):
+            return concept, clause[: len(phrase)], clause[len(phrase) :].strip()
+    return None
+

@@ -1,0 +1,361 @@
+"""One handler per concept ("go", "bring", "find", ...): the steps a clause of that concept
+writes."""
+
+from __future__ import annotations
+
+import re
+
+from errandbot.planner.parse.clauses import (
+    _CONTEXT,
+    _DETERMINERS,
+    _HOW_MANY,
+    _INFO_OF,
+    _LOCATIVE,
+    _ME,
+    _OBJECT_PRONOUNS,
+    _PERSON_PRONOUNS,
+    _TO_ME,
+    _WHAT_IS,
+    _WISH,
+    strip_det,
+    verb_of,
+)
+from errandbot.planner.parse.writer import (
+    Clause,
+    Unparsed,
+    Writer,
+    after,
+    is_person,
+    person_and_place,
+)
+
+_HERE_WORDS = re.compile(
+    r"^(?:(?:right )?(?:now|first|please|again|quickly|then|downstairs|upstairs|nearby|"
+    r"over there|there|next door|for me|for a moment)\b[ ,]*)+$",
+    re.IGNORECASE,
+)
+_UNKNOWN_PLACE = re.compile(
+    r"^(?P<thing>.+?)\s+(?:at|from|in|inside|out of)\s+(?P<place>(?:the|a|an|my|our|your)\s+.+)$",
+    re.IGNORECASE,
+)
+
+
+def clause_steps(w: Writer, text: str) -> None:
+    """Write the steps of one clause, or raise ``Unparsed``."""
+    context = _CONTEXT.match(text)
+    if context is not None:
+        where = Clause("", "", context.group("rest") or "", w.places).place(*_LOCATIVE)
+        w.state.context = (context.group("thing"), where.text if where else None)
+        return
+    if _WISH.match(text):
+        return
+    found = verb_of(text)
+    if found is None:
+        raise Unparsed(f"no verb in {text!r}")
+    concept, verb, rest = found
+    if concept == "go" and verb.lower() == "move" and rest and not re.match(
+            r"^(?:to|into|in|inside|near|towards|toward|next|close|forward|back|ahead|left|"
+            r"right|away|closer|over|around)\b", rest, re.IGNORECASE):
+        concept = "take"  # "move the bin from the kitchen to the studio"
+    c = Clause(concept, verb, rest, w.places)
+    low_rest = rest.lower()
+    if not (concept in {"deliver", "put", "bring", "take"} and
+            re.match(r"^(?:it|them|this|that)\b", low_rest)):
+        w.flush()
+    if concept == "go":
+        span = c.place(*_LOCATIVE, direct=True)
+        if span is not None:
+            left = rest[span.end:].strip(" ,.!?")
+            if left and not _HERE_WORDS.match(left) and c.spans[-1] is span:
+                # "go to Ken's room and see if he's awake": never read only half a clause
+                raise Unparsed(f"words after the place: {left!r}")
+            w.go(span.text)
+            return
+        target = re.sub(r"^(?:to|into|inside|near|towards|toward)\s+", "", rest, flags=re.I)
+        if not target or target.lower() in {"here", "there", "back", "forward", "left", "right",
+                                            "ahead", "straight"} or " your " in f" {target} ":
+            raise Unparsed("a motion without a place")
+        w.go(target if target.lower().startswith(_DETERMINERS) else f"the {target}")
+        return
+    if concept in {"bring", "take", "deliver"}:
+        _fetch(w, c, concept, verb.lower(), rest)
+        return
+    if concept == "put":
+        head = c.head()
+        if head.lower().startswith(("down", "it down")):
+            head = "it"
+        thing = w.thing(head or "it")
+        src = c.place("from", "out of", "off")
+        if w.state.holding != thing:
+            w.pick(thing, src.text if src else None)
+        dest = c.place("on", "in", "into", "onto", "on top of", "inside", "at", "near", "next to",
+                       "under", "beside", "behind", "to", "in front of")
+        w.go(dest.text if dest else None)
+        w.emit(w.put_down())
+        w.state.holding = None
+        return
+    if concept in {"find", "meet"}:
+        head = c.head()
+        sought = re.search(r"\bfor\s+(.+)$", rest, re.IGNORECASE)
+        if concept == "find" and sought is not None:
+            head = re.split(r"\s+(?:in|on|at|inside|near|under)\s+", sought.group(1))[0]
+            if not c.place("in", "at", "on", "inside", "near", "under"):
+                direct = c.place(direct=True)
+                if direct is not None:
+                    w.go(direct.text)
+        where = c.place("in", "at", "on", "near", "inside", "next to", "by", "beside", "under",
+                        "behind", "in front of", "on top of")
+        if concept == "meet" or is_person(head, w.places):
+            w.go(where.text if where else None)
+            w.find_person(head)
+            return
+        if not head:
+            raise Unparsed("nothing to find")
+        w.go(where.text if where else None)
+        thing = w.thing(head)
+        w.emit(f"{w.verb('find').verb} {w.named(thing) if not thing.startswith('@') else thing}"
+               if thing != head else f"{w.verb('find').verb} {head}")
+        w.state.found = thing
+        return
+    if concept in {"follow", "guide"}:
+        head = c.head()
+        src = c.place("from", "at", "in", "near", "by", "next to", "beside")
+        dest = c.place("to", "into", "towards", "toward", "until", "up to")
+        who = head or ("them" if w.state.person else None)
+        if who is not None and who.lower() in _ME:
+            who = None
+        if concept == "guide" and dest is None:
+            raise Unparsed("a guide without a destination")
+        w.go(src.text if src else None)
+        if who is not None and not (who.lower() in _PERSON_PRONOUNS and w.state.person is None):
+            w.find_person(who)
+        action = w.verb(concept)
+        tail = f" to {dest.text}" if dest else ""
+        if who is None:
+            w.emit(f"{action.verb} me{tail}")
+        else:
+            w.emit(f"{action.verb} them{tail}")
+        return
+    if concept == "greet":
+        who, room = person_and_place(rest, c)
+        w.go(room)
+        w.find_person(who or "them")
+        w.emit(f"{w.verb('greet').verb} them")
+        return
+    if concept == "answer":
+        m = re.match(r"^(?P<q>(?:the|a|an|their|his|her|my)?\s*(?:question|quiz|riddle)s?)"
+                     r"(?: (?:of|from) (?P<who>.+))?$", rest, re.IGNORECASE)
+        if m is None:
+            raise Unparsed("an answer without a question")
+        if m.group("who"):
+            who, room = person_and_place(m.group("who"), c)
+            w.go(room)
+            w.find_person(who)
+        w.emit(f"{w.verb('answer').verb} {m.group('q').strip()}")
+        return
+    if concept == "count" or (concept == "tell" and _HOW_MANY.match(low_rest)):
+        _count(w, c, text)
+        return
+    if concept == "tell":
+        _tell(w, c, verb, rest)
+        return
+    if concept == "observe":
+        head = c.head() or (c.spans[0].text if c.spans else "")
+        where = c.place("in", "at", "on", "inside", "near", direct=True)
+        if not head:
+            raise Unparsed("nothing to observe")
+        w.go(where.text if where else None)
+        w.emit(f"{w.verb('observe').verb} {head}")
+        return
+    if concept in {"open", "close"}:
+        head = c.head() or "it"
+        where = c.place("", "of", "in", "at", "on", direct=True)
+        action = w.verb(concept)
+        if head.lower() in _OBJECT_PRONOUNS:
+            w.emit(f"{action.verb} it")
+            return
+        w.go(where.text if where else None)
+        w.emit(f"{action.verb} {head}")
+        return
+    if concept == "buy":
+        head = c.head()
+        where = c.place("at", "in", "from")
+        if not head:
+            raise Unparsed("nothing to buy")
+        if re.match(r"^(?:me|us)\s+", head, re.IGNORECASE):
+            head = head.split(maxsplit=1)[1]  # "buy me a muffin": for the person who asked
+            w.state.pending = True
+        unknown = _UNKNOWN_PLACE.match(head) if where is None else None
+        if unknown is not None:
+            # "buy @food@ at the Starbucks": a place the world does not know is kept as said,
+            # and the checker refuses it, rather than buying wherever the robot is
+            head = unknown.group("thing")
+            w.go(unknown.group("place"))
+        w.go(where.text if where else None)
+        thing = w.thing(head)
+        w.emit(f"{w.verb('buy').verb} {thing}")
+        w.state.holding = thing
+        return
+    raise Unparsed(f"no rule for {concept}")
+
+
+def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
+    """bring / take / deliver: get the thing (unless held), then hand it over or put it down."""
+    to_me = verb.endswith((" me", " us")) or bool(re.search(_TO_ME, rest, re.I))
+    head = c.head()
+    head = re.split(r"\s+to\s+", head, maxsplit=1, flags=re.IGNORECASE)[0]
+    if head.lower().startswith("me "):
+        head, to_me = head[3:], True
+    dest = c.place("to", "into", "onto", "in", "on", "at", "near", "next to", "inside",
+                   "beside", "under", "behind", "in front of")
+    src = c.place("from", "out of", "off")
+    if src is None and dest is None:
+        unknown = re.match(r"^(?P<thing>.+?)\s+(?:from|out of)\s+(?P<place>(?:the|a|an|my|our)"
+                           r"\s+.+)$", head, re.IGNORECASE)
+        if unknown is not None:  # "the drill from the garage": kept, and refused if unknown
+            head = unknown.group("thing")
+            w.go(unknown.group("place"))
+    if c.back and dest is None and concept in {"bring", "take"} and \
+            after(rest, "to") is None:
+        to_me = True  # "bring it back": back to the person who asked
+    # "take Sato from the sofa to the lab", "take them to the door": a person is guided.
+    if concept in {"take", "bring"} and head and is_person(head, w.places) and \
+            (dest is not None or head.lower() in _PERSON_PRONOUNS) and not to_me and \
+            "guide" in w.state.actions:
+        if dest is None:
+            raise Unparsed("a person taken nowhere")
+        w.go(src.text if src else None)
+        w.find_person(head)
+        w.emit(f"{w.verb('guide').verb} them to {dest.text}")
+        return
+    recipient_text = after(rest, "to")
+    several = [h.strip() for h in re.split(r"\s+and\s+", head)] if " and " in head else []
+    if several and all(re.fullmatch(r"@[A-Za-z0-9_-]+@", h) for h in several):
+        for h in several[:-1]:
+            w.pick(h, src.text if src else None)  # "give me @drink@ and @snack@"
+        head = several[-1]
+    thing = w.thing(head or "it")
+    handed_on = re.match(r"^(?:put|place|set|leave|drop|give|deliver|hand|bring|take|carry|"
+                         r"hang|lay|store)\s+(?:it|them|this|that|those|these)\b",
+                         w.state.next, re.IGNORECASE) is not None
+    locatives = [sp for sp in c.spans if sp.prep in _LOCATIVE and sp.prep not in
+                 {"from", "out of", "off"}]
+    if src is None and dest is not None and dest.prep != "to" and w.state.holding != thing:
+        if to_me or handed_on or concept not in {"bring", "take"}:
+            src, dest = dest, None  # "bring me the book on the table": where it is
+        elif len(locatives) > 1:
+            # "take the box on the table to the door", "... on the table on the shelf"
+            src, dest = locatives[0], locatives[-1]
+        elif concept == "take" and verb in {"take", "move", "carry"}:
+            pass  # "take the book on the table" is read as taking it there
+        else:
+            src, dest = dest, None
+    if w.state.holding != thing:
+        if concept == "deliver" and thing != head:
+            pass
+        w.pick(thing, src.text if src else None)
+    if (concept == "take" and not to_me and dest is None and recipient_text is None) or (
+            handed_on and dest is None and recipient_text is None):
+        return
+    if to_me:
+        w.hand(None, None)
+        return
+    if recipient_text is not None and (dest is None or dest.prep != "to" or
+                                       recipient_text.lower().find(dest.text.lower()) > 0):
+        who, room = person_and_place(recipient_text, c)
+        if is_person(who, w.places):
+            w.hand(who, room)
+            return
+        if dest is None and who.lower() not in _ME:
+            # "bring it to the meeting room": a place the world may not know; the checker
+            # refuses an unknown one rather than the plan quietly going elsewhere.
+            w.hand(who if who.lower().startswith(_DETERMINERS) else f"the {who}", None)
+            return
+    if dest is not None:
+        w.hand(dest.text, None)
+        return
+    if concept == "deliver":
+        w.hand(None, None)
+    elif concept == "bring":
+        w.state.pending = True
+
+
+def _count(w: Writer, c: Clause, text: str) -> None:
+    """"tell me how many drinks there are on the counter": go, count, come back, tell."""
+    body = re.sub(r"^count\s+", "", text, flags=re.IGNORECASE)
+    m = _HOW_MANY.match(body)
+    what = m.group("what") if m else body
+    where = c.place("on", "in", "at", "inside")
+    if where is not None:
+        what = re.sub(rf"\s+(?:on|in|at|inside)\s+{re.escape(where.text)}.*$", "", what,
+                      flags=re.IGNORECASE)
+        doing = m.group("doing") if m and m.group("doing") else None
+        if doing is None and m and m.group("where"):
+            tail = m.group("where")
+            low = tail.lower()
+            at = low.find(where.text.lower())
+            rest = tail[at + len(where.text):].strip() if at >= 0 else ""
+            rest = re.sub(r"^(?:are|is)\s+", "", rest)
+            doing = rest or None
+        if doing:
+            what = f"{what} {doing}"
+    what = re.sub(r"\s+(?:there are|are there)$", "", what.strip())
+    w.go(where.text if where else None)
+    w.emit(f"{w.verb('count').verb} the {strip_det(what)}")
+    if re.match(r"^(?:tell|say|report)", text, re.IGNORECASE) or text.lower().startswith("how"):
+        w.report("how many there are")
+
+
+def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
+    """tell me what is ..., tell me the pose of ..., say X to someone, say X."""
+    text = f"{verb} {rest}"
+    what = _WHAT_IS.match(rest) if rest.lower().startswith(("me what", "me which")) else None
+    if rest.lower().startswith(("me what", "me which")):
+        what = _WHAT_IS.match(rest[3:])
+    if what is not None:
+        where = c.place("on", "in", "at", "inside")
+        thing = what.group("what")
+        if where is not None:
+            thing = re.sub(rf"\s+(?:on|in|at|inside)\s+{re.escape(where.text)}.*$", "", thing,
+                           flags=re.IGNORECASE)
+        w.go(where.text if where else None)
+        w.emit(f"{w.verb('observe').verb} {thing}")
+        w.report("what it is")
+        return
+    info = _INFO_OF.match(text)
+    if info is not None:
+        who, room = person_and_place(info.group("who"), c)
+        w.go(room)
+        w.find_person(who)
+        w.emit(f"{w.verb('observe').verb} their {info.group('info').split(' ', 1)[1]}")
+        if info.group("me"):
+            w.report("what you found out")
+            return
+        target = info.group("to")
+        if target is None:
+            raise Unparsed("told to nobody")
+        sub = Clause("tell", "", target, w.places)
+        who2, where2 = person_and_place(target, sub)
+        w.state.person = None
+        w.go(where2)
+        w.find_person(who2)
+        w.emit(f"{w.verb('say').verb} what you found out")
+        return
+    # "say the time to the person by the window", "tell Suzuki hello".
+    m = re.match(r"^(?P<say>.+?) to (?P<who>.+)$", rest, re.IGNORECASE)
+    if m is not None:
+        sub = Clause("tell", "", m.group("who"), w.places)
+        who, room = person_and_place(m.group("who"), sub)
+        if is_person(who, w.places) and who.lower() not in _ME:
+            w.go(room)
+            w.find_person(who)
+            w.emit(f"{w.verb('say').verb} {m.group('say')}")
+            return
+    words = rest.split()
+    if words and words[0].lower() in _ME and len(words) > 1:
+        w.report(" ".join(words[1:]))
+        return
+    if not rest:
+        raise Unparsed("nothing to say")
+    w.emit(f"{w.verb('say').verb} {rest}")
+

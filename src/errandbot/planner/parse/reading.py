@@ -1,0 +1,305 @@
+"""Reading an instruction before anyone plans it: what is asked, what is taken back, and what
+the robot cannot do.
+
+People do not speak in clean imperatives. They take things back ("don't go to the kitchen, go
+to the office"), correct themselves ("actually, make it @snack@ instead"), set conditions the
+robot cannot check ("unless the door is closed") and ask for things no skill does ("then wash
+it"). ``read`` cuts the instruction into clauses and sorts them: clauses the person takes back
+are dropped (with their variables), a correction replaces what it corrects, and a condition or
+a verb no skill has becomes a ``NotDone`` entry with the reason, shown to the person before they
+approve. What is left, the doable errand, is what the parser or the model plans; neither ever
+sees a negated clause, so neither can plan it as a step. Decision: this reading is done once,
+before any backend, in words from ``errandbot.lexicon``. Rejected alternative: asking the model
+to understand negation and conditions, which a 270M model does not, and which would leave the
+offline default planning "don't go to the kitchen" as a trip to the kitchen.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+from errandbot import lexicon
+from errandbot.planner.base import NotDone
+from errandbot.planner.parse.clauses import verb_of
+from errandbot.template import variables_in
+
+_CONDITION_REASON = "the robot cannot act on conditions; it would do the rest regardless"
+_PIECES = re.compile(
+    r"(\s*(?:[.!?;]+(?:\s+|$)|,\s*and then\s+|,\s*then\s+|,\s*and\s+|,\s*but\s+|,\s*or\s+|"
+    r"\s+and then\s+|\s+and\s+|\s+then\s+|\s+but\s+|\s+after that\s*,?\s*|"
+    r",?\s+afterwards\s*,?\s*|,\s*|\s+-+\s+))",
+    re.IGNORECASE,
+)
+_TEMPORAL = re.compile(
+    r"^(?:when|once|after|as soon as) (?:you|you've|you're|you are|you have)\s+"
+    r"(?:(?:get|got|arrive|are|reach|reached|gotten|been) )?(?:(?:to|at|in|into) )?(?P<rest>.*)$",
+    re.IGNORECASE,
+)
+_FORGET = re.compile(r"^(?:please )?(?:don't|do not|dont) forget to\s+", re.IGNORECASE)
+_WANT_THING = re.compile(
+    r"^(?:i|we)(?:\s+would like|'d like|\s+want|\s+need|\s+would love|'d love|\s+could use|"
+    r"'ll have|\s+will have|'ll take|\s+will take)\s+(?!to\b|you\b|the robot\b)(?P<thing>.+)$"
+    r"|^(?:can|could|may) (?:i|we) (?:have|get|please have|please get)\s+(?P<thing2>.+)$",
+    re.IGNORECASE,
+)
+_INSTEAD_OF = re.compile(r"\s*,?\s*\b(?:instead of|rather than|and not|but not)\s+"
+                         r"(?P<gone>.+?)(?=$|,)", re.IGNORECASE)
+_FIRST_PERSON = re.compile(r"^(?:i|we|you)(?:'ll| will| can| could| should)?\s+(?P<rest>.+)$",
+                           re.IGNORECASE)
+_NOT_BUT = re.compile(r"^(?P<verb>.+?)\s+not\s+(?P<neg>.+?)\s*,?\s+but\s+(?P<new>.+)$",
+                      re.IGNORECASE)
+_STARTS = re.compile(r"^(?:the|a|an|my|your|our|some)\b", re.IGNORECASE)
+
+
+@dataclass
+class Reading:
+    """An instruction read for planning: the doable clauses, what is not done and why, and the
+    variables of parts the person took back (no step need use them)."""
+
+    instruction: str
+    clauses: list[str] = field(default_factory=list)
+    not_done: list[NotDone] = field(default_factory=list)
+    released: list[str] = field(default_factory=list)
+    changed: bool = False
+
+    @property
+    def text(self) -> str:
+        """The doable errand as one instruction: the original when nothing was changed."""
+        if not self.changed:
+            return self.instruction
+        return ", then ".join(self.clauses)
+
+
+def _strip_polite(text: str) -> str:
+    """``text`` without polite openings and endings, an opening "-ing" verb in its base form."""
+    prev = None
+    text = text.strip(" ,")
+    while prev != text:
+        prev = text
+        text = lexicon.POLITE_OPENERS.sub("", text).strip(" ,")
+        text = lexicon.POLITE_ENDINGS.sub("", text).strip(" ,")
+    return _base_form(text)
+
+
+def _base_form(text: str) -> str:
+    """``text`` with an opening "-ing" verb in its base form when that is a verb the parser or
+    the lexicon knows ("getting me a coffee" -> "get me a coffee", after "would you mind")."""
+    parts = text.split(maxsplit=1)
+    if not parts or not parts[0].lower().endswith("ing") or len(parts[0]) < 5:
+        return text
+    stem = parts[0][:-3]
+    rest = f" {parts[1]}" if len(parts) > 1 else ""
+    for base in (stem, stem + "e", stem[:-1] if stem[-1:] == stem[-2:-1] else None):
+        if base and (verb_of(base + rest) is not None or base.lower() in lexicon.UNCOVERED_VERBS):
+            return base + rest
+    return text
+
+
+def _opens_clause(piece: str) -> bool:
+    """Whether a piece after "and" or a comma starts a clause of its own (a verb, a subject and
+    a verb, a negation, a condition, a correction), rather than continuing a list of things."""
+    text = _strip_polite(piece)
+    if not text:
+        return True
+    first = text.split()[0].lower().strip(",")
+    if verb_of(text) is not None or first in lexicon.UNCOVERED_VERBS:
+        return True
+    if lexicon.NEGATION.match(text) or lexicon.CANCEL.match(text) or _FORGET.match(text):
+        return True
+    if lexicon.CORRECTION.match(text) or re.match(r"^(?:if|unless|only|when|once|in case|as long|"
+                                                  r"provided|until|instead|not)\b", text, re.I):
+        return True
+    m = _FIRST_PERSON.match(text)
+    if m is not None and (verb_of(m.group("rest")) is not None or
+                          m.group("rest").split()[0].lower() in lexicon.UNCOVERED_VERBS):
+        return True
+    return _WANT_THING.match(text) is not None
+
+
+def _pieces(instruction: str) -> list[str]:
+    """The instruction cut at sentence ends, commas and conjunctions, with a piece that does not
+    open a clause joined back to the one before ("salt and pepper", "the red, the blue")."""
+    body = " ".join(instruction.split())
+    parts = _PIECES.split(body)
+    out: list[str] = []
+    for i in range(0, len(parts), 2):
+        piece = parts[i].strip()
+        sep = parts[i - 1] if i else ""
+        if not piece:
+            continue
+        if out and not _opens_clause(piece):
+            out[-1] = f"{out[-1]}{sep.rstrip('.!?;') or ' '}{piece}".replace("  ", " ")
+        else:
+            out.append(piece)
+    return out
+
+
+def _replace_in(previous: str, new: str) -> str | None:
+    """``previous`` with the part ``new`` replaces: a variable for its last variable, a place
+    phrase ("to the office") for the phrase with the same preposition, a thing ("the coffee")
+    for the thing after its verb; None when it cannot tell."""
+    new = new.strip(" ,")
+    new_vars = variables_in(new)
+    if new_vars and len(new.split()) == 1:
+        old = re.findall(r"@[A-Za-z0-9_-]+@", previous)
+        if old:
+            at = previous.rfind(old[-1])
+            return previous[:at] + new + previous[at + len(old[-1]):]
+        return None
+    first = new.split()[0].lower()
+    if first in lexicon.LOCATIVE:
+        m = re.search(rf"\b{re.escape(first)}\s+.+?(?=\s+(?:and|then|from|to|on|in|at)\s|$)",
+                      previous, re.IGNORECASE)
+        if m is not None:
+            return previous[: m.start()] + new + previous[m.end():]
+        return None
+    if _STARTS.match(new) or new_vars:
+        found = verb_of(previous)
+        if found is None:
+            return None
+        concept, verb, rest = found
+        m = re.match(r"^(?:me |us )?(?P<obj>.+?)(?=\s+(?:from|to|on|in|at|into|for)\s|$)", rest,
+                     re.IGNORECASE)
+        if m is None:
+            return None
+        head = rest[: m.start("obj")]
+        return f"{verb} {head}{new}{rest[m.end('obj'):]}"
+    return None
+
+
+def _condition(text: str) -> tuple[str, str] | None:
+    """(the action part, the condition part) when ``text`` sets a condition; the action part is
+    empty when the clause is only a condition."""
+    if lexicon.EMBEDDED_QUESTION.search(text):
+        return None
+    m = lexicon.CONDITION.search(text)
+    if m is None:
+        return None
+    return text[: m.start()].strip(" ,"), text[m.start():].strip(" ,")
+
+
+def _uncovered(text: str) -> str | None:
+    """The verb no skill has that opens ``text``, or None."""
+    if verb_of(text) is not None:
+        return None
+    first = re.sub(r"[^a-z'-]", "", text.split()[0].lower()) if text.split() else ""
+    if first.endswith("ing") and first[:-3] in lexicon.UNCOVERED_VERBS:
+        return first[:-3]
+    return first if first in lexicon.UNCOVERED_VERBS else None
+
+
+def read(instruction: str) -> Reading:
+    """Read ``instruction``: the clauses to plan, the parts not done, the released variables."""
+    reading = Reading(instruction.strip())
+    kept: list[str] = []
+    released: list[str] = []
+    negated_last = False
+    pending = False
+    pieces = _pieces(instruction)
+    i = 0
+    while i < len(pieces):
+        raw = pieces[i]
+        i += 1
+        text = _strip_polite(raw)
+        original = text
+        if not text:
+            continue
+        text = _FORGET.sub("", text)
+        if lexicon.CANCEL.match(text):
+            # "never mind" takes back what came before; "never mind the coffee", the coffee
+            rest = lexicon.CANCEL.sub("", text).strip(" ,")
+            reading.changed = True
+            if not rest:
+                if kept:
+                    released += variables_in(kept.pop())
+                continue
+            if verb_of(rest) is None:
+                released += variables_in(rest)
+                continue
+            text = _strip_polite(rest)
+        correction = pending
+        pending = False
+        if lexicon.CORRECTION.match(text) and not _WANT_THING.match(text):
+            stripped = lexicon.CORRECTION.sub("", text).strip(" ,")
+            if not stripped:
+                pending = True  # "Actually, ...": the next piece corrects
+                reading.changed = True
+                continue
+            if stripped != text:
+                text, correction = _strip_polite(stripped), True
+        if lexicon.INSTEAD.search(text):
+            text, correction = lexicon.INSTEAD.sub("", text).strip(" ,"), True
+        gone = _INSTEAD_OF.search(text)
+        if gone is not None:
+            released += variables_in(gone.group("gone"))
+            text = (text[: gone.start()] + text[gone.end():]).strip(" ,")
+            reading.changed = True
+        if re.match(r"^instead of\b", text, re.IGNORECASE) or lexicon.NEGATION.match(text) or \
+                re.match(r"^not\b", text, re.IGNORECASE):
+            # "don't go to the kitchen", "not the tea", "instead of going to the kitchen"
+            released += variables_in(text)
+            reading.changed = True
+            negated_last = True
+            continue
+        but = _NOT_BUT.match(text)
+        if but is not None and verb_of(but.group("verb")) is not None:
+            # "go not to the kitchen but to the office"
+            released += variables_in(but.group("neg"))
+            text = f"{but.group('verb')} {but.group('new')}"
+            reading.changed = True
+        temporal = _TEMPORAL.match(text)
+        if temporal is not None:
+            rest = temporal.group("rest").strip(" ,")
+            reading.changed = True
+            if not rest or rest.lower() in {"there", "here", "done", "finished", "back"}:
+                continue
+            text = f"go to {rest}"
+        person = _FIRST_PERSON.match(text)
+        if person is not None and (verb_of(person.group("rest")) is not None or
+                                   _uncovered(person.group("rest")) is not None):
+            text = person.group("rest")
+            reading.changed = True
+        want = _WANT_THING.match(text)
+        if want is not None and verb_of(text) is None:
+            text = f"bring me {want.group('thing') or want.group('thing2')}"
+            reading.changed = True
+        if correction:
+            reading.changed = True
+            if negated_last or not kept:
+                pass
+            elif verb_of(text) is not None or _uncovered(text) is not None:
+                released += variables_in(kept.pop())
+            else:
+                replaced = _replace_in(kept[-1], text)
+                if replaced is None:
+                    reading.not_done.append(NotDone(original, "cannot tell what this replaces"))
+                    released += variables_in(text)
+                    continue
+                released += [v for v in variables_in(kept[-1]) if v not in variables_in(replaced)]
+                kept[-1] = replaced
+                negated_last = False
+                continue
+        negated_last = False
+        cond = _condition(text)
+        if cond is not None:
+            action, condition = cond
+            reading.not_done.append(NotDone(condition, _CONDITION_REASON))
+            reading.changed = True
+            if not action:
+                continue
+            text = action
+        verb = _uncovered(text)
+        if verb is not None:
+            reading.not_done.append(
+                NotDone(text, f"the robot has no skill to {verb}"))
+            released += variables_in(text)
+            reading.changed = True
+            continue
+        if text != raw.strip(" .!?"):
+            reading.changed = True
+        kept.append(text)
+    reading.clauses = kept
+    still = {v for c in kept for v in variables_in(c)}
+    reading.released = [v for v in dict.fromkeys(released) if v not in still]
+    return reading

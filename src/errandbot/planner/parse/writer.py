@@ -1,0 +1,334 @@
+"""What the parser knows while it writes a plan: the places a clause names, the plan so far
+(where the robot is, what it holds, whom it found), and the steps each concept writes."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+from errandbot.planner.base import ActionSpec, PlanRequest
+from errandbot.planner.parse.clauses import (
+    _LOCATIVE,
+    _ME,
+    _OBJECT_PRONOUNS,
+    _PERSON_PRONOUNS,
+    _PERSON_WORDS,
+    _PREPS,
+    _TO_ME,
+    USER_PLACE,
+    norm,
+    strip_det,
+)
+
+
+@dataclass
+class Span:
+    """A known place found in a clause: where it starts and ends, its text, and the
+    preposition right before it (empty when none)."""
+
+    start: int
+    end: int
+    text: str
+    prep: str
+    at: int = -1
+
+
+@dataclass
+class State:
+    """What the plan so far has done: where the robot is, what it holds and has found, whom
+    it has found (and where), and the steps."""
+
+    actions: dict[str, ActionSpec]
+    steps: list[str] = field(default_factory=list)
+    next: str = ""
+    here: str | None = None
+    holding: str | None = None
+    found: str | None = None
+    person: str | None = None
+    person_here: bool = False
+    pending: bool = False
+    context: tuple[str, str | None] | None = None
+
+
+class Unparsed(Exception):
+    """A clause the parser does not read; the model plans the errand instead."""
+
+
+
+def concepts(actions: list[ActionSpec]) -> dict[str, ActionSpec]:
+    """The request's actions by what they do ("go", "pick", "find_person", ...)."""
+    out: dict[str, ActionSpec] = {}
+    for a in actions:
+        verb = a.verb.lower().strip()
+        first = verb.split()[0] if verb else ""
+        if verb.startswith(("find the person", "find person", "meet", "look for the person")):
+            key = "find_person"
+        elif verb.startswith(("go", "move", "navigate")) and a.argument == "place":
+            key = "go"
+        elif first in {"pick", "grab", "take"} and a.argument != "place":
+            key = "pick"
+        elif first in {"pass", "hand", "give"}:
+            key = "pass"
+        elif first in {"place", "put"}:
+            key = "place"
+        elif first in {"find", "locate"}:
+            key = "find"
+        elif first in {"say", "tell", "speak"}:
+            key = "say"
+        elif first in {"observe", "describe", "inspect"}:
+            key = "observe"
+        elif first in {"guide", "lead", "escort"}:
+            key = "guide"
+        elif first in {"follow", "greet", "answer", "count", "open", "close", "buy"}:
+            key = first
+        else:
+            continue
+        out.setdefault(key, a)
+    return out
+
+
+class Clause:
+    """One clause: its verb concept, the words after the verb, and the known places in them."""
+
+    def __init__(self, concept: str, verb: str, rest: str, places: list[str]) -> None:
+        self.concept = concept
+        self.verb = verb
+        self.rest = rest
+        self.spans = find_places(rest, places)
+        self.back = bool(re.search(r"\bback$", rest.strip(), re.IGNORECASE))
+
+    def head(self) -> str:
+        """The words before the first preposition that introduces a known place, "me" or a
+        person: the direct object of the verb."""
+        cut = len(self.rest)
+        for span in self.spans:
+            if span.prep in _LOCATIVE:
+                cut = min(cut, span.at)
+        for m in re.finditer(_TO_ME, self.rest, re.IGNORECASE):
+            cut = min(cut, m.start())
+        head = self.rest[:cut].strip(" ,")
+        head = re.sub(r"\s+(?:that|which|who) (?:is|are)$|\s+(?:that|which)$", "", head,
+                      flags=re.IGNORECASE)
+        # a separable verb's particle: "set the cup down", "pick the box up", "bring it back"
+        particle = re.search(r"(?:^|\s+)(?:down|up|over|out|away|off|back)$", head, re.I)
+        if particle is not None and head[: particle.start()].strip():
+            self.back = self.back or head[particle.start():].strip().lower() == "back"
+            head = head[: particle.start()].strip()
+        return head
+
+    def place(self, *preps: str, direct: bool = False) -> Span | None:
+        """The first known place introduced by one of ``preps`` (or by none, if ``direct``)."""
+        for span in self.spans:
+            if span.prep in preps or (direct and not span.prep):
+                return span
+        return None
+
+
+def find_places(text: str, places: list[str]) -> list[Span]:
+    """Known place names in ``text`` (longest first, whole words, after an optional
+    determiner), each with the preposition right before it, in order of position."""
+    taken: list[tuple[int, int]] = []
+    spans: list[Span] = []
+    names = sorted({p.strip() for p in places if p.strip()}, key=len, reverse=True)
+    for name in names:
+        bare = strip_det(name)
+        if not bare:
+            continue
+        det = r"(?:(?:the|a|an|my|your|our|their|his|her)\s+)?"
+        pattern = re.compile(rf"(?<![\w@]){det}{re.escape(bare)}(?![\w@])", re.IGNORECASE)
+        for m in pattern.finditer(text):
+            if any(m.start() < b and m.end() > a for a, b in taken):
+                continue
+            before = text[: m.start()].rstrip().lower()
+            prep = next((p for p in _PREPS if before == p or before.endswith(" " + p)), "")
+            at = len(before) - len(prep)
+            if prep == "of":
+                # "in the center of the table", "to the left of the sink": the place is the
+                # table, introduced by the preposition before the part ("in").
+                part = re.search(r"(?:^|\s)(in front of|next to|in|on|at|to|near|from|by)\s+"
+                                 r"(?:the\s+|a\s+)?(?:[\w'-]+\s+){0,3}of$", before)
+                if part is not None:
+                    prep, at = part.group(1), part.start(1)
+            taken.append((m.start(), m.end()))
+            spans.append(Span(m.start(), m.end(), m.group(0), prep, at))
+    return sorted(spans, key=lambda s: s.start)
+
+
+
+def is_person(text: str, places: list[str]) -> bool:
+    """A name ("Tanaka"), a pronoun for a person, or a description with person words."""
+    low = text.lower().strip()
+    if not low or low in _OBJECT_PRONOUNS - {"them"}:
+        return False
+    if low in _PERSON_PRONOUNS or _PERSON_WORDS.search(low):
+        return True
+    words = text.split()
+    return len(words) == 1 and words[0][:1].isupper() and norm(text) not in {
+        norm(p) for p in places
+    }
+
+
+class Writer:
+    """Writes the steps of clauses into a ``State`` with the request's verbs."""
+
+    def __init__(self, request: PlanRequest) -> None:
+        self.request = request
+        self.places = list(request.places)
+        self.state = State(concepts(request.actions))
+
+    def verb(self, concept: str) -> ActionSpec:
+        """The action for ``concept``; without one the errand cannot be written by rules."""
+        action = self.state.actions.get(concept)
+        if action is None:
+            raise Unparsed(f"no action for {concept}")
+        return action
+
+    def emit(self, step: str) -> None:
+        """Add a step, skipping an exact repeat of the previous one."""
+        if not self.state.steps or self.state.steps[-1] != step:
+            self.state.steps.append(step)
+
+    def go(self, place: str | None, again: bool = False) -> None:
+        """Move to ``place`` unless the robot is already there (``again``: a place the errand
+        names anew for a new part of the job, such as a room where someone is to be found)."""
+        if place is None:
+            return
+        if self.state.here is not None and norm(self.state.here) == norm(place) and not (
+            again and self.state.steps and not self.state.steps[-1].startswith(
+                self.verb("go").verb)
+        ):
+            return
+        self.emit(f"{self.verb('go').verb} {place}")
+        self.state.here = place
+        self.state.found = None
+        self.state.person_here = False
+
+    def flush(self) -> None:
+        """Deliver to the person who asked what a "bring" left in hand with nobody named."""
+        if self.state.pending and self.state.holding is not None:
+            self.state.pending = False
+            self.hand(None, None)
+        self.state.pending = False
+
+    def thing(self, text: str) -> str:
+        """An object as a step argument: a variable as written, a pronoun as what was found or
+        is held, otherwise the words with their determiner."""
+        text = text.strip(" ,")
+        variables = re.findall(r"@[A-Za-z0-9_-]+@", text)
+        if variables:
+            return variables[0]
+        if text.lower() in _OBJECT_PRONOUNS:
+            held = self.state.holding or self.state.found
+            if held is None and self.state.context is not None:
+                held = self.state.context[0]
+            if held is None:
+                raise Unparsed("a pronoun with nothing before it")
+            return held
+        if not text:
+            raise Unparsed("no object")
+        return text
+
+    def named(self, thing: str) -> str:
+        """How a step names an object: a variable bare, a literal with "the"."""
+        if thing.startswith("@"):
+            return thing
+        return f"the {strip_det(thing)}"
+
+    def find_person(self, who: str | None) -> None:
+        """Find a person here, unless they were just found."""
+        if who is None:
+            return
+        low = who.lower().strip()
+        if low in _ME:
+            return
+        if low in _PERSON_PRONOUNS:
+            if self.state.person is None or self.state.person_here:
+                if self.state.person is None and low not in {"the person", "this person",
+                                                             "that person"}:
+                    raise Unparsed("a pronoun for nobody")
+                if self.state.person is not None:
+                    return
+            else:
+                who = self.state.person
+        action = self.state.actions.get("find_person")
+        desc = strip_det(who)
+        if action is None:
+            self.emit(f"{self.verb('find').verb} {who}")
+        elif action.verb.lower() == "find the person" and desc.lower().startswith("person "):
+            self.emit(f"{action.verb} {desc[7:]}")
+        elif _PERSON_WORDS.search(desc):
+            self.emit(f"{action.verb.split()[0]} the {desc}")
+        else:
+            self.emit(f"{action.verb} {desc}")
+        self.state.person = who
+        self.state.person_here = True
+
+    def pick(self, thing: str, source: str | None) -> None:
+        """Get ``thing`` in hand: go to its place, find a named object first, then pick it."""
+        if self.state.holding == thing:
+            return
+        if source is None and self.state.context is not None and self.state.context[0] == thing:
+            source = self.state.context[1]
+        self.go(source)
+        if self.at_shop() and "buy" in self.state.actions:
+            # "get @lunch@ at the Subway": at a place that sells things, getting is buying
+            self.emit(f"{self.verb('buy').verb} {self.named(thing)}")
+            self.state.holding = thing
+            return
+        if not thing.startswith("@") and self.state.found != thing and "find" in \
+                self.state.actions:
+            self.emit(f"{self.verb('find').verb} {self.named(thing)}")
+            self.state.found = thing
+        self.emit(f"{self.verb('pick').verb} {self.named(thing)}")
+        self.state.holding = thing
+
+    def at_shop(self) -> bool:
+        """Whether the robot is at a place the world lists as a shop (one with a menu)."""
+        here = self.state.here
+        return here is not None and norm(here) in {norm(s) for s in self.request.shops}
+
+    def hand(self, recipient: str | None, room: str | None) -> None:
+        """Take what is held to ``recipient``: the person who asked, someone (in ``room``) or,
+        when ``recipient`` is a known place, put it down there."""
+        if recipient is None or recipient.lower() in _ME:
+            self.go(USER_PLACE)
+            self.emit(self.verb("pass").verb)
+        elif is_person(recipient, self.places) and norm(recipient) not in {
+            norm(p) for p in self.places
+        }:
+            self.go(room, again=True)
+            self.find_person(recipient)
+            self.emit(self.verb("pass").verb)
+        else:
+            self.go(recipient)
+            self.emit(self.put_down())
+        self.state.holding = None
+
+    def put_down(self) -> str:
+        """The step that puts the held object down here."""
+        action = self.verb("place")
+        return f"{action.verb} it"
+
+    def report(self, text: str) -> None:
+        """Come back to the person who asked and tell them ``text``."""
+        self.go(USER_PLACE)
+        self.emit(f"{self.verb('say').verb} {text}")
+
+
+def person_and_place(text: str, clause: Clause) -> tuple[str, str | None]:
+    """Split "Tanaka in the lobby" into the person and the place where they are."""
+    for span in clause.spans:
+        if span.prep in {"in", "at", "on", "near", "by", "next to", "beside", "from", "inside"}:
+            at = text.lower().find(span.text.lower())
+            if at > 0:
+                who = text[:at].rstrip()
+                who = re.sub(rf"\s+{re.escape(span.prep)}$", "", who, flags=re.IGNORECASE)
+                return who.strip(" ,"), span.text
+    return text.strip(" ,"), None
+
+
+def after(text: str, word: str) -> str | None:
+    """The words after the first whole ``word`` in ``text``, or None."""
+    m = re.search(rf"\b{re.escape(word)}\s+(.*)$", text, re.IGNORECASE)
+    return m.group(1).strip() if m else None
+

@@ -1,0 +1,131 @@
+"""The people corpus (benchmarks/data/people.jsonl) is well formed: fast checks, no model.
+
+Every row parses, ids are unique, every place symbol an expected call names exists in the row's
+world, every expected skill is a built-in skill, every variable an expected call names is in the
+row's text, and both worlds and both halves of the fixed split (dev / held-out) have rows.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from errandbot.places import PlaceMap
+from errandbot.skills import SkillLibrary
+
+ROOT = Path(__file__).resolve().parents[1]
+CORPUS = ROOT / "benchmarks" / "data" / "people.jsonl"
+HOME = ROOT / "benchmarks" / "data" / "home.yaml"
+KEYS = {"id", "world", "text", "expect", "not_done", "tags", "alt"}
+TOKEN = re.compile(r"^(?P<skill>[a-z_]+)(?::(?P<arg>[^?]+))?(?P<optional>\?)?$")
+
+
+def _rows() -> list[dict[str, Any]]:
+    lines = CORPUS.read_text(encoding="utf-8").splitlines()
+    rows = []
+    for number, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError as exc:  # pragma: no cover - the message is the point
+            pytest.fail(f"{CORPUS.name}:{number}: not JSON: {exc}")
+        assert isinstance(row, dict), f"{CORPUS.name}:{number}: not an object"
+        rows.append(row)
+    return rows
+
+
+def _half(text: str) -> str:
+    return "dev" if hashlib.sha256(text.encode("utf-8")).digest()[0] % 2 == 0 else "held-out"
+
+
+@pytest.fixture(scope="module")
+def rows() -> list[dict[str, Any]]:
+    return _rows()
+
+
+@pytest.fixture(scope="module")
+def worlds() -> dict[str, PlaceMap]:
+    return {"eng2": PlaceMap.named("eng2"), "home": PlaceMap.load(HOME)}
+
+
+def _readings(row: dict[str, Any]) -> list[list[str]]:
+    if row["expect"] == "refuse":
+        return []
+    return [row["expect"], *row.get("alt", [])]
+
+
+def test_rows_are_well_formed(rows: list[dict[str, Any]]) -> None:
+    assert len(rows) >= 150
+    for row in rows:
+        where = row.get("id", row)
+        assert {"id", "world", "text", "expect", "not_done", "tags"} <= set(row), where
+        assert set(row) <= KEYS, f"{where}: unknown keys {set(row) - KEYS}"
+        assert isinstance(row["id"], str) and row["id"], where
+        assert row["world"] in {"eng2", "home"}, where
+        assert isinstance(row["text"], str) and row["text"].strip(), where
+        assert row["not_done"] in (0, 1, 2), where
+        assert isinstance(row["tags"], list) and row["tags"], where
+        assert all(isinstance(t, str) and t for t in row["tags"]), where
+        if row["expect"] == "refuse":
+            assert "alt" not in row, f"{where}: a refusal has no alternative readings"
+            continue
+        for reading in _readings(row):
+            assert isinstance(reading, list) and reading, where
+            assert any(not t.endswith("?") for t in reading), f"{where}: all tokens optional"
+            for token in reading:
+                assert isinstance(token, str) and TOKEN.match(token), f"{where}: {token!r}"
+
+
+def test_ids_and_texts_are_unique(rows: list[dict[str, Any]]) -> None:
+    ids = [r["id"] for r in rows]
+    assert len(ids) == len(set(ids)), sorted({i for i in ids if ids.count(i) > 1})
+    texts = [r["text"] for r in rows]
+    assert len(texts) == len(set(texts))
+
+
+def test_skills_are_builtin(rows: list[dict[str, Any]]) -> None:
+    names = set(SkillLibrary.builtin().names())
+    for row in rows:
+        for reading in _readings(row):
+            for token in reading:
+                match = TOKEN.match(token)
+                assert match and match["skill"] in names, f"{row['id']}: {token!r}"
+
+
+def test_symbols_exist_in_the_world(rows: list[dict[str, Any]],
+                                    worlds: dict[str, PlaceMap]) -> None:
+    for row in rows:
+        world = worlds[row["world"]]
+        for reading in _readings(row):
+            for token in reading:
+                match = TOKEN.match(token)
+                assert match
+                arg = match["arg"]
+                if arg and arg.startswith("/"):
+                    world.get(arg)  # UnknownPlaceError names the row's symbol
+
+
+def test_variables_come_from_the_text(rows: list[dict[str, Any]]) -> None:
+    for row in rows:
+        for reading in _readings(row):
+            for token in reading:
+                match = TOKEN.match(token)
+                assert match
+                arg = match["arg"] or ""
+                if arg.startswith("@"):
+                    assert arg in row["text"], f"{row['id']}: {arg} is not in the text"
+
+
+def test_both_worlds_and_both_halves_have_rows(rows: list[dict[str, Any]]) -> None:
+    for world in ("eng2", "home"):
+        mine = [r for r in rows if r["world"] == world]
+        assert mine, world
+        assert {_half(r["text"]) for r in mine} == {"dev", "held-out"}, world
+    assert any(r["expect"] == "refuse" for r in rows)
+    assert any(r["not_done"] for r in rows)

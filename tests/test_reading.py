@@ -1,0 +1,120 @@
+"""Reading what people say: negations, corrections, conditions and verbs no skill has, before
+any backend plans; then the deterministic parser plans the rest (no model is loaded here)."""
+
+from __future__ import annotations
+
+import pytest
+
+from errandbot.errors import InputError, PlanError
+from errandbot.places import PlaceMap
+from errandbot.planner.base import PlanRequest
+from errandbot.planner.checker import Planner
+from errandbot.planner.parse import RulesFirst
+from errandbot.planner.parse.reading import read
+from errandbot.skills import SkillLibrary
+
+
+class NoModel:
+    """A backend for errands the parser must read alone: reaching it fails the test."""
+
+    name = "none"
+
+    def start(self) -> None:
+        """Nothing to start."""
+
+    def plan_steps(self, request: PlanRequest) -> list[str]:
+        """Fail: the parser did not read ``request``."""
+        raise PlanError(f"the parser did not read {request.instruction!r}")
+
+
+@pytest.fixture(scope="module")
+def planner() -> Planner:
+    return Planner(RulesFirst(NoModel()), SkillLibrary.builtin(), PlaceMap.named("eng2"),
+                   max_retries=0)
+
+
+def _skills(planner: Planner, text: str) -> list[str]:
+    plan = planner.plan(text)
+    return [f"{c.skill}:{','.join(c.args.values())}" for c in plan.calls]
+
+
+def test_negated_clause_is_dropped_not_planned(planner: Planner) -> None:
+    plan = planner.plan("Don't go to the kitchen on 7F, go to the Subway")
+    assert [c.skill for c in plan.calls] == ["go_to"]
+    assert plan.calls[0].args["place"] == "/eng2/2f/subway-front"
+    assert plan.not_done == []
+
+
+def test_not_but_and_instead_of(planner: Planner) -> None:
+    assert _skills(planner, "Go not to the fridge but to the Subway") == [
+        "go_to:/eng2/2f/subway-front"]
+    assert _skills(planner, "Go to the Subway instead of the fridge") == [
+        "go_to:/eng2/2f/subway-front"]
+
+
+def test_correction_inside_the_sentence_replaces_the_variable(planner: Planner) -> None:
+    plan = planner.plan("Bring me @drink@ from the fridge. Actually, make it @snack@ instead.")
+    assert plan.steps == ["Go to the fridge", "Pick @snack@", "Go to the @user@", "Pass"]
+    assert plan.variables == ["snack"]
+
+
+def test_never_mind_takes_back_the_clause_before(planner: Planner) -> None:
+    assert _skills(planner, "Go to the fridge. Never mind, go to the Subway.") == [
+        "go_to:/eng2/2f/subway-front"]
+
+
+@pytest.mark.parametrize("text,part,word", [
+    ("Go to the fridge and wait there", "wait there", "wait"),
+    ("Take @cup@ from the fridge to my desk, then wash it", "wash it", "wash"),
+    ("Go to the Subway unless the door is closed", "unless the door is closed", "conditions"),
+    ("If the fridge is empty, buy @drink@ at the Subway", "If the fridge is empty", "conditions"),
+])
+def test_what_cannot_be_done_is_named(planner: Planner, text: str, part: str, word: str) -> None:
+    plan = planner.plan(text)
+    assert [n.text for n in plan.not_done] == [part]
+    assert word in plan.not_done[0].reason
+    assert plan.calls  # the rest is planned
+
+
+def test_an_errand_nothing_of_which_can_be_done_is_refused(planner: Planner) -> None:
+    with pytest.raises(PlanError, match="no skill to wash"):
+        planner.plan("Wash the dishes and mop the floor")
+
+
+def test_check_if_is_a_question_not_a_condition() -> None:
+    assert read("Check if the fridge is open").not_done == []
+
+
+def test_an_unchanged_instruction_reaches_the_backend_as_written() -> None:
+    text = "Go to the Subway and buy @food@."
+    assert read(text).text == text
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("I'd like @drink@ from the fridge, please",
+     ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"]),
+    ("Could you go to the fridge and give me @drink@?",
+     ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"]),
+    ("I go to the fridge and grab @drink@, then bring it to my desk",
+     ["Go to the fridge", "Pick @drink@", "Go to my desk", "Place it"]),
+    ("Take @tea@ from the fridge and give it to @user@.",
+     ["Go to the fridge", "Pick @tea@", "Go to the @user@", "Pass"]),
+    ("Get @lunch@ at the Subway and bring it back",
+     ["Go to the Subway", "Buy @lunch@", "Go to the @user@", "Pass"]),
+    ("Pick up @food@ at the sandwich shop downstairs for me",
+     ["Go to the sandwich shop", "Buy @food@", "Go to the @user@", "Pass"]),
+    ("Pick @drink@ up from the fridge and set it down on my desk",
+     ["Go to the fridge", "Pick @drink@", "Go to my desk", "Place it"]),
+])
+def test_the_parser_reads_how_people_ask(planner: Planner, text: str,
+                                         expected: list[str]) -> None:
+    assert planner.plan(text).steps == expected
+
+
+def test_get_from_the_fridge_is_a_pick_not_a_purchase(planner: Planner) -> None:
+    assert "buy" not in [c.skill for c in planner.plan("Get @drink@ from the fridge").calls]
+
+
+def test_an_ambiguous_place_the_person_named_is_refused_at_once(planner: Planner) -> None:
+    with pytest.raises(InputError, match="ambiguous place 'the table'"):
+        planner.plan("Put @cup@ down on the table")
