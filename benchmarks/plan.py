@@ -384,13 +384,31 @@ def calls_match(tokens: list[str], calls: list[Call], world: PlaceMap) -> bool:
     return walk(0, 0)
 
 
+_TO_SOMEONE = {"pass", "greet", "say", "follow", "guide", "answer"}
+"""Skills that act on the person in front of the robot."""
+
+
 def _without_find_before_pick(calls: list[Call]) -> list[Call]:
-    """``calls`` without each ``find`` directly followed by a ``pick`` of the same thing: looking
-    for the milk and then picking it up is picking it up (``pick`` looks for its object itself),
-    so the two plans do the same errand."""
-    return [c for i, c in enumerate(calls)
-            if not (c.skill == "find" and i + 1 < len(calls) and calls[i + 1].skill == "pick"
-                    and list(c.args.values()) == list(calls[i + 1].args.values()))]
+    """``calls`` without each ``find`` directly followed by a ``pick`` of the same thing, and
+    each ``find_person`` directly followed by a call that acts on that person (a hand-over, a
+    greeting, a message, following, guiding): looking for the milk and picking it up is
+    picking it up (``pick`` looks for its object itself), and finding Ken and handing him the
+    cup is handing Ken the cup, so the two plans do the same errand."""
+    out: list[Call] = []
+    calls = list(calls)
+    for i, c in enumerate(calls):
+        after = calls[i + 1] if i + 1 < len(calls) else None
+        if after is not None and c.skill == "find" and after.skill == "pick" and \
+                list(c.args.values()) == list(after.args.values()):
+            continue
+        if after is not None and c.skill == "find_person" and after.skill in _TO_SOMEONE and \
+                after.args.get("person") in (None, c.args.get("person")):
+            # "Follow them" after finding Mum follows Mum
+            calls[i + 1] = Call(after.skill, {**after.args, "person": c.args["person"]},
+                                after.step)
+            continue
+        out.append(c)
+    return out
 
 
 def people_outcome(row: dict[str, Any], plan: Plan | None, world: PlaceMap) -> tuple[str, str]:

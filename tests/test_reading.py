@@ -118,3 +118,41 @@ def test_get_from_the_fridge_is_a_pick_not_a_purchase(planner: Planner) -> None:
 def test_an_ambiguous_place_the_person_named_is_refused_at_once(planner: Planner) -> None:
     with pytest.raises(InputError, match="ambiguous place 'the table'"):
         planner.plan("Put @cup@ down on the table")
+
+
+def test_a_plan_that_leaves_out_a_named_place_is_sent_back(planner: Planner) -> None:
+    calls, reasons = planner.check("Buy @food@ at the Subway and bring it to my desk",
+                                   ["food"], ["Go to the Subway", "Buy @food@"])
+    assert any("my desk" in r or "desk" in r for r in reasons)
+
+
+def test_a_plan_that_leaves_out_a_thing_is_sent_back(planner: Planner) -> None:
+    _, reasons = planner.check("Bring me the milk and the coffee from the fridge", [],
+                               ["Go to the fridge", "Pick the milk", "Go to the @user@", "Pass"])
+    assert reasons == ["the plan leaves out 'coffee' of the errand"]
+
+
+def test_the_paper_errands_pass_every_check(planner: Planner) -> None:
+    for text, steps, variables in [
+        ("Go to the Subway and buy @food@.", ["Go to the Subway", "Buy @food@"], ["food"]),
+        ("Go to the fridge and give me @drink@.",
+         ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"], ["drink"]),
+    ]:
+        assert planner.check(text, variables, steps)[1] == []
+
+
+def test_a_named_person_is_found_where_the_world_says_they_are(planner: Planner) -> None:
+    plan = planner.plan("Tell Kurotobi that the meeting has moved")
+    assert [c.skill for c in plan.calls] == ["go_to", "find_person", "say"]
+    assert plan.calls[0].args["place"] == "/eng2/7f/room73B1-kurotobi"
+
+
+def test_where_it_is_said_after_the_errand_is_where_it_is_fetched(planner: Planner) -> None:
+    plan = planner.plan("Bring @drink@ to my desk, it's in the fridge")
+    assert plan.steps[:2] == ["Go to the fridge", "Pick @drink@"]
+
+
+def test_give_someone_something(planner: Planner) -> None:
+    plan = planner.plan("Give Nakanishi @drink@ from the fridge")
+    assert [c.skill for c in plan.calls] == ["go_to", "pick", "go_to", "find_person", "pass"]
+    assert plan.calls[2].args["place"] == "/eng2/7f/room73B1-nakanishi"

@@ -15,6 +15,7 @@ import pytest
 from websockets.exceptions import ConnectionClosed, InvalidStatus
 from websockets.sync.client import ClientConnection, connect
 
+from errandbot.template import VARIABLE_PATTERN
 from web_harness import Server, running_server
 
 FRIDGE = "Go to the fridge and give me @drink@."
@@ -111,6 +112,12 @@ def test_every_api_call_needs_a_valid_token(server: Server) -> None:
         assert r.status_code == 401
     with server.client("alice") as c:
         assert c.get("/api/me").json() == {"name": "alice"}
+
+
+def test_the_page_reads_the_variable_pattern_from_the_server(server: Server) -> None:
+    meta = httpx.get(server.url + "/api/meta").json()
+    assert meta == {"variable_pattern": VARIABLE_PATTERN, "user_variable": "@user@"}
+    assert "/api/meta" in httpx.get(server.url + "/static/app.js").text
 
 
 def test_a_wrong_origin_is_refused(server: Server) -> None:

@@ -26,7 +26,7 @@ from errandbot.errors import CompileError, InputError
 from errandbot.places import AmbiguousPlaceError, PlaceMap, normalize
 from errandbot.script import Call
 from errandbot.skills import Skill, SkillLibrary
-from errandbot.template import USER, is_variable, variables_in
+from errandbot.template import USER, VARIABLE, is_variable, variables_in
 
 _PRONOUNS = {"it", "them", "this", "that", "these", "those", "one", "ones", "some", "both"}
 _PERSON_PRONOUNS = {"him", "her", "they"}
@@ -44,7 +44,7 @@ _POLITE = re.compile(
 _ADVERB = re.compile(rf"^(\w+)\s+({_MANNER})\s+", re.IGNORECASE)
 _PARTICLE = re.compile(r"^(off|on)\b", re.IGNORECASE)
 _TRAIL = " .,!?;:"
-_VAR_IN_TEXT = re.compile(r"@[A-Za-z0-9_-]+@")
+_VAR_IN_TEXT = VARIABLE
 
 
 @dataclass(frozen=True)
@@ -241,7 +241,8 @@ class Compiler:
                 return 1 if referent == "person" else -1
             if kind in {"object", "item"}:
                 return -1 if referent == "person" else 0
-        personish = _looks_like_person(bare)
+        personish = _looks_like_person(bare) and (
+            bare == value.strip() or bool(_PERSON_WORDS.search(bare)))  # "the Cola" is a thing
         if kind == "person":
             return 1 if personish else -1
         if kind in {"object", "item"}:

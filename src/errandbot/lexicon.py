@@ -63,7 +63,8 @@ TITLES = frozenset({"mr", "mrs", "ms", "miss", "mister", "dr", "prof", "professo
 
 PREPOSITIONS = ("in front of", "next to", "close to", "on top of", "out of", "inside of", "from",
                 "into", "onto", "inside", "on", "in", "at", "to", "near", "by", "beside",
-                "behind", "under", "towards", "toward", "off", "of", "for", "with")
+                "behind", "under", "towards", "toward", "around", "through", "across", "along",
+                "off", "of", "for", "with")
 """Prepositions, longest first where one opens another."""
 
 LOCATIVE = frozenset(p for p in PREPOSITIONS if p not in {"of", "for", "with"})
@@ -130,8 +131,8 @@ INSTEAD = re.compile(r"[\s,]*\b(?:instead(?: of (?:that|it|this))?|rather)\b[\s,
 
 CONDITION = re.compile(
     r"\b(?:if|unless|only if|only when|in case|as long as|provided(?: that)?|whenever|"
-    r"when(?:ever)? (?:it|they|there|the \w+|he|she)(?:'s| is| are| gets| get| has| have|"
-    r" becomes| looks| runs)|until|once (?:it|they|the \w+)(?:'s| is| are))\b",
+    r"when(?:ever)? (?:it|they|there|the \w+|he|she|someone|somebody|people|guests|visitors)"
+    r"(?:'s|'re| \w+)|until|once (?:it|they|the \w+)(?:'s| is| are))\b",
     re.IGNORECASE,
 )
 """Words that make a clause a condition the robot cannot check ("unless the door is closed")."""
@@ -168,6 +169,23 @@ UNCOVERED_VERBS = frozenset(
 is named in the plan's ``not_done`` ("'wash it': the robot has no skill to wash") instead of
 being dropped. A verb the parser reads as a skill ("throw it away", "watch the door") is read as
 that skill first; entries with a hyphen never open a clause and only say what the set is for."""
+
+
+FUNCTION_WORDS = frozenset(
+    "and or but then also too as well so now first next finally after before afterwards later "
+    "please kindly just again back here there right away quickly slowly carefully gently "
+    "immediately soon still really very much thanks thank ok okay hey hi hello sorry um uh "
+    "is are was were be been being am do does did done have has had will would can could shall "
+    "should may might must need needs want wants like i'd i'm i'll you'd you're you'll it's "
+    "that's there's what's let's don't can't won't what which who whom whose where when how "
+    "why whether if all both each every either neither not no yes one ones thing things "
+    "something anything nothing everything stuff bit lot way time minute moment while "
+    "straight directly off up down out over away around through across along into onto "
+    "upstairs downstairs inside outside nearby fast quick robot s "
+    "left right far near end side corner middle center centre front top bottom edge".split()
+)
+"""Words that name nothing a plan acts on (and the parts of a place, "the far end of the
+table", that a robot's map does not resolve): a plan need not mention them."""
 
 
 def words(text: str) -> list[str]:

@@ -694,6 +694,11 @@ class PlaceMap:
 
         An ambiguous phrase ("the table") contributes all its candidates at that position.
         """
+        return [place for group in self.mention_groups(text) for place in group]
+
+    def mention_groups(self, text: str) -> list[list[Place]]:
+        """The place phrases of a free sentence, in order, each as the places it may name (one,
+        or the candidates of an ambiguous phrase)."""
         tokens: list[str | tuple[str]] = []
         for match in _SCAN.finditer(text):
             if match.group("sym"):
@@ -702,12 +707,12 @@ class PlaceMap:
                     tokens.append((symbol,))
                     continue
             tokens.extend(t for t in _tokens(match.group(0)) if t not in _DROPPED)
-        found: list[Place] = []
+        found: list[list[Place]] = []
         i = 0
         while i < len(tokens):
             token = tokens[i]
             if isinstance(token, tuple):
-                found.append(self._places[token[0]])
+                found.append([self._places[token[0]]])
                 i += 1
                 continue
             for length in range(min(self._longest, len(tokens) - i), 0, -1):
@@ -716,7 +721,7 @@ class PlaceMap:
                     continue
                 symbols = self._phrases.get(tuple(str(t) for t in window))
                 if symbols:
-                    found.extend(self._places[s] for s in symbols)
+                    found.append([self._places[s] for s in symbols])
                     i += length
                     break
             else:

@@ -19,6 +19,12 @@ USER = "user"
 
 _NAME = r"[A-Za-z0-9_-]+"
 _VAR = re.compile(rf"@({_NAME})@")
+VARIABLE_PATTERN = rf"@{_NAME}@"
+"""A variable with its ``@`` signs, as a regular expression other patterns are built from; the
+web page receives it from the server (``/api/meta``), so there is one definition."""
+VARIABLE = re.compile(VARIABLE_PATTERN)
+USER_VARIABLE = f"@{USER}@"
+"""How the person who asked is written in a step ("Go to the @user@")."""
 _WORD_CHAR = re.compile(r"[A-Za-z0-9_.]")
 
 

@@ -43,6 +43,9 @@ class PlanRequest:
     example_source: Callable[[], list[tuple[str, list[str]]]] | None = None
     shops: list[str] = field(default_factory=list)
     """Names (of ``places``) of places that sell things: "get X" there is a purchase."""
+    people: dict[str, str] = field(default_factory=dict)
+    """Where the people the instruction names usually are: a person's name (lower case, no
+    title) to the name of their place, which is also among ``places``."""
 
     def retrieved(self) -> list[tuple[str, list[str]]]:
         """The retrieved examples, fetched from ``example_source`` on first use: a plan the

@@ -10,17 +10,24 @@ alternative: trusting the grammar alone, which constrains the form of a step but
 
 from __future__ import annotations
 
+import math
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+from errandbot import lexicon
 from errandbot.compiler import Compiler
 from errandbot.errors import CompileError, InputError, PlanError
-from errandbot.places import AmbiguousPlaceError, PlaceMap, UnknownPlaceError
+from errandbot.places import AmbiguousPlaceError, PlaceMap, UnknownPlaceError, normalize
 from errandbot.planner.base import ActionSpec, NotDone, PlanBackend, PlanRequest
 from errandbot.planner.parse.reading import read
 from errandbot.script import Call, TaskScript
 from errandbot.skills import SkillLibrary
 from errandbot.template import USER, Template, variables_in
+
+NEARBY_M = 6.0
+"""A place within this distance (metres, same floor) of one the plan goes to counts as visited:
+"the fridge in 73B2" names the room and the fridge in it."""
 
 Examples = Callable[[str], list[tuple[str, list[str]]]]
 
@@ -62,6 +69,24 @@ def shop_names(world: PlaceMap, text: str) -> list[str]:
         if place.menu is not None:
             names += [n for n in (place.name, *place.aliases) if n and n not in names]
     return names
+
+
+def people_places(world: PlaceMap, text: str) -> dict[str, str]:
+    """The people ``text`` names whom the world places somewhere (a place's ``person``), each
+    (by name, lower case, without a title, and by the last word of the name) to that place."""
+    found: dict[str, str] = {}
+    words = set(lexicon.words(text))
+    for place in world.places():
+        if not place.person or not place.people:
+            continue
+        name = [w for w in lexicon.words(place.person) if w not in lexicon.TITLES]
+        if not name or name == ["the", "user"]:
+            continue
+        name = [w for w in name if w not in lexicon.ARTICLES]
+        if name and name[-1] in words:
+            found[" ".join(name)] = place.name
+            found[name[-1]] = place.name
+    return found
 
 
 def place_names(world: PlaceMap, text: str | None = None) -> list[str]:
@@ -113,15 +138,21 @@ class Planner:
         doable = reading.text
         variables = [v for v in template.variables if v not in reading.released]
         mentioned = f"{doable} {correction or ''}"
+        people = people_places(self.world, mentioned)
+        places = place_names(self.world, mentioned)
+        for home in people.values():
+            place = self.world.resolve(home)
+            places += [n for n in (place.name, *place.aliases) if n not in places]
         request = PlanRequest(
             instruction=doable,
             variables=variables,
             actions=action_specs(self.skills),
-            places=place_names(self.world, mentioned),
+            places=places,
             example_source=self._examples_for(doable),
             correction=correction,
             previous=previous,
             shops=shop_names(self.world, mentioned),
+            people=people,
         )
         rejected: list[list[str]] = []
         reasons: list[str] = []
@@ -169,7 +200,102 @@ class Planner:
                         _named_in(step, instruction):
                     raise InputError(f"{cause}") from exc
                 reasons.append(str(exc))
+        if not reasons:
+            reasons += self._unvisited(instruction, calls)
+        if not reasons:
+            reasons += self._left_out(instruction, calls)
         return calls, reasons
+
+    def _left_out(self, instruction: str, calls: list[Call]) -> list[str]:
+        """Words of the errand that name something (a thing, a person, a place) and that no
+        call mentions: "a sandwich at the Subway and a coffee" planned without the coffee
+        leaves out "coffee", so the plan does less than was asked and is sent back."""
+        said: set[str] = set()
+        for call in calls:
+            said |= _stems(call.step)
+            for key, value in call.args.items():
+                if key == "place" and value == f"@{USER}@":
+                    value = self.world.user_place
+                if key == "place" and value.startswith("/"):
+                    place = self.world.get(value)
+                    for name in (place.name, place.symbol, place.person or "", *place.aliases):
+                        said |= _stems(name)
+                else:
+                    said |= _stems(value)
+        missing = [w for w in lexicon.words(instruction)
+                   if w not in _plan_free_words(self.skills) and not w.startswith("@")
+                   and not (_stems(w) & said) and not w.isdigit()]
+        return [f"the plan leaves out {w!r} of the errand" for w in dict.fromkeys(missing)]
+
+    def _unvisited(self, instruction: str, calls: list[Call]) -> list[str]:
+        """Places the errand names that the plan never goes to, nor near (``NEARBY_M`` on the
+        same floor): a plan that leaves out a place the person named does part of something
+        else ("a sandwich at the Subway and a coffee from the fridge" planned as the fridge
+        alone), so it is sent back rather than shown."""
+        went = []
+        for call in calls:
+            place = call.args.get("place")
+            if place == f"@{USER}@":
+                place = self.world.user_place
+            if place and place.startswith("/"):
+                went.append(self.world.get(place))
+        handled = " ".join(normalize(v) for call in calls for key, v in call.args.items()
+                           if key != "place")
+        reasons = []
+        for group in self.world.mention_groups(instruction):
+            if group and group[0].kind == "floor":
+                continue
+            names = {normalize(n) for g in group for n in (g.name, *g.aliases)} - {""}
+            if any(re.search(rf"(?<!\S){re.escape(n)}(?!\S)", handled) for n in names):
+                continue  # a thing or a person the plan acts on, that the map also lists
+            if not any(_LOCATIVE_BEFORE(n).search(normalize(instruction)) for n in names):
+                continue  # named, but not as where to go or where from ("the box", "me")
+            if not any(p.symbol == g.symbol or (p.floor == g.floor and math.hypot(
+                    p.x - g.x, p.y - g.y) <= NEARBY_M) for p in went for g in group):
+                reasons.append(f"the plan does not go to {group[0].name!r}, which the errand names")
+        return reasons
+
+
+def _stems(text: str) -> set[str]:
+    """Words of ``text`` and their forms without a plural or possessive ending."""
+    out: set[str] = set()
+    for word in lexicon.words(text):
+        word = word.removesuffix("'s").removesuffix("\u2019s")
+        out |= {word, word.removesuffix("s"), word.removesuffix("es")}
+    return out
+
+
+_FREE: dict[int, frozenset[str]] = {}
+
+
+def _plan_free_words(skills: SkillLibrary) -> frozenset[str]:
+    """Words a plan need not repeat: function words, pronouns, prepositions, and the words of
+    the verbs that the parser and the skills' phrases read."""
+    key = id(skills)
+    if key not in _FREE:
+        from errandbot.planner.parse.clauses import _LEXICON
+
+        verbs = {w for phrases in _LEXICON.values() for phrase in phrases
+                 for w in phrase.split()}
+        for skill in skills:
+            verbs |= {w.lower() for phrase in skill.phrases for w in phrase.split()
+                      if not w.startswith("{")}
+        _FREE[key] = frozenset(
+            verbs | lexicon.FUNCTION_WORDS | lexicon.DETERMINERS | lexicon.FIRST_PERSON
+            | lexicon.SUBJECTS | lexicon.PARTICLES | lexicon.TITLES
+            | {w for p in lexicon.PREPOSITIONS for w in p.split()}
+            | {w for p in lexicon.OBJECT_PRONOUNS | lexicon.PERSON_PRONOUNS for w in p.split()}
+            | {"my", "mine", "your", "yours", "his", "her", "hers", "its", "our", "their",
+               "him", "they", "he", "she", "we", "us", "myself", "yourself"})
+    return _FREE[key]
+
+
+def _LOCATIVE_BEFORE(name: str) -> re.Pattern[str]:  # noqa: N802  (reads as a pattern)
+    """A place name after a preposition that makes it where to go, or where from."""
+    preps = "|".join(re.escape(p) for p in sorted(lexicon.LOCATIVE | {"over to", "up to",
+                                                                      "down to"},
+                                                     key=len, reverse=True))
+    return re.compile(rf"(?<!\S)(?:{preps})(?:\s+\S+){{0,2}}?\s+{re.escape(name)}(?!\S)")
 
 
 def _named_in(step: str, instruction: str) -> bool:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import re
 
 from errandbot import lexicon
-from errandbot.template import USER
+from errandbot.template import USER, USER_VARIABLE, VARIABLE_PATTERN
 
 USER_PLACE = f"the @{USER}@"
 
@@ -68,7 +68,7 @@ _DETERMINERS = tuple(sorted(lexicon.DETERMINERS))
 _OBJECT_PRONOUNS = lexicon.OBJECT_PRONOUNS
 _PERSON_PRONOUNS = lexicon.PERSON_PRONOUNS
 _ME = lexicon.FIRST_PERSON | {f"@{USER}@", f"the @{USER}@"}
-_TO_ME = r"\b(?:to|for) (?:me|us|(?:the )?@user@)(?![\w@])|\bhere\b"
+_TO_ME = rf"\b(?:to|for) (?:me|us|(?:the )?{USER_VARIABLE})(?![\w@])|\bhere\b"
 _PERSON_WORDS = lexicon.PERSON_WORDS
 _HOW_MANY = re.compile(
     r"^(?:tell me |say |report )?how many (?P<what>.+?)(?: there are| are there| there is)?"
@@ -85,7 +85,7 @@ _INFO_OF = re.compile(
     r"clothes|height)) of (?P<who>.+?)(?: to (?P<to>.+))?$",
     re.IGNORECASE,
 )
-_WORD = re.compile(r"@[A-Za-z0-9_-]+@|[A-Za-z0-9][A-Za-z0-9'-]*")
+_WORD = re.compile(rf"{VARIABLE_PATTERN}|[A-Za-z0-9][A-Za-z0-9'-]*")
 
 
 def norm(text: str) -> str:

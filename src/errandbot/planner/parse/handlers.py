@@ -28,6 +28,7 @@ from errandbot.planner.parse.writer import (
     is_person,
     person_and_place,
 )
+from errandbot.template import VARIABLE
 
 _HERE_WORDS = re.compile(
     r"^(?:(?:right )?(?:now|first|please|again|quickly|then|downstairs|upstairs|nearby|"
@@ -229,8 +230,21 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         w.emit(f"{w.verb('guide').verb} them to {dest.text}")
         return
     recipient_text = after(rest, "to")
+    given = re.match(r"^(?P<who>him|her|them|[A-Z][\w'-]+)\s+(?P<obj>(?:the|a|an|some|my|his|"
+                     r"her|their|@)\S*.*)$", head)
+    given_to: str | None = None
+    if given is not None and concept in {"deliver", "bring"} and (
+            given.group("who").lower() in _PERSON_PRONOUNS or
+            is_person(given.group("who"), w.places)):
+        # "give him @drink@", "bring Mum a sparkling water": the first object is who gets it
+        given_to = given.group("who")
+        if given_to.lower() in _PERSON_PRONOUNS:
+            if w.state.person is None:
+                raise Unparsed("a pronoun for nobody")
+            given_to = w.state.person
+        head = given.group("obj")
     several = [h.strip() for h in re.split(r"\s+and\s+", head)] if " and " in head else []
-    if several and all(re.fullmatch(r"@[A-Za-z0-9_-]+@", h) for h in several):
+    if several and all(VARIABLE.fullmatch(h) for h in several):
         for h in several[:-1]:
             w.pick(h, src.text if src else None)  # "give me @drink@ and @snack@"
         head = several[-1]
@@ -256,6 +270,10 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         w.pick(thing, src.text if src else None)
     if (concept == "take" and not to_me and dest is None and recipient_text is None) or (
             handed_on and dest is None and recipient_text is None):
+        return
+    if given_to is not None:
+        w.state.person_here = False
+        w.hand(given_to, None)
         return
     if to_me:
         w.hand(None, None)
@@ -340,6 +358,17 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         w.go(where2)
         w.find_person(who2)
         w.emit(f"{w.verb('say').verb} what you found out")
+        return
+    # "tell Kurotobi that the meeting moved", "tell Ken to turn his music down"
+    told = re.match(r"^(?P<who>[A-Z][\w'-]*(?: [A-Z][\w'-]*)?|him|her|them|(?:my|the|your|our) "
+                    r"[\w'-]+) (?P<how>that|to) (?P<msg>.+)$", rest)
+    if told is not None and verb.lower() in {"tell", "ask", "remind"} and (
+            is_person(told.group("who"), w.places) or
+            told.group("who").lower() in w.request.people):
+        w.find_person(told.group("who"))
+        message = told.group("msg") if told.group("how") == "that" else \
+            f"please {told.group('msg')}"
+        w.emit(f"{w.verb('say').verb} {message}")
         return
     # "say the time to the person by the window", "tell Suzuki hello".
     m = re.match(r"^(?P<say>.+?) to (?P<who>.+)$", rest, re.IGNORECASE)

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from errandbot import lexicon
 from errandbot.planner.base import NotDone
 from errandbot.planner.parse.clauses import verb_of
-from errandbot.template import variables_in
+from errandbot.template import VARIABLE, variables_in
 
 _CONDITION_REASON = "the robot cannot act on conditions; it would do the rest regardless"
 _PIECES = re.compile(
@@ -49,6 +49,12 @@ _FIRST_PERSON = re.compile(r"^(?:i|we|you)(?:'ll| will| can| could| should)?\s+(
                            re.IGNORECASE)
 _NOT_BUT = re.compile(r"^(?P<verb>.+?)\s+not\s+(?P<neg>.+?)\s*,?\s+but\s+(?P<new>.+)$",
                       re.IGNORECASE)
+_WHERE_IT_IS = re.compile(
+    r"^(?:it's|it is|they're|they are|that's|that is|those are|these are|you'll find it|"
+    r"you will find it|it should be|they should be|i left it|i put it)\s+"
+    r"(?P<prep>on|in|at|inside|under|by|next to|near|in front of|behind|beside)\s+(?P<place>.+)$",
+    re.IGNORECASE,
+)
 _STARTS = re.compile(r"^(?:the|a|an|my|your|our|some)\b", re.IGNORECASE)
 
 
@@ -114,7 +120,7 @@ def _opens_clause(piece: str) -> bool:
     if m is not None and (verb_of(m.group("rest")) is not None or
                           m.group("rest").split()[0].lower() in lexicon.UNCOVERED_VERBS):
         return True
-    return _WANT_THING.match(text) is not None
+    return _WANT_THING.match(text) is not None or _WHERE_IT_IS.match(text) is not None
 
 
 def _pieces(instruction: str) -> list[str]:
@@ -142,7 +148,7 @@ def _replace_in(previous: str, new: str) -> str | None:
     new = new.strip(" ,")
     new_vars = variables_in(new)
     if new_vars and len(new.split()) == 1:
-        old = re.findall(r"@[A-Za-z0-9_-]+@", previous)
+        old = VARIABLE.findall(previous)
         if old:
             at = previous.rfind(old[-1])
             return previous[:at] + new + previous[at + len(old[-1]):]
@@ -166,6 +172,19 @@ def _replace_in(previous: str, new: str) -> str | None:
         head = rest[: m.start("obj")]
         return f"{verb} {head}{new}{rest[m.end('obj'):]}"
     return None
+
+
+def _with_source(clause: str, place: str) -> str | None:
+    """``clause`` with "from PLACE" after its object, or None if it has no verb and object."""
+    found = verb_of(clause)
+    if found is None:
+        return None
+    _, verb, rest = found
+    m = re.match(r"^(?P<obj>.+?)(?=\s+(?:to|on|in|at|into|onto|for|over to|back to)\s|$)", rest,
+                 re.IGNORECASE)
+    if m is None or not m.group("obj").strip():
+        return None
+    return f"{verb} {m.group('obj')} from {place}{rest[m.end():]}"
 
 
 def _condition(text: str) -> tuple[str, str] | None:
@@ -281,6 +300,14 @@ def read(instruction: str) -> Reading:
                 negated_last = False
                 continue
         negated_last = False
+        where = _WHERE_IT_IS.match(text)
+        if where is not None and kept:
+            sourced = _with_source(kept[-1], where.group("place"))
+            if sourced is not None:
+                # "hand the remote to Grandma, it's on the coffee table": where it is fetched
+                kept[-1] = sourced
+                reading.changed = True
+                continue
         cond = _condition(text)
         if cond is not None:
             action, condition = cond

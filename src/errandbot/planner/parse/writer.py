@@ -6,6 +6,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 
+from errandbot import lexicon
 from errandbot.planner.base import ActionSpec, PlanRequest
 from errandbot.planner.parse.clauses import (
     _LOCATIVE,
@@ -19,6 +20,7 @@ from errandbot.planner.parse.clauses import (
     norm,
     strip_det,
 )
+from errandbot.template import VARIABLE
 
 
 @dataclass
@@ -108,6 +110,8 @@ class Clause:
             cut = min(cut, m.start())
         head = self.rest[:cut].strip(" ,")
         head = re.sub(r"\s+(?:that|which|who) (?:is|are)$|\s+(?:that|which)$", "", head,
+                      flags=re.IGNORECASE)
+        head = re.sub(r"\s+(?:again|too|as well|also|straight away|right away)$", "", head,
                       flags=re.IGNORECASE)
         # a separable verb's particle: "set the cup down", "pick the box up", "bring it back"
         particle = re.search(r"(?:^|\s+)(?:down|up|over|out|away|off|back)$", head, re.I)
@@ -214,7 +218,7 @@ class Writer:
         """An object as a step argument: a variable as written, a pronoun as what was found or
         is held, otherwise the words with their determiner."""
         text = text.strip(" ,")
-        variables = re.findall(r"@[A-Za-z0-9_-]+@", text)
+        variables = VARIABLE.findall(text)
         if variables:
             return variables[0]
         if text.lower() in _OBJECT_PRONOUNS:
@@ -250,6 +254,11 @@ class Writer:
                     return
             else:
                 who = self.state.person
+        home = self.request.people.get(" ".join(
+            w for w in lexicon.words(strip_det(who)) if w not in lexicon.TITLES))
+        moved = bool(self.state.steps) and self.state.steps[-1].startswith(self.verb("go").verb)
+        if home is not None and not self.state.person_here and not moved:
+            self.go(home)  # "tell Kurotobi ...": where the world says Kurotobi usually is
         action = self.state.actions.get("find_person")
         desc = strip_det(who)
         if action is None:

@@ -91,6 +91,8 @@
     $("#login").hidden = true;
     $("#main").hidden = false;
     $("#who").textContent = state.user;
+    const meta = await api("GET", "/api/meta");
+    state.variable = new RegExp(meta.variable_pattern, "g");
     const world = await api("GET", "/api/world");
     for (const place of world.places) state.places[place.symbol] = place;
     connect();
@@ -268,8 +270,9 @@
 
   // A plan step with its variables as bound so far ("Go to the @user@" -> "Go to the user's desk").
   function bound(text, bindings) {
-    return (text || "").replace(/@([a-z_][a-z0-9_]*)@/gi, (all, name) => {
-      const value = (bindings || {})[name];
+    if (!state.variable) return text || "";
+    return (text || "").replace(state.variable, (all) => {
+      const value = (bindings || {})[all.slice(1, -1)];
       if (value === undefined) return all;
       return String(value).startsWith("/") ? placeName(value).replace(/^the /i, "") : value;
     });
