@@ -333,11 +333,17 @@ class Compiler:
                 if call.args.get("place"):
                     return call.args["place"]
             raise InputError(f"{bare!r} refers to no earlier place")
+        floor = None
+        on_floor = lexicon.FLOOR.search(phrase)
+        if on_floor is not None:
+            # "the kitchen on the 3rd floor": the floor picks one kitchen among several
+            floor = lexicon.floor_of(on_floor)
+            phrase = (phrase[: on_floor.start()] + phrase[on_floor.end():]).strip() or phrase
         candidates = _shorter(phrase)
         first: InputError | None = None
         for candidate in candidates:
             try:
-                return self.world.resolve(candidate).symbol
+                return self.world.resolve(candidate, floor=floor).symbol
             except AmbiguousPlaceError:
                 raise
             except InputError as exc:

@@ -58,6 +58,24 @@ PERSON_WORDS = re.compile(
 )
 """Any person noun or description, as a pattern to search a phrase with."""
 
+_ORDINALS = {"ground": 1, "first": 1, "second": 2, "third": 3, "fourth": 4, "fifth": 5,
+             "sixth": 6, "seventh": 7, "eighth": 8, "ninth": 9, "tenth": 10}
+FLOOR = re.compile(
+    r"(?:^|\s+)(?:on|at|to)\s+(?:the\s+)?(?:(?P<word>ground|first|second|third|fourth|fifth|"
+    r"sixth|seventh|eighth|ninth|tenth)|(?P<num>\d+)(?:st|nd|rd|th)?)\s+floor\b"
+    r"|(?:^|\s+)(?:on|at)\s+(?P<short>\d+)\s*f\b",
+    re.IGNORECASE,
+)
+"""A floor said after a place ("on the 3rd floor", "on 2F")."""
+
+
+def floor_of(match: re.Match[str]) -> str:
+    """The floor name a ``FLOOR`` match means, as world files name floors ("3F")."""
+    if match["word"]:
+        return f"{_ORDINALS[match['word'].lower()]}F"
+    return f"{int(match['num'] or match['short'])}F"
+
+
 TITLES = frozenset({"mr", "mrs", "ms", "miss", "mister", "dr", "prof", "professor", "sir",
                     "madam", "madame", "san", "sensei"})
 
@@ -80,8 +98,8 @@ PLACE_QUALIFIERS = frozenset({"downstairs", "upstairs", "nearby", "here", "there
 POLITE_OPENERS = re.compile(
     r"^(?:please|kindly|pls|hey|hi|hello|ok|okay|so|um+|uh+|er+|well|right|alright|oh|now|"
     r"robot|hey robot|dear robot|"
-    r"(?:can|could|would|will|may|might) you(?: please| kindly| maybe| perhaps)?"
-    r"(?: go ahead and| be so kind as to| possibly)?|"
+    r"(?:can|could|would|will|may|might) you(?: please| kindly| maybe| perhaps| possibly)?"
+    r"(?: go ahead and| be so kind as to| possibly| mind| be able to| be a dear and)?|"
     r"would you (?:mind|be able to|be so kind as to)|do you mind|"
     r"(?:are you able to|is it possible (?:for you )?to)|"
     r"(?:i|we) (?:really |just |would |'d |do )?(?:want|need|would like|'d like|like|wish|"
@@ -89,7 +107,10 @@ POLITE_OPENERS = re.compile(
     r"i'd like you to|i would like you to|i want you to|i need you to|"
     r"you (?:should|must|have to|need to|can|could)|"
     r"(?:please )?(?:carefully|quickly|just|now|go ahead and|try to|be so kind as to)|"
-    r"let's|let 's|let us|i ask you to|be so kind to)"
+    r"let's|let 's|let us|i ask you to|be so kind to|would you be a dear and|be a dear and|"
+    r"what i'd (?:like you to )?do is|what i want (?:you to do )?is|what i need (?:you to do )?is|"
+    r"here's what i need|the thing is|anyway|so first|first|then|next|after that|finally|"
+    r"also|and)"
     r"(?:[,\s]+|$)",
     re.IGNORECASE,
 )
@@ -102,6 +123,24 @@ POLITE_ENDINGS = re.compile(
     re.IGNORECASE,
 )
 """How a request ends after its last clause ("..., please", "... if you can")."""
+
+CHATTER = re.compile(
+    r"^(?:(?:good )?(?:morning|afternoon|evening)|hi|hello|hey|thanks|thank you(?: so much)?|"
+    r"cheers|sorry(?: to bother you)?|excuse me|listen|look|great|cool|perfect|awesome|"
+    r"ugh|oh|ok|okay|you're (?:a|the) \w+|you are (?:a|the) \w+|that's (?:all|it)|be a dear|"
+    r"no rush|no hurry|take your time)$"
+    r"|^(?:i|he|she|they|we|it|there|that|this|someone|somebody|everyone|nobody|"
+    r"the (?:\w+ )?\w+(?= (?:is|are|was|were|has|have|had|will)\b)|"
+    r"(?-i:[A-Z])[\w-]+(?= (?:asked|said|told|wants|needs|is|was|has|had|called|texted|"
+    r"likes|loves|hates)\b))"
+    r"(?:'s|'re|'ve|'m|'d| is| are| was| were| has| have| had| am| think| know| guess| hope| "
+    r"believe| feel| left| put| asked| forgot| said| told| want| wants| needs| likes| loves| "
+    r"usually| always| never| just| only| might| may| must| will| won't| can't| couldn't| "
+    r"should| shouldn't| did| didn't| do| don't| does| doesn't)\b(?!.*\b(?:you to|for me)\b)",
+    re.IGNORECASE,
+)
+"""What people say around a request that asks for nothing: greetings, thanks, and statements
+about themselves or others ("I know you just came off the charger", "he's at his desk")."""
 
 NEGATION = re.compile(
     r"^(?:(?:please )?(?:do not|don't|dont|never|no need to|you don't need to|"
@@ -119,7 +158,7 @@ CANCEL = re.compile(
 """Words that take back what was just said ("never mind", "scratch that")."""
 
 CORRECTION = re.compile(
-    r"^(?:actually|no|sorry|oops|i mean|i meant|rather|or rather|make (?:it|that)|"
+    r"^(?:actually|no|oops|i mean|i meant|rather|or rather|make (?:it|that)|"
     r"change (?:it|that) to|on second thought|on second thoughts|wait(?=\s*,))\b[\s,]*",
     re.IGNORECASE,
 )

@@ -43,6 +43,9 @@ class PlanRequest:
     example_source: Callable[[], list[tuple[str, list[str]]]] | None = None
     shops: list[str] = field(default_factory=list)
     """Names (of ``places``) of places that sell things: "get X" there is a purchase."""
+    stock: dict[str, str] = field(default_factory=dict)
+    """What the world's closed stores hold (a fridge's drinks): an item's name (lower case) to
+    the name of its place, for an errand that names the thing but not where it is."""
     people: dict[str, str] = field(default_factory=dict)
     """Where the people the instruction names usually are: a person's name (lower case, no
     title) to the name of their place, which is also among ``places``."""

@@ -71,6 +71,12 @@ def shop_names(world: PlaceMap, text: str) -> list[str]:
     return names
 
 
+def stocked(world: PlaceMap) -> dict[str, str]:
+    """Items of the world's containers (lower case) to their place's name."""
+    return {item.item.lower(): place.name for place in world.places()
+            if place.container is not None for item in place.container.items}
+
+
 def people_places(world: PlaceMap, text: str) -> dict[str, str]:
     """The people ``text`` names whom the world places somewhere (a place's ``person``), each
     (by name, lower case, without a title, and by the last word of the name) to that place."""
@@ -153,6 +159,7 @@ class Planner:
             previous=previous,
             shops=shop_names(self.world, mentioned),
             people=people,
+            stock=stocked(self.world),
         )
         rejected: list[list[str]] = []
         reasons: list[str] = []
@@ -201,10 +208,29 @@ class Planner:
                     raise InputError(f"{cause}") from exc
                 reasons.append(str(exc))
         if not reasons:
+            reasons += self._bought_elsewhere(calls)
+        if not reasons:
             reasons += self._unvisited(instruction, calls)
         if not reasons:
             reasons += self._left_out(instruction, calls)
         return calls, reasons
+
+    def _bought_elsewhere(self, calls: list[Call]) -> list[str]:
+        """A purchase where the robot is not at a shop (a place with a menu, or near one): the
+        plan would buy at the robot's dock or at a desk."""
+        here = self.world.get(self.world.start)
+        reasons = []
+        for call in calls:
+            place = call.args.get("place")
+            if call.skill == "go_to" and place:
+                here = self.world.get(self.world.user_place if place == f"@{USER}@" else place)
+            elif call.skill == "buy" and not any(
+                    shop.menu is not None and shop.floor == here.floor and math.hypot(
+                        shop.x - here.x, shop.y - here.y) <= NEARBY_M
+                    for shop in self.world.places()):
+                reasons.append(f"step {call.step!r}: the robot is not at a shop there "
+                               f"({here.name})")
+        return reasons
 
     def _left_out(self, instruction: str, calls: list[Call]) -> list[str]:
         """Words of the errand that name something (a thing, a person, a place) and that no

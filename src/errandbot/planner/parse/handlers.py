@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import re
 
+from errandbot import lexicon
 from errandbot.planner.parse.clauses import (
     _CONTEXT,
     _DETERMINERS,
@@ -17,6 +18,7 @@ from errandbot.planner.parse.clauses import (
     _TO_ME,
     _WHAT_IS,
     _WISH,
+    USER_PLACE,
     strip_det,
     verb_of,
 )
@@ -67,12 +69,21 @@ def clause_steps(w: Writer, text: str) -> None:
         span = c.place(*_LOCATIVE, direct=True)
         if span is not None:
             left = rest[span.end:].strip(" ,.!?")
+            floor = lexicon.FLOOR.match(" " + left) if left else None
+            if floor is not None and floor.end() == len(left) + 1:
+                w.go(f"{span.text} {left}")  # "the kitchen on the 3rd floor"
+                return
             if left and not _HERE_WORDS.match(left) and c.spans[-1] is span:
                 # "go to Ken's room and see if he's awake": never read only half a clause
                 raise Unparsed(f"words after the place: {left!r}")
             w.go(span.text)
             return
         target = re.sub(r"^(?:to|into|inside|near|towards|toward)\s+", "", rest, flags=re.I)
+        if target.lower() in _ME or re.fullmatch(
+                r"back(?: (?:here|to me|to us))?|back up|back down", target, re.I) and \
+                verb.lower().startswith("come"):
+            w.go(USER_PLACE)  # "come back": to the person who asked
+            return
         if not target or target.lower() in {"here", "there", "back", "forward", "left", "right",
                                             "ahead", "straight"} or " your " in f" {target} ":
             raise Unparsed("a motion without a place")
@@ -88,7 +99,8 @@ def clause_steps(w: Writer, text: str) -> None:
         thing = w.thing(head or "it")
         src = c.place("from", "out of", "off")
         if w.state.holding != thing:
-            w.pick(thing, src.text if src else None)
+            # no store is guessed: "put the cookies in the pantry" does not fetch them from it
+            w.pick(thing, src.text if src else None, stock=False)
         dest = c.place("on", "in", "into", "onto", "on top of", "inside", "at", "near", "next to",
                        "under", "beside", "behind", "to", "in front of")
         w.go(dest.text if dest else None)
@@ -193,9 +205,12 @@ def clause_steps(w: Writer, text: str) -> None:
             head = unknown.group("thing")
             w.go(unknown.group("place"))
         w.go(where.text if where else None)
-        thing = w.thing(head)
-        w.emit(f"{w.verb('buy').verb} {thing}")
-        w.state.holding = thing
+        things = [w.thing(head)]
+        if where is not None:  # "buy @food@ at the Subway and @drink@ too"
+            things += [v for v in VARIABLE.findall(rest[where.end:]) if v not in things]
+        for thing in things:
+            w.emit(f"{w.verb('buy').verb} {thing}")
+        w.state.holding = things[-1]
         return
     raise Unparsed(f"no rule for {concept}")
 
@@ -207,9 +222,11 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     head = re.split(r"\s+to\s+", head, maxsplit=1, flags=re.IGNORECASE)[0]
     if head.lower().startswith("me "):
         head, to_me = head[3:], True
-    dest = c.place("to", "into", "onto", "in", "on", "at", "near", "next to", "inside",
-                   "beside", "under", "behind", "in front of")
     src = c.place("from", "out of", "off")
+    # "from the bin in 73B2 down to the garbage station": "to" says where, "in" which bin
+    dest = c.place("to", "into", "onto") if src is not None else None
+    dest = dest or c.place("to", "into", "onto", "in", "on", "at", "near", "next to", "inside",
+                           "beside", "under", "behind", "in front of")
     if src is None and dest is None:
         unknown = re.match(r"^(?P<thing>.+?)\s+(?:from|out of)\s+(?P<place>(?:the|a|an|my|our)"
                            r"\s+.+)$", head, re.IGNORECASE)
@@ -233,6 +250,12 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     given = re.match(r"^(?P<who>him|her|them|[A-Z][\w'-]+)\s+(?P<obj>(?:the|a|an|some|my|his|"
                      r"her|their|@)\S*.*)$", head)
     given_to: str | None = None
+    purpose = re.search(r"\bfor (?P<who>[A-Z][\w'-]*|him|her|them|(?:my|our) [\w'-]+)$", rest)
+    if purpose is not None and is_person(purpose.group("who"), w.places) and \
+            concept in {"take", "bring", "deliver"}:
+        # "take @drink@ out of the fridge for Kurotobi": Kurotobi gets it
+        given_to = purpose.group("who")
+        head = re.sub(rf"\s+for {re.escape(given_to)}$", "", head)
     if given is not None and concept in {"deliver", "bring"} and (
             given.group("who").lower() in _PERSON_PRONOUNS or
             is_person(given.group("who"), w.places)):
@@ -244,7 +267,8 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
             given_to = w.state.person
         head = given.group("obj")
     several = [h.strip() for h in re.split(r"\s+and\s+", head)] if " and " in head else []
-    if several and all(VARIABLE.fullmatch(h) for h in several):
+    if several and all(VARIABLE.fullmatch(h) or re.match(r"^(?:the|a|an|some|my|two|three)\s",
+                                                        h, re.IGNORECASE) for h in several):
         for h in several[:-1]:
             w.pick(h, src.text if src else None)  # "give me @drink@ and @snack@"
         head = several[-1]
@@ -268,12 +292,12 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         if concept == "deliver" and thing != head:
             pass
         w.pick(thing, src.text if src else None)
-    if (concept == "take" and not to_me and dest is None and recipient_text is None) or (
-            handed_on and dest is None and recipient_text is None):
-        return
     if given_to is not None:
         w.state.person_here = False
         w.hand(given_to, None)
+        return
+    if (concept == "take" and not to_me and dest is None and recipient_text is None) or (
+            handed_on and dest is None and recipient_text is None):
         return
     if to_me:
         w.hand(None, None)
@@ -361,13 +385,15 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         return
     # "tell Kurotobi that the meeting moved", "tell Ken to turn his music down"
     told = re.match(r"^(?P<who>[A-Z][\w'-]*(?: [A-Z][\w'-]*)?|him|her|them|(?:my|the|your|our) "
-                    r"[\w'-]+) (?P<how>that|to) (?P<msg>.+)$", rest)
+                    r"[\w'-]+) (?P<how>that|to) (?P<msg>.+)$", rest) or re.match(
+        r"^(?P<who>[A-Z][\w'-]*) (?P<how>)(?P<msg>(?:the |a |an |my |your |our )?[\w'-]+ "
+        r"(?:is|are|was|will|has|have|can|can't|should)\b.+)$", rest)
     if told is not None and verb.lower() in {"tell", "ask", "remind"} and (
             is_person(told.group("who"), w.places) or
             told.group("who").lower() in w.request.people):
         w.find_person(told.group("who"))
-        message = told.group("msg") if told.group("how") == "that" else \
-            f"please {told.group('msg')}"
+        message = f"please {told.group('msg')}" if told.group("how") == "to" else \
+            told.group("msg")
         w.emit(f"{w.verb('say').verb} {message}")
         return
     # "say the time to the person by the window", "tell Suzuki hello".

@@ -45,14 +45,44 @@ _WANT_THING = re.compile(
 )
 _INSTEAD_OF = re.compile(r"\s*,?\s*\b(?:instead of|rather than|and not|but not)\s+"
                          r"(?P<gone>.+?)(?=$|,)", re.IGNORECASE)
-_FIRST_PERSON = re.compile(r"^(?:i|we|you)(?:'ll| will| can| could| should)?\s+(?P<rest>.+)$",
-                           re.IGNORECASE)
+_FIRST_PERSON = re.compile(
+    r"^(?:i|we|you)(?:'ll| will| can| could| should|'d| would)?"
+    r"(?:\s+(?:usually|always|normally|often|first|then|just|now))?\s+(?P<rest>.+)$",
+    re.IGNORECASE,
+)
+_ARROW = re.compile(r"\s*(?:->|=>|\u2192)\s*")
+_THEIR_PLACE = re.compile(
+    r"\b(?P<name>[A-Z][\w-]+)(?P<mid>\s+(?:at|in|to|on)\s+)(?:his|her|their)\s+(?P<noun>[a-z][\w-]*)")
 _NOT_BUT = re.compile(r"^(?P<verb>.+?)\s+not\s+(?P<neg>.+?)\s*,?\s+but\s+(?P<new>.+)$",
                       re.IGNORECASE)
 _WHERE_IT_IS = re.compile(
-    r"^(?:it's|it is|they're|they are|that's|that is|those are|these are|you'll find it|"
-    r"you will find it|it should be|they should be|i left it|i put it)\s+"
+    r"^(?:(?:i think|i guess|i believe|probably|maybe|i'm pretty sure)\s+)?"
+    r"(?:it's|it is|they're|they are|that's|that is|those are|these are|you'll find it|"
+    r"you will find it|it should be|they should be|i left it|i put it|i left them|i put them)"
+    r"(?:\s+(?:somewhere|probably|still|maybe|usually|just))?\s+"
     r"(?P<prep>on|in|at|inside|under|by|next to|near|in front of|behind|beside)\s+(?P<place>.+)$",
+    re.IGNORECASE,
+)
+_SOMEONE_IS = re.compile(
+    r"^(?P<who>someone|somebody|a visitor|a guest|the (?:\w+ )?(?:visitor|guest|courier|"
+    r"postman|delivery man|delivery person)|[A-Z][\w-]+)(?:'s| is| are|'re)\s+"
+    r"(?:waiting\s+|standing\s+|sitting\s+)?(?P<prep>at|in|by|near|outside)\s+(?P<place>.+)$",
+)
+"""Where a person is, said before what to do with them ("someone's at the door - greet them")."""
+_NAMED = re.compile(
+    r"(?:^|(?<=\s))(?P<name>[A-Z][a-z]+)(?= (?:asked|said|told|wants|needs|is|was|has|had|"
+    r"likes|called)\b)|\b(?:for|to|give|tell|ask|find|meet) (?P<name2>[A-Z][a-z]+)\b")
+_THEIR = re.compile(r"\b(?:his|her|their) (?P<noun>place|desk|room|office|seat|table)\b")
+_THEY_NEED = re.compile(
+    r"^(?P<who>(?-i:[A-Z])[\w-]+|(?:my|our) [\w-]+)\s+(?:needs|wants|would like|'d like|could use|"
+    r"is asking for|asked for)\s+(?!to\b)(?P<thing>.+)$",
+    re.IGNORECASE,
+)
+"""Someone else's need, which is a delivery to them ("Grandma needs her painkillers")."""
+_RELATIVE = re.compile(
+    r"^(?:go|walk|head|move|run|drive|come)(?:\s+(?:up|down|upstairs|downstairs|outside|inside|"
+    r"back|forward|forwards|backwards|left|right|straight|around|over there|away|ahead)"
+    r"(?:\s+(?:a bit|a little|please))?)?$",
     re.IGNORECASE,
 )
 _STARTS = re.compile(r"^(?:the|a|an|my|your|our|some)\b", re.IGNORECASE)
@@ -102,6 +132,19 @@ def _base_form(text: str) -> str:
     return text
 
 
+def _theirs(text: str, name: str) -> str:
+    """``text`` with "his place" as ``name`` and "her desk" as "NAME's desk"."""
+    return _THEIR.sub(lambda m: name if m["noun"] == "place" else f"{name}'s {m['noun']}", text)
+
+
+def _starts_account(text: str) -> bool:
+    """Whether ``text`` is a first-person account of a step ("I go to the kitchen", "I'd walk
+    over to the shop"): a subject, then a verb the parser or the lexicon knows."""
+    m = _FIRST_PERSON.match(text)
+    return m is not None and (verb_of(m.group("rest")) is not None or
+                              _uncovered(m.group("rest")) is not None)
+
+
 def _opens_clause(piece: str) -> bool:
     """Whether a piece after "and" or a comma starts a clause of its own (a verb, a subject and
     a verb, a negation, a condition, a correction), rather than continuing a list of things."""
@@ -120,7 +163,8 @@ def _opens_clause(piece: str) -> bool:
     if m is not None and (verb_of(m.group("rest")) is not None or
                           m.group("rest").split()[0].lower() in lexicon.UNCOVERED_VERBS):
         return True
-    return _WANT_THING.match(text) is not None or _WHERE_IT_IS.match(text) is not None
+    return _WANT_THING.match(text) is not None or _WHERE_IT_IS.match(text) is not None or \
+        lexicon.CHATTER.match(text) is not None
 
 
 def _pieces(instruction: str) -> list[str]:
@@ -179,12 +223,13 @@ def _with_source(clause: str, place: str) -> str | None:
     found = verb_of(clause)
     if found is None:
         return None
-    _, verb, rest = found
+    concept, verb, rest = found
     m = re.match(r"^(?P<obj>.+?)(?=\s+(?:to|on|in|at|into|onto|for|over to|back to)\s|$)", rest,
                  re.IGNORECASE)
     if m is None or not m.group("obj").strip():
         return None
-    return f"{verb} {m.group('obj')} from {place}{rest[m.end():]}"
+    prep = "in" if concept in {"find", "observe", "count"} else "from"
+    return f"{verb} {m.group('obj')} {prep} {place}{rest[m.end():]}"
 
 
 def _condition(text: str) -> tuple[str, str] | None:
@@ -211,10 +256,18 @@ def _uncovered(text: str) -> str | None:
 def read(instruction: str) -> Reading:
     """Read ``instruction``: the clauses to plan, the parts not done, the released variables."""
     reading = Reading(instruction.strip())
+    parts = [p for p in _ARROW.split(instruction.strip().rstrip(".!?")) if p.strip()]
+    if len(parts) in (2, 3):
+        # "juice -> Grandma", "the fridge -> @drink@ -> Nakanishi"
+        instruction = (f"bring {parts[0]} to {parts[1]}" if len(parts) == 2 else
+                       f"bring {parts[1]} from {parts[0]} to {parts[2]}")
+        reading.changed = True
     kept: list[str] = []
     released: list[str] = []
     negated_last = False
     pending = False
+    last_name: str | None = None
+    source: str | None = None
     pieces = _pieces(instruction)
     i = 0
     while i < len(pieces):
@@ -225,6 +278,33 @@ def read(instruction: str) -> Reading:
         if not text:
             continue
         text = _FORGET.sub("", text)
+        for named in _NAMED.finditer(raw):
+            last_name = named.group("name") or named.group("name2")
+        if last_name is not None and _THEIR.search(text) and not _THEIR_PLACE.search(text):
+            # "take it over to his place" after "Nakanishi asked me": Nakanishi's
+            text = _theirs(text, last_name)
+            reading.changed = True
+        need = _THEY_NEED.match(text)
+        if need is not None and verb_of(text) is None:
+            text = f"bring {need.group('thing')} to {need.group('who')}"
+            reading.changed = True
+        if _RELATIVE.match(text):
+            # "go upstairs and tell Ken ...", "go and check on Grandma": the rest says where
+            reading.changed = True
+            if i >= len(pieces) and not kept and text.lower() not in {"go", "come"}:
+                reading.not_done.append(NotDone(text, "it names no place the robot knows"))
+            continue
+        someone = _SOMEONE_IS.match(text)
+        if someone is not None and not kept:
+            # then "greet them" greets that person there
+            who = someone.group("who")
+            who = who.lower() if who.lower() in lexicon.PERSON_NOUNS else who
+            text = f"find {who} {someone.group('prep')} {someone.group('place')}"
+            reading.changed = True
+        elif lexicon.CHATTER.match(text) and not _WHERE_IT_IS.match(text) and \
+                not _WANT_THING.match(text) and not _starts_account(text):
+            reading.changed = True  # "Morning!", "he's at his desk": nothing asked
+            continue
         if lexicon.CANCEL.match(text):
             # "never mind" takes back what came before; "never mind the coffee", the coffee
             rest = lexicon.CANCEL.sub("", text).strip(" ,")
@@ -301,13 +381,23 @@ def read(instruction: str) -> Reading:
                 continue
         negated_last = False
         where = _WHERE_IT_IS.match(text)
-        if where is not None and kept:
+        if where is not None and not kept:
+            source = where.group("place")  # "I left it on my desk, ... take it to Ken"
+            reading.changed = True
+            continue
+        if where is not None:
             sourced = _with_source(kept[-1], where.group("place"))
             if sourced is not None:
                 # "hand the remote to Grandma, it's on the coffee table": where it is fetched
                 kept[-1] = sourced
                 reading.changed = True
                 continue
+        opened = verb_of(text)
+        if source is not None and opened is not None and not re.search(
+                r"\b(?:from|out of)\b", text, re.I) and opened[0] in {"take", "bring", "deliver",
+                                                                      "put"}:
+            text = _with_source(text, source) or text
+            source = None
         cond = _condition(text)
         if cond is not None:
             action, condition = cond
@@ -323,6 +413,9 @@ def read(instruction: str) -> Reading:
             released += variables_in(text)
             reading.changed = True
             continue
+        owner = _THEIR_PLACE.sub(lambda m: f"{m['name']}{m['mid']}{m['name']}'s {m['noun']}", text)
+        if owner != text:
+            text = owner  # "hand it to Nakanishi at his desk": Nakanishi's desk
         if text != raw.strip(" .!?"):
             reading.changed = True
         kept.append(text)

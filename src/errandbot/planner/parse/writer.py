@@ -16,6 +16,7 @@ from errandbot.planner.parse.clauses import (
     _PERSON_WORDS,
     _PREPS,
     _TO_ME,
+    _VERBS,
     USER_PLACE,
     norm,
     strip_det,
@@ -128,6 +129,9 @@ class Clause:
         return None
 
 
+_VERB_WORDS = frozenset(w for phrase, _ in _VERBS for w in phrase.split())
+
+
 def find_places(text: str, places: list[str]) -> list[Span]:
     """Known place names in ``text`` (longest first, whole words, after an optional
     determiner), each with the preposition right before it, in order of position."""
@@ -155,7 +159,34 @@ def find_places(text: str, places: list[str]) -> list[Span]:
                     prep, at = part.group(1), part.start(1)
             taken.append((m.start(), m.end()))
             spans.append(Span(m.start(), m.end(), m.group(0), prep, at))
-    return sorted(spans, key=lambda s: s.start)
+    return _widened(text, sorted(spans, key=lambda s: s.start))
+
+
+_MODIFIED = re.compile(r"(?:^|\s)(?P<prep>to|into|in|on|at|from|near|by)\s+"
+                       r"(?P<det>the|a|an|my|your|our)\s+(?P<mods>(?:[a-z][\w'-]*\s+){1,2})$")
+_QUALIFIED = re.compile(r"^\s+(?:in|of|on|at)\s+(?:the|a|an|my|our|your|this)\s+[a-z][\w'-]*"
+                        r"(?:\s+(?!and\b|then\b|to\b|from\b|with\b)[a-z][\w'-]*)?"
+                        r"(?=\s*$|\s*,|\s+(?:and|then|to|from|with|please)\b)")
+
+
+def _widened(text: str, spans: list[Span]) -> list[Span]:
+    """Spans with the words that say which place is meant kept as said, so the step the parser
+    writes carries them to the compiler: "the guest bedroom" (a modifier before the known
+    "bedroom"), "the table in the living room" (a qualifier after it, naming no known place)."""
+    out: list[Span] = []
+    for i, span in enumerate(spans):
+        start, end, prep, at = span.start, span.end, span.prep, span.at
+        before = text[:start]
+        m = _MODIFIED.search(before)
+        if m is not None and not span.prep and not any(
+                w in _VERB_WORDS or w in lexicon.DETERMINERS for w in m.group("mods").split()):
+            start, prep, at = m.start("det"), m.group("prep"), m.start("prep")
+        nxt = spans[i + 1].start if i + 1 < len(spans) else len(text)
+        q = _QUALIFIED.match(text[end:nxt])
+        if q is not None:
+            end += q.end()
+        out.append(Span(start, end, text[start:end], prep, at))
+    return out
 
 
 
@@ -272,12 +303,17 @@ class Writer:
         self.state.person = who
         self.state.person_here = True
 
-    def pick(self, thing: str, source: str | None) -> None:
+    def pick(self, thing: str, source: str | None, stock: bool = True) -> None:
         """Get ``thing`` in hand: go to its place, find a named object first, then pick it."""
         if self.state.holding == thing:
             return
         if source is None and self.state.context is not None and self.state.context[0] == thing:
             source = self.state.context[1]
+        if source is None and stock:
+            stored = self.stocked(thing)
+            if stored is not None and not (self.state.here and norm(self.state.here) == norm(
+                    stored)):
+                source = stored  # "bring Ken a glass of milk": from the fridge that has milk
         self.go(source)
         if self.at_shop() and "buy" in self.state.actions:
             # "get @lunch@ at the Subway": at a place that sells things, getting is buying
@@ -290,6 +326,21 @@ class Writer:
             self.state.found = thing
         self.emit(f"{self.verb('pick').verb} {self.named(thing)}")
         self.state.holding = thing
+
+    def stocked(self, thing: str) -> str | None:
+        """The one place whose store the world says holds ``thing`` ("juice" -> the fridge
+        that has Orange Juice), or None when none or several do."""
+        want = {w for w in lexicon.words(thing) if w not in lexicon.DETERMINERS}
+        if not want:
+            return None
+        homes = {home for item, home in self.request.stock.items()
+                 if want <= set(lexicon.words(item)) or set(lexicon.words(item)) <= want}
+        if len(homes) != 1:
+            return None
+        home = homes.pop()
+        if home not in self.places:
+            self.places.append(home)
+        return home
 
     def at_shop(self) -> bool:
         """Whether the robot is at a place the world lists as a shop (one with a menu)."""
