@@ -264,3 +264,21 @@ def test_a_person_rejects_the_plan_at_the_terminal(tmp_path: Path) -> None:
                             [("Run this plan?", "n")])
     assert code == 2 and "plan rejected" in shown, shown[-2000:]
     assert _tasks(tmp_path) == 0
+
+
+def test_an_ambiguous_place_is_asked_about_at_the_terminal(tmp_path: Path) -> None:
+    """"the table" names two places in eng2: a person at a terminal is asked which one."""
+    code, shown = _converse(
+        ["run", "Take @cup@ from the fridge to the table", "--world", "eng2"], tmp_path,
+        [("Which one?", "2"), ("Run this plan?", "n")])
+    assert "could mean several places" in shown, shown[-3000:]
+    assert "the side of the table" in shown, shown[-3000:]
+    assert code == 2 and "plan rejected" in shown
+
+
+def test_without_a_terminal_an_ambiguous_place_is_one_line(tmp_path: Path) -> None:
+    proc = errandbot("run", "Take @cup@ from the fridge to the table", "--yes", data=tmp_path)
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "ambiguous place 'the table'" in lines[0], proc.stderr
+    assert _tasks(tmp_path) == 0

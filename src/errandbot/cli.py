@@ -239,6 +239,7 @@ def plan_and_confirm(app: App, instruction: str, channel: Channel,
     asked now (the run is kept waiting for ``errandbot runs approve``). ``correction`` (the
     person's words and the steps they corrected) makes the first plan a corrected one.
     """
+    app.planner.clarify = getattr(channel, "clarify", None)  # a person who can be asked
     plan = (app.planner.plan(instruction, correction=correction[0], previous=correction[1])
             if correction else app.planner.plan(instruction))
     while True:

@@ -225,7 +225,16 @@ class Compiler:
             if best is None or fit > best[0]:
                 best = (fit, pattern, slots)
         assert best is not None
-        return best[1], best[2]
+        _, chosen, chosen_slots = best
+        if any(chosen.skill.param(k).kind == "person" and not chosen.skill.param(k).required
+               and self._fits("person", v, referent, previous) < 0
+               for k, v in chosen_slots.items()):
+            # "Say please come to my desk": "my desk" is no person, so the whole is what to say
+            plain = [(pattern, slots) for pattern, slots in found
+                     if pattern.skill is chosen.skill and len(slots) < len(chosen_slots)]
+            if plain:
+                return max(plain, key=lambda m: m[0].literal)
+        return chosen, chosen_slots
 
     def _fits(
         self, kind: str, value: str, referent: str | None, previous: Sequence[Call]
@@ -316,6 +325,11 @@ class Compiler:
         where the world gives that head to one place and the dropped words do not identify a
         place (a name, a possessive, a number: "Tanaka's desk" is not "my desk").
         """
+        whole = _MOTION_PREP.sub("", value.strip(_TRAIL)).strip()
+        if whole and not _VAR_IN_TEXT.search(whole):
+            exact = self.world.named_exactly(whole)
+            if exact is not None:
+                return exact  # "the side of the table" is a place's own name in eng2
         phrase = _PREPOSITION.sub("", value.strip(_TRAIL)).strip()
         phrase = _DEMONSTRATIVE.sub("the ", phrase)
         phrase = _WHERE_QUALIFIER.sub("", phrase).strip() or phrase
@@ -392,6 +406,8 @@ _PREPOSITION = re.compile(
     r"(?:left|right|front|back|side|top|middle|center|centre|corner|edge|end)\s+of)\s+)+",
     re.IGNORECASE,
 )
+_MOTION_PREP = re.compile(r"^(?:(?:into|onto|towards|toward|to|in|at|inside)\s+)+",
+                          re.IGNORECASE)
 _QUALIFIER = re.compile(
     r"\s+(?:in|on|at|near|next to|by|of|from|inside|behind|beside|that|which|with|through|"
     r"where|under|above|below|close to|to|via|by way of)\s+",

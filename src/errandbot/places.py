@@ -689,6 +689,13 @@ class PlaceMap:
         chosen = list(dict.fromkeys([*ranked[:count], *notable]))[:count]
         return [self._places[s].name for s in chosen]
 
+    def named_exactly(self, name: str) -> str | None:
+        """The symbol of the one place whose name or alias is ``name`` (normalised), else
+        None: no typo tolerance, no shortening, no guess among several."""
+        symbols = {p.symbol for p in self._places.values() if p.kind != "floor" and
+                   normalize(name) in {normalize(n) for n in (p.name, *p.aliases)}}
+        return symbols.pop() if len(symbols) == 1 else None
+
     def mentions(self, text: str) -> list[Place]:
         """Places named anywhere in a free sentence, in order (longest alias wins, whole words).
 

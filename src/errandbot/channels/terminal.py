@@ -70,6 +70,20 @@ class TerminalChannel:
             return question.options[int(answer) - 1].item
         return answer
 
+    def clarify(self, phrase: str, candidates: list[str]) -> str | None:
+        """Ask which of several places ``phrase`` means; the chosen name, or None (cancel)."""
+        self.console.print(f"{phrase!r} could mean several places:", markup=False)
+        for i, name in enumerate(candidates, 1):
+            self.console.print(f"  {i}. {name}", markup=False, highlight=False)
+        try:
+            answer = Prompt.ask("Which one? (number, or n to cancel)",
+                                console=self.console).strip()
+        except EOFError:
+            return None
+        if answer.isdigit() and 1 <= int(answer) <= len(candidates):
+            return candidates[int(answer) - 1]
+        return next((c for c in candidates if c.lower() == answer.lower()), None)
+
     def notify(self, event: Event) -> None:
         """Print progress."""
         self.transcript.event(event)

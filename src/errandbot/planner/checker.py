@@ -30,6 +30,9 @@ NEARBY_M = 6.0
 "the fridge in 73B2" names the room and the fridge in it."""
 
 Examples = Callable[[str], list[tuple[str, list[str]]]]
+Clarify = Callable[[str, list[str]], "str | None"]
+"""Asks the person which of several places a phrase means: (phrase, candidate names) -> the
+chosen name, or None when they do not say."""
 
 
 @dataclass
@@ -128,11 +131,38 @@ class Planner:
         self.compiler = Compiler(skills, world)
         self.examples = examples
         self.max_retries = max_retries
+        self.clarify: Clarify | None = None
+        """Set by a front end that can ask the person (the terminal): an ambiguous place the
+        errand names is then asked about, rather than refused (KnowNo: ask, do not guess)."""
 
     def plan(
         self, instruction: str, correction: str | None = None, previous: list[str] | None = None
     ) -> Plan:
-        """A checked plan for ``instruction``; ``PlanError`` lists the reasons if none passes."""
+        """A checked plan for ``instruction``; ``PlanError`` lists the reasons if none passes.
+
+        A place the errand names that fits several places is asked about through ``clarify``
+        (the instruction is then planned with the chosen place's name), at most three times.
+        """
+        for _ in range(3):
+            try:
+                return self._plan(instruction, correction, previous)
+            except AmbiguousPlaceError as exc:
+                if self.clarify is None or not exc.candidates:
+                    raise
+                names = [p.name for p in exc.candidates]
+                chosen = self.clarify(exc.name, names)
+                if chosen is None:
+                    raise
+                at = instruction.lower().find(exc.name.lower())
+                if at < 0:
+                    raise
+                instruction = instruction[:at] + chosen + instruction[at + len(exc.name):]
+        return self._plan(instruction, correction, previous)
+
+    def _plan(
+        self, instruction: str, correction: str | None, previous: list[str] | None
+    ) -> Plan:
+        """One planning of ``instruction`` (see ``plan``)."""
         if not instruction.strip():
             raise InputError("empty instruction")
         template = Template.parse(instruction)
@@ -203,8 +233,9 @@ class Planner:
                 calls.append(self.compiler.compile(step, calls, i))
             except CompileError as exc:
                 cause = exc.__cause__
-                if isinstance(cause, UnknownPlaceError | AmbiguousPlaceError) and \
-                        _named_in(step, instruction):
+                if isinstance(cause, AmbiguousPlaceError) and _named_in(step, instruction):
+                    raise cause from exc
+                if isinstance(cause, UnknownPlaceError) and _named_in(step, instruction):
                     raise InputError(f"{cause}") from exc
                 reasons.append(str(exc))
         if not reasons:
@@ -248,6 +279,11 @@ class Planner:
                         said |= _stems(name)
                 else:
                     said |= _stems(value)
+        floors = {self.world.get(self.world.user_place if v == f"@{USER}@" else v).floor
+                  for call in calls for k, v in call.args.items()
+                  if k == "place" and (v.startswith("/") or v == f"@{USER}@")}
+        instruction = lexicon.FLOOR.sub(
+            lambda m: "" if lexicon.floor_of(m) in floors else m.group(0), instruction)
         missing = [w for w in lexicon.words(instruction)
                    if w not in _plan_free_words(self.skills) and not w.startswith("@")
                    and not (_stems(w) & said) and not w.isdigit()]

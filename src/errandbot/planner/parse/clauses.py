@@ -13,7 +13,8 @@ USER_PLACE = f"the @{USER}@"
 # Verb phrases at the start of a clause, and the concept each one names. Longest match wins.
 _LEXICON: dict[str, tuple[str, ...]] = {
     "go": ("go to", "go back to", "go into", "go in", "go near", "go inside", "go", "move to",
-           "move into", "move near", "move", "navigate to", "navigate", "head to",
+           "move into", "move near", "move", "navigate to", "navigate", "head to", "come back",
+           "come here", "come",
            "head over to", "head", "walk to", "walk into", "walk", "come to", "come back to",
            "come into", "drive to", "proceed to", "get to", "return to", "enter", "reach",
            "approach", "visit", "run to", "get into", "get inside", "get near"),
@@ -22,7 +23,7 @@ _LEXICON: dict[str, tuple[str, ...]] = {
               "go and bring", "go bring", "go get me"),
     "take": ("take", "grab", "get", "pick up", "pick", "grasp", "collect", "retrieve",
              "take out", "take away", "remove", "lift", "catch", "go get", "go grab",
-             "go pick up", "go and get", "go and grab", "go and take"),
+             "go pick up", "go and get", "go and grab", "go and take", "return"),
     "deliver": ("deliver", "give", "hand", "pass", "hand over", "offer"),
     "put": ("put", "place", "set", "leave", "drop", "lay", "hang", "put down", "store",
             "throw", "release", "let go of", "drop off"),
@@ -35,7 +36,7 @@ _LEXICON: dict[str, tuple[str, ...]] = {
     "greet": ("greet", "salute", "say hello to", "say hi to", "introduce yourself to",
               "welcome", "wave to"),
     "answer": ("answer", "respond to", "reply to"),
-    "tell": ("tell", "say", "announce", "speak", "report"),
+    "tell": ("tell", "say", "announce", "speak", "report", "ask", "remind"),
     "count": ("count",),
     "observe": ("inspect", "check", "look at", "observe", "describe", "examine", "identify",
                 "watch", "explore"),

@@ -60,7 +60,13 @@ def clause_steps(w: Writer, text: str) -> None:
             r"^(?:to|into|in|inside|near|towards|toward|next|close|forward|back|ahead|left|"
             r"right|away|closer|over|around)\b", rest, re.IGNORECASE):
         concept = "take"  # "move the bin from the kitchen to the studio"
+    particle = re.match(r"^(?P<p>away|up|down|out|over|back|off)\s+(?=(?:the|a|an|my|your|some|"
+                        r"this|that|these|those|his|her|their)\s|@)", rest, re.IGNORECASE)
+    if particle is not None and concept in {"take", "bring", "deliver", "put"}:
+        rest = rest[particle.end():]  # "set down the cup", "hand over @drink@"
     c = Clause(concept, verb, rest, w.places)
+    if particle is not None and particle.group("p").lower() == "back":
+        c.back = True
     low_rest = rest.lower()
     if not (concept in {"deliver", "put", "bring", "take"} and
             re.match(r"^(?:it|them|this|that)\b", low_rest)):
@@ -79,6 +85,9 @@ def clause_steps(w: Writer, text: str) -> None:
             w.go(span.text)
             return
         target = re.sub(r"^(?:to|into|inside|near|towards|toward)\s+", "", rest, flags=re.I)
+        if not target and verb.lower() in {"come back", "come here", "come"}:
+            w.go(USER_PLACE)  # "buy @food@ and come back"
+            return
         if target.lower() in _ME or re.fullmatch(
                 r"back(?: (?:here|to me|to us))?|back up|back down", target, re.I) and \
                 verb.lower().startswith("come"):
@@ -247,6 +256,8 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         w.emit(f"{w.verb('guide').verb} them to {dest.text}")
         return
     recipient_text = after(rest, "to")
+    if recipient_text is not None:  # "to Inoue on the third floor": the floor says nothing more
+        recipient_text = lexicon.FLOOR.sub("", recipient_text).strip() or recipient_text
     given = re.match(r"^(?P<who>him|her|them|[A-Z][\w'-]+)\s+(?P<obj>(?:the|a|an|some|my|his|"
                      r"her|their|@)\S*.*)$", head)
     given_to: str | None = None
@@ -386,7 +397,8 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     # "tell Kurotobi that the meeting moved", "tell Ken to turn his music down"
     told = re.match(r"^(?P<who>[A-Z][\w'-]*(?: [A-Z][\w'-]*)?|him|her|them|(?:my|the|your|our) "
                     r"[\w'-]+) (?P<how>that|to) (?P<msg>.+)$", rest) or re.match(
-        r"^(?P<who>[A-Z][\w'-]*) (?P<how>)(?P<msg>(?:the |a |an |my |your |our )?[\w'-]+ "
+        r"^(?P<who>[A-Z][\w'-]*|him|her|them) (?P<how>)(?P<msg>(?:the |a |an |my |your |our )?"
+        r"[\w'-]+ "
         r"(?:is|are|was|will|has|have|can|can't|should)\b.+)$", rest)
     if told is not None and verb.lower() in {"tell", "ask", "remind"} and (
             is_person(told.group("who"), w.places) or

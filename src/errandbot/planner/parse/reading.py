@@ -81,10 +81,18 @@ _THEY_NEED = re.compile(
 """Someone else's need, which is a delivery to them ("Grandma needs her painkillers")."""
 _RELATIVE = re.compile(
     r"^(?:go|walk|head|move|run|drive|come)(?:\s+(?:up|down|upstairs|downstairs|outside|inside|"
-    r"back|forward|forwards|backwards|left|right|straight|around|over there|away|ahead)"
+    r"(?<!come )back|forward|forwards|backwards|left|right|straight|around|over there|away|ahead)"
     r"(?:\s+(?:a bit|a little|please))?)?$",
     re.IGNORECASE,
 )
+_AFTER_YOU = re.compile(
+    r"^(?P<main>.+?),?\s+(?P<when>after|once|when|before|as soon as) "
+    r"(?:you(?:'ve| have)?|you're done)\s+(?P<sub>.+)$",
+    re.IGNORECASE,
+)
+"""A step said after the one it follows ("close the fridge after you take @drink@ out")."""
+_DISPOSE = re.compile(r"^(?:throw|chuck|toss)\s+(?:away|out)\b|^(?:get rid of|dispose of|"
+                      r"bin|recycle|clean up|tidy up)\b", re.IGNORECASE)
 _STARTS = re.compile(r"^(?:the|a|an|my|your|our|some)\b", re.IGNORECASE)
 
 
@@ -392,6 +400,20 @@ def read(instruction: str) -> Reading:
                 kept[-1] = sourced
                 reading.changed = True
                 continue
+        order = _AFTER_YOU.match(text)
+        if order is not None and verb_of(order.group("sub")) is not None and \
+                verb_of(order.group("main")) is not None:
+            first, then = ((order.group("main"), order.group("sub"))
+                           if order.group("when").lower() == "before" else
+                           (order.group("sub"), order.group("main")))
+            kept.append(first)
+            text = then
+            reading.changed = True
+        if _DISPOSE.match(text):
+            reading.not_done.append(NotDone(text, "the robot has no skill to throw things away"))
+            released += variables_in(text)
+            reading.changed = True
+            continue
         opened = verb_of(text)
         if source is not None and opened is not None and not re.search(
                 r"\b(?:from|out of)\b", text, re.I) and opened[0] in {"take", "bring", "deliver",
