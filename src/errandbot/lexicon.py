@@ -39,7 +39,7 @@ PERSON_NOUNS = frozenset(
     "father mother dad daddy mum mom mummy mommy parent parents sister brother son daughter wife "
     "husband grandmother grandfather grandma grandpa granny grandson granddaughter aunt uncle "
     "cousin nephew niece family partner boyfriend girlfriend roommate flatmate neighbour "
-    "neighbor colleague colleagues coworker boss manager secretary assistant student students "
+    "neighbor colleague colleagues coworker manager secretary assistant student students "
     "teacher professor doctor nurse patient postman mailman courier waiter waitress cashier "
     "clerk chef cook cleaner janitor receptionist guard customer customers staff intern "
     "engineer researcher lecturer host hostess".split()

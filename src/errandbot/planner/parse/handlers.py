@@ -160,12 +160,14 @@ def clause_steps(w: Writer, text: str) -> None:
         return
     if concept == "greet":
         who, room = person_and_place(rest, c)
+        who = re.sub(r"\s+(?:there|here|again|please)$", "", who, flags=re.IGNORECASE)
         w.go(room)
         w.find_person(who or "them")
         w.emit(f"{w.verb('greet').verb} them")
         return
     if concept == "answer":
-        m = re.match(r"^(?P<q>(?:the|a|an|their|his|her|my)?\s*(?:question|quiz|riddle)s?)"
+        m = re.match(r"^(?P<q>(?:the|a|an|their|his|her|my)?\s*(?:[\w'-]+\s+){0,2}?"
+                     r"(?:question|quiz|riddle)s?)"
                      r"(?: (?:of|from) (?P<who>.+))?$", rest, re.IGNORECASE)
         if m is None:
             raise Unparsed("an answer without a question")

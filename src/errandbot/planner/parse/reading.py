@@ -93,6 +93,11 @@ _AFTER_YOU = re.compile(
 """A step said after the one it follows ("close the fridge after you take @drink@ out")."""
 _DISPOSE = re.compile(r"^(?:throw|chuck|toss)\s+(?:away|out)\b|^(?:get rid of|dispose of|"
                       r"bin|recycle|clean up|tidy up)\b", re.IGNORECASE)
+_ROUTE = re.compile(r",?\s+(?:through|via|by way of|by crossing|crossing|passing through|past)\s+"
+                    r"(?P<way>(?:the|a|an|my|our)\s+[\w' -]+?)(?=$|,|\s+(?:and|then)\b)",
+                    re.IGNORECASE)
+"""The way to go ("through the main door"): the robot plans its own route."""
+_VOCATIVE = re.compile(r"^(?P<name>[A-Za-z][\w'-]*)\s*,?\s+(?P<rest>.+)$")
 _STARTS = re.compile(r"^(?:the|a|an|my|your|our|some)\b", re.IGNORECASE)
 
 
@@ -138,6 +143,20 @@ def _base_form(text: str) -> str:
         if base and (verb_of(base + rest) is not None or base.lower() in lexicon.UNCOVERED_VERBS):
             return base + rest
     return text
+
+
+def _is_vocative(word: str, rest: str) -> bool:
+    """Whether ``word`` is what the person calls the robot ("Michael, follow ..."): not a word
+    of the lexicon or of a verb, and what follows opens with a verb."""
+    low = word.lower()
+    if low in lexicon.FUNCTION_WORDS or low in lexicon.DETERMINERS or low in lexicon.SUBJECTS \
+            or low in lexicon.UNCOVERED_VERBS or low in lexicon.PERSON_NOUNS:
+        return False
+    if verb_of(word) is not None or lexicon.NEGATION.match(word) or lexicon.CANCEL.match(word):
+        return False
+    if lexicon.CORRECTION.match(word) or lexicon.POLITE_OPENERS.match(word + " "):
+        return False
+    return verb_of(_strip_polite(rest)) is not None
 
 
 def _theirs(text: str, name: str) -> str:
@@ -236,8 +255,10 @@ def _with_source(clause: str, place: str) -> str | None:
                  re.IGNORECASE)
     if m is None or not m.group("obj").strip():
         return None
-    prep = "in" if concept in {"find", "observe", "count"} else "from"
-    return f"{verb} {m.group('obj')} {prep} {place}{rest[m.end():]}"
+    if concept in {"find", "observe", "count"}:
+        return f"{verb} {m.group('obj')} in {place}{rest[m.end():]}"
+    # at the end, so that "from the dining table" never reads as qualifying the destination
+    return f"{verb} {rest} from {place}"
 
 
 def _condition(text: str) -> tuple[str, str] | None:
@@ -269,6 +290,10 @@ def read(instruction: str) -> Reading:
         # "juice -> Grandma", "the fridge -> @drink@ -> Nakanishi"
         instruction = (f"bring {parts[0]} to {parts[1]}" if len(parts) == 2 else
                        f"bring {parts[1]} from {parts[0]} to {parts[2]}")
+        reading.changed = True
+    vocative = _VOCATIVE.match(instruction.strip())
+    if vocative is not None and _is_vocative(vocative.group("name"), vocative.group("rest")):
+        instruction = vocative.group("rest")  # "Michael, follow the guy ...": the robot's name
         reading.changed = True
     kept: list[str] = []
     released: list[str] = []
@@ -400,6 +425,12 @@ def read(instruction: str) -> Reading:
                 kept[-1] = sourced
                 reading.changed = True
                 continue
+        route = _ROUTE.search(text)
+        if route is not None and verb_of(text) is not None:
+            reading.not_done.append(NotDone(route.group(0).strip(" ,"),
+                                            "the robot chooses its own way there"))
+            text = (text[: route.start()] + text[route.end():]).strip()
+            reading.changed = True
         order = _AFTER_YOU.match(text)
         if order is not None and verb_of(order.group("sub")) is not None and \
                 verb_of(order.group("main")) is not None:

@@ -169,12 +169,19 @@ _QUALIFIED = re.compile(r"^\s+(?:in|of|on|at)\s+(?:the|a|an|my|our|your|this)\s+
                         r"(?=\s*$|\s*,|\s+(?:and|then|to|from|with|please)\b)")
 
 
+_JOINS_PLACES = re.compile(r"\s+(?:in|inside|of|on|at|in front of|next to|beside|by|near)\s+",
+                           re.IGNORECASE)
+
+
 def _widened(text: str, spans: list[Span]) -> list[Span]:
     """Spans with the words that say which place is meant kept as said, so the step the parser
     writes carries them to the compiler: "the guest bedroom" (a modifier before the known
     "bedroom"), "the table in the living room" (a qualifier after it, naming no known place)."""
     out: list[Span] = []
+    skip: set[int] = set()
     for i, span in enumerate(spans):
+        if i in skip:
+            continue
         start, end, prep, at = span.start, span.end, span.prep, span.at
         before = text[:start]
         m = _MODIFIED.search(before)
@@ -185,7 +192,14 @@ def _widened(text: str, spans: list[Span]) -> list[Span]:
         q = _QUALIFIED.match(text[end:nxt])
         if q is not None:
             end += q.end()
-        out.append(Span(start, end, text[start:end], prep, at))
+        elif i + 1 < len(spans) and _JOINS_PLACES.fullmatch(text[end:nxt]) and \
+                spans[i + 1].prep not in {"to", "into", "onto", "from", "out of"}:
+            # "the fridge inside the kitchen", "the table in the living room": one place,
+            # said with the place it is in
+            end = spans[i + 1].end
+            skip.add(i + 1)
+        if i not in skip:
+            out.append(Span(start, end, text[start:end], prep, at))
     return out
 
 
