@@ -10,6 +10,12 @@ skills the request offers, tracking where the robot is, what it holds and whom i
 When any clause is not understood it returns None and the model plans the whole errand, so a
 plan is never half rules and half guesses. ``RulesFirst`` wraps a model backend that way.
 
+The package follows the reading: ``reading`` (before any backend: what is taken back,
+corrected, conditional or beyond the skills), ``clauses`` (the verb lexicon and the cut into
+clauses), ``writer`` (places in a clause, and the plan so far) and ``handlers`` (one handler per
+concept, in the ``HANDLERS`` table). English words shared with the compiler, recall and the
+simulator are in ``errandbot.lexicon``.
+
 Decision: rules decide only what the words settle (who, what, where, in which order), and the
 step sentences use the request's own action verbs, so the compiler and the checker judge them
 exactly like a model's plan. Rejected alternatives: a statistical parser or a larger model,

@@ -4,6 +4,7 @@ writes."""
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 
 from errandbot import lexicon
 from errandbot.planner.parse.clauses import (
@@ -71,159 +72,12 @@ def clause_steps(w: Writer, text: str) -> None:
     if not (concept in {"deliver", "put", "bring", "take"} and
             re.match(r"^(?:it|them|this|that)\b", low_rest)):
         w.flush()
-    if concept == "go":
-        span = c.place(*_LOCATIVE, direct=True)
-        if span is not None:
-            left = rest[span.end:].strip(" ,.!?")
-            floor = lexicon.FLOOR.match(" " + left) if left else None
-            if floor is not None and floor.end() == len(left) + 1:
-                w.go(f"{span.text} {left}")  # "the kitchen on the 3rd floor"
-                return
-            if left and not _HERE_WORDS.match(left) and c.spans[-1] is span:
-                # "go to Ken's room and see if he's awake": never read only half a clause
-                raise Unparsed(f"words after the place: {left!r}")
-            w.go(span.text)
-            return
-        target = re.sub(r"^(?:to|into|inside|near|towards|toward)\s+", "", rest, flags=re.I)
-        if not target and verb.lower() in {"come back", "come here", "come"}:
-            w.go(USER_PLACE)  # "buy @food@ and come back"
-            return
-        if target.lower() in _ME or re.fullmatch(
-                r"back(?: (?:here|to me|to us))?|back up|back down", target, re.I) and \
-                verb.lower().startswith("come"):
-            w.go(USER_PLACE)  # "come back": to the person who asked
-            return
-        if not target or target.lower() in {"here", "there", "back", "forward", "left", "right",
-                                            "ahead", "straight"} or " your " in f" {target} ":
-            raise Unparsed("a motion without a place")
-        w.go(target if target.lower().startswith(_DETERMINERS) else f"the {target}")
-        return
-    if concept in {"bring", "take", "deliver"}:
-        _fetch(w, c, concept, verb.lower(), rest)
-        return
-    if concept == "put":
-        head = c.head()
-        if head.lower().startswith(("down", "it down")):
-            head = "it"
-        thing = w.thing(head or "it")
-        src = c.place("from", "out of", "off")
-        if w.state.holding != thing:
-            # no store is guessed: "put the cookies in the pantry" does not fetch them from it
-            w.pick(thing, src.text if src else None, stock=False)
-        dest = c.place("on", "in", "into", "onto", "on top of", "inside", "at", "near", "next to",
-                       "under", "beside", "behind", "to", "in front of")
-        w.go(dest.text if dest else None)
-        w.emit(w.put_down())
-        w.state.holding = None
-        return
-    if concept in {"find", "meet"}:
-        head = c.head()
-        sought = re.search(r"\bfor\s+(.+)$", rest, re.IGNORECASE)
-        if concept == "find" and sought is not None:
-            head = re.split(r"\s+(?:in|on|at|inside|near|under)\s+", sought.group(1))[0]
-            if not c.place("in", "at", "on", "inside", "near", "under"):
-                direct = c.place(direct=True)
-                if direct is not None:
-                    w.go(direct.text)
-        where = c.place("in", "at", "on", "near", "inside", "next to", "by", "beside", "under",
-                        "behind", "in front of", "on top of")
-        if concept == "meet" or is_person(head, w.places):
-            w.go(where.text if where else None)
-            w.find_person(head)
-            return
-        if not head:
-            raise Unparsed("nothing to find")
-        w.go(where.text if where else None)
-        thing = w.thing(head)
-        w.emit(f"{w.verb('find').verb} {w.named(thing) if not thing.startswith('@') else thing}"
-               if thing != head else f"{w.verb('find').verb} {head}")
-        w.state.found = thing
-        return
-    if concept in {"follow", "guide"}:
-        head = c.head()
-        src = c.place("from", "at", "in", "near", "by", "next to", "beside")
-        dest = c.place("to", "into", "towards", "toward", "until", "up to")
-        who = head or ("them" if w.state.person else None)
-        if who is not None and who.lower() in _ME:
-            who = None
-        if concept == "guide" and dest is None:
-            raise Unparsed("a guide without a destination")
-        w.go(src.text if src else None)
-        if who is not None and not (who.lower() in _PERSON_PRONOUNS and w.state.person is None):
-            w.find_person(who)
-        action = w.verb(concept)
-        tail = f" to {dest.text}" if dest else ""
-        if who is None:
-            w.emit(f"{action.verb} me{tail}")
-        else:
-            w.emit(f"{action.verb} them{tail}")
-        return
-    if concept == "greet":
-        who, room = person_and_place(rest, c)
-        who = re.sub(r"\s+(?:there|here|again|please)$", "", who, flags=re.IGNORECASE)
-        w.go(room)
-        w.find_person(who or "them")
-        w.emit(f"{w.verb('greet').verb} them")
-        return
-    if concept == "answer":
-        m = re.match(r"^(?P<q>(?:the|a|an|their|his|her|my)?\s*(?:[\w'-]+\s+){0,2}?"
-                     r"(?:question|quiz|riddle)s?)"
-                     r"(?: (?:of|from) (?P<who>.+))?$", rest, re.IGNORECASE)
-        if m is None:
-            raise Unparsed("an answer without a question")
-        if m.group("who"):
-            who, room = person_and_place(m.group("who"), c)
-            w.go(room)
-            w.find_person(who)
-        w.emit(f"{w.verb('answer').verb} {m.group('q').strip()}")
-        return
-    if concept == "count" or (concept == "tell" and _HOW_MANY.match(low_rest)):
-        _count(w, c, text)
-        return
-    if concept == "tell":
-        _tell(w, c, verb, rest)
-        return
-    if concept == "observe":
-        head = c.head() or (c.spans[0].text if c.spans else "")
-        where = c.place("in", "at", "on", "inside", "near", direct=True)
-        if not head:
-            raise Unparsed("nothing to observe")
-        w.go(where.text if where else None)
-        w.emit(f"{w.verb('observe').verb} {head}")
-        return
-    if concept in {"open", "close"}:
-        head = c.head() or "it"
-        where = c.place("", "of", "in", "at", "on", direct=True)
-        action = w.verb(concept)
-        if head.lower() in _OBJECT_PRONOUNS:
-            w.emit(f"{action.verb} it")
-            return
-        w.go(where.text if where else None)
-        w.emit(f"{action.verb} {head}")
-        return
-    if concept == "buy":
-        head = c.head()
-        where = c.place("at", "in", "from")
-        if not head:
-            raise Unparsed("nothing to buy")
-        if re.match(r"^(?:me|us)\s+", head, re.IGNORECASE):
-            head = head.split(maxsplit=1)[1]  # "buy me a muffin": for the person who asked
-            w.state.pending = True
-        unknown = _UNKNOWN_PLACE.match(head) if where is None else None
-        if unknown is not None:
-            # "buy @food@ at the Starbucks": a place the world does not know is kept as said,
-            # and the checker refuses it, rather than buying wherever the robot is
-            head = unknown.group("thing")
-            w.go(unknown.group("place"))
-        w.go(where.text if where else None)
-        things = [w.thing(head)]
-        if where is not None:  # "buy @food@ at the Subway and @drink@ too"
-            things += [v for v in VARIABLE.findall(rest[where.end:]) if v not in things]
-        for thing in things:
-            w.emit(f"{w.verb('buy').verb} {thing}")
-        w.state.holding = things[-1]
-        return
-    raise Unparsed(f"no rule for {concept}")
+    if concept == "tell" and _HOW_MANY.match(low_rest):
+        concept = c.concept = "count"
+    handler = HANDLERS.get(concept)
+    if handler is None:
+        raise Unparsed(f"no rule for {concept}")
+    handler(w, c, verb, rest)
 
 
 def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
@@ -428,3 +282,204 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         raise Unparsed("nothing to say")
     w.emit(f"{w.verb('say').verb} {rest}")
 
+
+def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
+    """Go to the place the clause names."""
+    span = c.place(*_LOCATIVE, direct=True)
+    if span is not None:
+        left = rest[span.end:].strip(" ,.!?")
+        floor = lexicon.FLOOR.match(" " + left) if left else None
+        if floor is not None and floor.end() == len(left) + 1:
+            w.go(f"{span.text} {left}")  # "the kitchen on the 3rd floor"
+            return
+        if left and not _HERE_WORDS.match(left) and c.spans[-1] is span:
+            # "go to Ken's room and see if he's awake": never read only half a clause
+            raise Unparsed(f"words after the place: {left!r}")
+        w.go(span.text)
+        return
+    target = re.sub(r"^(?:to|into|inside|near|towards|toward)\s+", "", rest, flags=re.I)
+    if not target and verb.lower() in {"come back", "come here", "come"}:
+        w.go(USER_PLACE)  # "buy @food@ and come back"
+        return
+    if target.lower() in _ME or re.fullmatch(
+            r"back(?: (?:here|to me|to us))?|back up|back down", target, re.I) and \
+            verb.lower().startswith("come"):
+        w.go(USER_PLACE)  # "come back": to the person who asked
+        return
+    if not target or target.lower() in {"here", "there", "back", "forward", "left", "right",
+                                        "ahead", "straight"} or " your " in f" {target} ":
+        raise Unparsed("a motion without a place")
+    w.go(target if target.lower().startswith(_DETERMINERS) else f"the {target}")
+
+
+def _carry(w: Writer, c: Clause, verb: str, rest: str) -> None:
+    """Bring, take or hand over a thing (see ``_fetch``)."""
+    concept = c.concept
+    _fetch(w, c, concept, verb.lower(), rest)
+
+
+def _put(w: Writer, c: Clause, verb: str, rest: str) -> None:
+    """Put a thing down somewhere."""
+    head = c.head()
+    if head.lower().startswith(("down", "it down")):
+        head = "it"
+    thing = w.thing(head or "it")
+    src = c.place("from", "out of", "off")
+    if w.state.holding != thing:
+        # no store is guessed: "put the cookies in the pantry" does not fetch them from it
+        w.pick(thing, src.text if src else None, stock=False)
+    dest = c.place("on", "in", "into", "onto", "on top of", "inside", "at", "near", "next to",
+                   "under", "beside", "behind", "to", "in front of")
+    w.go(dest.text if dest else None)
+    w.emit(w.put_down())
+    w.state.holding = None
+
+
+def _find(w: Writer, c: Clause, verb: str, rest: str) -> None:
+    """Look for a thing or a person."""
+    concept = c.concept
+    head = c.head()
+    sought = re.search(r"\bfor\s+(.+)$", rest, re.IGNORECASE)
+    if concept == "find" and sought is not None:
+        head = re.split(r"\s+(?:in|on|at|inside|near|under)\s+", sought.group(1))[0]
+        if not c.place("in", "at", "on", "inside", "near", "under"):
+            direct = c.place(direct=True)
+            if direct is not None:
+                w.go(direct.text)
+    where = c.place("in", "at", "on", "near", "inside", "next to", "by", "beside", "under",
+                    "behind", "in front of", "on top of")
+    if concept == "meet" or is_person(head, w.places):
+        w.go(where.text if where else None)
+        w.find_person(head)
+        return
+    if not head:
+        raise Unparsed("nothing to find")
+    w.go(where.text if where else None)
+    thing = w.thing(head)
+    w.emit(f"{w.verb('find').verb} {w.named(thing) if not thing.startswith('@') else thing}"
+           if thing != head else f"{w.verb('find').verb} {head}")
+    w.state.found = thing
+
+
+def _accompany(w: Writer, c: Clause, verb: str, rest: str) -> None:
+    """Follow or guide a person."""
+    concept = c.concept
+    head = c.head()
+    src = c.place("from", "at", "in", "near", "by", "next to", "beside")
+    dest = c.place("to", "into", "towards", "toward", "until", "up to")
+    who = head or ("them" if w.state.person else None)
+    if who is not None and who.lower() in _ME:
+        who = None
+    if concept == "guide" and dest is None:
+        raise Unparsed("a guide without a destination")
+    w.go(src.text if src else None)
+    if who is not None and not (who.lower() in _PERSON_PRONOUNS and w.state.person is None):
+        w.find_person(who)
+    action = w.verb(concept)
+    tail = f" to {dest.text}" if dest else ""
+    if who is None:
+        w.emit(f"{action.verb} me{tail}")
+    else:
+        w.emit(f"{action.verb} them{tail}")
+
+
+def _greet(w: Writer, c: Clause, verb: str, rest: str) -> None:
+    """Greet a person."""
+    who, room = person_and_place(rest, c)
+    who = re.sub(r"\s+(?:there|here|again|please)$", "", who, flags=re.IGNORECASE)
+    w.go(room)
+    w.find_person(who or "them")
+    w.emit(f"{w.verb('greet').verb} them")
+
+
+def _answer(w: Writer, c: Clause, verb: str, rest: str) -> None:
+    """Answer a person's question."""
+    m = re.match(r"^(?P<q>(?:the|a|an|their|his|her|my)?\s*(?:[\w'-]+\s+){0,2}?"
+                 r"(?:question|quiz|riddle)s?)"
+                 r"(?: (?:of|from) (?P<who>.+))?$", rest, re.IGNORECASE)
+    if m is None:
+        raise Unparsed("an answer without a question")
+    if m.group("who"):
+        who, room = person_and_place(m.group("who"), c)
+        w.go(room)
+        w.find_person(who)
+    w.emit(f"{w.verb('answer').verb} {m.group('q').strip()}")
+
+
+def _count_clause(w: Writer, c: Clause, verb: str, rest: str) -> None:
+    """Count things ("how many ... are there")."""
+    _count(w, c, f"{verb} {rest}".strip())
+
+
+def _tell_clause(w: Writer, c: Clause, verb: str, rest: str) -> None:
+    """Say something, or tell someone."""
+    _tell(w, c, verb, rest)
+
+
+def _observe(w: Writer, c: Clause, verb: str, rest: str) -> None:
+    """Look at something and describe it."""
+    head = c.head() or (c.spans[0].text if c.spans else "")
+    where = c.place("in", "at", "on", "inside", "near", direct=True)
+    if not head:
+        raise Unparsed("nothing to observe")
+    w.go(where.text if where else None)
+    w.emit(f"{w.verb('observe').verb} {head}")
+
+
+def _open_close(w: Writer, c: Clause, verb: str, rest: str) -> None:
+    """Open or close something."""
+    concept = c.concept
+    head = c.head() or "it"
+    where = c.place("", "of", "in", "at", "on", direct=True)
+    action = w.verb(concept)
+    if head.lower() in _OBJECT_PRONOUNS:
+        w.emit(f"{action.verb} it")
+        return
+    w.go(where.text if where else None)
+    w.emit(f"{action.verb} {head}")
+
+
+def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
+    """Buy things at a shop."""
+    head = c.head()
+    where = c.place("at", "in", "from")
+    if not head:
+        raise Unparsed("nothing to buy")
+    if re.match(r"^(?:me|us)\s+", head, re.IGNORECASE):
+        head = head.split(maxsplit=1)[1]  # "buy me a muffin": for the person who asked
+        w.state.pending = True
+    unknown = _UNKNOWN_PLACE.match(head) if where is None else None
+    if unknown is not None:
+        # "buy @food@ at the Starbucks": a place the world does not know is kept as said,
+        # and the checker refuses it, rather than buying wherever the robot is
+        head = unknown.group("thing")
+        w.go(unknown.group("place"))
+    w.go(where.text if where else None)
+    things = [w.thing(head)]
+    if where is not None:  # "buy @food@ at the Subway and @drink@ too"
+        things += [v for v in VARIABLE.findall(rest[where.end:]) if v not in things]
+    for thing in things:
+        w.emit(f"{w.verb('buy').verb} {thing}")
+    w.state.holding = things[-1]
+
+
+HANDLERS: dict[str, Callable[[Writer, Clause, str, str], None]] = {
+    "go": _go,
+    "bring": _carry,
+    "take": _carry,
+    "deliver": _carry,
+    "put": _put,
+    "find": _find,
+    "meet": _find,
+    "follow": _accompany,
+    "guide": _accompany,
+    "greet": _greet,
+    "answer": _answer,
+    "count": _count_clause,
+    "tell": _tell_clause,
+    "observe": _observe,
+    "open": _open_close,
+    "close": _open_close,
+    "buy": _buy,
+}
+"""The handler of each concept a clause's verb names; a concept without one is not read."""
