@@ -195,7 +195,7 @@ class Planner:
         reasons: list[str] = []
         for attempt in range(1, self.max_retries + 2):
             steps = self.backend.plan_steps(request)
-            calls, reasons = self.check(doable, variables, steps)
+            calls, reasons = self.check(doable, variables, steps, correction)
             if not reasons:
                 return Plan(instruction.strip(), steps, calls, variables, attempts=attempt,
                             rejected=rejected, not_done=list(reading.not_done))
@@ -215,9 +215,13 @@ class Planner:
         return lambda: source(instruction)
 
     def check(
-        self, instruction: str, variables: list[str], steps: list[str]
+        self, instruction: str, variables: list[str], steps: list[str],
+        correction: str | None = None,
     ) -> tuple[list[Call], list[str]]:
-        """Compile and check ``steps``; returns the calls and the reasons the plan fails."""
+        """Compile and check ``steps``; returns the calls and the reasons the plan fails.
+
+        Every place and thing the errand names must be in the plan; after a correction, those
+        the correction names (the person may have replaced the others)."""
         reasons: list[str] = []
         if not steps:
             return [], ["the plan has no steps"]
@@ -241,9 +245,9 @@ class Planner:
         if not reasons:
             reasons += self._bought_elsewhere(calls)
         if not reasons:
-            reasons += self._unvisited(instruction, calls)
+            reasons += self._unvisited(correction or instruction, calls)
         if not reasons:
-            reasons += self._left_out(instruction, calls)
+            reasons += self._left_out(correction or instruction, calls)
         return calls, reasons
 
     def _bought_elsewhere(self, calls: list[Call]) -> list[str]:
