@@ -131,7 +131,8 @@ CHATTER = re.compile(
     r"no rush|no hurry|take your time)$"
     r"|^(?:i|he|she|they|we|it|there|that|this|someone|somebody|everyone|nobody|"
     r"the (?:\w+ )?\w+(?= (?:is|are|was|were|has|have|had|will)\b)|"
-    r"(?-i:[A-Z])[\w-]+(?= (?:asked|said|told|wants|needs|is|was|has|had|called|texted|"
+    r"(?-i:[A-Z])[\w-]+(?= (?:always|never|usually|often|just|asked|said|told|wants|needs|is|"
+    r"was|has|had|called|texted|"
     r"likes|loves|hates)\b))"
     r"(?:'s|'re|'ve|'m|'d| is| are| was| were| has| have| had| am| think| know| guess| hope| "
     r"believe| feel| left| put| asked| forgot| said| told| want| wants| needs| likes| loves| "
@@ -158,7 +159,7 @@ CANCEL = re.compile(
 """Words that take back what was just said ("never mind", "scratch that")."""
 
 CORRECTION = re.compile(
-    r"^(?:actually|no|oops|i mean|i meant|rather|or rather|make (?:it|that)|"
+    r"^(?:actually|no|oops|sorry(?=\s*,)|i mean|i meant|rather|or rather|make (?:it|that)|"
     r"change (?:it|that) to|on second thought|on second thoughts|wait(?=\s*,))\b[\s,]*",
     re.IGNORECASE,
 )
@@ -225,6 +226,30 @@ FUNCTION_WORDS = frozenset(
 )
 """Words that name nothing a plan acts on (and the parts of a place, "the far end of the
 table", that a robot's map does not resolve): a plan need not mention them."""
+
+
+KINDS: dict[str, frozenset[str]] = {
+    kind: frozenset(members.split())
+    for kind, members in {
+        "drink": "drink drinks beverage water juice milk tea coffee cola soda lemonade beer lager "
+                 "wine sake latte espresso canned bottled",
+        "snack": "snack snacks crisps chips cookie cookies biscuit biscuits crackers nuts "
+                 "peanuts chocolate candy sweets bar granola popcorn",
+        "medicine": "medicine medicines pills painkillers plasters bandage paracetamol",
+    }.items()
+}
+"""Words that say what kind a thing is, for an errand that names a kind (``@drink@``) but not
+where it is: the store whose items are of that kind is where to look."""
+
+
+def kind_of(name: str) -> frozenset[str] | None:
+    """The words of the kind a variable or a word names ("@drink@", "a snack"), or None."""
+    for word in words(name.replace("_", " ").replace("-", " ").strip("@")):
+        word = word.strip("@")
+        for kind, members in KINDS.items():
+            if word in (kind, kind + "s") or word in members:
+                return members
+    return None
 
 
 def words(text: str) -> list[str]:

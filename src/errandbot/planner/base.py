@@ -44,8 +44,11 @@ class PlanRequest:
     shops: list[str] = field(default_factory=list)
     """Names (of ``places``) of places that sell things: "get X" there is a purchase."""
     stock: dict[str, str] = field(default_factory=dict)
-    """What the world's closed stores hold (a fridge's drinks): an item's name (lower case) to
-    the name of its place, for an errand that names the thing but not where it is."""
+    """What the world's closed stores hold (a fridge's drinks): "name|description" of an item
+    (lower case) to the name of its place, for an errand that names the thing but not where."""
+    user_place: str | None = None
+    """Where the person who asked said they are ("I'm on the sofa"), as said; None: at their
+    usual place (``@user@``)."""
     people: dict[str, str] = field(default_factory=dict)
     """Where the people the instruction names usually are: a person's name (lower case, no
     title) to the name of their place, which is also among ``places``."""

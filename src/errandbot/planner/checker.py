@@ -23,7 +23,7 @@ from errandbot.planner.base import ActionSpec, NotDone, PlanBackend, PlanRequest
 from errandbot.planner.parse.reading import read
 from errandbot.script import Call, TaskScript
 from errandbot.skills import SkillLibrary
-from errandbot.template import USER, Template, variables_in
+from errandbot.template import USER, Template, is_variable, variables_in
 
 NEARBY_M = 6.0
 """A place within this distance (metres, same floor) of one the plan goes to counts as visited:
@@ -76,8 +76,9 @@ def shop_names(world: PlaceMap, text: str) -> list[str]:
 
 def stocked(world: PlaceMap) -> dict[str, str]:
     """Items of the world's containers (lower case) to their place's name."""
-    return {item.item.lower(): place.name for place in world.places()
-            if place.container is not None for item in place.container.items}
+    return {f"{item.item}|{item.description or ''}".lower(): place.name
+            for place in world.places() if place.container is not None
+            for item in place.container.items}
 
 
 def people_places(world: PlaceMap, text: str) -> dict[str, str]:
@@ -175,9 +176,14 @@ class Planner:
         variables = [v for v in template.variables if v not in reading.released]
         mentioned = f"{doable} {correction or ''}"
         people = people_places(self.world, mentioned)
+        for who, where in reading.people_at.items():
+            people[who] = where
         places = place_names(self.world, mentioned)
         for home in people.values():
-            place = self.world.resolve(home)
+            try:
+                place = self.world.resolve(home)
+            except InputError:
+                continue  # said as the person said it ("the back door with no coat on")
             places += [n for n in (place.name, *place.aliases) if n not in places]
         request = PlanRequest(
             instruction=doable,
@@ -190,6 +196,7 @@ class Planner:
             shops=shop_names(self.world, mentioned),
             people=people,
             stock=stocked(self.world),
+            user_place=reading.user_at,
         )
         rejected: list[list[str]] = []
         reasons: list[str] = []
@@ -244,11 +251,25 @@ class Planner:
                 reasons.append(str(exc))
         if not reasons:
             reasons += self._bought_elsewhere(calls)
+            reasons += self._people_as_things(calls)
         if not reasons:
             reasons += self._unvisited(correction or instruction, calls)
         if not reasons:
             reasons += self._left_out(correction or instruction, calls)
         return calls, reasons
+
+    def _people_as_things(self, calls: list[Call]) -> list[str]:
+        """A pick or a purchase of a person ("Pick the Mum"): a misreading, never an errand."""
+        people = {normalize(p.person) for p in self.world.places() if p.person}
+        people |= {n.split()[-1] for n in people if n}
+        reasons = []
+        for call in calls:
+            if call.skill not in {"pick", "buy"}:
+                continue
+            thing = " ".join(call.args.values())
+            if lexicon.names_person(thing) or normalize(thing) in people:
+                reasons.append(f"step {call.step!r}: {thing!r} is a person, not a thing")
+        return reasons
 
     def _bought_elsewhere(self, calls: list[Call]) -> list[str]:
         """A purchase where the robot is not at a shop (a place with a menu, or near one): the
@@ -259,6 +280,11 @@ class Planner:
             place = call.args.get("place")
             if call.skill == "go_to" and place:
                 here = self.world.get(self.world.user_place if place == f"@{USER}@" else place)
+            elif call.skill == "pick" and here.symbol == self.world.start and any(
+                    is_variable(v) for v in call.args.values()):
+                # "bring me @drink@": the robot would look for a drink at its dock
+                reasons.append(f"step {call.step!r}: the errand does not say where to get it "
+                               f"(the robot is at {here.name})")
             elif call.skill == "buy" and not any(
                     shop.menu is not None and shop.floor == here.floor and math.hypot(
                         shop.x - here.x, shop.y - here.y) <= NEARBY_M

@@ -19,7 +19,6 @@ from errandbot.planner.parse.clauses import (
     _TO_ME,
     _WHAT_IS,
     _WISH,
-    USER_PLACE,
     strip_det,
     verb_of,
 )
@@ -42,6 +41,27 @@ _UNKNOWN_PLACE = re.compile(
     r"^(?P<thing>.+?)\s+(?:at|from|in|inside|out of)\s+(?P<place>(?:the|a|an|my|our|your)\s+.+)$",
     re.IGNORECASE,
 )
+
+
+_ONE_HEARER = (r"(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?|Miss)\s+)?[A-Z][\w'-]*"
+               r"(?:\s+[A-Z][\w'-]*)?")
+_TOLD = re.compile(
+    rf"^(?P<who>{_ONE_HEARER}(?:\s+and\s+{_ONE_HEARER})*|him|her|them|everyone|everybody|"
+    r"(?:my|the|your|our)\s+[\w'-]+)\s+(?P<how>that\s+|to\s+|whether\s+|if\s+|about\s+)?"
+    r"(?P<msg>.+)$"
+)
+"""Whom to tell what: "Kurotobi that ...", "Ken to ...", "Inoue and Professor Inaba that ..."."""
+
+
+def _hearer(w: Writer, who: str) -> bool:
+    """Whether ``who`` can be told something: a person, one the world places, or a pronoun for
+    the person found last."""
+    low = who.lower()
+    if low in {"him", "her", "them"}:
+        return w.state.person is not None
+    key = " ".join(x for x in lexicon.words(who) if x not in lexicon.TITLES)
+    return is_person(who, w.places) or key in w.request.people or \
+        who.split()[-1].lower() in w.request.people
 
 
 def clause_steps(w: Writer, text: str) -> None:
@@ -69,9 +89,9 @@ def clause_steps(w: Writer, text: str) -> None:
     if particle is not None and particle.group("p").lower() == "back":
         c.back = True
     low_rest = rest.lower()
-    if not (concept in {"deliver", "put", "bring", "take"} and
+    if not (concept in {"deliver", "put", "bring", "take", "open", "close"} and
             re.match(r"^(?:it|them|this|that)\b", low_rest)):
-        w.flush()
+        w.flush()  # ("close it after": before the delivery, at the place just left open)
     if concept == "tell" and _HOW_MANY.match(low_rest):
         concept = c.concept = "count"
     handler = HANDLERS.get(concept)
@@ -85,6 +105,8 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     to_me = verb.endswith((" me", " us")) or bool(re.search(_TO_ME, rest, re.I))
     head = c.head()
     head = re.split(r"\s+to\s+", head, maxsplit=1, flags=re.IGNORECASE)[0]
+    head = re.sub(r"(?<=\S)\s+(?:over|back|down|up|out|away|off)$", "", head,
+                  flags=re.IGNORECASE)  # "hand it over to Grandma"
     if head.lower().startswith("me "):
         head, to_me = head[3:], True
     src = c.place("from", "out of", "off")
@@ -110,6 +132,7 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         w.go(src.text if src else None)
         w.find_person(head)
         w.emit(f"{w.verb('guide').verb} them to {dest.text}")
+        w.guided(dest.text)
         return
     recipient_text = after(rest, "to")
     if recipient_text is not None:  # "to Inoue on the third floor": the floor says nothing more
@@ -250,20 +273,23 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         w.find_person(who2)
         w.emit(f"{w.verb('say').verb} what you found out")
         return
-    # "tell Kurotobi that the meeting moved", "tell Ken to turn his music down"
-    told = re.match(r"^(?P<who>[A-Z][\w'-]*(?: [A-Z][\w'-]*)?|him|her|them|(?:my|the|your|our) "
-                    r"[\w'-]+) (?P<how>that|to) (?P<msg>.+)$", rest) or re.match(
-        r"^(?P<who>[A-Z][\w'-]*|him|her|them) (?P<how>)(?P<msg>(?:the |a |an |my |your |our )?"
-        r"[\w'-]+ "
-        r"(?:is|are|was|will|has|have|can|can't|should)\b.+)$", rest)
-    if told is not None and verb.lower() in {"tell", "ask", "remind"} and (
-            is_person(told.group("who"), w.places) or
-            told.group("who").lower() in w.request.people):
-        w.find_person(told.group("who"))
-        message = f"please {told.group('msg')}" if told.group("how") == "to" else \
-            told.group("msg")
-        w.emit(f"{w.verb('say').verb} {message}")
-        return
+    # "tell Kurotobi that the meeting moved", "tell Ken to turn his music down", "ask
+    # Professor Inaba whether ...", "tell Inoue and Inaba that ...", "tell him the printer ..."
+    told = _TOLD.match(rest)
+    if told is not None and verb.lower() in {"tell", "ask", "remind"}:
+        people = [p.strip() for p in re.split(r"\s+and\s+", told.group("who"))]
+        if all(_hearer(w, p) for p in people):
+            how = (told.group("how") or "").strip().lower()
+            message = told.group("msg")
+            if how == "to":
+                message = f"please {message}"
+            elif how in {"whether", "if"}:
+                message = f"{how} {message}"
+            for person in people:
+                w.state.person_here = w.state.person_here and len(people) == 1
+                w.find_person(person)
+                w.emit(f"{w.verb('say').verb} {message}")
+            return
     # "say the time to the person by the window", "tell Suzuki hello".
     m = re.match(r"^(?P<say>.+?) to (?P<who>.+)$", rest, re.IGNORECASE)
     if m is not None:
@@ -299,12 +325,12 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
         return
     target = re.sub(r"^(?:to|into|inside|near|towards|toward)\s+", "", rest, flags=re.I)
     if not target and verb.lower() in {"come back", "come here", "come"}:
-        w.go(USER_PLACE)  # "buy @food@ and come back"
+        w.go(w.user_place)  # "buy @food@ and come back"
         return
     if target.lower() in _ME or re.fullmatch(
             r"back(?: (?:here|to me|to us))?|back up|back down", target, re.I) and \
             verb.lower().startswith("come"):
-        w.go(USER_PLACE)  # "come back": to the person who asked
+        w.go(w.user_place)  # "come back": to the person who asked
         return
     if not target or target.lower() in {"here", "there", "back", "forward", "left", "right",
                                         "ahead", "straight"} or " your " in f" {target} ":
@@ -381,6 +407,8 @@ def _accompany(w: Writer, c: Clause, verb: str, rest: str) -> None:
         w.emit(f"{action.verb} me{tail}")
     else:
         w.emit(f"{action.verb} them{tail}")
+        if dest is not None:
+            w.guided(dest.text)
 
 
 def _greet(w: Writer, c: Clause, verb: str, rest: str) -> None:

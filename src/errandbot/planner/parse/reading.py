@@ -71,7 +71,8 @@ _SOMEONE_IS = re.compile(
 """Where a person is, said before what to do with them ("someone's at the door - greet them")."""
 _NAMED = re.compile(
     r"(?:^|(?<=\s))(?P<name>[A-Z][a-z]+)(?= (?:asked|said|told|wants|needs|is|was|has|had|"
-    r"likes|called)\b)|\b(?:for|to|give|tell|ask|find|meet) (?P<name2>[A-Z][a-z]+)\b")
+    r"likes|called)\b|'s\b)|\b(?:for|to|give|tell|ask|find|meet|after|follow|with|help|guide|lead|bring|take|show|"
+    r"fetch|call) (?P<name2>[A-Z][a-z]+)\b")
 _THEIR = re.compile(r"\b(?:his|her|their) (?P<noun>place|desk|room|office|seat|table)\b")
 _THEY_NEED = re.compile(
     r"^(?P<who>(?-i:[A-Z])[\w-]+|(?:my|our) [\w-]+)\s+(?:needs|wants|would like|'d like|could use|"
@@ -92,12 +93,29 @@ _AFTER_YOU = re.compile(
 )
 """A step said after the one it follows ("close the fridge after you take @drink@ out")."""
 _DISPOSE = re.compile(r"^(?:throw|chuck|toss)\s+(?:away|out)\b|^(?:get rid of|dispose of|"
-                      r"bin|recycle|clean up|tidy up)\b", re.IGNORECASE)
+                      r"bin|recycle|clean up|tidy up)\b|^(?:put|throw)\s+(?:\S+\s+){0,3}?away$",
+                      re.IGNORECASE)
+_SWITCH = re.compile(r"^(?:put|set|leave)\s+(?:\S+\s+){1,3}?(?:on|off)$", re.IGNORECASE)
+""""Put the kettle on": switching a thing on, which no skill does (not putting it down)."""
 _ROUTE = re.compile(r",?\s+(?:through|via|by way of|by crossing|crossing|passing through|past)\s+"
                     r"(?P<way>(?:the|a|an|my|our)\s+[\w' -]+?)(?=$|,|\s+(?:and|then)\b)",
                     re.IGNORECASE)
 """The way to go ("through the main door"): the robot plans its own route."""
 _VOCATIVE = re.compile(r"^(?P<name>[A-Za-z][\w'-]*)\s*,?\s+(?P<rest>.+)$")
+_I_AM_AT = re.compile(
+    r"^i(?:'m| am)\s+(?:now\s+|still\s+|just\s+|over\s+)?(?:sitting\s+|standing\s+|lying\s+|"
+    r"working\s+)?(?P<prep>at|in|on|by|near|in front of|next to)\s+(?P<place>.+)$",
+    re.IGNORECASE,
+)
+"""Where the person who asked is now ("I'm on the sofa"): deliveries to "me" go there."""
+_THEY_ARE_AT = re.compile(
+    r"^(?P<who>he|she|they|(?-i:[A-Z])[\w-]+)(?:'s| is| are|'re| has)\s+(?:now\s+|still\s+|"
+    r"just\s+)?(?:gone\s+|went\s+)?(?:sitting\s+|standing\s+|working\s+|waiting\s+)?"
+    r"(?P<prep>at|in|on|by|near|out(?:\s+to)?|to|into|outside)\s+(?P<place>.+)$",
+    re.IGNORECASE,
+)
+_TO_PRONOUN = re.compile(r"^(?P<verb>tell|ask|remind|give|bring|hand|show)\s+(?:him|her)\b",
+                         re.IGNORECASE)
 _STARTS = re.compile(r"^(?:the|a|an|my|your|our|some)\b", re.IGNORECASE)
 
 
@@ -111,6 +129,10 @@ class Reading:
     not_done: list[NotDone] = field(default_factory=list)
     released: list[str] = field(default_factory=list)
     changed: bool = False
+    user_at: str | None = None
+    """Where the person says they are now ("I'm on the sofa"), as said."""
+    people_at: dict[str, str] = field(default_factory=dict)
+    """Where the person says others are ("he's at his desk"), by name (lower case)."""
 
     @property
     def text(self) -> str:
@@ -257,8 +279,10 @@ def _with_source(clause: str, place: str) -> str | None:
         return None
     if concept in {"find", "observe", "count"}:
         return f"{verb} {m.group('obj')} in {place}{rest[m.end():]}"
-    # at the end, so that "from the dining table" never reads as qualifying the destination
-    return f"{verb} {rest} from {place}"
+    # fetched first, then handed on: "take the remote from the coffee table, then hand it
+    # over to Grandma" (one clause would leave "from" to qualify the destination)
+    obj = re.sub(r"\s+(?:over|back|down|up|out|away)$", "", m.group("obj"))
+    return f"take {obj} from {place}, then {verb} it{rest[len(obj):]}"
 
 
 def _condition(text: str) -> tuple[str, str] | None:
@@ -327,6 +351,19 @@ def read(instruction: str) -> Reading:
             if i >= len(pieces) and not kept and text.lower() not in {"go", "come"}:
                 reading.not_done.append(NotDone(text, "it names no place the robot knows"))
             continue
+        here = _I_AM_AT.match(text)
+        if here is not None:
+            reading.user_at = here.group("place")  # "I'm on the sofa, bring @snack@ here"
+            reading.changed = True
+            continue
+        there = _THEY_ARE_AT.match(text)
+        if there is not None and kept:
+            who = there.group("who")
+            name = last_name if who.lower() in {"he", "she", "they"} else who
+            if name is not None:
+                reading.people_at[name.lower()] = there.group("place")  # "he's in the garden"
+                reading.changed = True
+                continue
         someone = _SOMEONE_IS.match(text)
         if someone is not None and not kept:
             # then "greet them" greets that person there
@@ -440,8 +477,10 @@ def read(instruction: str) -> Reading:
             kept.append(first)
             text = then
             reading.changed = True
-        if _DISPOSE.match(text):
-            reading.not_done.append(NotDone(text, "the robot has no skill to throw things away"))
+        if _DISPOSE.match(text) or _SWITCH.match(text):
+            reason = ("the robot has no skill to switch things on or off" if _SWITCH.match(text)
+                      else "the robot has no skill to throw or put things away")
+            reading.not_done.append(NotDone(text, reason))
             released += variables_in(text)
             reading.changed = True
             continue
@@ -466,6 +505,12 @@ def read(instruction: str) -> Reading:
             released += variables_in(text)
             reading.changed = True
             continue
+        pronoun = _TO_PRONOUN.match(text)
+        if pronoun is not None and last_name is not None and not any(
+                _NAMED.search(k) for k in kept):
+            # "water Mum's tomatoes and tell her ...": her is Mum
+            text = f"{pronoun.group('verb')} {last_name}{text[pronoun.end():]}"
+            reading.changed = True
         owner = _THEIR_PLACE.sub(lambda m: f"{m['name']}{m['mid']}{m['name']}'s {m['noun']}", text)
         if owner != text:
             text = owner  # "hand it to Nakanishi at his desk": Nakanishi's desk

@@ -51,6 +51,8 @@ class State:
     person_here: bool = False
     pending: bool = False
     context: tuple[str, str | None] | None = None
+    moved: dict[str, str] = field(default_factory=dict)
+    """People the plan took elsewhere (guided), by name, to where they are now."""
 
 
 class Unparsed(Exception):
@@ -112,12 +114,18 @@ class Clause:
         head = self.rest[:cut].strip(" ,")
         head = re.sub(r"\s+(?:that|which|who) (?:is|are)$|\s+(?:that|which)$", "", head,
                       flags=re.IGNORECASE)
-        head = re.sub(r"\s+(?:again|too|as well|also|straight away|right away)$", "", head,
+        head = re.sub(r"\s+(?:again|too|as well|also|straight away|right away|after|afterwards|"
+                      r"after that|behind you)$", "", head,
                       flags=re.IGNORECASE)
         # a separable verb's particle: "set the cup down", "pick the box up", "bring it back"
+        head = re.sub(r"\s+(?:upstairs|downstairs)$", "", head, flags=re.IGNORECASE)
         particle = re.search(r"(?:^|\s+)(?:down|up|over|out|away|off|back)$", head, re.I)
         if particle is not None and head[: particle.start()].strip():
-            self.back = self.back or head[particle.start():].strip().lower() == "back"
+            word = head[particle.start():].strip().lower()
+            self.back = self.back or word == "back"
+            if word in {"up", "down"} and self.concept in {"bring", "take"} and not self.spans:
+                # "bring the laundry basket down": down where? (not "pick the box up")
+                raise Unparsed(f"'{word}' names no place")
             head = head[: particle.start()].strip()
         return head
 
@@ -130,6 +138,25 @@ class Clause:
 
 
 _VERB_WORDS = frozenset(w for phrase, _ in _VERBS for w in phrase.split())
+
+
+_MEASURES = frozenset({"can", "cans", "bottle", "bottles", "glass", "glasses", "cup", "cups",
+                       "carton", "packet", "bag", "box", "tin", "of", "some", "piece", "slice",
+                       "mug", "pack"})
+"""Words of how much or in what a thing comes ("a can of cola"): they do not say which."""
+
+
+def _modifies(word: str) -> bool:
+    """Whether ``word``, right after a place name, makes the name a modifier of a noun ("the
+    laundry basket", "the kitchen towel") rather than the place itself."""
+    low = word.lower()
+    return not (low in _VERB_WORDS or low in lexicon.FUNCTION_WORDS or low in _LINKS
+                or low in lexicon.DETERMINERS or low in lexicon.PARTICLES
+                or any(low == p.split()[0] for p in _PREPS))
+
+
+_LINKS = frozenset({"and", "or", "then", "is", "are", "was", "where", "which", "that", "who",
+                    "so", "but", "please", "if", "when", "once", "unless", "for", "with"})
 
 
 def find_places(text: str, places: list[str]) -> list[Span]:
@@ -147,6 +174,9 @@ def find_places(text: str, places: list[str]) -> list[Span]:
         for m in pattern.finditer(text):
             if any(m.start() < b and m.end() > a for a, b in taken):
                 continue
+            follow = re.match(r"\s+([a-z][\w'-]*)", text[m.end():])
+            if follow is not None and _modifies(follow.group(1)):
+                continue  # "the laundry basket" is a basket, not the laundry
             before = text[: m.start()].rstrip().lower()
             prep = next((p for p in _PREPS if before == p or before.endswith(" " + p)), "")
             at = len(before) - len(prep)
@@ -299,8 +329,8 @@ class Writer:
                     return
             else:
                 who = self.state.person
-        home = self.request.people.get(" ".join(
-            w for w in lexicon.words(strip_det(who)) if w not in lexicon.TITLES))
+        key = " ".join(w for w in lexicon.words(strip_det(who)) if w not in lexicon.TITLES)
+        home = self.state.moved.get(key) or self.request.people.get(key)
         moved = bool(self.state.steps) and self.state.steps[-1].startswith(self.verb("go").verb)
         if home is not None and not self.state.person_here and not moved:
             self.go(home)  # "tell Kurotobi ...": where the world says Kurotobi usually is
@@ -344,17 +374,39 @@ class Writer:
     def stocked(self, thing: str) -> str | None:
         """The one place whose store the world says holds ``thing`` ("juice" -> the fridge
         that has Orange Juice), or None when none or several do."""
-        want = {w for w in lexicon.words(thing) if w not in lexicon.DETERMINERS}
+        want = {w for w in lexicon.words(thing)
+                if w not in lexicon.DETERMINERS and w not in _MEASURES}
         if not want:
             return None
+        # any store whose items share a word with the thing ("the Georgia coffee": the fridge
+        # with Georgia Emerald Mountain Blend); one store, or no guess
         homes = {home for item, home in self.request.stock.items()
-                 if want <= set(lexicon.words(item)) or set(lexicon.words(item)) <= want}
+                 if want & set(lexicon.words(item.split("|")[0]))}
+        kind = lexicon.kind_of(thing) if VARIABLE.fullmatch(thing) else None
+        if not homes and kind is not None:
+            # "@drink@" with nowhere said: the one store that holds drinks
+            homes = {home for item, home in self.request.stock.items()
+                     if set(lexicon.words(item.replace("|", " "))) & kind}
         if len(homes) != 1:
             return None
         home = homes.pop()
         if home not in self.places:
             self.places.append(home)
         return home
+
+    def guided(self, dest: str) -> None:
+        """The person found last goes with the robot to ``dest`` and is there from now on."""
+        if self.state.person is not None:
+            key = " ".join(w for w in lexicon.words(strip_det(self.state.person))
+                           if w not in lexicon.TITLES)
+            self.state.moved[key] = dest
+        self.state.here = dest
+        self.state.person_here = True
+
+    @property
+    def user_place(self) -> str:
+        """Where the person who asked is: where they said they are, else ``the @user@``."""
+        return self.request.user_place or USER_PLACE
 
     def at_shop(self) -> bool:
         """Whether the robot is at a place the world lists as a shop (one with a menu)."""
@@ -365,7 +417,7 @@ class Writer:
         """Take what is held to ``recipient``: the person who asked, someone (in ``room``) or,
         when ``recipient`` is a known place, put it down there."""
         if recipient is None or recipient.lower() in _ME:
-            self.go(USER_PLACE)
+            self.go(self.user_place)
             self.emit(self.verb("pass").verb)
         elif is_person(recipient, self.places) and norm(recipient) not in {
             norm(p) for p in self.places
@@ -385,7 +437,7 @@ class Writer:
 
     def report(self, text: str) -> None:
         """Come back to the person who asked and tell them ``text``."""
-        self.go(USER_PLACE)
+        self.go(self.user_place)
         self.emit(f"{self.verb('say').verb} {text}")
 
 
