@@ -46,6 +46,12 @@ PERSON_NOUNS = frozenset(
 )
 """Nouns that name a person: a thing sought with one of these is a person, not an object."""
 
+FEMALE = frozenset("mum mom mummy mommy mother grandma grandmother granny sister aunt wife "
+                   "daughter girl woman lady niece girlfriend she her".split())
+MALE = frozenset("dad daddy father grandpa grandfather brother uncle husband son boy man "
+                 "nephew boyfriend he him".split())
+"""Words that say whether a person is a woman or a man: "him" never means Mum."""
+
 PERSON_DESCRIPTIONS = frozenset(
     "wearing waving sitting standing lying raising pointing dressed holding".split()
 )
@@ -119,7 +125,8 @@ POLITE_OPENERS = re.compile(
 POLITE_ENDINGS = re.compile(
     r"(?:^|[,\s]+)(?:please|for me please|thanks|thank you|thank you very much|cheers|"
     r"if you can|if you could|if possible|if you don't mind|when you can|when you have time|"
-    r"right now|right away|at once|asap|now|robot|ok|okay)$",
+    r"right now|right away|at once|asap|now|robot|ok|okay|would you|will you|could you|can you|"
+    r"yeah|alright)$",
     re.IGNORECASE,
 )
 """How a request ends after its last clause ("..., please", "... if you can")."""
@@ -131,6 +138,8 @@ CHATTER = re.compile(
     r"no rush|no hurry|take your time)$"
     r"|^(?:i|he|she|they|we|it|there|that|this|someone|somebody|everyone|nobody|"
     r"the (?:\w+ )?\w+(?= (?:is|are|was|were|has|have|had|will)\b)|"
+    r"(?-i:[A-Z])[\w-]+(?='s (?:been|got|gone|run|hungry|thirsty|tired|busy|home|here|back|"
+    r"coming|working|feeling|not|always|just|still|on|in|at)\b)|"
     r"(?-i:[A-Z])[\w-]+(?= (?:always|never|usually|often|just|asked|said|told|wants|needs|is|"
     r"was|has|had|called|texted|"
     r"likes|loves|hates)\b))"
@@ -236,6 +245,8 @@ KINDS: dict[str, frozenset[str]] = {
         "snack": "snack snacks crisps chips cookie cookies biscuit biscuits crackers nuts "
                  "peanuts chocolate candy sweets bar granola popcorn",
         "medicine": "medicine medicines pills painkillers plasters bandage paracetamol",
+        "food": "food lunch dinner breakfast meal sandwich sandwiches sub roll wrap salad "
+                "bread chicken beef egg soup noodles rice muffin cake pastry",
     }.items()
 }
 """Words that say what kind a thing is, for an errand that names a kind (``@drink@``) but not
@@ -269,6 +280,17 @@ def is_name(text: str) -> bool:
     parts = [w for w in text.split() if w.lower().strip(".") not in TITLES]
     return 0 < len(parts) <= 2 and all(p[:1].isupper() and p[1:].replace("'", "").isalpha()
                                        and not p.isupper() for p in parts)
+
+
+def may_be(pronoun: str, name: str) -> bool:
+    """Whether ``pronoun`` (he, him, she, her) may stand for ``name`` ("her" for Mum, not for
+    Dad; for a name the lexicon cannot tell, yes)."""
+    said = set(words(name))
+    if pronoun.lower() in {"he", "him", "his"}:
+        return not said & FEMALE
+    if pronoun.lower() in {"she", "her", "hers"}:
+        return not said & MALE
+    return True
 
 
 def third_person(verb: str) -> str:

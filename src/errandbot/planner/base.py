@@ -46,6 +46,9 @@ class PlanRequest:
     stock: dict[str, str] = field(default_factory=dict)
     """What the world's closed stores hold (a fridge's drinks): "name|description" of an item
     (lower case) to the name of its place, for an errand that names the thing but not where."""
+    sold: dict[str, str] = field(default_factory=dict)
+    """What the world's shops sell: "name|description" (lower case) to the shop's name, for a
+    purchase that names the thing but not the shop."""
     user_place: str | None = None
     """Where the person who asked said they are ("I'm on the sofa"), as said; None: at their
     usual place (``@user@``)."""

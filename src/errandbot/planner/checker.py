@@ -66,10 +66,13 @@ def action_specs(skills: SkillLibrary) -> list[ActionSpec]:
 
 
 def shop_names(world: PlaceMap, text: str) -> list[str]:
-    """Names and aliases of the places ``text`` mentions that have a menu (shops)."""
+    """Names and aliases of the places ``text`` mentions that are shops: places with a menu,
+    and places within ``NEARBY_M`` of one on its floor (the Subway's register)."""
+    shops = [p for p in world.places() if p.menu is not None]
     names: list[str] = []
     for place in world.mentions(text):
-        if place.menu is not None:
+        if any(place.floor == s.floor and math.hypot(place.x - s.x, place.y - s.y) <= NEARBY_M
+               for s in shops):
             names += [n for n in (place.name, *place.aliases) if n and n not in names]
     return names
 
@@ -79,6 +82,13 @@ def stocked(world: PlaceMap) -> dict[str, str]:
     return {f"{item.item}|{item.description or ''}".lower(): place.name
             for place in world.places() if place.container is not None
             for item in place.container.items}
+
+
+def sold(world: PlaceMap) -> dict[str, str]:
+    """Items of the world's menus (``name|description``, lower case) to their shop's name."""
+    return {f"{item.item}|{item.description or ''}".lower(): place.name
+            for place in world.places() if place.menu is not None
+            for item in place.menu.items}
 
 
 def people_places(world: PlaceMap, text: str) -> dict[str, str]:
@@ -196,6 +206,7 @@ class Planner:
             shops=shop_names(self.world, mentioned),
             people=people,
             stock=stocked(self.world),
+            sold=sold(self.world),
             user_place=reading.user_at,
         )
         rejected: list[list[str]] = []
@@ -264,6 +275,11 @@ class Planner:
         people |= {n.split()[-1] for n in people if n}
         reasons = []
         for call in calls:
+            if call.skill in {"pick", "buy", "find"} and call.args and all(
+                    w in _plan_free_words(self.skills) for v in call.args.values()
+                    for w in lexicon.words(v)):
+                reasons.append(f"step {call.step!r} names no thing")
+                continue
             if call.skill not in {"pick", "buy"}:
                 continue
             thing = " ".join(call.args.values())

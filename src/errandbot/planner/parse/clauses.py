@@ -14,7 +14,7 @@ USER_PLACE = f"the @{USER}@"
 _LEXICON: dict[str, tuple[str, ...]] = {
     "go": ("go to", "go back to", "go into", "go in", "go near", "go inside", "go", "move to",
            "move into", "move near", "move", "navigate to", "navigate", "head to", "come back",
-           "come here", "come",
+           "come here", "come", "park yourself at", "park yourself by", "park at",
            "head over to", "head", "walk to", "walk into", "walk", "come to", "come back to",
            "come into", "drive to", "proceed to", "get to", "return to", "enter", "reach",
            "approach", "visit", "run to", "get into", "get inside", "get near"),
@@ -28,7 +28,8 @@ _LEXICON: dict[str, tuple[str, ...]] = {
     "put": ("put", "place", "set", "leave", "drop", "lay", "hang", "put down", "store",
             "throw", "release", "let go of", "drop off"),
     "find": ("find", "locate", "look for", "search for", "search", "seek", "spot",
-             "look around for", "try to find", "go find", "go and find", "look"),
+             "look around for", "try to find", "go find", "go and find", "look", "have a look",
+             "take a look", "have a look for", "take a look for"),
     "meet": ("meet", "meet with", "check on", "look in on", "go check on", "go and check on"),
     "follow": ("follow", "go along with", "come along with", "go after", "come with",
                "go with"),

@@ -146,7 +146,7 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         # "take @drink@ out of the fridge for Kurotobi": Kurotobi gets it
         given_to = purpose.group("who")
         head = re.sub(rf"\s+for {re.escape(given_to)}$", "", head)
-    if given is not None and concept in {"deliver", "bring"} and (
+    if given is not None and concept in {"deliver", "bring", "take"} and (
             given.group("who").lower() in _PERSON_PRONOUNS or
             is_person(given.group("who"), w.places)):
         # "give him @drink@", "bring Mum a sparkling water": the first object is who gets it
@@ -476,12 +476,18 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if re.match(r"^(?:me|us)\s+", head, re.IGNORECASE):
         head = head.split(maxsplit=1)[1]  # "buy me a muffin": for the person who asked
         w.state.pending = True
+    if re.search(_TO_ME, rest, re.IGNORECASE):
+        w.state.pending = True  # "buy @food@ for me"
     unknown = _UNKNOWN_PLACE.match(head) if where is None else None
     if unknown is not None:
         # "buy @food@ at the Starbucks": a place the world does not know is kept as said,
         # and the checker refuses it, rather than buying wherever the robot is
         head = unknown.group("thing")
         w.go(unknown.group("place"))
+    if where is None and not w.at_shop():
+        shop = w.stocked(w.thing(head), shops=True)
+        if shop is not None:
+            w.go(shop)  # "order two Egg sandwiches": the one shop whose menu has them
     w.go(where.text if where else None)
     things = [w.thing(head)]
     if where is not None:  # "buy @food@ at the Subway and @drink@ too"

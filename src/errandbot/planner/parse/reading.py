@@ -114,8 +114,12 @@ _THEY_ARE_AT = re.compile(
     r"(?P<prep>at|in|on|by|near|out(?:\s+to)?|to|into|outside)\s+(?P<place>.+)$",
     re.IGNORECASE,
 )
-_TO_PRONOUN = re.compile(r"^(?P<verb>tell|ask|remind|give|bring|hand|show)\s+(?:him|her)\b",
+_TO_PRONOUN = re.compile(r"^(?P<verb>tell|ask|remind|give|bring|hand|show|take|get|fetch|pass)"
+                         r"\s+(?P<pronoun>him|her)\b",
                          re.IGNORECASE)
+_KEEP_AS_IS = re.compile(r"^(?:leave|keep) (?:it|them|the \w+) (?:open|closed|shut|as it is|"
+                         r"as they are|where it is)$", re.IGNORECASE)
+"""Nothing to do: "open the pantry and leave it open"."""
 _STARTS = re.compile(r"^(?:the|a|an|my|your|our|some)\b", re.IGNORECASE)
 
 
@@ -477,6 +481,9 @@ def read(instruction: str) -> Reading:
             kept.append(first)
             text = then
             reading.changed = True
+        if _KEEP_AS_IS.match(text):
+            reading.changed = True
+            continue
         if _DISPOSE.match(text) or _SWITCH.match(text):
             reason = ("the robot has no skill to switch things on or off" if _SWITCH.match(text)
                       else "the robot has no skill to throw or put things away")
@@ -507,7 +514,7 @@ def read(instruction: str) -> Reading:
             continue
         pronoun = _TO_PRONOUN.match(text)
         if pronoun is not None and last_name is not None and not any(
-                _NAMED.search(k) for k in kept):
+                _NAMED.search(k) for k in kept) and lexicon.may_be(pronoun["pronoun"], last_name):
             # "water Mum's tomatoes and tell her ...": her is Mum
             text = f"{pronoun.group('verb')} {last_name}{text[pronoun.end():]}"
             reading.changed = True

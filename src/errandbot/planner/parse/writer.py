@@ -371,21 +371,23 @@ class Writer:
         self.emit(f"{self.verb('pick').verb} {self.named(thing)}")
         self.state.holding = thing
 
-    def stocked(self, thing: str) -> str | None:
+    def stocked(self, thing: str, shops: bool = False) -> str | None:
         """The one place whose store the world says holds ``thing`` ("juice" -> the fridge
-        that has Orange Juice), or None when none or several do."""
+        that has Orange Juice), or None when none or several do; with ``shops``, the one shop
+        whose menu has it ("two Egg sandwiches" -> the Subway)."""
+        stock = self.request.sold if shops else self.request.stock
         want = {w for w in lexicon.words(thing)
                 if w not in lexicon.DETERMINERS and w not in _MEASURES}
         if not want:
             return None
         # any store whose items share a word with the thing ("the Georgia coffee": the fridge
         # with Georgia Emerald Mountain Blend); one store, or no guess
-        homes = {home for item, home in self.request.stock.items()
+        homes = {home for item, home in stock.items()
                  if want & set(lexicon.words(item.split("|")[0]))}
         kind = lexicon.kind_of(thing) if VARIABLE.fullmatch(thing) else None
         if not homes and kind is not None:
             # "@drink@" with nowhere said: the one store that holds drinks
-            homes = {home for item, home in self.request.stock.items()
+            homes = {home for item, home in stock.items()
                      if set(lexicon.words(item.replace("|", " "))) & kind}
         if len(homes) != 1:
             return None
