@@ -156,3 +156,50 @@ def test_give_someone_something(planner: Planner) -> None:
     plan = planner.plan("Give Nakanishi @drink@ from the fridge")
     assert [c.skill for c in plan.calls] == ["go_to", "pick", "go_to", "find_person", "pass"]
     assert plan.calls[2].args["place"] == "/eng2/7f/room73B1-nakanishi"
+
+
+@pytest.fixture(scope="module")
+def home() -> Planner:
+    from pathlib import Path
+
+    world = PlaceMap.load(Path(__file__).parent.parent / "benchmarks" / "data" / "home.yaml")
+    return Planner(RulesFirst(NoModel()), SkillLibrary.builtin(), world, max_retries=0)
+
+
+def test_where_the_person_says_they_are_is_where_it_is_brought(home: Planner) -> None:
+    plan = home.plan("I'm on the sofa, not at my desk! Bring me a cola.")
+    assert plan.calls[-2].args["place"] == "/home/1f/sofa"
+    assert plan.calls[0].args["place"] == "/home/1f/fridge"  # the store that has Cola
+
+
+def test_a_kind_of_thing_is_fetched_from_the_store_that_holds_it(home: Planner) -> None:
+    assert home.plan("Bring me @snack@").calls[0].args["place"] == "/home/1f/pantry"
+
+
+def test_a_thing_on_one_menu_is_bought_at_that_shop(planner: Planner) -> None:
+    plan = planner.plan("Order an Egg sandwich")
+    assert [c.skill for c in plan.calls] == ["go_to", "buy"]
+    assert plan.calls[0].args["place"] == "/eng2/2f/subway-front"
+
+
+def test_chatter_around_the_request_is_not_planned(planner: Planner) -> None:
+    plan = planner.plan("Morning! Sorry to bother you, but would you be a dear and take "
+                        "@drink@ out of the fridge for Kurotobi? He's at his desk.")
+    assert [c.skill for c in plan.calls] == ["go_to", "pick", "go_to", "find_person", "pass"]
+
+
+def test_a_person_guided_elsewhere_is_found_there(home: Planner) -> None:
+    plan = home.plan("Take Grandma to the garden and bring her a cushion from the sofa.")
+    places = [c.args.get("place") for c in plan.calls if c.skill == "go_to"]
+    assert places[-1] == "/home/1f/garden"
+
+
+def test_him_never_stands_for_mum(home: Planner) -> None:
+    with pytest.raises(PlanError):
+        home.plan("There's a delivery driver at the front door who needs Mum's signature. "
+                  "Take him out to her in the garden.")
+
+
+def test_picking_a_person_is_refused(home: Planner) -> None:
+    with pytest.raises(PlanError, match="is a person"):
+        home.plan("Go get Mum from the garden.")
