@@ -103,6 +103,7 @@ PLACE_QUALIFIERS = frozenset({"downstairs", "upstairs", "nearby", "here", "there
 
 POLITE_OPENERS = re.compile(
     r"^(?:please|kindly|pls|hey|hi|hello|ok|okay|so|um+|uh+|er+|well|right|alright|oh|now|"
+    r"sorry(?= robot| to bother you)|sorry to bother you(?: but)?|"
     r"robot|hey robot|dear robot|"
     r"(?:can|could|would|will|may|might) you(?: please| kindly| maybe| perhaps| possibly)?"
     r"(?: go ahead and| be so kind as to| possibly| mind| be able to| be a dear and)?|"
@@ -136,7 +137,8 @@ CHATTER = re.compile(
     r"cheers|sorry(?: to bother you)?|excuse me|listen|look|great|cool|perfect|awesome|"
     r"ugh|oh|ok|okay|you're (?:a|the) \w+|you are (?:a|the) \w+|that's (?:all|it)|be a dear|"
     r"no rush|no hurry|take your time)$"
-    r"|^(?:i|he|she|they|we|it|there|that|this|someone|somebody|everyone|nobody|"
+    r"|^(?:i|he|she|they|we|it|there(?! is| are|'s| was| were)|that|this|someone|somebody|"
+    r"everyone|nobody|"
     r"the (?:\w+ )?\w+(?= (?:is|are|was|were|has|have|had|will)\b)|"
     r"(?-i:[A-Z])[\w-]+(?='s (?:been|got|gone|run|hungry|thirsty|tired|busy|home|here|back|"
     r"coming|working|feeling|not|always|just|still|on|in|at)\b)|"

@@ -41,6 +41,8 @@ _LEXICON: dict[str, tuple[str, ...]] = {
     "tell": ("tell", "say", "announce", "speak", "report", "ask", "remind"),
     "count": ("count",),
     "observe": ("inspect", "check", "look at", "observe", "describe", "examine", "identify",
+                "see if", "see whether", "check if", "check whether", "find out if",
+                "find out whether",
                 "watch", "explore"),
     "open": ("open",),
     "close": ("close", "shut"),

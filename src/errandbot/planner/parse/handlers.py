@@ -365,7 +365,7 @@ def _find(w: Writer, c: Clause, verb: str, rest: str) -> None:
     """Look for a thing or a person."""
     concept = c.concept
     head = c.head()
-    sought = re.search(r"\bfor\s+(.+)$", rest, re.IGNORECASE)
+    sought = re.search(r"\bfor\s+(?!(?:me|us)\b)(.+)$", rest, re.IGNORECASE)
     if concept == "find" and sought is not None:
         head = re.split(r"\s+(?:in|on|at|inside|near|under)\s+", sought.group(1))[0]
         if not c.place("in", "at", "on", "inside", "near", "under"):

@@ -192,7 +192,7 @@ def find_places(text: str, places: list[str]) -> list[Span]:
     return _widened(text, sorted(spans, key=lambda s: s.start))
 
 
-_MODIFIED = re.compile(r"(?:^|\s)(?P<prep>to|into|in|on|at|from|near|by)\s+"
+_MODIFIED = re.compile(r"(?:^|\s)(?:(?P<prep>to|into|in|on|at|from|near|by)\s+)?"
                        r"(?P<det>the|a|an|my|your|our)\s+(?P<mods>(?:[a-z][\w'-]*\s+){1,2})$")
 _QUALIFIED = re.compile(r"^\s+(?:in|of|on|at)\s+(?:the|a|an|my|our|your|this)\s+[a-z][\w'-]*"
                         r"(?:\s+(?!and\b|then\b|to\b|from\b|with\b)[a-z][\w'-]*)?"
@@ -217,7 +217,8 @@ def _widened(text: str, spans: list[Span]) -> list[Span]:
         m = _MODIFIED.search(before)
         if m is not None and not span.prep and not any(
                 w in _VERB_WORDS or w in lexicon.DETERMINERS for w in m.group("mods").split()):
-            start, prep, at = m.start("det"), m.group("prep"), m.start("prep")
+            start = m.start("det")
+            prep, at = (m.group("prep"), m.start("prep")) if m.group("prep") else ("", start)
         nxt = spans[i + 1].start if i + 1 < len(spans) else len(text)
         q = _QUALIFIED.match(text[end:nxt])
         if q is not None:
