@@ -103,7 +103,7 @@ PLACE_QUALIFIERS = frozenset({"downstairs", "upstairs", "nearby", "here", "there
 
 POLITE_OPENERS = re.compile(
     r"^(?:please|kindly|pls|hey|hi|hello|ok|okay|so|um+|uh+|er+|well|right|alright|oh|now|"
-    r"sorry(?= robot| to bother you)|sorry to bother you(?: but)?|"
+    r"sorry to bother you(?: but)?|sorry(?= robot)|"
     r"robot|hey robot|dear robot|"
     r"(?:can|could|would|will|may|might) you(?: please| kindly| maybe| perhaps| possibly)?"
     r"(?: go ahead and| be so kind as to| possibly| mind| be able to| be a dear and)?|"

@@ -70,7 +70,8 @@ _SOMEONE_IS = re.compile(
 )
 """Where a person is, said before what to do with them ("someone's at the door - greet them")."""
 _NAMED = re.compile(
-    r"(?:^|(?<=\s))(?P<name>[A-Z][a-z]+)(?= (?:asked|said|told|wants|needs|is|was|has|had|"
+    r"(?:^|(?<=\s))(?!(?:He|She|It|They|There|That|This|What|Where|Who|When|How|Then)\b)"
+    r"(?P<name>[A-Z][a-z]+)(?= (?:asked|said|told|wants|needs|is|was|has|had|"
     r"likes|called)\b|'s\b)|\b(?:for|to|give|tell|ask|find|meet|after|follow|with|help|guide|lead|bring|take|show|"
     r"fetch|call) (?P<name2>[A-Z][a-z]+)\b")
 _THEIR = re.compile(r"\b(?:his|her|their) (?P<noun>place|desk|room|office|seat|table)\b")
