@@ -232,7 +232,8 @@ FUNCTION_WORDS = frozenset(
     "why whether if all both each every either neither not no yes one ones thing things "
     "something anything nothing everything stuff bit lot way time minute moment while "
     "straight directly off up down out over away around through across along into onto "
-    "upstairs downstairs inside outside nearby fast quick robot s "
+    "upstairs downstairs inside outside nearby fast quick robot s instead rather actually "
+    "wait mean meant oops "
     "left right far near end side corner middle center centre front top bottom edge".split()
 )
 """Words that name nothing a plan acts on (and the parts of a place, "the far end of the
