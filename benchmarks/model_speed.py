@@ -1,17 +1,23 @@
 """Local model speed: where the seconds of one model-planned command go.
 
-    .venv/bin/python benchmarks/model_speed.py [--threads 1,2] [--limit N] [--label NAME]
+    .venv/bin/python benchmarks/model_speed.py [--configs old:1,old:2,new:1,new:2,new:auto]
+                                               [--limit N] [--label NAME]
 
-Plans about thirty commands of the sort the deterministic parser may not read (polite, rambling,
-several clauses) with ``LocalPlanner(LocalModel(n_threads=T))`` alone, the request built as
-``errandbot.planner.checker.Planner`` builds it (built-in skills, the eng2 places the command
-mentions, its variables). One warm-up plan first (it evaluates the whole few-shot prefix; shown
-apart), then every command once. Per command: total seconds, prompt tokens (and how many were
-evaluated, the rest coming from the cache), generated tokens, seconds in prompt evaluation, in
-choosing tokens (``_pick`` and the grammar) and in decoding. Prints a table per thread count and
-writes ``benchmarks/results/model_speed.json`` (the run under ``runs[LABEL]``, other labels kept),
-with the machine's load before and after and its core count. The paper's two errands are checked
-to plan exactly.
+Plans 32 commands of the sort the deterministic parser may not read (polite, rambling, several
+clauses; written for this benchmark) with ``LocalPlanner(LocalModel(...)).plan_steps`` alone, the
+request built as ``errandbot.planner.checker.Planner`` builds it (built-in skills, the eng2 places
+the command mentions, its variables). Configurations: ``old:T`` is the planner as it was (grammar
+over the whole vocabulary, every token decoded alone, T threads), ``new:T`` the current one with T
+threads, ``new:auto`` the default (threads adapt to the load). Each gets its own model and one
+warm-up plan (it evaluates the whole few-shot prefix; shown apart); then the configurations take
+turns command by command, so that they share the load of a machine other jobs use. Per command:
+total seconds, prompt tokens (and how many were evaluated, the rest coming from the cache),
+generated tokens (and how many were dictated "Part:" lines), seconds in prompt evaluation, in
+choosing tokens (``_pick`` and the grammar) and in decoding, the threads used, the plan. Prints a
+table per configuration, a summary (medians, 95th percentiles) and the plans that differ from the
+first configuration's; writes ``benchmarks/results/model_speed.json`` (under ``runs[LABEL]``,
+other labels kept) with the load average before and after and the core count. The paper's two
+errands are checked to plan exactly.
 """
 
 from __future__ import annotations
@@ -23,7 +29,7 @@ import os
 import platform
 import statistics
 import time
-from dataclasses import asdict
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -116,58 +122,91 @@ def plan_one(planner: LocalPlanner, instruction: str, skills: SkillLibrary,
     return row
 
 
-def run(threads: int, commands: list[str]) -> dict[str, Any]:
-    """Every command planned once on a fresh model with ``threads`` threads."""
-    skills, world = SkillLibrary.builtin(), PlaceMap.named("eng2")
-    model = LocalModel(n_threads=threads)
-    began = time.perf_counter()
-    model.start()
-    load_s = time.perf_counter() - began
-    planner = LocalPlanner(model)
-    load_before = os.getloadavg()
-    warm = plan_one(planner, WARM_UP, skills, world)
-    rows = []
-    for instruction in commands:
-        row = plan_one(planner, instruction, skills, world)
-        rows.append(row)
-        print(
-            f"  [{threads}t] {row['wall_s']:6.2f} s  {row['prompt_tokens']:5d}/"
-            f"{row['evaluated_tokens']:4d} tok  gen {row['generated_tokens']:3d}  "
-            f"prompt {row['prompt_s']:5.2f}  pick {row['grammar_s']:5.2f}  "
-            f"decode {row['decode_s']:5.2f}  {instruction[:50]}",
-            flush=True,
-        )
-    summary = {
+@dataclass(frozen=True)
+class Config:
+    """One way of running the model: ``old`` is the planner as it was before candidate tokens,
+    dictated "Part:" lines and adaptive threads (the grammar over the whole vocabulary, every
+    token decoded alone, a fixed thread count); ``new`` is the default."""
+
+    spec: str
+
+    @property
+    def new(self) -> bool:
+        return self.spec.split(":")[0] == "new"
+
+    @property
+    def threads(self) -> int | None:
+        count = self.spec.split(":")[1]
+        return None if count == "auto" else int(count)
+
+    def planner(self) -> LocalPlanner:
+        model = LocalModel(n_threads=self.threads, restrict=self.new)
+        model.start()
+        return LocalPlanner(model, follow=self.new)
+
+
+def summarize(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """Medians and 95th percentiles of the timing fields."""
+    return {
         f: {"p50": statistics.median(r[f] for r in rows), "p95": p95([r[f] for r in rows])}
         for f in (*FIELDS, "wall_s")
     }
-    exact = {i: next(r["steps"] for r in rows if r["instruction"] == i) == s
-             for i, s in PAPER.items() if i in commands}
-    return {
-        "n_threads": threads,
-        "model_load_s": load_s,
-        "load_before": load_before,
-        "load_after": os.getloadavg(),
-        "warm_up": warm,
-        "commands": rows,
-        "summary": summary,
-        "paper_exact": exact,
-    }
+
+
+def run(configs: list[Config], commands: list[str]) -> list[dict[str, Any]]:
+    """Every command planned once in every configuration, the configurations taking turns
+    command by command (in a rotating order), so that they share whatever load the machine
+    has; one warm-up plan each first."""
+    skills, world = SkillLibrary.builtin(), PlaceMap.named("eng2")
+    planners: list[LocalPlanner] = []
+    results: list[dict[str, Any]] = []
+    for config in configs:
+        began = time.perf_counter()
+        planner = config.planner()
+        load_s = time.perf_counter() - began
+        planners.append(planner)
+        results.append({"config": config.spec, "model_load_s": load_s, "commands": []})
+    load_before = os.getloadavg()
+    for planner, result in zip(planners, results, strict=True):
+        result["warm_up"] = plan_one(planner, WARM_UP, skills, world)
+    for k, instruction in enumerate(commands):
+        for j in range(len(configs)):
+            at = (j + k) % len(configs)
+            row = plan_one(planners[at], instruction, skills, world)
+            results[at]["commands"].append(row)
+            print(
+                f"  [{configs[at].spec:8s}] {row['wall_s']:6.2f} s  {row['prompt_tokens']:5d}/"
+                f"{row['evaluated_tokens']:4d} tok  gen {row['generated_tokens']:3d}  "
+                f"prompt {row['prompt_s']:5.2f}  pick {row['grammar_s']:5.2f}  decode "
+                f"{row['decode_s']:5.2f}  threads {row['n_threads']}  {instruction[:44]}",
+                flush=True,
+            )
+    load_after = os.getloadavg()
+    for result in results:
+        rows = result["commands"]
+        result["summary"] = summarize(rows)
+        result["load_before"], result["load_after"] = load_before, load_after
+        result["paper_exact"] = {
+            i: next(r["steps"] for r in rows if r["instruction"] == i) == s
+            for i, s in PAPER.items() if i in commands
+        }
+    return results
 
 
 def table(result: dict[str, Any]) -> str:
-    """The per-command table and the summary lines of one thread count."""
-    head = (f"n_threads={result['n_threads']}  load {result['load_before'][0]:.2f} -> "
+    """The per-command table and the summary lines of one configuration."""
+    head = (f"{result['config']}  load {result['load_before'][0]:.2f} -> "
             f"{result['load_after'][0]:.2f}  (warm-up {result['warm_up']['total_s']:.1f} s, "
             f"{result['warm_up']['evaluated_tokens']} prompt tokens evaluated)")
-    lines = [head, "| total s | prompt tok (evaluated) | gen tok | prompt s | pick s | "
-             "decode s | command | plan |", "|---|---|---|---|---|---|---|---|"]
+    lines = [head, "| total s | prompt tok (evaluated) | gen tok (forced) | prompt s | pick s | "
+             "decode s | threads | command | plan |", "|---|---|---|---|---|---|---|---|---|"]
     for r in result["commands"]:
         plan = " / ".join(r["steps"]) if r["steps"] else r.get("error", "")
         lines.append(
             f"| {r['total_s']:.2f} | {r['prompt_tokens']} ({r['evaluated_tokens']}) | "
-            f"{r['generated_tokens']} | {r['prompt_s']:.2f} | {r['grammar_s']:.2f} | "
-            f"{r['decode_s']:.2f} | {r['instruction']} | {plan} |"
+            f"{r['generated_tokens']} ({r['forced_tokens']}) | {r['prompt_s']:.2f} | "
+            f"{r['grammar_s']:.2f} | {r['decode_s']:.2f} | {r['n_threads']} | "
+            f"{r['instruction']} | {plan} |"
         )
     s = result["summary"]
     lines.append("p50 / p95: " + ", ".join(
@@ -176,18 +215,38 @@ def table(result: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def compare(results: list[dict[str, Any]]) -> str:
+    """Which plans differ between the configurations, and the summary of each."""
+    lines = ["| config | p50 total | p95 total | p50 prompt | p50 pick | p50 decode |",
+             "|---|---|---|---|---|---|"]
+    for r in results:
+        s = r["summary"]
+        lines.append(f"| {r['config']} | {s['total_s']['p50']:.2f} | {s['total_s']['p95']:.2f} |"
+                     f" {s['prompt_s']['p50']:.2f} | {s['grammar_s']['p50']:.2f} |"
+                     f" {s['decode_s']['p50']:.2f} |")
+    first = results[0]
+    for other in results[1:]:
+        changed = [(a["instruction"], a["steps"], b["steps"])
+                   for a, b in zip(first["commands"], other["commands"], strict=True)
+                   if a["steps"] != b["steps"]]
+        lines.append(f"plans of {other['config']} that differ from {first['config']}: "
+                     f"{len(changed)} of {len(first['commands'])}")
+        lines += [f"  {i}\n    {a}\n    {b}" for i, a, b in changed]
+    return "\n".join(lines)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--threads", default="1,2", help="thread counts, comma-separated")
+    parser.add_argument("--configs", default="old:1,old:2,new:1,new:2,new:auto",
+                        help="comma-separated old|new:1|2|auto (auto: threads adapt to load)")
     parser.add_argument("--limit", type=int, default=0, help="plan only the first N commands")
     parser.add_argument("--label", default="current", help="the key of this run in the JSON")
     args = parser.parse_args()
     commands = COMMANDS[: args.limit] if args.limit else COMMANDS
-    results = []
-    for threads in (int(t) for t in args.threads.split(",")):
-        result = run(threads, commands)
-        results.append(result)
+    results = run([Config(c) for c in args.configs.split(",")], commands)
+    for result in results:
         print(table(result), flush=True)
+    print(compare(results))
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     data = json.loads(RESULTS.read_text()) if RESULTS.is_file() else {"runs": {}}
     data["runs"][args.label] = {

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
 import pytest
 
 from errandbot.config import PlannerConfig
@@ -17,8 +18,20 @@ from errandbot.places import PlaceMap
 from errandbot.planner.base import ActionSpec, PlanRequest
 from errandbot.planner.checker import Planner, action_specs, place_names
 from errandbot.planner.factory import make_backend
-from errandbot.planner.grammar import build_grammar, clauses, correction_goals
-from errandbot.planner.local import LocalModel, LocalPlanner, redirect, without_repeats
+from errandbot.planner.grammar import (
+    build_grammar,
+    clauses,
+    correction_goals,
+    grammar_literals,
+)
+from errandbot.planner.local import (
+    _TOKEN_DATA,
+    LocalModel,
+    LocalPlanner,
+    follow_parts,
+    redirect,
+    without_repeats,
+)
 from errandbot.planner.parse import RulesFirst, parse_plan
 from errandbot.planner.prompt import align, build_prompt, load_builtin_examples, parse_steps
 from errandbot.skills import SkillLibrary
@@ -62,8 +75,9 @@ def request(instruction: str, **kw: object) -> PlanRequest:
 
 @pytest.fixture(scope="module")
 def model() -> LocalModel:
-    """The real model, loaded once (about a second on two cores)."""
-    m = LocalModel(n_ctx=2048, n_threads=2, seed=0)
+    """The real model, loaded once (about a second on two cores), with the default threads: as
+    many as the other work on the machine leaves cores free."""
+    m = LocalModel(n_ctx=2048, seed=0)
     began = time.perf_counter()
     m.start()
     print(f"\nLocalModel.start(): {time.perf_counter() - began:.2f} s")
@@ -254,6 +268,78 @@ def test_grammar_compiles_in_llama_cpp(model: LocalModel) -> None:
         assert time.perf_counter() - began < 20  # loose: other jobs share the two cores
     with pytest.raises(ValueError, match="does not compile"):
         model.complete("x", grammar="root ::= step\n", max_tokens=1)
+
+
+def test_grammar_literals() -> None:
+    assert grammar_literals('root ::= "Part: a\\n" x\nx ::= ("b" | "\\"c\\"")+ # note\n') == [
+        "Part: a\n", "b", '"c"'
+    ]
+    assert grammar_literals('root ::= [a-z]+\n') is None
+    assert grammar_literals('root ::= "a" .\n') is None
+    assert grammar_literals(build_grammar(request(PAPER[0][0])))
+
+
+@pytest.mark.parametrize(
+    "instruction", [PAPER[1][0], "Go to the fridge, open it and pick @drink@."]
+)
+def test_the_candidate_tokens_hold_every_token_the_grammar_allows(
+    model: LocalModel, instruction: str
+) -> None:
+    """Along a real plan, the grammar run over the whole vocabulary allows no token outside the
+    candidates that ``LocalModel`` runs it over, so the restriction never changes a pick."""
+    req = request(instruction)
+    grammar = build_grammar(req)
+    candidates = set(model._candidates(grammar).tolist())
+    assert 0 < len(candidates) < 20000
+    text = model.complete(build_prompt(req), grammar=grammar, max_tokens=192, stop=["\n\n"])
+    lib, llm = model._llama_cpp, model._llm
+    sampler = model._grammar(grammar)
+    vocab = np.zeros(llm.n_vocab(), dtype=_TOKEN_DATA)
+    try:
+        for token in [*llm.tokenize(text.encode(), add_bos=False, special=False), None]:
+            vocab["id"] = np.arange(len(vocab))
+            vocab["logit"] = 0.0
+            allowed = set(np.nonzero(np.isfinite(model._apply(sampler, vocab)))[0].tolist())
+            assert allowed and allowed <= candidates
+            if token is not None:
+                assert token in allowed
+                lib.llama_sampler_accept(sampler, token)
+    finally:
+        lib.llama_sampler_free(sampler)
+
+
+def test_follow_parts_dictates_only_what_the_grammar_leaves_no_choice_about() -> None:
+    follow = follow_parts(request(PAPER[1][0]))
+    assert follow("") == "Part: Go to the fridge\n1."
+    begun = "Part: Go to the fridge\n1. Go to the fridge\nPa"
+    assert follow(begun) == "rt: give me @drink@\n2."
+    assert follow("Part: Go to the fridge\n1. Go") == ""
+    assert follow("Part: Go to the fridge\n1. Go to the fridge\n") == ""
+    assert follow(begun + "rt: give me @drink@\n2. Pick @drink@\nP") == ""  # no part left
+    corrected = request(PAPER[1][0], correction="no, to the kitchen", previous=PAPER[1][1])
+    assert follow_parts(corrected)("") == "1."
+
+
+def test_part_lines_are_evaluated_in_batches(planner: LocalPlanner) -> None:
+    assert planner.plan_steps(request(PAPER[1][0])) == PAPER[1][1]
+    stats = planner.model.last_stats
+    assert 10 <= stats.forced_tokens < stats.generated_tokens
+    assert stats.total_s >= stats.prompt_s + stats.decode_s
+
+
+def test_the_output_does_not_depend_on_the_thread_count() -> None:
+    """The logits are the same with one thread or two, so ``LocalModel`` may change the count
+    with the load (the same greedy text, here without a grammar, from two fresh models)."""
+    prompt = "".join(f"Errand: {i}\nSteps:\n" + "".join(
+        f"{n}. {s}\n" for n, s in enumerate(steps, 1)) + "\n" for i, steps in PAPER)
+    texts = []
+    for threads in (1, 2):
+        m = LocalModel(n_threads=threads)
+        m.start()
+        texts.append(m.complete(prompt + "Errand: Go to the lab and say hello.\nSteps:\n",
+                                max_tokens=16))
+        assert m.last_stats.n_threads == threads
+    assert texts[0] == texts[1] and "1. " in texts[0]
 
 
 def test_constrained_output_has_only_the_instruction_variables(model: LocalModel) -> None:

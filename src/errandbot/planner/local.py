@@ -9,7 +9,17 @@ Rejected alternatives: llama-cpp-python's own prefix reuse, which splits the pro
 last one differed (and the plan for one errand was seen to change with the chunking), and clearing
 the cache before every plan, which costs about 1.5 s per plan on two cores.
 
-Speed (benchmarks/model_speed.py, 32 commands, 2 cores): SPEED_PLACEHOLDER
+Speed (benchmarks/model_speed.py: 32 commands the parser may not read, the 2-core machine shared
+with other jobs, load 2.3-5, old and new taking turns): old default p50 4.5 s / p95 83 s, new
+default p50 2.7 s / p95 4.7 s. Decoding was most of it (35-50 ms a token on a free core, up to
+1.5 s with two threads on cores another process uses), the grammar over 262k tokens 0.4 s a plan.
+Decision: the grammar runs over the tokens its literals can contain (``_Vocabulary``; exact), not
+the vocabulary (0.4 s -> 0.03 s a plan). Decision: a "Part:" line the grammar dictates (43% of the
+generated tokens) is evaluated in one batch; batched logits differ a little, and 8 of 32 plans
+changed (4 better, 1 worse). Rejected: token by token (the old plans, 1.5x the decoding).
+Decision: threads follow the other work on the cores, from ``/proc/stat`` every 0.5 s (the
+logits do not depend on the count). Rejected: a fixed count (2: p95 83 s under load; 1: decoding
+40% slower on an idle machine) and ``os.getloadavg`` (a minute late, and it counts our threads).
 """
 
 from __future__ import annotations
@@ -72,6 +82,10 @@ class CompletionStats:
     candidates: int = 0
     """Tokens the grammar is run over when the argmax is rejected."""
     n_threads: int = 0
+    """Threads at the end (see ``LocalModel._adapt_threads``)."""
+    thread_changes: int = 0
+    setup_s: float = 0.0
+    """Tokenizing, compiling the grammar and finding its candidate tokens."""
     prompt_s: float = 0.0
     grammar_s: float = 0.0
     """In ``_pick`` and in the grammar's accept: choosing each next token."""
@@ -80,9 +94,71 @@ class CompletionStats:
     total_s: float = 0.0
 
 
+def _cores() -> list[int]:
+    """The CPUs this process may run on (all the machine's where that cannot be asked)."""
+    if hasattr(os, "sched_getaffinity"):
+        return sorted(os.sched_getaffinity(0))
+    return list(range(os.cpu_count() or 2))
+
+
 def _default_threads() -> int:
-    """Threads for llama.cpp: the machine's cores, at most 8 (more rarely helps a 270M model)."""
-    return max(1, min(os.cpu_count() or 2, 8))
+    """Threads for llama.cpp: the cores this process may use, at most 8 (more rarely helps a
+    270M model)."""
+    return max(1, min(len(_cores()), 8))
+
+
+_CLOCK_TICKS = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
+CHECK_S = 0.5
+"""How often, at most, a completion looks again at how busy the cores are."""
+
+
+def _busy_seconds(cores: set[str]) -> float | None:
+    """Seconds the CPUs named ``cores`` ("cpu0", ...) have been busy since boot, together: user,
+    system, interrupts and time taken by the host, not idle or waiting (None off Linux)."""
+    busy = 0
+    try:
+        with open("/proc/stat", "rb") as stat:
+            for line in stat:
+                fields = line.split()
+                if fields and fields[0].decode() in cores:
+                    ticks = [int(x) for x in fields[1:9]]
+                    busy += sum(ticks) - ticks[3] - ticks[4]
+    except (OSError, ValueError, IndexError):
+        return None
+    return busy / _CLOCK_TICKS
+
+
+class _Contention:
+    """How many of this process's cores other work keeps busy, per second since the last look:
+    their busy time (``/proc/stat``) less this model's own (the calling thread's CPU time times
+    the threads it ran with); off Linux, the 1-minute load average less the model's threads."""
+
+    def __init__(self) -> None:
+        self._cores = {f"cpu{c}" for c in _cores()}
+        self._wall = time.monotonic()
+        self._busy = _busy_seconds(self._cores)
+        self._own = 0.0
+        self._threads_lately = 0
+
+    def add_own(self, cpu_seconds: float, threads: int) -> None:
+        """Count ``cpu_seconds`` of the calling thread, run with ``threads`` threads."""
+        self._own += cpu_seconds * threads
+        self._threads_lately = threads
+
+    def others(self) -> float | None:
+        """Cores busy with other work since the last call, or None if too little time passed
+        or it cannot be told."""
+        now = time.monotonic()
+        if now - self._wall < 0.25:
+            return None
+        busy = _busy_seconds(self._cores)
+        value: float | None = None
+        if busy is not None and self._busy is not None:
+            value = max(0.0, (busy - self._busy - self._own) / (now - self._wall))
+        elif hasattr(os, "getloadavg"):
+            value = max(0.0, os.getloadavg()[0] - self._threads_lately)
+        self._wall, self._busy, self._own = now, busy, 0.0
+        return value
 
 
 class _Vocabulary:
@@ -114,30 +190,45 @@ class _Vocabulary:
                 continue
             ids.append(token)
         lengths = np.array([len(t) for t in texts], dtype=np.int64)
+        codes = np.frombuffer("".join(texts).encode("utf-32-le"), dtype=np.uint32)
         self.ids = np.array(ids, dtype=np.int32)
         self.eog = np.array(eog, dtype=np.int32)
         self.partial = np.array(partial, dtype=np.int32)
-        self.codes = np.frombuffer("".join(texts).encode("utf-32-le"), dtype=np.uint32)
+        self.alphabet, letters = np.unique(codes, return_inverse=True)
+        self.letters = letters.astype(np.int64)
         self.owner = np.repeat(np.arange(len(ids)), lengths)
         inside = self.owner[:-1] == self.owner[1:]
-        pairs = (self.codes[:-1].astype(np.int64) << 21) | self.codes[1:]
-        self.pairs = pairs[inside]
+        self.pairs = (self.letters[:-1] * len(self.alphabet) + self.letters[1:])[inside]
         self.pair_owner = self.owner[:-1][inside]
 
     def candidates(self, literals: list[str]) -> Any:
         """The ids, ascending, of every token that can occur in a concatenation of
-        ``literals``: its characters all occur in them and each two adjacent ones occur so in a
-        literal or across the end of one and the start of another."""
-        chars = sorted({ord(c) for text in literals for c in text})
-        firsts = {ord(t[0]) for t in literals if t}
-        lasts = {ord(t[-1]) for t in literals if t}
-        pairs = {(ord(a) << 21) | ord(b) for t in literals for a, b in zip(t, t[1:], strict=False)}
-        pairs |= {(a << 21) | b for a in lasts for b in firsts}
+        ``literals``: its characters all occur in them, and each two adjacent ones occur so in
+        a literal or as the end of one and the start of another."""
+        k = len(self.alphabet)
+        distinct = sorted({ord(c) for text in literals for c in text})
+        at = np.searchsorted(self.alphabet, distinct)
+        letter = {
+            chr(c): int(i) for c, i in zip(distinct, at, strict=True)
+            if i < k and self.alphabet[i] == c
+        }
+        known = np.zeros(k, dtype=bool)
+        known[list(letter.values())] = True
         ok = np.ones(len(self.ids), dtype=bool)
-        ok[self.owner[~np.isin(self.codes, np.array(chars, dtype=np.uint32))]] = False
-        ok[self.pair_owner[~np.isin(self.pairs, np.array(sorted(pairs), dtype=np.int64))]] = False
+        ok[self.owner[~known[self.letters]]] = False
+        ends = [(letter.get(t[0]), letter.get(t[-1])) for t in literals if t]
+        firsts = {a for a, _ in ends if a is not None}
+        lasts = {b for _, b in ends if b is not None}
+        pairs = {a * k + b for a in lasts for b in firsts}
+        for text in set(literals):
+            run = [letter.get(c) for c in text]
+            pairs |= {a * k + b for a, b in zip(run, run[1:], strict=False)
+                      if a is not None and b is not None}
+        alive = ok[self.pair_owner]
+        bad = ~np.isin(self.pairs[alive], np.array(sorted(pairs), dtype=np.int64))
+        ok[self.pair_owner[alive][bad]] = False
         parts = [self.ids[ok], self.eog]
-        if any(c > 0x7F for c in chars):
+        if distinct and distinct[-1] > 0x7F:
             parts.append(self.partial)
         return np.sort(np.concatenate(parts))
 
@@ -151,10 +242,19 @@ class LocalModel:
         n_ctx: int = 2048,
         n_threads: int | None = None,
         seed: int = 0,
+        restrict: bool = True,
     ) -> None:
+        """``n_threads`` None (the default) adapts the count to the load (``_adapt_threads``);
+        ``restrict`` False runs the grammar over the whole vocabulary (as before, to compare)."""
         self.model_path = model_path
+        self.restrict = restrict
         self.n_ctx = n_ctx
+        self.adaptive = not n_threads
         self.n_threads = n_threads or _default_threads()
+        self._threads = self.n_threads
+        self._contention = _Contention()
+        self._checked = 0.0
+        self._cpu_mark = 0.0
         self.seed = seed
         self._llm: Any = None
         self._llama_cpp: Any = None
@@ -196,6 +296,7 @@ class LocalModel:
             verbose=False,
         )
         self.model_path = path
+        self._contention = _Contention()  # the loading was this process's own work
 
     def _grammar(self, grammar: str) -> Any:
         """A llama.cpp grammar sampler for ``grammar``; a grammar that does not parse raises."""
@@ -206,10 +307,37 @@ class LocalModel:
             raise ValueError("the grammar does not compile (see the llama.cpp message above)")
         return sampler
 
+    def _adapt_threads(self, force: bool = False) -> None:
+        """With no thread count given, run with one thread per core that other work leaves free
+        (at least one); looked at again every ``CHECK_S`` seconds. Two threads on two cores
+        that another process also uses decoded a token 4-7 times slower than one thread (the
+        threads wait for each other at every step); the logits do not depend on the count."""
+        if not self.adaptive or (not force and time.monotonic() - self._checked < CHECK_S):
+            return
+        self._checked = time.monotonic()
+        others = self._contention.others()
+        if others is None:
+            return
+        threads = max(1, min(self.n_threads, int(self.n_threads - others + 0.2)))
+        if threads != self._threads:
+            self._llama_cpp.llama_set_n_threads(self._llm.ctx, threads, threads)
+            self._threads = threads
+            self._stats.thread_changes += 1
+        self._stats.n_threads = threads
+
+    def _eval(self, tokens: list[int]) -> None:
+        """Evaluate ``tokens`` after the cache, counting the CPU time as the model's own."""
+        cpu = time.thread_time()
+        self._contention.add_own(cpu - self._cpu_mark, 1)
+        self._llm.eval(tokens)
+        self._cpu_mark = time.thread_time()
+        self._contention.add_own(self._cpu_mark - cpu, self._threads)
+        self._adapt_threads()
+
     def _candidates(self, grammar: str) -> Any:
         """The tokens ``grammar`` can ever allow (see ``_Vocabulary``), or None (every token)
         when the grammar matches more than its string literals."""
-        literals = grammar_literals(grammar)
+        literals = grammar_literals(grammar) if self.restrict else None
         if literals is None:
             return None
         if self._vocabulary is None:
@@ -239,7 +367,7 @@ class LocalModel:
         llm.n_tokens = keep
         self._prompt_len = keep
         for start in range(keep, len(tokens), CHUNK):
-            llm.eval(tokens[start : start + CHUNK])
+            self._eval(tokens[start : start + CHUNK])
         self._prompt_len = len(tokens)
         return len(tokens) - keep
 
@@ -331,7 +459,9 @@ class LocalModel:
         llm, lib = self._llm, self._llama_cpp
         with self._lock:
             began = time.perf_counter()
-            stats = self._stats = CompletionStats(n_threads=self.n_threads)
+            stats = self._stats = CompletionStats(n_threads=self._threads)
+            self._cpu_mark = time.thread_time()
+            self._adapt_threads(force=True)
             tokens = llm.tokenize(prompt.encode("utf-8"), add_bos=True, special=False)
             stats.prompt_tokens = len(tokens)
             if len(tokens) + max_tokens > self.n_ctx:
@@ -339,13 +469,15 @@ class LocalModel:
                     f"the prompt ({len(tokens)} tokens) does not fit n_ctx={self.n_ctx}"
                 )
             sampler = self._grammar(grammar) if grammar is not None else None
-            candidates = self._candidates(grammar) if grammar is not None else None
-            vocab = lib.llama_model_get_vocab(llm.model)
-            out = self._forced(sampler, follow("")) if follow is not None else []
-            text = llm.detokenize(out).decode("utf-8", errors="ignore")
             try:
+                candidates = self._candidates(grammar) if grammar is not None else None
+                vocab = lib.llama_model_get_vocab(llm.model)
+                out = self._forced(sampler, follow("")) if follow is not None else []
+                stats.forced_tokens = len(out)
+                text = llm.detokenize(out).decode("utf-8", errors="ignore")
+                stats.setup_s = time.perf_counter() - began
                 stats.evaluated_tokens = self._evaluate(tokens + out)
-                stats.prompt_s = time.perf_counter() - began
+                stats.prompt_s = time.perf_counter() - began - stats.setup_s
                 while len(out) < max_tokens:
                     t0 = time.perf_counter()
                     token = self._pick(sampler, candidates)
@@ -367,11 +499,12 @@ class LocalModel:
                     if cut >= 0:
                         return text[:cut]
                     t0 = time.perf_counter()
-                    llm.eval(batch)
+                    self._eval(batch)
                     stats.decode_s += time.perf_counter() - t0
             finally:
                 if sampler is not None:
                     lib.llama_sampler_free(sampler)
+                self._contention.add_own(time.thread_time() - self._cpu_mark, 1)
                 stats.total_s = time.perf_counter() - began
                 self.last_stats = stats
         return text
@@ -408,8 +541,9 @@ class LocalPlanner:
     costly_start = True
     """Loading the model takes seconds: a parser in front starts it only when needed."""
 
-    def __init__(self, model: LocalModel) -> None:
+    def __init__(self, model: LocalModel, follow: bool = True) -> None:
         self.model = model
+        self.follow = follow
 
     def start(self) -> None:
         """Load the model (once; later calls do nothing)."""
@@ -433,7 +567,7 @@ class LocalPlanner:
             grammar=build_grammar(request),
             max_tokens=24 * MAX_STEPS,
             stop=["\n\n"],
-            follow=follow_parts(request),
+            follow=follow_parts(request) if self.follow else None,
         )
         steps = without_repeats(parse_steps(text))
         if not steps:
