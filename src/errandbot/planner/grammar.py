@@ -17,6 +17,7 @@ import re
 from collections import deque
 from typing import NamedTuple
 
+from errandbot import lexicon
 from errandbot.planner.base import PlanRequest
 from errandbot.template import USER, variables_in
 
@@ -57,7 +58,7 @@ adding a hand-over or a pick that nobody asked for."""
 HANDOVERS = frozenset({"pass", "place"})
 """Verbs that let go of what the robot holds: not before the step that gets it."""
 
-USER_CUES = frozenset("me us i myself".split())
+USER_CUES = lexicon.FIRST_PERSON | {"i"}
 """Words that allow ``the @user@`` as a place: the errand comes back to the person."""
 
 _WORD = re.compile(r"@[A-Za-z0-9_-]+@|[A-Za-z0-9][A-Za-z0-9'-]*")
