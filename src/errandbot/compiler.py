@@ -100,10 +100,29 @@ class Compiler:
                     self._head_index.setdefault(key.split()[-1], set()).add(place.symbol)
 
     def compile(self, step: str, previous: Sequence[Call] = (), index: int | None = None) -> Call:
-        """Compile one step; ``previous`` calls resolve pronouns. Raises ``CompileError``."""
+        """Compile one step; ``previous`` calls resolve pronouns. Raises ``CompileError``.
+
+        Only when the step does not compile as written is a final "at PLACE" that names where
+        the robot already is dropped ("Purchase @snack@ at the register" after "Go to the
+        Subway"): a step that compiles is never read another way.
+        """
         text = _normalise(step)
         if not text:
             raise CompileError(step, "empty step", index)
+        try:
+            return self._compile_text(step, text, previous, index)
+        except CompileError:
+            here = self._here_dropped(text, previous)
+            if here is None:
+                raise
+            call = self._compile_text(step, here, previous, index)
+            if any(p.kind == "place" for p in self.skills.get(call.skill).params):
+                raise
+            return call
+
+    def _compile_text(self, step: str, text: str, previous: Sequence[Call],
+                      index: int | None) -> Call:
+        """Compile the normalised ``text`` of ``step``."""
         match = self._match(text, previous)
         if match is None:
             fixed = self._fix_typo(text)
@@ -116,12 +135,6 @@ class Compiler:
             if match is not None and any(p.kind in {"object", "item"}
                                          for p in match[0].skill.params):
                 match = None
-        here = self._here_dropped(text, previous)
-        if here is not None:
-            # "Purchase @snack@ at the register" where the robot is: the place restates "here"
-            again = self._match(here, previous)
-            if again is not None and not any(p.kind == "place" for p in again[0].skill.params):
-                match = again
         if match is None:
             raise CompileError(step, "no action recognised", index)
         pattern, slots = match
@@ -134,7 +147,8 @@ class Compiler:
                 continue
             args[param.name] = self._resolve(step, param.kind, raw, previous, index)
         for name in variables_in(step):
-            if f"@{name}@" not in args.values() and f"@{name}@" != held:
+            if f"@{name}@" not in args.values() and f"@{name}@" != held \
+                    and f"@{name}@" in text:
                 raise CompileError(step, f"variable @{name}@ is not an argument of the step", index)
         return Call(skill=pattern.skill.name, args=args, step=step.strip())
 
@@ -251,7 +265,7 @@ class Compiler:
             if kind in {"object", "item"}:
                 return -1 if referent == "person" else 0
         personish = _looks_like_person(bare) and (
-            bare == value.strip() or bool(_PERSON_WORDS.search(bare)))  # "the Cola" is a thing
+            bare == value.strip() or lexicon.names_person(bare))  # "the Cola" is a thing
         if kind == "person":
             return 1 if personish else -1
         if kind in {"object", "item"}:
@@ -458,7 +472,7 @@ def _identifying(word: str) -> bool:
 
 def _looks_like_person(text: str) -> bool:
     """A name ("Sophie") or a description of a person ("the person wearing a red shirt")."""
-    if _PERSON_WORDS.search(text):
+    if lexicon.names_person(text):
         return True
     words = text.split()
     return len(words) == 1 and words[0][:1].isupper() and words[0][1:].islower()

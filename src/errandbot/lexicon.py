@@ -82,6 +82,25 @@ def floor_of(match: re.Match[str]) -> str:
     return f"{int(match['num'] or match['short'])}F"
 
 
+NOT_NAMES = frozenset(
+    "I I'm I'll I'd I've It It's He He's She She's They They're We We're You You're There "
+    "There's That That's This What What's Who Who's Where When How Why Then Now Today "
+    "Tomorrow Tonight Yesterday Later Monday Tuesday Wednesday Thursday Friday Saturday Sunday "
+    "Morning Afternoon Evening Please Thanks Sorry Actually Also And But So Ok Okay".split()
+)
+"""Capitalised words at the start of a sentence that are not anyone's name."""
+
+TIME = re.compile(
+    r"^(?:(?:later|tomorrow|tonight|this (?:morning|afternoon|evening)|in (?:an|a|\d+) "
+    r"(?:hour|hours|minutes?)|at \d{1,2}(?::\d\d)?(?: ?[ap]m)?|on (?:monday|tuesday|wednesday|"
+    r"thursday|friday|saturday|sunday)|first thing(?: tomorrow)?)\b[,\s]*)"
+    r"|[,\s]+(?:later|tomorrow|tonight|this (?:morning|afternoon|evening)|in (?:an|a|\d+) "
+    r"(?:hour|hours|minutes?)|at \d{1,2}(?::\d\d)? ?(?:[ap]m|o'clock)|on (?:monday|tuesday|"
+    r"wednesday|thursday|friday|saturday|sunday))$",
+    re.IGNORECASE,
+)
+"""A time the errand is for ("tomorrow, bring me ..."): the robot acts now, so it is not done."""
+
 TITLES = frozenset({"mr", "mrs", "ms", "miss", "mister", "dr", "prof", "professor", "sir",
                     "madam", "madame", "san", "sensei"})
 
@@ -274,8 +293,22 @@ def words(text: str) -> list[str]:
 def names_person(text: str) -> bool:
     """Whether ``text`` describes a person by a noun or a description ("my mother", "the waiter",
     "the man wearing a red shirt"); a bare name is judged by the caller, who knows the places."""
-    found = set(words(text))
-    return bool(found & PERSON_NOUNS or found & PERSON_DESCRIPTIONS)
+    said = words(re.split(r"\s+(?:who|that|which)\s+", text, maxsplit=1)[0])
+    if set(said) & PERSON_DESCRIPTIONS:
+        return True
+    # the head noun decides: "the guest" is a person, "the guest towel" a towel
+    for i, word in enumerate(said):
+        if word in PERSON_NOUNS:
+            rest = said[i + 1:]
+            if not rest or rest[0] in _AFTER_HEAD:
+                return True
+    return False
+
+
+_AFTER_HEAD = frozenset({"in", "at", "on", "by", "near", "from", "with", "of", "next", "behind",
+                         "beside", "outside", "inside", "over", "who", "that", "there", "here",
+                         "and", "or", "to", "for", "'s"})
+"""Words that may follow a person noun that is the head of its phrase ("the man in red")."""
 
 
 def is_name(text: str) -> bool:

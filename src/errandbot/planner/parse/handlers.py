@@ -44,7 +44,7 @@ _UNKNOWN_PLACE = re.compile(
 
 
 _ONE_HEARER = (r"(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?|Miss)\s+)?[A-Z][\w'-]*"
-               r"(?:\s+[A-Z][\w'-]*)?")
+               r"(?:\s+(?!I\b|I'|It\b|It'|He\b|He'|She\b|She'|They\b|We\b)[A-Z][\w'-]*)?")
 _TOLD = re.compile(
     rf"^(?P<who>{_ONE_HEARER}(?:\s+and\s+{_ONE_HEARER})*|him|her|them|everyone|everybody|"
     r"(?:my|the|your|our)\s+[\w'-]+)\s+(?P<how>that\s+|to\s+|whether\s+|if\s+|about\s+)?"
@@ -60,8 +60,7 @@ def _hearer(w: Writer, who: str) -> bool:
     if low in {"him", "her", "them"}:
         return w.state.person is not None
     key = " ".join(x for x in lexicon.words(who) if x not in lexicon.TITLES)
-    return is_person(who, w.places) or key in w.request.people or \
-        who.split()[-1].lower() in w.request.people
+    return is_person(who, w.places) or key in w.request.people
 
 
 def clause_steps(w: Writer, text: str) -> None:
@@ -138,7 +137,7 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     if recipient_text is not None:  # "to Inoue on the third floor": the floor says nothing more
         recipient_text = lexicon.FLOOR.sub("", recipient_text).strip() or recipient_text
     given = re.match(r"^(?P<who>him|her|them|[A-Z][\w'-]+)\s+(?P<obj>(?:the|a|an|some|my|his|"
-                     r"her|their|@)\S*.*)$", head)
+                     r"her|their|this|that|these|those|your|our|@)\S*.*)$", head)
     given_to: str | None = None
     purpose = re.search(r"\bfor (?P<who>[A-Z][\w'-]*|him|her|them|(?:my|our) [\w'-]+)$", rest)
     if purpose is not None and is_person(purpose.group("who"), w.places) and \
@@ -277,6 +276,12 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     # Professor Inaba whether ...", "tell Inoue and Inaba that ...", "tell him the printer ..."
     told = _TOLD.match(rest)
     if told is not None and verb.lower() in {"tell", "ask", "remind"}:
+        two = told.group("who").split()
+        if len(two) == 2 and not _hearer(w, told.group("who")) and _hearer(w, two[0]):
+            # "tell Mum Ken is home": Mum is told that Ken is home
+            told = _TOLD.match(f"{two[0]} that {two[1]} {told.group('how') or ''}"
+                               f"{told.group('msg')}")
+            assert told is not None
         people = [p.strip() for p in re.split(r"\s+and\s+", told.group("who"))]
         if all(_hearer(w, p) for p in people):
             how = (told.group("how") or "").strip().lower()
@@ -304,6 +309,9 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if words and words[0].lower() in _ME and len(words) > 1:
         w.report(" ".join(words[1:]))
         return
+    if words and words[0].lower() in {"him", "her", "them"} and verb.lower() in {
+            "tell", "ask", "remind"}:
+        raise Unparsed("told to someone not found")  # "tell him ..." with no him
     if not rest:
         raise Unparsed("nothing to say")
     w.emit(f"{w.verb('say').verb} {rest}")

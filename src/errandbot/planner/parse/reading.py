@@ -70,11 +70,10 @@ _SOMEONE_IS = re.compile(
 )
 """Where a person is, said before what to do with them ("someone's at the door - greet them")."""
 _NAMED = re.compile(
-    r"(?:^|(?<=\s))(?!(?:He|She|It|They|There|That|This|What|Where|Who|When|How|Then)\b)"
-    r"(?P<name>[A-Z][a-z]+)(?= (?:asked|said|told|wants|needs|is|was|has|had|"
-    r"likes|called)\b|'s\b)|\b(?:for|to|give|tell|ask|find|meet|after|follow|with|help|guide|lead|bring|take|show|"
+    r"(?:^|(?<=\s))(?P<name>[A-Z][a-z]+)(?= (?:asked|said|told|wants|needs|is|was|has|had|"
+    r"likes|called)\b|'s\b)|\b(?i:for|to|give|tell|ask|find|meet|after|follow|with|help|guide|lead|bring|take|show|"
     r"fetch|call) (?P<name2>[A-Z][a-z]+)\b")
-_THEIR = re.compile(r"\b(?:his|her|their) (?P<noun>place|desk|room|office|seat|table)\b")
+_THEIR = re.compile(r"\b(?P<pronoun>his|her|their) (?P<noun>place|desk|room|office|seat|table)\b")
 _THEY_NEED = re.compile(
     r"^(?P<who>(?-i:[A-Z])[\w-]+|(?:my|our) [\w-]+)\s+(?:needs|wants|would like|'d like|could use|"
     r"is asking for|asked for)\s+(?!to\b)(?P<thing>.+)$",
@@ -121,6 +120,11 @@ _TO_PRONOUN = re.compile(r"^(?P<verb>tell|ask|remind|give|bring|hand|show|take|g
 _KEEP_AS_IS = re.compile(r"^(?:leave|keep) (?:it|them|the \w+) (?:open|closed|shut|as it is|"
                          r"as they are|where it is)$", re.IGNORECASE)
 """Nothing to do: "open the pantry and leave it open"."""
+_ADDITION = re.compile(r"[,\s]+(?:as well|too|also)$|^also\s+", re.IGNORECASE)
+_FORGET_THING = re.compile(r"^(?:please )?(?:don't|do not|dont) forget\s+(?!to\b)(?P<thing>.+)$",
+                           re.IGNORECASE)
+_FINITE = re.compile(r"^(?:\S+\s+){0,3}?(?:is|are|was|were|hurts?|has|have|had|feels?|looks?|"
+                     r"seems?|needs?|wants?|likes?|loves?|hates?)\b", re.IGNORECASE)
 _STARTS = re.compile(r"^(?:the|a|an|my|your|our|some)\b", re.IGNORECASE)
 
 
@@ -176,6 +180,8 @@ def _is_vocative(word: str, rest: str) -> bool:
     """Whether ``word`` is what the person calls the robot ("Michael, follow ..."): not a word
     of the lexicon or of a verb, and what follows opens with a verb."""
     low = word.lower()
+    if word.rstrip(",").capitalize() in lexicon.NOT_NAMES or "'" in word:
+        return False
     if low in lexicon.FUNCTION_WORDS or low in lexicon.DETERMINERS or low in lexicon.SUBJECTS \
             or low in lexicon.UNCOVERED_VERBS or low in lexicon.PERSON_NOUNS:
         return False
@@ -184,6 +190,13 @@ def _is_vocative(word: str, rest: str) -> bool:
     if lexicon.CORRECTION.match(word) or lexicon.POLITE_OPENERS.match(word + " "):
         return False
     return verb_of(_strip_polite(rest)) is not None
+
+
+def _one_name(names: list[str], pronoun: str) -> str | None:
+    """The one name said so far that ``pronoun`` may stand for, or None (nobody, or several:
+    "Mum said Ken is thirsty, bring her a cola" does not say whom "her" means)."""
+    fits = {n for n in names if lexicon.may_be(pronoun, n)}
+    return fits.pop() if len(fits) == 1 else None
 
 
 def _theirs(text: str, name: str) -> str:
@@ -232,11 +245,19 @@ def _pieces(instruction: str) -> list[str]:
         sep = parts[i - 1] if i else ""
         if not piece:
             continue
-        if out and not _opens_clause(piece):
-            out[-1] = f"{out[-1]}{sep.rstrip('.!?;') or ' '}{piece}".replace("  ", " ")
+        if out and not _opens_clause(piece) and not re.search(r"[.!?;]", sep):
+            out[-1] = f"{out[-1]}{sep or ' '}{piece}".replace("  ", " ")
         else:
             out.append(piece)
     return out
+
+
+def _statement(text: str) -> bool:
+    """A sentence that asks for nothing and names no thing to fetch ("My head hurts", "The
+    cold one" is not a statement: it has no verb, and is kept for the parser to refuse)."""
+    return verb_of(text) is None and _uncovered(text) is None and bool(_FINITE.search(text)) \
+        and not VARIABLE.search(text) and _condition(text) is None \
+        and not re.match(r"^there(?:'s| is| are)\b", text, re.IGNORECASE)  # the parser's context
 
 
 def _replace_in(previous: str, new: str) -> str | None:
@@ -328,7 +349,7 @@ def read(instruction: str) -> Reading:
     released: list[str] = []
     negated_last = False
     pending = False
-    last_name: str | None = None
+    names: list[str] = []
     source: str | None = None
     pieces = _pieces(instruction)
     i = 0
@@ -340,11 +361,32 @@ def read(instruction: str) -> Reading:
         if not text:
             continue
         text = _FORGET.sub("", text)
-        for named in _NAMED.finditer(raw):
-            last_name = named.group("name") or named.group("name2")
-        if last_name is not None and _THEIR.search(text) and not _THEIR_PLACE.search(text):
+        forgot = _FORGET_THING.match(text)
+        if forgot is not None:
+            reading.changed = True
+            if kept and verb_of(forgot.group("thing")) is None:
+                kept[-1] = f"{kept[-1]} and {forgot.group('thing')}"  # "... and the beer"
+                continue
+            text = forgot.group("thing")
+        when = lexicon.TIME.search(text)
+        if when is not None and not (text[: when.start()] + text[when.end():]).strip(" ,"):
+            reading.not_done.append(NotDone(text, "the robot does it now; it cannot wait for "
+                                                  "a time"))  # "Tomorrow, bring me ..."
+            reading.changed = True
+            continue
+        if when is not None and verb_of(text[when.end():] if when.start() == 0 else text):
+            reading.not_done.append(NotDone(when.group(0).strip(" ,"),
+                                            "the robot does it now; it cannot wait for a time"))
+            text = (text[: when.start()] + text[when.end():]).strip(" ,")
+            reading.changed = True
+        prior = list(names)
+        names += [n for m in _NAMED.finditer(raw) for n in [m.group("name") or m.group("name2")]
+                  if n not in lexicon.NOT_NAMES and verb_of(n) is None]
+        their = _THEIR.search(text)
+        owner_of = _one_name(names, their.group("pronoun")) if their else None
+        if owner_of is not None and not _THEIR_PLACE.search(text):
             # "take it over to his place" after "Nakanishi asked me": Nakanishi's
-            text = _theirs(text, last_name)
+            text = _theirs(text, owner_of)
             reading.changed = True
         need = _THEY_NEED.match(text)
         if need is not None and verb_of(text) is None:
@@ -362,21 +404,32 @@ def read(instruction: str) -> Reading:
             reading.changed = True
             continue
         there = _THEY_ARE_AT.match(text)
+        if there is not None and there.group("who") in lexicon.NOT_NAMES - {"He", "She", "They"}:
+            there = None  # "It's on the sofa" is where a thing is
         if there is not None and kept:
             who = there.group("who")
-            name = last_name if who.lower() in {"he", "she", "they"} else who
+            name = _one_name(prior, who) if who.lower() in {"he", "she", "they"} else who
             if name is not None:
                 reading.people_at[name.lower()] = there.group("place")  # "he's in the garden"
                 reading.changed = True
                 continue
         someone = _SOMEONE_IS.match(text)
+        if someone is not None and someone.group("who") in lexicon.NOT_NAMES:
+            someone = None  # "What's in the fridge?"
+        if someone is not None and someone.group("who")[:1].isupper() and \
+                someone.group("who").lower() not in lexicon.PERSON_NOUNS:
+            # "Ken is in the garden. Bring him a cola": where Ken is, not a step
+            reading.people_at[someone.group("who").lower()] = someone.group("place")
+            reading.changed = True
+            continue
         if someone is not None and not kept:
             # then "greet them" greets that person there
             who = someone.group("who")
             who = who.lower() if who.lower() in lexicon.PERSON_NOUNS else who
             text = f"find {who} {someone.group('prep')} {someone.group('place')}"
             reading.changed = True
-        elif lexicon.CHATTER.match(text) and not _WHERE_IT_IS.match(text) and \
+        elif (lexicon.CHATTER.match(text) or _statement(text)) and verb_of(text) is None and \
+                not _WHERE_IT_IS.match(text) and \
                 not _WANT_THING.match(text) and not _starts_account(text):
             reading.changed = True  # "Morning!", "he's at his desk": nothing asked
             continue
@@ -390,12 +443,23 @@ def read(instruction: str) -> Reading:
                 continue
             if verb_of(rest) is None:
                 released += variables_in(rest)
+                for k, clause in enumerate(kept):
+                    dropped = re.sub(rf"\s*(?:,|\band\b)?\s*{re.escape(rest)}", "", clause,
+                                     count=1, flags=re.IGNORECASE)
+                    if dropped != clause and verb_of(dropped) is not None:
+                        kept[k] = dropped  # "the cola and the beer. Never mind the beer"
+                        break
                 continue
             text = _strip_polite(rest)
         correction = pending
         pending = False
         if lexicon.CORRECTION.match(text) and not _WANT_THING.match(text):
-            stripped = lexicon.CORRECTION.sub("", text).strip(" ,")
+            stripped = text
+            while lexicon.CORRECTION.match(stripped):  # "actually no, ..."
+                shorter = lexicon.CORRECTION.sub("", stripped, count=1).strip(" ,")
+                if shorter == stripped:
+                    break
+                stripped = shorter
             if not stripped:
                 pending = True  # "Actually, ...": the next piece corrects
                 reading.changed = True
@@ -404,6 +468,9 @@ def read(instruction: str) -> Reading:
                 text, correction = _strip_polite(stripped), True
         if lexicon.INSTEAD.search(text):
             text, correction = lexicon.INSTEAD.sub("", text).strip(" ,"), True
+            if not text:
+                reading.changed = True
+                continue
         gone = _INSTEAD_OF.search(text)
         if gone is not None:
             released += variables_in(gone.group("gone"))
@@ -438,6 +505,10 @@ def read(instruction: str) -> Reading:
         if want is not None and verb_of(text) is None:
             text = f"bring me {want.group('thing') or want.group('thing2')}"
             reading.changed = True
+        if correction and _ADDITION.search(text):
+            # "actually, bring Ken a beer as well": more, not instead
+            text = _ADDITION.sub("", text).strip(" ,")
+            correction = False
         if correction:
             reading.changed = True
             if negated_last or not kept:
@@ -514,12 +585,15 @@ def read(instruction: str) -> Reading:
             reading.changed = True
             continue
         pronoun = _TO_PRONOUN.match(text)
-        if pronoun is not None and last_name is not None and not any(
-                _NAMED.search(k) for k in kept) and lexicon.may_be(pronoun["pronoun"], last_name):
-            # "water Mum's tomatoes and tell her ...": her is Mum
-            text = f"{pronoun.group('verb')} {last_name}{text[pronoun.end():]}"
+        meant = _one_name(names, pronoun["pronoun"]) if pronoun is not None else None
+        if pronoun is not None and meant is not None and not any(
+                _NAMED.search(k) for k in kept):
+            # "water Mum's tomatoes and tell her ...": her is Mum (and only if no one else fits)
+            text = f"{pronoun.group('verb')} {meant}{text[pronoun.end():]}"
             reading.changed = True
-        owner = _THEIR_PLACE.sub(lambda m: f"{m['name']}{m['mid']}{m['name']}'s {m['noun']}", text)
+        owner = _THEIR_PLACE.sub(
+            lambda m: m.group(0) if m["name"] in lexicon.NOT_NAMES or verb_of(m["name"])
+            else f"{m['name']}{m['mid']}{m['name']}'s {m['noun']}", text)
         if owner != text:
             text = owner  # "hand it to Nakanishi at his desk": Nakanishi's desk
         if text != raw.strip(" .!?"):

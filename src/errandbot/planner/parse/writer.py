@@ -112,6 +112,7 @@ class Clause:
         for m in re.finditer(_TO_ME, self.rest, re.IGNORECASE):
             cut = min(cut, m.start())
         head = self.rest[:cut].strip(" ,")
+        head = re.sub(r"^(?:just|only|also|please|quickly)\s+", "", head, flags=re.IGNORECASE)
         head = re.sub(r"\s+(?:that|which|who) (?:is|are)$|\s+(?:that|which)$", "", head,
                       flags=re.IGNORECASE)
         head = re.sub(r"\s+(?:again|too|as well|also|straight away|right away|after|afterwards|"
@@ -240,7 +241,7 @@ def is_person(text: str, places: list[str]) -> bool:
     low = text.lower().strip()
     if not low or low in _OBJECT_PRONOUNS - {"them"}:
         return False
-    if low in _PERSON_PRONOUNS or _PERSON_WORDS.search(low):
+    if low in _PERSON_PRONOUNS or lexicon.names_person(low):
         return True
     words = text.split()
     return len(words) == 1 and words[0][:1].isupper() and norm(text) not in {
@@ -341,8 +342,8 @@ class Writer:
             self.emit(f"{self.verb('find').verb} {who}")
         elif action.verb.lower() == "find the person" and desc.lower().startswith("person "):
             self.emit(f"{action.verb} {desc[7:]}")
-        elif _PERSON_WORDS.search(desc):
-            self.emit(f"{action.verb.split()[0]} the {desc}")
+        elif _PERSON_WORDS.search(desc) and desc[:1].islower():
+            self.emit(f"{action.verb.split()[0]} the {desc}")  # "Find the waiter"
         else:
             self.emit(f"{action.verb} {desc}")
         self.state.person = who
@@ -381,10 +382,12 @@ class Writer:
                 if w not in lexicon.DETERMINERS and w not in _MEASURES}
         if not want:
             return None
-        # any store whose items share a word with the thing ("the Georgia coffee": the fridge
-        # with Georgia Emerald Mountain Blend); one store, or no guess
+        # the store whose items name the thing's head noun ("the Georgia coffee": the fridge
+        # with canned coffee; "the hand towel" is in no store); one store, or no guess
+        head = [w for w in lexicon.words(thing) if w not in lexicon.DETERMINERS][-1:]
         homes = {home for item, home in stock.items()
-                 if want & set(lexicon.words(item.split("|")[0]))}
+                 if set(head) & (set(lexicon.words(item.replace("|", " "))) - _MEASURES)
+                 or set(lexicon.words(item.split("|")[0])) <= want}  # "an Egg sandwich"
         kind = lexicon.kind_of(thing) if VARIABLE.fullmatch(thing) else None
         if not homes and kind is not None:
             # "@drink@" with nowhere said: the one store that holds drinks
