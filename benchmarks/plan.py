@@ -236,6 +236,7 @@ def run_corpus(kind: str, rows: list[dict[str, Any]], backend: PlanBackend,
     """Plan every command of ``rows`` (GPSR or HuRIC); the figures and, if kept, failures."""
     covered = {GPSR_ACTION[s.name] for s in skills if s.name in GPSR_ACTION}
     latencies: list[float] = []
+    model_latencies: list[float] = []
     valid: list[bool] = []
     refused = 0
     sources: Counter[str] = Counter()
@@ -251,6 +252,8 @@ def run_corpus(kind: str, rows: list[dict[str, Any]], backend: PlanBackend,
         began = time.perf_counter()
         plan: Plan | None = None
         error = None
+        if hasattr(backend, "last_source"):
+            backend.last_source = "none"  # refused by the reading: no backend planned it
         try:
             plan = planner.plan(text)
         except InputError as exc:
@@ -259,6 +262,8 @@ def run_corpus(kind: str, rows: list[dict[str, Any]], backend: PlanBackend,
         except ErrandError as exc:
             error = str(exc)
         latencies.append(time.perf_counter() - began)
+        if _source(backend) == "model":
+            model_latencies.append(latencies[-1])
         valid.append(plan is not None)
         if len(valid) % 10 == 0:
             print(f"  {backend.name} {kind} {label}: {len(valid)}/{len(rows)}", file=sys.stderr,
@@ -291,6 +296,8 @@ def run_corpus(kind: str, rows: list[dict[str, Any]], backend: PlanBackend,
         "latency_p50_s": _quantile(latencies, 0.5),
         "latency_p95_s": _quantile(latencies, 0.95),
         "latency_mean_s": statistics.mean(latencies) if latencies else None,
+        "model_latency_p50_s": _quantile(model_latencies, 0.5),
+        "model_latency_p95_s": _quantile(model_latencies, 0.95),
     }
     if kind == "gpsr":
         cov = [r for r in gpsr_rows if r["covered"]]
@@ -454,6 +461,7 @@ def run_people(rows: list[dict[str, Any]], backend: PlanBackend, skills: SkillLi
     wrong_why: Counter[str] = Counter()
     sources: Counter[str] = Counter()
     latencies: list[float] = []
+    model_latencies: list[float] = []
     failures: list[dict[str, Any]] = []
     by_tag: dict[str, Counter[str]] = defaultdict(Counter)
     by_world: dict[str, Counter[str]] = defaultdict(Counter)
@@ -461,6 +469,8 @@ def run_people(rows: list[dict[str, Any]], backend: PlanBackend, skills: SkillLi
         world = worlds[row["world"]]
         plan: Plan | None = None
         error = None
+        if hasattr(backend, "last_source"):
+            backend.last_source = "none"  # refused by the reading: no backend planned it
         began = time.perf_counter()
         try:
             plan = planners[row["world"]].plan(row["text"])
@@ -469,6 +479,8 @@ def run_people(rows: list[dict[str, Any]], backend: PlanBackend, skills: SkillLi
         except ErrandError as exc:  # any other refusal of the errand counts as no plan
             error = f"{type(exc).__name__}: {exc}"
         latencies.append(time.perf_counter() - began)
+        if _source(backend) == "model":
+            model_latencies.append(latencies[-1])
         sources[_source(backend)] += 1
         outcome, why = people_outcome(row, plan, world)
         outcomes[outcome] += 1
@@ -504,6 +516,8 @@ def run_people(rows: list[dict[str, Any]], backend: PlanBackend, skills: SkillLi
         "latency_p50_s": _quantile(latencies, 0.5),
         "latency_p95_s": _quantile(latencies, 0.95),
         "latency_mean_s": statistics.mean(latencies) if latencies else None,
+        "model_latency_p50_s": _quantile(model_latencies, 0.5),
+        "model_latency_p95_s": _quantile(model_latencies, 0.95),
         "by_world": {w: dict(c) for w, c in sorted(by_world.items())},
         "by_tag": {t: dict(c) for t, c in sorted(by_tag.items())},
     }
@@ -713,6 +727,15 @@ def main() -> int:
         "backends": results,
     }
     print_tables(results, corpora)
+    for name, by_corpus in results.items():
+        for corpus in corpora:
+            for half in HALVES:
+                figures = by_corpus.get(corpus, {}).get(half, {})
+                if figures.get("model_latency_p50_s") is not None:
+                    print(f"{name} {corpus} {half}: model-planned "
+                          f"{figures['planned_by'].get('model', 0)}, p50 "
+                          f"{figures['model_latency_p50_s']:.2f} s, p95 "
+                          f"{figures['model_latency_p95_s']:.2f} s")
     if args.failures:
         print_failures(results, corpora, HALVES if args.show_held_out else ("dev",))
     print(f"peak RSS {report['peak_rss_mb']:.0f} MB; load {load_before[0]:.1f} -> "
