@@ -1,8 +1,12 @@
 """Checked planning: every plan a person sees has kept its variables and compiles.
 
-The backend proposes steps; this module checks them (each instruction variable appears, none is
-invented except ``@user@``, every step compiles to a registered skill) and sends a failing plan
-back with the reasons, at most ``max_retries`` times. A place the instruction names that the
+The instruction is read first (``parse.reading``: what is taken back, corrected, conditional or
+beyond the skills becomes ``not_done``); the backend proposes steps for the rest; this module
+checks them (each instruction variable appears, none is invented except ``@user@``, every step
+compiles to a registered skill, every place the errand names as where to go is visited, every
+word that names something is in a step, purchases happen at a shop, no person is picked up,
+``@drink@`` is not looked for at the dock) and sends a failing plan back with the reasons, at
+most ``max_retries`` times. A place the instruction names that the
 world does not know is the user's mistake, not the model's: it is refused at once rather than
 retried, so that a retry cannot quietly swap "the moon" for a place that exists. Rejected
 alternative: trusting the grammar alone, which constrains the form of a step but not its sense.
@@ -78,17 +82,23 @@ def shop_names(world: PlaceMap, text: str) -> list[str]:
 
 
 def stocked(world: PlaceMap) -> dict[str, str]:
-    """Items of the world's containers (lower case) to their place's name."""
-    return {f"{item.item}|{item.description or ''}".lower(): place.name
-            for place in world.places() if place.container is not None
-            for item in place.container.items}
+    """Items of the world's containers (``name|description``, lower case) to their place."""
+    return _items(world, "container")
 
 
 def sold(world: PlaceMap) -> dict[str, str]:
     """Items of the world's menus (``name|description``, lower case) to their shop's name."""
-    return {f"{item.item}|{item.description or ''}".lower(): place.name
-            for place in world.places() if place.menu is not None
-            for item in place.menu.items}
+    return _items(world, "menu")
+
+
+def _items(world: PlaceMap, store: str) -> dict[str, str]:
+    """The items of every place's ``store`` ("container" or "menu"), to the place's name."""
+    found: dict[str, str] = {}
+    for place in world.places():
+        held = getattr(place, store)
+        for item in held.items if held is not None else ():
+            found[f"{item.item}|{item.description or ''}".lower()] = place.name
+    return found
 
 
 def people_places(world: PlaceMap, text: str) -> dict[str, str]:
@@ -142,6 +152,8 @@ class Planner:
         self.compiler = Compiler(skills, world)
         self.examples = examples
         self.max_retries = max_retries
+        self.free_words = _plan_free_words(skills)
+        """Words a plan need not repeat (see ``_left_out``), computed once per planner."""
         self.clarify: Clarify | None = None
         """Set by a front end that can ask the person (the terminal): an ambiguous place the
         errand names is then asked about, rather than refused (KnowNo: ask, do not guess)."""
@@ -276,7 +288,7 @@ class Planner:
         reasons = []
         for call in calls:
             if call.skill in {"pick", "buy", "find"} and call.args and all(
-                    w in _plan_free_words(self.skills) for v in call.args.values()
+                    w in self.free_words for v in call.args.values()
                     for w in lexicon.words(v)):
                 reasons.append(f"step {call.step!r} names no thing")
                 continue
@@ -331,7 +343,7 @@ class Planner:
         instruction = lexicon.FLOOR.sub(
             lambda m: "" if lexicon.floor_of(m) in floors else m.group(0), instruction)
         missing = [w for w in lexicon.words(instruction)
-                   if w not in _plan_free_words(self.skills) and not w.startswith("@")
+                   if w not in self.free_words and not w.startswith("@")
                    and not (_stems(w) & said) and not w.isdigit()]
         return [f"the plan leaves out {w!r} of the errand" for w in dict.fromkeys(missing)]
 
@@ -373,29 +385,23 @@ def _stems(text: str) -> set[str]:
     return out
 
 
-_FREE: dict[int, frozenset[str]] = {}
-
-
 def _plan_free_words(skills: SkillLibrary) -> frozenset[str]:
     """Words a plan need not repeat: function words, pronouns, prepositions, and the words of
     the verbs that the parser and the skills' phrases read."""
-    key = id(skills)
-    if key not in _FREE:
-        from errandbot.planner.parse.clauses import _LEXICON
+    from errandbot.planner.parse.clauses import _LEXICON
 
-        verbs = {w for phrases in _LEXICON.values() for phrase in phrases
-                 for w in phrase.split()}
-        for skill in skills:
-            verbs |= {w.lower() for phrase in skill.phrases for w in phrase.split()
-                      if not w.startswith("{")}
-        _FREE[key] = frozenset(
-            verbs | lexicon.FUNCTION_WORDS | lexicon.DETERMINERS | lexicon.FIRST_PERSON
-            | lexicon.SUBJECTS | lexicon.PARTICLES | lexicon.TITLES
-            | {w for p in lexicon.PREPOSITIONS for w in p.split()}
-            | {w for p in lexicon.OBJECT_PRONOUNS | lexicon.PERSON_PRONOUNS for w in p.split()}
-            | {"my", "mine", "your", "yours", "his", "her", "hers", "its", "our", "their",
-               "him", "they", "he", "she", "we", "us", "myself", "yourself"})
-    return _FREE[key]
+    verbs = {w for phrases in _LEXICON.values() for phrase in phrases
+             for w in phrase.split()}
+    for skill in skills:
+        verbs |= {w.lower() for phrase in skill.phrases for w in phrase.split()
+                  if not w.startswith("{")}
+    return frozenset(
+        verbs | lexicon.FUNCTION_WORDS | lexicon.DETERMINERS | lexicon.FIRST_PERSON
+        | lexicon.SUBJECTS | lexicon.PARTICLES | lexicon.TITLES
+        | {w for p in lexicon.PREPOSITIONS for w in p.split()}
+        | {w for p in lexicon.OBJECT_PRONOUNS | lexicon.PERSON_PRONOUNS for w in p.split()}
+        | {"my", "mine", "your", "yours", "his", "her", "hers", "its", "our", "their",
+           "him", "they", "he", "she", "we", "us", "myself", "yourself"})
 
 
 def _LOCATIVE_BEFORE(name: str) -> re.Pattern[str]:  # noqa: N802  (reads as a pattern)
