@@ -59,9 +59,10 @@ def test_fifty_gpsr_scripts_run_in_eus(tmp_path):
     bench = Path(__file__).resolve().parents[1] / "benchmarks"
     sys.path.insert(0, str(bench))
     from compile import PHRASINGS, SAY_TEXT, _person
-    from worlds import GPSR, gpsr_world, read_jsonl
+    from worlds import gpsr_world, read_jsonl
 
-    rows = read_jsonl(GPSR)[:60]
+    # the first 60 commands of the GPSR corpus, kept with the tests so a clone stands alone
+    rows = read_jsonl(Path(__file__).parent / "data" / "gpsr-sample.jsonl")
     world = gpsr_world(rows, tmp_path)
     compiler = Compiler(SKILLS, world)
     scripts = []
