@@ -218,6 +218,17 @@ def _pct(values: list[bool]) -> float | None:
     return sum(values) / len(values) if values else None
 
 
+def _timing(latencies: list[float], model_latencies: list[float]) -> dict[str, float | None]:
+    """Latency figures of one corpus half: every command, and those the model planned."""
+    return {
+        "latency_p50_s": _quantile(latencies, 0.5),
+        "latency_p95_s": _quantile(latencies, 0.95),
+        "latency_mean_s": statistics.mean(latencies) if latencies else None,
+        "model_latency_p50_s": _quantile(model_latencies, 0.5),
+        "model_latency_p95_s": _quantile(model_latencies, 0.95),
+    }
+
+
 def _quantile(values: list[float], q: float) -> float | None:
     if not values:
         return None
@@ -293,11 +304,7 @@ def run_corpus(kind: str, rows: list[dict[str, Any]], backend: PlanBackend,
         "refused_unknown_place": refused,
         "attempts": dict(sorted(attempts.items())),
         "planned_by": dict(sources),
-        "latency_p50_s": _quantile(latencies, 0.5),
-        "latency_p95_s": _quantile(latencies, 0.95),
-        "latency_mean_s": statistics.mean(latencies) if latencies else None,
-        "model_latency_p50_s": _quantile(model_latencies, 0.5),
-        "model_latency_p95_s": _quantile(model_latencies, 0.95),
+        **_timing(latencies, model_latencies),
     }
     if kind == "gpsr":
         cov = [r for r in gpsr_rows if r["covered"]]
@@ -513,11 +520,7 @@ def run_people(rows: list[dict[str, Any]], backend: PlanBackend, skills: SkillLi
                                 if total else None),
         "wrong_why": dict(wrong_why),
         "planned_by": dict(sources),
-        "latency_p50_s": _quantile(latencies, 0.5),
-        "latency_p95_s": _quantile(latencies, 0.95),
-        "latency_mean_s": statistics.mean(latencies) if latencies else None,
-        "model_latency_p50_s": _quantile(model_latencies, 0.5),
-        "model_latency_p95_s": _quantile(model_latencies, 0.95),
+        **_timing(latencies, model_latencies),
         "by_world": {w: dict(c) for w, c in sorted(by_world.items())},
         "by_tag": {t: dict(c) for t, c in sorted(by_tag.items())},
     }

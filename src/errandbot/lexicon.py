@@ -213,13 +213,6 @@ EMBEDDED_QUESTION = re.compile(
 )
 """An "if" that asks, not one that sets a condition ("check if the door is open")."""
 
-CLAUSE_BREAK = re.compile(
-    r"\s*(?:[.!?;]+\s+|,\s*and then\s+|,\s*then\s+|,\s*and\s+|\s+and then\s+|\s+after that\s*,?"
-    r"\s+|,?\s+afterwards\s*,?\s+|,?\s+then\s+|,\s*but\s+|\s+but\s+|,\s+)",
-    re.IGNORECASE,
-)
-"""Where one clause of an instruction ends and the next begins."""
-
 UNCOVERED_VERBS = frozenset(
     "wash clean cook bake boil fry heat microwave warm cool chill freeze melt cut chop slice peel "
     "stir mix pour fill refill empty brew make prepare feed water plant grow mop sweep "
@@ -309,13 +302,6 @@ _AFTER_HEAD = frozenset({"in", "at", "on", "by", "near", "from", "with", "of", "
                          "beside", "outside", "inside", "over", "who", "that", "there", "here",
                          "and", "or", "to", "for", "'s"})
 """Words that may follow a person noun that is the head of its phrase ("the man in red")."""
-
-
-def is_name(text: str) -> bool:
-    """A proper name of one or two capitalised words ("Ken", "Dr Sato", "Mary Jones")."""
-    parts = [w for w in text.split() if w.lower().strip(".") not in TITLES]
-    return 0 < len(parts) <= 2 and all(p[:1].isupper() and p[1:].replace("'", "").isalpha()
-                                       and not p.isupper() for p in parts)
 
 
 def may_be(pronoun: str, name: str) -> bool:
