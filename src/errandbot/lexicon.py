@@ -304,6 +304,15 @@ _AFTER_HEAD = frozenset({"in", "at", "on", "by", "near", "from", "with", "of", "
 """Words that may follow a person noun that is the head of its phrase ("the man in red")."""
 
 
+def person_key(text: str) -> str:
+    """How a person is looked up by name: lower-case words without titles and without the
+    determiners before them ("Professor Inaba" -> "inaba", "the barista" -> "barista")."""
+    said = [w for w in words(text) if w not in TITLES]
+    while said and said[0] in DETERMINERS:
+        said = said[1:]
+    return " ".join(said)
+
+
 def may_be(pronoun: str, name: str) -> bool:
     """Whether ``pronoun`` (he, him, she, her) may stand for ``name`` ("her" for Mum, not for
     Dad; for a name the lexicon cannot tell, yes)."""

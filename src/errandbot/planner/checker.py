@@ -109,13 +109,12 @@ def people_places(world: PlaceMap, text: str) -> dict[str, str]:
     for place in world.places():
         if not place.person or not place.people:
             continue
-        name = [w for w in lexicon.words(place.person) if w not in lexicon.TITLES]
-        if not name or name == ["the", "user"]:
+        key = lexicon.person_key(place.person)
+        if not key or key == "user":
             continue
-        name = [w for w in name if w not in lexicon.ARTICLES]
-        if name and name[-1] in words:
-            found[" ".join(name)] = place.name
-            found[name[-1]] = place.name
+        if key.split()[-1] in words:
+            found[key] = place.name
+            found[key.split()[-1]] = place.name
     return found
 
 

@@ -59,8 +59,7 @@ def _hearer(w: Writer, who: str) -> bool:
     low = who.lower()
     if low in {"him", "her", "them"}:
         return w.state.person is not None
-    key = " ".join(x for x in lexicon.words(who) if x not in lexicon.TITLES)
-    return is_person(who, w.places) or key in w.request.people
+    return is_person(who, w.places) or lexicon.person_key(who) in w.request.people
 
 
 def clause_steps(w: Writer, text: str) -> None:

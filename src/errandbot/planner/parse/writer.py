@@ -331,7 +331,7 @@ class Writer:
                     return
             else:
                 who = self.state.person
-        key = " ".join(w for w in lexicon.words(strip_det(who)) if w not in lexicon.TITLES)
+        key = lexicon.person_key(who)
         home = self.state.moved.get(key) or self.request.people.get(key)
         moved = bool(self.state.steps) and self.state.steps[-1].startswith(self.verb("go").verb)
         if home is not None and not self.state.person_here and not moved:
@@ -403,9 +403,7 @@ class Writer:
     def guided(self, dest: str) -> None:
         """The person found last goes with the robot to ``dest`` and is there from now on."""
         if self.state.person is not None:
-            key = " ".join(w for w in lexicon.words(strip_det(self.state.person))
-                           if w not in lexicon.TITLES)
-            self.state.moved[key] = dest
+            self.state.moved[lexicon.person_key(self.state.person)] = dest
         self.state.here = dest
         self.state.person_here = True
 
