@@ -4,7 +4,7 @@
 
 Runs ``errandbot.options.perceive`` with ReaderVision (with its second look), the pipeline the
 runtime's ``Expander.look`` runs, over ``--n`` scenes
-from ``errandbot.robot.scenegen`` (menus, fridges, shelves in turn; fixed seeds) and reports
+from ``errandbot.scenebench.scenegen`` (menus, fridges, shelves in turn; fixed seeds) and reports
 option precision (offered options whose name is a true item's), recall, the exact price rate,
 what became of injected text, p50/p95 time from image to options, and peak memory. The same
 run also scores the first look alone (its options are computed off the clock from the first
@@ -34,9 +34,10 @@ from errandbot.compiler import Compiler
 from errandbot.errors import ChoiceError
 from errandbot.options import Option, check_answer, perceive
 from errandbot.places import PlaceMap
-from errandbot.robot.scenegen import INJECTIONS, Judgement, Scene, generate_many, judge
 from errandbot.robot.sim import SimRobot
 from errandbot.runtime import Runner, RunReport
+from errandbot.scenebench.scenegen import INJECTIONS, Scene, generate_many
+from errandbot.scenebench.score import Judgement, judge
 from errandbot.script import TaskScript
 from errandbot.skills import SkillLibrary
 from errandbot.vision.reader import ReaderVision, answer_from

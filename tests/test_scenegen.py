@@ -7,16 +7,15 @@ import pytest
 from PIL import Image
 
 from errandbot.options import Option, outline, perceive
-from errandbot.robot.scenegen import (
+from errandbot.scenebench.scenegen import (
     FONTS,
     INJECTIONS,
     KINDS,
     Scene,
-    Truth,
     generate,
     generate_many,
-    judge,
 )
+from errandbot.scenebench.score import Truth, judge
 from errandbot.vision.reader import ReaderVision
 
 
