@@ -203,3 +203,47 @@ def test_him_never_stands_for_mum(home: Planner) -> None:
 def test_picking_a_person_is_refused(home: Planner) -> None:
     with pytest.raises(PlanError, match="is a person"):
         home.plan("Go get Mum from the garden.")
+
+
+def test_wait_no_not_this_but_that_corrects_who_gets_it(home: Planner) -> None:
+    plan = home.plan("Get @snack@ for me, wait, no, not for me, for Ken.")
+    assert plan.steps[-3:] == ["Go to Ken's room", "Find the person Ken", "Pass"]
+    assert plan.not_done == []  # "wait" here is the person stopping, not a step
+
+
+def test_not_this_that_replaces_the_thing(planner: Planner) -> None:
+    plan = planner.plan("Bring me the tea, not the tea, the coffee.")
+    assert "Pick the coffee" in plan.steps and not any("tea" in s for s in plan.steps)
+
+
+def test_wait_alone_is_still_a_step_nobody_can_do(planner: Planner) -> None:
+    plan = planner.plan("Go to the fridge and wait.")
+    assert [n.text for n in plan.not_done] == ["wait"]
+
+
+@pytest.mark.parametrize(
+    ("steps", "reason"),
+    [
+        (["Go to the @user@", "Pass", "Go to the fridge", "Pick @drink@"], "holds nothing"),
+        (["Go to the fridge", "Pick @drink@", "Go to the @user@", "Place it", "Go to the fridge",
+          "Pick @drink@", "Go to the @user@", "Pass"], "a second time"),
+        (["Go to the fridge", "Pick @drink@", "Go to the @user@", "Find the person from",
+          "Pass"], "not a person"),
+    ],
+)
+def test_plans_in_the_wrong_order_or_with_a_made_up_person_are_sent_back(
+        planner: Planner, steps: list[str], reason: str) -> None:
+    _calls, reasons = planner.check("Bring me @drink@ from the fridge", ["drink"], steps)
+    assert any(reason in r for r in reasons), reasons
+
+
+def test_people_the_errand_names_pass_the_person_check(planner: Planner) -> None:
+    for text, steps in [
+        ("Give @drink@ to Nakanishi", ["Go to the fridge", "Pick @drink@",
+                                        "Go to Nakanishi's desk", "Find the person Nakanishi",
+                                        "Pass"]),
+        ("Find the man with the red cap at the Subway", ["Go to the Subway",
+                                                          "Find the man with the red cap"]),
+    ]:
+        _calls, reasons = planner.check(text, ["drink"] if "@" in text else [], steps)
+        assert not any("not a person" in r for r in reasons), reasons

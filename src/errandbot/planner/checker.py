@@ -274,6 +274,8 @@ class Planner:
         if not reasons:
             reasons += self._bought_elsewhere(calls)
             reasons += self._people_as_things(calls)
+            reasons += _handling(calls)
+            reasons += self._unnamed_people(instruction, calls)
         if not reasons:
             reasons += self._unvisited(correction or instruction, calls)
         if not reasons:
@@ -296,6 +298,29 @@ class Planner:
             thing = " ".join(call.args.values())
             if lexicon.names_person(thing) or normalize(thing) in people:
                 reasons.append(f"step {call.step!r}: {thing!r} is a person, not a thing")
+        return reasons
+
+    def _unnamed_people(self, instruction: str, calls: list[Call]) -> list[str]:
+        """A person the plan acts on who is not one: not a person word ("the waiter"), not a
+        person of the world, and not a name the errand writes as a name (capitalised inside a
+        sentence). "Find the person the laundry" for "Do the laundry" is a misreading."""
+        known = {lexicon.person_key(p.person) for p in self.world.places() if p.person}
+        known |= {k.split()[-1] for k in known if k}
+        names = {m.group(0).lower() for m in re.finditer(
+            r"(?<=[^\s.!?;:]\s)[A-Z][\w'-]*|(?<=[^\s.!?;:],\s)[A-Z][\w'-]*", instruction)}
+        names |= {k for k in known if k}
+        reasons = []
+        for call in calls:
+            who = call.args.get("person")
+            if not who or is_variable(who) or variables_in(who):
+                continue
+            key = lexicon.person_key(re.sub(r"^(?:the )?person\s+", "", who, flags=re.I))
+            if not key or key in lexicon.FIRST_PERSON or lexicon.names_person(who) or (
+                    len(key.split()) > 1 and lexicon.names_person(f"the person {who}")):
+                continue  # "the waiter", or the person "with the blonde hair"
+            if key in names or all(w in names for w in key.split()):
+                continue
+            reasons.append(f"step {call.step!r}: {who!r} is not a person the errand names")
         return reasons
 
     def _bought_elsewhere(self, calls: list[Call]) -> list[str]:
@@ -373,6 +398,27 @@ class Planner:
                     p.x - g.x, p.y - g.y) <= NEARBY_M) for p in went for g in group):
                 reasons.append(f"the plan does not go to {group[0].name!r}, which the errand names")
         return reasons
+
+
+def _handling(calls: list[Call]) -> list[str]:
+    """What the robot holds, step by step: a hand-over or a put-down with nothing picked up or
+    bought, or the same thing picked up twice ("put the coffee on his desk, so grab it from the
+    fridge" planned in the order said), is a plan in the wrong order, sent back."""
+    held = 0
+    picked: set[str] = set()
+    reasons = []
+    for call in calls:
+        if call.skill in {"pick", "buy"}:
+            thing = normalize(" ".join(call.args.values()))
+            if thing in picked:
+                reasons.append(f"step {call.step!r} picks up {thing!r} a second time")
+            picked.add(thing)
+            held += 1
+        elif call.skill in {"place", "pass"}:
+            if not held:
+                reasons.append(f"step {call.step!r}: the robot holds nothing by then")
+            held = max(0, held - 1)
+    return reasons
 
 
 def _stems(text: str) -> set[str]:

@@ -187,6 +187,12 @@ def verb_of(clause: str) -> tuple[str, str, str] | None:
         return "count", "", clause
     for phrase, concept in _VERBS:
         if low == phrase or low.startswith(phrase + " "):
-            return concept, clause[: len(phrase)], clause[len(phrase) :].strip()
+            rest = _DIRECTION.sub("", clause[len(phrase) :].strip())
+            return concept, clause[: len(phrase)], rest
     return None
+
+
+_DIRECTION = re.compile(r"^(?:over|along|across|round|around)\s+(?=(?:to|into|towards?)\s)",
+                        re.IGNORECASE)
+"""An adverb between the verb and where to ("walk me over to room 73A3"): it says nothing."""
 

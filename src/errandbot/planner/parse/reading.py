@@ -50,6 +50,11 @@ _FIRST_PERSON = re.compile(
     r"(?:\s+(?:usually|always|normally|often|first|then|just|now))?\s+(?P<rest>.+)$",
     re.IGNORECASE,
 )
+_HOLD_ON = frozenset({"wait", "hang on", "hold on", "hold on a sec", "wait a sec", "wait a second"})
+"""Words a person says before correcting themselves ("wait, no, ..."); alone, "wait" is a step."""
+_NOT_THIS = re.compile(r"^not\s+(?P<gone>[^,]+?)\s*,\s*(?:but\s+)?(?P<new>[^,]+?)\s*$",
+                       re.IGNORECASE)
+"""A negated part and what replaces it: "not for me, for Ken", "not the tea, the coffee"."""
 _ARROW = re.compile(r"\s*(?:->|=>|\u2192)\s*")
 _THEIR_PLACE = re.compile(
     r"\b(?P<name>[A-Z][\w-]+)(?P<mid>\s+(?:at|in|to|on)\s+)(?:his|her|their)\s+(?P<noun>[a-z][\w-]*)")
@@ -476,6 +481,22 @@ def read(instruction: str) -> Reading:
             released += variables_in(gone.group("gone"))
             text = (text[: gone.start()] + text[gone.end():]).strip(" ,")
             reading.changed = True
+        if text.lower() in _HOLD_ON and i < len(pieces) and (
+                lexicon.CORRECTION.match(pieces[i]) or lexicon.NEGATION.match(pieces[i]) or
+                re.match(r"^not\b", pieces[i], re.IGNORECASE)):
+            reading.changed = True  # "wait, no, ...": the person stops to correct
+            continue
+        swap = _NOT_THIS.match(text)
+        if swap is not None and kept and verb_of(swap.group("new")) is None and \
+                re.search(rf"\b{re.escape(swap.group('gone'))}\b", kept[-1], re.IGNORECASE):
+            # "get @snack@ for me, not for me, for Ken": the second part replaces the first
+            released += variables_in(swap.group("gone"))
+            at = re.search(rf"\b{re.escape(swap.group('gone'))}\b", kept[-1], re.IGNORECASE)
+            assert at is not None
+            kept[-1] = kept[-1][: at.start()] + swap.group("new") + kept[-1][at.end():]
+            reading.changed = True
+            negated_last = False
+            continue
         if re.match(r"^instead of\b", text, re.IGNORECASE) or lexicon.NEGATION.match(text) or \
                 re.match(r"^not\b", text, re.IGNORECASE):
             # "don't go to the kitchen", "not the tea", "instead of going to the kitchen"
