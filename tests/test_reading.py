@@ -247,3 +247,9 @@ def test_people_the_errand_names_pass_the_person_check(planner: Planner) -> None
     ]:
         _calls, reasons = planner.check(text, ["drink"] if "@" in text else [], steps)
         assert not any("not a person" in r for r in reasons), reasons
+
+
+def test_someone_the_map_does_not_know_is_not_looked_for_where_the_thing_was(
+        home: Planner) -> None:
+    with pytest.raises(PlanError, match="does not say where Dad is"):
+        home.plan("Bring Dad his slippers from the bedroom.")

@@ -310,9 +310,18 @@ class Planner:
             r"(?<=[^\s.!?;:]\s)[A-Z][\w'-]*|(?<=[^\s.!?;:],\s)[A-Z][\w'-]*", instruction)}
         names |= {k for k in known if k}
         reasons = []
+        since_move = ""
         for call in calls:
+            if call.skill == "go_to":
+                since_move = ""
+            elif call.skill in {"pick", "buy"}:
+                since_move = call.skill
             who = call.args.get("person")
             if not who or is_variable(who) or variables_in(who):
+                continue
+            if call.skill == "find_person" and since_move and lexicon.person_key(who) not in known:
+                # "bring Dad his slippers from the bedroom": Dad is looked for by the slippers
+                reasons.append(f"step {call.step!r}: the errand does not say where {who} is")
                 continue
             key = lexicon.person_key(re.sub(r"^(?:the )?person\s+", "", who, flags=re.I))
             if not key or key in lexicon.FIRST_PERSON or lexicon.names_person(who) or (
