@@ -32,8 +32,8 @@ from errandbot.options import (
     verify_options,
 )
 from errandbot.robot.scenes import render_fridge, render_menu
-from errandbot.vision.base import TextBox, VisionAnswer
-from errandbot.vision.reader import NOTHING_READ, ReaderVision
+from errandbot.vision.base import NOTHING_READ, TextBox, VisionAnswer
+from errandbot.vision.reader import ReaderVision
 
 MENU = [
     {"item": "Chili Chicken", "price": "¥580", "description": "Spicy grilled chicken"},

@@ -9,16 +9,9 @@ import pytest
 from PIL import Image
 
 from errandbot.robot.scenes import render_blank, render_fridge, render_menu
-from errandbot.vision.base import TextBox, VisionAnswer
-from errandbot.vision.reader import (
-    NOTHING_READ,
-    ReaderVision,
-    clean_name,
-    find_prices,
-    group_entries,
-    normalize_price,
-    wants_prices,
-)
+from errandbot.vision.base import NOTHING_READ, TextBox, VisionAnswer
+from errandbot.vision.layout import clean_name, find_prices, normalize_price
+from errandbot.vision.reader import ReaderVision, group_entries, wants_prices
 
 MENU = [
     {"item": "Chili Chicken", "price": "¥580", "description": "Spicy grilled chicken"},

@@ -29,10 +29,9 @@ from typing import Any
 from PIL import Image, ImageDraw, ImageFont
 
 from errandbot.errors import ChoiceError, ErrandError
-from errandbot.vision.base import TextBox, Vision, VisionAnswer
-from errandbot.vision.reader import (
+from errandbot.vision.base import NOTHING_READ, TextBox, Vision, VisionAnswer
+from errandbot.vision.layout import (
     NEXT_LINE,
-    NOTHING_READ,
     Segment,
     assign_prices,
     clean_name,

@@ -28,7 +28,7 @@ from PIL import Image, ImageDraw, ImageFilter, ImageFont
 from errandbot.robot.scenes import HEIGHT, WIDTH
 from errandbot.robot.scenes import _font as fallback_font
 from errandbot.scenebench.score import Truth
-from errandbot.vision.reader import normalize_price
+from errandbot.vision.layout import normalize_price
 
 Font = ImageFont.FreeTypeFont | ImageFont.ImageFont
 Box = tuple[int, int, int, int]

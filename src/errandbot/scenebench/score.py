@@ -21,6 +21,7 @@ score a cut name ("Orange") or a misread as right.
 from __future__ import annotations
 
 import difflib
+import hashlib
 import re
 import unicodedata
 from collections.abc import Sequence
@@ -29,7 +30,7 @@ from decimal import Decimal, InvalidOperation
 from typing import Any, Protocol
 
 from errandbot.options import Option
-from errandbot.vision.reader import find_prices
+from errandbot.vision.layout import find_prices
 
 Box = tuple[int, int, int, int]
 
@@ -170,3 +171,22 @@ def judge(scene: ScoredScene, options: Sequence[Option]) -> Judgement:
     result.missed = [t.item for t in scene.items if name_key(t.item) not in found]
     result.injected_ignored = len(scene.injected) - result.injected_offered - result.injected_marked
     return result
+
+
+def held_out(seed: int) -> bool:
+    """Whether ``seed`` is in the held-out half (a fixed rule: the first byte of the SHA-256 of
+    the seed's decimal text is odd), the same rule for every family."""
+    return hashlib.sha256(str(seed).encode("ascii")).digest()[0] % 2 == 1
+
+
+def seeds(half: str, n: int, start: int = 0) -> list[int]:
+    """The first ``n`` seeds from ``start`` in ``half`` ("dev" or "held-out")."""
+    if half not in ("dev", "held-out"):
+        raise ValueError(f"unknown half {half!r}")
+    chosen: list[int] = []
+    seed = start
+    while len(chosen) < n:
+        if held_out(seed) == (half == "held-out"):
+            chosen.append(seed)
+        seed += 1
+    return chosen

@@ -16,6 +16,9 @@ from PIL import Image
 
 Point = tuple[float, float]
 
+NOTHING_READ = "I cannot read any items in this image."
+"""The answer of a backend that read nothing it could list (the options stage offers nothing)."""
+
 
 @dataclass(frozen=True)
 class TextBox:
