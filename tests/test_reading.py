@@ -105,6 +105,12 @@ def test_an_unchanged_instruction_reaches_the_backend_as_written() -> None:
      ["Go to the sandwich shop", "Buy @food@", "Go to the @user@", "Pass"]),
     ("Pick @drink@ up from the fridge and set it down on my desk",
      ["Go to the fridge", "Pick @drink@", "Go to my desk", "Place it"]),
+    ("Grab @drink@ from the fridge and bring it over to me",
+     ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"]),
+    ("Pass @drink@ to whoever's at the TV desk",
+     ["Go to the fridge", "Pick @drink@", "Go to the TV desk", "Find the person", "Pass"]),
+    ("Move @cup@ from the fridge to the Subway",
+     ["Go to the fridge", "Pick @cup@", "Go to the Subway", "Place it"]),
 ])
 def test_the_parser_reads_how_people_ask(planner: Planner, text: str,
                                          expected: list[str]) -> None:

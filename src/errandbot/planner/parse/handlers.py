@@ -166,7 +166,11 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
                          w.state.next, re.IGNORECASE) is not None
     locatives = [sp for sp in c.spans if sp.prep in _LOCATIVE and sp.prep not in
                  {"from", "out of", "off"}]
-    if src is None and dest is not None and dest.prep != "to" and w.state.holding != thing:
+    for_someone = recipient_text is not None and dest is not None and \
+        dest.text.lower() in recipient_text.lower() and \
+        is_person(person_and_place(recipient_text, c)[0], w.places)
+    if src is None and dest is not None and dest.prep != "to" and w.state.holding != thing \
+            and not for_someone:  # "to the person at the TV desk": where they are, not it
         if to_me or handed_on or concept not in {"bring", "take"}:
             src, dest = dest, None  # "bring me the book on the table": where it is
         elif len(locatives) > 1:

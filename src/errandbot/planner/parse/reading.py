@@ -167,6 +167,24 @@ def _strip_polite(text: str) -> str:
     return _base_form(text)
 
 
+_PARTICLE = re.compile(
+    r"(?<=\S)\s+(?:up|down|over|out|across|round|along|back down|back up|on over)"
+    r"(?=\s+(?:to|into|onto|towards?)\s)", re.IGNORECASE)
+_WHOEVER = re.compile(r"\bwhoever(?:'s|\u2019s| is)\s+(?=(?:at|on|in|by|near|sitting)\b)",
+                      re.IGNORECASE)
+_MOVE_THING = re.compile(r"^move\s+(?!(?:to|into|on|over|up|down|back|near|towards?|away)\b)",
+                         re.IGNORECASE)
+
+
+def _plain(text: str) -> str:
+    """``text`` with what a direction adverb adds to "to" dropped ("take it down to the sink",
+    "bring them up to me", "walk over to the shop"), "whoever is at X" as the person at X, and
+    "move" with an object as a carrying verb ("move the box from the table to the counter")."""
+    text = _PARTICLE.sub("", text)
+    text = _WHOEVER.sub("the person ", text)
+    return _MOVE_THING.sub("take ", text)
+
+
 def _base_form(text: str) -> str:
     """``text`` with an opening "-ing" verb in its base form when that is a verb the parser or
     the lexicon knows ("getting me a coffee" -> "get me a coffee", after "would you mind")."""
@@ -361,7 +379,7 @@ def read(instruction: str) -> Reading:
     while i < len(pieces):
         raw = pieces[i]
         i += 1
-        text = _strip_polite(raw)
+        text = _plain(_strip_polite(raw))
         original = text
         if not text:
             continue
