@@ -172,17 +172,13 @@ _PARTICLE = re.compile(
     r"(?=\s+(?:to|into|onto|towards?)\s)", re.IGNORECASE)
 _WHOEVER = re.compile(r"\bwhoever(?:'s|\u2019s| is)\s+(?=(?:at|on|in|by|near|sitting)\b)",
                       re.IGNORECASE)
-_MOVE_THING = re.compile(r"^move\s+(?!(?:to|into|on|over|up|down|back|near|towards?|away)\b)",
-                         re.IGNORECASE)
 
 
 def _plain(text: str) -> str:
     """``text`` with what a direction adverb adds to "to" dropped ("take it down to the sink",
-    "bring them up to me", "walk over to the shop"), "whoever is at X" as the person at X, and
-    "move" with an object as a carrying verb ("move the box from the table to the counter")."""
+    "bring them up to me", "walk over to the shop") and "whoever is at X" as the person at X."""
     text = _PARTICLE.sub("", text)
-    text = _WHOEVER.sub("the person ", text)
-    return _MOVE_THING.sub("take ", text)
+    return _WHOEVER.sub("the person ", text)
 
 
 def _base_form(text: str) -> str:
