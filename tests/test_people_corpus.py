@@ -1,8 +1,10 @@
-"""The people corpus (benchmarks/data/people.jsonl) is well formed: fast checks, no model.
+"""The people corpora (benchmarks/data/people.jsonl and people2.jsonl) are well formed: fast
+checks, no model.
 
-Every row parses, ids are unique, every place symbol an expected call names exists in the row's
-world, every expected skill is a built-in skill, every variable an expected call names is in the
-row's text, and both worlds and both halves of the fixed split (dev / held-out) have rows.
+Each file is checked on its own: every row parses, ids are unique, every place symbol an
+expected call names exists in the row's world, every expected skill is a built-in skill, every
+variable an expected call names is in the row's text, and both worlds and both halves of the
+fixed split (dev / held-out) have rows. No errand text is in both files.
 """
 
 from __future__ import annotations
@@ -19,14 +21,14 @@ from errandbot.places import PlaceMap
 from errandbot.skills import SkillLibrary
 
 ROOT = Path(__file__).resolve().parents[1]
-CORPUS = ROOT / "benchmarks" / "data" / "people.jsonl"
+CORPORA = [ROOT / "benchmarks" / "data" / name for name in ("people.jsonl", "people2.jsonl")]
 HOME = ROOT / "benchmarks" / "data" / "home.yaml"
 KEYS = {"id", "world", "text", "expect", "not_done", "tags", "alt"}
 TOKEN = re.compile(r"^(?P<skill>[a-z_]+)(?::(?P<arg>[^?]+))?(?P<optional>\?)?$")
 
 
-def _rows() -> list[dict[str, Any]]:
-    lines = CORPUS.read_text(encoding="utf-8").splitlines()
+def _rows(corpus: Path) -> list[dict[str, Any]]:
+    lines = corpus.read_text(encoding="utf-8").splitlines()
     rows = []
     for number, line in enumerate(lines, 1):
         if not line.strip():
@@ -34,8 +36,8 @@ def _rows() -> list[dict[str, Any]]:
         try:
             row = json.loads(line)
         except json.JSONDecodeError as exc:  # pragma: no cover - the message is the point
-            pytest.fail(f"{CORPUS.name}:{number}: not JSON: {exc}")
-        assert isinstance(row, dict), f"{CORPUS.name}:{number}: not an object"
+            pytest.fail(f"{corpus.name}:{number}: not JSON: {exc}")
+        assert isinstance(row, dict), f"{corpus.name}:{number}: not an object"
         rows.append(row)
     return rows
 
@@ -44,9 +46,9 @@ def _half(text: str) -> str:
     return "dev" if hashlib.sha256(text.encode("utf-8")).digest()[0] % 2 == 0 else "held-out"
 
 
-@pytest.fixture(scope="module")
-def rows() -> list[dict[str, Any]]:
-    return _rows()
+@pytest.fixture(scope="module", params=CORPORA, ids=[c.name for c in CORPORA])
+def rows(request: pytest.FixtureRequest) -> list[dict[str, Any]]:
+    return _rows(request.param)
 
 
 @pytest.fixture(scope="module")
@@ -129,3 +131,12 @@ def test_both_worlds_and_both_halves_have_rows(rows: list[dict[str, Any]]) -> No
         assert {_half(r["text"]) for r in mine} == {"dev", "held-out"}, world
     assert any(r["expect"] == "refuse" for r in rows)
     assert any(r["not_done"] for r in rows)
+
+
+def test_the_corpora_share_no_text() -> None:
+    seen: dict[str, str] = {}
+    for corpus in CORPORA:
+        for row in _rows(corpus):
+            text = " ".join(row["text"].lower().split())
+            assert text not in seen, f"{corpus.name} {row['id']}: also {seen[text]}"
+            seen[text] = f"{corpus.name} {row['id']}"
