@@ -1,206 +1,39 @@
-"""The command line, and the only place that wires the parts together from configuration.
+"""The command line: it parses arguments, calls the errand flow or one stage, and prints.
 
 Each stage of the flow has its own subcommand (plan, compile, perceive, export, library, run) so
-that it can be run, tested and benchmarked alone; ``run`` and ``demo`` chain them, and ``runs``
-answers, resumes and cancels the durable runs that ``run`` leaves in the database. Backends are
-created here by name from the configuration and started only when a command needs them (the
-model is not loaded for ``compile``). Rejected alternative: a click/typer app, one more
-dependency for what argparse does with subcommands already.
+that it can be run, tested and benchmarked alone; ``run`` and ``demo`` go through the errand flow
+of ``errandbot.errands``, and ``runs`` answers, resumes and cancels the durable runs that ``run``
+leaves in the database. The parts are built by ``errandbot.app`` from the configuration and
+started only when a command needs them (the model is not loaded for ``compile``). Rejected
+alternative: a click/typer app, one more dependency for what argparse does with subcommands
+already.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
-from errandbot.config import ROBOTS, Config, data_dir, default_db, load_config, masked
-from errandbot.errors import ChoiceError, ErrandError, InputError, PlanError, WaitingForAnswer
+from errandbot.app import App
+from errandbot.config import ROBOTS, data_dir, load_config, masked
+from errandbot.errands import cancel, errand, recall, resume
+from errandbot.errors import ChoiceError, ErrandError, InputError
 from errandbot.template import USER, Template
 
 if TYPE_CHECKING:
     # Imported where they are used, so that ``--help``, ``compile`` and a plan the parser reads
     # do not pay for SQLAlchemy, NumPy, Pillow, rich, OCR or llama.cpp (tests/test_cli_cold.py).
-    from errandbot.channels.base import Channel, Decision
-    from errandbot.library import RecallHit, StoredTask, TaskLibrary
-    from errandbot.places import PlaceMap
-    from errandbot.planner.base import NotDone
-    from errandbot.planner.checker import Plan, Planner
-    from errandbot.runs import RunRecord, RunStore
+    from errandbot.channels.base import Channel
+    from errandbot.library import StoredTask
+    from errandbot.runs import RunRecord
     from errandbot.runtime import RunReport
-    from errandbot.script import TaskScript
-    from errandbot.skills import SkillLibrary
-    from errandbot.store import Database
     from errandbot.transcript import Transcript
 
 EXIT_WAITING = 4
-
-
-@dataclass
-class App:
-    """The parts of errandbot, built from configuration and started lazily."""
-
-    config: Config
-    db: str | None = None
-    world_name: str | None = None
-    answer_timeout: float | None = None
-    _world: PlaceMap | None = None
-    _skills: SkillLibrary | None = None
-    _planner: Planner | None = None
-    _database: Database | None = None
-    _library: TaskLibrary | None = None
-    _runs: RunStore | None = None
-    _vision: Any = None
-    _embedder: Any = None
-    extra: dict[str, Any] = field(default_factory=dict)
-
-    @property
-    def world(self) -> PlaceMap:
-        """The world model."""
-        if self._world is None:
-            from errandbot.places import PlaceMap
-
-            self._world = PlaceMap.named(self.world_name or self.config.world)
-        return self._world
-
-    @property
-    def skills(self) -> SkillLibrary:
-        """The skill library."""
-        if self._skills is None:
-            from errandbot.skills import SkillLibrary
-
-            self._skills = (SkillLibrary.load(self.config.skills) if self.config.skills
-                            else SkillLibrary.builtin())
-        return self._skills
-
-    @property
-    def embedder(self) -> Any:
-        """The sentence embedder shared by recall."""
-        if self._embedder is None:
-            from errandbot.embed import Embedder
-
-            self._embedder = Embedder()
-        return self._embedder
-
-    @property
-    def database(self) -> Database:
-        """The database of tasks and runs: ``--db``, the configuration, or the default file."""
-        if self._database is None:
-            from errandbot.store import Database
-
-            self._database = Database(self.db or self.config.db or str(default_db()))
-            self._database.open()
-        return self._database
-
-    @property
-    def library(self) -> TaskLibrary:
-        """The task library, in the database."""
-        if self._library is None:
-            from errandbot.library import TaskLibrary
-
-            self._library = TaskLibrary(self.database, self.embedder)
-            self._library.open()
-        return self._library
-
-    @property
-    def runs(self) -> RunStore:
-        """The durable runs, in the database."""
-        if self._runs is None:
-            from errandbot.runs import RunStore
-
-            self._runs = RunStore(self.database)
-        return self._runs
-
-    @property
-    def timeout(self) -> float:
-        """Seconds a question may stay unanswered before its run is ``waiting-expired``."""
-        from errandbot.runs import answer_timeout
-
-        return answer_timeout(self.answer_timeout)
-
-    @property
-    def planner(self) -> Planner:
-        """The checked planner over the configured backend (``[planner] backend``), started."""
-        if self._planner is None:
-            from errandbot.planner.checker import Planner
-            from errandbot.planner.factory import make_backend
-
-            backend = make_backend(self.config.planner)
-            backend.start()
-            self._planner = Planner(backend, self.skills, self.world, examples=self._examples)
-        return self._planner
-
-    @property
-    def vision(self) -> Any:
-        """The configured vision backend (``[vision] backend``), started."""
-        if self._vision is None:
-            cfg = self.config.vision
-            if cfg.backend == "openai":
-                from errandbot.vision.openai import OpenAIVision
-
-                assert cfg.base_url is not None  # validate() refuses openai without it
-                self._vision = OpenAIVision(cfg.base_url, model=cfg.model,
-                                            api_key_env=cfg.api_key_env, timeout=cfg.timeout,
-                                            retries=cfg.retries, max_side=cfg.max_side)
-            else:
-                from errandbot.vision.reader import ReaderVision
-
-                self._vision = ReaderVision()
-            self._vision.start()
-        return self._vision
-
-    def places_in(self, text: str) -> list[str]:
-        """Symbols of the places a sentence mentions (for place-aware recall)."""
-        return [p.symbol for p in self.world.mentions(text)]
-
-    def _examples(self, instruction: str) -> list[tuple[str, list[str]]]:
-        """Approved tasks most similar to ``instruction``, as few-shot examples."""
-        hits = self.library.candidates(instruction, k=3)
-        return [(h.task.instruction, h.task.plan) for h in hits if h.score >= 0.5]
-
-    def robot(self, state: dict[str, Any] | None = None,
-              on_progress: Callable[[dict[str, Any]], None] | None = None) -> Any:
-        """The configured robot, connected: the simulated one fresh at the world's start or as a
-        run left it (``state``), or a ROS 1 robot (which keeps its own state)."""
-        robot: Any
-        if self.config.robot == "ros1":
-            from errandbot.robot.ros1 import Ros1Robot
-
-            site = self.config.ros_site
-            robot = (Ros1Robot.from_state(self.world, state, site, on_progress=on_progress)
-                     if state else Ros1Robot(self.world, site, on_progress=on_progress))
-        else:
-            from errandbot.robot.sim import SimRobot
-
-            robot = SimRobot.from_state(self.world, state) if state else SimRobot(self.world)
-        robot.connect()
-        return robot
-
-
-class _LazyVision:
-    """The app's vision backend, started only when a run first looks at something (a resumed
-    run whose options are stored never loads OCR)."""
-
-    def __init__(self, app: App) -> None:
-        self.app = app
-
-    @property
-    def name(self) -> str:
-        """The configured backend's name (``[vision] backend``), for the run's record."""
-        return str(self.app.config.vision.backend)
-
-    def start(self) -> None:
-        """Start the backend."""
-        self.app.vision.start()
-
-    def ask(self, image: Any, prompt: str) -> Any:
-        """Ask the backend, starting it first."""
-        return self.app.vision.ask(image, prompt)
 
 
 def _parse_choices(pairs: list[str], template: Template) -> dict[str, str]:
@@ -217,234 +50,13 @@ def _parse_choices(pairs: list[str], template: Template) -> dict[str, str]:
     return choices
 
 
-def _recall(app: App, instruction: str) -> tuple[TaskScript | None, RecallHit | None]:
-    from errandbot.library import rename_script
-    from errandbot.script import TaskScript
-
-    hit = app.library.recall(instruction, places=app.places_in)
-    if hit is None:
-        return None, None
-    data = rename_script(hit.task.script, hit.renames)
-    data["instruction"] = instruction
-    return TaskScript.from_dict(data), hit
-
-
-def plan_and_confirm(app: App, instruction: str, channel: Channel,
-                     transcript: Transcript | None,
-                     correction: tuple[str, list[str]] | None = None
-                     ) -> tuple[TaskScript, Plan, bool]:
-    """Plan, show, and loop on the person's corrections until approved or rejected.
-
-    Returns the script, the plan and whether it was approved; ``False`` means nobody can be
-    asked now (the run is kept waiting for ``errandbot runs approve``). ``correction`` (the
-    person's words and the steps they corrected) makes the first plan a corrected one.
-    """
-    app.planner.clarify = getattr(channel, "clarify", None)  # a person who can be asked
-    plan = (app.planner.plan(instruction, correction=correction[0], previous=correction[1])
-            if correction else app.planner.plan(instruction))
-    while True:
-        script = plan.script()
-        eus = script.to_eus(app.skills, app.config.receiver)
-        if transcript:
-            transcript.plan(plan.steps, plan.attempts)
-            transcript.eus(eus)
-        try:
-            decision: Decision = channel.confirm(instruction, plan.steps, eus,
-                                                 not_done=plan.not_done)
-        except WaitingForAnswer:
-            return script, plan, False
-        if decision.action == "approve":
-            return script, plan, True
-        if decision.action == "reject":
-            raise InputError("plan rejected; nothing was stored and the robot did not move")
-        plan = app.planner.plan(instruction, correction=decision.text, previous=plan.steps)
-
-
-def _confirm_recalled(app: App, instruction: str, script: TaskScript, channel: Channel,
-                      transcript: Transcript | None,
-                      defer: bool) -> tuple[TaskScript, bool, bool]:
-    """Ask the person to approve a recalled script (or leave the run waiting when ``defer`` or
-    nobody can be asked now); returns the script, whether it is approved, and whether the person
-    corrected it (then it is planned afresh and is no longer a recall)."""
-    if defer:
-        return script, False, False
-    try:
-        decision = channel.confirm(instruction, list(script.plan),
-                                   script.to_eus(app.skills, app.config.receiver),
-                                   not_done=script.not_done)
-    except WaitingForAnswer:
-        return script, False, False
-    if decision.action == "reject":
-        raise InputError("plan rejected; nothing was stored and the robot did not move")
-    if decision.action == "correct":
-        planned, _, approved = plan_and_confirm(app, instruction, channel, transcript,
-                                                (decision.text or "", list(script.plan)))
-        return planned, approved, True
-    return script, True, False
-
-
-def _report_for(run_id: str, instruction: str, script: TaskScript, reused: bool,
-                recall: dict[str, Any] | None) -> RunReport:
-    from errandbot.runtime import RunReport
-
-    return RunReport(run_id=run_id, instruction=instruction, reused=reused,
-                     plan=list(script.plan), script=[c.to_dict() for c in script.calls],
-                     recall=recall, not_done=[n.to_dict() for n in script.not_done])
-
-
-def partial_refusal(not_done: list[NotDone]) -> PlanError:
-    """The one-line refusal of a plan approved up front (``--yes``) that leaves part of the
-    errand undone: it names the first such part and says that ``--allow-partial`` runs the rest."""
-    first = not_done[0]
-    text = " ".join(first.text.split())
-    reason = " ".join(first.reason.split())
-    more = f" (and {len(not_done) - 1} more part{'s' if len(not_done) > 2 else ''})" \
-        if len(not_done) > 1 else ""
-    because = f": {reason}" if reason else ""
-    return PlanError(f"the plan does not do '{text}'{because}{more}; nothing was run "
-                     "(--allow-partial runs the rest)")
-
-
-def errand(app: App, instruction: str, channel: Channel, transcript: Transcript | None,
-           choices: dict[str, str], robot: Any | None = None,
-           reports: list[RunReport] | None = None, approve: bool = False,
-           run_id: str | None = None, confirm_recalled: bool = False,
-           correction: tuple[str, list[str]] | None = None,
-           allow_partial: bool = False) -> RunReport:
-    """One errand: recall or plan, confirm, store the run, run it. The caller handles exit codes.
-
-    The run is in the database before the robot moves; answers given up front (``choices``,
-    ``approve``) are stored with it, so ``errandbot runs resume`` uses them after a crash.
-    ``confirm_recalled`` makes a recalled script with an approval-level skill (buy, pass) wait
-    for the person's approval like a planned one (the web server); ``correction`` plans afresh
-    with the person's correction of an earlier plan instead of recalling. A plan (planned or
-    recalled) that leaves part of the instruction undone (``not_done``) is shown to the person
-    before they approve it; approved up front (``approve``), it is refused with ``PlanError``
-    before anything is stored, unless ``allow_partial``.
-    """
-    if not instruction.strip():
-        raise InputError("empty instruction")
-    Template.parse(instruction)
-    script, hit = (None, None) if correction else _recall(app, instruction)
-    recall_info = None
-    approved = True
-    if script is not None and hit is not None:
-        recall_info = {"task_id": hit.task.id, "score": round(hit.score, 3), "reason": hit.reason}
-        if transcript:
-            transcript.instruction(instruction, recall_info)
-            transcript.plan(script.plan)
-            transcript.eus(script.to_eus(app.skills, app.config.receiver))
-        if not approve and (script.not_done or any(app.skills.get(c.skill).approval != "none"
-                                                   for c in script.calls)):
-            # A recalled script that buys or hands over, or that leaves part of the errand
-            # undone, still needs this person's approval.
-            script, approved, corrected = _confirm_recalled(app, instruction, script, channel,
-                                                            transcript, confirm_recalled)
-            if corrected:
-                hit, recall_info = None, None
-    else:
-        if transcript:
-            transcript.instruction(instruction)
-        script, _, approved = plan_and_confirm(app, instruction, channel, transcript,
-                                               correction)
-    if approve and script.not_done and not allow_partial:
-        raise partial_refusal(script.not_done)
-    robot = robot if robot is not None else app.robot(
-        on_progress=transcript.progress if transcript else None)
-    run_id = run_id or os.urandom(6).hex()
-    report = _report_for(run_id, instruction, script, hit is not None, recall_info)
-    if reports is not None:
-        reports.append(report)
-    state = robot.state() if callable(getattr(robot, "state", None)) else None
-    from errandbot.runs import RunRecord
-
-    record = RunRecord(
-        run_id=run_id, instruction=instruction, status="running" if approved else "waiting",
-        script=script.to_dict(), world=app.world.name, reused=hit is not None,
-        task_id=hit.task.id if hit is not None else None, recall=recall_info,
-        bindings={USER: choices[USER]} if USER in choices else {},
-        approve=approve or approved, choices=dict(choices), robot_state=state,
-        answer_timeout=app.timeout,
-    )
-    app.runs.create(record)
-    if hit is not None and hit.task.id is not None:
-        app.library.mark_used(hit.task.id)
-    if not approved:
-        report.status = "waiting"
-        report.error = f"the plan needs approval (errandbot runs approve {run_id})"
-        app.runs.set_status(run_id, "waiting", report.error)
-        report.question = app.runs.ask_approval(run_id, app.timeout)
-        return report
-    return execute(app, record, report, channel, transcript, robot)
-
-
-def execute(app: App, record: RunRecord, report: RunReport, channel: Channel,
-            transcript: Transcript | None, robot: Any) -> RunReport:
-    """Run (or go on running) a stored run on ``robot``, recording as it goes; stores the
-    task in the library once the run has got somewhere, if it was planned for this run."""
-    from errandbot.library import StoredTask
-    from errandbot.runtime import Runner
-
-    script = record.task_script()
-    images = data_dir() / "images"
-    runner = Runner(robot, _LazyVision(app), app.skills, app.world, channel,
-                    user_place=app.config.user_place, images_dir=images,
-                    on_look=transcript.look if transcript else None,
-                    journal=app.runs.journal(record.run_id),
-                    placements=app.runs.placements(record.run_id))
-    runner.run(script, report, dict(record.bindings))
-    if report.status == "waiting":
-        report.question = app.runs.question(record.run_id) or report.question
-    if not record.reused and record.task_id is None and (
-            report.status != "failed" or report.trace):
-        task = StoredTask(instruction=record.instruction, variables=script.variables,
-                          plan=list(script.plan), script=script.to_dict(), approved=True)
-        record.task_id = app.library.save(task)
-        app.runs.set_task(record.run_id, record.task_id)
-    return report
-
-
-def resume(app: App, run_id: str, channel_for: Callable[[dict[str, str]], Channel],
-           transcript: Transcript | None) -> RunReport:
-    """Resume a stored run where it stopped (after a crash, an answer, or an expired question)."""
-    from errandbot.runs import APPROVE, FINISHED
-
-    record = app.runs.claim(run_id)
-    if record.status in FINISHED:
-        return app.runs.report(record.run_id)
-    report = app.runs.report(record.run_id)
-    if not record.approve:
-        decision = app.runs.approval(record.run_id)
-        if decision is None:
-            report.status = "waiting"
-            report.error = f"the plan needs approval (errandbot runs approve {record.run_id})"
-            app.runs.set_status(record.run_id, "waiting", report.error)
-            report.question = app.runs.ask_approval(record.run_id, app.timeout)
-            return report
-        if decision != APPROVE:
-            # Release the claim first: a run this process holds would only get a cancel request.
-            app.runs.set_status(record.run_id, "waiting")
-            app.runs.cancel(record.run_id)
-            return app.runs.report(record.run_id)
-    if transcript:
-        transcript.instruction(record.instruction, record.recall)
-        transcript.heading(f"Resuming run {record.run_id} at step {len(report.trace) + 1}")
-    robot = app.robot(record.robot_state,
-                      on_progress=transcript.progress if transcript else None)
-    return execute(app, record, report, channel_for(record.choices), transcript, robot)
-
-
-def _make_channel(args: argparse.Namespace, choices: dict[str, str],
+def _make_channel(app: App, args: argparse.Namespace, choices: dict[str, str],
                   transcript: Transcript | None) -> Channel:
+    """The terminal when there is one to ask on (and not ``--auto``), else the answers given
+    up front."""
     interactive = sys.stdin.isatty() and not getattr(args, "auto", False)
-    if interactive and transcript is not None:
-        from errandbot.channels.terminal import TerminalChannel
-
-        return TerminalChannel(transcript, choices, approve=getattr(args, "yes", False))
-    from errandbot.channels.scripted import ScriptedChannel
-
-    return ScriptedChannel(approve=getattr(args, "yes", False), choices=choices,
-                           on_event=transcript.event if transcript else None)
+    name = "terminal" if interactive and transcript is not None else "scripted"
+    return app.channel(name, choices, approve=getattr(args, "yes", False), transcript=transcript)
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -460,7 +72,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     choices = _parse_choices(args.choose, template)
     console = Console(stderr=args.json, soft_wrap=True)
     transcript = None if args.json else Transcript(console, app.world)
-    channel = _make_channel(args, choices, transcript)
+    channel = _make_channel(app, args, choices, transcript)
     holder: list[RunReport] = []
     try:
         report = errand(app, args.instruction, channel, transcript, choices, reports=holder,
@@ -559,7 +171,7 @@ def cmd_export(args: argparse.Namespace) -> int:
     """``errandbot export``: the script of an instruction, recalled or planned."""
     app = _app(args)
     Template.parse(args.instruction)
-    script, _ = _recall(app, args.instruction)
+    script, _ = recall(app, args.instruction)
     if script is None:
         script = app.planner.plan(args.instruction).script()
     if args.format == "eus":
@@ -668,11 +280,7 @@ def cmd_runs(args: argparse.Namespace) -> int:
                 print(a.message)
         return 0
     if args.action == "cancel":
-        record = store.cancel(args.run_id)
-        deadline = time.monotonic() + args.wait
-        while record.status not in FINISHED and time.monotonic() < deadline:
-            time.sleep(0.2)
-            record = store.get(record.run_id)
+        record = cancel(app, args.run_id, wait=args.wait)
         if args.json:
             print(json.dumps(_run_summary(app, record), ensure_ascii=False))
         elif record.status == "cancelled":
@@ -689,7 +297,7 @@ def cmd_runs(args: argparse.Namespace) -> int:
     console = Console(stderr=args.json, soft_wrap=True)
     transcript = None if args.json else Transcript(console, app.world)
     report = resume(app, args.run_id,
-                    lambda choices: _make_channel(args, choices, transcript), transcript)
+                    lambda choices: _make_channel(app, args, choices, transcript), transcript)
     return _finish(report, args.json, transcript)
 
 
@@ -717,7 +325,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
         reports = []
         for n, (instruction, choices) in enumerate(DEMO_ERRANDS, 1):
             transcript.heading(f"Errand {n}")
-            channel = _make_channel(args, choices, transcript)
+            channel = _make_channel(app, args, choices, transcript)
             report = errand(app, instruction, channel, transcript, choices, approve=args.yes)
             transcript.summary(report.to_dict())
             reports.append(report)
@@ -773,15 +381,13 @@ def cmd_config(args: argparse.Namespace) -> int:
 
 def cmd_serve(args: argparse.Namespace) -> int:
     """``errandbot serve``: the chat page, the spatial view, the HTTP API and live events."""
-    import threading
-
     from errandbot.web import require_web
 
     require_web()
     from errandbot.web.channel import Turns
     from errandbot.web.limits import RateLimiter, rates_from_env
     from errandbot.web.server import allowed_origins, bind, create_app, serve
-    from errandbot.web.service import OnOneThread, Serialized, Wiring
+    from errandbot.web.service import Wiring
 
     app = _app(args)
     settings = app.config.serve
@@ -795,26 +401,10 @@ def cmd_serve(args: argparse.Namespace) -> int:
     sock = bind(host, args.port if args.port is not None else settings.port)
     port = int(sock.getsockname()[1])
     origins = allowed_origins(host, port, settings.allowed_origins + args.allow_origin)
-    app.embedder.start()
-    # Worker threads share these; the library's in-memory index is not thread-safe.
-    app._library = Serialized(app.library, threading.RLock())  # type: ignore[assignment]
-    # The models run on threads of their own at a lower CPU priority than answers and events;
-    # a job waiting for one lends its turn at background work to another.
     turns = Turns()
-    app._planner = OnOneThread(lambda: app.planner, "planner", turns)  # type: ignore[assignment]
-    app._vision = OnOneThread(lambda: app.vision, "vision", turns)
-
-    def start(run_id: str, instruction: str, channel: Channel,
-              correction: tuple[str, list[str]] | None) -> RunReport:
-        return errand(app, instruction, channel, None, {}, run_id=run_id,
-                      confirm_recalled=True, correction=correction)
-
-    def go_on(run_id: str, channel: Channel) -> RunReport:
-        return resume(app, run_id, lambda _choices: channel, None)
-
-    wiring = Wiring(runs=app.runs, database=app.database, world=app.world, skills=app.skills,
-                    user_place=app.config.user_place or app.world.user_place,
-                    images_dir=data_dir() / "images", start=start, resume=go_on)
+    app.share_between_threads(turns)
+    wiring = Wiring(app=app, user_place=app.config.user_place or app.world.user_place,
+                    images_dir=data_dir() / "images")
     web = create_app(wiring, origins, limiter=limits, workers=workers, turns=turns)
     shown = f"[{host}]" if ":" in host else host
     print(f"errandbot: serving http://{shown}:{port}/ (a token: errandbot users add NAME)",

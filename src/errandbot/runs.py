@@ -26,6 +26,7 @@ import json
 import os
 import time
 import uuid
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -137,6 +138,19 @@ class RunRecord:
     def task_script(self) -> TaskScript:
         """The run's script as a ``TaskScript``."""
         return TaskScript.from_dict(self.script)
+
+
+@dataclass(frozen=True)
+class RunState:
+    """Where a run stands, without the rest of its record (for lists of many runs)."""
+
+    status: str
+    error: str | None
+    updated_at: float
+
+
+_BATCH = 500
+"""Run ids per query in ``RunStore.statuses`` (below every database's parameter limit)."""
 
 
 @dataclass
@@ -350,6 +364,52 @@ class RunStore:
                                 .order_by(placements.c.id)).all()
         return {r.variable: {"frame": r.frame, "x": r.x, "y": r.y, "z": r.z, "yaw": r.yaw,
                              "item": r.item} for r in rows}
+
+    def exists(self, run_id: str) -> bool:
+        """Whether a run with exactly this id is stored."""
+        with self.db.read() as conn:
+            return conn.execute(select(runs.c.run_id).where(runs.c.run_id == run_id)).first() \
+                is not None
+
+    def statuses(self, run_ids: Iterable[str]) -> dict[str, RunState]:
+        """Status, error and last change of each stored run among ``run_ids`` (those not
+        stored are left out), read in batches."""
+        ids = builtins.list(dict.fromkeys(run_ids))
+        found: dict[str, RunState] = {}
+        with self.db.read() as conn:
+            for start in range(0, len(ids), _BATCH):
+                rows = conn.execute(
+                    select(runs.c.run_id, runs.c.status, runs.c.error, runs.c.updated_at)
+                    .where(runs.c.run_id.in_(ids[start:start + _BATCH]))).all()
+                for r in rows:
+                    found[r.run_id] = RunState(r.status, r.error, float(r.updated_at))
+        return found
+
+    def ids_with_status(self, statuses: Iterable[str]) -> builtins.list[str]:
+        """The ids of the runs whose status is one of ``statuses``."""
+        with self.db.read() as conn:
+            return builtins.list(conn.execute(
+                select(runs.c.run_id).where(runs.c.status.in_(builtins.list(statuses))))
+                .scalars())
+
+    def place(self, run_id: str, question_id: str, variable: str, item: str, frame: str,
+              x: float, y: float, z: float, yaw: float, user_id: int) -> float:
+        """Store where the person placed the chosen ``item`` (metres and degrees in
+        ``frame``); returns when."""
+        now = time.time()
+        with self.db.write() as conn:
+            conn.execute(insert(placements).values(
+                run_id=run_id, question_id=question_id, variable=variable, item=item,
+                frame=frame, x=x, y=y, z=z, yaw=yaw, user_id=user_id, placed_at=now))
+        return now
+
+    def placement_log(self, run_id: str) -> builtins.list[dict[str, Any]]:
+        """Every pose placed for the run, oldest first (``placements`` keeps the latest)."""
+        with self.db.read() as conn:
+            rows = conn.execute(select(placements).where(placements.c.run_id == run_id)
+                                .order_by(placements.c.id)).all()
+        return [{"variable": r.variable, "item": r.item, "frame": r.frame, "x": r.x, "y": r.y,
+                 "z": r.z, "yaw": r.yaw, "placed_at": r.placed_at} for r in rows]
 
     def robot_log(self, run_id: str) -> builtins.list[dict[str, Any]]:
         """The actions the robot backend carried out, from its stored log (with their keys)."""

@@ -8,10 +8,12 @@ committed, duplicates applied once, stale ones refused) and only then acknowledg
 resumed with ``resume()`` in a worker. At most one worker runs a given run at a time: an answer
 that arrives while its run is still being worked on is resumed right after that work ends.
 
-The service gets its parts through ``Wiring`` (built by ``errandbot.cli``, the only place that
-wires the parts together). Design decision: a bounded thread pool, because the runtime, the robot
-backends and the models are synchronous code. Rejected alternative: one process per run, which
-would load the models once per run on a 2-core machine.
+The service gets its parts through ``Wiring``: the ``App`` that ``errandbot.app`` builds, and
+through it the errand flow of ``errandbot.errands``; it reads and changes runs only through
+``RunStore``, and keeps in ``web_runs`` only what is the web's own (whose run it is, errands still
+being planned, corrections). Design decision: a bounded thread pool, because the runtime, the
+robot backends and the models are synchronous code. Rejected alternative: one process per run,
+which would load the models once per run on a 2-core machine.
 """
 
 from __future__ import annotations
@@ -29,6 +31,8 @@ from typing import Any
 
 from sqlalchemy import insert, select, update
 
+from errandbot import errands
+from errandbot.app import App
 from errandbot.channels.base import Channel
 from errandbot.errors import ChoiceError, ErrandError, InputError
 from errandbot.places import PlaceMap
@@ -36,7 +40,7 @@ from errandbot.runs import FINISHED, REJECT, WAITING, AnswerRejected, RunStore
 from errandbot.runtime import RunReport
 from errandbot.skills import SkillLibrary
 from errandbot.store import Database, owner_id
-from errandbot.store.models import placements, runs, web_runs
+from errandbot.store.models import web_runs
 from errandbot.template import USER, Template, is_variable, var_name
 from errandbot.web.audit import AuditLog
 from errandbot.web.auth import User
@@ -57,18 +61,44 @@ Correction = tuple[str, list[str]]
 
 @dataclass
 class Wiring:
-    """What the web server needs from the rest of errandbot (built in ``errandbot.cli``)."""
+    """What the web server needs from the rest of errandbot: the ``App`` (built in
+    ``errandbot.cli`` by ``errandbot.app``), whose errands it starts and resumes through
+    ``errandbot.errands``, where ``@user@`` is, and where the runs' images are kept."""
 
-    runs: RunStore
-    database: Database
-    world: PlaceMap
-    skills: SkillLibrary
+    app: App
     user_place: str
     images_dir: Path
-    start: Callable[[str, str, Channel, Correction | None], RunReport]
-    """``start(run_id, instruction, channel, correction)``: recall or plan, store, run."""
-    resume: Callable[[str, Channel], RunReport]
-    """``resume(run_id, channel)``: go on with a stored run."""
+
+    @property
+    def runs(self) -> RunStore:
+        """The durable runs."""
+        return self.app.runs
+
+    @property
+    def database(self) -> Database:
+        """The database of runs, users and the audit log."""
+        return self.app.database
+
+    @property
+    def world(self) -> PlaceMap:
+        """The world model."""
+        return self.app.world
+
+    @property
+    def skills(self) -> SkillLibrary:
+        """The skill library."""
+        return self.app.skills
+
+    def start(self, run_id: str, instruction: str, channel: Channel,
+              correction: Correction | None) -> RunReport:
+        """Recall or plan the errand, store it as ``run_id`` and run it; a recalled script that
+        buys or hands over waits for this person's approval."""
+        return errands.errand(self.app, instruction, channel, None, {}, run_id=run_id,
+                              confirm_recalled=True, correction=correction)
+
+    def resume(self, run_id: str, channel: Channel) -> RunReport:
+        """Go on with a stored run."""
+        return errands.resume(self.app, run_id, lambda _choices: channel, None)
 
 
 class NotFound(InputError):
@@ -93,6 +123,20 @@ def _printable(text: str, what: str, empty: str) -> str:
         raise InputError(f"the {what} must be printable text of at most "
                          f"{MAX_INSTRUCTION} characters")
     return text
+
+
+@dataclass
+class WebRun:
+    """An errand posted over HTTP: whose it is (``web_runs``) and whether its run is stored."""
+
+    run_id: str
+    instruction: str
+    status: str
+    error: str | None
+    created_at: float
+    corrects: str | None
+    correction: str | None
+    stored: bool
 
 
 @dataclass
@@ -138,22 +182,17 @@ class RunService:
 
     # ------------------------------------------------------------------ ownership
 
-    def _owned(self, user: User, run_id: str) -> Any:
-        """The ``web_runs`` row of ``run_id`` if ``user`` owns it, with ``stored`` (not None
-        once the run is in the run store), in one read; ``NotFound`` otherwise."""
+    def _owned(self, user: User, run_id: str) -> WebRun:
+        """The web's record of ``run_id`` if ``user`` owns it, with whether the run is in the
+        run store yet; ``NotFound`` otherwise."""
         with self.db.read() as conn:
-            row = conn.execute(
-                select(web_runs, runs.c.run_id.label("stored"))
-                .select_from(web_runs.outerjoin(runs, runs.c.run_id == web_runs.c.run_id))
-                .where(web_runs.c.run_id == run_id, web_runs.c.user_id == user.id)).first()
+            row = conn.execute(select(web_runs).where(web_runs.c.run_id == run_id,
+                                                      web_runs.c.user_id == user.id)).first()
         if row is None:
             raise NotFound(f"no run {run_id!r} of yours")
-        return row
-
-    def _in_store(self, run_id: str) -> bool:
-        with self.db.read() as conn:
-            return conn.execute(select(runs.c.run_id).where(runs.c.run_id == run_id)).first() \
-                is not None
+        return WebRun(run_id=row.run_id, instruction=row.instruction, status=row.status,
+                      error=row.error, created_at=row.created_at, corrects=row.corrects,
+                      correction=row.correction, stored=self.runs.exists(run_id))
 
     def _set_web_status(self, run_id: str, status: str, error: str | None = None) -> None:
         with self.db.write() as conn:
@@ -262,7 +301,7 @@ class RunService:
             report = job()
         except ErrandError as exc:
             message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-            if self._in_store(run_id):
+            if self.runs.exists(run_id):
                 record = self.runs.get(run_id)
                 if record.status == "running" and record.owner == owner_id():
                     self.runs.set_status(run_id, "failed", message)
@@ -275,7 +314,7 @@ class RunService:
         except Exception as exc:  # a bug: keep serving, record what happened
             log.exception("run %s failed inside the server", run_id)
             message = f"internal error: {type(exc).__name__}"
-            if self._in_store(run_id):
+            if self.runs.exists(run_id):
                 if self.runs.get(run_id).owner in (owner_id(), None):
                     self.runs.set_status(run_id, "failed", message)
             else:
@@ -298,7 +337,7 @@ class RunService:
     def answer(self, user: User, run_id: str, variable: str | None, text: str,
                options_hash: str | None, pose: Pose | None = None) -> dict[str, Any]:
         """Store the person's answer through the durable runtime, then resume the run."""
-        if self._owned(user, run_id).stored is None:
+        if not self._owned(user, run_id).stored:
             raise Conflict(f"run {run_id} is still being planned; it has asked nothing yet")
         text = _printable(text, "answer", "empty answer")
         kind = "approve" if variable is None else "choose"
@@ -356,12 +395,9 @@ class RunService:
 
     def _store_pose(self, user: User, run_id: str, question_id: str, variable: str, item: str,
                     pose: Pose) -> dict[str, Any]:
-        now = time.time()
-        with self.db.write() as conn:
-            conn.execute(insert(placements).values(
-                run_id=run_id, question_id=question_id, variable=variable, item=item,
-                frame=pose.frame, x=pose.x, y=pose.y, z=pose.z, yaw=pose.yaw, user_id=user.id,
-                placed_at=now))
+        assert pose.z is not None  # check_pose snaps z to the surface
+        self.runs.place(run_id, question_id, variable, item, pose.frame, pose.x, pose.y, pose.z,
+                        pose.yaw, user.id)
         return {"variable": variable, "item": item, "frame": pose.frame, "x": pose.x,
                 "y": pose.y, "z": pose.z, "yaw": pose.yaw}
 
@@ -396,7 +432,7 @@ class RunService:
         """Reject the plan waiting for approval and plan the errand again with the correction."""
         row = self._owned(user, run_id)
         text = _printable(text, "correction", "empty correction: say what to change")
-        question = self.runs.question(run_id) if row.stored is not None else None
+        question = self.runs.question(run_id) if row.stored else None
         if question is None or question.get("kind") != "approve":
             raise Conflict(f"run {run_id} has no plan waiting for approval to correct")
         previous = list(self.runs.get(run_id).script.get("plan", []))
@@ -413,7 +449,7 @@ class RunService:
 
     def cancel(self, user: User, run_id: str) -> dict[str, Any]:
         """Cancel the run: at once if it waits, at its next safe point if it is running."""
-        if self._owned(user, run_id).stored is None:
+        if not self._owned(user, run_id).stored:
             self._cancel_planning.add(run_id)
             self.audit.record(user.name, "cancel", run_id, outcome="requested")
             return {"run_id": run_id, "status": "planning",
@@ -431,19 +467,23 @@ class RunService:
     def runs_of(self, user: User, limit: int = 50) -> list[dict[str, Any]]:
         """The person's runs, newest first, with their status."""
         self.runs.expire_due()
-        query = (select(web_runs, runs.c.status.label("run_status"),
-                        runs.c.error.label("run_error"), runs.c.updated_at)
-                 .select_from(web_runs.outerjoin(runs, runs.c.run_id == web_runs.c.run_id))
-                 .where(web_runs.c.user_id == user.id)
+        query = (select(web_runs).where(web_runs.c.user_id == user.id)
                  .order_by(web_runs.c.created_at.desc()).limit(limit))
         with self.db.read() as conn:
             rows = conn.execute(query).all()
+        stored = self.runs.statuses(r.run_id for r in rows)
         corrected = {r.corrects: r.run_id for r in rows if r.corrects}
-        return [{"run_id": r.run_id, "instruction": r.instruction,
-                 "status": "corrected" if r.run_id in corrected else r.run_status or r.status,
-                 "error": r.run_error or r.error, "created_at": r.created_at,
-                 "updated_at": r.updated_at or r.created_at, "corrects": r.corrects,
-                 "corrected_by": corrected.get(r.run_id)} for r in rows]
+        out = []
+        for r in rows:
+            state = stored.get(r.run_id)
+            out.append({"run_id": r.run_id, "instruction": r.instruction,
+                        "status": "corrected" if r.run_id in corrected
+                        else state.status if state else r.status,
+                        "error": (state.error if state else None) or r.error,
+                        "created_at": r.created_at,
+                        "updated_at": (state.updated_at if state else None) or r.created_at,
+                        "corrects": r.corrects, "corrected_by": corrected.get(r.run_id)})
+        return out
 
     def view(self, user: User, run_id: str) -> dict[str, Any]:
         """The run's report (the shape of ``errandbot run --json``) with what the page shows."""
@@ -454,7 +494,7 @@ class RunService:
             later = conn.execute(select(web_runs.c.run_id).where(
                 web_runs.c.corrects == run_id)).scalar()
         base["corrected_by"] = later
-        if row.stored is None:
+        if not row.stored:
             return {**base, "status": row.status, "error": row.error, "plan": [],
                     "script": [], "trace": [], "options": {}, "bindings": {}, "looks": []}
         report = self.runs.report(run_id)
@@ -471,11 +511,7 @@ class RunService:
 
     def placements(self, run_id: str) -> list[dict[str, Any]]:
         """The poses placed for the run, oldest first."""
-        with self.db.read() as conn:
-            rows = conn.execute(select(placements).where(placements.c.run_id == run_id)
-                                .order_by(placements.c.id)).all()
-        return [{"variable": r.variable, "item": r.item, "frame": r.frame, "x": r.x, "y": r.y,
-                 "z": r.z, "yaw": r.yaw, "placed_at": r.placed_at} for r in rows]
+        return self.runs.placement_log(run_id)
 
     def _where(self, state: dict[str, Any] | None) -> dict[str, Any] | None:
         symbol = (state or {}).get("location")
@@ -571,7 +607,7 @@ class RunService:
 
     def image_path(self, user: User, run_id: str, variable: str) -> Path:
         """The camera image the run took for ``variable`` (only under the images folder)."""
-        if self._owned(user, run_id).stored is None:
+        if not self._owned(user, run_id).stored:
             raise NotFound(f"run {run_id} has no image yet")
         record = self.runs.get(run_id)
         look = next((lk for lk in reversed(record.looks) if lk.get("variable") == variable),
@@ -588,19 +624,23 @@ class RunService:
 
     def recover(self) -> int:
         """After a restart: refuse errands lost while planning, resume runs a crash stopped."""
+        active = self.runs.ids_with_status(("running", "waiting"))
         with self.db.read() as conn:
-            rows = conn.execute(
-                select(web_runs, runs.c.status.label("run_status"))
-                .select_from(web_runs.outerjoin(runs, runs.c.run_id == web_runs.c.run_id))
-                .where((runs.c.status.is_(None) & (web_runs.c.status == "planning"))
-                       | runs.c.status.in_(("running", "waiting")))).all()
+            rows = conn.execute(select(web_runs).where(
+                (web_runs.c.status == "planning") | web_runs.c.run_id.in_(active))).all()
+        stored = self.runs.statuses(r.run_id for r in rows)
         resumed = 0
         for row in rows:
-            if row.run_status is None:
-                self._set_web_status(row.run_id, "refused",
-                                     "the server stopped while planning; send the errand again")
+            state = stored.get(row.run_id)
+            if state is None:
+                if row.status == "planning":
+                    self._set_web_status(row.run_id, "refused",
+                                         "the server stopped while planning; send the errand "
+                                         "again")
                 continue
-            if row.run_status == "waiting" and self.runs.question(row.run_id) is not None:
+            if state.status not in ("running", "waiting"):
+                continue
+            if state.status == "waiting" and self.runs.question(row.run_id) is not None:
                 continue
             user = User(id=row.user_id, name=self._user_name(row.user_id), created_at=0.0)
             self._kick(user, row.run_id)

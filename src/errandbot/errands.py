@@ -1,0 +1,299 @@
+"""The errand flow: recall, plan and confirm, store, run, resume and cancel one errand.
+
+This is the use case every front end calls: ``errandbot run`` and ``runs resume``, the demo and
+the web server's workers all go through ``errand()`` and ``resume()`` with an ``App``
+(``errandbot.app``) and a channel to the person. The order is fixed: a recalled task is reused
+(after the person's approval when it buys, hands over or leaves part of the errand undone), else
+the errand is planned and the plan confirmed; the run is stored before the robot moves, with the
+answers given up front; then it runs, and a task planned for this run is saved in the library
+once the run has got somewhere (``should_save_task``). Front ends only parse their input, pick a
+channel and show the ``RunReport`` they get back.
+
+Design decision: plain functions over an ``App``, so the command line and the server share one
+path and a test can call it with a scripted channel. Rejected alternative: a class holding the
+app, which would only add a second name for it.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+from errandbot.config import data_dir
+from errandbot.errors import InputError, PlanError, WaitingForAnswer
+from errandbot.template import USER, Template
+
+if TYPE_CHECKING:
+    from errandbot.app import App
+    from errandbot.channels.base import Channel, Decision
+    from errandbot.library import RecallHit
+    from errandbot.planner.base import NotDone
+    from errandbot.planner.checker import Plan
+    from errandbot.runs import RunRecord
+    from errandbot.runtime import RunReport
+    from errandbot.script import TaskScript
+    from errandbot.transcript import Transcript
+
+
+class _LazyVision:
+    """The app's vision backend, started only when a run first looks at something (a resumed
+    run whose options are stored never loads OCR)."""
+
+    def __init__(self, app: App) -> None:
+        self.app = app
+
+    @property
+    def name(self) -> str:
+        """The configured backend's name (``[vision] backend``), for the run's record."""
+        return str(self.app.config.vision.backend)
+
+    def start(self) -> None:
+        """Start the backend."""
+        self.app.vision.start()
+
+    def ask(self, image: Any, prompt: str) -> Any:
+        """Ask the backend, starting it first."""
+        return self.app.vision.ask(image, prompt)
+
+
+
+def recall(app: App, instruction: str) -> tuple[TaskScript | None, RecallHit | None]:
+    """The stored task this instruction asks for again, as a script with its variables renamed
+    to the instruction's (and the hit, for the report), or ``(None, None)``."""
+    from errandbot.library import rename_script
+    from errandbot.script import TaskScript
+
+    hit = app.library.recall(instruction, places=app.places_in)
+    if hit is None:
+        return None, None
+    data = rename_script(hit.task.script, hit.renames)
+    data["instruction"] = instruction
+    return TaskScript.from_dict(data), hit
+
+
+def plan_and_confirm(app: App, instruction: str, channel: Channel,
+                     transcript: Transcript | None,
+                     correction: tuple[str, list[str]] | None = None
+                     ) -> tuple[TaskScript, Plan, bool]:
+    """Plan, show, and loop on the person's corrections until approved or rejected.
+
+    Returns the script, the plan and whether it was approved; ``False`` means nobody can be
+    asked now (the run is kept waiting for ``errandbot runs approve``). ``correction`` (the
+    person's words and the steps they corrected) makes the first plan a corrected one.
+    """
+    app.planner.clarify = getattr(channel, "clarify", None)  # a person who can be asked
+    plan = (app.planner.plan(instruction, correction=correction[0], previous=correction[1])
+            if correction else app.planner.plan(instruction))
+    while True:
+        script = plan.script()
+        eus = script.to_eus(app.skills, app.config.receiver)
+        if transcript:
+            transcript.plan(plan.steps, plan.attempts)
+            transcript.eus(eus)
+        try:
+            decision: Decision = channel.confirm(instruction, plan.steps, eus,
+                                                 not_done=plan.not_done)
+        except WaitingForAnswer:
+            return script, plan, False
+        if decision.action == "approve":
+            return script, plan, True
+        if decision.action == "reject":
+            raise InputError("plan rejected; nothing was stored and the robot did not move")
+        plan = app.planner.plan(instruction, correction=decision.text, previous=plan.steps)
+
+
+def _confirm_recalled(app: App, instruction: str, script: TaskScript, channel: Channel,
+                      transcript: Transcript | None,
+                      defer: bool) -> tuple[TaskScript, bool, bool]:
+    """Ask the person to approve a recalled script (or leave the run waiting when ``defer`` or
+    nobody can be asked now); returns the script, whether it is approved, and whether the person
+    corrected it (then it is planned afresh and is no longer a recall)."""
+    if defer:
+        return script, False, False
+    try:
+        decision = channel.confirm(instruction, list(script.plan),
+                                   script.to_eus(app.skills, app.config.receiver),
+                                   not_done=script.not_done)
+    except WaitingForAnswer:
+        return script, False, False
+    if decision.action == "reject":
+        raise InputError("plan rejected; nothing was stored and the robot did not move")
+    if decision.action == "correct":
+        planned, _, approved = plan_and_confirm(app, instruction, channel, transcript,
+                                                (decision.text or "", list(script.plan)))
+        return planned, approved, True
+    return script, True, False
+
+
+def _report_for(run_id: str, instruction: str, script: TaskScript, reused: bool,
+                recall: dict[str, Any] | None) -> RunReport:
+    from errandbot.runtime import RunReport
+
+    return RunReport(run_id=run_id, instruction=instruction, reused=reused,
+                     plan=list(script.plan), script=[c.to_dict() for c in script.calls],
+                     recall=recall, not_done=[n.to_dict() for n in script.not_done])
+
+
+def partial_refusal(not_done: list[NotDone]) -> PlanError:
+    """The one-line refusal of a plan approved up front (``--yes``) that leaves part of the
+    errand undone: it names the first such part and says that ``--allow-partial`` runs the rest."""
+    first = not_done[0]
+    text = " ".join(first.text.split())
+    reason = " ".join(first.reason.split())
+    more = f" (and {len(not_done) - 1} more part{'s' if len(not_done) > 2 else ''})" \
+        if len(not_done) > 1 else ""
+    because = f": {reason}" if reason else ""
+    return PlanError(f"the plan does not do '{text}'{because}{more}; nothing was run "
+                     "(--allow-partial runs the rest)")
+
+
+def errand(app: App, instruction: str, channel: Channel, transcript: Transcript | None,
+           choices: dict[str, str], robot: Any | None = None,
+           reports: list[RunReport] | None = None, approve: bool = False,
+           run_id: str | None = None, confirm_recalled: bool = False,
+           correction: tuple[str, list[str]] | None = None,
+           allow_partial: bool = False) -> RunReport:
+    """One errand: recall or plan, confirm, store the run, run it. The caller handles exit codes.
+
+    The run is in the database before the robot moves; answers given up front (``choices``,
+    ``approve``) are stored with it, so ``errandbot runs resume`` uses them after a crash.
+    ``confirm_recalled`` makes a recalled script with an approval-level skill (buy, pass) wait
+    for the person's approval like a planned one (the web server); ``correction`` plans afresh
+    with the person's correction of an earlier plan instead of recalling. A plan (planned or
+    recalled) that leaves part of the instruction undone (``not_done``) is shown to the person
+    before they approve it; approved up front (``approve``), it is refused with ``PlanError``
+    before anything is stored, unless ``allow_partial``.
+    """
+    if not instruction.strip():
+        raise InputError("empty instruction")
+    Template.parse(instruction)
+    script, hit = (None, None) if correction else recall(app, instruction)
+    recall_info = None
+    approved = True
+    if script is not None and hit is not None:
+        recall_info = {"task_id": hit.task.id, "score": round(hit.score, 3), "reason": hit.reason}
+        if transcript:
+            transcript.instruction(instruction, recall_info)
+            transcript.plan(script.plan)
+            transcript.eus(script.to_eus(app.skills, app.config.receiver))
+        if not approve and (script.not_done or any(app.skills.get(c.skill).approval != "none"
+                                                   for c in script.calls)):
+            # A recalled script that buys or hands over, or that leaves part of the errand
+            # undone, still needs this person's approval.
+            script, approved, corrected = _confirm_recalled(app, instruction, script, channel,
+                                                            transcript, confirm_recalled)
+            if corrected:
+                hit, recall_info = None, None
+    else:
+        if transcript:
+            transcript.instruction(instruction)
+        script, _, approved = plan_and_confirm(app, instruction, channel, transcript,
+                                               correction)
+    if approve and script.not_done and not allow_partial:
+        raise partial_refusal(script.not_done)
+    robot = robot if robot is not None else app.robot(
+        on_progress=transcript.progress if transcript else None)
+    run_id = run_id or os.urandom(6).hex()
+    report = _report_for(run_id, instruction, script, hit is not None, recall_info)
+    if reports is not None:
+        reports.append(report)
+    state = robot.state() if callable(getattr(robot, "state", None)) else None
+    from errandbot.runs import RunRecord
+
+    record = RunRecord(
+        run_id=run_id, instruction=instruction, status="running" if approved else "waiting",
+        script=script.to_dict(), world=app.world.name, reused=hit is not None,
+        task_id=hit.task.id if hit is not None else None, recall=recall_info,
+        bindings={USER: choices[USER]} if USER in choices else {},
+        approve=approve or approved, choices=dict(choices), robot_state=state,
+        answer_timeout=app.timeout,
+    )
+    app.runs.create(record)
+    if hit is not None and hit.task.id is not None:
+        app.library.mark_used(hit.task.id)
+    if not approved:
+        report.status = "waiting"
+        report.error = f"the plan needs approval (errandbot runs approve {run_id})"
+        app.runs.set_status(run_id, "waiting", report.error)
+        report.question = app.runs.ask_approval(run_id, app.timeout)
+        return report
+    return execute(app, record, report, channel, transcript, robot)
+
+
+def execute(app: App, record: RunRecord, report: RunReport, channel: Channel,
+            transcript: Transcript | None, robot: Any) -> RunReport:
+    """Run (or go on running) a stored run on ``robot``, recording as it goes; stores the
+    task in the library once the run has got somewhere, if it was planned for this run."""
+    from errandbot.library import StoredTask
+    from errandbot.runtime import Runner
+
+    script = record.task_script()
+    images = data_dir() / "images"
+    runner = Runner(robot, _LazyVision(app), app.skills, app.world, channel,
+                    user_place=app.config.user_place, images_dir=images,
+                    on_look=transcript.look if transcript else None,
+                    journal=app.runs.journal(record.run_id),
+                    placements=app.runs.placements(record.run_id))
+    runner.run(script, report, dict(record.bindings))
+    if report.status == "waiting":
+        report.question = app.runs.question(record.run_id) or report.question
+    if should_save_task(record, report):
+        task = StoredTask(instruction=record.instruction, variables=script.variables,
+                          plan=list(script.plan), script=script.to_dict(), approved=True)
+        record.task_id = app.library.save(task)
+        app.runs.set_task(record.run_id, record.task_id)
+    return report
+
+
+def should_save_task(record: RunRecord, report: RunReport) -> bool:
+    """Whether the run's script goes into the task library now: it was planned for this run
+    (not recalled, not saved already) and the run got somewhere (anything but a failure at its
+    first step, which says nothing about whether the plan was right)."""
+    return (not record.reused and record.task_id is None
+            and (report.status != "failed" or bool(report.trace)))
+
+
+def resume(app: App, run_id: str, channel_for: Callable[[dict[str, str]], Channel],
+           transcript: Transcript | None) -> RunReport:
+    """Resume a stored run where it stopped (after a crash, an answer, or an expired question)."""
+    from errandbot.runs import APPROVE, FINISHED
+
+    record = app.runs.claim(run_id)
+    if record.status in FINISHED:
+        return app.runs.report(record.run_id)
+    report = app.runs.report(record.run_id)
+    if not record.approve:
+        decision = app.runs.approval(record.run_id)
+        if decision is None:
+            report.status = "waiting"
+            report.error = f"the plan needs approval (errandbot runs approve {record.run_id})"
+            app.runs.set_status(record.run_id, "waiting", report.error)
+            report.question = app.runs.ask_approval(record.run_id, app.timeout)
+            return report
+        if decision != APPROVE:
+            # Release the claim first: a run this process holds would only get a cancel request.
+            app.runs.set_status(record.run_id, "waiting")
+            app.runs.cancel(record.run_id)
+            return app.runs.report(record.run_id)
+    if transcript:
+        transcript.instruction(record.instruction, record.recall)
+        transcript.heading(f"Resuming run {record.run_id} at step {len(report.trace) + 1}")
+    robot = app.robot(record.robot_state,
+                      on_progress=transcript.progress if transcript else None)
+    return execute(app, record, report, channel_for(record.choices), transcript, robot)
+
+
+def cancel(app: App, run_id: str, wait: float = 0.0,
+           sleep: Callable[[float], None] = time.sleep) -> RunRecord:
+    """Cancel the run: at once if it waits, else ask the process running it to stop at its next
+    safe point and wait up to ``wait`` seconds for it to end. Returns the run as it is then."""
+    from errandbot.runs import FINISHED
+
+    record = app.runs.cancel(run_id)
+    deadline = time.monotonic() + wait
+    while record.status not in FINISHED and time.monotonic() < deadline:
+        sleep(0.2)
+        record = app.runs.get(record.run_id)
+    return record
