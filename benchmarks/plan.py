@@ -1,13 +1,15 @@
 """Planner benchmark: GPSR, HuRIC and people's errands through the checked planner.
 
     .venv/bin/python benchmarks/plan.py [--limit N] [--seed S] [--backend local|rules|model|all]
-                                        [--corpus gpsr,huric,people] [--failures] [--show-held-out]
+                                        [--corpus gpsr,huric,people,people2] [--failures]
+                                        [--show-held-out]
 
 Prints a table and writes benchmarks/results/plan.json. Every corpus is split in two fixed
 halves by a hash of the command text (``sha256(text)[0]`` even: dev, odd: held-out), and every
 figure is reported per half: tune on dev, read held-out only as aggregates. GPSR and HuRIC get a
 world built from their own place names (benchmarks/worlds.py), so place resolution is measured;
-the people corpus (benchmarks/data/people.jsonl) is planned in the world each row names (the
+the people corpora (benchmarks/data/people.jsonl, and people2.jsonl written later by a writer
+who never read the parser) are planned in the world each row names (the
 default eng2 world, or benchmarks/data/home.yaml) and each plan is scored right, honest
 refusal, over-refusal or wrong against the row's expected calls. Every plan goes through
 ``errandbot.planner.checker.Planner`` with the built-in skills (variables kept, steps compile,
@@ -52,9 +54,12 @@ from errandbot.skills import SkillLibrary  # noqa: E402
 
 DATA = Path(__file__).parent / "data"
 PEOPLE = DATA / "people.jsonl"
+PEOPLE_FILES = {"people": PEOPLE, "people2": DATA / "people2.jsonl"}
+"""The people-speak corpora: the first, and a second written later by another writer who never
+read the parser (so its dev half is new to it and its held-out half doubly so)."""
 HOME = DATA / "home.yaml"
 HALVES = ("dev", "held-out")
-CORPORA = ("gpsr", "huric", "people")
+CORPORA = ("gpsr", "huric", "people", "people2")
 OUTCOMES = ("right", "honest_refusal", "over_refusal", "wrong")
 
 
@@ -579,14 +584,14 @@ def print_tables(results: dict[str, Any], corpora: list[str]) -> None:
                           f"{_fmt(c.get('frame_coverage')):>7} {_secs(c['latency_p50_s']):>6} "
                           f"{_secs(c['latency_p95_s']):>6} {c['planned_by'].get('rules', 0):>6} "
                           f"{c['planned_by'].get('model', 0):>6}")
-    if "people" in corpora:
+    for kind in (c for c in PEOPLE_FILES if c in corpora):
         print()
-        print(f"{'backend':8} {'people':8} {'n':>4} {'right':>12} {'honest ref.':>12} "
+        print(f"{'backend':8} {kind:8} {'n':>4} {'right':>12} {'honest ref.':>12} "
               f"{'over-ref.':>12} {'WRONG':>12} {'right|hon.':>10} {'p50 s':>6} {'p95 s':>6} "
               f"{'rules':>6} {'model':>6}")
         for name, r in results.items():
-            for half in HALVES if "people" in r else ():
-                c = r["people"][half]
+            for half in HALVES if kind in r else ():
+                c = r[kind][half]
 
                 def cell(outcome: str, c: dict[str, Any] = c) -> str:
                     return f"{c[outcome]} ({_fmt(c[outcome + '_pct'])})"
@@ -597,22 +602,22 @@ def print_tables(results: dict[str, Any], corpora: list[str]) -> None:
                       f"{_secs(c['latency_p50_s']):>6} {_secs(c['latency_p95_s']):>6} "
                       f"{c['planned_by'].get('rules', 0):>6} {c['planned_by'].get('model', 0):>6}")
         for name, r in results.items():
-            if "people" not in r:
+            if kind not in r:
                 continue
             parts = []
             for half in HALVES:
-                c = r["people"][half]
+                c = r[kind][half]
                 parts.append(f"{half} {c['wrong']}/{c['commands']} ({_fmt(c['wrong_pct'])})")
-            print(f"*** SILENTLY WRONG plans ({name}, people): {'; '.join(parts)} ***")
+            print(f"*** SILENTLY WRONG plans ({name}, {kind}): {'; '.join(parts)} ***")
 
 
 def print_failures(results: dict[str, Any], corpora: list[str], halves: tuple[str, ...]) -> None:
     """Each non-right people row (and each GPSR/HuRIC failure) of ``halves``."""
     for name, r in results.items():
         for half in halves:
-            if "people" in corpora and "people" in r:
-                fails = r["people"][half].get("failures", [])
-                print(f"\n== {name} people {half}: {len(fails)} not right ==")
+            for kind in (c for c in PEOPLE_FILES if c in corpora and c in r):
+                fails = r[kind][half].get("failures", [])
+                print(f"\n== {name} {kind} {half}: {len(fails)} not right ==")
                 for f in fails:
                     print(f"{f['id']} [{f['outcome']}: {f['why']}] {f['text']}")
                     want = f["expected"]
@@ -652,7 +657,7 @@ def main() -> int:
     parser.add_argument("--seed", type=int, default=0, help="sample seed")
     parser.add_argument("--backend", default="local", choices=["local", "rules", "model", "all"])
     parser.add_argument("--corpus", default=",".join(CORPORA),
-                        help="comma-separated corpora: gpsr, huric, people (default all three)")
+                        help="comma-separated corpora: gpsr, huric, people, people2 (default all)")
     parser.add_argument("--failures", action="store_true",
                         help="print every dev-half row that is not right")
     parser.add_argument("--show-held-out", action="store_true",
@@ -679,10 +684,10 @@ def main() -> int:
         samples["huric"] = {h: sample(rows, limit, f"{args.seed}:huric:{h}")
                             for h, rows in split(read_jsonl(HURIC), "sentence").items()}
     people_worlds: dict[str, PlaceMap] = {}
-    if "people" in corpora:
+    for kind in (c for c in PEOPLE_FILES if c in corpora):
         limit = 0 if args.limit is None else args.limit
-        samples["people"] = {h: sample(rows, limit, f"{args.seed}:people:{h}")
-                             for h, rows in split(read_jsonl(PEOPLE), "text").items()}
+        samples[kind] = {h: sample(rows, limit, f"{args.seed}:{kind}:{h}")
+                         for h, rows in split(read_jsonl(PEOPLE_FILES[kind]), "text").items()}
         people_worlds = {"eng2": PlaceMap.named("eng2"), "home": PlaceMap.load(HOME)}
     huric_worlds: dict[str, PlaceMap] = {}
 
@@ -701,8 +706,8 @@ def main() -> int:
             "gpsr", rows, backend, skills, gpsr_for, keep, label),
         "huric": lambda rows, backend, keep, label: run_corpus(
             "huric", rows, backend, skills, huric_for, keep, label),
-        "people": lambda rows, backend, keep, label: run_people(
-            rows, backend, skills, people_worlds, keep, label),
+        **{kind: (lambda rows, backend, keep, label: run_people(
+            rows, backend, skills, people_worlds, keep, label)) for kind in PEOPLE_FILES},
     }
     names = ["rules", "local", "model"] if args.backend == "all" else [args.backend]
     load_before = os.getloadavg()

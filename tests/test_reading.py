@@ -259,3 +259,44 @@ def test_someone_the_map_does_not_know_is_not_looked_for_where_the_thing_was(
         home: Planner) -> None:
     with pytest.raises(PlanError, match="does not say where Dad is"):
         home.plan("Bring Dad his slippers from the bedroom.")
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("Take the newspaper to the sofa, oops, I meant the armchair.",
+     ["Find the newspaper", "Pick the newspaper", "Go to the armchair", "Place it"]),
+    ("Bring me tea from the counter, no wait, juice.",
+     ["Go to the counter", "Find the juice", "Pick the juice", "Go to the @user@", "Pass"]),
+    ("Give the juice from the fridge to Ken, I mean Mum.",
+     ["Go to the fridge", "Find the juice", "Pick the juice", "Go to Mum's bench",
+      "Find the person Mum", "Pass"]),
+    ("Go to the corner shop, buy bread. Hmm, no, go to the corner cafe instead.",
+     ["Go to the corner cafe", "Buy bread"]),
+    ("Fetch my glasses from the bedroom... no, they're in the bathroom.",
+     ["Go to the bathroom", "Find the glasses", "Pick the glasses", "Go to the @user@", "Pass"]),
+])
+def test_corrections_replace_what_they_name(home: Planner, text: str,
+                                            expected: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+def test_a_correction_that_replaces_nothing_said_is_listed_not_dropped(planner: Planner) -> None:
+    plan = planner.plan("Bring me the tea from the fridge, not the coffee, the water.")
+    assert [n.text for n in plan.not_done] == ["not the coffee, the water"]
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("Take the tea to Grandma and the juice from the fridge to Ken.",
+     ["Find the tea", "Pick the tea", "Go to Grandma's armchair", "Find the person Grandma",
+      "Pass", "Go to the fridge", "Find the juice", "Pick the juice", "Go to Ken's room",
+      "Find the person Ken", "Pass"]),
+    ("Buy a loaf of bread and six eggs, then put the eggs in the fridge and the bread on the "
+     "counter.", ["Go to the corner shop", "Buy a loaf of bread", "Buy six eggs",
+                  "Go to the fridge", "Place it", "Go to the counter", "Place it"]),
+    ("Ask Mum if she wants tea.", ["Go to Mum's bench", "Find the person Mum",
+                                   "Say if she wants tea"]),
+])
+def test_one_verb_for_two_errands_and_an_if_that_asks(home: Planner, text: str,
+                                          expected: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])

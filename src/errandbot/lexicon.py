@@ -154,7 +154,8 @@ POLITE_ENDINGS = re.compile(
 CHATTER = re.compile(
     r"^(?:(?:good )?(?:morning|afternoon|evening)|hi|hello|hey|thanks|thank you(?: so much)?|"
     r"cheers|sorry(?: to bother you)?|excuse me|listen|look|great|cool|perfect|awesome|"
-    r"ugh|oh|ok|okay|you're (?:a|the) \w+|you are (?:a|the) \w+|that's (?:all|it)|be a dear|"
+    r"ugh|oh|ok|okay|hmm+|hm|um+|uh+|er+m?|ah+|well|right|"
+    r"you're (?:a|the) \w+|you are (?:a|the) \w+|that's (?:all|it)|be a dear|"
     r"no rush|no hurry|take your time)$"
     r"|^(?:i|he|she|they|we|it|there(?! is| are|'s| was| were)|that|this|someone|somebody|"
     r"everyone|nobody|"
@@ -208,10 +209,12 @@ CONDITION = re.compile(
 """Words that make a clause a condition the robot cannot check ("unless the door is closed")."""
 
 EMBEDDED_QUESTION = re.compile(
-    r"\b(?:check|see|look|ask|find out|tell me|know|wonder|asking)\s+(?:whether|if)\b",
+    r"\b(?:(?:check|see|look|ask|find out|tell me|know|wonder|asking)|"
+    r"(?:ask|asking|check with)\s+(?:\S+\s+){1,2}?)\s*(?:whether|if)\b",
     re.IGNORECASE,
 )
-"""An "if" that asks, not one that sets a condition ("check if the door is open")."""
+"""An "if" that asks, not one that sets a condition ("check if the door is open", "ask Mum if
+she wants tea")."""
 
 UNCOVERED_VERBS = frozenset(
     "wash clean cook bake boil fry heat microwave warm cool chill freeze melt cut chop slice peel "

@@ -188,7 +188,7 @@ class Planner:
         if not instruction.strip():
             raise InputError("empty instruction")
         template = Template.parse(instruction)
-        reading = read(instruction)
+        reading = read(instruction, self._kind)
         if not reading.clauses:
             parts = "; ".join(f"'{n.text}': {n.reason}" for n in reading.not_done)
             raise PlanError(f"nothing in {instruction.strip()!r} can be done"
@@ -235,6 +235,28 @@ class Planner:
             f"no valid plan for {instruction.strip()!r} after {self.max_retries + 1} attempts: "
             + "; ".join(reasons)
         )
+
+    def _kind(self, phrase: str) -> str | None:
+        """Whether ``phrase`` names a place of the world, a person, or neither (for reading a
+        correction: "the sofa, I meant the armchair" replaces a place, "Ken, I mean Mum" a
+        person)."""
+        key = lexicon.person_key(phrase)
+        if not key:
+            return None
+        if lexicon.names_person(phrase) or key in {
+                lexicon.person_key(p.person) for p in self.world.places() if p.person}:
+            return "person"
+        try:
+            self.world.resolve(phrase)
+            return "place"
+        except AmbiguousPlaceError:
+            return "place"
+        except InputError:
+            pass
+        words = phrase.split()
+        if len(words) == 1 and words[0][:1].isupper() and words[0] not in lexicon.NOT_NAMES:
+            return "person"
+        return None
 
     def _examples_for(self, instruction: str) -> Callable[[], list[tuple[str, list[str]]]] | None:
         """A deferred look-up of the stored examples for ``instruction`` (None without any)."""

@@ -50,11 +50,32 @@ def parse_plan(request: PlanRequest) -> list[str] | None:
         w.flush()
     except Unparsed:
         return None
-    steps = w.state.steps
+    steps = _without_idle_finds(w.state.steps)
     used = {v for s in steps for v in re.findall(r"@([A-Za-z0-9_-]+)@", s)}
     if not steps or not set(request.variables) <= used:
         return None
     return steps
+
+
+_WITH_A_PERSON = re.compile(r"^(?:pass|give|hand|say|tell|greet|follow|guide|answer|ask|"
+                            r"introduce|escort|lead|accompany)\b", re.IGNORECASE)
+
+
+def _without_idle_finds(steps: list[str]) -> list[str]:
+    """``steps`` without a visit to a person that nothing is done with before the plan comes
+    back to them ("find Nakanishi and give him @drink@ from the fridge": the drink first, then
+    Nakanishi once), so the robot does not look for someone only to leave."""
+    out = list(steps)
+    i = 1
+    while i < len(out):
+        if out[i].lower().startswith("find the person ") and out[i - 1].lower().startswith("go "):
+            later = [j for j in range(i + 2, len(out))
+                     if out[j] == out[i] and out[j - 1] == out[i - 1]]
+            if later and not any(_WITH_A_PERSON.match(s) for s in out[i + 1: later[0] - 1]):
+                del out[i - 1: i + 1]
+                continue
+        i += 1
+    return out
 
 
 class RulesFirst:

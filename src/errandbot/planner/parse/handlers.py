@@ -369,7 +369,7 @@ def _put(w: Writer, c: Clause, verb: str, rest: str) -> None:
                    "under", "beside", "behind", "to", "in front of")
     w.go(dest.text if dest else None)
     w.emit(w.put_down())
-    w.state.holding = None
+    w.let_go()
 
 
 def _find(w: Writer, c: Clause, verb: str, rest: str) -> None:
@@ -500,12 +500,21 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
         if shop is not None:
             w.go(shop)  # "order two Egg sandwiches": the one shop whose menu has them
     w.go(where.text if where else None)
-    things = [w.thing(head)]
+    several = [h.strip() for h in re.split(r"\s+and\s+", head)]
+    if len(several) > 1 and all(VARIABLE.fullmatch(h) or _COUNTED.match(h) for h in several):
+        things = [w.thing(h) for h in several]  # "buy a loaf of bread and six eggs"
+    else:
+        things = [w.thing(head)]
     if where is not None:  # "buy @food@ at the Subway and @drink@ too"
         things += [v for v in VARIABLE.findall(rest[where.end:]) if v not in things]
     for thing in things:
         w.emit(f"{w.verb('buy').verb} {thing}")
-    w.state.holding = things[-1]
+        w.got(thing)
+
+
+_COUNTED = re.compile(r"^(?:the|a|an|some|my|two|three|four|five|six|seven|eight|nine|ten|"
+                      r"a few|a couple of|\d+)\s+\S", re.IGNORECASE)
+"""A noun phrase that opens with a determiner or a number: one item of a list to buy."""
 
 
 HANDLERS: dict[str, Callable[[Writer, Clause, str, str], None]] = {

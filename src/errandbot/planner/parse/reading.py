@@ -17,6 +17,7 @@ offline default planning "don't go to the kitchen" as a trip to the kitchen.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from errandbot import lexicon
@@ -24,6 +25,8 @@ from errandbot.planner.base import NotDone
 from errandbot.planner.parse.clauses import verb_of
 from errandbot.template import VARIABLE, variables_in
 
+Kinds = Callable[[str], "str | None"]
+"""Whether a phrase names a place ("place"), a person ("person") or neither (None)."""
 _CONDITION_REASON = "the robot cannot act on conditions; it would do the rest regardless"
 _PIECES = re.compile(
     r"(\s*(?:[.!?;]+(?:\s+|$)|,\s*and then\s+|,\s*then\s+|,\s*and\s+|,\s*but\s+|,\s*or\s+|"
@@ -265,10 +268,42 @@ def _pieces(instruction: str) -> list[str]:
         if not piece:
             continue
         if out and not _opens_clause(piece) and not re.search(r"[.!?;]", sep):
+            gapped = _gapped(out[-1], piece) if re.search(r"\band\b", sep, re.I) else None
+            if gapped is not None:
+                out.append(gapped)  # "a beer from the fridge and a bar from the pantry"
+                continue
             out[-1] = f"{out[-1]}{sep or ' '}{piece}".replace("  ", " ")
         else:
             out.append(piece)
     return out
+
+
+_OBJECT_THEN_PLACE = re.compile(
+    r"^(?:(?:the|a|an|some|my|his|her|their|our|two|three)\s+\S.*?|@[\w-]+@)\s+"
+    r"(?:from|to|into|onto|at|in|on|for|out of)\s+\S", re.IGNORECASE)
+
+
+_SOMETHING_THEN_PLACE = re.compile(r"^\S.*?\s+(?:from|to|into|onto|at|in|on|for|out of)\s+\S",
+                                   re.IGNORECASE)
+
+
+def _gapped(previous: str, piece: str) -> str | None:
+    """``piece`` with the verb of ``previous`` when it repeats its shape without the verb
+    ("take the tea to Grandma and the juice to Ken": "take the juice to Ken"), else None: a
+    thing and where, after a clause that has a thing and where. "The cola and the beer from
+    the fridge" is one list, since "the cola" says no where."""
+    found = verb_of(_strip_polite(previous))
+    if found is None or not _OBJECT_THEN_PLACE.match(piece):
+        return None
+    concept, verb, rest = found
+    if not _SOMETHING_THEN_PLACE.match(re.sub(r"^(?:me|us)\s+", "", rest, flags=re.IGNORECASE)):
+        return None
+    to_me = re.match(r"^(?:me|us)\s+", rest, re.IGNORECASE)
+    return f"{_GAP_MARK}{verb} {to_me.group(0) if to_me else ''}{piece}"
+
+
+_GAP_MARK = "\x00"
+"""Marks a piece whose verb was supplied, so the reading counts the instruction as changed."""
 
 
 def _statement(text: str) -> bool:
@@ -279,11 +314,25 @@ def _statement(text: str) -> bool:
         and not re.match(r"^there(?:'s| is| are)\b", text, re.IGNORECASE)  # the parser's context
 
 
-def _replace_in(previous: str, new: str) -> str | None:
+def _replace_in(previous: str, new: str, kinds: Kinds | None = None) -> str | None:
     """``previous`` with the part ``new`` replaces: a variable for its last variable, a place
-    phrase ("to the office") for the phrase with the same preposition, a thing ("the coffee")
-    for the thing after its verb; None when it cannot tell."""
+    phrase ("to the office") for the phrase with the same preposition, a place ("the armchair")
+    for the last place, a person ("Mum") for the last person, a thing ("the coffee") for the
+    thing after its verb; None when it cannot tell. ``kinds`` says whether a phrase is a place
+    or a person where the world knows."""
     new = new.strip(" ,")
+    kind = kinds(new) if kinds is not None and new.split()[0].lower() not in lexicon.LOCATIVE \
+        else None
+    if kind is not None:
+        spans = [m for m in _AFTER_PREP.finditer(previous) if kinds is not None and
+                 kinds(m.group("what")) == kind]
+        if kind == "person":
+            spans += [m for m in _NAME.finditer(previous) if kinds is not None and
+                      kinds(m.group("what")) == kind]
+        if not spans:
+            return None
+        last = max(spans, key=lambda m: m.start("what"))
+        return previous[: last.start("what")] + new + previous[last.end("what"):]
     new_vars = variables_in(new)
     if new_vars and len(new.split()) == 1:
         old = VARIABLE.findall(previous)
@@ -298,7 +347,7 @@ def _replace_in(previous: str, new: str) -> str | None:
         if m is not None:
             return previous[: m.start()] + new + previous[m.end():]
         return None
-    if _STARTS.match(new) or new_vars:
+    if _STARTS.match(new) or new_vars or len(new.split()) <= 3:  # "no wait, juice"
         found = verb_of(previous)
         if found is None:
             return None
@@ -310,6 +359,49 @@ def _replace_in(previous: str, new: str) -> str | None:
         head = rest[: m.start("obj")]
         return f"{verb} {head}{new}{rest[m.end('obj'):]}"
     return None
+
+
+_AFTER_PREP = re.compile(
+    r"\b(?:to|into|onto|in|on|at|by|near|from)\s+(?P<what>.+?)"
+    r"(?=\s+(?:and|then|from|to|on|in|at|for)\s|[,.;]|$)", re.IGNORECASE)
+_NAME = re.compile(r"(?<=\S\s)(?P<what>(?-i:[A-Z])[\w'-]+)")
+_STOP_AND_CORRECT = re.compile(r"^(?:no,? wait|wait,? no|no no)\b", re.IGNORECASE)
+
+
+def _one_swap(gone: str, new: str) -> tuple[str, str]:
+    """What "not GONE, NEW" replaces and with what: "not the red one, the blue one" replaces
+    "red" with "blue" (the one is the thing already named)."""
+    a, b = gone.lower().split(), new.lower().split()
+    if len(a) > 1 and len(b) > 1 and a[-1] == b[-1] == "one":
+        def strip(words: list[str]) -> list[str]:
+            return [w for w in words[:-1] if w not in lexicon.DETERMINERS]
+        old_mod, new_mod = strip(gone.split()), strip(new.split())
+        if old_mod and new_mod:
+            return " ".join(old_mod), " ".join(new_mod)
+    return gone, new
+
+
+def _same_kind_of_clause(kept: list[str], text: str) -> int:
+    """Which kept clause a whole-clause correction replaces, counted from the end: the latest
+    with the same kind of verb ("no, go to the cafe instead" replaces the last "go"), else the
+    last one (-1)."""
+    found = verb_of(text)
+    if found is not None:
+        for back in range(1, len(kept) + 1):
+            earlier = verb_of(kept[-back])
+            if earlier is not None and earlier[0] == found[0]:
+                return -back
+    return -1
+
+
+def _moved_source(clause: str, place: str) -> str | None:
+    """``clause`` fetching from ``place`` instead of where it said ("... from the bedroom.
+    No, they're in the bathroom"); None when it named no place to fetch from."""
+    m = re.search(r"\b(?:from|out of|in|on)\s+(?P<what>.+?)(?=\s+(?:and|then|to|for)\s|$)",
+                  clause, re.IGNORECASE)
+    if m is None:
+        return _with_source(clause, place)
+    return clause[: m.start("what")] + place + clause[m.end("what"):]
 
 
 def _with_source(clause: str, place: str) -> str | None:
@@ -351,8 +443,9 @@ def _uncovered(text: str) -> str | None:
     return first if first in lexicon.UNCOVERED_VERBS else None
 
 
-def read(instruction: str) -> Reading:
-    """Read ``instruction``: the clauses to plan, the parts not done, the released variables."""
+def read(instruction: str, kinds: Kinds | None = None) -> Reading:
+    """Read ``instruction``: the clauses to plan, the parts not done, the released variables.
+    ``kinds`` (from the world) tells places and people apart where a correction names one."""
     reading = Reading(instruction.strip())
     parts = [p for p in _ARROW.split(instruction.strip().rstrip(".!?")) if p.strip()]
     if len(parts) in (2, 3):
@@ -371,6 +464,9 @@ def read(instruction: str) -> Reading:
     names: list[str] = []
     source: str | None = None
     pieces = _pieces(instruction)
+    if any(_GAP_MARK in p for p in pieces):
+        pieces = [p.replace(_GAP_MARK, "") for p in pieces]
+        reading.changed = True
     i = 0
     while i < len(pieces):
         raw = pieces[i]
@@ -460,7 +556,9 @@ def read(instruction: str) -> Reading:
                 if kept:
                     released += variables_in(kept.pop())
                 continue
-            if verb_of(rest) is None:
+            if _STOP_AND_CORRECT.match(text):
+                text, pending = _strip_polite(rest), True  # "tea, no wait, juice": a correction
+            elif verb_of(rest) is None:
                 released += variables_in(rest)
                 for k, clause in enumerate(kept):
                     dropped = re.sub(rf"\s*(?:,|\band\b)?\s*{re.escape(rest)}", "", clause,
@@ -469,7 +567,8 @@ def read(instruction: str) -> Reading:
                         kept[k] = dropped  # "the cola and the beer. Never mind the beer"
                         break
                 continue
-            text = _strip_polite(rest)
+            else:
+                text = _strip_polite(rest)
         correction = pending
         pending = False
         if lexicon.CORRECTION.match(text) and not _WANT_THING.match(text):
@@ -501,14 +600,17 @@ def read(instruction: str) -> Reading:
             reading.changed = True  # "wait, no, ...": the person stops to correct
             continue
         swap = _NOT_THIS.match(text)
-        if swap is not None and kept and verb_of(swap.group("new")) is None and \
-                re.search(rf"\b{re.escape(swap.group('gone'))}\b", kept[-1], re.IGNORECASE):
+        if swap is not None and kept and verb_of(swap.group("new")) is None:
             # "get @snack@ for me, not for me, for Ken": the second part replaces the first
-            released += variables_in(swap.group("gone"))
-            at = re.search(rf"\b{re.escape(swap.group('gone'))}\b", kept[-1], re.IGNORECASE)
-            assert at is not None
-            kept[-1] = kept[-1][: at.start()] + swap.group("new") + kept[-1][at.end():]
+            gone, new = _one_swap(swap.group("gone"), swap.group("new"))
+            at = re.search(rf"\b{re.escape(gone)}\b", kept[-1], re.IGNORECASE)
             reading.changed = True
+            if at is None:
+                reading.not_done.append(NotDone(original, "cannot tell what this replaces"))
+                released += variables_in(swap.group("new"))
+                continue
+            released += variables_in(gone)
+            kept[-1] = kept[-1][: at.start()] + new + kept[-1][at.end():]
             negated_last = False
             continue
         if re.match(r"^instead of\b", text, re.IGNORECASE) or lexicon.NEGATION.match(text) or \
@@ -549,9 +651,16 @@ def read(instruction: str) -> Reading:
             if negated_last or not kept:
                 pass
             elif verb_of(text) is not None or _uncovered(text) is not None:
-                released += variables_in(kept.pop())
+                same = _same_kind_of_clause(kept, text)
+                released += [v for v in variables_in(kept.pop(same)) if v not in
+                             variables_in(text)]
+                if same != -1:  # "go to the shop, buy bread. No, go to the cafe instead"
+                    kept.insert(len(kept) + 1 + same, text)
+                    continue
             else:
-                replaced = _replace_in(kept[-1], text)
+                where_now = _WHERE_IT_IS.match(text)
+                replaced = (_moved_source(kept[-1], where_now.group("place"))
+                            if where_now is not None else _replace_in(kept[-1], text, kinds))
                 if replaced is None:
                     reading.not_done.append(NotDone(original, "cannot tell what this replaces"))
                     released += variables_in(text)

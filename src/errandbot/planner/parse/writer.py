@@ -46,6 +46,8 @@ class State:
     next: str = ""
     here: str | None = None
     holding: str | None = None
+    carried: list[str] = field(default_factory=list)
+    """Everything picked up or bought and not yet handed over or put down."""
     found: str | None = None
     person: str | None = None
     person_here: bool = False
@@ -353,6 +355,10 @@ class Writer:
         """Get ``thing`` in hand: go to its place, find a named object first, then pick it."""
         if self.state.holding == thing:
             return
+        held = self.carrying(thing)
+        if held is not None:
+            self.state.holding = held  # "buy bread and eggs, then put the eggs in the fridge"
+            return
         if source is None and self.state.context is not None and self.state.context[0] == thing:
             source = self.state.context[1]
         if source is None and stock:
@@ -364,14 +370,29 @@ class Writer:
         if self.at_shop() and "buy" in self.state.actions:
             # "get @lunch@ at the Subway": at a place that sells things, getting is buying
             self.emit(f"{self.verb('buy').verb} {self.named(thing)}")
-            self.state.holding = thing
+            self.got(thing)
             return
         if not thing.startswith("@") and self.state.found != thing and "find" in \
                 self.state.actions:
             self.emit(f"{self.verb('find').verb} {self.named(thing)}")
             self.state.found = thing
         self.emit(f"{self.verb('pick').verb} {self.named(thing)}")
+        self.got(thing)
+
+    def got(self, thing: str) -> None:
+        """``thing`` is in hand now, with whatever else the robot carries."""
         self.state.holding = thing
+        self.state.carried.append(thing)
+
+    def carrying(self, thing: str) -> str | None:
+        """What the robot carries that ``thing`` names ("the eggs" for "six eggs"), or None."""
+        words = norm(thing).split()
+        if not words or thing.startswith("@"):
+            return thing if thing in self.state.carried else None
+        for held in reversed(self.state.carried):
+            if norm(held) == norm(thing) or words[-1] in norm(held).split():
+                return held
+        return None
 
     def stocked(self, thing: str, shops: bool = False) -> str | None:
         """The one place whose store the world says holds ``thing`` ("juice" -> the fridge
@@ -432,6 +453,12 @@ class Writer:
         else:
             self.go(recipient)
             self.emit(self.put_down())
+        self.let_go()
+
+    def let_go(self) -> None:
+        """What was held is handed over or put down."""
+        if self.state.holding in self.state.carried:
+            self.state.carried.remove(self.state.holding)
         self.state.holding = None
 
     def put_down(self) -> str:
