@@ -602,15 +602,15 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         swap = _NOT_THIS.match(text)
         if swap is not None and kept and verb_of(swap.group("new")) is None:
             # "get @snack@ for me, not for me, for Ken": the second part replaces the first
-            gone, new = _one_swap(swap.group("gone"), swap.group("new"))
-            at = re.search(rf"\b{re.escape(gone)}\b", kept[-1], re.IGNORECASE)
+            old_part, new_part = _one_swap(swap.group("gone"), swap.group("new"))
+            at = re.search(rf"\b{re.escape(old_part)}\b", kept[-1], re.IGNORECASE)
             reading.changed = True
             if at is None:
                 reading.not_done.append(NotDone(original, "cannot tell what this replaces"))
                 released += variables_in(swap.group("new"))
                 continue
-            released += variables_in(gone)
-            kept[-1] = kept[-1][: at.start()] + new + kept[-1][at.end():]
+            released += variables_in(old_part)
+            kept[-1] = kept[-1][: at.start()] + new_part + kept[-1][at.end():]
             negated_last = False
             continue
         if re.match(r"^instead of\b", text, re.IGNORECASE) or lexicon.NEGATION.match(text) or \
