@@ -300,3 +300,31 @@ def test_one_verb_for_two_errands_and_an_if_that_asks(home: Planner, text: str,
                                           expected: list[str]) -> None:
     plan = home.plan(text)
     assert (plan.steps, plan.not_done) == (expected, [])
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("A visitor is waiting down at the 1F elevator hall. Guide them up to Professor Inaba's "
+     "desk, please.", ["Go to the 1F elevator hall", "Find the visitor",
+                       "Guide them to Professor Inaba's desk"]),
+    ("let inoue know the seminar starts at four", ["Go to Inoue's desk",
+                                                   "Find the person Inoue",
+                                                   "Say the seminar starts at four"]),
+    ("Check the fridge and let me know.", ["Go to the fridge", "Observe the fridge"]),
+])
+def test_how_people_type_and_talk_in_the_lab(planner: Planner, text: str,
+                                             expected: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("get grandma her painkillers from the bathroom cabinet pls",
+     ["Go to the bathroom cabinet", "Find the painkillers", "Pick the painkillers",
+      "Go to Grandma's armchair", "Find the person Grandma", "Pass"]),
+    ("any chance you could pop down to the corner shop and pick up a loaf of bread for me?",
+     ["Go to the corner shop", "Buy the loaf of bread", "Go to the @user@", "Pass"]),
+])
+def test_how_people_type_and_talk_at_home(home: Planner, text: str,
+                                          expected: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])

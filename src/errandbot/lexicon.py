@@ -127,6 +127,9 @@ POLITE_OPENERS = re.compile(
     r"(?:can|could|would|will|may|might) you(?: please| kindly| maybe| perhaps| possibly)?"
     r"(?: go ahead and| be so kind as to| possibly| mind| be able to| be a dear and)?|"
     r"would you (?:mind|be able to|be so kind as to)|do you mind|"
+    r"(?:any chance|is there any chance|do you think) (?:you (?:could|can|might)|of you)|"
+    r"i (?:was|am|'m) wondering if you (?:could|can|might)|i wonder if you (?:could|can)|"
+    r"(?:can|could) i (?:ask|get) you to|"
     r"(?:are you able to|is it possible (?:for you )?to)|"
     r"(?:i|we) (?:really |just |would |'d |do )?(?:want|need|would like|'d like|like|wish|"
     r"would love|'d love|ask|am asking|'m asking) (?:you|the robot) to|"
@@ -143,7 +146,8 @@ POLITE_OPENERS = re.compile(
 """How a request opens before its verb ("could you please", "I'd like you to")."""
 
 POLITE_ENDINGS = re.compile(
-    r"(?:^|[,\s]+)(?:please|for me please|thanks|thank you|thank you very much|cheers|"
+    r"(?:^|[,\s]+)(?:please|pls|plz|pleeease|for me please|thanks|thx|ta|ty|thank you|"
+    r"thank you very much|thanks a lot|cheers|would you mind|if that's ok|if that's okay|"
     r"if you can|if you could|if possible|if you don't mind|when you can|when you have time|"
     r"right now|right away|at once|asap|now|robot|ok|okay|would you|will you|could you|can you|"
     r"yeah|alright)$",

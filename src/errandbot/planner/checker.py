@@ -188,7 +188,7 @@ class Planner:
         if not instruction.strip():
             raise InputError("empty instruction")
         template = Template.parse(instruction)
-        reading = read(instruction, self._kind)
+        reading = read(self._named_people(instruction), self._kind)
         if not reading.clauses:
             parts = "; ".join(f"'{n.text}': {n.reason}" for n in reading.not_done)
             raise PlanError(f"nothing in {instruction.strip()!r} can be done"
@@ -235,6 +235,15 @@ class Planner:
             f"no valid plan for {instruction.strip()!r} after {self.max_retries + 1} attempts: "
             + "; ".join(reasons)
         )
+
+    def _named_people(self, text: str) -> str:
+        """``text`` with the world's people written as names ("let inoue know" -> "let Inoue
+        know", "get grandma her tea"), as people type them on a phone."""
+        names = {w.lower(): w for p in self.world.places() if p.person
+                 for w in p.person.split() if w[:1].isupper()}
+        if not names:
+            return text
+        return re.sub(r"\b[a-z][\w-]*\b", lambda m: names.get(m.group(0), m.group(0)), text)
 
     def _kind(self, phrase: str) -> str | None:
         """Whether ``phrase`` names a place of the world, a person, or neither (for reading a

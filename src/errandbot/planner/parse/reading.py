@@ -72,9 +72,11 @@ _WHERE_IT_IS = re.compile(
     re.IGNORECASE,
 )
 _SOMEONE_IS = re.compile(
-    r"^(?P<who>someone|somebody|a visitor|a guest|the (?:\w+ )?(?:visitor|guest|courier|"
-    r"postman|delivery man|delivery person)|[A-Z][\w-]+)(?:'s| is| are|'re)\s+"
-    r"(?:waiting\s+|standing\s+|sitting\s+)?(?P<prep>at|in|by|near|outside)\s+(?P<place>.+)$",
+    r"^(?P<who>(?i:someone|somebody|(?:a|an|the|some)\s+(?:[\w-]+\s+)?(?:"
+    + "|".join(sorted(lexicon.PERSON_NOUNS - {"someone", "somebody"}, key=len, reverse=True))
+    + r"))|[A-Z][\w-]+)(?:'s| is| are|'re)\s+"
+    r"(?i:(?:waiting|standing|sitting)\s+)?(?i:(?:down|up|over|out)\s+)?"
+    r"(?P<prep>at|in|by|near|outside)\s+(?P<place>.+)$",
 )
 """Where a person is, said before what to do with them ("someone's at the door - greet them")."""
 _NAMED = re.compile(
@@ -177,10 +179,22 @@ _WHOEVER = re.compile(r"\bwhoever(?:'s|\u2019s| is)\s+(?=(?:at|on|in|by|near|sit
                       re.IGNORECASE)
 
 
+_REPORT_BACK = re.compile(
+    r"^(?:tell me|report back|report|get back to me)(?: what you (?:find|see))?$", re.IGNORECASE)
+"""A request to report with nothing more to say: after looking, the looking skill reports."""
+_LET_KNOW = re.compile(r"^let\s+(?P<who>.+?)\s+know(?:\s+that)?(?=\s|$)", re.IGNORECASE)
+_POP_OVER = re.compile(
+    r"^(?:pop|nip|dash|hop|zip|scoot|run)(?:\s+(?:over|down|up|out|across|round|back))?"
+    r"\s+(?=(?:to|into|in to|by)\s)", re.IGNORECASE)
+
+
 def _plain(text: str) -> str:
     """``text`` with what a direction adverb adds to "to" dropped ("take it down to the sink",
-    "bring them up to me", "walk over to the shop") and "whoever is at X" as the person at X."""
+    "bring them up to me", "walk over to the shop"), "whoever is at X" as the person at X, "let
+    X know" as "tell X", and "pop down to" as "go to"."""
     text = _PARTICLE.sub("", text)
+    text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}", text)  # "let Inoue know ..."
+    text = _POP_OVER.sub("go ", text)  # "pop down to the corner shop"
     return _WHOEVER.sub("the person ", text)
 
 
@@ -237,7 +251,7 @@ def _starts_account(text: str) -> bool:
 def _opens_clause(piece: str) -> bool:
     """Whether a piece after "and" or a comma starts a clause of its own (a verb, a subject and
     a verb, a negation, a condition, a correction), rather than continuing a list of things."""
-    text = _strip_polite(piece)
+    text = _plain(_strip_polite(piece))
     if not text:
         return True
     first = text.split()[0].lower().strip(",")
@@ -279,8 +293,8 @@ def _pieces(instruction: str) -> list[str]:
 
 
 _OBJECT_THEN_PLACE = re.compile(
-    r"^(?:(?:the|a|an|some|my|his|her|their|our|two|three)\s+\S.*?|@[\w-]+@)\s+"
-    r"(?:from|to|into|onto|at|in|on|for|out of)\s+\S", re.IGNORECASE)
+    r"^(?:(?:the|a|an|some|my|his|her|their|our|two|three)\s+\S.*?|@[\w-]+@|[\w-]+(?:\s[\w-]+)?)"
+    r"\s+(?:from|to|into|onto|at|in|on|for|out of)\s+\S", re.IGNORECASE)
 
 
 _SOMETHING_THEN_PLACE = re.compile(r"^\S.*?\s+(?:from|to|into|onto|at|in|on|for|out of)\s+\S",
@@ -532,6 +546,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         if someone is not None and someone.group("who") in lexicon.NOT_NAMES:
             someone = None  # "What's in the fridge?"
         if someone is not None and someone.group("who")[:1].isupper() and \
+                not re.match(r"(?:a|an|the|some)\s", someone.group("who"), re.IGNORECASE) and \
                 someone.group("who").lower() not in lexicon.PERSON_NOUNS:
             # "Ken is in the garden. Bring him a cola": where Ken is, not a step
             reading.people_at[someone.group("who").lower()] = someone.group("place")
@@ -547,6 +562,10 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 not _WHERE_IT_IS.match(text) and \
                 not _WANT_THING.match(text) and not _starts_account(text):
             reading.changed = True  # "Morning!", "he's at his desk": nothing asked
+            continue
+        if _REPORT_BACK.match(text) and kept and (verb_of(kept[-1]) or ("",))[0] in {
+                "observe", "find", "count", "answer"}:
+            reading.changed = True  # "check the fridge and let me know": looking reports
             continue
         if lexicon.CANCEL.match(text):
             # "never mind" takes back what came before; "never mind the coffee", the coffee
