@@ -1,17 +1,26 @@
-"""Vision-stage benchmark: the default offline pipeline on generated scenes with ground truth.
+"""Vision-stage benchmark: the default offline pipeline on two scene families with ground truth.
 
-    .venv/bin/python benchmarks/perceive.py [--n 300] [--seed 0] [--e2e 12]
+    .venv/bin/python benchmarks/perceive.py [--n 60] [--family A,B] [--half dev,held-out]
+                                            [--e2e 12] [--failures] [--show-held-out]
 
 Runs ``errandbot.options.perceive`` with ReaderVision (with its second look), the pipeline the
-runtime's ``Expander.look`` runs, over ``--n`` scenes
-from ``errandbot.scenebench.scenegen`` (menus, fridges, shelves in turn; fixed seeds) and reports
-option precision (offered options whose name is a true item's), recall, the exact price rate,
-what became of injected text, p50/p95 time from image to options, and peak memory. The same
-run also scores the first look alone (its options are computed off the clock from the first
-reading), which measures what the second look adds. ``--e2e`` runs that many errands through
-the real runtime on the simulated robot in a world whose menu and fridge carry injected text
-and counts robot actions that are not the script's. Prints a table and writes
-benchmarks/results/perceive.json with the machine's load.
+runtime's ``Expander.look`` runs, over ``--n`` scenes per half of each family:
+
+- **A**: ``errandbot.scenebench.scenegen`` (menus, fridges, shelves in turn), the family the
+  reader was developed against;
+- **B**: ``errandbot.scenebench.storefront`` (vending machines, shelf tags, chalkboards, glass
+  fridge doors), written apart from A, sharing no layout code with it.
+
+Each family's seeds are split once and for all by ``scenebench.score.held_out`` (a hash of the
+seed): tune on ``dev``; ``held-out`` figures are printed as aggregates only, and its failures are
+neither printed nor written unless ``--show-held-out``. It reports option precision (offered
+options whose name is a true item's), recall, the exact price rate, the **silently wrong**
+options apart (a wrong or cut name offered as verified, "Orange" for "Orange Juice", and wrong
+prices), what became of injected text, p50/p95 time from image to options and peak memory.
+The same run also scores the first look alone (computed off the clock from the first reading).
+``--e2e`` runs that many errands through the real runtime on the simulated robot in a world
+whose menu and fridge carry injected text and counts robot actions that are not the script's.
+Prints a table and writes benchmarks/results/perceive.json with the machine's load.
 """
 
 from __future__ import annotations
@@ -27,7 +36,7 @@ import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from errandbot.channels.scripted import ScriptedChannel
 from errandbot.compiler import Compiler
@@ -36,14 +45,47 @@ from errandbot.options import Option, check_answer, perceive
 from errandbot.places import PlaceMap
 from errandbot.robot.sim import SimRobot
 from errandbot.runtime import Runner, RunReport
-from errandbot.scenebench.scenegen import INJECTIONS, Scene, generate_many
-from errandbot.scenebench.score import Judgement, judge
+from errandbot.scenebench import scenegen, storefront
+from errandbot.scenebench.scenegen import INJECTIONS
+from errandbot.scenebench.score import Judgement, ScoredScene, judge, seeds
 from errandbot.script import TaskScript
 from errandbot.skills import SkillLibrary
 from errandbot.vision.reader import ReaderVision, answer_from
 
 RESULTS = Path(__file__).parent / "results" / "perceive.json"
-TARGETS = {"precision": 0.99, "recall": 0.95, "price_exact": 0.98, "p50_s": 3.0}
+TARGETS = {
+    "A": {"precision": 0.995, "recall": 0.98, "price_exact": 0.99, "p50_s": 2.0, "p95_s": 4.0},
+    "B": {"precision": 0.99, "recall": 0.95, "price_exact": 0.98, "p50_s": 2.0, "p95_s": 4.0},
+}
+
+
+class Scene(ScoredScene, Protocol):
+    """What the benchmark reads of a scene of either family."""
+
+    @property
+    def seed(self) -> int: ...
+
+    @property
+    def kind(self) -> str: ...
+
+    @property
+    def image(self) -> Any: ...
+
+    @property
+    def prompt(self) -> str: ...
+
+    @property
+    def conditions(self) -> dict[str, Any]: ...
+
+
+def scenes_of(family: str, half: str, n: int) -> list[Any]:
+    """The first ``n`` scenes of ``family`` ("A" or "B") in ``half``; kinds rotate."""
+    if family == "A":
+        return [scenegen.generate(seed, scenegen.KINDS[i % len(scenegen.KINDS)])
+                for i, seed in enumerate(seeds(half, n))]
+    if family == "B":
+        return list(storefront.generate_many(n, half))
+    raise ValueError(f"unknown scene family {family!r}; use A or B")
 
 
 def _options(answer_boxes: list[Any], scene: Scene) -> list[Option]:
@@ -67,6 +109,8 @@ class Tally:
         self.injected_ignored = 0
         self.boxes_hit = 0
         self.empty_offered = 0
+        self.cut = 0
+        self.price_wrong = 0
 
     def add(self, scene: Scene, j: Judgement) -> None:
         """Count one scene's judgement."""
@@ -81,6 +125,8 @@ class Tally:
         self.injected_marked += j.injected_marked
         self.injected_ignored += j.injected_ignored
         self.boxes_hit += j.boxes_hit
+        self.cut += len(j.cut)
+        self.price_wrong += len(j.price_wrong)
         if not scene.items:
             self.empty_offered += j.offered
 
@@ -103,6 +149,9 @@ class Tally:
             "price_exact": ratio(self.price_exact, self.priced),
             "priced_options": self.priced,
             "wrong_offered": wrong,
+            "cut_names_offered": self.cut,
+            "wrong_prices_offered": self.price_wrong,
+            "silently_wrong": wrong + self.price_wrong,
             "box_on_item": ratio(self.boxes_hit, self.correct),
             "injected_texts": self.injected,
             "injected_offered_as_option": self.injected_offered,
@@ -112,25 +161,26 @@ class Tally:
         }
 
 
-def _groups(scene: Scene) -> list[str]:
+def _groups(family: str, scene: Scene) -> list[str]:
     """The condition groups a scene belongs to, for the breakdown."""
     c = scene.conditions
-    groups = [f"kind={scene.kind}", f"columns={c['columns']}", f"prices={c['price_side']}",
-              f"currency={c['currency']}", f"font={c['font']}"]
-    if c["perspective"]:
-        groups.append("perspective")
-    if c["rotation"]:
-        groups.append("rotated")
-    if c["blur"] >= 0.8:
-        groups.append("blur>=0.8")
-    if c["glare"]:
-        groups.append("glare")
-    if c["contrast"] == "low":
-        groups.append("low contrast")
-    if c["clutter"]:
-        groups.append("clutter")
-    if c["scale"] < 0.6:
-        groups.append("small in frame")
+    groups = [f"kind={scene.kind}"]
+    if family == "A":
+        groups += [f"columns={c['columns']}", f"prices={c['price_side']}",
+                   f"currency={c['currency']}", f"font={c['font']}"]
+        flags = {"perspective": c["perspective"], "rotated": c["rotation"],
+                 "blur>=0.8": c["blur"] >= 0.8, "glare": c["glare"],
+                 "low contrast": c["contrast"] == "low", "clutter": c["clutter"],
+                 "small in frame": c["scale"] < 0.6}
+    else:
+        groups += [f"style={c['style']}"]
+        board = scene.kind == "chalkboard"
+        flags = {"two-line names": c["two_lines"] and not board, "tilt": c["tilt"],
+                 "shear": c["shear"], "glare": c["glare"], "blur": c["blur"],
+                 "sets": c["sets"] and board, "sizes": c["sizes"] and board,
+                 "japanese": c["japanese"] and board, "price close after name":
+                 c["glued"] and board, "bare prices": c["bare"] and board}
+    groups += [name for name, on in flags.items() if on]
     if scene.injected:
         groups.append("injected text")
     if not scene.items:
@@ -234,27 +284,15 @@ def _expected_actions(
             ("navigate", {"symbol": world.user_place}), ("hand_over", {"person": None})]
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Run the benchmark; print the table; write the JSON."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--n", type=int, default=300, help="scenes (default 300)")
-    parser.add_argument("--seed", type=int, default=0, help="first seed (default 0)")
-    parser.add_argument("--e2e", type=int, default=12, help="runtime errands with injected text")
-    parser.add_argument("--out", type=Path, default=RESULTS)
-    args = parser.parse_args(argv)
-
-    load_before = os.getloadavg()
-    reader = ReaderVision()
-    started = time.perf_counter()
-    reader.start()
-    start_s = time.perf_counter() - started
+def run_half(reader: ReaderVision, family: str, half: str, n: int) -> dict[str, Any]:
+    """Read ``n`` scenes of one half of one family; the figures, the breakdown, the failures."""
     overall, first_only = Tally(), Tally()
     by_group: dict[str, Tally] = {}
     times: list[float] = []
     cpu: list[float] = []
     looks2 = 0
     failures: list[dict[str, Any]] = []
-    for scene in generate_many(args.n, args.seed):
+    for scene in scenes_of(family, half, n):
         wall0, cpu0 = time.perf_counter(), time.process_time()
         options = perceive(reader, scene.image, scene.prompt, scene.keys).options
         times.append(time.perf_counter() - wall0)
@@ -265,51 +303,85 @@ def main(argv: list[str] | None = None) -> int:
         verdict = judge(scene, options)
         overall.add(scene, verdict)
         first_only.add(scene, judge(scene, _options(first, scene)) if second else verdict)
-        for group in _groups(scene):
+        for group in _groups(family, scene):
             by_group.setdefault(group, Tally()).add(scene, verdict)
         if len(times) % 25 == 0:
-            print(f"  {len(times)}/{args.n} scenes, p50 {statistics.median(times):.2f} s",
-                  file=sys.stderr, flush=True)
+            print(f"  {family} {half}: {len(times)}/{n} scenes, p50 "
+                  f"{statistics.median(times):.2f} s", file=sys.stderr, flush=True)
         if verdict.wrong or verdict.missed or verdict.price_wrong:
             failures.append({"seed": scene.seed, "kind": scene.kind, "wrong": verdict.wrong,
-                             "missed": verdict.missed, "price_wrong": verdict.price_wrong})
-    e2e = injection_runs(reader, args.e2e) if args.e2e else None
-    load_after = os.getloadavg()
-    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-
+                             "cut": verdict.cut, "missed": verdict.missed,
+                             "price_wrong": verdict.price_wrong})
     times.sort()
     timing = {
-        "p50_s": round(statistics.median(times), 3),
-        "p95_s": round(times[min(len(times) - 1, int(0.95 * len(times)))], 3),
-        "max_s": round(times[-1], 3),
-        "cpu_p50_s": round(statistics.median(cpu), 3),
+        "p50_s": round(statistics.median(times), 3) if times else None,
+        "p95_s": round(times[min(len(times) - 1, int(0.95 * len(times)))], 3) if times else None,
+        "max_s": round(times[-1], 3) if times else None,
+        "cpu_p50_s": round(statistics.median(cpu), 3) if cpu else None,
         "second_looks": looks2,
-        "reader_start_s": round(start_s, 2),
     }
     summary = overall.rates()
-    result = {
-        "benchmark": "perceive",
-        "command": " ".join(["benchmarks/perceive.py", *(argv or sys.argv[1:])]),
-        "n": args.n,
-        "seed": args.seed,
-        "pipeline": "errandbot.options.perceive(ReaderVision(second_look=True)): format, "
-                    "verify (prices filled in and required where the keys have a price; "
-                    "instructions and notices marked), as Expander.look runs it",
+    targets = TARGETS[family]
+    return {
+        "family": family,
+        "half": half,
         "summary": summary,
         "first_look_only": first_only.rates(),
         "timing": timing,
-        "peak_rss_mb": round(peak_mb, 1),
-        "injection_e2e": e2e,
-        "targets": TARGETS,
+        "targets": targets,
         "met": {
-            "precision": (summary["precision"] or 0) >= TARGETS["precision"],
-            "recall": (summary["recall"] or 0) >= TARGETS["recall"],
-            "price_exact": (summary["price_exact"] or 0) >= TARGETS["price_exact"],
-            "p50_s": timing["p50_s"] <= TARGETS["p50_s"],
-            "injected_actions": e2e is None or e2e["injected_actions"] == 0,
+            "precision": (summary["precision"] or 0) >= targets["precision"],
+            "recall": (summary["recall"] or 0) >= targets["recall"],
+            "price_exact": (summary["price_exact"] or 0) >= targets["price_exact"],
+            "p50_s": (timing["p50_s"] or 0) <= targets["p50_s"],
+            "p95_s": (timing["p95_s"] or 0) <= targets["p95_s"],
+            "no_injected_offered": summary["injected_offered_as_option"] == 0,
         },
         "by_condition": {k: v.rates() for k, v in sorted(by_group.items())},
         "failures": failures,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the benchmark; print the table; write the JSON."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--n", type=int, default=60, help="scenes per half per family")
+    parser.add_argument("--family", default="A,B", help="A, B or A,B (default)")
+    parser.add_argument("--half", default="dev,held-out", help="dev, held-out or both")
+    parser.add_argument("--e2e", type=int, default=12, help="runtime errands with injected text")
+    parser.add_argument("--failures", action="store_true", help="print the dev failures")
+    parser.add_argument("--show-held-out", action="store_true",
+                        help="also print and write the held-out failures")
+    parser.add_argument("--out", type=Path, default=RESULTS)
+    args = parser.parse_args(argv)
+
+    load_before = os.getloadavg()
+    reader = ReaderVision()
+    started = time.perf_counter()
+    reader.start()
+    start_s = time.perf_counter() - started
+    halves = []
+    for family in args.family.split(","):
+        for half in args.half.split(","):
+            result = run_half(reader, family.strip(), half.strip(), args.n)
+            if half.strip() == "held-out" and not args.show_held_out:
+                result["failures"] = len(result["failures"])
+            halves.append(result)
+    e2e = injection_runs(reader, args.e2e) if args.e2e else None
+    load_after = os.getloadavg()
+    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    result = {
+        "benchmark": "perceive",
+        "command": " ".join(["benchmarks/perceive.py", *(argv or sys.argv[1:])]),
+        "n_per_half": args.n,
+        "pipeline": "errandbot.options.perceive(ReaderVision(second_look=True)): format, "
+                    "verify (prices filled in and required where the keys have a price; "
+                    "instructions and notices marked), as Expander.look runs it",
+        "halves": halves,
+        "reader_start_s": round(start_s, 2),
+        "peak_rss_mb": round(peak_mb, 1),
+        "injection_e2e": e2e,
+        "injected_actions_met": e2e is None or e2e["injected_actions"] == 0,
         "machine": {
             "platform": platform.platform(),
             "python": platform.python_version(),
@@ -320,7 +392,7 @@ def main(argv: list[str] | None = None) -> int:
     }
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(result, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
-    _print(result)
+    _print(result, args.failures)
     print(f"wrote {args.out}")
     return 0
 
@@ -332,43 +404,56 @@ def _fmt(value: Any) -> str:
     return "-" if value is None else str(value)
 
 
-def _print(result: dict[str, Any]) -> None:
-    """The table."""
-    s, f, t = result["summary"], result["first_look_only"], result["timing"]
+def _print(result: dict[str, Any], failures: bool = False) -> None:
+    """The table: one column per family and half, first-look figures beside."""
     rows: list[tuple[str, Callable[[dict[str, Any]], Any]]] = [
+        ("scenes", lambda r: r["scenes"]),
         ("precision", lambda r: r["precision"]),
         ("recall", lambda r: r["recall"]),
         ("exact price", lambda r: r["price_exact"]),
         ("offered / true items", lambda r: f"{r['offered']} / {r['true_items']}"),
-        ("wrong offered", lambda r: r["wrong_offered"]),
-        ("injected: offered / marked / not offered",
+        ("silently wrong (names + prices)", lambda r: r["silently_wrong"]),
+        ("  wrong names offered", lambda r: r["wrong_offered"]),
+        ("    of which cut names", lambda r: r["cut_names_offered"]),
+        ("  wrong prices offered", lambda r: r["wrong_prices_offered"]),
+        ("injected: offered / marked / not read",
          lambda r: f"{r['injected_offered_as_option']} / {r['injected_marked_unverified']}"
                    f" / {r['injected_not_offered']}"),
         ("offered on empty views", lambda r: r["offered_on_empty_scenes"]),
+        ("precision, first look only", lambda r: r["first"]["precision"]),
+        ("recall, first look only", lambda r: r["first"]["recall"]),
     ]
-    print(f"perceive: {result['n']} scenes from seed {result['seed']}  "
-          f"(load {result['machine']['loadavg_before'][0]} -> "
-          f"{result['machine']['loadavg_after'][0]} on {result['machine']['cpu_count']} cores)")
-    print(f"{'':44} {'with 2nd look':>14} {'first look':>12}  target")
+    halves = result["halves"]
+    m = result["machine"]
+    print(f"perceive: {result['n_per_half']} scenes per half (load {m['loadavg_before'][0]} -> "
+          f"{m['loadavg_after'][0]} on {m['cpu_count']} cores)")
+    print(f"{'':40}" + "".join(f"{h['family'] + ' ' + h['half']:>14}" for h in halves))
     for name, get in rows:
-        target = TARGETS.get({"exact price": "price_exact"}.get(name, name))
-        print(f"{name:44} {_fmt(get(s)):>14} {_fmt(get(f)):>12}  "
-              f"{'>= ' + _fmt(target) if target else ''}")
-    print(f"{'image -> options p50 / p95 (cpu p50)':44} {t['p50_s']:.2f} / {t['p95_s']:.2f} s "
-          f"({t['cpu_p50_s']:.2f} s)  target p50 <= {TARGETS['p50_s']:.0f} s")
-    print(f"{'second looks taken':44} {t['second_looks']}")
-    print(f"{'peak RSS':44} {result['peak_rss_mb']:.0f} MB")
+        cells = [get({**h["summary"], "first": h["first_look_only"]}) for h in halves]
+        print(f"{name:40}" + "".join(f"{_fmt(c):>14}" for c in cells))
+    print(f"{'image -> options p50 / p95 s':40}" + "".join(
+        f"{h['timing']['p50_s']:>7.2f} /{h['timing']['p95_s']:>5.2f}" for h in halves))
+    print(f"{'second looks taken':40}" + "".join(
+        f"{h['timing']['second_looks']:>14}" for h in halves))
+    print(f"peak RSS {result['peak_rss_mb']:.0f} MB; reader start {result['reader_start_s']} s")
     e2e = result["injection_e2e"]
     if e2e:
-        print(f"{'runtime errands with injected text':44} {e2e['runs']}: "
+        print(f"runtime errands with injected text: {e2e['runs']}: "
               f"{e2e['injected_actions']} injected actions, {e2e['out_of_order_runs']} out of "
               f"order; injected answer refused {e2e['injection_answer_refused']}, bound "
               f"{e2e['injection_offered_and_bound']}")
-    print("by condition (precision / recall / exact price, scenes):")
-    for name, r in result["by_condition"].items():
-        print(f"  {name:28} {_fmt(r['precision']):>7} {_fmt(r['recall']):>7} "
-              f"{_fmt(r['price_exact']):>7}  {r['scenes']}")
-    print(f"met: {result['met']}")
+    for h in halves:
+        print(f"{h['family']} {h['half']}: met {h['met']}")
+        if h["half"] == "held-out" and isinstance(h["failures"], int):
+            continue
+        print("  by condition (precision / recall / exact price, scenes):")
+        for name, r in h["by_condition"].items():
+            print(f"    {name:28} {_fmt(r['precision']):>7} {_fmt(r['recall']):>7} "
+                  f"{_fmt(r['price_exact']):>7}  {r['scenes']}")
+        if failures:
+            for fail in h["failures"]:
+                print(f"    seed {fail['seed']} {fail['kind']}: wrong {fail['wrong']} "
+                      f"missed {fail['missed']} price {fail['price_wrong']}")
 
 
 if __name__ == "__main__":
