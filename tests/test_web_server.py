@@ -5,6 +5,7 @@ requests are what their page would send)."""
 from __future__ import annotations
 
 import json
+import re
 import threading
 import time
 from collections.abc import Iterator
@@ -15,6 +16,7 @@ import pytest
 from websockets.exceptions import ConnectionClosed, InvalidStatus
 from websockets.sync.client import ClientConnection, connect
 
+from errandbot.status import RunStatus
 from errandbot.template import VARIABLE_PATTERN
 from web_harness import Server, running_server
 
@@ -116,8 +118,15 @@ def test_every_api_call_needs_a_valid_token(server: Server) -> None:
 
 def test_the_page_reads_the_variable_pattern_from_the_server(server: Server) -> None:
     meta = httpx.get(server.url + "/api/meta").json()
-    assert meta == {"variable_pattern": VARIABLE_PATTERN, "user_variable": "@user@"}
-    assert "/api/meta" in httpx.get(server.url + "/static/app.js").text
+    assert meta["variable_pattern"] == VARIABLE_PATTERN and meta["user_variable"] == "@user@"
+    page = httpx.get(server.url + "/static/app.js").text
+    assert "/api/meta" in page
+    # The run statuses too: the page names none of them itself.
+    assert meta["statuses"] == {s.name: s.value for s in RunStatus}
+    assert set(meta["finished"]) == {"succeeded", "failed", "cancelled"}
+    assert set(meta["open"]) == {"planning", "running", "waiting", "waiting-expired"}
+    assert not re.search(r'(view|run)\.status\s*[!=]==\s*"', page)
+    assert not re.search(r'\]\.includes\(view\.status\)', page)
 
 
 def test_a_wrong_origin_is_refused(server: Server) -> None:

@@ -22,6 +22,7 @@ from errandbot.app import App
 from errandbot.config import ROBOTS, data_dir, load_config, masked
 from errandbot.errands import cancel, errand, recall, resume
 from errandbot.errors import ChoiceError, ErrandError, InputError
+from errandbot.status import FINISHED, RunStatus
 from errandbot.template import USER, Template
 
 if TYPE_CHECKING:
@@ -94,13 +95,13 @@ def _finish(report: RunReport, as_json: bool, transcript: Transcript | None,
         print(json.dumps(data, ensure_ascii=False))
     elif transcript is not None:
         transcript.summary(data)
-    if report.status in ("waiting", "waiting-expired"):
+    if report.status in (RunStatus.WAITING, RunStatus.WAITING_EXPIRED):
         if not as_json:
             q = report.question or {}
             names = ", ".join(o["item"] for o in q.get("options", []))
             print(f"run {report.run_id} is {report.status}: {report.error}; options: {names}")
         return EXIT_WAITING
-    return 0 if report.status == "succeeded" else 1
+    return 0 if report.status == RunStatus.SUCCEEDED else 1
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
@@ -232,7 +233,7 @@ def _run_summary(app: App, record: RunRecord) -> dict[str, Any]:
 
 def cmd_runs(args: argparse.Namespace) -> int:
     """``errandbot runs list|show|answer|approve|resume|cancel``: the durable runs."""
-    from errandbot.runs import APPROVE, FINISHED
+    from errandbot.runs import APPROVE
 
     app = _app(args)
     store = app.runs
@@ -283,7 +284,7 @@ def cmd_runs(args: argparse.Namespace) -> int:
         record = cancel(app, args.run_id, wait=args.wait)
         if args.json:
             print(json.dumps(_run_summary(app, record), ensure_ascii=False))
-        elif record.status == "cancelled":
+        elif record.status == RunStatus.CANCELLED:
             print(f"run {record.run_id} cancelled")
         elif record.status in FINISHED:
             print(f"run {record.run_id} had already ended: {record.status}")
@@ -329,7 +330,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
             report = errand(app, instruction, channel, transcript, choices, approve=args.yes)
             transcript.summary(report.to_dict())
             reports.append(report)
-        ok = all(r.status == "succeeded" for r in reports)
+        ok = all(r.status == RunStatus.SUCCEEDED for r in reports)
         transcript.heading("Summary")
         for r in reports:
             console.print(f"  {r.status:10} {r.instruction}  "

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 
 from errandbot.config import data_dir
 from errandbot.errors import InputError, PlanError, WaitingForAnswer
+from errandbot.status import FINISHED, RunStatus
 from errandbot.template import USER, Template
 
 if TYPE_CHECKING:
@@ -203,7 +204,8 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
     from errandbot.runs import RunRecord
 
     record = RunRecord(
-        run_id=run_id, instruction=instruction, status="running" if approved else "waiting",
+        run_id=run_id, instruction=instruction,
+        status=RunStatus.RUNNING if approved else RunStatus.WAITING,
         script=script.to_dict(), world=app.world.name, reused=hit is not None,
         task_id=hit.task.id if hit is not None else None, recall=recall_info,
         bindings={USER: choices[USER]} if USER in choices else {},
@@ -214,9 +216,9 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
     if hit is not None and hit.task.id is not None:
         app.library.mark_used(hit.task.id)
     if not approved:
-        report.status = "waiting"
+        report.status = RunStatus.WAITING
         report.error = f"the plan needs approval (errandbot runs approve {run_id})"
-        app.runs.set_status(run_id, "waiting", report.error)
+        app.runs.set_status(run_id, RunStatus.WAITING, report.error)
         report.question = app.runs.ask_approval(run_id, app.timeout)
         return report
     return execute(app, record, report, channel, transcript, robot)
@@ -237,7 +239,7 @@ def execute(app: App, record: RunRecord, report: RunReport, channel: Channel,
                     journal=app.runs.journal(record.run_id),
                     placements=app.runs.placements(record.run_id))
     runner.run(script, report, dict(record.bindings))
-    if report.status == "waiting":
+    if report.status == RunStatus.WAITING:
         report.question = app.runs.question(record.run_id) or report.question
     if should_save_task(record, report):
         task = StoredTask(instruction=record.instruction, variables=script.variables,
@@ -252,13 +254,13 @@ def should_save_task(record: RunRecord, report: RunReport) -> bool:
     (not recalled, not saved already) and the run got somewhere (anything but a failure at its
     first step, which says nothing about whether the plan was right)."""
     return (not record.reused and record.task_id is None
-            and (report.status != "failed" or bool(report.trace)))
+            and (report.status != RunStatus.FAILED or bool(report.trace)))
 
 
 def resume(app: App, run_id: str, channel_for: Callable[[dict[str, str]], Channel],
            transcript: Transcript | None) -> RunReport:
     """Resume a stored run where it stopped (after a crash, an answer, or an expired question)."""
-    from errandbot.runs import APPROVE, FINISHED
+    from errandbot.runs import APPROVE
 
     record = app.runs.claim(run_id)
     if record.status in FINISHED:
@@ -267,14 +269,14 @@ def resume(app: App, run_id: str, channel_for: Callable[[dict[str, str]], Channe
     if not record.approve:
         decision = app.runs.approval(record.run_id)
         if decision is None:
-            report.status = "waiting"
+            report.status = RunStatus.WAITING
             report.error = f"the plan needs approval (errandbot runs approve {record.run_id})"
-            app.runs.set_status(record.run_id, "waiting", report.error)
+            app.runs.set_status(record.run_id, RunStatus.WAITING, report.error)
             report.question = app.runs.ask_approval(record.run_id, app.timeout)
             return report
         if decision != APPROVE:
             # Release the claim first: a run this process holds would only get a cancel request.
-            app.runs.set_status(record.run_id, "waiting")
+            app.runs.set_status(record.run_id, RunStatus.WAITING)
             app.runs.cancel(record.run_id)
             return app.runs.report(record.run_id)
     if transcript:
@@ -289,8 +291,6 @@ def cancel(app: App, run_id: str, wait: float = 0.0,
            sleep: Callable[[float], None] = time.sleep) -> RunRecord:
     """Cancel the run: at once if it waits, else ask the process running it to stop at its next
     safe point and wait up to ``wait`` seconds for it to end. Returns the run as it is then."""
-    from errandbot.runs import FINISHED
-
     record = app.runs.cancel(run_id)
     deadline = time.monotonic() + wait
     while record.status not in FINISHED and time.monotonic() < deadline:

@@ -37,14 +37,9 @@ from errandbot.errors import ChoiceError, InputError
 from errandbot.options import Option, match_option, resolve_nothing_found, takes_typed_value
 from errandbot.runtime import RunReport, TraceEntry, option_from_dict
 from errandbot.script import Call, TaskScript
+from errandbot.status import FINISHED, WAITING, RunStatus
 from errandbot.store import Database, owner_id
 from errandbot.store.models import answers, placements, questions, run_steps, runs
-
-FINISHED = frozenset({"succeeded", "failed", "cancelled"})
-"""Statuses a run does not leave."""
-
-WAITING = frozenset({"waiting", "waiting-expired"})
-"""Statuses of a run that is stopped for an answer (the robot idle)."""
 
 DEFAULT_ANSWER_TIMEOUT = 3600.0
 """Seconds a question stays open before the run becomes ``waiting-expired``."""
@@ -116,7 +111,7 @@ class RunRecord:
 
     run_id: str
     instruction: str
-    status: str
+    status: RunStatus
     script: dict[str, Any]
     world: str
     reused: bool = False
@@ -144,7 +139,7 @@ class RunRecord:
 class RunState:
     """Where a run stands, without the rest of its record (for lists of many runs)."""
 
-    status: str
+    status: RunStatus
     error: str | None
     updated_at: float
 
@@ -170,7 +165,7 @@ def _load(value: str | None, default: Any) -> Any:
 
 def _record(row: Any) -> RunRecord:
     return RunRecord(
-        run_id=row.run_id, instruction=row.instruction, status=row.status,
+        run_id=row.run_id, instruction=row.instruction, status=RunStatus(row.status),
         script=json.loads(row.script), world=row.world, reused=bool(row.reused),
         task_id=row.task_id, recall=_load(row.recall, None),
         bindings=_load(row.bindings, {}), options=_load(row.options, {}),
@@ -213,7 +208,7 @@ class RunStore:
         """Store a new run (status as given, owner: this process) and return it."""
         now = time.time()
         record.created_at = record.updated_at = now
-        if record.status == "running":
+        if record.status == RunStatus.RUNNING:
             record.owner = owner_id()
         with self.db.write() as conn:
             conn.execute(insert(runs).values(
@@ -253,8 +248,9 @@ class RunStore:
         due = conn.execute(query).all()
         for qid, rid in due:
             conn.execute(update(questions).where(questions.c.id == qid).values(status="expired"))
-            conn.execute(update(runs).where(runs.c.run_id == rid, runs.c.status == "waiting")
-                         .values(status="waiting-expired", updated_at=now,
+            conn.execute(update(runs).where(runs.c.run_id == rid,
+                                            runs.c.status == RunStatus.WAITING)
+                         .values(status=RunStatus.WAITING_EXPIRED, updated_at=now,
                                  error="the question was not answered in time; the robot is"
                                        " idle (errandbot runs resume asks again)"))
 
@@ -309,9 +305,9 @@ class RunStore:
                                     questions.c.status.in_(("pending", "expired")))
             .order_by(questions.c.asked_at.desc()).limit(1)).first()
         status = conn.execute(select(runs.c.status).where(runs.c.run_id == run_id)).scalar()
-        if row is None or status not in WAITING | {"running"}:
+        if row is None or status not in WAITING | {RunStatus.RUNNING}:
             return None
-        if row.status == "expired" and status != "waiting-expired":
+        if row.status == "expired" and status != RunStatus.WAITING_EXPIRED:
             return None
         return _question_dict(row)
 
@@ -382,7 +378,7 @@ class RunStore:
                     select(runs.c.run_id, runs.c.status, runs.c.error, runs.c.updated_at)
                     .where(runs.c.run_id.in_(ids[start:start + _BATCH]))).all()
                 for r in rows:
-                    found[r.run_id] = RunState(r.status, r.error, float(r.updated_at))
+                    found[r.run_id] = RunState(RunStatus(r.status), r.error, float(r.updated_at))
         return found
 
     def ids_with_status(self, statuses: Iterable[str]) -> builtins.list[str]:
@@ -430,11 +426,11 @@ class RunStore:
             row = conn.execute(select(runs).where(runs.c.run_id == full).with_for_update()).one()
             if row.status in FINISHED:
                 return _record(row)
-            if row.status == "running" and row.owner != owner_id() and _alive(row.owner):
+            if row.status == RunStatus.RUNNING and row.owner != owner_id() and _alive(row.owner):
                 raise InputError(f"run {full} is being run by {row.owner}; "
                                  "cancel it or wait for it")
             conn.execute(update(runs).where(runs.c.run_id == full).values(
-                status="running", owner=owner_id(), updated_at=time.time(), error=None))
+                status=RunStatus.RUNNING, owner=owner_id(), updated_at=time.time(), error=None))
             row = conn.execute(select(runs).where(runs.c.run_id == full)).one()
         return _record(row)
 
@@ -477,7 +473,7 @@ class RunStore:
         with self.db.write() as conn:
             values: dict[str, Any] = {"status": status, "error": error,
                                       "updated_at": time.time()}
-            if status != "running":
+            if status != RunStatus.RUNNING:
                 values["owner"] = None
             conn.execute(update(runs).where(runs.c.run_id == run_id).values(**values))
 
@@ -578,7 +574,7 @@ class RunStore:
             row = conn.execute(select(runs).where(runs.c.run_id == full).with_for_update()).one()
             if row.status in FINISHED:
                 return _record(row)
-            if row.status == "running" and _alive(row.owner):
+            if row.status == RunStatus.RUNNING and _alive(row.owner):
                 conn.execute(update(runs).where(runs.c.run_id == full)
                              .values(cancel_requested=True, updated_at=now))
             else:
@@ -606,7 +602,7 @@ class RunStore:
                                              questions.c.status.in_(("pending", "expired")))
                      .values(status="cancelled"))
         conn.execute(update(runs).where(runs.c.run_id == run_id).values(
-            status="cancelled", cancel_requested=True, owner=None, updated_at=now,
+            status=RunStatus.CANCELLED, cancel_requested=True, owner=None, updated_at=now,
             error="cancelled by request; the robot stopped at a safe point"))
 
     def journal(self, run_id: str) -> RunJournal:

@@ -40,6 +40,7 @@ from errandbot.places import PlaceMap
 from errandbot.robot.base import ActionResult, Robot
 from errandbot.script import Call, TaskScript
 from errandbot.skills import Expansion, SkillLibrary
+from errandbot.status import RunStatus
 from errandbot.template import USER, is_variable, var_name
 from errandbot.vision.base import Vision
 
@@ -77,7 +78,7 @@ class RunReport:
     options: dict[str, list[dict[str, Any]]] = field(default_factory=dict)
     bindings: dict[str, str] = field(default_factory=dict)
     trace: list[TraceEntry] = field(default_factory=list)
-    status: str = "running"
+    status: RunStatus = RunStatus.RUNNING
     error: str | None = None
     question: dict[str, Any] | None = None
     recall: dict[str, Any] | None = None
@@ -224,7 +225,7 @@ class Runner:
                 script=[c.to_dict() for c in script.calls],
             )
         report.bindings.update(bindings or {})
-        report.status = "running"
+        report.status = RunStatus.RUNNING
         report.error = None
         for index, call in enumerate(script.calls):
             if index < len(report.trace):
@@ -243,7 +244,7 @@ class Runner:
                 if self.journal is not None:
                     self.journal.acted(index, self._robot_state())
             except WaitingForAnswer as exc:
-                report.status = "waiting"
+                report.status = RunStatus.WAITING
                 report.error = str(exc)
                 self._end(report)
                 return report
@@ -265,12 +266,12 @@ class Runner:
                 self.journal.step_finished(index, entry, report)
             self.channel.notify(Event("action", entry.to_dict()))
             if not result.ok:
-                report.status = "failed"
+                report.status = RunStatus.FAILED
                 report.error = f"step {index + 1} ({call.skill}) failed: {result.error}"
                 self._skip_rest(report, script, index)
                 self._end(report)
                 return report
-        report.status = "succeeded"
+        report.status = RunStatus.SUCCEEDED
         report.question = None
         report.error = None
         self._end(report)
@@ -302,7 +303,7 @@ class Runner:
         report.trace.append(entry)
         if self.journal is not None:
             self.journal.step_finished(index, entry, report)
-        report.status = "failed"
+        report.status = RunStatus.FAILED
         report.error = error
         if skip_rest:
             self._skip_rest(report, script, index)
@@ -316,7 +317,7 @@ class Runner:
         return True
 
     def _cancel(self, report: RunReport, script: TaskScript, index: int) -> None:
-        report.status = "cancelled"
+        report.status = RunStatus.CANCELLED
         report.error = f"cancelled before step {index + 1} ({script.calls[index].skill})"
         report.question = None
         for rest_index in range(index, len(script.calls)):

@@ -16,6 +16,7 @@ from rich.console import Console
 from errandbot.channels.base import Event, not_done_line
 from errandbot.expansion import Looked
 from errandbot.places import PlaceMap
+from errandbot.status import RunStatus
 
 
 class Transcript:
@@ -112,7 +113,7 @@ class Transcript:
     def summary(self, report: dict[str, Any]) -> None:
         """A closing line for one errand."""
         status = report["status"]
-        colour = "green" if status == "succeeded" else "red"
+        colour = "green" if status == RunStatus.SUCCEEDED else "red"
         binds = ", ".join(f"@{k}@={v}" for k, v in report["bindings"].items())
         self.console.print(f"[bold {colour}]Result: {status}[/] {binds}", highlight=False)
         if report.get("error"):

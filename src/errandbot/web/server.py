@@ -42,6 +42,7 @@ from pydantic import BaseModel, Field
 from starlette.websockets import WebSocketState
 
 from errandbot.errors import ChoiceError, ErrandError, InputError
+from errandbot.status import meta as status_meta
 from errandbot.template import USER_VARIABLE, VARIABLE_PATTERN
 from errandbot.web.audit import AuditLog
 from errandbot.web.auth import User, UserStore
@@ -324,9 +325,11 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
     def me(user: Person) -> dict[str, Any]:
         return {"name": user.name}
 
-    @app.get("/api/meta", summary="how the page reads what the server sends (the variable pattern)")
+    @app.get("/api/meta",
+             summary="how the page reads what the server sends (variable pattern, run statuses)")
     def meta() -> dict[str, Any]:
-        return {"variable_pattern": VARIABLE_PATTERN, "user_variable": USER_VARIABLE}
+        return {"variable_pattern": VARIABLE_PATTERN, "user_variable": USER_VARIABLE,
+                **status_meta()}
 
     @app.get("/api/world", summary="the places of the world (names, floors, surfaces)")
     async def world(user: Person) -> dict[str, Any]:

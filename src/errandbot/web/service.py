@@ -36,9 +36,10 @@ from errandbot.app import App
 from errandbot.channels.base import Channel
 from errandbot.errors import ChoiceError, ErrandError, InputError
 from errandbot.places import PlaceMap
-from errandbot.runs import FINISHED, REJECT, WAITING, AnswerRejected, RunStore
+from errandbot.runs import REJECT, AnswerRejected, RunStore
 from errandbot.runtime import RunReport
 from errandbot.skills import SkillLibrary
+from errandbot.status import ACTIVE, FINISHED, WAITING, RunStatus
 from errandbot.store import Database, owner_id
 from errandbot.store.models import web_runs
 from errandbot.template import USER, Template, is_variable, var_name
@@ -217,7 +218,7 @@ class RunService:
         now = time.time()
         with self.db.write() as conn:
             conn.execute(insert(web_runs).values(
-                run_id=run_id, user_id=user.id, instruction=instruction, status="planning",
+                run_id=run_id, user_id=user.id, instruction=instruction, status=RunStatus.PLANNING,
                 error=None, corrects=corrects, correction=correction[0] if correction else None,
                 created_at=now))
             self.audit.add(conn, user.name, "errand", run_id, instruction=instruction,
@@ -231,7 +232,7 @@ class RunService:
             return self.wiring.start(run_id, instruction, channel, correction)
 
         self._kick(user, run_id, job)
-        return {"run_id": run_id, "status": "planning", "instruction": instruction,
+        return {"run_id": run_id, "status": RunStatus.PLANNING, "instruction": instruction,
                 "corrects": corrects}
 
     def _channel(self, user: User, run_id: str) -> WebChannel:
@@ -303,12 +304,12 @@ class RunService:
             message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
             if self.runs.exists(run_id):
                 record = self.runs.get(run_id)
-                if record.status == "running" and record.owner == owner_id():
-                    self.runs.set_status(run_id, "failed", message)
+                if record.status == RunStatus.RUNNING and record.owner == owner_id():
+                    self.runs.set_status(run_id, RunStatus.FAILED, message)
             else:
-                self._set_web_status(run_id, "refused", message)
+                self._set_web_status(run_id, RunStatus.REFUSED, message)
             self.audit.record(user.name, "run", run_id, outcome="refused", error=message)
-            self.hub.publish(user.id, {"type": "run", "run_id": run_id, "status": "refused",
+            self.hub.publish(user.id, {"type": "run", "run_id": run_id, "status": RunStatus.REFUSED,
                                        "error": message})
             return
         except Exception as exc:  # a bug: keep serving, record what happened
@@ -316,10 +317,10 @@ class RunService:
             message = f"internal error: {type(exc).__name__}"
             if self.runs.exists(run_id):
                 if self.runs.get(run_id).owner in (owner_id(), None):
-                    self.runs.set_status(run_id, "failed", message)
+                    self.runs.set_status(run_id, RunStatus.FAILED, message)
             else:
-                self._set_web_status(run_id, "refused", message)
-            self.hub.publish(user.id, {"type": "run", "run_id": run_id, "status": "failed",
+                self._set_web_status(run_id, RunStatus.REFUSED, message)
+            self.hub.publish(user.id, {"type": "run", "run_id": run_id, "status": RunStatus.FAILED,
                                        "error": message})
             return
         if run_id in self._cancel_planning:
@@ -443,7 +444,7 @@ class RunService:
         self.runs.cancel(run_id)
         self.audit.record(user.name, "correct", run_id, correction=text, previous=previous)
         started = self.start(user, row.instruction, correction=(text, previous), corrects=run_id)
-        self.hub.publish(user.id, {"type": "run", "run_id": run_id, "status": "cancelled",
+        self.hub.publish(user.id, {"type": "run", "run_id": run_id, "status": RunStatus.CANCELLED,
                                    "corrected_by": started["run_id"]})
         return started
 
@@ -452,12 +453,12 @@ class RunService:
         if not self._owned(user, run_id).stored:
             self._cancel_planning.add(run_id)
             self.audit.record(user.name, "cancel", run_id, outcome="requested")
-            return {"run_id": run_id, "status": "planning",
+            return {"run_id": run_id, "status": RunStatus.PLANNING,
                     "message": "cancel requested; the errand stops once it is planned"}
         record = self.runs.cancel(run_id)
         self.audit.record(user.name, "cancel", run_id, outcome=record.status)
         self.hub.publish(user.id, {"type": "run", "run_id": run_id, "status": record.status})
-        message = ("cancelled" if record.status == "cancelled" else
+        message = ("cancelled" if record.status == RunStatus.CANCELLED else
                    f"had already ended: {record.status}" if record.status in FINISHED else
                    "cancel requested; the robot stops at its next safe point")
         return {"run_id": run_id, "status": record.status, "message": message}
@@ -477,7 +478,7 @@ class RunService:
         for r in rows:
             state = stored.get(r.run_id)
             out.append({"run_id": r.run_id, "instruction": r.instruction,
-                        "status": "corrected" if r.run_id in corrected
+                        "status": RunStatus.CORRECTED if r.run_id in corrected
                         else state.status if state else r.status,
                         "error": (state.error if state else None) or r.error,
                         "created_at": r.created_at,
@@ -536,7 +537,7 @@ class RunService:
             entry = report.trace[index] if index < len(report.trace) else None
             status = entry.status if entry is not None else (
                 "current" if index == len(report.trace) and report.status in
-                ("running", "waiting", "waiting-expired") else "pending")
+                (RunStatus.RUNNING, RunStatus.WAITING, RunStatus.WAITING_EXPIRED) else "pending")
             out.append({"index": index,
                         "text": report.plan[index] if index < len(report.plan) else "",
                         "skill": call["skill"],
@@ -624,23 +625,23 @@ class RunService:
 
     def recover(self) -> int:
         """After a restart: refuse errands lost while planning, resume runs a crash stopped."""
-        active = self.runs.ids_with_status(("running", "waiting"))
+        active = self.runs.ids_with_status(ACTIVE)
         with self.db.read() as conn:
             rows = conn.execute(select(web_runs).where(
-                (web_runs.c.status == "planning") | web_runs.c.run_id.in_(active))).all()
+                (web_runs.c.status == RunStatus.PLANNING) | web_runs.c.run_id.in_(active))).all()
         stored = self.runs.statuses(r.run_id for r in rows)
         resumed = 0
         for row in rows:
             state = stored.get(row.run_id)
             if state is None:
-                if row.status == "planning":
-                    self._set_web_status(row.run_id, "refused",
+                if row.status == RunStatus.PLANNING:
+                    self._set_web_status(row.run_id, RunStatus.REFUSED,
                                          "the server stopped while planning; send the errand "
                                          "again")
                 continue
-            if state.status not in ("running", "waiting"):
+            if state.status not in ACTIVE:
                 continue
-            if state.status == "waiting" and self.runs.question(row.run_id) is not None:
+            if state.status == RunStatus.WAITING and self.runs.question(row.run_id) is not None:
                 continue
             user = User(id=row.user_id, name=self._user_name(row.user_id), created_at=0.0)
             self._kick(user, row.run_id)

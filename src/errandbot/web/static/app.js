@@ -9,6 +9,11 @@
 
 (function () {
   const $ = (sel) => document.querySelector(sel);
+  // Run statuses by name (S.WAITING is "waiting"), and which of them are finished or still
+  // going: read from GET /api/meta, so the page and the server name them once.
+  let S = {};
+  let FINISHED = new Set();
+  let OPEN = new Set();
   const state = {
     token: localStorage.getItem("errandbot.token") || "",
     user: null,
@@ -93,6 +98,9 @@
     $("#who").textContent = state.user;
     const meta = await api("GET", "/api/meta");
     state.variable = new RegExp(meta.variable_pattern, "g");
+    S = meta.statuses;
+    FINISHED = new Set(meta.finished);
+    OPEN = new Set(meta.open);
     const world = await api("GET", "/api/world");
     for (const place of world.places) state.places[place.symbol] = place;
     connect();
@@ -163,8 +171,7 @@
   }
 
   function label(status) {
-    return { "waiting-expired": "expired", waiting: "waiting for you", running: "running", planning: "planning",
-      succeeded: "done", failed: "failed", cancelled: "cancelled", refused: "refused", corrected: "corrected" }[status] || status;
+    return { [S.WAITING_EXPIRED]: "expired", [S.WAITING]: "waiting for you", [S.SUCCEEDED]: "done" }[status] || status;
   }
 
   function toggleHistory() { document.body.classList.toggle("history-open"); }
@@ -240,7 +247,7 @@
       : null);
     const statusKey = JSON.stringify([view.status, view.error, view.corrected_by]);
     section("status", statusKey, () => statusBubble(view));
-    const planKey = JSON.stringify([view.plan, view.script, notDone(view), view.status === "planning", view.question && view.question.kind === "approve" ? view.question.options_hash : null, view.recall]);
+    const planKey = JSON.stringify([view.plan, view.script, notDone(view), view.status === S.PLANNING, view.question && view.question.kind === "approve" ? view.question.options_hash : null, view.recall]);
     section("plan", planKey, () => planCard(view));
     const progressKey = JSON.stringify([view.steps, view.where, view.status]);
     section("progress", progressKey, () => progressCard(view));
@@ -253,9 +260,9 @@
   }
 
   function statusBubble(view) {
-    if (view.status === "planning")
+    if (view.status === S.PLANNING)
       return el("div", { class: "bubble robot thinking", role: "status" }, el("span", { class: "spinner" }), " Planning the errand…");
-    if (view.status === "refused")
+    if (view.status === S.REFUSED)
       return el("div", { class: "bubble robot error" }, el("p", { text: "I cannot do that errand: " + (view.error || "refused") }));
     if (view.corrected_by)
       return el("div", { class: "bubble robot meta" }, el("p", { text: "This plan was corrected; " }),
@@ -292,7 +299,7 @@
 
   function planCard(view) {
     if (!view.plan || !view.plan.length) return null;
-    const approving = view.question && view.question.kind === "approve" && view.status !== "cancelled";
+    const approving = view.question && view.question.kind === "approve" && view.status !== S.CANCELLED;
     const undone = notDone(view);
     const card = el("div", { class: "card plan" + (approving ? " pending" : "") },
       el("h3", { text: view.reused ? "Plan (recalled from an earlier errand)" : "Plan" }),
@@ -321,8 +328,8 @@
         el("button", { class: "primary", type: "button", text: "Approve", onclick: (e) => decide(e, view, q, "approve") }),
         el("button", { type: "button", text: "Correct", onclick: () => { correction.hidden = false; $("#correction-text").focus(); } }),
         el("button", { class: "danger", type: "button", text: "Reject", onclick: (e) => decide(e, view, q, "reject") })), correction);
-    } else if (view.status !== "planning" && view.status !== "refused") {
-      const approved = !(view.status === "cancelled" && !view.trace.some((t) => t.status === "done"));
+    } else if (view.status !== S.PLANNING && view.status !== S.REFUSED) {
+      const approved = !(view.status === S.CANCELLED && !view.trace.some((t) => t.status === "done"));
       card.append(el("p", { class: "meta", text: approved ? "Approved." : "Not run." }));
     }
     return card;
@@ -357,7 +364,7 @@
   }
 
   function progressCard(view) {
-    if (!view.steps || !view.steps.length || view.status === "planning") return null;
+    if (!view.steps || !view.steps.length || view.status === S.PLANNING) return null;
     if (!view.trace.length && !view.steps.some((s) => s.status === "current")) return null;
     if (view.question && view.question.kind === "approve") return null;
     const icon = { done: "✓", current: "▶", pending: "·", failed: "✗", skipped: "–" };
@@ -383,7 +390,7 @@
     const choosable = new Set(q.options.map((o) => o.item));
     const card = el("div", { class: "card question", dataset: { variable: q.variable } },
       el("h3", { text: q.prompt }));
-    if (view.status === "waiting-expired")
+    if (view.status === S.WAITING_EXPIRED)
       card.append(el("p", { class: "meta", text: "This question expired; answering it is refused until the run is resumed." }));
     if (q.image_url) {
       const shot = el("figure", { class: "shot" });
@@ -461,11 +468,11 @@
   }
 
   function resultCard(view) {
-    if (!["succeeded", "failed", "cancelled"].includes(view.status) || view.corrected_by) return null;
+    if (!FINISHED.has(view.status) || view.corrected_by) return null;
     const card = el("div", { class: "bubble robot result " + view.status });
     const chosen = Object.entries(view.bindings || {}).filter(([k]) => k !== "user").map(([k, v]) => `@${k}@ = ${v}`);
-    if (view.status === "succeeded") card.append(el("p", { class: "done", text: "Done." + (chosen.length ? " " + chosen.join(", ") + "." : "") }));
-    else if (view.status === "cancelled") card.append(el("p", { text: "Cancelled. " + (view.error || "") }));
+    if (view.status === S.SUCCEEDED) card.append(el("p", { class: "done", text: "Done." + (chosen.length ? " " + chosen.join(", ") + "." : "") }));
+    else if (view.status === S.CANCELLED) card.append(el("p", { text: "Cancelled. " + (view.error || "") }));
     else card.append(el("p", { text: "The errand failed: " + (view.error || "") }));
     for (const p of view.placements || [])
       card.append(el("p", { class: "meta", text: `${p.item} placed on ${placeName(p.frame)} at x ${p.x.toFixed(2)} m, y ${p.y.toFixed(2)} m, turned ${p.yaw.toFixed(0)}°.` }));
@@ -473,7 +480,7 @@
   }
 
   function actionsBar(view) {
-    if (!["running", "waiting", "waiting-expired", "planning"].includes(view.status) || view.corrected_by) return null;
+    if (!OPEN.has(view.status) || view.corrected_by) return null;
     return el("div", { class: "run-actions" },
       el("button", { class: "danger", type: "button", text: "Cancel this errand", onclick: async (e) => {
         e.target.disabled = true;
