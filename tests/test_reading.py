@@ -328,3 +328,36 @@ def test_how_people_type_and_talk_at_home(home: Planner, text: str,
                                           expected: list[str]) -> None:
     plan = home.plan(text)
     assert (plan.steps, plan.not_done) == (expected, [])
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("There's a strawberry yogurt in the fridge. Could you take it to Ken?",
+     ["Go to the fridge", "Find the strawberry yogurt", "Pick the strawberry yogurt",
+      "Go to Ken's room", "Find the person Ken", "Pass"]),
+    ("The milk's still out on the counter, put it back in the fridge.",
+     ["Go to the counter", "Find the milk", "Pick the milk", "Go to the fridge", "Place it"]),
+    ("bring me a @snack@ and a @drink@",
+     ["Go to the pantry", "Pick @snack@", "Go to the fridge", "Pick @drink@", "Go to the @user@",
+      "Pass"]),
+    ("Put a @drink@ on the dinner table for breakfast.",
+     ["Go to the fridge", "Pick @drink@", "Go to the dinner table", "Place it"]),
+])
+def test_where_things_are_and_what_to_do_with_them(home: Planner, text: str,
+                                                   expected: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+def test_the_one_named_in_a_correction_is_the_one_fetched(planner: Planner) -> None:
+    assert planner.plan("Grab me a canned coffee, not the Georgia, the Wonda one.").steps == [
+        "Go to the fridge", "Find the Wonda", "Pick the Wonda", "Go to the @user@", "Pass"]
+
+
+def test_a_thing_lying_somewhere_is_fetched_from_there(planner: Planner) -> None:
+    assert planner.plan("take the printout sitting on the printer over to Nakanishi").steps[:3] \
+        == ["Go to the printer", "Find the printout", "Pick the printout"]
+
+
+def test_putting_a_thing_on_a_place_the_map_lacks_is_refused_by_name(home: Planner) -> None:
+    with pytest.raises(InputError, match="the washing line"):
+        home.plan("Put the clothes from the laundry on the washing line")

@@ -109,9 +109,12 @@ def strip_det(text: str) -> str:
 
 
 _CONTEXT = re.compile(
-    r"^(?:there (?:are|is|'s|should be)|(?:i|we) (?:would like|want|need|'d like))\s+"
-    r"(?P<thing>(?!to\b).+?)(?:\s+(?P<rest>(?:on|in|at|inside|near|under|next to|in front of)"
-    r"\s+.+))?$",
+    r"^(?:there(?: are| is|'s| should be| might be)|(?:i|we) (?:would like|want|need|'d like))"
+    r"\s+(?P<thing>(?!to\b).+?)(?:\s+(?P<rest>(?:on|in|at|inside|near|under|next to|in front of)"
+    r"\s+.+))?$"
+    r"|^(?P<subject>(?:the|my|your|our|his|her|that|this)\s+(?!person\b)[\w -]+?)"
+    r"(?:'s|'re| is| are)(?:\s+(?:still|just|probably|already))?(?:\s+(?:out|sitting|lying|left))?"
+    r"\s+(?P<where>(?:on|in|at|inside|near|under|next to|by)\s+.+)$",
     re.IGNORECASE,
 )
 _WISH = re.compile(r"^(?:i|we) (?:want|would like|need|'d like|am|'m|are) to\b", re.IGNORECASE)

@@ -19,6 +19,7 @@ from errandbot.planner.parse.clauses import (
     _TO_ME,
     _WHAT_IS,
     _WISH,
+    norm,
     strip_det,
     verb_of,
 )
@@ -66,8 +67,10 @@ def clause_steps(w: Writer, text: str) -> None:
     """Write the steps of one clause, or raise ``Unparsed``."""
     context = _CONTEXT.match(text)
     if context is not None:
-        where = Clause("", "", context.group("rest") or "", w.places).place(*_LOCATIVE)
-        w.state.context = (context.group("thing"), where.text if where else None)
+        said = context.group("rest") or context.group("where") or ""
+        where = Clause("", "", said, w.places).place(*_LOCATIVE)
+        thing = context.group("thing") or context.group("subject")
+        w.state.context = (thing, where.text if where else None)
         return
     if _WISH.match(text):
         return
@@ -158,7 +161,7 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     if several and all(VARIABLE.fullmatch(h) or re.match(r"^(?:the|a|an|some|my|two|three)\s",
                                                         h, re.IGNORECASE) for h in several):
         for h in several[:-1]:
-            w.pick(h, src.text if src else None)  # "give me @drink@ and @snack@"
+            w.pick(w.thing(h), src.text if src else None)  # "give me @drink@ and @snack@"
         head = several[-1]
     thing = w.thing(head or "it")
     handed_on = re.match(r"^(?:put|place|set|leave|drop|give|deliver|hand|bring|take|carry|"
@@ -171,7 +174,9 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         is_person(person_and_place(recipient_text, c)[0], w.places)
     if src is None and dest is not None and dest.prep != "to" and w.state.holding != thing \
             and not for_someone:  # "to the person at the TV desk": where they are, not it
-        if to_me or handed_on or concept not in {"bring", "take"}:
+        to_someone = recipient_text is not None and \
+            is_person(person_and_place(recipient_text, c)[0], w.places)
+        if to_me or handed_on or to_someone or concept not in {"bring", "take"}:
             src, dest = dest, None  # "bring me the book on the table": where it is
         elif len(locatives) > 1:
             # "take the box on the table to the door", "... on the table on the shelf"
@@ -362,12 +367,24 @@ def _put(w: Writer, c: Clause, verb: str, rest: str) -> None:
         head = "it"
     thing = w.thing(head or "it")
     src = c.place("from", "out of", "off")
-    if w.state.holding != thing:
-        # no store is guessed: "put the cookies in the pantry" does not fetch them from it
-        w.pick(thing, src.text if src else None, stock=False)
     dest = c.place("on", "in", "into", "onto", "on top of", "inside", "at", "near", "next to",
                    "under", "beside", "behind", "to", "in front of")
-    w.go(dest.text if dest else None)
+    said = re.search(r"\b(?:on|in|into|onto|at|inside|under|next to|beside|near|behind|to)\s+"
+                     r"(?P<where>(?:the|a|an|my|your|our|his|her|their)\s+.+)$", rest,
+                     re.IGNORECASE) if dest is None else None
+    if dest is None and said is None and re.search(
+            r"\b(?:on|in|into|onto|at|inside|under|next to|beside|near|behind|to)\s+\S", rest,
+            re.IGNORECASE):
+        raise Unparsed("put somewhere the rules cannot place")  # "leave it on it"
+    if w.state.holding != thing:
+        # no store is guessed for a named thing: "put the cookies in the pantry" does not fetch
+        # them from it; "put @drink@ on the table" fetches @drink@ from the one store of drinks
+        store = w.stocked(thing) if VARIABLE.fullmatch(thing) else None
+        w.pick(thing, src.text if src else None, stock=store is not None and (
+            dest is None or norm(store) != norm(dest.text)))
+    # "on the washing line", a place the world may not know: kept as said, so the checker
+    # refuses it by name rather than the thing being put down wherever the robot is
+    w.go(dest.text if dest else said.group("where") if said else None)
     w.emit(w.put_down())
     w.let_go()
 

@@ -188,6 +188,19 @@ _POP_OVER = re.compile(
     r"\s+(?=(?:to|into|in to|by)\s)", re.IGNORECASE)
 
 
+_FOR_A_MEAL = re.compile(r"\s+for (?:breakfast|lunch|dinner|supper|later|tonight|the morning|"
+                        r"the evening|the afternoon|the weekend)$", re.IGNORECASE)
+_LYING = re.compile(
+    r"(?P<before>\w+)\s+(?:sitting|lying|left|kept|stored|standing)(?:\s+(?:out|around|about))?"
+    r"(?=\s+(?:on|in|at|by|next to|under|inside|near)\s)", re.IGNORECASE)
+
+
+def _where_a_thing_lies(m: re.Match[str]) -> str:
+    """"the printout sitting on the printer" -> "the printout on the printer"; a person's
+    posture stays ("the man sitting on the sofa")."""
+    return m.group(0) if m.group("before").lower() in lexicon.PERSON_NOUNS else m.group("before")
+
+
 def _plain(text: str) -> str:
     """``text`` with what a direction adverb adds to "to" dropped ("take it down to the sink",
     "bring them up to me", "walk over to the shop"), "whoever is at X" as the person at X, "let
@@ -195,6 +208,8 @@ def _plain(text: str) -> str:
     text = _PARTICLE.sub("", text)
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}", text)  # "let Inoue know ..."
     text = _POP_OVER.sub("go ", text)  # "pop down to the corner shop"
+    text = _FOR_A_MEAL.sub("", text)  # "put @drink@ on the table for breakfast"
+    text = _LYING.sub(_where_a_thing_lies, text)
     return _WHOEVER.sub("the person ", text)
 
 
@@ -386,6 +401,9 @@ def _one_swap(gone: str, new: str) -> tuple[str, str]:
     """What "not GONE, NEW" replaces and with what: "not the red one, the blue one" replaces
     "red" with "blue" (the one is the thing already named)."""
     a, b = gone.lower().split(), new.lower().split()
+    if len(b) > 1 and b[-1] == "one" and a[-1:] != ["one"]:
+        # "a canned coffee, not the Georgia, the Wonda one": the Wonda, not the Georgia
+        return gone, " ".join(new.split()[:-1])
     if len(a) > 1 and len(b) > 1 and a[-1] == b[-1] == "one":
         def strip(words: list[str]) -> list[str]:
             return [w for w in words[:-1] if w not in lexicon.DETERMINERS]
@@ -624,6 +642,12 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             old_part, new_part = _one_swap(swap.group("gone"), swap.group("new"))
             at = re.search(rf"\b{re.escape(old_part)}\b", kept[-1], re.IGNORECASE)
             reading.changed = True
+            named = _replace_in(kept[-1], new_part, kinds) if at is None and \
+                new_part != swap.group("new") else None
+            if named is not None:
+                released += [v for v in variables_in(kept[-1]) if v not in variables_in(named)]
+                kept[-1] = named
+                continue
             if at is None:
                 reading.not_done.append(NotDone(original, "cannot tell what this replaces"))
                 released += variables_in(swap.group("new"))
