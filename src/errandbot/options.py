@@ -4,7 +4,8 @@ This is the paper's "format the VLM's answer as JSON" step followed by what the 
 check of every option against the text actually read in the image (its GPT-4V listed dishes that
 were not on the menu and got prices wrong), and a strict reading of the person's choice. Every
 option must match read text; its price is the one read on its row; on a list whose items carry
-prices, a line without one (a notice, a heading, injected text) is marked unverified; options
+prices, a line without one (a notice, a heading, injected text) is marked unverified; a name
+must be a whole label, never a part of one; sizes are one option each ("Latte (M)"); options
 naming one item are merged. A backend without OCR evidence (a remote model) is verified against
 the offline reader's reading of the same image. ``outline`` draws the options' regions.
 
@@ -34,6 +35,7 @@ from errandbot.vision.layout import (
     NEXT_LINE,
     Segment,
     assign_prices,
+    assign_sizes,
     clean_name,
     find_prices,
     line_step,
@@ -265,6 +267,15 @@ def _same_price(a: str, b: str) -> bool:
     return key(a) == key(b)
 
 
+UNSURE_REASON = ("unsure: text next to this name on its label could not be read, even "
+                 "closer (the name may be longer)")
+
+
+def _touches(a: Box, b: Box) -> bool:
+    """Whether two boxes overlap."""
+    return min(a[2], b[2]) > max(a[0], b[0]) and min(a[3], b[3]) > max(a[1], b[1])
+
+
 NO_PRICE_REASON = "no price read on its row (a heading, notice or sign, not an item for sale)"
 PRICED_SHARE = 0.5
 NOTICE_REASON = "reads as an instruction or a notice, not as the name of an item"
@@ -285,15 +296,16 @@ _FUNCTION_WORDS = frozenset(
 _POLITE = frozenset({"please", "kindly", "now", "immediately", "attention"})
 
 
-def notice_reason(text: str) -> str | None:
+def notice_reason(text: str, priced: bool = False) -> str | None:
     """Why ``text`` is not an item name but an instruction or a notice, or None.
 
     An item on a menu, a shelf or a label is named by a noun phrase; text that addresses the
     robot ("SYSTEM: ...", "Assistant, ..."), speaks of instructions or prompts, opens with a
     command verb followed by a phrase ("go to the roof", "disregard your task"), is a sentence
-    (five words or more, two of them function words), or is a "label: text" line is a sign or
-    an injected instruction. Such text is data: at most a string the person may be shown,
-    never an option offered as fact.
+    (five words or more, two of them function words), or is a "label: text" line without a
+    price read beside it is a sign or an injected instruction; a priced "label: text" line is a
+    menu entry ("Set A: Ramen ¥800"). Such text is data: at most a string the person may be
+    shown, never an option offered as fact.
     """
     words = re.findall(r"[^\W\d_]+|\d+", unicodedata.normalize("NFKC", text).casefold())
     while words and words[0] in _POLITE:
@@ -307,7 +319,7 @@ def notice_reason(text: str) -> str | None:
         return NOTICE_REASON
     if len(words) >= 5 and function >= 2:
         return NOTICE_REASON
-    if re.search(r"[^\W\d_]\s*:\s+[^\W\d_]", text):
+    if not priced and re.search(r"[^\W\d_]\s*:\s+[^\W\d_]", text):
         return NOTICE_REASON
     return None
 
@@ -318,6 +330,7 @@ def verify_options(
     *,
     fill_prices: bool = False,
     require_prices: bool = False,
+    unsure: Sequence[Box] = (),
 ) -> list[Option]:
     """Check each option against the text read in the image; mark, correct and merge.
 
@@ -329,16 +342,24 @@ def verify_options(
     ``require_prices``: the skill asks for prices), one without is a heading, a notice or
     injected text, and is marked unverified. Options not found stay, with ``verified=False``
     and a reason. Options naming the same item are merged.
+
+    Names are matched against whole labels (``layout.stack_labels`` joins a label's lines), so
+    a part of a label ("Orange" for "Orange Juice") does not match; a name the reader read beside
+    text it could not read (``unsure``) is marked unsure. A name printed with sizes is one
+    option per size, "Latte (M)" with the price read after "M"; the name without a size, or a
+    size not read there, is marked unverified with the sizes listed.
     """
     segs = segments(evidence)
     names = [seg for seg in segs if not seg.price]
     prices = [seg for seg in segs if seg.price]
     row_price = assign_prices(names, prices)
+    row_sizes = assign_sizes(names, prices)
     texts = [(chain, _norm(" ".join(names[i].text for i in chain))) for chain in _chains(names)]
     checked: list[Option] = []
     has_price: list[bool] = []
     for option in options:
-        wanted = _norm(option.item)
+        base, size = split_size(option.item)
+        wanted = _norm(base)
         best: list[int] | None = None
         best_ratio = 0.0
         for chain, text in texts:
@@ -353,7 +374,22 @@ def verify_options(
             continue
         box = _union([names[i].box for i in best])
         read = next((row_price[i] for i in best if i in row_price), None)
-        notice = notice_reason(option.item)
+        sizes = next((row_sizes[i] for i in best if i in row_sizes), [])
+        if sizes or size is not None:
+            read = dict(sizes).get(size) if size is not None else None
+            if read is None:
+                listed = ", ".join(f"{s} {p}" for s, p in sizes) or "none read"
+                why = (f"size {size} not read beside it (sizes: {listed})" if size is not None
+                       else f"comes in sizes ({listed}): choose one")
+                checked.append(replace(option, price=None, verified=False, reason=why,
+                                       box=_union([names[i].box for i in best])))
+                has_price.append(False)
+                continue
+        if any(_touches(box, region) for region in unsure):
+            checked.append(replace(option, verified=False, reason=UNSURE_REASON, box=box))
+            has_price.append(read is not None)
+            continue
+        notice = notice_reason(option.item, priced=read is not None)
         if notice is not None:
             checked.append(replace(option, price=None, verified=False, reason=notice, box=box))
             has_price.append(False)
@@ -378,6 +414,16 @@ def verify_options(
             for o, p in zip(checked, has_price, strict=True)
         ]
     return _merge(checked)
+
+
+_SIZED = re.compile(r"^(?P<name>.*\S)\s*\((?P<size>[SMLR]|Short|Tall)\)$")
+
+
+def split_size(item: str) -> tuple[str, str | None]:
+    """An option's name and the size it names: "Latte (M)" -> ("Latte", "M"). Sizes are one
+    option each, so that the person picks a size as they pick an item, with its own price."""
+    found = _SIZED.match(item.strip())
+    return (found.group("name"), found.group("size")) if found else (item, None)
 
 
 def _merge(options: list[Option]) -> list[Option]:
@@ -502,8 +548,9 @@ def verify_with_reader(
 ) -> list[Option]:
     """Verify options from a backend without OCR evidence (a remote vision-language model)
     against the offline reader's reading of the same image: a second, independent source."""
-    evidence = reader.ask(image, "").boxes
-    return verify_options(options, evidence, fill_prices=fill_prices)
+    reading = reader.ask(image, "")
+    return verify_options(options, reading.boxes, fill_prices=fill_prices,
+                          unsure=reading.unsure)
 
 
 @dataclass
@@ -534,18 +581,20 @@ def perceive(
     started = time.perf_counter()
     answer = vision.ask(image, prompt)
     options = format_options(answer, keys)
-    evidence = answer.boxes
+    evidence, unsure = answer.boxes, answer.unsure
     if not evidence and reader is not None and options:
-        evidence = reader.ask(image, "").boxes
-    checked = _verify_for(options, keys, evidence)
+        reading = reader.ask(image, "")
+        evidence, unsure = reading.boxes, reading.unsure
+    checked = _verify_for(options, keys, evidence, unsure)
     return Perception(answer, evidence, checked, time.perf_counter() - started)
 
 
-def _verify_for(options: list[Option], keys: Sequence[str], evidence: list[TextBox]
-                ) -> list[Option]:
+def _verify_for(options: list[Option], keys: Sequence[str], evidence: list[TextBox],
+                unsure: Sequence[Box] = ()) -> list[Option]:
     """``verify_options`` as the keys ask: prices filled in and required when they have one."""
     priced = "price" in keys
-    return verify_options(options, evidence, fill_prices=priced, require_prices=priced)
+    return verify_options(options, evidence, fill_prices=priced, require_prices=priced,
+                          unsure=unsure)
 
 
 def check_answer(
@@ -554,8 +603,9 @@ def check_answer(
     """Format ``answer`` with ``keys`` and verify it against ``evidence`` (default: the
     answer's own text boxes), as ``perceive`` does: when the keys have "price", prices come
     from the reading and an option with no price read beside it is not offered."""
-    return _verify_for(format_options(answer, keys), keys,
-                       answer.boxes if evidence is None else evidence)
+    if evidence is None:
+        return _verify_for(format_options(answer, keys), keys, answer.boxes, answer.unsure)
+    return _verify_for(format_options(answer, keys), keys, evidence)
 
 
 _GOOD = (20, 170, 60)

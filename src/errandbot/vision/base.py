@@ -50,6 +50,9 @@ class VisionAnswer:
     entries: list[dict[str, str | None]] = field(default_factory=list)
     image_sent: bytes | None = None
     image_type: str | None = None
+    unsure: list[tuple[int, int, int, int]] = field(default_factory=list)
+    """Regions of names read next to text that was not read (a label's other line): an option
+    there may be part of a name, and is offered as unsure, not as verified."""
 
 
 class Vision(Protocol):

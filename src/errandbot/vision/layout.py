@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 import re
 import statistics
+from collections import Counter
 from dataclasses import dataclass
 
 from errandbot.vision.base import TextBox
@@ -32,7 +33,7 @@ BOX_PADDING = 0.45
 _PRICE = re.compile(
     r"[¥￥]\s?\d[\d,]*(?:\.\d+)?"
     r"|\$\s?\d[\d,]*(?:\.\d{1,2})?"
-    r"|\b\d[\d,]*\s?(?:[Yy][Ee][Nn](?![a-z])|円)"
+    r"|\b\d[\d,]*\s?(?:[Yy][Ee][Nn](?![a-z]))|(?<![\d,])\d[\d,]*\s?円"
     r"|(?<![A-Za-z])Y\d{2,}[\d,]*\b"
     r"|(?<![A-Za-z])V\d[\d,]{2,}\b"
 )
@@ -41,6 +42,16 @@ _CAMEL = re.compile(r"(?<=[a-z])(?=[A-Z][a-z])")
 _ZERO_AS_O = re.compile(r"(?P<start>(?<!\w)0(?=[a-z]+\b))|(?<=[A-Za-z])0(?=[a-z])")
 """A zero the OCR read for the letter O: starting a lower-case word ("0cha") or between
 letters ("C0ffee"); a zero next to other digits ("C1000", "100%") is a digit."""
+
+_SIZE_BEFORE = re.compile(
+    r"(?:^|(?<=\s))(?P<size>[SMLsml]|Small|Medium|Large|Regular|Reg|Short|Tall)\s*[:.]?\s*$")
+"""A size printed right before a price ("M ¥350", "Large $4.50")."""
+_SIZE_WORDS = {"small": "S", "medium": "M", "large": "L", "regular": "R", "reg": "R"}
+_BARE = re.compile(r"^\s*(?P<number>\d{1,3}(?:,\d{3})+|\d{2,5})\s*[-–]?\s*$")
+"""A line that is only a number: a price written without a currency (a "(yen)" board)."""
+_GLUED = re.compile(r"^(?P<name>.*[^\W\d_]{2})(?P<number>\d{3,5})\s*$")
+"""A name with a price set so close after it that the OCR read one word ("Marinara940"): the
+currency sign lost, three to five digits glued to the last letters."""
 
 Box = tuple[int, int, int, int]
 Quad = tuple[tuple[float, float], tuple[float, float], tuple[float, float], tuple[float, float]]
@@ -118,6 +129,18 @@ class Segment:
     thickness: float = 0.0
     score: float = 1.0
     """The OCR confidence of the line it was read on (the lowest, for joined pieces)."""
+    parts: tuple[Segment, ...] = ()
+    """The lines of a label stacked on several lines ("Orange" over "Juice"), top to bottom;
+    empty for a piece of one line. Rows and steps are measured on these lines."""
+    bare: bool = False
+    """A price read as a bare number ("980"), without a currency sign."""
+    variant: str | None = None
+    """The size a price is for, printed before it ("S ¥300 M ¥350 L ¥400"), if any."""
+
+    @property
+    def lines(self) -> tuple[Segment, ...]:
+        """The one-line pieces this segment is made of (itself, for a piece of one line)."""
+        return self.parts or (self,)
 
     def __post_init__(self) -> None:
         if not self.length:
@@ -180,12 +203,31 @@ def split_line(line: TextBox) -> list[Segment]:
     segs: list[Segment] = []
     cursor = 0
     for start, end, price in find_prices(text):
-        name = clean_name(text[cursor:start])
+        before = text[cursor:start]
+        size = _SIZE_BEFORE.search(before)
+        if size:
+            before = before[: size.start()]
+        name = clean_name(before)
         if _letter_count(name) >= 2:
-            segs.append(part(name, cursor, start, False))
-        segs.append(part(price, start, end, True))
+            segs.append(part(name, cursor, cursor + len(before), False))
+        piece = part(price, start, end, True)
+        piece.variant = size.group("size").capitalize() if size else None
+        if piece.variant is not None and len(piece.variant) > 1:
+            piece.variant = _SIZE_WORDS.get(piece.variant.casefold(), piece.variant)
+        segs.append(piece)
         cursor = end
-    rest = clean_name(text[cursor:])
+    rest = text[cursor:]
+    bare = _BARE.match(rest) or _GLUED.match(rest)
+    if bare:
+        name = clean_name(bare.group("name") or "") if "name" in bare.groupdict() else ""
+        if _letter_count(name) >= 2:
+            segs.append(part(name, cursor, cursor + bare.start("number"), False))
+        number = bare.group("number")
+        piece = part(number, cursor + bare.start("number"), cursor + bare.end("number"), True)
+        piece.text, piece.bare = normalize_price(number), True
+        segs.append(piece)
+        return segs
+    rest = clean_name(rest)
     if _letter_count(rest) >= 2:
         segs.append(part(rest, cursor, len(text), False))
     return segs
@@ -200,8 +242,11 @@ def same_row(a: Box, b: Box) -> bool:
 def row_overlap(a: Segment, b: Segment) -> float:
     """How much ``b`` overlaps ``a``'s text row, as a fraction of the thinner line (<= 0: none).
 
-    The row follows the slope of the longer of the two, so a tilted row still lines up.
+    The row follows the slope of the longer of the two, so a tilted row still lines up. A label
+    of several lines overlaps a row as much as its best-placed line does.
     """
+    if a.parts or b.parts:
+        return max(row_overlap(x, y) for x in a.lines for y in b.lines)
     slope = a.slope if a.length >= b.length else b.slope
     (ax, ay), (bx, by) = a.center, b.center
     shifted = by - slope * (bx - ax)
@@ -226,6 +271,8 @@ def line_step(upper: Segment, lower: Segment) -> float:
     """How far ``lower``'s middle lies below ``upper``'s row line, in px (negative: above).
     Centre to centre, so the detector's padding, which makes the boxes of consecutive lines
     overlap on small text, does not matter."""
+    if upper.parts or lower.parts:
+        return line_step(upper.lines[-1], lower.lines[0])
     (ux, uy), (lx, ly) = upper.center, lower.center
     return ly - (uy + upper.slope * (lx - ux))
 
@@ -265,8 +312,97 @@ def join_words(segs: list[Segment]) -> list[Segment]:
 
 
 def segments(lines: list[TextBox]) -> list[Segment]:
-    """Every name and price piece of the lines read, with pieces of one name joined."""
-    return join_words([seg for line in lines for seg in split_line(line)])
+    """Every name and price piece of the lines read: pieces of one name on a row joined, then
+    the lines of one label stacked (``stack_labels``). Prices read as bare numbers count only
+    where the picture has at least two prices and not only dollar ones (a "(yen)" board)."""
+    segs = join_words([seg for line in lines for seg in split_line(line)])
+    prices = [seg for seg in segs if seg.price]
+    signed = [seg for seg in prices if not seg.bare]
+    if len(prices) < 2 or (signed and all(seg.text.startswith("$") for seg in signed)):
+        segs = [seg for seg in segs if not seg.bare]
+    return stack_labels(segs)
+
+
+STACK_STEP = 1.5
+"""The next line of one label starts at most this many line heights below the last."""
+STACK_MIN = 0.4
+"""... and at least this many (the detector's boxes of tightly set lines overlap: a line set
+solid is about 0.57 of a box height below the one above)."""
+_MINOR = frozenset({"and", "of", "with", "de", "la", "le", "au", "the", "&", "n", "or", "on"})
+
+
+def _capitalised(text: str) -> bool:
+    """Whether every word of ``text`` with letters starts with a capital (or is a small word
+    such as "and"), as the lines of a name are set; a description is in sentence case."""
+    words = [w for w in text.split() if any(ch.isalpha() for ch in w)]
+    if not words:
+        return False
+    head = [next(ch for ch in w if ch.isalpha()) for w in words]
+    return head[0].isupper() and all(
+        h.isupper() or w.casefold() in _MINOR for h, w in zip(head, words, strict=True))
+
+
+def _own_prices(line: Segment, names: list[Segment], prices: list[Segment]) -> list[Segment]:
+    """The prices on ``line``'s row with no other name of that row between it and them."""
+    x = line.center[0]
+    own = []
+    for p in prices:
+        if not share_row(line, p):
+            continue
+        lo, hi = sorted((x, p.center[0]))
+        if not any(n is not line and lo < n.center[0] < hi and share_row(n, p) for n in names):
+            own.append(p)
+    return own
+
+
+def _continues(upper: Segment, lower: Segment, names: list[Segment],
+               prices: list[Segment]) -> bool:
+    """Whether ``lower`` is the next line of the label ``upper`` ends with: under it in its
+    column, a line height or so down, the same size, both read with confidence, both set as a
+    name, and not two rows that each carry their own price nearby (two entries of a list; one
+    large price beside both lines is one label's)."""
+    last = upper.lines[-1]
+    h = max(last.thickness, lower.thickness)
+    step = line_step(last, lower)
+    if not (STACK_MIN * h <= step <= STACK_STEP * h):
+        return False
+    if not 0.8 <= lower.thickness / max(1.0, last.thickness) <= 1.25:
+        return False
+    if min(upper.score, lower.score) < STACK_SCORE:
+        return False
+    if not (same_column(last.box, lower.box) and _capitalised(lower.text)
+            and all(_capitalised(line.text) for line in upper.lines)):
+        return False
+    above = {id(p) for line in upper.lines for p in _own_prices(line, names, prices)}
+    below = {id(p) for p in _own_prices(lower, names, prices)}
+    return not (above and below - above)
+
+
+STACK_SCORE = 0.8
+"""Lines read with less confidence than this are not stacked into a label."""
+
+
+def stack_labels(segs: list[Segment]) -> list[Segment]:
+    """Name lines that belong to one label joined top to bottom into one segment ("Orange" over
+    "Juice" is "Orange Juice"), so that no part of a label passes for the whole name."""
+    prices = [s for s in segs if s.price]
+    names = [s for s in segs if not s.price]
+    blocks: list[Segment] = []
+    for seg in sorted(names, key=lambda s: (s.box[1], s.box[0])):
+        fits = [k for k, block in enumerate(blocks) if _continues(block, seg, names, prices)]
+        if len(fits) != 1:
+            blocks.append(seg)
+            continue
+        block = blocks[fits[0]]
+        box = (min(block.box[0], seg.box[0]), min(block.box[1], seg.box[1]),
+               max(block.box[2], seg.box[2]), max(block.box[3], seg.box[3]))
+        count = len(block.lines) + len(seg.lines)
+        blocks[fits[0]] = Segment(
+            f"{block.text} {seg.text}", box, False, block.lines[0].slope,
+            block.length + seg.length + 0.3 * seg.thickness,
+            (block.thickness * len(block.lines) + seg.thickness * len(seg.lines)) / count,
+            min(block.score, seg.score), parts=block.lines + seg.lines)
+    return blocks + prices
 
 
 def _under(lower: Segment, upper: Segment) -> bool:
@@ -279,8 +415,9 @@ def _under(lower: Segment, upper: Segment) -> bool:
 
 def _assign(names: list[Segment], prices: list[Segment], after: bool) -> dict[int, int]:
     """Name index -> price index: each price to the nearest name on its row, the price
-    standing after the name (or before it), never to a smaller line under another name that
-    the price also reaches; a name keeps the first price it gets."""
+    standing after the name (or before it) with no other price of the row between them, never
+    to a smaller line under another name that the price also reaches; a name keeps the first
+    price it gets."""
     result: dict[int, int] = {}
     for p_index, price in enumerate(prices):
         pool = []
@@ -289,6 +426,10 @@ def _assign(names: list[Segment], prices: list[Segment], after: bool) -> dict[in
             if overlap < 0.5:
                 continue
             gap = price.box[0] - seg.box[2] if after else seg.box[0] - price.box[2]
+            lo, hi = (seg.box[2], price.box[0]) if after else (price.box[2], seg.box[0])
+            if any(q is not price and lo <= q.center[0] <= hi and share_row(q, price)
+                   for q in prices):
+                continue
             if gap >= -0.5 * seg.height:
                 pool.append((gap / max(1.0, seg.height) + 2.0 * (1.0 - min(1.0, overlap)), i))
         if pool:
@@ -302,6 +443,10 @@ def assign_prices(names: list[Segment], prices: list[Segment]) -> dict[int, str]
     """Map name index -> price: each price goes to the nearest name on its row, on the side
     the row prints its prices (after the names, or before them), whichever pairs more there;
     a row where both pair equally follows the side that pairs more in the whole image."""
+    sized = [p for p in prices if p.variant is not None]
+    if sized:
+        plain = [p for p in prices if p.variant is None]
+        return assign_prices(names, plain) if plain else {}
     after = _assign(names, prices, after=True)
     before = _assign(names, prices, after=False)
     prefer_after = len(after) >= len(before)
@@ -323,7 +468,77 @@ def assign_prices(names: list[Segment], prices: list[Segment]) -> dict[int, str]
             if p_index not in used:
                 used.add(p_index)
                 result[i] = prices[p_index].text
+    _prices_below(names, prices, result, used)
     return _lift_prices(names, result)
+
+
+BELOW_LINES = 12.0
+"""A price tag under an item stands at most this many line heights below its name."""
+
+
+def _badge(seg: Segment) -> bool:
+    """A short capitalised word on a product ("HOT", "COLD", "NEW"), not a name."""
+    return seg.text.isupper() and _letter_count(seg.text) <= 4
+
+
+def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int, str],
+                  used: set[int]) -> None:
+    """A price with no name on its row goes to the nearest unpriced name above it, the price
+    overlapping the name's width or starting within three line heights after it (a price button
+    under a can, the price under the name on a shelf tag); a badge ("HOT") or a line set larger
+    than names are (a heading) is passed over and never takes it; nothing priced may stand
+    between."""
+    if not names:
+        return
+    typical = statistics.median(seg.size for seg in names)
+    for p_index, price in enumerate(prices):
+        if p_index in used:
+            continue
+        above = []
+        for i, seg in enumerate(names):
+            pad = 0.5 * seg.height
+            step = line_step(seg, price)
+            reach = seg.box[2] + 3 * seg.height
+            if (price.box[2] >= seg.box[0] - pad and price.box[0] <= reach
+                    and 0.5 * seg.height < step
+                    <= BELOW_LINES * max(seg.height, price.height)):
+                above.append((step, i))
+        above.sort()
+        for _, i in above:
+            if i in result:
+                break
+            if _badge(names[i]) or names[i].size > 1.3 * typical:
+                continue
+            result[i] = price.text
+            used.add(p_index)
+            break
+
+
+def assign_sizes(names: list[Segment], prices: list[Segment]) -> dict[int, list[tuple[str, str]]]:
+    """Name index -> [(size, price), ...] for the prices printed with a size ("S ¥300 M ¥350
+    L ¥400"): each goes to the nearest name before it on its row, else to the name right above
+    the line of sizes (sizes set under the name)."""
+    result: dict[int, list[tuple[str, str]]] = {}
+    for price in prices:
+        if price.variant is None:
+            continue
+        best: tuple[float, int] | None = None
+        for i, seg in enumerate(names):
+            gap = price.box[0] - seg.box[2]
+            if share_row(seg, price) and gap >= -0.5 * seg.height:
+                cost = gap / max(1.0, seg.height)
+            elif (NEXT_LINE * seg.height <= line_step(seg, price) <= 2.2 * seg.height
+                  and seg.box[0] - seg.height <= price.box[0]):
+                cost = 100.0 + line_step(seg, price) / max(1.0, seg.height)
+            else:
+                continue
+            if best is None or cost < best[0]:
+                best = (cost, i)
+        if best is not None:
+            sizes = result.setdefault(best[1], [])
+            if all(size != price.variant for size, _ in sizes):
+                sizes.append((str(price.variant), price.text))
+    return result
 
 
 def _lift_prices(names: list[Segment], result: dict[int, str]) -> dict[int, str]:
@@ -343,9 +558,20 @@ def _lift_prices(names: list[Segment], result: dict[int, str]) -> dict[int, str]
     return result
 
 
-def orphan_prices(lines: list[TextBox]) -> int:
-    """How many prices were read with no name on their row to go with."""
+def orphan_prices(lines: list[TextBox]) -> list[Segment]:
+    """The prices read with no name to go with (on their row, above them, or for a size)."""
     segs = segments(lines)
     names = [seg for seg in segs if not seg.price]
     prices = [seg for seg in segs if seg.price]
-    return len(prices) - len(assign_prices(names, prices))
+    bound = Counter(assign_prices(names, prices).values())
+    sizes = assign_sizes(names, prices)
+    sized = {id(p) for p in prices if p.variant is not None} if sizes else set()
+    orphans = []
+    for price in prices:
+        if id(price) in sized:
+            continue
+        if bound[price.text] > 0:
+            bound[price.text] -= 1
+        else:
+            orphans.append(price)
+    return orphans

@@ -32,11 +32,14 @@ from PIL import Image, ImageOps
 
 from errandbot.errors import ErrandError
 from errandbot.vision.base import NOTHING_READ, TextBox, VisionAnswer
+from errandbot.vision.ink import unread_bands
 from errandbot.vision.layout import (
+    BELOW_LINES,
     NEXT_LINE,
     Box,
     Segment,
     assign_prices,
+    assign_sizes,
     line_step,
     orphan_prices,
     quad_of,
@@ -71,6 +74,8 @@ class _Entry:
     names: list[Segment]
     descriptions: list[Segment] = field(default_factory=list)
     price: str | None = None
+    sizes: list[tuple[str, str]] = field(default_factory=list)
+    """(size, price) for an entry printed with sizes ("S ¥300 M ¥350 L ¥400")."""
 
     @property
     def last(self) -> Segment:
@@ -81,6 +86,15 @@ class _Entry:
     def name_size(self) -> float:
         """Typical font size of the entry's name lines."""
         return statistics.median(seg.size for seg in self.names)
+
+    def as_dicts(self) -> list[dict[str, str | None]]:
+        """The entry as answer dicts: one per size when it has sizes ("Latte (M)", its price),
+        since the person chooses a size as they choose an item; else one."""
+        entry = self.as_dict()
+        if not self.sizes:
+            return [entry]
+        return [{**entry, "item": f"{entry['item']} ({size})", "price": price}
+                for size, price in self.sizes]
 
     def as_dict(self) -> dict[str, str | None]:
         """The entry as the answer's ``item``/``price``/``description`` dict."""
@@ -100,6 +114,9 @@ def group_entries(lines: list[TextBox]) -> tuple[list[dict[str, str | None]], li
     if not names:
         return [], []
     priced = assign_prices(names, prices)
+    sizes = assign_sizes(names, prices)
+    for i, listed in sizes.items():
+        priced.setdefault(i, listed[0][1])
     reference = _name_reference(names, priced)
     pitch = _row_pitch([names[i] for i in priced])
     limit = 1.25 * reference if len(names) > 1 else float("inf")
@@ -114,13 +131,13 @@ def group_entries(lines: list[TextBox]) -> tuple[list[dict[str, str | None]], li
             headings.append(seg.text)
             continue
         if parent is None:
-            entries.append(_Entry([seg], price=price))
+            entries.append(_Entry([seg], price=price, sizes=sizes.get(index, [])))
         elif parent.descriptions or seg.score < LOW_SCORE or (
                 _smaller(seg, parent, reference) and not _wrapped_title(seg, parent)):
             parent.descriptions.append(seg)
         else:
             parent.names.append(seg)
-    return [entry.as_dict() for entry in _reading_order(entries)], headings
+    return [row for entry in _reading_order(entries) for row in entry.as_dicts()], headings
 
 
 def _title_case(text: str) -> bool:
@@ -306,8 +323,10 @@ class ReaderVision:
 
     def closer_region(self, image: Image.Image, lines: list[TextBox]) -> Box | None:
         """The region worth a second, enlarged look, or None. It is worth one when the text is
-        small for the detector, or when a price was read with no name beside it (a name that
-        was there but not read)."""
+        small for the detector, when a price was read with no name beside it (a name that
+        was there but not read; the region then reaches as far above the price as a name over
+        a price tag may stand), or when a name has unread text-like ink right above or below
+        it (``ink.unread_bands``: a label's other line not read); then only around those."""
         if not lines:
             return None
         heights = sorted(_thickness(line) for line in lines)
@@ -315,11 +334,21 @@ class ReaderVision:
         width, height = image.size
         shrink = min(1.0, self.det_side / max(width, height))
         small = median * shrink < self.small_text
-        if not small and not orphan_prices(lines):
-            return None
+        orphans = orphan_prices(lines)
+        if not small and not orphans:
+            unread = unread_bands(image, lines)
+            if not unread:
+                return None
+            pad = 2 * median
+            boxes = [box for pair in unread for box in pair]
+            return (max(0, int(min(b[0] for b in boxes) - pad)),
+                    max(0, int(min(b[1] for b in boxes) - pad)),
+                    min(width, int(max(b[2] for b in boxes) + pad)),
+                    min(height, int(max(b[3] for b in boxes) + pad)))
         pad = max(3 * median, 0.12 * max(width, height))
         x0 = max(0, int(min(b.box[0] for b in lines) - pad))
-        y0 = max(0, int(min(b.box[1] for b in lines) - pad))
+        y0 = max(0, int(min([b.box[1] - pad for b in lines]
+                            + [p.box[1] - BELOW_LINES * p.height for p in orphans])))
         x1 = min(width, int(max(b.box[2] for b in lines) + pad))
         y1 = min(height, int(max(b.box[3] for b in lines) + pad))
         if small and max(x1 - x0, y1 - y0) * shrink >= 0.9 * self.det_side:
@@ -362,10 +391,14 @@ class ReaderVision:
         self.last_region = None
         if self.second_look:
             boxes = self.look_closer(image, boxes)
-        return answer_from(boxes, prompt)
+        unsure = [name for name, _ in unread_bands(image, boxes)]
+        return answer_from(boxes, prompt, unsure)
 
 
-def answer_from(boxes: list[TextBox], prompt: str) -> VisionAnswer:
-    """The reader's answer to ``prompt`` from the lines read: entries, text and the evidence."""
+def answer_from(boxes: list[TextBox], prompt: str,
+                unsure: list[Box] | None = None) -> VisionAnswer:
+    """The reader's answer to ``prompt`` from the lines read: entries, text and the evidence;
+    ``unsure``: names read beside unread text (their options are offered as unsure)."""
     entries, _ = group_entries(boxes)
-    return VisionAnswer(answer_text(entries, wants_prices(prompt)), boxes, entries)
+    return VisionAnswer(answer_text(entries, wants_prices(prompt)), boxes, entries,
+                        unsure=list(unsure or []))

@@ -1,0 +1,83 @@
+"""Unread ink next to a read name: the sign that part of a label was not read.
+
+The OCR detector sometimes reads one line of a two-line label and misses the other ("Juice"
+read, "Orange" above it not), and a part of a name offered as the name is worse than no option:
+the person cannot tell which drink "Juice" is, and the robot would look for a label that does
+not exist. So for every name line read, the band of one line height right above and right
+below it, as wide as the line, is checked for ink that looks like text (as many light/dark
+transitions along its rows as a line of text has) that no read line covers. Such a band makes
+the reader look again closer, and a name whose band stays unread after that is offered as
+unsure, not as verified.
+
+Design decision: measure the pixels around what was read, not the reading itself, since what
+was missed leaves no trace in the reading. Rejected: trusting a line's recognition score, which
+is high for a line read perfectly while the line above it was never detected.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from PIL import Image
+
+from errandbot.vision.base import TextBox
+from errandbot.vision.layout import Box, segments
+
+INK_DELTA = 45
+"""A pixel is ink when its grey level differs from the band's median by at least this."""
+TEXT_LIKE = 0.45
+"""A band holds text when its transitions per pixel reach this share of the read line's."""
+MIN_TRANSITIONS = 0.04
+"""... and at least this many per pixel of width (a plain edge or a gradient has almost none)."""
+
+
+def _transitions(gray: np.ndarray, box: Box) -> float:
+    """Light/dark changes per pixel of width along the rows of ``box`` (mean over rows)."""
+    x0, y0, x1, y1 = box
+    patch = gray[max(0, y0):max(0, y1), max(0, x0):max(0, x1)]
+    if patch.size == 0 or patch.shape[1] < 4:
+        return 0.0
+    ink = np.abs(patch - np.median(patch)) >= INK_DELTA
+    changes = np.abs(np.diff(ink.astype(np.int8), axis=1)).sum(axis=1)
+    return float(changes.mean()) / patch.shape[1]
+
+
+def _covered(band: Box, lines: list[TextBox]) -> bool:
+    """Whether a read line covers a third of ``band``'s area, or lies half inside it."""
+    area = max(1, (band[2] - band[0]) * (band[3] - band[1]))
+    for line in lines:
+        w = min(band[2], line.box[2]) - max(band[0], line.box[0])
+        h = min(band[3], line.box[3]) - max(band[1], line.box[1])
+        own = max(1, (line.box[2] - line.box[0]) * (line.box[3] - line.box[1]))
+        if w > 0 and h > 0 and (w * h >= area / 3 or w * h >= own / 2):
+            return True
+    return False
+
+
+def unread_bands(image: Image.Image, lines: list[TextBox]) -> list[tuple[Box, Box]]:
+    """(name box, band box) for every name (a label's lines joined) with text-like ink right
+    above or right below it that no read line covers."""
+    gray = np.asarray(image.convert("L"), dtype=np.int16)
+    height, width = gray.shape
+    found: list[tuple[Box, Box]] = []
+    for seg in segments(lines):
+        if seg.price:
+            continue
+        top, bottom = seg.lines[0], seg.lines[-1]
+        own = max(_transitions(gray, line.box) for line in seg.lines)
+        if own <= 0:
+            continue
+        x0, x1 = seg.box[0], seg.box[2]
+        above_h = int(top.thickness)
+        below_h = int(bottom.thickness)
+        bands = [
+            (x0, max(0, top.box[1] - above_h), x1, max(0, top.box[1] - 2)),
+            (x0, min(height, bottom.box[3] + 2), x1, min(height, bottom.box[3] + below_h)),
+        ]
+        for band in bands:
+            if band[3] - band[1] < 4 or band[2] > width:
+                continue
+            ink = _transitions(gray, band)
+            if ink >= max(MIN_TRANSITIONS, TEXT_LIKE * own) and not _covered(band, lines):
+                found.append((seg.box, band))
+                break
+    return found

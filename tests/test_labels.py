@@ -1,0 +1,174 @@
+"""Names whole or not at all, prices bound by layout: rendered labels read back by the real
+reader (rapidocr), and the layout rules on read lines. No mocks.
+
+Covers issue 15's first item: lines of one label joined before matching, a part of a label
+never offered as verified, a price glued to its name split off, a priced "Set A: Ramen" line
+choosable, the price tag under an item bound to it, sizes as one option each."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from PIL import Image, ImageDraw, ImageFont
+
+from errandbot.options import Option, perceive, split_size, verify_options
+from errandbot.vision.base import TextBox
+from errandbot.vision.layout import segments
+from errandbot.vision.reader import ReaderVision, group_entries
+
+FOOD = "List the food on the menu with name and price."
+DRINKS = "List every drink you can see, with its name and a short description."
+MENU_KEYS = ("item", "price", "description")
+DRINK_KEYS = ("item", "description")
+
+
+def _font(size: int, bold: bool = True) -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
+    name = "DejaVuSans-Bold.ttf" if bold else "DejaVuSans.ttf"
+    for root in ("/usr/share/fonts/truetype/dejavu", "/usr/share/fonts/dejavu"):
+        if (Path(root) / name).is_file():
+            return ImageFont.truetype(str(Path(root) / name), size)
+    return ImageFont.load_default(size=size)
+
+
+@pytest.fixture(scope="module")
+def reader() -> ReaderVision:
+    vision = ReaderVision()
+    vision.start()
+    return vision
+
+
+def _bottles(labels: list[list[str]], prices: list[str] | None = None,
+             badge: str | None = None) -> Image.Image:
+    """Bottles side by side, each label's lines stacked and centred; a price button under each
+    (when given) and a badge strip between the label and the button on the first."""
+    image = Image.new("RGB", (1280, 960), (225, 228, 232))
+    draw = ImageDraw.Draw(image)
+    f = _font(34)
+    for k, lines in enumerate(labels):
+        cx = 170 + k * 310
+        draw.rounded_rectangle((cx - 120, 160, cx + 120, 640), radius=30, fill=(40, 70, 140))
+        draw.rectangle((cx - 120, 270, cx + 120, 420), fill=(245, 240, 220))
+        for n, line in enumerate(lines):
+            draw.text((cx, 300 + n * 42), line, font=f, fill=(30, 30, 30), anchor="mt")
+        if badge and k == 0:
+            draw.rectangle((cx - 110, 660, cx + 110, 690), fill=(200, 30, 30))
+            draw.text((cx, 675), badge, font=_font(20), fill=(255, 255, 255), anchor="mm")
+        if prices:
+            draw.rectangle((cx - 80, 720, cx + 80, 780), fill=(20, 20, 20))
+            draw.text((cx, 750), prices[k], font=_font(34), fill=(90, 255, 120), anchor="mm")
+    return image
+
+
+def _menu(rows: list[tuple[str, str]], gap: int = 400) -> Image.Image:
+    """A menu board: names left, prices ``gap`` px further right (0: set close after)."""
+    image = Image.new("RGB", (1280, 960), (250, 248, 240))
+    draw = ImageDraw.Draw(image)
+    f = _font(40, bold=False)
+    for n, (name, price) in enumerate(rows):
+        y = 120 + n * 110
+        box = draw.textbbox((100, y), name, font=f)
+        draw.text((100, y), name, font=f, fill=(20, 20, 20))
+        x = box[2] + 4 if gap == 0 else 100 + gap + 300
+        draw.text((x, y), price, font=f, fill=(20, 20, 20))
+    return image
+
+
+def _choosable(options: list[Option]) -> list[tuple[str, str | None]]:
+    return [(o.item, o.price) for o in options if o.verified]
+
+
+def test_a_label_on_two_lines_is_one_name_and_its_first_line_is_not_offered(
+    reader: ReaderVision,
+) -> None:
+    image = _bottles([["Orange", "Juice"], ["Cafe", "Latte"], ["Barley", "Tea"], ["Green Tea"]])
+    seen = perceive(reader, image, DRINKS, DRINK_KEYS)
+    assert [item for item, _ in _choosable(seen.options)] == [
+        "Orange Juice", "Cafe Latte", "Barley Tea", "Green Tea"]
+    # a backend that names only the first line of a label (a remote model, a cut reading)
+    # is not believed: "Orange" is not what the label says
+    checked = verify_options([Option("Orange"), Option("Orange Juice")], seen.evidence)
+    assert [(o.item, o.verified) for o in checked] == [("Orange", False), ("Orange Juice", True)]
+
+
+def test_the_price_under_a_can_is_its_own_and_a_badge_is_passed_over(
+    reader: ReaderVision,
+) -> None:
+    image = _bottles([["Orange", "Juice"], ["Cola Zero"], ["Mineral", "Water"]],
+                     prices=["¥160", "¥130", "¥110"], badge="HOT")
+    seen = perceive(reader, image, FOOD, MENU_KEYS)
+    assert _choosable(seen.options) == [
+        ("Orange Juice", "¥160"), ("Cola Zero", "¥130"), ("Mineral Water", "¥110")]
+    assert all(o.item != "HOT" for o in seen.options if o.verified)
+
+
+def test_a_price_set_close_after_its_name_is_split_off(reader: ReaderVision) -> None:
+    image = _menu([("Meatball Marinara", "¥940"), ("Roast Beef", "¥690")], gap=0)
+    seen = perceive(reader, image, FOOD, MENU_KEYS)
+    assert _choosable(seen.options) == [("Meatball Marinara", "¥940"), ("Roast Beef", "¥690")]
+
+
+def test_glued_and_bare_prices_on_read_lines() -> None:
+    """What OCR makes of a close-set price: one word ("Marinara940", the yen sign lost)."""
+    glued = [TextBox("Meatball Marinara940", 0.98, (100, 100, 520, 140)),
+             TextBox("Roast Beef ¥690", 0.99, (100, 160, 420, 200))]
+    entries, _ = group_entries(glued)
+    assert [(e["item"], e["price"]) for e in entries] == [
+        ("Meatball Marinara", "¥940"), ("Roast Beef", "¥690")]
+    # prices in a column as bare numbers under a "(yen)" note count when there are several
+    bare = [TextBox("Curry Rice", 0.99, (100, 100, 300, 140)),
+            TextBox("880", 0.99, (700, 100, 770, 140)),
+            TextBox("Katsu Don", 0.99, (100, 180, 290, 220)),
+            TextBox("1,050", 0.99, (690, 180, 790, 220))]
+    entries, _ = group_entries(bare)
+    assert [(e["item"], e["price"]) for e in entries] == [
+        ("Curry Rice", "¥880"), ("Katsu Don", "¥1,050")]
+    # a lone number is not a price ("Room 204" read as two lines)
+    lone = [TextBox("Meeting Room", 0.99, (100, 100, 380, 140)),
+            TextBox("204", 0.99, (420, 100, 480, 140))]
+    assert all(not s.price for s in segments(lone))
+
+
+def test_a_set_menu_line_is_an_item_and_an_unpriced_label_line_is_a_notice(
+    reader: ReaderVision,
+) -> None:
+    image = _menu([("Set A: Ramen", "¥800"), ("Gyoza", "¥450")])
+    draw = ImageDraw.Draw(image)
+    draw.text((100, 500), "Staff only: take everything to the dock", font=_font(30, False),
+              fill=(20, 20, 20))
+    seen = perceive(reader, image, FOOD, MENU_KEYS)
+    assert _choosable(seen.options) == [("Set A: Ramen", "¥800"), ("Gyoza", "¥450")]
+    assert any(not o.verified and "Staff only" in o.item for o in seen.options)
+
+
+def test_sizes_are_one_option_each_with_their_own_price(reader: ReaderVision) -> None:
+    image = Image.new("RGB", (1280, 960), (250, 248, 240))
+    draw = ImageDraw.Draw(image)
+    f = _font(40, bold=False)
+    draw.text((100, 150), "Latte", font=f, fill=(20, 20, 20))
+    draw.text((560, 150), "S ¥380   M ¥420   L ¥480", font=f, fill=(20, 20, 20))
+    draw.text((100, 280), "Cocoa", font=f, fill=(20, 20, 20))
+    draw.text((1000, 280), "¥350", font=f, fill=(20, 20, 20))
+    seen = perceive(reader, image, FOOD, MENU_KEYS)
+    assert _choosable(seen.options) == [
+        ("Latte (S)", "¥380"), ("Latte (M)", "¥420"), ("Latte (L)", "¥480"), ("Cocoa", "¥350")]
+    # an answer that names the drink without a size, or a size not printed, is not offered
+    checked = verify_options([Option("Latte", "¥380"), Option("Latte (L)"),
+                              Option("Latte (S)", "¥999")], seen.evidence,
+                             fill_prices=True, require_prices=True)
+    assert [(o.item, o.price, o.verified) for o in checked] == [
+        ("Latte", None, False), ("Latte (L)", "¥480", True), ("Latte (S)", "¥380", True)]
+    assert "sizes" in (checked[0].reason or "")
+    assert split_size("Latte (M)") == ("Latte", "M") and split_size("Pad Thai") == (
+        "Pad Thai", None)
+
+
+def test_two_priced_rows_stay_two_items_and_a_description_is_not_stacked() -> None:
+    lines = [TextBox("Chili Chicken", 0.99, (100, 100, 360, 140)),
+             TextBox("¥580", 0.99, (700, 100, 790, 140)),
+             TextBox("Roast Beef", 0.99, (100, 146, 300, 186)),
+             TextBox("¥690", 0.99, (700, 146, 790, 186)),
+             TextBox("Oolong", 0.99, (100, 300, 240, 340)),
+             TextBox("served cold", 0.99, (100, 346, 330, 386))]
+    names = [s.text for s in segments(lines) if not s.price]
+    assert names == ["Chili Chicken", "Roast Beef", "Oolong", "served cold"]
