@@ -25,6 +25,7 @@ from errandbot.errors import CompileError, InputError, PlanError
 from errandbot.places import AmbiguousPlaceError, PlaceMap, UnknownPlaceError, normalize
 from errandbot.planner.base import ActionSpec, NotDone, PlanBackend, PlanRequest
 from errandbot.planner.parse.reading import read
+from errandbot.planner.parse.typos import fix_typos, vocabulary
 from errandbot.script import Call, TaskScript
 from errandbot.skills import SkillLibrary
 from errandbot.template import USER, Template, is_variable, variables_in
@@ -153,6 +154,7 @@ class Planner:
         self.max_retries = max_retries
         self.free_words = _plan_free_words(skills)
         """Words a plan need not repeat (see ``_left_out``), computed once per planner."""
+        self._known: tuple[frozenset[str], frozenset[str]] | None = None
         self.clarify: Clarify | None = None
         """Set by a front end that can ask the person (the terminal): an ambiguous place the
         errand names is then asked about, rather than refused (KnowNo: ask, do not guess)."""
@@ -188,7 +190,8 @@ class Planner:
         if not instruction.strip():
             raise InputError("empty instruction")
         template = Template.parse(instruction)
-        reading = read(self._named_people(instruction), self._kind)
+        known, nouns = self._vocabulary()
+        reading = read(self._named_people(fix_typos(instruction, known, nouns)), self._kind)
         if not reading.clauses:
             parts = "; ".join(f"'{n.text}': {n.reason}" for n in reading.not_done)
             raise PlanError(f"nothing in {instruction.strip()!r} can be done"
@@ -226,6 +229,7 @@ class Planner:
             steps = self.backend.plan_steps(request)
             calls, reasons = self.check(doable, variables, steps, correction)
             if not reasons:
+                steps, calls = _without_repeated_moves(steps, calls)
                 return Plan(instruction.strip(), steps, calls, variables, attempts=attempt,
                             rejected=rejected, not_done=list(reading.not_done))
             rejected.append(steps)
@@ -235,6 +239,19 @@ class Planner:
             f"no valid plan for {instruction.strip()!r} after {self.max_retries + 1} attempts: "
             + "; ".join(reasons)
         )
+
+    def _vocabulary(self) -> tuple[frozenset[str], frozenset[str]]:
+        """The words typing slips are corrected towards, and the world's own among them
+        (computed once)."""
+        if self._known is None:
+            said = [n for p in self.world.places()
+                    for n in (p.name, *p.aliases, p.person or "")]
+            for place in self.world.places():
+                for store in (place.menu, place.container):
+                    said += [i.item for i in store.items] if store is not None else []
+            nouns = frozenset(w for n in said for w in lexicon.words(n) if w.isalpha())
+            self._known = (vocabulary(said), nouns - lexicon.DETERMINERS)
+        return self._known
 
     def _named_people(self, text: str) -> str:
         """``text`` with the world's people written as names ("let inoue know" -> "let Inoue
@@ -438,6 +455,15 @@ class Planner:
                     p.x - g.x, p.y - g.y) <= NEARBY_M) for p in went for g in group):
                 reasons.append(f"the plan does not go to {group[0].name!r}, which the errand names")
         return reasons
+
+
+def _without_repeated_moves(steps: list[str], calls: list[Call]) -> tuple[list[str], list[Call]]:
+    """The plan without a move to where the robot already is ("Go to the fidge", then "Go to
+    the fridge": one place said two ways)."""
+    kept = [i for i, call in enumerate(calls) if not (
+        i and call.skill == "go_to" and calls[i - 1].skill == "go_to"
+        and call.args == calls[i - 1].args)]
+    return [steps[i] for i in kept], [calls[i] for i in kept]
 
 
 def _handling(calls: list[Call]) -> list[str]:

@@ -52,6 +52,13 @@ _VERBS = sorted(
     ((phrase, concept) for concept, phrases in _LEXICON.items() for phrase in phrases),
     key=lambda p: -len(p[0]),
 )
+
+
+def verb_phrases() -> list[str]:
+    """Every verb phrase the parser reads ("bring", "pick up", "look for")."""
+    return [phrase for phrase, _concept in _VERBS]
+
+
 _POLITE = re.compile(
     r"^(?:please|kindly|robot|hey robot|hey|ok|okay|now|then|and|also|first|finally|next|"
     r"(?:can|could|would|will|may|might) you(?: please)?(?: go ahead and)?|"
