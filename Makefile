@@ -1,5 +1,9 @@
 # The two commands a newcomer runs: `make demo` and `make test`. Both set everything up first.
-.PHONY: setup demo test lint bench
+# `make check` is the quick loop while changing code: lint, types and the tests that need none of
+# the heavy real parts (the markers in pyproject.toml; tests/conftest.py gives them).
+.PHONY: setup demo test check lint bench
+
+FAST = not model and not ocr and not postgres and not ros and not browser and not eus and not slow
 
 setup:
 	@bash scripts/setup.sh
@@ -12,6 +16,11 @@ test: setup
 	.venv/bin/ruff check src tests benchmarks
 	.venv/bin/mypy
 	.venv/bin/python -m pytest -q
+
+check:
+	.venv/bin/ruff check src tests benchmarks
+	.venv/bin/mypy
+	.venv/bin/python -m pytest -q -m "$(FAST)"
 
 lint: setup
 	.venv/bin/ruff check src tests benchmarks

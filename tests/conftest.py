@@ -1,4 +1,91 @@
+"""What every test shares: a clean environment, and the markers of the heavy real parts.
+
+**Environment.** The developer's ``ERRANDBOT_*`` variables (a configuration file, a robot, a
+network planner, a data directory) are removed before any test runs, from this process and so
+from every ``errandbot`` subprocess a test starts with ``os.environ``; the data directory is a
+fresh temporary one for the session, so no test reads or writes the developer's task library.
+Only the variables that configure the tests themselves are kept (``KEEP``). A test that wants a
+setting sets it itself (``monkeypatch.setenv``, or the ``env`` it gives a subprocess).
+
+**Markers.** A test that needs a heavy real part carries its marker: ``model`` (the local
+language model, directly or through a llama.cpp server), ``ocr`` (the offline OCR reader, also
+inside the ``errandbot`` processes a test runs), ``postgres``, ``ros``, ``browser`` and ``eus``.
+They are given here, from tables of modules and fixtures and the PostgreSQL parameter, rather
+than in each file, so that the list of what is heavy is in one place; ``slow`` marks the few
+light tests that still take seconds each. ``make check`` runs the tests that carry none of
+these markers. A missing part skips its tests, or fails them under ``CI=true``
+(``components.require``).
+"""
+
+from __future__ import annotations
+
+import os
 import sys
+import tempfile
 from pathlib import Path
 
+import pytest
+
 sys.path.insert(0, str(Path(__file__).parent))
+
+KEEP = frozenset({"ERRANDBOT_PG_BIN", "ERRANDBOT_ARTIFACTS"})
+"""``ERRANDBOT_*`` variables that configure the tests (where PostgreSQL's binaries are, where
+tests save what a person would look at), not errandbot: left as they are."""
+
+MODULE_MARKS: dict[str, tuple[str, ...]] = {
+    "test_planner_local.py": ("model",),
+    "test_planner_openai.py": ("model",),
+    "test_vision_openai.py": ("model", "ocr"),
+    "test_ros1.py": ("ros", "ocr"),
+    "test_web_browser.py": ("browser", "ocr"),
+    "test_eus.py": ("eus",),
+    "test_scenes_reader.py": ("ocr",),
+    "test_scenegen.py": ("ocr",),
+    "test_options.py": ("ocr",),
+    "test_expansion.py": ("ocr",),
+    "test_injection.py": ("ocr",),
+    "test_runs.py": ("ocr",),
+    "test_crash.py": ("ocr",),
+    "test_cli_e2e.py": ("ocr",),
+    "test_web_server.py": ("ocr",),
+}
+"""The heavy parts each test module runs, for every test in it."""
+
+FIXTURE_MARKS: dict[str, tuple[str, ...]] = {
+    "reader": ("ocr",),
+}
+"""The heavy parts behind a fixture, for every test that uses it (in any module)."""
+
+SLOW: frozenset[str] = frozenset({
+    "test_embed.py::test_damaged_copy_is_rebuilt",
+    "test_embed.py::test_the_int8_copy_is_made_once_and_reused",
+    "test_embed.py::test_copies_of_an_earlier_layout_are_removed",
+    "test_cli_not_done.py::test_allow_partial_runs_the_rest_and_the_recall_shows_it_again",
+})
+"""Tests that need none of the heavy parts but take several seconds each on 2 cores (they
+rebuild the embedder's int8 copy, or run ``errandbot`` many times): ``slow``, left out of
+``make check`` so that it stays within a minute."""
+
+def _clean_environment() -> None:
+    for name in list(os.environ):
+        if name.startswith("ERRANDBOT_") and name not in KEEP:
+            del os.environ[name]
+    os.environ["ERRANDBOT_DATA_DIR"] = tempfile.mkdtemp(prefix="errandbot-tests-")
+
+
+_clean_environment()
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Give each test the markers of the heavy parts it runs."""
+    for item in items:
+        names = set(MODULE_MARKS.get(item.path.name, ()))
+        for fixture in getattr(item, "fixturenames", ()):
+            names.update(FIXTURE_MARKS.get(fixture, ()))
+        if f"{item.path.name}::{item.name.split('[')[0]}" in SLOW:
+            names.add("slow")
+        callspec = getattr(item, "callspec", None)
+        if callspec is not None and "postgresql" in callspec.params.values():
+            names.add("postgres")
+        for name in sorted(names):
+            item.add_marker(getattr(pytest.mark, name))

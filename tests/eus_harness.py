@@ -7,19 +7,16 @@ import shutil
 import subprocess
 from pathlib import Path
 
-import pytest
-
+from components import require
 from errandbot.skills import SkillLibrary
 
 EUS = shutil.which("eus")
 
 
 def require_eus() -> str:
-    """The eus binary; a missing one fails under CI and skips elsewhere."""
-    if EUS is None:
-        if os.environ.get("CI"):
-            pytest.fail("EusLisp (Debian package euslisp) is not installed; run scripts/setup.sh")
-        pytest.skip("EusLisp is not installed")
+    """The eus binary; a missing one skips the test (fails it under CI: ``require``)."""
+    require("eus", None if EUS else "EusLisp (Debian package euslisp) is not installed")
+    assert EUS is not None
     return EUS
 
 

@@ -3,8 +3,8 @@ on a free loopback port, stopped (and its folder removed) when the test process 
 
 The server refuses to run as root, so as root it runs as the ``postgres`` system user that
 Debian's postgresql package creates. Each test asks for a fresh database (``new_database``), so
-tests never see each other's rows. Under ``CI=true`` a missing PostgreSQL fails the test that
-needs it; elsewhere it is skipped with the reason.
+tests never see each other's rows. A missing PostgreSQL skips the test that needs it, with the
+reason, and fails it under ``CI=true`` (``components.require``).
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ import tempfile
 import uuid
 from pathlib import Path
 
-import pytest
+from components import require
 
 USER = "errandbot"
 
@@ -131,9 +131,8 @@ def require_server() -> PostgresServer:
     try:
         return shared_server()
     except Unavailable as exc:
-        if os.environ.get("CI", "").lower() == "true":
-            pytest.fail(f"PostgreSQL is required under CI=true: {exc}")
-        pytest.skip(f"PostgreSQL unavailable: {exc}")
+        require("postgres", str(exc))
+        raise
 
 
 BACKENDS = ["sqlite", "postgresql"]

@@ -8,7 +8,7 @@ model), so every ``errandbot run`` recalls its script and no process loads the p
 kill points are found by polling the database for what the run has recorded, while
 ``ERRANDBOT_SIM_STEP_DELAY`` makes each robot action last long enough to land inside it.
 Also here: the command-line side of durable runs (``runs list|show|answer|approve|resume|
-cancel``), and the plan-approval path with the real local model.
+cancel``), and the plan-approval path (the plan waits for ``runs approve``).
 """
 
 from __future__ import annotations
@@ -322,7 +322,6 @@ def test_runs_commands_refuse_bad_input(site: Site) -> None:
     site.cli("runs", "cancel", run_id, check=0)
 
 
-@pytest.mark.slow
 def test_plan_approval_answer_and_resume(tmp_path: Path) -> None:
     site = Site(str(tmp_path / "db.sqlite3"), tmp_path, Database(tmp_path / "db.sqlite3"))
     proc = site.cli("run", FRIDGE.instruction, "--json", check=4)

@@ -25,6 +25,7 @@ from typing import Any
 
 import pytest
 
+from components import require
 from errandbot.channels.scripted import ScriptedChannel
 from errandbot.compiler import Compiler
 from errandbot.errors import InputError, RobotError
@@ -67,12 +68,7 @@ def _ros_missing() -> str | None:
 
 
 def _need_ros() -> None:
-    missing = _ros_missing()
-    if missing is None:
-        return
-    if os.environ.get("CI", "").lower() == "true":
-        pytest.fail(f"ROS 1 is required under CI=true: {missing}")
-    pytest.skip(missing)
+    require("ros", _ros_missing())
 
 
 def _free_port() -> int:

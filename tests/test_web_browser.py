@@ -6,7 +6,6 @@ each stage go to ``$ERRANDBOT_ARTIFACTS/web`` (default ``test-artifacts/web``)."
 
 from __future__ import annotations
 
-import os
 import re
 from collections.abc import Iterator
 from pathlib import Path
@@ -14,6 +13,7 @@ from typing import Any
 
 import pytest
 
+from components import require
 from web_harness import Server, artifacts_dir, running_server
 
 CHROMIUM = Path("/usr/bin/chromium")
@@ -27,10 +27,7 @@ TIMEOUT_MS = 90_000
 
 
 def _missing(what: str) -> None:
-    message = f"{what} (the set-up command scripts/setup.sh installs it)"
-    if os.environ.get("CI") == "true":
-        pytest.fail(message)
-    pytest.skip(message)
+    require("browser", what)
 
 
 @pytest.fixture(scope="module")
