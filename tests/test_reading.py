@@ -361,3 +361,26 @@ def test_a_thing_lying_somewhere_is_fetched_from_there(planner: Planner) -> None
 def test_putting_a_thing_on_a_place_the_map_lacks_is_refused_by_name(home: Planner) -> None:
     with pytest.raises(InputError, match="the washing line"):
         home.plan("Put the clothes from the laundry on the washing line")
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("Ken's asking for a @drink@ from the cafe, could you get him one?",
+     ["Go to the cafe", "Buy @drink@", "Go to Ken's room", "Find the person Ken", "Pass"]),
+    ("Mum fancies one of those oat bars, take her one.",
+     ["Go to the pantry", "Find the oat bars", "Pick the oat bars", "Go to Mum's bench",
+      "Find the person Mum", "Pass"]),
+    ("milk, sofa, thanks",
+     ["Go to the fridge", "Find the milk", "Pick the milk", "Go to sofa", "Place it"]),
+    ("Beer. Sofa.",
+     ["Go to the fridge", "Find the Beer", "Pick the Beer", "Go to Sofa", "Place it"]),
+    ("An Americano for me, please.",
+     ["Go to the corner cafe", "Buy the Americano", "Go to the @user@", "Pass"]),
+])
+def test_needs_notes_and_menus(home: Planner, text: str, expected: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+def test_a_lone_noun_is_not_an_errand(home: Planner) -> None:
+    with pytest.raises(PlanError):
+        home.plan("The cold one.")

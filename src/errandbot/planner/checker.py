@@ -263,9 +263,9 @@ class Planner:
         return re.sub(r"\b[a-z][\w-]*\b", lambda m: names.get(m.group(0), m.group(0)), text)
 
     def _kind(self, phrase: str) -> str | None:
-        """Whether ``phrase`` names a place of the world, a person, or neither (for reading a
-        correction: "the sofa, I meant the armchair" replaces a place, "Ken, I mean Mum" a
-        person)."""
+        """Whether ``phrase`` names a place of the world, a person, a capitalised word that may
+        be a name, or neither (for reading a correction: "the sofa, I meant the armchair"
+        replaces a place, "Ken, I mean Mum" a person; and a note: "Beer. Sofa.")."""
         key = lexicon.person_key(phrase)
         if not key:
             return None
@@ -281,7 +281,7 @@ class Planner:
             pass
         words = phrase.split()
         if len(words) == 1 and words[0][:1].isupper() and words[0] not in lexicon.NOT_NAMES:
-            return "person"
+            return "name"  # "Sally" may be a person the map does not list; "Beer" is not
         return None
 
     def _examples_for(self, instruction: str) -> Callable[[], list[tuple[str, list[str]]]] | None:

@@ -26,7 +26,8 @@ from errandbot.planner.parse.clauses import verb_of
 from errandbot.template import VARIABLE, variables_in
 
 Kinds = Callable[[str], "str | None"]
-"""Whether a phrase names a place ("place"), a person ("person") or neither (None)."""
+"""Whether a phrase names a place ("place"), a person ("person"), a capitalised word that may be
+a name ("name": "Sally", or "Beer" at the start of a note) or neither (None)."""
 _CONDITION_REASON = "the robot cannot act on conditions; it would do the rest regardless"
 _PIECES = re.compile(
     r"(\s*(?:[.!?;]+(?:\s+|$)|,\s*and then\s+|,\s*then\s+|,\s*and\s+|,\s*but\s+|,\s*or\s+|"
@@ -85,10 +86,18 @@ _NAMED = re.compile(
     r"fetch|call) (?P<name2>[A-Z][a-z]+)\b")
 _THEIR = re.compile(r"\b(?P<pronoun>his|her|their) (?P<noun>place|desk|room|office|seat|table)\b")
 _THEY_NEED = re.compile(
-    r"^(?P<who>(?-i:[A-Z])[\w-]+|(?:my|our) [\w-]+)\s+(?:needs|wants|would like|'d like|could use|"
-    r"is asking for|asked for)\s+(?!to\b)(?P<thing>.+)$",
+    r"^(?P<who>(?-i:[A-Z])[\w-]+|(?:my|our) [\w-]+)(?:'s\s+|\u2019s\s+|\s+)(?:needs|wants|"
+    r"would like|'d like|could use|fancies|is asking for|asking for|asked for|asked me for|"
+    r"is after|after|has run out of|run out of|ran out of|is out of|out of)\s+(?!to\b)"
+    r"(?P<thing>.+)$",
     re.IGNORECASE,
 )
+_FOR_THEM = re.compile(
+    r"^(?:get|take|bring|give|fetch|grab|hand|pass|sort)(?:\s+(?:him|her|them))?"
+    r"(?:\s+(?:one|some|it|them|a few))?(?:\s+(?:out|up|down|over))?"
+    r"(?:\s+(?P<src>(?:from|out of)\s+.+?))?(?:\s+to\s+(?:him|her|them))?$", re.IGNORECASE)
+"""What to do about someone's need, said after it ("... take her one", "get him one from the
+cafe"): the need already says it; only where from is new."""
 """Someone else's need, which is a delivery to them ("Grandma needs her painkillers")."""
 _RELATIVE = re.compile(
     r"^(?:go|walk|head|move|run|drive|come)(?:\s+(?:up|down|upstairs|downstairs|outside|inside|"
@@ -353,11 +362,12 @@ def _replace_in(previous: str, new: str, kinds: Kinds | None = None) -> str | No
     kind = kinds(new) if kinds is not None and new.split()[0].lower() not in lexicon.LOCATIVE \
         else None
     if kind is not None:
+        kind = "person" if kind == "name" else kind
         spans = [m for m in _AFTER_PREP.finditer(previous) if kinds is not None and
-                 kinds(m.group("what")) == kind]
+                 kinds(m.group("what")) in {kind, "name" if kind == "person" else kind}]
         if kind == "person":
             spans += [m for m in _NAME.finditer(previous) if kinds is not None and
-                      kinds(m.group("what")) == kind]
+                      kinds(m.group("what")) in {"person", "name"}]
         if not spans:
             return None
         last = max(spans, key=lambda m: m.start("what"))
@@ -475,6 +485,37 @@ def _uncovered(text: str) -> str | None:
     return first if first in lexicon.UNCOVERED_VERBS else None
 
 
+_FOR_SOMEONE = re.compile(r"^(?P<thing>.+?)\s+for\s+(?P<who>.+)$", re.IGNORECASE)
+
+
+def _telegram(pieces: list[str], kinds: Kinds | None) -> list[str] | None:
+    """Clauses for an errand said in nouns alone, as a note or a text message: "subway. chili
+    chicken. my desk" (where from, what, where to), "Beer. Sofa.", "Americano for me, hot
+    chocolate for Ken"; None when any piece has a verb, or the nouns do not make one errand:
+    one thing with a place or a person, or things each "for" someone."""
+    if kinds is None or not pieces or any(verb_of(p) or _uncovered(p) for p in pieces):
+        return None
+    pieces = [part.strip() for p in pieces for part in p.split(",") if part.strip()]
+    if all(_FOR_SOMEONE.match(p) and kinds(_FOR_SOMEONE.match(p)["who"]) in {"person", "name"}
+           or (_FOR_SOMEONE.match(p) and _FOR_SOMEONE.match(p)["who"].lower() in {"me", "us"})
+           for p in pieces):
+        return [f"bring {p}" for p in pieces]  # "bring Americano for me", "... for Ken"
+    said = [(p, None if kinds(p) == "name" else kinds(p)) for p in pieces]
+    things = [i for i, (_p, kind) in enumerate(said) if kind is None]
+    if len(things) != 1 or len(pieces) < 2 or len(pieces) > 3 or \
+            len(pieces[things[0]].split()) > 4:
+        return None
+    at = things[0]
+    before = [p for p, kind in said[:at] if kind == "place"]
+    after = [p for p, kind in said[at + 1:] if kind in {"place", "person"}]
+    if len(before) + len(after) != len(pieces) - 1 or len(before) > 1 or len(after) > 1:
+        return None
+    source = f" from {before[0]}" if before else ""
+    thing = pieces[at] if _STARTS.match(pieces[at]) or VARIABLE.search(pieces[at]) else \
+        f"the {pieces[at]}"  # "Beer." is a thing here, not someone called Beer
+    return [f"bring {thing}{source} to {after[0] if after else 'me'}"]
+
+
 def read(instruction: str, kinds: Kinds | None = None) -> Reading:
     """Read ``instruction``: the clauses to plan, the parts not done, the released variables.
     ``kinds`` (from the world) tells places and people apart where a correction names one."""
@@ -539,6 +580,12 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         if need is not None and verb_of(text) is None:
             text = f"bring {need.group('thing')} to {need.group('who')}"
             reading.changed = True
+            then = _FOR_THEM.match(_plain(_strip_polite(pieces[i]))) if i < len(pieces) else None
+            if then is not None:  # "Mum fancies an oat bar, take her one"
+                if then.group("src"):
+                    text = f"bring {need.group('thing')} {then.group('src')} to " \
+                           f"{need.group('who')}"
+                i += 1
         if _RELATIVE.match(text):
             # "go upstairs and tell Ken ...", "go and check on Grandma": the rest says where
             reading.changed = True
@@ -786,6 +833,9 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         if text != raw.strip(" .!?"):
             reading.changed = True
         kept.append(text)
+    telegram = _telegram(kept, kinds)
+    if telegram is not None:
+        kept, reading.changed = telegram, True
     reading.clauses = kept
     still = {v for c in kept for v in variables_in(c)}
     reading.released = [v for v in dict.fromkeys(released) if v not in still]

@@ -57,6 +57,21 @@ class State:
     """People the plan took elsewhere (guided), by name, to where they are now."""
 
 
+def _singular(word: str) -> str:
+    """``word`` without a plural ending ("bars" -> "bar", "boxes" -> "box")."""
+    if len(word) > 4 and word.endswith(("ches", "shes", "xes", "sses")):
+        return word[:-2]
+    if len(word) > 3 and word.endswith("s") and not word.endswith("ss"):
+        return word[:-1]
+    return word
+
+
+_DEFINITE = re.compile(r"^(?:the|my|your|our|his|her|their|this|that)\s", re.IGNORECASE)
+"""A thing said as one that exists ("the newspaper"): fetched, never bought."""
+_PART_OF = re.compile(r"^(?:one|some|a few|a couple|two|a bit|a piece) of (?:the|those|these|"
+                      r"my|our|your|his|her|their)\s+", re.IGNORECASE)
+
+
 class Unparsed(Exception):
     """A clause the parser does not read; the model plans the errand instead."""
 
@@ -309,7 +324,7 @@ class Writer:
             return held
         if not text:
             raise Unparsed("no object")
-        return text
+        return _PART_OF.sub("the ", text)  # "one of those oat bars": an oat bar
 
     def named(self, thing: str) -> str:
         """How a step names an object: a variable bare, a literal with "the"."""
@@ -363,6 +378,14 @@ class Writer:
             source = self.state.context[1]
         if source is None and stock:
             stored = self.stocked(thing)
+            shop = self.stocked(thing, shops=True) if stored is None and \
+                "buy" in self.state.actions and not self.at_shop() and \
+                not _DEFINITE.match(thing) else None
+            if shop is not None:  # "an Americano for me": bought at the one cafe that sells it
+                self.go(shop)
+                self.emit(f"{self.verb('buy').verb} {self.named(thing)}")
+                self.got(thing)
+                return
             if stored is not None and not (self.state.here and norm(self.state.here) == norm(
                     stored)):
                 source = stored  # "bring Ken a glass of milk": from the fridge that has milk
@@ -405,9 +428,12 @@ class Writer:
             return None
         # the store whose items name the thing's head noun ("the Georgia coffee": the fridge
         # with canned coffee; "the hand towel" is in no store); one store, or no guess
-        head = [w for w in lexicon.words(thing) if w not in lexicon.DETERMINERS][-1:]
+        head = {_singular(w) for w in [w for w in lexicon.words(thing)
+                                        if w not in lexicon.DETERMINERS][-1:]}
+        want |= {_singular(w) for w in want}  # "oat bars": the Granola Bar
         homes = {home for item, home in stock.items()
-                 if set(head) & (set(lexicon.words(item.replace("|", " "))) - _MEASURES)
+                 if head & {_singular(w) for w in lexicon.words(item.replace("|", " "))
+                            if w not in _MEASURES}
                  or set(lexicon.words(item.split("|")[0])) <= want}  # "an Egg sandwich"
         kind = lexicon.kind_of(thing) if VARIABLE.fullmatch(thing) else None
         if not homes and kind is not None:
