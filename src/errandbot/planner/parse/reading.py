@@ -496,9 +496,9 @@ def _telegram(pieces: list[str], kinds: Kinds | None) -> list[str] | None:
     if kinds is None or not pieces or any(verb_of(p) or _uncovered(p) for p in pieces):
         return None
     pieces = [part.strip() for p in pieces for part in p.split(",") if part.strip()]
-    if all(_FOR_SOMEONE.match(p) and kinds(_FOR_SOMEONE.match(p)["who"]) in {"person", "name"}
-           or (_FOR_SOMEONE.match(p) and _FOR_SOMEONE.match(p)["who"].lower() in {"me", "us"})
-           for p in pieces):
+    wants = [_FOR_SOMEONE.match(p) for p in pieces]
+    if all(m is not None and (m["who"].lower() in {"me", "us"} or
+                              kinds(m["who"]) in {"person", "name"}) for m in wants):
         return [f"bring {p}" for p in pieces]  # "bring Americano for me", "... for Ken"
     said = [(p, None if kinds(p) == "name" else kinds(p)) for p in pieces]
     things = [i for i, (_p, kind) in enumerate(said) if kind is None]
@@ -781,11 +781,11 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         order = _AFTER_YOU.match(text)
         if order is not None and verb_of(order.group("sub")) is not None and \
                 verb_of(order.group("main")) is not None:
-            first, then = ((order.group("main"), order.group("sub"))
-                           if order.group("when").lower() == "before" else
-                           (order.group("sub"), order.group("main")))
+            first, second = ((order.group("main"), order.group("sub"))
+                             if order.group("when").lower() == "before" else
+                             (order.group("sub"), order.group("main")))
             kept.append(first)
-            text = then
+            text = second
             reading.changed = True
         if _KEEP_AS_IS.match(text):
             reading.changed = True
