@@ -122,12 +122,14 @@ class RulesOnly:
     """The deterministic parser with nothing behind it: what it does not read fails."""
 
     name = "rules"
+    last_source = "rules"
 
     def start(self) -> None:
         """Nothing to start."""
 
     def plan_steps(self, request: PlanRequest) -> list[str]:
         """The parser's plan, or ``PlanError``."""
+        self.last_source = "rules"
         steps = parse_plan(request)
         if steps is None:
             raise PlanError("the rules do not read this errand")

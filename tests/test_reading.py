@@ -384,3 +384,11 @@ def test_needs_notes_and_menus(home: Planner, text: str, expected: list[str]) ->
 def test_a_lone_noun_is_not_an_errand(home: Planner) -> None:
     with pytest.raises(PlanError):
         home.plan("The cold one.")
+
+
+def test_a_model_plan_must_do_what_each_verb_asks(planner: Planner) -> None:
+    steps = ["Go to Nakanishi's desk", "Find the person Nakanishi", "Guide them to the Subway"]
+    _calls, reasons = planner.check("Follow Nakanishi to the Subway", [], steps, by_model=True)
+    assert reasons == ["no step does 'Follow Nakanishi to the Subway'"]
+    _calls, reasons = planner.check("Guide Nakanishi to the Subway", [], steps, by_model=True)
+    assert reasons == []

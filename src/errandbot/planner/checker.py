@@ -24,6 +24,7 @@ from errandbot.compiler import Compiler
 from errandbot.errors import CompileError, InputError, PlanError
 from errandbot.places import AmbiguousPlaceError, PlaceMap, UnknownPlaceError, normalize
 from errandbot.planner.base import ActionSpec, NotDone, PlanBackend, PlanRequest
+from errandbot.planner.parse.clauses import split, verb_of
 from errandbot.planner.parse.reading import read
 from errandbot.planner.parse.typos import fix_typos, vocabulary
 from errandbot.script import Call, TaskScript
@@ -227,7 +228,8 @@ class Planner:
         reasons: list[str] = []
         for attempt in range(1, self.max_retries + 2):
             steps = self.backend.plan_steps(request)
-            calls, reasons = self.check(doable, variables, steps, correction)
+            calls, reasons = self.check(doable, variables, steps, correction,
+                                        getattr(self.backend, "last_source", "model") != "rules")
             if not reasons:
                 steps, calls = _without_repeated_moves(steps, calls)
                 return Plan(instruction.strip(), steps, calls, variables, attempts=attempt,
@@ -293,12 +295,14 @@ class Planner:
 
     def check(
         self, instruction: str, variables: list[str], steps: list[str],
-        correction: str | None = None,
+        correction: str | None = None, by_model: bool = False,
     ) -> tuple[list[Call], list[str]]:
         """Compile and check ``steps``; returns the calls and the reasons the plan fails.
 
         Every place and thing the errand names must be in the plan; after a correction, those
-        the correction names (the person may have replaced the others)."""
+        the correction names (the person may have replaced the others). A plan a model wrote
+        (``by_model``) must also do what each clause's verb asks: the parser's plans are
+        written from those verbs."""
         reasons: list[str] = []
         if not steps:
             return [], ["the plan has no steps"]
@@ -328,6 +332,8 @@ class Planner:
             reasons += self._unvisited(correction or instruction, calls)
         if not reasons:
             reasons += self._left_out(correction or instruction, calls)
+        if not reasons and correction is None and by_model:
+            reasons += _actions_asked(instruction, calls)
         return calls, reasons
 
     def _people_as_things(self, calls: list[Call]) -> list[str]:
@@ -455,6 +461,31 @@ class Planner:
                     p.x - g.x, p.y - g.y) <= NEARBY_M) for p in went for g in group):
                 reasons.append(f"the plan does not go to {group[0].name!r}, which the errand names")
         return reasons
+
+
+_DONE_BY: dict[str, frozenset[str]] = {
+    "bring": frozenset({"pass", "place"}), "deliver": frozenset({"pass", "place"}),
+    "take": frozenset({"pick", "buy", "guide", "follow", "place", "pass"}),
+    "put": frozenset({"place"}), "find": frozenset({"find", "find_person", "observe"}),
+    "meet": frozenset({"find_person", "greet"}), "follow": frozenset({"follow"}),
+    "guide": frozenset({"guide"}), "greet": frozenset({"greet", "say"}),
+    "answer": frozenset({"answer"}), "tell": frozenset({"say", "answer", "observe", "count"}),
+    "count": frozenset({"count"}), "observe": frozenset({"observe", "find", "count"}),
+    "open": frozenset({"open"}), "close": frozenset({"close"}),
+    "buy": frozenset({"buy", "pick"}), "go": frozenset({"go_to", "guide", "follow"}),
+}
+"""The skills that do what a clause's verb asks ("bring" is done by a hand-over or a put-down)."""
+
+
+def _actions_asked(instruction: str, calls: list[Call]) -> list[str]:
+    """Each clause that opens with a verb the lexicon knows is done by a skill that does that:
+    "follow Ken to the lab" planned as a guide, or "bring me a cola" planned without a
+    hand-over, does something else than was asked. (The order is the handling check's: "close
+    it after" is done before the hand-over.)"""
+    skills = {call.skill for call in calls}
+    return [f"no step does {clause!r}" for clause in split(instruction)
+            for found in [verb_of(clause)]
+            if found is not None and found[0] in _DONE_BY and not skills & _DONE_BY[found[0]]]
 
 
 def _without_repeated_moves(steps: list[str], calls: list[Call]) -> tuple[list[str], list[Call]]:
