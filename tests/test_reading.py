@@ -392,3 +392,9 @@ def test_a_model_plan_must_do_what_each_verb_asks(planner: Planner) -> None:
     assert reasons == ["no step does 'Follow Nakanishi to the Subway'"]
     _calls, reasons = planner.check("Guide Nakanishi to the Subway", [], steps, by_model=True)
     assert reasons == []
+
+
+def test_a_place_read_into_a_thing_is_sent_back(planner: Planner) -> None:
+    _calls, reasons = planner.check("Fetch my bag from room 73B1", [], [
+        "Find the bag from room 73B1", "Pick the bag from room 73B1", "Go to the @user@", "Pass"])
+    assert any("has a place in it" in r for r in reasons)

@@ -347,6 +347,11 @@ class Planner:
                     for w in lexicon.words(v)):
                 reasons.append(f"step {call.step!r} names no thing")
                 continue
+            said = " ".join(v for k, v in call.args.items() if k in {"object", "item"})
+            if re.search(r"\s(?:from|out of|into|onto)\s+\S", said, re.IGNORECASE):
+                # "Find the bag from room 73B1": a place read as part of the thing
+                reasons.append(f"step {call.step!r}: {said!r} has a place in it")
+                continue
             if call.skill not in {"pick", "buy"}:
                 continue
             thing = " ".join(call.args.values())

@@ -110,14 +110,16 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
                   flags=re.IGNORECASE)  # "hand it over to Grandma"
     if head.lower().startswith("me "):
         head, to_me = head[3:], True
+    head = re.sub(r"\s+from\s+(?:upstairs|downstairs|outside|inside|out there|in there)$", "",
+                  head, flags=re.IGNORECASE)  # "some from upstairs": where its store is
     src = c.place("from", "out of", "off")
     # "from the bin in 73B2 down to the garbage station": "to" says where, "in" which bin
     dest = c.place("to", "into", "onto") if src is not None else None
     dest = dest or c.place("to", "into", "onto", "in", "on", "at", "near", "next to", "inside",
                            "beside", "under", "behind", "in front of")
     if src is None and dest is None:
-        unknown = re.match(r"^(?P<thing>.+?)\s+(?:from|out of)\s+(?P<place>(?:the|a|an|my|our)"
-                           r"\s+.+)$", head, re.IGNORECASE)
+        unknown = re.match(r"^(?P<thing>.+?)\s+(?:from|out of)\s+(?P<place>(?:(?:the|a|an|my|our)"
+                           r"\s+.+|room\s+\S+|\S*\d\S*.*))$", head, re.IGNORECASE)
         if unknown is not None:  # "the drill from the garage": kept, and refused if unknown
             head = unknown.group("thing")
             w.go(unknown.group("place"))
