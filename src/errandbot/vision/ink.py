@@ -5,9 +5,9 @@ read, "Orange" above it not), and a part of a name offered as the name is worse 
 the person cannot tell which drink "Juice" is, and the robot would look for a label that does
 not exist. So for every name line read, the band of one line height right above and right
 below it, as wide as the line, is checked for ink that looks like text (as many light/dark
-transitions along its rows as a line of text has) that no read line covers. Such a band makes
-the reader look again closer, and a name whose band stays unread after that is offered as
-unsure, not as verified.
+transitions along its rows as a line of text has, in short runs) that no read line covers.
+Such a band makes the reader look again closer, and a name whose band stays unread after that
+is offered as unsure, not as verified.
 
 Design decision: measure the pixels around what was read, not the reading itself, since what
 was missed leaves no trace in the reading. Rejected: trusting a line's recognition score, which
@@ -27,18 +27,32 @@ INK_DELTA = 45
 TEXT_LIKE = 0.45
 """A band holds text when its transitions per pixel reach this share of the read line's."""
 MIN_TRANSITIONS = 0.04
-"""... and at least this many per pixel of width (a plain edge or a gradient has almost none)."""
+"""... and at least this many per pixel of width (a plain edge or a gradient has almost none),
+STROKE_RUN: and its ink comes in runs no longer than this share of its height (the strokes of
+letters; the edge of a box or a product's colour runs on)."""
+STROKE_RUN = 0.6
 
 
-def _transitions(gray: np.ndarray, box: Box) -> float:
-    """Light/dark changes per pixel of width along the rows of ``box`` (mean over rows)."""
+def _strokes(gray: np.ndarray, box: Box) -> tuple[float, float]:
+    """Light/dark changes per pixel of width along the rows of ``box`` (mean over rows), and
+    the median length of the ink runs over the box's height. The ink is smoothed along rows
+    first (a pixel is ink when two of three neighbours are), so sensor noise at an edge does
+    not pass for strokes."""
     x0, y0, x1, y1 = box
     patch = gray[max(0, y0):max(0, y1), max(0, x0):max(0, x1)]
-    if patch.size == 0 or patch.shape[1] < 4:
-        return 0.0
-    ink = np.abs(patch - np.median(patch)) >= INK_DELTA
-    changes = np.abs(np.diff(ink.astype(np.int8), axis=1)).sum(axis=1)
-    return float(changes.mean()) / patch.shape[1]
+    if patch.size == 0 or patch.shape[1] < 6:
+        return 0.0, 0.0
+    raw = (np.abs(patch - np.median(patch)) >= INK_DELTA).astype(np.int8)
+    ink = (raw[:, :-2] + raw[:, 1:-1] + raw[:, 2:]) >= 2
+    edges = np.diff(ink.astype(np.int8), axis=1)
+    changes = np.abs(edges).sum(axis=1)
+    runs: list[int] = []
+    for row in edges:
+        starts = np.flatnonzero(row == 1)
+        ends = np.flatnonzero(row == -1)
+        runs.extend(int(e - starts[starts < e][-1]) for e in ends if (starts < e).any())
+    run = float(np.median(runs)) / patch.shape[0] if runs else 0.0
+    return float(changes.mean()) / ink.shape[1], run
 
 
 def _covered(band: Box, lines: list[TextBox]) -> bool:
@@ -63,7 +77,7 @@ def unread_bands(image: Image.Image, lines: list[TextBox]) -> list[tuple[Box, Bo
         if seg.price:
             continue
         top, bottom = seg.lines[0], seg.lines[-1]
-        own = max(_transitions(gray, line.box) for line in seg.lines)
+        own = max(_strokes(gray, line.box)[0] for line in seg.lines)
         if own <= 0:
             continue
         x0, x1 = seg.box[0], seg.box[2]
@@ -76,8 +90,9 @@ def unread_bands(image: Image.Image, lines: list[TextBox]) -> list[tuple[Box, Bo
         for band in bands:
             if band[3] - band[1] < 4 or band[2] > width:
                 continue
-            ink = _transitions(gray, band)
-            if ink >= max(MIN_TRANSITIONS, TEXT_LIKE * own) and not _covered(band, lines):
+            ink, run = _strokes(gray, band)
+            if (ink >= max(MIN_TRANSITIONS, TEXT_LIKE * own) and run <= STROKE_RUN
+                    and not _covered(band, lines)):
                 found.append((seg.box, band))
                 break
     return found

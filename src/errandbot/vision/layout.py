@@ -315,12 +315,33 @@ def segments(lines: list[TextBox]) -> list[Segment]:
     """Every name and price piece of the lines read: pieces of one name on a row joined, then
     the lines of one label stacked (``stack_labels``). Prices read as bare numbers count only
     where the picture has at least two prices and not only dollar ones (a "(yen)" board)."""
-    segs = join_words([seg for line in lines for seg in split_line(line)])
+    segs = _steady_slopes(join_words([seg for line in lines for seg in split_line(line)]))
     prices = [seg for seg in segs if seg.price]
     signed = [seg for seg in prices if not seg.bare]
     if len(prices) < 2 or (signed and all(seg.text.startswith("$") for seg in signed)):
         segs = [seg for seg in segs if not seg.bare]
     return stack_labels(segs)
+
+
+LONG_LINE = 3.0
+"""Lines at least this many times as long as they are high vote on a short piece's slope..."""
+STEADY_LINE = 10.0
+"""... and one at least this long keeps its own."""
+
+
+def _steady_slopes(segs: list[Segment]) -> list[Segment]:
+    """Short pieces ("Fish Burger", "¥620") take the slope of the longer lines nearest them (the
+    median of up to seven): a short line's own slope is a pixel of noise over its length, and
+    a row is followed across the board, far past the line's end."""
+    long = [s for s in segs if s.length >= LONG_LINE * max(1.0, s.thickness)]
+    if len(long) < 3:
+        return segs
+    for seg in segs:
+        if seg.length >= STEADY_LINE * max(1.0, seg.thickness):
+            continue
+        near = sorted(long, key=lambda s: math.dist(s.center, seg.center))[:7]
+        seg.slope = statistics.median(s.slope for s in near)
+    return segs
 
 
 STACK_STEP = 1.5
@@ -350,7 +371,8 @@ def _own_prices(line: Segment, names: list[Segment], prices: list[Segment]) -> l
         if not share_row(line, p):
             continue
         lo, hi = sorted((x, p.center[0]))
-        if not any(n is not line and lo < n.center[0] < hi and share_row(n, p) for n in names):
+        if not any(n is not line and lo < n.center[0] < hi and share_row(n, p)
+                   and share_row(n, line) for n in names):
             own.append(p)
     return own
 
@@ -483,7 +505,7 @@ def _badge(seg: Segment) -> bool:
 
 def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int, str],
                   used: set[int]) -> None:
-    """A price with no name on its row goes to the nearest unpriced name above it, the price
+    """A price with no name on its row at all goes to the nearest unpriced name above it, the price
     overlapping the name's width or starting within three line heights after it (a price button
     under a can, the price under the name on a shelf tag); a badge ("HOT") or a line set larger
     than names are (a heading) is passed over and never takes it; nothing priced may stand
@@ -492,7 +514,7 @@ def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int,
         return
     typical = statistics.median(seg.size for seg in names)
     for p_index, price in enumerate(prices):
-        if p_index in used:
+        if p_index in used or any(share_row(seg, price) for seg in names if not _badge(seg)):
             continue
         above = []
         for i, seg in enumerate(names):
