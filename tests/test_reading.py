@@ -398,3 +398,17 @@ def test_a_place_read_into_a_thing_is_sent_back(planner: Planner) -> None:
     _calls, reasons = planner.check("Fetch my bag from room 73B1", [], [
         "Find the bag from room 73B1", "Pick the bag from room 73B1", "Go to the @user@", "Pass"])
     assert any("has a place in it" in r for r in reasons)
+
+
+@pytest.mark.parametrize("text,part", [
+    ("Bring me a coffee from the fridge, no sugar.", "no sugar"),
+    ("Go to Ken's room quietly, he's asleep.", "quietly"),
+    ("Bring Grandma her tea after lunch.", "after lunch"),
+    ("Take out the rubbish and bring me the newspaper from the front door.",
+     "Take out the rubbish"),
+])
+def test_how_and_when_the_robot_cannot_choose_is_named(home: Planner, text: str,
+                                                       part: str) -> None:
+    plan = home.plan(text)
+    assert [n.text for n in plan.not_done] == [part]
+    assert "sugar" not in " ".join(plan.steps)

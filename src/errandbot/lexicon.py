@@ -94,9 +94,11 @@ TIME = re.compile(
     r"^(?:(?:later|tomorrow|tonight|this (?:morning|afternoon|evening)|in (?:an|a|\d+) "
     r"(?:hour|hours|minutes?)|at \d{1,2}(?::\d\d)?(?: ?[ap]m)?|on (?:monday|tuesday|wednesday|"
     r"thursday|friday|saturday|sunday)|first thing(?: tomorrow)?)\b[,\s]*)"
-    r"|[,\s]+(?:later|tomorrow|tonight|this (?:morning|afternoon|evening)|in (?:an|a|\d+) "
+    r"|[,\s]+(?:later|tomorrow|tonight|this (?:morning|afternoon|evening)|in (?:an|a|\d+|"
+    r"one|two|three|five|ten|fifteen|twenty|thirty|a few|half an) "
     r"(?:hour|hours|minutes?)|at \d{1,2}(?::\d\d)? ?(?:[ap]m|o'clock)|on (?:monday|tuesday|"
-    r"wednesday|thursday|friday|saturday|sunday))$",
+    r"wednesday|thursday|friday|saturday|sunday)|(?:after|before) (?:breakfast|lunch|dinner|"
+    r"supper|work|school|the meeting))$",
     re.IGNORECASE,
 )
 """A time the errand is for ("tomorrow, bring me ..."): the robot acts now, so it is not done."""
@@ -194,7 +196,8 @@ CANCEL = re.compile(
 """Words that take back what was just said ("never mind", "scratch that")."""
 
 CORRECTION = re.compile(
-    r"^(?:actually|no|oops|sorry(?=\s*,)|i mean|i meant|rather|or rather|make (?:it|that)|"
+    r"^(?:actually|no(?=\s*(?:[,.!;]|$|(?:i mean|i meant|actually|sorry|wait|make|the|a|an|my|"
+    r"to|in|at|on|from)\b))|oops|sorry(?=\s*,)|i mean|i meant|rather|or rather|make (?:it|that)|"
     r"change (?:it|that) to|on second thought|on second thoughts|wait(?=\s*,))\b[\s,]*",
     re.IGNORECASE,
 )

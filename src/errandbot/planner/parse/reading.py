@@ -112,8 +112,15 @@ _AFTER_YOU = re.compile(
 )
 """A step said after the one it follows ("close the fridge after you take @drink@ out")."""
 _DISPOSE = re.compile(r"^(?:throw|chuck|toss)\s+(?:away|out)\b|^(?:get rid of|dispose of|"
-                      r"bin|recycle|clean up|tidy up)\b|^(?:put|throw)\s+(?:\S+\s+){0,3}?away$",
-                      re.IGNORECASE)
+                      r"bin|recycle|clean up|tidy up)\b|^(?:put|throw)\s+(?:\S+\s+){0,3}?away$"
+                      r"|^(?:take|put)\s+(?:out\s+)?(?:the\s+)?(?:rubbish|trash|garbage|bins?|"
+                      r"recycling)(?:\s+out)?$", re.IGNORECASE)
+_WITHOUT = re.compile(r"^(?:no|without|with no|hold the|not too much|extra)\s+\w+", re.IGNORECASE)
+"""How the person wants a thing made ("no sugar", "without ice"): the robot fetches what is
+there and cannot make sure of that."""
+_MANNER = re.compile(r"[,\s]+(?P<how>quietly|silently|softly|without a sound|on tiptoe)$",
+                     re.IGNORECASE)
+"""How to move that the robot cannot choose ("go to Ken's room quietly")."""
 _SWITCH = re.compile(r"^(?:put|set|leave)\s+(?:\S+\s+){1,3}?(?:on|off)$", re.IGNORECASE)
 """"Put the kettle on": switching a thing on, which no skill does (not putting it down)."""
 _ROUTE = re.compile(r",?\s+(?:through|via|by way of|by crossing|crossing|passing through|past)\s+"
@@ -281,7 +288,8 @@ def _opens_clause(piece: str) -> bool:
     first = text.split()[0].lower().strip(",")
     if verb_of(text) is not None or first in lexicon.UNCOVERED_VERBS:
         return True
-    if lexicon.NEGATION.match(text) or lexicon.CANCEL.match(text) or _FORGET.match(text):
+    if lexicon.NEGATION.match(text) or lexicon.CANCEL.match(text) or _FORGET.match(text) or \
+            _WITHOUT.match(text):
         return True
     if lexicon.CORRECTION.match(text) or re.match(r"^(?:if|unless|only|when|once|in case|as long|"
                                                   r"provided|until|instead|not)\b", text, re.I):
@@ -790,6 +798,17 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         if _KEEP_AS_IS.match(text):
             reading.changed = True
             continue
+        if _WITHOUT.match(text) and verb_of(text) is None and kept:
+            reading.not_done.append(NotDone(text, "the robot fetches what is there; it cannot "
+                                                  "make sure of that"))
+            reading.changed = True
+            continue
+        how = _MANNER.search(text)
+        if how is not None and verb_of(text) is not None:
+            reading.not_done.append(NotDone(how.group("how"), "the robot cannot choose how it "
+                                                              "moves"))
+            text = text[: how.start()].strip()
+            reading.changed = True
         if _DISPOSE.match(text) or _SWITCH.match(text):
             reason = ("the robot has no skill to switch things on or off" if _SWITCH.match(text)
                       else "the robot has no skill to throw or put things away")
