@@ -29,6 +29,7 @@ if TYPE_CHECKING:
     from errandbot.library import TaskLibrary
     from errandbot.places import PlaceMap
     from errandbot.planner.checker import Planner
+    from errandbot.robot.base import Robot
     from errandbot.runs import RunStore
     from errandbot.skills import SkillLibrary
     from errandbot.store import Database
@@ -60,14 +61,14 @@ def _openai_vision(app: App) -> Any:
 
 
 def _sim_robot(app: App, state: dict[str, Any] | None = None,
-               on_progress: Callable[[dict[str, Any]], None] | None = None) -> Any:
+               on_progress: Callable[[dict[str, Any]], None] | None = None) -> Robot:
     from errandbot.robot.sim import SimRobot
 
     return SimRobot.from_state(app.world, state) if state else SimRobot(app.world)
 
 
 def _ros1_robot(app: App, state: dict[str, Any] | None = None,
-                on_progress: Callable[[dict[str, Any]], None] | None = None) -> Any:
+                on_progress: Callable[[dict[str, Any]], None] | None = None) -> Robot:
     from errandbot.robot.ros1 import Ros1Robot
 
     site = app.config.ros_site
@@ -243,10 +244,11 @@ class App:
         return [(h.task.instruction, h.task.plan) for h in hits if h.score >= 0.5]
 
     def robot(self, state: dict[str, Any] | None = None,
-              on_progress: Callable[[dict[str, Any]], None] | None = None) -> Any:
+              on_progress: Callable[[dict[str, Any]], None] | None = None) -> Robot:
         """The configured robot (``robot``), connected: the simulated one fresh at the world's
         start or as a run left it (``state``), or a ROS 1 robot (which keeps its own state)."""
-        robot = self.make("robot", self.config.robot, state=state, on_progress=on_progress)
+        robot: Robot = self.make("robot", self.config.robot, state=state,
+                                 on_progress=on_progress)
         robot.connect()
         return robot
 

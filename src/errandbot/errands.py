@@ -32,6 +32,7 @@ if TYPE_CHECKING:
     from errandbot.library import RecallHit
     from errandbot.planner.base import NotDone
     from errandbot.planner.checker import Plan
+    from errandbot.robot.base import Robot
     from errandbot.runs import RunRecord
     from errandbot.runtime import RunReport
     from errandbot.script import TaskScript
@@ -151,7 +152,7 @@ def partial_refusal(not_done: list[NotDone]) -> PlanError:
 
 
 def errand(app: App, instruction: str, channel: Channel, transcript: Transcript | None,
-           choices: dict[str, str], robot: Any | None = None,
+           choices: dict[str, str], robot: Robot | None = None,
            reports: list[RunReport] | None = None, approve: bool = False,
            run_id: str | None = None, confirm_recalled: bool = False,
            correction: tuple[str, list[str]] | None = None,
@@ -200,7 +201,7 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
     report = _report_for(run_id, instruction, script, hit is not None, recall_info)
     if reports is not None:
         reports.append(report)
-    state = robot.state() if callable(getattr(robot, "state", None)) else None
+    state = robot.state()
     from errandbot.runs import RunRecord
 
     record = RunRecord(
@@ -225,7 +226,7 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
 
 
 def execute(app: App, record: RunRecord, report: RunReport, channel: Channel,
-            transcript: Transcript | None, robot: Any) -> RunReport:
+            transcript: Transcript | None, robot: Robot) -> RunReport:
     """Run (or go on running) a stored run on ``robot``, recording as it goes; stores the
     task in the library once the run has got somewhere, if it was planned for this run."""
     from errandbot.library import StoredTask

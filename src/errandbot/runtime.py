@@ -37,7 +37,7 @@ from errandbot.options import (
     typed_option,
 )
 from errandbot.places import PlaceMap
-from errandbot.robot.base import ActionResult, Robot
+from errandbot.robot.base import ACTIONS, ActionResult, Robot
 from errandbot.script import Call, TaskScript
 from errandbot.skills import Expansion, SkillLibrary
 from errandbot.status import RunStatus
@@ -279,11 +279,7 @@ class Runner:
         return report
 
     def _robot_state(self) -> dict[str, Any] | None:
-        state = getattr(self.robot, "state", None)
-        if not callable(state):
-            return None
-        data: dict[str, Any] = state()
-        return data
+        return self.robot.state()
 
     def _end(self, report: RunReport) -> None:
         if self.journal is not None:
@@ -462,13 +458,12 @@ class Runner:
         """Carry out a checked call: the skill's robot method, its parameters in order (and,
         for a hand-over, where the person placed the object)."""
         skill = self.skills.get(call.skill)
-        method = getattr(self.robot, skill.robot, None)
+        method = ACTIONS.get(skill.robot)
         if method is None:
             raise CallRejected(f"refused call {call.skill}: the robot cannot {skill.robot}")
         extra = {"pose": pose} if pose is not None else {}
-        result: ActionResult = method(*[call.args.get(p.name) for p in skill.params], key=key,
-                                      **extra)
-        return result
+        return method(self.robot)(*[call.args.get(p.name) for p in skill.params], key=key,
+                                  **extra)
 
     def _placement(self, call: Call, report: RunReport) -> dict[str, Any] | None:
         """The pose the person placed the object of a hand-over at, if they placed the chosen

@@ -1,17 +1,29 @@
-"""The robot interface every backend implements (simulated world, ROS 1 later).
+"""The robot interface every backend implements (the simulated world, ROS 1).
+
+``Robot`` declares every method a skill can name (``robot:`` in ``data/skills.yaml``), plus
+what the runtime and the run store need: ``location``, ``capture``, ``state`` (saved with the
+run after every action), ``from_state`` (the robot as a run left it) and ``cancel``. ``ACTIONS``
+maps a skill's ``robot`` name to that method, so the runtime calls a skill through a typed table
+rather than looking a name up on the object (``tests/test_skills.py`` checks that every skill's
+method is in it).
 
 Actions return an ``ActionResult`` rather than raising, because a failed pick is an outcome the
 runtime reports and may ask the person about, not a crash. Each action takes an optional
 ``key`` (idempotency key: run id and step index) so that a backend can refuse to do a finished
-action twice after a resume. ``connect()`` is the only place a backend may open connections.
+action twice after a resume (``robot.common.ActionLog``). ``connect()`` is the only place a
+backend may open connections.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
-from PIL import Image
+if TYPE_CHECKING:
+    from PIL import Image
+
+    from errandbot.places import PlaceMap
 
 
 @dataclass
@@ -65,3 +77,66 @@ class Robot(Protocol):
 
     def find(self, thing: str, key: str | None = None) -> ActionResult:
         """Look for an object or a person here; ``detail["found"]`` says whether it was seen."""
+
+    def find_person(self, person: str, key: str | None = None) -> ActionResult:
+        """Look for ``person`` here; ``detail["found"]`` says whether they were seen."""
+
+    def greet(self, person: str | None = None, key: str | None = None) -> ActionResult:
+        """Greet ``person`` (or everyone here)."""
+
+    def answer(self, question: str | None = None, key: str | None = None) -> ActionResult:
+        """Listen for a question (``question``, if known) and answer it."""
+
+    def observe(self, thing: str, key: str | None = None) -> ActionResult:
+        """Look at ``thing`` here and report what is there."""
+
+    def count(self, thing: str, key: str | None = None) -> ActionResult:
+        """Count the things here that match ``thing``."""
+
+    def follow(self, person: str | None = None, place: str | None = None,
+               key: str | None = None) -> ActionResult:
+        """Follow ``person``; with ``place``, the robot ends up there."""
+
+    def guide(self, person: str | None, place: str, key: str | None = None) -> ActionResult:
+        """Lead ``person`` to ``place``; the robot ends up there."""
+
+    def bring(self, thing: str, place: str | None = None, key: str | None = None) -> ActionResult:
+        """Fetch ``thing`` (from ``place``, if given) and hold it."""
+
+    def state(self) -> dict[str, Any]:
+        """What a resumed run needs to go on with this robot (JSON-ready; its ``log`` is the
+        action log)."""
+
+    @classmethod
+    def from_state(cls, world: PlaceMap, state: dict[str, Any]) -> Robot:
+        """The robot as ``state()`` left it; call ``connect()`` before acting."""
+
+    def cancel(self) -> int:
+        """Stop what the robot is doing now (the step fails as cancelled); returns how many
+        actions were stopped."""
+
+
+Action = Callable[..., ActionResult]
+"""A robot method a skill calls: the skill's parameters in order, then ``key=`` (and, for a
+hand-over, ``pose=``)."""
+
+ACTIONS: dict[str, Callable[[Robot], Action]] = {
+    "navigate": lambda r: r.navigate,
+    "open": lambda r: r.open,
+    "close": lambda r: r.close,
+    "pick": lambda r: r.pick,
+    "place": lambda r: r.place,
+    "hand_over": lambda r: r.hand_over,
+    "buy": lambda r: r.buy,
+    "say": lambda r: r.say,
+    "find": lambda r: r.find,
+    "find_person": lambda r: r.find_person,
+    "greet": lambda r: r.greet,
+    "answer": lambda r: r.answer,
+    "observe": lambda r: r.observe,
+    "count": lambda r: r.count,
+    "follow": lambda r: r.follow,
+    "guide": lambda r: r.guide,
+    "bring": lambda r: r.bring,
+}
+"""Every robot method a skill may name (``robot:`` in a skills file), by that name."""

@@ -56,6 +56,7 @@ from PIL import Image
 from errandbot.errors import InputError, RobotError
 from errandbot.places import Leg, Place, PlaceMap, UnknownPlaceError
 from errandbot.robot.base import ActionResult
+from errandbot.robot.common import ActionLog, route_floors
 
 if TYPE_CHECKING:
     from errandbot.robot.base import Robot
@@ -722,7 +723,7 @@ class Ros1Robot:
         self._start = world.get(start or world.start).symbol
         self._location = self._start
         self.on_progress = on_progress
-        self.log: list[dict[str, Any]] = []
+        self.log = ActionLog()
         self.connected = False
         self.location_source = "start"
         self._lock = threading.Lock()
@@ -850,7 +851,7 @@ class Ros1Robot:
         if state.get("backend") != "ros1" or state.get("world") != world.name:
             raise InputError(f"saved robot state is not a ros1 state for world {world.name!r}")
         robot = cls(world, site, start=state.get("location"), on_progress=on_progress)
-        robot.log = copy.deepcopy(list(state.get("log", [])))
+        robot.log = ActionLog(state.get("log", []))
         return robot
 
     def active_goals(self) -> list[str]:
@@ -875,19 +876,10 @@ class Ros1Robot:
         """Run one action once: replay a finished key, else send it under a goal id and log it."""
         if not self.connected:
             return ActionResult(False, error=f"{action}: robot not connected (call connect())")
-        attempts = 0
-        if key is not None:
-            for entry in self.log:
-                if entry["key"] != key:
-                    continue
-                if entry["ok"]:
-                    if entry["action"] != action:
-                        return ActionResult(False, error=f"key {key!r} was already used for "
-                                            f"{entry['action']!r}, not {action!r}")
-                    detail = copy.deepcopy(entry["detail"])
-                    detail["replayed"] = True
-                    return ActionResult(True, detail)
-                attempts += 1
+        replayed = self.log.replay(action, key)
+        if replayed is not None:
+            return replayed
+        attempts = self.log.failed_tries(key)
         self._counter += 1
         if key is None:
             import rospy
@@ -899,9 +891,7 @@ class Ros1Robot:
         with self._lock:
             self._cancelled = False
         result = body(goal_id)
-        self.log.append({"action": action, "args": copy.deepcopy(args), "key": key,
-                         "ok": result.ok, "at": at, "goal_id": goal_id,
-                         "detail": copy.deepcopy(result.detail), "error": result.error})
+        self.log.record(action, args, key, at, result, goal_id=goal_id)
         return result
 
     def _context(self, args: Mapping[str, Any], key: str | None, goal_id: str,
@@ -1068,10 +1058,10 @@ class Ros1Robot:
             except InputError as exc:
                 return ActionResult(False, error=str(exc))
             start = self._location
-            floors = [self.world.get(start).floor]
+            start_floor = self.world.get(start).floor
             detail: dict[str, Any] = {"from": start, "to": target.symbol,
                                       "route": [leg.to_dict() for leg in legs],
-                                      "floors": floors, "goals": []}
+                                      "floors": [start_floor], "goals": []}
             for index, leg in enumerate(legs):
                 with self._lock:
                     cancelled = self._cancelled
@@ -1089,8 +1079,7 @@ class Ros1Robot:
                     detail["reached"] = self._location
                     return ActionResult(False, detail, error=outcome.error)
                 self._location = leg.end
-                if leg.to_floor and leg.to_floor != floors[-1]:
-                    floors.append(leg.to_floor)
+                detail["floors"] = route_floors(start_floor, legs[:index + 1])
             return ActionResult(True, detail)
 
         return self._act("navigate", {"symbol": symbol}, key, body)
@@ -1179,11 +1168,9 @@ class Ros1Robot:
             assert self._frame is not None
             msg = self._frame[0]
         image = image_msg_to_pil(msg)
-        self.log.append({"action": "capture", "args": {"view": view}, "key": None, "ok": True,
-                         "at": self._location, "detail": {
-                             "topic": self.site.camera_topic, "type": self.site.camera_type,
-                             "stamp": msg.header.stamp.to_sec(), "size": list(image.size)},
-                         "error": None})
+        self.log.record("capture", {"view": view}, None, self._location, ActionResult(True, {
+            "topic": self.site.camera_topic, "type": self.site.camera_type,
+            "stamp": msg.header.stamp.to_sec(), "size": list(image.size)}))
         return image
 
     def _speak(self, text: str) -> _Outcome:

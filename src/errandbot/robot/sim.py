@@ -28,6 +28,7 @@ from errandbot import lexicon
 from errandbot.errors import InputError, RobotError
 from errandbot.places import Item, Place, PlaceMap, normalize
 from errandbot.robot.base import ActionResult
+from errandbot.robot.common import ActionLog, route_floors
 
 if TYPE_CHECKING:
     from errandbot.robot.base import Robot
@@ -105,7 +106,7 @@ class SimRobot:
             if p.container is not None
         }
         self._placed: dict[str, list[dict[str, Any]]] = {}
-        self.log: list[dict[str, Any]] = []
+        self.log = ActionLog()
         self.last_view: dict[str, Any] = {}
         self.connected = False
 
@@ -167,10 +168,15 @@ class SimRobot:
             for symbol in state.get("placed", {}):
                 world.get(symbol)
             robot._placed = copy.deepcopy(state.get("placed", {}))
-            robot.log = copy.deepcopy(list(state.get("log", [])))
+            robot.log = ActionLog(state.get("log", []))
         except (KeyError, TypeError) as exc:
             raise InputError(f"saved robot state is incomplete: {exc}") from None
         return robot
+
+    def cancel(self) -> int:
+        """Stop what the robot is doing: a simulated action ends before its call returns, so
+        nothing is ever in flight to stop (0)."""
+        return 0
 
     # ------------------------------------------------------------------ machinery
 
@@ -183,33 +189,14 @@ class SimRobot:
         """Run one action once: replay a finished key, sleep the step delay, log the outcome."""
         if not self.connected:
             return ActionResult(False, error=f"{action}: robot not connected (call connect())")
-        if key is not None:
-            for entry in self.log:
-                if entry["key"] == key and entry["ok"]:
-                    if entry["action"] != action:
-                        return ActionResult(
-                            False,
-                            error=f"key {key!r} was already used for {entry['action']!r}, "
-                            f"not {action!r}",
-                        )
-                    detail = copy.deepcopy(entry["detail"])
-                    detail["replayed"] = True
-                    return ActionResult(True, detail)
+        replayed = self.log.replay(action, key)
+        if replayed is not None:
+            return replayed
         at = self._location
         if self.step_delay:
             time.sleep(self.step_delay)
         result = body()
-        self.log.append(
-            {
-                "action": action,
-                "args": copy.deepcopy(args),
-                "key": key,
-                "ok": result.ok,
-                "at": at,
-                "detail": copy.deepcopy(result.detail),
-                "error": result.error,
-            }
-        )
+        self.log.record(action, args, key, at, result)
         return result
 
     def _refers_to_container(self, place: Place, target: str | None) -> bool:
@@ -232,10 +219,7 @@ class SimRobot:
             except InputError as exc:
                 return ActionResult(False, error=str(exc))
             start = self._location
-            floors = [self.world.get(start).floor]
-            for leg in legs:
-                if leg.to_floor and leg.to_floor != floors[-1]:
-                    floors.append(leg.to_floor)
+            floors = route_floors(self.world.get(start).floor, legs)
             self._location = target.symbol
             return ActionResult(
                 True,
@@ -294,20 +278,9 @@ class SimRobot:
         else:
             image = scenes.render_blank(None, seed=seed)
             self.last_view = {"place": place.symbol, "kind": "blank", "items": [], "open": True}
-        self.log.append(
-            {
-                "action": "capture",
-                "args": {"view": view},
-                "key": None,
-                "ok": True,
-                "at": place.symbol,
-                "detail": {
-                    "kind": self.last_view["kind"],
-                    "items": [i["item"] for i in self.last_view["items"]],
-                },
-                "error": None,
-            }
-        )
+        seen = {"kind": self.last_view["kind"],
+                "items": [i["item"] for i in self.last_view["items"]]}
+        self.log.record("capture", {"view": view}, None, place.symbol, ActionResult(True, seen))
         return image
 
     def _open_or_close(self, action: str, target: str | None, key: str | None) -> ActionResult:
