@@ -3,9 +3,9 @@
 ``Robot`` declares every method a skill can name (``robot:`` in ``data/skills.yaml``), plus
 what the runtime and the run store need: ``location``, ``capture``, ``state`` (saved with the
 run after every action), ``from_state`` (the robot as a run left it) and ``cancel``. ``ACTIONS``
-maps a skill's ``robot`` name to that method, so the runtime calls a skill through a typed table
-rather than looking a name up on the object (``tests/test_skills.py`` checks that every skill's
-method is in it).
+maps a skill's ``robot`` name to that method, so the runtime calls a skill through a typed
+table rather than looking a name up on the object (``tests/test_robot_common.py`` checks that
+every skill's method is in it).
 
 Actions return an ``ActionResult`` rather than raising, because a failed pick is an outcome the
 runtime reports and may ask the person about, not a crash. Each action takes an optional
