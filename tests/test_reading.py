@@ -262,8 +262,9 @@ def test_someone_the_map_does_not_know_is_not_looked_for_where_the_thing_was(
 
 
 @pytest.mark.parametrize("text,expected", [
-    ("Take the newspaper to the sofa, oops, I meant the armchair.",
-     ["Find the newspaper", "Pick the newspaper", "Go to the armchair", "Place it"]),
+    ("Take the newspaper from the coffee table to the sofa, oops, I meant the armchair.",
+     ["Go to the coffee table", "Find the newspaper", "Pick the newspaper", "Go to the armchair",
+      "Place it"]),
     ("Bring me tea from the counter, no wait, juice.",
      ["Go to the counter", "Find the juice", "Pick the juice", "Go to the @user@", "Pass"]),
     ("Give the juice from the fridge to Ken, I mean Mum.",
@@ -286,10 +287,10 @@ def test_a_correction_that_replaces_nothing_said_is_listed_not_dropped(planner: 
 
 
 @pytest.mark.parametrize("text,expected", [
-    ("Take the tea to Grandma and the juice from the fridge to Ken.",
-     ["Find the tea", "Pick the tea", "Go to Grandma's armchair", "Find the person Grandma",
-      "Pass", "Go to the fridge", "Find the juice", "Pick the juice", "Go to Ken's room",
-      "Find the person Ken", "Pass"]),
+    ("Take the tea from the counter to Grandma and the juice from the fridge to Ken.",
+     ["Go to the counter", "Find the tea", "Pick the tea", "Go to Grandma's armchair",
+      "Find the person Grandma", "Pass", "Go to the fridge", "Find the juice", "Pick the juice",
+      "Go to Ken's room", "Find the person Ken", "Pass"]),
     ("Buy a loaf of bread and six eggs, then put the eggs in the fridge and the bread on the "
      "counter.", ["Go to the corner shop", "Buy a loaf of bread", "Buy six eggs",
                   "Go to the fridge", "Place it", "Go to the counter", "Place it"]),
@@ -403,7 +404,7 @@ def test_a_place_read_into_a_thing_is_sent_back(planner: Planner) -> None:
 @pytest.mark.parametrize("text,part", [
     ("Bring me a coffee from the fridge, no sugar.", "no sugar"),
     ("Go to Ken's room quietly, he's asleep.", "quietly"),
-    ("Bring Grandma her tea after lunch.", "after lunch"),
+    ("Bring Grandma her tea from the counter after lunch.", "after lunch"),
     ("Take out the rubbish and bring me the newspaper from the front door.",
      "Take out the rubbish"),
 ])
@@ -412,3 +413,9 @@ def test_how_and_when_the_robot_cannot_choose_is_named(home: Planner, text: str,
     plan = home.plan(text)
     assert [n.text for n in plan.not_done] == [part]
     assert "sugar" not in " ".join(plan.steps)
+
+
+def test_a_thing_no_one_says_where_to_find_is_refused_where_the_map_lists_stores(
+        home: Planner) -> None:
+    with pytest.raises(PlanError, match="does not say where to get it"):
+        home.plan("Bring me my phone.")

@@ -395,14 +395,18 @@ class Planner:
         """A purchase where the robot is not at a shop (a place with a menu, or near one): the
         plan would buy at the robot's dock or at a desk."""
         here = self.world.get(self.world.start)
+        stores = any(p.container is not None or p.menu is not None for p in self.world.places())
         reasons = []
         for call in calls:
             place = call.args.get("place")
             if call.skill == "go_to" and place:
                 here = self.world.get(self.world.user_place if place == f"@{USER}@" else place)
-            elif call.skill == "pick" and here.symbol == self.world.start and any(
-                    is_variable(v) for v in call.args.values()):
-                # "bring me @drink@": the robot would look for a drink at its dock
+            elif call.skill in {"pick", "find"} and here.symbol == self.world.start and (
+                    any(is_variable(v) for v in call.args.values()) or stores):
+                # "bring me @drink@", "bring me my phone": the robot would look at its dock.
+                # A thing said by name is judged so only in a world that lists its stores:
+                # there, a thing in none of them, with no place said, is nowhere known; a
+                # bare map says nothing, and looking around here is the best there is
                 reasons.append(f"step {call.step!r}: the errand does not say where to get it "
                                f"(the robot is at {here.name})")
             elif call.skill == "buy" and not any(
