@@ -492,7 +492,7 @@ def run_sim_ros(
     import rosgraph
     import rospy
 
-    from errandbot.robot.ros1 import _check_master
+    from errandbot.robot.ros1.backend import _check_master
 
     _check_master(rosgraph.get_master_uri())
     rospy.init_node(node_name, argv=list(argv) if argv is not None else None,
