@@ -419,3 +419,26 @@ def test_a_thing_no_one_says_where_to_find_is_refused_where_the_map_lists_stores
         home: Planner) -> None:
     with pytest.raises(PlanError, match="does not say where to get it"):
         home.plan("Bring me my phone.")
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("Can you bring Professor Inaba a @drink@? He's at his desk in 31A.",
+     ["Go to the fridge", "Pick @drink@", "Go to Inaba's desk", "Find the person Professor Inaba",
+      "Pass"]),
+    ("go to the register at subway and pay for the @food@ I ordered",
+     ["Go to the register at subway", "Buy @food@"]),
+])
+def test_titles_registers_and_what_i_ordered(planner: Planner, text: str,
+                                             expected: list[str]) -> None:
+    assert planner.plan(text).steps == expected
+
+
+def test_my_brother_ken_is_ken_and_dinner_stays_in_the_message(home: Planner) -> None:
+    assert home.plan("can u tell my brother ken to come down for dinner").steps == [
+        "Go to Ken's room", "Find the person Ken", "Say please come down for dinner"]
+
+
+def test_a_reason_before_a_request_is_not_a_second_errand(home: Planner) -> None:
+    with pytest.raises(PlanError):  # "her" is nobody the parser can name: refused, not doubled
+        home.plan("My gran wants her crossword, could you buy a newspaper at the shop and give "
+                  "it to her?")

@@ -140,8 +140,9 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     recipient_text = after(rest, "to")
     if recipient_text is not None:  # "to Inoue on the third floor": the floor says nothing more
         recipient_text = lexicon.FLOOR.sub("", recipient_text).strip() or recipient_text
-    given = re.match(r"^(?P<who>him|her|them|[A-Z][\w'-]+)\s+(?P<obj>(?:the|a|an|some|my|his|"
-                     r"her|their|this|that|these|those|your|our|@)\S*.*)$", head)
+    given = re.match(r"^(?P<who>him|her|them|(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?|"
+                     r"Miss)\s+)?[A-Z][\w'-]+|(?:my|our|the) [a-z]+)\s+(?P<obj>(?:the|a|an|some|"
+                     r"my|his|her|their|this|that|these|those|your|our|@)\S*.*)$", head)
     given_to: str | None = None
     purpose = re.search(r"\bfor (?P<who>[A-Z][\w'-]*|him|her|them|(?:my|our) [\w'-]+)$", rest)
     if purpose is not None and is_person(purpose.group("who"), w.places) and \

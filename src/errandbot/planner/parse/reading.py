@@ -95,7 +95,8 @@ _THEY_NEED = re.compile(
 _FOR_THEM = re.compile(
     r"^(?:get|take|bring|give|fetch|grab|hand|pass|sort)(?:\s+(?:him|her|them))?"
     r"(?:\s+(?:one|some|it|them|a few))?(?:\s+(?:out|up|down|over))?"
-    r"(?:\s+(?P<src>(?:from|out of)\s+.+?))?(?:\s+to\s+(?:him|her|them))?$", re.IGNORECASE)
+    r"(?:\s+(?P<src>(?:from|out of)\s+.+?))?(?:\s+to\s+(?:him|her|them))?(?:\s+on\s+\S+)?$",
+    re.IGNORECASE)
 """What to do about someone's need, said after it ("... take her one", "get him one from the
 cafe"): the need already says it; only where from is new."""
 """Someone else's need, which is a delivery to them ("Grandma needs her painkillers")."""
@@ -204,6 +205,16 @@ _POP_OVER = re.compile(
     r"\s+(?=(?:to|into|in to|by)\s)", re.IGNORECASE)
 
 
+_KIN_NAMED = re.compile(
+    r"\b(?:my|our|your)\s+(?:little\s+|big\s+|older\s+|younger\s+)?(?:brother|sister|son|"
+    r"daughter|friend|colleague|boss|flatmate|roommate|cousin|uncle|aunt|neighbour|neighbor|"
+    r"husband|wife|partner)\s+(?P<name>(?-i:[A-Z])[\w'-]+)", re.IGNORECASE)
+_WHO_DID = re.compile(
+    r"\s+(?:that\s+|which\s+)?(?:i|we|you|he|she|they)(?:'ve|'d| have| had)?\s+(?:just\s+)?"
+    r"(?:ordered|asked for|wanted|bought|paid for|mentioned|left|put|dropped|forgot)"
+    r"(?=\s+(?:on|in|at|by|under|next to|near|inside)\s|\s*$)", re.IGNORECASE)
+"""A relative clause that only says whose a thing is ("the @food@ I ordered"): kept as the
+place it names, if any ("the tea I left on the counter" -> "the tea on the counter")."""
 _FOR_A_MEAL = re.compile(r"\s+for (?:breakfast|lunch|dinner|supper|later|tonight|the morning|"
                         r"the evening|the afternoon|the weekend)$", re.IGNORECASE)
 _LYING = re.compile(
@@ -224,7 +235,10 @@ def _plain(text: str) -> str:
     text = _PARTICLE.sub("", text)
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}", text)  # "let Inoue know ..."
     text = _POP_OVER.sub("go ", text)  # "pop down to the corner shop"
-    text = _FOR_A_MEAL.sub("", text)  # "put @drink@ on the table for breakfast"
+    if not re.match(r"^(?:tell|ask|say|remind|let)\b", text, re.IGNORECASE):
+        text = _FOR_A_MEAL.sub("", text)  # "put @drink@ on the table for breakfast"
+    text = _KIN_NAMED.sub(lambda m: m.group("name"), text)  # "my brother Ken": Ken
+    text = _WHO_DID.sub("", text)  # "the cup of tea I left on the counter"
     text = _LYING.sub(_where_a_thing_lies, text)
     return _WHOEVER.sub("the person ", text)
 
@@ -585,6 +599,11 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             text = _theirs(text, owner_of)
             reading.changed = True
         need = _THEY_NEED.match(text)
+        follow = _plain(_strip_polite(pieces[i])) if i < len(pieces) else ""
+        if need is not None and verb_of(text) is None and verb_of(follow) is not None and \
+                _FOR_THEM.match(follow) is None:
+            reading.changed = True  # "my gran wants her crossword, buy a newspaper and ...":
+            continue  # why, not what: the request that follows says what
         if need is not None and verb_of(text) is None:
             text = f"bring {need.group('thing')} to {need.group('who')}"
             reading.changed = True

@@ -261,6 +261,8 @@ def is_person(text: str, places: list[str]) -> bool:
     if low in _PERSON_PRONOUNS or lexicon.names_person(low):
         return True
     words = text.split()
+    if len(words) == 2 and words[0].lower().rstrip(".") in lexicon.TITLES:
+        words = words[1:]  # "Professor Inaba"
     return len(words) == 1 and words[0][:1].isupper() and norm(text) not in {
         norm(p) for p in places
     }
@@ -462,7 +464,11 @@ class Writer:
     def at_shop(self) -> bool:
         """Whether the robot is at a place the world lists as a shop (one with a menu)."""
         here = self.state.here
-        return here is not None and norm(here) in {norm(s) for s in self.request.shops}
+        if here is None:
+            return False
+        shops = {norm(s) for s in self.request.shops}
+        # "the register at subway": the place before what says where it is
+        return norm(here) in shops or norm(re.split(r"\s+(?:at|in|of|on)\s+", here)[0]) in shops
 
     def hand(self, recipient: str | None, room: str | None) -> None:
         """Take what is held to ``recipient``: the person who asked, someone (in ``room``) or,
