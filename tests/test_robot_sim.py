@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import time
 
 import pytest
 from PIL import Image, ImageChops
@@ -81,13 +80,16 @@ def test_actions_need_connect(world: PlaceMap) -> None:
 def test_start_and_step_delay(world: PlaceMap, monkeypatch: pytest.MonkeyPatch) -> None:
     assert SimRobot(world, start=SUBWAY).location() == SUBWAY
     monkeypatch.setenv(STEP_DELAY_ENV, "0.05")
-    bot = SimRobot(world)
+    slept: list[float] = []
+    bot = SimRobot(world, sleep=slept.append)
     assert bot.step_delay == 0.05
     bot.connect()
-    began = time.perf_counter()
     bot.say("hello")
     bot.navigate(FRIDGE)
-    assert time.perf_counter() - began >= 0.1
+    assert slept == [0.05, 0.05]  # each action lasts the step delay
+    bot.say("hello", key="k")
+    bot.say("hello", key="k")  # a replayed action is not acted, so it does not last
+    assert slept == [0.05, 0.05, 0.05]
     assert SimRobot(world, step_delay=0).step_delay == 0
     monkeypatch.setenv(STEP_DELAY_ENV, "slow")
     with pytest.raises(InputError, match=STEP_DELAY_ENV):

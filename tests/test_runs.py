@@ -204,12 +204,15 @@ def test_an_action_done_before_a_crash_is_replayed(store: RunStore, world: Place
 def test_a_question_expires_and_is_asked_again(store: RunStore, world: PlaceMap,
                                                skills: SkillLibrary, vision: ReaderVision,
                                                tmp_path: Path) -> None:
+    now = [time.time()]
+    store.clock = lambda: now[0]  # the store's clock, moved on by hand: no sleeping
     h = Harness(store, world, skills, vision, SUBWAY, tmp_path)
     run_id = h.start({}, timeout=0.3).run_id
     assert h.go(run_id).status == "waiting"
     first = store.question(run_id)
     assert first is not None
-    time.sleep(0.5)
+    assert store.get(run_id).status == "waiting"
+    now[0] += 0.5
     record = store.get(run_id)
     assert record.status == "waiting-expired"
     assert [r.status for r in store.list() if r.run_id == run_id] == ["waiting-expired"]

@@ -1,8 +1,6 @@
-"""Rate limits (``errandbot.web.limits``) with the real clock."""
+"""Rate limits (``errandbot.web.limits``), on a clock the test moves on by hand."""
 
 from __future__ import annotations
-
-import time
 
 import pytest
 
@@ -11,13 +9,17 @@ from errandbot.web.limits import Rate, RateLimiter, rates_from_env
 
 
 def test_a_bucket_allows_a_burst_then_refills() -> None:
-    limiter = RateLimiter({"errands": Rate(3, 0.3)})
+    now = [100.0]
+    limiter = RateLimiter({"errands": Rate(3, 0.3)}, clock=lambda: now[0])
     assert [limiter.take("errands", "alice") for _ in range(3)] == [0.0, 0.0, 0.0]
     wait = limiter.take("errands", "alice")
-    assert 0 < wait <= 0.1 + 1e-6
+    assert wait == pytest.approx(0.1)
     assert limiter.take("errands", "bob") == 0.0
-    time.sleep(wait + 0.02)
+    now[0] += wait / 2
+    assert limiter.take("errands", "alice") == pytest.approx(wait / 2)
+    now[0] += wait
     assert limiter.take("errands", "alice") == 0.0
+    assert limiter.take("errands", "alice") > 0.0
 
 
 def test_rates_from_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:

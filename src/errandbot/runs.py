@@ -26,7 +26,7 @@ import json
 import os
 import time
 import uuid
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -198,15 +198,17 @@ def _item_for(options: builtins.list[Option], text: str) -> str:
 class RunStore:
     """The runs in one database."""
 
-    def __init__(self, db: Database) -> None:
-        """Use ``db`` (opened on first use)."""
+    def __init__(self, db: Database, clock: Callable[[], float] = time.time) -> None:
+        """Use ``db`` (opened on first use); ``clock`` gives the time (seconds since the epoch)
+        every record is stamped with and every question expires by."""
         self.db = db
+        self.clock = clock
 
     # ------------------------------------------------------------------ create and read
 
     def create(self, record: RunRecord) -> RunRecord:
         """Store a new run (status as given, owner: this process) and return it."""
-        now = time.time()
+        now = self.clock()
         record.created_at = record.updated_at = now
         if record.status == RunStatus.RUNNING:
             record.owner = owner_id()
@@ -239,7 +241,7 @@ class RunStore:
 
     def _expire(self, conn: Connection, run_id: str | None = None) -> None:
         """Expire the pending questions whose time is up, and their runs."""
-        now = time.time()
+        now = self.clock()
         query = select(questions.c.id, questions.c.run_id).where(
             questions.c.status == "pending", questions.c.expires_at.is_not(None),
             questions.c.expires_at < now)
@@ -254,12 +256,11 @@ class RunStore:
                                  error="the question was not answered in time; the robot is"
                                        " idle (errandbot runs resume asks again)"))
 
-    @staticmethod
-    def _due(conn: Connection, run_id: str | None = None) -> bool:
+    def _due(self, conn: Connection, run_id: str | None = None) -> bool:
         """Whether a pending question (of ``run_id``, or of any run) is past its time."""
         query = select(questions.c.id).where(
             questions.c.status == "pending", questions.c.expires_at.is_not(None),
-            questions.c.expires_at < time.time())
+            questions.c.expires_at < self.clock())
         if run_id is not None:
             query = query.where(questions.c.run_id == run_id)
         return conn.execute(query.limit(1)).first() is not None
@@ -392,7 +393,7 @@ class RunStore:
               x: float, y: float, z: float, yaw: float, user_id: int) -> float:
         """Store where the person placed the chosen ``item`` (metres and degrees in
         ``frame``); returns when."""
-        now = time.time()
+        now = self.clock()
         with self.db.write() as conn:
             conn.execute(insert(placements).values(
                 run_id=run_id, question_id=question_id, variable=variable, item=item,
@@ -430,7 +431,7 @@ class RunStore:
                 raise InputError(f"run {full} is being run by {row.owner}; "
                                  "cancel it or wait for it")
             conn.execute(update(runs).where(runs.c.run_id == full).values(
-                status=RunStatus.RUNNING, owner=owner_id(), updated_at=time.time(), error=None))
+                status=RunStatus.RUNNING, owner=owner_id(), updated_at=self.clock(), error=None))
             row = conn.execute(select(runs).where(runs.c.run_id == full)).one()
         return _record(row)
 
@@ -444,7 +445,7 @@ class RunStore:
         record = self.get(run_id)
         options = plan_options(record.script)
         digest = options_hash(options)
-        now = time.time()
+        now = self.clock()
         with self.db.write() as conn:
             row = conn.execute(select(questions).where(
                 questions.c.run_id == run_id, questions.c.kind == "approve",
@@ -472,7 +473,7 @@ class RunStore:
         """Set the run's status (and error), releasing it when it stops running."""
         with self.db.write() as conn:
             values: dict[str, Any] = {"status": status, "error": error,
-                                      "updated_at": time.time()}
+                                      "updated_at": self.clock()}
             if status != RunStatus.RUNNING:
                 values["owner"] = None
             conn.execute(update(runs).where(runs.c.run_id == run_id).values(**values))
@@ -486,7 +487,7 @@ class RunStore:
         longer pending, options changed) or ``ChoiceError`` (not among the options); the answer
         is stored in the answers log either way.
         """
-        now = time.time()
+        now = self.clock()
         problem: InputError | ChoiceError | None = None
         result: AnswerResult | None = None
         with self.db.write() as conn:
@@ -568,7 +569,7 @@ class RunStore:
     def cancel(self, run_id: str) -> RunRecord:
         """Cancel the run: at once when nothing runs it (waiting, or its process is gone),
         else by a request that its process honours at the next safe point."""
-        now = time.time()
+        now = self.clock()
         with self.db.write() as conn:
             full = self._resolve(conn, run_id)
             row = conn.execute(select(runs).where(runs.c.run_id == full).with_for_update()).one()
@@ -622,11 +623,11 @@ class RunJournal:
 
     def _touch(self, conn: Connection, **values: Any) -> None:
         conn.execute(update(runs).where(runs.c.run_id == self.run_id)
-                     .values(updated_at=time.time(), **values))
+                     .values(updated_at=self.store.clock(), **values))
 
     def step_started(self, index: int, call: Call) -> None:
         """Record that step ``index`` starts (before the robot does anything for it)."""
-        now = time.time()
+        now = self.store.clock()
         with self.db.write() as conn:
             exists = conn.execute(select(run_steps.c.idx).where(
                 run_steps.c.run_id == self.run_id, run_steps.c.idx == index)).first()
@@ -662,7 +663,7 @@ class RunJournal:
         its stored answer if it was answered."""
         offered = [o.to_dict() for o in question.options]
         digest = options_hash(offered)
-        now = time.time()
+        now = self.store.clock()
         with self.db.write() as conn:
             rows = conn.execute(select(questions).where(
                 questions.c.run_id == self.run_id, questions.c.kind == "choose",
@@ -685,7 +686,7 @@ class RunJournal:
     def answered(self, question: Question, text: str, item: str, source: str) -> None:
         """Store the answer given through the channel (``source``) before it is applied."""
         digest = options_hash([o.to_dict() for o in question.options])
-        now = time.time()
+        now = self.store.clock()
         with self.db.write() as conn:
             row = conn.execute(select(questions).where(
                 questions.c.run_id == self.run_id, questions.c.kind == "choose",
@@ -701,7 +702,7 @@ class RunJournal:
 
     def step_finished(self, index: int, entry: TraceEntry, report: RunReport) -> None:
         """Record how step ``index`` ended, with the bindings made so far."""
-        now = time.time()
+        now = self.store.clock()
         values = {"skill": entry.skill, "args": json.dumps(entry.args), "status": entry.status,
                   "detail": json.dumps(entry.detail, default=str), "finished_at": now}
         with self.db.write() as conn:

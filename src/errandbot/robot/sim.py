@@ -89,9 +89,14 @@ class SimRobot:
     """A ``Robot`` that acts in a simulated ``PlaceMap`` world and renders what it sees."""
 
     def __init__(
-        self, world: PlaceMap, start: str | None = None, step_delay: float | None = None
+        self, world: PlaceMap, start: str | None = None, step_delay: float | None = None,
+        sleep: Callable[[float], None] = time.sleep,
     ) -> None:
+        """A robot at ``start`` (default: the world's start) whose every action lasts
+        ``step_delay`` seconds (default: ``ERRANDBOT_SIM_STEP_DELAY``, else 0), waited with
+        ``sleep``."""
         self.world = world
+        self.sleep = sleep
         self.step_delay = _step_delay_from_env() if step_delay is None else float(step_delay)
         if self.step_delay < 0:
             raise InputError("step_delay must not be negative")
@@ -194,7 +199,7 @@ class SimRobot:
             return replayed
         at = self._location
         if self.step_delay:
-            time.sleep(self.step_delay)
+            self.sleep(self.step_delay)
         result = body()
         self.log.record(action, args, key, at, result)
         return result

@@ -14,6 +14,7 @@ import math
 import os
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from errandbot.errors import InputError
@@ -61,9 +62,11 @@ def rates_from_env(configured: dict[str, str | None] | None = None) -> dict[str,
 class RateLimiter:
     """Token buckets keyed by (kind, who)."""
 
-    def __init__(self, rates: dict[str, Rate]) -> None:
-        """Use ``rates`` (kind -> rate)."""
+    def __init__(self, rates: dict[str, Rate],
+                 clock: Callable[[], float] = time.monotonic) -> None:
+        """Use ``rates`` (kind -> rate); ``clock`` gives the time in seconds (monotonic)."""
         self.rates = dict(rates)
+        self.clock = clock
         self._buckets: dict[tuple[str, str], tuple[float, float]] = {}
         self._lock = threading.Lock()
 
@@ -71,7 +74,7 @@ class RateLimiter:
         """Spend one request of ``kind`` for ``who``: 0.0 if allowed, else the seconds to wait."""
         rate = self.rates[kind]
         per_second = rate.count / rate.seconds
-        now = time.monotonic()
+        now = self.clock()
         with self._lock:
             tokens, since = self._buckets.get((kind, who), (float(rate.count), now))
             tokens = min(float(rate.count), tokens + (now - since) * per_second)
