@@ -442,3 +442,27 @@ def test_a_reason_before_a_request_is_not_a_second_errand(home: Planner) -> None
     with pytest.raises(PlanError):  # "her" is nobody the parser can name: refused, not doubled
         home.plan("My gran wants her crossword, could you buy a newspaper at the shop and give "
                   "it to her?")
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("Ken's left his dirty plate in his room again. Take it down to the sink.",
+     ["Go to Ken's room", "Find the dirty plate", "Pick the dirty plate", "Go to the sink",
+      "Place it"]),
+    ("Take @drink@ out to Mum, then come back in and open the back door for the dog.",
+     ["Go to the fridge", "Pick @drink@", "Go to Mum's bench", "Find the person Mum", "Pass",
+      "Go to the back door", "Open the back door for the dog"]),
+    ("Look for Ken's football in the garden, he says he left it by the bench.",
+     ["Go to the bench in the garden", "Find Ken's football"]),
+    ("Ken's hungry, get him @food@ from the cafe and take it up to his room.",
+     ["Go to the cafe", "Buy @food@", "Go to Ken's room", "Find the person Ken", "Pass"]),
+])
+def test_what_was_left_where_and_who_it_is_for(home: Planner, text: str,
+                                               expected: list[str]) -> None:
+    assert home.plan(text).steps == expected
+
+
+def test_a_need_its_place_and_the_ask_are_one_errand(planner: Planner) -> None:
+    assert planner.plan("Quick, Nakanishi needs his phone charger, it's on my desk, run it "
+                        "over to him!").steps == [
+        "Go to my desk", "Find the phone charger", "Pick the phone charger",
+        "Go to Nakanishi's desk", "Find the person Nakanishi", "Pass"]

@@ -162,7 +162,7 @@ POLITE_ENDINGS = re.compile(
 CHATTER = re.compile(
     r"^(?:(?:good )?(?:morning|afternoon|evening)|hi|hello|hey|thanks|thank you(?: so much)?|"
     r"cheers|sorry(?: to bother you)?|excuse me|listen|look|great|cool|perfect|awesome|"
-    r"ugh|oh|ok|okay|hmm+|hm|um+|uh+|er+m?|ah+|well|right|"
+    r"ugh|oh|ok|okay|hmm+|hm|um+|uh+|er+m?|ah+|well|right|quick|quickly|hurry|"
     r"you're (?:a|the) \w+|you are (?:a|the) \w+|that's (?:all|it)|be a dear|"
     r"no rush|no hurry|take your time)$"
     r"|^(?:i|he|she|they|we|it|there(?! is| are|'s| was| were)|that|this|someone|somebody|"

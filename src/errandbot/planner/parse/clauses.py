@@ -23,7 +23,7 @@ _LEXICON: dict[str, tuple[str, ...]] = {
               "go and bring", "go bring", "go get me"),
     "take": ("take", "grab", "get", "pick up", "pick", "grasp", "collect", "retrieve",
              "take out", "take away", "remove", "lift", "catch", "go get", "go grab",
-             "go pick up", "go and get", "go and grab", "go and take", "return"),
+             "go pick up", "go and get", "go and grab", "go and take", "return", "run"),
     "deliver": ("deliver", "give", "hand", "pass", "hand over", "offer"),
     "put": ("put", "place", "set", "leave", "drop", "lay", "hang", "put down", "store",
             "throw", "release", "let go of", "drop off"),

@@ -192,6 +192,9 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         if concept == "deliver" and thing != head:
             pass
         w.pick(thing, src.text if src else None)
+    if given_to is not None and handed_on:
+        w.state.recipient = given_to  # "get him @food@ and take it up to his room": there
+        return
     if given_to is not None:
         w.state.person_here = False
         w.hand(given_to, None)

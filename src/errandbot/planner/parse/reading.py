@@ -66,8 +66,10 @@ _NOT_BUT = re.compile(r"^(?P<verb>.+?)\s+not\s+(?P<neg>.+?)\s*,?\s+but\s+(?P<new
                       re.IGNORECASE)
 _WHERE_IT_IS = re.compile(
     r"^(?:(?:i think|i guess|i believe|probably|maybe|i'm pretty sure)\s+)?"
+    r"(?:(?:he|she|they|(?-i:[A-Z])[\w'-]+)\s+(?:says|said|thinks|thought)\s+(?:that\s+)?)?"
     r"(?:it's|it is|they're|they are|that's|that is|those are|these are|you'll find it|"
-    r"you will find it|it should be|they should be|i left it|i put it|i left them|i put them)"
+    r"you will find it|it should be|they should be|"
+    r"(?:i|he|she|they|we)(?:'ve|'s| have| has| had)?\s+(?:left|put|dropped) (?:it|them))"
     r"(?:\s+(?:somewhere|probably|still|maybe|usually|just))?\s+"
     r"(?P<prep>on|in|at|inside|under|by|next to|near|in front of|behind|beside)\s+(?P<place>.+)$",
     re.IGNORECASE,
@@ -93,7 +95,7 @@ _THEY_NEED = re.compile(
     re.IGNORECASE,
 )
 _FOR_THEM = re.compile(
-    r"^(?:get|take|bring|give|fetch|grab|hand|pass|sort)(?:\s+(?:him|her|them))?"
+    r"^(?:get|take|bring|give|fetch|grab|hand|pass|sort|run|carry|deliver)(?:\s+(?:him|her|them))?"
     r"(?:\s+(?:one|some|it|them|a few))?(?:\s+(?:out|up|down|over))?"
     r"(?:\s+(?P<src>(?:from|out of)\s+.+?))?(?:\s+to\s+(?:him|her|them))?(?:\s+on\s+\S+)?$",
     re.IGNORECASE)
@@ -205,6 +207,16 @@ _POP_OVER = re.compile(
     r"\s+(?=(?:to|into|in to|by)\s)", re.IGNORECASE)
 
 
+_LEFT_THING = re.compile(
+    r"^(?P<who>(?-i:[A-Z])[\w'-]+|he|she|they|i|we|someone|somebody)(?:'s|'ve| has| have| had)?"
+    r"\s+(?:left|put|dropped|forgotten|forgot)\s+(?P<thing>(?:the|a|an|his|her|their|my|our|some)"
+    r"\s+.+?)\s+(?P<prep>in|on|at|by|under|next to|near|inside)\s+(?P<place>.+?)"
+    r"(?:\s+again|\s+earlier|\s+this morning|\s+last night)?$", re.IGNORECASE)
+"""Someone left a thing somewhere ("Ken's left his dirty plate in his room again"): where the
+thing is, for what follows ("take it down to the sink")."""
+_TRANSITION = re.compile(r"^(?:come|go|get|head) (?:back|home|back home)(?: (?:in|inside|up|"
+                         r"down|here|home|downstairs|upstairs))?$", re.IGNORECASE)
+"""A return said only on the way to the next step ("then come back in and open the door")."""
 _KIN_NAMED = re.compile(
     r"\b(?:my|our|your)\s+(?:little\s+|big\s+|older\s+|younger\s+)?(?:brother|sister|son|"
     r"daughter|friend|colleague|boss|flatmate|roommate|cousin|uncle|aunt|neighbour|neighbor|"
@@ -598,8 +610,19 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             # "take it over to his place" after "Nakanishi asked me": Nakanishi's
             text = _theirs(text, owner_of)
             reading.changed = True
+        left = _LEFT_THING.match(text)
+        if left is not None and verb_of(text) is None:
+            # "Ken's left his plate in his room": where the plate is, for "take it to the sink"
+            text = f"there's {left.group('thing')} {left.group('prep')} {left.group('place')}"
+            reading.changed = True
+        if _TRANSITION.match(text) and i < len(pieces):
+            reading.changed = True  # "come back in and open the back door": the door says where
+            continue
         need = _THEY_NEED.match(text)
-        follow = _plain(_strip_polite(pieces[i])) if i < len(pieces) else ""
+        after_where = i
+        while after_where < len(pieces) and _WHERE_IT_IS.match(_strip_polite(pieces[after_where])):
+            after_where += 1  # "Nakanishi needs his charger, it's on my desk, run it to him"
+        follow = _plain(_strip_polite(pieces[after_where])) if after_where < len(pieces) else ""
         if need is not None and verb_of(text) is None and verb_of(follow) is not None and \
                 _FOR_THEM.match(follow) is None:
             reading.changed = True  # "my gran wants her crossword, buy a newspaper and ...":
@@ -607,12 +630,12 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         if need is not None and verb_of(text) is None:
             text = f"bring {need.group('thing')} to {need.group('who')}"
             reading.changed = True
-            then = _FOR_THEM.match(_plain(_strip_polite(pieces[i]))) if i < len(pieces) else None
+            then = _FOR_THEM.match(follow) if follow else None
             if then is not None:  # "Mum fancies an oat bar, take her one"
                 if then.group("src"):
                     text = f"bring {need.group('thing')} {then.group('src')} to " \
                            f"{need.group('who')}"
-                i += 1
+                del pieces[after_where]
         if _RELATIVE.match(text):
             # "go upstairs and tell Ken ...", "go and check on Grandma": the rest says where
             reading.changed = True

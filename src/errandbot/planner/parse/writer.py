@@ -46,6 +46,9 @@ class State:
     next: str = ""
     here: str | None = None
     holding: str | None = None
+    recipient: str | None = None
+    """Who gets what is held, when the next clause says only where ("get him @food@ and take
+    it up to his room")."""
     carried: list[str] = field(default_factory=list)
     """Everything picked up or bought and not yet handed over or put down."""
     found: str | None = None
@@ -473,6 +476,15 @@ class Writer:
     def hand(self, recipient: str | None, room: str | None) -> None:
         """Take what is held to ``recipient``: the person who asked, someone (in ``room``) or,
         when ``recipient`` is a known place, put it down there."""
+        if self.state.recipient is not None and recipient is not None and \
+                not is_person(recipient, self.places):
+            who, self.state.recipient = self.state.recipient, None
+            self.go(recipient)  # the room said, then the person it is for
+            self.state.person_here = False
+            self.find_person(who)
+            self.emit(self.verb("pass").verb)
+            self.let_go()
+            return
         if recipient is None or recipient.lower() in _ME:
             self.go(self.user_place)
             self.emit(self.verb("pass").verb)
