@@ -329,9 +329,22 @@ STEADY_LINE = 10.0
 """... and one at least this long keeps its own."""
 
 
+def _weighted_median(pairs: list[tuple[float, float]]) -> float:
+    """The median of (value, weight) pairs."""
+    pairs = sorted(pairs)
+    half = sum(w for _, w in pairs) / 2
+    total = 0.0
+    for value, weight in pairs:
+        total += weight
+        if total >= half:
+            return value
+    return pairs[-1][0]
+
+
 def _steady_slopes(segs: list[Segment]) -> list[Segment]:
     """Short pieces ("Fish Burger", "¥620") take the slope of the longer lines nearest them (the
-    median of up to seven): a short line's own slope is a pixel of noise over its length, and
+    median of up to seven, weighted by length squared, as a long line's slope is the surer):
+    a short line's own slope is a pixel of noise over its length, and
     a row is followed across the board, far past the line's end."""
     long = [s for s in segs if s.length >= LONG_LINE * max(1.0, s.thickness)]
     if len(long) < 3:
@@ -340,7 +353,7 @@ def _steady_slopes(segs: list[Segment]) -> list[Segment]:
         if seg.length >= STEADY_LINE * max(1.0, seg.thickness):
             continue
         near = sorted(long, key=lambda s: math.dist(s.center, seg.center))[:7]
-        seg.slope = statistics.median(s.slope for s in near)
+        seg.slope = _weighted_median([(s.slope, s.length ** 2) for s in near])
     return segs
 
 
@@ -505,14 +518,16 @@ def _badge(seg: Segment) -> bool:
 
 def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int, str],
                   used: set[int]) -> None:
-    """A price with no name on its row at all goes to the nearest unpriced name above it, the price
+    """A price with no name on its row at all goes to an unpriced name above it, the price
     overlapping the name's width or starting within three line heights after it (a price button
-    under a can, the price under the name on a shelf tag); a badge ("HOT") or a line set larger
-    than names are (a heading) is passed over and never takes it; nothing priced may stand
-    between."""
+    under a can, the price under the name on a shelf tag): the best-aligned pairs first (the
+    price's middle under the name's, then the shorter step), so a price under one can is not
+    taken by its neighbour. A badge ("HOT") or a line set larger than names are (a heading)
+    never takes one, and nothing already priced may stand between."""
     if not names:
         return
     typical = statistics.median(seg.size for seg in names)
+    pairs: list[tuple[float, int, int]] = []
     for p_index, price in enumerate(prices):
         if p_index in used or any(share_row(seg, price) for seg in names if not _badge(seg)):
             continue
@@ -525,39 +540,53 @@ def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int,
                     and 0.5 * seg.height < step
                     <= BELOW_LINES * max(seg.height, price.height)):
                 above.append((step, i))
-        above.sort()
-        for _, i in above:
+        for step, i in sorted(above):
             if i in result:
                 break
-            if _badge(names[i]) or names[i].size > 1.3 * typical:
+            seg = names[i]
+            if _badge(seg) or seg.size > 1.3 * typical:
                 continue
-            result[i] = price.text
+            misalign = abs(price.center[0] - seg.center[0]) / max(1.0, seg.height)
+            pairs.append((misalign + 0.1 * step / max(1.0, seg.height), p_index, i))
+    for _, p_index, i in sorted(pairs):
+        if p_index not in used and i not in result:
+            result[i] = prices[p_index].text
             used.add(p_index)
-            break
 
 
 def assign_sizes(names: list[Segment], prices: list[Segment]) -> dict[int, list[tuple[str, str]]]:
     """Name index -> [(size, price), ...] for the prices printed with a size ("S ¥300 M ¥350
-    L ¥400"): each goes to the nearest name before it on its row, else to the name right above
-    the line of sizes (sizes set under the name)."""
+    L ¥400"): the sizes of one row go together, to the nearest name before the first of them
+    on its row, else to the name right above the row of sizes (sizes set under the name)."""
+    sized = sorted((p for p in prices if p.variant is not None), key=lambda p: p.box[0])
+    groups: list[list[Segment]] = []
+    for price in sized:
+        for group in groups:
+            last = group[-1]
+            if share_row(last, price) and price.box[0] - last.box[2] <= 4 * last.height:
+                group.append(price)
+                break
+        else:
+            groups.append([price])
     result: dict[int, list[tuple[str, str]]] = {}
-    for price in prices:
-        if price.variant is None:
-            continue
+    for group in groups:
+        first = group[0]
         best: tuple[float, int] | None = None
         for i, seg in enumerate(names):
-            gap = price.box[0] - seg.box[2]
-            if share_row(seg, price) and gap >= -0.5 * seg.height:
+            gap = first.box[0] - seg.box[2]
+            if share_row(seg, first) and gap >= -0.5 * seg.height:
                 cost = gap / max(1.0, seg.height)
-            elif (NEXT_LINE * seg.height <= line_step(seg, price) <= 2.2 * seg.height
-                  and seg.box[0] - seg.height <= price.box[0]):
-                cost = 100.0 + line_step(seg, price) / max(1.0, seg.height)
+            elif (NEXT_LINE * seg.height <= line_step(seg, first) <= 2.2 * seg.height
+                  and seg.box[0] - seg.height <= first.box[0]):
+                cost = 100.0 + line_step(seg, first) / max(1.0, seg.height)
             else:
                 continue
             if best is None or cost < best[0]:
                 best = (cost, i)
-        if best is not None:
-            sizes = result.setdefault(best[1], [])
+        if best is None:
+            continue
+        sizes = result.setdefault(best[1], [])
+        for price in group:
             if all(size != price.variant for size, _ in sizes):
                 sizes.append((str(price.variant), price.text))
     return result
