@@ -466,3 +466,25 @@ def test_a_need_its_place_and_the_ask_are_one_errand(planner: Planner) -> None:
                         "over to him!").steps == [
         "Go to my desk", "Find the phone charger", "Pick the phone charger",
         "Go to Nakanishi's desk", "Find the person Nakanishi", "Pass"]
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("Put the Boss Coffee on Nakanishi's desk; he likes it cold, so grab it straight from the "
+     "fridge.", ["Go to the fridge", "Find the Boss Coffee", "Pick the Boss Coffee",
+                 "Go to Nakanishi's desk", "Place it"]),
+    ("That parcel on the counter is Inoue's. Can you get it to her?",
+     ["Go to the counter", "Find the parcel", "Pick the parcel", "Go to Inoue's desk",
+      "Find the person Inoue", "Pass"]),
+    ("Put the envelope from the counter on Kurotobi's desk. Don't hand it to him.",
+     ["Go to the counter", "Find the envelope", "Pick the envelope", "Go to Kurotobi's desk",
+      "Place it"]),
+])
+def test_where_from_and_whose_said_apart(planner: Planner, text: str,
+                                         expected: list[str]) -> None:
+    assert planner.plan(text).steps == expected
+
+
+def test_them_after_picking_is_what_was_picked(home: Planner) -> None:
+    assert home.plan("I'd go into the living room, pick up the empty glasses from the coffee "
+                     "table and take them to the sink.").steps[-2:] == ["Go to the sink",
+                                                                          "Place it"]

@@ -127,8 +127,9 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
             after(rest, "to") is None:
         to_me = True  # "bring it back": back to the person who asked
     # "take Sato from the sofa to the lab", "take them to the door": a person is guided.
-    if concept in {"take", "bring"} and head and is_person(head, w.places) and \
-            (dest is not None or head.lower() in _PERSON_PRONOUNS) and not to_me and \
+    held_them = head.lower() == "them" and w.state.holding is not None  # the glasses
+    if concept in {"take", "bring"} and head and is_person(head, w.places) and not held_them \
+            and (dest is not None or head.lower() in _PERSON_PRONOUNS) and not to_me and \
             "guide" in w.state.actions:
         if dest is None:
             raise Unparsed("a person taken nowhere")
@@ -144,7 +145,8 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
                      r"Miss)\s+)?[A-Z][\w'-]+|(?:my|our|the) [a-z]+)\s+(?P<obj>(?:the|a|an|some|"
                      r"my|his|her|their|this|that|these|those|your|our|@)\S*.*)$", head)
     given_to: str | None = None
-    purpose = re.search(r"\bfor (?P<who>[A-Z][\w'-]*|him|her|them|(?:my|our) [\w'-]+)$", rest)
+    purpose = re.search(r"\bfor (?P<who>(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?"
+                        r"[A-Z][\w'-]*|him|her|them|(?:my|our) [\w'-]+)$", rest)
     if purpose is not None and is_person(purpose.group("who"), w.places) and \
             concept in {"take", "bring", "deliver"}:
         # "take @drink@ out of the fridge for Kurotobi": Kurotobi gets it

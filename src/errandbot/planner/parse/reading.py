@@ -214,6 +214,14 @@ _LEFT_THING = re.compile(
     r"(?:\s+again|\s+earlier|\s+this morning|\s+last night)?$", re.IGNORECASE)
 """Someone left a thing somewhere ("Ken's left his dirty plate in his room again"): where the
 thing is, for what follows ("take it down to the sink")."""
+_FETCH_IT_FROM = re.compile(
+    r"^(?:so\s+|and\s+)?(?:grab|get|take|fetch|pick up)\s+(?:it|them)(?:\s+(?:straight|directly|"
+    r"right))?\s+(?:from|out of)\s+(?P<place>.+)$", re.IGNORECASE)
+"""Where to get what was just asked for, said after it ("... so grab it from the fridge")."""
+_OWNED = re.compile(
+    r"^(?:that|this|the)\s+(?P<thing>.+?)\s+(?P<prep>on|in|at|by|next to)\s+(?P<place>.+?)\s+"
+    r"(?:is|are)\s+(?P<owner>(?-i:[A-Z])[\w'-]+)(?:'s|\u2019s)$", re.IGNORECASE)
+"""Whose a thing is, and where ("That parcel on the counter is Inoue's"): a delivery to them."""
 _TRANSITION = re.compile(r"^(?:come|go|get|head) (?:back|home|back home)(?: (?:in|inside|up|"
                          r"down|here|home|downstairs|upstairs))?$", re.IGNORECASE)
 """A return said only on the way to the next step ("then come back in and open the door")."""
@@ -355,6 +363,8 @@ _OBJECT_THEN_PLACE = re.compile(
     r"\s+(?:from|to|into|onto|at|in|on|for|out of)\s+\S", re.IGNORECASE)
 
 
+_ON_THE_WAY = re.compile(r"[,\s]+on (?:the|your) way(?: back| there| home| up| down)?$",
+                         re.IGNORECASE)
 _SOMETHING_THEN_PLACE = re.compile(r"^\S.*?\s+(?:from|to|into|onto|at|in|on|for|out of)\s+\S",
                                    re.IGNORECASE)
 
@@ -365,7 +375,10 @@ def _gapped(previous: str, piece: str) -> str | None:
     thing and where, after a clause that has a thing and where. "The cola and the beer from
     the fridge" is one list, since "the cola" says no where."""
     found = verb_of(_strip_polite(previous))
-    if found is None or not _OBJECT_THEN_PLACE.match(piece):
+    piece = _ON_THE_WAY.sub("", piece)
+    whom = re.match(r"^(?:me|us|him|her|(?-i:[A-Z])[\w'-]+)\s+(?=(?:the|a|an|some|my|@)\S*)",
+                    piece, re.IGNORECASE)
+    if found is None or not _OBJECT_THEN_PLACE.match(piece[whom.end():] if whom else piece):
         return None
     concept, verb, rest = found
     if not _SOMETHING_THEN_PLACE.match(re.sub(r"^(?:me|us)\s+", "", rest, flags=re.IGNORECASE)):
@@ -610,6 +623,14 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             # "take it over to his place" after "Nakanishi asked me": Nakanishi's
             text = _theirs(text, owner_of)
             reading.changed = True
+        owned = _OWNED.match(text)
+        if owned is not None and i < len(pieces) and re.search(
+                r"\bto (?:him|her|them)\b", pieces[i], re.IGNORECASE):
+            # "That parcel on the counter is Inoue's. Can you get it to her?"
+            text = f"take the {owned.group('thing')} {owned.group('prep')} " \
+                   f"{owned.group('place')} to {owned.group('owner')}"
+            del pieces[i]
+            reading.changed = True
         left = _LEFT_THING.match(text)
         if left is not None and verb_of(text) is None:
             # "Ken's left his plate in his room": where the plate is, for "take it to the sink"
@@ -810,6 +831,14 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 negated_last = False
                 continue
         negated_last = False
+        fetched = _FETCH_IT_FROM.match(text)
+        if fetched is not None and kept and not re.search(r"\b(?:from|out of)\b", kept[-1]):
+            sourced = _with_source(kept[-1], fetched.group("place"))
+            if sourced is not None:
+                # "put the Boss Coffee on his desk; ... so grab it straight from the fridge"
+                kept[-1] = sourced
+                reading.changed = True
+                continue
         where = _WHERE_IT_IS.match(text)
         if where is not None and not kept:
             source = where.group("place")  # "I left it on my desk, ... take it to Ken"

@@ -245,7 +245,9 @@ def _widened(text: str, spans: list[Span]) -> list[Span]:
         if q is not None:
             end += q.end()
         elif i + 1 < len(spans) and _JOINS_PLACES.fullmatch(text[end:nxt]) and \
-                spans[i + 1].prep not in {"to", "into", "onto", "from", "out of"}:
+                spans[i + 1].prep not in {"to", "into", "onto", "from", "out of"} and not (
+                    prep in {"from", "out of", "off"} and spans[i + 1].prep in {"on", "onto"}):
+            # ("from the counter on Kurotobi's desk": where from, then where to)
             # "the fridge inside the kitchen", "the table in the living room": one place,
             # said with the place it is in
             end = spans[i + 1].end
