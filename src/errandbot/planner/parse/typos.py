@@ -11,16 +11,20 @@ swap is a preposition, before a determiner ("form the fridge"). Several candidat
 changed.
 
 English words come from pyspellchecker's word list (MIT; in its wheel, offline), loaded only
-when a word is near the vocabulary and not in it. Rejected alternatives: correcting towards the
-vocabulary alone (it "corrected" "three" to "there", "water" to "waiter", "know" to "now"), and
-pyspellchecker's own corrections, which aim at frequent English words rather than at the words
-this robot can act on.
+when a word is near the vocabulary and not in it, and kept as a plain list in the user cache.
+Rejected alternatives: correcting towards the vocabulary alone (it "corrected" "three" to
+"there", "water" to "waiter", "know" to "now"), and pyspellchecker's own corrections, which aim
+at frequent English words rather than at the words this robot can act on.
 """
 
 from __future__ import annotations
 
+import gzip
+import json
+import os
 import re
 from collections.abc import Iterable
+from pathlib import Path
 
 from errandbot import lexicon
 from errandbot.planner.parse.clauses import verb_phrases
@@ -62,16 +66,39 @@ _ENGLISH: frozenset[str] | None = None
 
 
 def _english(word: str) -> bool:
-    """Whether ``word`` is an English word (pyspellchecker's list, loaded once)."""
+    """Whether ``word`` is an English word (pyspellchecker's list, loaded once per process)."""
     global _ENGLISH
     if _ENGLISH is None:
-        try:
-            from spellchecker import SpellChecker
-        except ImportError as exc:  # pragma: no cover - a dependency of the package
-            raise ImportError("pyspellchecker is not installed; install it with "
-                              "pip install pyspellchecker") from exc
-        _ENGLISH = frozenset(SpellChecker(distance=1).word_frequency.keys())
+        _ENGLISH = _english_words()
     return word in _ENGLISH
+
+
+def _english_words() -> frozenset[str]:
+    """pyspellchecker's English words, from a plain list in the user cache (written the first
+    time from the package's compressed JSON: 0.4 s to parse on 2 busy cores, the list 0.05 s)."""
+    try:
+        import spellchecker
+    except ImportError as exc:  # pragma: no cover - a dependency of the package
+        raise ImportError("pyspellchecker is not installed; install it with "
+                          "pip install pyspellchecker") from exc
+    from importlib.metadata import version
+
+    from platformdirs import user_cache_dir
+
+    cached = Path(user_cache_dir("errandbot")) / f"words-en-{version('pyspellchecker')}.txt"
+    if cached.is_file():
+        return frozenset(cached.read_text(encoding="utf-8").split())
+    source = Path(spellchecker.__file__).parent / "resources" / "en.json.gz"
+    with gzip.open(source, "rt", encoding="utf-8") as f:
+        words = frozenset(json.load(f))
+    try:
+        cached.parent.mkdir(parents=True, exist_ok=True)
+        partial = cached.with_suffix(f".{os.getpid()}.tmp")
+        partial.write_text("\n".join(sorted(words)), encoding="utf-8")
+        partial.replace(cached)
+    except OSError:
+        pass  # a read-only cache: parse the list each time
+    return words
 
 
 def fix_typos(text: str, known: frozenset[str], nouns: frozenset[str] = frozenset()) -> str:
