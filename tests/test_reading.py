@@ -488,3 +488,32 @@ def test_them_after_picking_is_what_was_picked(home: Planner) -> None:
     assert home.plan("I'd go into the living room, pick up the empty glasses from the coffee "
                      "table and take them to the sink.").steps[-2:] == ["Go to the sink",
                                                                           "Place it"]
+
+
+@pytest.mark.parametrize("text", [
+    "Would it be possible to bring me @drink@ from the fridge?",
+    "Be a star and fetch me @drink@ from the fridge.",
+    "Hey, do me a favour and bring me @drink@ from the fridge.",
+    "If it's not too much trouble, bring me @drink@ from the fridge.",
+    "When you get a chance, bring me @drink@ from the fridge.",
+    "I'd appreciate it if you could bring me @drink@ from the fridge.",
+    "Could I trouble you to bring me @drink@ from the fridge?",
+    "@drink@ from the fridge, please.",
+])
+def test_polite_and_terse_ways_to_ask(home: Planner, text: str) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (
+        ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"], [])
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("Tea for Grandma, from the counter.",
+     ["Go to the counter", "Find the Tea", "Pick the Tea", "Go to Grandma's armchair",
+      "Find the person Grandma", "Pass"]),
+    ("Milk to the sofa.",
+     ["Go to the fridge", "Find the Milk", "Pick the Milk", "Go to the sofa", "Place it"]),
+    ("A beer, please.",
+     ["Go to the fridge", "Find the beer", "Pick the beer", "Go to the @user@", "Pass"]),
+])
+def test_notes(home: Planner, text: str, expected: list[str]) -> None:
+    assert home.plan(text).steps == expected

@@ -532,35 +532,72 @@ def _uncovered(text: str) -> str | None:
     return first if first in lexicon.UNCOVERED_VERBS else None
 
 
-_FOR_SOMEONE = re.compile(r"^(?P<thing>.+?)\s+for\s+(?P<who>.+)$", re.IGNORECASE)
+_NOTE_PART = re.compile(
+    r"^(?P<thing>.+?)(?:\s+from\s+(?P<src>.+?))?(?:\s+(?:to|for)\s+(?P<dest>.+?))?"
+    r"(?:\s+from\s+(?P<src2>.+?))?$", re.IGNORECASE)
+_POLITE_WORD = re.compile(r"\b(?:please|pls|plz|thanks|thank you|cheers|ta)\b", re.IGNORECASE)
 
 
-def _telegram(pieces: list[str], kinds: Kinds | None) -> list[str] | None:
+def _telegram(pieces: list[str], kinds: Kinds | None, said: str) -> list[str] | None:
     """Clauses for an errand said in nouns alone, as a note or a text message: "subway. chili
-    chicken. my desk" (where from, what, where to), "Beer. Sofa.", "Americano for me, hot
-    chocolate for Ken"; None when any piece has a verb, or the nouns do not make one errand:
-    one thing with a place or a person, or things each "for" someone."""
+    chicken. my desk" (where from, what, where to), "Beer. Sofa.", "Milk to the sofa", "Tea for
+    Grandma, from the counter", "Americano for me, hot chocolate for Ken", "Beer, please".
+    Each thing is brought from the place said before it (or with "from") to the place or person
+    said after it (or with "to"/"for"), else to the person who asked. None when any piece has a
+    verb, when a thing comes with nothing to say it is asked for (a place, a person, "please"),
+    or when two things share one place or person (whose is which is not said)."""
     if kinds is None or not pieces or any(verb_of(p) or _uncovered(p) for p in pieces):
         return None
-    pieces = [part.strip() for p in pieces for part in p.split(",") if part.strip()]
-    wants = [_FOR_SOMEONE.match(p) for p in pieces]
-    if all(m is not None and (m["who"].lower() in {"me", "us"} or
-                              kinds(m["who"]) in {"person", "name"}) for m in wants):
-        return [f"bring {p}" for p in pieces]  # "bring Americano for me", "... for Ken"
-    said = [(p, None if kinds(p) == "name" else kinds(p)) for p in pieces]
-    things = [i for i, (_p, kind) in enumerate(said) if kind is None]
-    if len(things) != 1 or len(pieces) < 2 or len(pieces) > 3 or \
-            len(pieces[things[0]].split()) > 4:
+    parts = [part.strip() for p in pieces for part in p.split(",") if part.strip()]
+    merged: list[str] = []
+    for part in parts:  # "Tea for Grandma, from the counter": one thing, where from
+        if merged and re.match(r"^(?:from|to|for)\s", part, re.IGNORECASE):
+            merged[-1] = f"{merged[-1]} {part}"
+        else:
+            merged.append(part)
+
+    def kind(text: str) -> str | None:
+        if text.lower() in {"me", "us", "here"}:
+            return "person"
+        found = kinds(text)
+        return None if found == "name" else found
+
+    def head_kind(text: str) -> str | None:
+        m = _NOTE_PART.match(text)
+        if m is None or not (m.group("src") or m.group("dest") or m.group("src2")):
+            return kind(text)
+        return None if kind(m.group("thing")) is None else "mixed"
+
+    items = [(p, head_kind(p)) for p in merged]
+    if any(k == "mixed" for _p, k in items):
         return None
-    at = things[0]
-    before = [p for p, kind in said[:at] if kind == "place"]
-    after = [p for p, kind in said[at + 1:] if kind in {"place", "person"}]
-    if len(before) + len(after) != len(pieces) - 1 or len(before) > 1 or len(after) > 1:
+    things = [i for i, (_p, k) in enumerate(items) if k is None]
+    if not things or len(merged) > 4 or any(len(merged[i].split()) > 6 for i in things):
         return None
-    source = f" from {before[0]}" if before else ""
-    thing = pieces[at] if _STARTS.match(pieces[at]) or VARIABLE.search(pieces[at]) else \
-        f"the {pieces[at]}"  # "Beer." is a thing here, not someone called Beer
-    return [f"bring {thing}{source} to {after[0] if after else 'me'}"]
+    out = []
+    for n, at in enumerate(things):
+        m = _NOTE_PART.match(merged[at])
+        assert m is not None
+        thing, src = m.group("thing"), m.group("src") or m.group("src2")
+        dest = m.group("dest")
+        lo = things[n - 1] + 1 if n else 0
+        hi = things[n + 1] if n + 1 < len(things) else len(items)
+        before = [p for p, k in items[lo:at] if k == "place"]
+        after = [p for p, k in items[at + 1:hi] if k in {"place", "person"}]
+        if len(before) > 1 or len(after) > 1 or (src and before) or (dest and after):
+            return None
+        src = src or (before[0] if before else None)
+        dest = dest or (after[0] if after else None)
+        if len(things) > 1 and dest is None:
+            return None  # "beer, crisps": one errand or two, for whom
+        if src is None and dest is None and len(merged) == 1 and not _POLITE_WORD.search(said):
+            return None  # "The cold one." asks for nothing by itself
+        if not (_STARTS.match(thing) or VARIABLE.search(thing)):
+            thing = f"the {thing}"  # "Beer." is a thing here, not someone called Beer
+        to = "me" if dest is None else dest
+        out.append(f"bring {thing}{f' from {src}' if src else ''} to {to}")
+    consumed = set(things) | {i for i, (_p, k) in enumerate(items) if k is not None}
+    return out if len(consumed) == len(items) else None
 
 
 def read(instruction: str, kinds: Kinds | None = None) -> Reading:
@@ -594,6 +631,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         text = _plain(_strip_polite(raw))
         original = text
         if not text:
+            reading.changed = reading.changed or bool(raw.strip(" .,!?"))  # "Be a star, ..."
             continue
         text = _FORGET.sub("", text)
         forgot = _FORGET_THING.match(text)
@@ -923,7 +961,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         if text != raw.strip(" .!?"):
             reading.changed = True
         kept.append(text)
-    telegram = _telegram(kept, kinds)
+    telegram = _telegram(kept, kinds, reading.instruction)
     if telegram is not None:
         kept, reading.changed = telegram, True
     reading.clauses = kept
