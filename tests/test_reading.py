@@ -517,3 +517,26 @@ def test_polite_and_terse_ways_to_ask(home: Planner, text: str) -> None:
 ])
 def test_notes(home: Planner, text: str, expected: list[str]) -> None:
     assert home.plan(text).steps == expected
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("Ask the barista for an Americano.",
+     ["Go to the corner cafe", "Find the barista", "Say could I have an Americano, please"]),
+    ("See if Mum needs anything.",
+     ["Go to Mum's bench", "Find the person Mum", "Observe Mum needs anything"]),
+    ("Help Grandma to the toilet.",
+     ["Go to Grandma's armchair", "Find the person Grandma", "Guide them to the toilet"]),
+])
+def test_people_where_the_map_puts_them(home: Planner, text: str,
+                                        expected: list[str]) -> None:
+    assert home.plan(text).steps == expected
+
+
+def test_someone_nobody_placed_is_not_looked_for_at_the_dock(home: Planner) -> None:
+    with pytest.raises(PlanError, match="does not say where Sally is"):
+        home.plan("Show Sally to the bathroom.")
+
+
+def test_told_to_nobody_is_not_said_to_the_air(home: Planner) -> None:
+    with pytest.raises(PlanError):
+        home.plan("Ask the dog for a paw.")

@@ -43,7 +43,10 @@ PERSON_NOUNS = frozenset(
     "neighbor colleague colleagues coworker manager secretary assistant student students "
     "teacher professor doctor nurse patient postman mailman courier waiter waitress cashier "
     "clerk chef cook cleaner janitor receptionist guard customer customers staff intern "
-    "engineer researcher lecturer host hostess".split()
+    "engineer researcher lecturer host hostess plumber electrician physio physiotherapist "
+    "carer caregiver driver builder technician repairman handyman gardener painter mechanic "
+    "client vendor salesperson salesman saleswoman barista bartender waiters nurses doctors "
+    "dentist pharmacist officer policeman policewoman firefighter neighbours visitors".split()
 )
 """Nouns that name a person: a thing sought with one of these is a person, not an object."""
 

@@ -109,7 +109,7 @@ def people_places(world: PlaceMap, text: str) -> dict[str, str]:
     found: dict[str, str] = {}
     words = set(lexicon.words(text))
     for place in world.places():
-        if not place.person or not place.people:
+        if not place.person:  # the barista at the cafe, as well as Ken at his desk
             continue
         key = lexicon.person_key(place.person)
         if not key or key == "user":
@@ -370,13 +370,19 @@ class Planner:
         names |= {k for k in known if k}
         reasons = []
         since_move = ""
+        moved = False
         for call in calls:
             if call.skill == "go_to":
-                since_move = ""
+                since_move, moved = "", True
             elif call.skill in {"pick", "buy"}:
                 since_move = call.skill
             who = call.args.get("person")
             if not who or is_variable(who) or variables_in(who):
+                continue
+            if call.skill == "find_person" and not moved and known and \
+                    lexicon.person_key(who) not in known and not lexicon.names_person(who):
+                # "show Sally to the bathroom": the robot would look for Sally at its dock
+                reasons.append(f"step {call.step!r}: the errand does not say where {who} is")
                 continue
             if call.skill == "find_person" and since_move and lexicon.person_key(who) not in known:
                 # "bring Dad his slippers from the bedroom": Dad is looked for by the slippers

@@ -288,6 +288,11 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         w.find_person(who2)
         w.emit(f"{w.verb('say').verb} what you found out")
         return
+    asked = re.match(r"^(?P<who>.+?)\s+for\s+(?P<what>.+)$", rest, re.IGNORECASE)
+    if asked is not None and verb.lower() == "ask" and _hearer(w, asked.group("who")):
+        w.find_person(asked.group("who"))  # "ask the barista for an Americano"
+        w.emit(f"{w.verb('say').verb} could I have {asked.group('what')}, please")
+        return
     # "tell Kurotobi that the meeting moved", "tell Ken to turn his music down", "ask
     # Professor Inaba whether ...", "tell Inoue and Inaba that ...", "tell him the printer ..."
     told = _TOLD.match(rest)
@@ -330,6 +335,8 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         raise Unparsed("told to someone not found")  # "tell him ..." with no him
     if not rest:
         raise Unparsed("nothing to say")
+    if verb.lower() in {"tell", "ask", "remind"} and not w.state.person_here:
+        raise Unparsed("told to no one the rules can name")  # not said to the air
     w.emit(f"{w.verb('say').verb} {rest}")
 
 
@@ -487,6 +494,9 @@ def _observe(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if not head:
         raise Unparsed("nothing to observe")
     w.go(where.text if where else None)
+    first = head.split()[0]
+    if where is None and first[:1].isupper() and lexicon.person_key(first) in w.request.people:
+        w.find_person(first)  # "see if Mum needs anything": where Mum is
     w.emit(f"{w.verb('observe').verb} {head}")
 
 

@@ -202,6 +202,8 @@ _REPORT_BACK = re.compile(
     r"^(?:tell me|report back|report|get back to me)(?: what you (?:find|see))?$", re.IGNORECASE)
 """A request to report with nothing more to say: after looking, the looking skill reports."""
 _LET_KNOW = re.compile(r"^let\s+(?P<who>.+?)\s+know(?:\s+that)?(?=\s|$)", re.IGNORECASE)
+_HELP_TO = re.compile(r"^help\s+(?P<who>(?:the\s+)?\S+)\s+(?:(?:get|walk|go)\s+)?(?:over\s+)?to\s+",
+                      re.IGNORECASE)
 _POP_OVER = re.compile(
     r"^(?:pop|nip|dash|hop|zip|scoot|run)(?:\s+(?:over|down|up|out|across|round|back))?"
     r"\s+(?=(?:to|into|in to|by)\s)", re.IGNORECASE)
@@ -255,6 +257,7 @@ def _plain(text: str) -> str:
     text = _PARTICLE.sub("", text)
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}", text)  # "let Inoue know ..."
     text = _POP_OVER.sub("go ", text)  # "pop down to the corner shop"
+    text = _HELP_TO.sub(lambda m: f"guide {m.group('who')} to ", text)  # "help Grandma to ..."
     if not re.match(r"^(?:tell|ask|say|remind|let)\b", text, re.IGNORECASE):
         text = _FOR_A_MEAL.sub("", text)  # "put @drink@ on the table for breakfast"
     text = _KIN_NAMED.sub(lambda m: m.group("name"), text)  # "my brother Ken": Ken
