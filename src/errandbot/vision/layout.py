@@ -507,6 +507,10 @@ def assign_prices(names: list[Segment], prices: list[Segment]) -> dict[int, str]
     return _lift_prices(names, result)
 
 
+GRID_SLACK = 1.6
+"""Prices under items stand about as far below each name (a grid): a pair whose step is more
+than this many times the usual one, plus a line, is not a name and its tag (a word printed on
+the product above a tag whose name was not read)."""
 BELOW_LINES = 12.0
 """A price tag under an item stands at most this many line heights below its name."""
 
@@ -523,7 +527,8 @@ def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int,
     under a can, the price under the name on a shelf tag): the best-aligned pairs first (the
     price's middle under the name's, then the shorter step), so a price under one can is not
     taken by its neighbour. A badge ("HOT") or a line set larger than names are (a heading)
-    never takes one, and nothing already priced may stand between."""
+    never takes one, nothing already priced may stand between, and where three or more are
+    paired, one much further below its name than the others is dropped (``GRID_SLACK``)."""
     if not names:
         return
     typical = statistics.median(seg.size for seg in names)
@@ -548,10 +553,19 @@ def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int,
                 continue
             misalign = abs(price.center[0] - seg.center[0]) / max(1.0, seg.height)
             pairs.append((misalign + 0.1 * step / max(1.0, seg.height), p_index, i))
+    chosen: list[tuple[int, int]] = []
     for _, p_index, i in sorted(pairs):
-        if p_index not in used and i not in result:
-            result[i] = prices[p_index].text
-            used.add(p_index)
+        if p_index not in used and i not in result and all(p_index != q for q, _ in chosen) \
+                and all(i != j for _, j in chosen):
+            chosen.append((p_index, i))
+    if len(chosen) >= 3:
+        steps = [line_step(names[i], prices[q]) / max(1.0, names[i].height) for q, i in chosen]
+        usual = statistics.median(steps)
+        chosen = [pair for pair, step in zip(chosen, steps, strict=True)
+                  if step <= GRID_SLACK * usual + 1.0]
+    for p_index, i in chosen:
+        result[i] = prices[p_index].text
+        used.add(p_index)
 
 
 def assign_sizes(names: list[Segment], prices: list[Segment]) -> dict[int, list[tuple[str, str]]]:

@@ -253,6 +253,20 @@ def _overlaps(a: Box, b: Box) -> bool:
     return w * h >= 0.5 * max(1, smaller)
 
 
+def _at_edge(box: Box, region: Box, width: int, height: int, margin: int = 3) -> bool:
+    """Whether ``box`` touches an edge of ``region`` that is not an edge of the image."""
+    x0, y0, x1, y1 = region
+    return ((x0 > 0 and box[0] <= x0 + margin) or (y0 > 0 and box[1] <= y0 + margin)
+            or (x1 < width and box[2] >= x1 - margin) or (y1 < height and box[3] >= y1 - margin))
+
+
+def _better(old: TextBox, new: TextBox) -> bool:
+    """Whether a first-look line beats the closer look's reading of the same place: longer
+    and read as confidently (the closer look cut it short), or read more confidently."""
+    return (len(old.text) > len(new.text) and old.score >= new.score - 0.02) or (
+        old.score > new.score + 0.05)
+
+
 class ReaderVision:
     """The offline default vision backend (name "reader"): rapidocr plus a layout reading.
 
@@ -326,7 +340,8 @@ class ReaderVision:
         small for the detector, when a price was read with no name beside it (a name that
         was there but not read; the region then reaches as far above the price as a name over
         a price tag may stand), or when a name has unread text-like ink right above or below
-        it (``ink.unread_bands``: a label's other line not read); then only around those."""
+        it (``ink.unread_bands``: a label's other line not read) or was read with low
+        confidence (``unsure_names``); then only around those."""
         if not lines:
             return None
         heights = sorted(_thickness(line) for line in lines)
@@ -336,11 +351,11 @@ class ReaderVision:
         small = median * shrink < self.small_text
         orphans = orphan_prices(lines)
         if not small and not orphans:
-            unread = unread_bands(image, lines)
-            if not unread:
+            unread = [box for pair in unread_bands(image, lines) for box in pair]
+            boxes = unread + unsure_names(lines)
+            if not boxes:
                 return None
             pad = 2 * median
-            boxes = [box for pair in unread for box in pair]
             return (max(0, int(min(b[0] for b in boxes) - pad)),
                     max(0, int(min(b[1] for b in boxes) - pad)),
                     min(width, int(max(b[2] for b in boxes) + pad)),
@@ -358,7 +373,9 @@ class ReaderVision:
     def look_closer(self, image: Image.Image, lines: list[TextBox]) -> list[TextBox]:
         """Read the text region again, contrast stretched and enlarged towards the detector's
         size (at most 3x); the new reading in image pixels, plus first-look lines it did not
-        cover. Returns ``lines`` itself when no second look is worth taking."""
+        cover. A closer line cut by the crop's inner edge is dropped, and one the first look
+        read longer or surer leaves the first reading in place. Returns ``lines`` itself when
+        no second look is worth taking."""
         region = self.closer_region(image, lines)
         self.last_region = region
         if region is None:
@@ -380,6 +397,12 @@ class ReaderVision:
             closer.append(TextBox(line.text, line.score, box, mapped))  # type: ignore[arg-type]
         self.last_seconds = first_seconds + (self.last_seconds or 0.0)
         self.last_looks = 2
+        width, height = image.size
+        inner = [e for e, edge in zip(region, (0, 0, width, height), strict=True) if e != edge]
+        if inner:  # a crop's inner edge may cut a label: a line touching it is a part
+            closer = [new for new in closer if not _at_edge(new.box, region, width, height)]
+        closer = [new for new in closer if not any(
+            _overlaps(old.box, new.box) and _better(old, new) for old in lines)]
         kept = [old for old in lines if not any(_overlaps(old.box, new.box) for new in closer)]
         return closer + kept
 
@@ -391,8 +414,18 @@ class ReaderVision:
         self.last_region = None
         if self.second_look:
             boxes = self.look_closer(image, boxes)
-        unsure = [name for name, _ in unread_bands(image, boxes)]
+        unsure = [name for name, _ in unread_bands(image, boxes)] + unsure_names(boxes)
         return answer_from(boxes, prompt, unsure)
+
+
+UNSURE_SCORE = 0.9
+"""A name read with less confidence than this (after a closer look) is offered as unsure: the
+recognizer's doubtful readings are where its misreadings are ("Butter Cokkes", 0.82)."""
+
+
+def unsure_names(lines: list[TextBox]) -> list[Box]:
+    """The regions of names (a label's lines joined) read with low confidence."""
+    return [seg.box for seg in segments(lines) if not seg.price and seg.score < UNSURE_SCORE]
 
 
 def answer_from(boxes: list[TextBox], prompt: str,
