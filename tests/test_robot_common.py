@@ -8,7 +8,8 @@ import inspect
 
 import pytest
 
-from errandbot.places import PlaceMap
+from errandbot.errors import InputError
+from errandbot.places import PlaceMap, Pose
 from errandbot.robot.base import ACTIONS, ActionResult, Robot
 from errandbot.robot.common import ActionLog, route_floors
 from errandbot.robot.ros1 import Ros1Robot
@@ -87,3 +88,16 @@ def test_route_floors_lists_each_floor_once_in_order(world: PlaceMap) -> None:
     assert floors[0] == start.floor and floors[-1] == world.get("/eng2/2f/subway-front").floor
     assert len(floors) == len(set(floors))
     assert route_floors(start.floor, []) == [start.floor]
+
+
+def test_one_pose_type_to_and_from_its_json() -> None:
+    pose = Pose("/eng2/7f/room73B2-desk-front", 0.25, -0.1, 0.72, 30.0)
+    data = pose.to_dict()
+    assert data == {"frame": pose.frame, "x": 0.25, "y": -0.1, "z": 0.72, "yaw": 30.0}
+    assert Pose.from_dict({**data, "item": "Boss Coffee"}) == pose  # a stored placement
+    unsaid = Pose.from_dict({"frame": pose.frame, "x": "0.5", "y": 0})
+    assert unsaid == Pose(pose.frame, 0.5, 0.0, None, 0.0) and "z" not in unsaid.to_dict()
+    for bad in [{"x": 0, "y": 0}, {"frame": "f", "x": "left", "y": 0}, None, "pose"]:
+        with pytest.raises(InputError, match="not a pose"):
+            Pose.from_dict(bad)
+

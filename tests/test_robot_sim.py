@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 import pytest
 from PIL import Image, ImageChops
 
 from errandbot.errors import InputError, RobotError
-from errandbot.places import PlaceMap
+from errandbot.places import PlaceMap, Pose
 from errandbot.robot.sim import STEP_DELAY_ENV, SimRobot, match_items
 
 FRIDGE = "/eng2/7f/room73B2-fridge-front"
@@ -223,7 +224,7 @@ def test_hand_over(robot: SimRobot) -> None:
 
 
 def test_a_hand_over_with_a_pose_sets_the_item_down_there(robot: SimRobot) -> None:
-    pose = {"frame": DESK, "x": 0.25, "y": -0.1, "z": 0.72, "yaw": 30.0}
+    pose = Pose(DESK, 0.25, -0.1, 0.72, 30.0)
     robot.navigate(SUBWAY)
     robot.buy("BLT")
     robot.navigate(FRIDGE)
@@ -231,13 +232,15 @@ def test_a_hand_over_with_a_pose_sets_the_item_down_there(robot: SimRobot) -> No
     assert not wrong_place.ok and "placed on /eng2/7f/room73B2-desk-front" in str(
         wrong_place.error)
     robot.navigate(DESK)
-    off = robot.hand_over(pose={**pose, "x": 5.0})
+    off = robot.hand_over(pose=replace(pose, x=5.0))
     assert not off.ok and "is off" in str(off.error) and robot.holding == "BLT"
     done = robot.hand_over(pose=pose, key="r:2")
-    assert done.ok and done.detail["pose"] == pose and done.detail["item"] == "BLT"
+    placed = {"frame": DESK, "x": 0.25, "y": -0.1, "z": 0.72, "yaw": 30.0}
+    assert done.ok and done.detail["pose"] == placed and done.detail["item"] == "BLT"
     assert robot.holding is None
-    assert robot.state()["placed"][DESK] == [{**robot.state()["placed"][DESK][0], "pose": pose}]
-    assert robot.log[-1]["args"]["pose"] == pose and robot.log[-1]["key"] == "r:2"
+    assert robot.state()["placed"][DESK] == [{**robot.state()["placed"][DESK][0],
+                                               "pose": placed}]
+    assert robot.log[-1]["args"]["pose"] == placed and robot.log[-1]["key"] == "r:2"
     again = robot.hand_over(pose=pose, key="r:2")   # the same step after a crash: done once
     assert again.ok and again.detail["replayed"] is True
     assert robot.pick("BLT").ok and "pose" not in robot.state()["holding"]

@@ -56,6 +56,40 @@ _SCAN = re.compile(r"(?P<sym>/[A-Za-z0-9_./-]+)|(?P<word>[A-Za-z0-9_'\u2019`-]+)
 
 
 @dataclass(frozen=True)
+class Pose:
+    """Where something stands in a place's frame: ``x``/``y`` metres (from the centre of the
+    place's surface, for an object the person placed there), ``z`` its height (None: not said,
+    on the surface), ``yaw`` degrees counter-clockwise. The one pose type of errandbot: the web's
+    placements, the robot's hand-over and the ROS goals use it; JSON only where it is stored or
+    sent (``to_dict``, ``from_dict``)."""
+
+    frame: str
+    x: float
+    y: float
+    z: float | None = None
+    yaw: float = 0.0
+
+    def to_dict(self) -> dict[str, Any]:
+        """``{"frame", "x", "y", "z", "yaw"}`` (``z`` left out when not said)."""
+        data: dict[str, Any] = {"frame": self.frame, "x": self.x, "y": self.y}
+        if self.z is not None:
+            data["z"] = self.z
+        data["yaw"] = self.yaw
+        return data
+
+    @classmethod
+    def from_dict(cls, data: Any) -> Pose:
+        """The pose in ``data`` (other keys, such as the placed ``item``, are ignored);
+        ``InputError`` unless it has a frame and numbers for x and y (and z, yaw if given)."""
+        try:
+            z = data.get("z")
+            return cls(str(data["frame"]), float(data["x"]), float(data["y"]),
+                       None if z is None else float(z), float(data.get("yaw", 0.0)))
+        except (AttributeError, KeyError, TypeError, ValueError):
+            raise InputError(f"not a pose (frame, x, y[, z, yaw]): {data!r}") from None
+
+
+@dataclass(frozen=True)
 class Item:
     """One thing that can be offered: a dish on a menu or a drink in a fridge."""
 

@@ -36,7 +36,7 @@ from errandbot.options import (
     resolve_nothing_found,
     typed_option,
 )
-from errandbot.places import PlaceMap
+from errandbot.places import PlaceMap, Pose
 from errandbot.robot.base import ACTIONS, ActionResult, Robot
 from errandbot.script import Call, TaskScript
 from errandbot.skills import Expansion, SkillLibrary
@@ -454,7 +454,7 @@ class Runner:
                                                         "answer": action}))
         return action, item
 
-    def _act(self, call: Call, key: str, pose: dict[str, Any] | None = None) -> ActionResult:
+    def _act(self, call: Call, key: str, pose: Pose | None = None) -> ActionResult:
         """Carry out a checked call: the skill's robot method, its parameters in order (and,
         for a hand-over, where the person placed the object)."""
         skill = self.skills.get(call.skill)
@@ -465,7 +465,7 @@ class Runner:
         return method(self.robot)(*[call.args.get(p.name) for p in skill.params], key=key,
                                   **extra)
 
-    def _placement(self, call: Call, report: RunReport) -> dict[str, Any] | None:
+    def _placement(self, call: Call, report: RunReport) -> Pose | None:
         """The pose the person placed the object of a hand-over at, if they placed the chosen
         item on the surface of the place the robot is at; else None (an ordinary hand-over)."""
         if not self.placements or self.skills.get(call.skill).robot != "hand_over":
@@ -476,13 +476,17 @@ class Runner:
                 return self._checked_pose(here, pose)
         return None
 
-    def _checked_pose(self, here: str, pose: dict[str, Any]) -> dict[str, Any]:
-        """``pose`` if it lies on the surface of the place ``here`` (checked again here, before
-        the robot moves, whoever stored it); ``CallRejected`` otherwise."""
+    def _checked_pose(self, here: str, stored: dict[str, Any]) -> Pose:
+        """The stored placement as a ``Pose`` if it lies on the surface of the place ``here``
+        (checked again here, before the robot moves, whoever stored it); ``CallRejected``
+        otherwise."""
         try:
-            x, y, yaw = float(pose["x"]), float(pose["y"]), float(pose["yaw"])
-        except (KeyError, TypeError, ValueError):
-            raise CallRejected(f"refused placement {pose!r}: x, y and yaw are needed") from None
-        if not math.isfinite(yaw) or not self.world.get(here).on_surface(x, y):
-            raise CallRejected(f"refused placement at ({x}, {y}) on {here}: not on its surface")
-        return dict(pose)
+            if "yaw" not in stored:
+                raise InputError("no yaw")
+            pose = Pose.from_dict(stored)
+        except InputError:
+            raise CallRejected(f"refused placement {stored!r}: x, y and yaw are needed") from None
+        if not math.isfinite(pose.yaw) or not self.world.get(here).on_surface(pose.x, pose.y):
+            raise CallRejected(f"refused placement at ({pose.x}, {pose.y}) on {here}: "
+                               "not on its surface")
+        return pose

@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 if TYPE_CHECKING:
     from PIL import Image
 
-    from errandbot.places import PlaceMap
+    from errandbot.places import PlaceMap, Pose
 
 
 @dataclass
@@ -64,7 +64,7 @@ class Robot(Protocol):
         """Put what the robot holds (``item``, if named) down here, on ``target`` if given."""
 
     def hand_over(self, person: str | None = None, key: str | None = None,
-                  pose: dict[str, Any] | None = None) -> ActionResult:
+                  pose: Pose | None = None) -> ActionResult:
         """Hand what the robot holds to the person in front of it; with ``pose`` (where the
         person placed it in the spatial view: ``frame`` the place here, ``x``/``y`` metres from
         the surface's centre, ``z`` its height, ``yaw`` degrees), set it down there instead."""

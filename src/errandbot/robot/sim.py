@@ -26,7 +26,7 @@ from PIL import Image
 
 from errandbot import lexicon
 from errandbot.errors import InputError, RobotError
-from errandbot.places import Item, Place, PlaceMap, normalize
+from errandbot.places import Item, Place, PlaceMap, Pose, normalize
 from errandbot.robot.base import ActionResult
 from errandbot.robot.common import ActionLog, route_floors
 
@@ -410,7 +410,7 @@ class SimRobot:
         return self._act("place", {"target": target, "item": item}, key, body)
 
     def hand_over(self, person: str | None = None, key: str | None = None,
-                  pose: dict[str, Any] | None = None) -> ActionResult:
+                  pose: Pose | None = None) -> ActionResult:
         """Give what the robot holds to ``person`` or to whoever's place this is; with ``pose``,
         set it down on this place's surface where the person placed it."""
 
@@ -431,22 +431,21 @@ class SimRobot:
 
         args: dict[str, Any] = {"person": person}
         if pose is not None:
-            args["pose"] = dict(pose)
+            args["pose"] = pose.to_dict()
         return self._act("hand_over", args, key, body)
 
-    def _set_down(self, place: Place, pose: dict[str, Any]) -> ActionResult:
+    def _set_down(self, place: Place, pose: Pose) -> ActionResult:
         """Put what is held on ``place``'s surface at ``pose`` (checked: this place, on it)."""
         assert self._holding is not None
-        if pose.get("frame") != place.symbol:
-            return ActionResult(False, error=f"the object was placed on {pose.get('frame')}, "
+        if pose.frame != place.symbol:
+            return ActionResult(False, error=f"the object was placed on {pose.frame}, "
                                 f"but the robot is at {place.symbol}")
         if not place.surface:
             return ActionResult(False, error=f"{place.name} has no surface to set it down on")
-        x, y = float(pose.get("x", 0.0)), float(pose.get("y", 0.0))
-        if not place.on_surface(x, y):
-            return ActionResult(False, error=f"({x:.2f}, {y:.2f}) m is off {place.name}")
+        if not place.on_surface(pose.x, pose.y):
+            return ActionResult(False, error=f"({pose.x:.2f}, {pose.y:.2f}) m is off {place.name}")
         item = self._holding["item"]
-        at = {k: pose[k] for k in ("frame", "x", "y", "z", "yaw") if k in pose}
+        at = pose.to_dict()
         self._placed.setdefault(place.symbol, []).append({**self._holding, "pose": at})
         self._holding = None
         return ActionResult(True, {"item": item, "on": place.name, "at": place.symbol,

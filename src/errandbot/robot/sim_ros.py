@@ -33,8 +33,9 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from errandbot.errors import ErrandError, RobotError
-from errandbot.places import Place, PlaceMap
+from errandbot.errors import ErrandError, InputError, RobotError
+from errandbot.places import Place, PlaceMap, Pose
+from errandbot.robot.base import ACTIONS
 from errandbot.robot.ros1 import (
     SKILL_ACTION,
     SKILLS,
@@ -362,10 +363,14 @@ class SimWorldNode:
             values = [args.get(p) for p in params]
             if params[0] not in args and goal is not None:
                 values[0] = goal.target or None
-            extra = ({"pose": args["placement"]}
-                     if method == "hand_over" and isinstance(args.get("placement"), dict) else {})
+            extra: dict[str, Any] = {}
+            if method == "hand_over" and args.get("placement") is not None:
+                try:
+                    extra["pose"] = Pose.from_dict(args["placement"])
+                except InputError as exc:
+                    return False, str(exc), {}
             with self.lock:
-                result = getattr(self.sim, method)(*values, key=goal_id or None, **extra)
+                result = ACTIONS[method](self.sim)(*values, key=goal_id or None, **extra)
             return result.ok, result.error or "", result.detail
 
         return handle

@@ -42,6 +42,7 @@ from pydantic import BaseModel, Field
 from starlette.websockets import WebSocketState
 
 from errandbot.errors import ChoiceError, ErrandError, InputError
+from errandbot.places import Pose
 from errandbot.status import meta as status_meta
 from errandbot.template import USER_VARIABLE, VARIABLE_PATTERN
 from errandbot.web.audit import AuditLog
@@ -52,7 +53,6 @@ from errandbot.web.limits import RateLimiter, rates_from_env
 from errandbot.web.service import (
     Conflict,
     NotFound,
-    Pose,
     RunService,
     Unprocessable,
     Wiring,

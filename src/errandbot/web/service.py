@@ -35,7 +35,7 @@ from errandbot import errands
 from errandbot.app import App
 from errandbot.channels.base import Channel
 from errandbot.errors import ChoiceError, ErrandError, InputError
-from errandbot.places import PlaceMap
+from errandbot.places import PlaceMap, Pose
 from errandbot.runs import REJECT, AnswerRejected, RunStore
 from errandbot.runtime import RunReport
 from errandbot.skills import SkillLibrary
@@ -138,17 +138,6 @@ class WebRun:
     corrects: str | None
     correction: str | None
     stored: bool
-
-
-@dataclass
-class Pose:
-    """Where the person placed the chosen object: metres and degrees in ``frame``."""
-
-    frame: str
-    x: float
-    y: float
-    z: float | None
-    yaw: float
 
 
 class RunService:

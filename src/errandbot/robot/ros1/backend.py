@@ -23,7 +23,7 @@ from urllib.parse import urlparse
 from PIL import Image
 
 from errandbot.errors import InputError, RobotError
-from errandbot.places import Leg, Place, PlaceMap, UnknownPlaceError
+from errandbot.places import Leg, Place, PlaceMap, Pose, UnknownPlaceError
 from errandbot.robot.base import ActionResult
 from errandbot.robot.common import ActionLog, route_floors
 from errandbot.robot.ros1.convert import (
@@ -32,7 +32,7 @@ from errandbot.robot.ros1.convert import (
     msg_to_dict,
     yaw_to_quaternion,
 )
-from errandbot.robot.ros1.goals import _Blank, _Pose, _set_pose, fill_message
+from errandbot.robot.ros1.goals import _Blank, _set_pose, fill_message
 from errandbot.robot.ros1.messages import import_ros, message_class
 from errandbot.robot.ros1.site import (
     _MOVING_SKILLS,
@@ -268,7 +268,7 @@ class Ros1Robot:
         return {
             "here": here.symbol, "floor": here.floor, "frame": frame, "x": here.x, "y": here.y,
             "z": z, "yaw": here.yaw, "qx": qx, "qy": qy, "qz": qz, "qw": qw,
-            "pose": _Pose(frame, here.x, here.y, z, here.yaw), "key": key or "",
+            "pose": Pose(frame, here.x, here.y, z, here.yaw), "key": key or "",
             "goal_id": goal_id, "args_json": json.dumps(dict(args), ensure_ascii=False),
             "arg": first, **args,
         }
@@ -457,7 +457,7 @@ class Ros1Robot:
         goal = MoveBaseGoal()
         goal.target_pose.header.frame_id = self.site.frame_of(place)
         goal.target_pose.header.stamp = rospy.Time.now()
-        _set_pose(goal.target_pose, _Pose(goal.target_pose.header.frame_id, place.x, place.y,
+        _set_pose(goal.target_pose, Pose(goal.target_pose.header.frame_id, place.x, place.y,
                                           0.0, place.yaw))
 
         def feedback(msg: Any) -> None:
@@ -621,10 +621,11 @@ class Ros1Robot:
         return self._skill("place", key, target, item)
 
     def hand_over(self, person: str | None = None, key: str | None = None,
-                  pose: dict[str, Any] | None = None) -> ActionResult:
+                  pose: Pose | None = None) -> ActionResult:
         """Hand what is held over through the site's ``pass`` action; a pose the person placed
         it at goes with the goal as ``placement`` in ``{args_json}``."""
-        return self._skill("pass", key, person, placement=pose)
+        return self._skill("pass", key, person,
+                           placement=pose.to_dict() if pose is not None else None)
 
     def buy(self, item: str, key: str | None = None) -> ActionResult:
         """Tell the staff (speech topic) and buy ``item`` through the site's ``buy`` action."""

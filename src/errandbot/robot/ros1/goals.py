@@ -8,36 +8,25 @@ import json
 import re
 import string
 from collections.abc import Mapping
-from dataclasses import dataclass
 from typing import Any
 
 from errandbot.errors import RobotError
+from errandbot.places import Pose
 from errandbot.robot.ros1.convert import yaw_to_quaternion
 
 _PLACEHOLDER = re.compile(r"\{(\w+)\}")
 
 
-# ---------------------------------------------------------------------------- goal filling
-
-
-@dataclass(frozen=True)
-class _Pose:
-    """A pose to put into a ``PoseStamped`` or ``Pose`` field (``{pose}`` in a goal)."""
-
-    frame: str
-    x: float
-    y: float
-    z: float
-    yaw: float
-
-
-def _set_pose(target: Any, pose: _Pose) -> None:
+def _set_pose(target: Any, pose: Pose) -> None:
+    """Write ``pose`` into a ``PoseStamped`` or ``Pose`` field (``{pose}`` in a goal); a pose
+    with no ``z`` is at height 0."""
     if hasattr(target, "header") and hasattr(target, "pose"):
         target.header.frame_id = pose.frame
         target = target.pose
     if not (hasattr(target, "position") and hasattr(target, "orientation")):
         raise RobotError("a {pose} goes into a geometry_msgs/Pose or PoseStamped field")
-    target.position.x, target.position.y, target.position.z = pose.x, pose.y, pose.z
+    target.position.x, target.position.y = pose.x, pose.y
+    target.position.z = pose.z if pose.z is not None else 0.0
     qx, qy, qz, qw = yaw_to_quaternion(pose.yaw)
     o = target.orientation
     o.x, o.y, o.z, o.w = qx, qy, qz, qw
@@ -90,7 +79,7 @@ def fill_message(msg: Any, template: Mapping[str, Any], context: Mapping[str, An
                 raw, (), blank)
         else:
             value = raw
-        if isinstance(value, _Pose):
+        if isinstance(value, Pose):
             _set_pose(getattr(parent, leaf), value)
             continue
         setattr(parent, leaf, _coerce(value, slot_type, path))
