@@ -3,7 +3,8 @@ reader (rapidocr), and the layout rules on read lines. No mocks.
 
 Covers issue 15's first item: lines of one label joined before matching, a part of a label
 never offered as verified, a price glued to its name split off, a priced "Set A: Ramen" line
-choosable, the price tag under an item bound to it, sizes as one option each."""
+choosable, the price tag under an item bound to it, sizes as one option each; and of its third:
+a name the reader is unsure of is offered unsure."""
 
 from __future__ import annotations
 
@@ -12,10 +13,17 @@ from pathlib import Path
 import pytest
 from PIL import Image, ImageDraw, ImageFont
 
-from errandbot.options import Option, perceive, split_size, verify_options
+from errandbot.options import (
+    UNSURE_REASON,
+    Option,
+    check_answer,
+    perceive,
+    split_size,
+    verify_options,
+)
 from errandbot.vision.base import TextBox
 from errandbot.vision.layout import segments
-from errandbot.vision.reader import ReaderVision, group_entries
+from errandbot.vision.reader import ReaderVision, answer_from, group_entries, unsure_names
 
 FOOD = "List the food on the menu with name and price."
 DRINKS = "List every drink you can see, with its name and a short description."
@@ -172,3 +180,29 @@ def test_two_priced_rows_stay_two_items_and_a_description_is_not_stacked() -> No
              TextBox("served cold", 0.99, (100, 346, 330, 386))]
     names = [s.text for s in segments(lines) if not s.price]
     assert names == ["Chili Chicken", "Roast Beef", "Oolong", "served cold"]
+
+
+def test_a_name_read_with_low_confidence_is_offered_unsure() -> None:
+    lines = [TextBox("Butter Cokkes ¥494", 0.82, (100, 100, 520, 140)),
+             TextBox("Cup Ramen ¥130", 0.99, (100, 160, 470, 200))]
+    answer = answer_from(lines, FOOD, unsure_names(lines))
+    checked = check_answer(answer, MENU_KEYS)
+    assert [(o.item, o.verified) for o in checked] == [("Butter Cokkes", False),
+                                                        ("Cup Ramen", True)]
+    assert checked[0].reason == UNSURE_REASON
+
+
+def test_prices_under_items_follow_the_grid() -> None:
+    """Three cans with their price buttons a line and a half below the name; over the fourth,
+    whose name was not read, a word printed on the product stands far above the price."""
+    lines = []
+    for k, name in enumerate(["Cola Zero", "Green Tea", "Ginger Ale"]):
+        x = 100 + 250 * k
+        lines += [TextBox(name, 0.99, (x, 300, x + 180, 336)),
+                  TextBox(f"¥{130 + 10 * k}", 0.99, (x + 40, 360, x + 130, 396))]
+    lines += [TextBox("Family Size", 0.99, (850, 150, 1040, 186)),
+              TextBox("¥300", 0.99, (900, 360, 990, 396))]
+    entries, _ = group_entries(lines)
+    assert [(e["item"], e["price"]) for e in entries] == [
+        ("Family Size", None), ("Cola Zero", "¥130"), ("Green Tea", "¥140"),
+        ("Ginger Ale", "¥150")]
