@@ -48,3 +48,15 @@ def test_backends_are_made_by_name(tmp_path: Path) -> None:
         app.channel("terminal", {})
     assert app.database.dialect == "sqlite"
     assert app.database.path == tmp_path / "db.sqlite3"
+
+
+def test_each_planner_name_makes_its_own_backend() -> None:
+    from errandbot.planner.openai import OpenAIPlanner
+    from errandbot.planner.parse import RulesFirst
+
+    config = Config()
+    config.planner.base_url = "http://127.0.0.1:9/v1"
+    app = App(config)
+    made = app.make("planner", "openai")
+    assert isinstance(made, RulesFirst) and isinstance(made.backend, OpenAIPlanner)
+    assert not isinstance(app.make("planner", "local").backend, OpenAIPlanner)

@@ -16,6 +16,7 @@ than two or three backends per part need.
 
 from __future__ import annotations
 
+import dataclasses
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -39,10 +40,16 @@ Factory = Callable[..., Any]
 """``factory(app, **options)``: one backend, made (not started) from the app's configuration."""
 
 
-def _planner(app: App) -> Any:
-    from errandbot.planner.factory import make_backend
+def _planner(name: str) -> Factory:
+    """The factory of the planner backend ``name``: ``planner.factory.make_backend`` over the
+    ``[planner]`` settings with that backend (it also puts the parser first)."""
 
-    return make_backend(app.config.planner)
+    def make(app: App) -> Any:
+        from errandbot.planner.factory import make_backend
+
+        return make_backend(dataclasses.replace(app.config.planner, backend=name))
+
+    return make
 
 
 def _reader_vision(app: App) -> Any:
@@ -100,14 +107,13 @@ def _terminal_channel(app: App, choices: dict[str, str], approve: bool = False,
 
 
 BACKENDS: dict[str, dict[str, Factory]] = {
-    "planner": {"local": _planner, "openai": _planner},
+    "planner": {"local": _planner("local"), "openai": _planner("openai")},
     "vision": {"reader": _reader_vision, "openai": _openai_vision},
     "robot": {"sim": _sim_robot, "ros1": _ros1_robot},
     "store": {"sqlite": _database, "postgresql": _database},
     "channel": {"scripted": _scripted_channel, "terminal": _terminal_channel},
 }
-"""Every backend of every part, by the name the configuration uses for it. The planner's two
-names share ``planner.factory.make_backend``, which also puts the parser first."""
+"""Every backend of every part, by the name the configuration uses for it."""
 
 
 def store_name(target: str) -> str:
