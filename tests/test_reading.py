@@ -540,3 +540,24 @@ def test_someone_nobody_placed_is_not_looked_for_at_the_dock(home: Planner) -> N
 def test_told_to_nobody_is_not_said_to_the_air(home: Planner) -> None:
     with pytest.raises(PlanError):
         home.plan("Ask the dog for a paw.")
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("Pick me up a sandwich from the Subway.",
+     ["Go to the Subway", "Buy the sandwich", "Go to the @user@", "Pass"]),
+    ("Go buy me @food@.", ["Go to Subway", "Buy @food@", "Go to the @user@", "Pass"]),
+    ("Order @food@ at the Subway and have it brought to my desk.",
+     ["Go to the Subway", "Buy @food@", "Go to my desk", "Place it"]),
+    ("Run to the Subway for me and get @food@.",
+     ["Go to the Subway", "Buy @food@", "Go to the @user@", "Pass"]),
+    ("Get @drink@ from the fridge for Professor Inaba on the 3rd floor.",
+     ["Go to the fridge", "Pick @drink@", "Go to Inaba's desk",
+      "Find the person Professor Inaba", "Pass"]),
+])
+def test_shop_errands_as_said(planner: Planner, text: str, expected: list[str]) -> None:
+    assert planner.plan(text).steps == expected
+
+
+def test_uncle_bob_is_one_person_and_nobody_the_map_knows(home: Planner) -> None:
+    with pytest.raises(PlanError):
+        home.plan("go tell Uncle Bob his taxi is here")

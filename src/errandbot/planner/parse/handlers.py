@@ -110,8 +110,8 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
                   flags=re.IGNORECASE)  # "hand it over to Grandma"
     if head.lower().startswith("me "):
         head, to_me = head[3:], True
-    head = re.sub(r"\s+from\s+(?:upstairs|downstairs|outside|inside|out there|in there)$", "",
-                  head, flags=re.IGNORECASE)  # "some from upstairs": where its store is
+    head = re.sub(r"\s+from(?:\s+(?:upstairs|downstairs|outside|inside|out there|in there))?$",
+                  "", head, flags=re.IGNORECASE)  # "some from upstairs": where its store is
     src = c.place("from", "out of", "off")
     # "from the bin in 73B2 down to the garbage station": "to" says where, "in" which bin
     dest = c.place("to", "into", "onto") if src is not None else None
@@ -146,12 +146,14 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
                      r"my|his|her|their|this|that|these|those|your|our|@)\S*.*)$", head)
     given_to: str | None = None
     purpose = re.search(r"\bfor (?P<who>(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?"
-                        r"[A-Z][\w'-]*|him|her|them|(?:my|our) [\w'-]+)$", rest)
+                        r"[A-Z][\w'-]*|him|her|them|(?:my|our) [\w'-]+)"
+                        r"(?:\s+on (?:the )?\w+(?: floor)?)?$", rest)
     if purpose is not None and is_person(purpose.group("who"), w.places) and \
             concept in {"take", "bring", "deliver"}:
         # "take @drink@ out of the fridge for Kurotobi": Kurotobi gets it
         given_to = purpose.group("who")
-        head = re.sub(rf"\s+for {re.escape(given_to)}$", "", head)
+        head = re.sub(rf"\s+for {re.escape(given_to)}(?:\s+on (?:the )?\w+(?: floor)?)?$", "",
+                      head)
     if given is not None and concept in {"deliver", "bring", "take"} and (
             given.group("who").lower() in _PERSON_PRONOUNS or
             is_person(given.group("who"), w.places)):
@@ -298,7 +300,8 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     told = _TOLD.match(rest)
     if told is not None and verb.lower() in {"tell", "ask", "remind"}:
         two = told.group("who").split()
-        if len(two) == 2 and not _hearer(w, told.group("who")) and _hearer(w, two[0]):
+        if len(two) == 2 and not _hearer(w, told.group("who")) and _hearer(w, two[0]) and \
+                two[0].lower() not in {"uncle", "aunt", "auntie", "cousin"}:  # "Uncle Bob"
             # "tell Mum Ken is home": Mum is told that Ken is home
             told = _TOLD.match(f"{two[0]} that {two[1]} {told.group('how') or ''}"
                                f"{told.group('msg')}")
@@ -352,6 +355,8 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
         if left and not _HERE_WORDS.match(left) and c.spans[-1] is span:
             # "go to Ken's room and see if he's awake": never read only half a clause
             raise Unparsed(f"words after the place: {left!r}")
+        if re.search(r"\bfor (?:me|us)\b", left, re.IGNORECASE):
+            w.state.pending = True  # "run to the Subway for me and get @food@": mine
         w.go(span.text)
         return
     target = re.sub(r"^(?:to|into|inside|near|towards|toward)\s+", "", rest, flags=re.I)

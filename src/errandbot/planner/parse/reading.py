@@ -43,6 +43,7 @@ _TEMPORAL = re.compile(
 _FORGET = re.compile(r"^(?:please )?(?:don't|do not|dont) forget to\s+", re.IGNORECASE)
 _WANT_THING = re.compile(
     r"^(?:i|we)(?:\s+would like|'d like|\s+want|\s+need|\s+would love|'d love|\s+could use|"
+    r"\s+fancy|\s+could do with|'d kill for|\s+would kill for|"
     r"'ll have|\s+will have|'ll take|\s+will take)\s+(?!to\b|you\b|the robot\b)(?P<thing>.+)$"
     r"|^(?:can|could|may) (?:i|we) (?:have|get|please have|please get)\s+(?P<thing2>.+)$",
     re.IGNORECASE,
@@ -202,6 +203,11 @@ _REPORT_BACK = re.compile(
     r"^(?:tell me|report back|report|get back to me)(?: what you (?:find|see))?$", re.IGNORECASE)
 """A request to report with nothing more to say: after looking, the looking skill reports."""
 _LET_KNOW = re.compile(r"^let\s+(?P<who>.+?)\s+know(?:\s+that)?(?=\s|$)", re.IGNORECASE)
+_PICK_ME_UP = re.compile(r"^pick\s+(?P<who>me|us)\s+up\s+", re.IGNORECASE)
+_GO_AND = re.compile(r"^(?:go|come|run)\s+(?:and\s+)?(?=(?:buy|order|fetch|grab|tell|ask|greet|"
+                     r"collect|deliver|purchase|pay for|remind)\b)", re.IGNORECASE)
+_HAVE_IT = re.compile(r"\bhave\s+(?P<it>it|them)\s+(?:brought|taken|delivered|sent)\s+(?:up\s+"
+                      r"|down\s+|over\s+)?to\b", re.IGNORECASE)
 _HELP_TO = re.compile(r"^help\s+(?P<who>(?:the\s+)?\S+)\s+(?:(?:get|walk|go)\s+)?(?:over\s+)?to\s+",
                       re.IGNORECASE)
 _POP_OVER = re.compile(
@@ -258,6 +264,9 @@ def _plain(text: str) -> str:
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}", text)  # "let Inoue know ..."
     text = _POP_OVER.sub("go ", text)  # "pop down to the corner shop"
     text = _HELP_TO.sub(lambda m: f"guide {m.group('who')} to ", text)  # "help Grandma to ..."
+    text = _PICK_ME_UP.sub(lambda m: f"get {m.group('who')} ", text)  # "pick me up a sandwich"
+    text = _GO_AND.sub("", text)  # "go buy me @food@"
+    text = _HAVE_IT.sub(lambda m: f"bring {m.group('it')} to", text)  # "have it brought to"
     if not re.match(r"^(?:tell|ask|say|remind|let)\b", text, re.IGNORECASE):
         text = _FOR_A_MEAL.sub("", text)  # "put @drink@ on the table for breakfast"
     text = _KIN_NAMED.sub(lambda m: m.group("name"), text)  # "my brother Ken": Ken

@@ -313,7 +313,6 @@ class Writer:
         if self.state.pending and self.state.holding is not None:
             self.state.pending = False
             self.hand(None, None)
-        self.state.pending = False
 
     def thing(self, text: str) -> str:
         """An object as a step argument: a variable as written, a pronoun as what was found or
