@@ -561,3 +561,25 @@ def test_shop_errands_as_said(planner: Planner, text: str, expected: list[str]) 
 def test_uncle_bob_is_one_person_and_nobody_the_map_knows(home: Planner) -> None:
     with pytest.raises(PlanError):
         home.plan("go tell Uncle Bob his taxi is here")
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("Grandma's in the garden. Take her a cardigan from the bedroom.",
+     ["Go to the bedroom", "Find the cardigan", "Pick the cardigan", "Go to the garden",
+      "Find the person Grandma", "Pass"]),
+    ("Mum is on the sofa, bring her @drink@.",
+     ["Go to the fridge", "Pick @drink@", "Go to the sofa", "Find the person Mum", "Pass"]),
+    ("The remote is on the coffee table. Bring it to Grandma.",
+     ["Go to the coffee table", "Find the remote", "Pick the remote", "Go to Grandma's armchair",
+      "Find the person Grandma", "Pass"]),
+    ("Ken needs his keys, they're in the hallway.",
+     ["Go to the hallway", "Find the keys", "Pick the keys", "Go to Ken's room",
+      "Find the person Ken", "Pass"]),
+    ("Go to Ken's room and tell him to come down.",
+     ["Go to Ken's room", "Find the person Ken", "Say please come down"]),
+    ("Someone's at the door - please welcome them and show them to the living room.",
+     ["Go to the door", "Find the someone", "Greet them", "Guide them to the living room"]),
+])
+def test_where_people_and_things_are_said_to_be(home: Planner, text: str,
+                                                expected: list[str]) -> None:
+    assert home.plan(text).steps == expected

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 from errandbot import lexicon
 from errandbot.planner.base import NotDone
-from errandbot.planner.parse.clauses import verb_of
+from errandbot.planner.parse.clauses import _CONTEXT, verb_of
 from errandbot.template import VARIABLE, variables_in
 
 Kinds = Callable[[str], "str | None"]
@@ -80,7 +80,7 @@ _SOMEONE_IS = re.compile(
     + "|".join(sorted(lexicon.PERSON_NOUNS - {"someone", "somebody"}, key=len, reverse=True))
     + r"))|[A-Z][\w-]+)(?:'s| is| are|'re)\s+"
     r"(?i:(?:waiting|standing|sitting)\s+)?(?i:(?:down|up|over|out)\s+)?"
-    r"(?P<prep>at|in|by|near|outside)\s+(?P<place>.+)$",
+    r"(?P<prep>at|in|on|by|near|outside)\s+(?P<place>.+)$",
 )
 """Where a person is, said before what to do with them ("someone's at the door - greet them")."""
 _NAMED = re.compile(
@@ -222,6 +222,7 @@ _LEFT_THING = re.compile(
     r"(?:\s+again|\s+earlier|\s+this morning|\s+last night)?$", re.IGNORECASE)
 """Someone left a thing somewhere ("Ken's left his dirty plate in his room again"): where the
 thing is, for what follows ("take it down to the sink")."""
+_SOMEBODY = frozenset({"someone", "somebody", "anyone", "anybody", "everyone", "everybody"})
 _FETCH_IT_FROM = re.compile(
     r"^(?:so\s+|and\s+)?(?:grab|get|take|fetch|pick up)\s+(?:it|them)(?:\s+(?:straight|directly|"
     r"right))?\s+(?:from|out of)\s+(?P<place>.+)$", re.IGNORECASE)
@@ -699,13 +700,13 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             reading.changed = True  # "my gran wants her crossword, buy a newspaper and ...":
             continue  # why, not what: the request that follows says what
         if need is not None and verb_of(text) is None:
-            text = f"bring {need.group('thing')} to {need.group('who')}"
+            wanted = re.sub(r"^(?:his|her|their)\s+", "the ", need.group("thing"), flags=re.I)
+            text = f"bring {wanted} to {need.group('who')}"  # "her phone": the phone
             reading.changed = True
             then = _FOR_THEM.match(follow) if follow else None
             if then is not None:  # "Mum fancies an oat bar, take her one"
                 if then.group("src"):
-                    text = f"bring {need.group('thing')} {then.group('src')} to " \
-                           f"{need.group('who')}"
+                    text = f"bring {wanted} {then.group('src')} to {need.group('who')}"
                 del pieces[after_where]
         if _RELATIVE.match(text):
             # "go upstairs and tell Ken ...", "go and check on Grandma": the rest says where
@@ -721,6 +722,10 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         there = _THEY_ARE_AT.match(text)
         if there is not None and there.group("who") in lexicon.NOT_NAMES - {"He", "She", "They"}:
             there = None  # "It's on the sofa" is where a thing is
+        if there is not None and there.group("who").lower() == "they" and kept and \
+                _WHERE_IT_IS.match(text) and (verb_of(kept[-1]) or ("",))[0] in {
+                    "bring", "take", "deliver", "put"}:
+            there = None  # "Ken needs his keys, they're in the hallway": the keys are
         if there is not None and kept:
             who = there.group("who")
             name = _one_name(prior, who) if who.lower() in {"he", "she", "they"} else who
@@ -732,8 +737,10 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         if someone is not None and someone.group("who") in lexicon.NOT_NAMES:
             someone = None  # "What's in the fridge?"
         if someone is not None and someone.group("who")[:1].isupper() and \
-                not re.match(r"(?:a|an|the|some)\s", someone.group("who"), re.IGNORECASE) and \
-                someone.group("who").lower() not in lexicon.PERSON_NOUNS:
+                not re.match(r"(?:a|an|the|some)\s", someone.group("who"), re.IGNORECASE) and (
+                    someone.group("who").lower() not in lexicon.PERSON_NOUNS or (
+                        kinds is not None and kinds(someone.group("who")) == "person" and
+                        someone.group("who").lower() not in _SOMEBODY)):
             # "Ken is in the garden. Bring him a cola": where Ken is, not a step
             reading.people_at[someone.group("who").lower()] = someone.group("place")
             reading.changed = True
@@ -745,7 +752,8 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             text = f"find {who} {someone.group('prep')} {someone.group('place')}"
             reading.changed = True
         elif (lexicon.CHATTER.match(text) or _statement(text)) and verb_of(text) is None and \
-                not _WHERE_IT_IS.match(text) and \
+                not _WHERE_IT_IS.match(text) and not (_CONTEXT.match(text) and i < len(pieces)) \
+                and \
                 not _WANT_THING.match(text) and not _starts_account(text):
             reading.changed = True  # "Morning!", "he's at his desk": nothing asked
             continue
@@ -961,7 +969,8 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         pronoun = _TO_PRONOUN.match(text)
         meant = _one_name(names, pronoun["pronoun"]) if pronoun is not None else None
         if pronoun is not None and meant is not None and not any(
-                _NAMED.search(k) for k in kept):
+                (m.group("name") or m.group("name2")) != meant
+                for k in kept for m in _NAMED.finditer(k)):
             # "water Mum's tomatoes and tell her ...": her is Mum (and only if no one else fits)
             text = f"{pronoun.group('verb')} {meant}{text[pronoun.end():]}"
             reading.changed = True
