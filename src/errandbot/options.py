@@ -272,8 +272,11 @@ UNSURE_REASON = ("unsure: text next to this name on its label could not be read,
 
 
 def _touches(a: Box, b: Box) -> bool:
-    """Whether two boxes overlap."""
-    return min(a[2], b[2]) > max(a[0], b[0]) and min(a[3], b[3]) > max(a[1], b[1])
+    """Whether box ``a`` covers at least half of region ``b`` (the unsure name is this one,
+    not a line beside it)."""
+    w = min(a[2], b[2]) - max(a[0], b[0])
+    h = min(a[3], b[3]) - max(a[1], b[1])
+    return w > 0 and h > 0 and w * h >= 0.5 * max(1, (b[2] - b[0]) * (b[3] - b[1]))
 
 
 NO_PRICE_REASON = "no price read on its row (a heading, notice or sign, not an item for sale)"

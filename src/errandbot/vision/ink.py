@@ -1,13 +1,15 @@
 """Unread ink next to a read name: the sign that part of a label was not read.
 
 The OCR detector sometimes reads one line of a two-line label and misses the other ("Juice"
-read, "Orange" above it not), and a part of a name offered as the name is worse than no option:
-the person cannot tell which drink "Juice" is, and the robot would look for a label that does
-not exist. So for every name line read, the band of one line height right above and right
-below it, as wide as the line, is checked for ink that looks like text (as many light/dark
-transitions along its rows as a line of text has, in short runs) that no read line covers.
-Such a band makes the reader look again closer, and a name whose band stays unread after that
-is offered as unsure, not as verified.
+read, "Orange" above it not) or the last word of a line ("Country" read, "Ma'am" after it
+not), and a part of a name offered as the name is worse than no option: the person cannot tell
+which drink "Juice" is, and the robot would look for a label that does not exist. So for every
+name read, the band of one line height right above and right below it, as wide as the name,
+and the band of two and a half heights right after its last line, are checked for ink that
+looks like text (as many light/dark transitions along its rows as a line of text has, in short
+runs, across most of its rows) that no read line covers. Such a band makes the reader look
+again closer, and a name whose band stays unread after that is offered as unsure, not as
+verified.
 
 Design decision: measure the pixels around what was read, not the reading itself, since what
 was missed leaves no trace in the reading. Rejected: trusting a line's recognition score, which
@@ -31,17 +33,20 @@ MIN_TRANSITIONS = 0.04
 STROKE_RUN: and its ink comes in runs no longer than this share of its height (the strokes of
 letters; the edge of a box or a product's colour runs on)."""
 STROKE_RUN = 0.6
+TEXT_ROWS = 0.35
+"""... and at least this share of its rows cross two strokes or more (not leader dots)."""
 
 
-def _strokes(gray: np.ndarray, box: Box) -> tuple[float, float]:
-    """Light/dark changes per pixel of width along the rows of ``box`` (mean over rows), and
-    the median length of the ink runs over the box's height. The ink is smoothed along rows
-    first (a pixel is ink when two of three neighbours are), so sensor noise at an edge does
-    not pass for strokes."""
+def _strokes(gray: np.ndarray, box: Box) -> tuple[float, float, float]:
+    """Light/dark changes per pixel of width along the rows of ``box`` (mean over rows), the
+    median length of the ink runs over the box's height, and the share of rows crossing two or
+    more strokes (letters fill most rows of a line; leader dots or an underline a few). The
+    ink is smoothed along rows first (a pixel is ink when two of three neighbours are), so
+    sensor noise at an edge does not pass for strokes."""
     x0, y0, x1, y1 = box
     patch = gray[max(0, y0):max(0, y1), max(0, x0):max(0, x1)]
     if patch.size == 0 or patch.shape[1] < 6:
-        return 0.0, 0.0
+        return 0.0, 0.0, 0.0
     raw = (np.abs(patch - np.median(patch)) >= INK_DELTA).astype(np.int8)
     ink = (raw[:, :-2] + raw[:, 1:-1] + raw[:, 2:]) >= 2
     edges = np.diff(ink.astype(np.int8), axis=1)
@@ -52,7 +57,8 @@ def _strokes(gray: np.ndarray, box: Box) -> tuple[float, float]:
         ends = np.flatnonzero(row == -1)
         runs.extend(int(e - starts[starts < e][-1]) for e in ends if (starts < e).any())
     run = float(np.median(runs)) / patch.shape[0] if runs else 0.0
-    return float(changes.mean()) / ink.shape[1], run
+    rows = float((changes >= 4).mean())
+    return float(changes.mean()) / ink.shape[1], run, rows
 
 
 def _covered(band: Box, lines: list[TextBox]) -> bool:
@@ -83,16 +89,19 @@ def unread_bands(image: Image.Image, lines: list[TextBox]) -> list[tuple[Box, Bo
         x0, x1 = seg.box[0], seg.box[2]
         above_h = int(top.thickness)
         below_h = int(bottom.thickness)
+        beside = int(2.5 * bottom.thickness)
         bands = [
             (x0, max(0, top.box[1] - above_h), x1, max(0, top.box[1] - 2)),
             (x0, min(height, bottom.box[3] + 2), x1, min(height, bottom.box[3] + below_h)),
+            (min(width, bottom.box[2] + 2), bottom.box[1], min(width, bottom.box[2] + beside),
+             bottom.box[3]),
         ]
         for band in bands:
-            if band[3] - band[1] < 4 or band[2] > width:
+            if band[3] - band[1] < 4 or band[2] - band[0] < 6:
                 continue
-            ink, run = _strokes(gray, band)
+            ink, run, rows = _strokes(gray, band)
             if (ink >= max(MIN_TRANSITIONS, TEXT_LIKE * own) and run <= STROKE_RUN
-                    and not _covered(band, lines)):
+                    and rows >= TEXT_ROWS and not _covered(band, lines)):
                 found.append((seg.box, band))
                 break
     return found
