@@ -583,3 +583,9 @@ def test_uncle_bob_is_one_person_and_nobody_the_map_knows(home: Planner) -> None
 def test_where_people_and_things_are_said_to_be(home: Planner, text: str,
                                                 expected: list[str]) -> None:
     assert home.plan(text).steps == expected
+
+
+def test_close_it_after_is_done_before_leaving(home: Planner) -> None:
+    assert home.plan("Bring me a beer and close the fridge after.").steps == [
+        "Go to the fridge", "Find the beer", "Pick the beer", "Close the fridge",
+        "Go to the @user@", "Pass"]

@@ -91,7 +91,9 @@ def clause_steps(w: Writer, text: str) -> None:
         c.back = True
     low_rest = rest.lower()
     if not (concept in {"deliver", "put", "bring", "take", "open", "close"} and
-            re.match(r"^(?:it|them|this|that)\b", low_rest)):
+            re.match(r"^(?:it|them|this|that)\b", low_rest)) and not (
+            concept in {"open", "close"} and re.search(
+                r"\s(?:after|afterwards|behind you|when you'?re done|on your way out)$", low_rest)):
         w.flush()  # ("close it after": before the delivery, at the place just left open)
     if concept == "tell" and _HOW_MANY.match(low_rest):
         concept = c.concept = "count"
@@ -514,6 +516,20 @@ def _open_close(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if head.lower() in _OBJECT_PRONOUNS:
         w.emit(f"{action.verb} it")
         return
+    later = re.search(r"\s+(?:after|afterwards|behind you|when you'?re done|on your way out)$",
+                      rest, re.IGNORECASE)
+    if later is not None and concept == "close":
+        # "bring me a beer and close the fridge after": closed before leaving it
+        head = re.sub(later.re.pattern, "", head, flags=re.IGNORECASE)
+        went = [i for i, step in enumerate(w.state.steps)
+                if step == f"{w.verb('go').verb} {where.text if where else head}"]
+        if went:
+            at = went[-1] + 1
+            while at < len(w.state.steps) and not w.state.steps[at].startswith(
+                    w.verb("go").verb):
+                at += 1
+            w.state.steps.insert(at, f"{action.verb} {head}")
+            return
     w.go(where.text if where else None)
     w.emit(f"{action.verb} {head}")
 
