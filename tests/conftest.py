@@ -56,15 +56,18 @@ FIXTURE_MARKS: dict[str, tuple[str, ...]] = {
 }
 """The heavy parts behind a fixture, for every test that uses it (in any module)."""
 
-SLOW: frozenset[str] = frozenset({
-    "test_embed.py::test_damaged_copy_is_rebuilt",
-    "test_embed.py::test_the_int8_copy_is_made_once_and_reused",
-    "test_embed.py::test_copies_of_an_earlier_layout_are_removed",
-    "test_cli_not_done.py::test_allow_partial_runs_the_rest_and_the_recall_shows_it_again",
-})
-"""Tests that need none of the heavy parts but take several seconds each on 2 cores (they
-rebuild the embedder's int8 copy, or run ``errandbot`` many times): ``slow``, left out of
-``make check`` so that it stays within a minute."""
+TEST_MARKS: dict[str, tuple[str, ...]] = {
+    "test_storefront.py::test_a_fridge_door_with_two_line_labels_reads_whole_names": ("ocr",),
+    "test_embed.py::test_damaged_copy_is_rebuilt": ("slow",),
+    "test_embed.py::test_the_int8_copy_is_made_once_and_reused": ("slow",),
+    "test_embed.py::test_copies_of_an_earlier_layout_are_removed": ("slow",),
+    "test_cli_not_done.py::test_allow_partial_runs_the_rest_and_the_recall_shows_it_again":
+        ("slow",),
+}
+"""Markers of single tests: a heavy part a test uses without a fixture, and ``slow`` for tests
+that need none of the heavy parts but take several seconds each on 2 cores (they rebuild the
+embedder's int8 copy, or run ``errandbot`` many times), left out of ``make check`` so that it
+stays within a minute."""
 
 def _clean_environment() -> None:
     for name in list(os.environ):
@@ -82,8 +85,7 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
         names = set(MODULE_MARKS.get(item.path.name, ()))
         for fixture in getattr(item, "fixturenames", ()):
             names.update(FIXTURE_MARKS.get(fixture, ()))
-        if f"{item.path.name}::{item.name.split('[')[0]}" in SLOW:
-            names.add("slow")
+        names.update(TEST_MARKS.get(f"{item.path.name}::{item.name.split('[')[0]}", ()))
         callspec = getattr(item, "callspec", None)
         if callspec is not None and "postgresql" in callspec.params.values():
             names.add("postgres")
