@@ -26,6 +26,7 @@ from errandbot.runs import AnswerRejected, RunRecord, RunStore, options_hash
 from errandbot.runtime import Runner, RunReport
 from errandbot.script import TaskScript
 from errandbot.skills import SkillLibrary
+from errandbot.status import ACTIVE, RunStatus
 from errandbot.store import HEAD, Database
 from errandbot.store.models import run_steps, runs
 from errandbot.vision.reader import ReaderVision
@@ -317,3 +318,27 @@ def test_a_placed_pose_goes_to_the_hand_over_checked_again(
     else:
         assert "refused placement" in str(last.detail.get("error"))
         assert robot.holding == item and robot.log[-1]["action"] != "hand_over"
+
+
+def test_what_the_web_reads_through_the_store(store: RunStore, world: PlaceMap,
+                                              skills: SkillLibrary, vision: ReaderVision,
+                                              tmp_path: Path) -> None:
+    """The web server asks the store, never the runs table: which runs exist, their statuses in
+    one read, the active ones, and the poses placed for a run."""
+    h = Harness(store, world, skills, vision, SUBWAY, tmp_path)
+    running = h.start({}).run_id
+    waiting = h.start({}).run_id
+    store.set_status(waiting, "waiting")
+    assert store.exists(running) and not store.exists(running[:4]) and not store.exists("nope")
+    found = store.statuses([running, waiting, "nope", running])
+    assert set(found) == {running, waiting}
+    assert found[running].status == RunStatus.RUNNING and found[waiting].status == "waiting"
+    assert set(store.ids_with_status(ACTIVE)) == {running, waiting}
+    assert store.ids_with_status([RunStatus.SUCCEEDED]) == []
+    desk = "/eng2/7f/room73B2-desk-front"
+    store.place(waiting, "q1", "drink", "Boss Coffee", desk, 0.25, -0.1, 0.72, 30.0, user_id=1)
+    store.place(waiting, "q2", "drink", "Pocari Sweat", desk, 0.1, 0.0, 0.72, 0.0, user_id=1)
+    log = store.placement_log(waiting)
+    assert [(p["item"], p["x"]) for p in log] == [("Boss Coffee", 0.25), ("Pocari Sweat", 0.1)]
+    assert store.placements(waiting)["drink"]["item"] == "Pocari Sweat"  # the latest one
+    assert store.placement_log(running) == []
