@@ -525,10 +525,11 @@ def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int,
     """A price with no name on its row at all goes to an unpriced name above it, the price
     overlapping the name's width or starting within three line heights after it (a price button
     under a can, the price under the name on a shelf tag): the best-aligned pairs first (the
-    price's middle under the name's, then the shorter step), so a price under one can is not
-    taken by its neighbour. A badge ("HOT") or a line set larger than names are (a heading)
-    never takes one, nothing already priced may stand between, and where three or more are
-    paired, one much further below its name than the others is dropped (``GRID_SLACK``)."""
+    price under the name or starting closest after it, one starting before the name only after
+    those; then the shorter step), so a price under one can is not taken by its neighbour. A
+    badge ("HOT") or a line set larger than names are (a heading) never takes one, nothing
+    already priced may stand between, and where three or more are paired, one much further
+    below its name than the others is dropped (``GRID_SLACK``)."""
     if not names:
         return
     typical = statistics.median(seg.size for seg in names)
@@ -551,8 +552,12 @@ def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int,
             seg = names[i]
             if _badge(seg) or seg.size > 1.3 * typical:
                 continue
-            misalign = abs(price.center[0] - seg.center[0]) / max(1.0, seg.height)
-            pairs.append((misalign + 0.1 * step / max(1.0, seg.height), p_index, i))
+            h = max(1.0, seg.height)
+            if price.center[0] >= seg.center[0]:  # under the name, or after it on the tag
+                misalign = max(0.0, price.box[0] - seg.box[2]) / h
+            else:  # before the name: the next tag's price, more likely
+                misalign = 2.0 + max(0.0, seg.box[0] - price.box[2]) / h
+            pairs.append((misalign + 0.1 * step / h, p_index, i))
     chosen: list[tuple[int, int]] = []
     for _, p_index, i in sorted(pairs):
         if p_index not in used and i not in result and all(p_index != q for q, _ in chosen) \
