@@ -13,9 +13,10 @@ who never read the parser) are planned in the world each row names (the
 default eng2 world, or benchmarks/data/home.yaml) and each plan is scored right, honest
 refusal, over-refusal or wrong against the row's expected calls. Every plan goes through
 ``errandbot.planner.checker.Planner`` with the built-in skills (variables kept, steps compile,
-two repairs at most). Backends: ``local`` is the default configuration (the deterministic
-parser, then Gemma 3 270M for what it does not read), ``rules`` the parser alone, ``model`` the
-model alone (the baseline). Nothing from the corpora is used as an example: the planner sees only
+two repairs at most). Backends: ``rules`` is the default configuration (the deterministic
+parser alone: what it does not read is refused), ``local`` the parser with Gemma 3 270M behind it
+for what it does not read (``planner.fallback = true``), ``model`` the model alone (the
+baseline). Nothing from the corpora is used as an example: the planner sees only
 the command text and the world.
 """
 

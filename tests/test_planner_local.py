@@ -405,7 +405,7 @@ def test_rules_leave_what_they_do_not_read_to_the_model() -> None:
 
 @pytest.fixture(scope="module")
 def default_planner(model: LocalModel) -> Planner:
-    """The default configuration's checked planner (rules first, then the shared model)."""
+    """The default configuration's checked planner (the parser; the shared model behind it)."""
     backend = make_backend(PlannerConfig())
     assert isinstance(backend, RulesFirst) and isinstance(backend.backend, LocalPlanner)
     backend.backend.model = model
@@ -421,12 +421,31 @@ def test_default_planner_on_the_paper_errands(
     assert [c.skill for c in plan.calls][:1] == ["go_to"]
 
 
-def test_default_planner_hands_the_rest_to_the_model(default_planner: Planner) -> None:
+def test_default_planner_reads_corrections_and_refuses_what_it_cannot_read(
+        default_planner: Planner) -> None:
+    """The default (``planner.fallback`` unset for ``local``): a correction is read by the
+    parser with the instruction, and an errand it does not read is refused in one line, the
+    model never asked."""
     backend = default_planner.backend
-    assert isinstance(backend, RulesFirst)
+    assert isinstance(backend, RulesFirst) and not backend.fallback
     plan = default_planner.plan(
         PAPER[1][0], correction="no, get it from the Subway", previous=PAPER[1][1]
     )
+    assert backend.last_source == "rules"
+    assert plan.steps == ["Go to the Subway", "Buy @drink@", "Go to the @user@", "Pass"]
+    with pytest.raises(PlanError) as info:
+        default_planner.plan("Swap the fridge's Boss Coffee for whatever is coldest")
+    assert "planner.fallback" in str(info.value) and "\n" not in str(info.value)
+    assert backend.last_source == "rules"
+
+
+def test_with_fallback_the_model_plans_the_rest(model: LocalModel) -> None:
+    backend = make_backend(PlannerConfig(fallback=True))
+    assert isinstance(backend, RulesFirst) and isinstance(backend.backend, LocalPlanner)
+    backend.backend.model = model
+    planner = Planner(backend, SKILLS, PlaceMap.default())
+    plan = planner.plan(PAPER[1][0], correction="no, get it from the Subway",
+                        previous=PAPER[1][1])
     assert backend.last_source == "model"
     assert plan.steps == ["Go to the Subway", "Pick @drink@", "Go to the @user@", "Pass"]
     once = Planner(backend, SKILLS, PlaceMap.default(), max_retries=0)

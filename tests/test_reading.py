@@ -589,3 +589,22 @@ def test_close_it_after_is_done_before_leaving(home: Planner) -> None:
     assert home.plan("Bring me a beer and close the fridge after.").steps == [
         "Go to the fridge", "Find the beer", "Pick the beer", "Close the fridge",
         "Go to the @user@", "Pass"]
+
+
+@pytest.mark.parametrize("correction,expected", [
+    ("no, get it from the Subway", ["Go to the Subway", "Buy @drink@", "Go to the @user@", "Pass"]),
+    ("no, bring it to Inaba's desk",
+     ["Go to the fridge", "Pick @drink@", "Go to Inaba's desk", "Place it"]),
+    ("no, take it to Kurotobi", ["Go to the fridge", "Pick @drink@", "Go to Kurotobi's desk",
+                                 "Find the person Kurotobi", "Pass"]),
+])
+def test_a_correction_in_words_is_read_by_the_parser(correction: str,
+                                                     expected: list[str]) -> None:
+    from errandbot.config import PlannerConfig
+    from errandbot.planner.factory import make_backend
+
+    planner = Planner(make_backend(PlannerConfig()), SkillLibrary.builtin(),
+                      PlaceMap.named("eng2"))
+    plan = planner.plan("Go to the fridge and give me @drink@.", correction=correction,
+                        previous=["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"])
+    assert plan.steps == expected

@@ -34,13 +34,18 @@ class PlannerConfig:
     """The planner backend: a local GGUF model, or an OpenAI-compatible server.
 
     ``parser`` puts the deterministic parser (``errandbot.planner.parse``) before the model:
-    what it can read exactly is planned without the model, the rest goes to the model.
+    what it can read exactly is planned without the model. ``fallback`` says whether the rest
+    goes to the model; unset, it does for ``openai`` (a capable model) and not for ``local``:
+    Gemma 3 270M planned no errand right that the parser could not, and 8 wrong, on 510 people
+    errands (benchmarks/plan.py), so by default an errand the parser does not read is refused
+    with a line saying so, and a correction is read by the parser too.
     """
 
     backend: str = "local"
     model_path: str | None = None
     n_ctx: int = 2048
     parser: bool = True
+    fallback: bool | None = None
     base_url: str | None = None
     model: str | None = None
     api_key_env: str | None = None

@@ -167,7 +167,14 @@ class Planner:
 
         A place the errand names that fits several places is asked about through ``clarify``
         (the instruction is then planned with the chosen place's name), at most three times.
+        With a backend that does not take corrections (the parser alone, ``corrects`` False), a
+        correction is read with the instruction as the person would say it after it ("...
+        Actually, from the pantry"): the reading's corrections replace what it names.
         """
+        if correction is not None and not getattr(self.backend, "corrects", True):
+            said = instruction.strip().rstrip(".!?")
+            instruction = f"{said}. Actually, {correction.strip()}"
+            correction, previous = None, None
         for _ in range(3):
             try:
                 return self._plan(instruction, correction, previous)
@@ -226,7 +233,8 @@ class Planner:
         )
         rejected: list[list[str]] = []
         reasons: list[str] = []
-        for attempt in range(1, self.max_retries + 2):
+        repairs = self.max_retries if getattr(self.backend, "corrects", True) else 0
+        for attempt in range(1, repairs + 2):
             steps = self.backend.plan_steps(request)
             calls, reasons = self.check(doable, variables, steps, correction,
                                         getattr(self.backend, "last_source", "model") != "rules")
@@ -238,7 +246,7 @@ class Planner:
             request.feedback = reasons
             request.previous = steps
         raise PlanError(
-            f"no valid plan for {instruction.strip()!r} after {self.max_retries + 1} attempts: "
+            f"no valid plan for {instruction.strip()!r} after {repairs + 1} attempts: "
             + "; ".join(reasons)
         )
 

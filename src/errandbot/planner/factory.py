@@ -16,7 +16,9 @@ from errandbot.planner.base import PlanBackend
 
 def make_backend(cfg: PlannerConfig) -> PlanBackend:
     """The configured planner backend, not started; the deterministic parser goes first when
-    ``cfg.parser`` is set. An unknown backend or a missing server URL is an ``InputError``."""
+    ``cfg.parser`` is set, with the model behind it for what it does not read when
+    ``cfg.fallback`` (unset: not for ``local``). An unknown backend or a missing server URL is
+    an ``InputError``."""
     backend: PlanBackend
     if cfg.backend == "local":
         from errandbot.planner.local import LocalModel, LocalPlanner
@@ -36,5 +38,6 @@ def make_backend(cfg: PlannerConfig) -> PlanBackend:
     if cfg.parser:
         from errandbot.planner.parse import RulesFirst
 
-        return RulesFirst(backend)
+        fallback = cfg.fallback if cfg.fallback is not None else cfg.backend != "local"
+        return RulesFirst(backend, fallback=fallback)
     return backend

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import re
 
+from errandbot.errors import PlanError
 from errandbot.planner.base import PlanBackend, PlanRequest
 from errandbot.planner.parse.clauses import split
 from errandbot.planner.parse.handlers import clause_steps
@@ -80,11 +81,15 @@ def _without_idle_finds(steps: list[str]) -> list[str]:
 
 class RulesFirst:
     """A backend that plans with ``parse_plan`` and asks ``backend`` (a model) only for what
-    the rules do not read, and for corrections and repairs."""
+    the rules do not read, and for corrections and repairs, when ``fallback``; without it, such
+    an errand is refused (``PlanError``) and a correction is read by the rules with the
+    instruction (the checked planner does that: ``corrects`` is False)."""
 
-    def __init__(self, backend: PlanBackend) -> None:
+    def __init__(self, backend: PlanBackend, fallback: bool = True) -> None:
         self.backend = backend
         self.name = backend.name
+        self.fallback = fallback
+        self.corrects = fallback
         self.last_source = ""
 
     def start(self) -> None:
@@ -100,6 +105,13 @@ class RulesFirst:
         if steps is not None:
             self.last_source = "rules"
             return steps
+        if not self.fallback:
+            self.last_source = "rules"
+            raise PlanError(_NOT_READ)
         self.last_source = "model"
         self.backend.start()
         return self.backend.plan_steps(request)
+
+
+_NOT_READ = ("the parser does not read this errand whole (say it in plainer steps, or set "
+             "planner.fallback = true to let the local model try)")

@@ -488,12 +488,24 @@ def _same_kind_of_clause(kept: list[str], text: str) -> int:
     with the same kind of verb ("no, go to the cafe instead" replaces the last "go"), else the
     last one (-1)."""
     found = verb_of(text)
+    family = {"bring", "deliver", "take"}
     if found is not None:
         for back in range(1, len(kept) + 1):
             earlier = verb_of(kept[-back])
-            if earlier is not None and earlier[0] == found[0]:
+            if earlier is not None and (earlier[0] == found[0] or
+                                        {earlier[0], found[0]} <= family):
                 return -back
     return -1
+
+
+def _object_of(clause: str) -> str | None:
+    """The thing a clause acts on ("give me @drink@ from the fridge" -> "@drink@")."""
+    found = verb_of(clause)
+    if found is None:
+        return None
+    m = re.match(r"^(?:me |us )?(?P<obj>.+?)(?=\s+(?:from|to|on|in|at|into|for|out of)\s|$)",
+                 found[2], re.IGNORECASE)
+    return m.group("obj") if m is not None else None
 
 
 def _moved_source(clause: str, place: str) -> str | None:
@@ -871,6 +883,27 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 pass
             elif verb_of(text) is not None or _uncovered(text) is not None:
                 same = _same_kind_of_clause(kept, text)
+                replaced_clause = kept[same]
+                thing = _object_of(replaced_clause)
+                said = verb_of(text)
+                if thing is not None and said is not None and re.match(
+                        r"^(?:it|them)\b", said[2], re.IGNORECASE) and \
+                        verb_of(replaced_clause) is not None:
+                    # "give me @drink@. Actually, no, bring it to Inaba's desk": the drink
+                    old_from = re.search(r"\s(?:from|out of)\s.+?(?=\s+(?:to|into|for)\s|$)",
+                                         replaced_clause)
+                    kept_from = old_from.group(0) if old_from is not None and not re.search(
+                        r"\b(?:from|out of)\b", said[2]) else ""
+                    text = f"{said[1]} {thing}{kept_from}{said[2][len(said[2].split()[0]):]}"
+                    earlier = verb_of(replaced_clause)
+                    if earlier is not None and (earlier[1].lower().endswith((" me", " us")) or
+                                                re.search(r"\bto (?:me|us)\b", replaced_clause)) \
+                            and not re.search(r"\b(?:to|for|into|onto)\s", said[2]):
+                        text += " for me"  # "give me @drink@" corrected to "get it from ..."
+                    new_source = re.search(r"\b(?:from|out of)\s", said[2])
+                    went = len(kept) + same - 1
+                    if new_source and went >= 0 and (verb_of(kept[went]) or ("",))[0] == "go":
+                        del kept[went]  # "go to the fridge and give me @drink@": not the fridge
                 released += [v for v in variables_in(kept.pop(same)) if v not in
                              variables_in(text)]
                 if same != -1:  # "go to the shop, buy bread. No, go to the cafe instead"
