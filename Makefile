@@ -8,7 +8,8 @@ FAST = not model and not ocr and not postgres and not ros and not browser and no
 setup:
 	@bash scripts/setup.sh
 
-demo: setup
+demo:
+	@bash scripts/setup.sh demo
 	.venv/bin/errandbot demo --auto
 
 test: setup
