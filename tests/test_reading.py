@@ -608,3 +608,8 @@ def test_a_correction_in_words_is_read_by_the_parser(correction: str,
     plan = planner.plan("Go to the fridge and give me @drink@.", correction=correction,
                         previous=["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"])
     assert plan.steps == expected
+
+
+def test_a_note_with_a_person_before_the_thing_is_not_read_as_mine(home: Planner) -> None:
+    with pytest.raises(PlanError):  # "Ken. Beer.": for Ken, or from Ken? not said
+        home.plan("Ken. Beer.")

@@ -600,6 +600,7 @@ def _telegram(pieces: list[str], kinds: Kinds | None, said: str) -> list[str] | 
     if not things or len(merged) > 4 or any(len(merged[i].split()) > 6 for i in things):
         return None
     out = []
+    used = set(things)
     for n, at in enumerate(things):
         m = _NOTE_PART.match(merged[at])
         assert m is not None
@@ -607,12 +608,13 @@ def _telegram(pieces: list[str], kinds: Kinds | None, said: str) -> list[str] | 
         dest = m.group("dest")
         lo = things[n - 1] + 1 if n else 0
         hi = things[n + 1] if n + 1 < len(things) else len(items)
-        before = [p for p, k in items[lo:at] if k == "place"]
-        after = [p for p, k in items[at + 1:hi] if k in {"place", "person"}]
+        before = [i for i in range(lo, at) if items[i][1] == "place"]
+        after = [i for i in range(at + 1, hi) if items[i][1] in {"place", "person"}]
         if len(before) > 1 or len(after) > 1 or (src and before) or (dest and after):
             return None
-        src = src or (before[0] if before else None)
-        dest = dest or (after[0] if after else None)
+        used |= set(before) | set(after)
+        src = src or (items[before[0]][0] if before else None)
+        dest = dest or (items[after[0]][0] if after else None)
         if len(things) > 1 and dest is None:
             return None  # "beer, crisps": one errand or two, for whom
         if src is None and dest is None and len(merged) == 1 and not _POLITE_WORD.search(said):
@@ -621,8 +623,7 @@ def _telegram(pieces: list[str], kinds: Kinds | None, said: str) -> list[str] | 
             thing = f"the {thing}"  # "Beer." is a thing here, not someone called Beer
         to = "me" if dest is None else dest
         out.append(f"bring {thing}{f' from {src}' if src else ''} to {to}")
-    consumed = set(things) | {i for i, (_p, k) in enumerate(items) if k is not None}
-    return out if len(consumed) == len(items) else None
+    return out if len(used) == len(items) else None  # "Ken. Beer.": for whom is not said
 
 
 def read(instruction: str, kinds: Kinds | None = None) -> Reading:
