@@ -613,3 +613,8 @@ def test_a_correction_in_words_is_read_by_the_parser(correction: str,
 def test_a_note_with_a_person_before_the_thing_is_not_read_as_mine(home: Planner) -> None:
     with pytest.raises(PlanError):  # "Ken. Beer.": for Ken, or from Ken? not said
         home.plan("Ken. Beer.")
+
+
+def test_a_second_errand_keeps_its_own_recipient(home: Planner) -> None:
+    assert home.plan("Bring me @drink@ from the fridge and Ken @snack@ from the pantry.").steps[
+        -3:] == ["Go to Ken's room", "Find the person Ken", "Pass"]

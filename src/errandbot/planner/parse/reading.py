@@ -396,8 +396,8 @@ def _gapped(previous: str, piece: str) -> str | None:
     concept, verb, rest = found
     if not _SOMETHING_THEN_PLACE.match(re.sub(r"^(?:me|us)\s+", "", rest, flags=re.IGNORECASE)):
         return None
-    to_me = re.match(r"^(?:me|us)\s+", rest, re.IGNORECASE)
-    return f"{_GAP_MARK}{verb} {to_me.group(0) if to_me else ''}{piece}"
+    to_me = re.match(r"^(?:me|us)\s+", rest, re.IGNORECASE) if whom is None else None
+    return f"{_GAP_MARK}{verb} {to_me.group(0) if to_me else ''}{piece}"  # its own "Ken" kept
 
 
 _GAP_MARK = "\x00"
