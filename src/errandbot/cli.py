@@ -587,7 +587,9 @@ def main(argv: list[str] | None = None) -> int:
         code: int = args.func(args)
         return code
     except ErrandError as exc:
-        print(f"errandbot: {exc}", file=sys.stderr)
+        from errandbot.redact import redacted
+
+        print(f"errandbot: {redacted(str(exc))}", file=sys.stderr)  # no password of a URL
         return exc.exit_code
     except KeyboardInterrupt:
         print("errandbot: interrupted", file=sys.stderr)

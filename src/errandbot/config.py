@@ -21,12 +21,11 @@ from typing import Any
 from platformdirs import user_config_dir, user_data_dir
 
 from errandbot.errors import InputError
+from errandbot.redact import MASK, redacted
 
 PLANNERS = ("local", "openai")
 VISIONS = ("reader", "openai")
 ROBOTS = ("sim", "ros1")
-MASK = "***"
-"""What ``masked`` prints in place of a secret value."""
 
 
 @dataclass
@@ -284,7 +283,8 @@ def masked(cfg: Config) -> dict[str, Any]:
 
     Each backend's ``api_key_env`` is shown by name with ``api_key_set`` (whether the variable is
     set); the key itself never appears: any setting whose text contains the value of such a
-    variable (a key pasted into a URL) is replaced by ``***``.
+    variable (a key pasted into a URL) is replaced by ``***``, and a URL's password or secret
+    query value is masked (``errandbot.redact``).
     """
     data = cfg.to_dict()
     secrets: list[str] = []
@@ -300,6 +300,8 @@ def masked(cfg: Config) -> dict[str, Any]:
             return {k: hide(v) for k, v in obj.items()}
         if isinstance(obj, str) and any(s in obj for s in secrets):
             return MASK
+        if isinstance(obj, str):
+            return redacted(obj)  # "postgresql://bot:***@db/errandbot"
         return obj
 
     result: dict[str, Any] = hide(data)

@@ -43,6 +43,7 @@ from starlette.websockets import WebSocketState
 
 from errandbot.errors import ChoiceError, ErrandError, InputError
 from errandbot.places import Pose
+from errandbot.redact import redacted
 from errandbot.status import meta as status_meta
 from errandbot.template import USER_VARIABLE, VARIABLE_PATTERN
 from errandbot.web.audit import AuditLog
@@ -291,7 +292,7 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
     @app.exception_handler(ErrandError)
     async def errand_error(_: Request, exc: ErrandError) -> JSONResponse:
         message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        return JSONResponse({"detail": message}, status_code=_status_of(exc))
+        return JSONResponse({"detail": redacted(message)}, status_code=_status_of(exc))
 
 
     def throttle(kind: str, user: User, what: str) -> None:
