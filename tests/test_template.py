@@ -39,3 +39,25 @@ def test_helpers():
     assert variables_in("Go to the @user@ with @drink@") == ["user", "drink"]
     assert is_variable("@drink@") and not is_variable("the @drink@")
     assert var_name("@food@") == "food"
+
+
+@pytest.mark.parametrize("text,why", [
+    ("", "empty instruction"),
+    ("Go to the Subway " * 40, "at most 500"),
+    ("Go to the \x1b[31mSubway\x1b[0m", "control characters"),
+    (" ".join(f"@v{i}@" for i in range(9)), "at most 8"),
+    ("Give @a@@b@ to me", "nothing between them"),
+])
+def test_one_check_for_every_instruction(text: str, why: str) -> None:
+    from errandbot.errors import InputError
+    from errandbot.template import checked_instruction
+
+    with pytest.raises(InputError, match=why):
+        checked_instruction(text)
+
+
+def test_a_plain_instruction_passes_the_check() -> None:
+    from errandbot.template import checked_instruction
+
+    assert checked_instruction("  Go to the fridge and give me @drink@. ") == \
+        "Go to the fridge and give me @drink@."

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Any
 from errandbot.config import data_dir
 from errandbot.errors import InputError, PlanError, WaitingForAnswer
 from errandbot.status import FINISHED, RunStatus
-from errandbot.template import USER, Template
+from errandbot.template import USER, checked_instruction
 
 if TYPE_CHECKING:
     from errandbot.app import App
@@ -168,9 +168,7 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
     before they approve it; approved up front (``approve``), it is refused with ``PlanError``
     before anything is stored, unless ``allow_partial``.
     """
-    if not instruction.strip():
-        raise InputError("empty instruction")
-    Template.parse(instruction)
+    instruction = checked_instruction(instruction)  # the same bar as the web server's
     script, hit = (None, None) if correction else recall(app, instruction)
     recall_info = None
     approved = True

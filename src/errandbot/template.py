@@ -92,3 +92,32 @@ def var_name(value: str) -> str:
     if not match:
         raise ValueError(f"not a variable: {value!r}")
     return match.group(1)
+
+
+MAX_INSTRUCTION = 500
+"""The longest instruction accepted, in characters (a spoken errand is a sentence or three)."""
+MAX_VARIABLES = 8
+"""The most ``@variables@`` one instruction may leave to be filled in on site."""
+
+
+def checked_instruction(text: str) -> str:
+    """``text`` stripped, once it is an instruction anyone may send: not empty, at most
+    ``MAX_INSTRUCTION`` characters, printable (no terminal escape sequences), at most
+    ``MAX_VARIABLES`` variables, each well formed. One check for the command line, the web
+    server and the task library; anything else is an ``InputError`` naming what is wrong."""
+    text = text.strip()
+    if not text:
+        raise InputError("empty instruction: type what the robot should do")
+    if len(text) > MAX_INSTRUCTION:
+        raise InputError(f"the instruction is {len(text)} characters long; "
+                         f"at most {MAX_INSTRUCTION} are accepted")
+    if not text.isprintable():
+        raise InputError("the instruction contains control characters")
+    glued = re.search(rf"{VARIABLE_PATTERN}@{_NAME}@", text)
+    if glued is not None:
+        raise InputError(f"{glued.group(0)!r}: two variables with nothing between them")
+    template = Template.parse(text)
+    if len(template.variables) > MAX_VARIABLES:
+        raise InputError(f"the instruction has {len(template.variables)} variables; at most "
+                         f"{MAX_VARIABLES} can be filled in on site")
+    return text

@@ -29,7 +29,7 @@ from errandbot.planner.parse.reading import read
 from errandbot.planner.parse.typos import fix_typos, vocabulary
 from errandbot.script import Call, TaskScript
 from errandbot.skills import SkillLibrary
-from errandbot.template import USER, Template, is_variable, variables_in
+from errandbot.template import USER, Template, checked_instruction, is_variable, variables_in
 
 NEARBY_M = 6.0
 """A place within this distance (metres, same floor) of one the plan goes to counts as visited:
@@ -195,8 +195,7 @@ class Planner:
         self, instruction: str, correction: str | None, previous: list[str] | None
     ) -> Plan:
         """One planning of ``instruction`` (see ``plan``)."""
-        if not instruction.strip():
-            raise InputError("empty instruction")
+        instruction = checked_instruction(instruction)  # what every front end accepts
         template = Template.parse(instruction)
         known, nouns = self._vocabulary()
         reading = read(self._named_people(fix_typos(instruction, known, nouns)), self._kind)

@@ -42,7 +42,13 @@ from errandbot.skills import SkillLibrary
 from errandbot.status import ACTIVE, FINISHED, WAITING, RunStatus
 from errandbot.store import Database, owner_id
 from errandbot.store.models import web_runs
-from errandbot.template import USER, Template, is_variable, var_name
+from errandbot.template import (
+    MAX_INSTRUCTION,
+    USER,
+    checked_instruction,
+    is_variable,
+    var_name,
+)
 from errandbot.web.audit import AuditLog
 from errandbot.web.auth import User
 from errandbot.web.channel import Turns, WebChannel, lower_priority
@@ -50,8 +56,6 @@ from errandbot.web.events import EventHub
 
 log = logging.getLogger("errandbot.web")
 
-MAX_INSTRUCTION = 500
-"""Longest instruction accepted, in characters."""
 
 POSE_Z_TOLERANCE = 0.05
 """How far (metres) a pose's z may be from the surface height."""
@@ -194,15 +198,7 @@ class RunService:
     def start(self, user: User, instruction: str, correction: Correction | None = None,
               corrects: str | None = None) -> dict[str, Any]:
         """Record a new errand of ``user`` and start planning it in a worker; returns at once."""
-        instruction = instruction.strip()
-        if not instruction:
-            raise InputError("empty instruction: type what the robot should do")
-        if len(instruction) > MAX_INSTRUCTION:
-            raise InputError(f"the instruction is {len(instruction)} characters long; "
-                             f"at most {MAX_INSTRUCTION} are accepted")
-        if not instruction.isprintable():
-            raise InputError("the instruction contains control characters")
-        Template.parse(instruction)
+        instruction = checked_instruction(instruction)
         run_id = os.urandom(6).hex()
         now = time.time()
         with self.db.write() as conn:
