@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 from collections.abc import Callable
@@ -47,6 +48,8 @@ def _parse_choices(pairs: list[str], template: Template) -> dict[str, str]:
         if name not in template.variables and name != USER:
             known = ", ".join(f"@{v}@" for v in template.variables) or "none"
             raise InputError(f"--choose {name}: the instruction has no @{name}@ (it has {known})")
+        if not text.strip():
+            raise InputError(f"--choose {name}=: give the text to choose (VAR=TEXT)")
         choices[name] = text.strip()
     return choices
 
@@ -465,6 +468,11 @@ def cmd_users(args: argparse.Namespace) -> int:
 
 
 def _app(args: argparse.Namespace) -> App:
+    db, timeout = getattr(args, "db", None), getattr(args, "answer_timeout", None)
+    if db is not None and not db.strip():
+        raise InputError("--db '': give a SQLite file path or a postgresql:// URL")
+    if timeout is not None and not (math.isfinite(timeout) and timeout > 0):
+        raise InputError(f"--answer-timeout {timeout}: a number of seconds above 0")
     cfg = load_config(getattr(args, "config", None))
     if getattr(args, "robot", None):
         cfg.robot = args.robot
