@@ -159,6 +159,8 @@ def test_the_websocket_first_message_must_be_the_token(server: Server) -> None:
         assert json.loads(ws.recv(timeout=10)) == {"type": "hello", "user": "bob"}
         ws.send('{"type":"ping"}')
         assert json.loads(ws.recv(timeout=10)) == {"type": "pong"}
+        ws.send(json.dumps({"type": "ping"}))  # as json.dumps and the docs write it
+        assert json.loads(ws.recv(timeout=10)) == {"type": "pong"}
 
 
 def test_bad_input_is_one_clear_line_and_changes_nothing(server: Server) -> None:

@@ -147,6 +147,15 @@ ORIGINS_ENV = "ERRANDBOT_ALLOWED_ORIGINS"
 """Comma-separated origins allowed besides the server's own (``https://robot.example:8443``)."""
 
 
+def _is_ping(message: str) -> bool:
+    """Whether a WebSocket message is ``{"type": "ping"}``, however its JSON is spaced."""
+    try:
+        data = json.loads(message)
+    except ValueError:
+        return False
+    return isinstance(data, dict) and data.get("type") == "ping"
+
+
 def allowed_origins(host: str, port: int, extra: list[str] | None = None) -> list[str]:
     """The server's own origins, those in ``ERRANDBOT_ALLOWED_ORIGINS``, and ``extra``."""
     given = [o.strip() for o in os.environ.get(ORIGINS_ENV, "").split(",") if o.strip()]
@@ -423,7 +432,7 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
         try:
             while True:
                 message = await ws_conn.receive_text()
-                if message.strip() == '{"type":"ping"}' or message == "ping":
+                if message.strip() == "ping" or _is_ping(message):
                     await ws_conn.send_text('{"type":"pong"}')
         except (WebSocketDisconnect, RuntimeError):
             pass
