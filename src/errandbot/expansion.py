@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import hashlib
 import io
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -93,9 +94,10 @@ class Expander:
         image = self.robot.capture(spec.look)
         image_path = None
         if self.images_dir is not None:
-            self.images_dir.mkdir(parents=True, exist_ok=True)
+            self.images_dir.mkdir(parents=True, exist_ok=True, mode=0o700)
             path = self.images_dir / f"{tag}-{variable}.png"
             image.save(path)
+            os.chmod(path, 0o600)  # what the camera saw, for the owner only
             image_path = str(path)
         actions.append({"action": "capture", "ok": True, "detail": {"view": spec.look,
                         "size": list(image.size), "image": image_path}})
@@ -118,6 +120,7 @@ class Expander:
                 data = seen.answer.image_sent
                 sent = self.images_dir / f"{tag}-{variable}-sent.{_SUFFIX.get(mime, 'bin')}"
                 sent.write_bytes(data)
+                os.chmod(sent, 0o600)
                 sent_path = str(sent)
             else:
                 mime, sent_path = "image/png", image_path
@@ -127,6 +130,7 @@ class Expander:
                            "size": _image_size(data, image.size)}
             drawn = self.images_dir / f"{tag}-{variable}-options.png"
             outline(image, seen.options).save(drawn)
+            os.chmod(drawn, 0o600)
             looked.outlined_path = str(drawn)
         return looked
 

@@ -32,6 +32,7 @@ from sqlalchemy.exc import DBAPIError, SQLAlchemyError
 from sqlalchemy.pool import StaticPool
 
 from errandbot.errors import InputError
+from errandbot.redact import redacted
 
 HEAD = "0002_web"
 """The newest migration revision; ``tests/test_store.py`` checks it against the scripts."""
@@ -42,7 +43,7 @@ BUSY_TIMEOUT_S = 30.0
 _MIGRATION_LOCK = 7_272_201
 """PostgreSQL advisory lock key held while migrating."""
 
-__all__ = ["BUSY_TIMEOUT_S", "Database", "HEAD", "WriteQueue", "database_url", "redact"]
+__all__ = ["BUSY_TIMEOUT_S", "Database", "HEAD", "WriteQueue", "database_url"]
 
 
 def _background() -> bool:
@@ -130,15 +131,15 @@ def database_url(target: str | Path) -> str:
     return "sqlite:///" + str(Path(raw).expanduser())
 
 
-def redact(url: str) -> str:
-    """``url`` with any password replaced by ``***``, for messages."""
-    if "://" not in url or "@" not in url:
-        return url
-    scheme, rest = url.split("://", 1)
-    creds, host = rest.rsplit("@", 1)
-    if ":" in creds:
-        creds = creds.split(":", 1)[0] + ":***"
-    return f"{scheme}://{creds}@{host}"
+def _owner_only(path: Path) -> None:
+    """The SQLite file and its WAL files readable and writable by their owner alone (0600):
+    tasks, runs and the audit are the people's errands."""
+    for name in (path, path.with_name(path.name + "-wal"), path.with_name(path.name + "-shm")):
+        try:
+            if name.exists() and name.stat().st_mode & 0o077:
+                os.chmod(name, 0o600)
+        except OSError:
+            pass  # not ours to change (a shared file): leave it as it is
 
 
 class Database:
@@ -183,7 +184,7 @@ class Database:
             engine.dispose()
             reason = exc.orig if isinstance(exc, DBAPIError) else exc
             raise InputError(
-                f"cannot open task library {redact(self.target)}: {reason}".splitlines()[0]
+                f"cannot open task library {redacted(self.target)}: {reason}".splitlines()[0]
             ) from exc
         self._engine = engine
 
@@ -196,7 +197,7 @@ class Database:
     def _sqlite_engine(self) -> Engine:
         path = self.path
         if path is not None:
-            path.parent.mkdir(parents=True, exist_ok=True)
+            path.parent.mkdir(parents=True, exist_ok=True, mode=0o700)  # a new folder: owner only
         # Room for every thread of a busy server (its workers and request lanes) to hold a
         # connection, so none waits for another to give one back.
         kwargs: dict[str, Any] = {"pool_size": 8, "max_overflow": 120}
@@ -222,6 +223,8 @@ class Database:
                 cursor.execute("PRAGMA foreign_keys = ON")
             finally:
                 cursor.close()
+            if path is not None:
+                _owner_only(path)
 
         @event.listens_for(engine, "begin")
         def _begin(conn: Connection) -> None:
