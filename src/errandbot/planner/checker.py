@@ -156,6 +156,10 @@ class Planner:
         self.free_words = _plan_free_words(skills)
         """Words a plan need not repeat (see ``_left_out``), computed once per planner."""
         self._known: tuple[frozenset[str], frozenset[str]] | None = None
+        self._people = frozenset(lexicon.person_key(p.person) for p in world.places()
+                                 if p.person)
+        """The world's people as they are looked up by name ("inaba", "the barista" ->
+        "barista"), computed once: the reading asks for each phrase it weighs."""
         self.clarify: Clarify | None = None
         """Set by a front end that can ask the person (the terminal): an ambiguous place the
         errand names is then asked about, rather than refused (KnowNo: ask, do not guess)."""
@@ -278,8 +282,7 @@ class Planner:
         key = lexicon.person_key(phrase)
         if not key:
             return None
-        if lexicon.names_person(phrase) or key in {
-                lexicon.person_key(p.person) for p in self.world.places() if p.person}:
+        if lexicon.names_person(phrase) or key in self._people:
             return "person"
         try:
             self.world.resolve(phrase)
@@ -370,8 +373,7 @@ class Planner:
         """A person the plan acts on who is not one: not a person word ("the waiter"), not a
         person of the world, and not a name the errand writes as a name (capitalised inside a
         sentence). "Find the person the laundry" for "Do the laundry" is a misreading."""
-        known = {lexicon.person_key(p.person) for p in self.world.places() if p.person}
-        known |= {k.split()[-1] for k in known if k}
+        known = set(self._people) | {k.split()[-1] for k in self._people if k}
         names = {m.group(0).lower() for m in re.finditer(
             r"(?<=[^\s.!?;:]\s)[A-Z][\w'-]*|(?<=[^\s.!?;:],\s)[A-Z][\w'-]*", instruction)}
         names |= {k for k in known if k}

@@ -391,12 +391,9 @@ def _put(w: Writer, c: Clause, verb: str, rest: str) -> None:
     src = c.place("from", "out of", "off")
     dest = c.place("on", "in", "into", "onto", "on top of", "inside", "at", "near", "next to",
                    "under", "beside", "behind", "to", "in front of")
-    said = re.search(r"\b(?:on|in|into|onto|at|inside|under|next to|beside|near|behind|to)\s+"
-                     r"(?P<where>(?:the|a|an|my|your|our|his|her|their)\s+.+)$", rest,
-                     re.IGNORECASE) if dest is None else None
-    if dest is None and said is None and re.search(
-            r"\b(?:on|in|into|onto|at|inside|under|next to|beside|near|behind|to)\s+\S", rest,
-            re.IGNORECASE):
+    said = re.search(rf"\b{_PUT_AT}\s+(?P<where>(?:the|a|an|my|your|our|his|her|their)\s+.+)$",
+                     rest, re.IGNORECASE) if dest is None else None
+    if dest is None and said is None and re.search(rf"\b{_PUT_AT}\s+\S", rest, re.IGNORECASE):
         raise Unparsed("put somewhere the rules cannot place")  # "leave it on it"
     if w.state.holding != thing:
         # no store is guessed for a named thing: "put the cookies in the pantry" does not fetch
@@ -568,6 +565,8 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
         w.got(thing)
 
 
+_PUT_AT = r"(?:on|in|into|onto|at|inside|under|next to|beside|near|behind|to)"
+"""The prepositions that say where a thing is put down."""
 _COUNTED = re.compile(r"^(?:the|a|an|some|my|two|three|four|five|six|seven|eight|nine|ten|"
                       r"a few|a couple of|\d+)\s+\S", re.IGNORECASE)
 """A noun phrase that opens with a determiner or a number: one item of a list to buy."""
