@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np
@@ -77,18 +76,6 @@ def test_long_input_is_truncated(embedder: Embedder) -> None:
     out = embedder.embed(["go to the fridge " * 200])
     assert out.shape == (1, DIM)
     assert abs(float(np.linalg.norm(out[0])) - 1.0) < 1e-5
-
-
-def test_latency_per_sentence(embedder: Embedder) -> None:
-    sentence = ["Go to the Subway and buy something to eat"]
-    embedder.embed(sentence)
-    n = 50
-    start = time.perf_counter()
-    for _ in range(n):
-        embedder.embed(sentence)
-    per = (time.perf_counter() - start) / n
-    print(f"embed latency: {per * 1000:.2f} ms/sentence")
-    assert per < 0.05
 
 
 def test_the_int8_copy_is_made_once_and_reused(

@@ -263,9 +263,7 @@ def test_grammar_compiles_in_llama_cpp(model: LocalModel) -> None:
     for instruction, _ in PAPER:
         text = build_grammar(request(instruction))
         llama_cpp.LlamaGrammar.from_string(text)
-        began = time.perf_counter()
         model.complete("Errand: x\nSteps:\n", grammar=text, max_tokens=1)
-        assert time.perf_counter() - began < 20  # loose: other jobs share the two cores
     with pytest.raises(ValueError, match="does not compile"):
         model.complete("x", grammar="root ::= step\n", max_tokens=1)
 

@@ -143,14 +143,13 @@ def peer() -> Iterator[Any]:
 def test_retries_with_backoff_on_503_and_429(peer: Any) -> None:
     url = f"http://127.0.0.1:{peer.server_address[1]}/v1"
     peer.script = [503, 503, 429]
-    backend = _backend(url, retries=3, backoff=0.2)
-    began = time.perf_counter()
+    waits: list[float] = []
+    backend = _backend(url, retries=3, backoff=0.2, sleep=waits.append)
     steps = backend.plan_steps(PlanRequest(SUBWAY, ["food"], ACTIONS, ["the Subway"]))
-    waited = time.perf_counter() - began
     assert steps == ["Go to the Subway", "Buy @food@"]
     assert len(peer.bodies) == 4
     # One probe without retries, then backoff 0.2 s after the second 503 and Retry-After: 1.
-    assert waited >= 1.2
+    assert waits == [0.2, 1.0]
     assert peer.bodies[-1]["response_format"] == FORMATS[0]
     assert peer.bodies[-1]["temperature"] == 0
 
@@ -159,7 +158,7 @@ def test_retries_give_up_with_one_line(peer: Any) -> None:
     url = f"http://127.0.0.1:{peer.server_address[1]}/v1"
     peer.script = [503] * 10
     with pytest.raises(BackendError) as info:
-        _backend(url, retries=2, backoff=0.05).plan_steps(
+        _backend(url, retries=2, backoff=0.05, sleep=lambda s: None).plan_steps(
             PlanRequest(SUBWAY, ["food"], ACTIONS, ["the Subway"])
         )
     assert "HTTP 503" in str(info.value) and "\n" not in str(info.value)

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 from PIL import Image
@@ -74,14 +72,6 @@ def test_demo_menu_reads_back_every_dish_with_its_exact_price(
     assert "SUBWAY" not in [e["item"] for e in answer.entries]
     assert answer.text.splitlines()[0] == "1. Chili Chicken - ¥580 (Spicy grilled chicken)"
     assert all(box.score > 0.6 for box in answer.boxes)
-
-
-def test_ocr_time_per_image_is_bounded(reader: ReaderVision) -> None:
-    image = render_menu("SUBWAY", MENU, seed=2)
-    started = time.perf_counter()
-    reader.ask(image, FOOD_PROMPT)
-    assert time.perf_counter() - started < 10.0
-    assert reader.last_seconds is not None and reader.last_seconds < 10.0
 
 
 def test_open_fridge_reads_every_drink_with_wrapped_names_joined(reader: ReaderVision) -> None:

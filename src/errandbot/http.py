@@ -46,13 +46,18 @@ class HttpClient:
         retries: int = 3,
         backoff: float = 0.5,
         sleep: Callable[[float], None] = time.sleep,
+        transport: Any = None,
     ) -> None:
+        """``transport`` is an ``httpx`` transport to send through instead of the network
+        (``httpx.MockTransport`` scripts a server's answers in tests); ``sleep`` waits
+        between retries (a test passes one that records the waits)."""
         self.base_url = base_url.rstrip("/")
         self.api_key_env = api_key_env
         self.timeout = timeout
         self.retries = retries
         self.backoff = backoff
         self._sleep = sleep
+        self._transport = transport
         self._client: Any = None
 
     def connect(self) -> None:
@@ -71,7 +76,7 @@ class HttpClient:
                 )
             headers["Authorization"] = f"Bearer {key}"
         self._client = httpx.Client(base_url=self.base_url, headers=headers,
-                                    timeout=self.timeout)
+                                    timeout=self.timeout, transport=self._transport)
 
     def close(self) -> None:
         """Close the connection pool."""

@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import json
 import re
+import time
+from collections.abc import Callable
 from typing import Any
 
 from errandbot.http import BackendError, HttpClient, chat_content
@@ -145,14 +147,18 @@ class OpenAIPlanner:
         max_tokens: int = 256,
         backoff: float = 0.5,
         shots: int = 8,
+        sleep: Callable[[float], None] = time.sleep,
+        transport: Any = None,
     ) -> None:
+        """``sleep`` and ``transport`` go to the HTTP client (``HttpClient``)."""
         self.base_url = base_url
         self.model = model
         self.max_tokens = max_tokens
         self.shots = shots
         self.client = HttpClient(base_url, api_key_env, timeout=timeout, retries=retries,
-                                 backoff=backoff)
-        self._probe = HttpClient(base_url, api_key_env, timeout=timeout, retries=0)
+                                 backoff=backoff, sleep=sleep, transport=transport)
+        self._probe = HttpClient(base_url, api_key_env, timeout=timeout, retries=0,
+                                 transport=transport)
         self._format: int = 0
         self._agreed = False
         self._started = False

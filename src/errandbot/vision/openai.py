@@ -108,14 +108,18 @@ class OpenAIVision:
         image_format: Literal["jpeg", "png"] = "jpeg",
         max_tokens: int = 512,
         system: str = SYSTEM_PROMPT,
+        transport: Any = None,
     ) -> None:
+        """``transport`` goes to the HTTP client (``HttpClient``): a test double for the
+        server."""
         self.base_url = base_url
         self.model = model
         self.max_side = max_side
         self.image_format: Literal["jpeg", "png"] = image_format
         self.max_tokens = max_tokens
         self.system = system
-        self.client = HttpClient(base_url, api_key_env, timeout=timeout, retries=retries)
+        self.client = HttpClient(base_url, api_key_env, timeout=timeout, retries=retries,
+                                 transport=transport)
         self._started = False
 
     def start(self) -> None:
