@@ -472,6 +472,16 @@ def match_option(options: list[Option], text: str) -> Option:
     raise ChoiceError(f"{text!r} is not among the options: {listing}")
 
 
+def stored_choice(options: Sequence[Option], item: str) -> Option:
+    """The option a stored answer picked: the one named ``item`` exactly. The answer was
+    matched (``match_option``, ``resolve_nothing_found``) when it was accepted, so it is not
+    matched again; a stored item no option has is a ``ChoiceError``."""
+    for option in options:
+        if option.item == item:
+            return option
+    raise ChoiceError(f"the stored answer {item!r} is not among the options now")
+
+
 LOOK_AGAIN = "look again"
 CANCEL = "cancel"
 TYPED_MAX = 80

@@ -659,8 +659,8 @@ class RunJournal:
             self._touch(conn, **values)
 
     def stored_answer(self, question: Question, index: int) -> str | None:
-        """Register the question (kept if it is already open with the same options) and return
-        its stored answer if it was answered."""
+        """Register the question (kept if it is already open with the same options) and, if
+        it was answered, return the item the answer picked (matched when it was accepted)."""
         offered = [o.to_dict() for o in question.options]
         digest = options_hash(offered)
         now = self.store.clock()
@@ -672,7 +672,7 @@ class RunJournal:
                 .order_by(questions.c.asked_at.desc())).all()
             for row in rows:
                 if row.options_hash == digest:
-                    return str(row.answer) if row.status == "answered" else None
+                    return str(row.item) if row.status == "answered" else None
                 conn.execute(update(questions).where(questions.c.id == row.id)
                              .values(status="superseded"))
             conn.execute(insert(questions).values(

@@ -34,6 +34,7 @@ from errandbot.options import (
     match_option,
     nothing_found_options,
     resolve_nothing_found,
+    stored_choice,
     typed_option,
 )
 from errandbot.places import PlaceMap, Pose
@@ -123,7 +124,8 @@ class Journal(Protocol):
         """The options for ``variable`` were read (they are in ``report.options``)."""
 
     def stored_answer(self, question: Question, index: int) -> str | None:
-        """Register ``question`` as asked at step ``index``; its stored answer, if it has one."""
+        """Register ``question`` as asked at step ``index``; if it was answered, the item the
+        answer picked (matched once, when the answer was accepted)."""
 
     def answered(self, question: Question, text: str, item: str, source: str) -> None:
         """Store the person's answer ``text`` (the option ``item``); returns once committed."""
@@ -395,7 +397,8 @@ class Runner:
             self.on_look(looked)
 
     def _answer(self, question: Question, index: int, report: RunReport) -> tuple[str, bool]:
-        """The person's answer to ``question``: the stored one (True) or the channel's."""
+        """The person's answer to ``question``: the item a stored answer picked (True), or
+        the channel's words, to be matched (False)."""
         report.question = question.to_dict()
         answer = self.journal.stored_answer(question, index) if self.journal else None
         if answer is not None:
@@ -410,7 +413,7 @@ class Runner:
         question = Question(variable=variable, prompt=f"Which {variable.replace('_', ' ')}?",
                             options=choosable, image_path=image)
         answer, stored = self._answer(question, index, report)
-        chosen = match_option(choosable, answer)
+        chosen = stored_choice(choosable, answer) if stored else match_option(choosable, answer)
         if not stored and self.journal is not None:
             self.journal.answered(question, answer, chosen.item,
                                   getattr(self.channel, "source", "channel"))
@@ -437,7 +440,11 @@ class Runner:
         if self.journal is not None:
             self.journal.acted(index, self._robot_state())
         answer, stored = self._answer(question, index, report)
-        action, item = resolve_nothing_found(options, answer)
+        if stored:
+            item = answer
+            action = next((o.action for o in options if o.action and o.item == item), None)
+        else:
+            action, item = resolve_nothing_found(options, answer)
         if not stored and self.journal is not None:
             self.journal.answered(question, answer, item,
                                   getattr(self.channel, "source", "channel"))
