@@ -93,6 +93,18 @@ def test_openapi_schema_documents_the_api(server: Server) -> None:
     assert "get" in paths["/api/runs/{run_id}"]
     assert "post" in paths["/api/runs/{run_id}/answer"]
     assert {"instruction"} <= set(schema["components"]["schemas"]["ErrandIn"]["properties"])
+    # The bearer scheme is declared, on the calls that need it; errors have one shape.
+    assert schema["components"]["securitySchemes"]["token"] == {
+        "type": "http", "scheme": "bearer",
+        "description": "a person's token, from errandbot users add NAME"}
+    assert paths["/api/errands"]["post"]["security"] == [{"token": []}]
+    assert "security" not in paths["/api/meta"]["get"]
+    shapes = schema["components"]["schemas"]
+    assert "HTTPValidationError" not in shapes and shapes["Error"]["required"] == ["detail"]
+    answer = paths["/api/runs/{run_id}/answer"]["post"]["responses"]
+    assert {"400", "401", "404", "409", "413", "422", "429"} <= set(answer)
+    assert answer["422"]["content"]["application/json"]["schema"] == {
+        "$ref": "#/components/schemas/Error"}
     page = httpx.get(server.url + "/")
     assert page.status_code == 200 and "errandbot" in page.text
     assert "script-src 'self'" in page.headers["content-security-policy"]
@@ -175,7 +187,12 @@ def test_bad_input_is_one_clear_line_and_changes_nothing(server: Server) -> None
             detail = r.json()["detail"]
             assert words in detail and "\n" not in detail
         r = c.post("/api/errands", json={"text": "no instruction key"})
-        assert r.status_code == 422
+        assert r.status_code == 400
+        assert r.json() == {"detail": "invalid request: instruction: Field required"}
+        r = c.post("/api/errands", content=b'{"instruction": ',
+                   headers={"Content-Type": "application/json"})
+        assert r.status_code == 400
+        assert r.json() == {"detail": "the request body is not valid JSON"}
         assert c.get("/api/runs").json() == before
         assert c.get("/api/runs/000000000000").status_code == 404
 

@@ -409,14 +409,15 @@ def cmd_serve(args: argparse.Namespace) -> int:
     app.share_between_threads(turns)
     wiring = Wiring(app=app, user_place=app.config.user_place or app.world.user_place,
                     images_dir=data_dir() / "images")
-    web = create_app(wiring, origins, limiter=limits, workers=workers, turns=turns)
+    web = create_app(wiring, origins, limiter=limits, workers=workers, turns=turns,
+                     max_body=settings.max_body)
     shown = f"[{host}]" if ":" in host else host
     print(f"errandbot: serving http://{shown}:{port}/ (a token: errandbot users add NAME)",
           file=sys.stderr, flush=True)
     if host not in ("127.0.0.1", "localhost", "::1"):
         print("errandbot: listening beyond this machine over plain HTTP; put TLS in front "
               "(tokens travel in every request)", file=sys.stderr, flush=True)
-    serve(web, sock, log_level=args.log_level)
+    serve(web, sock, log_level=args.log_level, forwarded_allow_ips=settings.forwarded_allow_ips)
     return 0
 
 

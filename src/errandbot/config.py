@@ -12,6 +12,7 @@ syntax beside the skills and world files for no gain, while TOML is read by the 
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 import tomllib
 from dataclasses import asdict, dataclass, field
@@ -74,6 +75,10 @@ class ServeConfig:
     ``allowed_origins`` are page origins besides the server's own (``https://robot.example``);
     ``rate_errands``, ``rate_answers`` and ``rate_auth`` are ``COUNT/SECONDS`` per person (failed
     logins: per address); unset ones keep the defaults of ``errandbot.web.limits``.
+    ``max_body`` is the most bytes a request body may have; ``forwarded_allow_ips`` the proxies
+    whose ``X-Forwarded-For`` is believed (none by default: the peer's address is the client's);
+    ``plan_budget`` the seconds one errand may spend being recalled or planned; ``grace`` the
+    seconds a stopping server gives running steps before it exits.
     """
 
     host: str = "127.0.0.1"
@@ -83,6 +88,10 @@ class ServeConfig:
     rate_errands: str | None = None
     rate_answers: str | None = None
     rate_auth: str | None = None
+    max_body: int = 65536
+    forwarded_allow_ips: list[str] = field(default_factory=list)
+    plan_budget: float = 60.0
+    grace: float = 10.0
 
 
 @dataclass
@@ -276,6 +285,11 @@ def validate(cfg: Config) -> None:
         raise InputError("serve.workers must be at least 1")
     if not 0 <= cfg.serve.port < 65536:
         raise InputError(f"serve.port {cfg.serve.port}: expected 1-65535 (or 0 for any free one)")
+    if not 1024 <= cfg.serve.max_body <= 64 * 1024 * 1024:
+        raise InputError(f"serve.max_body {cfg.serve.max_body}: expected 1024 to 67108864 bytes")
+    for what, seconds in (("plan_budget", cfg.serve.plan_budget), ("grace", cfg.serve.grace)):
+        if not (math.isfinite(seconds) and seconds > 0):
+            raise InputError(f"serve.{what} {seconds}: a number of seconds above 0")
 
 
 def masked(cfg: Config) -> dict[str, Any]:

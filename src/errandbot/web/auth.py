@@ -45,6 +45,12 @@ def token_hash(token: str) -> str:
     return hashlib.sha256(token.encode("utf-8")).hexdigest()
 
 
+def bearer_token(header: str | None) -> str | None:
+    """The token of an ``Authorization: Bearer TOKEN`` header value, or None."""
+    scheme, _, token = (header or "").partition(" ")
+    return token.strip() or None if scheme.lower() == "bearer" else None
+
+
 def _user(row: Any) -> User:
     return User(id=int(row.id), name=str(row.name), created_at=float(row.created_at),
                 revoked_at=row.revoked_at)
@@ -107,6 +113,16 @@ class UserStore:
         with self.db.read() as conn:
             row = conn.execute(select(users).where(users.c.id == user_id)).first()
         return _user(row) if row is not None else None
+
+    def live_hashes(self, hashes: set[str]) -> set[str]:
+        """Those of the token hashes ``hashes`` that still belong to a user who is not revoked
+        (a token rotated or revoked since it logged in is not among them)."""
+        if not hashes:
+            return set()
+        with self.db.read() as conn:
+            rows = conn.execute(select(users.c.token_hash).where(
+                users.c.token_hash.in_(sorted(hashes)), users.c.revoked_at.is_(None))).all()
+        return {str(r[0]) for r in rows}
 
     def authenticate(self, token: str | None) -> User | None:
         """The user whose live token is ``token``, or None (unknown, revoked or malformed)."""

@@ -6,6 +6,10 @@ bucket is full). Defaults: errands 10/60, answers 60/60, failed logins per clien
 Design decision: in memory, in the server process, because the limits protect this process's
 robot and workers and a restart that forgets them loses nothing. Rejected alternative: counting
 in the database, one more write on every request, for limits that need no durability.
+
+Request bodies are bounded too (``read_body``: ``MAX_BODY`` bytes unless ``serve.max_body``
+says otherwise), from ``Content-Length`` before a byte is read and again while the body streams
+in, so a client that sends no length or lies about it is cut off at the limit as well.
 """
 
 from __future__ import annotations
@@ -14,8 +18,9 @@ import math
 import os
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Awaitable, Callable
 from dataclasses import dataclass
+from typing import Any
 
 from errandbot.errors import InputError
 
@@ -83,3 +88,51 @@ class RateLimiter:
                 return 0.0
             self._buckets[(kind, who)] = (tokens, now)
             return (1.0 - tokens) / per_second
+
+
+MAX_BODY = 64 * 1024
+"""The most bytes a request body may have by default (an errand or an answer is a few hundred)."""
+
+
+class BodyTooLarge(Exception):
+    """A request body is over the limit (said by its ``Content-Length`` or found streaming)."""
+
+    def __init__(self, limit: int) -> None:
+        """The body is over ``limit`` bytes."""
+        super().__init__(f"request body over {limit} bytes (serve.max_body)")
+        self.limit = limit
+
+
+def declared_length(headers: list[tuple[bytes, bytes]]) -> int | None:
+    """The ``Content-Length`` of ASGI ``headers``, or None if there is none or it is not a
+    number (then only the streaming count applies)."""
+    for key, value in headers:
+        if key == b"content-length":
+            try:
+                return int(value)
+            except ValueError:
+                return None
+    return None
+
+
+async def read_body(receive: Callable[[], Awaitable[dict[str, Any]]], limit: int,
+                    headers: list[tuple[bytes, bytes]]) -> bytes | None:
+    """The whole body of an ASGI HTTP request, at most ``limit`` bytes (None if the client left
+    first); ``BodyTooLarge`` as soon as ``Content-Length`` or the bytes so far say it is longer."""
+    declared = declared_length(headers)
+    if declared is not None and declared > limit:
+        raise BodyTooLarge(limit)
+    chunks: list[bytes] = []
+    size = 0
+    while True:
+        message = await receive()
+        if message["type"] != "http.request":
+            return None
+        chunk = message.get("body", b"")
+        size += len(chunk)
+        if size > limit:
+            raise BodyTooLarge(limit)
+        chunks.append(chunk)
+        if not message.get("more_body", False):
+            break
+    return b"".join(chunks)

@@ -8,6 +8,12 @@ a ROS node, are not browsers and are let through to the token check); errands an
 rate-limited per person. The page is static, hand-written HTML, CSS and JavaScript served from
 ``static/``, with a Content-Security-Policy that allows only this server.
 
+Every ``/api`` request but ``/api/meta`` has its token checked by the ``Guard`` before a byte of
+its body is read, and its body is bounded (``serve.max_body``): a stranger's 100 MB POST or broken
+JSON gets its ``401`` at once and the connection is closed. Errors have one shape, ``{"detail":
+"one line"}``, validation errors included (``400``, not FastAPI's ``422`` lists), and the OpenAPI
+schema declares the bearer scheme and that shape.
+
 Design decision: the token goes in a header or the WebSocket's first message, never in a URL, so
 that no access log, browser history or ``Referer`` can carry it. Rejected alternative: a session
 cookie, which would need CSRF protection on every POST and does not fit non-browser clients.
@@ -34,9 +40,12 @@ from pathlib import Path
 from typing import Annotated, Any
 
 from anyio import CapacityLimiter, to_thread
-from fastapi import Depends, FastAPI, Query, Request, WebSocket, WebSocketDisconnect
+from fastapi import Depends, FastAPI, Query, Request, Security, WebSocket, WebSocketDisconnect
 from fastapi.concurrency import run_in_threadpool
+from fastapi.exceptions import RequestValidationError
+from fastapi.openapi.utils import get_openapi
 from fastapi.responses import FileResponse, JSONResponse
+from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, Field
 from starlette.websockets import WebSocketState
@@ -47,10 +56,10 @@ from errandbot.redact import redacted
 from errandbot.status import meta as status_meta
 from errandbot.template import USER_VARIABLE, VARIABLE_PATTERN
 from errandbot.web.audit import AuditLog
-from errandbot.web.auth import User, UserStore
+from errandbot.web.auth import User, UserStore, bearer_token, token_hash
 from errandbot.web.channel import Turns
 from errandbot.web.events import EventHub
-from errandbot.web.limits import RateLimiter, rates_from_env
+from errandbot.web.limits import MAX_BODY, BodyTooLarge, RateLimiter, rates_from_env, read_body
 from errandbot.web.service import (
     Conflict,
     NotFound,
@@ -70,6 +79,13 @@ WS_UNAUTHORIZED = 4401
 
 WS_POLICY = 1008
 """Close code of a WebSocket from an origin that is not allowed."""
+
+WS_TOO_MANY = 4429
+"""Close code of a WebSocket login refused because its address failed too often."""
+
+TOKEN_RECHECK_S = 1.0
+"""Seconds between checks that the open WebSockets' tokens are still live (revoked or replaced
+ones are closed with ``WS_UNAUTHORIZED``)."""
 
 CSP = ("default-src 'self'; img-src 'self' blob: data:; connect-src 'self'; "
        "style-src 'self'; script-src 'self'; frame-ancestors 'none'; base-uri 'none'; "
@@ -176,37 +192,96 @@ SECURITY_HEADERS = [(b"content-security-policy", CSP.encode()),
                     (b"x-frame-options", b"DENY")]
 
 
-class Guard:
-    """ASGI middleware: refuse an HTTP request from an origin not on the allow-list, and add
-    the security headers (and ``no-store`` on the API) to every response."""
+PUBLIC_API = frozenset({"/api/meta"})
+"""The ``/api`` paths that need no token."""
 
-    def __init__(self, app: Any, allowed: frozenset[str]) -> None:
-        """Wrap ``app``; ``allowed`` holds the allowed origins."""
+CLOSE = {"Connection": "close"}
+"""Sent with a refusal made before the body was read: the rest of it is never read."""
+
+
+def unauthorized(limits: RateLimiter, client: str, header: str) -> JSONResponse:
+    """The answer to a request without a valid token: ``401``, or ``429`` once ``client`` has
+    failed too often (``serve.rate_auth``)."""
+    wait = limits.take("auth", client)
+    if wait:
+        return too_many("too many failed logins from this address", wait)
+    detail = ("missing Authorization: Bearer TOKEN (errandbot users add NAME makes one)"
+              if not header else "invalid or revoked token")
+    return JSONResponse({"detail": detail}, status_code=401,
+                        headers={"WWW-Authenticate": "Bearer", **CLOSE})
+
+
+def too_many(message: str, wait: float) -> JSONResponse:
+    """``429`` with ``Retry-After``: ``wait`` seconds, rounded up."""
+    seconds = max(1, int(wait + 0.999))
+    return JSONResponse({"detail": f"{message}; try again in {seconds} s"}, status_code=429,
+                        headers={"Retry-After": str(seconds)})
+
+
+class Guard:
+    """ASGI middleware, in front of everything: refuse an HTTP request from an origin not on
+    the allow-list, then an ``/api`` request without a valid token, then a body over
+    ``max_body`` bytes, each before the body is read; add the security headers (and
+    ``no-store`` on the API) to every response."""
+
+    def __init__(self, app: Any, allowed: frozenset[str], users: UserStore,
+                 limits: RateLimiter, max_body: int = MAX_BODY) -> None:
+        """Wrap ``app``; ``allowed`` holds the allowed origins; tokens are checked in ``users``
+        and failed logins counted in ``limits``."""
         self.app = app
         self.allowed = allowed
+        self.users = users
+        self.limits = limits
+        self.max_body = max_body
 
     async def __call__(self, scope: Any, receive: Any, send: Any) -> None:
         """Handle one ASGI connection."""
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
-        origin = next((v.decode("latin-1") for k, v in scope["headers"] if k == b"origin"),
-                      None)
-        if origin is not None and origin.rstrip("/") not in self.allowed:
-            response = JSONResponse({"detail": f"origin {origin!r} is not allowed "
-                                               "(ERRANDBOT_ALLOWED_ORIGINS or --allow-origin)"},
-                                    status_code=403)
-            await response(scope, receive, send)
-            return
+        headers = dict(scope["headers"])
+        origin = headers[b"origin"].decode("latin-1") if b"origin" in headers else None
+        path: str = scope["path"]
         extra = SECURITY_HEADERS + ([(b"cache-control", b"no-store")]
-                                    if scope["path"].startswith("/api") else [])
+                                    if path.startswith("/api") else [])
 
         async def send_with_headers(message: Any) -> None:
             if message["type"] == "http.response.start":
                 message["headers"] = list(message.get("headers", [])) + extra
             await send(message)
 
-        await self.app(scope, receive, send_with_headers)
+        if origin is not None and origin.rstrip("/") not in self.allowed:
+            await JSONResponse({"detail": f"origin {origin!r} is not allowed "
+                                          "(ERRANDBOT_ALLOWED_ORIGINS or --allow-origin)"},
+                               status_code=403, headers=CLOSE)(scope, receive, send_with_headers)
+            return
+        if path.startswith("/api/") and path not in PUBLIC_API:
+            header = headers.get(b"authorization", b"").decode("latin-1")
+            user = await run_in_threadpool(self.users.authenticate, bearer_token(header))
+            if user is None:
+                client = scope["client"][0] if scope.get("client") else "unknown"
+                await unauthorized(self.limits, client, header)(scope, receive,
+                                                                 send_with_headers)
+                return
+            scope.setdefault("state", {})["user"] = user
+        try:
+            body = await read_body(receive, self.max_body, scope["headers"])
+        except BodyTooLarge as exc:
+            await JSONResponse({"detail": str(exc)}, status_code=413,
+                               headers=CLOSE)(scope, receive, send_with_headers)
+            return
+        if body is None:
+            return
+        replayed = False
+
+        async def replay() -> Any:
+            nonlocal replayed
+            if replayed:
+                return await receive()
+            replayed = True
+            return {"type": "http.request", "body": body, "more_body": False}
+
+        await self.app(scope, replay, send_with_headers)
 
 
 @dataclass
@@ -235,24 +310,17 @@ def _status_of(exc: ErrandError) -> int:
     return 500
 
 
-def _client(request: Request) -> str:
-    return request.client.host if request.client else "unknown"
+BEARER = HTTPBearer(auto_error=False, scheme_name="token",
+                    description="a person's token, from errandbot users add NAME")
+"""The security scheme the OpenAPI schema declares (the ``Guard`` does the checking)."""
 
 
-def current_user(request: Request) -> User:
-    """The person whose token is in ``Authorization: Bearer``; 401 (429 after many) if none."""
-    header = request.headers.get("authorization", "")
-    scheme, _, token = header.partition(" ")
-    users: UserStore = request.app.state.users
-    user = users.authenticate(token.strip()) if scheme.lower() == "bearer" else None
-    if user is None:
-        limits: RateLimiter = request.app.state.limits
-        wait = limits.take("auth", _client(request))
-        if wait:
-            raise _TooMany("too many failed logins from this address", wait)
-        detail = ("missing Authorization: Bearer TOKEN (errandbot users add NAME makes one)"
-                  if not header else "invalid or revoked token")
-        raise _Unauthorized(detail)
+def current_user(request: Request,
+                 _: Annotated[HTTPAuthorizationCredentials | None, Security(BEARER)]) -> User:
+    """The person whose token the ``Guard`` checked before the request got here."""
+    user: User | None = request.scope.get("state", {}).get("user")
+    if user is None:  # only a path the Guard does not guard could get here
+        raise _Unauthorized("missing Authorization: Bearer TOKEN")
     return user
 
 
@@ -260,10 +328,60 @@ Person = Annotated[User, Depends(current_user)]
 """An endpoint parameter: the authenticated person."""
 
 
+def _one_line(exc: RequestValidationError) -> str:
+    """A validation error as one line: what is wrong with which field."""
+    errors = exc.errors()
+    if not errors:
+        return "invalid request"
+    first = errors[0]
+    if first.get("type") == "json_invalid":
+        return "the request body is not valid JSON"
+    where = ".".join(str(p) for p in first.get("loc", ()) if p != "body")
+    message = str(first.get("msg", "invalid")).splitlines()[0]
+    more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
+    return redacted(f"invalid request: {where + ': ' if where else ''}{message}{more}")
+
+
+ERROR_SCHEMA = {"title": "Error", "type": "object", "required": ["detail"],
+                "properties": {"detail": {"type": "string", "title": "Detail"}},
+                "description": "every error: what is wrong, in one line"}
+
+ERRORS = {"400": "bad input (validation errors too)", "401": "no valid token",
+          "403": "origin not allowed", "404": "no such run of yours",
+          "409": "the run's state does not allow it", "413": "request body too large",
+          "422": "not among the options, or a bad pose", "429": "rate limit (Retry-After)"}
+"""The error statuses of the API, each answered with ``ERROR_SCHEMA``."""
+
+
+def openapi_schema(app: FastAPI) -> dict[str, Any]:
+    """The OpenAPI schema with the bearer scheme and the one error shape (no ``422`` lists)."""
+    schema = get_openapi(title=app.title, version=app.version, summary=app.summary,
+                         description=app.description, routes=app.routes)
+    components = schema.setdefault("components", {})
+    shapes = components.setdefault("schemas", {})
+    shapes.pop("HTTPValidationError", None)
+    shapes.pop("ValidationError", None)
+    shapes["Error"] = ERROR_SCHEMA
+    ref = {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}
+    for path, item in schema.get("paths", {}).items():
+        for operation in item.values():
+            responses = operation.setdefault("responses", {})
+            responses.pop("422", None)
+            codes = ["400", "403", "413"]
+            if "security" in operation:
+                codes += ["401", "429"]
+            if "{run_id}" in path:
+                codes += ["404", "409", "422"]
+            for code in codes:
+                responses[code] = {"description": ERRORS[code], "content": ref}
+    return schema
+
+
 def create_app(wiring: Wiring, allowed_origins: list[str],
                limiter: RateLimiter | None = None, workers: int = 16,
-               turns: Turns | None = None) -> FastAPI:
-    """The FastAPI application of ``errandbot serve``; background work takes ``turns``."""
+               turns: Turns | None = None, max_body: int = MAX_BODY) -> FastAPI:
+    """The FastAPI application of ``errandbot serve``; background work takes ``turns``;
+    request bodies are at most ``max_body`` bytes."""
     users = UserStore(wiring.database)
     audit = AuditLog(wiring.database)
     hub = EventHub()
@@ -272,13 +390,31 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
     limits = limiter or RateLimiter(rates_from_env())
     allowed = frozenset(o.rstrip("/") for o in allowed_origins)
 
+    async def watch_tokens() -> None:
+        """Close the WebSockets whose token was revoked or replaced since they logged in."""
+        while True:
+            await asyncio.sleep(TOKEN_RECHECK_S)
+            hashes = hub.token_hashes()
+            if not hashes:
+                continue
+            try:
+                live = await run_in_threadpool(users.live_hashes, hashes)
+            except Exception:  # the database is away for a moment: check again later
+                log.exception("checking the open WebSockets' tokens failed")
+                continue
+            closed = hub.close_tokens(hashes - live, WS_UNAUTHORIZED, "token revoked")
+            if closed:
+                log.info("closed %d WebSocket(s) whose token was revoked or replaced", closed)
+
     @contextlib.asynccontextmanager
     async def lifespan(_: FastAPI) -> AsyncIterator[None]:
         hub.bind(asyncio.get_running_loop())
         resumed = await run_in_threadpool(service.recover)
         if resumed:
             log.info("resumed %d run(s) left running", resumed)
+        watcher = asyncio.create_task(watch_tokens())
         yield
+        watcher.cancel()
         await run_in_threadpool(service.close)
 
     app = FastAPI(
@@ -296,13 +432,17 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
     app.state.users = users
     app.state.limits = limits
 
-    app.add_middleware(Guard, allowed=allowed)
+    app.add_middleware(Guard, allowed=allowed, users=users, limits=limits, max_body=max_body)
+    app.openapi = lambda: app.openapi_schema or _cache(app)  # type: ignore[method-assign]
 
     @app.exception_handler(ErrandError)
     async def errand_error(_: Request, exc: ErrandError) -> JSONResponse:
         message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         return JSONResponse({"detail": redacted(message)}, status_code=_status_of(exc))
 
+    @app.exception_handler(RequestValidationError)
+    async def invalid(_: Request, exc: RequestValidationError) -> JSONResponse:
+        return JSONResponse({"detail": _one_line(exc)}, status_code=400)
 
     def throttle(kind: str, user: User, what: str) -> None:
         wait = limits.take(kind, user.name)
@@ -311,15 +451,13 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
             raise _TooMany(f"too many {what}: at most {rate.count} per {rate.seconds:g} s", wait)
 
     @app.exception_handler(_Unauthorized)
-    async def unauthorized(_: Request, exc: _Unauthorized) -> JSONResponse:
+    async def no_token(_: Request, exc: _Unauthorized) -> JSONResponse:
         return JSONResponse({"detail": str(exc)}, status_code=401,
                             headers={"WWW-Authenticate": "Bearer"})
 
     @app.exception_handler(_TooMany)
-    async def too_many(_: Request, exc: _TooMany) -> JSONResponse:
-        seconds = max(1, int(exc.wait + 0.999))
-        return JSONResponse({"detail": f"{exc}; try again in {seconds} s"}, status_code=429,
-                            headers={"Retry-After": str(seconds)})
+    async def rate_limited(_: Request, exc: _TooMany) -> JSONResponse:
+        return too_many(str(exc), exc.wait)
 
     # ------------------------------------------------------------------ page
 
@@ -414,17 +552,20 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
             await ws_conn.close(code=WS_POLICY, reason="origin not allowed")
             return
         await ws_conn.accept()
-        user = await _ws_login(ws_conn)
-        if user is None:
+        login = await _ws_login(ws_conn)
+        if login is None:
             return
-        sub = hub.subscribe(user.id)
+        user, hashed = login
+        sub = hub.subscribe(user.id, hashed)
         await ws_conn.send_text(json.dumps({"type": "hello", "user": user.name}))
 
         async def sender() -> None:
             while True:
                 text = await sub.queue.get()
                 if text is None:
-                    await ws_conn.close(code=1013, reason="too slow; reconnect")
+                    code, reason = sub.closing
+                    with contextlib.suppress(RuntimeError, WebSocketDisconnect):
+                        await ws_conn.close(code=code, reason=reason)
                     return
                 await ws_conn.send_text(text)
 
@@ -440,7 +581,7 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
             hub.unsubscribe(sub)
             task.cancel()
 
-    async def _ws_login(ws_conn: WebSocket) -> User | None:
+    async def _ws_login(ws_conn: WebSocket) -> tuple[User, str] | None:
         client = ws_conn.client.host if ws_conn.client else "unknown"
         try:
             first = await asyncio.wait_for(ws_conn.receive_text(), AUTH_TIMEOUT_S)
@@ -454,16 +595,26 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
                 token = ""
         user = await run_in_threadpool(users.authenticate, token)
         if user is None:
-            limits.take("auth", client)
+            wait = limits.take("auth", client)  # counted and refused as HTTP logins are
+            error, code, reason = "the first message must be a valid token", WS_UNAUTHORIZED, \
+                "unauthorized"
+            if wait:
+                error = (f"too many failed logins from this address; try again in "
+                         f"{max(1, int(wait + 0.999))} s")
+                code, reason = WS_TOO_MANY, "too many failed logins"
             if ws_conn.client_state == WebSocketState.CONNECTED:
                 with contextlib.suppress(RuntimeError, WebSocketDisconnect):
-                    await ws_conn.send_text(json.dumps(
-                        {"type": "error", "error": "the first message must be a valid token"}))
-                    await ws_conn.close(code=WS_UNAUTHORIZED, reason="unauthorized")
+                    await ws_conn.send_text(json.dumps({"type": "error", "error": error}))
+                    await ws_conn.close(code=code, reason=reason)
             return None
-        return user
+        return user, token_hash(token)
 
     return app
+
+
+def _cache(app: FastAPI) -> dict[str, Any]:
+    app.openapi_schema = openapi_schema(app)
+    return app.openapi_schema
 
 
 class _Unauthorized(Exception):
@@ -499,10 +650,18 @@ def bind(host: str, port: int) -> socket.socket:
     return sock
 
 
-def serve(app: FastAPI, sock: socket.socket, log_level: str = "info") -> None:
-    """Run ``app`` on uvicorn on the listening socket ``sock`` until interrupted."""
+def serve(app: FastAPI, sock: socket.socket, log_level: str = "info",
+          forwarded_allow_ips: list[str] | None = None) -> None:
+    """Run ``app`` on uvicorn on the listening socket ``sock`` until interrupted.
+
+    ``X-Forwarded-For`` is believed only from the proxies in ``forwarded_allow_ips``
+    (``serve.forwarded_allow_ips``); by default from none, so a client cannot pick the address
+    its failed logins are counted against. (uvicorn's own default believes 127.0.0.1.)
+    """
     import uvicorn
 
+    proxies = list(forwarded_allow_ips or [])
     config = uvicorn.Config(app, log_level=log_level, ws="websockets-sansio", lifespan="on",
-                            server_header=False)
+                            server_header=False, proxy_headers=bool(proxies),
+                            forwarded_allow_ips=proxies or None)
     uvicorn.Server(config).run(sockets=[sock])

@@ -1,0 +1,193 @@
+"""The hardening probe's cases (issue 16) kept as a regression suite, each against a real
+``errandbot serve`` or the real command line: bodies bounded and the token checked before a body
+is read, failed logins counted against the real peer address, revoked tokens' sockets closed."""
+
+from __future__ import annotations
+
+import json
+import socket
+import subprocess
+import time
+from collections.abc import Iterator
+from pathlib import Path
+from urllib.parse import urlsplit
+
+import httpx
+import pytest
+from websockets.exceptions import ConnectionClosed
+from websockets.sync.client import connect
+
+from web_harness import ERRANDBOT, Server, running_server
+
+FRIDGE = "Go to the fridge and give me @drink@."
+MAX_BODY = 4096
+
+
+def configured(tmp: Path, text: str) -> dict[str, str]:
+    """The environment of a server set up by a configuration file holding ``text``."""
+    config = tmp / "errandbot.toml"
+    config.write_text(text, encoding="utf-8")
+    return {"ERRANDBOT_CONFIG": str(config)}
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Server]:
+    """A server whose bodies may be at most ``MAX_BODY`` bytes."""
+    tmp = tmp_path_factory.mktemp("hard")
+    env = configured(tmp, f'[serve]\nmax_body = {MAX_BODY}\nrate_auth = "1000/60"\n')
+    with running_server(tmp, env, users=("alice", "bob", "carol")) as srv:
+        yield srv
+
+
+def raw_post(server: Server, headers: dict[str, str], body: bytes, total: int) -> tuple[bytes,
+                                                                                        int]:
+    """POST ``/api/errands`` over a bare socket announcing ``total`` body bytes but sending only
+    ``body``; the server's answer, and how many body bytes it had taken when it answered."""
+    url = urlsplit(server.url)
+    with socket.create_connection((url.hostname, url.port), timeout=10) as sock:
+        lines = ["POST /api/errands HTTP/1.1", f"Host: {url.netloc}",
+                 "Content-Type: application/json", f"Content-Length: {total}",
+                 *(f"{k}: {v}" for k, v in headers.items())]
+        sock.sendall(("\r\n".join(lines) + "\r\n\r\n").encode("latin-1"))
+        sock.sendall(body)
+        answer = b""
+        while b"\r\n\r\n" not in answer:
+            chunk = sock.recv(65536)
+            if not chunk:
+                break
+            answer += chunk
+        # The refusal closes the connection: the rest of the body is never read.
+        sock.settimeout(10)
+        rest = b""
+        while True:
+            chunk = sock.recv(65536)
+            if not chunk:
+                break
+            rest += chunk
+    return answer + rest, len(body)
+
+
+def test_an_unauthenticated_huge_post_is_refused_before_its_body_is_read(server: Server) -> None:
+    started = time.monotonic()
+    answer, _ = raw_post(server, {}, b'{"instruction": "' + b"x" * 1000, total=100_000_000)
+    assert answer.startswith(b"HTTP/1.1 401"), answer[:200]
+    assert b"connection: close" in answer.lower()
+    assert b"missing Authorization: Bearer TOKEN" in answer
+    assert time.monotonic() - started < 10
+    token = server.tokens["alice"]
+    answer, _ = raw_post(server, {"Authorization": f"Bearer {token}"}, b"{", total=100_000_000)
+    assert answer.startswith(b"HTTP/1.1 413"), answer[:200]
+    assert f"request body over {MAX_BODY} bytes (serve.max_body)".encode() in answer
+
+
+def test_malformed_json_without_a_token_gets_401_with_one_gets_a_one_line_400(
+        server: Server) -> None:
+    with server.client(None) as c:
+        r = c.post("/api/errands", content=b"{not json",
+                   headers={"Content-Type": "application/json"})
+        assert r.status_code == 401 and r.headers["www-authenticate"] == "Bearer"
+    with server.client("alice") as c:
+        r = c.post("/api/errands", content=b"{not json",
+                   headers={"Content-Type": "application/json"})
+        assert (r.status_code, r.json()) == (400, {"detail": "the request body is not valid "
+                                                             "JSON"})
+        r = c.post("/api/runs/abc/answer", json={"answer": ["approve"]})
+        assert r.status_code == 400 and r.json()["detail"].startswith("invalid request: answer")
+
+
+def test_a_body_over_the_limit_is_refused_while_it_streams(server: Server) -> None:
+    def chunks() -> Iterator[bytes]:
+        yield b'{"instruction": "'
+        for _ in range(10):
+            yield b"y" * 1000
+        yield b'"}'
+
+    with server.client("bob") as c:
+        before = c.get("/api/runs").json()
+        r = c.post("/api/errands", content=chunks(),  # chunked: no Content-Length to trust
+                   headers={"Content-Type": "application/json"})
+        assert r.status_code == 413 and "serve.max_body" in r.json()["detail"]
+        r = c.post("/api/errands", json={"instruction": FRIDGE + " " * (MAX_BODY + 1)})
+        assert r.status_code == 413
+        assert c.get("/api/runs").json() == before
+        # Under the limit, the same body is read and checked as always.
+        r = c.post("/api/errands", json={"instruction": "x" * 600})
+        assert r.status_code == 400 and "at most 500" in r.json()["detail"]
+
+
+def test_revoking_or_replacing_a_token_closes_its_open_websockets(server: Server) -> None:
+    for action in ("revoke", "token"):
+        name = "carol" if action == "revoke" else "bob"
+        with connect(server.ws_url, origin=server.url) as ws:
+            ws.send(server.tokens[name])
+            assert json.loads(ws.recv(timeout=10)) == {"type": "hello", "user": name}
+            subprocess.run(ERRANDBOT + ["users", action, name, "--db", str(server.db)],
+                           env=server.env, check=True, capture_output=True, timeout=120)
+            sent = time.monotonic()
+            with pytest.raises(ConnectionClosed) as closed:
+                while True:
+                    ws.recv(timeout=10)
+            assert closed.value.rcvd is not None and closed.value.rcvd.code == 4401
+            assert time.monotonic() - sent < 5
+        with server.client(name) as c:
+            assert c.get("/api/me").status_code == 401
+    # Another person's socket stays open.
+    with connect(server.ws_url, origin=server.url) as ws:
+        ws.send(server.tokens["alice"])
+        assert json.loads(ws.recv(timeout=10))["type"] == "hello"
+        time.sleep(2.5)
+        ws.send('{"type": "ping"}')
+        assert json.loads(ws.recv(timeout=10)) == {"type": "pong"}
+
+
+def failed_logins(server: Server, addresses: list[str]) -> list[int]:
+    """One request with a wrong token per spoofed ``X-Forwarded-For`` address; the statuses."""
+    with httpx.Client(base_url=server.url, timeout=30) as c:
+        return [c.get("/api/me", headers={"Authorization": "Bearer eb_wrong",
+                                          "X-Forwarded-For": address}).status_code
+                for address in addresses]
+
+
+SPOOFED = [f"203.0.113.{n}" for n in range(1, 6)]
+
+
+def test_a_spoofed_forwarded_address_gets_no_fresh_login_allowance(tmp_path: Path) -> None:
+    env = configured(tmp_path, '[serve]\nrate_auth = "3/60"\n')
+    with running_server(tmp_path, env, users=("alice",)) as srv:
+        assert failed_logins(srv, SPOOFED) == [401, 401, 401, 429, 429]
+        # WebSocket logins draw on the same allowance, and are refused alike once it is spent.
+        with connect(srv.ws_url, origin=srv.url) as ws:
+            ws.send("eb_wrong")
+            error = json.loads(ws.recv(timeout=10))
+            assert error["type"] == "error" and "too many failed logins" in error["error"]
+            with pytest.raises(ConnectionClosed) as closed:
+                ws.recv(timeout=10)
+            assert closed.value.rcvd is not None and closed.value.rcvd.code == 4429
+        # A valid token still works from the same address.
+        with srv.client("alice") as c:
+            assert c.get("/api/me").status_code == 200
+        assert not any(address in "".join(srv.log) for address in SPOOFED)
+
+
+def test_forwarded_addresses_are_believed_only_from_configured_proxies(tmp_path: Path) -> None:
+    env = configured(tmp_path, '[serve]\nrate_auth = "3/60"\n'
+                               'forwarded_allow_ips = ["127.0.0.1"]\n')
+    with running_server(tmp_path, env, users=("alice",)) as srv:
+        assert failed_logins(srv, SPOOFED) == [401] * 5
+        assert failed_logins(srv, ["198.51.100.7"] * 4) == [401, 401, 401, 429]
+
+
+def test_the_websocket_login_is_throttled_without_http(tmp_path: Path) -> None:
+    env = configured(tmp_path, '[serve]\nrate_auth = "2/60"\n')
+    with running_server(tmp_path, env, users=("alice",)) as srv:
+        codes = []
+        for _ in range(3):
+            with connect(srv.ws_url, origin=srv.url) as ws:
+                ws.send("eb_wrong")
+                ws.recv(timeout=10)
+                with pytest.raises(ConnectionClosed) as closed:
+                    ws.recv(timeout=10)
+                assert closed.value.rcvd is not None
+                codes.append(closed.value.rcvd.code)
+        assert codes == [4401, 4401, 4429]
+        assert failed_logins(srv, ["x"]) == [429]
