@@ -235,6 +235,8 @@ def test_wait_alone_is_still_a_step_nobody_can_do(planner: Planner) -> None:
           "Pick @drink@", "Go to the @user@", "Pass"], "a second time"),
         (["Go to the fridge", "Pick @drink@", "Go to the @user@", "Find the person from",
           "Pass"], "not a person"),
+        (["Go to the Subway", "Buy a sandwich", "Go to the @user@", "Pass", "Go to the fridge",
+          "Pick @drink@"], "still in the robot's hand"),
     ],
 )
 def test_plans_in_the_wrong_order_or_with_a_made_up_person_are_sent_back(
@@ -281,9 +283,11 @@ def test_corrections_replace_what_they_name(home: Planner, text: str,
     assert (plan.steps, plan.not_done) == (expected, [])
 
 
-def test_a_correction_that_replaces_nothing_said_is_listed_not_dropped(planner: Planner) -> None:
-    plan = planner.plan("Bring me the tea from the fridge, not the coffee, the water.")
-    assert [n.text for n in plan.not_done] == ["not the coffee, the water"]
+def test_a_correction_that_replaces_nothing_said_refuses_the_errand(planner: Planner) -> None:
+    """The plan would bring the tea or the water, and the person may have meant either: it is
+    refused with the words it could not apply, never planned with them set aside."""
+    with pytest.raises(PlanError, match="cannot tell what 'not the coffee, the water' changes"):
+        planner.plan("Bring me the tea from the fridge, not the coffee, the water.")
 
 
 @pytest.mark.parametrize("text,expected", [

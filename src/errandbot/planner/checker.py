@@ -203,6 +203,10 @@ class Planner:
         template = Template.parse(instruction)
         known, nouns = self._vocabulary()
         reading = read(self._named_people(fix_typos(instruction, known, nouns)), self._kind)
+        if reading.unclear:
+            said = "; ".join(repr(u) for u in reading.unclear)
+            raise PlanError(f"cannot tell what {said} changes in the errand: say the errand "
+                            "again as it should be done")
         if not reading.clauses:
             parts = "; ".join(f"'{n.text}': {n.reason}" for n in reading.not_done)
             raise PlanError(f"nothing in {instruction.strip()!r} can be done"
@@ -524,9 +528,14 @@ def _without_repeated_moves(steps: list[str], calls: list[Call]) -> tuple[list[s
 def _handling(calls: list[Call]) -> list[str]:
     """What the robot holds, step by step: a hand-over or a put-down with nothing picked up or
     bought, or the same thing picked up twice ("put the coffee on his desk, so grab it from the
-    fridge" planned in the order said), is a plan in the wrong order, sent back."""
+    fridge" planned in the order said), is a plan in the wrong order, sent back. So is a plan
+    that delivers something and then picks up more that it never delivers ("a sandwich at the
+    Subway and a coffee from the fridge" with the coffee left in the robot's hand): the person
+    asked for both, and a plan that ends holding one does part of something else."""
     held = 0
     picked: set[str] = set()
+    delivered = False
+    after: list[str] = []
     reasons = []
     for call in calls:
         if call.skill in {"pick", "buy"}:
@@ -535,10 +544,15 @@ def _handling(calls: list[Call]) -> list[str]:
                 reasons.append(f"step {call.step!r} picks up {thing!r} a second time")
             picked.add(thing)
             held += 1
+            if delivered:
+                after.append(thing)
         elif call.skill in {"place", "pass"}:
             if not held:
                 reasons.append(f"step {call.step!r}: the robot holds nothing by then")
             held = max(0, held - 1)
+            delivered, after = True, []
+    if after:
+        reasons.append(f"the plan ends with {after[-1]!r} still in the robot's hand")
     return reasons
 
 

@@ -172,6 +172,9 @@ class Reading:
     """Where the person says they are now ("I'm on the sofa"), as said."""
     people_at: dict[str, str] = field(default_factory=dict)
     """Where the person says others are ("he's at his desk"), by name (lower case)."""
+    unclear: list[str] = field(default_factory=list)
+    """Corrections the reading cannot apply ("no, not that one, the other one" with no other
+    one): the errand is refused, as a plan could do what the person took back."""
 
     @property
     def text(self) -> str:
@@ -838,7 +841,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 kept[-1] = named
                 continue
             if at is None:
-                reading.not_done.append(NotDone(original, "cannot tell what this replaces"))
+                reading.unclear.append(original)
                 released += variables_in(swap.group("new"))
                 continue
             released += variables_in(old_part)
@@ -915,7 +918,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 replaced = (_moved_source(kept[-1], where_now.group("place"))
                             if where_now is not None else _replace_in(kept[-1], text, kinds))
                 if replaced is None:
-                    reading.not_done.append(NotDone(original, "cannot tell what this replaces"))
+                    reading.unclear.append(original)
                     released += variables_in(text)
                     continue
                 released += [v for v in variables_in(kept[-1]) if v not in variables_in(replaced)]
