@@ -222,6 +222,9 @@ def test_fridge_errand_over_the_api_placed_on_the_desk(server: Server) -> None:
         assert dest["surface"] == {"width": 1.2, "depth": 0.7, "height": 0.72}
         items = [o["item"] for o in q["options"]]
         assert "Georgia Emerald Mountain Blend" in items
+        # Images by URL only: no path on the server (its data folder) in what the page gets.
+        assert str(server.tmp) not in json.dumps(view) and "image" not in q
+        assert [lk["image_url"] for lk in view["looks"]] == [q["image_url"]]
         with server.client("alice") as c:
             image = c.get(q["image_url"])
             assert image.status_code == 200 and image.content[:8] == b"\x89PNG\r\n\x1a\n"
@@ -263,6 +266,7 @@ def test_fridge_errand_over_the_api_placed_on_the_desk(server: Server) -> None:
         assert view["where"]["symbol"] == DESK
         assert [(p["item"], p["yaw"]) for p in view["placements"]] == [(body["item"], 30.0)]
         time.sleep(0.3)
+        assert str(server.tmp) not in json.dumps(view) + json.dumps(events.of(run_id))
         kinds = [m.get("kind") or m["type"] for m in events.of(run_id)]
         assert "answer" in kinds and "step" in kinds and "done" in kinds
         after = [t for t, m in events.messages if m.get("run_id") == run_id

@@ -223,7 +223,7 @@ class RunService:
     def _channel(self, user: User, run_id: str) -> WebChannel:
         """The channel of one job; its robot actions are audited when the job stops."""
         def publish(message: dict[str, Any]) -> None:
-            self.hub.publish(user.id, message)
+            self.hub.publish(user.id, self.public(run_id, message))
 
         pending: list[dict[str, Any]] = []
         self._robot_audit[threading.get_ident()] = pending
@@ -493,7 +493,35 @@ class RunService:
         data["where"] = self._where(record.robot_state)
         data["steps"] = self._steps(report)
         data["updated_at"] = record.updated_at
-        return data
+        return self.public(run_id, data)
+
+    def public(self, run_id: str, data: Any) -> Any:
+        """``data`` as the page may see it: every camera image named by its URL
+        (``image_url``), never by its path on this server."""
+        root = str(self.wiring.images_dir.resolve())
+
+        def url(path: str | None) -> str | None:
+            if not path:
+                return None
+            return f"/api/runs/{run_id}/image/{Path(path).stem.rsplit('-', 1)[-1]}"
+
+        def walk(obj: Any) -> Any:
+            if isinstance(obj, dict):
+                out: dict[str, Any] = {}
+                for key, value in obj.items():
+                    if key == "image" and (value is None or isinstance(value, str)):
+                        out.setdefault("image_url", url(value))
+                    else:
+                        out[key] = walk(value)
+                return out
+            if isinstance(obj, list):
+                return [walk(item) for item in obj]
+            if isinstance(obj, str) and (obj.startswith(root) or obj.startswith("/")
+                                         and obj.endswith(".png")):
+                return url(obj)
+            return obj
+
+        return walk(data)
 
     def placements(self, run_id: str) -> list[dict[str, Any]]:
         """The poses placed for the run, oldest first."""
