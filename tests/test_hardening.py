@@ -5,6 +5,7 @@ is read, failed logins counted against the real peer address, revoked tokens' so
 from __future__ import annotations
 
 import json
+import os
 import socket
 import subprocess
 import time
@@ -191,3 +192,55 @@ def test_the_websocket_login_is_throttled_without_http(tmp_path: Path) -> None:
                 codes.append(closed.value.rcvd.code)
         assert codes == [4401, 4401, 4429]
         assert failed_logins(srv, ["x"]) == [429]
+
+
+def cli(args: list[str | bytes], env: dict[str, str], db: str | None = None
+        ) -> subprocess.CompletedProcess[bytes]:
+    """``errandbot ARGS`` as a subprocess (arguments may be raw bytes, as a shell passes them)."""
+    extra: list[str | bytes] = ["--db", db] if db is not None else []
+    return subprocess.run([*ERRANDBOT, *args, *extra], env=env, capture_output=True,
+                          timeout=120, stdin=subprocess.DEVNULL)
+
+
+def one_line(proc: subprocess.CompletedProcess[bytes], words: str) -> None:
+    """The command failed with one clear line naming what is wrong, and no traceback."""
+    err = proc.stderr.decode("utf-8", "replace")
+    assert proc.returncode == 2, err
+    assert err.strip().count("\n") == 0 and words in err and "Traceback" not in err, err
+
+
+def test_bytes_that_are_not_utf8_are_one_line(tmp_path: Path) -> None:
+    env = {**os.environ, "ERRANDBOT_DATA_DIR": str(tmp_path / "data")}
+    env.pop("ERRANDBOT_CONFIG", None)
+    db = str(tmp_path / "e.sqlite3")
+    proc = cli([b"run", b"Go to the fridge \xff and give me @drink@.", b"--yes"], env, db)
+    one_line(proc, "argument 'Go to the fridge \\xff and give me @drink@.' is not UTF-8 text")
+    world = tmp_path / "world.yaml"
+    world.write_bytes(b"name: x\nplaces:\n  - symbol: /a\n    name: caf\xe9\n")
+    for args in (["world", "check", str(world)], ["plan", "Go to the fridge", "--world",
+                                                  str(world)]):
+        one_line(cli(list(args), env), f"{world}: not UTF-8 text (byte 0xe9 at offset 44)")
+    skills = tmp_path / "skills.yaml"
+    skills.write_bytes(b"skills:\n  - name: g\xf6\n")
+    one_line(cli(["skills", "check", str(skills)], env), "not UTF-8 text (byte 0xf6")
+    config = tmp_path / "errandbot.toml"
+    config.write_bytes(b'world = "\xe9"\n')
+    one_line(cli(["config", "show"], {**env, "ERRANDBOT_CONFIG": str(config)}),
+             f"{config}: not UTF-8 text (byte 0xe9 at offset 9)")
+    assert not Path(db).exists()
+
+
+def test_a_read_only_database_is_one_line_and_nonzero(tmp_path: Path) -> None:
+    env = {**os.environ, "ERRANDBOT_DATA_DIR": str(tmp_path / "data")}
+    env.pop("ERRANDBOT_CONFIG", None)
+    path = tmp_path / "ro.sqlite3"
+    assert cli(["users", "add", "zed"], env, str(path)).returncode == 0
+    before = path.read_bytes()
+    # Read-only as SQLite opens it (a chmod would not stop root, who runs the suite in CI).
+    ro = f"sqlite:///file:{path}?mode=ro&uri=true"
+    for args in (["users", "add", "amy"],
+                 ["run", FRIDGE, "--yes", "--choose", "drink=Georgia"]):
+        proc = cli(list(args), env, ro)
+        one_line(proc, "cannot write to the database")
+        assert "attempt to write a readonly database" in proc.stderr.decode()
+    assert path.read_bytes() == before

@@ -588,6 +588,13 @@ def _sim_ros(argv: list[str]) -> int:
 def main(argv: list[str] | None = None) -> int:
     """Entry point: run a subcommand; errors are one line on stderr with the exit code."""
     raw = sys.argv[1:] if argv is None else list(argv)
+    for arg in raw:
+        try:
+            arg.encode("utf-8")
+        except UnicodeEncodeError:  # bytes that are not UTF-8 (Python keeps them as surrogates)
+            shown = arg.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")
+            print(f"errandbot: argument '{shown[:80]}' is not UTF-8 text", file=sys.stderr)
+            return 2
     if raw[:1] == ["sim-ros"]:
         return _sim_ros(raw[1:])
     parser = build_parser()

@@ -619,6 +619,9 @@ class PlaceMap:
             text = path.read_text(encoding="utf-8")
         except OSError as exc:
             raise WorldFileError(str(path), None, f"cannot read: {exc.strerror}") from None
+        except UnicodeDecodeError as exc:
+            raise WorldFileError(str(path), None, "not UTF-8 text (byte "
+                                 f"0x{exc.object[exc.start]:02x} at offset {exc.start})") from None
         return _Parser(str(path)).world(text)
 
     @classmethod

@@ -133,6 +133,9 @@ class SkillLibrary:
             text = p.read_text(encoding="utf-8")
         except OSError as exc:
             raise SkillFileError(f"{p}: cannot read skills file ({exc.strerror})") from exc
+        except UnicodeDecodeError as exc:
+            raise SkillFileError(f"{p}: not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at "
+                                 f"offset {exc.start})") from None
         return cls.parse(text, str(p))
 
     @classmethod

@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import Any
 
 from sqlalchemy import Connection, Engine, create_engine, event, text
-from sqlalchemy.exc import DBAPIError, SQLAlchemyError
+from sqlalchemy.exc import DBAPIError, OperationalError, SQLAlchemyError
 from sqlalchemy.pool import StaticPool
 
 from errandbot.errors import InputError
@@ -286,10 +286,14 @@ class Database:
 
     @contextmanager
     def _write(self) -> Iterator[Connection]:
-        with self.engine.connect() as conn:
-            conn.execution_options(errandbot_write=True)
-            with conn.begin():
-                yield conn
+        try:
+            with self.engine.connect() as conn:
+                conn.execution_options(errandbot_write=True)
+                with conn.begin():
+                    yield conn
+        except OperationalError as exc:  # read-only, full, locked past the busy timeout
+            raise InputError(f"cannot write to the database {redacted(self.target)}: "
+                             f"{exc.orig}".splitlines()[0]) from exc
 
     def integrity_check(self) -> str:
         """``ok``, or what SQLite's ``PRAGMA integrity_check`` found (PostgreSQL: ``ok``)."""
