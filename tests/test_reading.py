@@ -622,3 +622,15 @@ def test_a_note_with_a_person_before_the_thing_is_not_read_as_mine(home: Planner
 def test_a_second_errand_keeps_its_own_recipient(home: Planner) -> None:
     assert home.plan("Bring me @drink@ from the fridge and Ken @snack@ from the pantry.").steps[
         -3:] == ["Go to Ken's room", "Find the person Ken", "Pass"]
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("I spilled my tea, so bring me the tissues from the counter.",
+     ["Go to the counter", "Find the tissues", "Pick the tissues", "Go to the @user@", "Pass"]),
+    ("We've finished lunch. Take the tray from my desk to the counter.",
+     ["Go to my desk", "Find the tray", "Pick the tray", "Go to the counter", "Place it"]),
+])
+def test_an_account_of_what_happened_asks_for_nothing(planner: Planner, text: str,
+                                                       expected: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])

@@ -156,6 +156,13 @@ _FORGET_THING = re.compile(r"^(?:please )?(?:don't|do not|dont) forget\s+(?!to\b
 _FINITE = re.compile(r"^(?:\S+\s+){0,3}?(?:is|are|was|were|hurts?|has|have|had|feels?|looks?|"
                      r"seems?|needs?|wants?|likes?|loves?|hates?)\b", re.IGNORECASE)
 _STARTS = re.compile(r"^(?:the|a|an|my|your|our|some)\b", re.IGNORECASE)
+_PAST = re.compile(
+    r"^(?:so\s+|well\s+|oh\s+|um+\s+|uh+\s+)?(?:i|we|he|she|they|you|it|someone|somebody)"
+    r"(?:'ve|'s|\s+have|\s+has)?(?:\s+(?:just|already|accidentally|finally|again))?\s+"
+    r"(?:\w{3,}ed|left|lost|broke|broken|forgot|forgotten|spilt|spelt|made|went|gone|came|"
+    r"took|taken|ran|run|fell|fallen|had|got|gotten|cut|hurt|burnt)\b", re.IGNORECASE)
+"""A subject and a verb in the past: an account of what happened ("I knocked my coffee
+over", "we've just finished"), which asks for nothing by itself."""
 
 
 @dataclass
@@ -410,7 +417,8 @@ _GAP_MARK = "\x00"
 def _statement(text: str) -> bool:
     """A sentence that asks for nothing and names no thing to fetch ("My head hurts", "The
     cold one" is not a statement: it has no verb, and is kept for the parser to refuse)."""
-    return verb_of(text) is None and _uncovered(text) is None and bool(_FINITE.search(text)) \
+    return verb_of(text) is None and _uncovered(text) is None \
+        and bool(_FINITE.search(text) or _PAST.match(text)) \
         and not VARIABLE.search(text) and _condition(text) is None \
         and not re.match(r"^there(?:'s| is| are)\b", text, re.IGNORECASE)  # the parser's context
 
