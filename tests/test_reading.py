@@ -634,3 +634,12 @@ def test_an_account_of_what_happened_asks_for_nothing(planner: Planner, text: st
                                                        expected: list[str]) -> None:
     plan = planner.plan(text)
     assert (plan.steps, plan.not_done) == (expected, [])
+
+
+def test_come_back_up_in_an_account_is_the_way_to_the_next_step(planner: Planner) -> None:
+    plan = planner.plan("First I'd go down to the Subway, I buy @food@, then I come back up and "
+                        "give it to Inaba.")
+    assert plan.steps == ["Go to the Subway", "Buy @food@", "Go to Inaba's desk",
+                          "Find the person Inaba", "Pass"]
+    assert planner.plan("Go to the Subway, buy @food@ and come back up.").steps[-1] == \
+        "Go to the @user@"

@@ -362,6 +362,9 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
         w.go(span.text)
         return
     target = re.sub(r"^(?:to|into|inside|near|towards|toward)\s+", "", rest, flags=re.I)
+    if verb.lower() == "come back" and target.lower() in {"up", "down", "in", "inside", "here",
+                                                          "upstairs", "downstairs"}:
+        target = ""  # "come back up": to the person, wherever that is
     if not target and verb.lower() in {"come back", "come here", "come"}:
         w.go(w.user_place)  # "buy @food@ and come back"
         return

@@ -711,7 +711,9 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             # "Ken's left his plate in his room": where the plate is, for "take it to the sink"
             text = f"there's {left.group('thing')} {left.group('prep')} {left.group('place')}"
             reading.changed = True
-        if _TRANSITION.match(text) and i < len(pieces):
+        account = _FIRST_PERSON.match(text)
+        if (_TRANSITION.match(text) or account is not None and
+                _TRANSITION.match(account.group("rest"))) and i < len(pieces):
             reading.changed = True  # "come back in and open the back door": the door says where
             continue
         need = _THEY_NEED.match(text)
