@@ -5,6 +5,7 @@ is read, failed logins counted against the real peer address, revoked tokens' so
 from __future__ import annotations
 
 import json
+import logging
 import os
 import socket
 import subprocess
@@ -244,3 +245,38 @@ def test_a_read_only_database_is_one_line_and_nonzero(tmp_path: Path) -> None:
         one_line(proc, "cannot write to the database")
         assert "attempt to write a readonly database" in proc.stderr.decode()
     assert path.read_bytes() == before
+
+
+SECRET_URL = "postgresql://bot:hunter2@db.lab/errandbot"
+
+
+def test_log_records_are_masked_for_every_handler(caplog: pytest.LogCaptureFixture) -> None:
+    """Records of errandbot's loggers and uvicorn's access log, through the real logging module
+    and uvicorn's own formatter: no password of a URL in what any handler writes."""
+    from uvicorn.logging import AccessFormatter
+
+    from errandbot.redact import mask_logs
+
+    make = logging.getLogRecordFactory()
+    mask_logs()
+    try:
+        mask_logs()  # once is enough: a second call changes nothing
+        caplog.set_level(logging.INFO)
+        log = logging.getLogger("errandbot.web")
+        log.info("cannot reach %s", SECRET_URL)
+        log.warning(f"planner at {SECRET_URL} failed")
+        try:
+            raise ConnectionError(f"connecting to {SECRET_URL}")
+        except ConnectionError:
+            log.exception("run %s failed inside the server", "abc")
+        access = logging.getLogger("uvicorn.access").makeRecord(
+            "uvicorn.access", logging.INFO, __file__, 1, '%s - "%s %s HTTP/%s" %d',
+            ("127.0.0.1:5", "GET", "/api/runs?token=eb_secret123", "1.1", 401), None)
+        line = AccessFormatter("%(client_addr)s %(request_line)s %(status_code)s",
+                               use_colors=False).format(access)
+        written = caplog.text + "".join(logging.Formatter().format(r) for r in caplog.records)
+        assert "hunter2" not in written and "postgresql://bot:***@db.lab/errandbot" in written
+        assert written.count("bot:***@") >= 4  # message, argument, f-string and traceback
+        assert line == '127.0.0.1:5 GET /api/runs?token=*** HTTP/1.1 401 Unauthorized'
+    finally:
+        logging.setLogRecordFactory(make)

@@ -599,6 +599,9 @@ def main(argv: list[str] | None = None) -> int:
         return _sim_ros(raw[1:])
     parser = build_parser()
     args = parser.parse_args(raw)
+    from errandbot.redact import mask_logs
+
+    mask_logs()  # no URL password in any log line either
     try:
         code: int = args.func(args)
         return code

@@ -52,7 +52,7 @@ from starlette.websockets import WebSocketState
 
 from errandbot.errors import ChoiceError, ErrandError, InputError
 from errandbot.places import Pose
-from errandbot.redact import redacted
+from errandbot.redact import mask_logs, redacted
 from errandbot.status import meta as status_meta
 from errandbot.template import USER_VARIABLE, VARIABLE_PATTERN
 from errandbot.web.audit import AuditLog
@@ -664,4 +664,12 @@ def serve(app: FastAPI, sock: socket.socket, log_level: str = "info",
     config = uvicorn.Config(app, log_level=log_level, ws="websockets-sansio", lifespan="on",
                             server_header=False, proxy_headers=bool(proxies),
                             forwarded_allow_ips=proxies or None)
+    mask_logs()
+    package = logging.getLogger("errandbot")
+    if not package.handlers:  # errandbot's own lines beside uvicorn's, in the server's log
+        handler = logging.StreamHandler()
+        handler.setFormatter(logging.Formatter("%(levelname)s:     %(name)s: %(message)s"))
+        package.addHandler(handler)
+        package.setLevel(log_level.upper())
+        package.propagate = False
     uvicorn.Server(config).run(sockets=[sock])
