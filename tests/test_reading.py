@@ -643,3 +643,13 @@ def test_come_back_up_in_an_account_is_the_way_to_the_next_step(planner: Planner
                           "Find the person Inaba", "Pass"]
     assert planner.plan("Go to the Subway, buy @food@ and come back up.").steps[-1] == \
         "Go to the @user@"
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Is there any milk left? Check the fridge.", ["Go to the fridge",
+                                                   "Observe the fridge for milk"]),
+    ("Is there any milk in the fridge?", ["Go to the fridge", "Observe the fridge for milk"]),
+])
+def test_a_question_whether_a_thing_is_there_says_what_to_look_for(
+        home: Planner, text: str, expected: list[str]) -> None:
+    assert home.plan(text).steps == expected

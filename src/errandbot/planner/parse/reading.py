@@ -156,6 +156,15 @@ _FORGET_THING = re.compile(r"^(?:please )?(?:don't|do not|dont) forget\s+(?!to\b
 _FINITE = re.compile(r"^(?:\S+\s+){0,3}?(?:is|are|was|were|hurts?|has|have|had|feels?|looks?|"
                      r"seems?|needs?|wants?|likes?|loves?|hates?)\b", re.IGNORECASE)
 _STARTS = re.compile(r"^(?:the|a|an|my|your|our|some)\b", re.IGNORECASE)
+_IS_THERE = re.compile(
+    r"^(?:is|are) there (?:still )?(?:any|some|much|many|enough)?\s*(?P<thing>.+?)"
+    r"(?:\s+(?:left|anymore|any more|still))?(?:\s+(?:in|on|at|inside)\s+(?P<place>"
+    r"(?:the|my|our|your)\s+.+?))?[?.!]*$", re.IGNORECASE)
+"""A question of whether a thing is there ("Is there any milk left?"): a look for it."""
+_LOOK_IN = re.compile(r"^(?:check|look in|look inside|have a look in|have a look inside|"
+                      r"check in|check inside|search)\s+(?:the|my|our|your)\s+\S",
+                      re.IGNORECASE)
+"""A look at a place that says what for only in the question before ("check the fridge")."""
 _PAST = re.compile(
     r"^(?:so\s+|well\s+|oh\s+|um+\s+|uh+\s+)?(?:i|we|he|she|they|you|it|someone|somebody)"
     r"(?:'ve|'s|\s+have|\s+has)?(?:\s+(?:just|already|accidentally|finally|again))?\s+"
@@ -671,6 +680,17 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             reading.changed = reading.changed or bool(raw.strip(" .,!?"))  # "Be a star, ..."
             continue
         text = _FORGET.sub("", text)
+        asked = _IS_THERE.match(text)
+        if asked is not None and verb_of(text) is None and not VARIABLE.search(text):
+            # "Is there any milk left? Check the fridge": what the look is for
+            upcoming = _plain(_strip_polite(pieces[i])) if i < len(pieces) else ""
+            if _LOOK_IN.match(upcoming) and not re.search(r"\bfor\b", upcoming):
+                pieces[i] = f"{upcoming} for {asked.group('thing')}"
+                reading.changed = True
+                continue
+            if asked.group("place"):
+                text = f"check {asked.group('place')} for {asked.group('thing')}"
+                reading.changed = True
         forgot = _FORGET_THING.match(text)
         if forgot is not None:
             reading.changed = True
