@@ -1,15 +1,16 @@
 """Planner benchmark: GPSR, HuRIC and people's errands through the checked planner.
 
     .venv/bin/python benchmarks/plan.py [--limit N] [--seed S] [--backend local|rules|model|all]
-                                        [--corpus gpsr,huric,people,people2] [--failures]
+                                        [--corpus gpsr,huric,people,people2,people3]
+                                        [--failures]
                                         [--show-held-out]
 
 Prints a table and writes benchmarks/results/plan.json. Every corpus is split in two fixed
 halves by a hash of the command text (``sha256(text)[0]`` even: dev, odd: held-out), and every
 figure is reported per half: tune on dev, read held-out only as aggregates. GPSR and HuRIC get a
 world built from their own place names (benchmarks/worlds.py), so place resolution is measured;
-the people corpora (benchmarks/data/people.jsonl, and people2.jsonl written later by a writer
-who never read the parser) are planned in the world each row names (the
+the people corpora (benchmarks/data/people.jsonl, and people2.jsonl and people3.jsonl written later
+by writers who never read the parser) are planned in the world each row names (the
 default eng2 world, or benchmarks/data/home.yaml) and each plan is scored right, honest
 refusal, over-refusal or wrong against the row's expected calls. Every plan goes through
 ``errandbot.planner.checker.Planner`` with the built-in skills (variables kept, steps compile,
@@ -55,12 +56,14 @@ from errandbot.skills import SkillLibrary  # noqa: E402
 
 DATA = Path(__file__).parent / "data"
 PEOPLE = DATA / "people.jsonl"
-PEOPLE_FILES = {"people": PEOPLE, "people2": DATA / "people2.jsonl"}
-"""The people-speak corpora: the first, and a second written later by another writer who never
-read the parser (so its dev half is new to it and its held-out half doubly so)."""
+PEOPLE_FILES = {"people": PEOPLE, "people2": DATA / "people2.jsonl",
+                "people3": DATA / "people3.jsonl"}
+"""The people-speak corpora: the first, and a second and a third written later by writers who
+never read the parser nor the earlier corpora (so their dev halves are new to it and their
+held-out halves doubly so)."""
 HOME = DATA / "home.yaml"
 HALVES = ("dev", "held-out")
-CORPORA = ("gpsr", "huric", "people", "people2")
+CORPORA = ("gpsr", "huric", "people", "people2", "people3")
 OUTCOMES = ("right", "honest_refusal", "over_refusal", "wrong")
 
 
@@ -660,7 +663,8 @@ def main() -> int:
     parser.add_argument("--seed", type=int, default=0, help="sample seed")
     parser.add_argument("--backend", default="local", choices=["local", "rules", "model", "all"])
     parser.add_argument("--corpus", default=",".join(CORPORA),
-                        help="comma-separated corpora: gpsr, huric, people, people2 (default all)")
+                        help="comma-separated corpora: gpsr, huric, people, people2, people3 "
+                             "(default all)")
     parser.add_argument("--failures", action="store_true",
                         help="print every dev-half row that is not right")
     parser.add_argument("--show-held-out", action="store_true",

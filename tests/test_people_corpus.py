@@ -1,10 +1,10 @@
-"""The people corpora (benchmarks/data/people.jsonl and people2.jsonl) are well formed: fast
-checks, no model.
+"""The people corpora (benchmarks/data/people.jsonl, people2.jsonl and people3.jsonl) are well
+formed: fast checks, no model.
 
 Each file is checked on its own: every row parses, ids are unique, every place symbol an
 expected call names exists in the row's world, every expected skill is a built-in skill, every
 variable an expected call names is in the row's text, and both worlds and both halves of the
-fixed split (dev / held-out) have rows. No errand text is in both files.
+fixed split (dev / held-out) have rows. No errand text is in two files.
 """
 
 from __future__ import annotations
@@ -21,7 +21,8 @@ from errandbot.places import PlaceMap
 from errandbot.skills import SkillLibrary
 
 ROOT = Path(__file__).resolve().parents[1]
-CORPORA = [ROOT / "benchmarks" / "data" / name for name in ("people.jsonl", "people2.jsonl")]
+CORPORA = [ROOT / "benchmarks" / "data" / name for name in ("people.jsonl", "people2.jsonl",
+                                                                "people3.jsonl")]
 HOME = ROOT / "benchmarks" / "data" / "home.yaml"
 KEYS = {"id", "world", "text", "expect", "not_done", "tags", "alt"}
 TOKEN = re.compile(r"^(?P<skill>[a-z_]+)(?::(?P<arg>[^?]+))?(?P<optional>\?)?$")
