@@ -28,20 +28,13 @@ imported only inside ``connect()`` (Debian's pure-Python modules are appended to
 the interpreter cannot see them), and every connection is opened there too.
 
 The package follows those concerns: ``messages`` (importing ROS, the message classes and the
-generated ``SkillAction``), ``convert`` (poses, images and messages as data), ``site`` (the site
-file), ``goals`` (filling a goal from the site's template) and ``backend`` (``Ros1Robot``).
+generated ``SkillAction``) and ``backend`` (``Ros1Robot``); what the ROS 2 backend shares with it
+lives in ``errandbot.robot.roswire``: ``convert`` (poses, images and messages as data), ``site``
+(the site file, read here in the ``ROS1`` dialect) and ``goals`` (filling a goal from the site's
+template).
 """
 
 from errandbot.robot.ros1.backend import Ros1Robot
-from errandbot.robot.ros1.convert import (
-    image_msg_to_pil,
-    msg_to_dict,
-    pil_to_compressed_msg,
-    pil_to_image_msg,
-    quaternion_to_yaw,
-    yaw_to_quaternion,
-)
-from errandbot.robot.ros1.goals import fill_message
 from errandbot.robot.ros1.messages import (
     ROS_DIST_PACKAGES,
     SKILL_ACTION,
@@ -49,7 +42,16 @@ from errandbot.robot.ros1.messages import (
     message_class,
     skill_action_classes,
 )
-from errandbot.robot.ros1.site import (
+from errandbot.robot.roswire.convert import (
+    image_msg_to_pil,
+    msg_to_dict,
+    pil_to_compressed_msg,
+    pil_to_image_msg,
+    quaternion_to_yaw,
+    yaw_to_quaternion,
+)
+from errandbot.robot.roswire.goals import fill_message
+from errandbot.robot.roswire.site import (
     DEFAULT_SITE,
     SKILLS,
     Endpoint,

@@ -6,7 +6,6 @@ service per skill, each goal under the runtime's idempotency key, all logged in 
 from __future__ import annotations
 
 import copy
-import json
 import math
 import os
 import socket
@@ -15,7 +14,6 @@ import threading
 import time
 import weakref
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 from urllib.parse import urlparse
@@ -26,15 +24,15 @@ from errandbot.errors import InputError, RobotError
 from errandbot.places import Leg, Place, PlaceMap, Pose, UnknownPlaceError
 from errandbot.robot.base import ActionResult
 from errandbot.robot.common import ActionLog, route_floors
-from errandbot.robot.ros1.convert import (
+from errandbot.robot.ros1.messages import import_ros, message_class
+from errandbot.robot.roswire.calls import Outcome, SiteSkills, call_context, read_result
+from errandbot.robot.roswire.convert import (
     _status_name,
     image_msg_to_pil,
     msg_to_dict,
-    yaw_to_quaternion,
 )
-from errandbot.robot.ros1.goals import _Blank, _set_pose, fill_message
-from errandbot.robot.ros1.messages import import_ros, message_class
-from errandbot.robot.ros1.site import (
+from errandbot.robot.roswire.goals import _Blank, _set_pose, fill_message
+from errandbot.robot.roswire.site import (
     _MOVING_SKILLS,
     SKILLS,
     Endpoint,
@@ -51,17 +49,7 @@ _node_master: list[str] = []
 # ---------------------------------------------------------------------------- the backend
 
 
-@dataclass
-class _Outcome:
-    """How one goal or service call ended."""
-
-    ok: bool
-    status: str
-    error: str | None = None
-    detail: dict[str, Any] = field(default_factory=dict)
-
-
-class Ros1Robot:
+class Ros1Robot(SiteSkills):
     """A ``Robot`` that drives a ROS 1 robot: move_base, a camera topic, actions for the skills.
 
     ``site`` is the wiring (a packaged name, a YAML path or a mapping; default: the one that
@@ -260,18 +248,8 @@ class Ros1Robot:
 
     def _context(self, args: Mapping[str, Any], key: str | None, goal_id: str,
                  place: Place | None = None) -> dict[str, Any]:
-        here = place or self.world.get(self._location)
-        frame = self.site.frame_of(here)
-        z = float(here.surface["height"]) if here.surface else 0.0
-        qx, qy, qz, qw = yaw_to_quaternion(here.yaw)
-        first = next(iter(args.values()), None) if args else None
-        return {
-            "here": here.symbol, "floor": here.floor, "frame": frame, "x": here.x, "y": here.y,
-            "z": z, "yaw": here.yaw, "qx": qx, "qy": qy, "qz": qz, "qw": qw,
-            "pose": Pose(frame, here.x, here.y, z, here.yaw), "key": key or "",
-            "goal_id": goal_id, "args_json": json.dumps(dict(args), ensure_ascii=False),
-            "arg": first, **args,
-        }
+        return call_context(self.site, place or self.world.get(self._location), args, key,
+                            goal_id)
 
     def _progress(self, event: dict[str, Any]) -> None:
         if self.on_progress is not None:
@@ -281,7 +259,7 @@ class Ros1Robot:
                 pass
 
     def _send_goal(self, ep: Endpoint, goal: Any, goal_id: str,
-                   on_feedback: Callable[[Any], None] | None = None) -> _Outcome:
+                   on_feedback: Callable[[Any], None] | None = None) -> Outcome:
         """Send ``goal`` under ``goal_id`` and wait for the end, the timeout or a cancel."""
         import rospy
         from actionlib.action_client import ClientGoalHandle, CommState, CommStateMachine
@@ -292,7 +270,7 @@ class Ros1Robot:
         what = f"{ep.label}: {ep.describe()}"
         wait = ep.server_timeout or self.site.server_timeout
         if not client.wait_for_server(rospy.Duration.from_sec(wait)):
-            return _Outcome(False, "NO_SERVER", f"{ep.label}: no action server {ep.name} "
+            return Outcome(False, "NO_SERVER", f"{ep.label}: no action server {ep.name} "
                             f"({ep.type}) within {wait:g} s; is its node running?")
         done = threading.Event()
         feedback = [0]
@@ -331,7 +309,7 @@ class Ros1Robot:
                 status = _status_name(handle.get_goal_status())
                 handle.cancel()
                 done.wait(min(2.0, ep.timeout))
-                return _Outcome(False, status, f"{what} gave no result within {ep.timeout:g} s "
+                return Outcome(False, status, f"{what} gave no result within {ep.timeout:g} s "
                                 f"(goal status {status}); the goal was cancelled",
                                 {"goal_id": goal_id, "feedback": feedback[0]})
         finally:
@@ -342,18 +320,18 @@ class Ros1Robot:
         detail: dict[str, Any] = {"goal_id": goal_id, "server": ep.name, "status": status,
                                   "feedback": feedback[0]}
         result = handle.get_result()
-        ok, error, extra = _read_result(ep, result)
+        ok, error, extra = read_result(ep, result)
         detail.update(extra)
         if status in ("PREEMPTED", "RECALLED") and goal_id in self._cancelled_ids:
-            return _Outcome(False, status, f"{ep.label}: cancelled ({ep.name} goal {status})",
+            return Outcome(False, status, f"{ep.label}: cancelled ({ep.name} goal {status})",
                             detail)
         if status != "SUCCEEDED" or not ok:
             reason = error or text or "no reason given"
-            return _Outcome(False, status, f"{ep.label}: {ep.name} {status.lower()}: {reason}",
+            return Outcome(False, status, f"{ep.label}: {ep.name} {status.lower()}: {reason}",
                             detail)
-        return _Outcome(True, status, None, detail)
+        return Outcome(True, status, None, detail)
 
-    def _call_service(self, ep: Endpoint, context: Mapping[str, Any]) -> _Outcome:
+    def _call_service(self, ep: Endpoint, context: Mapping[str, Any]) -> Outcome:
         """Call a service with its request filled from the template; time out like a goal."""
         import rospy
 
@@ -361,7 +339,7 @@ class Ros1Robot:
         try:
             rospy.wait_for_service(ep.name, timeout=wait)
         except rospy.ROSException:
-            return _Outcome(False, "NO_SERVER", f"{ep.label}: no service {ep.name} ({ep.type}) "
+            return Outcome(False, "NO_SERVER", f"{ep.label}: no service {ep.name} ({ep.type}) "
                             f"within {wait:g} s; is its node running?")
         service = message_class(ep.type, "srv")
         request = service._request_class()
@@ -378,19 +356,19 @@ class Ros1Robot:
         worker.start()
         worker.join(ep.timeout)
         if worker.is_alive():
-            return _Outcome(False, "TIMEOUT", f"{ep.label}: service {ep.name} gave no answer "
+            return Outcome(False, "TIMEOUT", f"{ep.label}: service {ep.name} gave no answer "
                             f"within {ep.timeout:g} s")
         if "error" in box:
-            return _Outcome(False, "FAILED", f"{ep.label}: service {ep.name} failed: "
+            return Outcome(False, "FAILED", f"{ep.label}: service {ep.name} failed: "
                             f"{box['error']}")
-        ok, error, extra = _read_result(ep, box["response"])
+        ok, error, extra = read_result(ep, box["response"])
         detail = {"service": ep.name, **extra}
         if not ok:
-            return _Outcome(False, "FAILED", f"{ep.label}: {ep.name}: {error or 'refused'}",
+            return Outcome(False, "FAILED", f"{ep.label}: {ep.name}: {error or 'refused'}",
                             detail)
-        return _Outcome(True, "SUCCEEDED", None, detail)
+        return Outcome(True, "SUCCEEDED", None, detail)
 
-    def _run(self, ep: Endpoint, context: Mapping[str, Any], goal_id: str) -> _Outcome:
+    def _run(self, ep: Endpoint, context: Mapping[str, Any], goal_id: str) -> Outcome:
         """Run one configured endpoint (action goal or service call) with ``context``."""
         try:
             if ep.kind == "service":
@@ -406,9 +384,9 @@ class Ros1Robot:
 
             return self._send_goal(ep, goal, goal_id, feedback)
         except (ValueError, TypeError) as exc:
-            return _Outcome(False, "BAD_GOAL", f"{ep.label}: cannot fill the goal ({exc})")
+            return Outcome(False, "BAD_GOAL", f"{ep.label}: cannot fill the goal ({exc})")
         except RobotError as exc:
-            return _Outcome(False, "BAD_GOAL", str(exc))
+            return Outcome(False, "BAD_GOAL", str(exc))
 
     # ------------------------------------------------------------------ navigation
 
@@ -448,7 +426,7 @@ class Ros1Robot:
 
         return self._act("navigate", {"symbol": symbol}, key, body)
 
-    def _drive(self, place: Place, goal_id: str) -> _Outcome:
+    def _drive(self, place: Place, goal_id: str) -> Outcome:
         """One move_base goal to ``place``'s pose in its floor's frame."""
         import rospy
         from move_base_msgs.msg import MoveBaseGoal
@@ -471,10 +449,10 @@ class Ros1Robot:
                                "x": place.x, "y": place.y, "yaw": place.yaw})
         return outcome
 
-    def _ride(self, leg: Leg, goal_id: str, key: str | None) -> _Outcome:
+    def _ride(self, leg: Leg, goal_id: str, key: str | None) -> Outcome:
         """The site's elevator procedure for one floor change, step by step."""
         if not self.site.elevator:
-            return _Outcome(False, "NOT_WIRED", f"navigate: the route rides the elevator from "
+            return Outcome(False, "NOT_WIRED", f"navigate: the route rides the elevator from "
                             f"{leg.floor} to {leg.to_floor}, but {self.site.source} wires no "
                             "elevator procedure")
         board = self.world.get(leg.start)
@@ -487,9 +465,9 @@ class Ros1Robot:
             outcome = self._run(ep, context, step_id)
             steps.append({"step": ep.step, "status": outcome.status, **outcome.detail})
             if not outcome.ok:
-                return _Outcome(False, outcome.status, f"navigate: elevator from {leg.floor} to "
+                return Outcome(False, outcome.status, f"navigate: elevator from {leg.floor} to "
                                 f"{leg.to_floor}: {outcome.error}", {"steps": steps})
-        return _Outcome(True, "SUCCEEDED", None, {"steps": steps})
+        return Outcome(True, "SUCCEEDED", None, {"steps": steps})
 
     # ------------------------------------------------------------------ camera, speech
 
@@ -537,21 +515,21 @@ class Ros1Robot:
             "stamp": msg.header.stamp.to_sec(), "size": list(image.size)}))
         return image
 
-    def _speak(self, text: str) -> _Outcome:
+    def _speak(self, text: str) -> Outcome:
         from std_msgs.msg import String
 
         if self._speech is None:
-            return _Outcome(False, "NOT_WIRED", f"say: {self.site.source} wires no speech topic")
+            return Outcome(False, "NOT_WIRED", f"say: {self.site.source} wires no speech topic")
         deadline = time.monotonic() + self.site.server_timeout
         while self._speech.get_num_connections() == 0 and time.monotonic() < deadline:
             time.sleep(0.02)
         listeners = self._speech.get_num_connections()
         if listeners == 0:
-            return _Outcome(False, "NO_SERVER", f"say: nobody listens on "
+            return Outcome(False, "NO_SERVER", f"say: nobody listens on "
                             f"{self.site.speech_topic} (std_msgs/String) within "
                             f"{self.site.server_timeout:g} s; is the speech node running?")
         self._speech.publish(String(data=text))
-        return _Outcome(True, "SUCCEEDED", None, {"topic": self.site.speech_topic,
+        return Outcome(True, "SUCCEEDED", None, {"topic": self.site.speech_topic,
                                                   "listeners": listeners})
 
     def say(self, text: str, person: str | None = None, key: str | None = None) -> ActionResult:
@@ -602,103 +580,6 @@ class Ros1Robot:
             return ActionResult(True, detail)
 
         return self._act(method, args, key, body)
-
-    def open(self, target: str | None = None, key: str | None = None) -> ActionResult:
-        """Open a container or door here through the site's ``open`` action."""
-        return self._skill("open", key, target)
-
-    def close(self, target: str | None = None, key: str | None = None) -> ActionResult:
-        """Close a container or door here through the site's ``close`` action."""
-        return self._skill("close", key, target)
-
-    def pick(self, item: str, key: str | None = None) -> ActionResult:
-        """Pick ``item`` here through the site's ``pick`` action."""
-        return self._skill("pick", key, item)
-
-    def place(self, target: str | None = None, item: str | None = None,
-              key: str | None = None) -> ActionResult:
-        """Put what is held down here (on ``target``) through the site's ``place`` action."""
-        return self._skill("place", key, target, item)
-
-    def hand_over(self, person: str | None = None, key: str | None = None,
-                  pose: Pose | None = None) -> ActionResult:
-        """Hand what is held over through the site's ``pass`` action; a pose the person placed
-        it at goes with the goal as ``placement`` in ``{args_json}``."""
-        return self._skill("pass", key, person,
-                           placement=pose.to_dict() if pose is not None else None)
-
-    def buy(self, item: str, key: str | None = None) -> ActionResult:
-        """Tell the staff (speech topic) and buy ``item`` through the site's ``buy`` action."""
-        return self._skill("buy", key, item)
-
-    def find(self, thing: str, key: str | None = None) -> ActionResult:
-        """Look for ``thing`` here through the site's ``find`` action (``detail["found"]``)."""
-        return self._skill("find", key, thing)
-
-    def find_person(self, person: str, key: str | None = None) -> ActionResult:
-        """Look for ``person`` here through the site's ``find_person`` action."""
-        return self._skill("find_person", key, person)
-
-    def greet(self, person: str | None = None, key: str | None = None) -> ActionResult:
-        """Greet ``person`` through the site's ``greet`` action."""
-        return self._skill("greet", key, person)
-
-    def answer(self, question: str | None = None, key: str | None = None) -> ActionResult:
-        """Answer a question through the site's ``answer`` action."""
-        return self._skill("answer", key, question)
-
-    def observe(self, thing: str, key: str | None = None) -> ActionResult:
-        """Describe ``thing`` here through the site's ``observe`` action."""
-        return self._skill("observe", key, thing)
-
-    def count(self, thing: str, key: str | None = None) -> ActionResult:
-        """Count ``thing`` here through the site's ``count`` action."""
-        return self._skill("count", key, thing)
-
-    def follow(self, person: str | None = None, place: str | None = None,
-               key: str | None = None) -> ActionResult:
-        """Follow ``person`` (to ``place``) through the site's ``follow`` action."""
-        return self._skill("follow", key, person, place)
-
-    def guide(self, person: str | None, place: str, key: str | None = None) -> ActionResult:
-        """Guide ``person`` to ``place`` through the site's ``guide`` action."""
-        return self._skill("guide", key, person, place)
-
-    def bring(self, thing: str, place: str | None = None, key: str | None = None) -> ActionResult:
-        """Bring ``thing`` (from ``place``) through the site's ``bring`` action."""
-        return self._skill("bring", key, thing, place)
-
-
-def _read_result(ep: Endpoint, result: Any) -> tuple[bool, str | None, dict[str, Any]]:
-    """(ok, error, detail) from a result or response by the endpoint's field names.
-
-    Without a mapping, a ``success`` bool, a ``message`` string and a ``detail_json`` string
-    are used when the message has them (std_srvs/Trigger and SkillResult do).
-    """
-    if result is None:
-        return True, None, {}
-    slots = set(getattr(result, "__slots__", ()))
-    ok_field = ep.result.get("ok") or ("success" if "success" in slots else None)
-    error_field = ep.result.get("error") or ("message" if "message" in slots else None)
-    detail_field = ep.result.get("detail") or ("detail_json" if "detail_json" in slots else None)
-    for name in (ok_field, error_field, detail_field):
-        if name is not None and name not in slots:
-            return False, f"the result has no field {name!r}", {}
-    ok = bool(getattr(result, ok_field)) if ok_field else True
-    error = str(getattr(result, error_field)) if error_field else None
-    detail: dict[str, Any] = {}
-    if detail_field:
-        raw = getattr(result, detail_field)
-        try:
-            parsed = json.loads(raw) if raw else {}
-        except json.JSONDecodeError:
-            parsed = {"detail": raw}
-        detail = parsed if isinstance(parsed, dict) else {"detail": parsed}
-    elif slots - {ok_field, error_field}:
-        detail = {"result": msg_to_dict(result)}
-    if ok and error_field and error:
-        detail.setdefault("message", error)
-    return ok, (error or None) if not ok else None, detail
 
 
 def _check_master(uri: str) -> None:

@@ -6,9 +6,13 @@ workspace is needed and both sides agree on its md5 sum)."""
 from __future__ import annotations
 
 import importlib
+import importlib.abc
+import importlib.machinery
 import os
 import sys
 import threading
+from collections.abc import Sequence
+from types import ModuleType
 from typing import Any
 
 from errandbot.errors import RobotError
@@ -73,13 +77,38 @@ _generate_lock = threading.Lock()
 # ---------------------------------------------------------------------------- ROS imports
 
 
+class _Ros1First(importlib.abc.MetaPathFinder):
+    """Finds ROS 1's message packages (``std_msgs``, ``sensor_msgs``, ...) in Debian's folder
+    before the venv's, where ROS 2 wheels (scripts/ros2-deps.sh) install packages of the same
+    names; every other module is left to the normal search (venv first)."""
+
+    def find_spec(self, fullname: str, path: Sequence[str] | None,
+                  target: ModuleType | None = None) -> importlib.machinery.ModuleSpec | None:
+        """The spec of a top-level ROS 1 message package from Debian's folder, else None."""
+        if path is not None or not fullname.endswith(("_msgs", "_srvs")):
+            return None
+        if not os.path.isdir(os.path.join(ROS_DIST_PACKAGES, fullname)):
+            return None
+        return importlib.machinery.PathFinder.find_spec(fullname, [ROS_DIST_PACKAGES])
+
+
+def _prefer_ros1_messages() -> None:
+    """Put ``_Ros1First`` first on ``sys.meta_path`` (once a process)."""
+    if not any(isinstance(finder, _Ros1First) for finder in sys.meta_path):
+        sys.meta_path.insert(0, _Ros1First())
+
+
 def import_ros(*modules: str) -> None:
     """Make rospy and ``modules`` importable, or raise a one-line ``RobotError`` naming a package.
 
     Debian installs ROS 1 for its own python3.11; another interpreter of the same version (a
     pyenv venv) can use those pure-Python modules once their folder is on ``sys.path``, which
-    is appended (last, so the venv's own packages win) only if ``import rospy`` fails.
+    is appended (last, so the venv's own packages win) only if ``import rospy`` fails. The
+    message packages come from that folder even when a ROS 2 package of the same name is in
+    the venv (``_Ros1First``): one process talks to one ROS.
     """
+    if os.path.isdir(ROS_DIST_PACKAGES):
+        _prefer_ros1_messages()
     try:
         importlib.import_module("rospy")
     except ImportError:

@@ -1,5 +1,7 @@
 """Conversions between ROS messages and errandbot's data: yaw and quaternions, camera images
-(raw and compressed) and PIL images, any message as plain data, goal status names."""
+(raw and compressed) and PIL images, any message as plain data, ROS 1 goal status names. The
+image and message functions work on ROS 1 and ROS 2 messages alike (the fields are the same;
+``sensor_msgs`` is whichever the calling backend imported)."""
 
 from __future__ import annotations
 
@@ -91,6 +93,13 @@ def pil_to_compressed_msg(img: Image.Image, fmt: str = "png", frame_id: str = "c
 
 def msg_to_dict(msg: Any) -> Any:
     """A ROS message as JSON-ready data (times as seconds, byte arrays as their length)."""
+    if hasattr(msg, "get_fields_and_field_types"):
+        fields = msg.get_fields_and_field_types()
+        if set(fields) == {"sec", "nanosec"}:
+            return msg.sec + msg.nanosec / 1e9
+        return {name: msg_to_dict(getattr(msg, name)) for name in fields}
+    if type(msg).__name__ == "array":
+        return {"bytes": len(msg)} if getattr(msg, "typecode", "") == "B" else list(msg)
     if hasattr(msg, "__slots__") and hasattr(msg, "_slot_types"):
         return {name: msg_to_dict(getattr(msg, name)) for name in msg.__slots__}
     if hasattr(msg, "secs") and hasattr(msg, "nsecs") and hasattr(msg, "to_sec"):

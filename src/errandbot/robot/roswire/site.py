@@ -1,6 +1,13 @@
-"""The site wiring of a ROS 1 robot: which action servers, services and topics do what, read
-from a site YAML file (``data/ros_eng2.yaml``, documented in ``docs/ros.md``) and checked field
-by field, so that a lab wires its own stack without code and a mistake is one line naming it."""
+"""The site wiring of a ROS robot: which action servers, services and topics do what, read from
+a site YAML file (``data/ros_eng2.yaml`` for ROS 1, ``data/ros2_eng2.yaml`` for ROS 2, documented
+in ``docs/ros.md``) and checked field by field, so that a lab wires its own stack without code
+and a mistake is one line naming it.
+
+Design decision: one schema for both ROS generations, with a ``Dialect`` holding what differs
+(how types are written, the navigation action, errandbot's skill action type, the camera
+types), so a lab moving from ROS 1 to ROS 2 changes names and types, not the file's shape.
+Rejected alternative: a site parser per backend, which would drift as the action log had.
+"""
 
 from __future__ import annotations
 
@@ -16,11 +23,45 @@ import yaml
 
 from errandbot.errors import InputError
 from errandbot.places import Place, PlaceMap
-from errandbot.robot.ros1.goals import _PLACEHOLDER
-from errandbot.robot.ros1.messages import SKILL_ACTION
+from errandbot.robot.roswire.goals import _PLACEHOLDER
+
+
+@dataclass(frozen=True)
+class Dialect:
+    """What a site file of one ROS generation writes differently: types, defaults, checks."""
+
+    name: str
+    prefix: str
+    navigation_action: str
+    navigation_type: str
+    skill_action: str
+    camera_types: tuple[str, str]
+
+    def type_error(self, kind: str, type_name: str) -> str | None:
+        """Why ``type_name`` is no type of an ``action`` or ``service`` here (None if it is)."""
+        if self.name == "ros1":
+            if "/" not in type_name:
+                return f"type {type_name!r} must be written as package/Name"
+            if kind == "action" and not type_name.endswith("Action"):
+                return f"action type {type_name!r} must end in 'Action'"
+            return None
+        middle = "action" if kind == "action" else "srv"
+        if not re.fullmatch(rf"\w+/{middle}/\w+", type_name):
+            return f"{kind} type {type_name!r} must be written as package/{middle}/Name"
+        return None
+
+
+ROS1 = Dialect("ros1", "ros_", "/move_base", "move_base_msgs/MoveBaseAction",
+               "errandbot_msgs/SkillAction", ("sensor_msgs/Image", "sensor_msgs/CompressedImage"))
+"""ROS 1: ``pkg/NameAction`` actions, ``pkg/Name`` services, move_base."""
+
+ROS2 = Dialect("ros2", "ros2_", "/navigate_to_pose", "nav2_msgs/action/NavigateToPose",
+               "errandbot_msgs/action/Skill",
+               ("sensor_msgs/msg/Image", "sensor_msgs/msg/CompressedImage"))
+"""ROS 2: ``pkg/action/Name`` actions, ``pkg/srv/Name`` services, Nav2's NavigateToPose."""
 
 DEFAULT_SITE = "ros_eng2"
-"""The packaged site wiring of the default world (``data/ros_eng2.yaml``)."""
+"""The packaged ROS 1 site wiring of the default world (``data/ros_eng2.yaml``)."""
 
 SKILLS: dict[str, tuple[str, tuple[str, ...]]] = {
     "open": ("open", ("target",)),
@@ -103,8 +144,9 @@ _STEP_KEYS = {"name", "action", "service", "type", "goal", "result", "timeout", 
 class _SiteParser:
     """Checks a site mapping field by field; every problem is one ``InputError`` line."""
 
-    def __init__(self, source: str) -> None:
+    def __init__(self, source: str, dialect: Dialect = ROS1) -> None:
         self.source = source
+        self.dialect = dialect
 
     def fail(self, reason: str) -> InputError:
         return InputError(f"{self.source}: {reason}")
@@ -138,11 +180,11 @@ class _SiteParser:
             raise self.fail(f"{label}: give exactly one of 'action' or 'service'")
         kind = kinds[0]
         name = self.text(data, kind, label)
-        type_name = self.text(data, "type", label, SKILL_ACTION if kind == "action" else None)
-        if "/" not in type_name:
-            raise self.fail(f"{label}: type {type_name!r} must be written as package/Name")
-        if kind == "action" and not type_name.endswith("Action"):
-            raise self.fail(f"{label}: action type {type_name!r} must end in 'Action'")
+        type_name = self.text(data, "type", label,
+                              self.dialect.skill_action if kind == "action" else None)
+        wrong = self.dialect.type_error(kind, type_name)
+        if wrong:
+            raise self.fail(f"{label}: {wrong}")
         goal = data.get("goal", {})
         if not isinstance(goal, dict):
             raise self.fail(f"{label}: 'goal' must map field names to values")
@@ -189,14 +231,14 @@ class _SiteParser:
             raise self.fail("navigation: 'frames' maps floor names to frame ids")
         navigation = Endpoint(
             label="navigate", kind="action",
-            name=self.text(nav, "action", "navigation", "/move_base"),
-            type=self.text(nav, "type", "navigation", "move_base_msgs/MoveBaseAction"),
+            name=self.text(nav, "action", "navigation", self.dialect.navigation_action),
+            type=self.text(nav, "type", "navigation", self.dialect.navigation_type),
             timeout=self.seconds(nav, "timeout", "navigation", 300.0),
             server_timeout=(self.seconds(nav, "server_timeout", "navigation", 5.0)
                             if "server_timeout" in nav else None),
         )
-        if navigation.type != "move_base_msgs/MoveBaseAction":
-            raise self.fail("navigation: type must be move_base_msgs/MoveBaseAction")
+        if navigation.type != self.dialect.navigation_type:
+            raise self.fail(f"navigation: type must be {self.dialect.navigation_type}")
 
         pose_topic: str | None = None
         pose_timeout = 2.0
@@ -215,9 +257,10 @@ class _SiteParser:
                                           _COMMON_KEYS | _ELEVATOR_KEYS, 120.0, str(name)))
 
         cam = self.mapping(top.get("camera"), "camera", {"topic", "type", "timeout", "look"})
-        camera_type = self.text(cam, "type", "camera", "sensor_msgs/Image")
-        if camera_type not in ("sensor_msgs/Image", "sensor_msgs/CompressedImage"):
-            raise self.fail("camera: type must be sensor_msgs/Image or sensor_msgs/CompressedImage")
+        raw_type, compressed_type = self.dialect.camera_types
+        camera_type = self.text(cam, "type", "camera", raw_type)
+        if camera_type not in self.dialect.camera_types:
+            raise self.fail(f"camera: type must be {raw_type} or {compressed_type}")
         look = None
         if cam.get("look") is not None:
             look = self.endpoint(cam["look"], "camera look", _COMMON_KEYS | {"view"}, 10.0)
@@ -253,14 +296,15 @@ class _SiteParser:
         )
 
 
-def load_site(site: str | Path | Mapping[str, Any] | SiteConfig | None = None) -> SiteConfig:
+def load_site(site: str | Path | Mapping[str, Any] | SiteConfig | None = None,
+              dialect: Dialect = ROS1) -> SiteConfig:
     """The site wiring: a packaged name ("ros_eng2"), a YAML file path, or a mapping."""
     if isinstance(site, SiteConfig):
         return site
     if site is None:
-        site = DEFAULT_SITE
+        site = f"{dialect.prefix}eng2"
     if isinstance(site, Mapping):
-        return _SiteParser("<site>").site(copy.deepcopy(dict(site)))
+        return _SiteParser("<site>", dialect).site(copy.deepcopy(dict(site)))
     name = str(site)
     resource = resources.files("errandbot").joinpath("data", f"{name}.yaml")
     if "/" not in name and not name.endswith((".yaml", ".yml")) and resource.is_file():
@@ -271,27 +315,29 @@ def load_site(site: str | Path | Mapping[str, Any] | SiteConfig | None = None) -
             text = path.read_text(encoding="utf-8")
         except OSError as exc:
             raise InputError(f"{name}: cannot read the ROS site file ({exc.strerror}); "
-                             f"give a path or a packaged name like {DEFAULT_SITE!r}") from None
+                             f"give a path or a packaged name like {dialect.prefix + 'eng2'!r}"
+                             ) from None
         source = str(path)
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         raise InputError(f"{source}: invalid YAML: {exc}") from None
-    return _SiteParser(source).site(data)
+    return _SiteParser(source, dialect).site(data)
 
 
-def site_for(world: PlaceMap) -> str:
-    """The packaged wiring for ``world`` (``ros_<world name>``); ``InputError`` if none ships."""
-    name = f"ros_{world.name}"
+def site_for(world: PlaceMap, dialect: Dialect = ROS1) -> str:
+    """The packaged wiring for ``world`` (``ros_<world>``, ``ros2_<world>``); ``InputError`` if
+    none ships."""
+    name = f"{dialect.prefix}{world.name}"
     if resources.files("errandbot").joinpath("data", f"{name}.yaml").is_file():
         return name
-    raise InputError(f"no ROS wiring ships for world {world.name!r}; write one (see docs/ros.md) "
-                     "and give its path")
+    raise InputError(f"no {dialect.name} wiring ships for world {world.name!r}; write one "
+                     "(see docs/ros.md) and give its path")
 
 
-def read_site_data(site: str | Path | None = None) -> dict[str, Any]:
+def read_site_data(site: str | Path | None = None, dialect: Dialect = ROS1) -> dict[str, Any]:
     """The raw mapping of a site file (to derive a variant in code, e.g. in a test)."""
-    name = str(site or DEFAULT_SITE)
+    name = str(site or f"{dialect.prefix}eng2")
     resource = resources.files("errandbot").joinpath("data", f"{name}.yaml")
     if "/" not in name and resource.is_file():
         data = yaml.safe_load(resource.read_text(encoding="utf-8"))

@@ -1,6 +1,8 @@
 """Goal filling: a goal or request message's fields set from the site's template
 (``{"target_pose": "{pose}", "goal.item": "{item}"}``) over the call's context, each value
-coerced to the field's ROS type, a ``{pose}`` written as a position and a quaternion."""
+coerced to the field's ROS type, a ``{pose}`` written as a position and a quaternion. It reads
+a message's fields the ROS 1 way (``__slots__`` and ``_slot_types``) or the ROS 2 way
+(``get_fields_and_field_types()``), so both backends fill goals from one template language."""
 
 from __future__ import annotations
 
@@ -12,7 +14,7 @@ from typing import Any
 
 from errandbot.errors import RobotError
 from errandbot.places import Pose
-from errandbot.robot.ros1.convert import yaw_to_quaternion
+from errandbot.robot.roswire.convert import yaw_to_quaternion
 
 _PLACEHOLDER = re.compile(r"\{(\w+)\}")
 
@@ -40,16 +42,24 @@ class _Blank(dict[str, Any]):
         return "" if value is None else value
 
 
+def message_fields(msg: Any) -> dict[str, str]:
+    """A message's field names and their ROS types, in order (ROS 1 or ROS 2 message)."""
+    if hasattr(msg, "get_fields_and_field_types"):
+        return dict(msg.get_fields_and_field_types())
+    slots = list(getattr(msg, "__slots__", ()))
+    return dict(zip(slots, getattr(msg, "_slot_types", ()), strict=False))
+
+
 def _coerce(value: Any, slot_type: str, path: str) -> Any:
-    if slot_type in ("float32", "float64"):
+    if slot_type in ("float32", "float64", "float", "double"):
         return float(value)
-    if slot_type.startswith(("int", "uint")) or slot_type in ("byte", "char"):
+    if slot_type.startswith(("int", "uint")) or slot_type in ("byte", "char", "octet"):
         return int(float(value))
-    if slot_type == "bool":
+    if slot_type in ("bool", "boolean"):
         if isinstance(value, str):
             return value.strip().lower() in ("1", "true", "yes", "on")
         return bool(value)
-    if slot_type == "string":
+    if slot_type == "string" or slot_type.startswith("string<"):
         if isinstance(value, dict | list):
             return json.dumps(value, ensure_ascii=False)
         return "" if value is None else str(value)
@@ -64,15 +74,15 @@ def fill_message(msg: Any, template: Mapping[str, Any], context: Mapping[str, An
         parts = path.split(".")
         parent = msg
         for part in parts[:-1]:
-            if part not in getattr(parent, "__slots__", ()):
+            if part not in message_fields(parent):
                 raise RobotError(f"{label}: goal field {path}: no field {part!r}")
             parent = getattr(parent, part)
         leaf = parts[-1]
-        slots = list(getattr(parent, "__slots__", ()))
-        if leaf not in slots:
+        fields = message_fields(parent)
+        if leaf not in fields:
             raise RobotError(f"{label}: goal field {path}: no field {leaf!r} "
-                             f"(there are: {', '.join(slots)})")
-        slot_type = parent._slot_types[slots.index(leaf)]
+                             f"(there are: {', '.join(fields)})")
+        slot_type = fields[leaf]
         if isinstance(raw, str):
             whole = _PLACEHOLDER.fullmatch(raw)
             value = context.get(whole.group(1)) if whole else string.Formatter().vformat(

@@ -1,0 +1,12 @@
+cmake_minimum_required(VERSION 3.8)
+project(errandbot_msgs)
+find_package(ament_cmake REQUIRED)
+find_package(rosidl_default_generators REQUIRED)
+find_package(builtin_interfaces REQUIRED)
+find_package(geometry_msgs REQUIRED)
+find_package(action_msgs REQUIRED)
+file(GLOB _actions RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "action/*.action")
+rosidl_generate_interfaces(${PROJECT_NAME} ${_actions}
+  DEPENDENCIES builtin_interfaces geometry_msgs action_msgs)
+ament_export_dependencies(rosidl_default_runtime)
+ament_package()
