@@ -1,3 +1,5 @@
+from pathlib import Path
+
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -232,3 +234,13 @@ def test_output_is_a_refusal_or_a_real_call(step):
         param = skill.param(name)
         if param.kind == "place":
             assert value in symbols or value.startswith("@") and value.endswith("@")
+
+
+def test_a_compound_place_is_not_read_by_its_head_noun() -> None:
+    """"the post office" is no office: with no post office in the world it is an unknown place,
+    never the desk a world calls "the office"."""
+    world = PlaceMap.load(Path(__file__).parent.parent / "benchmarks" / "data" / "home.yaml")
+    compiler = Compiler(SkillLibrary.builtin(), world)
+    assert compiler.compile("Go to the office").args["place"] == "/home/2f/study-desk"
+    with pytest.raises(CompileError, match="post office"):
+        compiler.compile("Go to the post office")

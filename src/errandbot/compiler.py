@@ -394,6 +394,8 @@ class Compiler:
         over another of its kind ("the side table" -> "table" only where "table" is all tables).
         """
         words = _ARTICLES.sub("", phrase.strip()).split()
+        if any(f" {c}" in f" {' '.join(words).lower()}" for c in lexicon.COMPOUND_PLACES):
+            return []  # "the post office" is not the office
         readings = [words[i:] for i in range(1, len(words))]
         if len(words) > 1 and words[-1].lower() in _FILLER_HEADS:
             readings.insert(0, words[:-1])

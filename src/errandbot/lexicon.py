@@ -122,6 +122,15 @@ LOCATIVE = frozenset(p for p in PREPOSITIONS if p not in {"of", "for", "with"})
 PARTICLES = frozenset({"on", "off", "up", "down", "out", "in", "over", "away", "back"})
 """Particles of phrasal verbs ("set it down", "hand it over", "take the milk out")."""
 
+COMPOUND_PLACES = frozenset({
+    "post office", "box office", "ticket office", "tax office", "registry office",
+    "police station", "fire station", "train station", "railway station", "bus station",
+    "petrol station", "gas station", "service station", "bus stop", "taxi rank", "car park",
+    "parking lot", "swimming pool", "dog house", "tree house", "guest house", "green house",
+    "coffee shop", "phone box", "post box", "letter box", "mail box",
+})
+"""English compounds that name another kind of place than their last word ("the post office"
+is no office): the compiler never reads one by its head noun alone."""
 PLACE_QUALIFIERS = frozenset({"downstairs", "upstairs", "nearby", "here", "there",
                               "over there", "next door", "outside", "inside"})
 """Words after a place that say where it is, not which it is ("the Subway downstairs")."""
