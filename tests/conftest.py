@@ -48,6 +48,10 @@ MODULE_MARKS: dict[str, tuple[str, ...]] = {
     "test_crash.py": ("ocr",),
     "test_cli_e2e.py": ("ocr",),
     "test_web_server.py": ("ocr",),
+    "test_interventions.py": ("ocr",),
+    "test_approvals.py": ("ocr",),
+    "test_usual.py": ("ocr",),
+    "test_mcp.py": ("ocr",),
 }
 """The heavy parts each test module runs, for every test in it."""
 

@@ -236,6 +236,7 @@ def _run_summary(app: App, record: RunRecord) -> dict[str, Any]:
 
 def cmd_runs(args: argparse.Namespace) -> int:
     """``errandbot runs list|show|answer|approve|resume|cancel``: the durable runs."""
+    from errandbot.interventions import summary as effort_summary
     from errandbot.runs import APPROVE
 
     app = _app(args)
@@ -257,6 +258,10 @@ def cmd_runs(args: argparse.Namespace) -> int:
         data["robot_log"] = store.robot_log(record.run_id)
         data["questions"] = store.questions(record.run_id)
         data["answers"] = store.answers(record.run_id)
+        done = store.interventions(record.run_id)
+        data["interventions"] = [one.to_dict() for one in done]
+        data["intervention_count"] = len(done)
+        data["effort"] = effort_summary(done)
         print(json.dumps(data, ensure_ascii=False, indent=None if args.json else 2))
         return 0
     if args.action in ("answer", "approve"):

@@ -16,6 +16,7 @@ app, which would only add a second name for it.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import time
 from collections.abc import Callable
@@ -29,6 +30,7 @@ from errandbot.template import USER, checked_instruction
 if TYPE_CHECKING:
     from errandbot.app import App
     from errandbot.channels.base import Channel, Decision
+    from errandbot.interventions import Intervention
     from errandbot.library import RecallHit
     from errandbot.planner.base import NotDone
     from errandbot.planner.checker import Plan
@@ -75,15 +77,32 @@ def recall(app: App, instruction: str) -> tuple[TaskScript | None, RecallHit | N
     return TaskScript.from_dict(data), hit
 
 
+def _confirm(channel: Channel, effort: list[Intervention] | None, instruction: str,
+             steps: list[str], eus: str, not_done: Any) -> Decision:
+    """Ask the person about a plan through ``channel``; their decision is appended to
+    ``effort`` (the run is not stored yet), with when it was asked and answered."""
+    from errandbot.interventions import Intervention
+
+    asked = time.time()
+    decision = channel.confirm(instruction, steps, eus, not_done=not_done)
+    if effort is not None:
+        since = effort[-1].at if effort else asked
+        effort.append(Intervention(decision.action, getattr(channel, "source", "channel"),
+                                   asked, time.time(), max(0.0, asked - since)))
+    return decision
+
+
 def plan_and_confirm(app: App, instruction: str, channel: Channel,
                      transcript: Transcript | None,
-                     correction: tuple[str, list[str]] | None = None
+                     correction: tuple[str, list[str]] | None = None,
+                     effort: list[Intervention] | None = None
                      ) -> tuple[TaskScript, Plan, bool]:
     """Plan, show, and loop on the person's corrections until approved or rejected.
 
     Returns the script, the plan and whether it was approved; ``False`` means nobody can be
     asked now (the run is kept waiting for ``errandbot runs approve``). ``correction`` (the
-    person's words and the steps they corrected) makes the first plan a corrected one.
+    person's words and the steps they corrected) makes the first plan a corrected one; each
+    decision of the person is appended to ``effort``.
     """
     app.planner.clarify = getattr(channel, "clarify", None)  # a person who can be asked
     plan = (app.planner.plan(instruction, correction=correction[0], previous=correction[1])
@@ -95,8 +114,7 @@ def plan_and_confirm(app: App, instruction: str, channel: Channel,
             transcript.plan(plan.steps, plan.attempts)
             transcript.eus(eus)
         try:
-            decision: Decision = channel.confirm(instruction, plan.steps, eus,
-                                                 not_done=plan.not_done)
+            decision = _confirm(channel, effort, instruction, plan.steps, eus, plan.not_done)
         except WaitingForAnswer:
             return script, plan, False
         if decision.action == "approve":
@@ -107,24 +125,25 @@ def plan_and_confirm(app: App, instruction: str, channel: Channel,
 
 
 def _confirm_recalled(app: App, instruction: str, script: TaskScript, channel: Channel,
-                      transcript: Transcript | None,
-                      defer: bool) -> tuple[TaskScript, bool, bool]:
+                      transcript: Transcript | None, defer: bool,
+                      effort: list[Intervention] | None = None
+                      ) -> tuple[TaskScript, bool, bool]:
     """Ask the person to approve a recalled script (or leave the run waiting when ``defer`` or
     nobody can be asked now); returns the script, whether it is approved, and whether the person
     corrected it (then it is planned afresh and is no longer a recall)."""
     if defer:
         return script, False, False
     try:
-        decision = channel.confirm(instruction, list(script.plan),
-                                   script.to_eus(app.skills, app.config.receiver),
-                                   not_done=script.not_done)
+        decision = _confirm(channel, effort, instruction, list(script.plan),
+                            script.to_eus(app.skills, app.config.receiver), script.not_done)
     except WaitingForAnswer:
         return script, False, False
     if decision.action == "reject":
         raise InputError("plan rejected; nothing was stored and the robot did not move")
     if decision.action == "correct":
         planned, _, approved = plan_and_confirm(app, instruction, channel, transcript,
-                                                (decision.text or "", list(script.plan)))
+                                                (decision.text or "", list(script.plan)),
+                                                effort)
         return planned, approved, True
     return script, True, False
 
@@ -156,7 +175,7 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
            reports: list[RunReport] | None = None, approve: bool = False,
            run_id: str | None = None, confirm_recalled: bool = False,
            correction: tuple[str, list[str]] | None = None,
-           allow_partial: bool = False) -> RunReport:
+           allow_partial: bool = False, person: str | None = None) -> RunReport:
     """One errand: recall or plan, confirm, store the run, run it. The caller handles exit codes.
 
     The run is in the database before the robot moves; answers given up front (``choices``,
@@ -166,8 +185,11 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
     with the person's correction of an earlier plan instead of recalling. A plan (planned or
     recalled) that leaves part of the instruction undone (``not_done``) is shown to the person
     before they approve it; approved up front (``approve``), it is refused with ``PlanError``
-    before anything is stored, unless ``allow_partial``.
+    before anything is stored, unless ``allow_partial``. ``person`` is who sent it (else the
+    web server's owner of ``run_id``); every decision they make is kept as an intervention.
     """
+    sent_at = time.time()
+    effort: list[Intervention] = []
     instruction = checked_instruction(instruction)  # the same bar as the web server's
     script, hit = (None, None) if correction else recall(app, instruction)
     recall_info = None
@@ -178,19 +200,25 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
             transcript.instruction(instruction, recall_info)
             transcript.plan(script.plan)
             transcript.eus(script.to_eus(app.skills, app.config.receiver))
-        if not approve and (script.not_done or any(app.skills.get(c.skill).approval != "none"
-                                                   for c in script.calls)):
+        needs = bool(script.not_done) or any(app.skills.get(c.skill).approval != "none"
+                                             for c in script.calls)
+        if needs and approve:  # approved up front (--yes): the person's one action
+            from errandbot.interventions import Intervention
+
+            effort.append(Intervention("approve", "up-front", sent_at, sent_at, 0.0))
+        elif needs:
             # A recalled script that buys or hands over, or that leaves part of the errand
             # undone, still needs this person's approval.
             script, approved, corrected = _confirm_recalled(app, instruction, script, channel,
-                                                            transcript, confirm_recalled)
+                                                            transcript, confirm_recalled,
+                                                            effort)
             if corrected:
                 hit, recall_info = None, None
     else:
         if transcript:
             transcript.instruction(instruction)
         script, _, approved = plan_and_confirm(app, instruction, channel, transcript,
-                                               correction)
+                                               correction, effort)
     if approve and script.not_done and not allow_partial:
         raise partial_refusal(script.not_done)
     robot = robot if robot is not None else app.robot(
@@ -209,9 +237,13 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
         task_id=hit.task.id if hit is not None else None, recall=recall_info,
         bindings={USER: choices[USER]} if USER in choices else {},
         approve=approve or approved, choices=dict(choices), robot_state=state,
-        answer_timeout=app.timeout,
+        answer_timeout=app.timeout, sent_at=sent_at,
+        person=person if person is not None else app.runs.web_owner(run_id),
     )
     app.runs.create(record)
+    if effort:  # the first decision waited from the sending
+        effort[0] = dataclasses.replace(effort[0], waited=max(0.0, effort[0].asked_at - sent_at))
+        app.runs.record_interventions(run_id, effort)
     if hit is not None and hit.task.id is not None:
         app.library.mark_used(hit.task.id)
     if not approved:

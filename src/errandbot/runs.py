@@ -32,6 +32,7 @@ from typing import Any
 
 from sqlalchemy import Connection, insert, select, update
 
+from errandbot import interventions as effort
 from errandbot.channels.base import Question
 from errandbot.errors import ChoiceError, InputError
 from errandbot.options import Option, match_option, resolve_nothing_found, takes_typed_value
@@ -39,7 +40,15 @@ from errandbot.runtime import RunReport, TraceEntry, option_from_dict
 from errandbot.script import Call, TaskScript
 from errandbot.status import FINISHED, WAITING, RunStatus
 from errandbot.store import Database, owner_id
-from errandbot.store.models import answers, placements, questions, run_steps, runs
+from errandbot.store.models import (
+    answers,
+    placements,
+    questions,
+    run_steps,
+    runs,
+    users,
+    web_runs,
+)
 
 DEFAULT_ANSWER_TIMEOUT = 3600.0
 """Seconds a question stays open before the run becomes ``waiting-expired``."""
@@ -129,6 +138,10 @@ class RunRecord:
     answer_timeout: float = DEFAULT_ANSWER_TIMEOUT
     created_at: float = 0.0
     updated_at: float = 0.0
+    person: str | None = None
+    """Who sent the errand (standing approvals and the usual are theirs)."""
+    sent_at: float | None = None
+    """When the errand was sent (before planning), for the person's waiting time."""
 
     def task_script(self) -> TaskScript:
         """The run's script as a ``TaskScript``."""
@@ -173,6 +186,7 @@ def _record(row: Any) -> RunRecord:
         error=row.error, robot_state=_load(row.robot_state, None), owner=row.owner,
         cancel_requested=bool(row.cancel_requested), answer_timeout=float(row.answer_timeout),
         created_at=float(row.created_at), updated_at=float(row.updated_at),
+        person=row.person, sent_at=float(row.sent_at) if row.sent_at is not None else None,
     )
 
 
@@ -224,8 +238,23 @@ class RunStore:
                 robot_state=json.dumps(record.robot_state) if record.robot_state else None,
                 owner=record.owner, cancel_requested=False,
                 answer_timeout=record.answer_timeout, created_at=now, updated_at=now,
+                person=record.person, sent_at=record.sent_at,
             ))
         return record
+
+    def interventions(self, run_id: str) -> builtins.list[effort.Intervention]:
+        """Every action the person took for the run, oldest first."""
+        with self.db.read() as conn:
+            return effort.of_run(conn, run_id)
+
+    def record_interventions(self, run_id: str,
+                             done: Iterable[effort.Intervention]) -> None:
+        """Store actions the person took before the run was stored (a plan approved, corrected
+        or rejected while it was planned), with their own times."""
+        with self.db.write() as conn:
+            for one in done:
+                effort.add(conn, run_id, one.kind, one.source, one.asked_at, one.at,
+                           one.question_id, one.variable, one.item, waited=one.waited)
 
     def _resolve(self, conn: Connection, run_id: str) -> str:
         """The full id of ``run_id`` (or of the one run whose id starts with it)."""
@@ -362,6 +391,16 @@ class RunStore:
         return {r.variable: {"frame": r.frame, "x": r.x, "y": r.y, "z": r.z, "yaw": r.yaw,
                              "item": r.item} for r in rows}
 
+    def web_owner(self, run_id: str | None) -> str | None:
+        """The name of the web server's person who owns the run ``run_id``, if any."""
+        if run_id is None:
+            return None
+        with self.db.read() as conn:
+            name = conn.execute(select(users.c.name).join(
+                web_runs, web_runs.c.user_id == users.c.id)
+                .where(web_runs.c.run_id == run_id)).scalar()
+        return str(name) if name is not None else None
+
     def exists(self, run_id: str) -> bool:
         """Whether a run with exactly this id is stored."""
         with self.db.read() as conn:
@@ -398,6 +437,10 @@ class RunStore:
             conn.execute(insert(placements).values(
                 run_id=run_id, question_id=question_id, variable=variable, item=item,
                 frame=frame, x=x, y=y, z=z, yaw=yaw, user_id=user_id, placed_at=now))
+            asked = conn.execute(select(questions.c.asked_at)
+                                 .where(questions.c.id == question_id)).scalar()
+            effort.add(conn, run_id, "place", "web", float(asked) if asked else now, now,
+                       question_id, variable, item)
         return now
 
     def placement_log(self, run_id: str) -> builtins.list[dict[str, Any]]:
@@ -463,10 +506,15 @@ class RunStore:
     def approval(self, run_id: str) -> str | None:
         """``approve`` or ``reject`` if the plan question of the run was answered, else None."""
         with self.db.read() as conn:
-            item = conn.execute(select(questions.c.item).where(
-                questions.c.run_id == run_id, questions.c.kind == "approve",
-                questions.c.status == "answered").order_by(questions.c.asked_at.desc())
-                .limit(1)).scalar()
+            return self.approval_in(conn, run_id)
+
+    @staticmethod
+    def approval_in(conn: Connection, run_id: str) -> str | None:
+        """``approval`` inside the caller's transaction ``conn``."""
+        item = conn.execute(select(questions.c.item).where(
+            questions.c.run_id == run_id, questions.c.kind == "approve",
+            questions.c.status == "answered").order_by(questions.c.asked_at.desc())
+            .limit(1)).scalar()
         return str(item) if item else None
 
     def set_status(self, run_id: str, status: str, error: str | None = None) -> None:
@@ -547,6 +595,10 @@ class RunStore:
                     else:
                         conn.execute(update(questions).where(questions.c.id == row.id).values(
                             status="answered", answer=text, item=chosen, answered_at=now))
+                        effort.add(conn, full, (chosen if chosen in (APPROVE, REJECT)
+                                                else "approve") if kind == "approve"
+                                   else effort.answer_kind(options, chosen),
+                                   source, float(row.asked_at), now, row.id, variable, chosen)
                         result = AnswerResult("applied", row.id, variable, chosen,
                                               f"answer recorded: {what} = {chosen}")
             conn.execute(insert(answers).values(
@@ -566,15 +618,18 @@ class RunStore:
             questions.c.run_id == run_id, questions.c.status == "pending")).all()
         return ", ".join("the plan" if k == "approve" else f"@{v}@" for k, v in rows)
 
-    def cancel(self, run_id: str) -> RunRecord:
+    def cancel(self, run_id: str, source: str = "person") -> RunRecord:
         """Cancel the run: at once when nothing runs it (waiting, or its process is gone),
-        else by a request that its process honours at the next safe point."""
+        else by a request that its process honours at the next safe point. The person's
+        intervention is recorded unless the cancel only ends a plan they rejected."""
         now = self.clock()
         with self.db.write() as conn:
             full = self._resolve(conn, run_id)
             row = conn.execute(select(runs).where(runs.c.run_id == full).with_for_update()).one()
             if row.status in FINISHED:
                 return _record(row)
+            if not row.cancel_requested and self.approval_in(conn, full) != REJECT:
+                effort.add(conn, full, "cancel", source, now, now)
             if row.status == RunStatus.RUNNING and _alive(row.owner):
                 conn.execute(update(runs).where(runs.c.run_id == full)
                              .values(cancel_requested=True, updated_at=now))
@@ -695,6 +750,10 @@ class RunJournal:
             if row is not None:
                 conn.execute(update(questions).where(questions.c.id == row.id).values(
                     status="answered", answer=text, item=item, answered_at=now))
+            effort.add(conn, self.run_id,
+                       effort.answer_kind([o.to_dict() for o in question.options], item),
+                       source, float(row.asked_at) if row is not None else now, now,
+                       row.id if row is not None else None, question.variable, item)
             conn.execute(insert(answers).values(
                 run_id=self.run_id, question_id=row.id if row is not None else None,
                 variable=question.variable, text=text, source=source, outcome="applied",

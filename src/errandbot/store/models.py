@@ -73,6 +73,8 @@ runs = Table(
     Column("answer_timeout", Float, nullable=False),
     Column("created_at", Float, nullable=False),
     Column("updated_at", Float, nullable=False),
+    Column("person", String(64), nullable=True),
+    Column("sent_at", Float, nullable=True),
     Index("ix_runs_status", "status"),
 )
 
@@ -189,3 +191,48 @@ audit = Table(
     Index("ix_audit_user", "user", "at"),
 )
 """Append-only: every errand, approval, choice, cancel and robot action, with who and when."""
+
+interventions = Table(
+    "interventions",
+    metadata,
+    Column("id", Integer, primary_key=True, autoincrement=True),
+    Column("run_id", String(32), nullable=False),
+    Column("kind", String(20), nullable=False),
+    Column("question_id", String(32), nullable=True),
+    Column("variable", String(200), nullable=True),
+    Column("item", Text, nullable=True),
+    Column("source", String(40), nullable=False),
+    Column("asked_at", Float, nullable=False),
+    Column("at", Float, nullable=False),
+    Column("waited", Float, nullable=False),
+    Index("ix_interventions_run", "run_id", "id"),
+)
+"""Every action the person took for a run (``errandbot.interventions``): what, when it was
+asked and answered, and how long the person had waited for the question."""
+
+standing_approvals = Table(
+    "standing_approvals",
+    metadata,
+    Column("id", Integer, primary_key=True, autoincrement=True),
+    Column("person", String(64), nullable=False),
+    Column("task_id", Integer, nullable=False),
+    Column("skills", Text, nullable=False),
+    Column("places", Text, nullable=False),
+    Column("max_price", Float, nullable=True),
+    Column("created_at", Float, nullable=False),
+    Column("revoked_at", Float, nullable=True),
+    Index("ix_standing_person_task", "person", "task_id"),
+)
+"""A person's approval of a stored task for later runs, within its skills, places and a price
+ceiling (``errandbot.approvals``)."""
+
+task_settings = Table(
+    "task_settings",
+    metadata,
+    Column("person", String(64), primary_key=True),
+    Column("task_id", Integer, primary_key=True),
+    Column("skip_choice", Boolean, nullable=False),
+    Column("updated_at", Float, nullable=False),
+)
+"""Per person and stored task: whether the usual choice is made without asking
+(``errandbot.usual``)."""
