@@ -653,3 +653,40 @@ def test_come_back_up_in_an_account_is_the_way_to_the_next_step(planner: Planner
 def test_a_question_whether_a_thing_is_there_says_what_to_look_for(
         home: Planner, text: str, expected: list[str]) -> None:
     assert home.plan(text).steps == expected
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Please check how many chairs are in room 73A3.",
+     ["Go to room 73A3", "Count the chairs", "Go to the @user@", "Say how many there are"]),
+    ("Bring the guest sitting at the door of the lab to Inaba's desk.",
+     ["Go to the door of the lab", "Find the guest sitting", "Guide them to Inaba's desk"]),
+    ("Say thanks to Inaba for the coffee.",
+     ["Go to Inaba's desk", "Find the person Inaba", "Say thanks for the coffee"]),
+    ("Go to the combustible trash box and throw away the empty bottle on my desk.",
+     ["Go to my desk", "Find the empty bottle", "Pick the empty bottle",
+      "Go to the combustible trash box", "Place it"]),
+])
+def test_everyday_phrasings_at_the_lab(planner: Planner, text: str, expected: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+def test_throwing_away_with_no_bin_named_is_not_done(planner: Planner) -> None:
+    with pytest.raises(PlanError, match="no skill to throw"):
+        planner.plan("Throw away the bottle on my desk.")
+
+
+@pytest.mark.parametrize(("text", "expected", "not_done"), [
+    ("Take @snack@ from the pantry to Ken and close the door after.",
+     ["Go to the pantry", "Pick @snack@", "Close the pantry", "Go to Ken's room",
+      "Find the person Ken", "Pass"], []),
+    ("Bring me a plaster from the bathroom.",
+     ["Go to the bathroom cabinet", "Find the plaster", "Pick the plaster", "Go to the @user@",
+      "Pass"], []),
+    ("Ask Ken to come down and then set the table.",
+     ["Go to Ken's room", "Find the person Ken", "Say please come down"], ["set the table"]),
+])
+def test_everyday_phrasings_at_home(home: Planner, text: str, expected: list[str],
+                                    not_done: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, [n.text for n in plan.not_done]) == (expected, not_done)

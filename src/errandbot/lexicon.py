@@ -331,8 +331,9 @@ def names_person(text: str) -> bool:
     for i, word in enumerate(said):
         if word in PERSON_NOUNS:
             rest = said[i + 1:]
-            if not rest or rest[0] in _AFTER_HEAD:
-                return True
+            if not rest or rest[0] in _AFTER_HEAD or rest[0] in _POSTURES or (
+                    rest[0].endswith("ing") and len(rest) > 1):
+                return True  # "the visitor waiting at the door"
     return False
 
 
@@ -340,6 +341,10 @@ _AFTER_HEAD = frozenset({"in", "at", "on", "by", "near", "from", "with", "of", "
                          "beside", "outside", "inside", "over", "who", "that", "there", "here",
                          "and", "or", "to", "for", "'s"})
 """Words that may follow a person noun that is the head of its phrase ("the man in red")."""
+_POSTURES = frozenset({"waiting", "standing", "sitting", "lying", "wearing", "holding",
+                       "carrying", "sleeping", "talking", "working", "reading", "queuing",
+                       "queueing", "walking", "dressed"})
+"""Participles after a person noun that describe the person ("the visitor waiting")."""
 
 
 def person_key(text: str) -> str:

@@ -83,7 +83,8 @@ _ME = lexicon.FIRST_PERSON | {f"@{USER}@", f"the @{USER}@"}
 _TO_ME = rf"\b(?:to|for) (?:me|us|(?:the )?{USER_VARIABLE})(?![\w@])|\bhere\b"
 _PERSON_WORDS = lexicon.PERSON_WORDS
 _HOW_MANY = re.compile(
-    r"^(?:tell me |say |report )?how many (?P<what>.+?)(?: there are| are there| there is)?"
+    r"^(?:tell me |say |report |check |see |find out |work out |let me know |count )?"
+    r"how many (?P<what>.+?)(?: there are| are there| there is)?"
     r"(?: (?:on|in|at) (?P<where>.+?))?(?: (?:are|is) (?P<doing>.+))?$",
     re.IGNORECASE,
 )

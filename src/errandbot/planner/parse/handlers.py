@@ -135,6 +135,9 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
             "guide" in w.state.actions:
         if dest is None:
             raise Unparsed("a person taken nowhere")
+        onward = c.place("to", "into")
+        if src is None and onward is not None and onward is not dest:
+            src, dest = dest, onward  # "the visitor waiting at the door to Inoue's desk"
         w.go(src.text if src else None)
         w.find_person(head)
         w.emit(f"{w.verb('guide').verb} them to {dest.text}")
@@ -248,12 +251,16 @@ def _count(w: Writer, c: Clause, text: str) -> None:
             rest = tail[at + len(where.text):].strip() if at >= 0 else ""
             rest = re.sub(r"^(?:are|is)\s+", "", rest)
             doing = rest or None
+        if doing:  # "how many chairs are in room 73A3": "in room 73A3" is where, not doing
+            doing = re.sub(rf"^(?:on|in|at|inside)\s+{re.escape(where.text)}\b.*$", "", doing,
+                           flags=re.IGNORECASE).strip()
         if doing:
             what = f"{what} {doing}"
     what = re.sub(r"\s+(?:there are|are there)$", "", what.strip())
     w.go(where.text if where else None)
     w.emit(f"{w.verb('count').verb} the {strip_det(what)}")
-    if re.match(r"^(?:tell|say|report)", text, re.IGNORECASE) or text.lower().startswith("how"):
+    if re.match(r"^(?:tell|say|report|check|see|find out|work out|let me know|how)\b", text,
+                re.IGNORECASE):
         w.report("how many there are")
 
 
@@ -322,14 +329,16 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 w.emit(f"{w.verb('say').verb} {message}")
             return
     # "say the time to the person by the window", "tell Suzuki hello".
-    m = re.match(r"^(?P<say>.+?) to (?P<who>.+)$", rest, re.IGNORECASE)
+    m = re.match(r"^(?P<say>.+?) to (?P<who>.+?)(?: (?P<why>(?:for|about) .+))?$", rest,
+                 re.IGNORECASE)
     if m is not None:
         sub = Clause("tell", "", m.group("who"), w.places)
         who, room = person_and_place(m.group("who"), sub)
         if is_person(who, w.places) and who.lower() not in _ME:
             w.go(room)
             w.find_person(who)
-            w.emit(f"{w.verb('say').verb} {m.group('say')}")
+            why = f" {m.group('why')}" if m.group("why") else ""  # "thanks to Inoue for ..."
+            w.emit(f"{w.verb('say').verb} {m.group('say')}{why}")
             return
     words = rest.split()
     if words and words[0].lower() in _ME and len(words) > 1:
@@ -521,8 +530,16 @@ def _open_close(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if later is not None and concept == "close":
         # "bring me a beer and close the fridge after": closed before leaving it
         head = re.sub(later.re.pattern, "", head, flags=re.IGNORECASE)
+        go = w.verb("go").verb
+        stores = {v.lower() for v in w.request.stock.values()}
+        if re.fullmatch(r"(?:the|its) doors?", head.strip(), re.IGNORECASE):
+            # "grab @snack@ from the pantry and shut the door after": the pantry's door
+            opened = [s[len(go) + 1:] for s in w.state.steps
+                      if s.startswith(f"{go} ") and s[len(go) + 1:].lower() in stores]
+            if opened:
+                head, where = opened[-1], None
         went = [i for i, step in enumerate(w.state.steps)
-                if step == f"{w.verb('go').verb} {where.text if where else head}"]
+                if step == f"{go} {where.text if where else head}"]
         if went:
             at = went[-1] + 1
             while at < len(w.state.steps) and not w.state.steps[at].startswith(

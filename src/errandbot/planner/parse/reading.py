@@ -119,6 +119,28 @@ _DISPOSE = re.compile(r"^(?:throw|chuck|toss)\s+(?:away|out)\b|^(?:get rid of|di
                       r"bin|recycle|clean up|tidy up)\b|^(?:put|throw)\s+(?:\S+\s+){0,3}?away$"
                       r"|^(?:take|put)\s+(?:out\s+)?(?:the\s+)?(?:rubbish|trash|garbage|bins?|"
                       r"recycling)(?:\s+out)?$", re.IGNORECASE)
+_BIN = re.compile(r"\b(?:the|a)\s+(?:[\w-]+\s+){0,2}?(?:bin|trash\s?box|trash\s?can|"
+                  r"dustbin|wastebasket|waste\s?basket|garbage\s?can|recycling)\b",
+                  re.IGNORECASE)
+
+
+def _binned(text: str, instruction: str, kinds: Kinds | None) -> tuple[str, str] | None:
+    """``(thing, bin)`` for "throw away the cup" when the errand names a bin the world knows
+    ("go to the combustible trash box and throw away the cup"): putting it in that bin is what
+    throwing away means there. None when no known bin is named (then no skill does it)."""
+    thing = re.sub(r"^(?:(?:throw|chuck|toss|bung)(?:\s+(?:away|out))?|get rid of|dispose of|"
+                   r"bin)\s+", "", text, flags=re.IGNORECASE).strip()
+    thing = re.sub(r"\s+(?:in|into)\s+" + _BIN.pattern[2:] + r".*$", "", thing,
+                   flags=re.IGNORECASE).strip()
+    if kinds is None or thing == text or not thing or thing.lower() in {"it", "them"}:
+        return None
+    for match in _BIN.finditer(instruction):
+        phrase = match.group(0)
+        if kinds(phrase) == "place":
+            return thing, phrase
+    return None
+
+
 _WITHOUT = re.compile(r"^(?:no|without|with no|hold the|not too much|extra)\s+\w+", re.IGNORECASE)
 """How the person wants a thing made ("no sugar", "without ice"): the robot fetches what is
 there and cannot make sure of that."""
@@ -567,8 +589,17 @@ def _condition(text: str) -> tuple[str, str] | None:
     return text[: m.start()].strip(" ,"), text[m.start():].strip(" ,")
 
 
+_CHORES = re.compile(r"^(?:set|lay|clear|wipe|make|do|strip|change|air)\s+(?:the|my|our|"
+                     r"his|her|their|your)\s+(?:table|bed|beds|dishes|washing up|washing|"
+                     r"laundry|ironing|hoovering|shopping list|sheets|room)\b", re.IGNORECASE)
+
+
 def _uncovered(text: str) -> str | None:
-    """The verb no skill has that opens ``text``, or None."""
+    """The verb no skill has that opens ``text``, or None. A set phrase whose verb a skill
+    has in other uses ("set the table", "make the bed") is no errand of that skill."""
+    idiom = _CHORES.match(text)
+    if idiom is not None:
+        return idiom.group(0).lower()
     if verb_of(text) is not None:
         return None
     first = re.sub(r"[^a-z'-]", "", text.split()[0].lower()) if text.split() else ""
@@ -1005,7 +1036,22 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                                                               "moves"))
             text = text[: how.start()].strip()
             reading.changed = True
-        if _DISPOSE.match(text) or _SWITCH.match(text):
+        binned = _binned(text, instruction, kinds) if _DISPOSE.match(text) or (
+            re.match(r"^(?:chuck|toss|throw|bung)\s", text, re.IGNORECASE) and
+            _BIN.search(text)) else None
+        if binned is not None:
+            thing, bin_place = binned
+            if kept and re.fullmatch(rf"(?:go|head|walk)\s+(?:over\s+)?to\s+"
+                                     rf"{re.escape(bin_place)}", kept[-1], re.IGNORECASE):
+                kept.pop()  # "go to the bin and throw away the cup on my desk": the cup first
+            where = re.match(r"^(?P<thing>.+?)\s+(?:on|in|at|from|by|next to)\s+(?P<src>(?:the|"
+                             r"my|our|his|her|their)\s+.+)$", thing, re.IGNORECASE)
+            if where is not None and kinds is not None and kinds(where.group("src")) == "place":
+                text = f"take {where.group('thing')} from {where.group('src')} to {bin_place}"
+            else:
+                text = f"put {thing} in {bin_place}"
+            reading.changed = True
+        elif _DISPOSE.match(text) or _SWITCH.match(text):
             reason = ("the robot has no skill to switch things on or off" if _SWITCH.match(text)
                       else "the robot has no skill to throw or put things away")
             reading.not_done.append(NotDone(text, reason))

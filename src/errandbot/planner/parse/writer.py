@@ -395,6 +395,12 @@ class Writer:
             if stored is not None and not (self.state.here and norm(self.state.here) == norm(
                     stored)):
                 source = stored  # "bring Ken a glass of milk": from the fridge that has milk
+        elif source is not None and stock:
+            stored = self.stocked(thing)
+            said = [w for w in norm(source).split() if w not in lexicon.DETERMINERS]
+            if stored is not None and said and norm(stored) != norm(source) and \
+                    set(said) <= set(norm(stored).split()):
+                source = stored  # "from the bathroom": the bathroom cabinet that keeps it
         self.go(source)
         if self.at_shop() and "buy" in self.state.actions:
             # "get @lunch@ at the Subway": at a place that sells things, getting is buying
