@@ -7,18 +7,26 @@ from __future__ import annotations
 import json
 import logging
 import os
+import signal
 import socket
 import subprocess
+import threading
 import time
 from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 from urllib.parse import urlsplit
 
 import httpx
 import pytest
+from sqlalchemy import select
 from websockets.exceptions import ConnectionClosed
 from websockets.sync.client import connect
 
+from errandbot.runs import RunStore
+from errandbot.store import Database
+from errandbot.store.models import web_runs
 from web_harness import ERRANDBOT, Server, running_server
 
 FRIDGE = "Go to the fridge and give me @drink@."
@@ -280,3 +288,143 @@ def test_log_records_are_masked_for_every_handler(caplog: pytest.LogCaptureFixtu
         assert line == '127.0.0.1:5 GET /api/runs?token=*** HTTP/1.1 401 Unauthorized'
     finally:
         logging.setLogRecordFactory(make)
+
+
+@contextmanager
+def silent_model_server() -> Iterator[str]:
+    """An OpenAI-compatible address whose server takes connections and never answers (a hung
+    llama.cpp or Ollama): a plan the parser leaves to the model waits on it until given up."""
+    listener = socket.create_server(("127.0.0.1", 0))
+    listener.settimeout(0.2)
+    held: list[socket.socket] = []
+    done = threading.Event()
+
+    def accept() -> None:
+        while not done.is_set():
+            try:
+                held.append(listener.accept()[0])
+            except OSError:
+                continue
+
+    thread = threading.Thread(target=accept, daemon=True)
+    thread.start()
+    try:
+        yield f"http://127.0.0.1:{listener.getsockname()[1]}/v1"
+    finally:
+        done.set()
+        thread.join(timeout=5)
+        for conn in held:
+            conn.close()
+        listener.close()
+
+
+UNREAD = "Do the usual"
+"""An errand the parser does not read: it goes to the model."""
+
+
+def hung_planner(tmp: Path, base_url: str, serve: str) -> dict[str, str]:
+    """A server whose model never answers, with the ``[serve]`` settings ``serve``."""
+    return configured(tmp, f'[planner]\nbackend = "openai"\nbase_url = "{base_url}"\n'
+                           f'fallback = true\ntimeout = 300\nretries = 0\n[serve]\n{serve}\n')
+
+
+def post(srv: Server, user: str, instruction: str) -> str:
+    with srv.client(user) as c:
+        r = c.post("/api/errands", json={"instruction": instruction})
+    assert r.status_code == 202, r.text
+    return str(r.json()["run_id"])
+
+
+def status_of(srv: Server, user: str, run_id: str) -> dict[str, Any]:
+    with srv.client(user) as c:
+        view: dict[str, Any] = c.get(f"/api/runs/{run_id}").json()
+    return view
+
+
+def test_planning_is_fair_bounded_and_cancellable(tmp_path: Path) -> None:
+    budget = 4.0
+    with silent_model_server() as model, running_server(
+            tmp_path, hung_planner(tmp_path, model, f"plan_budget = {budget}"),
+            users=("alice", "bob")) as srv:
+        sent = time.monotonic()
+        mine = [post(srv, "alice", f"{UNREAD} {n}") for n in range(3)]
+        bobs = post(srv, "bob", FRIDGE)
+        # Bob's errand waits for at most one of Alice's plans (her others wait in her queue).
+        srv.wait_for("bob", bobs, lambda v: v["status"] == "waiting", timeout=60)
+        bob_planned = time.monotonic() - sent
+        # Alice's first plan is given up when its budget is spent: one line, the errand refused.
+        first = srv.wait_for("alice", mine[0], lambda v: v["status"] == "refused", timeout=60)
+        refused_after = time.monotonic() - sent
+        assert first["error"] == (f"planning took longer than {budget:g} s (serve.plan_budget); "
+                                  "the errand was not planned")
+        assert budget - 0.5 < refused_after < budget + 5
+        assert bob_planned < budget + 3, bob_planned
+        # Her third errand still waits for its turn: cancelled at once.
+        with srv.client("alice") as c:
+            r = c.post(f"/api/runs/{mine[2]}/cancel")
+            assert (r.status_code, r.json()["status"]) == (200, "cancelled"), r.text
+            # Her second is being planned now: a cancel interrupts it well within its budget.
+            asked = time.monotonic()
+            r = c.post(f"/api/runs/{mine[1]}/cancel")
+            assert r.status_code == 200 and r.json()["status"] == "planning", r.text
+        second = srv.wait_for("alice", mine[1], lambda v: v["status"] == "cancelled",
+                              timeout=30)
+        assert time.monotonic() - asked < budget - 1 and second["error"] == \
+            "cancelled while being planned"
+        assert status_of(srv, "alice", mine[2])["status"] == "cancelled"
+        with srv.client("alice") as c:
+            audit = c.get("/api/audit").json()
+        assert [(e["run_id"], e["outcome"]) for e in audit if e["action"] == "run"] == [
+            (mine[1], "cancelled"), (mine[0], "refused")]
+        assert "Traceback" not in "".join(srv.log)
+
+
+def test_sigterm_stops_in_a_bounded_grace_and_leaves_the_rest_durable(tmp_path: Path) -> None:
+    grace = 3.0
+    with silent_model_server() as model:
+        env = {**hung_planner(tmp_path, model, f"plan_budget = 120\ngrace = {grace}"),
+               "ERRANDBOT_SIM_STEP_DELAY": "1.5"}
+        srv = Server(tmp_path, env, users=("alice", "bob"))
+        srv.start()
+        try:
+            run_id = post(srv, "alice", FRIDGE)
+            view = srv.wait_for("alice", run_id, lambda v: v["status"] == "waiting")
+            with srv.client("alice") as c:
+                c.post(f"/api/runs/{run_id}/answer",
+                       json={"answer": "approve",
+                             "options_hash": view["question"]["options_hash"]})
+            srv.wait_for("alice", run_id, lambda v: v["status"] == "running" and any(
+                s["status"] == "current" for s in v["steps"]))
+            queued = [post(srv, "bob", f"{UNREAD} {n}") for n in range(3)]
+            assert srv.proc is not None
+            stopped = time.monotonic()
+            srv.proc.send_signal(signal.SIGTERM)
+            # uvicorn ends by raising the signal again once it has shut down (exit by SIGTERM).
+            assert srv.proc.wait(timeout=grace + 15) in (0, -signal.SIGTERM)
+            took = time.monotonic() - stopped
+            srv.proc = None
+            assert took < grace + 5, took
+            time.sleep(0.2)
+            log = "".join(srv.log)
+            assert "Traceback" not in log and "Finished server process" in log, log[-3000:]
+            # The running step finished; the run stopped before its next one.
+            assert f"run {run_id} stopped for the server to stop" in log
+            with Database(srv.db).read() as conn:
+                left = dict(conn.execute(select(web_runs.c.run_id, web_runs.c.status).where(
+                    web_runs.c.run_id.in_(queued))).all())
+            assert left == {r: "planning" for r in queued}  # still queued, not refused
+            # Started again: Alice's run goes on where it stopped, Bob's errands are planned.
+            srv.start()
+            view = srv.wait_for("alice", run_id, lambda v: v["status"] == "waiting"
+                                and v["question"]["kind"] == "choose", timeout=120)
+            with srv.client("alice") as c:
+                c.post(f"/api/runs/{run_id}/answer",
+                       json={"variable": "drink", "answer": "Georgia",
+                             "options_hash": view["question"]["options_hash"]})
+            view = srv.wait_for("alice", run_id, lambda v: v["status"] == "succeeded",
+                                timeout=120)
+            keys = [e["key"] for e in RunStore(Database(srv.db)).robot_log(run_id) if e["key"]]
+            assert len(keys) == len(set(keys)) == 5  # navigate, open, pick, navigate, hand over
+            assert all(status_of(srv, "bob", r)["status"] == "planning" for r in queued)
+        finally:
+            srv.stop()

@@ -99,7 +99,7 @@ def test_the_channel_goes_to_the_background_after_its_first_event() -> None:
 
 
 def test_a_job_waiting_for_a_model_lends_its_turn() -> None:
-    from errandbot.web.service import OnOneThread
+    from errandbot.web.workers import OnOneThread
 
     turns = Turns(1)
     release = threading.Event()

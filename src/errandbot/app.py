@@ -271,7 +271,7 @@ class App:
         take one lock (its in-memory index is not thread-safe), and the planner and the vision
         backend are made now and run on threads of their own at a lower CPU priority than
         answers and events (a job waiting for one lends its turn at background work)."""
-        from errandbot.web.service import OnOneThread, Serialized
+        from errandbot.web.workers import OnOneThread, Serialized
 
         self.embedder.start()
         self._library = Serialized(self.library, threading.RLock())  # type: ignore[assignment]

@@ -415,7 +415,8 @@ def cmd_serve(args: argparse.Namespace) -> int:
     wiring = Wiring(app=app, user_place=app.config.user_place or app.world.user_place,
                     images_dir=data_dir() / "images")
     web = create_app(wiring, origins, limiter=limits, workers=workers, turns=turns,
-                     max_body=settings.max_body)
+                     max_body=settings.max_body, plan_budget=settings.plan_budget,
+                     grace=settings.grace)
     shown = f"[{host}]" if ":" in host else host
     print(f"errandbot: serving http://{shown}:{port}/ (a token: errandbot users add NAME)",
           file=sys.stderr, flush=True)

@@ -16,6 +16,10 @@ errand, is background work: it runs at a lower priority and only when it has one
 thread that wants to run waits for every other runnable thread in turn, so fifty errands working
 at once would hold an answer up for seconds whatever their priority; with two turns it waits for
 at most two. Rejected alternative: a process per job, which would load the models per job.
+
+When the server is stopping, the channel stops its run at the next step (``ServerStopping``,
+raised before the step is recorded as started, where a resume picks it up without repeating
+anything).
 """
 
 from __future__ import annotations
@@ -40,6 +44,10 @@ def lower_priority() -> None:
     """Lower the calling thread's CPU priority (Linux keeps one per thread); else do nothing."""
     with contextlib.suppress(AttributeError, OSError):
         os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), LOW_PRIORITY)
+
+
+class ServerStopping(Exception):
+    """The server is stopping: the job ends here, its run left for the next start to resume."""
 
 
 class Turns:
@@ -91,13 +99,18 @@ class WebChannel:
 
     def __init__(self, run_id: str, publish: Callable[[dict[str, Any]], None],
                  on_action: Callable[[dict[str, Any]], None] | None = None,
-                 background: Callable[[], None] = lower_priority) -> None:
+                 background: Callable[[], None] = lower_priority,
+                 stopping: Callable[[], bool] = lambda: False,
+                 on_first_event: Callable[[], None] | None = None) -> None:
         """Publish the events of run ``run_id``; ``on_action`` sees each finished robot step;
-        ``background()`` is called once, after the first event (``Turns.take``)."""
+        ``background()`` is called once, after the first event (``Turns.take``), and
+        ``on_first_event()`` before it; a step does not start once ``stopping()``."""
         self.run_id = run_id
         self.publish = publish
         self.on_action = on_action
         self.background = background
+        self.stopping = stopping
+        self.on_first_event = on_first_event
         self.lowered = False
 
     def confirm(self, instruction: str, steps: list[str], eus: str,
@@ -112,6 +125,11 @@ class WebChannel:
 
     def notify(self, event: Event) -> None:
         """Forward a progress event to the owner's pages (and robot actions to the audit)."""
+        if self.on_first_event is not None:
+            first, self.on_first_event = self.on_first_event, None
+            first()
+        if event.kind == "step" and self.stopping():
+            raise ServerStopping(f"run {self.run_id} stops before its next step")
         if event.kind == "action" and self.on_action is not None:
             self.on_action(event.data)
         self.publish({"type": "event", "run_id": self.run_id, "kind": event.kind,

@@ -61,9 +61,12 @@ from errandbot.web.channel import Turns
 from errandbot.web.events import EventHub
 from errandbot.web.limits import MAX_BODY, BodyTooLarge, RateLimiter, rates_from_env, read_body
 from errandbot.web.service import (
+    GRACE_S,
+    PLAN_BUDGET_S,
     Conflict,
     NotFound,
     RunService,
+    Unavailable,
     Unprocessable,
     Wiring,
 )
@@ -307,6 +310,8 @@ def _status_of(exc: ErrandError) -> int:
         return 422
     if isinstance(exc, InputError):
         return 400
+    if isinstance(exc, Unavailable):
+        return 503
     return 500
 
 
@@ -379,13 +384,16 @@ def openapi_schema(app: FastAPI) -> dict[str, Any]:
 
 def create_app(wiring: Wiring, allowed_origins: list[str],
                limiter: RateLimiter | None = None, workers: int = 16,
-               turns: Turns | None = None, max_body: int = MAX_BODY) -> FastAPI:
+               turns: Turns | None = None, max_body: int = MAX_BODY,
+               plan_budget: float = PLAN_BUDGET_S, grace: float = GRACE_S) -> FastAPI:
     """The FastAPI application of ``errandbot serve``; background work takes ``turns``;
-    request bodies are at most ``max_body`` bytes."""
+    request bodies are at most ``max_body`` bytes; a plan may take ``plan_budget`` seconds;
+    stopping, running steps get ``grace`` seconds."""
     users = UserStore(wiring.database)
     audit = AuditLog(wiring.database)
     hub = EventHub()
-    service = RunService(wiring, audit, hub, workers=workers, turns=turns)
+    service = RunService(wiring, audit, hub, workers=workers, turns=turns,
+                         plan_budget=plan_budget)
     lanes = Lanes()
     limits = limiter or RateLimiter(rates_from_env())
     allowed = frozenset(o.rstrip("/") for o in allowed_origins)
@@ -415,7 +423,10 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
         watcher = asyncio.create_task(watch_tokens())
         yield
         watcher.cancel()
-        await run_in_threadpool(service.close)
+        left = await run_in_threadpool(service.stop, grace)
+        if left:
+            log.info("%d job(s) still working after %g s; their runs go on at the next start",
+                     left, grace)
 
     app = FastAPI(
         title="errandbot",
@@ -428,6 +439,7 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
         redoc_url=None,
     )
     app.state.service = service
+    app.state.grace = grace
     app.state.hub = hub
     app.state.users = users
     app.state.limits = limits
@@ -656,14 +668,19 @@ def serve(app: FastAPI, sock: socket.socket, log_level: str = "info",
 
     ``X-Forwarded-For`` is believed only from the proxies in ``forwarded_allow_ips``
     (``serve.forwarded_allow_ips``); by default from none, so a client cannot pick the address
-    its failed logins are counted against. (uvicorn's own default believes 127.0.0.1.)
+    its failed logins are counted against. (uvicorn's own default believes 127.0.0.1.) SIGTERM
+    or Ctrl-C: the service takes no new work at once, and the server exits once running steps
+    have stopped or the grace (``serve.grace``) is over.
     """
     import uvicorn
 
     proxies = list(forwarded_allow_ips or [])
+    service: RunService = app.state.service
+    grace: float = app.state.grace
     config = uvicorn.Config(app, log_level=log_level, ws="websockets-sansio", lifespan="on",
                             server_header=False, proxy_headers=bool(proxies),
-                            forwarded_allow_ips=proxies or None)
+                            forwarded_allow_ips=proxies or None,
+                            timeout_graceful_shutdown=max(1, int(grace + 0.999)))
     mask_logs()
     package = logging.getLogger("errandbot")
     if not package.handlers:  # errandbot's own lines beside uvicorn's, in the server's log
@@ -672,4 +689,10 @@ def serve(app: FastAPI, sock: socket.socket, log_level: str = "info",
         package.addHandler(handler)
         package.setLevel(log_level.upper())
         package.propagate = False
-    uvicorn.Server(config).run(sockets=[sock])
+
+    class Server(uvicorn.Server):
+        def handle_exit(self, sig: int, frame: Any) -> None:
+            service.begin_stop(grace)  # no new work, running steps head for a stop at once
+            super().handle_exit(sig, frame)
+
+    Server(config).run(sockets=[sock])

@@ -14,6 +14,15 @@ through it the errand flow of ``errandbot.errands``; it reads and changes runs o
 being planned, corrections). Design decision: a bounded thread pool, because the runtime, the
 robot backends and the models are synchronous code. Rejected alternative: one process per run,
 which would load the models once per run on a 2-core machine.
+
+Planning is fair and bounded: a person has at most one errand being recalled or planned at a
+time, the rest wait in their own queue, so one person's errands never queue ahead of another's
+on the planner; a plan gets ``plan_budget`` seconds on the planner's thread, then it is given up
+(``web.workers``) and the errand refused in one line; a cancel stops an errand in its queue or
+in the middle of its planning. Stopping (SIGTERM) takes no new work, gives running steps
+``grace`` seconds to reach their next step (where they stop, durable, to resume at the next
+start), and leaves the errands still queued for planning in ``web_runs``, planned at the next
+start.
 """
 
 from __future__ import annotations
@@ -23,8 +32,8 @@ import math
 import os
 import threading
 import time
+from collections import deque
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -34,7 +43,7 @@ from sqlalchemy import insert, select, update
 from errandbot import errands
 from errandbot.app import App
 from errandbot.channels.base import Channel
-from errandbot.errors import ChoiceError, ErrandError, InputError
+from errandbot.errors import ChoiceError, ErrandError, InputError, PlanError
 from errandbot.places import PlaceMap, Pose
 from errandbot.runs import REJECT, AnswerRejected, RunStore
 from errandbot.runtime import RunReport
@@ -51,8 +60,9 @@ from errandbot.template import (
 )
 from errandbot.web.audit import AuditLog
 from errandbot.web.auth import User
-from errandbot.web.channel import Turns, WebChannel, lower_priority
+from errandbot.web.channel import ServerStopping, Turns, WebChannel
 from errandbot.web.events import EventHub
+from errandbot.web.workers import abandon_when
 
 log = logging.getLogger("errandbot.web")
 
@@ -118,6 +128,25 @@ class Unprocessable(InputError):
     """The request is well-formed but cannot be applied (not among the options, a bad pose)."""
 
 
+class Unavailable(ErrandError):
+    """The server is stopping and takes no new errand."""
+
+
+class PlanTimeout(PlanError):
+    """Planning took longer than the errand's budget (``serve.plan_budget``)."""
+
+
+class PlanCancelled(ErrandError):
+    """The person cancelled the errand while it was queued or being planned."""
+
+
+PLAN_BUDGET_S = 60.0
+"""Seconds a plan may take on the planner's thread (``serve.plan_budget``)."""
+
+GRACE_S = 10.0
+"""Seconds a stopping server gives running steps (``serve.grace``)."""
+
+
 def _printable(text: str, what: str, empty: str) -> str:
     """``text`` stripped; ``InputError`` (``empty`` if there is none) unless it is printable
     text of at most ``MAX_INSTRUCTION`` characters."""
@@ -148,10 +177,13 @@ class RunService:
     """Starts, answers, corrects, cancels and shows the runs of the web server's people."""
 
     def __init__(self, wiring: Wiring, audit: AuditLog, hub: EventHub,
-                 workers: int = 16, turns: Turns | None = None) -> None:
+                 workers: int = 16, turns: Turns | None = None,
+                 plan_budget: float = PLAN_BUDGET_S) -> None:
         """Use ``wiring``; log to ``audit``; publish on ``hub``; run work on ``workers`` threads,
-        of which those holding one of ``turns`` do background work (see ``web.channel``)."""
+        of which those holding one of ``turns`` do background work (see ``web.channel``); a
+        plan may take ``plan_budget`` seconds."""
         self.wiring = wiring
+        self.plan_budget = plan_budget
         self.runs = wiring.runs
         self.db: Database = wiring.database
         self.audit = audit
@@ -163,16 +195,32 @@ class RunService:
         self._active: dict[str, bool] = {}
         self._cancel_planning: set[str] = set()
         self._robot_audit: dict[int, list[dict[str, Any]]] = {}
+        self._queued: dict[int, deque[tuple[str, Callable[[], RunReport]]]] = {}
+        self.stopping = False
+        self._stop_by: float | None = None
 
-    def close(self) -> None:
-        """Wait for the work in progress to reach a stop."""
+    def begin_stop(self, grace: float = GRACE_S) -> None:
+        """Take no new work from now on: new errands are refused, running jobs stop at their
+        next step, planning is given up (the errands stay queued in ``web_runs``); the jobs
+        get ``grace`` seconds from now (the first call counts)."""
+        if self._stop_by is None:
+            self._stop_by = time.monotonic() + grace
+        self.stopping = True
+
+    def stop(self, grace: float = GRACE_S) -> int:
+        """``begin_stop``, then wait until its grace is over at most for the jobs in progress
+        to stop; how many are still working (left as they are: durable, resumed at the next
+        start)."""
+        self.begin_stop(grace)
+        assert self._stop_by is not None
+        deadline = self._stop_by
         while True:
             with self._lock:
-                threads = list(self._threads)
-            if not threads:
-                return
-            for thread in threads:
-                thread.join()
+                threads = [t for t in self._threads if t.is_alive()]
+            left = deadline - time.monotonic()
+            if not threads or left <= 0:
+                return len(threads)
+            threads[0].join(timeout=min(left, 0.2))
 
     # ------------------------------------------------------------------ ownership
 
@@ -197,8 +245,11 @@ class RunService:
 
     def start(self, user: User, instruction: str, correction: Correction | None = None,
               corrects: str | None = None) -> dict[str, Any]:
-        """Record a new errand of ``user`` and start planning it in a worker; returns at once."""
+        """Record a new errand of ``user`` and start planning it in a worker (after the person's
+        errands sent before it); returns at once."""
         instruction = checked_instruction(instruction)
+        if self.stopping:
+            raise Unavailable("the server is stopping; send the errand again once it is back")
         run_id = os.urandom(6).hex()
         now = time.time()
         with self.db.write() as conn:
@@ -209,19 +260,81 @@ class RunService:
             self.audit.add(conn, user.name, "errand", run_id, instruction=instruction,
                            corrects=corrects, correction=correction[0] if correction else None)
 
-        def job() -> RunReport:
-            # Recalling or planning is not what someone's answer waits for: background work.
-            self.turns.take()
-            channel = self._channel(user, run_id)
-            channel.lowered = True
-            return self.wiring.start(run_id, instruction, channel, correction)
-
-        self._kick(user, run_id, job)
+        self._queue_start(user, run_id, self._start_job(user, run_id, instruction, correction))
         return {"run_id": run_id, "status": RunStatus.PLANNING, "instruction": instruction,
                 "corrects": corrects}
 
-    def _channel(self, user: User, run_id: str) -> WebChannel:
-        """The channel of one job; its robot actions are audited when the job stops."""
+    def _start_job(self, user: User, run_id: str, instruction: str,
+                   correction: Correction | None) -> Callable[[], RunReport]:
+        """The job that recalls or plans ``run_id`` (given up when cancelled, over budget or
+        the server stops) and runs it; the person's next errand starts when its run does."""
+        planning = [True]
+
+        def check(started: float | None) -> None:
+            if not planning[0]:
+                return
+            if self.stopping:
+                raise ServerStopping("the server is stopping")
+            if run_id in self._cancel_planning:
+                raise PlanCancelled("cancelled while it was being planned")
+            if started is not None and time.monotonic() - started > self.plan_budget:
+                raise PlanTimeout(f"planning took longer than {self.plan_budget:g} s "
+                                  "(serve.plan_budget); the errand was not planned")
+
+        def planned() -> None:
+            if planning[0]:
+                planning[0] = False
+                self._next_start(user)
+
+        def job() -> RunReport:
+            try:
+                # Recalling or planning is not what someone's answer waits for: background work.
+                self.turns.take()
+                check(None)
+                channel = self._channel(user, run_id, on_first_event=planned)
+                channel.lowered = True
+                with abandon_when(check):
+                    return self.wiring.start(run_id, instruction, channel, correction)
+            finally:
+                planned()
+
+        return job
+
+    def _queue_start(self, user: User, run_id: str, job: Callable[[], RunReport]) -> None:
+        """Start ``job`` now if ``user`` has no errand being planned, else after theirs."""
+        with self._lock:
+            waiting = self._queued.get(user.id)
+            if waiting is not None:
+                waiting.append((run_id, job))
+                return
+            self._queued[user.id] = deque()
+        self._kick(user, run_id, job)
+
+    def _next_start(self, user: User) -> None:
+        """``user``'s errand being planned got its plan (or gave up): start their next one."""
+        with self._lock:
+            waiting = self._queued.get(user.id)
+            if not waiting or self.stopping:
+                self._queued.pop(user.id, None)
+                return
+            run_id, job = waiting.popleft()
+        self._kick(user, run_id, job)
+
+    def _unqueue(self, user: User, run_id: str) -> bool:
+        """Take ``run_id`` out of ``user``'s queue of errands waiting to be planned."""
+        with self._lock:
+            waiting = self._queued.get(user.id)
+            for entry in list(waiting or ()):
+                if entry[0] == run_id:
+                    assert waiting is not None
+                    waiting.remove(entry)
+                    return True
+        return False
+
+    def _channel(self, user: User, run_id: str,
+                 on_first_event: Callable[[], None] | None = None) -> WebChannel:
+        """The channel of one job; its robot actions are audited when the job stops; it stops
+        the job at its next step once the server is stopping."""
         def publish(message: dict[str, Any]) -> None:
             self.hub.publish(user.id, self.public(run_id, message))
 
@@ -233,11 +346,14 @@ class RunService:
                                           outcome=str(data.get("status")),
                                           skill=data.get("skill"), args=data.get("args")))
 
-        return WebChannel(run_id, publish, on_action, background=self.turns.take)
+        return WebChannel(run_id, publish, on_action, background=self.turns.take,
+                          stopping=lambda: self.stopping, on_first_event=on_first_event)
 
     def _kick(self, user: User, run_id: str, job: Callable[[], RunReport] | None = None) -> None:
         """Run ``job`` (default: resume) for ``run_id`` in a worker, one worker per run."""
         with self._lock:
+            if self.stopping:
+                return  # what it would do is durable: the next start does it
             if run_id in self._active:
                 self._active[run_id] = True
                 return
@@ -260,9 +376,10 @@ class RunService:
     def _work(self, user: User, run_id: str, job: Callable[[], RunReport]) -> None:
         try:
             with self._slots:
-                self._run_job(user, run_id, job)
+                if not self.stopping:
+                    self._run_job(user, run_id, job)
             with self._lock:
-                again = self._active.get(run_id, False)
+                again = self._active.get(run_id, False) and not self.stopping
                 if not again:
                     self._active.pop(run_id, None)
                 else:
@@ -285,6 +402,17 @@ class RunService:
     def _job(self, user: User, run_id: str, job: Callable[[], RunReport]) -> None:
         try:
             report = job()
+        except ServerStopping:
+            log.info("run %s stopped for the server to stop; it goes on at the next start",
+                     run_id)
+            return
+        except PlanCancelled:
+            self._cancel_planning.discard(run_id)
+            self._set_web_status(run_id, RunStatus.CANCELLED, "cancelled while being planned")
+            self.audit.record(user.name, "run", run_id, outcome=RunStatus.CANCELLED)
+            self.hub.publish(user.id, {"type": "run", "run_id": run_id,
+                                       "status": RunStatus.CANCELLED})
+            return
         except ErrandError as exc:
             message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
             if self.runs.exists(run_id):
@@ -434,12 +562,23 @@ class RunService:
         return started
 
     def cancel(self, user: User, run_id: str) -> dict[str, Any]:
-        """Cancel the run: at once if it waits, at its next safe point if it is running."""
-        if not self._owned(user, run_id).stored:
+        """Cancel the run: at once if it waits (for the person, or for its turn to be planned),
+        within a moment if it is being planned, at its next safe point if it is running."""
+        row = self._owned(user, run_id)
+        if not row.stored and row.status != RunStatus.PLANNING:
+            return {"run_id": run_id, "status": row.status,
+                    "message": f"had already ended: {row.status}"}
+        if not row.stored and self._unqueue(user, run_id):
+            self._set_web_status(run_id, RunStatus.CANCELLED, "cancelled before it was planned")
+            self.audit.record(user.name, "cancel", run_id, outcome=RunStatus.CANCELLED)
+            self.hub.publish(user.id, {"type": "run", "run_id": run_id,
+                                       "status": RunStatus.CANCELLED})
+            return {"run_id": run_id, "status": RunStatus.CANCELLED, "message": "cancelled"}
+        if not row.stored:
             self._cancel_planning.add(run_id)
             self.audit.record(user.name, "cancel", run_id, outcome="requested")
             return {"run_id": run_id, "status": RunStatus.PLANNING,
-                    "message": "cancel requested; the errand stops once it is planned"}
+                    "message": "cancel requested; planning stops within a moment"}
         record = self.runs.cancel(run_id)
         self.audit.record(user.name, "cancel", run_id, outcome=record.status)
         self.hub.publish(user.id, {"type": "run", "run_id": run_id, "status": record.status})
@@ -637,91 +776,41 @@ class RunService:
     # ------------------------------------------------------------------ restart
 
     def recover(self) -> int:
-        """After a restart: refuse errands lost while planning, resume runs a crash stopped."""
+        """After a restart: plan again the errands a stop left unplanned (in the order they
+        came), resume the runs a crash or a stop left running."""
         active = self.runs.ids_with_status(ACTIVE)
         with self.db.read() as conn:
             rows = conn.execute(select(web_runs).where(
-                (web_runs.c.status == RunStatus.PLANNING) | web_runs.c.run_id.in_(active))).all()
+                (web_runs.c.status == RunStatus.PLANNING) | web_runs.c.run_id.in_(active))
+                .order_by(web_runs.c.created_at)).all()
         stored = self.runs.statuses(r.run_id for r in rows)
         resumed = 0
         for row in rows:
             state = stored.get(row.run_id)
+            user = User(id=row.user_id, name=self._user_name(row.user_id), created_at=0.0)
             if state is None:
                 if row.status == RunStatus.PLANNING:
-                    self._set_web_status(row.run_id, RunStatus.REFUSED,
-                                         "the server stopped while planning; send the errand "
-                                         "again")
+                    self._replan(user, row)
                 continue
             if state.status not in ACTIVE:
                 continue
             if state.status == RunStatus.WAITING and self.runs.question(row.run_id) is not None:
                 continue
-            user = User(id=row.user_id, name=self._user_name(row.user_id), created_at=0.0)
             self._kick(user, row.run_id)
             resumed += 1
         return resumed
+
+    def _replan(self, user: User, row: Any) -> None:
+        """Queue again for planning an errand that a stop left unplanned."""
+        correction: Correction | None = None
+        if row.correction and row.corrects and self.runs.exists(row.corrects):
+            previous = list(self.runs.get(row.corrects).script.get("plan", []))
+            correction = (str(row.correction), previous)
+        self._queue_start(user, row.run_id,
+                          self._start_job(user, row.run_id, row.instruction, correction))
 
     def _user_name(self, user_id: int) -> str:
         from errandbot.web.auth import UserStore
 
         found = UserStore(self.db).get(user_id)
         return found.name if found is not None else f"user-{user_id}"
-
-
-class Serialized:
-    """An object whose method calls all take one lock: for a part that is not thread-safe
-    (the task library's in-memory index, a model) shared by the server's worker threads."""
-
-    def __init__(self, target: Any, lock: threading.RLock | None = None) -> None:
-        """Wrap ``target``; calls hold ``lock`` (a new one by default)."""
-        object.__setattr__(self, "_target", target)
-        object.__setattr__(self, "_lock", lock or threading.RLock())
-
-    def __getattr__(self, name: str) -> Any:
-        """The target's attribute; a method comes back wrapped in the lock."""
-        value = getattr(self._target, name)
-        if not callable(value):
-            return value
-        lock = self._lock
-
-        def call(*args: Any, **kwargs: Any) -> Any:
-            with lock:
-                return value(*args, **kwargs)
-
-        return call
-
-
-class OnOneThread:
-    """A part (a model) made and called on one thread of its own, of lower CPU priority.
-
-    Calls from any thread wait their turn on that thread, so the part is never used by two
-    threads at once, and the threads it creates for inference (ONNX Runtime's, llama.cpp's)
-    inherit its priority (Linux keeps a nice value per thread): a model busy reading a menu
-    yields the CPU to answers and live events. Where the priority cannot be lowered it is left.
-    """
-
-    def __init__(self, make: Callable[[], Any], name: str = "model",
-                 turns: Turns | None = None) -> None:
-        """Make the part with ``make()`` on the new thread; a caller holding one of ``turns``
-        lends it while it waits for its call (the model's thread runs no job's Python)."""
-        pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix=name,
-                                  initializer=lower_priority)
-        object.__setattr__(self, "_pool", pool)
-        object.__setattr__(self, "_turns", turns)
-        object.__setattr__(self, "_target", pool.submit(make).result())
-
-    def __getattr__(self, name: str) -> Any:
-        """The part's attribute; a method comes back as a call on the part's thread."""
-        value = getattr(self._target, name)
-        if not callable(value):
-            return value
-        pool, turns = self._pool, self._turns
-
-        def call(*args: Any, **kwargs: Any) -> Any:
-            future = pool.submit(value, *args, **kwargs)
-            if turns is None:
-                return future.result()
-            with turns.lent():
-                return future.result()
-
-        return call
