@@ -690,3 +690,24 @@ def test_everyday_phrasings_at_home(home: Planner, text: str, expected: list[str
                                     not_done: list[str]) -> None:
     plan = home.plan(text)
     assert (plan.steps, [n.text for n in plan.not_done]) == (expected, not_done)
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Tell Inaba, not Inoue, that the meeting moved to Friday.",
+     ["Go to Inaba's desk", "Find the person Inaba", "Say the meeting moved to Friday"]),
+    ("Boss coffee pls, im parched",
+     ["Go to the fridge", "Find the Boss coffee", "Pick the Boss coffee", "Go to the @user@",
+      "Pass"]),
+    ("Buy me @food@ at the Subway and leave it on my desk, I'll be in a meeting.",
+     ["Go to the Subway", "Buy @food@", "Go to my desk", "Place it"]),
+])
+def test_asides_and_how_the_person_is_ask_for_nothing(planner: Planner, text: str,
+                                                       expected: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+def test_greetings_and_where_others_are_going_ask_for_nothing(home: Planner) -> None:
+    assert home.plan("Hiya! Bring Ken @snack@ from the larder, he's off out.").steps == [
+        "Go to the larder", "Pick @snack@", "Go to Ken's room", "Find the person Ken", "Pass"]
+    assert home.plan("Go back to your dock, you're done for today.").steps == ["Go to your dock"]

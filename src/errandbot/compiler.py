@@ -473,11 +473,13 @@ def _identifying(word: str) -> bool:
 
 
 def _looks_like_person(text: str) -> bool:
-    """A name ("Sophie") or a description of a person ("the person wearing a red shirt")."""
+    """A name ("Sophie") or a description of a person ("the person wearing a red shirt"); not
+    a capitalised word that is never a name ("Monday", "Tomorrow")."""
     if lexicon.names_person(text):
         return True
     words = text.split()
-    return len(words) == 1 and words[0][:1].isupper() and words[0][1:].islower()
+    return len(words) == 1 and words[0][:1].isupper() and words[0][1:].islower() and \
+        words[0] not in lexicon.NOT_NAMES
 
 
 def _normalise(step: str) -> str:

@@ -184,12 +184,17 @@ POLITE_ENDINGS = re.compile(
 """How a request ends after its last clause ("..., please", "... if you can")."""
 
 CHATTER = re.compile(
-    r"^(?:(?:good )?(?:morning|afternoon|evening)|hi|hello|hey|thanks|thank you(?: so much)?|"
+    r"^(?:(?:good )?(?:morning|afternoon|evening)|hi|hiya|heya|hello|hey|hey there|hey robot|"
+    r"yo|oi|thanks|thank you(?: so much)?|"
     r"cheers|sorry(?: to bother you)?|excuse me|listen|look|great|cool|perfect|awesome|"
     r"ugh|oh|ok|okay|hmm+|hm|um+|uh+|er+m?|ah+|well|right|quick|quickly|hurry|"
     r"(?:so |really |very |a bit |soo+ )?(?:tired|exhausted|knackered|shattered|starving|hungry|"
     r"thirsty|bored|sleepy|busy|swamped)|"
     r"you're (?:a|the) \w+|you are (?:a|the) \w+|that's (?:all|it)|be a dear|"
+    r"(?:you're|you are) (?:done|finished|free)(?: for (?:the day|today|now|tonight))?|"
+    r"(?:i'm|im|i am) (?:so |really |literally |about to be )?(?:dying|starving|parched|"
+    r"famished|freezing|boiling|knackered|wiped|exhausted|shattered|sick|ill|poorly|late|"
+    r"stuck|swamped|in a rush|in a hurry)(?: of (?:thirst|hunger))?|"
     r"no rush|no hurry|take your time)$"
     r"|^(?:i|he|she|they|we|it|there(?! is| are|'s| was| were)|that|this|someone|somebody|"
     r"everyone|nobody|"
@@ -199,7 +204,7 @@ CHATTER = re.compile(
     r"(?-i:[A-Z])[\w-]+(?= (?:always|never|usually|often|just|asked|said|told|wants|needs|is|"
     r"was|has|had|called|texted|"
     r"likes|loves|hates)\b))"
-    r"(?:'s|'re|'ve|'m|'d| is| are| was| were| has| have| had| am| think| know| guess| hope| "
+    r"(?:'s|'re|'ve|'m|'d|'ll| is| are| was| were| has| have| had| am| think| know| guess| hope| "
     r"believe| feel| left| put| asked| forgot| said| told| want| wants| needs| likes| loves| "
     r"usually| always| never| just| only| might| may| must| will| won't| can't| couldn't| "
     r"should| shouldn't| did| didn't| do| don't| does| doesn't)\b(?!.*\b(?:you to|for me)\b)",

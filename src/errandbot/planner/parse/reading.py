@@ -155,7 +155,8 @@ _ROUTE = re.compile(r",?\s+(?:through|via|by way of|by crossing|crossing|passing
 """The way to go ("through the main door"): the robot plans its own route."""
 _VOCATIVE = re.compile(r"^(?P<name>[A-Za-z][\w'-]*)\s*,?\s+(?P<rest>.+)$")
 _I_AM_AT = re.compile(
-    r"^i(?:'m| am)\s+(?:now\s+|still\s+|just\s+|over\s+)?(?:sitting\s+|standing\s+|lying\s+|"
+    r"^(?:i(?:'m| am)|im|i(?:'ll| will) be|i'?m going to be)\s+(?:now\s+|still\s+|just\s+|over\s+)?"
+    r"(?:sitting\s+|standing\s+|lying\s+|"
     r"working\s+)?(?P<prep>at|in|on|by|near|in front of|next to)\s+(?P<place>.+)$",
     re.IGNORECASE,
 )
@@ -677,6 +678,13 @@ def _telegram(pieces: list[str], kinds: Kinds | None, said: str) -> list[str] | 
     return out if len(used) == len(items) else None  # "Ken. Beer.": for whom is not said
 
 
+_ASIDE_NOT = re.compile(
+    r",\s*(?:and\s+)?not\s+(?P<gone>[^,.;!?]{1,40}?),\s*(?=(?:that|to|from|in|on|at|for|"
+    r"and|with|please|into|out of)\b)", re.IGNORECASE)
+"""A contrast set between commas inside a clause ("Tell Inaba, not Inoue, that ..."; "the
+tea, not the coffee, from the fridge"): the clause goes on after it, so it replaces nothing."""
+
+
 def read(instruction: str, kinds: Kinds | None = None) -> Reading:
     """Read ``instruction``: the clauses to plan, the parts not done, the released variables.
     ``kinds`` (from the world) tells places and people apart where a correction names one."""
@@ -693,6 +701,17 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         reading.changed = True
     kept: list[str] = []
     released: list[str] = []
+    for aside in reversed(list(_ASIDE_NOT.finditer(instruction))):
+        # "Tell Professor Inaba, not Inoue, that ...": who it is not, said on the way. Not
+        # "not for me, for Ken" (the same preposition again: a swap), nor after "no" or "wait"
+        gone, after = aside.group("gone").split(), instruction[aside.end():].split()
+        before = instruction[: aside.start()].rstrip().lower()
+        if gone and after and gone[0].lower() == after[0].lower().strip(",") or \
+                re.search(r"\b(?:no|wait|sorry|actually|hang on|hold on)$", before):
+            continue
+        released += variables_in(aside.group("gone"))
+        instruction = f"{instruction[: aside.start()]} {instruction[aside.end():]}"
+        reading.changed = True
     negated_last = False
     pending = False
     names: list[str] = []
@@ -793,8 +812,9 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             continue
         here = _I_AM_AT.match(text)
         if here is not None:
-            reading.user_at = here.group("place")  # "I'm on the sofa, bring @snack@ here"
-            reading.changed = True
+            if kinds is None or kinds(here.group("place")) == "place":
+                reading.user_at = here.group("place")  # "I'm on the sofa, bring @snack@ here"
+            reading.changed = True  # "I'll be in a meeting": where no robot goes; nothing asked
             continue
         there = _THEY_ARE_AT.match(text)
         if there is not None and there.group("who") in lexicon.NOT_NAMES - {"He", "She", "They"}:
