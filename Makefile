@@ -3,7 +3,7 @@
 # the heavy real parts (the markers in pyproject.toml; tests/conftest.py gives them).
 .PHONY: setup demo test check lint bench
 
-FAST = not model and not ocr and not postgres and not ros and not browser and not eus and not slow
+FAST = not model and not ocr and not postgres and not ros and not ros2 and not browser and not eus and not slow
 
 setup:
 	@bash scripts/setup.sh
@@ -14,6 +14,7 @@ demo:
 
 test: setup
 	@bash scripts/ros-deps.sh
+	@bash scripts/ros2-deps.sh
 	.venv/bin/ruff check src tests benchmarks
 	.venv/bin/mypy
 	.venv/bin/python -m pytest -q

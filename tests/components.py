@@ -14,7 +14,7 @@ import os
 
 import pytest
 
-COMPONENTS = ("model", "ros", "postgres", "browser", "eus", "ocr")
+COMPONENTS = ("model", "ros", "ros2", "postgres", "browser", "eus", "ocr")
 """The heavy real parts, one pytest marker each (registered in ``pyproject.toml``)."""
 
 

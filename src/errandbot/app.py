@@ -83,6 +83,15 @@ def _ros1_robot(app: App, state: dict[str, Any] | None = None,
             else Ros1Robot(app.world, site, on_progress=on_progress))
 
 
+def _ros2_robot(app: App, state: dict[str, Any] | None = None,
+                on_progress: Callable[[dict[str, Any]], None] | None = None) -> Robot:
+    from errandbot.robot.ros2 import Ros2Robot
+
+    site = app.config.ros2_site
+    return (Ros2Robot.from_state(app.world, state, site, on_progress=on_progress) if state
+            else Ros2Robot(app.world, site, on_progress=on_progress))
+
+
 def _database(app: App, target: str) -> Any:
     from errandbot.store import Database
 
@@ -109,7 +118,7 @@ def _terminal_channel(app: App, choices: dict[str, str], approve: bool = False,
 BACKENDS: dict[str, dict[str, Factory]] = {
     "planner": {"local": _planner("local"), "openai": _planner("openai")},
     "vision": {"reader": _reader_vision, "openai": _openai_vision},
-    "robot": {"sim": _sim_robot, "ros1": _ros1_robot},
+    "robot": {"sim": _sim_robot, "ros1": _ros1_robot, "ros2": _ros2_robot},
     "store": {"sqlite": _database, "postgresql": _database},
     "channel": {"scripted": _scripted_channel, "terminal": _terminal_channel},
 }

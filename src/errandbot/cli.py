@@ -581,6 +581,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("sim-ros", add_help=False,
                        help="serve the simulated world as ROS nodes (errandbot sim-ros --help)")
     p.set_defaults(func=lambda _args: _sim_ros([]))
+    p = sub.add_parser("sim-ros2", add_help=False,
+                       help="serve the simulated world as ROS 2 nodes (errandbot sim-ros2 --help)")
+    p.set_defaults(func=lambda _args: _sim_ros2([]))
     return parser
 
 
@@ -589,6 +592,13 @@ def _sim_ros(argv: list[str]) -> int:
     from errandbot.robot.sim_ros import main as sim_ros_main
 
     return sim_ros_main(argv)
+
+
+def _sim_ros2(argv: list[str]) -> int:
+    """``errandbot sim-ros2``: its own options go to the simulator node."""
+    from errandbot.robot.sim_ros2 import main as sim_ros2_main
+
+    return sim_ros2_main(argv)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -603,6 +613,8 @@ def main(argv: list[str] | None = None) -> int:
             return 2
     if raw[:1] == ["sim-ros"]:
         return _sim_ros(raw[1:])
+    if raw[:1] == ["sim-ros2"]:
+        return _sim_ros2(raw[1:])
     parser = build_parser()
     args = parser.parse_args(raw)
     from errandbot.redact import mask_logs

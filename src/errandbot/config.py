@@ -26,7 +26,7 @@ from errandbot.redact import MASK, redacted
 
 PLANNERS = ("local", "openai")
 VISIONS = ("reader", "openai")
-ROBOTS = ("sim", "ros1")
+ROBOTS = ("sim", "ros1", "ros2")
 
 
 @dataclass
@@ -100,7 +100,8 @@ class Config:
 
     ``robot`` is ``sim`` (the simulated world in this process) or ``ros1`` (a ROS 1 robot on the
     master ``ROS_MASTER_URI`` names, wired by ``ros_site``: a packaged name or a YAML path,
-    default the one that ships for the world; see docs/ros.md).
+    default the one that ships for the world; see docs/ros.md) or ``ros2`` (a ROS 2 / Nav2 robot
+    on the graph the environment's ``ROS_DOMAIN_ID`` names, wired by ``ros2_site`` likewise).
     """
 
     world: str = "eng2"
@@ -109,6 +110,7 @@ class Config:
     user_place: str | None = None
     robot: str = "sim"
     ros_site: str | None = None
+    ros2_site: str | None = None
     receiver: str = "*ri*"
     planner: PlannerConfig = field(default_factory=PlannerConfig)
     vision: VisionConfig = field(default_factory=VisionConfig)
@@ -244,7 +246,8 @@ def _typed(f: dataclasses.Field[Any], value: Any, where: str) -> Any:
 
 def _apply_env(cfg: Config) -> None:
     """``ERRANDBOT_<SETTING>`` and ``ERRANDBOT_<SECTION>_<SETTING>`` override the file."""
-    for key in ("world", "db", "user_place", "skills", "robot", "ros_site", "receiver"):
+    for key in ("world", "db", "user_place", "skills", "robot", "ros_site", "ros2_site",
+                "receiver"):
         value = os.environ.get(f"ERRANDBOT_{key.upper()}")
         if value:
             _set(cfg, key, value, f"ERRANDBOT_{key.upper()}", key)

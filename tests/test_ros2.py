@@ -1,0 +1,324 @@
+"""The ROS 2 backend over a real ROS 2 graph: ``errandbot sim-ros2`` serves the simulated world
+as rclpy nodes (Nav2's NavigateToPose, the camera topic, the skill servers) and ``errandbot run
+--robot ros2`` drives it, in processes of their own on loopback only
+(``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``, a domain id of the module's own).
+
+Every ROS 2 client runs in a subprocess: this pytest process may hold ROS 1's message modules
+(tests/test_ros1.py), and one process talks to one ROS. What the simulator's servers received
+comes from its ``~/state`` service, read by a small rclpy client process.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import random
+import signal
+import sqlite3
+import subprocess
+import sys
+import textwrap
+import time
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from components import require
+from errandbot.places import PlaceMap
+from errandbot.robot.ros2.graph import goal_uuid
+from errandbot.robot.sim_ros2 import READY
+
+pytestmark = [pytest.mark.ros2, pytest.mark.ocr]
+
+SUBWAY = "/eng2/2f/subway-front"
+FRIDGE = "/eng2/7f/room73B2-fridge-front"
+DESK = "/eng2/7f/room73B2-desk-front"
+NAV = "/navigate_to_pose"
+
+
+def _ros2_missing() -> str | None:
+    probe = subprocess.run([sys.executable, "-c", "import rclpy, nav2_msgs.action, "
+                            "errandbot_msgs.action"], capture_output=True, text=True, timeout=60)
+    if probe.returncode != 0:
+        last = (probe.stderr.strip().splitlines() or ["?"])[-1]
+        return f"rclpy or the built interfaces do not import ({last}); run scripts/ros2-deps.sh"
+    return None
+
+
+@pytest.fixture(scope="module")
+def env(tmp_path_factory: pytest.TempPathFactory) -> dict[str, str]:
+    """The environment of every process here: loopback discovery, a domain of this module's."""
+    require("ros2", _ros2_missing())
+    home = tmp_path_factory.mktemp("ros2")
+    out = {**os.environ, "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST",
+           "ROS_DOMAIN_ID": str(random.randint(120, 200)), "ROS_HOME": str(home),
+           "ROS_LOG_DIR": str(home / "log"), "ERRANDBOT_DATA_DIR": str(home / "data")}
+    for name in ("ROS_STATIC_PEERS", "ERRANDBOT_ROBOT", "FASTRTPS_DEFAULT_PROFILES_FILE"):
+        out.pop(name, None)
+    return out
+
+
+def _stop(proc: subprocess.Popen[Any]) -> None:
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGTERM)
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait(timeout=5)
+
+
+@contextlib.contextmanager
+def _sim(env: dict[str, str], *extra: str) -> Iterator[subprocess.Popen[str]]:
+    """``errandbot sim-ros2`` (the CLI entry) serving a fresh eng2 world until the block ends."""
+    proc = subprocess.Popen([sys.executable, "-m", "errandbot", "sim-ros2", "--speed", "300",
+                             "--ride-seconds", "0.05", "--camera-rate", "5", *extra],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    try:
+        assert proc.stdout is not None
+        first = proc.stdout.readline()
+        assert first.startswith(READY), first + proc.stdout.read()
+        yield proc
+    finally:
+        _stop(proc)
+
+
+def _py(code: str, env: dict[str, str], timeout: float = 120) -> Any:
+    """Run ``code`` in a fresh interpreter (a ROS 2 process of its own); its last stdout line
+    is JSON."""
+    proc = subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True,
+                          text=True, env=env, timeout=timeout)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-3000:]
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def sim_state(env: dict[str, str]) -> dict[str, Any]:
+    """What the simulator's servers received, from its ``~/state`` service."""
+    return dict(_py("""
+        import json, rclpy
+        from std_srvs.srv import Trigger
+        rclpy.init()
+        node = rclpy.create_node("state_probe")
+        client = node.create_client(Trigger, "/errandbot_sim/state")
+        assert client.wait_for_service(timeout_sec=20), "no /errandbot_sim/state"
+        future = client.call_async(Trigger.Request())
+        rclpy.spin_until_future_complete(node, future, timeout_sec=20)
+        print(future.result().message)
+    """, env))
+
+
+def _cli(args: list[str], env: dict[str, str], timeout: float = 240) -> Any:
+    return subprocess.run([sys.executable, "-m", "errandbot", *args], capture_output=True,
+                          text=True, env=env, timeout=timeout, stdin=subprocess.DEVNULL)
+
+
+def _uuids(run_id: str, *keys: str) -> list[str]:
+    return [str(goal_uuid(f"{run_id}:{k}")) for k in keys]
+
+
+# ---------------------------------------------------------------------------- the errands
+
+
+def test_cli_runs_the_paper_errands_with_robot_ros2(env: dict[str, str], tmp_path: Path) -> None:
+    """``errandbot run --robot ros2`` runs the Subway errand and ``robot = "ros2"`` in the
+    configuration the fridge errand, each in a fresh world served by ``errandbot sim-ros2``;
+    every goal's UUID is the one of the runtime's key."""
+    db = str(tmp_path / "runs.sqlite3")
+    with _sim(env):
+        sub = _cli(["run", "--robot", "ros2", "--db", db, "--yes", "--json", "--choose",
+                    "food=Chili Chicken", "Go to the Subway and buy @food@."], env)
+        assert sub.returncode == 0, sub.stderr
+        report = json.loads(sub.stdout)
+        state = sim_state(env)
+    assert report["status"] == "succeeded", report
+    assert report["bindings"] == {"food": "Chili Chicken"}
+    assert report["trace"][0]["detail"]["floors"] == ["7F", "2F"]
+    run = report["run_id"]
+    nav = [g for g in state["goals"] if g["server"] == NAV]
+    assert [g["spot"] for g in nav] == ["/eng2/7f/elevator-outside", SUBWAY]
+    assert [g["goal_id"] for g in nav] == _uuids(run, "0/0", "0/2")
+    assert all(g["status"] == "SUCCEEDED" for g in nav)
+    buy = next(g for g in state["goals"] if g["server"] == "/errandbot/buy")
+    assert (buy["target"], buy["goal_id"]) == ("Chili Chicken", _uuids(run, "1")[0])
+    assert "Could I have Chili Chicken, please?" in state["said"]
+    assert state["location"] == SUBWAY and state["holding"]["item"] == "Chili Chicken"
+
+    config = tmp_path / "errandbot.toml"
+    config.write_text('robot = "ros2"\n')
+    with _sim(env):
+        fridge = _cli(["--config", str(config), "run", "--db", db, "--yes", "--json",
+                       "--choose", "drink=Georgia", "Go to the fridge and give me @drink@."], env)
+        assert fridge.returncode == 0, fridge.stderr
+        state = sim_state(env)
+    done = json.loads(fridge.stdout)
+    assert done["status"] == "succeeded", done
+    assert done["bindings"]["drink"] == "Georgia Emerald Mountain Blend"
+    goals = [g["server"] for t in done["trace"] for g in t["detail"].get("goals", [])]
+    assert goals == [NAV, NAV]
+    assert [g["spot"] for g in state["goals"] if g["server"] == NAV] == [FRIDGE, DESK]
+    pick = next(g for g in state["goals"] if g["server"] == "/errandbot/pick")
+    assert pick["target"] == "Georgia Emerald Mountain Blend"
+    assert state["holding"] is None and state["location"] == DESK
+    shown = json.loads(_cli(["runs", "show", done["run_id"], "--db", db, "--json"], env).stdout)
+    log = shown["robot_log"]
+    moves = [e["action"] for e in log if e["action"] in {"navigate", "pick", "hand_over"}]
+    assert moves == ["navigate", "pick", "navigate", "hand_over"], log
+    for entry in log:
+        if entry.get("key"):
+            assert entry["goal_uuid"] == str(goal_uuid(entry["goal_id"]))
+
+
+# ---------------------------------------------------------------------------- failures
+
+_DRIVER = """
+    import json, threading, time
+    from errandbot.places import PlaceMap
+    from errandbot.robot.roswire.site import ROS2, read_site_data
+    from errandbot.robot.ros2 import Ros2Robot
+
+    world = PlaceMap.default()
+    out = {}
+"""
+
+
+def test_failed_and_cancelled_navigation(env: dict[str, str]) -> None:
+    """A goal Nav2 aborts fails the step with Nav2's reason; a cancel during a drive cancels
+    the goal on the server (CANCELED) and the robot stays where it was."""
+    with _sim(env, "--speed", "0.5"):
+        out = _py(_DRIVER + """
+    site = read_site_data(None, ROS2)
+    site["navigation"]["frames"] = {"7F": "/nowhere"}
+    lost = Ros2Robot(world, site)
+    lost.connect()
+    result = lost.navigate("/eng2/7f/room73B2-fridge-front", key="f:0")
+    out["failed"] = [result.ok, result.error, result.detail["goals"][0]["status"],
+                     result.detail["goals"][0].get("error_code")]
+    lost.disconnect()
+
+    events = []
+    robot = Ros2Robot(world, on_progress=events.append)
+    robot.connect()
+    box = {}
+    worker = threading.Thread(target=lambda: box.update(r=robot.navigate(
+        "/eng2/7f/room73B2-desk-front", key="c:0")))
+    worker.start()
+    deadline = time.monotonic() + 20
+    while not events and time.monotonic() < deadline:
+        time.sleep(0.02)
+    out["feedback"] = events[0] if events else None
+    out["stopped"] = robot.cancel()
+    worker.join(30)
+    result = box["r"]
+    out["cancelled"] = [result.ok, result.error, result.detail["goals"][0]["status"],
+                        robot.location(), robot.active_goals()]
+    robot.disconnect()
+    print(json.dumps(out))
+""", env)
+        state = sim_state(env)
+    ok, error, status, code = out["failed"]
+    assert not ok and status == "ABORTED" and code == 9000
+    fridge = PlaceMap.default().get(FRIDGE)
+    assert error == ("navigate: /navigate_to_pose aborted: no known spot within 0.25 m of "
+                     f"({fridge.x:.2f}, {fridge.y:.2f}) in frame '/nowhere'")
+    feedback = out["feedback"]
+    assert feedback["action"] == "navigate" and feedback["remaining_m"] > 0
+    assert feedback["goal_id"] == "c:0/0" and feedback["recoveries"] == 0
+    assert out["stopped"] == 1
+    ok, error, status, where, active = out["cancelled"]
+    assert (ok, status, active) == (False, "CANCELED", [])
+    assert error == "navigate: cancelled (/navigate_to_pose goal CANCELED)"
+    assert where == "/eng2/7f/room73B2-base"
+    cancelled = [g for g in state["goals"] if g["goal_id"] == str(goal_uuid("c:0/0"))]
+    assert [g["status"] for g in cancelled] == ["CANCELED"]
+    assert state["location"] == "/eng2/7f/room73B2-base" and state["active"] == {}
+
+
+def test_a_missing_server_is_one_line_naming_it(env: dict[str, str], tmp_path: Path) -> None:
+    """A skill whose action server is not there fails its step with one line naming it;
+    ``errandbot run`` against a site whose navigation server is not there exits 6 with one
+    line naming it (the robot's connect finds it missing)."""
+    with _sim(env):
+        out = _py(_DRIVER + """
+    site = read_site_data(None, ROS2)
+    site["skills"]["pick"] = {"action": "/errandbot/no_such_pick", "server_timeout": 1}
+    robot = Ros2Robot(world, site)
+    robot.connect()
+    result = robot.pick("Boss Coffee", key="m:0")
+    out["pick"] = [result.ok, result.error]
+    robot.disconnect()
+    print(json.dumps(out))
+""", env)
+    assert out["pick"] == [False, "pick: no action server /errandbot/no_such_pick "
+                           "(errandbot_msgs/action/Skill) within 1 s; is its node running?"]
+    site = tmp_path / "site.yaml"
+    site.write_text("version: 1\nworld: eng2\nserver_timeout: 1\n"
+                    "navigation: {action: /nobody/navigate_to_pose}\n"
+                    "camera: {topic: /nobody/image}\n")
+    config = tmp_path / "errandbot.toml"
+    config.write_text(f'robot = "ros2"\nros2_site = "{site}"\n')
+    run = _cli(["--config", str(config), "run", "--db", str(tmp_path / "r.sqlite3"), "--yes",
+                "--choose", "drink=Georgia", "Go to the fridge and give me @drink@."], env)
+    assert run.returncode == 6, run.stdout + run.stderr
+    assert run.stderr.strip().splitlines()[-1] == (
+        f"errandbot: ros2: no action server /nobody/navigate_to_pose "
+        f"(nav2_msgs/action/NavigateToPose) within 1 s on ROS_DOMAIN_ID {env['ROS_DOMAIN_ID']}; "
+        "is Nav2 (or errandbot sim-ros2) running?")
+
+
+# ---------------------------------------------------------------------------- kill -9
+
+
+def _snapshot(db: str) -> tuple[str | None, dict[int, str], bool]:
+    """The newest run's id, its steps' statuses and whether its options were read."""
+    try:
+        with contextlib.closing(sqlite3.connect(f"file:{db}?mode=ro", uri=True,
+                                                timeout=1)) as conn:
+            row = conn.execute("SELECT run_id, options FROM runs ORDER BY created_at DESC "
+                               "LIMIT 1").fetchone()
+            if row is None:
+                return None, {}, False
+            steps = dict(conn.execute("SELECT idx, status FROM run_steps WHERE run_id = ?",
+                                      (row[0],)).fetchall())
+    except sqlite3.Error:
+        return None, {}, False
+    return str(row[0]), steps, row[1] not in (None, "{}")
+
+
+def test_kill_9_and_resume_sends_each_goal_once(env: dict[str, str], tmp_path: Path) -> None:
+    """``kill -9`` of ``errandbot run --robot ros2`` after the first step, while it looks at
+    the fridge, then ``errandbot runs resume``: the run succeeds and the simulator received
+    every keyed goal once (by its UUID), the finished drive not again."""
+    db = str(tmp_path / "runs.sqlite3")
+    renv = {**env, "ERRANDBOT_ROBOT": "ros2"}
+    with _sim(env):
+        proc = subprocess.Popen([sys.executable, "-m", "errandbot", "run", "--db", db, "--yes",
+                                 "--json", "--choose", "drink=Georgia",
+                                 "Go to the fridge and give me @drink@."],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                env=renv, stdin=subprocess.DEVNULL)
+        deadline = time.monotonic() + 180
+        run_id = None
+        while time.monotonic() < deadline:
+            run_id, steps, looked = _snapshot(db)
+            if steps.get(0) == "done" and not looked:
+                proc.send_signal(signal.SIGKILL)
+                break
+            assert proc.poll() is None, proc.stderr.read() if proc.stderr else ""
+            time.sleep(0.005)
+        proc.wait(timeout=30)
+        assert proc.returncode == -signal.SIGKILL and run_id is not None
+        resumed = _cli(["runs", "resume", run_id, "--db", db, "--json"], renv)
+        assert resumed.returncode == 0, resumed.stderr
+        state = sim_state(env)
+    report = json.loads(resumed.stdout)
+    assert report["status"] == "succeeded", report
+    keyed = [g["goal_id"] for g in state["goals"] if g.get("goal_id")
+             and g["server"] != "/errandbot/look"]
+    assert len(keyed) == len(set(keyed)), state["goals"]
+    nav = [g for g in state["goals"] if g["server"] == NAV]
+    assert [g["spot"] for g in nav] == [FRIDGE, DESK]
+    assert nav[0]["goal_id"] == _uuids(run_id, "0/0")[0]
+    assert state["holding"] is None and state["location"] == DESK
