@@ -711,3 +711,27 @@ def test_greetings_and_where_others_are_going_ask_for_nothing(home: Planner) -> 
     assert home.plan("Hiya! Bring Ken @snack@ from the larder, he's off out.").steps == [
         "Go to the larder", "Pick @snack@", "Go to Ken's room", "Find the person Ken", "Pass"]
     assert home.plan("Go back to your dock, you're done for today.").steps == ["Go to your dock"]
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Walk Grandma over to the sofa",
+     ["Go to Grandma's armchair", "Find the person Grandma", "Guide them to the sofa"]),
+    ("Look in on Ken, is he in the garden?", ["Go to the garden", "Find the person Ken"]),
+    ("go to the front door and greet whoever is there",
+     ["Go to the front door", "Find the person", "Greet them"]),
+    ("Take the book from the bookshelf and bring it to me in bed",
+     ["Go to the bookshelf", "Find the book", "Pick the book", "Go to the bedroom", "Pass"]),
+    ("Buy @pastry@ at the cafe and put it on the coffee table for Grandma",
+     ["Go to the cafe", "Buy @pastry@", "Go to the coffee table", "Place it"]),
+    ("Go to the garden and follow Mum about for a while",
+     ["Go to the garden", "Find the person Mum", "Follow them"]),
+])
+def test_people_at_home_said_the_way_people_say_it(home: Planner, text: str,
+                                                   expected: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+def test_a_person_described_where_they_sit_is_found_there(planner: Planner) -> None:
+    assert planner.plan("Bring a @drink@ to the woman sitting in front of the TV").steps == [
+        "Go to the fridge", "Pick @drink@", "Go to the TV", "Find the woman sitting", "Pass"]

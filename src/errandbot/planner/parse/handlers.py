@@ -226,6 +226,11 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
             w.hand(who if who.lower().startswith(_DETERMINERS) else f"the {who}", None)
             return
     if dest is not None:
+        who, room = person_and_place(dest.text, c)
+        if room is not None and who.split()[0].lower() in _DETERMINERS and \
+                is_person(who, w.places):
+            w.hand(who, room)  # "to the guy sitting in front of the TV"
+            return
         w.hand(dest.text, None)
         return
     if concept == "deliver":

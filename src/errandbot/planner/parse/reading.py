@@ -86,7 +86,7 @@ _SOMEONE_IS = re.compile(
 _NAMED = re.compile(
     r"(?:^|(?<=\s))(?P<name>[A-Z][a-z]+)(?= (?:asked|said|told|wants|needs|is|was|has|had|"
     r"likes|called)\b|'s\b)|\b(?i:for|to|give|tell|ask|find|meet|after|follow|with|help|guide|lead|bring|take|show|"
-    r"fetch|call) (?P<name2>[A-Z][a-z]+)\b")
+    r"fetch|call|check on|look in on|see) (?P<name2>[A-Z][a-z]+)\b")
 _THEIR = re.compile(r"\b(?P<pronoun>his|her|their) (?P<noun>place|desk|room|office|seat|table)\b")
 _THEY_NEED = re.compile(
     r"^(?P<who>(?-i:[A-Z])[\w-]+|(?:my|our) [\w-]+)(?:'s\s+|\u2019s\s+|\s+)(?:needs|wants|"
@@ -184,6 +184,20 @@ _IS_THERE = re.compile(
     r"(?:\s+(?:left|anymore|any more|still))?(?:\s+(?:in|on|at|inside)\s+(?P<place>"
     r"(?:the|my|our|your)\s+.+?))?[?.!]*$", re.IGNORECASE)
 """A question of whether a thing is there ("Is there any milk left?"): a look for it."""
+_TO_ME_AT = re.compile(r"\bto (?:me|us) (?:in|at|on|by|out in|up in|down in) (?P<place>bed|(?:the|my|our)"
+                       r"\s+[\w' -]+?)(?=$|[,.!?])", re.IGNORECASE)
+"""A delivery to the person at a place they name ("bring it to me in the garden")."""
+_FOR_WHILE = re.compile(r"(?<=\S)\s+(?:around|about|round)?\s*(?:for a (?:bit|while|little while|few "
+                        r"minutes|minute|moment)|around|about)$", re.IGNORECASE)
+"""How long or how loosely to follow ("follow Mum around for a bit"): the follow skill ends
+when the person stops; the words ask for nothing else."""
+_PUT_FOR = re.compile(r"^(?P<main>(?:put|leave|set|place|pop)\s+.+?\s+(?:on|in|at|by|next to)\s+.+?)"
+                      r"\s+for\s+(?P<who>(?-i:[A-Z])[\w'-]+)$", re.IGNORECASE)
+"""A put-down with whom the thing is for ("put it on the table for Mum"): where it goes is
+said; whose it is changes nothing the robot does."""
+_WHERE_Q = re.compile(r"^(?:is|are)\s+(?P<who>he|she|they|(?-i:[A-Z])[\w'-]+)\s+(?P<rest>(?:still\s+)?"
+                      r"(?:in|at|on|by|near|outside)\s+.+?)[?.!]*$", re.IGNORECASE)
+"""A question of where a person is ("is he in his room?"): where to look for them."""
 _LOOK_IN = re.compile(r"^(?:check|look in|look inside|have a look in|have a look inside|"
                       r"check in|check inside|search)\s+(?:the|my|our|your)\s+\S",
                       re.IGNORECASE)
@@ -237,7 +251,8 @@ def _strip_polite(text: str) -> str:
 _PARTICLE = re.compile(
     r"(?<=\S)\s+(?:up|down|over|out|across|round|along|back down|back up|on over)"
     r"(?=\s+(?:to|into|onto|towards?)\s)", re.IGNORECASE)
-_WHOEVER = re.compile(r"\bwhoever(?:'s|\u2019s| is)\s+(?=(?:at|on|in|by|near|sitting)\b)",
+_WHOEVER = re.compile(r"\bwhoever(?:'s|\u2019s| is)\s+(?=(?:at|on|in|by|near|sitting|standing|"
+                      r"waiting|there|here)\b)",
                       re.IGNORECASE)
 
 
@@ -250,8 +265,11 @@ _GO_AND = re.compile(r"^(?:go|come|run)\s+(?:and\s+)?(?=(?:buy|order|fetch|grab|
                      r"collect|deliver|purchase|pay for|remind)\b)", re.IGNORECASE)
 _HAVE_IT = re.compile(r"\bhave\s+(?P<it>it|them)\s+(?:brought|taken|delivered|sent)\s+(?:up\s+"
                       r"|down\s+|over\s+)?to\b", re.IGNORECASE)
-_HELP_TO = re.compile(r"^help\s+(?P<who>(?:the\s+)?\S+)\s+(?:(?:get|walk|go)\s+)?(?:over\s+)?to\s+",
-                      re.IGNORECASE)
+_HELP_TO = re.compile(r"^(?:help\s+(?P<who>(?:the\s+)?\S+)\s+(?:(?:get|walk|go)\s+)?(?:over\s+)?|"
+                      r"walk\s+(?P<walked>(?-i:[A-Z])[\w'-]+|him|her|them|the\s+(?!way\b)\w+)"
+                      r"\s+(?:out\s+|over\s+|back\s+|down\s+|up\s+|round\s+|across\s+)?)"
+                      r"to\s+", re.IGNORECASE)
+"""Helping or walking someone to a place is guiding them ("walk Grandma out to the garden")."""
 _POP_OVER = re.compile(
     r"^(?:pop|nip|dash|hop|zip|scoot|run)(?:\s+(?:over|down|up|out|across|round|back))?"
     r"\s+(?=(?:to|into|in to|by)\s)", re.IGNORECASE)
@@ -306,7 +324,7 @@ def _plain(text: str) -> str:
     text = _PARTICLE.sub("", text)
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}", text)  # "let Inoue know ..."
     text = _POP_OVER.sub("go ", text)  # "pop down to the corner shop"
-    text = _HELP_TO.sub(lambda m: f"guide {m.group('who')} to ", text)  # "help Grandma to ..."
+    text = _HELP_TO.sub(lambda m: f"guide {m.group('who') or m.group('walked')} to ", text)
     text = _PICK_ME_UP.sub(lambda m: f"get {m.group('who')} ", text)  # "pick me up a sandwich"
     text = _GO_AND.sub("", text)  # "go buy me @food@"
     text = _HAVE_IT.sub(lambda m: f"bring {m.group('it')} to", text)  # "have it brought to"
@@ -388,7 +406,7 @@ def _opens_clause(piece: str) -> bool:
                           m.group("rest").split()[0].lower() in lexicon.UNCOVERED_VERBS):
         return True
     return _WANT_THING.match(text) is not None or _WHERE_IT_IS.match(text) is not None or \
-        lexicon.CHATTER.match(text) is not None
+        lexicon.CHATTER.match(text) is not None or _WHERE_Q.match(text) is not None
 
 
 def _pieces(instruction: str) -> list[str]:
@@ -730,6 +748,22 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             reading.changed = reading.changed or bool(raw.strip(" .,!?"))  # "Be a star, ..."
             continue
         text = _FORGET.sub("", text)
+        to_me_at = _TO_ME_AT.search(text)
+        if to_me_at is not None and kinds is not None:
+            place = to_me_at.group("place")
+            place = "the bedroom" if place.lower() == "bed" else place  # "to me in bed"
+            if kinds(place) == "place":
+                reading.user_at = place  # "bring it to me in the garden": where I am
+                text = f"{text[: to_me_at.start()]} to me{text[to_me_at.end():]}".strip()
+                reading.changed = True
+        text = _FOR_WHILE.sub("", text)  # "follow Mum around for a bit"
+        put_for = _PUT_FOR.match(text)
+        if put_for is not None and (kinds is None or kinds(put_for.group("who")) == "person"):
+            text = put_for.group("main")  # "put it on the dining table for Mum": whose it is
+        where_q = _WHERE_Q.match(text)
+        if where_q is not None:
+            # "Go check on Ken, is he in his room?": where to look for him
+            text = f"{where_q.group('who')} is {where_q.group('rest')}"
         asked = _IS_THERE.match(text)
         if asked is not None and verb_of(text) is None and not VARIABLE.search(text):
             # "Is there any milk left? Check the fridge": what the look is for

@@ -119,6 +119,7 @@ class Clause:
         self.concept = concept
         self.verb = verb
         self.rest = rest
+        self.places = places
         self.spans = find_places(rest, places)
         self.back = bool(re.search(r"\bback$", rest.strip(), re.IGNORECASE))
 
@@ -526,12 +527,21 @@ class Writer:
 def person_and_place(text: str, clause: Clause) -> tuple[str, str | None]:
     """Split "Tanaka in the lobby" into the person and the place where they are."""
     for span in clause.spans:
-        if span.prep in {"in", "at", "on", "near", "by", "next to", "beside", "from", "inside"}:
+        if span.prep in {"in", "at", "on", "near", "by", "next to", "beside", "from", "inside",
+                         "in front of", "behind", "opposite", "outside"}:
             at = text.lower().find(span.text.lower())
             if at > 0:
                 who = text[:at].rstrip()
                 who = re.sub(rf"\s+{re.escape(span.prep)}$", "", who, flags=re.IGNORECASE)
                 return who.strip(" ,"), span.text
+    known = {p.lower() for p in clause.places}
+    for prep in ("in front of", "next to", "behind", "opposite", "beside", "near", "by", "at",
+                 "in", "on"):
+        # "the guy sitting in front of the TV", where the whole phrase was the span
+        m = re.match(rf"^(?P<who>.+?)\s+{prep}\s+(?P<place>.+)$", text.strip(" ,"), re.I)
+        if m is not None and lexicon.names_person(m.group("who")) and (
+                m.group("place").lower() in known or f"{prep} {m.group('place')}".lower() in known):
+            return m.group("who"), m.group("place")
     return text.strip(" ,"), None
 
 
