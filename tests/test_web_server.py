@@ -280,7 +280,12 @@ def test_fridge_errand_over_the_api_placed_on_the_desk(server: Server) -> None:
         assert ("approve", "applied") in actions and ("approve", "duplicate") in actions
         assert [a for a in actions if a == ("choose", "applied")] == [("choose", "applied")]
         assert ("choose", "stale") in actions and ("choose", "refused") in actions
-        assert [a for a in actions if a[0] == "robot"] == [("robot", "done")] * 4
+        # One entry per robot action in the run's stored action log, in order, once each.
+        robot = [e for e in reversed(audit) if e["action"] == "robot"]
+        assert [(e["detail"]["command"], e["detail"]["skill"], e["outcome"]) for e in robot] == [
+            ("navigate", "go_to", "done"), ("open", "pick", "done"), ("capture", None, "done"),
+            ("pick", "pick", "done"), ("navigate", "go_to", "done"), ("hand_over", "pass", "done")]
+        assert [e["detail"]["n"] for e in robot] == list(range(6))
         chosen = next(e for e in audit if e["action"] == "choose" and e["outcome"] == "applied")
         assert chosen["user"] == "alice" and chosen["detail"]["pose"]["yaw"] == 30.0
     finally:

@@ -194,7 +194,6 @@ class RunService:
         self._lock = threading.Lock()
         self._active: dict[str, bool] = {}
         self._cancel_planning: set[str] = set()
-        self._robot_audit: dict[int, list[dict[str, Any]]] = {}
         self._queued: dict[int, deque[tuple[str, Callable[[], RunReport]]]] = {}
         self.stopping = False
         self._stop_by: float | None = None
@@ -333,18 +332,13 @@ class RunService:
 
     def _channel(self, user: User, run_id: str,
                  on_first_event: Callable[[], None] | None = None) -> WebChannel:
-        """The channel of one job; its robot actions are audited when the job stops; it stops
+        """The channel of one job; its robot actions are audited as each step ends; it stops
         the job at its next step once the server is stopping."""
         def publish(message: dict[str, Any]) -> None:
             self.hub.publish(user.id, self.public(run_id, message))
 
-        pending: list[dict[str, Any]] = []
-        self._robot_audit[threading.get_ident()] = pending
-
-        def on_action(data: dict[str, Any]) -> None:
-            pending.append(AuditLog.entry(user.name, "robot", run_id,
-                                          outcome=str(data.get("status")),
-                                          skill=data.get("skill"), args=data.get("args")))
+        def on_action(_: dict[str, Any]) -> None:
+            self.audit_robot(user.name, run_id)
 
         return WebChannel(run_id, publish, on_action, background=self.turns.take,
                           stopping=lambda: self.stopping, on_first_event=on_first_event)
@@ -395,9 +389,18 @@ class RunService:
             self._job(user, run_id, job)
         finally:
             self.turns.give_back()
-            # The robot's actions are in the run's steps as they happen; their audit entries
-            # are written together when the job stops, one write instead of one per action.
-            self.audit.record_many(self._robot_audit.pop(threading.get_ident(), []))
+            self.audit_robot(user.name, run_id)  # what a step that failed midway did, too
+
+    def audit_robot(self, user: str, run_id: str) -> None:
+        """Audit the robot actions in the run's stored action log that are not audited yet
+        (each once, however often this is called, after whatever crash)."""
+        try:
+            record = self.runs.get(run_id)
+        except InputError:
+            return  # not stored yet: the robot has done nothing for it
+        log = list((record.robot_state or {}).get("log", []))
+        if log:
+            self.audit.robot_actions(user, run_id, log, record.script.get("calls", []))
 
     def _job(self, user: User, run_id: str, job: Callable[[], RunReport]) -> None:
         try:
@@ -441,8 +444,8 @@ class RunService:
             record = self.runs.cancel(run_id)
             self.audit.record(user.name, "cancel", run_id, outcome=record.status)
             report = self.runs.report(run_id)
-        if report.status in FINISHED:
-            self.audit.record(user.name, "run", run_id, outcome=report.status)
+        if report.status in FINISHED:  # once, however many jobs saw it finished
+            self.audit.record_once(user.name, "run", run_id, outcome=report.status)
         self.hub.publish(user.id, {"type": "run", "run_id": run_id, "status": report.status,
                                    "error": report.error})
 
@@ -794,6 +797,7 @@ class RunService:
                 continue
             if state.status not in ACTIVE:
                 continue
+            self.audit_robot(user.name, row.run_id)  # what it did before the crash
             if state.status == RunStatus.WAITING and self.runs.question(row.run_id) is not None:
                 continue
             self._kick(user, row.run_id)
