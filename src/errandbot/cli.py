@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 from errandbot.app import App
 from errandbot.config import ROBOTS, data_dir, load_config, masked
-from errandbot.errands import cancel, errand, recall, resume
+from errandbot.errands import approve_task, cancel, errand, local_person, recall, resume
 from errandbot.errors import ChoiceError, ErrandError, InputError
 from errandbot.status import FINISHED, RunStatus
 from errandbot.template import USER, Template
@@ -80,7 +80,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     holder: list[RunReport] = []
     try:
         report = errand(app, args.instruction, channel, transcript, choices, reports=holder,
-                        approve=args.yes, allow_partial=args.allow_partial)
+                        approve=args.yes, allow_partial=args.allow_partial,
+                        person=_person(args))
     except ChoiceError:
         if args.json and holder:
             print(json.dumps(holder[0].to_dict(), ensure_ascii=False))
@@ -474,6 +475,73 @@ def cmd_users(args: argparse.Namespace) -> int:
     return 0
 
 
+def _person(args: argparse.Namespace) -> str:
+    person = getattr(args, "person", None)
+    if person is not None and not person.strip():
+        raise InputError("--person '': give the person's name")
+    return person.strip() if person else local_person()
+
+
+def _task_id(value: str | None, what: str) -> int:
+    if not value or not value.isdigit():
+        raise InputError(f"{what} needs a task id (a number; errandbot library list shows them)")
+    return int(value)
+
+
+def cmd_approvals(args: argparse.Namespace) -> int:
+    """``errandbot approvals list|add|revoke``: standing approvals of stored tasks."""
+    from errandbot.approvals import Approvals
+
+    app = _app(args)
+    approvals = Approvals(app.database)
+    person = _person(args)
+    if args.action == "add":
+        if args.max_price is not None and not (math.isfinite(args.max_price)
+                                               and args.max_price > 0):
+            raise InputError(f"--max-price {args.max_price}: a price above 0")
+        found = approve_task(app, person, _task_id(args.arg, "approvals add"), args.max_price)
+        shown = [found]
+    elif args.action == "revoke":
+        if not args.arg or not args.arg.isdigit():
+            raise InputError("approvals revoke needs an approval id (approvals list shows them)")
+        shown = [approvals.revoke(int(args.arg), person)]
+    else:
+        shown = approvals.list(None if args.all else person)
+    if args.json:
+        print(json.dumps([a.to_dict() for a in shown], ensure_ascii=False))
+        return 0
+    for a in shown:
+        limit = f"up to {a.max_price:g}" if a.max_price is not None else "no price limit"
+        state = "revoked" if a.revoked_at is not None else "active"
+        print(f"{a.id}	{a.person}	task {a.task_id}	{state}	{limit}	"
+              f"{', '.join(a.skills)}	{', '.join(a.places)}")
+    return 0
+
+
+def cmd_usual(args: argparse.Namespace) -> int:
+    """``errandbot usual list|skip|ask``: the person's usual choices and skip-choice."""
+    from errandbot.usual import Usuals
+
+    app = _app(args)
+    usuals = Usuals(app.database)
+    person = _person(args)
+    if args.action in ("skip", "ask"):
+        task_id = _task_id(args.arg, f"usual {args.action}")
+        app.library.get(task_id)
+        usuals.set_skip(person, task_id, args.action == "skip")
+        print(f"task {task_id}: " + ("the usual is chosen unasked when it is on the menu"
+                                     if args.action == "skip" else "the choice is asked"))
+        return 0
+    found = usuals.list(person)
+    if args.json:
+        print(json.dumps([u.to_dict() for u in found], ensure_ascii=False))
+        return 0
+    for u in found:
+        print(f"task {u.task_id}	@{u.variable}@	{u.item}	{u.times} times	"
+              f"{'skip' if u.skip else 'ask'}")
+    return 0
+
+
 def _app(args: argparse.Namespace) -> App:
     db, timeout = getattr(args, "db", None), getattr(args, "answer_timeout", None)
     if db is not None and not db.strip():
@@ -515,6 +583,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "(its not_done); without it such a plan exits 5")
     p.add_argument("--choose", action="append", default=[], metavar="VAR=TEXT")
     p.add_argument("--json", action="store_true")
+    p.add_argument("--person", help="who sends it (default: ERRANDBOT_PERSON or the login)")
     p.add_argument("--answer-timeout", type=float, metavar="SECONDS",
                    help="how long a question waits before the run is waiting-expired "
                         "(default: ERRANDBOT_ANSWER_TIMEOUT or 3600)")
@@ -551,6 +620,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p = add("demo", cmd_demo, "the paper's two errands", db=True)
     p.add_argument("--auto", action="store_true", help="script the person's answers")
+    p = add("approvals", cmd_approvals, "standing approvals of stored tasks: list, add, revoke",
+            db=True)
+    p.add_argument("action", choices=["list", "add", "revoke"])
+    p.add_argument("arg", nargs="?", metavar="ID", help="add: a task id; revoke: an approval id")
+    p.add_argument("--max-price", type=float, metavar="PRICE",
+                   help="add: the highest price it may buy at")
+    p.add_argument("--person", help="whose approvals (default: ERRANDBOT_PERSON or the login)")
+    p.add_argument("--all", action="store_true", help="list: everyone's")
+    p.add_argument("--json", action="store_true")
+    p = add("usual", cmd_usual, "the person's usual choices: list, skip TASK, ask TASK", db=True)
+    p.add_argument("action", choices=["list", "skip", "ask"])
+    p.add_argument("arg", nargs="?", metavar="TASK")
+    p.add_argument("--person", help="whose (default: ERRANDBOT_PERSON or the login)")
+    p.add_argument("--json", action="store_true")
     p = add("skills", cmd_skills, "the skill library", world=False)
     p.add_argument("action", choices=["list", "show", "check"])
     p.add_argument("arg", nargs="?")

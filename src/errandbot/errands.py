@@ -25,10 +25,11 @@ from typing import TYPE_CHECKING, Any
 from errandbot.config import data_dir
 from errandbot.errors import InputError, PlanError, WaitingForAnswer
 from errandbot.status import FINISHED, RunStatus
-from errandbot.template import USER, checked_instruction
+from errandbot.template import USER, checked_instruction, is_variable
 
 if TYPE_CHECKING:
     from errandbot.app import App
+    from errandbot.approvals import StandingApproval
     from errandbot.channels.base import Channel, Decision
     from errandbot.interventions import Intervention
     from errandbot.library import RecallHit
@@ -36,8 +37,8 @@ if TYPE_CHECKING:
     from errandbot.planner.checker import Plan
     from errandbot.robot.base import Robot
     from errandbot.runs import RunRecord
-    from errandbot.runtime import RunReport
-    from errandbot.script import TaskScript
+    from errandbot.runtime import Guard, RunReport
+    from errandbot.script import Call, TaskScript
     from errandbot.transcript import Transcript
 
 
@@ -191,6 +192,8 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
     sent_at = time.time()
     effort: list[Intervention] = []
     instruction = checked_instruction(instruction)  # the same bar as the web server's
+    run_id = run_id or os.urandom(6).hex()
+    person = person if person is not None else app.runs.web_owner(run_id)
     script, hit = (None, None) if correction else recall(app, instruction)
     recall_info = None
     approved = True
@@ -202,7 +205,10 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
             transcript.eus(script.to_eus(app.skills, app.config.receiver))
         needs = bool(script.not_done) or any(app.skills.get(c.skill).approval != "none"
                                              for c in script.calls)
-        if needs and approve:  # approved up front (--yes): the person's one action
+        standing = _standing(app, person, run_id, hit.task.id, script) if needs else None
+        if needs and standing is not None:  # approved once for later runs: no question
+            recall_info["standing_approval"] = standing
+        elif needs and approve:  # approved up front (--yes): the person's one action
             from errandbot.interventions import Intervention
 
             effort.append(Intervention("approve", "up-front", sent_at, sent_at, 0.0))
@@ -223,7 +229,6 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
         raise partial_refusal(script.not_done)
     robot = robot if robot is not None else app.robot(
         on_progress=transcript.progress if transcript else None)
-    run_id = run_id or os.urandom(6).hex()
     report = _report_for(run_id, instruction, script, hit is not None, recall_info)
     if reports is not None:
         reports.append(report)
@@ -237,8 +242,7 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
         task_id=hit.task.id if hit is not None else None, recall=recall_info,
         bindings={USER: choices[USER]} if USER in choices else {},
         approve=approve or approved, choices=dict(choices), robot_state=state,
-        answer_timeout=app.timeout, sent_at=sent_at,
-        person=person if person is not None else app.runs.web_owner(run_id),
+        answer_timeout=app.timeout, sent_at=sent_at, person=person,
     )
     app.runs.create(record)
     if effort:  # the first decision waited from the sending
@@ -255,12 +259,61 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
     return execute(app, record, report, channel, transcript, robot)
 
 
+def _standing(app: App, person: str | None, run_id: str, task_id: int | None,
+              script: TaskScript) -> int | None:
+    """The id of the person's standing approval that covers this recalled script (its
+    skills and places), audited as used for run ``run_id``; else None."""
+    from errandbot.approvals import Approvals, script_reach
+
+    if not person or task_id is None:
+        return None
+    approvals = Approvals(app.database)
+    skills, places = script_reach(
+        script.to_dict(), lambda skill, param: app.skills.get(skill).param(param).kind == "place")
+    found = approvals.covering(person, task_id, skills, places)
+    if found is None:
+        return None
+    approvals.use(found.id, person, run_id, "used", task_id=task_id)
+    return found.id
+
+
+def _guard(app: App, record: RunRecord) -> Guard | None:
+    """The check of each approval-level step of a run under a standing approval: the
+    approval still in force, the skill in it, the price read within its ceiling (each use
+    audited); None for a run the person approved themselves."""
+    from errandbot.approvals import Approvals, over_limit
+
+    approval_id = (record.recall or {}).get("standing_approval")
+    if approval_id is None:
+        return None
+    approvals = Approvals(app.database)
+
+    def guard(call: Call, resolved: Call, report: RunReport) -> str | None:
+        price, read = None, False
+        for name, value in call.args.items():
+            offered = report.options.get(value.strip("@"), []) if is_variable(value) else []
+            read = read or bool(offered)
+            for option in offered:
+                if option.get("item") == resolved.args.get(name):
+                    price = option.get("price")
+        reason = over_limit(approvals.active(int(approval_id)), resolved.skill, price, read)
+        approvals.use(int(approval_id), record.person, record.run_id,
+                      "asked" if reason else "within", skill=resolved.skill,
+                      args=resolved.args, price=price, reason=reason)
+        return reason
+
+    return guard
+
+
 def execute(app: App, record: RunRecord, report: RunReport, channel: Channel,
             transcript: Transcript | None, robot: Robot) -> RunReport:
     """Run (or go on running) a stored run on ``robot``, recording as it goes; stores the
-    task in the library once the run has got somewhere, if it was planned for this run."""
+    task in the library once the run has got somewhere, if it was planned for this run. A
+    run under a standing approval checks each approval-level step again (``_guard``); the
+    person's usual choices are offered first (``errandbot.usual``)."""
     from errandbot.library import StoredTask
     from errandbot.runtime import Runner
+    from errandbot.usual import Usuals
 
     script = record.task_script()
     images = data_dir() / "images"
@@ -268,7 +321,10 @@ def execute(app: App, record: RunRecord, report: RunReport, channel: Channel,
                     user_place=app.config.user_place, images_dir=images,
                     on_look=transcript.look if transcript else None,
                     journal=app.runs.journal(record.run_id),
-                    placements=app.runs.placements(record.run_id))
+                    placements=app.runs.placements(record.run_id),
+                    guard=_guard(app, record),
+                    usual=Usuals(app.database).for_run(record.person, record.task_id,
+                                                       script.variables))
     runner.run(script, report, dict(record.bindings))
     if report.status == RunStatus.WAITING:
         report.question = app.runs.question(record.run_id) or report.question
@@ -328,3 +384,32 @@ def cancel(app: App, run_id: str, wait: float = 0.0,
         sleep(0.2)
         record = app.runs.get(record.run_id)
     return record
+
+
+PERSON_ENV = "ERRANDBOT_PERSON"
+"""Environment variable naming the person at this terminal (default: the login name)."""
+
+
+def local_person() -> str:
+    """Who sends errands from this terminal: ``ERRANDBOT_PERSON``, else the login name."""
+    import getpass
+
+    name = os.environ.get(PERSON_ENV, "").strip()
+    if name:
+        return name
+    try:
+        return getpass.getuser()
+    except (KeyError, OSError):
+        return "local"
+
+
+def approve_task(app: App, person: str, task_id: int,
+                 max_price: float | None = None) -> StandingApproval:
+    """The person approves stored task ``task_id`` for later runs: within its skills and
+    places (read from its script now) and, when given, a price ceiling."""
+    from errandbot.approvals import Approvals, script_reach
+
+    task = app.library.get(task_id)
+    skills, places = script_reach(
+        task.script, lambda skill, param: app.skills.get(skill).param(param).kind == "place")
+    return Approvals(app.database).grant(person, task_id, skills, places, max_price)

@@ -74,10 +74,12 @@ class Option:
     reason: str | None = None
     box: Box | None = None
     action: str | None = None
+    usual: bool = False
+    """The person's usual choice for this task (``errandbot.usual``): offered first, marked."""
 
     def to_dict(self) -> dict[str, Any]:
-        """The option as plain JSON-ready data (``box`` as a list or None; ``action`` only
-        when set)."""
+        """The option as plain JSON-ready data (``box`` as a list or None; ``action`` and
+        ``usual`` only when set)."""
         data: dict[str, Any] = {
             "item": self.item,
             "price": self.price,
@@ -88,6 +90,8 @@ class Option:
         }
         if self.action is not None:
             data["action"] = self.action
+        if self.usual:
+            data["usual"] = True
         return data
 
 
@@ -447,14 +451,23 @@ def _merge(options: list[Option]) -> list[Option]:
     return list(merged.values())
 
 
+USUAL_WORDS = frozenset({"the usual", "usual", "my usual", "as usual"})
+"""What a person says for their usual choice (when one is marked)."""
+
+
 def match_option(options: list[Option], text: str) -> Option:
-    """The option the person chose by ``text``: exact (any case), else its number in the list,
-    else a unique prefix, else a unique substring; otherwise ``ChoiceError`` listing the options.
+    """The option the person chose by ``text``: the usual one for "the usual" (when one is
+    marked), exact (any case), else its number in the list, else a unique prefix, else a
+    unique substring; otherwise ``ChoiceError`` listing the options.
     """
     wanted = " ".join(text.split()).casefold()
     listing = ", ".join(f"{n}. {o.item}" for n, o in enumerate(options, start=1)) or "(none)"
     if not wanted:
         raise ChoiceError(f"no choice given; the options are: {listing}")
+    if wanted in USUAL_WORDS:
+        usual = [o for o in options if o.usual]
+        if usual:
+            return usual[0]
     exact = [o for o in options if o.item.casefold() == wanted]
     if exact:
         return exact[0]

@@ -738,6 +738,46 @@ class RunJournal:
             self._touch(conn)
         return None
 
+    def stored_approval(self, index: int, prompt: str) -> str | None:
+        """Register the approval question of step ``index`` (a step a standing approval does
+        not cover; ``errandbot runs approve`` answers it) and return its answer, if any."""
+        options = [{"item": APPROVE, "price": None, "description": prompt},
+                   {"item": REJECT, "price": None, "description": None}]
+        digest = options_hash(options)
+        now = self.store.clock()
+        with self.db.write() as conn:
+            row = conn.execute(select(questions).where(
+                questions.c.run_id == self.run_id, questions.c.kind == "approve",
+                questions.c.step == index, questions.c.options_hash == digest,
+                questions.c.status.in_(("pending", "answered")))).first()
+            if row is not None:
+                return str(row.item) if row.status == "answered" else None
+            conn.execute(insert(questions).values(
+                id=uuid.uuid4().hex[:12], run_id=self.run_id, kind="approve", variable=None,
+                step=index, prompt=prompt, options=json.dumps(options), options_hash=digest,
+                image=None, status="pending", asked_at=now, expires_at=now + self.timeout))
+            self._touch(conn)
+        return None
+
+    def approved(self, index: int, prompt: str, item: str, source: str) -> None:
+        """Store the person's answer to the approval question of step ``index``."""
+        now = self.store.clock()
+        with self.db.write() as conn:
+            row = conn.execute(select(questions).where(
+                questions.c.run_id == self.run_id, questions.c.kind == "approve",
+                questions.c.step == index, questions.c.status == "pending")
+                .with_for_update()).first()
+            if row is not None:
+                conn.execute(update(questions).where(questions.c.id == row.id).values(
+                    status="answered", answer=item, item=item, answered_at=now))
+            effort.add(conn, self.run_id, item, source,
+                       float(row.asked_at) if row is not None else now, now,
+                       row.id if row is not None else None, None, item)
+            conn.execute(insert(answers).values(
+                run_id=self.run_id, question_id=row.id if row is not None else None,
+                variable=None, text=item, source=source, outcome="applied",
+                message=f"step {index + 1}: {item}", received_at=now))
+
     def answered(self, question: Question, text: str, item: str, source: str) -> None:
         """Store the answer given through the channel (``source``) before it is applied."""
         digest = options_hash([o.to_dict() for o in question.options])

@@ -19,6 +19,7 @@ options and answers instead of looking and asking again.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import uuid
 from collections.abc import Callable
@@ -130,6 +131,12 @@ class Journal(Protocol):
     def answered(self, question: Question, text: str, item: str, source: str) -> None:
         """Store the person's answer ``text`` (the option ``item``); returns once committed."""
 
+    def stored_approval(self, index: int, prompt: str) -> str | None:
+        """Register the approval question of step ``index``; its stored answer, if any."""
+
+    def approved(self, index: int, prompt: str, item: str, source: str) -> None:
+        """Store the person's answer (``approve`` or ``reject``) to that question."""
+
     def step_finished(self, index: int, entry: TraceEntry, report: RunReport) -> None:
         """Step ``index`` ended as ``entry`` (with the bindings made so far)."""
 
@@ -174,7 +181,21 @@ def option_from_dict(data: dict[str, Any]) -> Option:
     return Option(item=str(data["item"]), price=data.get("price"),
                   description=data.get("description"), verified=bool(data.get("verified", True)),
                   reason=data.get("reason"), box=tuple(box) if box else None,
-                  action=data.get("action"))
+                  action=data.get("action"), usual=bool(data.get("usual", False)))
+
+
+Guard = Callable[[Call, Call, "RunReport"], "str | None"]
+"""``guard(call, resolved, report)``: why an approval-level step of a run approved by a
+standing approval needs the person after all, or None (``errandbot.approvals``)."""
+
+
+@dataclass(frozen=True)
+class Usual:
+    """The person's usual choice for a variable of the task, and whether to make it unasked
+    when it is among the verified options (``errandbot.usual``)."""
+
+    item: str
+    skip: bool = False
 
 
 class Runner:
@@ -193,10 +214,16 @@ class Runner:
         journal: Journal | None = None,
         reader: Vision | None = None,
         placements: dict[str, dict[str, Any]] | None = None,
+        guard: Guard | None = None,
+        usual: dict[str, Usual] | None = None,
     ) -> None:
         """``reader`` verifies a vision backend that returns no text boxes (default: the
         offline reader, loaded only if needed); ``placements`` are the poses the person placed
-        chosen objects at (variable -> frame, x, y, z, yaw, item; the web's spatial view)."""
+        chosen objects at (variable -> frame, x, y, z, yaw, item; the web's spatial view);
+        ``guard`` checks each approval-level step of a run under a standing approval;
+        ``usual`` is the person's usual choice per variable."""
+        self.guard = guard
+        self.usual = dict(usual or {})
         self.journal = journal
         self.placements = dict(placements or {})
         self.robot = robot
@@ -241,6 +268,7 @@ class Runner:
             try:
                 resolved = self._bind(call, index, report)
                 check_call(resolved, self.skills, self.world)
+                self._guarded(call, resolved, index, report)
                 result = self._act(resolved, f"{report.run_id}:{index}",
                                    self._placement(resolved, report))
                 if self.journal is not None:
@@ -407,11 +435,43 @@ class Runner:
             raise _Cancelled()
         return self.channel.choose(question), False
 
+    def _guarded(self, call: Call, resolved: Call, index: int, report: RunReport) -> None:
+        """Before an approval-level step of a run under a standing approval: go on if the
+        guard finds it within the approval, else ask the person as for a plan (the stored
+        answer on resume); anything but an approval cancels the run here."""
+        if self.guard is None or self.skills.get(resolved.skill).approval == "none":
+            return
+        reason = self.guard(call, resolved, report)
+        if reason is None:
+            return
+        what = ", ".join(resolved.args.values())
+        prompt = f"{reason}: {resolved.skill} {what}?"
+        item = self.journal.stored_approval(index, prompt) if self.journal else None
+        if item is None:
+            if self.journal is not None and self.journal.cancel_requested():
+                raise _Cancelled()
+            decision = self.channel.confirm(report.instruction, [prompt], "", ())
+            item = "approve" if decision.action == "approve" else "reject"
+            if self.journal is not None:
+                self.journal.approved(index, prompt, item,
+                                      getattr(self.channel, "source", "channel"))
+        if item != "approve":
+            raise _Cancelled()
+
     def _choose(self, variable: str, index: int, report: RunReport, choosable: list[Option],
                 image: str | None) -> str:
-        """Ask the person to pick one of the options the image backs; the item chosen."""
+        """Ask the person to pick one of the options the image backs; the item chosen. The
+        person's usual choice, when it is among them, is offered first and marked; with its
+        skip setting on it is chosen without asking, and the robot says so."""
+        usual = self.usual.get(variable)
+        mine = [o for o in choosable if usual is not None and o.item == usual.item]
+        if mine:
+            marked = dataclasses.replace(mine[0], usual=True)
+            choosable = [marked] + [o for o in choosable if o is not mine[0]]
         question = Question(variable=variable, prompt=f"Which {variable.replace('_', ' ')}?",
                             options=choosable, image_path=image)
+        if mine and usual is not None and usual.skip:
+            return self._usual_chosen(question, index, report, choosable[0])
         answer, stored = self._answer(question, index, report)
         chosen = stored_choice(choosable, answer) if stored else match_option(choosable, answer)
         if not stored and self.journal is not None:
@@ -420,6 +480,23 @@ class Runner:
         report.question = None
         self.channel.notify(Event("chosen", {"variable": variable, "item": chosen.item}))
         return chosen.item
+
+    def _usual_chosen(self, question: Question, index: int, report: RunReport,
+                      usual: Option) -> str:
+        """Choose the usual option for the person (skip-choice on): stored as the answer
+        (source ``usual``, not the person's action), said aloud and shown."""
+        stored = self.journal.stored_answer(question, index) if self.journal else None
+        if stored is None and self.journal is not None:
+            self.journal.answered(question, "the usual", usual.item, "usual")
+        name = question.variable.replace("_", " ")
+        price = f" ({usual.price})" if usual.price else ""
+        self.robot.say(f"I chose {usual.item}{price}, your usual {name}.",
+                       key=f"{report.run_id}:{index}:usual")
+        if self.journal is not None:
+            self.journal.acted(index, self._robot_state())
+        self.channel.notify(Event("chosen", {"variable": question.variable,
+                                             "item": usual.item, "usual": True}))
+        return usual.item
 
     def _nothing_found(self, variable: str, index: int, report: RunReport, looks: int,
                        read: list[Option], image: str | None) -> tuple[str | None, str]:

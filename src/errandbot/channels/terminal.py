@@ -62,7 +62,8 @@ class TerminalChannel:
         for i, option in enumerate(question.options, 1):
             price = f"  {option.price}" if option.price else ""
             desc = f"  ({option.description})" if option.description else ""
-            self.console.print(f"  [bold]{i}[/]. {option.item}{price}{desc}")
+            usual = "  [green]← the usual[/]" if option.usual else ""
+            self.console.print(f"  [bold]{i}[/]. {option.item}{price}{desc}{usual}")
         ask = (f"Which {question.variable}? (number or name)" if not question.typed
                else f"{question.variable}: a number above, or type the value")
         answer = Prompt.ask(ask, console=self.console).strip()

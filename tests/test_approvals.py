@@ -1,0 +1,170 @@
+"""Standing approvals on SQLite and PostgreSQL: a person approves a stored task once; a recalled
+errand within it runs with no plan question; a price read above its ceiling, another person, a
+revoked approval or a script beyond its skills and places asks as before; every use is in the
+audit. The paper's errands run on the real parts; scripted answers stand in for the person."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+from sqlalchemy import select
+
+from errandbot import errands
+from errandbot.app import App
+from errandbot.approvals import Approvals, price_value
+from errandbot.channels.base import Decision
+from errandbot.channels.scripted import ScriptedChannel
+from errandbot.cli import main
+from errandbot.config import Config
+from errandbot.runs import APPROVE
+from errandbot.store.models import audit
+from pg import BACKENDS, database_for
+
+SUBWAY = "Go to the Subway and buy @food@."
+FRIDGE = "Go to the fridge and give me @drink@."
+
+
+@pytest.fixture(params=BACKENDS)
+def app(request: pytest.FixtureRequest, tmp_path: Path,
+        monkeypatch: pytest.MonkeyPatch) -> Iterator[App]:
+    monkeypatch.setenv("ERRANDBOT_DATA_DIR", str(tmp_path / "data"))
+    made = App(Config(), db=database_for(request.param, tmp_path))
+    yield made
+    made.database.close()
+
+
+def first_run(app: App, instruction: str, choices: dict[str, str]) -> int:
+    report = errands.errand(app, instruction, ScriptedChannel(choices=choices), None, {},
+                            person="ken")
+    assert report.status == "succeeded", report.error
+    task_id = app.runs.get(report.run_id).task_id
+    assert task_id is not None
+    return task_id
+
+
+def kinds(app: App, run_id: str) -> list[str]:
+    return [one.kind for one in app.runs.interventions(run_id)]
+
+
+def audited(app: App, run_id: str) -> list[str]:
+    with app.database.read() as conn:
+        return [r.outcome for r in conn.execute(select(audit).where(audit.c.run_id == run_id)
+                                                .order_by(audit.c.id)).all()]
+
+
+def test_within_the_approval_no_plan_question(app: App) -> None:
+    task_id = first_run(app, SUBWAY, {"food": "Chili Chicken"})
+    approval = errands.approve_task(app, "ken", task_id, max_price=800)
+    assert approval.skills == ("go_to", "buy") and approval.places == ("/eng2/2f/subway-front",)
+    # approve=False: a plan question would leave the run waiting
+    report = errands.errand(app, SUBWAY, ScriptedChannel(approve=False,
+                                                         choices={"food": "Chili Chicken"}),
+                            None, {}, person="ken", confirm_recalled=True)
+    assert report.status == "succeeded", report.error
+    assert report.reused and report.recall is not None
+    assert report.recall["standing_approval"] == approval.id
+    assert kinds(app, report.run_id) == ["choose"]
+    assert audited(app, report.run_id) == ["used", "within"]
+
+
+def test_a_price_above_the_limit_asks_at_the_step(app: App) -> None:
+    task_id = first_run(app, SUBWAY, {"food": "Chili Chicken"})  # ¥580
+    errands.approve_task(app, "ken", task_id, max_price=500)
+    report = errands.errand(app, SUBWAY, ScriptedChannel(approve=False,
+                                                         choices={"food": "Chili Chicken"}),
+                            None, {}, person="ken")
+    assert report.status == "waiting", report.error
+    assert report.question is not None and report.question["kind"] == "approve"
+    assert "above the standing approval's limit of 500" in report.question["prompt"]
+    trace = app.runs.report(report.run_id).trace
+    assert [t.skill for t in trace] == ["go_to"]  # nothing bought
+    app.runs.answer(report.run_id, None, APPROVE, None, kind="approve")
+    done = errands.resume(app, report.run_id, lambda c: ScriptedChannel(approve=False,
+                                                                         choices=c), None)
+    assert done.status == "succeeded", done.error
+    assert done.bindings["food"] == "Chili Chicken"
+    assert kinds(app, report.run_id) == ["choose", "approve"]
+    assert "asked" in audited(app, report.run_id)
+
+
+def test_a_rejected_step_cancels_before_buying(app: App) -> None:
+    task_id = first_run(app, SUBWAY, {"food": "Chili Chicken"})
+    errands.approve_task(app, "ken", task_id, max_price=500)
+
+    class Refusing(ScriptedChannel):
+        def confirm(self, *args: object, **kwargs: object) -> Decision:
+            return Decision("reject")
+
+    report = errands.errand(app, SUBWAY, Refusing(choices={"food": "Chili Chicken"}), None, {},
+                            person="ken")
+    assert report.status == "cancelled"
+    assert [t.status for t in report.trace] == ["done", "skipped"]
+    assert kinds(app, report.run_id) == ["choose", "reject"]
+
+
+def test_others_and_revoked_approvals_ask_as_before(app: App) -> None:
+    task_id = first_run(app, FRIDGE, {"drink": "Georgia"})
+    approval = errands.approve_task(app, "ken", task_id)
+    other = errands.errand(app, FRIDGE, ScriptedChannel(approve=False), None, {}, person="ann")
+    assert other.status == "waiting" and other.question is not None
+    assert other.question["kind"] == "approve"
+    Approvals(app.database).revoke(approval.id)
+    again = errands.errand(app, FRIDGE, ScriptedChannel(approve=False), None, {}, person="ken")
+    assert again.status == "waiting" and again.question is not None
+    assert again.question["kind"] == "approve"
+
+
+def test_another_place_or_skill_is_not_covered(app: App) -> None:
+    task_id = first_run(app, SUBWAY, {"food": "Chili Chicken"})
+    approval = errands.approve_task(app, "ken", task_id)
+    store = Approvals(app.database)
+    assert store.covering("ken", task_id, ["go_to", "buy"], ["/eng2/2f/subway-front"])
+    assert not store.covering("ken", task_id, ["go_to", "buy"], ["/eng2/1f/familymart"])
+    assert not store.covering("ken", task_id, ["go_to", "buy", "pass"],
+                              ["/eng2/2f/subway-front"])
+    assert not store.covering("ann", task_id, ["go_to"], [])
+    assert approval.covers(["go_to"], [])
+
+
+def test_the_command_line_adds_lists_and_revokes(app: App,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    task_id = first_run(app, SUBWAY, {"food": "Chili Chicken"})
+    db = ["--db", str(app.database.url), "--person", "ken"]
+    assert main(["approvals", "add", str(task_id), "--max-price", "800", "--json", *db]) == 0
+    added = json.loads(capsys.readouterr().out)[0]
+    assert added["max_price"] == 800 and added["task_id"] == task_id
+    assert main(["approvals", "list", "--json", *db]) == 0
+    assert [a["id"] for a in json.loads(capsys.readouterr().out)] == [added["id"]]
+    assert main(["approvals", "revoke", str(added["id"]), *db]) == 0
+    capsys.readouterr()
+    assert main(["approvals", "list", "--json", *db]) == 0
+    assert json.loads(capsys.readouterr().out) == []
+    assert main(["approvals", "add", "x", *db]) == 2
+    assert main(["approvals", "add", str(task_id), "--max-price", "-5", *db]) == 2
+    assert main(["approvals", "add", "999", *db]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 3 and "no task with id 999" in err[-1]
+    assert Approvals(app.database).list("ken") == []
+
+
+def test_prices_as_read() -> None:
+    assert price_value("¥580") == 580
+    assert price_value("$4.50") == 4.5
+    assert price_value("¥1,200") == 1200
+    assert price_value(None) is None and price_value("free") is None
+
+
+def test_a_hand_over_after_a_purchase_within_the_limit_is_not_asked(app: App) -> None:
+    errand = "Buy @sandwich@ at the Subway and bring it to me."
+    task_id = first_run(app, errand, {"sandwich": "Egg"})
+    errands.approve_task(app, "ken", task_id, max_price=500)  # Egg is ¥450
+    report = errands.errand(app, errand, ScriptedChannel(approve=False,
+                                                         choices={"sandwich": "Egg"}),
+                            None, {}, person="ken")
+    assert report.status == "succeeded", report.error
+    assert [t.skill for t in report.trace][-1] == "pass"
+    assert kinds(app, report.run_id) == ["choose"]
+    assert audited(app, report.run_id) == ["used", "within", "within"]
