@@ -184,19 +184,20 @@ _IS_THERE = re.compile(
     r"(?:\s+(?:left|anymore|any more|still))?(?:\s+(?:in|on|at|inside)\s+(?P<place>"
     r"(?:the|my|our|your)\s+.+?))?[?.!]*$", re.IGNORECASE)
 """A question of whether a thing is there ("Is there any milk left?"): a look for it."""
-_TO_ME_AT = re.compile(r"\bto (?:me|us) (?:in|at|on|by|out in|up in|down in) (?P<place>bed|(?:the|my|our)"
-                       r"\s+[\w' -]+?)(?=$|[,.!?])", re.IGNORECASE)
+_TO_ME_AT = re.compile(r"\bto (?:me|us) (?:in|at|on|by|out in|up in|down in) "
+                       r"(?P<place>bed|(?:the|my|our)\s+[\w' -]+?)(?=$|[,.!?])", re.IGNORECASE)
 """A delivery to the person at a place they name ("bring it to me in the garden")."""
-_FOR_WHILE = re.compile(r"(?<=\S)\s+(?:around|about|round)?\s*(?:for a (?:bit|while|little while|few "
-                        r"minutes|minute|moment)|around|about)$", re.IGNORECASE)
+_FOR_WHILE = re.compile(r"(?<=\S)\s+(?:around|about|round)?\s*(?:for a (?:bit|while|little while|"
+                        r"few minutes|minute|moment)|around|about)$", re.IGNORECASE)
 """How long or how loosely to follow ("follow Mum around for a bit"): the follow skill ends
 when the person stops; the words ask for nothing else."""
-_PUT_FOR = re.compile(r"^(?P<main>(?:put|leave|set|place|pop)\s+.+?\s+(?:on|in|at|by|next to)\s+.+?)"
-                      r"\s+for\s+(?P<who>(?-i:[A-Z])[\w'-]+)$", re.IGNORECASE)
+_PUT_FOR = re.compile(r"^(?P<main>(?:put|leave|set|place|pop)\s+.+?\s+(?:on|in|at|by|next to)\s+"
+                      r".+?)\s+for\s+(?P<who>(?-i:[A-Z])[\w'-]+)$", re.IGNORECASE)
 """A put-down with whom the thing is for ("put it on the table for Mum"): where it goes is
 said; whose it is changes nothing the robot does."""
-_WHERE_Q = re.compile(r"^(?:is|are)\s+(?P<who>he|she|they|(?-i:[A-Z])[\w'-]+)\s+(?P<rest>(?:still\s+)?"
-                      r"(?:in|at|on|by|near|outside)\s+.+?)[?.!]*$", re.IGNORECASE)
+_WHERE_Q = re.compile(r"^(?:is|are)\s+(?P<who>he|she|they|(?-i:[A-Z])[\w'-]+)\s+"
+                      r"(?P<rest>(?:still\s+)?(?:in|at|on|by|near|outside)\s+.+?)[?.!]*$",
+                      re.IGNORECASE)
 """A question of where a person is ("is he in his room?"): where to look for them."""
 _LOOK_IN = re.compile(r"^(?:check|look in|look inside|have a look in|have a look inside|"
                       r"check in|check inside|search)\s+(?:the|my|our|your)\s+\S",
