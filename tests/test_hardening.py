@@ -125,6 +125,14 @@ def test_a_body_over_the_limit_is_refused_while_it_streams(server: Server) -> No
         assert r.status_code == 400 and "at most 500" in r.json()["detail"]
 
 
+def test_a_websocket_message_over_the_limit_closes_the_socket(server: Server) -> None:
+    with connect(server.ws_url, origin=server.url) as ws:
+        ws.send("eb_" + "x" * (MAX_BODY + 1))
+        with pytest.raises(ConnectionClosed) as closed:
+            ws.recv(timeout=10)
+        assert closed.value.rcvd is not None and closed.value.rcvd.code == 1009  # too big
+
+
 def test_revoking_or_replacing_a_token_closes_its_open_websockets(server: Server) -> None:
     for action in ("revoke", "token"):
         name = "carol" if action == "revoke" else "bob"

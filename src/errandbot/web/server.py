@@ -354,7 +354,8 @@ ERROR_SCHEMA = {"title": "Error", "type": "object", "required": ["detail"],
 ERRORS = {"400": "bad input (validation errors too)", "401": "no valid token",
           "403": "origin not allowed", "404": "no such run of yours",
           "409": "the run's state does not allow it", "413": "request body too large",
-          "422": "not among the options, or a bad pose", "429": "rate limit (Retry-After)"}
+          "422": "not among the options, or a bad pose", "429": "rate limit (Retry-After)",
+          "503": "the server is stopping"}
 """The error statuses of the API, each answered with ``ERROR_SCHEMA``."""
 
 
@@ -377,6 +378,8 @@ def openapi_schema(app: FastAPI) -> dict[str, Any]:
                 codes += ["401", "429"]
             if "{run_id}" in path:
                 codes += ["404", "409", "422"]
+            if path == "/api/errands":
+                codes += ["503"]
             for code in codes:
                 responses[code] = {"description": ERRORS[code], "content": ref}
     return schema
@@ -440,6 +443,7 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
     )
     app.state.service = service
     app.state.grace = grace
+    app.state.max_body = max_body
     app.state.hub = hub
     app.state.users = users
     app.state.limits = limits
@@ -455,6 +459,13 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
     @app.exception_handler(RequestValidationError)
     async def invalid(_: Request, exc: RequestValidationError) -> JSONResponse:
         return JSONResponse({"detail": _one_line(exc)}, status_code=400)
+
+    @app.exception_handler(Exception)
+    async def internal(_: Request, exc: Exception) -> JSONResponse:
+        # A bug: logged with its traceback (masked), answered in the one shape, without it.
+        log.error("internal error answering a request", exc_info=exc)
+        return JSONResponse({"detail": f"internal error: {type(exc).__name__}"},
+                            status_code=500)
 
     def throttle(kind: str, user: User, what: str) -> None:
         wait = limits.take(kind, user.name)
@@ -680,6 +691,7 @@ def serve(app: FastAPI, sock: socket.socket, log_level: str = "info",
     config = uvicorn.Config(app, log_level=log_level, ws="websockets-sansio", lifespan="on",
                             server_header=False, proxy_headers=bool(proxies),
                             forwarded_allow_ips=proxies or None,
+                            ws_max_size=app.state.max_body,
                             timeout_graceful_shutdown=max(1, int(grace + 0.999)))
     mask_logs()
     package = logging.getLogger("errandbot")
