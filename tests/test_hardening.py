@@ -436,3 +436,22 @@ def test_sigterm_stops_in_a_bounded_grace_and_leaves_the_rest_durable(tmp_path: 
             assert all(status_of(srv, "bob", r)["status"] == "planning" for r in queued)
         finally:
             srv.stop()
+
+
+@pytest.mark.parametrize(("variable", "value", "words"), [
+    ("ERRANDBOT_SERVE_MAX_BODY", "100", "serve.max_body 100: expected 1024 to 67108864 bytes"),
+    ("ERRANDBOT_SERVE_PLAN_BUDGET", "nan", "serve.plan_budget nan: a number of seconds above 0"),
+    ("ERRANDBOT_SERVE_GRACE", "-1", "serve.grace -1.0: a number of seconds above 0"),
+    ("ERRANDBOT_SERVE_FORWARDED_ALLOW_IPS", "", None),
+])
+def test_the_hardening_settings_are_checked(tmp_path: Path, variable: str, value: str,
+                                            words: str | None) -> None:
+    env = {**os.environ, "ERRANDBOT_DATA_DIR": str(tmp_path), variable: value}
+    env.pop("ERRANDBOT_CONFIG", None)
+    proc = cli(["config", "show"], env)
+    if words is None:
+        shown = json.loads(proc.stdout)["serve"]
+        assert proc.returncode == 0 and shown["forwarded_allow_ips"] == []
+        assert (shown["max_body"], shown["plan_budget"], shown["grace"]) == (65536, 60.0, 10.0)
+    else:
+        one_line(proc, words)
