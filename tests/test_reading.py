@@ -735,3 +735,15 @@ def test_people_at_home_said_the_way_people_say_it(home: Planner, text: str,
 def test_a_person_described_where_they_sit_is_found_there(planner: Planner) -> None:
     assert planner.plan("Bring a @drink@ to the woman sitting in front of the TV").steps == [
         "Go to the fridge", "Pick @drink@", "Go to the TV", "Find the woman sitting", "Pass"]
+
+
+def test_one_recipient_for_two_things_from_two_stores(home: Planner) -> None:
+    plan = home.plan("Take Ken @drink@ from the fridge and @snack@ from the pantry")
+    assert plan.steps == ["Go to the fridge", "Pick @drink@", "Go to Ken's room",
+                          "Find the person Ken", "Pass", "Go to the pantry", "Pick @snack@",
+                          "Go to Ken's room", "Find the person Ken", "Pass"]
+
+
+def test_answering_someones_question_goes_to_them(home: Planner) -> None:
+    plan = home.plan("Please answer Ken's question, he keeps asking me about trains.")
+    assert plan.steps == ["Go to Ken's room", "Find the person Ken", "Answer question"]

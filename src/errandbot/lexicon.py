@@ -206,6 +206,7 @@ CHATTER = re.compile(
     r"likes|loves|hates)\b))"
     r"(?:'s|'re|'ve|'m|'d|'ll| is| are| was| were| has| have| had| am| think| know| guess| hope| "
     r"believe| feel| left| put| asked| forgot| said| told| want| wants| needs| likes| loves| "
+    r"keeps| kept| keep| wondered| wonders| was wondering| mentioned| reckons| "
     r"usually| always| never| just| only| might| may| must| will| won't| can't| couldn't| "
     r"should| shouldn't| did| didn't| do| don't| does| doesn't)\b(?!.*\b(?:you to|for me)\b)",
     re.IGNORECASE,

@@ -108,6 +108,7 @@ def people_places(world: PlaceMap, text: str) -> dict[str, str]:
     (by name, lower case, without a title, and by the last word of the name) to that place."""
     found: dict[str, str] = {}
     words = set(lexicon.words(text))
+    words |= {w[:-2] for w in words if w.endswith(("'s", "\u2019s"))}  # "Grandma's question"
     for place in world.places():
         if not place.person:  # the barista at the cafe, as well as Ken at his desk
             continue

@@ -489,6 +489,13 @@ def _answer(w: Writer, c: Clause, verb: str, rest: str) -> None:
     m = re.match(r"^(?P<q>(?:the|a|an|their|his|her|my)?\s*(?:[\w'-]+\s+){0,2}?"
                  r"(?:question|quiz|riddle)s?)"
                  r"(?: (?:of|from) (?P<who>.+))?$", rest, re.IGNORECASE)
+    whose = re.match(r"^(?P<who>(?-i:[A-Z])[\w-]+|the [\w-]+)(?:'s|\u2019s)\s+(?P<q>(?:[\w'-]+\s+)"
+                     r"{0,2}?(?:question|quiz|riddle)s?)$", rest, re.IGNORECASE)
+    if whose is not None and is_person(whose.group("who"), w.places):
+        # "answer Grandma's question": hers, where she is
+        w.find_person(whose.group("who"))
+        w.emit(f"{w.verb('answer').verb} {whose.group('q').strip()}")
+        return
     if m is None:
         raise Unparsed("an answer without a question")
     if m.group("who"):

@@ -455,10 +455,13 @@ def _gapped(previous: str, piece: str) -> str | None:
     if found is None or not _OBJECT_THEN_PLACE.match(piece[whom.end():] if whom else piece):
         return None
     concept, verb, rest = found
-    if not _SOMETHING_THEN_PLACE.match(re.sub(r"^(?:me|us)\s+", "", rest, flags=re.IGNORECASE)):
+    lead = re.match(r"^(?:me|us|him|her|(?-i:[A-Z])[\w'-]+)\s+(?=(?:the|a|an|some|my|@)\S*)",
+                    rest, re.IGNORECASE)
+    if not _SOMETHING_THEN_PLACE.match(rest[lead.end():] if lead else rest):
         return None
-    to_me = re.match(r"^(?:me|us)\s+", rest, re.IGNORECASE) if whom is None else None
-    return f"{_GAP_MARK}{verb} {to_me.group(0) if to_me else ''}{piece}"  # its own "Ken" kept
+    carried = lead.group(0) if lead is not None and whom is None else ""
+    # "take Grandma @drink@ from the fridge and @snack@ from the pantry": hers too
+    return f"{_GAP_MARK}{verb} {carried}{piece}"  # its own "Ken" kept
 
 
 _GAP_MARK = "\x00"
