@@ -52,12 +52,14 @@ if [ ! -x "$PY" ]; then
   echo "[ros2-deps] $PY is missing; run scripts/setup.sh first" >&2
   exit 1
 fi
-for tool in cmake ninja g++; do
+for tool in cmake make g++; do
   if ! command -v "$tool" >/dev/null 2>&1; then
-    echo "[ros2-deps] $tool is missing (apt-get install cmake ninja-build g++)" >&2
+    echo "[ros2-deps] $tool is missing (apt-get install cmake build-essential)" >&2
     exit 1
   fi
 done
+GENERATOR="Unix Makefiles"
+if command -v ninja >/dev/null 2>&1; then GENERATOR=Ninja; fi
 
 # 1. The wheels, only when one of the pins is not installed.
 if ! "$PY" - "${WHEELS[@]}" <<'PYEOF'
@@ -121,14 +123,14 @@ for pkg in nav2_msgs errandbot_msgs; do
       export LD_LIBRARY_PATH="$(cd "$VENV" && pwd)/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
       export PATH="$(cd "$VENV" && pwd)/bin:$PATH"
       export AMENT_PREFIX_PATH="$(cd "$VENV" && pwd):$PREFIX"
-      cmake -S "$DEFS/$pkg" -B "$build" -G Ninja -Wno-dev \
+      cmake -S "$DEFS/$pkg" -B "$build" -G "$GENERATOR" -Wno-dev \
         -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
         -DCMAKE_INSTALL_PREFIX="$PREFIX" \
         -DCMAKE_PREFIX_PATH="$(cd "$VENV" && pwd);$PREFIX" \
         -DPython3_EXECUTABLE="$(cd "$VENV" && pwd)/bin/python" >"$build/cmake.log" 2>&1 \
         || { tail -30 "$build/cmake.log" >&2; exit 1; }
-      ninja -C "$build" install >"$build/ninja.log" 2>&1 \
-        || { tail -30 "$build/ninja.log" >&2; exit 1; }
+      cmake --build "$build" --target install -j "$(nproc)" >"$build/build.log" 2>&1 \
+        || { tail -30 "$build/build.log" >&2; exit 1; }
     )
     touch "$CACHE/$HASH/$pkg.done"
   fi

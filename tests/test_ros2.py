@@ -15,10 +15,13 @@ import json
 import os
 import random
 import signal
+import socket
 import sqlite3
+import struct
 import subprocess
 import sys
 import textwrap
+import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -27,11 +30,14 @@ from typing import Any
 import pytest
 
 from components import require
+from errandbot.errors import InputError
 from errandbot.places import PlaceMap
 from errandbot.robot.ros2.graph import goal_uuid
+from errandbot.robot.roswire.site import ROS1, ROS2, load_site, read_site_data
 from errandbot.robot.sim_ros2 import READY
 
-pytestmark = [pytest.mark.ros2, pytest.mark.ocr]
+GRAPH = pytest.mark.ros2
+"""Tests over a ROS 2 graph; those that also read a camera image with OCR carry ``ocr``."""
 
 SUBWAY = "/eng2/2f/subway-front"
 FRIDGE = "/eng2/7f/room73B2-fridge-front"
@@ -122,6 +128,8 @@ def _uuids(run_id: str, *keys: str) -> list[str]:
 # ---------------------------------------------------------------------------- the errands
 
 
+@GRAPH
+@pytest.mark.ocr
 def test_cli_runs_the_paper_errands_with_robot_ros2(env: dict[str, str], tmp_path: Path) -> None:
     """``errandbot run --robot ros2`` runs the Subway errand and ``robot = "ros2"`` in the
     configuration the fridge errand, each in a fresh world served by ``errandbot sim-ros2``;
@@ -184,6 +192,7 @@ _DRIVER = """
 """
 
 
+@GRAPH
 def test_failed_and_cancelled_navigation(env: dict[str, str]) -> None:
     """A goal Nav2 aborts fails the step with Nav2's reason; a cancel during a drive cancels
     the goal on the server (CANCELED) and the robot stays where it was."""
@@ -201,6 +210,7 @@ def test_failed_and_cancelled_navigation(env: dict[str, str]) -> None:
     events = []
     robot = Ros2Robot(world, on_progress=events.append)
     robot.connect()
+    out["located"] = [robot.location(), robot.location_source]
     box = {}
     worker = threading.Thread(target=lambda: box.update(r=robot.navigate(
         "/eng2/7f/room73B2-desk-front", key="c:0")))
@@ -226,6 +236,7 @@ def test_failed_and_cancelled_navigation(env: dict[str, str]) -> None:
     feedback = out["feedback"]
     assert feedback["action"] == "navigate" and feedback["remaining_m"] > 0
     assert feedback["goal_id"] == "c:0/0" and feedback["recoveries"] == 0
+    assert out["located"] == ["/eng2/7f/room73B2-base", "pose on /amcl_pose"]
     assert out["stopped"] == 1
     ok, error, status, where, active = out["cancelled"]
     assert (ok, status, active) == (False, "CANCELED", [])
@@ -236,6 +247,7 @@ def test_failed_and_cancelled_navigation(env: dict[str, str]) -> None:
     assert state["location"] == "/eng2/7f/room73B2-base" and state["active"] == {}
 
 
+@GRAPH
 def test_a_missing_server_is_one_line_naming_it(env: dict[str, str], tmp_path: Path) -> None:
     """A skill whose action server is not there fails its step with one line naming it;
     ``errandbot run`` against a site whose navigation server is not there exits 6 with one
@@ -287,6 +299,8 @@ def _snapshot(db: str) -> tuple[str | None, dict[int, str], bool]:
     return str(row[0]), steps, row[1] not in (None, "{}")
 
 
+@GRAPH
+@pytest.mark.ocr
 def test_kill_9_and_resume_sends_each_goal_once(env: dict[str, str], tmp_path: Path) -> None:
     """``kill -9`` of ``errandbot run --robot ros2`` after the first step, while it looks at
     the fridge, then ``errandbot runs resume``: the run succeeds and the simulator received
@@ -322,3 +336,113 @@ def test_kill_9_and_resume_sends_each_goal_once(env: dict[str, str], tmp_path: P
     assert [g["spot"] for g in nav] == [FRIDGE, DESK]
     assert nav[0]["goal_id"] == _uuids(run_id, "0/0")[0]
     assert state["holding"] is None and state["location"] == DESK
+
+
+# ---------------------------------------------------------------------------- loopback only
+
+
+class _Sniffer:
+    """Counts the UDP packets of one DDS domain (its port range, and the discovery multicast
+    group) on every network interface, loopback apart from the rest (a raw packet socket)."""
+
+    def __init__(self, domain: int) -> None:
+        self.ports = range(7400 + 250 * domain, 7400 + 250 * (domain + 1))
+        self.loopback = 0
+        self.outside: dict[tuple[str, str, int], int] = {}
+        self._stop = threading.Event()
+        self._sock = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.htons(0x0003))
+        self._sock.settimeout(0.1)
+        self._thread = threading.Thread(target=self._read, daemon=True)
+
+    def __enter__(self) -> _Sniffer:
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop.set()
+        self._thread.join(timeout=5)
+        self._sock.close()
+
+    def _read(self) -> None:
+        while not self._stop.is_set():
+            try:
+                frame, address = self._sock.recvfrom(65535)
+            except TimeoutError:
+                continue
+            if len(frame) < 34 or struct.unpack("!H", frame[12:14])[0] != 0x0800:
+                continue
+            ip = frame[14:]
+            if ip[9] != 17:
+                continue
+            head = (ip[0] & 15) * 4
+            sport, dport = struct.unpack("!HH", ip[head:head + 4])
+            dst = socket.inet_ntoa(ip[16:20])
+            if sport in self.ports or dport in self.ports or dst.startswith("239.255."):
+                if address[0] == "lo":
+                    self.loopback += 1
+                else:
+                    where = (address[0], dst, dport)
+                    self.outside[where] = self.outside.get(where, 0) + 1
+
+
+@GRAPH
+def test_no_dds_traffic_leaves_loopback(env: dict[str, str]) -> None:
+    """While the simulator and a robot discover each other and drive, every packet of their
+    DDS domain is on loopback (a raw socket watches every interface; the loopback count shows
+    it sees the domain's traffic at all)."""
+    require("ros2", None if os.geteuid() == 0 else "watching the interfaces needs root")
+    with _Sniffer(int(env["ROS_DOMAIN_ID"])) as sniffer:
+        with _sim(env):
+            out = _py(_DRIVER + """
+    robot = Ros2Robot(world)
+    robot.connect()
+    out["drive"] = robot.navigate("/eng2/7f/room73B2-fridge-front", key="l:0").ok
+    out["image"] = list(robot.capture().size)
+    robot.disconnect()
+    print(json.dumps(out))
+""", env)
+    assert out == {"drive": True, "image": [1280, 960]}
+    assert sniffer.loopback > 0
+    assert sniffer.outside == {}
+
+
+# ---------------------------------------------------------------------------- no ROS needed
+
+
+def test_goal_uuids_are_the_keys() -> None:
+    """A goal id always gives the same UUID, and different ids different ones."""
+    assert goal_uuid("run1:0/0") == goal_uuid("run1:0/0")
+    assert len({goal_uuid(k) for k in ("run1:0", "run1:0#2", "run1:0/0", "run2:0")}) == 4
+    assert goal_uuid("run1:0").version == 5
+
+
+def test_the_ros2_site_file_reads_in_the_ros2_dialect() -> None:
+    site = load_site(None, ROS2)
+    assert site.source == "ros2_eng2.yaml"
+    assert (site.navigation.name, site.navigation.type) == ("/navigate_to_pose",
+                                                            "nav2_msgs/action/NavigateToPose")
+    assert site.camera_type == "sensor_msgs/msg/Image"
+    assert {ep.type for ep in site.skills.values()} == {"errandbot_msgs/action/Skill"}
+    assert [(ep.step, ep.type) for ep in site.elevator] == [
+        ("call", "std_srvs/srv/Trigger"), ("ride", "errandbot_msgs/action/Skill")]
+    ros1 = read_site_data(None, ROS1)
+    assert read_site_data(None, ROS2)["skills"].keys() == ros1["skills"].keys()
+
+
+@pytest.mark.parametrize(("change", "message"), [
+    ({"navigation": {"type": "move_base_msgs/MoveBaseAction"}},
+     "navigation: type must be nav2_msgs/action/NavigateToPose"),
+    ({"skills": {"pick": {"action": "/p", "type": "my_msgs/PickAction"}}},
+     "pick: action type 'my_msgs/PickAction' must be written as package/action/Name"),
+    ({"skills": {"pick": {"service": "/p", "type": "std_srvs/Trigger"}}},
+     "pick: service type 'std_srvs/Trigger' must be written as package/srv/Name"),
+    ({"camera": {"topic": "/c", "type": "sensor_msgs/Image"}},
+     "camera: type must be sensor_msgs/msg/Image or sensor_msgs/msg/CompressedImage"),
+])
+def test_bad_ros2_wiring_is_one_line(change: dict[str, Any], message: str) -> None:
+    data = read_site_data(None, ROS2)
+    for section, value in change.items():
+        data[section] = {**data[section], **value}
+    with pytest.raises(InputError) as err:
+        load_site(data, ROS2)
+    assert str(err.value) == f"<site>: {message}"
