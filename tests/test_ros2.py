@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+import yaml
 
 from components import require
 from errandbot.errors import InputError
@@ -177,6 +178,32 @@ def test_cli_runs_the_paper_errands_with_robot_ros2(env: dict[str, str], tmp_pat
     for entry in log:
         if entry.get("key"):
             assert entry["goal_uuid"] == str(goal_uuid(entry["goal_id"]))
+
+
+@GRAPH
+@pytest.mark.ocr
+def test_the_fridge_errand_with_compressed_images(env: dict[str, str], tmp_path: Path) -> None:
+    """The camera wired as ``sensor_msgs/msg/CompressedImage`` (the simulator's PNG twin of
+    its image topic): the fridge errand reads the drinks from it and succeeds."""
+    data = read_site_data(None, ROS2)
+    data["camera"] = {**data["camera"], "topic": "/head_camera/rgb/image_raw/compressed",
+                      "type": "sensor_msgs/msg/CompressedImage"}
+    site = tmp_path / "compressed.yaml"
+    site.write_text(yaml.safe_dump(data))
+    config = tmp_path / "errandbot.toml"
+    config.write_text(f'robot = "ros2"\nros2_site = "{site}"\n')
+    db = str(tmp_path / "runs.sqlite3")
+    with _sim(env):
+        run = _cli(["--config", str(config), "run", "--db", db, "--yes", "--json", "--choose",
+                    "drink=Georgia", "Go to the fridge and give me @drink@."], env)
+    assert run.returncode == 0, run.stderr
+    report = json.loads(run.stdout)
+    assert report["status"] == "succeeded", report
+    assert report["bindings"]["drink"] == "Georgia Emerald Mountain Blend"
+    shown = json.loads(_cli(["runs", "show", report["run_id"], "--db", db, "--json"], env).stdout)
+    capture = next(e for e in shown["robot_log"] if e["action"] == "capture")
+    assert capture["detail"]["type"] == "sensor_msgs/msg/CompressedImage"
+    assert capture["detail"]["topic"] == "/head_camera/rgb/image_raw/compressed"
 
 
 # ---------------------------------------------------------------------------- failures
@@ -446,3 +473,18 @@ def test_bad_ros2_wiring_is_one_line(change: dict[str, Any], message: str) -> No
     with pytest.raises(InputError) as err:
         load_site(data, ROS2)
     assert str(err.value) == f"<site>: {message}"
+
+
+def test_nothing_is_opened_before_connect() -> None:
+    """Constructing a ROS 2 robot imports no rclpy and opens nothing; every skill method of
+    the protocol is there."""
+    code = ("import sys\nfrom errandbot.places import PlaceMap\n"
+            "from errandbot.robot.base import ACTIONS\n"
+            "from errandbot.robot.ros2 import Ros2Robot\n"
+            "robot = Ros2Robot(PlaceMap.default())\n"
+            "missing = [n for n in ACTIONS if not callable(getattr(robot, n, None))]\n"
+            "print(robot.connected, 'rclpy' in sys.modules, missing)\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.split() == ["False", "False", "[]"]

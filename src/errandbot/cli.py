@@ -542,6 +542,13 @@ def cmd_usual(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_mcp(args: argparse.Namespace) -> int:
+    """``errandbot mcp``: the MCP server over stdio, for the person's assistant."""
+    from errandbot.mcp_server import serve_stdio
+
+    return serve_stdio(_app(args), _person(args))
+
+
 def _app(args: argparse.Namespace) -> App:
     db, timeout = getattr(args, "db", None), getattr(args, "answer_timeout", None)
     if db is not None and not db.strip():
@@ -634,6 +641,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("arg", nargs="?", metavar="TASK")
     p.add_argument("--person", help="whose (default: ERRANDBOT_PERSON or the login)")
     p.add_argument("--json", action="store_true")
+    p = add("mcp", cmd_mcp, "errands from an assistant: the MCP server over stdio", db=True,
+            robot=True)
+    p.add_argument("--person", help="whose assistant (default: ERRANDBOT_PERSON or the login)")
     p = add("skills", cmd_skills, "the skill library", world=False)
     p.add_argument("action", choices=["list", "show", "check"])
     p.add_argument("arg", nargs="?")

@@ -1,0 +1,335 @@
+"""``errandbot mcp``: errands from any assistant that calls tools (MCP), over stdio.
+
+The assistant is a channel like the web page, for one person (``--person``): it sends errands,
+reads a run and its question (the camera image as an image content part, the options as
+structured data), answers choices among the verified options, cancels, and lists runs, places
+and skills; the world and the task library are resources. It never blocks on the person: a
+question leaves the run waiting (``AssistantChannel``), and the next tool call sees it. What the
+assistant may not do is approve a plan or a step that buys or hands over (an approval-level
+skill): that needs the person's own approval, standing (``errandbot approvals add``) or given on
+the web page or at the terminal (``errandbot runs approve``); a run so approved is resumed by
+the next call that reads it. Every answer goes through the durable runs like any other
+(``RunStore.answer``, source ``mcp``), so it is checked, logged and counted the same way.
+
+The tools' annotations are evaluated where they are made (no postponed annotations in this
+module), since the SDK reads them to build each tool's schema and its types are imported only
+inside ``build_server``.
+
+Design decision: one module over the official MCP Python SDK (``mcp``, imported only here and
+only when the server starts, with an install hint), whose tools call the same errand flow as
+the command line. Rejected alternative: the assistant driving the command line through a shell
+tool, which would let it type ``runs approve`` itself.
+"""
+
+import base64
+import json
+import mimetypes
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from errandbot.channels.base import Decision, Event, Question
+from errandbot.errors import ChoiceError, ErrandError, InputError, WaitingForAnswer
+from errandbot.status import WAITING
+
+if TYPE_CHECKING:
+    from errandbot.app import App
+    from errandbot.planner.base import NotDone
+
+INSTALL_HINT = 'the MCP server needs the MCP Python SDK: pip install -e ".[mcp]"'
+
+PERSON_ONLY = ("A plan or step that buys or hands something over (an approval-level skill) "
+               "needs the person's own approval: a standing approval they gave "
+               "(errandbot approvals add), or their approval on the web page or at the "
+               "terminal (errandbot runs approve RUN); the assistant cannot give it.")
+"""What every tool description that touches approvals says."""
+
+
+class McpUnavailable(ErrandError):
+    """The MCP Python SDK is not installed."""
+
+    exit_code = 2
+
+
+class AssistantChannel:
+    """The channel of an assistant: every question waits (the assistant reads it with
+    ``get_run``); what the robot says it did is kept for the next answer."""
+
+    source = "mcp"
+    """How answers through this channel are labelled in a run's answers log."""
+
+    def __init__(self) -> None:
+        """No events yet."""
+        self.told: list[str] = []
+
+    def confirm(self, instruction: str, steps: list[str], eus: str,
+                not_done: "Sequence[NotDone]" = ()) -> Decision:
+        """A plan waits for approval (the assistant's, or the person's for a purchase)."""
+        raise WaitingForAnswer("the plan needs approval")
+
+    def choose(self, question: Question) -> str:
+        """A choice waits for the assistant's answer."""
+        raise WaitingForAnswer(f"a choice for @{question.variable}@ is needed")
+
+    def notify(self, event: Event) -> None:
+        """Keep what was chosen for the person (the usual) to tell the assistant."""
+        if event.kind == "chosen" and event.data.get("usual"):
+            self.told.append(f"chose {event.data['item']} for @{event.data['variable']}@ "
+                             "(the person's usual)")
+
+
+class Errands:
+    """What the tools do, on one app for one person (no MCP types here, so it reads plainly)."""
+
+    def __init__(self, app: "App", person: str) -> None:
+        """Serve ``person``'s errands from ``app``."""
+        self.app = app
+        self.person = person
+
+    # ------------------------------------------------------------------ reading
+
+    def _own(self, run_id: str) -> str:
+        record = self.app.runs.get(run_id)
+        if record.person != self.person:
+            raise InputError(f"no run with id {run_id!r} of {self.person}")
+        return record.run_id
+
+    def _needs_person(self, run_id: str, question: dict[str, Any]) -> bool:
+        """Whether the open approval question is one only the person may answer."""
+        if question.get("step") is not None:
+            return True  # a step a standing approval did not cover (a price above its limit)
+        calls = self.app.runs.get(run_id).script.get("calls", [])
+        return any(self.app.skills.get(c["skill"]).approval != "none" for c in calls)
+
+    def view(self, run_id: str, told: Sequence[str] = ()) -> dict[str, Any]:
+        """The run as the assistant sees it: status, plan, bindings, the open question (with
+        who may answer it) and the person's actions so far."""
+        report = self.app.runs.report(run_id)
+        data: dict[str, Any] = {
+            "run_id": report.run_id, "instruction": report.instruction,
+            "status": str(report.status), "error": report.error, "plan": report.plan,
+            "not_done": report.not_done, "bindings": report.bindings,
+            "reused": report.reused,
+            "interventions": len(self.app.runs.interventions(report.run_id)),
+        }
+        if told:
+            data["told"] = list(told)
+        q = report.question
+        if q is not None:
+            options = [{k: o.get(k) for k in ("item", "price", "description", "verified",
+                                              "usual", "action") if o.get(k) is not None}
+                       for o in q.get("options", [])]
+            data["question"] = {
+                "kind": q.get("kind"), "variable": q.get("variable"), "prompt": q.get("prompt"),
+                "options": options, "options_hash": q.get("options_hash"),
+                "typed": bool(q.get("typed")), "has_image": bool(q.get("image")),
+            }
+            if q.get("kind") == "approve":
+                data["question"]["person_only"] = self._needs_person(report.run_id, q)
+        return data
+
+    def image(self, run_id: str) -> tuple[bytes, str] | None:
+        """The camera image of the run's open question, with its MIME type, if it has one."""
+        question = self.app.runs.question(run_id)
+        path = (question or {}).get("image")
+        if not path or not Path(path).is_file():
+            return None
+        mime = mimetypes.guess_type(path)[0] or "image/png"
+        return Path(path).read_bytes(), mime
+
+    def _go_on(self, run_id: str) -> dict[str, Any]:
+        """Resume the run if it waits with nothing left to ask (an answer was stored, by the
+        assistant or the person elsewhere); its view."""
+        record = self.app.runs.get(run_id)
+        if record.status in WAITING and self.app.runs.question(run_id) is None:
+            channel = AssistantChannel()
+            from errandbot import errands
+
+            errands.resume(self.app, run_id, lambda _choices: channel, None)
+            return self.view(run_id, channel.told)
+        return self.view(run_id)
+
+    def get(self, run_id: str) -> dict[str, Any]:
+        """The run (resumed first if the person approved it meanwhile)."""
+        return self._go_on(self._own(run_id))
+
+    def runs(self, limit: int = 20) -> list[dict[str, Any]]:
+        """The person's newest runs."""
+        return [{"run_id": r.run_id, "status": str(r.status), "instruction": r.instruction,
+                 "created_at": r.created_at}
+                for r in self.app.runs.list(limit=500) if r.person == self.person][:limit]
+
+    def places(self) -> list[dict[str, Any]]:
+        """The world's places the robot can be sent to."""
+        return [{"name": p.name, "symbol": p.symbol, "floor": p.floor,
+                 "aliases": list(p.aliases), "menu": p.menu is not None,
+                 "person": p.person}
+                for p in self.app.world.places() if p.kind != "floor"]
+
+    def skills(self) -> list[dict[str, Any]]:
+        """The robot's skills, with which need the person's approval."""
+        return [{"name": s.name, "verb": s.verb, "description": s.description,
+                 "needs_person_approval": s.approval != "none",
+                 "params": [{"name": p.name, "kind": p.kind} for p in s.params]}
+                for s in self.app.skills]
+
+    def tasks(self) -> list[dict[str, Any]]:
+        """The task library: stored errands that run again without planning."""
+        return [{"id": t.id, "instruction": t.instruction, "variables": t.variables,
+                 "plan": t.plan, "uses": t.uses} for t in self.app.library.list()]
+
+    def world(self) -> dict[str, Any]:
+        """The world model in brief: its name, floors and places."""
+        return {"name": self.app.world.name, "floors": self.app.world.floors(),
+                "places": self.places()}
+
+    # ------------------------------------------------------------------ acting
+
+    def send(self, instruction: str) -> dict[str, Any]:
+        """Send an errand; returns when it waits for an answer or has ended."""
+        from errandbot import errands
+
+        channel = AssistantChannel()
+        report = errands.errand(self.app, instruction, channel, None, {}, person=self.person,
+                                confirm_recalled=True)
+        return self.view(report.run_id, channel.told)
+
+    def answer(self, run_id: str, answer: str, variable: str | None = None,
+               options_hash: str | None = None) -> dict[str, Any]:
+        """Answer the run's open question (a choice among its options, or a plan approval
+        the assistant may give), then let the run go on."""
+        full = self._own(run_id)
+        question = self.app.runs.question(full)
+        if question is None:
+            raise InputError(f"run {full} is {self.app.runs.get(full).status}; "
+                             "it asks nothing now")
+        if question["kind"] == "approve":
+            wanted = " ".join(answer.split()).casefold()
+            if wanted not in ("approve", "reject"):
+                raise InputError("the plan question takes 'approve' or 'reject'")
+            if wanted == "approve" and self._needs_person(full, question):
+                raise InputError(f"{PERSON_ONLY.split(': ')[0]}: ask the person to approve "
+                                 f"run {full} on the web page or at the terminal "
+                                 f"(errandbot runs approve {full}), or to give a standing "
+                                 "approval of this errand")
+            self.app.runs.answer(full, None, wanted, options_hash, source="mcp",
+                                 kind="approve")
+            if wanted == "reject":
+                self.app.runs.cancel(full, source="mcp")
+                return self.view(full)
+        else:
+            name = (variable or question.get("variable") or "").strip().strip("@")
+            self.app.runs.answer(full, name, answer, options_hash, source="mcp")
+        return self._go_on(full)
+
+    def cancel(self, run_id: str) -> dict[str, Any]:
+        """Cancel the run (at once if it waits)."""
+        from errandbot import errands
+
+        full = self._own(run_id)
+        errands.cancel(self.app, full, wait=5.0)
+        return self.view(full)
+
+
+def _require_mcp() -> None:
+    try:
+        import mcp  # noqa: F401
+    except ImportError as exc:
+        raise McpUnavailable(f"{INSTALL_HINT} ({exc.name} is missing)") from exc
+
+
+def build_server(errands: Errands) -> Any:
+    """The MCP server with errandbot's tools and resources (``mcp`` imported here)."""
+    _require_mcp()
+    from mcp.server.mcpserver import MCPServer
+    from mcp_types import CallToolResult, ImageContent, TextContent
+
+    server = MCPServer(
+        name="errandbot",
+        instructions=("Send a service robot on errands in plain language, leaving what is "
+                      "known only on site as @variables@ (\"Go to the Subway and buy "
+                      "@food@.\"). The robot asks when it needs an answer: read the run, "
+                      "show the options (and the camera image) to the person, answer with "
+                      "their choice. " + PERSON_ONLY),
+    )
+
+    def result(data: Any, image: tuple[bytes, str] | None = None) -> CallToolResult:
+        content: list[Any] = [TextContent(text=json.dumps(data, ensure_ascii=False))]
+        if image is not None:
+            content.append(ImageContent(data=base64.b64encode(image[0]).decode("ascii"),
+                                        mime_type=image[1]))
+        structured = data if isinstance(data, dict) else {"items": data}
+        return CallToolResult(content=content, structured_content=structured)
+
+    def failed(exc: Exception) -> CallToolResult:
+        return CallToolResult(content=[TextContent(text=str(exc))], is_error=True)
+
+    def guarded(work: Any, with_image: str | None = None) -> CallToolResult:
+        try:
+            data = work()
+            image = errands.image(with_image or data["run_id"]) if isinstance(data, dict) \
+                and "question" in data else None
+            return result(data, image)
+        except (ErrandError, ChoiceError) as exc:
+            return failed(exc)
+
+    @server.tool(description=(
+        "Send the robot on an errand in plain language; @name@ marks what the robot finds "
+        "out on site (it reads the menu or the shelf and asks). Returns the run: its status "
+        "and, when it waits, its question. A new plan waits for approval; " + PERSON_ONLY))
+    def send_errand(instruction: str) -> CallToolResult:
+        return guarded(lambda: errands.send(instruction))
+
+    @server.tool(description=(
+        "Read a run: status, plan, bindings, and its open question with the options as "
+        "structured data (item, price, description; 'usual' marks the person's usual) and "
+        "the camera image the options were read from. A run the person approved elsewhere "
+        "goes on when it is read."))
+    def get_run(run_id: str) -> CallToolResult:
+        return guarded(lambda: errands.get(run_id))
+
+    @server.tool(description=(
+        "Answer a run's open question: for a choice, an option's item (or its number, or "
+        "'the usual'), or for a look that found nothing 'look again', 'cancel' or a typed "
+        "value; for a plan question 'approve' or 'reject'. Pass options_hash from get_run to "
+        "refuse an answer to options that changed. " + PERSON_ONLY))
+    def answer(run_id: str, answer: str, variable: str | None = None,
+               options_hash: str | None = None) -> CallToolResult:
+        return guarded(lambda: errands.answer(run_id, answer, variable, options_hash))
+
+    @server.tool(description="Cancel a run: at once if it waits, else at its next safe point.")
+    def cancel_run(run_id: str) -> CallToolResult:
+        return guarded(lambda: errands.cancel(run_id))
+
+    @server.tool(description="The person's newest runs (id, status, instruction).")
+    def list_runs(limit: int = 20) -> CallToolResult:
+        return guarded(lambda: errands.runs(max(1, min(limit, 100))))
+
+    @server.tool(description="The places the robot knows (names, aliases, floors, menus).")
+    def list_places() -> CallToolResult:
+        return guarded(errands.places)
+
+    @server.tool(description=("The robot's skills; those with needs_person_approval buy or "
+                              "hand over and need the person's own approval."))
+    def list_skills() -> CallToolResult:
+        return guarded(errands.skills)
+
+    @server.resource("errandbot://world", name="world", mime_type="application/json",
+                     description="The world model: floors and places.")
+    def world_resource() -> str:
+        return json.dumps(errands.world(), ensure_ascii=False)
+
+    @server.resource("errandbot://tasks", name="tasks", mime_type="application/json",
+                     description="The task library: stored errands that run without planning.")
+    def tasks_resource() -> str:
+        return json.dumps(errands.tasks(), ensure_ascii=False)
+
+    return server
+
+
+def serve_stdio(app: "App", person: str) -> int:
+    """Run the MCP server on stdin/stdout until the client closes it."""
+    server = build_server(Errands(app, person))
+    server.run("stdio")
+    return 0
+

@@ -1,0 +1,153 @@
+"""``errandbot mcp`` end to end with the official MCP Python SDK's client over stdio: the
+paper's two errands sent by an assistant, the plan approved by the person at the terminal (the
+assistant may not approve a purchase or a hand-over), the choice read with its camera image and
+answered by the assistant, then again under a standing approval with one answer; places, skills,
+runs, resources and cancel. The server is a real ``errandbot`` process on the real parts
+(parser, embedder, simulated robot, OCR, SQLite); scripted answers stand in for the person."""
+
+from __future__ import annotations
+
+import base64
+import json
+import os
+import sys
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+from pathlib import Path
+from typing import Any
+
+import anyio
+import pytest
+
+from components import require
+from errandbot.cli import main
+
+try:
+    from mcp import ClientSession, StdioServerParameters, stdio_client
+    from mcp.types import ImageContent
+    MISSING = None
+except ImportError as exc:  # the mcp extra: make test installs it
+    MISSING = f"the MCP Python SDK ({exc.name}); pip install -e '.[mcp]'"
+
+SUBWAY = "Go to the Subway and buy @food@."
+FRIDGE = "Go to the fridge and give me @drink@."
+ERRANDBOT = str(Path(sys.executable).parent / "errandbot")
+
+
+@pytest.fixture(autouse=True)
+def sdk() -> None:
+    require("mcp", MISSING)
+
+
+@asynccontextmanager
+async def session(tmp_path: Path) -> AsyncIterator[ClientSession]:
+    params = StdioServerParameters(
+        command=ERRANDBOT, args=["mcp", "--db", str(tmp_path / "db.sqlite3"), "--person", "ken"],
+        env={"ERRANDBOT_DATA_DIR": str(tmp_path / "data"), "HOME": str(tmp_path)})
+    with open(tmp_path / "server.log", "w") as errlog:
+        async with stdio_client(params, errlog=errlog) as (read, write):
+            async with ClientSession(read, write) as client:
+                await client.initialize()
+                yield client
+
+
+def text(result: Any) -> str:
+    """The text of a result's first content part (a tool's, or a resource's)."""
+    part = (result.content if hasattr(result, "content") else result.contents)[0]
+    assert isinstance(part.text, str)
+    return part.text
+
+
+async def call(client: ClientSession, tool: str, **args: Any) -> tuple[Any, Any]:
+    result = await client.call_tool(tool, args)
+    assert not result.is_error, result.content
+    return result.structured_content, result
+
+
+def person(tmp_path: Path, *argv: str) -> int:
+    """The person at the terminal, on the same database."""
+    os.environ["ERRANDBOT_DATA_DIR"] = str(tmp_path / "data")
+    return main([*argv, "--db", str(tmp_path / "db.sqlite3")])
+
+
+async def errand_twice(tmp_path: Path, instruction: str, variable: str, choice: str) -> None:
+    async with session(tmp_path) as client:
+        run, _ = await call(client, "send_errand", instruction=instruction)
+        assert run["status"] == "waiting", run
+        assert run["question"]["kind"] == "approve" and run["question"]["person_only"]
+        refused = await client.call_tool("answer", {"run_id": run["run_id"],
+                                                    "answer": "approve"})
+        assert refused.is_error and "person's own approval" in text(refused)
+        assert person(tmp_path, "runs", "approve", run["run_id"]) == 0  # at the terminal
+
+        asked, raw = await call(client, "get_run", run_id=run["run_id"])
+        question = asked["question"]
+        assert question["kind"] == "choose" and question["variable"] == variable
+        items = [o["item"] for o in question["options"]]
+        assert any(i.startswith(choice) for i in items) and all(
+            o["verified"] for o in question["options"])
+        images = [c for c in raw.content if isinstance(c, ImageContent)]
+        assert len(images) == 1 and images[0].mime_type.startswith("image/")
+        assert len(base64.b64decode(images[0].data)) > 1000
+
+        done, _ = await call(client, "answer", run_id=run["run_id"], answer=choice,
+                             options_hash=question["options_hash"])
+        assert done["status"] == "succeeded", done
+        assert done["bindings"][variable].startswith(choice)
+        assert done["interventions"] == 2
+
+        tasks = await client.read_resource("errandbot://tasks")
+        [task] = json.loads(text(tasks))
+        assert task["instruction"] == instruction
+        assert person(tmp_path, "approvals", "add", str(task["id"]), "--person", "ken") == 0
+
+        again, _ = await call(client, "send_errand", instruction=instruction)
+        assert again["status"] == "waiting" and again["reused"]
+        assert again["question"]["kind"] == "choose"  # no plan question: standing approval
+        done, _ = await call(client, "answer", run_id=again["run_id"], answer=choice)
+        assert done["status"] == "succeeded" and done["interventions"] == 1
+
+
+def test_the_subway_errand_from_an_assistant(tmp_path: Path) -> None:
+    anyio.run(errand_twice, tmp_path, SUBWAY, "food", "Chili Chicken")
+
+
+def test_the_fridge_errand_from_an_assistant(tmp_path: Path) -> None:
+    anyio.run(errand_twice, tmp_path, FRIDGE, "drink", "Georgia")
+
+
+async def browse(tmp_path: Path) -> None:
+    async with session(tmp_path) as client:
+        tools = {t.name: t for t in (await client.list_tools()).tools}
+        assert {"send_errand", "get_run", "answer", "cancel_run", "list_runs", "list_places",
+                "list_skills"} <= set(tools)
+        assert "person's own approval" in (tools["answer"].description or "")
+        assert "person's own approval" in (tools["send_errand"].description or "")
+        places, _ = await call(client, "list_places")
+        assert any(p["name"] == "Subway" and p["menu"] for p in places["items"])
+        skills, _ = await call(client, "list_skills")
+        needs = {s["name"] for s in skills["items"] if s["needs_person_approval"]}
+        assert "buy" in needs and "go_to" not in needs
+        world = await client.read_resource("errandbot://world")
+        assert json.loads(text(world))["name"] == "eng2"
+
+        # a plan with no approval-level skill the assistant may approve
+        run, _ = await call(client, "send_errand", instruction="Go to room 31A.")
+        assert run["question"]["kind"] == "approve" and not run["question"]["person_only"]
+        done, _ = await call(client, "answer", run_id=run["run_id"], answer="approve")
+        assert done["status"] == "succeeded"
+
+        waiting, _ = await call(client, "send_errand", instruction=SUBWAY)
+        cancelled, _ = await call(client, "cancel_run", run_id=waiting["run_id"])
+        assert cancelled["status"] == "cancelled"
+        runs, _ = await call(client, "list_runs")
+        assert [r["run_id"] for r in runs["items"]] == [waiting["run_id"], run["run_id"]]
+
+        bad = await client.call_tool("send_errand", {"instruction": "Go to the @food."})
+        assert bad.is_error and len(text(bad).splitlines()) == 1
+        missing = await client.call_tool("get_run", {"run_id": "nope"})
+        assert missing.is_error and "no run" in text(missing)
+
+
+def test_tools_resources_and_refusals(tmp_path: Path) -> None:
+    anyio.run(browse, tmp_path)
