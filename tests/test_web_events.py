@@ -7,6 +7,7 @@ import asyncio
 import json
 import threading
 import time
+from collections.abc import Callable
 
 import pytest
 
@@ -134,3 +135,59 @@ def test_a_job_waiting_for_a_model_lends_its_turn() -> None:
     waiting.join(10)
     second.join(10)
     assert got == ["read", "job went on"]
+
+
+def test_a_call_given_up_frees_the_queue_for_the_next() -> None:
+    """A caller inside ``abandon_when`` stops waiting once its check raises: a call still in
+    the queue is never run, a running one finishes unheard on its thread, and the calls after
+    it are served at once by a fresh part on a fresh thread."""
+    from errandbot.web.workers import OnOneThread, abandon_when
+
+    release = threading.Event()
+    made: list[int] = []
+    ran: list[str] = []
+
+    class Model:
+        def __init__(self) -> None:
+            made.append(threading.get_ident())
+
+        def plan(self, text: str) -> str:
+            ran.append(text)
+            if text == "slow":
+                release.wait(30)
+            return f"planned {text}"
+
+    model = OnOneThread(Model, "planner")
+    deadline = time.monotonic() + 0.5
+
+    def over_budget(started: float | None) -> None:
+        if started is not None and time.monotonic() > deadline:
+            raise TimeoutError("over budget")
+
+    def cancelled(started: float | None) -> None:
+        raise InterruptedError("cancelled")
+
+    errors: list[str] = []
+
+    def give_up(text: str, check: Callable[[float | None], None]) -> None:
+        try:
+            with abandon_when(check):
+                model.plan(text)
+        except (TimeoutError, InterruptedError) as exc:
+            errors.append(f"{text}: {exc}")
+
+    slow = threading.Thread(target=give_up, args=("slow", over_budget))
+    slow.start()
+    while not ran:
+        time.sleep(0.01)
+    queued = threading.Thread(target=give_up, args=("queued", cancelled))
+    queued.start()
+    queued.join(5)
+    slow.join(5)
+    assert errors == ["queued: cancelled", "slow: over budget"]
+    assert ran == ["slow"]  # the queued one was dropped, never run
+    started = time.monotonic()
+    assert model.plan("next") == "planned next"  # a fresh part, while the slow one still works
+    assert time.monotonic() - started < 5 and len(made) == 2 and made[0] != made[1]
+    release.set()
+    assert model.plan("after") == "planned after" and ran == ["slow", "next", "after"]

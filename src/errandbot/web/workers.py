@@ -84,6 +84,8 @@ class _Call:
     future: Future[Any] = field(default_factory=Future)
     started: float | None = None
     abandoned: bool = False
+    replacement: Future[Any] | None = None
+    """The part of the thread that took the queue over when this call was given up."""
 
 
 class OnOneThread:
@@ -134,7 +136,8 @@ class OnOneThread:
                 call.future.set_exception(exc)
             else:
                 call.future.set_result(result)
-            if call.abandoned:
+            fresh = call.replacement
+            if call.abandoned and fresh is not None and fresh.exception() is None:
                 return  # a fresh thread serves the queue now; this one and its part are done
 
     def _abandon(self, call: _Call) -> None:
@@ -142,11 +145,12 @@ class OnOneThread:
         part of its own) serve the queue while this call finishes unheard."""
         if call.future.cancel() or call.future.done():
             return
-        call.abandoned = True
         fresh = self._worker()
+        call.replacement = fresh
+        call.abandoned = True
 
         def report() -> None:
-            if fresh.exception() is not None:
+            if fresh.exception() is not None:  # the old thread goes on serving the queue
                 log.error("a fresh %s could not be made: %s", self._name, fresh.exception())
 
         fresh.add_done_callback(lambda _: report())
