@@ -747,3 +747,22 @@ def test_one_recipient_for_two_things_from_two_stores(home: Planner) -> None:
 def test_answering_someones_question_goes_to_them(home: Planner) -> None:
     plan = home.plan("Please answer Ken's question, he keeps asking me about trains.")
     assert plan.steps == ["Go to Ken's room", "Find the person Ken", "Answer question"]
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Leave @drink@ on the TV table for the visitors.",
+     ["Go to the fridge", "Pick @drink@", "Go to the TV table", "Place it"]),
+    ("Ask Inaba whether he is free this afternoon.",
+     ["Go to Inaba's desk", "Find the person Inaba", "Say whether he is free this afternoon"]),
+    ("Put the Boss back in the fridge. The one I left on the TV desk, I mean.",
+     ["Go to the TV desk", "Find the Boss", "Pick the Boss", "Go to the fridge", "Place it"]),
+])
+def test_which_thing_for_whom_and_what_to_ask(planner: Planner, text: str,
+                                             expected: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+def test_a_look_and_then_what_it_is_for(home: Planner) -> None:
+    assert home.plan("Take a quick look at the bedside table: is my phone there?").steps == [
+        "Go to the bedside table", "Observe the bedside table for my phone"]

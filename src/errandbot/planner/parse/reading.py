@@ -30,7 +30,7 @@ Kinds = Callable[[str], "str | None"]
 a name ("name": "Sally", or "Beer" at the start of a note) or neither (None)."""
 _CONDITION_REASON = "the robot cannot act on conditions; it would do the rest regardless"
 _PIECES = re.compile(
-    r"(\s*(?:[.!?;]+(?:\s+|$)|,\s*and then\s+|,\s*then\s+|,\s*and\s+|,\s*but\s+|,\s*or\s+|"
+    r"(\s*(?:[.!?;]+(?:\s+|$)|:\s+|,\s*and then\s+|,\s*then\s+|,\s*and\s+|,\s*but\s+|,\s*or\s+|"
     r"\s+and then\s+|\s+and\s+|\s+then\s+|\s+but\s+|\s+after that\s*,?\s*|"
     r",?\s+afterwards\s*,?\s*|,\s*|\s+-+\s+))",
     re.IGNORECASE,
@@ -192,9 +192,15 @@ _FOR_WHILE = re.compile(r"(?<=\S)\s+(?:around|about|round)?\s*(?:for a (?:bit|wh
 """How long or how loosely to follow ("follow Mum around for a bit"): the follow skill ends
 when the person stops; the words ask for nothing else."""
 _PUT_FOR = re.compile(r"^(?P<main>(?:put|leave|set|place|pop)\s+.+?\s+(?:on|in|at|by|next to)\s+"
-                      r".+?)\s+for\s+(?P<who>(?-i:[A-Z])[\w'-]+)$", re.IGNORECASE)
+                      r".+?)\s+for\s+(?P<who>(?-i:[A-Z])[\w'-]+|the\s+[\w'-]+|him|her|them)$",
+                      re.IGNORECASE)
 """A put-down with whom the thing is for ("put it on the table for Mum"): where it goes is
 said; whose it is changes nothing the robot does."""
+_THE_ONE = re.compile(r"^the one(?: (?:i|you|we|he|she|they|someone)(?:'d| had)? "
+                      r"(?:left|put|dropped|forgot))? (?:on|in|at|by|next to|from) "
+                      r"(?P<place>.+?)(?:,? i mean)?$",
+                      re.IGNORECASE)
+"""Which thing, said after the errand ("The one I left on the TV desk, I mean"): its place."""
 _WHERE_Q = re.compile(r"^(?:is|are)\s+(?P<who>he|she|they|(?-i:[A-Z])[\w'-]+)\s+"
                       r"(?P<rest>(?:still\s+)?(?:in|at|on|by|near|outside)\s+.+?)[?.!]*$",
                       re.IGNORECASE)
@@ -271,6 +277,12 @@ _HELP_TO = re.compile(r"^(?:help\s+(?P<who>(?:the\s+)?\S+)\s+(?:(?:get|walk|go)\
                       r"\s+(?:out\s+|over\s+|back\s+|down\s+|up\s+|round\s+|across\s+)?)"
                       r"to\s+", re.IGNORECASE)
 """Helping or walking someone to a place is guiding them ("walk Grandma out to the garden")."""
+_PEEK = re.compile(r"^(?:have|take|grab)\s+a\s+(?:quick\s+)?(?:peek|look|squint|gander|glance)\s+"
+                   r"(?:at|in|inside)\s+(?=(?:the|my|our|your|his|her)\s)", re.IGNORECASE)
+"""A look at a place said as a noun ("have a peek at the bedside table"): check it."""
+_IS_IT_THERE = re.compile(r"^(?:is|are)\s+(?P<thing>(?:my|the|our|your|his|her|their)\s+.+?)\s+"
+                          r"(?:there|in there|on there|in it|on it)[?.!]*$", re.IGNORECASE)
+"""A question after a look of whether a thing is there ("are my glasses there?")."""
 _POP_OVER = re.compile(
     r"^(?:pop|nip|dash|hop|zip|scoot|run)(?:\s+(?:over|down|up|out|across|round|back))?"
     r"\s+(?=(?:to|into|in to|by)\s)", re.IGNORECASE)
@@ -325,6 +337,7 @@ def _plain(text: str) -> str:
     text = _PARTICLE.sub("", text)
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}", text)  # "let Inoue know ..."
     text = _POP_OVER.sub("go ", text)  # "pop down to the corner shop"
+    text = _PEEK.sub("check ", text)  # "have a peek at the bedside table"
     text = _HELP_TO.sub(lambda m: f"guide {m.group('who') or m.group('walked')} to ", text)
     text = _PICK_ME_UP.sub(lambda m: f"get {m.group('who')} ", text)  # "pick me up a sandwich"
     text = _GO_AND.sub("", text)  # "go buy me @food@"
@@ -407,7 +420,8 @@ def _opens_clause(piece: str) -> bool:
                           m.group("rest").split()[0].lower() in lexicon.UNCOVERED_VERBS):
         return True
     return _WANT_THING.match(text) is not None or _WHERE_IT_IS.match(text) is not None or \
-        lexicon.CHATTER.match(text) is not None or _WHERE_Q.match(text) is not None
+        lexicon.CHATTER.match(text) is not None or _WHERE_Q.match(text) is not None or \
+        _IS_IT_THERE.match(text) is not None
 
 
 def _pieces(instruction: str) -> list[str]:
@@ -762,8 +776,23 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 reading.changed = True
         text = _FOR_WHILE.sub("", text)  # "follow Mum around for a bit"
         put_for = _PUT_FOR.match(text)
-        if put_for is not None and (kinds is None or kinds(put_for.group("who")) == "person"):
+        if put_for is not None and (kinds is None or kinds(put_for.group("who")) == "person" or
+                                    lexicon.names_person(put_for.group("who")) or
+                                    put_for.group("who").lower() in {"him", "her", "them"}):
             text = put_for.group("main")  # "put it on the dining table for Mum": whose it is
+        is_it = _IS_IT_THERE.match(text)
+        if is_it is not None and kept and _LOOK_IN.match(kept[-1]) and \
+                not re.search(r"\bfor\b", kept[-1]):
+            kept[-1] = f"{kept[-1]} for {is_it.group('thing')}"  # "... : are my glasses there?"
+            reading.changed = True
+            continue
+        the_one = _THE_ONE.match(text)
+        if the_one is not None and kept and not re.search(r"\b(?:from|out of)\b", kept[-1]):
+            sourced = _with_source(kept[-1], the_one.group("place"))
+            if sourced is not None:
+                kept[-1] = sourced  # "Put the Pocari back in the fridge. The one on the TV desk"
+                reading.changed = True
+                continue
         where_q = _WHERE_Q.match(text)
         if where_q is not None:
             # "Go check on Ken, is he in his room?": where to look for him
@@ -787,6 +816,10 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 continue
             text = forgot.group("thing")
         when = lexicon.TIME.search(text)
+        told = re.match(r"^(?:tell|ask|remind|let)\b.*?\s(?:that|whether|if|to|know)\s", text,
+                        re.IGNORECASE)
+        if when is not None and told is not None and when.start() >= told.end():
+            when = None  # "ask Inaba whether he has time this afternoon": what to ask
         if when is not None and not (text[: when.start()] + text[when.end():]).strip(" ,"):
             reading.not_done.append(NotDone(text, "the robot does it now; it cannot wait for "
                                                   "a time"))  # "Tomorrow, bring me ..."
