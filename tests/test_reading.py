@@ -766,3 +766,16 @@ def test_which_thing_for_whom_and_what_to_ask(planner: Planner, text: str,
 def test_a_look_and_then_what_it_is_for(home: Planner) -> None:
     assert home.plan("Take a quick look at the bedside table: is my phone there?").steps == [
         "Go to the bedside table", "Observe the bedside table for my phone"]
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("take this cola to my nan",
+     ["Go to the fridge", "Find the cola", "Pick the cola", "Go to Grandma's armchair",
+      "Find the person Grandma", "Pass"]),
+    ("Buy a newspaper for Ken at the corner shop.",
+     ["Go to the corner shop", "Buy a newspaper", "Go to Ken's room", "Find the person Ken",
+      "Pass"]),
+])
+def test_family_words_and_buying_for_someone(home: Planner, text: str,
+                                             expected: list[str]) -> None:
+    assert home.plan(text).steps == expected

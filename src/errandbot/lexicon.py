@@ -122,6 +122,17 @@ LOCATIVE = frozenset(p for p in PREPOSITIONS if p not in {"of", "for", "with"})
 PARTICLES = frozenset({"on", "off", "up", "down", "out", "in", "over", "away", "back"})
 """Particles of phrasal verbs ("set it down", "hand it over", "take the milk out")."""
 
+KIN_NAMES: dict[str, frozenset[str]] = {
+    "grandma": frozenset({"gran", "granny", "nan", "nana", "nanna", "grandmother", "grandmom",
+                          "grandmama", "granma"}),
+    "grandpa": frozenset({"grandad", "granddad", "grandfather", "gramps", "grandpapa",
+                          "granpa"}),
+    "mum": frozenset({"mom", "mother", "mummy", "mommy", "ma", "mam"}),
+    "dad": frozenset({"father", "daddy", "papa", "pa", "pop"}),
+}
+"""Other words for the same member of a family ("my gran" is the Grandma of the world)."""
+
+
 COMPOUND_PLACES = frozenset({
     "post office", "box office", "ticket office", "tax office", "registry office",
     "police station", "fire station", "train station", "railway station", "bus station",

@@ -118,6 +118,8 @@ def people_places(world: PlaceMap, text: str) -> dict[str, str]:
         if key.split()[-1] in words:
             found[key] = place.name
             found[key.split()[-1]] = place.name
+        for other in lexicon.KIN_NAMES.get(key, frozenset()) & words:
+            found[other] = place.name  # "my gran" for the world's Grandma
     return found
 
 
@@ -278,6 +280,11 @@ class Planner:
                  for w in p.person.split() if w[:1].isupper()}
         if not names:
             return text
+        for kin, others in lexicon.KIN_NAMES.items():
+            if kin in names and not others & names.keys():
+                # "my gran" for the world's Grandma: the name, as the errand could have said
+                text = re.sub(rf"\b(?:(?:my|our|your|the)\s+)?(?:{'|'.join(sorted(others))})\b",
+                              names[kin], text, flags=re.IGNORECASE)
         return re.sub(r"\b[a-z][\w-]*\b", lambda m: names.get(m.group(0), m.group(0)), text)
 
     def _kind(self, phrase: str) -> str | None:

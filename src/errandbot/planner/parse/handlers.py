@@ -574,6 +574,12 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
         w.state.pending = True
     if re.search(_TO_ME, rest, re.IGNORECASE):
         w.state.pending = True  # "buy @food@ for me"
+    for_whom = re.match(r"^(?P<thing>.+?)\s+for\s+(?P<who>(?-i:[A-Z])[\w'-]+|my \w+|the \w+)$",
+                        head, re.IGNORECASE)
+    recipient = None
+    if for_whom is not None and is_person(for_whom.group("who"), w.places) and \
+            for_whom.group("who").lower() not in _ME:
+        head, recipient = for_whom.group("thing"), for_whom.group("who")  # "for Ken": his
     unknown = _UNKNOWN_PLACE.match(head) if where is None else None
     if unknown is not None:
         # "buy @food@ at the Starbucks": a place the world does not know is kept as said,
@@ -595,6 +601,9 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
     for thing in things:
         w.emit(f"{w.verb('buy').verb} {thing}")
         w.got(thing)
+    if recipient is not None:
+        w.state.person_here = False
+        w.hand(recipient, None)
 
 
 _PUT_AT = r"(?:on|in|into|onto|at|inside|under|next to|beside|near|behind|to)"
