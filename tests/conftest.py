@@ -67,6 +67,22 @@ TEST_MARKS: dict[str, tuple[str, ...]] = {
     "test_embed.py::test_copies_of_an_earlier_layout_are_removed": ("slow",),
     "test_cli_not_done.py::test_allow_partial_runs_the_rest_and_the_recall_shows_it_again":
         ("slow",),
+    "test_web_audit.py::test_three_identical_answers_at_once_end_the_run_once_in_the_audit":
+        ("ocr",),
+    "test_web_audit.py::test_a_kill_9_loses_no_robot_action_from_the_audit": ("ocr",),
+    "test_hardening.py::test_sigterm_stops_in_a_bounded_grace_and_leaves_the_rest_durable":
+        ("ocr",),
+    **{f"test_hardening.py::{name}": ("slow",) for name in (
+        "test_an_unauthenticated_huge_post_is_refused_before_its_body_is_read",
+        "test_malformed_json_without_a_token_gets_401_with_one_gets_a_one_line_400",
+        "test_a_body_over_the_limit_is_refused_while_it_streams",
+        "test_a_websocket_message_over_the_limit_closes_the_socket",
+        "test_revoking_or_replacing_a_token_closes_its_open_websockets",
+        "test_a_spoofed_forwarded_address_gets_no_fresh_login_allowance",
+        "test_forwarded_addresses_are_believed_only_from_configured_proxies",
+        "test_the_websocket_login_is_throttled_without_http",
+        "test_a_read_only_database_is_one_line_and_nonzero",
+        "test_planning_is_fair_bounded_and_cancellable")},
 }
 """Markers of single tests: a heavy part a test uses without a fixture, and ``slow`` for tests
 that need none of the heavy parts but take several seconds each on 2 cores (they rebuild the

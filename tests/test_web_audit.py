@@ -16,6 +16,7 @@ from sqlalchemy import select
 from errandbot.store import Database
 from errandbot.store.models import run_steps, runs
 from errandbot.web.audit import AuditLog
+from pg import BACKENDS, database_for
 from web_harness import Server, running_server
 
 
@@ -38,8 +39,10 @@ def test_unknown_actions_are_refused(tmp_path: Path) -> None:
     assert log.entries() == []
 
 
-def test_robot_actions_are_audited_once_each_from_the_action_log(tmp_path: Path) -> None:
-    log = AuditLog(Database(tmp_path / "a.sqlite3"))
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_robot_actions_are_audited_once_each_from_the_action_log(tmp_path: Path,
+                                                                 backend: str) -> None:
+    log = AuditLog(Database(database_for(backend, tmp_path)))
     calls = [{"skill": "go_to", "args": {}}, {"skill": "pick", "args": {}}]
     actions = [{"action": "navigate", "key": "r1:0", "ok": True, "attempt": 1, "args": {}},
                {"action": "open", "key": "r1-1-open", "ok": True, "attempt": 1, "args": {}},
@@ -56,8 +59,9 @@ def test_robot_actions_are_audited_once_each_from_the_action_log(tmp_path: Path)
     assert entries[3].detail["error"] == "dropped it" and {e.user for e in entries} == {"alice"}
 
 
-def test_a_run_end_is_recorded_once(tmp_path: Path) -> None:
-    log = AuditLog(Database(tmp_path / "a.sqlite3"))
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_a_run_end_is_recorded_once(tmp_path: Path, backend: str) -> None:
+    log = AuditLog(Database(database_for(backend, tmp_path)))
     assert log.record_once("alice", "run", "r1", outcome="succeeded") is True
     assert log.record_once("alice", "run", "r1", outcome="succeeded") is False
     assert log.record_once("alice", "run", "r2", outcome="succeeded") is True
