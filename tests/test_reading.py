@@ -779,3 +779,8 @@ def test_a_look_and_then_what_it_is_for(home: Planner) -> None:
 def test_family_words_and_buying_for_someone(home: Planner, text: str,
                                              expected: list[str]) -> None:
     assert home.plan(text).steps == expected
+
+
+def test_going_to_a_floor_before_a_place_on_it_is_the_way_there(planner: Planner) -> None:
+    assert planner.plan("Go down to the second floor and buy @food@ at the Subway.").steps == [
+        "Go to the Subway", "Buy @food@"]

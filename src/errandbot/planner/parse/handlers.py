@@ -390,6 +390,10 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if not target or target.lower() in {"here", "there", "back", "forward", "left", "right",
                                         "ahead", "straight"} or " your " in f" {target} ":
         raise Unparsed("a motion without a place")
+    floor = lexicon.FLOOR.fullmatch(f" on {target}") or re.fullmatch(
+        r"(?:up|down)?stairs|the (?:top|ground) floor", target, re.IGNORECASE)
+    if floor is not None and Clause("go", "", w.state.next, w.places).spans:
+        return  # "pop down to 2F and pick up a lunch set at Subway": the next step says where
     w.go(target if target.lower().startswith(_DETERMINERS) else f"the {target}")
 
 
