@@ -101,6 +101,9 @@ def test_malformed_json_without_a_token_gets_401_with_one_gets_a_one_line_400(
                    headers={"Content-Type": "application/json"})
         assert (r.status_code, r.json()) == (400, {"detail": "the request body is not valid "
                                                              "JSON"})
+        r = c.post("/api/errands", content=b'{"instruction": "Go to the fridge \xff"}',
+                   headers={"Content-Type": "application/json"})  # not UTF-8
+        assert r.status_code == 400 and "\n" not in r.json()["detail"], r.text
         r = c.post("/api/runs/abc/answer", json={"answer": ["approve"]})
         assert r.status_code == 400 and r.json()["detail"].startswith("invalid request: answer")
 
