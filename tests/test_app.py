@@ -23,7 +23,8 @@ def test_the_registry_holds_every_backend_the_configuration_accepts() -> None:
 
 def test_an_unknown_backend_names_the_known_ones() -> None:
     app = App(Config())
-    with pytest.raises(InputError, match=r"unknown robot backend 'ros9' \(known: sim, ros1\)"):
+    with pytest.raises(InputError,
+                       match=r"unknown robot backend 'ros9' \(known: sim, ros1, ros2\)"):
         app.make("robot", "ros9")
     with pytest.raises(InputError, match="unknown part 'arm'"):
         app.make("arm", "sim")

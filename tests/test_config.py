@@ -190,7 +190,7 @@ def test_config_show_prints_the_masked_configuration(clean: Path,
                          env={**os.environ, "ERRANDBOT_ROBOT": "pr2"})
     assert bad.returncode == 2
     assert bad.stderr.strip() == ("errandbot: ERRANDBOT_ROBOT: unknown robot backend 'pr2' "
-                                  "(known: sim, ros1)")
+                                  "(known: sim, ros1, ros2)")
 
 
 def test_factory_builds_each_backend_without_starting_it() -> None:
