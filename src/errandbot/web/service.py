@@ -640,7 +640,7 @@ class RunService:
     def public(self, run_id: str, data: Any) -> Any:
         """``data`` as the page may see it: every camera image named by its URL
         (``image_url``), never by its path on this server."""
-        root = str(self.wiring.images_dir.resolve())
+        roots = tuple({str(self.wiring.images_dir), str(self.wiring.images_dir.resolve())})
 
         def url(path: str | None) -> str | None:
             if not path:
@@ -658,8 +658,7 @@ class RunService:
                 return out
             if isinstance(obj, list):
                 return [walk(item) for item in obj]
-            if isinstance(obj, str) and (obj.startswith(root) or obj.startswith("/")
-                                         and obj.endswith(".png")):
+            if isinstance(obj, str) and obj.startswith(roots):
                 return url(obj)
             return obj
 
