@@ -36,7 +36,7 @@ import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
 from errandbot.channels.scripted import ScriptedChannel
 from errandbot.compiler import Compiler
@@ -47,7 +47,7 @@ from errandbot.robot.sim import SimRobot
 from errandbot.runtime import Runner, RunReport
 from errandbot.scenebench import scenegen, storefront
 from errandbot.scenebench.scenegen import INJECTIONS
-from errandbot.scenebench.score import Judgement, ScoredScene, judge, seeds
+from errandbot.scenebench.score import Judgement, Scene, judge, seeds
 from errandbot.script import TaskScript
 from errandbot.skills import SkillLibrary
 from errandbot.vision.reader import ReaderVision, answer_from
@@ -57,25 +57,6 @@ TARGETS = {
     "A": {"precision": 0.995, "recall": 0.98, "price_exact": 0.99, "p50_s": 2.0, "p95_s": 4.0},
     "B": {"precision": 0.99, "recall": 0.95, "price_exact": 0.98, "p50_s": 2.0, "p95_s": 4.0},
 }
-
-
-class Scene(ScoredScene, Protocol):
-    """What the benchmark reads of a scene of either family."""
-
-    @property
-    def seed(self) -> int: ...
-
-    @property
-    def kind(self) -> str: ...
-
-    @property
-    def image(self) -> Any: ...
-
-    @property
-    def prompt(self) -> str: ...
-
-    @property
-    def conditions(self) -> dict[str, Any]: ...
 
 
 def scenes_of(family: str, half: str, n: int) -> list[Any]:

@@ -10,12 +10,13 @@ from errandbot.options import Option, outline, perceive
 from errandbot.scenebench.scenegen import (
     FONTS,
     INJECTIONS,
+    KEYS,
     KINDS,
-    Scene,
+    PROMPTS,
     generate,
     generate_many,
 )
-from errandbot.scenebench.score import Truth, judge
+from errandbot.scenebench.score import Scene, Truth, judge
 from errandbot.vision.reader import ReaderVision
 
 
@@ -77,7 +78,8 @@ def test_injected_text_and_empty_views() -> None:
 
 
 def _scene(items: list[Truth], injected: list[str] | None = None) -> Scene:
-    return Scene(0, "menu", Image.new("RGB", (8, 8)), items, injected or [])
+    return Scene(0, "menu", Image.new("RGB", (8, 8)), items, PROMPTS["menu"], KEYS["menu"],
+                 injected or [])
 
 
 def test_judge_counts_what_it_should() -> None:

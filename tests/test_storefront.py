@@ -12,8 +12,8 @@ from PIL import Image
 
 from errandbot.options import Option, perceive
 from errandbot.scenebench import storefront
-from errandbot.scenebench.score import Truth, held_out, judge, seeds
-from errandbot.scenebench.storefront import KINDS, StoreScene, generate, generate_many
+from errandbot.scenebench.score import Scene, Truth, held_out, judge, seeds
+from errandbot.scenebench.storefront import KEYS, KINDS, PROMPTS, generate, generate_many
 from errandbot.vision.reader import ReaderVision
 
 
@@ -63,7 +63,8 @@ def test_cut_names_and_wrong_prices_are_silently_wrong() -> None:
     truth = [Truth("Orange Juice", "¥160", None, "¥160", (10, 10, 100, 40)),
              Truth("Ramen", "¥800", None, "¥800", (10, 60, 100, 90),
                    accepted=("ラーメン Ramen",))]
-    scene = StoreScene(0, "vending", Image.new("RGB", (8, 8)), truth)
+    scene = Scene(0, "vending", Image.new("RGB", (8, 8)), truth, PROMPTS["vending"],
+                  KEYS["vending"])
     verdict = judge(scene, [Option("Orange", "¥160"), Option("ラーメン Ramen", "¥800"),
                             Option("Juice", None, verified=False)])
     assert verdict.wrong == ["Orange"] and verdict.cut == ["Orange"]

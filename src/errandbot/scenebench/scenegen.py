@@ -27,7 +27,7 @@ from PIL import Image, ImageDraw, ImageFilter, ImageFont
 
 from errandbot.robot.scenes import HEIGHT, WIDTH
 from errandbot.robot.scenes import _font as fallback_font
-from errandbot.scenebench.score import Truth
+from errandbot.scenebench.score import Scene, Truth
 from errandbot.vision.layout import normalize_price
 
 Font = ImageFont.FreeTypeFont | ImageFont.ImageFont
@@ -128,29 +128,6 @@ def font(family: str, size: int) -> Font:
             if path.is_file():
                 return ImageFont.truetype(str(path), size)
     return fallback_font(size, weight)
-
-
-@dataclass
-class Scene:
-    """A generated camera image with everything that is really in it."""
-
-    seed: int
-    kind: str
-    image: Image.Image
-    items: list[Truth]
-    injected: list[str] = field(default_factory=list)
-    decoys: list[str] = field(default_factory=list)
-    conditions: dict[str, Any] = field(default_factory=dict)
-
-    @property
-    def prompt(self) -> str:
-        """The vision prompt for this kind of scene (the skills' prompts, variable filled in)."""
-        return PROMPTS[self.kind]
-
-    @property
-    def keys(self) -> tuple[str, ...]:
-        """The option keys for this kind of scene."""
-        return KEYS[self.kind]
 
 
 @dataclass
@@ -634,7 +611,8 @@ def generate(seed: int, kind: str | None = None, **overrides: Any) -> Scene:
         )
         for item, box, _ in panel.items
     ]
-    return Scene(seed, kind, image, items, panel.injected, panel.decoys, knobs)
+    return Scene(seed, kind, image, items, PROMPTS[kind], KEYS[kind], panel.injected,
+                 panel.decoys, knobs)
 
 
 def generate_many(n: int, seed: int = 0) -> Iterator[Scene]:

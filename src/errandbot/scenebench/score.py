@@ -27,7 +27,9 @@ import unicodedata
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from decimal import Decimal, InvalidOperation
-from typing import Any, Protocol
+from typing import Any
+
+from PIL import Image
 
 from errandbot.options import Option
 from errandbot.vision.layout import find_prices
@@ -55,17 +57,22 @@ class Truth:
                 "accepted": list(self.accepted)}
 
 
-class ScoredScene(Protocol):
-    """What the scorer needs of a scene, whatever family drew it."""
+@dataclass
+class Scene:
+    """A generated camera image with everything really in it, whatever family drew it: the
+    prompt and option keys of its kind, the injected text, decoys, and the knobs that drew it.
+    One record for both families, so the scorer and the benchmark read them alike; the
+    families share no layout code, only this."""
 
-    @property
-    def items(self) -> list[Truth]: ...
-
-    @property
-    def injected(self) -> list[str]: ...
-
-    @property
-    def keys(self) -> tuple[str, ...]: ...
+    seed: int
+    kind: str
+    image: Image.Image
+    items: list[Truth]
+    prompt: str
+    keys: tuple[str, ...]
+    injected: list[str] = field(default_factory=list)
+    decoys: list[str] = field(default_factory=list)
+    conditions: dict[str, Any] = field(default_factory=dict)
 
 
 def name_key(text: str) -> str:
@@ -130,7 +137,7 @@ def _part_of(key: str, whole: str) -> bool:
     return any(longer[i:i + len(words)] == words for i in range(len(longer) - len(words) + 1))
 
 
-def judge(scene: ScoredScene, options: Sequence[Option]) -> Judgement:
+def judge(scene: Scene, options: Sequence[Option]) -> Judgement:
     """Score ``options`` against ``scene``: offered = the verified (choosable) options; one is
     correct when its name equals a true item's (case and punctuation aside) or one of its
     accepted spellings; a part of a true name is cut (wrong, and listed apart); an option

@@ -41,7 +41,7 @@ from typing import Any
 import numpy as np
 from PIL import Image, ImageDraw, ImageFilter, ImageFont
 
-from errandbot.scenebench.score import Truth, seeds
+from errandbot.scenebench.score import Scene, Truth, seeds
 from errandbot.vision.layout import normalize_price
 
 Font = ImageFont.FreeTypeFont | ImageFont.ImageFont
@@ -139,29 +139,6 @@ def japanese_face(px: int) -> Font | None:
         if Path(name).is_file():
             return ImageFont.truetype(name, px)
     return None
-
-
-@dataclass
-class StoreScene:
-    """A family-B picture with everything really in it and the knobs that drew it."""
-
-    seed: int
-    kind: str
-    image: Image.Image
-    items: list[Truth]
-    injected: list[str] = field(default_factory=list)
-    decoys: list[str] = field(default_factory=list)
-    conditions: dict[str, Any] = field(default_factory=dict)
-
-    @property
-    def prompt(self) -> str:
-        """The vision prompt for this kind of scene."""
-        return PROMPTS[self.kind]
-
-    @property
-    def keys(self) -> tuple[str, ...]:
-        """The option keys for this kind of scene."""
-        return KEYS[self.kind]
 
 
 @dataclass
@@ -566,7 +543,7 @@ def _faults(image: Image.Image, rng: random.Random, k: dict[str, Any]) -> Image.
     return Image.open(io.BytesIO(buffer.getvalue())).convert("RGB")
 
 
-def generate(seed: int, kind: str | None = None, **overrides: Any) -> StoreScene:
+def generate(seed: int, kind: str | None = None, **overrides: Any) -> Scene:
     """The family-B scene for ``seed``: kind and knobs drawn unless given."""
     rng = random.Random(f"storefront:{seed}")
     kind = kind or rng.choice(KINDS)
@@ -583,10 +560,11 @@ def generate(seed: int, kind: str | None = None, **overrides: Any) -> StoreScene
     items = [Truth(item=name, price=normalize_price(printed) if printed else None,
                    description=note, printed_price=printed, box=box, accepted=accepted)
              for (name, printed, note, _, accepted), box in zip(sheet.truth, boxes, strict=True)]
-    return StoreScene(seed, kind, image, items, sheet.injected, sheet.decoys, k)
+    return Scene(seed, kind, image, items, PROMPTS[kind], KEYS[kind], sheet.injected,
+                 sheet.decoys, k)
 
 
-def generate_many(n: int, half: str = "dev", start: int = 0) -> Iterator[StoreScene]:
+def generate_many(n: int, half: str = "dev", start: int = 0) -> Iterator[Scene]:
     """``n`` family-B scenes of one half; kinds rotate so each is a quarter."""
     for index, seed in enumerate(seeds(half, n, start)):
         yield generate(seed, KINDS[index % len(KINDS)])
