@@ -22,7 +22,8 @@ PYEOF
 
 # System packages the demo and the tests use, installed only when missing.
 # chromium: the web page's browser tests (Playwright drives /usr/bin/chromium; no browser download).
-SYSTEM_PACKAGES=(fonts-dejavu-core euslisp cmake build-essential postgresql chromium)
+# fonts-ipafont-gothic: scene family B draws Japanese names with it (benchmarks/perceive.py).
+SYSTEM_PACKAGES=(fonts-dejavu-core fonts-ipafont-gothic euslisp cmake build-essential postgresql chromium)
 if [ "$MODE" = demo ]; then SYSTEM_PACKAGES=(fonts-dejavu-core); fi
 missing=()
 for pkg in "${SYSTEM_PACKAGES[@]}"; do
