@@ -151,3 +151,70 @@ async def browse(tmp_path: Path) -> None:
 
 def test_tools_resources_and_refusals(tmp_path: Path) -> None:
     anyio.run(browse, tmp_path)
+
+
+async def over_http(server: Any, instruction: str, variable: str, choice: str) -> None:
+    from httpx2 import AsyncClient
+    from mcp.client.streamable_http import streamable_http_client
+
+    async def until(client: ClientSession, run_id: str, done: Any) -> tuple[Any, Any]:
+        for _ in range(600):
+            view, raw = await call(client, "get_run", run_id=run_id)
+            if done(view):
+                return view, raw
+            await anyio.sleep(0.2)
+        raise AssertionError(f"run {run_id} did not get there: {view}")
+
+    headers = {"Authorization": f"Bearer {server.tokens['alice']}"}
+    async with AsyncClient(headers=headers, timeout=60) as http, \
+            streamable_http_client(f"{server.url}/api/mcp/", http_client=http) as (read, write), \
+            ClientSession(read, write) as client:
+        await client.initialize()
+        started, _ = await call(client, "send_errand", instruction=instruction)
+        run_id = started["run_id"]
+        plan, _ = await until(client, run_id, lambda v: v.get("question") is not None)
+        assert plan["question"]["kind"] == "approve" and plan["question"]["person_only"]
+        refused = await client.call_tool("answer", {"run_id": run_id, "answer": "approve"})
+        assert refused.is_error and "person's own approval" in text(refused)
+        with server.client("alice") as page:  # the person approves on the web page
+            assert page.post(f"/api/runs/{run_id}/answer",
+                             json={"variable": None, "answer": "approve"}).status_code == 200
+        asked, raw = await until(client, run_id, lambda v: (v.get("question") or {}).get(
+            "kind") == "choose")
+        assert asked["question"]["variable"] == variable
+        assert any(isinstance(c, ImageContent) for c in raw.content)
+        await call(client, "answer", run_id=run_id, answer=choice)
+        done, _ = await until(client, run_id, lambda v: v["status"] in ("succeeded", "failed"))
+        assert done["status"] == "succeeded" and done["bindings"][variable].startswith(choice)
+        assert done["interventions"] == 2
+        mine, _ = await call(client, "list_runs")
+        assert [r["run_id"] for r in mine["items"]] == [run_id]
+        with server.client("alice") as page:  # the same run on the person's web page
+            assert page.get(f"/api/runs/{run_id}").json()["status"] == "succeeded"
+
+    headers = {"Authorization": f"Bearer {server.tokens['bob']}"}
+    async with AsyncClient(headers=headers, timeout=60) as http, \
+            streamable_http_client(f"{server.url}/api/mcp/", http_client=http) as (read, write), \
+            ClientSession(read, write) as client:
+        await client.initialize()
+        other = await client.call_tool("get_run", {"run_id": run_id})
+        assert other.is_error  # alice's run is not bob's
+        assert (await call(client, "list_runs"))[0]["items"] == []
+
+
+@pytest.mark.parametrize(("instruction", "variable", "choice"),
+                         [(SUBWAY, "food", "Chili Chicken"), (FRIDGE, "drink", "Georgia")])
+def test_the_paper_errands_over_streamable_http_with_the_bearer_token(
+        tmp_path: Path, instruction: str, variable: str, choice: str) -> None:
+    import httpx
+
+    from web_harness import running_server
+
+    with running_server(tmp_path) as server:
+        nobody = httpx.post(f"{server.url}/api/mcp/", json={"jsonrpc": "2.0", "id": 1,
+                                                            "method": "tools/list"})
+        assert nobody.status_code == 401
+        wrong = httpx.post(f"{server.url}/api/mcp/", json={}, headers={
+            "Authorization": "Bearer eb_not-a-token"})
+        assert wrong.status_code == 401
+        anyio.run(over_http, server, instruction, variable, choice)

@@ -1,4 +1,5 @@
-"""``errandbot mcp``: errands from any assistant that calls tools (MCP), over stdio.
+"""``errandbot mcp``: errands from any assistant that calls tools (MCP), over stdio, and the same
+tools over streamable HTTP at ``/api/mcp/`` of ``errandbot serve``.
 
 The assistant is a channel like the web page, for one person (``--person``): it sends errands,
 reads a run and its question (the camera image as an image content part, the options as
@@ -10,6 +11,9 @@ skill): that needs the person's own approval, standing (``errandbot approvals ad
 the web page or at the terminal (``errandbot runs approve``); a run so approved is resumed by
 the next call that reads it. Every answer goes through the durable runs like any other
 (``RunStore.answer``, source ``mcp``), so it is checked, logged and counted the same way.
+Over HTTP the person is the owner of the bearer token the web server checked (its ``Guard``),
+and the tools go through the web server's ``RunService`` (``WebErrands``): the runs are the
+person's web runs, planned and resumed by its workers, shown on the page and audited.
 
 The tools' annotations are evaluated where they are made (no postponed annotations in this
 module), since the SDK reads them to build each tool's schema and its types are imported only
@@ -24,7 +28,7 @@ tool, which would let it type ``runs approve`` itself.
 import base64
 import json
 import mimetypes
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -153,6 +157,25 @@ class Errands:
         """The run (resumed first if the person approved it meanwhile)."""
         return self._go_on(self._own(run_id))
 
+    def check_answer(self, run_id: str, answer: str) -> tuple[dict[str, Any], str | None]:
+        """The run's open question and, for a plan question, the answer (``approve`` or
+        ``reject``); ``InputError`` when there is none, or when only the person may approve."""
+        question = self.app.runs.question(run_id)
+        if question is None:
+            raise InputError(f"run {run_id} is {self.app.runs.get(run_id).status}; "
+                             "it asks nothing now")
+        if question["kind"] != "approve":
+            return question, None
+        wanted = " ".join(answer.split()).casefold()
+        if wanted not in ("approve", "reject"):
+            raise InputError("the plan question takes 'approve' or 'reject'")
+        if wanted == "approve" and self._needs_person(run_id, question):
+            raise InputError(f"{PERSON_ONLY.split(': ')[0]}: ask the person to approve "
+                             f"run {run_id} on the web page or at the terminal "
+                             f"(errandbot runs approve {run_id}), or to give a standing "
+                             "approval of this errand")
+        return question, wanted
+
     def runs(self, limit: int = 20) -> list[dict[str, Any]]:
         """The person's newest runs."""
         return [{"run_id": r.run_id, "status": str(r.status), "instruction": r.instruction,
@@ -199,19 +222,8 @@ class Errands:
         """Answer the run's open question (a choice among its options, or a plan approval
         the assistant may give), then let the run go on."""
         full = self._own(run_id)
-        question = self.app.runs.question(full)
-        if question is None:
-            raise InputError(f"run {full} is {self.app.runs.get(full).status}; "
-                             "it asks nothing now")
-        if question["kind"] == "approve":
-            wanted = " ".join(answer.split()).casefold()
-            if wanted not in ("approve", "reject"):
-                raise InputError("the plan question takes 'approve' or 'reject'")
-            if wanted == "approve" and self._needs_person(full, question):
-                raise InputError(f"{PERSON_ONLY.split(': ')[0]}: ask the person to approve "
-                                 f"run {full} on the web page or at the terminal "
-                                 f"(errandbot runs approve {full}), or to give a standing "
-                                 "approval of this errand")
+        question, wanted = self.check_answer(full, answer)
+        if wanted is not None:
             self.app.runs.answer(full, None, wanted, options_hash, source="mcp",
                                  kind="approve")
             if wanted == "reject":
@@ -231,6 +243,57 @@ class Errands:
         return self.view(full)
 
 
+class WebErrands(Errands):
+    """The tools for the web server's person ``user``: through its ``RunService``, so the
+    runs are that person's web runs (planned and resumed by the server's workers)."""
+
+    def __init__(self, service: Any, user: Any) -> None:
+        """Serve ``user``'s errands through the web server's ``service``."""
+        super().__init__(service.wiring.app, user.name)
+        self.service = service
+        self.user = user
+
+    def _stored(self, run_id: str) -> dict[str, Any] | None:
+        """The web's view of a run not stored yet (planning, refused), else None."""
+        data: dict[str, Any] = self.service.view(self.user, run_id)  # refuses others' runs
+        if self.app.runs.exists(run_id):
+            return None
+        return {"run_id": run_id, "instruction": data.get("instruction"),
+                "status": str(data.get("status")), "error": data.get("error")}
+
+    def get(self, run_id: str) -> dict[str, Any]:
+        """The run as the server has it now (its workers move it on)."""
+        return self._stored(run_id) or self.view(run_id)
+
+    def runs(self, limit: int = 20) -> list[dict[str, Any]]:
+        """The person's newest web runs."""
+        return [{"run_id": r["run_id"], "status": str(r["status"]),
+                 "instruction": r["instruction"], "created_at": r["created_at"]}
+                for r in self.service.runs_of(self.user, limit=limit)]
+
+    def send(self, instruction: str) -> dict[str, Any]:
+        """Start the errand in the server (planned in a worker); read it with ``get_run``."""
+        started: dict[str, Any] = self.service.start(self.user, instruction)
+        return {**started, "status": str(started["status"])}
+
+    def answer(self, run_id: str, answer: str, variable: str | None = None,
+               options_hash: str | None = None) -> dict[str, Any]:
+        """Answer through the server (which resumes the run); a plan or step that buys or
+        hands over is refused, as over stdio."""
+        if self._stored(run_id) is not None:
+            raise InputError(f"run {run_id} is still being planned; it has asked nothing yet")
+        question, wanted = self.check_answer(run_id, answer)
+        name = None if question["kind"] == "approve" else (
+            (variable or question.get("variable") or "").strip().strip("@"))
+        self.service.answer(self.user, run_id, name, wanted or answer, options_hash)
+        return self.get(run_id)
+
+    def cancel(self, run_id: str) -> dict[str, Any]:
+        """Cancel through the server."""
+        self.service.cancel(self.user, run_id)
+        return self.get(run_id)
+
+
 def _require_mcp() -> None:
     try:
         import mcp  # noqa: F401
@@ -238,11 +301,15 @@ def _require_mcp() -> None:
         raise McpUnavailable(f"{INSTALL_HINT} ({exc.name} is missing)") from exc
 
 
-def build_server(errands: Errands) -> Any:
-    """The MCP server with errandbot's tools and resources (``mcp`` imported here)."""
+def build_server(shared: Errands, errands_for: Callable[[Any], Errands] | None = None) -> Any:
+    """The MCP server with errandbot's tools and resources (``mcp`` imported here):
+    ``shared`` reads the world and the library; ``errands_for(ctx)`` is the person of a tool
+    call (default: ``shared``'s person, for stdio)."""
     _require_mcp()
-    from mcp.server.mcpserver import MCPServer
+    from mcp.server.mcpserver import Context, MCPServer
     from mcp_types import CallToolResult, ImageContent, TextContent
+
+    mine: Callable[[Any], Errands] = errands_for or (lambda _ctx: shared)
 
     server = MCPServer(
         name="errandbot",
@@ -264,10 +331,11 @@ def build_server(errands: Errands) -> Any:
     def failed(exc: Exception) -> CallToolResult:
         return CallToolResult(content=[TextContent(text=str(exc))], is_error=True)
 
-    def guarded(work: Any, with_image: str | None = None) -> CallToolResult:
+    def guarded(ctx: Any, work: Callable[[Errands], Any]) -> CallToolResult:
         try:
-            data = work()
-            image = errands.image(with_image or data["run_id"]) if isinstance(data, dict) \
+            errands = mine(ctx) if ctx is not None else shared
+            data = work(errands)
+            image = errands.image(data["run_id"]) if isinstance(data, dict) \
                 and "question" in data else None
             return result(data, image)
         except (ErrandError, ChoiceError) as exc:
@@ -277,52 +345,52 @@ def build_server(errands: Errands) -> Any:
         "Send the robot on an errand in plain language; @name@ marks what the robot finds "
         "out on site (it reads the menu or the shelf and asks). Returns the run: its status "
         "and, when it waits, its question. A new plan waits for approval; " + PERSON_ONLY))
-    def send_errand(instruction: str) -> CallToolResult:
-        return guarded(lambda: errands.send(instruction))
+    def send_errand(instruction: str, ctx: Context) -> CallToolResult:
+        return guarded(ctx, lambda e: e.send(instruction))
 
     @server.tool(description=(
         "Read a run: status, plan, bindings, and its open question with the options as "
         "structured data (item, price, description; 'usual' marks the person's usual) and "
         "the camera image the options were read from. A run the person approved elsewhere "
         "goes on when it is read."))
-    def get_run(run_id: str) -> CallToolResult:
-        return guarded(lambda: errands.get(run_id))
+    def get_run(run_id: str, ctx: Context) -> CallToolResult:
+        return guarded(ctx, lambda e: e.get(run_id))
 
     @server.tool(description=(
         "Answer a run's open question: for a choice, an option's item (or its number, or "
         "'the usual'), or for a look that found nothing 'look again', 'cancel' or a typed "
         "value; for a plan question 'approve' or 'reject'. Pass options_hash from get_run to "
         "refuse an answer to options that changed. " + PERSON_ONLY))
-    def answer(run_id: str, answer: str, variable: str | None = None,
+    def answer(run_id: str, answer: str, ctx: Context, variable: str | None = None,
                options_hash: str | None = None) -> CallToolResult:
-        return guarded(lambda: errands.answer(run_id, answer, variable, options_hash))
+        return guarded(ctx, lambda e: e.answer(run_id, answer, variable, options_hash))
 
     @server.tool(description="Cancel a run: at once if it waits, else at its next safe point.")
-    def cancel_run(run_id: str) -> CallToolResult:
-        return guarded(lambda: errands.cancel(run_id))
+    def cancel_run(run_id: str, ctx: Context) -> CallToolResult:
+        return guarded(ctx, lambda e: e.cancel(run_id))
 
     @server.tool(description="The person's newest runs (id, status, instruction).")
-    def list_runs(limit: int = 20) -> CallToolResult:
-        return guarded(lambda: errands.runs(max(1, min(limit, 100))))
+    def list_runs(ctx: Context, limit: int = 20) -> CallToolResult:
+        return guarded(ctx, lambda e: e.runs(max(1, min(limit, 100))))
 
     @server.tool(description="The places the robot knows (names, aliases, floors, menus).")
     def list_places() -> CallToolResult:
-        return guarded(errands.places)
+        return guarded(None, lambda _e: shared.places())
 
     @server.tool(description=("The robot's skills; those with needs_person_approval buy or "
                               "hand over and need the person's own approval."))
     def list_skills() -> CallToolResult:
-        return guarded(errands.skills)
+        return guarded(None, lambda _e: shared.skills())
 
     @server.resource("errandbot://world", name="world", mime_type="application/json",
                      description="The world model: floors and places.")
     def world_resource() -> str:
-        return json.dumps(errands.world(), ensure_ascii=False)
+        return json.dumps(shared.world(), ensure_ascii=False)
 
     @server.resource("errandbot://tasks", name="tasks", mime_type="application/json",
                      description="The task library: stored errands that run without planning.")
     def tasks_resource() -> str:
-        return json.dumps(errands.tasks(), ensure_ascii=False)
+        return json.dumps(shared.tasks(), ensure_ascii=False)
 
     return server
 
@@ -332,4 +400,39 @@ def serve_stdio(app: "App", person: str) -> int:
     server = build_server(Errands(app, person))
     server.run("stdio")
     return 0
+
+
+class HttpMount:
+    """The MCP tools as an ASGI app for ``errandbot serve`` (mounted at ``/api/mcp``, behind
+    the web server's bearer-token check), and the lifespan its sessions need."""
+
+    def __init__(self, service: Any) -> None:
+        """Serve the persons of the web server's ``service``."""
+        from mcp.server.transport_security import TransportSecuritySettings
+
+        def person(ctx: Any) -> Errands:
+            request = ctx.request_context.request if ctx is not None else None
+            user = (getattr(request, "scope", None) or {}).get("state", {}).get("user")
+            if user is None:
+                raise InputError("no person: the request carried no checked bearer token")
+            return WebErrands(service, user)
+
+        self.server = build_server(Errands(service.wiring.app, ""), person)
+        # The web server checks the Origin and the token before a request gets here.
+        self.asgi = self.server.streamable_http_app(
+            streamable_http_path="/", stateless_http=True, json_response=True,
+            transport_security=TransportSecuritySettings(enable_dns_rebinding_protection=False))
+
+    def lifespan(self) -> Any:
+        """The context the sessions run in, entered by the web server's lifespan."""
+        return self.server.session_manager.run()
+
+
+def http_mount(service: Any) -> HttpMount | None:
+    """The streamable HTTP mount for ``errandbot serve``, or None without the mcp extra."""
+    try:
+        _require_mcp()
+    except McpUnavailable:
+        return None
+    return HttpMount(service)
 

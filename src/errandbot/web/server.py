@@ -400,6 +400,9 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
     lanes = Lanes()
     limits = limiter or RateLimiter(rates_from_env())
     allowed = frozenset(o.rstrip("/") for o in allowed_origins)
+    from errandbot.mcp_server import http_mount
+
+    assistant = http_mount(service)  # the MCP tools at /api/mcp/ (None without the mcp extra)
 
     async def watch_tokens() -> None:
         """Close the WebSockets whose token was revoked or replaced since they logged in."""
@@ -424,7 +427,8 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
         if resumed:
             log.info("resumed %d run(s) left running", resumed)
         watcher = asyncio.create_task(watch_tokens())
-        yield
+        async with assistant.lifespan() if assistant else contextlib.nullcontext():
+            yield
         watcher.cancel()
         left = await run_in_threadpool(service.stop, grace)
         if left:
@@ -489,6 +493,8 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
         return FileResponse(STATIC / "index.html", media_type="text/html")
 
     app.mount("/static", StaticFiles(directory=STATIC), name="static")
+    if assistant is not None:
+        app.mount("/api/mcp", assistant.asgi, name="mcp")
 
     # ------------------------------------------------------------------ API
 
