@@ -218,3 +218,12 @@ def test_the_paper_errands_over_streamable_http_with_the_bearer_token(
             "Authorization": "Bearer eb_not-a-token"})
         assert wrong.status_code == 401
         anyio.run(over_http, server, instruction, variable, choice)
+
+
+def test_without_the_sdk_the_command_names_the_extra(tmp_path: Path,
+                                                     monkeypatch: pytest.MonkeyPatch,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.setitem(sys.modules, "mcp", None)  # as if the mcp extra were not installed
+    assert person(tmp_path, "mcp") == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and 'pip install -e ".[mcp]"' in err
