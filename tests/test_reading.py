@@ -784,3 +784,8 @@ def test_family_words_and_buying_for_someone(home: Planner, text: str,
 def test_going_to_a_floor_before_a_place_on_it_is_the_way_there(planner: Planner) -> None:
     assert planner.plan("Go down to the second floor and buy @food@ at the Subway.").steps == [
         "Go to the Subway", "Buy @food@"]
+
+
+def test_a_thing_left_open_is_what_to_close(planner: Planner) -> None:
+    assert planner.plan("The fridge is open again. Close it, would you?").steps == [
+        "Go to the fridge", "Close the fridge"]

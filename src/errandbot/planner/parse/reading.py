@@ -196,6 +196,10 @@ _PUT_FOR = re.compile(r"^(?P<main>(?:put|leave|set|place|pop)\s+.+?\s+(?:on|in|a
                       re.IGNORECASE)
 """A put-down with whom the thing is for ("put it on the table for Mum"): where it goes is
 said; whose it is changes nothing the robot does."""
+_LEFT_OPEN = re.compile(r"^(?P<thing>(?:the|my|our)\s+[\w -]+?)(?:\s+doors?)?(?:'s|\s+is|\s+has|"
+                        r"\s+was)(?:\s+been)?(?:\s+left)?\s+(?:wide\s+)?(?:open|ajar)$",
+                        re.IGNORECASE)
+"""A thing left open, said before asking to close it ("the fridge door's been left open")."""
 _THE_ONE = re.compile(r"^the one(?: (?:i|you|we|he|she|they|someone)(?:'d| had)? "
                       r"(?:left|put|dropped|forgot))? (?:on|in|at|by|next to|from) "
                       r"(?P<place>.+?)(?:,? i mean)?$",
@@ -786,6 +790,17 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             kept[-1] = f"{kept[-1]} for {is_it.group('thing')}"  # "... : are my glasses there?"
             reading.changed = True
             continue
+        ajar = _LEFT_OPEN.match(text)
+        if ajar is not None and i < len(pieces):
+            after_it = _strip_polite(pieces[i])
+            shut = re.match(r"^(?:shut|close|shut up|close up)\s+(?:it|that|them)\b(?P<rest>.*)$",
+                            after_it, re.IGNORECASE)
+            if shut is not None:
+                # "the fridge door's been left open, shut it will you": the fridge
+                thing = ajar.group("thing")
+                pieces[i] = f"close {thing[:1].lower()}{thing[1:]}{shut.group('rest')}"
+                reading.changed = True
+                continue
         the_one = _THE_ONE.match(text)
         if the_one is not None and kept and not re.search(r"\b(?:from|out of)\b", kept[-1]):
             sourced = _with_source(kept[-1], the_one.group("place"))
