@@ -197,7 +197,8 @@ _PUT_FOR = re.compile(r"^(?P<main>(?:put|leave|set|place|pop)\s+.+?\s+(?:on|in|a
 """A put-down with whom the thing is for ("put it on the table for Mum"): where it goes is
 said; whose it is changes nothing the robot does."""
 _LEFT_OPEN = re.compile(r"^(?P<thing>(?:the|my|our)\s+[\w -]+?)(?:\s+doors?)?(?:'s|\s+is|\s+has|"
-                        r"\s+was)(?:\s+been)?(?:\s+left)?\s+(?:wide\s+)?(?:open|ajar)$",
+                        r"\s+was)(?:\s+been)?(?:\s+left)?\s+(?:wide\s+)?(?:open|ajar)"
+                        r"(?:\s+again)?$",
                         re.IGNORECASE)
 """A thing left open, said before asking to close it ("the fridge door's been left open")."""
 _THE_ONE = re.compile(r"^the one(?: (?:i|you|we|he|she|they|someone)(?:'d| had)? "
