@@ -539,6 +539,8 @@ def _open_close(w: Writer, c: Clause, verb: str, rest: str) -> None:
     where = c.place("", "of", "in", "at", "on", direct=True)
     action = w.verb(concept)
     if head.lower() in _OBJECT_PRONOUNS:
+        if not w.state.steps:
+            raise Unparsed("'it' with nothing said before")  # "Close it." alone
         w.emit(f"{action.verb} it")
         return
     later = re.search(r"\s+(?:after|afterwards|behind you|when you'?re done|on your way out)$",
