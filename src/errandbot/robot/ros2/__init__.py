@@ -16,8 +16,11 @@ against the key, and the log keeps both. Rejected alternative: letting rclpy pic
 and carrying the key in a goal field, which a stock Nav2 goal has no field for.
 
 rclpy comes from the PyPI wheels of ROS 2 Jazzy (``scripts/ros2-deps.sh``; nav2_msgs and
-errandbot_msgs are built there from ``interfaces/``), imported only inside ``connect()``, where
-this robot's own rclpy context, node and executor thread are started too.
+errandbot_msgs are built there from ``interfaces/``), imported only inside ``connect()``. The
+first ``connect()`` of a process starts its one rclpy node (one DDS participant, spun on an
+executor thread, ``graph.shared_node``); each robot opens its own clients and topics on it and
+closes them in ``disconnect()``. Rejected: a node per robot, a participant (and its discovery
+and threads) for every run a server starts.
 """
 
 from errandbot.robot.ros2.backend import Ros2Robot
@@ -27,8 +30,9 @@ from errandbot.robot.ros2.graph import (
     goal_uuid,
     import_ros2,
     message_class,
+    shared_node,
     status_name,
 )
 
 __all__ = ["DISTRO", "GraphNode", "Ros2Robot", "goal_uuid", "import_ros2", "message_class",
-           "status_name"]
+           "shared_node", "status_name"]

@@ -27,6 +27,7 @@ from errandbot.robot.ros2.graph import (
     goal_uuid,
     import_ros2,
     message_class,
+    shared_node,
     status_name,
     uuid_msg,
     wait_future,
@@ -88,12 +89,14 @@ class Ros2Robot(SiteSkills):
         self._pose_msg: Any = None
         self._pose_event = threading.Event()
         self._speech: Any = None
+        self._entities: list[Any] = []
 
     # ------------------------------------------------------------------ connection
 
     def connect(self) -> None:
-        """Start this process's ROS 2 node, open every topic and client, and wait for the
-        navigation server (``RobotError`` naming it if it is not there: every errand drives).
+        """Join this process's ROS 2 node (started on first use), open this robot's topics and
+        clients on it, and wait for the navigation server (``RobotError`` naming it if it is
+        not there: every errand drives).
 
         The other servers are not waited for here: a missing one fails the step that needs it.
         """
@@ -102,9 +105,9 @@ class Ros2Robot(SiteSkills):
         import_ros2("sensor_msgs.msg", "nav2_msgs.action", "unique_identifier_msgs.msg")
         for ep in self._endpoints():
             message_class(ep.type)
-        graph = GraphNode(f"{self.site.node}_{uuid.uuid4().hex[:8]}")
-        graph.start(self._open)
+        graph = shared_node(f"{self.site.node}_{uuid.uuid4().hex[:8]}")
         self._graph = graph
+        self._open(graph.node)
         nav = self.site.navigation
         wait = nav.server_timeout or self.site.server_timeout
         if not self._clients[nav.name].wait_for_server(timeout_sec=wait):
@@ -140,26 +143,40 @@ class Ros2Robot(SiteSkills):
                 self._clients[ep.name] = ActionClient(node, cls, ep.name, callback_group=group)
             elif ep.kind == "service" and ep.name not in self._services:
                 self._services[ep.name] = node.create_client(cls, ep.name, callback_group=group)
-        node.create_subscription(message_class(self.site.camera_type), self.site.camera_topic,
-                                 self._on_frame, qos_profile_sensor_data, callback_group=group)
+        self._entities.append(node.create_subscription(
+            message_class(self.site.camera_type), self.site.camera_topic, self._on_frame,
+            qos_profile_sensor_data, callback_group=group))
         if self.site.pose_topic:
             from geometry_msgs.msg import PoseWithCovarianceStamped
 
             latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
                                  reliability=ReliabilityPolicy.RELIABLE)
-            node.create_subscription(PoseWithCovarianceStamped, self.site.pose_topic,
-                                     self._on_pose, latched, callback_group=group)
+            self._entities.append(node.create_subscription(
+                PoseWithCovarianceStamped, self.site.pose_topic, self._on_pose, latched,
+                callback_group=group))
         if self.site.speech_topic:
             from std_msgs.msg import String
 
             self._speech = node.create_publisher(String, self.site.speech_topic, 10)
+            self._entities.append(self._speech)
 
     def disconnect(self) -> None:
-        """Cancel what is running and close this robot's node."""
+        """Cancel what is running and close this robot's topics and clients (the process's
+        node stays, for the next robot)."""
         self.cancel()
-        if self._graph is not None:
-            self._graph.stop()
-            self._graph = None
+        node = self._graph.node if self._graph is not None else None
+        if node is not None:
+            for client in self._clients.values():
+                client.destroy()
+            for service in self._services.values():
+                node.destroy_client(service)
+            for entity in self._entities:
+                if hasattr(entity, "publish"):
+                    node.destroy_publisher(entity)
+                else:
+                    node.destroy_subscription(entity)
+        self._graph = None
+        self._entities.clear()
         self._clients.clear()
         self._services.clear()
         self._speech = None

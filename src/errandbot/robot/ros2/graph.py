@@ -97,6 +97,21 @@ def wait_future(future: Any, timeout: float) -> bool:
     return done.wait(timeout) or bool(future.done())
 
 
+_shared: list[GraphNode] = []
+_shared_lock = threading.Lock()
+
+
+def shared_node(name: str) -> GraphNode:
+    """This process's node for robots (started on first use, named ``name`` then): one DDS
+    participant per process, as ROS 2 expects, however many robots a server creates."""
+    with _shared_lock:
+        if not _shared or _shared[0].node is None:
+            graph = GraphNode(name)
+            graph.start()
+            _shared[:] = [graph]
+        return _shared[0]
+
+
 class GraphNode:
     """One rclpy context with one node, spun by a multi-threaded executor on a daemon thread.
 
