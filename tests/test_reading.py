@@ -408,7 +408,6 @@ def test_a_place_read_into_a_thing_is_sent_back(planner: Planner) -> None:
 @pytest.mark.parametrize("text,part", [
     ("Bring me a coffee from the fridge, no sugar.", "no sugar"),
     ("Go to Ken's room quietly, he's asleep.", "quietly"),
-    ("Bring Grandma her tea from the counter after lunch.", "after lunch"),
     ("Take out the rubbish and bring me the newspaper from the front door.",
      "Take out the rubbish"),
 ])
@@ -417,6 +416,22 @@ def test_how_and_when_the_robot_cannot_choose_is_named(home: Planner, text: str,
     plan = home.plan(text)
     assert [n.text for n in plan.not_done] == [part]
     assert "sugar" not in " ".join(plan.steps)
+
+
+@pytest.mark.parametrize("text", [
+    "Bring Grandma her tea from the counter after lunch.",
+    "This evening, bring Mum a glass of water.",
+])
+def test_an_errand_for_later_is_not_done_now(home: Planner, text: str) -> None:
+    """Done now, an errand asked for later would be another errand than the one asked."""
+    with pytest.raises(PlanError, match="cannot wait for a time"):
+        home.plan(text)
+
+
+def test_a_timed_part_is_listed_and_the_rest_done_now(home: Planner) -> None:
+    plan = home.plan("Bring Mum @drink@ from the fridge, and at six remind her about the dentist.")
+    assert plan.steps[-3:] == ["Go to Mum's bench", "Find the person Mum", "Pass"]
+    assert [n.text for n in plan.not_done] == ["at six remind her about the dentist"]
 
 
 def test_a_thing_no_one_says_where_to_find_is_refused_where_the_map_lists_stores(
@@ -789,3 +804,34 @@ def test_going_to_a_floor_before_a_place_on_it_is_the_way_there(planner: Planner
 def test_a_thing_left_open_is_what_to_close(planner: Planner) -> None:
     assert planner.plan("The fridge is open again. Close it, would you?").steps == [
         "Go to the fridge", "Close the fridge"]
+
+
+@pytest.mark.parametrize(("text", "expected", "not_done"), [
+    ("Get Inaba a coffee from the fridge and also tell Inoue that the seminar moved.",
+     ["Go to the fridge", "Find the coffee", "Pick the coffee", "Go to Inaba's desk",
+      "Find the person Inaba", "Pass", "Go to Inoue's desk", "Find the person Inoue",
+      "Say the seminar moved"], []),
+    ("Go to the printer in 73A3 and then go wait by the charging dock.",
+     ["Go to the printer in 73A3", "Go to the charging dock"], ["wait"]),
+])
+def test_two_people_and_a_wait(planner: Planner, text: str, expected: list[str],
+                               not_done: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, [n.text for n in plan.not_done]) == (expected, not_done)
+
+
+@pytest.mark.parametrize(("text", "expected", "not_done"), [
+    ("Bring Ken the crisps, no wait, the peanuts.",
+     ["Go to the pantry", "Find the peanuts", "Pick the peanuts", "Go to Ken's room",
+      "Find the person Ken", "Pass"], []),
+    ("Bring me the toothpaste from the cabinet and run me a bath.",
+     ["Go to the bathroom cabinet", "Find the toothpaste", "Pick the toothpaste",
+      "Go to the @user@", "Pass"], ["run me a bath"]),
+    ("Tell Grandma tea is ready and help her up.",
+     ["Go to Grandma's armchair", "Find the person Grandma", "Say tea is ready"],
+     ["help her up"]),
+])
+def test_corrections_chores_and_help_at_home(home: Planner, text: str, expected: list[str],
+                                             not_done: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, [n.text for n in plan.not_done]) == (expected, not_done)

@@ -96,8 +96,9 @@ NOT_NAMES = frozenset(
 
 TIME = re.compile(
     r"^(?:(?:later|tomorrow|tonight|this (?:morning|afternoon|evening)|in (?:an|a|\d+) "
-    r"(?:hour|hours|minutes?)|at \d{1,2}(?::\d\d)?(?: ?[ap]m)?|on (?:monday|tuesday|wednesday|"
-    r"thursday|friday|saturday|sunday)|first thing(?: tomorrow)?)\b[,\s]*)"
+    r"(?:hour|hours|minutes?)|at (?:\d{1,2}(?::\d\d)?|one|two|three|four|five|six|seven|"
+    r"eight|nine|ten|eleven|twelve|noon|midday)(?: ?[ap]m| o'clock)?|on (?:monday|tuesday|"
+    r"wednesday|thursday|friday|saturday|sunday)|first thing(?: tomorrow)?)\b[,\s]*)"
     r"|[,\s]+(?:later|tomorrow|tonight|this (?:morning|afternoon|evening)|in (?:an|a|\d+|"
     r"one|two|three|five|ten|fifteen|twenty|thirty|a few|half an) "
     r"(?:hour|hours|minutes?)|at \d{1,2}(?::\d\d)? ?(?:[ap]m|o'clock)|on (?:monday|tuesday|"
@@ -281,7 +282,7 @@ UNCOVERED_VERBS = frozenset(
     "load unload rinse soak scrub start stop run restart reboot reset repair refill feed bathe "
     "mend cover uncover replace install uninstall update download upload send post mail ship "
     "translate measure weigh check-in deliver-mail take-a-photo photograph snap entertain "
-    "babysit walk-the-dog".split()
+    "babysit walk-the-dog help".split()
 )
 """Common verbs of errands and housework that no built-in skill does: a clause opening with one
 is named in the plan's ``not_done`` ("'wash it': the robot has no skill to wash") instead of

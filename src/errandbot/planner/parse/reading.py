@@ -196,6 +196,11 @@ _PUT_FOR = re.compile(r"^(?P<main>(?:put|leave|set|place|pop)\s+.+?\s+(?:on|in|a
                       re.IGNORECASE)
 """A put-down with whom the thing is for ("put it on the table for Mum"): where it goes is
 said; whose it is changes nothing the robot does."""
+_GO_AND_WAIT = re.compile(r"^(?P<go>go|come|head)\s+(?:and\s+)?(?P<verb>wait|stay|sit|stand|"
+                          r"hang around|hang about)\b(?:\s+(?:by|at|near|in|next to|outside|"
+                          r"beside)\b)?(?P<rest>.*)$", re.IGNORECASE)
+"""Going to wait somewhere ("go wait by the charging dock"): the going, and a part no skill
+does."""
 _LEFT_OPEN = re.compile(r"^(?P<thing>(?:the|my|our)\s+[\w -]+?)(?:\s+doors?)?(?:'s|\s+is|\s+has|"
                         r"\s+was)(?:\s+been)?(?:\s+left)?\s+(?:wide\s+)?(?:open|ajar)"
                         r"(?:\s+again)?$",
@@ -417,6 +422,9 @@ def _opens_clause(piece: str) -> bool:
     if lexicon.NEGATION.match(text) or lexicon.CANCEL.match(text) or _FORGET.match(text) or \
             _WITHOUT.match(text):
         return True
+    when = lexicon.TIME.match(text)
+    if when is not None and verb_of(text[when.end():].strip(" ,")) is not None:
+        return True  # "... and at 3 pm bring her a green tea"
     if lexicon.CORRECTION.match(text) or re.match(r"^(?:if|unless|only|when|once|in case|as long|"
                                                   r"provided|until|instead|not)\b", text, re.I):
         return True
@@ -535,8 +543,10 @@ def _replace_in(previous: str, new: str, kinds: Kinds | None = None) -> str | No
         if found is None:
             return None
         concept, verb, rest = found
-        m = re.match(r"^(?:me |us )?(?P<obj>.+?)(?=\s+(?:from|to|on|in|at|into|for)\s|$)", rest,
-                     re.IGNORECASE)
+        m = re.match(r"^(?:(?:me|us|him|her|them|(?-i:[A-Z])[\w'-]+) "
+                     r"(?=(?:the|a|an|some|my|@)\S*))?"
+                     r"(?P<obj>.+?)(?=\s+(?:from|to|on|in|at|into|for)\s|$)", rest,
+                     re.IGNORECASE)  # "bring Ken the crisps": Ken keeps them
         if m is None:
             return None
         head = rest[: m.start("obj")]
@@ -631,9 +641,10 @@ def _condition(text: str) -> tuple[str, str] | None:
     return text[: m.start()].strip(" ,"), text[m.start():].strip(" ,")
 
 
-_CHORES = re.compile(r"^(?:set|lay|clear|wipe|make|do|strip|change|air)\s+(?:the|my|our|"
+_CHORES = re.compile(r"^(?:(?:set|lay|clear|wipe|make|do|strip|change|air)\s+(?:the|my|our|"
                      r"his|her|their|your)\s+(?:table|bed|beds|dishes|washing up|washing|"
-                     r"laundry|ironing|hoovering|shopping list|sheets|room)\b", re.IGNORECASE)
+                     r"laundry|ironing|hoovering|shopping list|sheets|room)\b|run\s+(?:(?:me|us|"
+                     r"him|her|them)\s+)?a\s+bath\b)", re.IGNORECASE)
 
 
 def _uncovered(text: str) -> str | None:
@@ -791,6 +802,14 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             kept[-1] = f"{kept[-1]} for {is_it.group('thing')}"  # "... : are my glasses there?"
             reading.changed = True
             continue
+        go_wait = _GO_AND_WAIT.match(text)
+        if go_wait is not None:
+            # "go wait by the charging dock": the going is done, the waiting is not
+            reading.not_done.append(NotDone(go_wait.group("verb"), "no skill waits or stays"))
+            reading.changed = True
+            if not go_wait.group("rest").strip():
+                continue
+            text = f"{go_wait.group('go')} to {go_wait.group('rest').strip()}"
         ajar = _LEFT_OPEN.match(text)
         if ajar is not None and i < len(pieces):
             after_it = _strip_polite(pieces[i])
@@ -832,20 +851,24 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 continue
             text = forgot.group("thing")
         when = lexicon.TIME.search(text)
-        told = re.match(r"^(?:tell|ask|remind|let)\b.*?\s(?:that|whether|if|to|know)\s", text,
-                        re.IGNORECASE)
-        if when is not None and told is not None and when.start() >= told.end():
+        told = re.match(r"^(?:tell|say|ask|remind|let \S+ know)\b\s*\S", text, re.IGNORECASE)
+        if when is not None and told is not None and when.start() >= told.end() - 1:
             when = None  # "ask Inaba whether he has time this afternoon": what to ask
         if when is not None and not (text[: when.start()] + text[when.end():]).strip(" ,"):
+            if i < len(pieces) and verb_of(_strip_polite(pieces[i])) is not None:
+                pieces[i] = f"{text} {pieces[i]}"  # "This evening, bring Mum ...": then
+                continue
             reading.not_done.append(NotDone(text, "the robot does it now; it cannot wait for "
                                                   "a time"))  # "Tomorrow, bring me ..."
             reading.changed = True
             continue
         if when is not None and verb_of(text[when.end():] if when.start() == 0 else text):
-            reading.not_done.append(NotDone(when.group(0).strip(" ,"),
-                                            "the robot does it now; it cannot wait for a time"))
-            text = (text[: when.start()] + text[when.end():]).strip(" ,")
+            # "at 3 pm bring her a green tea": done now it would be another errand than asked
+            reading.not_done.append(NotDone(text, "the robot does it now; it cannot wait for "
+                                                  "a time"))
+            released += variables_in(text)
             reading.changed = True
+            continue
         prior = list(names)
         names += [n for m in _NAMED.finditer(raw) for n in [m.group("name") or m.group("name2")]
                   if n not in lexicon.NOT_NAMES and verb_of(n) is None]

@@ -358,7 +358,8 @@ class Writer:
         key = lexicon.person_key(who)
         home = self.state.moved.get(key) or self.request.people.get(key)
         moved = bool(self.state.steps) and self.state.steps[-1].startswith(self.verb("go").verb)
-        if home is not None and not self.state.person_here and not moved:
+        other = self.state.person is not None and lexicon.person_key(self.state.person) != key
+        if home is not None and (not self.state.person_here or other) and not moved:
             self.go(home)  # "tell Kurotobi ...": where the world says Kurotobi usually is
         action = self.state.actions.get("find_person")
         desc = strip_det(who)
