@@ -307,6 +307,33 @@ def test_a_missing_server_is_one_line_naming_it(env: dict[str, str], tmp_path: P
         "is Nav2 (or errandbot sim-ros2) running?")
 
 
+@GRAPH
+def test_speech_through_an_action(env: dict[str, str], tmp_path: Path) -> None:
+    """Speech wired as an action (a TTS server) instead of a topic: ``say`` sends the text as
+    a goal under the key's UUID, and the buy line goes the same way."""
+    data = read_site_data(None, ROS2)
+    data["speech"] = {"action": "/errandbot/tts", "type": "errandbot_msgs/action/Skill",
+                      "goal": {"skill": "say", "target": "{text}", "place": "{here}"},
+                      "buy": "Could I have {item}, please?"}
+    site = tmp_path / "tts.yaml"
+    site.write_text(yaml.safe_dump(data))
+    with _sim(env, "--site", str(site)):
+        out = _py(_DRIVER + f"""
+    robot = Ros2Robot(world, {str(site)!r})
+    robot.connect()
+    said = robot.say("Hello, Ken", person="Ken", key="sp:0")
+    out["say"] = [said.ok, said.error, said.detail.get("goal_id"), said.detail.get("to")]
+    robot.disconnect()
+    print(json.dumps(out))
+""", env)
+        state = sim_state(env)
+    assert out["say"] == [True, None, "sp:0", "Ken"]
+    tts = [g for g in state["goals"] if g["server"] == "/errandbot/tts"]
+    assert [(g["target"], g["goal_id"], g["status"]) for g in tts] == [
+        ("Hello, Ken", str(goal_uuid("sp:0")), "SUCCEEDED")]
+    assert state["said"] == ["Hello, Ken"]
+
+
 # ---------------------------------------------------------------------------- kill -9
 
 
@@ -465,6 +492,11 @@ def test_the_ros2_site_file_reads_in_the_ros2_dialect() -> None:
      "pick: service type 'std_srvs/Trigger' must be written as package/srv/Name"),
     ({"camera": {"topic": "/c", "type": "sensor_msgs/Image"}},
      "camera: type must be sensor_msgs/msg/Image or sensor_msgs/msg/CompressedImage"),
+    ({"speech": {"action": "/tts", "type": "tts_msgs/action/Say"}},
+     "speech: give exactly one of 'topic', 'action' or 'service'"),
+    ({"speech": {"topic": None, "action": "/tts", "goal": {"text": "{words}"}}},
+     "say: goal field text: unknown placeholder {words} (known: arg, args_json, floor, frame, "
+     "goal_id, here, key, person, pose, qw, qx, qy, qz, text, x, y, yaw, z)"),
 ])
 def test_bad_ros2_wiring_is_one_line(change: dict[str, Any], message: str) -> None:
     data = read_site_data(None, ROS2)

@@ -6,7 +6,8 @@ robot along a floor to the spot at the goal's pose (feedback with the distance r
 the time left, cancellable, ABORTED with Nav2's error fields when it cannot), the elevator
 procedure's call service and ride action, ``errandbot_msgs/action/Skill`` servers for the skills
 and the camera's look, the camera topic (``sensor_msgs/msg/Image``, and ``CompressedImage`` on
-``.../compressed``), the pose topic (transient local, as AMCL's) and a speech subscriber.
+``.../compressed``), the pose topic (transient local, as AMCL's) and a speech subscriber (or
+a speech action, when the site wires speech as one).
 ``~/state`` and ``~/reset`` (``std_srvs/srv/Trigger``) report what the servers received (goals
 with their poses and UUIDs, what was said, the world's log) and start the world afresh.
 Parameters ``speed`` (m/s) and ``ride_seconds`` are read at every goal, so a test or a lab can
@@ -89,7 +90,8 @@ class SimWorld2:
     def _check_wiring(self) -> None:
         """Refuse, before serving anything, endpoints this simulator cannot play."""
         for ep in (*self.site.elevator, *self.site.skills.values(),
-                   *([self.site.look] if self.site.look else [])):
+                   *([self.site.look] if self.site.look else []),
+                   *([self.site.speech] if self.site.speech else [])):
             if ep.kind == "action" and ep.type != ROS2.skill_action:
                 raise RobotError(f"sim-ros2: cannot serve {ep.describe()} for {ep.label}; "
                                  f"the simulator serves {ROS2.skill_action} actions")
@@ -130,6 +132,8 @@ class SimWorld2:
             (ep, self._skill_handler(name)) for name, ep in self.site.skills.items()]
         if self.site.look is not None:
             handlers.append((self.site.look, self._on_look))
+        if self.site.speech is not None:
+            handlers.append((self.site.speech, self._on_say_goal))
         for ep in self.site.elevator:
             handlers.append((ep, self._on_call if ep.step == "call" else self._on_ride))
         for ep, handler in handlers:
@@ -375,6 +379,14 @@ class SimWorld2:
         with self.lock:
             self.said.append(msg.data)
             self.sim.say(msg.data)
+
+    def _on_say_goal(self, goal: Any, goal_id: str) -> tuple[bool, str, dict[str, Any]]:
+        """Speech wired as an action: the goal's ``target`` is the text."""
+        text = goal.target if goal is not None else ""
+        with self.lock:
+            self.said.append(text)
+            result = self.sim.say(text)
+        return result.ok, result.error or "", {"said": text}
 
     # ------------------------------------------------------------------ camera
 

@@ -124,6 +124,8 @@ class Ros2Robot(SiteSkills):
         endpoints = [self.site.navigation, *self.site.elevator, *self.site.skills.values()]
         if self.site.look is not None:
             endpoints.append(self.site.look)
+        if self.site.speech is not None:
+            endpoints.append(self.site.speech)
         return endpoints
 
     def _open(self, node: Any) -> None:
@@ -505,7 +507,17 @@ class Ros2Robot(SiteSkills):
             "stamp": stamp.sec + stamp.nanosec / 1e9, "size": list(image.size)}))
         return image
 
-    def _speak(self, text: str) -> Outcome:
+    def _speak(self, text: str, person: str | None = None,
+               goal_id: str | None = None) -> Outcome:
+        """Say ``text``: the site's speech action or service (under ``goal_id``, if given),
+        else a String on its topic."""
+        if self.site.speech is not None:
+            say_id = goal_id or f"say-{uuid.uuid4().hex}"
+            context = self._context({"text": text, "person": person}, None, say_id)
+            return self._run(self.site.speech, context, say_id)
+        return self._publish_speech(text)
+
+    def _publish_speech(self, text: str) -> Outcome:
         from std_msgs.msg import String
 
         if self._speech is None:
@@ -523,10 +535,10 @@ class Ros2Robot(SiteSkills):
                                                  "listeners": listeners})
 
     def say(self, text: str, person: str | None = None, key: str | None = None) -> ActionResult:
-        """Say ``text`` (to ``person`` if given): publish it on the site's speech topic."""
+        """Say ``text`` (to ``person`` if given) through the site's speech topic or action."""
 
         def body(goal_id: str) -> ActionResult:
-            outcome = self._speak(text)
+            outcome = self._speak(text, person, goal_id)
             if not outcome.ok:
                 return ActionResult(False, outcome.detail, error=outcome.error)
             detail: dict[str, Any] = {"text": text, **outcome.detail}
@@ -552,7 +564,8 @@ class Ros2Robot(SiteSkills):
                 return ActionResult(False, error=f"{skill}: {self.site.source} wires no action "
                                     f"or service for {skill!r}")
             extra: dict[str, Any] = {}
-            if skill == "buy" and self.site.buy_line and self._speech is not None:
+            speaks = self._speech is not None or self.site.speech is not None
+            if skill == "buy" and self.site.buy_line and speaks:
                 line = string.Formatter().vformat(self.site.buy_line, (), _Blank(item=value))
                 told = self._speak(line)
                 extra = {"told_staff": line, "heard": told.ok}

@@ -127,6 +127,8 @@ class SiteConfig:
     speech_topic: str | None
     buy_line: str | None
     skills: dict[str, Endpoint]
+    speech: Endpoint | None = None
+    """Speech through an action or service (a TTS server) instead of ``speech_topic``."""
 
     def frame_of(self, place: Place) -> str:
         """The frame id goals for ``place`` use: the site's frame for its floor, else its own."""
@@ -266,10 +268,22 @@ class _SiteParser:
             look = self.endpoint(cam["look"], "camera look", _COMMON_KEYS | {"view"}, 10.0)
 
         speech_topic: str | None = None
+        speech_endpoint: Endpoint | None = None
         buy_line: str | None = None
         if top.get("speech") is not None:
-            speech = self.mapping(top["speech"], "speech", {"topic", "buy"})
-            speech_topic = self.text(speech, "topic", "speech")
+            speech = self.mapping(top["speech"], "speech", {"topic", "buy"} | _STEP_KEYS)
+            speech = {k: v for k, v in speech.items() if v is not None}
+            wired = [k for k in ("topic", "action", "service") if k in speech]
+            if len(wired) != 1:
+                raise self.fail("speech: give exactly one of 'topic', 'action' or 'service'")
+            if "topic" in speech:
+                if set(speech) - {"topic", "buy"}:
+                    raise self.fail("speech: a topic takes no type, goal or result (a String)")
+                speech_topic = self.text(speech, "topic", "speech")
+            else:
+                step = {k: v for k, v in speech.items() if k != "buy"}
+                speech_endpoint = self.endpoint(step, "say", _COMMON_KEYS | {"text", "person"},
+                                                30.0)
             if speech.get("buy") is not None:
                 buy_line = self.text(speech, "buy", "speech")
                 for used in _PLACEHOLDER.findall(buy_line):
@@ -293,6 +307,7 @@ class _SiteParser:
             camera_topic=self.text(cam, "topic", "camera"), camera_type=camera_type,
             camera_timeout=self.seconds(cam, "timeout", "camera", 10.0), look=look,
             speech_topic=speech_topic, buy_line=buy_line, skills=skills,
+            speech=speech_endpoint,
         )
 
 
