@@ -835,3 +835,20 @@ def test_corrections_chores_and_help_at_home(home: Planner, text: str, expected:
                                              not_done: list[str]) -> None:
     plan = home.plan(text)
     assert (plan.steps, [n.text for n in plan.not_done]) == (expected, not_done)
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("um could you go to inoue san and tell her er the parcel came",
+     ["Go to Inoue's desk", "Find the person Inoue", "Say the parcel came"]),
+    ("Take a Boss to the desk of Professor Inaba.",
+     ["Go to the fridge", "Find the Boss", "Pick the Boss", "Go to Professor Inaba's desk",
+      "Place it"]),
+    ("Bring a @drink@ to Inoue's desk and leave it there.",
+     ["Go to the fridge", "Pick @drink@", "Go to Inoue's desk", "Place it"]),
+    ("Go to Kurotobi and give him a Boss.",
+     ["Go to the fridge", "Find the Boss", "Pick the Boss", "Go to Kurotobi's desk",
+      "Find the person Kurotobi", "Pass"]),
+])
+def test_how_people_say_it_aloud(planner: Planner, text: str, expected: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])

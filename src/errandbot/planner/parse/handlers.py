@@ -376,6 +376,11 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
         w.go(span.text)
         return
     target = re.sub(r"^(?:to|into|inside|near|towards|toward)\s+", "", rest, flags=re.I)
+    who = re.sub(r"\s+(?:on|at) the \w+ floor$|\s+on \d+f$", "", target, flags=re.I)
+    if who and who.lower() not in _ME and lexicon.person_key(who) in w.request.people and \
+            is_person(who, w.places):
+        w.find_person(who)  # "go to Kurotobi": to where he is, and he is the one found
+        return
     if verb.lower() == "come back" and target.lower() in {"up", "down", "in", "inside", "here",
                                                           "upstairs", "downstairs"}:
         target = ""  # "come back up": to the person, wherever that is

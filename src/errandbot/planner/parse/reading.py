@@ -348,6 +348,8 @@ def _plain(text: str) -> str:
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}", text)  # "let Inoue know ..."
     text = _POP_OVER.sub("go ", text)  # "pop down to the corner shop"
     text = _PEEK.sub("check ", text)  # "have a peek at the bedside table"
+    text = re.sub(r"^(bring|get|fetch|grab)\s+(me|us|him|her)\s+back\s+", r"\1 \2 ", text,
+                  flags=re.IGNORECASE)  # "bring me back an egg sandwich"
     text = _HELP_TO.sub(lambda m: f"guide {m.group('who') or m.group('walked')} to ", text)
     text = _PICK_ME_UP.sub(lambda m: f"get {m.group('who')} ", text)  # "pick me up a sandwich"
     text = _GO_AND.sub("", text)  # "go buy me @food@"
@@ -730,6 +732,25 @@ def _telegram(pieces: list[str], kinds: Kinds | None, said: str) -> list[str] | 
     return out if len(used) == len(items) else None  # "Ken. Beer.": for whom is not said
 
 
+_SPOKEN = re.compile(
+    r"(?P<filler>(?<![\w'-])(?:u+m+|u+h+|e+r+m*|e+r+|h+m+|uhm)(?![\w'-]),?\s*)"
+    r"|(?P<name>(?<![\w'-])(?-i:[A-Za-z])[a-z]+)[- ](?:sensei|san|kun|chan|sama)\b"
+    r"|\bthe (?P<what>desk|room|office|place|seat|chair) of (?P<who>(?:(?:professor|prof|dr|"
+    r"mr|mrs|ms)\.? )?(?-i:[A-Z])[\w'-]+)", re.IGNORECASE)
+"""What speech adds that the errand does not need: fillers ("um", "er"), a Japanese
+honorific after a name ("Inaba-sensei": Inaba), and "the desk of Professor Inaba" for
+"Professor Inaba's desk"."""
+
+
+def _spoken(m: re.Match[str]) -> str:
+    """The replacement for one ``_SPOKEN`` match."""
+    if m.group("filler"):
+        return ""
+    if m.group("name"):
+        return m.group("name")
+    return f"{m.group('who')}'s {m.group('what')}"
+
+
 _ASIDE_NOT = re.compile(
     r",\s*(?:and\s+)?not\s+(?P<gone>[^,.;!?]{1,40}?),\s*(?=(?:that|to|from|in|on|at|for|"
     r"and|with|please|into|out of)\b)", re.IGNORECASE)
@@ -751,6 +772,9 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
     if vocative is not None and _is_vocative(vocative.group("name"), vocative.group("rest")):
         instruction = vocative.group("rest")  # "Michael, follow the guy ...": the robot's name
         reading.changed = True
+    plain = _SPOKEN.sub(_spoken, instruction)
+    if plain != instruction:
+        instruction, reading.changed = plain, True
     kept: list[str] = []
     released: list[str] = []
     for aside in reversed(list(_ASIDE_NOT.finditer(instruction))):
@@ -801,6 +825,10 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 not re.search(r"\bfor\b", kept[-1]):
             kept[-1] = f"{kept[-1]} for {is_it.group('thing')}"  # "... : are my glasses there?"
             reading.changed = True
+            continue
+        if kept and re.fullmatch(r"(?:leave|put|drop|set|pop) (?:it|them)(?: down)? there", text,
+                                 re.IGNORECASE) and re.search(r"\bto\s", kept[-1]):
+            reading.changed = True  # "bring @drink@ to Nakanishi's desk and leave it there"
             continue
         go_wait = _GO_AND_WAIT.match(text)
         if go_wait is not None:
