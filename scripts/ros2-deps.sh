@@ -5,7 +5,8 @@
 # packages, and two interface packages that PyPI does not carry: nav2_msgs (NavigateToPose) and
 # errandbot_msgs (Skill). Their definitions live in src/errandbot/robot/ros2/interfaces; they are
 # built once with the pip-installed rosidl into the user's cache
-# (~/.cache/errandbot/ros2-jazzy/<hash of the definitions>) and copied into .venv from there.
+# (~/.cache/errandbot/ros2-jazzy/<hash of the definitions, the pins and the interpreter>) and
+# copied into .venv from there.
 # Idempotent and fast the second time: pip is skipped when every pinned wheel is installed, the
 # build when the cache holds it, the copy when .venv already has it.
 #
@@ -87,7 +88,10 @@ if changed:
 PYEOF
 
 # 3. The interface packages: built once per definition set into the cache, then copied.
-HASH=$(cd "$DEFS" && find . -type f | LC_ALL=C sort | xargs sha256sum | sha256sum | cut -c1-12)
+# The cache key: the definitions, the pins they are built against, and the interpreter.
+HASH=$( { (cd "$DEFS" && find . -type f | LC_ALL=C sort | xargs sha256sum)
+          printf '%s\n' "${WHEELS[@]}"; "$PY" -c "import sys; print(sys.version)"; } \
+       | sha256sum | cut -c1-12)
 PREFIX="$CACHE/$HASH/install"
 for pkg in nav2_msgs errandbot_msgs; do
   if [ ! -f "$CACHE/$HASH/$pkg.done" ]; then
