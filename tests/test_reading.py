@@ -852,3 +852,19 @@ def test_corrections_chores_and_help_at_home(home: Planner, text: str, expected:
 def test_how_people_say_it_aloud(planner: Planner, text: str, expected: list[str]) -> None:
     plan = planner.plan(text)
     assert (plan.steps, plan.not_done) == (expected, [])
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("um go to the shop get a newspaper give it to grandma",
+     ["Go to the shop", "Buy the newspaper", "Go to Grandma's armchair",
+      "Find the person Grandma", "Pass"]),
+    ("okay so go to the cafe get me a latte",
+     ["Go to the cafe", "Buy the latte", "Go to the @user@", "Pass"]),
+    ("Go to the corner shop, get a newspaper and give it to Ken.",
+     ["Go to the corner shop", "Buy the newspaper", "Go to Ken's room", "Find the person Ken",
+      "Pass"]),
+])
+def test_spoken_run_ons_and_getting_things_at_a_shop(home: Planner, text: str,
+                                                     expected: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])

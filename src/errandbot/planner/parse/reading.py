@@ -439,10 +439,38 @@ def _opens_clause(piece: str) -> bool:
         _IS_IT_THERE.match(text) is not None
 
 
+_NO_BREAK = frozenset({"to", "and", "or", "then", "please", "you", "can", "could", "would",
+                       "will", "go", "come", "me", "us", "him", "her", "i", "let",
+                       "help", "make", "have", "so", "just", "also", "pls"})
+
+
+_HANDLING = frozenset({"get", "give", "bring", "take", "buy", "grab", "fetch", "hand", "put",
+                       "pass", "tell", "ask"})
+_NEXT_OBJECT = re.compile(r"^(?:it|them|me|us|him|her|a|an|the|some|my|his|her|@\S+@|"
+                          r"(?-i:[A-Z])\S*)$", re.IGNORECASE)
+
+
+def _run_on(body: str) -> str:
+    """A spoken errand with no punctuation, cut where its next clause starts ("go to the shop
+    get a chocolate bar give it to ken"): before a verb of handling that follows a finished
+    phrase (not "to", "and", "help", ...), once a clause with a verb has begun."""
+    words = body.split()
+    out: list[str] = []
+    for i, word in enumerate(words):
+        if i >= 2 and word.lower() in _HANDLING and words[i - 1].lower() not in _NO_BREAK and \
+                i + 1 < len(words) and _NEXT_OBJECT.match(words[i + 1]) and \
+                verb_of(" ".join(out)) is not None:
+            out[-1] += ","
+        out.append(word)
+    return " ".join(out)
+
+
 def _pieces(instruction: str) -> list[str]:
     """The instruction cut at sentence ends, commas and conjunctions, with a piece that does not
     open a clause joined back to the one before ("salt and pepper", "the red, the blue")."""
     body = " ".join(instruction.split())
+    if not re.search(r"[,.;:!?]", body):
+        body = _run_on(body)
     parts = _PIECES.split(body)
     out: list[str] = []
     for i in range(0, len(parts), 2):
@@ -733,13 +761,18 @@ def _telegram(pieces: list[str], kinds: Kinds | None, said: str) -> list[str] | 
 
 
 _SPOKEN = re.compile(
-    r"(?P<filler>(?<![\w'-])(?:u+m+|u+h+|e+r+m*|e+r+|h+m+|uhm)(?![\w'-]),?\s*)"
+    r"(?P<filler>(?<![\w'-])(?:u+m+|u+h+|e+r+m*|e+r+|h+m+|uhm|oh)(?![\w'-]),?\s*)"
     r"|(?P<name>(?<![\w'-])(?-i:[A-Za-z])[a-z]+)[- ](?:sensei|san|kun|chan|sama)\b"
     r"|\bthe (?P<what>desk|room|office|place|seat|chair) of (?P<who>(?:(?:professor|prof|dr|"
     r"mr|mrs|ms)\.? )?(?-i:[A-Z])[\w'-]+)", re.IGNORECASE)
 """What speech adds that the errand does not need: fillers ("um", "er"), a Japanese
 honorific after a name ("Inaba-sensei": Inaba), and "the desk of Professor Inaba" for
 "Professor Inaba's desk"."""
+
+
+_OPENER = re.compile(r"^(?:(?:ok(?:ay)?|right|so|well|like|alright|yeah|hey)\b[,\s]*)+",
+                     re.IGNORECASE)
+"""A word a spoken errand opens with before its first verb ("okay so go to ...")."""
 
 
 def _spoken(m: re.Match[str]) -> str:
@@ -772,7 +805,10 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
     if vocative is not None and _is_vocative(vocative.group("name"), vocative.group("rest")):
         instruction = vocative.group("rest")  # "Michael, follow the guy ...": the robot's name
         reading.changed = True
-    plain = _SPOKEN.sub(_spoken, instruction)
+    plain = _SPOKEN.sub(_spoken, instruction).strip()
+    opener = _OPENER.match(plain)
+    if opener is not None and verb_of(_strip_polite(plain[opener.end():])) is not None:
+        plain = plain[opener.end():]  # "okay so go to subway ...", "so like go to the cafe"
     if plain != instruction:
         instruction, reading.changed = plain, True
     kept: list[str] = []

@@ -384,6 +384,11 @@ class Writer:
             return
         if source is None and self.state.context is not None and self.state.context[0] == thing:
             source = self.state.context[1]
+        if source is None and stock and self.at_shop() and "buy" in self.state.actions:
+            # "go to the shop, get a chocolate bar": bought there, not fetched from home
+            self.emit(f"{self.verb('buy').verb} {self.named(thing)}")
+            self.got(thing)
+            return
         if source is None and stock:
             stored = self.stocked(thing)
             shop = self.stocked(thing, shops=True) if stored is None and \
