@@ -1,7 +1,12 @@
 """ROS 2 imports, message classes and this process's place in the graph: rclpy and the message
 packages made importable with a one-line error naming the fix, ``pkg/action/Name`` types
 resolved to classes, goal ids turned into the UUIDs ROS 2 actions carry, and a ``GraphNode``
-(an rclpy context, a node and an executor thread) opened and closed explicitly."""
+(an rclpy context, a node and an executor thread) opened and closed explicitly.
+
+Design decision: every rclpy import is inside a function here, so an errandbot process that
+drives no ROS 2 robot never loads the ROS 2 libraries. Rejected alternative: importing rclpy
+with the module, which would make every command need the ROS 2 wheels and their libraries.
+"""
 
 from __future__ import annotations
 
