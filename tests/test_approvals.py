@@ -168,3 +168,34 @@ def test_a_hand_over_after_a_purchase_within_the_limit_is_not_asked(app: App) ->
     assert [t.skill for t in report.trace][-1] == "pass"
     assert kinds(app, report.run_id) == ["choose"]
     assert audited(app, report.run_id) == ["used", "within", "within"]
+
+
+def test_the_web_page_lists_and_revokes_and_a_web_errand_uses_it(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from web_harness import Server
+
+    server = Server(tmp_path)
+    app = App(Config(), db=str(server.db))
+    monkeypatch.setenv("ERRANDBOT_DATA_DIR", server.env["ERRANDBOT_DATA_DIR"])
+    task_id = first_run(app, FRIDGE, {"drink": "Georgia"})
+    approval = errands.approve_task(app, "alice", task_id)
+    app.database.close()
+    server.start()
+    try:
+        with server.client("alice") as alice, server.client("bob") as bob:
+            [listed] = alice.get("/api/approvals").json()
+            assert listed["id"] == approval.id and listed["instruction"] == FRIDGE
+            assert bob.get("/api/approvals").json() == []
+            started = alice.post("/api/errands", json={"instruction": FRIDGE}).json()
+            view = server.wait_for("alice", started["run_id"],
+                                   lambda v: v.get("question") is not None)
+            assert view["question"]["kind"] == "choose"  # no plan question on the page
+            assert bob.post(f"/api/approvals/{approval.id}/revoke").status_code == 400
+            assert alice.post(f"/api/approvals/{approval.id}/revoke").status_code == 200
+            assert alice.get("/api/approvals").json() == []
+            again = alice.post("/api/errands", json={"instruction": FRIDGE}).json()
+            view = server.wait_for("alice", again["run_id"],
+                                   lambda v: v.get("question") is not None)
+            assert view["question"]["kind"] == "approve"  # revoked: asked as before
+    finally:
+        server.stop()

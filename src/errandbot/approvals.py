@@ -205,3 +205,21 @@ def over_limit(approval: StandingApproval | None, skill: str, price: str | None,
     if value > approval.max_price:
         return f"{price} is above the standing approval's limit of {approval.max_price:g}"
     return None
+
+
+def listing(db: Database, person: str) -> builtins.list[dict[str, Any]]:
+    """The person's standing approvals in force, each with its task's instruction (the web
+    page's list)."""
+    from errandbot.store.models import tasks
+
+    found = Approvals(db).list(person)
+    ids = [a.task_id for a in found]
+    with db.read() as conn:
+        names = dict(conn.execute(select(tasks.c.id, tasks.c.instruction)
+                                  .where(tasks.c.id.in_(ids))).all()) if ids else {}
+    return [{**a.to_dict(), "instruction": names.get(a.task_id)} for a in found]
+
+
+def revoke_for(db: Database, person: str, approval_id: int) -> dict[str, Any]:
+    """Revoke the person's own standing approval ``approval_id`` (the web page's button)."""
+    return Approvals(db).revoke(approval_id, person).to_dict()

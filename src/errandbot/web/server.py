@@ -529,6 +529,24 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
         found: list[dict[str, Any]] = await _in(lanes.reads, service.runs_of, user, limit)
         return found
 
+    @app.get("/api/approvals", summary="the person's standing approvals of stored tasks")
+    async def list_approvals(user: Person) -> list[dict[str, Any]]:
+        from errandbot.approvals import listing
+
+        found: list[dict[str, Any]] = await _in(lanes.reads, listing, wiring.database,
+                                                user.name)
+        return found
+
+    @app.post("/api/approvals/{approval_id}/revoke",
+              summary="revoke one of the person's standing approvals")
+    async def revoke_approval(approval_id: int, user: Person) -> dict[str, Any]:
+        from errandbot.approvals import revoke_for
+
+        throttle("answers", user, "requests")
+        done: dict[str, Any] = await _in(lanes.answers, revoke_for, wiring.database,
+                                         user.name, approval_id)
+        return done
+
     @app.get("/api/runs/{run_id}",
              summary="the run report (the shape of `errandbot run --json`, with the question "
                      "as the page shows it, steps, where the robot is, placements)")

@@ -105,6 +105,7 @@
     for (const place of world.places) state.places[place.symbol] = place;
     connect();
     await loadRuns();
+    loadApprovals();
     const wanted = new URLSearchParams(location.hash.slice(1)).get("run");
     if (wanted && state.runs.some((r) => r.run_id === wanted)) select(wanted);
     else if (state.runs.length) select(state.runs[0].run_id);
@@ -168,6 +169,17 @@
       el("button", { class: "run-link", type: "button", dataset: { run: run.run_id }, onclick: () => { select(run.run_id); closeHistory(); } },
         el("span", { class: "run-text", text: run.instruction }),
         el("span", { class: "badge " + run.status, text: label(run.status) })))));
+  }
+
+  async function loadApprovals() {
+    let found;
+    try { found = await api("GET", "/api/approvals"); } catch (err) { return; }
+    $("#approval-list").replaceChildren(...found.map((a) => el("li", {},
+      el("span", { class: "run-text", text: (a.instruction || "task " + a.task_id) + (a.max_price !== null ? " (up to " + a.max_price + ")" : "") }),
+      el("button", { class: "link", type: "button", text: "Revoke", onclick: async () => {
+        try { await api("POST", "/api/approvals/" + a.id + "/revoke"); } catch (err) { showError(err.message); }
+        loadApprovals();
+      } }))));
   }
 
   function label(status) {
