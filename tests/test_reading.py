@@ -868,3 +868,28 @@ def test_spoken_run_ons_and_getting_things_at_a_shop(home: Planner, text: str,
                                                      expected: list[str]) -> None:
     plan = home.plan(text)
     assert (plan.steps, plan.not_done) == (expected, [])
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("First bring me the paracetamol from the cabinet, then a cola from the fridge.",
+     ["Go to the bathroom cabinet", "Find the paracetamol", "Pick the paracetamol",
+      "Go to the @user@", "Pass", "Go to the fridge", "Find the cola", "Pick the cola",
+      "Go to the @user@", "Pass"]),
+    ("Pop down to the corner shop for bread and eggs.",
+     ["Go to the corner shop", "Buy bread", "Buy eggs"]),
+    ("Could you get the newspaper from the shop for Grandma?",
+     ["Go to the shop", "Buy the newspaper", "Go to Grandma's armchair",
+      "Find the person Grandma", "Pass"]),
+])
+def test_lists_of_errands_and_what_to_shop_for(home: Planner, text: str,
+                                               expected: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+def test_a_second_thing_for_someone_else_after_a_comma(planner: Planner) -> None:
+    plan = planner.plan("Get a @food@ for me from the Subway, a @drink@ for Inoue from the "
+                        "fridge.")
+    assert plan.steps == ["Go to the Subway", "Buy @food@", "Go to the @user@", "Pass",
+                          "Go to the fridge", "Pick @drink@", "Go to Inoue's desk",
+                          "Find the person Inoue", "Pass"]

@@ -152,13 +152,13 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     given_to: str | None = None
     purpose = re.search(r"\bfor (?P<who>(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?"
                         r"[A-Z][\w'-]*|him|her|them|(?:my|our) [\w'-]+)"
-                        r"(?:\s+on (?:the )?\w+(?: floor)?)?$", rest)
+                        r"(?:\s+on (?:the )?\w+(?: floor)?)?(?=$|\s+(?:from|out of|at)\s)", rest)
     if purpose is not None and is_person(purpose.group("who"), w.places) and \
             concept in {"take", "bring", "deliver"}:
         # "take @drink@ out of the fridge for Kurotobi": Kurotobi gets it
         given_to = purpose.group("who")
-        head = re.sub(rf"\s+for {re.escape(given_to)}(?:\s+on (?:the )?\w+(?: floor)?)?$", "",
-                      head)
+        head = re.sub(rf"\s+for {re.escape(given_to)}(?:\s+on (?:the )?\w+(?: floor)?)?"
+                      rf"(?=$|\s+(?:from|out of|at)\s)", "", head)
     if given is not None and concept in {"deliver", "bring", "take"} and (
             given.group("who").lower() in _PERSON_PRONOUNS or
             is_person(given.group("who"), w.places)):
@@ -367,6 +367,14 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
         floor = lexicon.FLOOR.match(" " + left) if left else None
         if floor is not None and floor.end() == len(left) + 1:
             w.go(f"{span.text} {left}")  # "the kitchen on the 3rd floor"
+            return
+        shopping = re.match(r"^for\s+(?P<things>(?!me\b|us\b).+)$", left, re.IGNORECASE)
+        if shopping is not None and c.spans[-1] is span and "buy" in w.state.actions and \
+                w.is_shop(span.text):
+            # "pop down to the corner shop for bread and eggs": what to buy there
+            w.go(span.text)
+            _buy(w, Clause("buy", "buy", shopping.group("things"), w.places), "buy",
+                 shopping.group("things"))
             return
         if left and not _HERE_WORDS.match(left) and c.spans[-1] is span:
             # "go to Ken's room and see if he's awake": never read only half a clause
@@ -603,7 +611,8 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
             w.go(shop)  # "order two Egg sandwiches": the one shop whose menu has them
     w.go(where.text if where else None)
     several = [h.strip() for h in re.split(r"\s+and\s+", head)]
-    if len(several) > 1 and all(VARIABLE.fullmatch(h) or _COUNTED.match(h) for h in several):
+    if len(several) > 1 and all(VARIABLE.fullmatch(h) or _COUNTED.match(h) or
+                                w.stocked(h, shops=True) is not None for h in several):
         things = [w.thing(h) for h in several]  # "buy a loaf of bread and six eggs"
     else:
         things = [w.thing(head)]

@@ -479,7 +479,8 @@ def _pieces(instruction: str) -> list[str]:
         if not piece:
             continue
         if out and not _opens_clause(piece) and not re.search(r"[.!?;]", sep):
-            gapped = _gapped(out[-1], piece) if re.search(r"\band\b", sep, re.I) else None
+            gapped = _gapped(out[-1], piece) if re.search(r"\b(?:and|then)\b|,", sep, re.I) \
+                else None  # "bring me the cream from the cabinet, then a yogurt from the fridge"
             if gapped is not None:
                 out.append(gapped)  # "a beer from the fridge and a bar from the pantry"
                 continue

@@ -480,12 +480,13 @@ class Writer:
 
     def at_shop(self) -> bool:
         """Whether the robot is at a place the world lists as a shop (one with a menu)."""
-        here = self.state.here
-        if here is None:
-            return False
+        return self.state.here is not None and self.is_shop(self.state.here)
+
+    def is_shop(self, place: str) -> bool:
+        """Whether ``place`` (as said) is a place the world lists as a shop."""
         shops = {norm(s) for s in self.request.shops}
         # "the register at subway": the place before what says where it is
-        return norm(here) in shops or norm(re.split(r"\s+(?:at|in|of|on)\s+", here)[0]) in shops
+        return norm(place) in shops or norm(re.split(r"\s+(?:at|in|of|on)\s+", place)[0]) in shops
 
     def hand(self, recipient: str | None, room: str | None) -> None:
         """Take what is held to ``recipient``: the person who asked, someone (in ``room``) or,
