@@ -463,6 +463,7 @@
       el("span", { class: "name", text: o.item }),
       o.price ? el("span", { class: "price", text: o.price }) : null,
       o.description ? el("span", { class: "desc", text: o.description }) : null,
+      q.options.some((u) => u.usual && u.item === o.item) ? el("span", { class: "usual", text: "your usual" }) : null,
       ok ? null : el("span", { class: "warn", text: "unverified" + (o.reason ? ": " + o.reason : "") }));
     })));
     return card;
