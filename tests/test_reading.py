@@ -893,3 +893,15 @@ def test_a_second_thing_for_someone_else_after_a_comma(planner: Planner) -> None
     assert plan.steps == ["Go to the Subway", "Buy @food@", "Go to the @user@", "Pass",
                           "Go to the fridge", "Pick @drink@", "Go to Inoue's desk",
                           "Find the person Inoue", "Pass"]
+
+
+def test_one_variable_asked_for_twice_is_fetched_twice(planner: Planner) -> None:
+    plan = planner.plan("Bring me a @drink@ and bring Inoue a @drink@ as well.")
+    assert plan.steps == ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass",
+                          "Go to the fridge", "Pick @drink@", "Go to Inoue's desk",
+                          "Find the person Inoue", "Pass"]
+
+
+def test_a_dish_named_with_and_is_one_thing(home: Planner) -> None:
+    assert home.plan("Buy a ham and cheese toastie at the corner cafe.").steps == [
+        "Go to the corner cafe", "Buy a ham and cheese toastie"]

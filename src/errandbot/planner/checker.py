@@ -348,7 +348,7 @@ class Planner:
         if not reasons:
             reasons += self._bought_elsewhere(calls)
             reasons += self._people_as_things(calls)
-            reasons += _handling(calls)
+            reasons += _handling(calls, instruction)
             reasons += self._unnamed_people(instruction, calls)
         if not reasons:
             reasons += self._unvisited(correction or instruction, calls)
@@ -533,7 +533,7 @@ def _without_repeated_moves(steps: list[str], calls: list[Call]) -> tuple[list[s
     return [steps[i] for i in kept], [calls[i] for i in kept]
 
 
-def _handling(calls: list[Call]) -> list[str]:
+def _handling(calls: list[Call], instruction: str = "") -> list[str]:
     """What the robot holds, step by step: a hand-over or a put-down with nothing picked up or
     bought, or the same thing picked up twice ("put the coffee on his desk, so grab it from the
     fridge" planned in the order said), is a plan in the wrong order, sent back. So is a plan
@@ -542,6 +542,8 @@ def _handling(calls: list[Call]) -> list[str]:
     asked for both, and a plan that ends holding one does part of something else."""
     held = 0
     picked: set[str] = set()
+    said = [normalize(v) for v in re.findall(r"@[\w-]+@", instruction)]
+    said_twice = {v for v in said if said.count(v) > 1}  # may be picked again once delivered
     delivered = False
     after: list[str] = []
     reasons = []
@@ -559,6 +561,7 @@ def _handling(calls: list[Call]) -> list[str]:
                 reasons.append(f"step {call.step!r}: the robot holds nothing by then")
             held = max(0, held - 1)
             delivered, after = True, []
+            picked -= said_twice  # "bring me a @drink@ and bring Ken a @drink@ too": one more
     if after:
         reasons.append(f"the plan ends with {after[-1]!r} still in the robot's hand")
     return reasons

@@ -611,8 +611,10 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
             w.go(shop)  # "order two Egg sandwiches": the one shop whose menu has them
     w.go(where.text if where else None)
     several = [h.strip() for h in re.split(r"\s+and\s+", head)]
-    if len(several) > 1 and all(VARIABLE.fullmatch(h) or _COUNTED.match(h) or
-                                w.stocked(h, shops=True) is not None for h in several):
+    one_item = any(strip_det(head).lower() in key.split("|")[0] for key in w.request.sold)
+    if len(several) > 1 and not one_item and all(
+            VARIABLE.fullmatch(h) or _COUNTED.match(h) or w.stocked(h, shops=True) is not None
+            for h in several):  # not "a ham and cheese toastie", one thing on the menu
         things = [w.thing(h) for h in several]  # "buy a loaf of bread and six eggs"
     else:
         things = [w.thing(head)]
