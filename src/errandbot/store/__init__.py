@@ -163,7 +163,9 @@ class Database:
         """The SQLite file, or None for PostgreSQL and in-memory databases."""
         prefix = "sqlite:///"
         if self.url.startswith(prefix) and len(self.url) > len(prefix):
-            return Path(self.url[len(prefix):].split("?", 1)[0])
+            said = self.url[len(prefix):].split("?", 1)[0]
+            # "sqlite:///file:/x.db?mode=ro&uri=true": SQLite's own URI form names /x.db
+            return Path(said[len("file:"):] if said.startswith("file:") else said)
         return None
 
     @property
