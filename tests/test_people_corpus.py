@@ -1,11 +1,12 @@
-"""The people corpora (benchmarks/data/people.jsonl, people2.jsonl, people3.jsonl and
-people4.jsonl) are well formed: fast checks, no model.
+"""The people corpora (benchmarks/data/people.jsonl, people2.jsonl to people5.jsonl) are well
+formed: fast checks, no model.
 
 Each file is checked on its own: every row parses, ids are unique, every place symbol an
 expected call names exists in the row's world, every expected skill is a built-in skill, every
 variable an expected call names is in the row's text, and both worlds and both halves of the
-fixed split (dev / held-out) have rows. No errand text is in two files. people4, written blind
-to stress several errands at once, is also checked for its stated make-up.
+fixed split (dev / held-out) have rows. No errand text is in two files. people4 (written blind
+to stress several errands at once) and people5 (written blind in the voices of ten kinds of
+sender) are also checked for their stated make-up.
 """
 
 from __future__ import annotations
@@ -23,7 +24,8 @@ from errandbot.skills import SkillLibrary
 
 ROOT = Path(__file__).resolve().parents[1]
 CORPORA = [ROOT / "benchmarks" / "data" / name for name in ("people.jsonl", "people2.jsonl",
-                                                                "people3.jsonl", "people4.jsonl")]
+                                                                "people3.jsonl", "people4.jsonl",
+                                                                "people5.jsonl")]
 HOME = ROOT / "benchmarks" / "data" / "home.yaml"
 KEYS = {"id", "world", "text", "expect", "not_done", "tags", "alt"}
 TOKEN = re.compile(r"^(?P<skill>[a-z_]+)(?::(?P<arg>[^?]+))?(?P<optional>\?)?$")
@@ -157,3 +159,26 @@ def test_people4_has_its_stated_make_up() -> None:
         assert (kinds.count("doable"), kinds.count("partly"), kinds.count("refuse")) == (55, 30, 15)
         assert sum("@" in r["text"] for r in mine) >= 30, world
         assert all(r["not_done"] == 0 for r in mine if r["expect"] == "refuse"), world
+
+
+PERSONAS = {"professor", "student", "visitor", "parent", "teen", "elderly", "child",
+            "receptionist", "cleaner", "labtech"}
+
+
+def test_people5_has_its_stated_make_up() -> None:
+    """people5: s001-s100 in eng2, s101-s200 in home, each half of it 55 doable, 30 partly doable
+    and 15 refusals, at least 30 leaving an @variable@, and 20 rows in each of ten voices (the
+    first tag names the sender)."""
+    rows = _rows(ROOT / "benchmarks" / "data" / "people5.jsonl")
+    assert [r["id"] for r in rows] == [f"s{i:03d}" for i in range(1, 201)]
+    for world, ids in (("eng2", range(1, 101)), ("home", range(101, 201))):
+        mine = [r for r in rows if int(r["id"][1:]) in ids]
+        assert {r["world"] for r in mine} == {world}
+        kinds = [("refuse" if r["expect"] == "refuse" else "partly" if r["not_done"] else "doable")
+                 for r in mine]
+        assert (kinds.count("doable"), kinds.count("partly"), kinds.count("refuse")) == (55, 30, 15)
+        assert sum("@" in r["text"] for r in mine) >= 30, world
+        assert all(r["not_done"] == 0 for r in mine if r["expect"] == "refuse"), world
+    voices = [r["tags"][0] for r in rows]
+    assert set(voices) == PERSONAS
+    assert all(voices.count(p) == 20 for p in PERSONAS), {p: voices.count(p) for p in PERSONAS}
