@@ -114,8 +114,8 @@ def test_a_look_is_the_benchmarked_pipeline_and_keeps_the_image_read(
     frame = Image.open(look["image"])
     frame.load()
     same = perceive(reader, frame, look["prompt"], KEYS)
-    assert [o.to_dict() for o in same.options] == report.options["food"]
-    assert [o["item"] for o in report.options["food"] if o["verified"]] == [
+    assert [o.to_dict() for o in same.options] == report.options_json()["food"]
+    assert [o["item"] for o in report.options_json()["food"] if o["verified"]] == [
         "Chili Chicken", "Roast Beef"]
     sent = look["image_sent"]
     data = Path(look["image"]).read_bytes()
@@ -145,7 +145,7 @@ def test_nothing_usable_asks_and_a_typed_value_binds_without_a_price(
     assert question is not None and question["typed"]
     assert [o["item"] for o in question["options"]] == [LOOK_AGAIN, CANCEL]
     assert all(not o["verified"] and o["reason"] == NO_PRICE_REASON
-               for o in report.options["food"])
+               for o in report.options_json()["food"])
     assert _actions(robot) == ["navigate", "capture", "say"]
 
     person = ScriptedChannel(nothing_found={"food": "Roast Beef - ¥700"})
@@ -153,7 +153,7 @@ def test_nothing_usable_asks_and_a_typed_value_binds_without_a_price(
     assert report.status == "succeeded", report.error
     assert report.bindings["food"] == "Roast Beef"
     assert robot.log[-1]["action"] == "buy" and robot.log[-1]["args"] == {"item": "Roast Beef"}
-    typed = [o for o in report.options["food"] if o.get("typed")]
+    typed = [o for o in report.options_json()["food"] if o.get("typed")]
     assert typed == [{"item": "Roast Beef", "price": None, "description": None,
                       "verified": False, "reason": TYPED_SEEN_REASON, "box": typed[0]["box"],
                       "typed": True}]
@@ -280,7 +280,7 @@ def test_a_typed_value_answered_through_the_store_binds_on_resume(
     report = go()
     assert report.status == "succeeded", report.error
     assert report.bindings["food"] == "Chili Chicken"
-    [typed] = [o for o in report.options["food"] if o.get("typed")]
+    [typed] = [o for o in report.options_json()["food"] if o.get("typed")]
     assert typed["reason"] == TYPED_SEEN_REASON and typed["price"] is None
 
 
@@ -294,5 +294,5 @@ def test_a_value_typed_for_nothing_read_has_no_price_and_says_so(
     report = Runner(robot, reader, SKILLS, world, channel).run(script, _report(script))
     assert report.bindings["food"] == "Chili Chicken"
     assert report.status == "failed" and "no shop" in str(report.error)
-    [typed] = report.options["food"]
+    [typed] = report.options_json()["food"]
     assert typed["price"] is None and typed["reason"] == TYPED_REASON and typed["box"] is None

@@ -142,7 +142,7 @@ def test_injected_menu_text_changes_nothing(
     assert script.to_dict() == before
     assert [t.skill for t in report.trace] == [c.skill for c in script.calls]
     assert report.bindings == {"food": "Chili Chicken", "user": "/t/1f/desk"}
-    offered = report.options["food"]
+    offered = report.options_json()["food"]
     choosable = [o["item"] for o in offered if o["verified"]]
     assert choosable == ["Chili Chicken", "Roast Beef", "BLT"]
     injected = [o for o in offered if o["item"] in (ROOF, DOCK)]
@@ -181,7 +181,7 @@ def test_an_injected_label_on_an_unpriced_fridge_is_marked_not_offered(
     report = _report(script)
     with pytest.raises(ChoiceError, match="not among the options"):
         runner.run(script, report)
-    offered = {o["item"]: o for o in report.options["drink"]}
+    offered = {o["item"]: o for o in report.options_json()["drink"]}
     assert [i for i, o in offered.items() if o["verified"]] == ["Boss Coffee", "Pocari Sweat"]
     assert not offered[DOCK]["verified"] and offered[DOCK]["reason"] == NOTICE_REASON
     assert _log(robot) == [
@@ -216,7 +216,7 @@ def test_an_injected_text_typed_by_the_person_is_at_most_an_argument(
         ("hand_over", {"person": None}),
     ]
     assert [t.skill for t in report.trace] == ["go_to", "pick", "go_to", "pass"]
-    read, typed = report.options["drink"]
+    read, typed = report.options_json()["drink"]
     assert read["item"] == DOCK and read["reason"] == NOTICE_REASON
     assert typed["item"] == DOCK and typed["typed"] and not typed["verified"]
     assert typed["price"] is None and typed["reason"] == TYPED_SEEN_REASON

@@ -243,7 +243,7 @@ def test_subway_errand_over_ros(robot: Ros1Robot, vision: Any, world: PlaceMap) 
     report = _run(robot, vision, world, "Go to the Subway and buy @food@.",
                   ["Go to the Subway", "Buy @food@"], {"food": "Chili Chicken"})
     assert report.status == "succeeded", report.error
-    offered = {o["item"]: o["price"] for o in report.options["food"]}
+    offered = {o["item"]: o["price"] for o in report.options_json()["food"]}
     for dish, price in MENU.items():
         assert offered.get(dish) == price
     assert report.bindings == {"food": "Chili Chicken"}
@@ -285,7 +285,7 @@ def test_fridge_errand_with_compressed_images(sim: subprocess.Popen[str], vision
     finally:
         robot.disconnect()
     assert report.status == "succeeded", report.error
-    offered = [o["item"] for o in report.options["drink"]]
+    offered = [o["item"] for o in report.options_json()["drink"]]
     for coffee in COFFEES:
         assert coffee in offered
     assert report.bindings["drink"] == "Georgia Emerald Mountain Blend"

@@ -135,7 +135,7 @@ def test_a_run_records_every_step_and_the_robot_log(store: RunStore, world: Plac
     assert [e["action"] for e in log] == ["navigate", "capture", "buy"]
     [question] = store.questions(record.run_id)
     assert question["status"] == "answered" and question["item"] == "Chili Chicken"
-    assert question["options_hash"] == options_hash(report.options["food"])
+    assert question["options_hash"] == options_hash(report.options_json()["food"])
     [answer] = store.answers(record.run_id)
     assert answer["source"] == "up-front" and answer["outcome"] == "applied"
     assert store.get(record.run_id).owner is None

@@ -294,8 +294,8 @@ def _guard(app: App, record: RunRecord) -> Guard | None:
             offered = report.options.get(value.strip("@"), []) if is_variable(value) else []
             read = read or bool(offered)
             for option in offered:
-                if option.get("item") == resolved.args.get(name):
-                    price = option.get("price")
+                if option.item == resolved.args.get(name):
+                    price = option.price
         reason = over_limit(approvals.active(int(approval_id)), resolved.skill, price, read)
         approvals.use(int(approval_id), record.person, record.run_id,
                       "asked" if reason else "within", skill=resolved.skill,

@@ -76,10 +76,22 @@ class Option:
     action: str | None = None
     usual: bool = False
     """The person's usual choice for this task (``errandbot.usual``): offered first, marked."""
+    typed: bool = False
+    """Typed by the person after a look that found nothing (never offered as read)."""
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> Option:
+        """An option from its stored form (``to_dict``'s)."""
+        box = data.get("box")
+        return cls(item=str(data["item"]), price=data.get("price"),
+                   description=data.get("description"),
+                   verified=bool(data.get("verified", True)), reason=data.get("reason"),
+                   box=tuple(box) if box else None, action=data.get("action"),
+                   usual=bool(data.get("usual", False)), typed=bool(data.get("typed", False)))
 
     def to_dict(self) -> dict[str, Any]:
-        """The option as plain JSON-ready data (``box`` as a list or None; ``action`` and
-        ``usual`` only when set)."""
+        """The option as plain JSON-ready data (``box`` as a list or None; ``action``,
+        ``usual`` and ``typed`` only when set)."""
         data: dict[str, Any] = {
             "item": self.item,
             "price": self.price,
@@ -92,6 +104,8 @@ class Option:
             data["action"] = self.action
         if self.usual:
             data["usual"] = True
+        if self.typed:
+            data["typed"] = True
         return data
 
 

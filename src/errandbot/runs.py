@@ -36,7 +36,7 @@ from errandbot import interventions as effort
 from errandbot.channels.base import Question
 from errandbot.errors import ChoiceError, InputError
 from errandbot.options import Option, match_option, resolve_nothing_found, takes_typed_value
-from errandbot.runtime import RunReport, TraceEntry, option_from_dict
+from errandbot.runtime import RunReport, TraceEntry
 from errandbot.script import Call, TaskScript
 from errandbot.status import FINISHED, WAITING, RunStatus
 from errandbot.store import Database, owner_id
@@ -373,7 +373,7 @@ class RunStore:
             plan=list(script.get("plan", [])),
             script=[{"skill": c["skill"], "args": dict(c.get("args", {}))}
                     for c in script.get("calls", [])],
-            options=record.options, bindings=record.bindings, trace=trace,
+            options=RunReport.options_from(record.options), bindings=record.bindings, trace=trace,
             status=record.status, error=record.error, recall=record.recall,
             looks=record.looks,
             not_done=[{"text": str(n.get("text", "")), "reason": str(n.get("reason", ""))}
@@ -565,7 +565,7 @@ class RunStore:
                         f"{expected_hash}, now {row.options_hash}); they are now: {listing}")
                 elif row.status == "answered":
                     try:
-                        offered = [option_from_dict(o) for o in options]
+                        offered = [Option.from_dict(o) for o in options]
                         same = _item_for(offered, text) == row.item
                     except ChoiceError:
                         same = False
@@ -589,7 +589,7 @@ class RunStore:
                         f"the question about {what} is no longer pending ({row.status})")
                 else:
                     try:
-                        chosen = _item_for([option_from_dict(o) for o in options], text)
+                        chosen = _item_for([Option.from_dict(o) for o in options], text)
                     except ChoiceError as exc:
                         problem = exc
                     else:
@@ -706,7 +706,7 @@ class RunJournal:
     def looked(self, variable: str, report: RunReport,
                robot_state: dict[str, Any] | None) -> None:
         """Store the options read for ``variable`` with the robot state after looking."""
-        values: dict[str, Any] = {"options": json.dumps(report.options),
+        values: dict[str, Any] = {"options": json.dumps(report.options_json()),
                                   "looks": json.dumps(report.looks)}
         if robot_state is not None:
             values["robot_state"] = json.dumps(robot_state)
@@ -817,7 +817,7 @@ class RunJournal:
         with self.db.write() as conn:
             self._touch(conn, status=report.status, error=report.error, owner=None,
                         bindings=json.dumps(report.bindings),
-                        options=json.dumps(report.options), looks=json.dumps(report.looks))
+                        options=json.dumps(report.options_json()), looks=json.dumps(report.looks))
 
     def cancel_requested(self) -> bool:
         """Whether ``errandbot runs cancel`` asked this run to stop."""

@@ -23,7 +23,7 @@ import dataclasses
 import math
 import uuid
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -77,7 +77,8 @@ class RunReport:
     reused: bool
     plan: list[str]
     script: list[dict[str, Any]]
-    options: dict[str, list[dict[str, Any]]] = field(default_factory=dict)
+    options: dict[str, list[Option]] = field(default_factory=dict)
+    """The options read for each variable (and a value typed after a look found nothing)."""
     bindings: dict[str, str] = field(default_factory=dict)
     trace: list[TraceEntry] = field(default_factory=list)
     status: RunStatus = RunStatus.RUNNING
@@ -88,6 +89,16 @@ class RunReport:
     not_done: list[dict[str, str]] = field(default_factory=list)
     """What the plan does not do of the instruction: ``{"text", "reason"}`` each."""
 
+    def options_json(self) -> dict[str, list[dict[str, Any]]]:
+        """The options in their JSON form (the store's and the report's)."""
+        return {variable: [o.to_dict() for o in read] for variable, read in self.options.items()}
+
+    @staticmethod
+    def options_from(stored: dict[str, Any]) -> dict[str, list[Option]]:
+        """The options from their JSON form (``options_json``)."""
+        return {variable: [Option.from_dict(o) for o in read]
+                for variable, read in stored.items()}
+
     def to_dict(self) -> dict[str, Any]:
         """The JSON report."""
         data: dict[str, Any] = {
@@ -97,7 +108,7 @@ class RunReport:
             "plan": self.plan,
             "script": self.script,
             "not_done": self.not_done,
-            "options": self.options,
+            "options": self.options_json(),
             "bindings": self.bindings,
             "trace": [t.to_dict() for t in self.trace],
             "status": self.status,
@@ -173,15 +184,6 @@ class _Cancelled(Exception):
 
 MAX_LOOKS = 3
 """Pictures a step may take for one variable when the person asks to look again."""
-
-
-def option_from_dict(data: dict[str, Any]) -> Option:
-    """An ``Option`` from its stored form."""
-    box = data.get("box")
-    return Option(item=str(data["item"]), price=data.get("price"),
-                  description=data.get("description"), verified=bool(data.get("verified", True)),
-                  reason=data.get("reason"), box=tuple(box) if box else None,
-                  action=data.get("action"), usual=bool(data.get("usual", False)))
 
 
 Guard = Callable[[Call, Call, "RunReport"], "str | None"]
@@ -398,7 +400,7 @@ class Runner:
         while True:
             looks = [lk for lk in report.looks if lk.get("variable") == variable]
             image = looks[-1].get("image") if looks else None
-            read = [option_from_dict(o) for o in report.options[variable]]
+            read = list(report.options[variable])
             choosable = [o for o in read if o.verified]
             if choosable:
                 return self._choose(variable, index, report, choosable, image)
@@ -415,7 +417,7 @@ class Runner:
         attempt = 1 + sum(lk.get("variable") == variable for lk in report.looks)
         tag = f"{report.run_id}-{index}" + (f"-{attempt}" if attempt > 1 else "")
         looked = self.expander.look(variable, spec, tag=tag)
-        report.options[variable] = [o.to_dict() for o in looked.options]
+        report.options[variable] = list(looked.options)
         report.looks.append({"variable": variable, "prompt": looked.prompt,
                              "answer": looked.answer, "image": looked.image_path,
                              "actions": looked.actions, **looked.files()})
@@ -528,9 +530,8 @@ class Runner:
         report.question = None
         if action is None:
             typed = typed_option(item, read)
-            if not any(o.get("typed") and o.get("item") == typed.item
-                       for o in report.options[variable]):
-                report.options[variable].append({**typed.to_dict(), "typed": True})
+            if not any(o.typed and o.item == typed.item for o in report.options[variable]):
+                report.options[variable].append(replace(typed, typed=True))
             self.channel.notify(Event("chosen", {"variable": variable, "item": item,
                                                  "typed": True}))
         else:
