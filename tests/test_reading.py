@@ -905,3 +905,27 @@ def test_one_variable_asked_for_twice_is_fetched_twice(planner: Planner) -> None
 def test_a_dish_named_with_and_is_one_thing(home: Planner) -> None:
     assert home.plan("Buy a ham and cheese toastie at the corner cafe.").steps == [
         "Go to the corner cafe", "Buy a ham and cheese toastie"]
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Could you check whether Professor Inaba is in his office?",
+     ["Go to Inaba's desk", "Find the person Professor Inaba"]),
+    ("Bring the cup from next to the microwave to Inoue.",
+     ["Go to the microwave", "Find the cup", "Pick the cup", "Go to Inoue's desk",
+      "Find the person Inoue", "Pass"]),
+])
+def test_whether_someone_is_in_and_a_thing_next_to_a_place(planner: Planner, text: str,
+                                                           expected: list[str]) -> None:
+    assert planner.plan(text).steps == expected
+
+
+def test_asking_whether_with_nothing_to_look_at_is_not_read(planner: Planner) -> None:
+    """Said back to the person, the question would be another errand than asked."""
+    with pytest.raises(PlanError):
+        planner.plan("Go to the charging dock and tell me whether the Fetch is plugged in.")
+
+
+def test_a_hug_is_not_a_thing_to_hand_over(home: Planner) -> None:
+    plan = home.plan("Tell Grandma I love her and give her a big hug.")
+    assert plan.steps == ["Go to Grandma's armchair", "Find the person Grandma", "Say I love her"]
+    assert [n.text for n in plan.not_done] == ["give her a big hug"]

@@ -115,10 +115,17 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     head = re.sub(r"\s+from(?:\s+(?:upstairs|downstairs|outside|inside|out there|in there))?$",
                   "", head, flags=re.IGNORECASE)  # "some from upstairs": where its store is
     src = c.place("from", "out of", "off")
+    if src is None:
+        # "the sample box from next to the microwave": where it is, not where it goes
+        src = next((sp for sp in c.spans if sp.prep and re.search(
+            rf"\bfrom\s+{re.escape(sp.prep)}\s+{re.escape(sp.text)}", rest, re.IGNORECASE)),
+            None)
     # "from the bin in 73B2 down to the garbage station": "to" says where, "in" which bin
     dest = c.place("to", "into", "onto") if src is not None else None
     dest = dest or c.place("to", "into", "onto", "in", "on", "at", "near", "next to", "inside",
                            "beside", "under", "behind", "in front of")
+    if dest is not None and dest is src:
+        dest = None  # the one place is where it comes from
     if src is None and dest is None:
         unknown = re.match(r"^(?P<thing>.+?)\s+(?:from|out of)\s+(?P<place>(?:(?:the|a|an|my|our)"
                            r"\s+.+|room\s+\S+|\S*\d\S*.*))$", head, re.IGNORECASE)
@@ -143,7 +150,8 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         w.emit(f"{w.verb('guide').verb} them to {dest.text}")
         w.guided(dest.text)
         return
-    recipient_text = after(rest, "to")
+    to = re.search(r"(?<!\bnext )(?<!\bclose )(?<!\bup )\bto\s+(.*)$", rest, re.IGNORECASE)
+    recipient_text = to.group(1).strip() if to else after(rest, "to")  # not "next to" X
     if recipient_text is not None:  # "to Inoue on the third floor": the floor says nothing more
         recipient_text = lexicon.FLOOR.sub("", recipient_text).strip() or recipient_text
     given = re.match(r"^(?P<who>him|her|them|(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?|"
@@ -345,6 +353,10 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
             why = f" {m.group('why')}" if m.group("why") else ""  # "thanks to Inoue for ..."
             w.emit(f"{w.verb('say').verb} {m.group('say')}{why}")
             return
+    if re.match(r"^(?:me|us)\s+(?:whether|if)\s", rest, re.IGNORECASE):
+        # "tell me whether the Fetch is plugged in": what to look at and where is for the
+        # person to say; saying the question back to them would be another errand
+        raise Unparsed("asked whether, with nothing said of what to look at")
     words = rest.split()
     if words and words[0].lower() in _ME and len(words) > 1:
         w.report(" ".join(words[1:]))

@@ -211,6 +211,10 @@ _THE_ONE = re.compile(r"^the one(?: (?:i|you|we|he|she|they|someone)(?:'d| had)?
                       r"(?P<place>.+?)(?:,? i mean)?$",
                       re.IGNORECASE)
 """Which thing, said after the errand ("The one I left on the TV desk, I mean"): its place."""
+_WHETHER_IN = re.compile(r"^(?:check|see|find out|look|ask)\s+(?:whether|if)\s+(?P<who>(?:(?:"
+                         r"professor|prof|dr|mr|mrs|ms)\.?\s+)?(?-i:[A-Z])[\w'-]+)\s+(?:is|'s)\s+"
+                         r"(?:still\s+)?(?P<rest>(?:in|at|on|by|near)\s+.+?)[?.!]*$", re.IGNORECASE)
+"""Whether someone is at a place ("check whether Inaba is in his office"): find them there."""
 _WHERE_Q = re.compile(r"^(?:is|are)\s+(?P<who>he|she|they|(?-i:[A-Z])[\w'-]+)\s+"
                       r"(?P<rest>(?:still\s+)?(?:in|at|on|by|near|outside)\s+.+?)[?.!]*$",
                       re.IGNORECASE)
@@ -672,7 +676,9 @@ def _condition(text: str) -> tuple[str, str] | None:
     return text[: m.start()].strip(" ,"), text[m.start():].strip(" ,")
 
 
-_CHORES = re.compile(r"^(?:(?:set|lay|clear|wipe|make|do|strip|change|air)\s+(?:the|my|our|"
+_CHORES = re.compile(r"^(?:give\s+(?:\S+\s+)?(?:a|an)\s+(?:big\s+|little\s+|quick\s+|good\s+)?"
+                     r"(?:hug|kiss|cuddle|call|ring|hand|wave|massage|lift|push|break|bath)\b|"
+                     r"(?:set|lay|clear|wipe|make|do|strip|change|air)\s+(?:the|my|our|"
                      r"his|her|their|your)\s+(?:table|bed|beds|dishes|washing up|washing|"
                      r"laundry|ironing|hoovering|shopping list|sheets|room)\b|run\s+(?:(?:me|us|"
                      r"him|her|them)\s+)?a\s+bath\b)", re.IGNORECASE)
@@ -893,6 +899,15 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 kept[-1] = sourced  # "Put the Pocari back in the fridge. The one on the TV desk"
                 reading.changed = True
                 continue
+        whether_in = _WHETHER_IN.match(text)
+        if whether_in is not None and (kinds is None or kinds(whether_in.group("who")) in {
+                "person", "name"}):
+            # "check whether Professor Inaba is in his office": look for him there
+            spot = re.sub(r"^\S+\s+", "", whether_in.group("rest"))
+            known = kinds is None or kinds(spot) == "place"
+            text = f"find {whether_in.group('who')}" + (
+                f" {whether_in.group('rest')}" if known else "")  # "his office": where he is
+            reading.changed = True
         where_q = _WHERE_Q.match(text)
         if where_q is not None:
             # "Go check on Ken, is he in his room?": where to look for him
