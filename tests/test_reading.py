@@ -929,3 +929,22 @@ def test_a_hug_is_not_a_thing_to_hand_over(home: Planner) -> None:
     plan = home.plan("Tell Grandma I love her and give her a big hug.")
     assert plan.steps == ["Go to Grandma's armchair", "Find the person Grandma", "Say I love her"]
     assert [n.text for n in plan.not_done] == ["give her a big hug"]
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Long day. Bring me a @drink@ from the fridge, I'm on the sofa.",
+     ["Go to the fridge", "Pick @drink@", "Go to the sofa", "Pass"]),
+    ("omg can u get me a @coffee@ from the cafe rn",
+     ["Go to the cafe", "Buy @coffee@", "Go to the @user@", "Pass"]),
+    ("Thank you for having me! Please give Grandma the book from the dining table.",
+     ["Go to the dining table", "Find the book", "Pick the book", "Go to Grandma's armchair",
+      "Find the person Grandma", "Pass"]),
+    ("bring a @snack@ to Ken from the pantry he's starving",
+     ["Go to the pantry", "Pick @snack@", "Go to Ken's room", "Find the person Ken", "Pass"]),
+    ("Take the butter out of the fridge and put it on the kitchen counter, so it softens.",
+     ["Go to the fridge", "Find the butter", "Pick the butter", "Go to the kitchen counter",
+      "Place it"]),
+])
+def test_context_said_around_the_request(home: Planner, text: str, expected: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])

@@ -225,6 +225,8 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     if recipient_text is not None and (dest is None or dest.prep != "to" or
                                        recipient_text.lower().find(dest.text.lower()) > 0):
         who, room = person_and_place(recipient_text, c)
+        if src is not None and room is not None and room.lower() == src.text.lower():
+            room = None  # "to Grandma from the pantry": where it comes from, not where she is
         if is_person(who, w.places):
             w.hand(who, room)
             return

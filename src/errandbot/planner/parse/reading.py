@@ -305,7 +305,7 @@ _POP_OVER = re.compile(
 _LEFT_THING = re.compile(
     r"^(?P<who>(?-i:[A-Z])[\w'-]+|he|she|they|i|we|someone|somebody)(?:'s|'ve| has| have| had)?"
     r"\s+(?:left|put|dropped|forgotten|forgot)\s+(?P<thing>(?:the|a|an|his|her|their|my|our|some)"
-    r"\s+.+?)\s+(?P<prep>in|on|at|by|under|next to|near|inside)\s+(?P<place>.+?)"
+    r"\s+.+?)\s+(?P<prep>in|on|at|by|under|next to|near|inside|behind)\s+(?P<place>.+?)"
     r"(?:\s+again|\s+earlier|\s+this morning|\s+last night)?$", re.IGNORECASE)
 """Someone left a thing somewhere ("Ken's left his dirty plate in his room again"): where the
 thing is, for what follows ("take it down to the sink")."""
@@ -352,6 +352,8 @@ def _plain(text: str) -> str:
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}", text)  # "let Inoue know ..."
     text = _POP_OVER.sub("go ", text)  # "pop down to the corner shop"
     text = _PEEK.sub("check ", text)  # "have a peek at the bedside table"
+    text = re.sub(r"^(pick|grab|fetch)\s+(it|them|this|that|those)\s+up\b", r"\1 \2", text,
+                  flags=re.IGNORECASE)  # "pick it up and put it on the table"
     text = re.sub(r"^(bring|get|fetch|grab)\s+(me|us|him|her)\s+back\s+", r"\1 \2 ", text,
                   flags=re.IGNORECASE)  # "bring me back an egg sandwich"
     text = _HELP_TO.sub(lambda m: f"guide {m.group('who') or m.group('walked')} to ", text)
@@ -440,6 +442,7 @@ def _opens_clause(piece: str) -> bool:
         return True
     return _WANT_THING.match(text) is not None or _WHERE_IT_IS.match(text) is not None or \
         lexicon.CHATTER.match(text) is not None or _WHERE_Q.match(text) is not None or \
+        re.match(r"^so (?:that )?(?:it|they|he|she|i|we|you) ", piece, re.I) is not None or \
         _IS_IT_THERE.match(text) is not None
 
 
@@ -465,6 +468,9 @@ def _run_on(body: str) -> str:
                 i + 1 < len(words) and _NEXT_OBJECT.match(words[i + 1]) and \
                 verb_of(" ".join(out)) is not None:
             out[-1] += ","
+        elif i >= 3 and re.fullmatch(r"(?:he|she|they|i|we|it)(?:'s|'re|'m)", word.lower()) and \
+                words[i - 1].lower() not in _NO_BREAK and verb_of(" ".join(out)) is not None:
+            out[-1] += "."  # "... from the pantry she's hungry": why, said after
         out.append(word)
     return " ".join(out)
 
@@ -768,7 +774,8 @@ def _telegram(pieces: list[str], kinds: Kinds | None, said: str) -> list[str] | 
 
 
 _SPOKEN = re.compile(
-    r"(?P<filler>(?<![\w'-])(?:u+m+|u+h+|e+r+m*|e+r+|h+m+|uhm|oh)(?![\w'-]),?\s*)"
+    r"(?P<filler>(?<![\w'-])(?:u+m+|u+h+|e+r+m*|e+r+|h+m+|uhm|oh|omg|rn|asap|ple{2,}a*s+e+|"
+    r"pl[sz]{2,})(?![\w'-]),?\s*)"
     r"|(?P<name>(?<![\w'-])(?-i:[A-Za-z])[a-z]+)[- ](?:sensei|san|kun|chan|sama)\b"
     r"|\bthe (?P<what>desk|room|office|place|seat|chair) of (?P<who>(?:(?:professor|prof|dr|"
     r"mr|mrs|ms)\.? )?(?-i:[A-Z])[\w'-]+)", re.IGNORECASE)
@@ -844,6 +851,10 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         raw = pieces[i]
         i += 1
         text = _plain(_strip_polite(raw))
+        if re.match(r"^so (?:that )?(?:it|they|he|she|i|we|you) ", raw.strip(" ,"), re.I) and \
+                verb_of(text) is None and kept:
+            reading.changed = True  # "..., so it warms a little": why, not a step
+            continue
         original = text
         if not text:
             reading.changed = reading.changed or bool(raw.strip(" .,!?"))  # "Be a star, ..."
