@@ -948,3 +948,32 @@ def test_a_hug_is_not_a_thing_to_hand_over(home: Planner) -> None:
 def test_context_said_around_the_request(home: Planner, text: str, expected: list[str]) -> None:
     plan = home.plan(text)
     assert (plan.steps, plan.not_done) == (expected, [])
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Please tell to Grandma the taxi is here.",
+     ["Go to Grandma's armchair", "Find the person Grandma", "Say the taxi is here"]),
+    ("Would you be kind enough to show me where the laundry room is?",
+     ["Guide me to the laundry room"]),
+    ("Could you ask the cafe for a @coffee@ and bring it up to me?",
+     ["Go to the cafe", "Buy @coffee@", "Go to the @user@", "Pass"]),
+    ("Robot, dear... could you bring me... a glass of @drink@ from the fridge?",
+     ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"]),
+])
+def test_how_visitors_and_the_elderly_ask(home: Planner, text: str,
+                                          expected: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Could you say hello to Inoue from me? We met at IROS.",
+     ["Go to Inoue's desk", "Find the person Inoue", "Greet them"]),
+    ("I forget my charger on the counter, please bring it my desk.",
+     ["Go to the counter", "Find the charger", "Pick the charger", "Go to my desk",
+      "Place it"]),
+])
+def test_how_a_visiting_researcher_asks(planner: Planner, text: str,
+                                        expected: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])

@@ -465,9 +465,12 @@ class Planner:
                   if k == "place" and (v.startswith("/") or v == f"@{USER}@")}
         instruction = lexicon.FLOOR.sub(
             lambda m: "" if lexicon.floor_of(m) in floors else m.group(0), instruction)
+        measures = set(re.findall(r"\b(glass|cup|mug|bottle|can|carton|pack|packet|box|bag|"
+                                  r"bowl|plate|slice|piece|tin|jar|pot)s? of\b",
+                                  instruction.lower()))  # "a glass of @drink@": how it comes
         missing = [w for w in lexicon.words(instruction)
                    if w not in self.free_words and not w.startswith("@")
-                   and not (_stems(w) & said) and not w.isdigit()]
+                   and not (_stems(w) & said) and not w.isdigit() and w not in measures]
         return [f"the plan leaves out {w!r} of the errand" for w in dict.fromkeys(missing)]
 
     def _unvisited(self, instruction: str, calls: list[Call]) -> list[str]:

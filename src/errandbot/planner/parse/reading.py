@@ -79,7 +79,8 @@ _SOMEONE_IS = re.compile(
     r"^(?P<who>(?i:someone|somebody|(?:a|an|the|some)\s+(?:[\w-]+\s+)?(?:"
     + "|".join(sorted(lexicon.PERSON_NOUNS - {"someone", "somebody"}, key=len, reverse=True))
     + r"))|[A-Z][\w-]+)(?:'s| is| are|'re)\s+"
-    r"(?i:(?:waiting|standing|sitting)\s+)?(?i:(?:down|up|over|out)\s+)?"
+    r"(?i:(?:waiting|standing|sitting|knocking|ringing|hanging around)\s+)?"
+    r"(?i:(?:down|up|over|out)\s+)?"
     r"(?P<prep>at|in|on|by|near|outside)\s+(?P<place>.+)$",
 )
 """Where a person is, said before what to do with them ("someone's at the door - greet them")."""
@@ -227,7 +228,8 @@ _PAST = re.compile(
     r"^(?:so\s+|well\s+|oh\s+|um+\s+|uh+\s+)?(?:i|we|he|she|they|you|it|someone|somebody)"
     r"(?:'ve|'s|\s+have|\s+has)?(?:\s+(?:just|already|accidentally|finally|again))?\s+"
     r"(?:\w{3,}ed|left|lost|broke|broken|forgot|forgotten|spilt|spelt|made|went|gone|came|"
-    r"took|taken|ran|run|fell|fallen|had|got|gotten|cut|hurt|burnt)\b", re.IGNORECASE)
+    r"took|taken|ran|run|fell|fallen|had|got|gotten|cut|hurt|burnt|met|saw|seen|spoke|"
+    r"bought|brought|sent|told|said|thought|found|woke|slept|ate|drank|wrote)\b", re.IGNORECASE)
 """A subject and a verb in the past: an account of what happened ("I knocked my coffee
 over", "we've just finished"), which asks for nothing by itself."""
 
@@ -304,7 +306,8 @@ _POP_OVER = re.compile(
 
 _LEFT_THING = re.compile(
     r"^(?P<who>(?-i:[A-Z])[\w'-]+|he|she|they|i|we|someone|somebody)(?:'s|'ve| has| have| had)?"
-    r"\s+(?:left|put|dropped|forgotten|forgot)\s+(?P<thing>(?:the|a|an|his|her|their|my|our|some)"
+    r"\s+(?:left|put|dropped|forgotten|forgot|forget|leave)\s+(?P<thing>(?:the|a|an|his|her|their|"
+    r"my|our|some)"
     r"\s+.+?)\s+(?P<prep>in|on|at|by|under|next to|near|inside|behind)\s+(?P<place>.+?)"
     r"(?:\s+again|\s+earlier|\s+this morning|\s+last night)?$", re.IGNORECASE)
 """Someone left a thing somewhere ("Ken's left his dirty plate in his room again"): where the
@@ -354,6 +357,17 @@ def _plain(text: str) -> str:
     text = _PEEK.sub("check ", text)  # "have a peek at the bedside table"
     text = re.sub(r"^(pick|grab|fetch)\s+(it|them|this|that|those)\s+up\b", r"\1 \2", text,
                   flags=re.IGNORECASE)  # "pick it up and put it on the table"
+    text = re.sub(r"^(tell|say)\s+to\s+(?=(?-i:[A-Z])\w+\s)", r"\1 ", text,
+                  flags=re.IGNORECASE)  # "please tell to Grandma dinner is ready"
+    text = re.sub(r"^(bring|take|carry)\s+(it|them)\s+(?=(?:my|his|her|our|your)\s+\w+$)",
+                  r"\1 \2 to ", text, flags=re.IGNORECASE)  # "bring it my desk"
+    text = re.sub(r"^(?:show|take|bring)\s+me\s+(?:where|to where)\s+(?P<place>(?:the|my|our)\s+"
+                  r".+?)\s+is$", r"guide me to \g<place>", text, flags=re.IGNORECASE)
+    text = re.sub(r"^ask\s+(?P<shop>the\s+(?:cafe|café|shop|corner cafe|corner shop|bakery|"
+                  r"canteen|subway))\s+for\s+(?P<thing>.+)$", r"buy \g<thing> at \g<shop>", text,
+                  flags=re.IGNORECASE)  # "ask the cafe for a @coffee@"
+    text = re.sub(r"^((?:say|send|give)\s+(?:hello|hi|my regards|my love|my best)\s+to\s+\S+)"
+                  r"\s+from\s+(?:me|us)\b", r"\1", text, flags=re.IGNORECASE)
     text = re.sub(r"^(bring|get|fetch|grab)\s+(me|us|him|her)\s+back\s+", r"\1 \2 ", text,
                   flags=re.IGNORECASE)  # "bring me back an egg sandwich"
     text = _HELP_TO.sub(lambda m: f"guide {m.group('who') or m.group('walked')} to ", text)
@@ -774,7 +788,7 @@ def _telegram(pieces: list[str], kinds: Kinds | None, said: str) -> list[str] | 
 
 
 _SPOKEN = re.compile(
-    r"(?P<filler>(?<![\w'-])(?:u+m+|u+h+|e+r+m*|e+r+|h+m+|uhm|oh|omg|rn|asap|ple{2,}a*s+e+|"
+    r"(?P<pause>\s*(?:\.{3}|…)\s*(?=(?:a|an|the|some|my|your|@)\b|@))|(?P<filler>(?<![\w'-])(?:u+m+|u+h+|e+r+m*|e+r+|h+m+|uhm|oh|omg|rn|asap|ple{2,}a*s+e+|"
     r"pl[sz]{2,})(?![\w'-]),?\s*)"
     r"|(?P<name>(?<![\w'-])(?-i:[A-Za-z])[a-z]+)[- ](?:sensei|san|kun|chan|sama)\b"
     r"|\bthe (?P<what>desk|room|office|place|seat|chair) of (?P<who>(?:(?:professor|prof|dr|"
@@ -791,6 +805,8 @@ _OPENER = re.compile(r"^(?:(?:ok(?:ay)?|right|so|well|like|alright|yeah|hey)\b[,
 
 def _spoken(m: re.Match[str]) -> str:
     """The replacement for one ``_SPOKEN`` match."""
+    if m.group("pause"):
+        return " "  # "could you bring me... a glass of @drink@": a pause, not a full stop
     if m.group("filler"):
         return ""
     if m.group("name"):
