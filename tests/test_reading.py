@@ -458,9 +458,11 @@ def test_my_brother_ken_is_ken_and_dinner_stays_in_the_message(home: Planner) ->
 
 
 def test_a_reason_before_a_request_is_not_a_second_errand(home: Planner) -> None:
-    with pytest.raises(PlanError):  # "her" is nobody the parser can name: refused, not doubled
-        home.plan("My gran wants her crossword, could you buy a newspaper at the shop and give "
-                  "it to her?")
+    """Why is said first; the request says what; "her" is the one the reason named."""
+    plan = home.plan("My nan wants her puzzle book, could you buy a newspaper at the corner shop "
+                     "and give it to her?")
+    assert plan.steps == ["Go to the corner shop", "Buy a newspaper", "Go to Grandma's armchair",
+                          "Find the person Grandma", "Pass"]
 
 
 @pytest.mark.parametrize("text,expected", [
@@ -975,5 +977,18 @@ def test_how_visitors_and_the_elderly_ask(home: Planner, text: str,
 ])
 def test_how_a_visiting_researcher_asks(planner: Planner, text: str,
                                         expected: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("I wouldn't say no to a @drink@.",
+     ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"]),
+    ("It'd be great if someone got me a @food@ from the Subway.",
+     ["Go to the Subway", "Buy @food@", "Go to the @user@", "Pass"]),
+    ("so um i need a @drink@ from the fridge and uh yeah that's all",
+     ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"]),
+])
+def test_requests_said_as_wishes(planner: Planner, text: str, expected: list[str]) -> None:
     plan = planner.plan(text)
     assert (plan.steps, plan.not_done) == (expected, [])

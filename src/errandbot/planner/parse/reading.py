@@ -44,7 +44,9 @@ _FORGET = re.compile(r"^(?:please )?(?:don't|do not|dont) forget to\s+", re.IGNO
 _WANT_THING = re.compile(
     r"^(?:i|we)(?:\s+would like|'d like|\s+want|\s+need|\s+would love|'d love|\s+could use|"
     r"\s+fancy|\s+could do with|'d kill for|\s+would kill for|"
-    r"'ll have|\s+will have|'ll take|\s+will take)\s+(?!to\b|you\b|the robot\b)(?P<thing>.+)$"
+    r"'ll have|\s+will have|'ll take|\s+will take|\s+wouldn't say no to|\s+would not say no to|"
+    r"\s+could really use|\s+could really do with|'d really like|\s+really need|\s+really want)"
+    r"\s+(?!to\b|you\b|the robot\b)(?P<thing>.+)$"
     r"|^(?:can|could|may) (?:i|we) (?:have|get|please have|please get)\s+(?P<thing2>.+)$",
     re.IGNORECASE,
 )
@@ -355,6 +357,14 @@ def _plain(text: str) -> str:
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}", text)  # "let Inoue know ..."
     text = _POP_OVER.sub("go ", text)  # "pop down to the corner shop"
     text = _PEEK.sub("check ", text)  # "have a peek at the bedside table"
+    great = re.match(r"^it(?:'d| would) be (?:great|nice|lovely|good|awesome|brilliant) if "
+                     r"(?:you|someone|somebody) (?:could )?"
+                     r"(?P<verb>got|brought|fetched|bought|took)\s+(?P<rest>.+)$", text,
+                     re.IGNORECASE)
+    if great is not None:  # "it'd be great if someone got me a @food@ from Subway"
+        base = {"got": "get", "brought": "bring", "fetched": "fetch", "bought": "buy",
+                "took": "take"}[great.group("verb").lower()]
+        text = f"{base} {great.group('rest')}"
     text = re.sub(r"^(pick|grab|fetch)\s+(it|them|this|that|those)\s+up\b", r"\1 \2", text,
                   flags=re.IGNORECASE)  # "pick it up and put it on the table"
     text = re.sub(r"^(tell|say)\s+to\s+(?=(?-i:[A-Z])\w+\s)", r"\1 ", text,
@@ -788,8 +798,9 @@ def _telegram(pieces: list[str], kinds: Kinds | None, said: str) -> list[str] | 
 
 
 _SPOKEN = re.compile(
-    r"(?P<pause>\s*(?:\.{3}|…)\s*(?=(?:a|an|the|some|my|your|@)\b|@))|(?P<filler>(?<![\w'-])(?:u+m+|u+h+|e+r+m*|e+r+|h+m+|uhm|oh|omg|rn|asap|ple{2,}a*s+e+|"
-    r"pl[sz]{2,})(?![\w'-]),?\s*)"
+    r"(?P<pause>\s*(?:\.{3}|…)\s*(?=(?:a|an|the|some|my|your|@)\b|@))"
+    r"|(?P<filler>(?<![\w'-])(?:u+m+|u+h+|e+r+m*|e+r+|h+m+|uhm|oh|omg|rn|asap|yeah|"
+    r"ple{2,}a*s+e+|pl[sz]{2,})(?![\w'-]),?\s*)"
     r"|(?P<name>(?<![\w'-])(?-i:[A-Za-z])[a-z]+)[- ](?:sensei|san|kun|chan|sama)\b"
     r"|\bthe (?P<what>desk|room|office|place|seat|chair) of (?P<who>(?:(?:professor|prof|dr|"
     r"mr|mrs|ms)\.? )?(?-i:[A-Z])[\w'-]+)", re.IGNORECASE)
@@ -1011,7 +1022,13 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         if need is not None and verb_of(text) is None and verb_of(follow) is not None and \
                 _FOR_THEM.match(follow) is None:
             reading.changed = True  # "my gran wants her crossword, buy a newspaper and ...":
-            continue  # why, not what: the request that follows says what
+            for k in range(after_where, len(pieces)):  # why, not what: what follows says what
+                named = re.sub(r"\b(to|give|hand|pass|bring|take|for)\s+(?:him|her|them)\b",
+                               rf"\1 {need.group('who')}", pieces[k], count=1, flags=re.I)
+                if named != pieces[k]:
+                    pieces[k] = named  # "... and give it to her": to Grandma
+                    break
+            continue
         if need is not None and verb_of(text) is None:
             wanted = re.sub(r"^(?:his|her|their)\s+", "the ", need.group("thing"), flags=re.I)
             text = f"bring {wanted} to {need.group('who')}"  # "her phone": the phone
