@@ -1023,10 +1023,10 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 _FOR_THEM.match(follow) is None:
             reading.changed = True  # "my gran wants her crossword, buy a newspaper and ...":
             for k in range(after_where, len(pieces)):  # why, not what: what follows says what
-                named = re.sub(r"\b(to|give|hand|pass|bring|take|for)\s+(?:him|her|them)\b",
+                told_to = re.sub(r"\b(to|give|hand|pass|bring|take|for)\s+(?:him|her|them)\b",
                                rf"\1 {need.group('who')}", pieces[k], count=1, flags=re.I)
-                if named != pieces[k]:
-                    pieces[k] = named  # "... and give it to her": to Grandma
+                if told_to != pieces[k]:
+                    pieces[k] = told_to  # "... and give it to her": to Grandma
                     break
             continue
         if need is not None and verb_of(text) is None:
