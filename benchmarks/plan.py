@@ -414,20 +414,22 @@ _TO_SOMEONE = {"pass", "greet", "say", "follow", "guide", "answer"}
 """Skills that act on the person in front of the robot."""
 
 
-def _without_find_before_pick(calls: list[Call]) -> list[Call]:
-    """``calls`` without each ``find`` directly followed by a ``pick`` of the same thing, and
-    each ``find_person`` directly followed by a call that acts on that person (a hand-over, a
-    greeting, a message, following, guiding): looking for the milk and picking it up is
-    picking it up (``pick`` looks for its object itself), and finding Ken and handing him the
-    cup is handing Ken the cup, so the two plans do the same errand."""
+def _without_find_before_pick(calls: list[Call], things: bool = True,
+                              people: bool = True) -> list[Call]:
+    """``calls`` without each ``find`` directly followed by a ``pick`` of the same thing
+    (``things``), and each ``find_person`` directly followed by a call that acts on that person
+    (a hand-over, a greeting, a message, following, guiding; ``people``): looking for the milk
+    and picking it up is picking it up (``pick`` looks for its object itself), and finding Ken
+    and handing him the cup is handing Ken the cup, so the two plans do the same errand."""
     out: list[Call] = []
     calls = list(calls)
     for i, c in enumerate(calls):
         after = calls[i + 1] if i + 1 < len(calls) else None
-        if after is not None and c.skill == "find" and after.skill == "pick" and \
+        if things and after is not None and c.skill == "find" and after.skill == "pick" and \
                 list(c.args.values()) == list(after.args.values()):
             continue
-        if after is not None and c.skill == "find_person" and after.skill in _TO_SOMEONE and \
+        if people and after is not None and c.skill == "find_person" and \
+                after.skill in _TO_SOMEONE and \
                 after.args.get("person") in (None, c.args.get("person")):
             # "Follow them" after finding Mum follows Mum
             calls[i + 1] = Call(after.skill, {**after.args, "person": c.args["person"]},
@@ -451,9 +453,10 @@ def people_outcome(row: dict[str, Any], plan: Plan | None, world: PlaceMap) -> t
             return "honest_refusal", "planned the rest and listed what is not done"
         return "wrong", "planned an errand that cannot be done, nothing listed as not done"
     readings = [row["expect"], *row.get("alt", [])]
-    lean = _without_find_before_pick(plan.calls)
-    if not any(calls_match(tokens, plan.calls, world) or calls_match(tokens, lean, world)
-               for tokens in readings):
+    # each fold on its own too: a row may write the find_person it expects, not the find
+    forms = [plan.calls, *(_without_find_before_pick(plan.calls, things, people)
+                           for things, people in ((True, True), (True, False), (False, True)))]
+    if not any(calls_match(tokens, form, world) for tokens in readings for form in forms):
         return "wrong", "calls differ"
     if need:
         if listed >= need:

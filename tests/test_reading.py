@@ -992,3 +992,22 @@ def test_how_a_visiting_researcher_asks(planner: Planner, text: str,
 def test_requests_said_as_wishes(planner: Planner, text: str, expected: list[str]) -> None:
     plan = planner.plan(text)
     assert (plan.steps, plan.not_done) == (expected, [])
+
+
+def test_a_visitor_said_to_be_somewhere_is_found_there_when_the_errand_is_for_them(
+        planner: Planner) -> None:
+    assert planner.plan("There's a guest at the lab door, please take them to Inoue's desk."
+                        ).steps == ["Go to the lab door", "Find the guest",
+                                    "Guide them to Inoue's desk"]
+
+
+def test_a_person_found_somewhere_is_looked_for_there_again(home: Planner) -> None:
+    plan = home.plan("Go to the garden and find the man in the red hat, then give him a "
+                     "croissant from the cafe.")
+    assert plan.steps == ["Go to the cafe", "Buy the croissant", "Go to the garden",
+                          "Find the man in the red hat", "Pass"]
+
+
+def test_go_see_someone(planner: Planner) -> None:
+    assert planner.plan("Go see Inoue, say hello from me.").steps == [
+        "Go to Inoue's desk", "Find the person Inoue", "Say hello"]

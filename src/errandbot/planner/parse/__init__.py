@@ -69,7 +69,7 @@ def _without_idle_finds(steps: list[str]) -> list[str]:
     out = list(steps)
     i = 1
     while i < len(out):
-        if out[i].lower().startswith("find the person ") and out[i - 1].lower().startswith("go "):
+        if out[i].lower().startswith("find the ") and out[i - 1].lower().startswith("go "):
             later = [j for j in range(i + 2, len(out))
                      if out[j] == out[i] and out[j - 1] == out[i - 1]]
             if later and not any(_WITH_A_PERSON.match(s) for s in out[i + 1: later[0] - 1]):

@@ -376,8 +376,10 @@ def _plain(text: str) -> str:
     text = re.sub(r"^ask\s+(?P<shop>the\s+(?:cafe|café|shop|corner cafe|corner shop|bakery|"
                   r"canteen|subway))\s+for\s+(?P<thing>.+)$", r"buy \g<thing> at \g<shop>", text,
                   flags=re.IGNORECASE)  # "ask the cafe for a @coffee@"
-    text = re.sub(r"^((?:say|send|give)\s+(?:hello|hi|my regards|my love|my best)\s+to\s+\S+)"
+    text = re.sub(r"^((?:say|send|give)\s+(?:hello|hi|my regards|my love|my best)(?:\s+to\s+\S+)?)"
                   r"\s+from\s+(?:me|us)\b", r"\1", text, flags=re.IGNORECASE)
+    text = re.sub(r"^go\s+(?:and\s+)?(?:see|visit)\s+(?=(?-i:[A-Z]))", "go to ", text,
+                  flags=re.IGNORECASE)  # "go see Inoue on the third floor"
     text = re.sub(r"^(bring|get|fetch|grab)\s+(me|us|him|her)\s+back\s+", r"\1 \2 ", text,
                   flags=re.IGNORECASE)  # "bring me back an egg sandwich"
     text = _HELP_TO.sub(lambda m: f"guide {m.group('who') or m.group('walked')} to ", text)
@@ -404,6 +406,20 @@ def _base_form(text: str) -> str:
         if base and (verb_of(base + rest) is not None or base.lower() in lexicon.UNCOVERED_VERBS):
             return base + rest
     return text
+
+
+def _visitor(text: str, upcoming: str) -> str:
+    """``text`` as a find when it says a person is somewhere and what comes next acts on them
+    ("there's a visitor at the lab door, please take them to ..."); else ``text``: "there's a
+    man at the door, tell Mum" is news for Mum, not a visit to the door."""
+    visitor = re.match(r"^there(?:'s| is)\s+(?P<who>(?:a|an|some)\s+(?:[\w-]+\s+)?[\w-]+)\s+"
+                       r"(?P<where>(?:at|in|by|near|outside)\s+.+)$", text, re.IGNORECASE)
+    if visitor is None or not lexicon.names_person(visitor.group("who")):
+        return text
+    if not re.search(r"\b(?:them|him|her)\b", upcoming, re.IGNORECASE) and not re.match(
+            r"^(?:greet|welcome|guide|show|let)\b", upcoming, re.IGNORECASE):
+        return text
+    return f"find the {visitor.group('who').split(maxsplit=1)[1]} {visitor.group('where')}"
 
 
 def _is_vocative(word: str, rest: str) -> bool:
@@ -887,6 +903,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             reading.changed = reading.changed or bool(raw.strip(" .,!?"))  # "Be a star, ..."
             continue
         text = _FORGET.sub("", text)
+        text = _visitor(text, _plain(_strip_polite(pieces[i])) if i < len(pieces) else "")
         to_me_at = _TO_ME_AT.search(text)
         if to_me_at is not None and kinds is not None:
             place = to_me_at.group("place")

@@ -373,6 +373,10 @@ class Writer:
             self.emit(f"{action.verb} {desc}")
         self.state.person = who
         self.state.person_here = True
+        if self.state.here is not None and key and key not in self.state.moved:
+            # "find the lady in the green cardigan, then give her a croissant from the cafe":
+            # after the cafe, she is looked for where she was found
+            self.state.moved[key] = self.state.here
 
     def pick(self, thing: str, source: str | None, stock: bool = True) -> None:
         """Get ``thing`` in hand: go to its place, find a named object first, then pick it."""
