@@ -1011,3 +1011,9 @@ def test_a_person_found_somewhere_is_looked_for_there_again(home: Planner) -> No
 def test_go_see_someone(planner: Planner) -> None:
     assert planner.plan("Go see Inoue, say hello from me.").steps == [
         "Go to Inoue's desk", "Find the person Inoue", "Say hello"]
+
+
+def test_someone_needed_to_do_something_is_the_robot(planner: Planner) -> None:
+    plan = planner.plan("I need someone to answer a guest's questions at the 1F elevator hall. "
+                        "Could you do that?")
+    assert plan.steps == ["Go to the 1F elevator hall", "Find the guest", "Answer questions"]

@@ -522,6 +522,15 @@ def _answer(w: Writer, c: Clause, verb: str, rest: str) -> None:
                  r"(?: (?:of|from) (?P<who>.+))?$", rest, re.IGNORECASE)
     whose = re.match(r"^(?P<who>(?-i:[A-Z])[\w-]+|the [\w-]+)(?:'s|\u2019s)\s+(?P<q>(?:[\w'-]+\s+)"
                      r"{0,2}?(?:question|quiz|riddle)s?)$", rest, re.IGNORECASE)
+    visitor = re.match(r"^(?:a |the )?(?P<who>[\w-]+)(?:'s|\u2019s)\s+(?P<q>questions?)\s+"
+                       r"(?:(?:down|up|over|out)\s+)?(?:at|in|by|near)\s+(?P<place>.+)$", rest,
+                       re.IGNORECASE)
+    if visitor is not None and lexicon.names_person(f"the {visitor.group('who')}"):
+        # "answer a visitor's questions down at the 1F elevator hall"
+        w.go(visitor.group("place"))
+        w.find_person(f"the {visitor.group('who')}")
+        w.emit(f"{w.verb('answer').verb} {visitor.group('q')}")
+        return
     if whose is not None and is_person(whose.group("who"), w.places):
         # "answer Grandma's question": hers, where she is
         w.find_person(whose.group("who"))

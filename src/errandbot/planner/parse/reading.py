@@ -46,7 +46,7 @@ _WANT_THING = re.compile(
     r"\s+fancy|\s+could do with|'d kill for|\s+would kill for|"
     r"'ll have|\s+will have|'ll take|\s+will take|\s+wouldn't say no to|\s+would not say no to|"
     r"\s+could really use|\s+could really do with|'d really like|\s+really need|\s+really want)"
-    r"\s+(?!to\b|you\b|the robot\b)(?P<thing>.+)$"
+    r"\s+(?!to\b|you\b|the robot\b|someone\b|somebody\b|help\b)(?P<thing>.+)$"
     r"|^(?:can|could|may) (?:i|we) (?:have|get|please have|please get)\s+(?P<thing2>.+)$",
     re.IGNORECASE,
 )
@@ -357,6 +357,8 @@ def _plain(text: str) -> str:
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}", text)  # "let Inoue know ..."
     text = _POP_OVER.sub("go ", text)  # "pop down to the corner shop"
     text = _PEEK.sub("check ", text)  # "have a peek at the bedside table"
+    text = re.sub(r"^(?:i|we) (?:need|want|would like|'d like) (?:someone|somebody|you) to\s+", "",
+                  text, flags=re.IGNORECASE)  # "I need someone to answer a visitor's questions"
     great = re.match(r"^it(?:'d| would) be (?:great|nice|lovely|good|awesome|brilliant) if "
                      r"(?:you|someone|somebody) (?:could )?"
                      r"(?P<verb>got|brought|fetched|bought|took)\s+(?P<rest>.+)$", text,
