@@ -1,7 +1,13 @@
 """``Ros2Robot``: the ``Robot`` protocol over a ROS 2 graph: a Nav2 ``NavigateToPose`` goal per
 walking leg, the site's elevator procedure per floor change, the camera topic, speech, and an
 action or service per skill, each goal's UUID derived from the runtime's idempotency key, all
-logged in the shared ``ActionLog``."""
+logged in the shared ``ActionLog``.
+
+Decision: every skill is an action or service the site file names, filled from the same goal
+templates as the ROS 1 backend (``robot.roswire``), and a goal's UUID is the idempotency key's
+UUID5, so a resumed run re-sends a goal under the id it had and a server can refuse a repeat.
+Rejected alternative: a fixed set of message types per skill, which every robot other than the
+simulated one would have to wrap in adapter nodes before errandbot could drive it."""
 
 from __future__ import annotations
 

@@ -18,7 +18,7 @@ import uuid
 from collections.abc import Callable
 from typing import Any
 
-from errandbot.errors import RobotError
+from errandbot.errors import InputError, RobotError
 
 DISTRO = "jazzy"
 """The ROS 2 distribution whose PyPI wheels scripts/ros2-deps.sh installs (rclpy 7.1.6)."""
@@ -39,13 +39,14 @@ def import_ros2(*modules: str) -> None:
         try:
             module = importlib.import_module(name)
         except ImportError as exc:
+            said = str(exc).splitlines()[0]
             if "cannot open shared object" in str(exc) or ".so" in str(exc):
-                hint = ("the ROS 2 libraries are not on LD_LIBRARY_PATH: start this process "
-                        "with the .venv interpreter, whose ros-wheels-bootstrapper sets it")
-            else:
-                hint = _HINT
-            raise RobotError(f"ros2: cannot import {name} ({str(exc).splitlines()[0]}); "
-                             f"{hint}") from None
+                raise RobotError(
+                    f"ros2: cannot import {name} ({said}); the ROS 2 libraries are not on "
+                    "LD_LIBRARY_PATH: start this process with the .venv interpreter, whose "
+                    "ros-wheels-bootstrapper sets it") from None
+            # not installed: a set-up for the person to do (exit 2), not an unreachable robot
+            raise InputError(f"ros2: cannot import {name} ({said}); {_HINT}") from None
         if name == "std_msgs.msg" and not hasattr(module.String, "get_fields_and_field_types"):
             raise RobotError("ros2: this process has loaded ROS 1's std_msgs; use one ROS per "
                              "process (run the ros2 backend in a process of its own)")
@@ -124,6 +125,7 @@ class GraphNode:
     """
 
     def __init__(self, name: str) -> None:
+        """A node to be called ``name``; nothing is created until ``start``."""
         self.name = name
         self.context: Any = None
         self.node: Any = None
