@@ -1017,3 +1017,10 @@ def test_someone_needed_to_do_something_is_the_robot(planner: Planner) -> None:
     plan = planner.plan("I need someone to answer a guest's questions at the 1F elevator hall. "
                         "Could you do that?")
     assert plan.steps == ["Go to the 1F elevator hall", "Find the guest", "Answer questions"]
+
+
+def test_an_honorific_is_dropped_after_a_name_only(planner: Planner) -> None:
+    from errandbot.planner.parse.reading import read
+
+    assert read("Go to Inoue-san and tell her the parcel came").clauses[0] == "Go to Inoue"
+    assert "san francisco" in read("Take this to the san francisco office").clauses[0]

@@ -819,7 +819,7 @@ _SPOKEN = re.compile(
     r"(?P<pause>\s*(?:\.{3}|…)\s*(?=(?:a|an|the|some|my|your|@)\b|@))"
     r"|(?P<filler>(?<![\w'-])(?:u+m+|u+h+|e+r+m*|e+r+|h+m+|uhm|oh|omg|rn|asap|yeah|"
     r"ple{2,}a*s+e+|pl[sz]{2,})(?![\w'-]),?\s*)"
-    r"|(?P<name>(?<![\w'-])(?-i:[A-Za-z])[a-z]+)[- ](?:sensei|san|kun|chan|sama)\b"
+    r"|(?P<name>(?<![\w'-])[a-z]+)[- ](?:sensei|san|kun|chan|sama)\b"
     r"|\bthe (?P<what>desk|room|office|place|seat|chair) of (?P<who>(?:(?:professor|prof|dr|"
     r"mr|mrs|ms)\.? )?(?-i:[A-Z])[\w'-]+)", re.IGNORECASE)
 """What speech adds that the errand does not need: fillers ("um", "er"), a Japanese
@@ -832,6 +832,11 @@ _OPENER = re.compile(r"^(?:(?:ok(?:ay)?|right|so|well|like|alright|yeah|hey)\b[,
 """A word a spoken errand opens with before its first verb ("okay so go to ...")."""
 
 
+_NOT_A_NAME = frozenset({"the", "a", "an", "in", "at", "to", "of", "for", "and", "or", "go",
+                         "from", "with", "on", "by", "near", "my", "your", "our"})
+"""Words before "san" or "sensei" that are no name ("the san francisco office")."""
+
+
 def _spoken(m: re.Match[str]) -> str:
     """The replacement for one ``_SPOKEN`` match."""
     if m.group("pause"):
@@ -839,6 +844,8 @@ def _spoken(m: re.Match[str]) -> str:
     if m.group("filler"):
         return ""
     if m.group("name"):
+        if m.group("name").lower() in _NOT_A_NAME:
+            return m.group(0)  # "the san francisco office"
         return m.group("name")
     return f"{m.group('who')}'s {m.group('what')}"
 
