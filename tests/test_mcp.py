@@ -10,6 +10,7 @@ from __future__ import annotations
 import base64
 import json
 import os
+import subprocess
 import sys
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
@@ -153,6 +154,16 @@ def test_tools_resources_and_refusals(tmp_path: Path) -> None:
     anyio.run(browse, tmp_path)
 
 
+def assistant_token(server: Any, name: str) -> str:
+    """``errandbot users token NAME --assistant --json`` on the server's database."""
+    out = subprocess.run([sys.executable, "-m", "errandbot", "users", "token", name,
+                          "--assistant", "--json", "--db", str(server.db)], env=server.env,
+                         capture_output=True, text=True, timeout=120, check=True)
+    data = json.loads(out.stdout)
+    assert data["kind"] == "assistant" and data["token"] != server.tokens[name]
+    return str(data["token"])
+
+
 async def over_http(server: Any, instruction: str, variable: str, choice: str) -> None:
     from httpx2 import AsyncClient
     from mcp.client.streamable_http import streamable_http_client
@@ -165,7 +176,7 @@ async def over_http(server: Any, instruction: str, variable: str, choice: str) -
             await anyio.sleep(0.2)
         raise AssertionError(f"run {run_id} did not get there: {view}")
 
-    headers = {"Authorization": f"Bearer {server.tokens['alice']}"}
+    headers = {"Authorization": f"Bearer {assistant_token(server, 'alice')}"}
     async with AsyncClient(headers=headers, timeout=60) as http, \
             streamable_http_client(f"{server.url}/api/mcp/", http_client=http) as (read, write), \
             ClientSession(read, write) as client:
@@ -192,7 +203,7 @@ async def over_http(server: Any, instruction: str, variable: str, choice: str) -
         with server.client("alice") as page:  # the same run on the person's web page
             assert page.get(f"/api/runs/{run_id}").json()["status"] == "succeeded"
 
-    headers = {"Authorization": f"Bearer {server.tokens['bob']}"}
+    headers = {"Authorization": f"Bearer {assistant_token(server, 'bob')}"}
     async with AsyncClient(headers=headers, timeout=60) as http, \
             streamable_http_client(f"{server.url}/api/mcp/", http_client=http) as (read, write), \
             ClientSession(read, write) as client:
@@ -217,7 +228,38 @@ def test_the_paper_errands_over_streamable_http_with_the_bearer_token(
         wrong = httpx.post(f"{server.url}/api/mcp/", json={}, headers={
             "Authorization": "Bearer eb_not-a-token"})
         assert wrong.status_code == 401
+        own = httpx.post(f"{server.url}/api/mcp/", json={}, headers={
+            "Authorization": f"Bearer {server.tokens['alice']}"})
+        assert own.status_code == 403 and "--assistant" in own.json()["detail"]
         anyio.run(over_http, server, instruction, variable, choice)
+
+
+def test_an_assistant_token_reaches_only_the_mcp_tools(tmp_path: Path) -> None:
+    import httpx
+
+    from web_harness import running_server
+
+    with running_server(tmp_path, users=("alice",)) as server:
+        token = assistant_token(server, "alice")
+        with server.client("alice") as page:  # the person's own token still works
+            run_id = page.post("/api/errands", json={"instruction": SUBWAY}).json()["run_id"]
+        auth = {"Authorization": f"Bearer {token}"}
+        for method, path, body in [
+                ("POST", f"/api/runs/{run_id}/answer", {"variable": None, "answer": "approve"}),
+                ("POST", "/api/errands", {"instruction": SUBWAY}),
+                ("POST", f"/api/runs/{run_id}/cancel", {}),
+                ("GET", f"/api/runs/{run_id}", None),
+                ("GET", "/api/approvals", None)]:
+            refused = httpx.request(method, f"{server.url}{path}", json=body, headers=auth)
+            assert refused.status_code == 403, (path, refused.text)
+            detail = refused.json()["detail"]
+            assert "only /api/mcp/" in detail and "\n" not in detail
+        listed = httpx.post(f"{server.url}/api/mcp/", headers={
+            **auth, "Accept": "application/json, text/event-stream"},
+            json={"jsonrpc": "2.0", "id": 1, "method": "tools/list"})
+        assert listed.status_code != 403, listed.text
+        with server.client("alice") as page:  # the run was not answered nor cancelled
+            assert page.get(f"/api/runs/{run_id}").json()["status"] in ("planning", "waiting")
 
 
 def test_without_the_sdk_the_command_names_the_extra(tmp_path: Path,

@@ -55,6 +55,26 @@ def test_revoke_and_new_token(store: UserStore) -> None:
         store.revoke("nobody")
 
 
+def test_an_assistant_token_is_a_second_token_of_its_own_kind(store: UserStore) -> None:
+    user, own = store.add("dora")
+    assistant = store.new_token("dora", "assistant")
+    assert assistant != own
+    found = store.authenticate(assistant)
+    assert found is not None and found.name == "dora" and found.kind == "assistant"
+    mine = store.authenticate(own)
+    assert mine is not None and mine.kind == "person"  # the person's own token still works
+    with store.db.read() as conn:
+        row = conn.execute(select(users).where(users.c.name == "dora")).one()
+    assert row.assistant_token_hash == token_hash(assistant)
+    store.revoke("dora")
+    assert store.authenticate(assistant) is None and store.authenticate(own) is None
+    with pytest.raises(InputError, match="is revoked"):
+        store.new_token("dora", "assistant")  # it does not bring the person's token back
+    assert store.authenticate(own) is None
+    with pytest.raises(InputError, match="no user 'nobody'"):
+        store.new_token("nobody", "assistant")
+
+
 def run_cli(*args: str, env: dict[str, str]) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "errandbot", *args], env=env,
                           capture_output=True, text=True, timeout=120)
@@ -66,7 +86,8 @@ def test_users_command(tmp_path: Path) -> None:
     out = run_cli("users", "add", "alice", "--json", "--db", db, env=env)
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
-    assert set(data) == {"name", "token"} and data["name"] == "alice"
+    assert set(data) == {"name", "token", "kind"} and data["name"] == "alice"
+    assert data["kind"] == "person"
     again = run_cli("users", "add", "alice", "--db", db, env=env)
     assert again.returncode == 2
     assert again.stderr.strip().splitlines() == [
@@ -75,10 +96,19 @@ def test_users_command(tmp_path: Path) -> None:
     assert json.loads(listed.stdout)[0]["name"] == "alice"
     assert run_cli("users", "revoke", "--db", db, env=env).returncode == 2
     assert UserStore(Database(db)).authenticate(data["token"]) is not None
+    refused = run_cli("users", "add", "eve", "--assistant", "--db", db, env=env)
+    assert refused.returncode == 2 and len(refused.stderr.strip().splitlines()) == 1
+    made = run_cli("users", "token", "alice", "--assistant", "--json", "--db", db, env=env)
+    assistant = json.loads(made.stdout)
+    assert assistant["kind"] == "assistant"
+    found = UserStore(Database(db)).authenticate(assistant["token"])
+    assert found is not None and found.kind == "assistant"
+    assert UserStore(Database(db)).authenticate(data["token"]) is not None  # still works
     audit = run_cli("users", "audit", "--json", "--db", db, env=env)
     entries = json.loads(audit.stdout)
-    assert [(e["action"], e["outcome"]) for e in entries] == [("user", "added")]
-    assert data["token"] not in audit.stdout
+    assert [(e["action"], e["outcome"]) for e in entries] == [("user", "new-token"),
+                                                              ("user", "added")]
+    assert data["token"] not in audit.stdout and assistant["token"] not in audit.stdout
 
 
 def test_serve_refuses_a_bad_port_in_one_line(tmp_path: Path) -> None:

@@ -462,16 +462,22 @@ def cmd_users(args: argparse.Namespace) -> int:
         print(json.dumps({"name": args.name, "revoked": True}) if args.json
               else f"user {args.name}: token revoked")
         return 0
+    if args.assistant and args.action != "token":
+        raise InputError(f"users {args.action} --assistant: --assistant goes with "
+                         f"users token {args.name} --assistant")
+    kind = "assistant" if args.assistant else "person"
     if args.action == "add":
         user, token = store.add(args.name)
         AuditLog(app.database).record(None, "user", outcome="added", name=user.name)
     else:
-        token = store.new_token(args.name)
-        AuditLog(app.database).record(None, "user", outcome="new-token", name=args.name)
+        token = store.new_token(args.name, kind)
+        AuditLog(app.database).record(None, "user", outcome="new-token", name=args.name,
+                                      kind=kind)
     if args.json:
-        print(json.dumps({"name": args.name, "token": token}))
+        print(json.dumps({"name": args.name, "token": token, "kind": kind}))
     else:
-        print(f"user {args.name}: token (shown once, stored hashed): {token}")
+        what = "assistant token (only for /api/mcp/)" if args.assistant else "token"
+        print(f"user {args.name}: {what} (shown once, stored hashed): {token}")
     return 0
 
 
@@ -671,6 +677,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("name", nargs="?")
     p.add_argument("--json", action="store_true")
     p.add_argument("--limit", type=int, default=100, help="users audit: how many entries")
+    p.add_argument("--assistant", action="store_true",
+                   help="users token: a token for the person's assistant, good only for the "
+                        "MCP tools at /api/mcp/")
     p = sub.add_parser("sim-ros", add_help=False,
                        help="serve the simulated world as ROS nodes (errandbot sim-ros --help)")
     p.set_defaults(func=lambda _args: _sim_ros([]))

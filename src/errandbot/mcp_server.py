@@ -11,7 +11,8 @@ skill): that needs the person's own approval, standing (``errandbot approvals ad
 the web page or at the terminal (``errandbot runs approve``); a run so approved is resumed by
 the next call that reads it. Every answer goes through the durable runs like any other
 (``RunStore.answer``, source ``mcp``), so it is checked, logged and counted the same way.
-Over HTTP the person is the owner of the bearer token the web server checked (its ``Guard``),
+Over HTTP the person is the owner of the assistant token the web server checked (its ``Guard``
+lets an assistant token reach only ``/api/mcp/`` and takes no other token there),
 and the tools go through the web server's ``RunService`` (``WebErrands``): the runs are the
 person's web runs, planned and resumed by its workers, shown on the page and audited.
 

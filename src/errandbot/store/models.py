@@ -139,8 +139,10 @@ users = Table(
     Column("token_hash", String(64), nullable=False, unique=True),
     Column("created_at", Float, nullable=False),
     Column("revoked_at", Float, nullable=True),
+    Column("assistant_token_hash", String(64), nullable=True, unique=True),
 )
-"""People who may use the web server; a token is stored only as its SHA-256 (``web.auth``)."""
+"""People who may use the web server; a token is stored only as its SHA-256 (``web.auth``);
+``assistant_token_hash`` is the person's assistant token, good only for ``/api/mcp/``."""
 
 web_runs = Table(
     "web_runs",

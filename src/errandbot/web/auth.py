@@ -8,6 +8,12 @@ tens of milliseconds of a key-stretching hash. Rejected alternative: bcrypt/argo
 passwords, which would add a dependency and a per-request cost that the benchmark's 50 clients
 would feel, for no gain with a random token. The token is shown once, at creation, and is never
 written to a log or the audit table.
+
+A person may also have an assistant token (``errandbot users token NAME --assistant``), stored
+the same way in a column of their own row: it acts as that person, but only on the MCP tools at
+``/api/mcp/``, which in turn take no other token, so an assistant cannot reach the page's API
+(and approve a purchase there). Rejected alternative: a scope list per token in a tokens table,
+more than the two kinds the server has.
 """
 
 from __future__ import annotations
@@ -19,7 +25,7 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from sqlalchemy import insert, select, update
+from sqlalchemy import insert, or_, select, update
 from sqlalchemy.exc import IntegrityError
 
 from errandbot.errors import InputError
@@ -38,6 +44,12 @@ class User:
     name: str
     created_at: float
     revoked_at: float | None = None
+    kind: str = "person"
+    """``person`` for the person's own token, ``assistant`` for their assistant's (MCP only)."""
+
+
+PERSON = "person"
+ASSISTANT = "assistant"
 
 
 def token_hash(token: str) -> str:
@@ -51,9 +63,9 @@ def bearer_token(header: str | None) -> str | None:
     return token.strip() or None if scheme.lower() == "bearer" else None
 
 
-def _user(row: Any) -> User:
+def _user(row: Any, kind: str = PERSON) -> User:
     return User(id=int(row.id), name=str(row.name), created_at=float(row.created_at),
-                revoked_at=row.revoked_at)
+                revoked_at=row.revoked_at, kind=kind)
 
 
 class UserStore:
@@ -82,9 +94,21 @@ class UserStore:
             raise InputError(f"user {name!r} exists") from exc
         return _user(row), token
 
-    def new_token(self, name: str) -> str:
-        """A new token for ``name``; the old one stops working at once."""
+    def new_token(self, name: str, kind: str = PERSON) -> str:
+        """A new token of ``kind`` (``person`` or ``assistant``) for ``name``; the old one of
+        that kind stops working at once."""
         token = TOKEN_PREFIX + secrets.token_urlsafe(32)
+        if kind == ASSISTANT:
+            with self.db.write() as conn:
+                row = conn.execute(select(users).where(users.c.name == name)).first()
+                if row is not None and row.revoked_at is not None:
+                    raise InputError(f"user {name!r} is revoked (errandbot users token {name} "
+                                     "gives them a token again first)")
+                result = conn.execute(update(users).where(users.c.name == name).values(
+                    assistant_token_hash=token_hash(token)))
+                if result.rowcount == 0:
+                    raise InputError(f"no user {name!r} (errandbot users list shows them)")
+            return token
         with self.db.write() as conn:
             result = conn.execute(update(users).where(users.c.name == name).values(
                 token_hash=token_hash(token), revoked_at=None))
@@ -125,10 +149,15 @@ class UserStore:
         return {str(r[0]) for r in rows}
 
     def authenticate(self, token: str | None) -> User | None:
-        """The user whose live token is ``token``, or None (unknown, revoked or malformed)."""
+        """The user whose live token is ``token``, or None (unknown, revoked or malformed);
+        its ``kind`` says whether it is the person's own token or their assistant's."""
         if not token or not token.startswith(TOKEN_PREFIX) or len(token) > 200:
             return None
+        hashed = token_hash(token)
         with self.db.read() as conn:
-            row = conn.execute(select(users).where(users.c.token_hash == token_hash(token),
-                                                   users.c.revoked_at.is_(None))).first()
-        return _user(row) if row is not None else None
+            row = conn.execute(select(users).where(
+                or_(users.c.token_hash == hashed, users.c.assistant_token_hash == hashed),
+                users.c.revoked_at.is_(None))).first()
+        if row is None:
+            return None
+        return _user(row, PERSON if row.token_hash == hashed else ASSISTANT)

@@ -56,7 +56,7 @@ from errandbot.redact import mask_logs, redacted
 from errandbot.status import meta as status_meta
 from errandbot.template import USER_VARIABLE, VARIABLE_PATTERN
 from errandbot.web.audit import AuditLog
-from errandbot.web.auth import User, UserStore, bearer_token, token_hash
+from errandbot.web.auth import ASSISTANT, User, UserStore, bearer_token, token_hash
 from errandbot.web.channel import Turns
 from errandbot.web.events import EventHub
 from errandbot.web.limits import MAX_BODY, BodyTooLarge, RateLimiter, rates_from_env, read_body
@@ -214,6 +214,23 @@ def unauthorized(limits: RateLimiter, client: str, header: str) -> JSONResponse:
                         headers={"WWW-Authenticate": "Bearer", **CLOSE})
 
 
+MCP_PATH = "/api/mcp"
+"""Where the MCP tools are mounted: the only place an assistant token reaches."""
+
+
+def kind_refused(user: User, path: str) -> str | None:
+    """Why ``user``'s token may not reach ``path`` (an assistant token anywhere but the MCP
+    tools, a person's own token at them), else None."""
+    mcp = path == MCP_PATH or path.startswith(MCP_PATH + "/")
+    if user.kind == ASSISTANT and not mcp:
+        return f"an assistant token reaches only {MCP_PATH}/ (the page's API takes the " \
+               "person's own token)"
+    if user.kind != ASSISTANT and mcp:
+        return (f"{MCP_PATH}/ takes an assistant token, not the person's own "
+                f"(errandbot users token {user.name} --assistant makes one)")
+    return None
+
+
 def too_many(message: str, wait: float) -> JSONResponse:
     """``429`` with ``Retry-After``: ``wait`` seconds, rounded up."""
     seconds = max(1, int(wait + 0.999))
@@ -265,6 +282,11 @@ class Guard:
                 client = scope["client"][0] if scope.get("client") else "unknown"
                 await unauthorized(self.limits, client, header)(scope, receive,
                                                                  send_with_headers)
+                return
+            refused = kind_refused(user, path)
+            if refused:
+                await JSONResponse({"detail": refused}, status_code=403,
+                                   headers=CLOSE)(scope, receive, send_with_headers)
                 return
             scope.setdefault("state", {})["user"] = user
         try:
@@ -494,7 +516,7 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
 
     app.mount("/static", StaticFiles(directory=STATIC), name="static")
     if assistant is not None:
-        app.mount("/api/mcp", assistant.asgi, name="mcp")
+        app.mount(MCP_PATH, assistant.asgi, name="mcp")
 
     # ------------------------------------------------------------------ API
 
@@ -641,6 +663,13 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
             except (ValueError, AttributeError):
                 token = ""
         user = await run_in_threadpool(users.authenticate, token)
+        if user is not None and user.kind == ASSISTANT:
+            if ws_conn.client_state == WebSocketState.CONNECTED:
+                with contextlib.suppress(RuntimeError, WebSocketDisconnect):
+                    await ws_conn.send_text(json.dumps({"type": "error", "error": kind_refused(
+                        user, "/ws")}))
+                    await ws_conn.close(code=WS_UNAUTHORIZED, reason="assistant token")
+            return None
         if user is None:
             wait = limits.take("auth", client)  # counted and refused as HTTP logins are
             error, code, reason = "the first message must be a valid token", WS_UNAUTHORIZED, \
