@@ -1024,3 +1024,17 @@ def test_an_honorific_is_dropped_after_a_name_only(planner: Planner) -> None:
 
     assert read("Go to Inoue-san and tell her the parcel came").clauses[0] == "Go to Inoue"
     assert "san francisco" in read("Take this to the san francisco office").clauses[0]
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("is inoue in or nah", ["Go to Inoue's desk", "Find the person Inoue"]),
+    ("Follow me please, I show you where my new desk is.", ["Follow me"]),
+])
+def test_short_questions_and_reasons(planner: Planner, text: str, expected: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+def test_what_a_thing_is_for_changes_nothing(home: Planner) -> None:
+    assert home.plan("Get Ken a @snack@ from the pantry for school.").steps == [
+        "Go to the pantry", "Pick @snack@", "Go to Ken's room", "Find the person Ken", "Pass"]

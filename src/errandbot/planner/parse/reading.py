@@ -337,7 +337,9 @@ _WHO_DID = re.compile(
 """A relative clause that only says whose a thing is ("the @food@ I ordered"): kept as the
 place it names, if any ("the tea I left on the counter" -> "the tea on the counter")."""
 _FOR_A_MEAL = re.compile(r"\s+for (?:breakfast|lunch|dinner|supper|later|tonight|the morning|"
-                        r"the evening|the afternoon|the weekend)$", re.IGNORECASE)
+                        r"the evening|the afternoon|the weekend|school|work|the (?:meeting|trip|"
+                        r"journey|party|road|train|bus|guests|visitors))$", re.IGNORECASE)
+"""What a thing is for ("for breakfast", "for school"): it changes nothing the robot does."""
 _LYING = re.compile(
     r"(?P<before>\w+)\s+(?:sitting|lying|left|kept|stored|standing)(?:\s+(?:out|around|about))?"
     r"(?=\s+(?:on|in|at|by|next to|under|inside|near)\s)", re.IGNORECASE)
@@ -963,6 +965,18 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 kept[-1] = sourced  # "Put the Pocari back in the fridge. The one on the TV desk"
                 reading.changed = True
                 continue
+        is_in = re.match(r"^(?:is|are)\s+(?P<who>(?:(?:professor|prof|dr|mr|mrs|ms)\.?\s+)?"
+                         r"[A-Za-z][\w'-]+)\s+(?:in|around|here|about|in today|at (?:his|her|their)"
+                         r" desk)(?:\s+or (?:not|nah|no))?[?.!]*$", text, re.IGNORECASE)
+        if is_in is not None and kinds is not None and kinds(is_in.group("who")) in {
+                "person", "name"} and not kept:
+            text = f"find {is_in.group('who')}"  # "is nakanishi in or nah": look for her
+            reading.changed = True
+        if kept and re.match(r"^(?:i'll |i will |i |let me |i want to |i wanna |so i can )?show "
+                             r"you\b", text, re.IGNORECASE) and \
+                (verb_of(kept[-1]) or ("",))[0] == "follow":
+            reading.changed = True  # "follow me, I show you where my new desk is": why
+            continue
         whether_in = _WHETHER_IN.match(text)
         if whether_in is not None and (kinds is None or kinds(whether_in.group("who")) in {
                 "person", "name"}):
