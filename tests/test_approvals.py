@@ -199,3 +199,54 @@ def test_the_web_page_lists_and_revokes_and_a_web_errand_uses_it(
             assert view["question"]["kind"] == "approve"  # revoked: asked as before
     finally:
         server.stop()
+
+
+def test_forget_revokes_so_a_task_given_the_same_id_is_not_covered(app: App) -> None:
+    from errandbot.usual import Usuals
+
+    task_id = first_run(app, "Buy @sandwich@ at the Subway and bring it to me.",
+                        {"sandwich": "Egg"})
+    approval = errands.approve_task(app, "ken", task_id)
+    Usuals(app.database).set_skip("ken", task_id, True)
+    app.library.forget(task_id)
+    assert Approvals(app.database).active(approval.id) is None
+    assert Usuals(app.database).skip("ken", task_id) is False
+    with app.database.read() as conn:
+        outcomes = [r.outcome for r in conn.execute(select(audit).where(
+            audit.c.action == "approve")).all()]
+    assert outcomes == ["standing", "revoked"]
+    errand = "Buy @sandwich@ at the Subway and bring it to Inoue."
+    report = errands.errand(app, errand, ScriptedChannel(choices={"sandwich": "Egg"}), None,
+                            {}, person="ken")
+    assert report.status == "succeeded", report.error
+    new_id = app.runs.get(report.run_id).task_id
+    assert new_id is not None  # the same id on SQLite, which reuses the newest one's
+    assert Approvals(app.database).covering("ken", new_id, ["go_to", "buy", "pass"],
+                                            ["/eng2/2f/subway-front"]) is None
+    assert Usuals(app.database).list("ken") == []  # the forgotten task's choice is not the usual
+    again = errands.errand(app, errand, ScriptedChannel(approve=False,
+                                                        choices={"sandwich": "Egg"}),
+                           None, {}, person="ken")
+    assert again.status == "waiting" and again.question is not None
+    assert again.question["kind"] == "approve"  # asked, not run under the old approval
+
+
+def test_an_approval_covers_only_the_script_it_was_given_for(app: App) -> None:
+    from errandbot.store.models import tasks
+
+    mine = first_run(app, "Buy @sandwich@ at the Subway and bring it to me.",
+                     {"sandwich": "Egg"})
+    approval = errands.approve_task(app, "ken", mine)
+    store = Approvals(app.database)
+    skills, places = list(approval.skills), list(approval.places)
+    assert store.covering("ken", mine, skills, places) == approval
+    report = errands.errand(app, "Buy @sandwich@ at the Subway and bring it to Inoue.",
+                            ScriptedChannel(choices={"sandwich": "Egg"}), None, {},
+                            person="ken")
+    inoue = app.runs.get(report.run_id).task_id
+    assert inoue is not None and inoue != mine
+    with app.database.write() as conn:  # the id now names the task that hands to Inoue
+        script = conn.execute(select(tasks.c.script).where(tasks.c.id == inoue)).scalar_one()
+        conn.execute(tasks.update().where(tasks.c.id == mine).values(script=script))
+    assert store.covering("ken", mine, skills, places) is None
+    assert store.active(approval.id) is not None  # still in force, for that script only

@@ -1,9 +1,11 @@
 """Standing approvals: a person approves a stored task once for later runs, within limits.
 
 An approval names the person, the stored task, the skills and places of its script (taken
-from the task when it is given) and, optionally, a price ceiling for what it buys. A recalled
-errand of that person whose script uses only those skills and places runs without the plan
-question (``errands.errand``); at each approval-level step (buy, pass) the runtime asks
+from the task when it is given), the hash of that script's calls (every skill and literal
+argument: who is handed the item, which fixed item is bought) and, optionally, a price ceiling
+for what it buys. A recalled errand of that person whose stored script hashes the same (so a
+task id reused after ``library forget``, or a task edited since, is not covered) runs without
+the plan question (``errands.errand``); at each approval-level step (buy, pass) the runtime asks
 ``guard`` again before the robot acts, and a price read above the ceiling, no price at all
 under a ceiling, or an approval revoked meanwhile puts the question to the person as before.
 Every use is written to the audit log. Only the person gives one (``errandbot approvals add``,
@@ -17,6 +19,7 @@ approves, plus one number; the check is a subset test. Rejected alternative: fre
 from __future__ import annotations
 
 import builtins
+import hashlib
 import json
 import re
 import time
@@ -28,7 +31,7 @@ from sqlalchemy import insert, select, update
 
 from errandbot.errors import InputError
 from errandbot.store import Database
-from errandbot.store.models import audit, standing_approvals
+from errandbot.store.models import audit, standing_approvals, tasks
 
 _NUMBER = re.compile(r"\d[\d,]*(?:\.\d+)?")
 
@@ -53,6 +56,7 @@ class StandingApproval:
     max_price: float | None
     created_at: float
     revoked_at: float | None = None
+    script_hash: str | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form."""
@@ -83,10 +87,21 @@ def script_reach(script: dict[str, Any], place_skills: Callable[[str, str], bool
     return skills, places
 
 
+def script_hash(script: dict[str, Any]) -> str:
+    """The SHA-256 of a stored script's calls in order: each skill with all its arguments
+    (literal values and ``@variables@`` alike)."""
+    calls = [{"skill": str(c["skill"]), "args": {str(k): str(v) for k, v in
+                                                 dict(c.get("args", {})).items()}}
+             for c in script.get("calls", [])]
+    return hashlib.sha256(json.dumps(calls, sort_keys=True, ensure_ascii=False)
+                          .encode("utf-8")).hexdigest()
+
+
 def _approval(row: Any) -> StandingApproval:
     return StandingApproval(int(row.id), row.person, int(row.task_id),
                             tuple(json.loads(row.skills)), tuple(json.loads(row.places)),
-                            row.max_price, float(row.created_at), row.revoked_at)
+                            row.max_price, float(row.created_at), row.revoked_at,
+                            row.script_hash)
 
 
 class Approvals:
@@ -107,9 +122,14 @@ class Approvals:
             raise InputError(f"price limit {max_price!r}: must be more than 0")
         now = self.clock()
         with self.db.write() as conn:
+            stored = conn.execute(select(tasks.c.script).where(tasks.c.id == task_id)).scalar()
+            if stored is None:
+                raise InputError(f"no task with id {task_id} (errandbot library list shows "
+                                 "them)")
             new_id = conn.execute(insert(standing_approvals).values(
                 person=person, task_id=task_id, skills=json.dumps(skills),
-                places=json.dumps(places), max_price=max_price, created_at=now)
+                places=json.dumps(places), max_price=max_price, created_at=now,
+                script_hash=script_hash(json.loads(stored)))
                 .returning(standing_approvals.c.id)).scalar_one()
             conn.execute(insert(audit).values(
                 at=now, user=person, action="approve", run_id=None, outcome="standing",
@@ -158,12 +178,19 @@ class Approvals:
 
     def covering(self, person: str | None, task_id: int | None, skills: Iterable[str],
                  places: Iterable[str]) -> StandingApproval | None:
-        """The person's active approval of the task that covers these skills and places."""
+        """The person's active approval of the task that covers these skills and places and
+        was given for the very script the task has now (same hash)."""
         if not person or task_id is None:
             return None
+        with self.db.read() as conn:
+            stored = conn.execute(select(tasks.c.script).where(tasks.c.id == task_id)).scalar()
+        if stored is None:
+            return None
+        now_hash = script_hash(json.loads(stored))
         wanted_skills, wanted_places = builtins.list(skills), builtins.list(places)
         for approval in self.list(person):
-            if approval.task_id == task_id and approval.covers(wanted_skills, wanted_places):
+            if approval.task_id == task_id and approval.script_hash == now_hash \
+                    and approval.covers(wanted_skills, wanted_places):
                 return approval
         return None
 

@@ -35,6 +35,7 @@ import itertools
 import json
 import re
 import threading
+import time
 from collections import OrderedDict
 from collections.abc import Callable, Generator, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
@@ -50,7 +51,14 @@ from errandbot.errors import ErrandError, InputError
 from errandbot.gist import GistReader, action_difference, word_difference
 from errandbot.skills import SkillLibrary
 from errandbot.store import Database
-from errandbot.store.models import library_meta, tasks
+from errandbot.store.models import (
+    audit,
+    library_meta,
+    runs,
+    standing_approvals,
+    task_settings,
+    tasks,
+)
 from errandbot.template import USER, is_variable, variables_in
 
 THRESHOLD = 0.65
@@ -501,11 +509,28 @@ class TaskLibrary:
             return int(conn.execute(select(func.count()).select_from(tasks)).scalar_one())
 
     def forget(self, task_id: int) -> None:
-        """Delete the task with ``task_id``; ``InputError`` when there is none."""
+        """Delete the task with ``task_id``, and with it what is keyed by its id: its standing
+        approvals are revoked (audited), its usual settings deleted and its runs no longer
+        counted toward the usual, so a later task given the same id inherits none of them;
+        ``InputError`` when there is none."""
+        now = time.time()
         with self.db.write() as conn:
             self._bump(conn, edit=True)
             if conn.execute(delete(tasks).where(tasks.c.id == task_id)).rowcount == 0:
                 raise InputError(f"no task with id {task_id}")
+            revoked = conn.execute(select(standing_approvals.c.id, standing_approvals.c.person)
+                                   .where(standing_approvals.c.task_id == task_id,
+                                          standing_approvals.c.revoked_at.is_(None))).all()
+            for approval_id, person in revoked:
+                conn.execute(update(standing_approvals)
+                             .where(standing_approvals.c.id == approval_id)
+                             .values(revoked_at=now))
+                conn.execute(insert(audit).values(
+                    at=now, user=person, action="approve", run_id=None, outcome="revoked",
+                    detail=json.dumps({"standing_approval": approval_id, "task_id": task_id,
+                                       "reason": "task forgotten"})))
+            conn.execute(delete(task_settings).where(task_settings.c.task_id == task_id))
+            conn.execute(update(runs).where(runs.c.task_id == task_id).values(task_id=None))
 
     def mark_used(self, task_id: int) -> None:
         """Count one more run of the task with ``task_id``; ``InputError`` when there is none."""

@@ -34,7 +34,7 @@ from sqlalchemy.pool import StaticPool
 from errandbot.errors import InputError
 from errandbot.redact import redacted
 
-HEAD = "0004_assistant"
+HEAD = "0005_approval_script"
 """The newest migration revision; ``tests/test_store.py`` checks it against the scripts."""
 
 BUSY_TIMEOUT_S = 30.0

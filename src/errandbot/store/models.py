@@ -223,6 +223,7 @@ standing_approvals = Table(
     Column("max_price", Float, nullable=True),
     Column("created_at", Float, nullable=False),
     Column("revoked_at", Float, nullable=True),
+    Column("script_hash", String(64), nullable=True),
     Index("ix_standing_person_task", "person", "task_id"),
 )
 """A person's approval of a stored task for later runs, within its skills, places and a price
