@@ -250,3 +250,22 @@ def test_an_approval_covers_only_the_script_it_was_given_for(app: App) -> None:
         conn.execute(tasks.update().where(tasks.c.id == mine).values(script=script))
     assert store.covering("ken", mine, skills, places) is None
     assert store.active(approval.id) is not None  # still in force, for that script only
+
+
+def test_a_fixed_item_bought_under_a_ceiling_asks_as_no_price_was_read(app: App) -> None:
+    errand = "Go to the Subway and buy an Egg sandwich."
+    task_id = first_run(app, errand, {})
+    script = app.library.get(task_id).script
+    assert [c["args"].get("item") for c in script["calls"] if c["skill"] == "buy"] != [None]
+    errands.approve_task(app, "ken", task_id, max_price=800)
+    report = errands.errand(app, errand, ScriptedChannel(approve=False), None, {},
+                            person="ken")
+    assert report.status == "waiting", report.error
+    assert report.question is not None and report.question["kind"] == "approve"
+    assert "no price was read, and the standing approval is up to 800" in \
+        report.question["prompt"]
+    assert [t.skill for t in app.runs.report(report.run_id).trace] == ["go_to"]  # not bought
+    assert audited(app, report.run_id) == ["used", "asked"]
+    errands.approve_task(app, "ann", task_id)  # no ceiling: nothing to check the price against
+    free = errands.errand(app, errand, ScriptedChannel(approve=False), None, {}, person="ann")
+    assert free.status == "succeeded", free.error

@@ -218,8 +218,8 @@ class Approvals:
 def over_limit(approval: StandingApproval | None, skill: str, price: str | None,
                read: bool = True) -> str | None:
     """Why an approval-level step needs the person after all (revoked, another skill, or, for
-    a step with an item read on site (``read``), a price above the ceiling or none read under
-    one), else None."""
+    a step with a price to check (``read``: an item read on site, or any item bought, fixed
+    in the task or not), a price above the ceiling or none read under one), else None."""
     if approval is None:
         return "the standing approval was revoked"
     if skill not in approval.skills:

@@ -296,7 +296,10 @@ def _guard(app: App, record: RunRecord) -> Guard | None:
             for option in offered:
                 if option.item == resolved.args.get(name):
                     price = option.price
-        reason = over_limit(approvals.active(int(approval_id)), resolved.skill, price, read)
+        buys = any(param.kind == "item" for param in app.skills.get(resolved.skill).params
+                   if param.name in resolved.args)  # a fixed item bought is priced too
+        reason = over_limit(approvals.active(int(approval_id)), resolved.skill, price,
+                            read or buys)
         approvals.use(int(approval_id), record.person, record.run_id,
                       "asked" if reason else "within", skill=resolved.skill,
                       args=resolved.args, price=price, reason=reason)
