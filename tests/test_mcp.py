@@ -202,6 +202,10 @@ async def over_http(server: Any, instruction: str, variable: str, choice: str) -
         assert [r["run_id"] for r in mine["items"]] == [run_id]
         with server.client("alice") as page:  # the same run on the person's web page
             assert page.get(f"/api/runs/{run_id}").json()["status"] == "succeeded"
+            entries = page.get("/api/audit", params={"run_id": run_id}).json()
+        by = {(e["action"], e["detail"].get("source")) for e in entries
+              if e["action"] in ("errand", "approve", "choose")}
+        assert by == {("errand", "mcp"), ("approve", None), ("choose", "mcp")}, entries
 
     headers = {"Authorization": f"Bearer {assistant_token(server, 'bob')}"}
     async with AsyncClient(headers=headers, timeout=60) as http, \
@@ -269,3 +273,28 @@ def test_without_the_sdk_the_command_names_the_extra(tmp_path: Path,
     assert person(tmp_path, "mcp") == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and 'pip install -e ".[mcp]"' in err
+
+
+async def over_the_limit(server: Any) -> None:
+    from httpx2 import AsyncClient
+    from mcp.client.streamable_http import streamable_http_client
+
+    headers = {"Authorization": f"Bearer {assistant_token(server, 'alice')}"}
+    async with AsyncClient(headers=headers, timeout=60) as http, \
+            streamable_http_client(f"{server.url}/api/mcp/", http_client=http) as (read, write), \
+            ClientSession(read, write) as client:
+        await client.initialize()
+        await call(client, "send_errand", instruction=FRIDGE)
+        await call(client, "send_errand", instruction=FRIDGE)
+        refused = await client.call_tool("send_errand", {"instruction": FRIDGE})
+        assert refused.is_error and "too many errands: at most 2 per 60 s" in text(refused)
+        assert len((await call(client, "list_runs"))[0]["items"]) == 2
+    with server.client("alice") as page:  # the page and the assistant share the person's limit
+        assert page.post("/api/errands", json={"instruction": FRIDGE}).status_code == 429
+
+
+def test_the_persons_rate_limits_apply_to_the_assistant(tmp_path: Path) -> None:
+    from web_harness import running_server
+
+    with running_server(tmp_path, {"ERRANDBOT_RATE_ERRANDS": "2/60"}, users=("alice",)) as server:
+        anyio.run(over_the_limit, server)

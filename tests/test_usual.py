@@ -118,3 +118,25 @@ def test_the_command_line_lists_and_sets_skip(app: App,
     assert row["skip"] is True and row["times"] == USUAL_AFTER
     assert main(["usual", "skip", "nope", *db]) == 2
     assert main(["usual", "ask", "999", *db]) == 2
+
+
+def test_choices_the_assistant_made_are_not_the_usual(app: App) -> None:
+    from errandbot.mcp_server import Errands
+    from errandbot.runs import APPROVE
+
+    assistant = Errands(app, "ken")
+    for _ in range(USUAL_AFTER):
+        run = assistant.send(FRIDGE)
+        assert run["question"]["kind"] == "approve", run
+        app.runs.answer(run["run_id"], None, APPROVE, None, kind="approve")  # the person
+        asked = assistant.get(run["run_id"])
+        assert asked["question"]["kind"] == "choose", asked
+        done = assistant.answer(run["run_id"], "Georgia")
+        assert done["status"] == "succeeded", done
+        assert [i.source for i in app.runs.interventions(run["run_id"])
+                if i.kind == "choose"] == ["mcp"]
+    assert Usuals(app.database).list("ken") == []  # three of the assistant's, none the person's
+    for _ in range(USUAL_AFTER):
+        fridge(app, "ken", ScriptedChannel(choices={"drink": "Georgia"}))
+    [usual] = Usuals(app.database).list("ken")
+    assert usual.item.startswith("Georgia") and usual.times == USUAL_AFTER

@@ -225,14 +225,15 @@ class Errands:
         full = self._own(run_id)
         question, wanted = self.check_answer(full, answer)
         if wanted is not None:
-            self.app.runs.answer(full, None, wanted, options_hash, source="mcp",
-                                 kind="approve")
+            self.app.runs.answer(full, None, wanted, options_hash or question.get(
+                "options_hash"), source="mcp", kind="approve")
             if wanted == "reject":
                 self.app.runs.cancel(full, source="mcp")
                 return self.view(full)
         else:
             name = (variable or question.get("variable") or "").strip().strip("@")
-            self.app.runs.answer(full, name, answer, options_hash, source="mcp")
+            self.app.runs.answer(full, name, answer,
+                                 options_hash or question.get("options_hash"), source="mcp")
         return self._go_on(full)
 
     def cancel(self, run_id: str) -> dict[str, Any]:
@@ -248,11 +249,20 @@ class WebErrands(Errands):
     """The tools for the web server's person ``user``: through its ``RunService``, so the
     runs are that person's web runs (planned and resumed by the server's workers)."""
 
-    def __init__(self, service: Any, user: Any) -> None:
-        """Serve ``user``'s errands through the web server's ``service``."""
+    def __init__(self, service: Any, user: Any, limits: Any = None) -> None:
+        """Serve ``user``'s errands through the web server's ``service``, within the person's
+        rate ``limits`` (the web server's ``RateLimiter``), as on the page."""
         super().__init__(service.wiring.app, user.name)
         self.service = service
         self.user = user
+        self.limits = limits
+
+    def _throttle(self, kind: str, what: str) -> None:
+        """Spend one of the person's requests of ``kind``; ``InputError`` once over the limit."""
+        refused = self.limits.refusal(kind, self.user.name, what) if self.limits else None
+        if refused:
+            message, wait = refused
+            raise InputError(f"{message}; try again in {max(1, int(wait + 0.999))} s")
 
     def _stored(self, run_id: str) -> dict[str, Any] | None:
         """The web's view of a run not stored yet (planning, refused), else None."""
@@ -274,7 +284,8 @@ class WebErrands(Errands):
 
     def send(self, instruction: str) -> dict[str, Any]:
         """Start the errand in the server (planned in a worker); read it with ``get_run``."""
-        started: dict[str, Any] = self.service.start(self.user, instruction)
+        self._throttle("errands", "errands")
+        started: dict[str, Any] = self.service.start(self.user, instruction, source="mcp")
         return {**started, "status": str(started["status"])}
 
     def answer(self, run_id: str, answer: str, variable: str | None = None,
@@ -284,14 +295,17 @@ class WebErrands(Errands):
         if self._stored(run_id) is not None:
             raise InputError(f"run {run_id} is still being planned; it has asked nothing yet")
         question, wanted = self.check_answer(run_id, answer)
+        self._throttle("answers", "answers")
         name = None if question["kind"] == "approve" else (
             (variable or question.get("variable") or "").strip().strip("@"))
-        self.service.answer(self.user, run_id, name, wanted or answer, options_hash)
+        self.service.answer(self.user, run_id, name, wanted or answer,
+                            options_hash or question.get("options_hash"), source="mcp")
         return self.get(run_id)
 
     def cancel(self, run_id: str) -> dict[str, Any]:
         """Cancel through the server."""
-        self.service.cancel(self.user, run_id)
+        self._throttle("answers", "requests")
+        self.service.cancel(self.user, run_id, source="mcp")
         return self.get(run_id)
 
 
@@ -407,8 +421,9 @@ class HttpMount:
     """The MCP tools as an ASGI app for ``errandbot serve`` (mounted at ``/api/mcp``, behind
     the web server's bearer-token check), and the lifespan its sessions need."""
 
-    def __init__(self, service: Any) -> None:
-        """Serve the persons of the web server's ``service``."""
+    def __init__(self, service: Any, limits: Any = None) -> None:
+        """Serve the persons of the web server's ``service``, each within their rate
+        ``limits``."""
         from mcp.server.transport_security import TransportSecuritySettings
 
         def person(ctx: Any) -> Errands:
@@ -416,7 +431,7 @@ class HttpMount:
             user = (getattr(request, "scope", None) or {}).get("state", {}).get("user")
             if user is None:
                 raise InputError("no person: the request carried no checked bearer token")
-            return WebErrands(service, user)
+            return WebErrands(service, user, limits)
 
         self.server = build_server(Errands(service.wiring.app, ""), person)
         # The web server checks the Origin and the token before a request gets here.
@@ -429,11 +444,12 @@ class HttpMount:
         return self.server.session_manager.run()
 
 
-def http_mount(service: Any) -> HttpMount | None:
-    """The streamable HTTP mount for ``errandbot serve``, or None without the mcp extra."""
+def http_mount(service: Any, limits: Any = None) -> HttpMount | None:
+    """The streamable HTTP mount for ``errandbot serve`` (within the person's rate ``limits``),
+    or None without the mcp extra."""
     try:
         _require_mcp()
     except McpUnavailable:
         return None
-    return HttpMount(service)
+    return HttpMount(service, limits)
 

@@ -8,7 +8,8 @@ says what it chose, but only when it is among the options the image verified thi
 otherwise the person is asked as always.
 
 Design decision: the usual is counted from the interventions, so it is exactly what the person
-did, and a choice the robot made for them does not reinforce itself. Rejected alternative: a
+did, and a choice the robot made for them does not reinforce itself; nor does a choice their
+assistant made over MCP (source ``mcp``), which is not the person's own. Rejected alternative: a
 stored "favourite" the person sets by hand, one more thing to keep up to date from a phone.
 """
 
@@ -28,6 +29,9 @@ from errandbot.store.models import interventions, runs, task_settings
 
 USUAL_AFTER = 3
 """Times the same item must have been chosen before it is the usual."""
+
+ASSISTANT_SOURCES = ("mcp",)
+"""Answer sources of the person's assistant, whose choices do not make the usual."""
 
 
 @dataclass(frozen=True)
@@ -60,6 +64,7 @@ class Usuals:
                         func.count().label("n"))
                  .join(runs, runs.c.run_id == interventions.c.run_id)
                  .where(runs.c.person == person, interventions.c.kind == "choose",
+                        interventions.c.source.not_in(ASSISTANT_SOURCES),
                         runs.c.task_id.is_not(None), interventions.c.item.is_not(None))
                  .group_by(runs.c.task_id, interventions.c.variable, interventions.c.item))
         if task_id is not None:

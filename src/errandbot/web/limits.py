@@ -89,6 +89,16 @@ class RateLimiter:
             self._buckets[(kind, who)] = (tokens, now)
             return (1.0 - tokens) / per_second
 
+    def refusal(self, kind: str, who: str, what: str) -> tuple[str, float] | None:
+        """Spend one request of ``kind`` (``what``, as the refusal names it) for ``who``: None
+        if allowed, else the one-line refusal and the seconds to wait. The page's routes and
+        the MCP tools both ask here, so an assistant gets the person's limits."""
+        wait = self.take(kind, who)
+        if not wait:
+            return None
+        rate = self.rates[kind]
+        return f"too many {what}: at most {rate.count} per {rate.seconds:g} s", wait
+
 
 MAX_BODY = 64 * 1024
 """The most bytes a request body may have by default (an errand or an answer is a few hundred)."""

@@ -424,7 +424,8 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
     allowed = frozenset(o.rstrip("/") for o in allowed_origins)
     from errandbot.mcp_server import http_mount
 
-    assistant = http_mount(service)  # the MCP tools at /api/mcp/ (None without the mcp extra)
+    # the MCP tools at /api/mcp/ (None without the mcp extra), within the same rate limits
+    assistant = http_mount(service, limits)
 
     async def watch_tokens() -> None:
         """Close the WebSockets whose token was revoked or replaced since they logged in."""
@@ -494,10 +495,9 @@ def create_app(wiring: Wiring, allowed_origins: list[str],
                             status_code=500)
 
     def throttle(kind: str, user: User, what: str) -> None:
-        wait = limits.take(kind, user.name)
-        if wait:
-            rate = limits.rates[kind]
-            raise _TooMany(f"too many {what}: at most {rate.count} per {rate.seconds:g} s", wait)
+        refused = limits.refusal(kind, user.name, what)
+        if refused:
+            raise _TooMany(*refused)
 
     @app.exception_handler(_Unauthorized)
     async def no_token(_: Request, exc: _Unauthorized) -> JSONResponse:

@@ -147,6 +147,20 @@ GRACE_S = 10.0
 """Seconds a stopping server gives running steps (``serve.grace``)."""
 
 
+WEB = "web"
+"""The source of what the person does on the page; ``mcp`` is their assistant's."""
+
+
+def _via(source: str) -> dict[str, Any]:
+    """The audit detail naming a source other than the page (none for the page)."""
+    return {} if source == WEB else {"source": source}
+
+
+def _canceller(source: str) -> str:
+    """Who an intervention says cancelled: the person on the page, else ``source``."""
+    return "person" if source == WEB else source
+
+
 def _printable(text: str, what: str, empty: str) -> str:
     """``text`` stripped; ``InputError`` (``empty`` if there is none) unless it is printable
     text of at most ``MAX_INSTRUCTION`` characters."""
@@ -243,9 +257,10 @@ class RunService:
     # ------------------------------------------------------------------ errands
 
     def start(self, user: User, instruction: str, correction: Correction | None = None,
-              corrects: str | None = None) -> dict[str, Any]:
+              corrects: str | None = None, source: str = WEB) -> dict[str, Any]:
         """Record a new errand of ``user`` and start planning it in a worker (after the person's
-        errands sent before it); returns at once."""
+        errands sent before it); returns at once. ``source``: ``web``, or ``mcp`` for the
+        person's assistant (audited as such)."""
         instruction = checked_instruction(instruction)
         if self.stopping:
             raise Unavailable("the server is stopping; send the errand again once it is back")
@@ -257,7 +272,8 @@ class RunService:
                 error=None, corrects=corrects, correction=correction[0] if correction else None,
                 created_at=now))
             self.audit.add(conn, user.name, "errand", run_id, instruction=instruction,
-                           corrects=corrects, correction=correction[0] if correction else None)
+                           corrects=corrects, correction=correction[0] if correction else None,
+                           **_via(source))
 
         self._queue_start(user, run_id, self._start_job(user, run_id, instruction, correction))
         return {"run_id": run_id, "status": RunStatus.PLANNING, "instruction": instruction,
@@ -452,8 +468,10 @@ class RunService:
     # ------------------------------------------------------------------ answers
 
     def answer(self, user: User, run_id: str, variable: str | None, text: str,
-               options_hash: str | None, pose: Pose | None = None) -> dict[str, Any]:
-        """Store the person's answer through the durable runtime, then resume the run."""
+               options_hash: str | None, pose: Pose | None = None,
+               source: str = WEB) -> dict[str, Any]:
+        """Store the person's answer (``source`` ``mcp``: their assistant's) through the durable
+        runtime, then resume the run."""
         if not self._owned(user, run_id).stored:
             raise Conflict(f"run {run_id} is still being planned; it has asked nothing yet")
         text = _printable(text, "answer", "empty answer")
@@ -468,15 +486,15 @@ class RunService:
                     and question.get("variable") == variable:
                 checked = self.check_pose(run_id, question, pose)
         try:
-            result = self.runs.answer(run_id, variable, text, options_hash, source="web",
+            result = self.runs.answer(run_id, variable, text, options_hash, source=source,
                                       kind=kind)
         except AnswerRejected as exc:
             self.audit.record(user.name, self._action(kind, text), run_id, outcome="stale",
-                              variable=variable, answer=text, error=str(exc))
+                              variable=variable, answer=text, error=str(exc), **_via(source))
             raise Conflict(str(exc)) from exc
         except ChoiceError as exc:
             self.audit.record(user.name, self._action(kind, text), run_id, outcome="refused",
-                              variable=variable, answer=text, error=str(exc))
+                              variable=variable, answer=text, error=str(exc), **_via(source))
             raise Unprocessable(str(exc)) from exc
         placed = None
         if checked is not None and result.outcome == "applied":
@@ -484,14 +502,14 @@ class RunService:
                                       result.item, checked)
         audited = AuditLog.entry(user.name, self._action(kind, result.item), run_id,
                                  outcome=result.outcome, variable=variable, item=result.item,
-                                 question_id=result.question_id, pose=placed)
+                                 question_id=result.question_id, pose=placed, **_via(source))
         # The run goes on first; the notice and the audit entry follow (both after the commit).
         if kind == "approve" and result.item == REJECT:
             # A rejected plan ends the run here (resume() would claim it first, and a claimed
             # run's cancel waits for a runner that is not running).
             record = self.runs.get(run_id)
             if record.status in WAITING:
-                record = self.runs.cancel(run_id)
+                record = self.runs.cancel(run_id, source=_canceller(source))
                 self.hub.publish(user.id, {"type": "run", "run_id": run_id,
                                            "status": record.status})
         elif result.outcome == "applied" or self.runs.get(run_id).status in WAITING:
@@ -564,26 +582,28 @@ class RunService:
                                    "corrected_by": started["run_id"]})
         return started
 
-    def cancel(self, user: User, run_id: str) -> dict[str, Any]:
+    def cancel(self, user: User, run_id: str, source: str = WEB) -> dict[str, Any]:
         """Cancel the run: at once if it waits (for the person, or for its turn to be planned),
-        within a moment if it is being planned, at its next safe point if it is running."""
+        within a moment if it is being planned, at its next safe point if it is running
+        (``source`` ``mcp``: asked by the person's assistant, audited as such)."""
         row = self._owned(user, run_id)
         if not row.stored and row.status != RunStatus.PLANNING:
             return {"run_id": run_id, "status": row.status,
                     "message": f"had already ended: {row.status}"}
         if not row.stored and self._unqueue(user, run_id):
             self._set_web_status(run_id, RunStatus.CANCELLED, "cancelled before it was planned")
-            self.audit.record(user.name, "cancel", run_id, outcome=RunStatus.CANCELLED)
+            self.audit.record(user.name, "cancel", run_id, outcome=RunStatus.CANCELLED,
+                              **_via(source))
             self.hub.publish(user.id, {"type": "run", "run_id": run_id,
                                        "status": RunStatus.CANCELLED})
             return {"run_id": run_id, "status": RunStatus.CANCELLED, "message": "cancelled"}
         if not row.stored:
             self._cancel_planning.add(run_id)
-            self.audit.record(user.name, "cancel", run_id, outcome="requested")
+            self.audit.record(user.name, "cancel", run_id, outcome="requested", **_via(source))
             return {"run_id": run_id, "status": RunStatus.PLANNING,
                     "message": "cancel requested; planning stops within a moment"}
-        record = self.runs.cancel(run_id)
-        self.audit.record(user.name, "cancel", run_id, outcome=record.status)
+        record = self.runs.cancel(run_id, source=_canceller(source))
+        self.audit.record(user.name, "cancel", run_id, outcome=record.status, **_via(source))
         self.hub.publish(user.id, {"type": "run", "run_id": run_id, "status": record.status})
         message = ("cancelled" if record.status == RunStatus.CANCELLED else
                    f"had already ended: {record.status}" if record.status in FINISHED else
