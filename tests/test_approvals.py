@@ -190,7 +190,11 @@ def test_the_web_page_lists_and_revokes_and_a_web_errand_uses_it(
             view = server.wait_for("alice", started["run_id"],
                                    lambda v: v.get("question") is not None)
             assert view["question"]["kind"] == "choose"  # no plan question on the page
-            assert bob.post(f"/api/approvals/{approval.id}/revoke").status_code == 400
+            others = bob.post(f"/api/approvals/{approval.id}/revoke")
+            missing = bob.post("/api/approvals/999/revoke")
+            assert others.status_code == missing.status_code == 404
+            assert others.json()["detail"] == f"no standing approval {approval.id} of bob"
+            assert missing.json()["detail"] == "no standing approval 999 of bob"
             assert alice.post(f"/api/approvals/{approval.id}/revoke").status_code == 200
             assert alice.get("/api/approvals").json() == []
             again = alice.post("/api/errands", json={"instruction": FRIDGE}).json()

@@ -248,5 +248,11 @@ def listing(db: Database, person: str) -> builtins.list[dict[str, Any]]:
 
 
 def revoke_for(db: Database, person: str, approval_id: int) -> dict[str, Any]:
-    """Revoke the person's own standing approval ``approval_id`` (the web page's button)."""
-    return Approvals(db).revoke(approval_id, person).to_dict()
+    """Revoke the person's own standing approval ``approval_id`` (the web page's button); one
+    of another person's is refused as one that does not exist (404), so ids reveal nothing."""
+    from errandbot.web.service import NotFound
+
+    store = Approvals(db)
+    if not any(a.id == approval_id for a in store.list(person, active=False)):
+        raise NotFound(f"no standing approval {approval_id} of {person}")
+    return store.revoke(approval_id, person).to_dict()
