@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import base64
 import json
-import os
 import subprocess
 import sys
 from collections.abc import AsyncIterator
@@ -36,8 +35,10 @@ ERRANDBOT = str(Path(sys.executable).parent / "errandbot")
 
 
 @pytest.fixture(autouse=True)
-def sdk() -> None:
+def sdk(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     require("mcp", MISSING)
+    # the person at the terminal (``person``) uses the test's own data folder, restored after
+    monkeypatch.setenv("ERRANDBOT_DATA_DIR", str(tmp_path / "data"))
 
 
 @asynccontextmanager
@@ -66,8 +67,7 @@ async def call(client: ClientSession, tool: str, **args: Any) -> tuple[Any, Any]
 
 
 def person(tmp_path: Path, *argv: str) -> int:
-    """The person at the terminal, on the same database."""
-    os.environ["ERRANDBOT_DATA_DIR"] = str(tmp_path / "data")
+    """The person at the terminal, on the same database (and data folder, set by ``sdk``)."""
     return main([*argv, "--db", str(tmp_path / "db.sqlite3")])
 
 
