@@ -175,6 +175,26 @@ def test_the_websocket_first_message_must_be_the_token(server: Server) -> None:
         assert json.loads(ws.recv(timeout=10)) == {"type": "pong"}
 
 
+def test_an_assistant_token_reaches_neither_the_api_nor_the_websocket(server: Server) -> None:
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-m", "errandbot", "users", "token", "bob",
+                          "--assistant", "--json", "--db", str(server.db)], env=server.env,
+                         capture_output=True, text=True, timeout=120, check=True)
+    token = json.loads(out.stdout)["token"]
+    with connect(server.ws_url, origin=server.url) as ws:
+        ws.send(token)
+        said = json.loads(ws.recv(timeout=10))
+        assert said["type"] == "error" and "only /api/mcp/" in said["error"]
+        with pytest.raises(ConnectionClosed):
+            ws.recv(timeout=10)
+    r = httpx.get(f"{server.url}/api/me", headers={"Authorization": f"Bearer {token}"})
+    assert r.status_code == 403 and "only /api/mcp/" in r.json()["detail"]
+    with server.client("bob") as c:  # the person's own token still works
+        assert c.get("/api/me").status_code == 200
+
+
 def test_bad_input_is_one_clear_line_and_changes_nothing(server: Server) -> None:
     with server.client("carol") as c:
         before = c.get("/api/runs").json()
