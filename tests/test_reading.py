@@ -823,9 +823,9 @@ def test_two_people_and_a_wait(planner: Planner, text: str, expected: list[str],
 
 
 @pytest.mark.parametrize(("text", "expected", "not_done"), [
-    ("Bring Ken the crisps, no wait, the peanuts.",
-     ["Go to the pantry", "Find the peanuts", "Pick the peanuts", "Go to Ken's room",
-      "Find the person Ken", "Pass"], []),
+    ("Bring Mum the crisps, no wait, the peanuts.",
+     ["Go to the pantry", "Find the peanuts", "Pick the peanuts", "Go to Mum's bench",
+      "Find the person Mum", "Pass"], []),
     ("Bring me the toothpaste from the cabinet and run me a bath.",
      ["Go to the bathroom cabinet", "Find the toothpaste", "Pick the toothpaste",
       "Go to the @user@", "Pass"], ["run me a bath"]),
@@ -928,9 +928,9 @@ def test_asking_whether_with_nothing_to_look_at_is_not_read(planner: Planner) ->
 
 
 def test_a_hug_is_not_a_thing_to_hand_over(home: Planner) -> None:
-    plan = home.plan("Tell Grandma I love her and give her a big hug.")
-    assert plan.steps == ["Go to Grandma's armchair", "Find the person Grandma", "Say I love her"]
-    assert [n.text for n in plan.not_done] == ["give her a big hug"]
+    plan = home.plan("Tell Ken dinner is ready and give him a big hug.")
+    assert plan.steps == ["Go to Ken's room", "Find the person Ken", "Say dinner is ready"]
+    assert [n.text for n in plan.not_done] == ["give him a big hug"]
 
 
 @pytest.mark.parametrize(("text", "expected"), [
@@ -955,8 +955,8 @@ def test_context_said_around_the_request(home: Planner, text: str, expected: lis
 @pytest.mark.parametrize(("text", "expected"), [
     ("Please tell to Grandma the taxi is here.",
      ["Go to Grandma's armchair", "Find the person Grandma", "Say the taxi is here"]),
-    ("Would you be kind enough to show me where the laundry room is?",
-     ["Guide me to the laundry room"]),
+    ("Would you be kind enough to show me where the bathroom is?",
+     ["Guide me to the bathroom"]),
     ("Could you ask the cafe for a @coffee@ and bring it up to me?",
      ["Go to the cafe", "Buy @coffee@", "Go to the @user@", "Pass"]),
     ("Robot, dear... could you bring me... a glass of @drink@ from the fridge?",
@@ -982,7 +982,7 @@ def test_how_a_visiting_researcher_asks(planner: Planner, text: str,
 
 
 @pytest.mark.parametrize(("text", "expected"), [
-    ("I wouldn't say no to a @drink@.",
+    ("I would not say no to a @drink@ now.",
      ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"]),
     ("It'd be great if someone got me a @food@ from the Subway.",
      ["Go to the Subway", "Buy @food@", "Go to the @user@", "Pass"]),

@@ -4,7 +4,7 @@ Each task keeps its instruction, a canonical text in which every ``@name@`` is r
 neutral word (so "give me @drink@" and "give me @snack@" embed alike), and that text's
 embedding. Recall ranks the approved tasks by cosine similarity, then accepts a hit only if its
 score passes ``THRESHOLD`` and it also has the same number of variables, the same places (when
-the caller supplies a place finder: "buy @food@ at the FamilyMart" and "... at the Subway" score
+the caller supplies a place finder: "buy @food@ at the Lawson" and "... at the Subway" score
 close, and only the place check keeps one from running the other's script), mentions every
 object the stored script acts on by name ("bring me the apple" does not run the stored "bring me
 the banana"), and asks for the same actions and names the same things (``errandbot.gist``:

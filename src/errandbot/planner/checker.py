@@ -406,7 +406,7 @@ class Planner:
                 reasons.append(f"step {call.step!r}: the errand does not say where {who} is")
                 continue
             if call.skill == "find_person" and since_move and lexicon.person_key(who) not in known:
-                # "bring Dad his slippers from the bedroom": Dad is looked for by the slippers
+                # "bring Uncle Jo his hat from the hallway": he is looked for by the hat
                 reasons.append(f"step {call.step!r}: the errand does not say where {who} is")
                 continue
             key = lexicon.person_key(re.sub(r"^(?:the )?person\s+", "", who, flags=re.I))

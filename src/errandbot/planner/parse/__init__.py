@@ -64,8 +64,8 @@ _WITH_A_PERSON = re.compile(r"^(?:pass|give|hand|say|tell|greet|follow|guide|ans
 
 def _without_idle_finds(steps: list[str]) -> list[str]:
     """``steps`` without a visit to a person that nothing is done with before the plan comes
-    back to them ("find Nakanishi and give him @drink@ from the fridge": the drink first, then
-    Nakanishi once), so the robot does not look for someone only to leave."""
+    back to them ("find Inoue and hand her a tea from the fridge": the tea first, then
+    Inoue once), so the robot does not look for someone only to leave."""
     out = list(steps)
     i = 1
     while i < len(out):

@@ -391,7 +391,7 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
                  shopping.group("things"))
             return
         if left and not _HERE_WORDS.match(left) and c.spans[-1] is span:
-            # "go to Ken's room and see if he's awake": never read only half a clause
+            # "go to the study and see if the lamp is on": never read only half a clause
             raise Unparsed(f"words after the place: {left!r}")
         if re.search(r"\bfor (?:me|us)\b", left, re.IGNORECASE):
             w.state.pending = True  # "run to the Subway for me and get @food@": mine

@@ -365,7 +365,7 @@ def _plain(text: str) -> str:
                      r"(?:you|someone|somebody) (?:could )?"
                      r"(?P<verb>got|brought|fetched|bought|took)\s+(?P<rest>.+)$", text,
                      re.IGNORECASE)
-    if great is not None:  # "it'd be great if someone got me a @food@ from Subway"
+    if great is not None:  # "it would be lovely if you fetched me a tea from the cafe"
         base = {"got": "get", "brought": "bring", "fetched": "fetch", "bought": "buy",
                 "took": "take"}[great.group("verb").lower()]
         text = f"{base} {great.group('rest')}"
@@ -572,7 +572,7 @@ def _gapped(previous: str, piece: str) -> str | None:
     if not _SOMETHING_THEN_PLACE.match(rest[lead.end():] if lead else rest):
         return None
     carried = lead.group(0) if lead is not None and whom is None else ""
-    # "take Grandma @drink@ from the fridge and @snack@ from the pantry": hers too
+    # "take Ken a juice from the fridge and a biscuit from the pantry": his too
     return f"{_GAP_MARK}{verb} {carried}{piece}"  # its own "Ken" kept
 
 
@@ -757,7 +757,7 @@ _POLITE_WORD = re.compile(r"\b(?:please|pls|plz|thanks|thank you|cheers|ta)\b", 
 def _telegram(pieces: list[str], kinds: Kinds | None, said: str) -> list[str] | None:
     """Clauses for an errand said in nouns alone, as a note or a text message: "subway. chili
     chicken. my desk" (where from, what, where to), "Beer. Sofa.", "Milk to the sofa", "Tea for
-    Grandma, from the counter", "Americano for me, hot chocolate for Ken", "Beer, please".
+    Grandma, from the counter", "Latte for me, cocoa for Mum", "Beer, please".
     Each thing is brought from the place said before it (or with "from") to the place or person
     said after it (or with "to"/"for"), else to the person who asked. None when any piece has a
     verb, when a thing comes with nothing to say it is asked for (a place, a person, "please"),
@@ -953,7 +953,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             shut = re.match(r"^(?:shut|close|shut up|close up)\s+(?:it|that|them)\b(?P<rest>.*)$",
                             after_it, re.IGNORECASE)
             if shut is not None:
-                # "the fridge door's been left open, shut it will you": the fridge
+                # "the pantry is open again, close it please": the pantry
                 thing = ajar.group("thing")
                 pieces[i] = f"close {thing[:1].lower()}{thing[1:]}{shut.group('rest')}"
                 reading.changed = True
@@ -988,7 +988,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             reading.changed = True
         where_q = _WHERE_Q.match(text)
         if where_q is not None:
-            # "Go check on Ken, is he in his room?": where to look for him
+            # "look in on Mum, is she in the garden?": where to look for her
             text = f"{where_q.group('who')} is {where_q.group('rest')}"
         asked = _IS_THERE.match(text)
         if asked is not None and verb_of(text) is None and not VARIABLE.search(text):
@@ -1039,7 +1039,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         owned = _OWNED.match(text)
         if owned is not None and i < len(pieces) and re.search(
                 r"\bto (?:him|her|them)\b", pieces[i], re.IGNORECASE):
-            # "That parcel on the counter is Inoue's. Can you get it to her?"
+            # "That box by the door is Ken's, take it to him"
             text = f"take the {owned.group('thing')} {owned.group('prep')} " \
                    f"{owned.group('place')} to {owned.group('owner')}"
             del pieces[i]
