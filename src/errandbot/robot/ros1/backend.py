@@ -9,10 +9,8 @@ import copy
 import math
 import os
 import socket
-import string
 import threading
 import time
-import uuid
 import weakref
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -22,7 +20,7 @@ from urllib.parse import urlparse
 from PIL import Image
 
 from errandbot.errors import InputError, RobotError
-from errandbot.places import Leg, Place, PlaceMap, Pose, UnknownPlaceError
+from errandbot.places import Leg, Place, PlaceMap, Pose
 from errandbot.robot.base import ActionResult
 from errandbot.robot.common import ActionLog, route_floors
 from errandbot.robot.ros1.messages import import_ros, message_class
@@ -32,10 +30,8 @@ from errandbot.robot.roswire.convert import (
     image_msg_to_pil,
     msg_to_dict,
 )
-from errandbot.robot.roswire.goals import _Blank, _set_pose, fill_message
+from errandbot.robot.roswire.goals import _set_pose, fill_message
 from errandbot.robot.roswire.site import (
-    _MOVING_SKILLS,
-    SKILLS,
     Endpoint,
     SiteConfig,
     load_site,
@@ -518,16 +514,6 @@ class Ros1Robot(SiteSkills):
             "stamp": msg.header.stamp.to_sec(), "size": list(image.size)}))
         return image
 
-    def _speak(self, text: str, person: str | None = None,
-               goal_id: str | None = None) -> Outcome:
-        """Say ``text``: the site's speech action or service (under ``goal_id``, if given),
-        else a String on its topic."""
-        if self.site.speech is not None:
-            say_id = goal_id or f"say-{uuid.uuid4().hex}"
-            context = self._context({"text": text, "person": person}, None, say_id)
-            return self._run(self.site.speech, context, say_id)
-        return self._publish_speech(text)
-
     def _publish_speech(self, text: str) -> Outcome:
         from std_msgs.msg import String
 
@@ -545,55 +531,6 @@ class Ros1Robot(SiteSkills):
         return Outcome(True, "SUCCEEDED", None, {"topic": self.site.speech_topic,
                                                   "listeners": listeners})
 
-    def say(self, text: str, person: str | None = None, key: str | None = None) -> ActionResult:
-        """Say ``text`` (to ``person`` if given) through the site's speech topic or action."""
-
-        def body(goal_id: str) -> ActionResult:
-            outcome = self._speak(text, person, goal_id)
-            if not outcome.ok:
-                return ActionResult(False, outcome.detail, error=outcome.error)
-            detail: dict[str, Any] = {"text": text, **outcome.detail}
-            if person:
-                detail["to"] = person
-            return ActionResult(True, detail)
-
-        return self._act("say", {"text": text, "person": person}, key, body)
-
-    # ------------------------------------------------------------------ skills
-
-    def _skill(self, skill: str, key: str | None, *values: str | None,
-               placement: dict[str, Any] | None = None) -> ActionResult:
-        method, names = SKILLS[skill]
-        args: dict[str, Any] = dict(zip(names, values, strict=False))
-        if placement is not None:
-            args["placement"] = dict(placement)
-        value = values[0] if values else None
-
-        def body(goal_id: str) -> ActionResult:
-            ep = self.site.skills.get(skill)
-            if ep is None:
-                return ActionResult(False, error=f"{skill}: {self.site.source} wires no action "
-                                    f"or service for {skill!r}")
-            extra: dict[str, Any] = {}
-            speaks = self._speech is not None or self.site.speech is not None
-            if skill == "buy" and self.site.buy_line and speaks:
-                line = string.Formatter().vformat(self.site.buy_line, (), _Blank(item=value))
-                told = self._speak(line)
-                extra = {"told_staff": line, "heard": told.ok}
-            outcome = self._run(ep, self._context(args, key, goal_id), goal_id)
-            detail = {**outcome.detail, **extra}
-            if not outcome.ok:
-                return ActionResult(False, detail, error=outcome.error)
-            end = args.get("place") if skill in _MOVING_SKILLS else None
-            if end:
-                try:
-                    self._location = self.world.get(end).symbol
-                    self.location_source = skill
-                except UnknownPlaceError:
-                    pass
-            return ActionResult(True, detail)
-
-        return self._act(method, args, key, body)
 
 
 def _check_master(uri: str) -> None:

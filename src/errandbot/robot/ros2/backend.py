@@ -14,7 +14,6 @@ from __future__ import annotations
 import copy
 import math
 import os
-import string
 import threading
 import time
 import uuid
@@ -25,7 +24,7 @@ from typing import TYPE_CHECKING, Any
 from PIL import Image
 
 from errandbot.errors import InputError, RobotError
-from errandbot.places import Leg, Place, PlaceMap, Pose, UnknownPlaceError
+from errandbot.places import Leg, Place, PlaceMap, Pose
 from errandbot.robot.base import ActionResult
 from errandbot.robot.common import ActionLog, route_floors
 from errandbot.robot.ros2.graph import (
@@ -45,11 +44,9 @@ from errandbot.robot.roswire.calls import (
     read_result,
 )
 from errandbot.robot.roswire.convert import image_msg_to_pil, msg_to_dict
-from errandbot.robot.roswire.goals import _Blank, _set_pose, fill_message
+from errandbot.robot.roswire.goals import _set_pose, fill_message
 from errandbot.robot.roswire.site import (
-    _MOVING_SKILLS,
     ROS2,
-    SKILLS,
     Endpoint,
     SiteConfig,
     load_site,
@@ -513,16 +510,6 @@ class Ros2Robot(SiteSkills):
             "stamp": stamp.sec + stamp.nanosec / 1e9, "size": list(image.size)}))
         return image
 
-    def _speak(self, text: str, person: str | None = None,
-               goal_id: str | None = None) -> Outcome:
-        """Say ``text``: the site's speech action or service (under ``goal_id``, if given),
-        else a String on its topic."""
-        if self.site.speech is not None:
-            say_id = goal_id or f"say-{uuid.uuid4().hex}"
-            context = self._context({"text": text, "person": person}, None, say_id)
-            return self._run(self.site.speech, context, say_id)
-        return self._publish_speech(text)
-
     def _publish_speech(self, text: str) -> Outcome:
         from std_msgs.msg import String
 
@@ -540,55 +527,6 @@ class Ros2Robot(SiteSkills):
         return Outcome(True, "SUCCEEDED", None, {"topic": self.site.speech_topic,
                                                  "listeners": listeners})
 
-    def say(self, text: str, person: str | None = None, key: str | None = None) -> ActionResult:
-        """Say ``text`` (to ``person`` if given) through the site's speech topic or action."""
-
-        def body(goal_id: str) -> ActionResult:
-            outcome = self._speak(text, person, goal_id)
-            if not outcome.ok:
-                return ActionResult(False, outcome.detail, error=outcome.error)
-            detail: dict[str, Any] = {"text": text, **outcome.detail}
-            if person:
-                detail["to"] = person
-            return ActionResult(True, detail)
-
-        return self._act("say", {"text": text, "person": person}, key, body)
-
-    # ------------------------------------------------------------------ skills
-
-    def _skill(self, skill: str, key: str | None, *values: str | None,
-               placement: dict[str, Any] | None = None) -> ActionResult:
-        method, names = SKILLS[skill]
-        args: dict[str, Any] = dict(zip(names, values, strict=False))
-        if placement is not None:
-            args["placement"] = dict(placement)
-        value = values[0] if values else None
-
-        def body(goal_id: str) -> ActionResult:
-            ep = self.site.skills.get(skill)
-            if ep is None:
-                return ActionResult(False, error=f"{skill}: {self.site.source} wires no action "
-                                    f"or service for {skill!r}")
-            extra: dict[str, Any] = {}
-            speaks = self._speech is not None or self.site.speech is not None
-            if skill == "buy" and self.site.buy_line and speaks:
-                line = string.Formatter().vformat(self.site.buy_line, (), _Blank(item=value))
-                told = self._speak(line)
-                extra = {"told_staff": line, "heard": told.ok}
-            outcome = self._run(ep, self._context(args, key, goal_id), goal_id)
-            detail = {**outcome.detail, **extra}
-            if not outcome.ok:
-                return ActionResult(False, detail, error=outcome.error)
-            end = args.get("place") if skill in _MOVING_SKILLS else None
-            if end:
-                try:
-                    self._location = self.world.get(end).symbol
-                    self.location_source = skill
-                except UnknownPlaceError:
-                    pass
-            return ActionResult(True, detail)
-
-        return self._act(method, args, key, body)
 
 
 if TYPE_CHECKING:

@@ -2,23 +2,27 @@
 one goal or service call, reading a result by the site's field names, the placeholders' context
 of a call, and the skill methods of the ``Robot`` protocol as calls of the site's skills.
 
-Design decision: a mixin (``SiteSkills``) maps every skill method to one ``_skill`` call that each
-backend implements over its own client library, so the argument order and the ``pass``
-placement live once. Rejected alternative: fifteen near-identical methods per backend.
+Design decision: a mixin (``SiteSkills``) maps every skill method, and speech, to one ``_skill``
+or ``_speak`` written here over four calls each backend implements with its own client library
+(``_run``, ``_act``, ``_context``, ``_publish_speech``), so the argument order, the ``pass``
+placement, the buy line and the location after a moving skill live once. Rejected alternative:
+fifteen near-identical methods per backend.
 """
 
 from __future__ import annotations
 
 import json
-from collections.abc import Mapping
+import string
+import uuid
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from errandbot.places import Place, Pose
+from errandbot.places import Place, PlaceMap, Pose, UnknownPlaceError
 from errandbot.robot.base import ActionResult
 from errandbot.robot.roswire.convert import msg_to_dict, yaw_to_quaternion
-from errandbot.robot.roswire.goals import message_fields
-from errandbot.robot.roswire.site import Endpoint, SiteConfig
+from errandbot.robot.roswire.goals import _Blank, message_fields
+from errandbot.robot.roswire.site import _MOVING_SKILLS, SKILLS, Endpoint, SiteConfig
 
 
 @dataclass
@@ -81,12 +85,94 @@ def call_context(site: SiteConfig, here: Place, args: Mapping[str, Any], key: st
 
 
 class SiteSkills:
-    """The skill methods of the ``Robot`` protocol, each one call of the site's skill."""
+    """The skill methods of the ``Robot`` protocol, each one call of the site's skill, and
+    speech; a backend supplies the calls over its own client library (``_run``, ``_act``,
+    ``_context``, ``_publish_speech``) and the attributes below."""
+
+    site: SiteConfig
+    world: PlaceMap
+    location_source: str
+    _location: str
+    _speech: Any
+
+    def _run(self, ep: Endpoint, context: Mapping[str, Any], goal_id: str) -> Outcome:
+        """Call endpoint ``ep`` under ``goal_id`` and wait for its outcome."""
+        raise NotImplementedError
+
+    def _act(self, action: str, args: dict[str, Any], key: str | None,
+             body: Callable[[str], ActionResult]) -> ActionResult:
+        """Run one action once under its idempotency ``key`` (``body`` gets the goal id)."""
+        raise NotImplementedError
+
+    def _context(self, args: Mapping[str, Any], key: str | None, goal_id: str,
+                 place: Place | None = None) -> dict[str, Any]:
+        """The placeholders' values for one call (``call_context``)."""
+        raise NotImplementedError
+
+    def _publish_speech(self, text: str) -> Outcome:
+        """Say ``text`` on the site's speech topic."""
+        raise NotImplementedError
+
+    def _speak(self, text: str, person: str | None = None,
+               goal_id: str | None = None) -> Outcome:
+        """Say ``text``: the site's speech action or service (under ``goal_id``, if given),
+        else a String on its topic."""
+        if self.site.speech is not None:
+            say_id = goal_id or f"say-{uuid.uuid4().hex}"
+            context = self._context({"text": text, "person": person}, None, say_id)
+            return self._run(self.site.speech, context, say_id)
+        return self._publish_speech(text)
+
+    def say(self, text: str, person: str | None = None, key: str | None = None) -> ActionResult:
+        """Say ``text`` (to ``person`` if given) through the site's speech topic or action."""
+
+        def body(goal_id: str) -> ActionResult:
+            outcome = self._speak(text, person, goal_id)
+            if not outcome.ok:
+                return ActionResult(False, outcome.detail, error=outcome.error)
+            detail: dict[str, Any] = {"text": text, **outcome.detail}
+            if person:
+                detail["to"] = person
+            return ActionResult(True, detail)
+
+        return self._act("say", {"text": text, "person": person}, key, body)
+
+    # ------------------------------------------------------------------ skills
 
     def _skill(self, skill: str, key: str | None, *values: str | None,
                placement: dict[str, Any] | None = None) -> ActionResult:
-        """Run site skill ``skill`` with its arguments in the ``SKILLS`` order (a backend's)."""
-        raise NotImplementedError
+        """Run site skill ``skill`` with its arguments in the ``SKILLS`` order."""
+        method, names = SKILLS[skill]
+        args: dict[str, Any] = dict(zip(names, values, strict=False))
+        if placement is not None:
+            args["placement"] = dict(placement)
+        value = values[0] if values else None
+
+        def body(goal_id: str) -> ActionResult:
+            ep = self.site.skills.get(skill)
+            if ep is None:
+                return ActionResult(False, error=f"{skill}: {self.site.source} wires no action "
+                                    f"or service for {skill!r}")
+            extra: dict[str, Any] = {}
+            speaks = self._speech is not None or self.site.speech is not None
+            if skill == "buy" and self.site.buy_line and speaks:
+                line = string.Formatter().vformat(self.site.buy_line, (), _Blank(item=value))
+                told = self._speak(line)
+                extra = {"told_staff": line, "heard": told.ok}
+            outcome = self._run(ep, self._context(args, key, goal_id), goal_id)
+            detail = {**outcome.detail, **extra}
+            if not outcome.ok:
+                return ActionResult(False, detail, error=outcome.error)
+            end = args.get("place") if skill in _MOVING_SKILLS else None
+            if end:
+                try:
+                    self._location = self.world.get(end).symbol
+                    self.location_source = skill
+                except UnknownPlaceError:
+                    pass
+            return ActionResult(True, detail)
+
+        return self._act(method, args, key, body)
 
     def open(self, target: str | None = None, key: str | None = None) -> ActionResult:
         """Open a container or door here through the site's ``open`` action."""
