@@ -33,12 +33,10 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from errandbot.errors import ErrandError, InputError, RobotError
-from errandbot.places import Place, PlaceMap, Pose
-from errandbot.robot.base import ACTIONS
+from errandbot.errors import ErrandError, RobotError
+from errandbot.places import PlaceMap
 from errandbot.robot.ros1 import (
     SKILL_ACTION,
-    SKILLS,
     Endpoint,
     SiteConfig,
     import_ros,
@@ -50,17 +48,16 @@ from errandbot.robot.ros1 import (
     site_for,
     yaw_to_quaternion,
 )
-from errandbot.robot.sim import SimRobot
+from errandbot.robot.sim_handlers import GOAL_TOLERANCE_M, SimHandlers, goal_args
 
 __all__ = ["SimWorldNode", "main", "run_sim_ros"]
 
 READY = "errandbot sim-ros: ready"
 """The line printed on stdout once every server is up (tests and scripts wait for it)."""
 
-_GOAL_TOLERANCE_M = 0.25
 
 
-class SimWorldNode:
+class SimWorldNode(SimHandlers):
     """The ROS servers of the simulated world; ``start()`` needs an initialised rospy node."""
 
     def __init__(
@@ -94,11 +91,6 @@ class SimWorldNode:
         self._camera_cache: dict[str, Any] = {}
         self._pose_pub: Any = None
         self._check_wiring()
-
-    def _fresh_robot(self) -> SimRobot:
-        robot = SimRobot(self.world, start=self.start_symbol)
-        robot.connect()
-        return robot
 
     def _check_wiring(self) -> None:
         """Refuse, before serving anything, endpoints this simulator cannot play."""
@@ -174,7 +166,7 @@ class SimWorldNode:
             server = holder[0]
             goal_id = server.current_goal.get_goal_id().id
             record = {"server": ep.name, "goal_id": goal_id, "skill": goal.skill,
-                      "target": goal.target, "place": goal.place, "args": _args(goal),
+                      "target": goal.target, "place": goal.place, "args": goal_args(goal),
                       "frame": goal.pose.header.frame_id, "x": goal.pose.pose.position.x,
                       "y": goal.pose.pose.position.y}
             with self.lock:
@@ -217,14 +209,6 @@ class SimWorldNode:
 
     # ------------------------------------------------------------------ navigation
 
-    def _spot_at(self, frame: str, x: float, y: float) -> Place | None:
-        spots = [p for p in self.world.places()
-                 if p.kind == "spot" and self.site.frame_of(p) == frame]
-        if not spots:
-            return None
-        nearest = min(spots, key=lambda p: math.hypot(p.x - x, p.y - y))
-        return nearest if math.hypot(nearest.x - x, nearest.y - y) <= _GOAL_TOLERANCE_M else None
-
     def _on_move(self, goal: Any) -> None:
         import rospy
         from move_base_msgs.msg import MoveBaseFeedback
@@ -258,7 +242,7 @@ class SimWorldNode:
         target = self._spot_at(pose.header.frame_id, p.x, p.y)
         record["spot"] = target.symbol if target else None
         if target is None:
-            finish("ABORTED", f"no known spot within {_GOAL_TOLERANCE_M} m of "
+            finish("ABORTED", f"no known spot within {GOAL_TOLERANCE_M} m of "
                    f"({p.x:.2f}, {p.y:.2f}) in frame {pose.header.frame_id!r}")
             return
         if target.floor != here.floor:
@@ -299,6 +283,12 @@ class SimWorldNode:
         else:
             finish("ABORTED", result.error or "navigation failed")
 
+    def _param(self, name: str, default: float) -> float:
+        """The node's private parameter ``~name``, read at every goal (``rosparam set``)."""
+        import rospy
+
+        return float(rospy.get_param(f"~{name}", default))
+
     def _publish_pose(self) -> None:
         import rospy
         from geometry_msgs.msg import PoseWithCovarianceStamped
@@ -315,65 +305,6 @@ class SimWorldNode:
             self._pose_pub.publish(msg)
 
     # ------------------------------------------------------------------ elevator, look, skills
-
-    def _on_call(self, goal: Any, goal_id: str) -> tuple[bool, str, dict[str, Any]]:
-        with self.lock:
-            here = self.world.get(self.sim.location())
-            for elevator in self.world.elevators:
-                if elevator.stops.get(here.floor) == here.symbol:
-                    self.called = here.floor
-                    return True, f"{elevator.name} is here at {here.floor}", {
-                        "elevator": elevator.name, "floor": here.floor}
-        return False, f"no elevator stops at {here.symbol}", {}
-
-    def _on_ride(self, goal: Any, goal_id: str) -> tuple[bool, str, dict[str, Any]]:
-        import rospy
-
-        to_floor = goal.target
-        with self.lock:
-            here = self.world.get(self.sim.location())
-            if self.called != here.floor:
-                return False, f"the elevator was not called at {here.floor} (call it first)", {}
-            stops = next((e.stops for e in self.world.elevators
-                          if e.stops.get(here.floor) == here.symbol and to_floor in e.stops), None)
-        if stops is None:
-            return False, f"no elevator from {here.symbol} to {to_floor!r}", {}
-        time.sleep(max(0.0, float(rospy.get_param("~ride_seconds", self.ride_seconds))))
-        with self.lock:
-            result = self.sim.navigate(stops[to_floor], key=goal_id)
-            self.called = None
-            self.view = None
-        self._publish_pose()
-        if not result.ok:
-            return False, result.error or "the ride failed", {}
-        return True, f"rode from {here.floor} to {to_floor}", {
-            "from": here.symbol, "to": stops[to_floor]}
-
-    def _on_look(self, goal: Any, goal_id: str) -> tuple[bool, str, dict[str, Any]]:
-        with self.lock:
-            self.view = goal.target or None
-            here = self.sim.location()
-        return True, f"looking at {self.view or 'what is ahead'}", {"view": self.view, "at": here}
-
-    def _skill_handler(self, skill: str) -> Callable[[Any, str], tuple[bool, str, dict[str, Any]]]:
-        method, params = SKILLS[skill]
-
-        def handle(goal: Any, goal_id: str) -> tuple[bool, str, dict[str, Any]]:
-            args = _args(goal) if goal is not None else {}
-            values = [args.get(p) for p in params]
-            if params[0] not in args and goal is not None:
-                values[0] = goal.target or None
-            extra: dict[str, Any] = {}
-            if method == "hand_over" and args.get("placement") is not None:
-                try:
-                    extra["pose"] = Pose.from_dict(args["placement"])
-                except InputError as exc:
-                    return False, str(exc), {}
-            with self.lock:
-                result = ACTIONS[method](self.sim)(*values, key=goal_id or None, **extra)
-            return result.ok, result.error or "", result.detail
-
-        return handle
 
     def _on_say(self, msg: Any) -> None:
         with self.lock:
@@ -426,15 +357,6 @@ class SimWorldNode:
 
     # ------------------------------------------------------------------ inspection
 
-    def state(self) -> dict[str, Any]:
-        """What the servers received and the world's state, as JSON-ready data."""
-        with self.lock:
-            sim = self.sim.state()
-            return {"world": self.world.name, "location": sim["location"],
-                    "holding": sim["holding"], "goals": json.loads(json.dumps(self.goals)),
-                    "said": list(self.said), "active": dict(self.active), "view": self.view,
-                    "frames": self.frames, "log": sim["log"]}
-
     def _on_state(self, request: Any) -> Any:
         from std_srvs.srv import TriggerResponse
 
@@ -455,15 +377,6 @@ class SimWorldNode:
             self._camera_cache = {}
         self._publish_pose()
         return TriggerResponse(success=True, message=f"reset at {self.start_symbol}")
-
-
-def _args(goal: Any) -> dict[str, Any]:
-    """The call's arguments from a SkillGoal's ``args_json`` (empty when absent or invalid)."""
-    try:
-        data = json.loads(goal.args_json) if goal.args_json else {}
-    except json.JSONDecodeError:
-        return {}
-    return data if isinstance(data, dict) else {}
 
 
 def _camera_topics(topic: str, type_name: str) -> tuple[str, str]:

@@ -33,9 +33,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from errandbot.errors import ErrandError, InputError, RobotError
-from errandbot.places import Place, PlaceMap, Pose
-from errandbot.robot.base import ACTIONS
+from errandbot.errors import ErrandError, RobotError
+from errandbot.places import PlaceMap
 from errandbot.robot.ros2.graph import GraphNode, import_ros2, message_class, uuid_of
 from errandbot.robot.roswire.convert import (
     pil_to_compressed_msg,
@@ -43,20 +42,18 @@ from errandbot.robot.roswire.convert import (
     quaternion_to_yaw,
     yaw_to_quaternion,
 )
-from errandbot.robot.roswire.site import ROS2, SKILLS, Endpoint, SiteConfig, load_site, site_for
-from errandbot.robot.sim import SimRobot
+from errandbot.robot.roswire.site import ROS2, Endpoint, SiteConfig, load_site, site_for
+from errandbot.robot.sim_handlers import GOAL_TOLERANCE_M, Handler, SimHandlers, goal_args
 
 __all__ = ["READY", "SimWorld2", "main", "run_sim_ros2"]
 
 READY = "errandbot sim-ros2: ready"
 """The line printed on stdout once every server is up (tests and scripts wait for it)."""
 
-_GOAL_TOLERANCE_M = 0.25
 _TRIGGER = "std_srvs/srv/Trigger"
-Handler = Callable[[Any, str], tuple[bool, str, dict[str, Any]]]
 
 
-class SimWorld2:
+class SimWorld2(SimHandlers):
     """The ROS 2 servers of the simulated world; ``start(node)`` creates them on a node."""
 
     def __init__(self, world: PlaceMap, site: SiteConfig, *, start: str | None = None,
@@ -81,11 +78,6 @@ class SimWorld2:
         self._camera_cache: dict[str, Any] = {}
         self._stop = threading.Event()
         self._check_wiring()
-
-    def _fresh_robot(self) -> SimRobot:
-        robot = SimRobot(self.world, start=self.start_symbol)
-        robot.connect()
-        return robot
 
     def _check_wiring(self) -> None:
         """Refuse, before serving anything, endpoints this simulator cannot play."""
@@ -183,7 +175,7 @@ class SimWorld2:
             goal = handle.request
             goal_id = uuid_of(handle.goal_id)
             record = {"server": ep.name, "goal_id": goal_id, "skill": goal.skill,
-                      "target": goal.target, "place": goal.place, "args": _args(goal),
+                      "target": goal.target, "place": goal.place, "args": goal_args(goal),
                       "frame": goal.pose.header.frame_id, "x": goal.pose.pose.position.x,
                       "y": goal.pose.pose.position.y}
             with self.lock:
@@ -220,14 +212,6 @@ class SimWorld2:
 
     # ------------------------------------------------------------------ navigation
 
-    def _spot_at(self, frame: str, x: float, y: float) -> Place | None:
-        spots = [p for p in self.world.places()
-                 if p.kind == "spot" and self.site.frame_of(p) == frame]
-        if not spots:
-            return None
-        nearest = min(spots, key=lambda p: math.hypot(p.x - x, p.y - y))
-        return nearest if math.hypot(nearest.x - x, nearest.y - y) <= _GOAL_TOLERANCE_M else None
-
     def _on_move(self, handle: Any) -> Any:
         from nav2_msgs.action import NavigateToPose
 
@@ -260,7 +244,7 @@ class SimWorld2:
         target = self._spot_at(pose.header.frame_id, p.x, p.y)
         record["spot"] = target.symbol if target else None
         if target is None:
-            return finish("ABORTED", f"no known spot within {_GOAL_TOLERANCE_M} m of "
+            return finish("ABORTED", f"no known spot within {GOAL_TOLERANCE_M} m of "
                           f"({p.x:.2f}, {p.y:.2f}) in frame {pose.header.frame_id!r}",
                           NavigateToPose.Result.UNKNOWN)
         if target.floor != here.floor:
@@ -318,63 +302,6 @@ class SimWorld2:
 
     # ------------------------------------------------------------------ elevator, look, skills
 
-    def _on_call(self, goal: Any, goal_id: str) -> tuple[bool, str, dict[str, Any]]:
-        with self.lock:
-            here = self.world.get(self.sim.location())
-            for elevator in self.world.elevators:
-                if elevator.stops.get(here.floor) == here.symbol:
-                    self.called = here.floor
-                    return True, f"{elevator.name} is here at {here.floor}", {
-                        "elevator": elevator.name, "floor": here.floor}
-        return False, f"no elevator stops at {here.symbol}", {}
-
-    def _on_ride(self, goal: Any, goal_id: str) -> tuple[bool, str, dict[str, Any]]:
-        to_floor = goal.target
-        with self.lock:
-            here = self.world.get(self.sim.location())
-            if self.called != here.floor:
-                return False, f"the elevator was not called at {here.floor} (call it first)", {}
-            stops = next((e.stops for e in self.world.elevators
-                          if e.stops.get(here.floor) == here.symbol and to_floor in e.stops), None)
-        if stops is None:
-            return False, f"no elevator from {here.symbol} to {to_floor!r}", {}
-        time.sleep(max(0.0, self._param("ride_seconds", self.ride_seconds)))
-        with self.lock:
-            result = self.sim.navigate(stops[to_floor], key=goal_id)
-            self.called = None
-            self.view = None
-        self._publish_pose()
-        if not result.ok:
-            return False, result.error or "the ride failed", {}
-        return True, f"rode from {here.floor} to {to_floor}", {
-            "from": here.symbol, "to": stops[to_floor]}
-
-    def _on_look(self, goal: Any, goal_id: str) -> tuple[bool, str, dict[str, Any]]:
-        with self.lock:
-            self.view = goal.target or None
-            here = self.sim.location()
-        return True, f"looking at {self.view or 'what is ahead'}", {"view": self.view, "at": here}
-
-    def _skill_handler(self, skill: str) -> Handler:
-        method, params = SKILLS[skill]
-
-        def handle(goal: Any, goal_id: str) -> tuple[bool, str, dict[str, Any]]:
-            args = _args(goal) if goal is not None else {}
-            values = [args.get(p) for p in params]
-            if params[0] not in args and goal is not None:
-                values[0] = goal.target or None
-            extra: dict[str, Any] = {}
-            if method == "hand_over" and args.get("placement") is not None:
-                try:
-                    extra["pose"] = Pose.from_dict(args["placement"])
-                except InputError as exc:
-                    return False, str(exc), {}
-            with self.lock:
-                result = ACTIONS[method](self.sim)(*values, key=goal_id or None, **extra)
-            return result.ok, result.error or "", result.detail
-
-        return handle
-
     def _on_say(self, msg: Any) -> None:
         with self.lock:
             self.said.append(msg.data)
@@ -429,15 +356,6 @@ class SimWorld2:
 
     # ------------------------------------------------------------------ inspection
 
-    def state(self) -> dict[str, Any]:
-        """What the servers received and the world's state, as JSON-ready data."""
-        with self.lock:
-            sim = self.sim.state()
-            return {"world": self.world.name, "location": sim["location"],
-                    "holding": sim["holding"], "goals": json.loads(json.dumps(self.goals)),
-                    "said": list(self.said), "active": dict(self.active), "view": self.view,
-                    "frames": self.frames, "log": sim["log"]}
-
     def _on_state(self, request: Any, response: Any) -> Any:
         response.success = True
         response.message = json.dumps(self.state(), ensure_ascii=False)
@@ -458,15 +376,6 @@ class SimWorld2:
         self._publish_pose()
         response.success, response.message = True, f"reset at {self.start_symbol}"
         return response
-
-
-def _args(goal: Any) -> dict[str, Any]:
-    """The call's arguments from a Skill goal's ``args_json`` (empty when absent or invalid)."""
-    try:
-        data = json.loads(goal.args_json) if goal.args_json else {}
-    except json.JSONDecodeError:
-        return {}
-    return data if isinstance(data, dict) else {}
 
 
 def run_sim_ros2(world: PlaceMap, site: str | Path | SiteConfig | None = None, *,
