@@ -17,7 +17,7 @@ Design decision: like ``sim-ros`` for ROS 1, the simulator reads the same site f
 backend and serves exactly what it names, so trying a wiring in simulation checks the wiring.
 Rejected alternative: sharing one simulator class across ROS 1 and ROS 2, whose server APIs
 (actionlib callbacks, rclpy goal handles) differ in every method that matters; the world's
-physics they share is ``SimRobot``.
+physics they share is ``SimRobot``, and what a request does there is ``sim_handlers``.
 """
 
 from __future__ import annotations
