@@ -116,7 +116,10 @@ def test_subway_errand_clicked_through(browser: Any, server: Server) -> None:
     view = api_view(server, "alice", run_id)
     assert view["status"] == "succeeded" and view["bindings"] == {"food": "Chili Chicken"}
     assert view["trace"][1]["skill"] == "buy" and view["trace"][1]["status"] == "done"
-    assert page.locator("#run-list .badge").first.inner_text() == "done"
+    from playwright.sync_api import expect
+
+    # the history refreshes on the run's last event: it shows "done" within a moment
+    expect(page.locator("#run-list .badge").first).to_have_text("done", timeout=TIMEOUT_MS)
     assert page.errors == []
 
 

@@ -243,8 +243,9 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
         bindings={USER: choices[USER]} if USER in choices else {},
         approve=approve or approved, choices=dict(choices), robot_state=state,
         answer_timeout=app.timeout, sent_at=sent_at, person=person,
+        error=None if approved else f"the plan needs approval (errandbot runs approve {run_id})",
     )
-    app.runs.create(record)
+    app.runs.create(record, approval_timeout=None if approved else app.timeout)
     if effort:  # the first decision waited from the sending
         effort[0] = dataclasses.replace(effort[0], waited=max(0.0, effort[0].asked_at - sent_at))
         app.runs.record_interventions(run_id, effort)
@@ -252,9 +253,8 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
         app.library.mark_used(hit.task.id)
     if not approved:
         report.status = RunStatus.WAITING
-        report.error = f"the plan needs approval (errandbot runs approve {run_id})"
-        app.runs.set_status(run_id, RunStatus.WAITING, report.error)
-        report.question = app.runs.ask_approval(run_id, app.timeout)
+        report.error = record.error
+        report.question = app.runs.question(run_id)
         return report
     return execute(app, record, report, channel, transcript, robot)
 
@@ -361,8 +361,7 @@ def resume(app: App, run_id: str, channel_for: Callable[[dict[str, str]], Channe
         if decision is None:
             report.status = RunStatus.WAITING
             report.error = f"the plan needs approval (errandbot runs approve {record.run_id})"
-            app.runs.set_status(record.run_id, RunStatus.WAITING, report.error)
-            report.question = app.runs.ask_approval(record.run_id, app.timeout)
+            report.question = app.runs.ask_approval(record.run_id, app.timeout, report.error)
             return report
         if decision != APPROVE:
             # Release the claim first: a run this process holds would only get a cancel request.

@@ -220,8 +220,10 @@ class RunStore:
 
     # ------------------------------------------------------------------ create and read
 
-    def create(self, record: RunRecord) -> RunRecord:
-        """Store a new run (status as given, owner: this process) and return it."""
+    def create(self, record: RunRecord, approval_timeout: float | None = None) -> RunRecord:
+        """Store a new run (status as given, owner: this process) and return it; with
+        ``approval_timeout``, its plan-approval question too, in the same transaction, so that
+        no reader sees a waiting run with nothing to answer."""
         now = self.clock()
         record.created_at = record.updated_at = now
         if record.status == RunStatus.RUNNING:
@@ -240,6 +242,8 @@ class RunStore:
                 answer_timeout=record.answer_timeout, created_at=now, updated_at=now,
                 person=record.person, sent_at=record.sent_at,
             ))
+            if approval_timeout is not None:
+                self._put_approval(conn, record.run_id, record.script, approval_timeout)
         return record
 
     def interventions(self, run_id: str) -> builtins.list[effort.Intervention]:
@@ -483,25 +487,35 @@ class RunStore:
         with self.db.write() as conn:
             conn.execute(update(runs).where(runs.c.run_id == run_id).values(task_id=task_id))
 
-    def ask_approval(self, run_id: str, timeout: float) -> dict[str, Any]:
-        """Put (or keep) the plan-approval question of a run; returns it."""
+    def ask_approval(self, run_id: str, timeout: float,
+                     error: str | None = None) -> dict[str, Any]:
+        """Put (or keep) the plan-approval question of a run and make the run ``waiting``
+        (with ``error``, what the person is told) in one transaction; returns the question."""
         record = self.get(run_id)
-        options = plan_options(record.script)
+        with self.db.write() as conn:
+            conn.execute(update(runs).where(runs.c.run_id == run_id).values(
+                status=RunStatus.WAITING, error=error, owner=None, updated_at=self.clock()))
+            row = self._put_approval(conn, run_id, record.script, timeout)
+        return {**_question_dict(row), "answer": row.answer, "item": row.item}
+
+    def _put_approval(self, conn: Connection, run_id: str, script: dict[str, Any],
+                      timeout: float) -> Any:
+        """The plan-approval question row of ``script``, inserted unless one is open."""
+        options = plan_options(script)
         digest = options_hash(options)
         now = self.clock()
-        with self.db.write() as conn:
-            row = conn.execute(select(questions).where(
-                questions.c.run_id == run_id, questions.c.kind == "approve",
-                questions.c.status.in_(("pending", "answered")),
-                questions.c.options_hash == digest)).first()
-            if row is None:
-                qid = uuid.uuid4().hex[:12]
-                conn.execute(insert(questions).values(
-                    id=qid, run_id=run_id, kind="approve", variable=None, step=None,
-                    prompt="Run this plan?", options=json.dumps(options), options_hash=digest,
-                    image=None, status="pending", asked_at=now, expires_at=now + timeout))
-                row = conn.execute(select(questions).where(questions.c.id == qid)).one()
-        return {**_question_dict(row), "answer": row.answer, "item": row.item}
+        row = conn.execute(select(questions).where(
+            questions.c.run_id == run_id, questions.c.kind == "approve",
+            questions.c.status.in_(("pending", "answered")),
+            questions.c.options_hash == digest)).first()
+        if row is None:
+            qid = uuid.uuid4().hex[:12]
+            conn.execute(insert(questions).values(
+                id=qid, run_id=run_id, kind="approve", variable=None, step=None,
+                prompt="Run this plan?", options=json.dumps(options), options_hash=digest,
+                image=None, status="pending", asked_at=now, expires_at=now + timeout))
+            row = conn.execute(select(questions).where(questions.c.id == qid)).one()
+        return row
 
     def approval(self, run_id: str) -> str | None:
         """``approve`` or ``reject`` if the plan question of the run was answered, else None."""
