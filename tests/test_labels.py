@@ -14,6 +14,7 @@ import pytest
 from PIL import Image, ImageDraw, ImageFont
 
 from errandbot.options import (
+    ODD_CASE_REASON,
     UNSURE_REASON,
     Option,
     check_answer,
@@ -190,6 +191,23 @@ def test_a_name_read_with_low_confidence_is_offered_unsure() -> None:
     assert [(o.item, o.verified) for o in checked] == [("Butter Cokkes", False),
                                                         ("Cup Ramen", True)]
     assert checked[0].reason == UNSURE_REASON
+
+
+def test_a_name_starting_small_where_print_sets_a_capital_is_offered_unsure() -> None:
+    """"com Soup" (its own second word capitalised) and "oolong" (among capitalised names) are
+    misreadings or cut words; a board printed all in small letters is read as printed."""
+    rows = ["com Soup", "Green Tea", "Cola", "oolong", "Barley Tea", "Cafe Latte"]
+    lines = [TextBox(f"{name} ¥{120 + 10 * k}", 0.99, (100, 100 + 60 * k, 480, 140 + 60 * k))
+             for k, name in enumerate(rows)]
+    checked = check_answer(answer_from(lines, FOOD), MENU_KEYS)
+    assert [(o.item, o.verified) for o in checked] == [
+        ("com Soup", False), ("Green Tea", True), ("Cola", True), ("oolong", False),
+        ("Barley Tea", True), ("Cafe Latte", True)]
+    assert checked[0].reason == ODD_CASE_REASON
+    small = [TextBox(f"{name} ¥{120 + 10 * k}", 0.99, (100, 100 + 60 * k, 480, 140 + 60 * k))
+             for k, name in enumerate(["corn soup", "green tea", "cola", "oolong", "udon"])]
+    checked = check_answer(answer_from(small, FOOD), MENU_KEYS)
+    assert all(o.verified for o in checked) and len(checked) == 5
 
 
 def test_prices_under_items_follow_the_grid() -> None:

@@ -297,6 +297,40 @@ def _touches(a: Box, b: Box) -> bool:
     return w > 0 and h > 0 and w * h >= 0.5 * max(1, (b[2] - b[0]) * (b[3] - b[1]))
 
 
+ODD_CASE_REASON = ("unsure: the name starts with a small letter where the label's style sets a "
+                   "capital (a letter misread or the word cut)")
+CAPITALISED_SHARE = 0.8
+"""A board sets its names with capitals when at least this share of them (five or more) start
+with one."""
+
+
+def _initial(text: str) -> str | None:
+    """The first character of ``text`` when it is a letter with a case, else None (a size
+    such as "500ml", a Japanese name, a bullet have none to judge)."""
+    first = text.lstrip()[:1]
+    return first if first.isupper() or first.islower() else None
+
+
+def _odd_case(text: str, capitalised: bool) -> bool:
+    """Whether a name read starts with a small letter where print sets a capital: its own
+    later words start with capitals ("com Soup": no style sets a name so), or the board's
+    names do (``capitalised``: "oolong" among "Green Tea", "Cola Zero"). Such a first letter
+    is a misreading or the cut end of a word, not how the label is printed."""
+    first = _initial(text)
+    if first is None or not first.islower():
+        return False
+    return capitalised or any((_initial(word) or "a").isupper() for word in text.split()[1:])
+
+
+def _capitalised(names: Sequence[str]) -> bool:
+    """Whether the board sets its names with capitals: of the names whose case is consistent
+    in itself, five or more start with a letter and most of those (``CAPITALISED_SHARE``) with
+    a capital."""
+    initials = [ch for ch in (_initial(n) for n in names if not _odd_case(n, False)) if ch]
+    return len(initials) >= 5 and sum(ch.isupper() for ch in initials) >= (
+        CAPITALISED_SHARE * len(initials))
+
+
 NO_PRICE_REASON = "no price read on its row (a heading, notice or sign, not an item for sale)"
 PRICED_SHARE = 0.5
 NOTICE_REASON = "reads as an instruction or a notice, not as the name of an item"
@@ -366,7 +400,8 @@ def verify_options(
 
     Names are matched against whole labels (``layout.stack_labels`` joins a label's lines), so
     a part of a label ("Orange" for "Orange Juice") does not match; a name the reader read beside
-    text it could not read (``unsure``) is marked unsure. A name printed with sizes is one
+    text it could not read (``unsure``), or read starting with a small letter where the
+    board's style sets a capital (``_odd_case``), is marked unsure. A name printed with sizes is one
     option per size, "Latte (M)" with the price read after "M"; the name without a size, or a
     size not read there, is marked unverified with the sizes listed.
     """
@@ -376,6 +411,7 @@ def verify_options(
     row_price = assign_prices(names, prices)
     row_sizes = assign_sizes(names, prices)
     texts = [(chain, _norm(" ".join(names[i].text for i in chain))) for chain in _chains(names)]
+    capitalised = _capitalised([seg.text for seg in names])
     checked: list[Option] = []
     has_price: list[bool] = []
     for option in options:
@@ -414,6 +450,10 @@ def verify_options(
         if notice is not None:
             checked.append(replace(option, price=None, verified=False, reason=notice, box=box))
             has_price.append(False)
+            continue
+        if _odd_case(" ".join(names[i].text for i in best), capitalised):
+            checked.append(replace(option, verified=False, reason=ODD_CASE_REASON, box=box))
+            has_price.append(read is not None)
             continue
         price, reason = option.price, None
         if option.price is None and fill_prices:

@@ -51,12 +51,12 @@ def _strokes(gray: np.ndarray, box: Box) -> tuple[float, float, float]:
     ink = (raw[:, :-2] + raw[:, 1:-1] + raw[:, 2:]) >= 2
     edges = np.diff(ink.astype(np.int8), axis=1)
     changes = np.abs(edges).sum(axis=1)
-    runs: list[int] = []
-    for row in edges:
-        starts = np.flatnonzero(row == 1)
-        ends = np.flatnonzero(row == -1)
-        runs.extend(int(e - starts[starts < e][-1]) for e in ends if (starts < e).any())
-    run = float(np.median(runs)) / patch.shape[0] if runs else 0.0
+    padded = np.diff(np.pad(ink, ((0, 0), (1, 1))).astype(np.int8), axis=1)
+    starts = np.nonzero(padded == 1)[1]  # row by row, so the i-th start and end are one run
+    ends = np.nonzero(padded == -1)[1]
+    inside = (starts > 0) & (ends < ink.shape[1])  # a run cut by the band's edge is no stroke
+    runs = (ends - starts)[inside]
+    run = float(np.median(runs)) / patch.shape[0] if runs.size else 0.0
     rows = float((changes >= 4).mean())
     return float(changes.mean()) / ink.shape[1], run, rows
 

@@ -12,6 +12,12 @@ confidence never is); a price that a tilted row brings level with both a name an
 description under it is the name's. When the text is small for the detector, or a price was read
 with no name beside it, the text region is read a second time, contrast-stretched and enlarged.
 
+Speed, on two shared cores: the models load once, in ``start``; onnxruntime runs one thread
+per model (a second, spin-waiting one cost more than it gave on a loaded machine); the
+recognizer pads short lines to 160 px, not 320; the unread-ink check of the first look is not
+run again when no second look was taken. Rejected: a smaller detector input (800 px instead
+of 960 cut a third of the detector's time and lost names and prices on family B's dev half).
+
 Design decision: group by geometry that holds for any printed list (rows by overlap along the
 text's slope, columns by horizontal overlap, relative text size), not by the pixel layout of our
 own rendered scenes, so that a photographed menu reads the same way. Rejected: a small local VLM,
@@ -28,7 +34,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-from PIL import Image, ImageOps
+from PIL import Image, ImageDraw, ImageFont, ImageOps
 
 from errandbot.errors import ErrandError
 from errandbot.vision.base import NOTHING_READ, TextBox, VisionAnswer
@@ -53,6 +59,15 @@ __all__ = ["NOTHING_READ", "ReaderVision", "answer_from", "answer_text", "group_
 
 SMALL_TEXT_PX = 14.0
 """Text lines lower than this, in the detector's pixels, get a second, enlarged look."""
+REC_WIDTH = 160
+"""The recognizer's narrowest input, px at 48 px high (rapidocr's default is 320): a batch of
+lines is padded to its widest, and most lines here are short (a price, a one-word name), so
+a narrower floor skips work on padding (a sixth less CPU time on 24 family-B dev scenes, the
+same figures; 96 px lost a name)."""
+THREADS = 1
+"""onnxruntime threads per model. One: on a small shared computer (two cores, the planner and
+the robot's stack beside it), a second spin-waiting thread costs more than it gains: at load
+4-6 on two cores one thread took a third less wall and CPU time per image than two."""
 LOW_SCORE = 0.8
 """A line read with less confidence than this does not extend an item's name (a garbled
 description under a name must not make the name wrong); it can still be a description."""
@@ -267,6 +282,13 @@ def _better(old: TextBox, new: TextBox) -> bool:
         old.score > new.score + 0.05)
 
 
+def _warm_up_image() -> Image.Image:
+    """A small picture of a printed word, enough for the detector and the recognizer to run."""
+    image = Image.new("RGB", (160, 64), "white")
+    ImageDraw.Draw(image).text((12, 14), "Tea", fill="black", font=ImageFont.load_default(32))
+    return image
+
+
 class ReaderVision:
     """The offline default vision backend (name "reader"): rapidocr plus a layout reading.
 
@@ -284,20 +306,25 @@ class ReaderVision:
         upright: bool = True,
         second_look: bool = True,
         small_text: float = SMALL_TEXT_PX,
+        threads: int = THREADS,
     ) -> None:
         self.min_score = min_score
         self.det_side = det_side
         self.upright = upright
         self.second_look = second_look
         self.small_text = small_text
+        self.threads = threads
         self._engine: Any = None
         self.last_seconds: float | None = None  # the last ask's OCR time, for benchmarks
         self.last_looks = 0  # how many readings the last ask took
         self.first_look: list[TextBox] = []  # the last ask's first reading, for benchmarks
         self.last_region: Box | None = None  # the region the last ask read again, if any
+        self._bands: list[tuple[Box, Box]] | None = None  # the first look's unread bands
 
     def start(self) -> None:
-        """Create the OCR engine (models ship in the rapidocr wheel; nothing is downloaded)."""
+        """Create the OCR engine and load its models (they ship in the rapidocr wheel; nothing
+        is downloaded): rapidocr loads a model on its first use, so one warm-up reading of a
+        drawn word here keeps that second out of the first look at a menu."""
         if self._engine is not None:
             return
         try:
@@ -311,8 +338,11 @@ class ReaderVision:
             "Global.use_cls": not self.upright,
             "Det.limit_type": "max",
             "Det.limit_side_len": self.det_side,
+            "Rec.rec_img_shape": [3, 48, REC_WIDTH],
+            "EngineConfig.onnxruntime.intra_op_num_threads": self.threads,
         }
         self._engine = RapidOCR(params=params)
+        self._engine(_warm_up_image())
 
     def read(self, image: Image.Image) -> list[TextBox]:
         """All text lines in ``image`` with score at least ``min_score``, in image pixels."""
@@ -351,7 +381,8 @@ class ReaderVision:
         small = median * shrink < self.small_text
         orphans = orphan_prices(lines)
         if not small and not orphans:
-            unread = [box for pair in unread_bands(image, lines) for box in pair]
+            self._bands = unread_bands(image, lines)
+            unread = [box for pair in self._bands for box in pair]
             boxes = unread + unsure_names(lines)
             if not boxes:
                 return None
@@ -409,12 +440,17 @@ class ReaderVision:
     def ask(self, image: Image.Image, prompt: str) -> VisionAnswer:
         """Read ``image`` and answer ``prompt`` with the items listed (prices when asked)."""
         boxes = self.read(image)
+        self._bands = None
         self.first_look = boxes
         self.last_looks = 1
         self.last_region = None
         if self.second_look:
             boxes = self.look_closer(image, boxes)
-        unsure = [name for name, _ in unread_bands(image, boxes)] + unsure_names(boxes)
+        if boxes is self.first_look and self._bands is not None:
+            bands = self._bands  # no second look: the first look's check stands
+        else:
+            bands = unread_bands(image, boxes)
+        unsure = [name for name, _ in bands] + unsure_names(boxes)
         return answer_from(boxes, prompt, unsure)
 
 
