@@ -3,6 +3,11 @@
 # the heavy real parts (the markers in pyproject.toml; tests/conftest.py gives them).
 .PHONY: setup demo test check lint bench
 
+# The whole suite runs in one worker per core (up to four), a test file to a worker: most tests
+# wait on the processes they start (errandbot, PostgreSQL, a ROS graph, Chromium), and a file's
+# module fixtures (a ROS master, a browser, the model) start once.
+WORKERS = -n auto --maxprocesses 4 --dist loadfile
+
 FAST = not model and not ocr and not postgres and not ros and not ros2 and not browser and not eus and not slow
 
 setup:
@@ -17,7 +22,7 @@ test: setup
 	@bash scripts/ros2-deps.sh
 	.venv/bin/ruff check src tests benchmarks
 	.venv/bin/mypy
-	.venv/bin/python -m pytest -q
+	.venv/bin/python -m pytest -q $(WORKERS)
 
 check:
 	.venv/bin/ruff check src tests benchmarks
