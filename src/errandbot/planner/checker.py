@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from errandbot import lexicon
 from errandbot.compiler import Compiler
 from errandbot.errors import CompileError, InputError, PlanError
-from errandbot.places import AmbiguousPlaceError, PlaceMap, UnknownPlaceError, normalize
+from errandbot.places import AmbiguousPlaceError, Place, PlaceMap, UnknownPlaceError, normalize
 from errandbot.planner.base import ActionSpec, NotDone, PlanBackend, PlanRequest
 from errandbot.planner.parse.clauses import split, verb_of
 from errandbot.planner.parse.reading import read
@@ -353,6 +353,8 @@ class Planner:
         if not reasons:
             reasons += self._unvisited(correction or instruction, calls)
         if not reasons:
+            reasons += self._sources_unused(correction or instruction, calls)
+        if not reasons:
             reasons += self._left_out(correction or instruction, calls)
         if not reasons and correction is None and by_model:
             reasons += _actions_asked(instruction, calls)
@@ -500,6 +502,48 @@ class Planner:
                     p.x - g.x, p.y - g.y) <= NEARBY_M) for p in went for g in group):
                 reasons.append(f"the plan does not go to {group[0].name!r}, which the errand names")
         return reasons
+
+    def _sources_unused(self, instruction: str, calls: list[Call]) -> list[str]:
+        """A place the errand says to get something from ("from the kitchen", "out of the
+        fridge") where the plan does nothing but set things down, or nothing at all: the plan
+        has the source and the destination the other way round, or takes the thing elsewhere."""
+        reasons = []
+        text = normalize(instruction)
+        acts: list[tuple[Place, str]] = []
+        here = self.world.get(self.world.start)
+        for call in calls:
+            place = call.args.get("place")
+            if place == f"@{USER}@":
+                place = self.world.user_place
+            if call.skill == "go_to" and place and place.startswith("/"):
+                here = self.world.get(place)
+            elif call.skill != "go_to":
+                acts.append((here, call.skill))
+        handled = " ".join(normalize(v) for call in calls for key, v in call.args.items()
+                           if key != "place")
+        for group in self.world.mention_groups(instruction):
+            if not group or group[0].kind == "floor":
+                continue
+            names = {normalize(n) for g in group for n in (g.name, *g.aliases)} - {""}
+            if any(re.search(rf"(?<!\S){re.escape(n)}(?!\S)", handled) for n in names):
+                continue  # a thing or a person the plan acts on
+            if not any(_FROM_BEFORE(n).search(text) for n in names):
+                continue
+            there = {skill for p, skill in acts for g in group if p.symbol == g.symbol or (
+                p.floor == g.floor and math.hypot(p.x - g.x, p.y - g.y) <= NEARBY_M)}
+            if not there - {"place", "pass", "say"}:
+                reasons.append(f"the plan gets nothing from {group[0].name!r}, which the "
+                               f"errand says to get it from")
+        return reasons
+
+
+def _FROM_BEFORE(name: str) -> re.Pattern[str]:  # noqa: N802  (reads as a pattern)
+    """A place name after "from" or "out of" (a word or two between, none of them another
+    preposition: "from the fridge to Ken's room" gets nothing from Ken's room)."""
+    preps = "|".join(sorted({w for p in lexicon.PREPOSITIONS for w in p.split()}
+                            | lexicon.PARTICLES, key=len, reverse=True))
+    return re.compile(rf"(?<!\S)(?:from|out of)(?:\s+(?!(?:{preps})(?!\S))\S+){{0,2}}?"
+                      rf"\s+{re.escape(name)}(?!\S)")
 
 
 _DONE_BY: dict[str, frozenset[str]] = {

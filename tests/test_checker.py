@@ -1,0 +1,31 @@
+"""The planner's checks on a written plan, with a function standing in for the model (the real
+compiler, world and checks; no model)."""
+
+from __future__ import annotations
+
+from errandbot.places import PlaceMap
+from errandbot.planner.base import PlanRequest
+from errandbot.planner.checker import Planner
+from errandbot.planner.function import FunctionPlanner
+from errandbot.skills import SkillLibrary
+
+ERRAND = "Take the mug from Inaba's desk to the fridge"
+BACKWARDS = ["Go to the fridge", "Pick the mug", "Go to Inaba's desk", "Place it"]
+RIGHT = ["Go to Inaba's desk", "Pick the mug", "Go to the fridge", "Place it"]
+
+
+def test_a_plan_that_gets_nothing_where_the_errand_says_from_is_sent_back() -> None:
+    def model(request: PlanRequest) -> list[str]:
+        return RIGHT if request.feedback else BACKWARDS
+
+    backend = FunctionPlanner(model)
+    plan = Planner(backend, SkillLibrary.builtin(), PlaceMap.named("eng2")).plan(ERRAND)
+    assert plan.steps == RIGHT and plan.attempts == 2
+    assert backend.calls[1].feedback == [
+        "the plan gets nothing from \"Inaba's desk\", which the errand says to get it from"]
+
+
+def test_a_source_the_plan_picks_from_passes() -> None:
+    backend = FunctionPlanner(lambda request: RIGHT)
+    plan = Planner(backend, SkillLibrary.builtin(), PlaceMap.named("eng2")).plan(ERRAND)
+    assert plan.attempts == 1
