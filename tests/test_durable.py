@@ -37,22 +37,32 @@ class Site:
         self.run_id = uuid.uuid4().hex[:12]
         self.procs: list[subprocess.Popen[str]] = []
 
-    def start(self, mode: str, executor: str, *extra: str) -> subprocess.Popen[str]:
+    def start(self, mode: str, executor: str, *extra: str,
+              **env: str) -> subprocess.Popen[str]:
         proc = subprocess.Popen([sys.executable, CHILD, mode, self.db, executor, str(self.log),
                                  self.run_id, *extra], stdout=subprocess.PIPE,
-                                stderr=subprocess.PIPE, text=True, stdin=subprocess.DEVNULL)
+                                stderr=subprocess.PIPE, text=True, stdin=subprocess.DEVNULL,
+                                env={**os.environ, **env})
         self.procs.append(proc)
         return proc
 
-    def started_and_killed(self, executor: str) -> None:
-        """Start the workflow as ``executor``, and kill -9 its process while it waits."""
-        proc = self.start("run", executor)
+    def started_and_killed(self, executor: str, until: str | None = None, **env: str) -> None:
+        """Start the workflow as ``executor``, and kill -9 its process while it waits (or,
+        after an answer, once ``until`` is in the action log)."""
+        proc = self.start("run", executor, **env)
         assert proc.stdout is not None
         for line in proc.stdout:
             if line.strip() == "asked":
                 break
         else:
             pytest.fail(f"the workflow never asked: {proc.stderr.read() if proc.stderr else ''}")
+        waiting_since(self)
+        if until is not None:
+            answer(self, "tuna")
+            deadline = time.monotonic() + 30
+            while until not in self.log.read_text(encoding="utf-8"):
+                assert time.monotonic() < deadline, f"{until!r} never came"
+                time.sleep(0.05)
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait(timeout=30)
 
@@ -64,6 +74,28 @@ class Site:
             if proc.poll() is None:
                 proc.kill()
                 proc.wait(timeout=30)
+
+
+def waiting_since(site: Site) -> None:
+    """Wait until the workflow has stored its wait's deadline (recv records it as a durable
+    sleep): killed before that, a recovered run would wait afresh."""
+    client = Client(site.db).start()
+    try:
+        deadline = time.monotonic() + 30
+        while "DBOS.sleep" not in client.steps(site.run_id):
+            assert time.monotonic() < deadline, "the workflow never started waiting"
+            time.sleep(0.02)
+    finally:
+        client.stop()
+
+
+def answer(site: Site, item: str) -> None:
+    """Send ``item`` as the answer to the workflow's question, from a process that runs none."""
+    client = Client(site.db).start()
+    try:
+        client.answer(site.run_id, "q1", item)
+    finally:
+        client.stop()
 
 
 def lines(proc: subprocess.Popen[str], timeout: float = 90) -> list[dict[str, Any]]:
@@ -110,16 +142,31 @@ def test_another_executor_takes_over_once(site: Site) -> None:
     assert seen[1] == {"before": "PENDING"}  # launching took nothing of exec-a's
     second = site.start("recover", "exec-c", "exec-a")  # a second survivor asks as well
     time.sleep(1.0)
-    client = Client(site.db).start()
-    try:
-        client.answer(site.run_id, "q1", "egg")
-    finally:
-        client.stop()
+    answer(site, "egg")
     outputs = [seen + lines(first), lines(second)]
     assert sorted(len(out[-2]["recovered"]) for out in outputs) == [0, 1]
     assert all(out[-1]["result"] == {"item": "egg", "again": None} for out in outputs)
     assert [line.split(" ", 1)[1] for line in site.actions()] == ["go subway", "look menu",
                                                                   "buy egg"]
+
+
+@pytest.mark.slow
+def test_killed_in_an_action_it_is_issued_again_with_its_key(site: Site) -> None:
+    site.started_and_killed("exec-a", until=":2 begin", DURABLE_SLOW="2")
+    assert lines(site.start("serve", "exec-a"))[-1]["result"]["item"] == "tuna"
+    key = site.run_id
+    assert site.actions() == [f"{key}:0 go subway", f"{key}:1 look menu", f"{key}:2 begin",
+                              f"{key}:2 buy tuna"]  # at least once: the robot sees the key
+
+
+@pytest.mark.slow
+def test_the_wait_expires_across_a_restart(site: Site) -> None:
+    site.started_and_killed("exec-a", DURABLE_WAIT="3")
+    time.sleep(3.5)  # the question's time runs out while no process runs the workflow
+    began = time.monotonic()
+    assert lines(site.start("serve", "exec-a"))[-1]["result"] == {"item": None, "again": None}
+    assert time.monotonic() - began < 3.0 + 2.5  # not a fresh 3 s wait after the launch
+    assert [line.split(" ", 1)[1] for line in site.actions()] == ["go subway", "look menu"]
 
 
 def test_where_dbos_keeps_its_state(tmp_path: Path) -> None:
@@ -131,3 +178,21 @@ def test_where_dbos_keeps_its_state(tmp_path: Path) -> None:
         system_database_url(":memory:")
     assert executor_id(8000).endswith(":8000")
     assert executor_id() != executor_id(8000)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="DBOS Transact keeps no executor liveness (no heartbeat "
+                   "or lease; DBOS Conductor, a hosted service, does that): recover_workflows "
+                   "takes a live executor's runs as readily as a dead one's")
+def test_a_live_executors_runs_are_not_taken(site: Site) -> None:
+    live = site.start("run", "exec-a")
+    assert live.stdout is not None
+    for line in live.stdout:
+        if line.strip() == "asked":
+            break
+    waiting_since(site)
+    survivor = site.start("recover", "exec-b", "exec-a")
+    assert survivor.stdout is not None
+    seen = [json.loads(survivor.stdout.readline()) for _ in range(3)]
+    survivor.kill()
+    assert seen[2] == {"recovered": []}, "exec-a is alive and waiting, yet its run was taken"

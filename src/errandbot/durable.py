@@ -144,6 +144,12 @@ class Client:
         found = self._started().list_workflows(workflow_ids=[run_id])
         return str(found[0].status) if found else None
 
+    def steps(self, run_id: str) -> list[str]:
+        """The names of the operations the run's workflow has recorded, in order (its robot
+        actions, ``DBOS.setEvent``, ``DBOS.sleep`` once a wait's deadline is stored, ...)."""
+        found = self._started().list_workflow_steps(run_id, load_output=False)
+        return [str(step["function_name"]) for step in found]
+
     def stop(self) -> None:
         """Close the connections."""
         if self._client is not None:
