@@ -210,20 +210,6 @@ def test_a_name_starting_small_where_print_sets_a_capital_is_offered_unsure() ->
     assert all(o.verified for o in checked) and len(checked) == 5
 
 
-def test_a_price_with_no_name_is_looked_at_again_only_where_its_name_can_stand() -> None:
-    """A board of priced rows and, far below, a price whose name was not read: the second look
-    covers the price's row and the room above it where a tag's name stands, not the rows at
-    the top, which were read whole."""
-    lines = []
-    for k, name in enumerate(["Chili Chicken", "Roast Beef", "Pad Thai", "Green Curry"]):
-        lines += [TextBox(name, 0.99, (100, 60 + 50 * k, 380, 100 + 50 * k)),
-                  TextBox(f"¥{580 + 10 * k}", 0.99, (700, 60 + 50 * k, 790, 100 + 50 * k))]
-    lines.append(TextBox("¥990", 0.99, (700, 860, 790, 900)))
-    region = ReaderVision().closer_region(Image.new("RGB", (1280, 960), "white"), lines)
-    assert region is not None
-    assert region[1] > 100 and region[3] >= 900 and region[0] <= 100 and region[2] >= 790
-
-
 def test_prices_under_items_follow_the_grid() -> None:
     """Three cans with their price buttons a line and a half below the name; over the fourth,
     whose name was not read, a word printed on the product stands far above the price."""

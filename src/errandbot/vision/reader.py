@@ -9,10 +9,8 @@ whichever pairs more), words the detector cut apart are joined, a smaller line r
 is its description, a same-size line right under a name is the rest of a wrapped name unless it
 sits a full row below (a title-case line measured a little smaller still is; a line read with low
 confidence never is); a price that a tilted row brings level with both a name and the smaller
-description under it is the name's. When the text is small for the detector, the text region is
-read a second time, contrast-stretched and enlarged; when a price was read with no name beside
-it, or a name beside unread ink or with low confidence, only the band where the missing name
-can stand, or the region around those names.
+description under it is the name's. When the text is small for the detector, or a price was read
+with no name beside it, the text region is read a second time, contrast-stretched and enlarged.
 
 Speed, on two shared cores: the models load once, in ``start``; onnxruntime runs one thread
 per model (a second, spin-waiting one cost more than it gave on a loaded machine); the
@@ -369,13 +367,11 @@ class ReaderVision:
 
     def closer_region(self, image: Image.Image, lines: list[TextBox]) -> Box | None:
         """The region worth a second, enlarged look, or None. It is worth one when the text is
-        small for the detector (then the whole text region); when a price was read with no
-        name beside it (a name that was there but not read: then the band where that name can
-        stand, the price's row across the text and as far above it as a name over a price tag
-        may stand); or when a name has unread text-like ink right above or below it
-        (``ink.unread_bands``: a label's other line not read) or was read with low confidence
-        (``unsure_names``): then around those. Only where the answer can change, since a
-        look at the whole frame costs as much as the first."""
+        small for the detector, when a price was read with no name beside it (a name that
+        was there but not read; the region then reaches as far above the price as a name over
+        a price tag may stand), or when a name has unread text-like ink right above or below
+        it (``ink.unread_bands``: a label's other line not read) or was read with low
+        confidence (``unsure_names``); then only around those."""
         if not lines:
             return None
         heights = sorted(_thickness(line) for line in lines)
@@ -384,34 +380,26 @@ class ReaderVision:
         shrink = min(1.0, self.det_side / max(width, height))
         small = median * shrink < self.small_text
         orphans = orphan_prices(lines)
-        reach = max(3 * median, 0.12 * max(width, height))
-        left = max(0, int(min(b.box[0] for b in lines) - reach))
-        right = min(width, int(max(b.box[2] for b in lines) + reach))
-        if small:
-            y0 = max(0, int(min([b.box[1] - reach for b in lines]
-                                + [p.box[1] - BELOW_LINES * p.height for p in orphans])))
-            y1 = min(height, int(max(b.box[3] for b in lines) + reach))
-            if max(right - left, y1 - y0) * shrink >= 0.9 * self.det_side:
+        if not small and not orphans:
+            self._bands = unread_bands(image, lines)
+            unread = [box for pair in self._bands for box in pair]
+            boxes = unread + unsure_names(lines)
+            if not boxes:
                 return None
-            return (left, y0, right, y1)
-        self._bands = unread_bands(image, lines)
-        boxes = [box for pair in self._bands for box in pair] + unsure_names(lines)
-        regions = []
-        if boxes:
             pad = 2 * median
-            regions.append((max(0, int(min(b[0] for b in boxes) - pad)),
-                            max(0, int(min(b[1] for b in boxes) - pad)),
-                            min(width, int(max(b[2] for b in boxes) + pad)),
-                            min(height, int(max(b[3] for b in boxes) + pad))))
-        if orphans:
-            regions.append((left, max(0, int(min(p.box[1] - BELOW_LINES * p.height
-                                                 for p in orphans) - 3 * median)),
-                            right, min(height, int(max(p.box[3] for p in orphans)
-                                                   + 3 * median))))
-        if not regions:
+            return (max(0, int(min(b[0] for b in boxes) - pad)),
+                    max(0, int(min(b[1] for b in boxes) - pad)),
+                    min(width, int(max(b[2] for b in boxes) + pad)),
+                    min(height, int(max(b[3] for b in boxes) + pad)))
+        pad = max(3 * median, 0.12 * max(width, height))
+        x0 = max(0, int(min(b.box[0] for b in lines) - pad))
+        y0 = max(0, int(min([b.box[1] - pad for b in lines]
+                            + [p.box[1] - BELOW_LINES * p.height for p in orphans])))
+        x1 = min(width, int(max(b.box[2] for b in lines) + pad))
+        y1 = min(height, int(max(b.box[3] for b in lines) + pad))
+        if small and max(x1 - x0, y1 - y0) * shrink >= 0.9 * self.det_side:
             return None
-        return (min(r[0] for r in regions), min(r[1] for r in regions),
-                max(r[2] for r in regions), max(r[3] for r in regions))
+        return (x0, y0, x1, y1)
 
     def look_closer(self, image: Image.Image, lines: list[TextBox]) -> list[TextBox]:
         """Read the text region again, contrast stretched and enlarged towards the detector's
