@@ -62,7 +62,7 @@ if [ "$(cat "$stamp" 2>/dev/null || true)" != "$want" ] || ! .venv/bin/python -c
     say "installing Python packages"
     if [ "$MODE" = all ]; then
         .venv/bin/pip install -q "$wheel"
-        .venv/bin/pip install -q -e ".[dev,web,local,mcp]"
+        .venv/bin/pip install -q -e ".[dev,web,local,mcp,durable]"
     else
         .venv/bin/pip install -q -e .
     fi
