@@ -1,4 +1,4 @@
-"""The people corpora (benchmarks/data/people.jsonl, people2.jsonl to people5.jsonl) are well
+"""The people corpora (benchmarks/data/people.jsonl, people2.jsonl to people6.jsonl) are well
 formed: fast checks, no model.
 
 Each file is checked on its own: every row parses, ids are unique, every place symbol an
@@ -6,7 +6,8 @@ expected call names exists in the row's world, every expected skill is a built-i
 variable an expected call names is in the row's text, and both worlds and both halves of the
 fixed split (dev / held-out) have rows. No errand text is in two files. people4 (written blind
 to stress several errands at once) and people5 (written blind in the voices of ten kinds of
-sender) are also checked for their stated make-up.
+sender), and people6 (written blind in ten more voices) are also checked for their stated
+make-up.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from errandbot.skills import SkillLibrary
 ROOT = Path(__file__).resolve().parents[1]
 CORPORA = [ROOT / "benchmarks" / "data" / name for name in ("people.jsonl", "people2.jsonl",
                                                                 "people3.jsonl", "people4.jsonl",
-                                                                "people5.jsonl")]
+                                                                "people5.jsonl", "people6.jsonl")]
 HOME = ROOT / "benchmarks" / "data" / "home.yaml"
 KEYS = {"id", "world", "text", "expect", "not_done", "tags", "alt"}
 TOKEN = re.compile(r"^(?P<skill>[a-z_]+)(?::(?P<arg>[^?]+))?(?P<optional>\?)?$")
@@ -182,3 +183,25 @@ def test_people5_has_its_stated_make_up() -> None:
     voices = [r["tags"][0] for r in rows]
     assert set(voices) == PERSONAS
     assert all(voices.count(p) == 20 for p in PERSONAS), {p: voices.count(p) for p in PERSONAS}
+
+
+VOICES6 = {"engineer", "nurse", "grandparent", "manager", "nonnative", "walking", "formal",
+           "texter", "teacher", "guest"}
+
+
+def test_people6_has_its_stated_make_up() -> None:
+    """people6: t001-t100 in eng2, t101-t200 in home, each half of it 60 doable, 25 partly doable
+    and 15 refusals, 30 leaving an @variable@, and 20 rows in each of ten voices."""
+    rows = _rows(ROOT / "benchmarks" / "data" / "people6.jsonl")
+    assert [r["id"] for r in rows] == [f"t{i:03d}" for i in range(1, 201)]
+    for world, ids in (("eng2", range(1, 101)), ("home", range(101, 201))):
+        mine = [r for r in rows if int(r["id"][1:]) in ids]
+        assert {r["world"] for r in mine} == {world}
+        kinds = [("refuse" if r["expect"] == "refuse" else "partly" if r["not_done"] else "doable")
+                 for r in mine]
+        assert (kinds.count("doable"), kinds.count("partly"), kinds.count("refuse")) == (60, 25, 15)
+        assert sum("@" in r["text"] for r in mine) >= 30, world
+        assert all(r["not_done"] == 0 for r in mine if r["expect"] == "refuse"), world
+    voices = [r["tags"][0] for r in rows]
+    assert set(voices) == VOICES6
+    assert all(voices.count(v) == 20 for v in VOICES6), {v: voices.count(v) for v in VOICES6}
