@@ -29,3 +29,12 @@ def test_a_source_the_plan_picks_from_passes() -> None:
     backend = FunctionPlanner(lambda request: RIGHT)
     plan = Planner(backend, SkillLibrary.builtin(), PlaceMap.named("eng2")).plan(ERRAND)
     assert plan.attempts == 1
+
+
+def test_a_move_to_where_the_robot_already_is_is_left_out() -> None:
+    steps = ["Go to the fridge", "Open the fridge", "Go to the fridge", "Pick @drink@",
+             "Close the fridge", "Go to the @user@", "Pass"]
+    plan = Planner(FunctionPlanner(lambda request: steps), SkillLibrary.builtin(),
+                   PlaceMap.named("eng2")).plan("Get me @drink@ from the fridge")
+    assert [c.skill for c in plan.calls] == ["go_to", "open", "pick", "close", "go_to", "pass"]
+    assert plan.steps == [s for i, s in enumerate(steps) if i != 2]

@@ -1038,3 +1038,28 @@ def test_short_questions_and_reasons(planner: Planner, text: str, expected: list
 def test_what_a_thing_is_for_changes_nothing(home: Planner) -> None:
     assert home.plan("Get Ken a @snack@ from the pantry for school.").steps == [
         "Go to the pantry", "Pick @snack@", "Go to Ken's room", "Find the person Ken", "Pass"]
+
+
+@pytest.mark.parametrize("opener", ["May I ask you to", "Would you be so good as to",
+                                    "I'd be grateful if you could"])
+def test_formal_openers(planner: Planner, opener: str) -> None:
+    assert planner.plan(f"{opener} fetch @drink@ from the fridge for me?").steps == [
+        "Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"]
+
+
+def test_numbered_steps_and_the_door_of_what_was_opened(planner: Planner) -> None:
+    plan = planner.plan("First, go to the fridge. Second, open it and take out @drink@. "
+                        "Third, shut the door. Lastly, hand it to me.")
+    assert [c.skill for c in plan.calls] == ["go_to", "open", "pick", "close", "go_to", "pass"]
+    assert plan.steps[3] == "Close it"
+
+
+def test_the_door_with_nothing_open_is_a_door(planner: Planner) -> None:
+    assert planner.plan("Close the door.").steps == ["Go to the door", "Close the door"]
+
+
+def test_inform_someone_is_telling_them(planner: Planner) -> None:
+    plan = planner.plan("Please inform Kurotobi that the demo moved to this afternoon.")
+    assert (plan.steps, plan.not_done) == (
+        ["Go to Kurotobi's desk", "Find the person Kurotobi",
+         "Say the demo moved to this afternoon"], [])

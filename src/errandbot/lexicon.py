@@ -155,7 +155,9 @@ POLITE_OPENERS = re.compile(
     r" possibly)?"
     r"(?: go ahead and| be so kind as to| be kind enough to| possibly| mind| be able to|"
     r" be a dear and)?|"
-    r"would you (?:mind|be able to|be so kind as to)|do you mind|"
+    r"would you (?:mind|be able to|be so kind as to|be so good as to|be good enough to)|"
+    r"do you mind|(?:may|might|could|can) i ask you to|be so good as to|"
+    r"(?:i|we)(?:'d| would) be (?:very |most |so )?grateful if you (?:could|would|can)|"
     r"(?:any chance|is there any chance|do you think) (?:you (?:could|can|might)|of you)|"
     r"i (?:was|am|'m) wondering if you (?:could|can|might)|i wonder if you (?:could|can)|"
     r"(?:can|could) i (?:ask|get) you to|(?:can|could) i (?:trouble|bother) you to|"
@@ -177,6 +179,7 @@ POLITE_OPENERS = re.compile(
     r"let's|let 's|let us|i ask you to|be so kind to|would you be a dear and|be a dear and|"
     r"what i'd (?:like you to )?do is|what i want (?:you to do )?is|what i need (?:you to do )?is|"
     r"here's what i need|the thing is|anyway|so first|first|then|next|after that|finally|"
+    r"(?:second|third|fourth|fifth|last)(?=,|$)|secondly|thirdly|lastly|"
     r"also|and)"
     r"(?:[,\s]+|$)",
     re.IGNORECASE,

@@ -573,10 +573,18 @@ def _actions_asked(instruction: str, calls: list[Call]) -> list[str]:
 
 def _without_repeated_moves(steps: list[str], calls: list[Call]) -> tuple[list[str], list[Call]]:
     """The plan without a move to where the robot already is ("Go to the fidge", then "Go to
-    the fridge": one place said two ways)."""
-    kept = [i for i, call in enumerate(calls) if not (
-        i and call.skill == "go_to" and calls[i - 1].skill == "go_to"
-        and call.args == calls[i - 1].args)]
+    the fridge": one place said two ways; "go to the fridge, open it, take out a tea": the
+    taking needs no second move)."""
+    kept: list[int] = []
+    here: dict[str, str] | None = None
+    for i, call in enumerate(calls):
+        if call.skill == "go_to":
+            if call.args == here:
+                continue
+            here = dict(call.args)
+        elif call.skill in {"guide", "follow"}:
+            here = None  # the robot ends where the person was taken or led it
+        kept.append(i)
     return [steps[i] for i in kept], [calls[i] for i in kept]
 
 

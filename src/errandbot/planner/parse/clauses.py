@@ -17,7 +17,7 @@ _LEXICON: dict[str, tuple[str, ...]] = {
            "come here", "come", "park yourself at", "park yourself by", "park at",
            "head over to", "head", "walk to", "walk into", "walk", "come to", "come back to",
            "come into", "drive to", "proceed to", "get to", "return to", "enter", "reach",
-           "approach", "visit", "run to", "get into", "get inside", "get near"),
+           "approach", "visit", "run to", "get into", "get inside", "get near", "nav to"),
     "bring": ("bring", "bring me", "bring us", "fetch", "fetch me", "carry", "get me",
               "hand me", "pass me", "give me", "bring back", "go fetch", "go and fetch",
               "go and bring", "go bring", "go get me"),

@@ -601,6 +601,15 @@ def _open_close(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 at += 1
             w.state.steps.insert(at, f"{action.verb} {head}")
             return
+    if concept == "close" and re.fullmatch(r"(?:the|its) (?:doors?|lid)",
+                                           (where.text if where else head).strip(), re.I):
+        open_verb = w.verb("open").verb
+        last = max((i for i, s in enumerate(w.state.steps) if s.startswith(f"{open_verb} ")),
+                   default=None)
+        if last is not None and not any(s.startswith(f"{action.verb} ")
+                                        for s in w.state.steps[last + 1:]):
+            w.emit(f"{action.verb} it")  # "open it, take out a tea, close the door": its door
+            return
     w.go(where.text if where else None)
     w.emit(f"{action.verb} {head}")
 

@@ -357,6 +357,8 @@ def _plain(text: str) -> str:
     X know" as "tell X", and "pop down to" as "go to"."""
     text = _PARTICLE.sub("", text)
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}", text)  # "let Inoue know ..."
+    text = re.sub(r"^(?:inform|notify)\s+(?=\S+\s+(?:that|about)\b)", "tell ", text,
+                  flags=re.IGNORECASE)  # "inform Inoue that the seminar moved"
     text = _POP_OVER.sub("go ", text)  # "pop down to the corner shop"
     text = _PEEK.sub("check ", text)  # "have a peek at the bedside table"
     text = re.sub(r"^(?:i|we) (?:need|want|would like|'d like) (?:someone|somebody|you) to\s+", "",
@@ -1009,7 +1011,8 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 continue
             text = forgot.group("thing")
         when = lexicon.TIME.search(text)
-        told = re.match(r"^(?:tell|say|ask|remind|let \S+ know)\b\s*\S", text, re.IGNORECASE)
+        told = re.match(r"^(?:tell|say|ask|remind|inform|notify|let \S+ know)\b\s*\S", text,
+                        re.IGNORECASE)
         if when is not None and told is not None and when.start() >= told.end() - 1:
             when = None  # "ask Inaba whether he has time this afternoon": what to ask
         if when is not None and not (text[: when.start()] + text[when.end():]).strip(" ,"):
