@@ -210,6 +210,23 @@ def test_a_name_starting_small_where_print_sets_a_capital_is_offered_unsure() ->
     assert all(o.verified for o in checked) and len(checked) == 5
 
 
+def test_a_price_centred_under_its_name_is_not_taken_for_the_next_tags() -> None:
+    """Price buttons under cans, each centred a few pixels left of its can's name: each is its
+    own can's, not the price of the can to its left (the middle of "¥140" lies left of the
+    middle of "Barley Tea", yet it stands under it)."""
+    lines = [TextBox("Matcha", 1.0, (684, 104, 756, 132)),
+             TextBox("Latte", 1.0, (690, 129, 747, 157)),
+             TextBox("Barley Tea", 1.0, (806, 104, 906, 135)),
+             TextBox("Cola", 1.0, (966, 102, 1017, 133)),
+             TextBox("Zero", 1.0, (965, 130, 1013, 156)),
+             TextBox("¥150", 0.9, (687, 220, 741, 245)),
+             TextBox("¥140", 0.9, (822, 220, 878, 245)),
+             TextBox("¥190", 0.9, (956, 218, 1015, 247))]
+    checked = check_answer(answer_from(lines, FOOD), MENU_KEYS)
+    assert _choosable(checked) == [("Matcha Latte", "¥150"), ("Barley Tea", "¥140"),
+                                   ("Cola Zero", "¥190")]
+
+
 def test_prices_under_items_follow_the_grid() -> None:
     """Three cans with their price buttons a line and a half below the name; over the fourth,
     whose name was not read, a word printed on the product stands far above the price."""

@@ -525,8 +525,9 @@ def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int,
     """A price with no name on its row at all goes to an unpriced name above it, the price
     overlapping the name's width or starting within three line heights after it (a price button
     under a can, the price under the name on a shelf tag): the best-aligned pairs first (the
-    price under the name or starting closest after it, one starting before the name only after
-    those; then the shorter step), so a price under one can is not taken by its neighbour. A
+    price under the name (its middle anywhere over the name, not only right of the name's
+    middle) or starting closest after it, one standing before the name only after those; then
+    the shorter step), so a price under one can is not taken by its neighbour. A
     badge ("HOT") or a line set larger than names are (a heading) never takes one, nothing
     already priced may stand between, and where three or more are paired, one much further
     below its name than the others is dropped (``GRID_SLACK``)."""
@@ -553,7 +554,7 @@ def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int,
             if _badge(seg) or seg.size > 1.3 * typical:
                 continue
             h = max(1.0, seg.height)
-            if price.center[0] >= seg.center[0]:  # under the name, or after it on the tag
+            if price.center[0] >= seg.box[0]:  # under the name, or after it on the tag
                 misalign = max(0.0, price.box[0] - seg.box[2]) / h
             else:  # before the name: the next tag's price, more likely
                 misalign = 2.0 + max(0.0, seg.box[0] - price.box[2]) / h
