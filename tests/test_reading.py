@@ -1063,3 +1063,21 @@ def test_inform_someone_is_telling_them(planner: Planner) -> None:
     assert (plan.steps, plan.not_done) == (
         ["Go to Kurotobi's desk", "Find the person Kurotobi",
          "Say the demo moved to this afternoon"], [])
+
+
+def test_a_wish_then_bring_me_one_is_one_errand(planner: Planner) -> None:
+    plan = planner.plan("I could use a cola, right? Grab me one from the fridge.")
+    assert plan.steps == ["Go to the fridge", "Find the cola", "Pick the cola",
+                          "Go to the @user@", "Pass"]
+
+
+def test_a_wish_then_another_thing_is_two(planner: Planner) -> None:
+    from errandbot.planner.parse.reading import read
+
+    assert read("I need a pen. Bring me a notebook too.").clauses == [
+        "bring me a pen", "Bring me a notebook too"]
+
+
+def test_wanting_to_do_something_oneself_is_no_thing_to_fetch(home: Planner) -> None:
+    plan = home.plan("Take me to the garden please, I want rest on the bench.")
+    assert [c.skill for c in plan.calls] == ["guide"]

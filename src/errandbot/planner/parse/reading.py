@@ -105,6 +105,13 @@ _FOR_THEM = re.compile(
     re.IGNORECASE)
 """What to do about someone's need, said after it ("... take her one", "get him one from the
 cafe"): the need already says it; only where from is new."""
+_FOR_ME = re.compile(
+    r"^(?:get|bring|fetch|grab|pass|hand|give|buy)(?:\s+(?:me|us))?"
+    r"\s+(?:one|some|it|them|a few)(?:\s+(?:up|over|back))?"
+    r"(?:\s+(?P<src>(?:from|out of)\s+.+?))?(?:\s+to\s+(?:me|us))?$",
+    re.IGNORECASE)
+"""What to do about the speaker's own wish, said after it ("I need a coffee ... bring me
+one"): the wish already says what; only where from is new."""
 """Someone else's need, which is a delivery to them ("Grandma needs her painkillers")."""
 _RELATIVE = re.compile(
     r"^(?:go|walk|head|move|run|drive|come)(?:\s+(?:up|down|upstairs|downstairs|outside|inside|"
@@ -1232,9 +1239,29 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             text = person.group("rest")
             reading.changed = True
         want = _WANT_THING.match(text)
+        wished = (want.group("thing") or want.group("thing2")) if want is not None else ""
+        first = wished.split()[0].lower() if wished.split() else ""
+        if want is not None and first in lexicon.UNCOVERED_VERBS and \
+                not any(first in kind for kind in lexicon.KINDS.values()):
+            want = None  # "I want sit on the bench": what the person will do, not a thing
+            if kept:
+                reading.changed = True
+                continue
         if want is not None and verb_of(text) is None:
-            text = f"bring me {want.group('thing') or want.group('thing2')}"
+            text = f"bring me {wished}"
             reading.changed = True
+            ahead = i
+            while ahead < len(pieces) and (
+                    _WHERE_IT_IS.match(_strip_polite(pieces[ahead])) or
+                    re.match(r"^there(?:'s| is| are)\s", pieces[ahead], re.IGNORECASE) or
+                    not _strip_polite(pieces[ahead]).strip(" ,.?!")):
+                ahead += 1  # "I need a coffee. There's a fridge here, right? Bring me one"
+            then = _FOR_ME.match(_plain(_strip_polite(pieces[ahead]))) \
+                if ahead < len(pieces) else None
+            if then is not None:
+                if then.group("src"):
+                    text = f"{text} {then.group('src')}"
+                del pieces[ahead]
         if correction and _ADDITION.search(text):
             # "actually, bring Ken a beer as well": more, not instead
             text = _ADDITION.sub("", text).strip(" ,")
