@@ -38,3 +38,16 @@ def test_a_move_to_where_the_robot_already_is_is_left_out() -> None:
                    PlaceMap.named("eng2")).plan("Get me @drink@ from the fridge")
     assert [c.skill for c in plan.calls] == ["go_to", "open", "pick", "close", "go_to", "pass"]
     assert plan.steps == [s for i, s in enumerate(steps) if i != 2]
+
+
+def test_a_move_to_the_person_at_their_desk_already_is_left_out() -> None:
+    world = PlaceMap.named("eng2")
+    desk = world.get(world.user_place).name
+    steps = ["Go to the fridge", "Pick @drink@", f"Go to {desk}", "Go to the @user@", "Pass"]
+    plan = Planner(FunctionPlanner(lambda request: steps), SkillLibrary.builtin(),
+                   world).plan(f"Take @drink@ from the fridge to {desk}")
+    assert plan.steps == ["Go to the fridge", "Pick @drink@", f"Go to {desk}", "Pass"]
+    back = ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass", f"Go to {desk}"]
+    plan = Planner(FunctionPlanner(lambda request: back), SkillLibrary.builtin(),
+                   world).plan(f"Bring me @drink@ from the fridge, then go to {desk}")
+    assert plan.steps == back  # where the person is may change by the run: both moves kept

@@ -1081,3 +1081,14 @@ def test_a_wish_then_another_thing_is_two(planner: Planner) -> None:
 def test_wanting_to_do_something_oneself_is_no_thing_to_fetch(home: Planner) -> None:
     plan = home.plan("Take me to the garden please, I want rest on the bench.")
     assert [c.skill for c in plan.calls] == ["guide"]
+
+
+def test_skill_names_typed_as_identifiers(home: Planner) -> None:
+    plan = home.plan("go_to the pantry, pick_up @snack@, then go_to the study desk and do the "
+                     "handover")
+    assert [c.skill for c in plan.calls] == ["go_to", "pick", "go_to", "pass"]
+    assert plan.steps[-2:] == ["Go to the study desk", "Pass"]
+
+
+def test_an_underscore_in_a_variable_is_kept(planner: Planner) -> None:
+    assert planner.plan("Bring me @cold_drink@ from the fridge").steps[1] == "Pick @cold_drink@"

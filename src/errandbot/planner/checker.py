@@ -249,7 +249,7 @@ class Planner:
             calls, reasons = self.check(doable, variables, steps, correction,
                                         getattr(self.backend, "last_source", "model") != "rules")
             if not reasons:
-                steps, calls = _without_repeated_moves(steps, calls)
+                steps, calls = _without_repeated_moves(steps, calls, self.world.user_place)
                 return Plan(instruction.strip(), steps, calls, variables, attempts=attempt,
                             rejected=rejected, not_done=list(reading.not_done))
             rejected.append(steps)
@@ -571,17 +571,21 @@ def _actions_asked(instruction: str, calls: list[Call]) -> list[str]:
             if found is not None and found[0] in _DONE_BY and not skills & _DONE_BY[found[0]]]
 
 
-def _without_repeated_moves(steps: list[str], calls: list[Call]) -> tuple[list[str], list[Call]]:
+def _without_repeated_moves(steps: list[str], calls: list[Call],
+                            user_place: str = "") -> tuple[list[str], list[Call]]:
     """The plan without a move to where the robot already is ("Go to the fidge", then "Go to
     the fridge": one place said two ways; "go to the fridge, open it, take out a tea": the
-    taking needs no second move)."""
+    taking needs no second move). A move to ``@user@`` right where the plan already took the
+    robot to ``user_place`` (the person's desk) is left out too."""
     kept: list[int] = []
-    here: dict[str, str] | None = None
+    here: str | None = None
     for i, call in enumerate(calls):
         if call.skill == "go_to":
-            if call.args == here:
-                continue
-            here = dict(call.args)
+            place = call.args.get("place")
+            if place is not None and (place == here or (
+                    place == f"@{USER}@" and user_place and here == user_place)):
+                continue  # (not the other way: where the person is may change by the run)
+            here = place
         elif call.skill in {"guide", "follow"}:
             here = None  # the robot ends where the person was taken or led it
         kept.append(i)

@@ -868,6 +868,12 @@ _ASIDE_NOT = re.compile(
 tea, not the coffee, from the fridge"): the clause goes on after it, so it replaces nothing."""
 
 
+_IDENTIFIER = re.compile(r"(?<![@/\w])([a-z]+)_([a-z]+)(?![\w@/])", re.IGNORECASE)
+"""A skill's name typed as its identifier ("go_to", "hand_over", "pick_up"), read as the words;
+an ``@a_variable@`` and a map symbol are left as they are."""
+_HANDOVER = re.compile(r"\b(?:do|make|complete|perform) (?:the|a) hand-?over\b", re.IGNORECASE)
+
+
 def read(instruction: str, kinds: Kinds | None = None) -> Reading:
     """Read ``instruction``: the clauses to plan, the parts not done, the released variables.
     ``kinds`` (from the world) tells places and people apart where a correction names one."""
@@ -883,6 +889,8 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         instruction = vocative.group("rest")  # "Michael, follow the guy ...": the robot's name
         reading.changed = True
     plain = _SPOKEN.sub(_spoken, instruction).strip()
+    plain = _IDENTIFIER.sub(r"\1 \2", plain)  # "go_to the desk and hand_over", as typed in a lab
+    plain = _HANDOVER.sub("hand it over", plain)  # "then do the handover"
     opener = _OPENER.match(plain)
     if opener is not None and verb_of(_strip_polite(plain[opener.end():])) is not None:
         plain = plain[opener.end():]  # "okay so go to subway ...", "so like go to the cafe"
