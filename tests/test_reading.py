@@ -1092,3 +1092,15 @@ def test_skill_names_typed_as_identifiers(home: Planner) -> None:
 
 def test_an_underscore_in_a_variable_is_kept(planner: Planner) -> None:
     assert planner.plan("Bring me @cold_drink@ from the fridge").steps[1] == "Pick @cold_drink@"
+
+
+def test_whose_desk_the_robot_went_to_is_who_her_means(planner: Planner) -> None:
+    plan = planner.plan("Go to Kurotobi's desk, say hello to him, then guide him to the "
+                        "fridge.")
+    assert plan.steps == ["Go to Kurotobi's desk", "Find the person Kurotobi", "Greet them",
+                          "Guide them to the fridge"]
+
+
+def test_handing_over_what_was_just_handed_over_is_said_once(planner: Planner) -> None:
+    plan = planner.plan("Take @drink@ from the fridge to Inoue and hand it to her.")
+    assert [c.skill for c in plan.calls] == ["go_to", "pick", "go_to", "find_person", "pass"]

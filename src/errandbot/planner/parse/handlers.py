@@ -95,6 +95,11 @@ def clause_steps(w: Writer, text: str) -> None:
             concept in {"open", "close"} and re.search(
                 r"\s(?:after|afterwards|behind you|when you'?re done|on your way out)$", low_rest)):
         w.flush()  # ("close it after": before the delivery, at the place just left open)
+    steps = w.state.steps
+    if concept == "deliver" and w.state.holding is None and steps and \
+            steps[-1] == w.verb("pass").verb and re.fullmatch(
+                r"(?:it|them)(?:\s+(?:over|across))?(?:\s+to\s+(?:him|her|them))?", low_rest):
+        return  # "take it to Inaba and hand it to him": the hand-over just written, said again
     if concept == "tell" and _HOW_MANY.match(low_rest):
         concept = c.concept = "count"
     handler = HANDLERS.get(concept)

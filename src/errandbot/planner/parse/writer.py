@@ -308,6 +308,10 @@ class Writer:
         self.state.here = place
         self.state.found = None
         self.state.person_here = False
+        owner = re.match(r"^(?:the\s+)?(?P<name>(?-i:[A-Z])[\w-]+)(?:'s|\u2019s)\s", place)
+        if owner is not None and self.state.person is None and \
+                lexicon.person_key(owner.group("name")) in self.request.people:
+            self.state.person = owner.group("name")  # "go to Inoue's desk, greet her": Inoue
 
     def flush(self) -> None:
         """Deliver to the person who asked what a "bring" left in hand with nobody named."""
