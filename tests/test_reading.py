@@ -1104,3 +1104,16 @@ def test_whose_desk_the_robot_went_to_is_who_her_means(planner: Planner) -> None
 def test_handing_over_what_was_just_handed_over_is_said_once(planner: Planner) -> None:
     plan = planner.plan("Take @drink@ from the fridge to Inoue and hand it to her.")
     assert [c.skill for c in plan.calls] == ["go_to", "pick", "go_to", "find_person", "pass"]
+
+
+def test_steps_numbered_in_words(home: Planner) -> None:
+    plan = home.plan("Step one, go to the pantry. Step two, pick up @snack@. Step three: bring "
+                     "it to Ken.")
+    assert [c.skill for c in plan.calls] == ["go_to", "pick", "go_to", "find_person", "pass"]
+
+
+def test_four_for_for_in_a_text_message(planner: Planner) -> None:
+    from errandbot.planner.parse.reading import read
+
+    assert read("get @drink@ 4 me from the fridge").clauses == ["get @drink@ for me from the fridge"]
+    assert read("get 4 cups from the counter").clauses == ["get 4 cups from the counter"]

@@ -180,6 +180,7 @@ POLITE_OPENERS = re.compile(
     r"what i'd (?:like you to )?do is|what i want (?:you to do )?is|what i need (?:you to do )?is|"
     r"here's what i need|the thing is|anyway|so first|first|then|next|after that|finally|"
     r"(?:second|third|fourth|fifth|last)(?=,|$)|secondly|thirdly|lastly|"
+    r"step (?:one|two|three|four|five|six|seven|eight|nine|ten|\d+)(?=[,:.]|$)|"
     r"also|and)"
     r"(?:[,\s]+|$)",
     re.IGNORECASE,

@@ -891,6 +891,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
     plain = _SPOKEN.sub(_spoken, instruction).strip()
     plain = _IDENTIFIER.sub(r"\1 \2", plain)  # "go_to the desk and hand_over", as typed in a lab
     plain = _HANDOVER.sub("hand it over", plain)  # "then do the handover"
+    plain = re.sub(r"(?<=\s)4(?=\s+(?:me|us|him|her|them)\b)", "for", plain)  # "a tea 4 me"
     opener = _OPENER.match(plain)
     if opener is not None and verb_of(_strip_polite(plain[opener.end():])) is not None:
         plain = plain[opener.end():]  # "okay so go to subway ...", "so like go to the cafe"
