@@ -1115,5 +1115,6 @@ def test_steps_numbered_in_words(home: Planner) -> None:
 def test_four_for_for_in_a_text_message(planner: Planner) -> None:
     from errandbot.planner.parse.reading import read
 
-    assert read("get @drink@ 4 me from the fridge").clauses == ["get @drink@ for me from the fridge"]
+    assert read("get @drink@ 4 me from the fridge").clauses == [
+        "get @drink@ for me from the fridge"]
     assert read("get 4 cups from the counter").clauses == ["get 4 cups from the counter"]
