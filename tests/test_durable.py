@@ -161,11 +161,13 @@ def test_killed_in_an_action_it_is_issued_again_with_its_key(site: Site) -> None
 
 @pytest.mark.slow
 def test_the_wait_expires_across_a_restart(site: Site) -> None:
-    site.started_and_killed("exec-a", DURABLE_WAIT="3")
-    time.sleep(3.5)  # the question's time runs out while no process runs the workflow
+    site.started_and_killed("exec-a", DURABLE_WAIT="8")
+    time.sleep(8.5)  # the question's time runs out while no process runs the workflow
     began = time.monotonic()
     assert lines(site.start("serve", "exec-a"))[-1]["result"] == {"item": None, "again": None}
-    assert time.monotonic() - began < 3.0 + 2.5  # not a fresh 3 s wait after the launch
+    # a fresh wait would take the whole 8 s after the launch; what is left is starting a
+    # process and recovering (seen up to 5.6 s on 2 cores at load 7)
+    assert time.monotonic() - began < 8.0
     assert [line.split(" ", 1)[1] for line in site.actions()] == ["go subway", "look menu"]
 
 
