@@ -99,8 +99,19 @@ def _clean_environment() -> None:
 _clean_environment()
 
 
+LONGEST_FIRST = ("test_crash.py", "test_usual.py", "test_web_browser.py", "test_ros2.py",
+                 "test_mcp.py", "test_hardening.py", "test_web_audit.py", "test_ros1.py",
+                 "test_web_server.py", "test_approvals.py", "test_planner_local.py",
+                 "test_planner_openai.py", "test_durable.py", "test_cli_e2e.py")
+"""The modules that take longest, longest first: with a file to a worker (``make test``), a
+long file started last would keep one worker busy while the others wait; order only, so a
+stale entry costs time, never a result."""
+
+
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """Give each test the markers of the heavy parts it runs."""
+    """Give each test the markers of the heavy parts it runs; the longest modules first."""
+    rank = {name: i for i, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))
     for item in items:
         names = set(MODULE_MARKS.get(item.path.name, ()))
         for fixture in getattr(item, "fixturenames", ()):

@@ -29,7 +29,6 @@ from errandbot.options import Option, format_prompt, outline, perceive
 from errandbot.robot.base import Robot
 from errandbot.skills import Expansion
 from errandbot.vision.base import Vision
-from errandbot.vision.reader import ReaderVision
 
 _SUFFIX = {"image/jpeg": "jpg", "image/png": "png", "image/webp": "webp"}
 
@@ -82,7 +81,11 @@ class Expander:
         self.robot = robot
         self.vision = vision
         self.images_dir = images_dir
-        self.reader: Vision = reader if reader is not None else ReaderVision()
+        if reader is None:
+            from errandbot.vision.reader import ReaderVision  # numpy and the OCR: when run
+
+            reader = ReaderVision()
+        self.reader: Vision = reader
 
     def look(self, variable: str, spec: Expansion, tag: str = "view") -> Looked:
         """Look (opening a container first if the skill says so) and read the options."""
