@@ -147,61 +147,41 @@ def test_the_corpora_share_no_text() -> None:
             seen[text] = f"{corpus.name} {row['id']}"
 
 
-def test_people4_has_its_stated_make_up() -> None:
-    """people4: r001-r100 in eng2, r101-r200 in home, each half of it 55 doable, 30 partly doable
-    and 15 refusals, a third leaving an @variable@ to fill on site."""
-    rows = _rows(ROOT / "benchmarks" / "data" / "people4.jsonl")
-    assert [r["id"] for r in rows] == [f"r{i:03d}" for i in range(1, 201)]
+def _made_up_of(name: str, prefix: str, kinds: tuple[int, int, int],
+                voices: set[str] | None = None) -> None:
+    """``name`` has ids ``prefix``001-200, 001-100 in eng2 and 101-200 in home, each world
+    ``kinds`` (doable, partly doable, refusals), at least 30 with an @variable@, refusals with
+    no ``not_done``; with ``voices``, 20 rows in each (the first tag names the sender)."""
+    rows = _rows(ROOT / "benchmarks" / "data" / name)
+    assert [r["id"] for r in rows] == [f"{prefix}{i:03d}" for i in range(1, 201)]
     for world, ids in (("eng2", range(1, 101)), ("home", range(101, 201))):
         mine = [r for r in rows if int(r["id"][1:]) in ids]
         assert {r["world"] for r in mine} == {world}
-        kinds = [("refuse" if r["expect"] == "refuse" else "partly" if r["not_done"] else "doable")
-                 for r in mine]
-        assert (kinds.count("doable"), kinds.count("partly"), kinds.count("refuse")) == (55, 30, 15)
+        made = [("refuse" if r["expect"] == "refuse" else "partly" if r["not_done"] else "doable")
+                for r in mine]
+        assert (made.count("doable"), made.count("partly"), made.count("refuse")) == kinds
         assert sum("@" in r["text"] for r in mine) >= 30, world
         assert all(r["not_done"] == 0 for r in mine if r["expect"] == "refuse"), world
+    if voices is not None:
+        said = [r["tags"][0] for r in rows]
+        assert set(said) == voices
+        assert all(said.count(v) == 20 for v in voices), {v: said.count(v) for v in voices}
 
 
-PERSONAS = {"professor", "student", "visitor", "parent", "teen", "elderly", "child",
-            "receptionist", "cleaner", "labtech"}
+def test_people4_has_its_stated_make_up() -> None:
+    """people4: 55 doable, 30 partly doable and 15 refusals per world."""
+    _made_up_of("people4.jsonl", "r", (55, 30, 15))
 
 
 def test_people5_has_its_stated_make_up() -> None:
-    """people5: s001-s100 in eng2, s101-s200 in home, each half of it 55 doable, 30 partly doable
-    and 15 refusals, at least 30 leaving an @variable@, and 20 rows in each of ten voices (the
-    first tag names the sender)."""
-    rows = _rows(ROOT / "benchmarks" / "data" / "people5.jsonl")
-    assert [r["id"] for r in rows] == [f"s{i:03d}" for i in range(1, 201)]
-    for world, ids in (("eng2", range(1, 101)), ("home", range(101, 201))):
-        mine = [r for r in rows if int(r["id"][1:]) in ids]
-        assert {r["world"] for r in mine} == {world}
-        kinds = [("refuse" if r["expect"] == "refuse" else "partly" if r["not_done"] else "doable")
-                 for r in mine]
-        assert (kinds.count("doable"), kinds.count("partly"), kinds.count("refuse")) == (55, 30, 15)
-        assert sum("@" in r["text"] for r in mine) >= 30, world
-        assert all(r["not_done"] == 0 for r in mine if r["expect"] == "refuse"), world
-    voices = [r["tags"][0] for r in rows]
-    assert set(voices) == PERSONAS
-    assert all(voices.count(p) == 20 for p in PERSONAS), {p: voices.count(p) for p in PERSONAS}
-
-
-VOICES6 = {"engineer", "nurse", "grandparent", "manager", "nonnative", "walking", "formal",
-           "texter", "teacher", "guest"}
+    """people5: 55 doable, 30 partly doable and 15 refusals per world, in ten voices."""
+    _made_up_of("people5.jsonl", "s", (55, 30, 15), {
+        "professor", "student", "visitor", "parent", "teen", "elderly", "child", "receptionist",
+        "cleaner", "labtech"})
 
 
 def test_people6_has_its_stated_make_up() -> None:
-    """people6: t001-t100 in eng2, t101-t200 in home, each half of it 60 doable, 25 partly doable
-    and 15 refusals, 30 leaving an @variable@, and 20 rows in each of ten voices."""
-    rows = _rows(ROOT / "benchmarks" / "data" / "people6.jsonl")
-    assert [r["id"] for r in rows] == [f"t{i:03d}" for i in range(1, 201)]
-    for world, ids in (("eng2", range(1, 101)), ("home", range(101, 201))):
-        mine = [r for r in rows if int(r["id"][1:]) in ids]
-        assert {r["world"] for r in mine} == {world}
-        kinds = [("refuse" if r["expect"] == "refuse" else "partly" if r["not_done"] else "doable")
-                 for r in mine]
-        assert (kinds.count("doable"), kinds.count("partly"), kinds.count("refuse")) == (60, 25, 15)
-        assert sum("@" in r["text"] for r in mine) >= 30, world
-        assert all(r["not_done"] == 0 for r in mine if r["expect"] == "refuse"), world
-    voices = [r["tags"][0] for r in rows]
-    assert set(voices) == VOICES6
-    assert all(voices.count(v) == 20 for v in VOICES6), {v: voices.count(v) for v in VOICES6}
+    """people6: 60 doable, 25 partly doable and 15 refusals per world, in ten more voices."""
+    _made_up_of("people6.jsonl", "t", (60, 25, 15), {
+        "engineer", "nurse", "grandparent", "manager", "nonnative", "walking", "formal",
+        "texter", "teacher", "guest"})
