@@ -487,28 +487,34 @@ class Planner:
                 place = self.world.user_place
             if place and place.startswith("/"):
                 went.append(self.world.get(place))
+        # named, but not as where to go or where from ("the box", "me"), is not asked for
+        return [f"the plan does not go to {group[0].name!r}, which the errand names"
+                for group in self._places_named(instruction, calls, _LOCATIVE_BEFORE)
+                if not any(_near(p, group) for p in went)]
+
+    def _places_named(self, instruction: str, calls: list[Call],
+                      before: Callable[[str], re.Pattern[str]]) -> list[list[Place]]:
+        """The place phrases of ``instruction`` (each as the places it may name) that a
+        ``before`` pattern of one of their names finds in it, leaving out floors and what the
+        plan acts on as a thing or a person (a place of the map that is also a name)."""
         handled = " ".join(normalize(v) for call in calls for key, v in call.args.items()
                            if key != "place")
-        reasons = []
+        text = normalize(instruction)
+        out = []
         for group in self.world.mention_groups(instruction):
-            if group and group[0].kind == "floor":
+            if not group or group[0].kind == "floor":
                 continue
             names = {normalize(n) for g in group for n in (g.name, *g.aliases)} - {""}
             if any(re.search(rf"(?<!\S){re.escape(n)}(?!\S)", handled) for n in names):
-                continue  # a thing or a person the plan acts on, that the map also lists
-            if not any(_LOCATIVE_BEFORE(n).search(normalize(instruction)) for n in names):
-                continue  # named, but not as where to go or where from ("the box", "me")
-            if not any(p.symbol == g.symbol or (p.floor == g.floor and math.hypot(
-                    p.x - g.x, p.y - g.y) <= NEARBY_M) for p in went for g in group):
-                reasons.append(f"the plan does not go to {group[0].name!r}, which the errand names")
-        return reasons
+                continue
+            if any(before(n).search(text) for n in names):
+                out.append(group)
+        return out
 
     def _sources_unused(self, instruction: str, calls: list[Call]) -> list[str]:
         """A place the errand says to get something from ("from the kitchen", "out of the
         fridge") where the plan does nothing but set things down, or nothing at all: the plan
         has the source and the destination the other way round, or takes the thing elsewhere."""
-        reasons = []
-        text = normalize(instruction)
         acts: list[tuple[Place, str]] = []
         here = self.world.get(self.world.start)
         for call in calls:
@@ -519,30 +525,25 @@ class Planner:
                 here = self.world.get(place)
             elif call.skill != "go_to":
                 acts.append((here, call.skill))
-        handled = " ".join(normalize(v) for call in calls for key, v in call.args.items()
-                           if key != "place")
-        for group in self.world.mention_groups(instruction):
-            if not group or group[0].kind == "floor":
-                continue
-            names = {normalize(n) for g in group for n in (g.name, *g.aliases)} - {""}
-            if any(re.search(rf"(?<!\S){re.escape(n)}(?!\S)", handled) for n in names):
-                continue  # a thing or a person the plan acts on
-            if not any(_FROM_BEFORE(n).search(text) for n in names):
-                continue
-            there = {skill for p, skill in acts for g in group if p.symbol == g.symbol or (
-                p.floor == g.floor and math.hypot(p.x - g.x, p.y - g.y) <= NEARBY_M)}
-            if not there - {"place", "pass", "say"}:
-                reasons.append(f"the plan gets nothing from {group[0].name!r}, which the "
-                               f"errand says to get it from")
-        return reasons
+        return [f"the plan gets nothing from {group[0].name!r}, which the errand says to get "
+                f"it from" for group in self._places_named(instruction, calls, _FROM_BEFORE)
+                if not {skill for p, skill in acts if _near(p, group)} - {"place", "pass", "say"}]
+
+
+def _near(place: Place, group: list[Place]) -> bool:
+    """Whether ``place`` is one of ``group`` or within ``NEARBY_M`` of one on its floor."""
+    return any(place.symbol == g.symbol or (place.floor == g.floor and math.hypot(
+        place.x - g.x, place.y - g.y) <= NEARBY_M) for g in group)
+
+
+_FROM_PREPS = "|".join(sorted({w for p in lexicon.PREPOSITIONS for w in p.split()}
+                              | lexicon.PARTICLES, key=len, reverse=True))
 
 
 def _FROM_BEFORE(name: str) -> re.Pattern[str]:  # noqa: N802  (reads as a pattern)
     """A place name after "from" or "out of" (a word or two between, none of them another
     preposition: "from the fridge to Ken's room" gets nothing from Ken's room)."""
-    preps = "|".join(sorted({w for p in lexicon.PREPOSITIONS for w in p.split()}
-                            | lexicon.PARTICLES, key=len, reverse=True))
-    return re.compile(rf"(?<!\S)(?:from|out of)(?:\s+(?!(?:{preps})(?!\S))\S+){{0,2}}?"
+    return re.compile(rf"(?<!\S)(?:from|out of)(?:\s+(?!(?:{_FROM_PREPS})(?!\S))\S+){{0,2}}?"
                       rf"\s+{re.escape(name)}(?!\S)")
 
 
