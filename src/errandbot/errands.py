@@ -243,7 +243,7 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
         bindings={USER: choices[USER]} if USER in choices else {},
         approve=approve or approved, choices=dict(choices), robot_state=state,
         answer_timeout=app.timeout, sent_at=sent_at, person=person,
-        error=None if approved else f"the plan needs approval (errandbot runs approve {run_id})",
+        error=None if approved else _needs_approval(run_id),
     )
     app.runs.create(record, approval_timeout=None if approved else app.timeout)
     if effort:  # the first decision waited from the sending
@@ -257,6 +257,11 @@ def errand(app: App, instruction: str, channel: Channel, transcript: Transcript 
         report.question = app.runs.question(run_id)
         return report
     return execute(app, record, report, channel, transcript, robot)
+
+
+def _needs_approval(run_id: str) -> str:
+    """What a run waiting for its plan's approval tells the person."""
+    return f"the plan needs approval (errandbot runs approve {run_id})"
 
 
 def _standing(app: App, person: str | None, run_id: str, task_id: int | None,
@@ -360,7 +365,7 @@ def resume(app: App, run_id: str, channel_for: Callable[[dict[str, str]], Channe
         decision = app.runs.approval(record.run_id)
         if decision is None:
             report.status = RunStatus.WAITING
-            report.error = f"the plan needs approval (errandbot runs approve {record.run_id})"
+            report.error = _needs_approval(record.run_id)
             report.question = app.runs.ask_approval(record.run_id, app.timeout, report.error)
             return report
         if decision != APPROVE:
