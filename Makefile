@@ -8,6 +8,10 @@
 # module fixtures (a ROS master, a browser, the model) start once.
 WORKERS = -n auto --maxprocesses 4 --dist loadfile
 
+# mypy keeps its incremental cache in the user's cache directory, so a fresh clone checks again
+# only the modules that differ from the last checkout checked (15 s of CPU otherwise).
+MYPY = MYPY_CACHE_DIR="$${XDG_CACHE_HOME:-$$HOME/.cache}/errandbot/mypy" .venv/bin/mypy
+
 FAST = not model and not ocr and not postgres and not ros and not ros2 and not browser and not eus and not slow
 
 setup:
@@ -21,14 +25,14 @@ test: setup
 	@bash scripts/ros-deps.sh
 	@bash scripts/ros2-deps.sh
 	.venv/bin/ruff check src tests benchmarks
-	.venv/bin/mypy
+	$(MYPY)
 	.venv/bin/python -m pytest -q $(WORKERS)
 
 check:
 	.venv/bin/ruff check src tests benchmarks
-	.venv/bin/mypy
+	$(MYPY)
 	.venv/bin/python -m pytest -q -m "$(FAST)"
 
 lint: setup
 	.venv/bin/ruff check src tests benchmarks
-	.venv/bin/mypy
+	$(MYPY)
