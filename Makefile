@@ -12,6 +12,10 @@ WORKERS = -n auto --maxprocesses 4 --dist loadfile
 # only the modules that differ from the last checkout checked (15 s of CPU otherwise).
 MYPY = MYPY_CACHE_DIR="$${XDG_CACHE_HOME:-$$HOME/.cache}/errandbot/mypy" .venv/bin/mypy
 
+# The package compiled once before the tests: where PYTHONDONTWRITEBYTECODE is set, each of the
+# suite's hundreds of errandbot processes would otherwise compile it again (a tenth of a second).
+COMPILE = .venv/bin/python -m compileall -q -j 0 src
+
 FAST = not model and not ocr and not postgres and not ros and not ros2 and not browser and not eus and not slow
 
 setup:
@@ -26,11 +30,13 @@ test: setup
 	@bash scripts/ros2-deps.sh
 	.venv/bin/ruff check src tests benchmarks
 	$(MYPY)
+	$(COMPILE)
 	.venv/bin/python -m pytest -q $(WORKERS)
 
 check:
 	.venv/bin/ruff check src tests benchmarks
 	$(MYPY)
+	$(COMPILE)
 	.venv/bin/python -m pytest -q -m "$(FAST)"
 
 lint: setup

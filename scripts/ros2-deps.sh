@@ -62,7 +62,7 @@ then
   # uv (scripts/setup.sh keeps it in the user's cache) installs the hundred wheels in seconds.
   UV="${XDG_CACHE_HOME:-$HOME/.cache}/errandbot/uv/bin/uv"
   install=("$VENV/bin/pip" install -q)
-  if [ -x "$UV" ]; then install=("$UV" pip install -q --python "$PY"); fi
+  if [ -x "$UV" ]; then install=("$UV" pip install -q --compile-bytecode --python "$PY"); fi
   if ! "${install[@]}" "${WHEELS[@]}" >"$log" 2>&1; then
     grep -v '^WARNING: Location' "$log" >&2 || true
     rm -f "$log"

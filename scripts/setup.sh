@@ -45,7 +45,7 @@ if [ ! -x "$UV" ]; then
     { "$PY" -m venv "$CACHE/uv" && "$CACHE/uv/bin/pip" install -q uv 2>/dev/null; } || rm -rf "$CACHE/uv"
 fi
 pipi() {
-    if [ -x "$UV" ] && "$UV" pip install -q --python .venv/bin/python "$@"; then return; fi
+    if [ -x "$UV" ] && "$UV" pip install -q --compile-bytecode --python .venv/bin/python "$@"; then return; fi
     .venv/bin/pip install -q "$@"
 }
 
