@@ -308,13 +308,31 @@ def test_one_verb_for_two_errands_and_an_if_that_asks(home: Planner, text: str,
 
 
 @pytest.mark.parametrize("text,expected", [
+    ("Count the chairs in the kitchen and tell me how many there are.",
+     ["Go to the kitchen", "Count the chairs", "Go to the @user@", "Say how many there are"]),
+    ("Go to the kitchen, have a look at the kettle, then come back and tell me.",
+     ["Go to the kitchen", "Observe the kettle", "Go to the @user@", "Say what you found"]),
+])
+def test_what_a_look_finds_is_brought_back_to_the_person(home: Planner, text: str,
+                                                         expected: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+def test_how_many_of_nothing_counted_is_not_read(home: Planner) -> None:
+    with pytest.raises(PlanError):
+        home.plan("Tell me how many there are.")
+
+
+@pytest.mark.parametrize("text,expected", [
     ("A visitor is waiting down at the 1F elevator hall. Guide them up to Professor Inaba's "
      "desk, please.", ["Go to the 1F elevator hall", "Find the visitor",
                        "Guide them to Professor Inaba's desk"]),
     ("let inoue know the seminar starts at four", ["Go to Inoue's desk",
                                                    "Find the person Inoue",
                                                    "Say the seminar starts at four"]),
-    ("Check the fridge and let me know.", ["Go to the fridge", "Observe the fridge"]),
+    ("Check the fridge and let me know.", ["Go to the fridge", "Observe the fridge",
+                                           "Go to the @user@", "Say what you found"]),
 ])
 def test_how_people_type_and_talk_in_the_lab(planner: Planner, text: str,
                                              expected: list[str]) -> None:

@@ -277,6 +277,13 @@ def _count(w: Writer, c: Clause, text: str) -> None:
         if doing:
             what = f"{what} {doing}"
     what = re.sub(r"\s+(?:there are|are there)$", "", what.strip())
+    if re.fullmatch(r"(?:there (?:are|is)|are there|(?:of )?them|(?:of )?those)", what,
+                    re.IGNORECASE):
+        # "count the cups and tell me how many there are": the count just made, reported
+        if not w.state.steps or not w.state.steps[-1].startswith(w.verb("count").verb):
+            raise Unparsed("how many of what")
+        w.report("how many there are")
+        return
     w.go(where.text if where else None)
     w.emit(f"{w.verb('count').verb} the {strip_det(what)}")
     if re.match(r"^(?:tell|say|report|check|see|find out|work out|let me know|how)\b", text,

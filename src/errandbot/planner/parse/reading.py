@@ -290,7 +290,7 @@ _WHOEVER = re.compile(r"\bwhoever(?:'s|\u2019s| is)\s+(?=(?:at|on|in|by|near|sit
 
 _REPORT_BACK = re.compile(
     r"^(?:tell me|report back|report|get back to me)(?: what you (?:find|see))?$", re.IGNORECASE)
-"""A request to report with nothing more to say: after looking, the looking skill reports."""
+"""A request to report with nothing more to say: after a look, come back and say what it found."""
 _LET_KNOW = re.compile(r"^let\s+(?P<who>.+?)\s+know(?:\s+that)?(?=\s|$)", re.IGNORECASE)
 _PICK_ME_UP = re.compile(r"^pick\s+(?P<who>me|us)\s+up\s+", re.IGNORECASE)
 _GO_AND = re.compile(r"^(?:go|come|run)\s+(?:and\s+)?(?=(?:buy|order|fetch|grab|tell|ask|greet|"
@@ -1149,8 +1149,9 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             continue
         if _REPORT_BACK.match(text) and kept and (verb_of(kept[-1]) or ("",))[0] in {
                 "observe", "find", "count", "answer"}:
-            reading.changed = True  # "check the fridge and let me know": looking reports
-            continue
+            # "check the fridge and let me know": come back and say what the look found
+            text = "tell me what you found"
+            reading.changed = True
         if lexicon.CANCEL.match(text):
             # "never mind" takes back what came before; "never mind the coffee", the coffee
             rest = lexicon.CANCEL.sub("", text).strip(" ,")
