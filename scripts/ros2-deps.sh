@@ -98,7 +98,12 @@ for path in pathlib.Path(sys.prefix, "share").rglob("*"):
         continue
     for old, new in swaps:
         text = text.replace(old, new)
-    path.write_text(text, encoding="utf-8")
+    # A new file in the old one's place: uv hard-links what it installs to its cache, and
+    # writing into the file would rewrite the cache's copy for every later .venv.
+    fresh = path.with_name(path.name + ".errandbot-new")
+    fresh.write_text(text, encoding="utf-8")
+    fresh.chmod(path.stat().st_mode)
+    fresh.replace(path)
     changed += 1
 if changed:
     print(f"[ros2-deps] rewrote the build host's paths in {changed} files")
@@ -134,8 +139,9 @@ for pkg in nav2_msgs errandbot_msgs; do
   fi
   if [ "$(cat "$VENV/.errandbot-ros2-$pkg" 2>/dev/null || true)" != "$HASH" ]; then
     say "installing $pkg into $VENV"
-    cp -a "$PREFIX/lib/." "$VENV/lib/"  # the libraries and lib/python3.11/site-packages
-    cp -a "$PREFIX/share/." "$VENV/share/"
+    # --remove-destination: a file already there may be hard-linked to uv's cache
+    cp -a --remove-destination "$PREFIX/lib/." "$VENV/lib/"  # libraries and site-packages
+    cp -a --remove-destination "$PREFIX/share/." "$VENV/share/"
     echo "$HASH" > "$VENV/.errandbot-ros2-$pkg"
   fi
 done
