@@ -307,6 +307,28 @@ def test_one_verb_for_two_errands_and_an_if_that_asks(home: Planner, text: str,
     assert (plan.steps, plan.not_done) == (expected, [])
 
 
+@pytest.mark.parametrize("text,expected,not_done", [
+    ("After you have taken the cola to Grandma, bring me the cookies.",
+     ["Go to the fridge", "Find the cola", "Pick the cola", "Go to Grandma's armchair",
+      "Find the person Grandma", "Pass", "Go to the pantry", "Find the cookies",
+      "Pick the cookies", "Go to the @user@", "Pass"], []),
+    ("As soon as you've fed the cat, bring me the cookies.",
+     ["Go to the pantry", "Find the cookies", "Pick the cookies", "Go to the @user@", "Pass"],
+     ["feed the cat"]),
+    ("After you have seen Grandma, bring me the cookies.",
+     ["Go to the pantry", "Find the cookies", "Pick the cookies", "Go to the @user@", "Pass"],
+     ["After you have seen Grandma"]),
+    ("When you've finished that, bring me the cookies.",
+     ["Go to the pantry", "Find the cookies", "Pick the cookies", "Go to the @user@", "Pass"], []),
+    ("Once you're in the garden, find Mum.", ["Go to the garden", "Find the person Mum"], []),
+])
+def test_what_is_done_once_something_else_is_done_first(home: Planner, text: str,
+                                                        expected: list[str],
+                                                        not_done: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, [n.text for n in plan.not_done]) == (expected, not_done)
+
+
 @pytest.mark.parametrize("text,expected", [
     ("Count the chairs in the kitchen and tell me how many there are.",
      ["Go to the kitchen", "Count the chairs", "Go to the @user@", "Say how many there are"]),

@@ -36,10 +36,38 @@ _PIECES = re.compile(
     re.IGNORECASE,
 )
 _TEMPORAL = re.compile(
-    r"^(?:when|once|after|as soon as) (?:you|you've|you're|you are|you have)\s+"
+    r"^(?:when|once|after|as soon as) (?:you've|you're|you are|you have|you)\s+"
     r"(?:(?:get|got|arrive|are|reach|reached|gotten|been) )?(?:(?:to|at|in|into) )?(?P<rest>.*)$",
     re.IGNORECASE,
 )
+_DONE = re.compile(r"^(?:there|here|back|done|finished|(?:done|finished)(?: with)? (?:that|"
+                   r"this|it|them|those))$", re.IGNORECASE)
+"""The rest of "when you're done", "once you've finished that": nothing more to do first."""
+_PARTICIPLES = {"taken": "take", "brought": "bring", "got": "get", "gotten": "get",
+                "given": "give", "bought": "buy", "put": "put", "done": "do", "made": "make",
+                "fed": "feed", "found": "find", "told": "tell", "shut": "shut", "set": "set",
+                "sent": "send", "left": "leave", "thrown": "throw", "swept": "sweep",
+                "hung": "hang", "wiped": "wipe"}
+"""Irregular past participles of the verbs people give robots ("once you've taken ...")."""
+
+
+def _done_first(rest: str) -> str | None:
+    """The action of "once you've taken the cola to Grandma", in the present ("take the cola
+    to Grandma"), or None when ``rest`` does not open with a verb in the past."""
+    word, _, tail = rest.partition(" ")
+    low = word.lower()
+    candidates = [_PARTICIPLES[low]] if low in _PARTICIPLES else []
+    if low.endswith("ed") and len(low) > 4:
+        stem = low[:-2]
+        candidates += [stem, low[:-1], stem[:-1] if stem[-1:] == stem[-2:-1] else stem,
+                       stem[:-1] + "y" if stem.endswith("i") else stem]
+    for base in candidates:
+        text = f"{base} {tail}".strip()
+        if verb_of(text) is not None or base in lexicon.UNCOVERED_VERBS:
+            return text
+    return None
+
+
 _FORGET = re.compile(r"^(?:please )?(?:don't|do not|dont) forget to\s+", re.IGNORECASE)
 _WANT_THING = re.compile(
     r"^(?:i|we)(?:\s+would like|'d like|\s+want|\s+need|\s+would love|'d love|\s+could use|"
@@ -594,7 +622,7 @@ def _statement(text: str) -> bool:
     cold one" is not a statement: it has no verb, and is kept for the parser to refuse)."""
     return verb_of(text) is None and _uncovered(text) is None \
         and bool(_FINITE.search(text) or _PAST.match(text)) \
-        and not VARIABLE.search(text) and _condition(text) is None \
+        and not VARIABLE.search(text) and _condition(text) is None and not _TEMPORAL.match(text) \
         and not re.match(r"^there(?:'s| is| are)\b", text, re.IGNORECASE)  # the parser's context
 
 
@@ -1240,9 +1268,17 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         if temporal is not None:
             rest = temporal.group("rest").strip(" ,")
             reading.changed = True
-            if not rest or rest.lower() in {"there", "here", "done", "finished", "back"}:
+            if not rest or _DONE.match(rest):
                 continue
-            text = f"go to {rest}"
+            done = _done_first(rest)
+            if done is None and re.match(r"^(?:\w+ed|\w+en|seen|been|met|had|\w+ought)\s",
+                                         rest, re.IGNORECASE):
+                reading.not_done.append(NotDone(text, "the robot cannot tell what it is to do "
+                                                      "first"))
+                continue
+            # "once you've put the milk away, ...": that is done first; "when you get to
+            # the kitchen, ...": going there is
+            text = done if done is not None else f"go to {rest}"
         person = _FIRST_PERSON.match(text)
         if person is not None and (verb_of(person.group("rest")) is not None or
                                    _uncovered(person.group("rest")) is not None):
