@@ -308,6 +308,19 @@ def test_one_verb_for_two_errands_and_an_if_that_asks(home: Planner, text: str,
 
 
 @pytest.mark.parametrize("text,expected,not_done", [
+    ("Go check the fridge.", ["Go to the fridge", "Observe the fridge"], []),
+    ("Go find Professor Inaba.", ["Go to Inaba's desk", "Find the person Professor Inaba"], []),
+    ("Bring me @drink@ and then go charge yourself.",
+     ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"], ["charge yourself"]),
+])
+def test_go_and_a_verb_is_what_to_do_not_where_to_go(planner: Planner, text: str,
+                                                    expected: list[str],
+                                                    not_done: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, [n.text for n in plan.not_done]) == (expected, not_done)
+
+
+@pytest.mark.parametrize("text,expected,not_done", [
     ("After you have taken the cola to Grandma, bring me the cookies.",
      ["Go to the fridge", "Find the cola", "Pick the cola", "Go to Grandma's armchair",
       "Find the person Grandma", "Pass", "Go to the pantry", "Find the cookies",

@@ -426,6 +426,15 @@ def _plain(text: str) -> str:
     text = _HELP_TO.sub(lambda m: f"guide {m.group('who') or m.group('walked')} to ", text)
     text = _PICK_ME_UP.sub(lambda m: f"get {m.group('who')} ", text)  # "pick me up a sandwich"
     text = _GO_AND.sub("", text)  # "go buy me @food@"
+    going = re.match(r"^(?:go|come|run)\s+(?:and\s+)?(?P<rest>\S.*)$", text, re.IGNORECASE)
+    then = verb_of(going.group("rest")) if going is not None else None
+    if going is not None and not _GO_AND_WAIT.match(text) and (
+            _uncovered(going.group("rest")) is not None or
+            (then is not None and then[0] != "go" and
+             not re.match(r"(?:to|by|up|down|into|onto)\b", then[2], re.IGNORECASE))):
+        # "go check the fridge", "go charge yourself": what to do there, not where to go
+        # ("go close to the window" goes)
+        text = going.group("rest")
     text = _HAVE_IT.sub(lambda m: f"bring {m.group('it')} to", text)  # "have it brought to"
     if not re.match(r"^(?:tell|ask|say|remind|let)\b", text, re.IGNORECASE):
         text = _FOR_A_MEAL.sub("", text)  # "put @drink@ on the table for breakfast"
