@@ -3,6 +3,9 @@ compiler, world and checks; no model)."""
 
 from __future__ import annotations
 
+import pytest
+
+from errandbot.errors import PlanError
 from errandbot.places import PlaceMap
 from errandbot.planner.base import PlanRequest
 from errandbot.planner.checker import Planner
@@ -51,3 +54,21 @@ def test_a_move_to_the_person_at_their_desk_already_is_left_out() -> None:
     plan = Planner(FunctionPlanner(lambda request: back), SkillLibrary.builtin(),
                    world).plan(f"Bring me @drink@ from the fridge, then go to {desk}")
     assert plan.steps == back  # where the person is may change by the run: both moves kept
+
+
+
+def test_a_thing_set_down_where_it_was_picked_up_is_sent_back() -> None:
+    stay = ["Go to the fridge", "Pick the mug", "Place it"]
+    planner = Planner(FunctionPlanner(lambda request: stay), SkillLibrary.builtin(),
+                      PlaceMap.named("eng2"), max_retries=0)
+    with pytest.raises(PlanError, match=r"sets 'mug' down where it was picked up \(the "
+                                        r"fridge\): the errand does not say where it is now"):
+        planner.plan("Take the mug to the fridge")
+
+
+def test_a_thing_that_names_nothing_to_look_for_is_sent_back() -> None:
+    vague = ["Go to the fridge", "Pick whatever is cold", "Go to the @user@", "Pass"]
+    planner = Planner(FunctionPlanner(lambda request: vague), SkillLibrary.builtin(),
+                      PlaceMap.named("eng2"), max_retries=0)
+    with pytest.raises(PlanError, match="'whatever is cold' is not one thing the robot"):
+        planner.plan("Bring me whatever is cold from the fridge")

@@ -354,6 +354,7 @@ class Planner:
             reasons += self._unvisited(correction or instruction, calls)
         if not reasons:
             reasons += self._sources_unused(correction or instruction, calls)
+            reasons += self._moved_nowhere(calls)
         if not reasons:
             reasons += self._left_out(correction or instruction, calls)
         if not reasons and correction is None and by_model:
@@ -372,6 +373,11 @@ class Planner:
                 reasons.append(f"step {call.step!r} names no thing")
                 continue
             said = " ".join(v for k, v in call.args.items() if k in {"object", "item"})
+            if call.skill in {"pick", "buy", "find"} and _NO_ONE_THING.search(said):
+                # "Find the whatever is": no thing to look for
+                reasons.append(f"step {call.step!r}: {said!r} is not one thing the robot can "
+                               f"look for; say which")
+                continue
             if re.search(r"\s(?:from|out of|into|onto)\s+\S", said, re.IGNORECASE):
                 # "Find the bag from room 73B1": a place read as part of the thing
                 reasons.append(f"step {call.step!r}: {said!r} has a place in it")
@@ -530,6 +536,33 @@ class Planner:
                 if not {skill for p, skill in acts if _near(p, group)} - {"place", "pass", "say"}]
 
 
+    def _moved_nowhere(self, calls: list[Call]) -> list[str]:
+        """A thing picked up and set down again where it was, with no move between ("take the
+        crackers to the pantry" fetched from the pantry, where the world keeps them): the
+        errand moves it there from somewhere the plan does not know. A pick where the robot
+        already is ("drop the vase", "put it down") moves nothing and is not counted."""
+        here: str | None = None  # where the plan went; None before its first move
+        held: dict[str, str] = {}  # what was picked -> where
+        reasons = []
+        for call in calls:
+            place = call.args.get("place")
+            if call.skill == "go_to" and place:
+                here = self.world.user_place if place == f"@{USER}@" else place
+            elif call.skill == "pick" and here is not None:
+                held[" ".join(call.args.values())] = here
+            elif call.skill == "place" and held:
+                thing, where = list(held.items())[-1]
+                if where == here:
+                    name = self.world.get(here).name if here.startswith("/") else here
+                    reasons.append(f"step {call.step!r} sets {thing!r} down where it was "
+                                   f"picked up ({name}): the errand does not say where it "
+                                   f"is now")
+                del held[thing]
+            elif call.skill == "pass":
+                held.clear()
+        return reasons
+
+
 def _near(place: Place, group: list[Place]) -> bool:
     """Whether ``place`` is one of ``group`` or within ``NEARBY_M`` of one on its floor."""
     return any(place.symbol == g.symbol or (place.floor == g.floor and math.hypot(
@@ -634,6 +667,13 @@ def _stems(text: str) -> set[str]:
         word = word.removesuffix("'s").removesuffix("\u2019s")
         out |= {word, word.removesuffix("s"), word.removesuffix("es")}
     return out
+
+
+_NO_ONE_THING = re.compile(
+    r"^(?:the\s+)?(?:whatever|whichever|anything|something|everything)\b", re.IGNORECASE)
+"""A thing to fetch that names none ("whatever is there", "something"): the robot cannot tell
+what to look for, so the person is asked to say. "An apple or an orange" does name what to look
+for (either will do), and "all the plates" which."""
 
 
 def _plan_free_words(skills: SkillLibrary) -> frozenset[str]:
