@@ -308,6 +308,19 @@ def test_one_verb_for_two_errands_and_an_if_that_asks(home: Planner, text: str,
 
 
 @pytest.mark.parametrize("text,expected,not_done", [
+    ("Find out whether the Subway is open.", ["Go to the Subway", "Observe the Subway is open"],
+     []),
+    ("Say hi to Professor Inaba for me.",
+     ["Go to Inaba's desk", "Find the person Professor Inaba", "Greet them"], []),
+    ("Come sit with me.", ["Go to the @user@"], ["sit"]),
+])
+def test_adjectives_greetings_and_company(planner: Planner, text: str, expected: list[str],
+                                          not_done: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, [n.text for n in plan.not_done]) == (expected, not_done)
+
+
+@pytest.mark.parametrize("text,expected,not_done", [
     ("Go check the fridge.", ["Go to the fridge", "Observe the fridge"], []),
     ("Go find Professor Inaba.", ["Go to Inaba's desk", "Find the person Professor Inaba"], []),
     ("Bring me @drink@ and then go charge yourself.",

@@ -162,7 +162,10 @@ _BREAK_VERBS = ("go", "take", "find", "bring", "put", "grab", "pick", "search", 
 _NO_BREAK_AFTER = {"to", "and", "you", "i", "we", "please", "would", "can", "could", "will",
                    "the", "a", "an", "me", "let", "'s", "not", "don't", "or", "then",
                    "should", "must", "might", "may", "also", "just", "go", "come", "really",
-                   "want", "need", "like"}
+                   "want", "need", "like",
+                   # "check if the fridge is open": after a copula "open" says how it is
+                   "is", "are", "was", "were", "be", "been", "being", "isn't", "aren't",
+                   "wasn't", "still", "left", "stays", "stay"}
 
 
 def at_verbs(clause: str) -> list[str]:

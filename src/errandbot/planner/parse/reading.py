@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from errandbot import lexicon
 from errandbot.planner.base import NotDone
 from errandbot.planner.parse.clauses import _CONTEXT, verb_of
-from errandbot.template import VARIABLE, variables_in
+from errandbot.template import USER_VARIABLE, VARIABLE, variables_in
 
 Kinds = Callable[[str], "str | None"]
 """Whether a phrase names a place ("place"), a person ("person"), a capitalised word that may be
@@ -417,8 +417,9 @@ def _plain(text: str) -> str:
     text = re.sub(r"^ask\s+(?P<shop>the\s+(?:cafe|café|shop|corner cafe|corner shop|bakery|"
                   r"canteen|subway))\s+for\s+(?P<thing>.+)$", r"buy \g<thing> at \g<shop>", text,
                   flags=re.IGNORECASE)  # "ask the cafe for a @coffee@"
-    text = re.sub(r"^((?:say|send|give)\s+(?:hello|hi|my regards|my love|my best)(?:\s+to\s+\S+)?)"
-                  r"\s+from\s+(?:me|us)\b", r"\1", text, flags=re.IGNORECASE)
+    text = re.sub(r"^((?:say|send|give)\s+(?:hello|hi|my regards|my love|my best)"
+                  r"(?:\s+to(?:\s+\S+){1,3}?)?)\s+(?:from|for)\s+(?:me|us)\b", r"\1", text,
+                  flags=re.IGNORECASE)  # "say hi to Professor Inaba for me"
     text = re.sub(r"^go\s+(?:and\s+)?(?:see|visit)\s+(?=(?-i:[A-Z]))", "go to ", text,
                   flags=re.IGNORECASE)  # "go see Inoue on the third floor"
     text = re.sub(r"^(bring|get|fetch|grab)\s+(me|us|him|her)\s+back\s+", r"\1 \2 ", text,
@@ -999,9 +1000,13 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             # "go wait by the charging dock": the going is done, the waiting is not
             reading.not_done.append(NotDone(go_wait.group("verb"), "no skill waits or stays"))
             reading.changed = True
-            if not go_wait.group("rest").strip():
+            where = go_wait.group("rest").strip()
+            if not where:
                 continue
-            text = f"{go_wait.group('go')} to {go_wait.group('rest').strip()}"
+            # "come sit with me": where the person is
+            where = re.sub(r"^with\s+(?:me|us)\b", f"the {USER_VARIABLE}", where,
+                           flags=re.IGNORECASE)
+            text = f"{go_wait.group('go')} to {where}"
         ajar = _LEFT_OPEN.match(text)
         if ajar is not None and i < len(pieces):
             after_it = _strip_polite(pieces[i])
