@@ -310,6 +310,7 @@ def test_one_verb_for_two_errands_and_an_if_that_asks(home: Planner, text: str,
 @pytest.mark.parametrize("text,expected,not_done", [
     ("Find out whether the Subway is open.", ["Go to the Subway", "Observe the Subway is open"],
      []),
+    ("See if the post has come.", ["Observe the post has come"], []),
     ("Say hi to Professor Inaba for me.",
      ["Go to Inaba's desk", "Find the person Professor Inaba", "Greet them"], []),
     ("Come sit with me.", ["Go to the @user@"], ["sit"]),

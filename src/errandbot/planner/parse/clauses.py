@@ -165,7 +165,9 @@ _NO_BREAK_AFTER = {"to", "and", "you", "i", "we", "please", "would", "can", "cou
                    "want", "need", "like",
                    # "check if the fridge is open": after a copula "open" says how it is
                    "is", "are", "was", "were", "be", "been", "being", "isn't", "aren't",
-                   "wasn't", "still", "left", "stays", "stay"}
+                   "wasn't", "still", "left", "stays", "stay",
+                   # "see if the post has come": after an auxiliary, a participle
+                   "has", "have", "had", "hasn't", "haven't", "hadn't"}
 
 
 def at_verbs(clause: str) -> list[str]:
