@@ -357,6 +357,22 @@ def test_what_is_done_once_something_else_is_done_first(home: Planner, text: str
 
 
 @pytest.mark.parametrize("text,expected", [
+    ("Bring Ken the cola that's in the fridge.",
+     ["Go to the fridge", "Find the cola", "Pick the cola", "Go to Ken's room",
+      "Find the person Ken", "Pass"]),
+    ("Go to the living room and tell everyone dinner is ready.",
+     ["Go to the living room", "Say dinner is ready"]),
+    ("Ask Ken what he wants for dinner and tell me.",
+     ["Go to Ken's room", "Find the person Ken", "Say what he wants for dinner",
+      "Go to the @user@", "Say what you found"]),
+])
+def test_relative_clauses_everyone_and_asking_on_the_persons_behalf(
+        home: Planner, text: str, expected: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+@pytest.mark.parametrize("text,expected", [
     ("Count the chairs in the kitchen and tell me how many there are.",
      ["Go to the kitchen", "Count the chairs", "Go to the @user@", "Say how many there are"]),
     ("Go to the kitchen, have a look at the kettle, then come back and tell me.",

@@ -291,8 +291,15 @@ def _count(w: Writer, c: Clause, text: str) -> None:
         w.report("how many there are")
 
 
+_EVERYONE = frozenset({"everyone", "everybody", "all", "everyone here", "everybody here",
+                       "all of them", "them all"})
+"""Hearers who are no one person to find: the robot says it to whoever is here."""
+
+
 def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     """tell me what is ..., tell me the pose of ..., say X to someone, say X."""
+    if rest.strip().lower() in {"me", "us", "me about it", "me so"}:
+        raise Unparsed("'tell me' with nothing to tell")  # never "Say me"
     text = f"{verb} {rest}"
     what = _WHAT_IS.match(rest) if rest.lower().startswith(("me what", "me which")) else None
     if rest.lower().startswith(("me what", "me which")):
@@ -352,7 +359,8 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 message = f"{how} {message}"
             for person in people:
                 w.state.person_here = w.state.person_here and len(people) == 1
-                w.find_person(person)
+                if person.lower() not in _EVERYONE:  # "tell everyone ...": whoever is here
+                    w.find_person(person)
                 w.emit(f"{w.verb('say').verb} {message}")
             return
     # "say the time to the person by the window", "tell Suzuki hello".

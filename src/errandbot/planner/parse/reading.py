@@ -1189,8 +1189,8 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 not _WANT_THING.match(text) and not _starts_account(text):
             reading.changed = True  # "Morning!", "he's at his desk": nothing asked
             continue
-        if _REPORT_BACK.match(text) and kept and (verb_of(kept[-1]) or ("",))[0] in {
-                "observe", "find", "count", "answer"}:
+        if _REPORT_BACK.match(text) and kept and ((verb_of(kept[-1]) or ("",))[0] in {
+                "observe", "find", "count", "answer"} or re.match(r"ask\s", kept[-1], re.I)):
             # "check the fridge and let me know": come back and say what the look found
             text = "tell me what you found"
             reading.changed = True

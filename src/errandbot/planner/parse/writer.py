@@ -134,8 +134,9 @@ class Clause:
             cut = min(cut, m.start())
         head = self.rest[:cut].strip(" ,")
         head = re.sub(r"^(?:just|only|also|please|quickly)\s+", "", head, flags=re.IGNORECASE)
-        head = re.sub(r"\s+(?:that|which|who) (?:is|are)$|\s+(?:that|which)$", "", head,
-                      flags=re.IGNORECASE)
+        head = re.sub(r"\s+(?:that|which|who) (?:is|are|was|were)$|\s+(?:that|which|who)"
+                      r"(?:'s|\u2019s|'re|\u2019re)$|\s+(?:that|which)$", "", head,
+                      flags=re.IGNORECASE)  # "the cola that's in the fridge"
         head = re.sub(r"\s+(?:again|too|as well|also|straight away|right away|after|afterwards|"
                       r"after that|behind you)$", "", head,
                       flags=re.IGNORECASE)
