@@ -72,3 +72,14 @@ def test_a_thing_that_names_nothing_to_look_for_is_sent_back() -> None:
                       PlaceMap.named("eng2"), max_retries=0)
     with pytest.raises(PlanError, match="'whatever is cold' is not one thing the robot"):
         planner.plan("Bring me whatever is cold from the fridge")
+
+
+def test_a_thing_fetched_from_where_the_robot_starts_is_fetched_when_the_errand_says_so() -> None:
+    world = PlaceMap.named("eng2")
+    start = world.get(world.start).name
+    steps = [f"Go to {start}", "Find the laptop", "Pick the laptop", "Go to the @user@", "Pass"]
+    planner = Planner(FunctionPlanner(lambda request: steps), SkillLibrary.builtin(), world,
+                      max_retries=0)
+    assert planner.plan(f"Fetch my laptop from {start}").steps == steps
+    with pytest.raises(PlanError, match="the errand does not say where to get it"):
+        planner.plan("Fetch my laptop")

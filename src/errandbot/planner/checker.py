@@ -346,7 +346,7 @@ class Planner:
                     raise InputError(f"{cause}") from exc
                 reasons.append(str(exc))
         if not reasons:
-            reasons += self._bought_elsewhere(calls)
+            reasons += self._bought_elsewhere(instruction, calls)
             reasons += self._people_as_things(calls)
             reasons += _handling(calls, instruction)
             reasons += self._unnamed_people(instruction, calls)
@@ -426,10 +426,14 @@ class Planner:
             reasons.append(f"step {call.step!r}: {who!r} is not a person the errand names")
         return reasons
 
-    def _bought_elsewhere(self, calls: list[Call]) -> list[str]:
+    def _bought_elsewhere(self, instruction: str, calls: list[Call]) -> list[str]:
         """A purchase where the robot is not at a shop (a place with a menu, or near one): the
-        plan would buy at the robot's dock or at a desk."""
+        plan would buy at the robot's dock or at a desk. A pick where the robot starts is one
+        only when the errand names that place ("fetch my laptop from room 73B2")."""
         here = self.world.get(self.world.start)
+        start = re.sub(r"^the\s+", "", here.name, flags=re.IGNORECASE)
+        said_here = re.search(rf"(?<!\w){re.escape(start)}(?!\w)", instruction,
+                              re.IGNORECASE) is not None
         stores = any(p.container is not None or p.menu is not None for p in self.world.places())
         reasons = []
         for call in calls:
@@ -437,7 +441,8 @@ class Planner:
             if call.skill == "go_to" and place:
                 here = self.world.get(self.world.user_place if place == f"@{USER}@" else place)
             elif call.skill in {"pick", "find"} and here.symbol == self.world.start and (
-                    any(is_variable(v) for v in call.args.values()) or stores):
+                    any(is_variable(v) for v in call.args.values()) or stores) and \
+                    not said_here:
                 # "bring me @drink@", "bring me my phone": the robot would look at its dock.
                 # A thing said by name is judged so only in a world that lists its stores:
                 # there, a thing in none of them, with no place said, is nowhere known; a
