@@ -321,6 +321,17 @@ def test_adjectives_greetings_and_company(planner: Planner, text: str, expected:
     assert (plan.steps, [n.text for n in plan.not_done]) == (expected, not_done)
 
 
+@pytest.mark.parametrize("text", [
+    "Go to the fridge, get @drink@ and return.",
+    "Grab @drink@ from the fridge and head back.",
+    "Get @drink@ from the fridge and come back.",
+])
+def test_a_thing_fetched_and_brought_back_is_handed_over(planner: Planner, text: str) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, plan.not_done) == (
+        ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"], [])
+
+
 @pytest.mark.parametrize("text,expected,not_done", [
     ("Go check the fridge.", ["Go to the fridge", "Observe the fridge"], []),
     ("Go find Professor Inaba.", ["Go to Inaba's desk", "Find the person Professor Inaba"], []),
@@ -741,8 +752,8 @@ def test_come_back_up_in_an_account_is_the_way_to_the_next_step(planner: Planner
                         "give it to Inaba.")
     assert plan.steps == ["Go to the Subway", "Buy @food@", "Go to Inaba's desk",
                           "Find the person Inaba", "Pass"]
-    assert planner.plan("Go to the Subway, buy @food@ and come back up.").steps[-1] == \
-        "Go to the @user@"
+    assert planner.plan("Go to the Subway, buy @food@ and come back up.").steps[-2:] == [
+        "Go to the @user@", "Pass"]  # what was bought and brought back is theirs
 
 
 @pytest.mark.parametrize(("text", "expected"), [

@@ -74,6 +74,8 @@ def clause_steps(w: Writer, text: str) -> None:
         return
     if _WISH.match(text):
         return
+    if re.fullmatch(r"(?:return|get back|head back)(?:\s+(?:here|to me|to us))?", text, re.I):
+        text = "come back"  # "get @drink@ and return": to the person (not "return it")
     found = verb_of(text)
     if found is None:
         raise Unparsed(f"no verb in {text!r}")
@@ -427,6 +429,9 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
                                                           "upstairs", "downstairs"}:
         target = ""  # "come back up": to the person, wherever that is
     if not target and verb.lower() in {"come back", "come here", "come"}:
+        if w.state.holding is not None and not w.state.next.strip(" .,;:!?"):
+            w.hand(None, None)  # "grab @drink@ and come back", last of all: it is for them
+            return
         w.go(w.user_place)  # "buy @food@ and come back"
         return
     if target.lower() in _ME or re.fullmatch(

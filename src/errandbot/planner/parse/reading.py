@@ -1139,6 +1139,9 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 if then.group("src"):
                     text = f"bring {wanted} {then.group('src')} to {need.group('who')}"
                 del pieces[after_where]
+        if re.fullmatch(r"(?:go|head|walk|run|get)\s+back", text, re.IGNORECASE) and kept and \
+                not any(_strip_polite(later).strip(" .,;:!?") for later in pieces[i:]):
+            text = "come back"  # "grab @drink@ and head back": to the person, last of all
         if _RELATIVE.match(text):
             # "go upstairs and tell Ken ...", "go and check on Grandma": the rest says where
             reading.changed = True
