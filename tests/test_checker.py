@@ -83,3 +83,21 @@ def test_a_thing_fetched_from_where_the_robot_starts_is_fetched_when_the_errand_
     assert planner.plan(f"Fetch my laptop from {start}").steps == steps
     with pytest.raises(PlanError, match="the errand does not say where to get it"):
         planner.plan("Fetch my laptop")
+
+
+def test_a_plan_that_hands_to_someone_else_what_was_for_the_asker_is_sent_back() -> None:
+    steps = ["Go to the fridge", "Pick @drink@", "Go to Inaba's desk", "Find the person Inaba",
+             "Pass"]
+    planner = Planner(FunctionPlanner(lambda request: steps), SkillLibrary.builtin(),
+                      PlaceMap.named("eng2"), max_retries=0)
+    with pytest.raises(PlanError, match="the plan hands nothing to them"):
+        planner.plan("Bring me @drink@ from the fridge")
+    assert planner.plan("Bring @drink@ from the fridge to Inaba").steps == steps
+
+
+def test_the_rest_of_a_sentence_read_as_a_thing_is_sent_back() -> None:
+    steps = ["Go to the fridge", "Pick and Inaba a coffee each", "Go to the @user@", "Pass"]
+    planner = Planner(FunctionPlanner(lambda request: steps), SkillLibrary.builtin(),
+                      PlaceMap.named("eng2"), max_retries=0)
+    with pytest.raises(PlanError, match="'and Inaba a coffee each' is not one thing"):
+        planner.plan("Bring me and Inaba a coffee each from the fridge")

@@ -58,6 +58,15 @@ def test_correction_inside_the_sentence_replaces_the_variable(planner: Planner) 
     assert plan.variables == ["snack"]
 
 
+def test_never_mind_then_a_thing_replaces_the_thing(home: Planner) -> None:
+    plan = home.plan("Bring me the crackers, never mind, the cookies.")
+    assert plan.steps == ["Go to the pantry", "Find the cookies", "Pick the cookies",
+                          "Go to the @user@", "Pass"]
+    plan = home.plan("Bring me the cola and the beer. Never mind the beer.")
+    assert plan.steps == ["Go to the fridge", "Find the cola", "Pick the cola",
+                          "Go to the @user@", "Pass"]
+
+
 def test_never_mind_takes_back_the_clause_before(planner: Planner) -> None:
     assert _skills(planner, "Go to the fridge. Never mind, go to the Subway.") == [
         "go_to:/eng2/2f/subway-front"]

@@ -355,6 +355,7 @@ class Planner:
         if not reasons:
             reasons += self._sources_unused(correction or instruction, calls)
             reasons += self._moved_nowhere(calls)
+            reasons += _nothing_for_me(correction or instruction, calls)
         if not reasons:
             reasons += self._left_out(correction or instruction, calls)
         if not reasons and correction is None and by_model:
@@ -674,11 +675,36 @@ def _stems(text: str) -> set[str]:
     return out
 
 
+_FOR_ME = re.compile(r"\b(?:bring|get|fetch|grab|buy|hand|pass|give|carry|pick)\s+(?:me|us)"
+                     r"\b(?!\s+(?:up|to|at|from|with)\b)", re.IGNORECASE)
+"""An errand for the person who asks ("bring me", "get us"), not "pick me up at 3"."""
+
+
+def _nothing_for_me(instruction: str, calls: list[Call]) -> list[str]:
+    """An errand that gets something for the person who asks ("bring me a cola and a beer for
+    Ken") whose plan hands everything to someone else: what was for them is not handed to them.
+    A hand-over with no other person found first is to them (wherever they said they are)."""
+    if not _FOR_ME.search(instruction) or not any(c.skill in {"pick", "buy"} for c in calls):
+        return []
+    other = False
+    for call in calls:
+        if call.skill == "go_to":
+            other = False
+        elif call.skill == "find_person":
+            other = True
+        elif call.skill in {"pass", "place"} and not other:
+            return []
+    return ["the errand asks for something for the person who asked, and the plan hands "
+            "nothing to them"]
+
+
 _NO_ONE_THING = re.compile(
-    r"^(?:the\s+)?(?:whatever|whichever|anything|something|everything)\b", re.IGNORECASE)
-"""A thing to fetch that names none ("whatever is there", "something"): the robot cannot tell
-what to look for, so the person is asked to say. "An apple or an orange" does name what to look
-for (either will do), and "all the plates" which."""
+    r"^(?:the\s+)?(?:whatever|whichever|anything|something|everything)\b"
+    r"|^(?:the\s+)?(?:and|or|but|nor|to|for|with|of|than)\s", re.IGNORECASE)
+"""A thing to fetch that names none ("whatever is there", "something"), or the rest of a
+sentence read as one ("the and Mum a cola each"): the robot cannot tell what to look for, so
+the person is asked to say. "An apple or an orange" does name what to look for (either will
+do), and "all the plates" which."""
 
 
 def _plan_free_words(skills: SkillLibrary) -> frozenset[str]:

@@ -1208,14 +1208,20 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             if _STOP_AND_CORRECT.match(text):
                 text, pending = _strip_polite(rest), True  # "tea, no wait, juice": a correction
             elif verb_of(rest) is None:
-                released += variables_in(rest)
+                replaces = False
                 for k, clause in enumerate(kept):
                     dropped = re.sub(rf"\s*(?:,|\band\b)?\s*{re.escape(rest)}", "", clause,
                                      count=1, flags=re.IGNORECASE)
                     if dropped != clause and verb_of(dropped) is not None:
                         kept[k] = dropped  # "the cola and the beer. Never mind the beer"
                         break
-                continue
+                else:
+                    # "the crackers, never mind, the cookies": what replaces them
+                    replaces = bool(kept) and re.match(r"^[^,]+,", text) is not None
+                if not replaces:
+                    released += variables_in(rest)
+                    continue
+                text, pending = _strip_polite(rest), True
             else:
                 text = _strip_polite(rest)
         correction = pending
