@@ -330,6 +330,14 @@ def test_adjectives_greetings_and_company(planner: Planner, text: str, expected:
     assert (plan.steps, [n.text for n in plan.not_done]) == (expected, not_done)
 
 
+def test_get_my_thing_said_last_brings_it(planner: Planner) -> None:
+    assert planner.plan("Get my printout from the printer.").steps == [
+        "Go to the printer", "Find the printout", "Pick the printout", "Go to the @user@",
+        "Pass"]
+    assert planner.plan("Get the printout from the printer.").steps == [
+        "Go to the printer", "Find the printout", "Pick the printout"]
+
+
 @pytest.mark.parametrize("text", [
     "Go to the fridge, get @drink@ and return.",
     "Grab @drink@ from the fridge and head back.",

@@ -970,6 +970,11 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             reading.changed = reading.changed or bool(raw.strip(" .,!?"))  # "Be a star, ..."
             continue
         text = _FORGET.sub("", text)
+        mine = re.match(r"^(?:get|grab)\s+(?=(?:my|our)\s)", text, re.IGNORECASE)
+        if mine is not None and not any(_strip_polite(p).strip(" .,;:!?") for p in pieces[i:]):
+            # "get my printout from the printer", said last: it is brought to them
+            text = f"bring me {text[mine.end():]}"
+            reading.changed = True
         text = _visitor(text, _plain(_strip_polite(pieces[i])) if i < len(pieces) else "")
         to_me_at = _TO_ME_AT.search(text)
         if to_me_at is not None and kinds is not None:
