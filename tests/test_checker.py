@@ -101,3 +101,15 @@ def test_the_rest_of_a_sentence_read_as_a_thing_is_sent_back() -> None:
                       PlaceMap.named("eng2"), max_retries=0)
     with pytest.raises(PlanError, match="'and Inaba a coffee each' is not one thing"):
         planner.plan("Bring me and Inaba a coffee each from the fridge")
+
+
+def test_a_question_read_as_a_thing_is_sent_back_and_a_can_is_a_thing() -> None:
+    steps = ["Go to the fridge", "Pick Could the cola", "Go to the @user@", "Pass"]
+    planner = Planner(FunctionPlanner(lambda request: steps), SkillLibrary.builtin(),
+                      PlaceMap.named("eng2"), max_retries=0)
+    with pytest.raises(PlanError, match="'Could the cola' is not one thing"):
+        planner.plan("Could the cola from the fridge come to me?")
+    can = ["Go to the fridge", "Pick a can of cola", "Go to the @user@", "Pass"]
+    planner = Planner(FunctionPlanner(lambda request: can), SkillLibrary.builtin(),
+                      PlaceMap.named("eng2"), max_retries=0)
+    assert planner.plan("Bring me a can of cola from the fridge").steps == can
