@@ -113,3 +113,12 @@ def test_a_question_read_as_a_thing_is_sent_back_and_a_can_is_a_thing() -> None:
     planner = Planner(FunctionPlanner(lambda request: can), SkillLibrary.builtin(),
                       PlaceMap.named("eng2"), max_retries=0)
     assert planner.plan("Bring me a can of cola from the fridge").steps == can
+
+
+def test_a_thing_cut_at_a_conjunction_or_a_list_heading_is_sent_back() -> None:
+    for thing in ("the cola or", "two things: a cola"):
+        steps = ["Go to the fridge", f"Pick {thing}", "Go to the @user@", "Pass"]
+        planner = Planner(FunctionPlanner(lambda request, steps=steps: steps),
+                          SkillLibrary.builtin(), PlaceMap.named("eng2"), max_retries=0)
+        with pytest.raises(PlanError, match="is not one thing the robot can look for"):
+            planner.plan("Bring me a cola from the fridge")

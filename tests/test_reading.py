@@ -58,6 +58,12 @@ def test_correction_inside_the_sentence_replaces_the_variable(planner: Planner) 
     assert plan.variables == ["snack"]
 
 
+def test_a_thing_said_again_after_no_wait_is_the_thing(home: Planner) -> None:
+    plan = home.plan("Take the cheddar from the counter, no wait, the crackers, to the sofa.")
+    assert plan.steps == ["Go to the counter", "Find the crackers", "Pick the crackers",
+                          "Go to the sofa", "Place it"]
+
+
 def test_never_mind_then_a_thing_replaces_the_thing(home: Planner) -> None:
     plan = home.plan("Bring me the crackers, never mind, the cookies.")
     assert plan.steps == ["Go to the pantry", "Find the cookies", "Pick the cookies",

@@ -701,11 +701,12 @@ def _nothing_for_me(instruction: str, calls: list[Call]) -> list[str]:
 _NO_ONE_THING = re.compile(
     r"^(?:the\s+)?(?:whatever|whichever|anything|something|everything)\b"
     r"|^(?:the\s+)?(?:and|or|but|nor|to|for|with|of|than|could|would|should|shall|might|"
-    r"does|did|is|are|was|were)\s", re.IGNORECASE)  # not "can": "a can of cola"
+    r"does|did|is|are|was|were)\s"  # not "can": "a can of cola"
+    r"|\s(?:or|and|but|nor|to|for|with|of|from)$|^[^:]*\bthings?:\s", re.IGNORECASE)
 """A thing to fetch that names none ("whatever is there", "something"), or the rest of a
-sentence read as one ("the and Mum a cola each", "the Could the cola"): the robot cannot tell
-what to look for, so the person is asked to say. "An apple or an orange" does name what to look
-for (either will do), and "all the plates" which."""
+sentence read as one ("the and Mum a cola each", "the Could the cola", "the cola or", "two
+things: a cola"): the robot cannot tell what to look for, so the person is asked to say. "An
+apple or an orange" does name what to look for (either will do), and "all the plates" which."""
 
 
 def _plan_free_words(skills: SkillLibrary) -> frozenset[str]:

@@ -137,6 +137,7 @@ class Clause:
         head = re.sub(r"\s+(?:that|which|who) (?:is|are|was|were)$|\s+(?:that|which|who)"
                       r"(?:'s|\u2019s|'re|\u2019re)$|\s+(?:that|which)$", "", head,
                       flags=re.IGNORECASE)  # "the cola that's in the fridge"
+        head = re.sub(r",?\s+(?:and|but)$", "", head, flags=re.IGNORECASE)  # "the bananas, and"
         head = re.sub(r"\s+(?:again|too|as well|also|straight away|right away|after|afterwards|"
                       r"after that|behind you)$", "", head,
                       flags=re.IGNORECASE)
