@@ -336,6 +336,17 @@ def test_adjectives_greetings_and_company(planner: Planner, text: str, expected:
     assert (plan.steps, [n.text for n in plan.not_done]) == (expected, not_done)
 
 
+@pytest.mark.parametrize("text,expected", [
+    ("Take the elevator to 2F and buy @food@ at the Subway.", ["Go to the Subway", "Buy @food@"]),
+    ("Say good morning to everyone in room 73B2.", ["Go to room 73B2", "Say good morning"]),
+    ("Greet everyone in room 73B2.", ["Go to room 73B2", "Greet them"]),
+])
+def test_the_elevator_is_the_way_and_everyone_is_whoever_is_there(
+        planner: Planner, text: str, expected: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
 def test_get_my_thing_said_last_brings_it(planner: Planner) -> None:
     assert planner.plan("Get my printout from the printer.").steps == [
         "Go to the printer", "Find the printout", "Pick the printout", "Go to the @user@",

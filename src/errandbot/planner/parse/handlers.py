@@ -371,6 +371,10 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if m is not None:
         sub = Clause("tell", "", m.group("who"), w.places)
         who, room = person_and_place(m.group("who"), sub)
+        if who.lower() in _EVERYONE:
+            w.go(room)  # "say good morning to everyone in room 73B2": whoever is there
+            w.emit(f"{w.verb('say').verb} {m.group('say')}")
+            return
         if is_person(who, w.places) and who.lower() not in _ME:
             w.go(room)
             w.find_person(who)
@@ -536,6 +540,9 @@ def _greet(w: Writer, c: Clause, verb: str, rest: str) -> None:
     who, room = person_and_place(rest, c)
     who = re.sub(r"\s+(?:there|here|again|please)$", "", who, flags=re.IGNORECASE)
     w.go(room)
+    if who.lower() in _EVERYONE:
+        w.emit(f"{w.verb('greet').verb} them")  # "say hello to everyone": whoever is there
+        return
     w.find_person(who or "them")
     w.emit(f"{w.verb('greet').verb} them")
 

@@ -427,6 +427,9 @@ def _plain(text: str) -> str:
     text = _HELP_TO.sub(lambda m: f"guide {m.group('who') or m.group('walked')} to ", text)
     text = _PICK_ME_UP.sub(lambda m: f"get {m.group('who')} ", text)  # "pick me up a sandwich"
     text = _GO_AND.sub("", text)  # "go buy me @food@"
+    text = re.sub(r"^(?:take|ride|use|catch|get in|get into)\s+(?:the\s+)?(?:elevator|lift|stairs"
+                  r"|escalator)\s+(?:(?:up|down)\s+)?(?=to\s)", "go ", text,
+                  flags=re.IGNORECASE)  # "take the elevator to 2F": the way there, not a thing
     going = re.match(r"^(?:go|come|run)\s+(?:and\s+)?(?P<rest>\S.*)$", text, re.IGNORECASE)
     then = verb_of(going.group("rest")) if going is not None else None
     if going is not None and not _GO_AND_WAIT.match(text) and (
