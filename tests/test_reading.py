@@ -347,6 +347,18 @@ def test_the_elevator_is_the_way_and_everyone_is_whoever_is_there(
     assert (plan.steps, plan.not_done) == (expected, [])
 
 
+def test_a_thing_said_to_need_moving_is_moved(home: Planner) -> None:
+    plan = home.plan("First the milk needs to go back in the fridge, it's on the counter, and "
+                     "then Grandma wants her cookies.")
+    assert plan.steps == ["Go to the counter", "Find the milk", "Pick the milk",
+                          "Go to the fridge", "Place it", "Go to the pantry", "Find the cookies",
+                          "Pick the cookies", "Go to Grandma's armchair",
+                          "Find the person Grandma", "Pass"]
+    plan = home.plan("This box has to be taken to the laundry room, it's by the front door.")
+    assert plan.steps == ["Go to the front door", "Find the box", "Pick the box",
+                          "Go to the laundry room", "Place it"]
+
+
 def test_get_my_thing_said_last_brings_it(planner: Planner) -> None:
     assert planner.plan("Get my printout from the printer.").steps == [
         "Go to the printer", "Find the printout", "Pick the printout", "Go to the @user@",

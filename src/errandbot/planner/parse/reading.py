@@ -40,6 +40,14 @@ _TEMPORAL = re.compile(
     r"(?:(?:get|got|arrive|are|reach|reached|gotten|been) )?(?:(?:to|at|in|into) )?(?P<rest>.*)$",
     re.IGNORECASE,
 )
+_NEEDS_TO_GO = re.compile(
+    r"^(?:(?:first|then|and|also|oh|so|right)[\s,]+)*(?P<thing>(?:the|my|our|his|her|this|that|"
+    r"these|those|@)\S*(?:\s+\S+){0,3}?)\s+(?:needs|need|has|have|ought|should|must|wants|"
+    r"want)\s+(?:to\s+)?(?:go|be\s+(?:put|taken|brought|moved|carried|returned|placed))\s+"
+    r"(?P<back>back\s+)?(?P<prep>in|into|inside|on|onto|to|up to|down to|in the)\s+"
+    r"(?P<place>.+)$", re.IGNORECASE)
+"""A thing said to need moving ("the milk needs to go back in the fridge", "this box has to be
+taken to room 73B2"): a request to move it, not a statement that asks for nothing."""
 _DONE = re.compile(r"^(?:there|here|back|done|finished|(?:done|finished)(?: with)? (?:that|"
                    r"this|it|them|those))$", re.IGNORECASE)
 """The rest of "when you're done", "once you've finished that": nothing more to do first."""
@@ -973,6 +981,13 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             reading.changed = reading.changed or bool(raw.strip(" .,!?"))  # "Be a star, ..."
             continue
         text = _FORGET.sub("", text)
+        passive = _NEEDS_TO_GO.match(text)
+        if passive is not None and kinds is not None and kinds(passive.group("thing")) is None:
+            # "the milk needs to go back in the fridge": put it there
+            verb = "take" if passive.group("prep").lower() in {"to", "up to", "down to"} else "put"
+            text = (f"{verb} {passive.group('thing')} {passive.group('back') or ''}"
+                    f"{passive.group('prep')} {passive.group('place')}").replace("  ", " ")
+            reading.changed = True
         mine = re.match(r"^(?:get|grab)\s+(?=(?:my|our)\s)", text, re.IGNORECASE)
         if mine is not None and not any(_strip_polite(p).strip(" .,;:!?") for p in pieces[i:]):
             # "get my printout from the printer", said last: it is brought to them
