@@ -984,8 +984,8 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         passive = _NEEDS_TO_GO.match(text)
         if passive is not None and kinds is not None and kinds(passive.group("thing")) is None:
             # "the milk needs to go back in the fridge": put it there
-            verb = "take" if passive.group("prep").lower() in {"to", "up to", "down to"} else "put"
-            text = (f"{verb} {passive.group('thing')} {passive.group('back') or ''}"
+            move = "take" if passive.group("prep").lower() in {"to", "up to", "down to"} else "put"
+            text = (f"{move} {passive.group('thing')} {passive.group('back') or ''}"
                     f"{passive.group('prep')} {passive.group('place')}").replace("  ", " ")
             reading.changed = True
         mine = re.match(r"^(?:get|grab)\s+(?=(?:my|our)\s)", text, re.IGNORECASE)
