@@ -122,3 +122,12 @@ def test_a_thing_cut_at_a_conjunction_or_a_list_heading_is_sent_back() -> None:
                           SkillLibrary.builtin(), PlaceMap.named("eng2"), max_retries=0)
         with pytest.raises(PlanError, match="is not one thing the robot can look for"):
             planner.plan("Bring me a cola from the fridge")
+
+
+def test_a_thing_chosen_on_site_where_nothing_is_kept_is_sent_back() -> None:
+    steps = ["Go to Inaba's desk", "Pick @snack@", "Go to the @user@", "Pass"]
+    planner = Planner(FunctionPlanner(lambda request: steps), SkillLibrary.builtin(),
+                      PlaceMap.named("eng2"), max_retries=0)
+    with pytest.raises(PlanError, match="nothing is kept at Inaba's desk to choose from"):
+        planner.plan("Go to Inaba and bring me @snack@")
+    assert planner.plan("Bring me @snack@ from Inaba's desk").steps == steps

@@ -356,6 +356,7 @@ class Planner:
             reasons += self._sources_unused(correction or instruction, calls)
             reasons += self._moved_nowhere(calls)
             reasons += _nothing_for_me(correction or instruction, calls)
+            reasons += self._chosen_from_nothing(correction or instruction, calls)
         if not reasons:
             reasons += self._left_out(correction or instruction, calls)
         if not reasons and correction is None and by_model:
@@ -541,6 +542,27 @@ class Planner:
                 f"it from" for group in self._places_named(instruction, calls, _FROM_BEFORE)
                 if not {skill for p, skill in acts if _near(p, group)} - {"place", "pass", "say"}]
 
+
+    def _chosen_from_nothing(self, instruction: str, calls: list[Call]) -> list[str]:
+        """A thing chosen on site (``@snack@``: the person picks from what the camera sees)
+        picked where the world keeps nothing to choose from, at a place the errand does not name
+        ("Inaba wants @drink@ and Inoue wants @snack@" picking @snack@ at Inaba's desk)."""
+        stores = [p for p in self.world.places() if p.container is not None or p.menu is not None]
+        if not stores:
+            return []
+        here: Place | None = None
+        reasons = []
+        for call in calls:
+            place = call.args.get("place")
+            if call.skill == "go_to" and place:
+                here = self.world.get(self.world.user_place if place == f"@{USER}@" else place)
+            elif call.skill == "pick" and here is not None and \
+                    any(is_variable(v) for v in call.args.values()) and not _near(here, stores):
+                said = re.sub(r"^the\s+", "", here.name, flags=re.IGNORECASE)
+                if re.search(rf"(?<!\w){re.escape(said)}(?!\w)", instruction, re.I) is None:
+                    reasons.append(f"step {call.step!r}: nothing is kept at {here.name} to "
+                                   f"choose from, and the errand does not say where to get it")
+        return reasons
 
     def _moved_nowhere(self, calls: list[Call]) -> list[str]:
         """A thing picked up and set down again where it was, with no move between ("take the

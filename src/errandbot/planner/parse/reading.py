@@ -41,8 +41,8 @@ _TEMPORAL = re.compile(
     re.IGNORECASE,
 )
 _NEEDS_TO_GO = re.compile(
-    r"^(?:(?:first|then|and|also|oh|so|right)[\s,]+)*(?P<thing>(?:the|my|our|his|her|this|that|"
-    r"these|those|@)\S*(?:\s+\S+){0,3}?)\s+(?:needs|need|has|have|ought|should|must|wants|"
+    r"^(?:(?:first|then|and|also|oh|so|right)[\s,]+)*(?P<thing>it|they|(?:the|my|our|his|her|"
+    r"this|that|these|those|@)\S*(?:\s+\S+){0,3}?)\s+(?:needs|need|has|have|ought|should|must|wants|"
     r"want)\s+(?:to\s+)?(?:go|be\s+(?:put|taken|brought|moved|carried|returned|placed))\s+"
     r"(?P<back>back\s+)?(?P<prep>in|into|inside|on|onto|to|up to|down to|in the)\s+"
     r"(?P<place>.+)$", re.IGNORECASE)
