@@ -116,7 +116,7 @@ def test_a_question_read_as_a_thing_is_sent_back_and_a_can_is_a_thing() -> None:
 
 
 def test_a_thing_cut_at_a_conjunction_or_a_list_heading_is_sent_back() -> None:
-    for thing in ("the cola or", "two things: a cola"):
+    for thing in ("the cola or", "two things: a cola", "what he gives you"):
         steps = ["Go to the fridge", f"Pick {thing}", "Go to the @user@", "Pass"]
         planner = Planner(FunctionPlanner(lambda request, steps=steps: steps),
                           SkillLibrary.builtin(), PlaceMap.named("eng2"), max_retries=0)

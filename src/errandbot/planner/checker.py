@@ -721,7 +721,7 @@ def _nothing_for_me(instruction: str, calls: list[Call]) -> list[str]:
 
 
 _NO_ONE_THING = re.compile(
-    r"^(?:the\s+)?(?:whatever|whichever|anything|something|everything)\b"
+    r"^(?:the\s+)?(?:whatever|whichever|anything|something|everything|what|which|who|how)\b"
     r"|^(?:the\s+)?(?:and|or|but|nor|to|for|with|of|than|could|would|should|shall|might|"
     r"does|did|is|are|was|were)\s"  # not "can": "a can of cola"
     r"|\s(?:or|and|but|nor|to|for|with|of|from)$|^[^:]*\bthings?:\s", re.IGNORECASE)
