@@ -131,3 +131,18 @@ def test_a_thing_chosen_on_site_where_nothing_is_kept_is_sent_back() -> None:
     with pytest.raises(PlanError, match="nothing is kept at Inaba's desk to choose from"):
         planner.plan("Go to Inaba and bring me @snack@")
     assert planner.plan("Bring me @snack@ from Inaba's desk").steps == steps
+
+
+def test_a_look_right_after_a_delivery_or_at_the_dock_is_sent_back() -> None:
+    world = PlaceMap.named("eng2")
+    after = ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass",
+             "Observe my train is late"]
+    planner = Planner(FunctionPlanner(lambda request: after), SkillLibrary.builtin(), world,
+                      max_retries=0)
+    with pytest.raises(PlanError, match="the errand does not say where to look"):
+        planner.plan("Bring me @drink@ from the fridge and check if my train is late")
+    dock = ["Observe my train is late"]
+    planner = Planner(FunctionPlanner(lambda request: dock), SkillLibrary.builtin(), world,
+                      max_retries=0)
+    with pytest.raises(PlanError, match=r"does not say where to look \(the robot is at"):
+        planner.plan("Check if my train is late")

@@ -357,6 +357,7 @@ class Planner:
             reasons += self._moved_nowhere(calls)
             reasons += _nothing_for_me(correction or instruction, calls)
             reasons += self._chosen_from_nothing(correction or instruction, calls)
+            reasons += self._look_after_delivery(calls)
         if not reasons:
             reasons += self._left_out(correction or instruction, calls)
         if not reasons and correction is None and by_model:
@@ -450,6 +451,11 @@ class Planner:
                 # there, a thing in none of them, with no place said, is nowhere known; a
                 # bare map says nothing, and looking around here is the best there is
                 reasons.append(f"step {call.step!r}: the errand does not say where to get it "
+                               f"(the robot is at {here.name})")
+            elif call.skill in {"observe", "count"} and here.symbol == self.world.start and \
+                    stores and not said_here:
+                # "check if my train's delayed": a look at the dock, at nothing the map keeps
+                reasons.append(f"step {call.step!r}: the errand does not say where to look "
                                f"(the robot is at {here.name})")
             elif call.skill == "buy" and not any(
                     shop.menu is not None and shop.floor == here.floor and math.hypot(
@@ -563,6 +569,15 @@ class Planner:
                     reasons.append(f"step {call.step!r}: nothing is kept at {here.name} to "
                                    f"choose from, and the errand does not say where to get it")
         return reasons
+
+    @staticmethod
+    def _look_after_delivery(calls: list[Call]) -> list[str]:
+        """A look or a count right after a hand-over or setting down, with no move between
+        ("bring me a coffee, oh and check if my train's delayed"): it would look where the thing
+        was left, a place chosen for the delivery, not for the look."""
+        return [f"step {call.step!r}: the errand does not say where to look"
+                for before, call in zip(calls, calls[1:], strict=False)
+                if call.skill in {"observe", "count"} and before.skill in {"pass", "place"}]
 
     def _moved_nowhere(self, calls: list[Call]) -> list[str]:
         """A thing picked up and set down again where it was, with no move between ("take the
