@@ -56,6 +56,15 @@ def test_one_check_for_every_instruction(text: str, why: str) -> None:
         checked_instruction(text)
 
 
+def test_a_message_on_several_lines_is_one_instruction() -> None:
+    from errandbot.template import checked_instruction
+
+    assert checked_instruction("Could you:\n- grab @drink@ from the fridge\n- bring it to me\n") \
+        == "Could you: grab @drink@ from the fridge; bring it to me"
+    assert checked_instruction("Go to the fridge.\r\n\tBring me @drink@") == \
+        "Go to the fridge. Bring me @drink@"
+
+
 def test_a_plain_instruction_passes_the_check() -> None:
     from errandbot.template import checked_instruction
 

@@ -100,12 +100,28 @@ MAX_VARIABLES = 8
 """The most ``@variables@`` one instruction may leave to be filled in on site."""
 
 
+def _one_line(text: str) -> str:
+    """A message typed on several lines (a list from a phone) as one line: each line break a
+    clause break ("; ", or a space after the line's own stop), bullets ("- ", "* ", "• ")
+    dropped, tabs as spaces. Other control characters are left for the check to refuse."""
+    text = text.replace("\t", " ")
+    lines = [re.sub(r"^\s*(?:[-*\u2022]+\s+)", "", line).strip()
+             for line in re.split(r"\r\n|\r|\n", text)]
+    out = ""
+    for line in (line for line in lines if line):
+        if out:
+            out += " " if out[-1] in ".!?;:," else "; "
+        out += line
+    return out
+
+
 def checked_instruction(text: str) -> str:
-    """``text`` stripped, once it is an instruction anyone may send: not empty, at most
-    ``MAX_INSTRUCTION`` characters, printable (no terminal escape sequences), at most
-    ``MAX_VARIABLES`` variables, each well formed. One check for the command line, the web
-    server and the task library; anything else is an ``InputError`` naming what is wrong."""
-    text = text.strip()
+    """``text`` on one line (``_one_line``) and stripped, once it is an instruction anyone may
+    send: not empty, at most ``MAX_INSTRUCTION`` characters, printable (no terminal escape
+    sequences), at most ``MAX_VARIABLES`` variables, each well formed. One check for the
+    command line, the web server and the task library; anything else is an ``InputError``
+    naming what is wrong."""
+    text = _one_line(text).strip()
     if not text:
         raise InputError("empty instruction: type what the robot should do")
     if len(text) > MAX_INSTRUCTION:
