@@ -442,6 +442,14 @@ def test_what_a_look_finds_is_brought_back_to_the_person(home: Planner, text: st
     assert (plan.steps, plan.not_done) == (expected, [])
 
 
+def test_a_look_at_what_is_in_a_place_looks_at_the_place(planner: Planner) -> None:
+    plan = planner.plan("Check what's in the fridge and tell me.")
+    assert plan.steps == ["Go to the fridge", "Observe the fridge", "Go to the @user@",
+                          "Say what you found"]
+    with pytest.raises(PlanError):  # never "Say what's on the menu" without looking
+        planner.plan("Go to the Subway and tell me what's on the menu.")
+
+
 def test_how_many_of_nothing_counted_is_not_read(home: Planner) -> None:
     with pytest.raises(PlanError):
         home.plan("Tell me how many there are.")

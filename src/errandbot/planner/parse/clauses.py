@@ -89,7 +89,7 @@ _HOW_MANY = re.compile(
     re.IGNORECASE,
 )
 _WHAT_IS = re.compile(
-    r"^(?:tell me |say )?(?:what|which) (?:is|are|'s) (?P<what>.+?)"
+    r"^(?:tell me |say )?(?:what|which)(?: is| are|'s|\u2019s| 's) (?P<what>.+?)"
     r"(?: (?:on|in|at|inside) (?P<where>.+))?$",
     re.IGNORECASE,
 )

@@ -591,6 +591,9 @@ def _observe(w: Writer, c: Clause, verb: str, rest: str) -> None:
     """Look at something and describe it."""
     head = c.head() or (c.spans[0].text if c.spans else "")
     where = c.place("in", "at", "on", "inside", "near", direct=True)
+    if re.fullmatch(r"(?:what|which)(?:'s|\u2019s| is| are)?(?: there)?", head, re.I) and \
+            where is not None:
+        head = where.text  # "check what's in the fridge": a look at the fridge
     if not head:
         raise Unparsed("nothing to observe")
     w.go(where.text if where else None)
