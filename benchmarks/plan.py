@@ -1,7 +1,7 @@
 """Planner benchmark: GPSR, HuRIC and people's errands through the checked planner.
 
     .venv/bin/python benchmarks/plan.py [--limit N] [--seed S] [--backend local|rules|model|all]
-                                        [--corpus gpsr,huric,people,people2,...,people6]
+                                        [--corpus gpsr,huric,people,people2,...,people7]
                                         [--failures]
                                         [--show-held-out]
 
@@ -9,7 +9,7 @@ Prints a table and writes benchmarks/results/plan.json. Every corpus is split in
 halves by a hash of the command text (``sha256(text)[0]`` even: dev, odd: held-out), and every
 figure is reported per half: tune on dev, read held-out only as aggregates. GPSR and HuRIC get a
 world built from their own place names (benchmarks/worlds.py), so place resolution is measured;
-the people corpora (benchmarks/data/people.jsonl, and people2.jsonl to people6.jsonl written later
+the people corpora (benchmarks/data/people.jsonl, and people2.jsonl to people7.jsonl written later
 by writers who never read the parser) are planned in the world each row names (the
 default eng2 world, or benchmarks/data/home.yaml) and each plan is scored right, honest
 refusal, over-refusal or wrong against the row's expected calls. Every plan goes through
@@ -58,13 +58,15 @@ DATA = Path(__file__).parent / "data"
 PEOPLE = DATA / "people.jsonl"
 PEOPLE_FILES = {"people": PEOPLE, "people2": DATA / "people2.jsonl",
                 "people3": DATA / "people3.jsonl", "people4": DATA / "people4.jsonl",
-                "people5": DATA / "people5.jsonl", "people6": DATA / "people6.jsonl"}
-"""The people-speak corpora: the first, and a second to sixth written later by writers
+                "people5": DATA / "people5.jsonl", "people6": DATA / "people6.jsonl",
+                "people7": DATA / "people7.jsonl"}
+"""The people-speak corpora: the first, and a second to seventh written later by writers
 who never read the parser nor the earlier corpora (so their dev halves are new to it and their
 held-out halves doubly so)."""
 HOME = DATA / "home.yaml"
 HALVES = ("dev", "held-out")
-CORPORA = ("gpsr", "huric", "people", "people2", "people3", "people4", "people5", "people6")
+CORPORA = ("gpsr", "huric", "people", "people2", "people3", "people4", "people5", "people6",
+           "people7")
 OUTCOMES = ("right", "honest_refusal", "over_refusal", "wrong")
 
 
@@ -679,7 +681,7 @@ def main() -> int:
     parser.add_argument("--backend", default="local", choices=["local", "rules", "model", "all"])
     parser.add_argument("--corpus", default=",".join(CORPORA),
                         help="comma-separated corpora: gpsr, huric, people, people2, people3, "
-                             "people4, people5, people6 (default all)")
+                             "people4, people5, people6, people7 (default all)")
     parser.add_argument("--failures", action="store_true",
                         help="print every dev-half row that is not right")
     parser.add_argument("--show-held-out", action="store_true",

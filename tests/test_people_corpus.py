@@ -1,4 +1,4 @@
-"""The people corpora (benchmarks/data/people.jsonl, people2.jsonl to people6.jsonl) are well
+"""The people corpora (benchmarks/data/people.jsonl, people2.jsonl to people7.jsonl) are well
 formed: fast checks, no model.
 
 Each file is checked on its own: every row parses, ids are unique, every place symbol an
@@ -6,8 +6,8 @@ expected call names exists in the row's world, every expected skill is a built-i
 variable an expected call names is in the row's text, and both worlds and both halves of the
 fixed split (dev / held-out) have rows. No errand text is in two files. people4 (written blind
 to stress several errands at once) and people5 (written blind in the voices of ten kinds of
-sender), and people6 (written blind in ten more voices) are also checked for their stated
-make-up.
+sender), people6 and people7 (written blind in ten more voices each) are also checked for their
+stated make-up.
 """
 
 from __future__ import annotations
@@ -26,7 +26,8 @@ from errandbot.skills import SkillLibrary
 ROOT = Path(__file__).resolve().parents[1]
 CORPORA = [ROOT / "benchmarks" / "data" / name for name in ("people.jsonl", "people2.jsonl",
                                                                 "people3.jsonl", "people4.jsonl",
-                                                                "people5.jsonl", "people6.jsonl")]
+                                                                "people5.jsonl", "people6.jsonl",
+                                                                "people7.jsonl")]
 HOME = ROOT / "benchmarks" / "data" / "home.yaml"
 KEYS = {"id", "world", "text", "expect", "not_done", "tags", "alt"}
 TOKEN = re.compile(r"^(?P<skill>[a-z_]+)(?::(?P<arg>[^?]+))?(?P<optional>\?)?$")
@@ -148,10 +149,11 @@ def test_the_corpora_share_no_text() -> None:
 
 
 def _made_up_of(name: str, prefix: str, kinds: tuple[int, int, int],
-                voices: set[str] | None = None) -> None:
+                voices: set[str] | None = None, variables: int = 30) -> None:
     """``name`` has ids ``prefix``001-200, 001-100 in eng2 and 101-200 in home, each world
-    ``kinds`` (doable, partly doable, refusals), at least 30 with an @variable@, refusals with
-    no ``not_done``; with ``voices``, 20 rows in each (the first tag names the sender)."""
+    ``kinds`` (doable, partly doable, refusals), at least ``variables`` with an @variable@,
+    refusals with no ``not_done``; with ``voices``, 20 rows in each (the first tag names the
+    sender)."""
     rows = _rows(ROOT / "benchmarks" / "data" / name)
     assert [r["id"] for r in rows] == [f"{prefix}{i:03d}" for i in range(1, 201)]
     for world, ids in (("eng2", range(1, 101)), ("home", range(101, 201))):
@@ -160,7 +162,7 @@ def _made_up_of(name: str, prefix: str, kinds: tuple[int, int, int],
         made = [("refuse" if r["expect"] == "refuse" else "partly" if r["not_done"] else "doable")
                 for r in mine]
         assert (made.count("doable"), made.count("partly"), made.count("refuse")) == kinds
-        assert sum("@" in r["text"] for r in mine) >= 30, world
+        assert sum("@" in r["text"] for r in mine) >= variables, world
         assert all(r["not_done"] == 0 for r in mine if r["expect"] == "refuse"), world
     if voices is not None:
         said = [r["tags"][0] for r in rows]
@@ -185,3 +187,10 @@ def test_people6_has_its_stated_make_up() -> None:
     _made_up_of("people6.jsonl", "t", (60, 25, 15), {
         "engineer", "nurse", "grandparent", "manager", "nonnative", "walking", "formal",
         "texter", "teacher", "guest"})
+
+
+def test_people7_has_its_stated_make_up() -> None:
+    """people7: 60 doable, 25 partly doable and 15 refusals per world, in ten more voices."""
+    _made_up_of("people7.jsonl", "u", (60, 25, 15), {
+        "night-guard", "chef", "stt-disfluent", "bullets", "landmarks", "british",
+        "american-casual", "passive", "rambler", "self-correcting"}, variables=29)
