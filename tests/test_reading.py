@@ -433,6 +433,10 @@ def test_relative_clauses_everyone_and_asking_on_the_persons_behalf(
 @pytest.mark.parametrize("text,expected", [
     ("Count the chairs in the kitchen and tell me how many there are.",
      ["Go to the kitchen", "Count the chairs", "Go to the @user@", "Say how many there are"]),
+    ("Go to the garden, count the chairs, and report back to me.",
+     ["Go to the garden", "Count the chairs", "Go to the @user@", "Say what you found"]),
+    ("Check Ken's room and see if he's in bed, then come back and tell me.",
+     ["Go to Ken's room", "Observe he's in bed", "Go to the @user@", "Say what you found"]),
     ("Go to the kitchen, have a look at the kettle, then come back and tell me.",
      ["Go to the kitchen", "Observe the kettle", "Go to the @user@", "Say what you found"]),
 ])

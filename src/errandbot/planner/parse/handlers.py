@@ -600,7 +600,12 @@ def _observe(w: Writer, c: Clause, verb: str, rest: str) -> None:
     first = head.split()[0]
     if where is None and first[:1].isupper() and lexicon.person_key(first) in w.request.people:
         w.find_person(first)  # "see if Mum needs anything": where Mum is
-    w.emit(f"{w.verb('observe').verb} {head}")
+    steps = w.state.steps
+    look = w.verb("observe").verb
+    if len(steps) >= 2 and steps[-2] == f"{w.verb('go').verb} {steps[-1][len(look) + 1:]}" \
+            and steps[-1].startswith(f"{look} "):
+        steps.pop()  # "check Ken's room and see if he's in bed": one look, at what it is for
+    w.emit(f"{look} {head}")
 
 
 def _open_close(w: Writer, c: Clause, verb: str, rest: str) -> None:

@@ -325,7 +325,9 @@ _WHOEVER = re.compile(r"\bwhoever(?:'s|\u2019s| is)\s+(?=(?:at|on|in|by|near|sit
 
 
 _REPORT_BACK = re.compile(
-    r"^(?:tell me|report back|report|get back to me)(?: what you (?:find|see))?$", re.IGNORECASE)
+    r"^(?:tell me|report back|report|get back to me|come back and tell me)(?: to (?:me|us))?"
+    r"(?: what you (?:find|see|found|saw))?(?:\s+(?:in|at|up in|down in)\s+(?:the|my|our)\s+\S+"
+    r"(?:\s+\S+)?)?$", re.IGNORECASE)
 """A request to report with nothing more to say: after a look, come back and say what it found."""
 _LET_KNOW = re.compile(r"^let\s+(?P<who>.+?)\s+know(?:\s+that)?(?=\s|$)", re.IGNORECASE)
 _PICK_ME_UP = re.compile(r"^pick\s+(?P<who>me|us)\s+up\s+", re.IGNORECASE)
@@ -1215,8 +1217,9 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 not _WANT_THING.match(text) and not _starts_account(text):
             reading.changed = True  # "Morning!", "he's at his desk": nothing asked
             continue
-        if _REPORT_BACK.match(text) and kept and ((verb_of(kept[-1]) or ("",))[0] in {
-                "observe", "find", "count", "answer"} or re.match(r"ask\s", kept[-1], re.I)):
+        looked = kept and ((verb_of(kept[-1]) or ("",))[0] in {"observe", "find", "count", "answer"}
+                           or re.match(r"ask\s", kept[-1], re.I))
+        if looked and (_REPORT_BACK.match(text) or _REPORT_BACK.match(original)):
             # "check the fridge and let me know": come back and say what the look found
             text = "tell me what you found"
             reading.changed = True
