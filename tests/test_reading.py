@@ -360,6 +360,22 @@ def test_a_thing_said_to_need_moving_is_moved(home: Planner) -> None:
                           "Go to the laundry room", "Place it"]
 
 
+@pytest.mark.parametrize("text,expected", [
+    ("uh yeah can I get like a a @sandwich@ from Subway um whichever one",
+     ["Go to Subway", "Buy @sandwich@", "Go to the @user@", "Pass"]),
+    ("grab me @drink@ from the fridge, whatever's cold, I'm not picky",
+     ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"]),
+    ("Would you mind nipping to the fridge for @drink@? That'd be lovely.",
+     ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"]),
+    ("Errands:\n- go to the fridge\n- get @drink@\n- bring it to my desk",
+     ["Go to the fridge", "Pick @drink@", "Go to my desk", "Place it"]),
+])
+def test_speech_a_free_choice_going_for_a_thing_and_a_list(planner: Planner, text: str,
+                                                            expected: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
 def test_get_my_thing_said_last_brings_it(planner: Planner) -> None:
     assert planner.plan("Get my printout from the printer.").steps == [
         "Go to the printer", "Find the printout", "Pick the printout", "Go to the @user@",

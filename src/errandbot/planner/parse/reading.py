@@ -925,6 +925,44 @@ an ``@a_variable@`` and a map symbol are left as they are."""
 _HANDOVER = re.compile(r"\b(?:do|make|complete|perform) (?:the|a) hand-?over\b", re.IGNORECASE)
 
 
+_ANY_BODY = (
+    r"(?:like\s+|just\s+|oh\s+)?(?:whatever(?:'s|\u2019s| is)?(?: cold| there is| you (?:find|like|"
+    r"want|see|pick|choose))?|whichever(?: one| you like| you want)?|any (?:kind|one|of them|"
+    r"flavou?r|brand)|anything(?: cold| is fine| will do)?|something cold|any(?:one)? will do|"
+    r"(?:it's |its )?your (?:choice|call|pick)|you (?:choose|pick|decide)|"
+    r"(?:i'm|i am|im) not (?:picky|fussy)|i trust your (?:taste|judgement|judgment)|"
+    r"(?:it )?doesn't matter which|surprise me|brand irrelevant|no preference)"
+    r"(?:,?\s*(?:you choose|you pick|really|honestly|thanks|thx|cheers))?")
+_ANY_WILL_DO = re.compile(rf"^{_ANY_BODY}$", re.IGNORECASE)
+"""Words that leave the choice open ("whatever's cold", "your choice", "I'm not picky"): what
+is chosen is chosen on site, so they ask for no step of their own."""
+_ANY_AFTER = re.compile(rf"(?:(?<=\S)\s+(?:whichever(?: one)?|whatever(?: one)?|any kind)"
+                        rf"|,\s*{_ANY_BODY})+$", re.IGNORECASE)
+_GO_FOR = re.compile(
+    r"^(?:go|going|pop|popping|nip|nipping|run|running|dash|dashing|hop|hopping|head|heading)"
+    r"\s+(?:(?:down|up|over|out|round|across|back)\s+)?to\s+(?P<place>.+?)\s+for\s+"
+    r"(?P<thing>(?:a|an|some|the|one|two|three|@)\S*(?:\s+\S+)*?)$", re.IGNORECASE)
+"""Going somewhere for a thing ("nip to the fridge for a Pocari", "pop to the corner shop for a
+pint of milk"): fetching it from there."""
+_HEADING = re.compile(r"^(?P<label>(?-i:[A-Z])[\w'-]*(?:\s+[\w'-]+){0,2})\s*:\s+")
+"""A list's label before its first item ("Errands: ...", "To do: ..."): not a request."""
+_FILLERS = re.compile(r"(?<![\w@])(?:u+m+|u+h+|e+r+m*|hmm+|mm+)(?![\w@])[,.]?\s*",
+                      re.IGNORECASE)
+_REPEATED = re.compile(r"\b(?P<word>[a-z]+)(?:\s+(?P=word)\b)+", re.IGNORECASE)
+_LIKE = re.compile(r"(?<!\bwould)(?<!'d)(?<!\bi)(?<!\byou)(?<!\bwe)(?<!\bthey)(?<!\bto)"
+                   r"(?<!\bdo)(?<!\bn't)\s+like,?(?=\s+(?:a|an|the|some|two|three|@|\d))",
+                   re.IGNORECASE)
+
+
+def _disfluent(text: str) -> str:
+    """``text`` without what speech-to-text keeps of speaking: fillers ("um", "uh"), a word
+    said twice ("a a sandwich"), and a filler "like" before a thing ("get like a coffee"; not
+    "I'd like a coffee")."""
+    text = _FILLERS.sub("", text)
+    text = _REPEATED.sub(lambda m: m.group("word"), text)
+    return _LIKE.sub("", text)
+
+
 def read(instruction: str, kinds: Kinds | None = None) -> Reading:
     """Read ``instruction``: the clauses to plan, the parts not done, the released variables.
     ``kinds`` (from the world) tells places and people apart where a correction names one."""
@@ -939,7 +977,11 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
     if vocative is not None and _is_vocative(vocative.group("name"), vocative.group("rest")):
         instruction = vocative.group("rest")  # "Michael, follow the guy ...": the robot's name
         reading.changed = True
-    plain = _SPOKEN.sub(_spoken, instruction).strip()
+    plain = _disfluent(_SPOKEN.sub(_spoken, instruction)).strip()
+    heading = _HEADING.match(plain)
+    if heading is not None and not lexicon.TIME.match(heading.group("label")) and \
+            verb_of(heading.group("label")) is None:
+        plain = plain[heading.end():]  # "Lunch: go to Subway; buy one BLT": a list's label
     plain = _IDENTIFIER.sub(r"\1 \2", plain)  # "go_to the desk and hand_over", as typed in a lab
     plain = _HANDOVER.sub("hand it over", plain)  # "then do the handover"
     plain = re.sub(r"(?<=\s)4(?=\s+(?:me|us|him|her|them)\b)", "for", plain)  # "a tea 4 me"
@@ -983,6 +1025,10 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             reading.changed = reading.changed or bool(raw.strip(" .,!?"))  # "Be a star, ..."
             continue
         text = _FORGET.sub("", text)
+        if kept and _ANY_WILL_DO.match(text):
+            reading.changed = True  # "@drink@ from the fridge, whatever's cold": the choice
+            continue
+        text = _ANY_AFTER.sub("", text)  # "a @sandwich@ from Subway whichever one"
         passive = _NEEDS_TO_GO.match(text)
         if passive is not None and kinds is not None and kinds(passive.group("thing")) is None:
             # "the milk needs to go back in the fridge": put it there
@@ -990,8 +1036,15 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             text = (f"{move} {passive.group('thing')} {passive.group('back') or ''}"
                     f"{passive.group('prep')} {passive.group('place')}").replace("  ", " ")
             reading.changed = True
+        going_for = _GO_FOR.match(text)
+        if going_for is not None and (kinds is None or kinds(going_for.group("thing")) is None):
+            # "nip to the fridge for a Pocari": fetch it from there, for the person if last
+            last = not any(verb_of(_plain(_strip_polite(p))) for p in pieces[i:])
+            text = (f"get {'me ' if last else ''}{going_for.group('thing')} from "
+                    f"{going_for.group('place')}")
+            reading.changed = True
         mine = re.match(r"^(?:get|grab)\s+(?=(?:my|our)\s)", text, re.IGNORECASE)
-        if mine is not None and not any(_strip_polite(p).strip(" .,;:!?") for p in pieces[i:]):
+        if mine is not None and not any(verb_of(_plain(_strip_polite(p))) for p in pieces[i:]):
             # "get my printout from the printer", said last: it is brought to them
             text = f"bring me {text[mine.end():]}"
             reading.changed = True
