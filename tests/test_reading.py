@@ -367,6 +367,11 @@ def test_a_thing_said_to_need_moving_is_moved(home: Planner) -> None:
      ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"]),
     ("Would you mind nipping to the fridge for @drink@? That'd be lovely.",
      ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"]),
+    ("um could I uh have @drink@ from the fridge like like whatever's cold",
+     ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"]),
+    ("Deliveries:\n- @drink@ from the fridge for Inaba",
+     ["Go to the fridge", "Pick @drink@", "Go to Inaba's desk", "Find the person Inaba",
+      "Pass"]),
     ("Errands:\n- go to the fridge\n- get @drink@\n- bring it to my desk",
      ["Go to the fridge", "Pick @drink@", "Go to my desk", "Place it"]),
 ])

@@ -937,7 +937,13 @@ _ANY_WILL_DO = re.compile(rf"^{_ANY_BODY}$", re.IGNORECASE)
 """Words that leave the choice open ("whatever's cold", "your choice", "I'm not picky"): what
 is chosen is chosen on site, so they ask for no step of their own."""
 _ANY_AFTER = re.compile(rf"(?:(?<=\S)\s+(?:whichever(?: one)?|whatever(?: one)?|any kind)"
-                        rf"|,\s*{_ANY_BODY})+$", re.IGNORECASE)
+                        rf"|(?:,\s*|\s+(?=like\s)){_ANY_BODY})+$", re.IGNORECASE)
+_ITEM = re.compile(
+    r"^(?P<thing>(?:(?:a|an|one|two|three|some|the|my|@)\S*|(?-i:[A-Z])[\w'-]*)(?:\s+[\w'-]+)"
+    r"{0,3}?)\s+(?:from|out of)\s+(?P<src>.+?)(?:,?\s+(?:for|to|onto|on|into)\s+"
+    r"(?P<dst>.+))?$", re.IGNORECASE)
+"""A thing and where it comes from, with no verb ("@coffee@ from the fridge for Kurotobi"): an
+item of a list of errands, or the thing of the clause after it."""
 _GO_FOR = re.compile(
     r"^(?:go|going|pop|popping|nip|nipping|run|running|dash|dashing|hop|hopping|head|heading)"
     r"\s+(?:(?:down|up|over|out|round|across|back)\s+)?to\s+(?P<place>.+?)\s+for\s+"
@@ -1036,6 +1042,23 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             text = (f"{move} {passive.group('thing')} {passive.group('back') or ''}"
                     f"{passive.group('prep')} {passive.group('place')}").replace("  ", " ")
             reading.changed = True
+        item = _ITEM.match(text) if verb_of(text) is None else None
+        if item is not None and kinds is not None and kinds(item.group("src")) == "place" and \
+                kinds(item.group("thing")) is None:
+            thing, src, dst = item.group("thing"), item.group("src"), item.group("dst")
+            later = _plain(_strip_polite(pieces[i])) if i < len(pieces) else ""
+            then = re.match(r"^(?P<verb>take|bring|carry|put|give)\s+(?:it|them)\b(?P<rest>.*)$",
+                            later, re.IGNORECASE)
+            if dst is not None:
+                # "@coffee@ from the fridge for Kurotobi", "Pocari out of the fridge, onto the
+                # counter": a list's item, the verb left out
+                text = f"bring {thing} from {src} to {dst}"
+                reading.changed = True
+            elif then is not None:
+                # "@snack@ from the pantry, take it up to his room": one errand
+                pieces[i] = f"{then.group('verb')} {thing} from {src}{then.group('rest')}"
+                reading.changed = True
+                continue
         going_for = _GO_FOR.match(text)
         if going_for is not None and (kinds is None or kinds(going_for.group("thing")) is None):
             # "nip to the fridge for a Pocari": fetch it from there, for the person if last
