@@ -960,6 +960,12 @@ _LIKE = re.compile(r"(?<!\bwould)(?<!'d)(?<!\bi)(?<!\byou)(?<!\bwe)(?<!\bthey)(?
                    re.IGNORECASE)
 
 
+def _asks_more(later: list[str]) -> bool:
+    """Whether any of the pieces ``later`` asks for something (opens with a verb): "get my
+    printout, thanks a lot" asks for nothing after the printout."""
+    return any(verb_of(_plain(_strip_polite(piece))) for piece in later)
+
+
 def _disfluent(text: str) -> str:
     """``text`` without what speech-to-text keeps of speaking: fillers ("um", "uh"), a word
     said twice ("a a sandwich"), and a filler "like" before a thing ("get like a coffee"; not
@@ -1062,12 +1068,12 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         going_for = _GO_FOR.match(text)
         if going_for is not None and (kinds is None or kinds(going_for.group("thing")) is None):
             # "nip to the fridge for a Pocari": fetch it from there, for the person if last
-            last = not any(verb_of(_plain(_strip_polite(p))) for p in pieces[i:])
+            last = not _asks_more(pieces[i:])
             text = (f"get {'me ' if last else ''}{going_for.group('thing')} from "
                     f"{going_for.group('place')}")
             reading.changed = True
         mine = re.match(r"^(?:get|grab)\s+(?=(?:my|our)\s)", text, re.IGNORECASE)
-        if mine is not None and not any(verb_of(_plain(_strip_polite(p))) for p in pieces[i:]):
+        if mine is not None and not _asks_more(pieces[i:]):
             # "get my printout from the printer", said last: it is brought to them
             text = f"bring me {text[mine.end():]}"
             reading.changed = True
@@ -1241,7 +1247,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                     text = f"bring {wanted} {then.group('src')} to {need.group('who')}"
                 del pieces[after_where]
         if re.fullmatch(r"(?:go|head|walk|run|get)\s+back", text, re.IGNORECASE) and kept and \
-                not any(_strip_polite(later).strip(" .,;:!?") for later in pieces[i:]):
+                not _asks_more(pieces[i:]):
             text = "come back"  # "grab @drink@ and head back": to the person, last of all
         if _RELATIVE.match(text):
             # "go upstairs and tell Ken ...", "go and check on Grandma": the rest says where
