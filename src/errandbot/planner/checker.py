@@ -434,9 +434,7 @@ class Planner:
         plan would buy at the robot's dock or at a desk. A pick where the robot starts is one
         only when the errand names that place ("fetch my laptop from room 73B2")."""
         here = self.world.get(self.world.start)
-        start = re.sub(r"^the\s+", "", here.name, flags=re.IGNORECASE)
-        said_here = re.search(rf"(?<!\w){re.escape(start)}(?!\w)", instruction,
-                              re.IGNORECASE) is not None
+        said_here = _names_place(instruction, here)
         stores = any(p.container is not None or p.menu is not None for p in self.world.places())
         reasons = []
         for call in calls:
@@ -548,7 +546,6 @@ class Planner:
                 f"it from" for group in self._places_named(instruction, calls, _FROM_BEFORE)
                 if not {skill for p, skill in acts if _near(p, group)} - {"place", "pass", "say"}]
 
-
     def _chosen_from_nothing(self, instruction: str, calls: list[Call]) -> list[str]:
         """A thing chosen on site (``@snack@``: the person picks from what the camera sees)
         picked where the world keeps nothing to choose from, at a place the errand does not name
@@ -564,8 +561,7 @@ class Planner:
                 here = self.world.get(self.world.user_place if place == f"@{USER}@" else place)
             elif call.skill == "pick" and here is not None and \
                     any(is_variable(v) for v in call.args.values()) and not _near(here, stores):
-                said = re.sub(r"^the\s+", "", here.name, flags=re.IGNORECASE)
-                if re.search(rf"(?<!\w){re.escape(said)}(?!\w)", instruction, re.I) is None:
+                if not _names_place(instruction, here):
                     reasons.append(f"step {call.step!r}: nothing is kept at {here.name} to "
                                    f"choose from, and the errand does not say where to get it")
         return reasons
@@ -604,6 +600,12 @@ class Planner:
             elif call.skill == "pass":
                 held.clear()
         return reasons
+
+
+def _names_place(instruction: str, place: Place) -> bool:
+    """Whether ``instruction`` names ``place`` ("room 73B2" for "the room 73B2")."""
+    name = re.sub(r"^the\s+", "", place.name, flags=re.IGNORECASE)
+    return re.search(rf"(?<!\w){re.escape(name)}(?!\w)", instruction, re.IGNORECASE) is not None
 
 
 def _near(place: Place, group: list[Place]) -> bool:
