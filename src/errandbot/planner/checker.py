@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
 from errandbot import lexicon
@@ -429,19 +429,29 @@ class Planner:
             reasons.append(f"step {call.step!r}: {who!r} is not a person the errand names")
         return reasons
 
-    def _bought_elsewhere(self, instruction: str, calls: list[Call]) -> list[str]:
-        """A purchase where the robot is not at a shop (a place with a menu, or near one): the
-        plan would buy at the robot's dock or at a desk. A pick where the robot starts is one
-        only when the errand names that place ("fetch my laptop from room 73B2")."""
-        here = self.world.get(self.world.start)
-        said_here = _names_place(instruction, here)
-        stores = any(p.container is not None or p.menu is not None for p in self.world.places())
-        reasons = []
+    def _walk(self, calls: list[Call]) -> Iterator[tuple[Place | None, Call]]:
+        """Each call but the moves, with where the robot is then: the place it last went to
+        (``@user@`` read as the user's place), None before its first move. One walk for the
+        checks that ask where a step happens."""
+        here: Place | None = None
         for call in calls:
             place = call.args.get("place")
             if call.skill == "go_to" and place:
                 here = self.world.get(self.world.user_place if place == f"@{USER}@" else place)
-            elif call.skill in {"pick", "find"} and here.symbol == self.world.start and (
+            elif call.skill != "go_to":
+                yield here, call
+
+    def _bought_elsewhere(self, instruction: str, calls: list[Call]) -> list[str]:
+        """A purchase where the robot is not at a shop (a place with a menu, or near one): the
+        plan would buy at the robot's dock or at a desk. A pick where the robot starts is one
+        only when the errand names that place ("fetch my laptop from room 73B2")."""
+        start = self.world.get(self.world.start)
+        said_here = _names_place(instruction, start)
+        stores = any(p.container is not None or p.menu is not None for p in self.world.places())
+        reasons = []
+        for went, call in self._walk(calls):
+            here = went or start
+            if call.skill in {"pick", "find"} and here.symbol == self.world.start and (
                     any(is_variable(v) for v in call.args.values()) or stores) and \
                     not said_here:
                 # "bring me @drink@", "bring me my phone": the robot would look at its dock.
@@ -532,16 +542,8 @@ class Planner:
         """A place the errand says to get something from ("from the kitchen", "out of the
         fridge") where the plan does nothing but set things down, or nothing at all: the plan
         has the source and the destination the other way round, or takes the thing elsewhere."""
-        acts: list[tuple[Place, str]] = []
-        here = self.world.get(self.world.start)
-        for call in calls:
-            place = call.args.get("place")
-            if place == f"@{USER}@":
-                place = self.world.user_place
-            if call.skill == "go_to" and place and place.startswith("/"):
-                here = self.world.get(place)
-            elif call.skill != "go_to":
-                acts.append((here, call.skill))
+        start = self.world.get(self.world.start)
+        acts = [(here or start, call.skill) for here, call in self._walk(calls)]
         return [f"the plan gets nothing from {group[0].name!r}, which the errand says to get "
                 f"it from" for group in self._places_named(instruction, calls, _FROM_BEFORE)
                 if not {skill for p, skill in acts if _near(p, group)} - {"place", "pass", "say"}]
@@ -553,18 +555,12 @@ class Planner:
         stores = [p for p in self.world.places() if p.container is not None or p.menu is not None]
         if not stores:
             return []
-        here: Place | None = None
-        reasons = []
-        for call in calls:
-            place = call.args.get("place")
-            if call.skill == "go_to" and place:
-                here = self.world.get(self.world.user_place if place == f"@{USER}@" else place)
-            elif call.skill == "pick" and here is not None and \
-                    any(is_variable(v) for v in call.args.values()) and not _near(here, stores):
-                if not _names_place(instruction, here):
-                    reasons.append(f"step {call.step!r}: nothing is kept at {here.name} to "
-                                   f"choose from, and the errand does not say where to get it")
-        return reasons
+        return [f"step {call.step!r}: nothing is kept at {here.name} to choose from, and the "
+                f"errand does not say where to get it"
+                for here, call in self._walk(calls)
+                if call.skill == "pick" and here is not None and
+                any(is_variable(v) for v in call.args.values()) and not _near(here, stores)
+                and not _names_place(instruction, here)]
 
     @staticmethod
     def _look_after_delivery(calls: list[Call]) -> list[str]:
@@ -580,21 +576,16 @@ class Planner:
         crackers to the pantry" fetched from the pantry, where the world keeps them): the
         errand moves it there from somewhere the plan does not know. A pick where the robot
         already is ("drop the vase", "put it down") moves nothing and is not counted."""
-        here: str | None = None  # where the plan went; None before its first move
-        held: dict[str, str] = {}  # what was picked -> where
+        held: dict[str, Place] = {}  # what was picked -> where
         reasons = []
-        for call in calls:
-            place = call.args.get("place")
-            if call.skill == "go_to" and place:
-                here = self.world.user_place if place == f"@{USER}@" else place
-            elif call.skill == "pick" and here is not None:
+        for here, call in self._walk(calls):
+            if call.skill == "pick" and here is not None:
                 held[" ".join(call.args.values())] = here
             elif call.skill == "place" and held:
                 thing, where = list(held.items())[-1]
-                if where == here:
-                    name = self.world.get(here).name if here.startswith("/") else here
+                if here is not None and where.symbol == here.symbol:
                     reasons.append(f"step {call.step!r} sets {thing!r} down where it was "
-                                   f"picked up ({name}): the errand does not say where it "
+                                   f"picked up ({here.name}): the errand does not say where it "
                                    f"is now")
                 del held[thing]
             elif call.skill == "pass":
