@@ -540,10 +540,8 @@ def _greet(w: Writer, c: Clause, verb: str, rest: str) -> None:
     who, room = person_and_place(rest, c)
     who = re.sub(r"\s+(?:there|here|again|please)$", "", who, flags=re.IGNORECASE)
     w.go(room)
-    if who.lower() in _EVERYONE:
-        w.emit(f"{w.verb('greet').verb} them")  # "say hello to everyone": whoever is there
-        return
-    w.find_person(who or "them")
+    if who.lower() not in _EVERYONE:  # "say hello to everyone": whoever is there
+        w.find_person(who or "them")
     w.emit(f"{w.verb('greet').verb} them")
 
 
@@ -600,11 +598,9 @@ def _observe(w: Writer, c: Clause, verb: str, rest: str) -> None:
     first = head.split()[0]
     if where is None and first[:1].isupper() and lexicon.person_key(first) in w.request.people:
         w.find_person(first)  # "see if Mum needs anything": where Mum is
-    steps = w.state.steps
     look = w.verb("observe").verb
-    if len(steps) >= 2 and steps[-2] == f"{w.verb('go').verb} {steps[-1][len(look) + 1:]}" \
-            and steps[-1].startswith(f"{look} "):
-        steps.pop()  # "check Ken's room and see if he's in bed": one look, at what it is for
+    if w.state.steps and w.state.steps[-1] == f"{look} {w.state.here}":
+        w.state.steps.pop()  # "check Ken's room and see if he's in bed": one look, for what
     w.emit(f"{look} {head}")
 
 
