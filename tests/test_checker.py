@@ -12,6 +12,13 @@ from errandbot.planner.checker import Planner
 from errandbot.planner.function import FunctionPlanner
 from errandbot.skills import SkillLibrary
 
+
+def _one_shot(steps: list[str], world: PlaceMap | None = None) -> Planner:
+    """A planner whose model answers ``steps`` and gets no second try: the check decides."""
+    return Planner(FunctionPlanner(lambda request: steps), SkillLibrary.builtin(),
+                   world or PlaceMap.named("eng2"), max_retries=0)
+
+
 ERRAND = "Take the mug from Inaba's desk to the fridge"
 BACKWARDS = ["Go to the fridge", "Pick the mug", "Go to Inaba's desk", "Place it"]
 RIGHT = ["Go to Inaba's desk", "Pick the mug", "Go to the fridge", "Place it"]
@@ -59,8 +66,7 @@ def test_a_move_to_the_person_at_their_desk_already_is_left_out() -> None:
 
 def test_a_thing_set_down_where_it_was_picked_up_is_sent_back() -> None:
     stay = ["Go to the fridge", "Pick the mug", "Place it"]
-    planner = Planner(FunctionPlanner(lambda request: stay), SkillLibrary.builtin(),
-                      PlaceMap.named("eng2"), max_retries=0)
+    planner = _one_shot(stay)
     with pytest.raises(PlanError, match=r"sets 'mug' down where it was picked up \(the "
                                         r"fridge\): the errand does not say where it is now"):
         planner.plan("Take the mug to the fridge")
@@ -68,8 +74,7 @@ def test_a_thing_set_down_where_it_was_picked_up_is_sent_back() -> None:
 
 def test_a_thing_that_names_nothing_to_look_for_is_sent_back() -> None:
     vague = ["Go to the fridge", "Pick whatever is cold", "Go to the @user@", "Pass"]
-    planner = Planner(FunctionPlanner(lambda request: vague), SkillLibrary.builtin(),
-                      PlaceMap.named("eng2"), max_retries=0)
+    planner = _one_shot(vague)
     with pytest.raises(PlanError, match="'whatever is cold' is not one thing the robot"):
         planner.plan("Bring me whatever is cold from the fridge")
 
@@ -78,8 +83,7 @@ def test_a_thing_fetched_from_where_the_robot_starts_is_fetched_when_the_errand_
     world = PlaceMap.named("eng2")
     start = world.get(world.start).name
     steps = [f"Go to {start}", "Find the laptop", "Pick the laptop", "Go to the @user@", "Pass"]
-    planner = Planner(FunctionPlanner(lambda request: steps), SkillLibrary.builtin(), world,
-                      max_retries=0)
+    planner = _one_shot(steps, world)
     assert planner.plan(f"Fetch my laptop from {start}").steps == steps
     with pytest.raises(PlanError, match="the errand does not say where to get it"):
         planner.plan("Fetch my laptop")
@@ -88,8 +92,7 @@ def test_a_thing_fetched_from_where_the_robot_starts_is_fetched_when_the_errand_
 def test_a_plan_that_hands_to_someone_else_what_was_for_the_asker_is_sent_back() -> None:
     steps = ["Go to the fridge", "Pick @drink@", "Go to Inaba's desk", "Find the person Inaba",
              "Pass"]
-    planner = Planner(FunctionPlanner(lambda request: steps), SkillLibrary.builtin(),
-                      PlaceMap.named("eng2"), max_retries=0)
+    planner = _one_shot(steps)
     with pytest.raises(PlanError, match="the plan hands nothing to them"):
         planner.plan("Bring me @drink@ from the fridge")
     assert planner.plan("Bring @drink@ from the fridge to Inaba").steps == steps
@@ -97,37 +100,32 @@ def test_a_plan_that_hands_to_someone_else_what_was_for_the_asker_is_sent_back()
 
 def test_the_rest_of_a_sentence_read_as_a_thing_is_sent_back() -> None:
     steps = ["Go to the fridge", "Pick and Inaba a coffee each", "Go to the @user@", "Pass"]
-    planner = Planner(FunctionPlanner(lambda request: steps), SkillLibrary.builtin(),
-                      PlaceMap.named("eng2"), max_retries=0)
+    planner = _one_shot(steps)
     with pytest.raises(PlanError, match="'and Inaba a coffee each' is not one thing"):
         planner.plan("Bring me and Inaba a coffee each from the fridge")
 
 
 def test_a_question_read_as_a_thing_is_sent_back_and_a_can_is_a_thing() -> None:
     steps = ["Go to the fridge", "Pick Could the cola", "Go to the @user@", "Pass"]
-    planner = Planner(FunctionPlanner(lambda request: steps), SkillLibrary.builtin(),
-                      PlaceMap.named("eng2"), max_retries=0)
+    planner = _one_shot(steps)
     with pytest.raises(PlanError, match="'Could the cola' is not one thing"):
         planner.plan("Could the cola from the fridge come to me?")
     can = ["Go to the fridge", "Pick a can of cola", "Go to the @user@", "Pass"]
-    planner = Planner(FunctionPlanner(lambda request: can), SkillLibrary.builtin(),
-                      PlaceMap.named("eng2"), max_retries=0)
+    planner = _one_shot(can)
     assert planner.plan("Bring me a can of cola from the fridge").steps == can
 
 
 def test_a_thing_cut_at_a_conjunction_or_a_list_heading_is_sent_back() -> None:
     for thing in ("the cola or", "two things: a cola", "what he gives you"):
         steps = ["Go to the fridge", f"Pick {thing}", "Go to the @user@", "Pass"]
-        planner = Planner(FunctionPlanner(lambda request, steps=steps: steps),
-                          SkillLibrary.builtin(), PlaceMap.named("eng2"), max_retries=0)
+        planner = _one_shot(steps)
         with pytest.raises(PlanError, match="is not one thing the robot can look for"):
             planner.plan("Bring me a cola from the fridge")
 
 
 def test_a_thing_chosen_on_site_where_nothing_is_kept_is_sent_back() -> None:
     steps = ["Go to Inaba's desk", "Pick @snack@", "Go to the @user@", "Pass"]
-    planner = Planner(FunctionPlanner(lambda request: steps), SkillLibrary.builtin(),
-                      PlaceMap.named("eng2"), max_retries=0)
+    planner = _one_shot(steps)
     with pytest.raises(PlanError, match="nothing is kept at Inaba's desk to choose from"):
         planner.plan("Go to Inaba and bring me @snack@")
     assert planner.plan("Bring me @snack@ from Inaba's desk").steps == steps
@@ -137,12 +135,10 @@ def test_a_look_right_after_a_delivery_or_at_the_dock_is_sent_back() -> None:
     world = PlaceMap.named("eng2")
     after = ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass",
              "Observe my train is late"]
-    planner = Planner(FunctionPlanner(lambda request: after), SkillLibrary.builtin(), world,
-                      max_retries=0)
+    planner = _one_shot(after, world)
     with pytest.raises(PlanError, match="the errand does not say where to look"):
         planner.plan("Bring me @drink@ from the fridge and check if my train is late")
     dock = ["Observe my train is late"]
-    planner = Planner(FunctionPlanner(lambda request: dock), SkillLibrary.builtin(), world,
-                      max_retries=0)
+    planner = _one_shot(dock, world)
     with pytest.raises(PlanError, match=r"does not say where to look \(the robot is at"):
         planner.plan("Check if my train is late")
