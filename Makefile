@@ -3,10 +3,12 @@
 # the heavy real parts (the markers in pyproject.toml; tests/conftest.py gives them).
 .PHONY: setup demo test check lint bench
 
-# The whole suite runs in one worker per core (up to four), a test file to a worker: most tests
-# wait on the processes they start (errandbot, PostgreSQL, a ROS graph, Chromium), and a file's
-# module fixtures (a ROS master, a browser, the model) start once.
-WORKERS = -n auto --maxprocesses 4 --dist loadfile
+# The whole suite runs in one worker more than there are cores (up to four), a test file to a
+# worker: a file's module fixtures (a ROS master, a browser, the model) start once, and most tests
+# spend part of their time waiting on the processes they start (errandbot, PostgreSQL, a ROS
+# graph, Chromium) or on a simulated robot's steps, time the extra worker fills. On 2 cores, one
+# worker per core left a quarter of the CPU idle: 13 min 4 s against 10 min 57 s with three.
+WORKERS = -n $(shell .venv/bin/python -c "import os; print(min(4, (os.cpu_count() or 1) + 1))" 2>/dev/null || echo 2) --dist loadfile
 
 # mypy keeps its incremental cache in the user's cache directory, so a fresh clone checks again
 # only the modules that differ from the last checkout checked (15 s of CPU otherwise).
