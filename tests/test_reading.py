@@ -381,11 +381,20 @@ def test_speech_a_free_choice_going_for_a_thing_and_a_list(planner: Planner, tex
     assert (plan.steps, plan.not_done) == (expected, [])
 
 
-def test_get_my_thing_said_last_brings_it(planner: Planner) -> None:
-    assert planner.plan("Get my printout from the printer.").steps == [
+@pytest.mark.parametrize("text", [
+    "Get my printout from the printer.", "Get the printout from the printer.",
+    "Grab the printout from the printer.", "Could you get the printout from the printer?",
+])
+def test_a_thing_got_said_last_is_brought_to_the_person(planner: Planner, text: str) -> None:
+    assert planner.plan(text).steps == [
         "Go to the printer", "Find the printout", "Pick the printout", "Go to the @user@",
         "Pass"]
-    assert planner.plan("Get the printout from the printer.").steps == [
+
+
+def test_a_thing_got_and_then_used_or_taken_is_not_brought(planner: Planner) -> None:
+    assert planner.plan("Get the printout from the printer and go to Inaba's desk.").steps == [
+        "Go to the printer", "Find the printout", "Pick the printout", "Go to Inaba's desk"]
+    assert planner.plan("Take the printout from the printer.").steps == [
         "Go to the printer", "Find the printout", "Pick the printout"]
 
 
