@@ -389,7 +389,8 @@ def test_rules_read_several_clauses_and_people() -> None:
         "Go to the kitchen", "Find the mug", "Pick the mug", "Go to the @user@", "Pass",
     ]
     assert _rules("Go to the fridge and give me @drink@ and @snack@.") == [
-        "Go to the fridge", "Pick @drink@", "Pick @snack@", "Go to the @user@", "Pass",
+        "Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass", "Go to the fridge",
+        "Pick @snack@", "Go to the @user@", "Pass",
     ]
 
 

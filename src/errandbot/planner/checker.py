@@ -668,7 +668,9 @@ def _handling(calls: list[Call], instruction: str = "") -> list[str]:
     fridge" planned in the order said), is a plan in the wrong order, sent back. So is a plan
     that delivers something and then picks up more that it never delivers ("a sandwich at the
     Subway and a coffee from the fridge" with the coffee left in the robot's hand): the person
-    asked for both, and a plan that ends holding one does part of something else."""
+    asked for both, and a plan that ends holding one does part of something else. A pick or a
+    purchase with something already in hand is sent back too: the robot carries one thing at a
+    time (every backend hands over or puts down the one thing it holds)."""
     held = 0
     picked: set[str] = set()
     said = [normalize(v) for v in re.findall(r"@[\w-]+@", instruction)]
@@ -679,6 +681,9 @@ def _handling(calls: list[Call], instruction: str = "") -> list[str]:
     for call in calls:
         if call.skill in {"pick", "buy"}:
             thing = normalize(" ".join(call.args.values()))
+            if held:
+                reasons.append(f"step {call.step!r}: the robot still holds what it got before "
+                               "(it carries one thing at a time)")
             if thing in picked:
                 reasons.append(f"step {call.step!r} picks up {thing!r} a second time")
             picked.add(thing)

@@ -25,6 +25,7 @@ from errandbot.planner.parse.clauses import (
 )
 from errandbot.planner.parse.writer import (
     Clause,
+    Span,
     Unparsed,
     Writer,
     after,
@@ -185,11 +186,21 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
             given_to = w.state.person
         head = given.group("obj")
     several = [h.strip() for h in re.split(r"\s+and\s+", head)] if " and " in head else []
-    if several and all(VARIABLE.fullmatch(h) or re.match(r"^(?:the|a|an|some|my|two|three)\s",
-                                                        h, re.IGNORECASE) for h in several):
-        for h in several[:-1]:
-            w.pick(w.thing(h), src.text if src else None)  # "give me @drink@ and @snack@"
-        head = several[-1]
+    items = several if several and all(
+        VARIABLE.fullmatch(h) or re.match(r"^(?:the|a|an|some|my|two|three)\s", h, re.IGNORECASE)
+        for h in several) else [head]
+    for i, item in enumerate(items):  # "give me @drink@ and @snack@": one trip for each
+        if i:
+            w.flush()
+            if src is None and w.state.got_at is not None and w.stocked(w.thing(item)) is None:
+                w.go(w.state.got_at)  # "@drink@ and @drink2@": the next from where the last was
+        _pick_and_pass(w, c, concept, verb, item, src, dest, to_me, given_to, recipient_text)
+
+def _pick_and_pass(w: Writer, c: Clause, concept: str, verb: str, head: str, src: Span | None,
+                   dest: Span | None, to_me: bool, given_to: str | None,
+                   recipient_text: str | None) -> None:
+    """Get one thing of a bring / take / deliver (unless held), then hand it over or put it
+    down: the robot carries one thing at a time."""
     thing = w.thing(head or "it")
     handed_on = re.match(r"^(?:put|place|set|leave|drop|give|deliver|hand|bring|take|carry|"
                          r"hang|lay|store)\s+(?:it|them|this|that|those|these)\b",
@@ -213,8 +224,6 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         else:
             src, dest = dest, None
     if w.state.holding != thing:
-        if concept == "deliver" and thing != head:
-            pass
         w.pick(thing, src.text if src else None)
     if given_to is not None and handed_on:
         w.state.recipient = given_to  # "get him @food@ and take it up to his room": there

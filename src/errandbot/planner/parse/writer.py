@@ -51,6 +51,8 @@ class State:
     it up to his room")."""
     carried: list[str] = field(default_factory=list)
     """Everything picked up or bought and not yet handed over or put down."""
+    got_at: str | None = None
+    """Where the last thing was picked up or bought."""
     found: str | None = None
     person: str | None = None
     person_here: bool = False
@@ -435,6 +437,7 @@ class Writer:
         """``thing`` is in hand now, with whatever else the robot carries."""
         self.state.holding = thing
         self.state.carried.append(thing)
+        self.state.got_at = self.state.here
 
     def carrying(self, thing: str) -> str | None:
         """What the robot carries that ``thing`` names ("the eggs" for "six eggs"), or None."""
