@@ -1306,3 +1306,12 @@ def test_several_things_for_one_person_are_brought_one_trip_each(planner: Planne
     assert planner.plan("Give me @drink@ and @drink2@.").steps == [
         "Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass", "Go to the fridge",
         "Pick @drink2@", "Go to the @user@", "Pass"]
+
+
+def test_a_second_thing_kept_nowhere_known_is_not_fetched_from_where_the_first_was(
+        home: Planner) -> None:
+    """The spoon is not looked for in the fridge the yogurt came from: the errand is refused."""
+    with pytest.raises(PlanError):
+        home.plan("Bring me a yogurt and a spoon.")
+    assert home.plan("Bring me a yogurt and a spoon from the kitchen.").steps[-5:] == [
+        "Go to the kitchen", "Find the spoon", "Pick the spoon", "Go to the @user@", "Pass"]

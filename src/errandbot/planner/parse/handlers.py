@@ -192,7 +192,9 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     for i, item in enumerate(items):  # "give me @drink@ and @snack@": one trip for each
         if i:
             w.flush()
-            if src is None and w.state.got_at is not None and w.stocked(w.thing(item)) is None:
+            if src is None and w.stocked(w.thing(item)) is None:
+                if not VARIABLE.fullmatch(item) or w.state.got_at is None:
+                    raise Unparsed("where to get it is not said")  # "a yogurt and a spoon"
                 w.go(w.state.got_at)  # "@drink@ and @drink2@": the next from where the last was
         _pick_and_pass(w, c, concept, verb, item, src, dest, to_me, given_to, recipient_text)
 
