@@ -1315,3 +1315,9 @@ def test_a_second_thing_kept_nowhere_known_is_not_fetched_from_where_the_first_w
         home.plan("Bring me a yogurt and a spoon.")
     assert home.plan("Bring me a yogurt and a spoon from the kitchen.").steps[-5:] == [
         "Go to the kitchen", "Find the spoon", "Pick the spoon", "Go to the @user@", "Pass"]
+
+
+def test_a_thing_said_by_its_initials_is_the_one_stored_item_they_spell(home: Planner) -> None:
+    assert home.plan("Fetch me the OJ, please.").steps == [
+        "Go to the fridge", "Find the orange juice", "Pick the orange juice", "Go to the @user@",
+        "Pass"]

@@ -73,6 +73,9 @@ def _singular(word: str) -> str:
 
 _DEFINITE = re.compile(r"^(?:the|my|your|our|his|her|their|this|that)\s", re.IGNORECASE)
 """A thing said as one that exists ("the newspaper"): fetched, never bought."""
+_INITIALS = re.compile(r"^(?:(?:the|a|an|some|my|our|your)\s+)?(?P<abbr>(?-i:[A-Z]{2,3}))$",
+                       re.IGNORECASE)
+"""A thing said by its initials ("an OJ")."""
 _PART_OF = re.compile(r"^(?:one|some|a few|a couple|two|a bit|a piece) of (?:the|those|these|"
                       r"my|our|your|his|her|their)\s+", re.IGNORECASE)
 
@@ -339,7 +342,20 @@ class Writer:
             return held
         if not text:
             raise Unparsed("no object")
+        initials = _INITIALS.match(text)
+        if initials is not None:  # "an OJ": the Orange Juice the fridge keeps
+            spelled = self.spelled_out(initials.group("abbr"))
+            if spelled is not None:
+                return f"the {spelled}"
         return _PART_OF.sub("the ", text)  # "one of those oat bars": an oat bar
+
+    def spelled_out(self, abbr: str) -> str | None:
+        """The one item in the world's stores whose words' initials are ``abbr`` ("OJ" ->
+        Orange Juice), or None when none or several are."""
+        names = {item.split("|")[0].strip() for item in self.request.stock}
+        found = [name for name in names
+                 if "".join(word[0] for word in name.split()).upper() == abbr]
+        return found[0] if len(found) == 1 else None
 
     def named(self, thing: str) -> str:
         """How a step names an object: a variable bare, a literal with "the"."""
