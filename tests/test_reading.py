@@ -1321,3 +1321,28 @@ def test_a_thing_said_by_its_initials_is_the_one_stored_item_they_spell(home: Pl
     assert home.plan("Fetch me the OJ, please.").steps == [
         "Go to the fridge", "Find the orange juice", "Pick the orange juice", "Go to the @user@",
         "Pass"]
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("A loaf of bread is to be bought at the corner shop and left on the kitchen counter.",
+     ["Go to the corner shop", "Buy a loaf of bread", "Go to the kitchen counter", "Place it"]),
+    ("The chairs in the garden are to be counted and reported back to me.",
+     ["Go to the garden", "Count the chairs", "Go to the @user@", "Say what you found"]),
+    ("Mum is to be found and told that lunch is ready.",
+     ["Go to Mum's bench", "Find the person Mum", "Say lunch is ready"]),
+    ("The cookies in the pantry are wanted in the living room.",
+     ["Go to the pantry", "Find the cookies", "Pick the cookies", "Go to the living room",
+      "Place it"]),
+    ("The visitor at the door needs to be shown to the living room.",
+     ["Go to the door", "Find the visitor", "Guide them to the living room"]),
+])
+def test_a_request_in_the_passive_is_the_same_request(home: Planner, text: str,
+                                                       expected: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+def test_what_should_be_done_is_not_read_as_a_request(home: Planner) -> None:
+    """"should be" says what is expected more often than it asks for it."""
+    with pytest.raises(PlanError):
+        home.plan("The bread should be bought at the corner shop.")

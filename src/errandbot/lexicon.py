@@ -302,7 +302,7 @@ that skill first; entries with a hyphen never open a clause and only say what th
 
 FUNCTION_WORDS = frozenset(
     "and or but then also too as well so now first next finally after before afterwards later "
-    "please kindly just again back here there right away quickly slowly carefully gently "
+    "please kindly just again back here there right away quickly slowly carefully gently urgently "
     "immediately soon still really very much thanks thank ok okay hey hi hello sorry um uh "
     "is are was were be been being am do does did done have has had will would can could shall "
     "should may might must need needs want wants like i'd i'm i'll you'd you're you'll it's "

@@ -48,6 +48,17 @@ _NEEDS_TO_GO = re.compile(
     r"(?P<place>.+)$", re.IGNORECASE)
 """A thing said to need moving ("the milk needs to go back in the fridge", "this box has to be
 taken to room 73B2"): a request to move it, not a statement that asks for nothing."""
+_TO_BE_DONE = re.compile(
+    r"^(?P<thing>.+?)\s+(?:is to|are to|needs to|need to|has to|have to|must)\s+be\s+"
+    r"(?P<done>[a-z]+)\b(?P<rest>.*)$", re.IGNORECASE)
+"""A request in the passive ("Mum is to be told that the taxi is here", "a newspaper is to
+be bought at the corner shop and left on the table"): the same request said actively. Not
+"should be", which more often says what is expected ("it should be on the printer")."""
+_AND_DONE = re.compile(r"\s+and\s+(?:then\s+)?(?P<done>[a-z]+)\b(?P<rest>.*)$", re.IGNORECASE)
+_WANTED_AT = re.compile(
+    r"^(?P<thing>.+?)(?:,\s*[^,]+,)?\s+(?:is|are)\s+(?:needed|wanted)\s+(?P<prep>at|in|on|by)\s+"
+    r"(?P<place>[^,]+)(?:,.*)?$", re.IGNORECASE)
+"""A thing said to be wanted somewhere ("the plasters are needed at my desk"): bring it there."""
 _DONE = re.compile(r"^(?:there|here|back|done|finished|(?:done|finished)(?: with)? (?:that|"
                    r"this|it|them|those))$", re.IGNORECASE)
 """The rest of "when you're done", "once you've finished that": nothing more to do first."""
@@ -55,8 +66,54 @@ _PARTICIPLES = {"taken": "take", "brought": "bring", "got": "get", "gotten": "ge
                 "given": "give", "bought": "buy", "put": "put", "done": "do", "made": "make",
                 "fed": "feed", "found": "find", "told": "tell", "shut": "shut", "set": "set",
                 "sent": "send", "left": "leave", "thrown": "throw", "swept": "sweep",
-                "hung": "hang", "wiped": "wipe"}
+                "hung": "hang", "wiped": "wipe", "met": "meet", "shown": "show",
+                "led": "lead", "woken": "wake", "held": "hold", "kept": "keep"}
 """Irregular past participles of the verbs people give robots ("once you've taken ...")."""
+
+
+def _base_verb(word: str) -> list[str]:
+    """The present forms a past participle may come from ("taken" -> take, "counted" ->
+    count, "left" -> leave), most likely first."""
+    low = word.lower()
+    candidates = [_PARTICIPLES[low]] if low in _PARTICIPLES else []
+    if low.endswith("ed") and len(low) > 4:
+        stem = low[:-2]
+        candidates += [stem, low[:-1], stem[:-1] if stem[-1:] == stem[-2:-1] else stem,
+                       stem[:-1] + "y" if stem.endswith("i") else stem]
+    return candidates
+
+
+def _active(text: str, kinds: Kinds | None) -> str | None:
+    """``text``, a request in the passive, said actively ("Mum is to be told that ..." ->
+    "tell Mum that ...", "... is to be bought at the shop and left on the table" -> "buy ...
+    at the shop and leave it on the table"), or None when it is no such request."""
+    wanted = _WANTED_AT.match(text)
+    if wanted is not None and kinds is not None and kinds(wanted.group("place")) == "place":
+        return f"bring {wanted.group('thing')} to {wanted.group('place')}"
+    found = _TO_BE_DONE.match(text)
+    if found is None or re.match(r"^(?:it|this|that|there|here|what|which|who)$",
+                                 found.group("thing"), re.IGNORECASE):
+        return None
+    thing, rest = found.group("thing"), found.group("rest")
+    if re.match(r"^(?:The|A|An|Some|My|Our|This|That|These|Those)\s", thing):
+        thing = thing[0].lower() + thing[1:]  # now inside the sentence
+    for base in _base_verb(found.group("done")):
+        active = f"{base} {thing}"
+        if verb_of(active) is None:
+            continue
+        more = _AND_DONE.search(rest)
+        if more is not None:
+            then = next((b for b in _base_verb(more.group("done"))
+                         if verb_of(f"{b} it") is not None), None)
+            if then is not None:
+                tail = more.group("rest")
+                person = lexicon.names_person(thing) or (
+                    kinds is not None and kinds(thing) in {"person", "name"})
+                obj = "" if re.match(r"^\s*(?:back|to me|to us)\b", tail, re.I) else \
+                    " them" if person else " it"
+                rest = rest[:more.start()] + f" and {then}{obj}{tail}"
+        return f"{active}{rest}".strip()
+    return None
 
 
 def _done_first(rest: str) -> str | None:
@@ -1048,6 +1105,13 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             text = (f"{move} {passive.group('thing')} {passive.group('back') or ''}"
                     f"{passive.group('prep')} {passive.group('place')}").replace("  ", " ")
             reading.changed = True
+        elif verb_of(text) is None:
+            active = _active(_strip_polite(raw), kinds)  # (before "left" is read as a way)
+            if active is not None:  # "Mum is to be told that the taxi has arrived": read
+                pieces[i - 1:i] = _pieces(active)  # again as said actively, in its pieces
+                i -= 1
+                reading.changed = True
+                continue
         item = _ITEM.match(text) if verb_of(text) is None else None
         if item is not None and kinds is not None and kinds(item.group("src")) == "place" and \
                 kinds(item.group("thing")) is None:
