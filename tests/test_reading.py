@@ -1346,3 +1346,35 @@ def test_what_should_be_done_is_not_read_as_a_request(home: Planner) -> None:
     """"should be" says what is expected more often than it asks for it."""
     with pytest.raises(PlanError):
         home.plan("The bread should be bought at the corner shop.")
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("Would you mind swinging by the cafe and getting me a cappuccino?",
+     ["Go to the cafe", "Buy the cappuccino", "Go to the @user@", "Pass"]),
+    ("Stop off at the corner shop and buy some bread.",
+     ["Go to the corner shop", "Buy some bread"]),
+    ("Could you grab me a can of cola from the fridge? Appreciate it!",
+     ["Go to the fridge", "Find the can of cola", "Pick the can of cola", "Go to the @user@",
+      "Pass"]),
+    ("On the kitchen counter there are some cookies, bring me one.",
+     ["Go to the kitchen counter", "Find the cookies", "Pick the cookies", "Go to the @user@",
+      "Pass"]),
+    ("Put the cheese back in the fridge, someone left it on the kitchen counter.",
+     ["Go to the kitchen counter", "Find the cheese", "Pick the cheese", "Go to the fridge",
+      "Place it"]),
+])
+def test_visits_thanks_and_where_things_were_left(home: Planner, text: str,
+                                                  expected: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+def test_stop_doing_something_is_still_a_negation(home: Planner) -> None:
+    with pytest.raises(PlanError, match="can be done"):
+        home.plan("Stop following me.")
+
+
+def test_the_desk_of_someone_the_world_does_not_know_is_not_some_other_desk(
+        planner: Planner) -> None:
+    with pytest.raises(InputError, match="unknown place \"Yamamoto's desk\""):
+        planner.plan("Go to Yamamoto's desk and tell him the meeting moved.")

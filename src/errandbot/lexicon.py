@@ -202,7 +202,8 @@ POLITE_ENDINGS = re.compile(
 
 CHATTER = re.compile(
     r"^(?:(?:good )?(?:morning|afternoon|evening)|hi|hiya|heya|hello|hey|hey there|hey robot|"
-    r"yo|oi|thanks|thank you(?: so much)?|"
+    r"yo|oi|thanks|thank you(?: so much)?|(?:i |really )?appreciate it|(?:much )?appreciated|"
+    r"many thanks|thanks a (?:bunch|million)|"
     r"cheers|sorry(?: to bother you)?|excuse me|listen|look|great|cool|perfect|awesome|"
     r"ugh|oh|ok|okay|hmm+|hm|um+|uh+|er+m?|ah+|well|right|quick|quickly|hurry|"
     r"(?:so |really |very |a bit |soo+ )?(?:tired|exhausted|knackered|shattered|starving|hungry|"
@@ -238,7 +239,8 @@ about themselves or others ("I know you just came off the charger", "he's at his
 
 NEGATION = re.compile(
     r"^(?:(?:please )?(?:do not|don't|dont|never|no need to|you don't need to|"
-    r"you do not need to|there's no need to|there is no need to|stop|avoid|skip|"
+    r"you do not need to|there's no need to|there is no need to|stop(?!\s+(?:by|off|in at)\b)|"
+    r"avoid|skip|"
     r"you needn't|needn't))\b\s*",
     re.IGNORECASE,
 )

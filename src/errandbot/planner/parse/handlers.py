@@ -437,6 +437,11 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
             raise Unparsed(f"words after the place: {left!r}")
         if re.search(r"\bfor (?:me|us)\b", left, re.IGNORECASE):
             w.state.pending = True  # "run to the Subway for me and get @food@": mine
+        owner = re.search(r"(?:^|\s)(?P<name>(?-i:[A-Z])[\w-]*(?:'s|\u2019s))\s*$",
+                          rest[:span.start])
+        if owner is not None:  # "Yamamoto's desk", no place the world knows: not "desk"
+            w.go(f"{owner.group('name')} {span.text}")
+            return
         w.go(span.text)
         return
     target = re.sub(r"^(?:to|into|inside|near|towards|toward)\s+", "", rest, flags=re.I)

@@ -165,7 +165,8 @@ _WHERE_IT_IS = re.compile(
     r"(?:(?:he|she|they|(?-i:[A-Z])[\w'-]+)\s+(?:says|said|thinks|thought)\s+(?:that\s+)?)?"
     r"(?:it's|it is|they're|they are|that's|that is|those are|these are|you'll find it|"
     r"you will find it|it should be|they should be|"
-    r"(?:i|he|she|they|we)(?:'ve|'s| have| has| had)?\s+(?:left|put|dropped) (?:it|them))"
+    r"(?:i|he|she|they|we|you|someone|somebody)(?:'ve|'s| have| has| had)?\s+"
+    r"(?:left|put|dropped) (?:it|them)(?:\s+out)?)"
     r"(?:\s+(?:somewhere|probably|still|maybe|usually|just))?\s+"
     r"(?P<prep>on|in|at|inside|under|by|next to|near|in front of|behind|beside)\s+(?P<place>.+)$",
     re.IGNORECASE,
@@ -403,6 +404,10 @@ _PEEK = re.compile(r"^(?:have|take|grab)\s+a\s+(?:quick\s+)?(?:peek|look|squint|
 _IS_IT_THERE = re.compile(r"^(?:is|are)\s+(?P<thing>(?:my|the|our|your|his|her|their)\s+.+?)\s+"
                           r"(?:there|in there|on there|in it|on it)[?.!]*$", re.IGNORECASE)
 """A question after a look of whether a thing is there ("are my glasses there?")."""
+_FRONTED_THERE = re.compile(
+    r"^(?P<where>(?:in|on|at|inside|under|behind|beside|next to|in front of)\s+[^,]+?),?\s+"
+    r"there(?:'s| is| are)\s+(?P<thing>.+)$", re.IGNORECASE)
+"""Where a thing is, said first ("in the pantry there's a granola bar")."""
 _POP_OVER = re.compile(
     r"^(?:pop|nip|dash|hop|zip|scoot|run)(?:\s+(?:over|down|up|out|across|round|back))?"
     r"\s+(?=(?:to|into|in to|by)\s)", re.IGNORECASE)
@@ -458,6 +463,7 @@ def _plain(text: str) -> str:
     "bring them up to me", "walk over to the shop"), "whoever is at X" as the person at X, "let
     X know" as "tell X", and "pop down to" as "go to"."""
     text = _PARTICLE.sub("", text)
+    text = _FRONTED_THERE.sub(r"there's \g<thing> \g<where>", text)  # "in the pantry there's"
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}", text)  # "let Inoue know ..."
     text = re.sub(r"^(?:inform|notify)\s+(?=\S+\s+(?:that|about)\b)", "tell ", text,
                   flags=re.IGNORECASE)  # "inform Inoue that the seminar moved"
