@@ -120,13 +120,7 @@ def _done_first(rest: str) -> str | None:
     """The action of "once you've taken the cola to Grandma", in the present ("take the cola
     to Grandma"), or None when ``rest`` does not open with a verb in the past."""
     word, _, tail = rest.partition(" ")
-    low = word.lower()
-    candidates = [_PARTICIPLES[low]] if low in _PARTICIPLES else []
-    if low.endswith("ed") and len(low) > 4:
-        stem = low[:-2]
-        candidates += [stem, low[:-1], stem[:-1] if stem[-1:] == stem[-2:-1] else stem,
-                       stem[:-1] + "y" if stem.endswith("i") else stem]
-    for base in candidates:
+    for base in _base_verb(word):
         text = f"{base} {tail}".strip()
         if verb_of(text) is not None or base in lexicon.UNCOVERED_VERBS:
             return text
