@@ -198,6 +198,7 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
                 w.go(w.state.got_at)  # "@drink@ and @drink2@": the next from where the last was
         _pick_and_pass(w, c, concept, verb, item, src, dest, to_me, given_to, recipient_text)
 
+
 def _pick_and_pass(w: Writer, c: Clause, concept: str, verb: str, head: str, src: Span | None,
                    dest: Span | None, to_me: bool, given_to: str | None,
                    recipient_text: str | None) -> None:
