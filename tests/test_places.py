@@ -297,3 +297,15 @@ def test_world_file_that_is_missing_or_not_a_mapping(tmp_path: Path) -> None:
 def test_places_are_hashable_values(world: PlaceMap) -> None:
     assert len(set(world.places())) == 71
     assert world.get(DESK) == PlaceMap.default().get(DESK)
+
+
+def test_a_place_described_by_what_is_near_it_or_what_it_keeps() -> None:
+    """The map's positions and stores say which place a description means, or nothing."""
+    home = PlaceMap.load(Path(__file__).parent.parent / "benchmarks" / "data" / "home.yaml")
+    assert home.described("the cupboard", "the fridge").symbol == "/home/1f/pantry"
+    assert home.described("the cupboard", "the front door") is None  # none near it
+    assert home.described("the man", "the fridge") is None  # no place is a man
+    assert home.described("the cupboard", "the microwave") is None  # an unknown landmark
+    assert home.keeping("the cupboard", "the crisps").symbol == "/home/1f/pantry"
+    assert home.keeping("the room", "the washing machine").symbol == "/home/1f/laundry"
+    assert home.keeping("the cupboard", "the milk") is None  # the fridge keeps it

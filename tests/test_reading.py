@@ -1378,3 +1378,22 @@ def test_the_desk_of_someone_the_world_does_not_know_is_not_some_other_desk(
         planner: Planner) -> None:
     with pytest.raises(InputError, match="unknown place \"Yamamoto's desk\""):
         planner.plan("Go to Yamamoto's desk and tell him the meeting moved.")
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("Get me a @snack@ from the cupboard next to the fridge.",
+     ["Go to the pantry", "Pick @snack@", "Go to the @user@", "Pass"]),
+    ("Put @snack@ from the cupboard where we keep the crisps on the coffee table.",
+     ["Go to the pantry", "Pick @snack@", "Go to the coffee table", "Place it"]),
+    ("Go into the room with the washing machine.", ["Go to the laundry room"]),
+])
+def test_a_place_said_by_what_is_near_it_or_what_it_keeps(home: Planner, text: str,
+                                                         expected: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (expected, [])
+
+
+def test_a_description_the_map_does_not_settle_is_not_guessed(home: Planner) -> None:
+    """No cupboard stands near the front door: the errand is refused, not sent elsewhere."""
+    with pytest.raises(PlanError, match="leaves out 'cupboard'"):
+        home.plan("Take the cola from the fridge to the cupboard next to the front door.")

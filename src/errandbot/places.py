@@ -42,6 +42,9 @@ __all__ = [
 
 FUZZY_CUTOFF = 0.85
 """The least difflib ratio between a spoken name and an alias that still counts as a typo."""
+NEAR_M = 5.0
+"""How far a place may be from a landmark it is said to be next to ("the cupboard next to the
+fridge"), in metres."""
 
 USER_VARIABLE = "@user@"
 
@@ -230,6 +233,11 @@ def _strip(tokens: list[str]) -> list[str]:
     while kept and kept[0] in _LEADING:
         kept = kept[1:]
     return kept
+
+
+def _plural_too(words: set[str]) -> set[str]:
+    """``words`` with their plurals ("crisp" and "crisps" for "crisp")."""
+    return words | {f"{w}s" for w in words} | {f"{w}es" for w in words}
 
 
 def normalize(name: str) -> str:
@@ -725,6 +733,47 @@ class PlaceMap:
         ]
         chosen = list(dict.fromkeys([*ranked[:count], *notable]))[:count]
         return [self._places[s].name for s in chosen]
+
+    def described(self, head: str, landmark: str) -> Place | None:
+        """The one place a person means by "``head`` next to ``landmark``" ("the cupboard next
+        to the fridge": the pantry, whose names say cupboard, 2.6 m from the fridge): of the
+        places whose names hold the last word of ``head``, the nearest to the landmark on its
+        floor, within ``NEAR_M`` and nearer than any other by a metre; else None (an unknown
+        landmark, nothing near, two as near). The map's positions decide, never a guess."""
+        try:
+            mark = self.resolve(landmark)
+        except InputError:
+            return None
+        noun = _tokens(head)[-1:]
+        near = sorted(
+            (math.hypot(p.x - mark.x, p.y - mark.y), p.symbol) for p in self._places.values()
+            if p.kind != "floor" and p.symbol != mark.symbol and p.floor == mark.floor
+            and noun and any(noun[0] in _tokens(n) for n in (p.name, *p.aliases)))
+        if not near or near[0][0] > NEAR_M or (len(near) > 1 and near[1][0] - near[0][0] < 1.0):
+            return None
+        return self._places[near[0][1]]
+
+    def keeping(self, head: str, what: str) -> Place | None:
+        """The one place a person means by "``head`` where we keep ``what``" or "``head`` with
+        ``what``" ("the cupboard where we keep the crisps": the pantry, whose store holds Salted
+        Crisps; "the room with the washing machine": the laundry room): of the places whose
+        names hold the last word of ``head``, the one whose store or names hold every word of
+        ``what``; else None."""
+        noun = _tokens(head)[-1:]
+        want = set(_strip(_tokens(what)))
+        if not noun or not want:
+            return None
+        found = []
+        for place in self._places.values():
+            names = [set(_tokens(n)) for n in (place.name, *place.aliases)]
+            if place.kind == "floor" or not any(noun[0] in n for n in names):
+                continue
+            store = place.container or place.menu
+            items = [set(_tokens(f"{i.item} {i.description or ''}")) for i in store.items] \
+                if store is not None else []
+            if any(want <= _plural_too(n) for n in [*names, *items]):
+                found.append(place)
+        return found[0] if len(found) == 1 else None
 
     def named_exactly(self, name: str) -> str | None:
         """The symbol of the one place whose name or alias is ``name`` (normalised), else

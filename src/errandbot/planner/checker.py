@@ -205,7 +205,8 @@ class Planner:
         instruction = checked_instruction(instruction)  # what every front end accepts
         template = Template.parse(instruction)
         known, nouns = self._vocabulary()
-        reading = read(self._named_people(fix_typos(instruction, known, nouns)), self._kind)
+        reading = read(self._described_places(self._named_people(
+            fix_typos(instruction, known, nouns))), self._kind)
         if reading.unclear:
             said = "; ".join(repr(u) for u in reading.unclear)
             raise PlanError(f"cannot tell what {said} changes in the errand: say the errand "
@@ -286,6 +287,40 @@ class Planner:
                 text = re.sub(rf"\b(?:(?:my|our|your|the)\s+)?(?:{'|'.join(sorted(others))})\b",
                               names[kin], text, flags=re.IGNORECASE)
         return re.sub(r"\b[a-z][\w-]*\b", lambda m: names.get(m.group(0), m.group(0)), text)
+
+    def _described_places(self, text: str) -> str:
+        """``text`` with a place described by what is near it or what it keeps written by its
+        name when the map says which one ("the cupboard next to the fridge", "the cupboard
+        where we keep the crisps", "the room with the washing machine": the pantry, the
+        pantry, the laundry room); a description the map does not settle, or of a place the
+        head already names alone ("the fridge next to the microwave"), stays as said."""
+        def named_alone(head: str) -> bool:
+            try:
+                self.world.resolve(head)
+            except AmbiguousPlaceError:
+                return False  # "the table next to the sofa": the description says which
+            except InputError:
+                return False
+            return True
+
+        def near(m: re.Match[str]) -> str:
+            if named_alone(m.group("head")):
+                return m.group(0)
+            words = m.group("mark").split()
+            for n in range(len(words), 1, -1):  # the longest landmark the map knows
+                place = self.world.described(m.group("head"), " ".join(words[:n]))
+                if place is not None:
+                    return f"{place.name}{' ' if n < len(words) else ''}{' '.join(words[n:])}"
+            return m.group(0)
+
+        def keeps(m: re.Match[str]) -> str:
+            if named_alone(m.group("head")):
+                return m.group(0)
+            place = self.world.keeping(m.group("head"), m.group("what")) or \
+                self.world.described(m.group("head"), m.group("what"))  # "the room with the TV"
+            return place.name if place is not None else m.group(0)
+
+        return _KEEPING.sub(keeps, _NEAR.sub(near, text))
 
     def _kind(self, phrase: str) -> str | None:
         """Whether ``phrase`` names a place of the world, a person, a capitalised word that may
@@ -713,6 +748,19 @@ def _stems(text: str) -> set[str]:
     return out
 
 
+_NEAR = re.compile(
+    r"\b(?P<head>(?:the|a|an)\s+(?:[\w-]+\s+)?[\w-]+)\s+(?:that's\s+|which is\s+)?(?:right\s+)?"
+    r"(?:next to|near|beside|by|close to|in front of|behind|opposite|across from|under|"
+    r"underneath|below|above|over)\s+(?P<mark>(?:the|a|an|my|our)\s+[\w'-]+"
+    r"(?:\s+[\w'-]+){0,2})", re.IGNORECASE)
+"""A place said by what is near it ("the cupboard next to the fridge", "the shelf above the
+sink"): the map keeps positions, not sides, so every such word means near."""
+_KEEPING = re.compile(
+    r"\b(?P<head>(?:the|a|an)\s+(?:[\w-]+\s+)?[\w-]+)\s+(?:where\s+(?:we|you|they|i|people)\s+"
+    r"(?:keep|store|put)|with)\s+(?P<what>(?:the|a|an|our|my|all the)\s+[\w-]+(?:\s+(?!(?:on|in|"
+    r"at|to|from|into|onto|by|next|near|under|and|then|for|in)\b)[\w-]+)?(?=$|[\s,.;!?]))",
+    re.IGNORECASE)
+"""A place said by what it keeps or holds ("the cupboard where we keep the crisps")."""
 _FOR_ME = re.compile(r"\b(?:bring|get|fetch|grab|buy|hand|pass|give|carry|pick)\s+(?:me|us)"
                      r"\b(?!\s+(?:up|to|at|from|with)\b)", re.IGNORECASE)
 """An errand for the person who asks ("bring me", "get us"), not "pick me up at 3"."""
