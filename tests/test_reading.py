@@ -1397,3 +1397,14 @@ def test_a_description_the_map_does_not_settle_is_not_guessed(home: Planner) -> 
     """No cupboard stands near the front door: the errand is refused, not sent elsewhere."""
     with pytest.raises(PlanError, match="leaves out 'cupboard'"):
         home.plan("Take the cola from the fridge to the cupboard next to the front door.")
+
+
+def test_a_thing_is_kept_where_an_item_of_its_kind_is_not_where_its_word_appears(
+        home: Planner) -> None:
+    """A hot chocolate is no Chocolate Cookie: it is not fetched from the pantry, nor picked up
+    where the last thing was just handed over."""
+    with pytest.raises(PlanError):
+        home.plan("Get me an Americano from the cafe and a hot chocolate for Ken.")
+    assert home.plan("Bring me some oat bars.").steps[0] == "Go to the pantry"
+    assert home.plan("Give Ken the cola and take his mug to the kitchen.").steps[-4:] == [
+        "Find the mug", "Pick the mug", "Go to the kitchen", "Place it"]

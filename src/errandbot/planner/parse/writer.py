@@ -71,6 +71,20 @@ def _singular(word: str) -> str:
     return word
 
 
+def _heads(item: str) -> set[str]:
+    """The head nouns of a stored item's name and description ("Chocolate Cookies|a packet of
+    cookies": cookie), which a thing's head must be to be that item: a hot chocolate is no
+    cookie."""
+    return {_singular(words[-1]) for part in item.split("|")
+            for words in [lexicon.words(part)] if words}
+
+
+def _said_of(item: str) -> set[str]:
+    """Every word of a stored item's name and description, singular too."""
+    words = lexicon.words(item.replace("|", " "))
+    return set(words) | {_singular(w) for w in words}
+
+
 _DEFINITE = re.compile(r"^(?:the|my|your|our|his|her|their|this|that)\s", re.IGNORECASE)
 """A thing said as one that exists ("the newspaper"): fetched, never bought."""
 _INITIALS = re.compile(r"^(?:(?:the|a|an|some|my|our|your)\s+)?(?P<abbr>(?-i:[A-Z]{2,3}))$",
@@ -436,6 +450,12 @@ class Writer:
             if stored is not None and said and norm(stored) != norm(source) and \
                     set(said) <= set(norm(stored).split()):
                 source = stored  # "from the bathroom": the bathroom cabinet that keeps it
+        if source is None and self.state.steps and self.state.steps[-1] in {
+                self.verb("pass").verb, self.put_down()} and \
+                not re.match(r"^(?:his|her|their)\s", thing, re.IGNORECASE):
+            # "... and a hot chocolate for Ken", kept nowhere known: not from where the last
+            # thing was just handed over ("and take his mug back" is there)
+            raise Unparsed("where to get it is not said")
         self.go(source)
         if self.at_shop() and "buy" in self.state.actions:
             # "get @lunch@ at the Subway": at a place that sells things, getting is buying
@@ -480,8 +500,7 @@ class Writer:
                                         if w not in lexicon.DETERMINERS][-1:]}
         want |= {_singular(w) for w in want}  # "oat bars": the Granola Bar
         homes = {home for item, home in stock.items()
-                 if head & {_singular(w) for w in lexicon.words(item.replace("|", " "))
-                            if w not in _MEASURES}
+                 if head & _heads(item) or want <= _said_of(item)  # "a Georgia", "oat bars"
                  or set(lexicon.words(item.split("|")[0])) <= want}  # "an Egg sandwich"
         kind = lexicon.kind_of(thing) if VARIABLE.fullmatch(thing) else None
         if not homes and kind is not None:
