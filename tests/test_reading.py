@@ -1362,6 +1362,8 @@ def test_what_should_be_done_is_not_read_as_a_request(home: Planner) -> None:
     ("Put the cheese back in the fridge, someone left it on the kitchen counter.",
      ["Go to the kitchen counter", "Find the cheese", "Pick the cheese", "Go to the fridge",
       "Place it"]),
+    ("I left my glasses behind the TV, can you bring them to me?",
+     ["Go to the TV", "Find the glasses", "Pick the glasses", "Go to the @user@", "Pass"]),
 ])
 def test_visits_thanks_and_where_things_were_left(home: Planner, text: str,
                                                   expected: list[str]) -> None:

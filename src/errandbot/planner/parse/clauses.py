@@ -123,7 +123,7 @@ _CONTEXT = re.compile(
     r"\s+.+))?$"
     r"|^(?P<subject>(?:the|my|your|our|his|her|that|this)\s+(?!person\b)[\w -]+?)"
     r"(?:'s|'re| is| are)(?:\s+(?:still|just|probably|already))?(?:\s+(?:out|sitting|lying|left))?"
-    r"\s+(?P<where>(?:on|in|at|inside|near|under|next to|by)\s+.+)$",
+    r"\s+(?P<where>(?:on|in|at|inside|near|under|next to|by|behind|beside|in front of)\s+.+)$",
     re.IGNORECASE,
 )
 _WISH = re.compile(r"^(?:i|we) (?:want|would like|need|'d like|am|'m|are) to\b", re.IGNORECASE)
