@@ -83,6 +83,7 @@ class Ros2Robot(SiteSkills):
         self._graph: GraphNode | None = None
         self._lock = threading.Lock()
         self._active: dict[str, Any] = {}
+        self._sending: set[str] = set()  # goals sent whose acceptance has not come back yet
         self._cancelled = False
         self._cancelled_ids: set[str] = set()
         self._clients: dict[str, Any] = {}
@@ -238,11 +239,12 @@ class Ros2Robot(SiteSkills):
         """Cancel every goal in flight (the step then fails as cancelled); returns how many."""
         with self._lock:
             self._cancelled = True
-            self._cancelled_ids.update(self._active)
+            in_flight = set(self._active) | self._sending  # (one still being accepted is
+            self._cancelled_ids.update(in_flight)          # cancelled as soon as it is)
             handles = list(self._active.values())
         for handle in handles:
             handle.cancel_goal_async()
-        return len(handles)
+        return len(in_flight)
 
     # ------------------------------------------------------------------ machinery
 
@@ -297,16 +299,24 @@ class Ros2Robot(SiteSkills):
 
         uid = goal_uuid(goal_id)
         detail: dict[str, Any] = {"goal_id": goal_id, "goal_uuid": str(uid), "server": ep.name}
-        sent = client.send_goal_async(goal, feedback_callback=on_fb, goal_uuid=uuid_msg(uid))
-        if not wait_future(sent, wait) or sent.result() is None:
-            return Outcome(False, "NO_ANSWER", f"{what} did not answer the goal within "
-                           f"{wait:g} s", detail)
-        handle = sent.result()
-        if not handle.accepted:
-            return Outcome(False, "REJECTED", f"{ep.label}: {ep.name} rejected the goal", detail)
         with self._lock:
-            cancelled = self._cancelled
-            self._active[goal_id] = handle
+            self._sending.add(goal_id)  # feedback may come before this thread sees the handle
+        try:
+            sent = client.send_goal_async(goal, feedback_callback=on_fb,
+                                          goal_uuid=uuid_msg(uid))
+            if not wait_future(sent, wait) or sent.result() is None:
+                return Outcome(False, "NO_ANSWER", f"{what} did not answer the goal within "
+                               f"{wait:g} s", detail)
+            handle = sent.result()
+            if not handle.accepted:
+                return Outcome(False, "REJECTED", f"{ep.label}: {ep.name} rejected the goal",
+                               detail)
+            with self._lock:
+                cancelled = self._cancelled
+                self._active[goal_id] = handle
+        finally:
+            with self._lock:
+                self._sending.discard(goal_id)
         try:
             if cancelled:
                 with self._lock:
