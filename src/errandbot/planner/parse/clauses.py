@@ -119,7 +119,8 @@ def strip_det(text: str) -> str:
 
 _CONTEXT = re.compile(
     r"^(?:there(?: are| is|'s| should be| might be)|(?:i|we) (?:would like|want|need|'d like))"
-    r"\s+(?P<thing>(?!to\b).+?)(?:\s+(?P<rest>(?:on|in|at|inside|near|under|next to|in front of)"
+    r"\s+(?P<thing>(?!to\b).+?)(?:\s+(?P<rest>(?:on|in|at|inside|near|under|next to|in front of|"
+    r"behind|beside|by)"
     r"\s+.+))?$"
     r"|^(?P<subject>(?:the|my|your|our|his|her|that|this)\s+(?!person\b)[\w -]+?)"
     r"(?:'s|'re| is| are)(?:\s+(?:still|just|probably|already))?(?:\s+(?:out|sitting|lying|left))?"

@@ -402,11 +402,6 @@ _FRONTED_THERE = re.compile(
     r"^(?P<where>(?:in|on|at|inside|under|behind|beside|next to|in front of)\s+[^,]+?),?\s+"
     r"there(?:'s| is| are)\s+(?P<thing>.+)$", re.IGNORECASE)
 """Where a thing is, said first ("in the pantry there's a granola bar")."""
-_LEFT_THERE = re.compile(
-    r"^(?:i|we|he|she|they|someone|somebody)(?:'ve| have| has| had)?\s+(?:left|put|dropped)\s+"
-    r"(?P<thing>(?:my|our|his|her|their|the|a|an)\s+[^,]+?)\s+(?P<where>(?:on|in|at|inside|"
-    r"under|behind|beside|by|next to|near|in front of)\s+[^,]+)$", re.IGNORECASE)
-"""Where someone left a thing ("I dropped my knitting behind the sofa"): where it is."""
 _POP_OVER = re.compile(
     r"^(?:pop|nip|dash|hop|zip|scoot|run)(?:\s+(?:over|down|up|out|across|round|back))?"
     r"\s+(?=(?:to|into|in to|by)\s)", re.IGNORECASE)
@@ -416,7 +411,8 @@ _LEFT_THING = re.compile(
     r"^(?P<who>(?-i:[A-Z])[\w'-]+|he|she|they|i|we|someone|somebody)(?:'s|'ve| has| have| had)?"
     r"\s+(?:left|put|dropped|forgotten|forgot|forget|leave)\s+(?P<thing>(?:the|a|an|his|her|their|"
     r"my|our|some)"
-    r"\s+.+?)\s+(?P<prep>in|on|at|by|under|next to|near|inside|behind)\s+(?P<place>.+?)"
+    r"\s+.+?)\s+(?P<prep>in|on|at|by|under|next to|near|inside|behind|beside|in front of)\s+"
+    r"(?P<place>.+?)"
     r"(?:\s+again|\s+earlier|\s+this morning|\s+last night)?$", re.IGNORECASE)
 """Someone left a thing somewhere ("Ken's left his dirty plate in his room again"): where the
 thing is, for what follows ("take it down to the sink")."""
@@ -463,7 +459,6 @@ def _plain(text: str) -> str:
     X know" as "tell X", and "pop down to" as "go to"."""
     text = _PARTICLE.sub("", text)
     text = _FRONTED_THERE.sub(r"there's \g<thing> \g<where>", text)  # "in the pantry there's"
-    text = _LEFT_THERE.sub(r"\g<thing> is \g<where>", text)  # "I dropped my knitting behind"
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}", text)  # "let Inoue know ..."
     text = re.sub(r"^(?:inform|notify)\s+(?=\S+\s+(?:that|about)\b)", "tell ", text,
                   flags=re.IGNORECASE)  # "inform Inoue that the seminar moved"
