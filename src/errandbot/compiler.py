@@ -23,7 +23,7 @@ from dataclasses import dataclass, replace
 
 from errandbot import lexicon
 from errandbot.errors import CompileError, InputError
-from errandbot.places import AmbiguousPlaceError, PlaceMap, normalize
+from errandbot.places import NEAR_M, AmbiguousPlaceError, PlaceMap, normalize
 from errandbot.script import Call
 from errandbot.skills import Skill, SkillLibrary
 from errandbot.template import USER, VARIABLE, is_variable, variables_in
@@ -168,7 +168,8 @@ class Compiler:
 
     def _here_dropped(self, text: str, previous: Sequence[Call]) -> str | None:
         """``text`` without a final "at/in PLACE" that names where the robot already is (the
-        latest move's place, or one within ``_NEARBY_M`` on its floor), else None."""
+        latest move's place, or one within ``NEAR_M`` on its floor: "Purchase @snack@ at the
+        register" right after "Go to the Subway"), else None."""
         last = next((c.args["place"] for c in reversed(previous)
                      if c.skill == "go_to" and c.args.get("place", "").startswith("/")), None)
         m = re.search(r"\s+(?:at|in|inside|from|by)\s+(?P<place>[^@]+)$", text, re.IGNORECASE)
@@ -180,7 +181,7 @@ class Compiler:
             return None
         went = self.world.get(last)
         near = named.floor == went.floor and math.hypot(named.x - went.x,
-                                                        named.y - went.y) <= _NEARBY_M
+                                                        named.y - went.y) <= NEAR_M
         return text[: m.start()] if named.symbol == went.symbol or near else None
 
     def compile_all(self, steps: Sequence[str]) -> list[Call]:
@@ -435,9 +436,6 @@ _WHERE_QUALIFIER = re.compile(
     re.IGNORECASE,
 )
 """Words after a place that say where it is ("the Subway downstairs"), dropped before resolving."""
-_NEARBY_M = 5.0
-"""How far (metres, same floor) a place named in a step may be from where the robot went, and
-still be "here": "Purchase @snack@ at the register" right after "Go to the Subway"."""
 
 
 def _shorter(phrase: str) -> list[str]:

@@ -43,8 +43,9 @@ __all__ = [
 FUZZY_CUTOFF = 0.85
 """The least difflib ratio between a spoken name and an alias that still counts as a typo."""
 NEAR_M = 5.0
-"""How far a place may be from a landmark it is said to be next to ("the cupboard next to the
-fridge"), in metres."""
+"""How far, in metres on one floor, a place may be from another and still be near it: a place
+a step names right after a move there ("at the register" after "Go to the Subway"), or one said
+to be next to a landmark ("the cupboard next to the fridge")."""
 
 USER_VARIABLE = "@user@"
 

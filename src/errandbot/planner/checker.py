@@ -297,10 +297,8 @@ class Planner:
         def named_alone(head: str) -> bool:
             try:
                 self.world.resolve(head)
-            except AmbiguousPlaceError:
-                return False  # "the table next to the sofa": the description says which
-            except InputError:
-                return False
+            except InputError:  # unknown, or ambiguous ("the table next to the sofa": the
+                return False    # description says which)
             return True
 
         def near(m: re.Match[str]) -> str:

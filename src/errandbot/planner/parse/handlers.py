@@ -235,13 +235,12 @@ def _pick_and_pass(w: Writer, c: Clause, concept: str, verb: str, head: str, src
         w.state.person_here = False
         w.hand(given_to, None)
         return
-    if concept == "take" and not to_me and dest is None and recipient_text is None and \
-            not handed_on and verb.lower() in {"get", "grab"} and \
-            not w.state.next.strip(" .,;:!?"):
-        w.state.pending = True  # "get a cola from the fridge", said last: for the one who asked
+    if concept == "take" and not to_me and dest is None and recipient_text is None:
+        if not handed_on and verb.lower() in {"get", "grab"} and \
+                not w.state.next.strip(" .,;:!?"):
+            w.state.pending = True  # "get a cola from the fridge", said last: for the asker
         return
-    if (concept == "take" and not to_me and dest is None and recipient_text is None) or (
-            handed_on and dest is None and recipient_text is None):
+    if handed_on and dest is None and recipient_text is None:
         return
     if to_me:
         w.hand(None, None)
