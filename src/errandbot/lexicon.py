@@ -351,6 +351,12 @@ def words(text: str) -> list[str]:
     return re.findall(r"@[a-z0-9_-]+@|[a-z0-9]+(?:['\u2019][a-z]+)?", text.lower())
 
 
+def initials(text: str) -> str:
+    """The first letters of ``text``'s words but its determiners ("the Orange Juice" -> "oj"),
+    for a thing said by its initials."""
+    return "".join(w[0] for w in words(text) if w not in DETERMINERS)
+
+
 def names_person(text: str) -> bool:
     """Whether ``text`` describes a person by a noun or a description ("my mother", "the waiter",
     "the man wearing a red shirt"); a bare name is judged by the caller, who knows the places."""

@@ -522,9 +522,9 @@ class Planner:
                         said |= _stems(name)
                 else:
                     said |= _stems(value)
-                    named = [w for w in lexicon.words(value) if w not in lexicon.DETERMINERS]
-                    if len(named) > 1:  # "the OJ": the Orange Juice
-                        said.add("".join(w[0] for w in named))
+                    spelled = lexicon.initials(value)
+                    if len(spelled) > 1:  # "the OJ": the Orange Juice
+                        said.add(spelled)
         floors = {self.world.get(self.world.user_place if v == f"@{USER}@" else v).floor
                   for call in calls for k, v in call.args.items()
                   if k == "place" and (v.startswith("/") or v == f"@{USER}@")}

@@ -367,8 +367,7 @@ class Writer:
         """The one item in the world's stores whose words' initials are ``abbr`` ("OJ" ->
         Orange Juice), or None when none or several are."""
         names = {item.split("|")[0].strip() for item in self.request.stock}
-        found = [name for name in names
-                 if "".join(word[0] for word in name.split()).upper() == abbr]
+        found = [name for name in names if lexicon.initials(name) == abbr.lower()]
         return found[0] if len(found) == 1 else None
 
     def named(self, thing: str) -> str:
