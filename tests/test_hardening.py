@@ -66,11 +66,16 @@ def raw_post(server: Server, headers: dict[str, str], body: bytes, total: int) -
             if not chunk:
                 break
             answer += chunk
-        # The refusal closes the connection: the rest of the body is never read.
+        # The refusal closes the connection: the rest of the body is never read. A server that
+        # closes with the sent body unread makes the kernel answer with a reset, which ends the
+        # answer as a close does (its headers are in by then).
         sock.settimeout(10)
         rest = b""
         while True:
-            chunk = sock.recv(65536)
+            try:
+                chunk = sock.recv(65536)
+            except ConnectionResetError:
+                break
             if not chunk:
                 break
             rest += chunk
