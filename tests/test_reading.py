@@ -797,6 +797,8 @@ def test_close_it_after_is_done_before_leaving(home: Planner) -> None:
 @pytest.mark.parametrize("correction,expected", [
     ("no, get it from the Subway", ["Go to the Subway", "Buy @drink@", "Go to the @user@", "Pass"]),
     ("no, bring it to Inaba's desk",
+     ["Go to the fridge", "Pick @drink@", "Go to Inaba's desk", "Find the person Inaba", "Pass"]),
+    ("no, leave it on Inaba's desk",
      ["Go to the fridge", "Pick @drink@", "Go to Inaba's desk", "Place it"]),
     ("no, take it to Kurotobi", ["Go to the fridge", "Pick @drink@", "Go to Kurotobi's desk",
                                  "Find the person Kurotobi", "Pass"]),
@@ -968,7 +970,7 @@ def test_a_look_and_then_what_it_is_for(home: Planner) -> None:
 
 
 @pytest.mark.parametrize(("text", "expected"), [
-    ("take this cola to my nan",
+    ("take a cola to my nan",
      ["Go to the fridge", "Find the cola", "Pick the cola", "Go to Grandma's armchair",
       "Find the person Grandma", "Pass"]),
     ("Buy a newspaper for Ken at the corner shop.",
@@ -1410,3 +1412,65 @@ def test_a_thing_is_kept_where_an_item_of_its_kind_is_not_where_its_word_appears
     assert home.plan("Bring me some oat bars.").steps[0] == "Go to the pantry"
     assert home.plan("Give Ken the cola and take his mug to the kitchen.").steps[-4:] == [
         "Find the mug", "Pick the mug", "Go to the kitchen", "Place it"]
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # "this mug": the one beside the person who asks
+    ("Put this mug in the sink.",
+     ["Go to the @user@", "Find the mug", "Pick the mug", "Go to the sink", "Place it"]),
+    # a word called out before the errand is no step of it
+    ("Roger! Bring me a Georgia from the fridge.",
+     ["Go to the fridge", "Find the Georgia", "Pick the Georgia", "Go to the @user@", "Pass"]),
+    # a wish said as what would help
+    ("A Georgia from the fridge would be perfect right now.",
+     ["Go to the fridge", "Find the Georgia", "Pick the Georgia", "Go to the @user@", "Pass"]),
+    # a wish for a kind, then the thing of that kind: one delivery, not two
+    ("I need something to drink, could you grab me a cola from the fridge?",
+     ["Go to the fridge", "Find the cola", "Pick the cola", "Go to the @user@", "Pass"]),
+    # an account before the request, then the request
+    ("Ugh, what a morning, my build broke twice, so a Georgia would save my life, could you "
+     "bring me one?",
+     ["Go to the fridge", "Find the Georgia", "Pick the Georgia", "Go to the @user@", "Pass"]),
+    # a correction said without a pause replaces the place it names
+    ("take the box from the counter to the sink no sorry to the TV desk",
+     ["Go to the counter", "Find the box", "Pick the box", "Go to the TV desk", "Place it"]),
+    # "... is fine" after "sorry, no": the thing instead
+    ("Bring me a Georgia, sorry, no, @drink@ from the fridge is fine.",
+     ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"]),
+])
+def test_what_people_say_around_and_inside_a_request(planner: Planner, text: str,
+                                                     expected: list[str]) -> None:
+    plan = planner.plan(text)
+    assert plan.steps == expected and not plan.not_done
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # "No wait, tell Grandma": the same message to someone else
+    ("Tell Mum the taxi is here. No wait, tell Grandma.",
+     ["Go to Grandma's armchair", "Find the person Grandma", "Say the taxi is here"]),
+    # "the one by the pantry" says again which place
+    ("Bring me @drink@ from the fridge in the kitchen, the one by the pantry.",
+     ["Go to the fridge in the kitchen", "Pick @drink@", "Go to the @user@", "Pass"]),
+    # the choice is the person's, on site; taken up to Ken's room it is for Ken
+    ("Buy Ken @pastry@ at the cafe, whatever looks good, and take it to his room.",
+     ["Go to the cafe", "Buy @pastry@", "Go to Ken's room", "Find the person Ken", "Pass"]),
+    ("Take a cola from the fridge up to Ken's room.",
+     ["Go to the fridge", "Find the cola", "Pick the cola", "Go to Ken's room",
+      "Find the person Ken", "Pass"]),
+])
+def test_corrections_places_and_rooms_at_home(home: Planner, text: str,
+                                              expected: list[str]) -> None:
+    plan = home.plan(text)
+    assert plan.steps == expected and not plan.not_done
+
+
+@pytest.mark.parametrize("text", [
+    # what someone else is to do, after an aside, is not dropped as chatter
+    "Get me @sandwich@ from Subway, sorry, and have them toast it.",
+    # a possessive "this week's" is no thing beside the person
+    "Bring me this week's post.",
+])
+def test_a_request_hidden_in_an_aside_is_not_planned_without_it(planner: Planner,
+                                                                text: str) -> None:
+    with pytest.raises((PlanError, InputError)):
+        planner.plan(text)

@@ -199,6 +199,11 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         _pick_and_pass(w, c, concept, verb, item, src, dest, to_me, given_to, recipient_text)
 
 
+_THEIR_ROOM = re.compile(r"^(?P<who>(?-i:[A-Z])[\w-]+)(?:'s|\u2019s)\s+(?:room|bedroom|study|"
+                         r"office|desk|place|seat)$")
+"""Someone's own room or desk: a thing brought there is brought to them."""
+
+
 def _pick_and_pass(w: Writer, c: Clause, concept: str, verb: str, head: str, src: Span | None,
                    dest: Span | None, to_me: bool, given_to: str | None,
                    recipient_text: str | None) -> None:
@@ -256,13 +261,20 @@ def _pick_and_pass(w: Writer, c: Clause, concept: str, verb: str, head: str, src
         if dest is None and who.lower() not in _ME:
             # "bring it to the meeting room": a place the world may not know; the checker
             # refuses an unknown one rather than the plan quietly going elsewhere.
-            w.hand(who if who.lower().startswith(_DETERMINERS) else f"the {who}", None)
+            w.hand(who if who.lower().startswith(_DETERMINERS) or _THEIR_ROOM.match(who)
+                   else f"the {who}", None)
             return
     if dest is not None:
         who, room = person_and_place(dest.text, c)
         if room is not None and who.split()[0].lower() in _DETERMINERS and \
                 is_person(who, w.places):
             w.hand(who, room)  # "to the guy sitting in front of the TV"
+            return
+        owner = _THEIR_ROOM.match(dest.text)
+        if owner is not None and dest.prep == "to" and concept in {"bring", "take"} and \
+                verb.lower() in {"bring", "take", "carry", "run", "fetch"} and \
+                is_person(owner.group("who"), w.places):
+            w.hand(owner.group("who"), dest.text)  # "take it up to Ken's room": to Ken, there
             return
         w.hand(dest.text, None)
         return

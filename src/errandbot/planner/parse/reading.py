@@ -134,7 +134,14 @@ _WANT_THING = re.compile(
     r"'ll have|\s+will have|'ll take|\s+will take|\s+wouldn't say no to|\s+would not say no to|"
     r"\s+could really use|\s+could really do with|'d really like|\s+really need|\s+really want)"
     r"\s+(?!to\b|you\b|the robot\b|someone\b|somebody\b|help\b)(?P<thing>.+)$"
-    r"|^(?:can|could|may) (?:i|we) (?:have|get|please have|please get)\s+(?P<thing2>.+)$",
+    r"|^(?:can|could|may) (?:i|we) (?:have|get|please have|please get)\s+(?P<thing2>.+)$"
+    r"|^(?:(?:so|and|but|honestly|frankly|really|right now|now)[,\s]+)*"
+    r"(?P<thing3>(?:a|an|one|some|@)\S*(?:\s+\S+)*?)\s+(?:would|'d|will|could)\s+(?:really\s+)?"
+    r"(?:be\s+(?:so\s+|really\s+)?(?:lovely|nice|great|perfect|wonderful|amazing|brilliant|"
+    r"welcome|ideal|good|fab|ace)|save my life|keep me (?:alive|going|sane|awake)|hit the spot|"
+    r"make my (?:day|week)|go down (?:well|a treat)|help|sort me out)\b[\s,.!]*(?:right now|now)?$"
+    r"|^(?P<thing4>(?:a|an|one|some|@)\S*(?:\s+\S+)*?)\s+(?:is|'s|would be|will do|works|does)"
+    r"(?:\s+(?:fine|ok|okay|good|great|perfect|alright|good enough)(?: by me| for me| too)?)?$",
     re.IGNORECASE,
 )
 _INSTEAD_OF = re.compile(r"\s*,?\s*\b(?:instead of|rather than|and not|but not)\s+"
@@ -177,7 +184,7 @@ _SOMEONE_IS = re.compile(
 _NAMED = re.compile(
     r"(?:^|(?<=\s))(?P<name>[A-Z][a-z]+)(?= (?:asked|said|told|wants|needs|is|was|has|had|"
     r"likes|called)\b|'s\b)|\b(?i:for|to|give|tell|ask|find|meet|after|follow|with|help|guide|lead|bring|take|show|"
-    r"fetch|call|check on|look in on|see) (?P<name2>[A-Z][a-z]+)\b")
+    r"fetch|call|check on|look in on|see|get|buy|grab|make|pass|hand) (?P<name2>[A-Z][a-z]+)\b")
 _THEIR = re.compile(r"\b(?P<pronoun>his|her|their) (?P<noun>place|desk|room|office|seat|table)\b")
 _THEY_NEED = re.compile(
     r"^(?P<who>(?-i:[A-Z])[\w-]+|(?:my|our) [\w-]+)(?:'s\s+|\u2019s\s+|\s+)(?:needs|wants|"
@@ -200,6 +207,9 @@ _FOR_ME = re.compile(
     re.IGNORECASE)
 """What to do about the speaker's own wish, said after it ("I need a coffee ... bring me
 one"): the wish already says what; only where from is new."""
+_BRING_IT_BACK = re.compile(r"^(?:bring|take|carry)\s+(?:it|them)(?:\s+(?:up|down|over|back|"
+                            r"here|over here|to me|to us|back to me))*$", re.IGNORECASE)
+"""A delivery to the speaker of what was just got ("bring it up"), said after the wish."""
 """Someone else's need, which is a delivery to them ("Grandma needs her painkillers")."""
 _RELATIVE = re.compile(
     r"^(?:go|walk|head|move|run|drive|come)(?:\s+(?:up|down|upstairs|downstairs|outside|inside|"
@@ -322,7 +332,8 @@ _LOOK_IN = re.compile(r"^(?:check|look in|look inside|have a look in|have a look
                       re.IGNORECASE)
 """A look at a place that says what for only in the question before ("check the fridge")."""
 _PAST = re.compile(
-    r"^(?:so\s+|well\s+|oh\s+|um+\s+|uh+\s+)?(?:i|we|he|she|they|you|it|someone|somebody)"
+    r"^(?:so\s+|well\s+|oh\s+|um+\s+|uh+\s+)?(?:i|we|he|she|they|you|it|someone|somebody|"
+    r"(?:my|our|his|her|their)\s+[\w-]+)"
     r"(?:'ve|'s|\s+have|\s+has)?(?:\s+(?:just|already|accidentally|finally|again))?\s+"
     r"(?:\w{3,}ed|left|lost|broke|broken|forgot|forgotten|spilt|spelt|made|went|gone|came|"
     r"took|taken|ran|run|fell|fallen|had|got|gotten|cut|hurt|burnt|met|saw|seen|spoke|"
@@ -511,6 +522,8 @@ def _plain(text: str) -> str:
     if not re.match(r"^(?:tell|ask|say|remind|let)\b", text, re.IGNORECASE):
         text = _FOR_A_MEAL.sub("", text)  # "put @drink@ on the table for breakfast"
     text = _KIN_NAMED.sub(lambda m: m.group("name"), text)  # "my brother Ken": Ken
+    text = re.sub(r"\b((?:this|that|these|those)\s+[\w-]+(?:\s+[\w-]+)?)\s+of (?:mine|ours)\b",
+                  r"\1", text, flags=re.IGNORECASE)  # "this mug of mine": this mug
     text = _WHO_DID.sub("", text)  # "the cup of tea I left on the counter"
     text = _LYING.sub(_where_a_thing_lies, text)
     return _WHOEVER.sub("the person ", text)
@@ -704,7 +717,44 @@ def _statement(text: str) -> bool:
     return verb_of(text) is None and _uncovered(text) is None \
         and bool(_FINITE.search(text) or _PAST.match(text)) \
         and not VARIABLE.search(text) and _condition(text) is None and not _TEMPORAL.match(text) \
-        and not re.match(r"^there(?:'s| is| are)\b", text, re.IGNORECASE)  # the parser's context
+        and not re.match(r"^there(?:'s| is| are)\b", text, re.IGNORECASE) \
+        and not _asks_after(text)  # "there's ..." is the parser's context
+
+
+def _asks_after(text: str) -> bool:
+    """Whether a later part of ``text`` opens with a request ("whichever one you like, and
+    have them toast it"): then it is not a statement that asks for nothing."""
+    parts = re.split(r",\s*(?:and|but|then|so)?\s*|\s+(?:and|but|then)\s+", text,
+                     flags=re.IGNORECASE)
+    first = re.sub(r"^(?:and|but|then|so)\s+", "", parts[0], flags=re.IGNORECASE)
+    return _CAUSATIVE.match(first) is not None or any(
+        part and (verb_of(part) is not None or _uncovered(part) is not None or
+                  _CAUSATIVE.match(part)) for part in parts[1:])
+
+
+def _asks_for_kind(wished: str, then: str) -> bool:
+    """Whether ``wished`` names only a kind ("food", "something to drink") and ``then`` asks
+    for a thing of that kind ("get me @sandwich@ from Subway"): the wish says why, not what."""
+    said = [w for w in lexicon.words(wished)
+            if w not in lexicon.DETERMINERS and w not in {"some", "something", "proper", "real"}]
+    kind = next((members for name, members in lexicon.KINDS.items()
+                 if said in ([name], [name + "s"], ["to", "eat" if name == "food" else name])),
+                None)
+    return kind is not None and verb_of(then) is not None and lexicon.kind_of(
+        re.sub(r"^\S+\s+", "", then)) == kind
+
+
+def _past_chatter(piece: str) -> str:
+    """``piece`` without the chatter said before its comma ("Ugh, what a day, my laptop
+    crashed": "my laptop crashed"), so what follows is read as said; a correction's "sorry,"
+    or "no," is kept."""
+    while True:
+        head, comma, rest = piece.partition(",")
+        if not comma or not rest.strip() or not lexicon.CHATTER.match(head.strip()) or \
+                lexicon.CHATTER.match(piece.strip()) or _statement(piece.strip()) or \
+                lexicon.CORRECTION.match(piece.strip()) or lexicon.CANCEL.match(piece.strip()):
+            return piece
+        piece = rest.strip()
 
 
 def _replace_in(previous: str, new: str, kinds: Kinds | None = None) -> str | None:
@@ -733,7 +783,6 @@ def _replace_in(previous: str, new: str, kinds: Kinds | None = None) -> str | No
         if old:
             at = previous.rfind(old[-1])
             return previous[:at] + new + previous[at + len(old[-1]):]
-        return None
     first = new.split()[0].lower()
     if first in lexicon.LOCATIVE:
         m = re.search(rf"\b{re.escape(first)}\s+.+?(?=\s+(?:and|then|from|to|on|in|at)\s|$)",
@@ -984,9 +1033,11 @@ _HANDOVER = re.compile(r"\b(?:do|make|complete|perform) (?:the|a) hand-?over\b",
 
 
 _ANY_BODY = (
-    r"(?:like\s+|just\s+|oh\s+)?(?:whatever(?:'s|\u2019s| is)?(?: cold| there is| you (?:find|like|"
-    r"want|see|pick|choose))?|whichever(?: one| you like| you want)?|any (?:kind|one|of them|"
-    r"flavou?r|brand)|anything(?: cold| is fine| will do)?|something cold|any(?:one)? will do|"
+    r"(?:like\s+|just\s+|oh\s+)?(?:whatever(?:'s|\u2019s| is)?(?: cold| there is| is left|"
+    r" looks good| they have| you (?:find|like|want|see|pick|choose))?|"
+    r"whichever(?: one)?(?: you like| you want)?|"
+    r"any (?:kind|one|of them|flavou?r|brand)|anything(?: cold| is fine| will do| goes)?|"
+    r"something cold|any(?:one)? will do|"
     r"(?:it's |its )?your (?:choice|call|pick)|you (?:choose|pick|decide)|"
     r"(?:i'm|i am|im) not (?:picky|fussy)|i trust your (?:taste|judgement|judgment)|"
     r"(?:it )?doesn't matter which|surprise me|brand irrelevant|no preference)"
@@ -1010,6 +1061,20 @@ _GO_FOR = re.compile(
 pint of milk"): fetching it from there."""
 _HEADING = re.compile(r"^(?P<label>(?-i:[A-Z])[\w'-]*(?:\s+[\w'-]+){0,2})\s*:\s+")
 """A list's label before its first item ("Errands: ...", "To do: ..."): not a request."""
+_APPOSED_ONE = re.compile(
+    r"(?P<said>\b(?:from|out of|at|in|to|by|into)\s+(?P<place>(?:the|my|our)\s+[^,.;!?]+?))"
+    r",\s*the one\s+(?:that's\s+|that is\s+|right\s+|just\s+)*(?:next to|above|below|beside|by|"
+    r"near|opposite|behind|in front of|on|in|at|across from|under)\s+[^,.;!?]+", re.IGNORECASE)
+"""Which place, said after it ("from the fridge in the kitchen, the one next to the pantry")."""
+_INLINE_CORRECTION = re.compile(
+    r"(?<=[a-z0-9@])\s+(?P<first>no,? sorry|sorry,? no|no,? wait|no,? actually|actually,? no)"
+    r"\b,?\s*", re.IGNORECASE)
+"""A correction said without a pause ("to the big table no sorry to my desk")."""
+_CAUSATIVE = re.compile(r"^(?:have|get|make|let)\s+(?:them|him|her|someone|somebody|the|it)\b",
+                        re.IGNORECASE)
+"""A request that someone else do a thing ("have them toast it")."""
+_EXCLAIMED = re.compile(r"^(?P<word>[A-Za-z][\w'-]*)\s*!+\s+(?=\S)")
+"""One word called out before the errand ("Heard!", "Service!"): an exclamation, not a step."""
 _FILLERS = re.compile(r"(?<![\w@])(?:u+m+|u+h+|e+r+m*|hmm+|mm+)(?![\w@])[,.]?\s*",
                       re.IGNORECASE)
 _REPEATED = re.compile(r"\b(?P<word>[a-z]+)(?:\s+(?P=word)\b)+", re.IGNORECASE)
@@ -1052,6 +1117,22 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
     if heading is not None and not lexicon.TIME.match(heading.group("label")) and \
             verb_of(heading.group("label")) is None:
         plain = plain[heading.end():]  # "Lunch: go to Subway; buy one BLT": a list's label
+    plain = _INLINE_CORRECTION.sub(
+        lambda m: ", " + ", ".join(re.split(r",?\s+", m.group("first"))) + ", ", plain)
+    plain = re.sub(r"\s+of (?:your|ur) (?:choosing|choice)\b", "", plain,
+                   flags=re.IGNORECASE)  # "@snack@ of your choosing": the person picks on site
+    for apposed in reversed(list(_APPOSED_ONE.finditer(plain))):
+        place = apposed.group("place")
+        if kinds is None or "place" in {kinds(place), kinds(re.split(
+                r"\s+(?:in|on|at)\s+", place)[0])}:
+            # "the fridge in the kitchen, the one next to the pantry": the place, said again
+            plain = plain[: apposed.start()] + apposed.group("said") + plain[apposed.end():]
+    called = _EXCLAIMED.match(plain)
+    if called is not None and verb_of(called.group("word")) is None and \
+            _uncovered(called.group("word")) is None and \
+            (kinds is None or kinds(called.group("word")) != "place") and \
+            verb_of(_strip_polite(re.split(r"[.!?;]", plain[called.end():])[0])) is not None:
+        plain = plain[called.end():]  # "Heard! Take that mug to the sink": the call, then what
     plain = _IDENTIFIER.sub(r"\1 \2", plain)  # "go_to the desk and hand_over", as typed in a lab
     plain = _HANDOVER.sub("hand it over", plain)  # "then do the handover"
     plain = re.sub(r"(?<=\s)4(?=\s+(?:me|us|him|her|them)\b)", "for", plain)  # "a tea 4 me"
@@ -1083,7 +1164,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         reading.changed = True
     i = 0
     while i < len(pieces):
-        raw = pieces[i]
+        raw = _past_chatter(pieces[i])
         i += 1
         text = _plain(_strip_polite(raw))
         if re.match(r"^so (?:that )?(?:it|they|he|she|i|we|you) ", raw.strip(" ,"), re.I) and \
@@ -1165,7 +1246,11 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             continue
         if kept and re.fullmatch(r"(?:leave|put|drop|set|pop) (?:it|them)(?: down)? there", text,
                                  re.IGNORECASE) and re.search(r"\bto\s", kept[-1]):
-            reading.changed = True  # "bring @drink@ to Nakanishi's desk and leave it there"
+            # "bring @drink@ to Nakanishi's desk and leave it there": put down there, not
+            # handed to Nakanishi
+            kept[-1] = re.sub(r"^(?:bring|take|carry|run)\b", "deliver", kept[-1], count=1,
+                              flags=re.IGNORECASE)
+            reading.changed = True
             continue
         go_wait = _GO_AND_WAIT.match(text)
         if go_wait is not None:
@@ -1364,6 +1449,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 not _WANT_THING.match(text) and not _starts_account(text):
             reading.changed = True  # "Morning!", "he's at his desk": nothing asked
             continue
+
         looked = kept and ((verb_of(kept[-1]) or ("",))[0] in {"observe", "find", "count", "answer"}
                            or re.match(r"ask\s", kept[-1], re.I))
         if looked and (_REPORT_BACK.match(text) or _REPORT_BACK.match(original)):
@@ -1374,6 +1460,9 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             # "never mind" takes back what came before; "never mind the coffee", the coffee
             rest = lexicon.CANCEL.sub("", text).strip(" ,")
             reading.changed = True
+            if not rest and _STOP_AND_CORRECT.match(text) and kept and i < len(pieces):
+                pending = True  # "Tell Ken ... No wait, tell Grandma": what follows corrects
+                continue
             if not rest:
                 if kept:
                     released += variables_in(kept.pop())
@@ -1481,7 +1570,9 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             text = person.group("rest")
             reading.changed = True
         want = _WANT_THING.match(text)
-        wished = (want.group("thing") or want.group("thing2")) if want is not None else ""
+        wished = (want.group("thing") or want.group("thing2") or want.group("thing3") or
+                  want.group("thing4")) \
+            if want is not None else ""
         first = wished.split()[0].lower() if wished.split() else ""
         if want is not None and first in lexicon.UNCOVERED_VERBS and \
                 not any(first in kind for kind in lexicon.KINDS.values()):
@@ -1489,6 +1580,10 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             if kept:
                 reading.changed = True
                 continue
+        if want is not None and verb_of(text) is None and i < len(pieces) and \
+                _asks_for_kind(wished, _plain(_strip_polite(pieces[i]))):
+            reading.changed = True  # "I need food, get me @sandwich@": why, then what
+            continue
         if want is not None and verb_of(text) is None:
             text = f"bring me {wished}"
             reading.changed = True
@@ -1504,10 +1599,21 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 if then.group("src"):
                     text = f"{text} {then.group('src')}"
                 del pieces[ahead]
+                if ahead < len(pieces) and _BRING_IT_BACK.match(_plain(_strip_polite(
+                        pieces[ahead]))):
+                    del pieces[ahead]  # "... get one from Luna and bring it up": that delivery
         if correction and _ADDITION.search(text):
             # "actually, bring Ken a beer as well": more, not instead
             text = _ADDITION.sub("", text).strip(" ,")
             correction = False
+        if correction and want is not None and kept and not negated_last:
+            swapped = _replace_in(kept[-1], wished, kinds)
+            if swapped is not None:
+                # "a chocolate bar at the corner shop, actually no, @snack@ is fine": the thing
+                released += [v for v in variables_in(kept[-1]) if v not in variables_in(swapped)]
+                kept[-1] = swapped
+                reading.changed = True
+                continue
         if correction:
             reading.changed = True
             if negated_last or not kept:
@@ -1517,7 +1623,14 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 replaced_clause = kept[same]
                 thing = _object_of(replaced_clause)
                 said = verb_of(text)
-                if thing is not None and said is not None and re.match(
+                earlier = verb_of(replaced_clause)
+                retold = _replace_in(replaced_clause, said[2].strip(" ,"), kinds) if (
+                    said is not None and earlier is not None and said[0] == earlier[0] and
+                    said[0] in {"tell", "ask", "remind"} and kinds is not None and
+                    kinds(said[2].strip(" ,")) in {"person", "name"}) else None
+                if retold is not None:
+                    text = retold  # "tell Ken lunch is ready. No wait, tell Grandma": the same
+                elif thing is not None and said is not None and re.match(
                         r"^(?:it|them)\b", said[2], re.IGNORECASE) and \
                         verb_of(replaced_clause) is not None:
                     # "give me @drink@. Actually, no, bring it to Inaba's desk": the drink

@@ -87,6 +87,8 @@ def _said_of(item: str) -> set[str]:
 
 _DEFINITE = re.compile(r"^(?:the|my|your|our|his|her|their|this|that)\s", re.IGNORECASE)
 """A thing said as one that exists ("the newspaper"): fetched, never bought."""
+_NEAR_SPEAKER = re.compile(r"^(?:this|these)\s+(?!one\b|ones\b|\S+'s\b)\S", re.IGNORECASE)
+"""A thing the person points at as near them ("this mug"): where they are is where it is."""
 _INITIALS = re.compile(r"^(?:(?:the|a|an|some|my|our|your)\s+)?(?P<abbr>(?-i:[A-Z]{2,3}))$",
                        re.IGNORECASE)
 """A thing said by its initials ("an OJ")."""
@@ -425,6 +427,8 @@ class Writer:
             return
         if source is None and self.state.context is not None and self.state.context[0] == thing:
             source = self.state.context[1]
+        if source is None and _NEAR_SPEAKER.match(thing):
+            source = self.user_place  # "take this mug to the sink": the one beside the person
         if source is None and stock and self.at_shop() and "buy" in self.state.actions:
             # "go to the shop, get a chocolate bar": bought there, not fetched from home
             self.emit(f"{self.verb('buy').verb} {self.named(thing)}")
