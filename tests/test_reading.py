@@ -1474,3 +1474,31 @@ def test_a_request_hidden_in_an_aside_is_not_planned_without_it(planner: Planner
                                                                 text: str) -> None:
     with pytest.raises((PlanError, InputError)):
         planner.plan(text)
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # "next to the microwave" says which fridge, not where the drink goes
+    ("Take a Georgia out of the fridge next to the microwave and bring it to me.",
+     ["Go to the fridge next to the microwave", "Find the Georgia", "Pick the Georgia",
+      "Go to the @user@", "Pass"]),
+    # a note: the way, then what goes along it
+    ("counter to my desk, @snack@ please",
+     ["Go to counter", "Pick @snack@", "Go to my desk", "Place it"]),
+])
+def test_which_place_and_which_way(planner: Planner, text: str, expected: list[str]) -> None:
+    assert planner.plan(text).steps == expected
+
+
+def test_left_with_him_in_his_room_is_handed_to_him(home: Planner) -> None:
+    plan = home.plan("Ken hasn't slept. Take @snack@ from the pantry up to his room and leave "
+                     "it with him.")
+    assert plan.steps == ["Go to the pantry", "Pick @snack@", "Go to Ken's room",
+                          "Find the person Ken", "Pass"]
+
+
+def test_a_verb_that_takes_an_object_is_a_noun_without_one() -> None:
+    from errandbot.planner.parse.clauses import at_verbs
+
+    assert at_verbs("go to the sandwich place on the second floor") == [
+        "go to the sandwich place on the second floor"]
+    assert at_verbs("go to the lab pick up the cups") == ["go to the lab", "pick up the cups"]

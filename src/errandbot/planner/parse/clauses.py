@@ -172,13 +172,24 @@ _NO_BREAK_AFTER = {"to", "and", "you", "i", "we", "please", "would", "can", "cou
                    "has", "have", "had", "hasn't", "haven't", "hadn't"}
 
 
+_TRANSITIVE = frozenset({"take", "find", "bring", "put", "grab", "pick", "give", "open", "close",
+                         "place", "fetch", "carry", "move"})
+"""Break verbs that need an object: followed by a preposition or nothing, the word is a noun."""
+_NOT_AN_OBJECT = frozenset({"on", "in", "at", "near", "by", "of", "upstairs", "downstairs",
+                            "next", "beside", "behind", "opposite", "across", "with", "is", "are",
+                            "was", "has", "and", "or"})
+
+
 def at_verbs(clause: str) -> list[str]:
     """Cut a clause where a new command starts without a conjunction ("go to the lab pick up
     the cups"): before a strong verb that follows a noun."""
     words = clause.split()
     parts: list[list[str]] = [[]]
     for i, word in enumerate(words):
-        if i > 1 and word.lower() in _BREAK_VERBS and words[i - 1].lower() not in \
+        after = words[i + 1].lower() if i + 1 < len(words) else ""
+        if word.lower() in _TRANSITIVE and (not after or after in _NOT_AN_OBJECT):
+            pass  # "the sandwich place on 2F": a verb that takes an object has none; a noun
+        elif i > 1 and word.lower() in _BREAK_VERBS and words[i - 1].lower() not in \
                 _NO_BREAK_AFTER and verb_of(" ".join(parts[-1])) is not None or (
                     i > 1 and word.lower() in _BREAK_VERBS and _CONTEXT.match(
                         " ".join(parts[-1])) is not None):

@@ -115,7 +115,8 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     """bring / take / deliver: get the thing (unless held), then hand it over or put it down."""
     to_me = verb.endswith((" me", " us")) or bool(re.search(_TO_ME, rest, re.I))
     head = c.head()
-    head = re.split(r"\s+to\s+", head, maxsplit=1, flags=re.IGNORECASE)[0]
+    head = re.split(r"(?<!\bnext)(?<!\bclose)\s+to\s+", head, maxsplit=1, flags=re.IGNORECASE)[0]
+    head = re.sub(r"(?<=\S)\s+(?:next|close)$", "", head, flags=re.IGNORECASE)
     head = re.sub(r"(?<=\S)\s+(?:over|back|down|up|out|away|off)$", "", head,
                   flags=re.IGNORECASE)  # "hand it over to Grandma"
     if head.lower().startswith("me "):
@@ -159,7 +160,8 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         w.guided(dest.text)
         return
     to = re.search(r"(?<!\bnext )(?<!\bclose )(?<!\bup )\bto\s+(.*)$", rest, re.IGNORECASE)
-    recipient_text = to.group(1).strip() if to else after(rest, "to")  # not "next to" X
+    recipient_text = to.group(1).strip() if to else None if re.search(
+        r"\b(?:next|close) to\s", rest, re.IGNORECASE) else after(rest, "to")  # not "next to" X
     if recipient_text is not None:  # "to Inoue on the third floor": the floor says nothing more
         recipient_text = lexicon.FLOOR.sub("", recipient_text).strip() or recipient_text
     given = re.match(r"^(?P<who>him|her|them|(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?|"

@@ -183,7 +183,7 @@ _SOMEONE_IS = re.compile(
 """Where a person is, said before what to do with them ("someone's at the door - greet them")."""
 _NAMED = re.compile(
     r"(?:^|(?<=\s))(?P<name>[A-Z][a-z]+)(?= (?:asked|said|told|wants|needs|is|was|has|had|"
-    r"likes|called)\b|'s\b)|\b(?i:for|to|give|tell|ask|find|meet|after|follow|with|help|guide|lead|bring|take|show|"
+    r"likes|called|hasn't|hadn't|isn't|wasn't|doesn't|didn't)(?=\s)|'s\b)|\b(?i:for|to|give|tell|ask|find|meet|after|follow|with|help|guide|lead|bring|take|show|"
     r"fetch|call|check on|look in on|see|get|buy|grab|make|pass|hand) (?P<name2>[A-Z][a-z]+)\b")
 _THEIR = re.compile(r"\b(?P<pronoun>his|her|their) (?P<noun>place|desk|room|office|seat|table)\b")
 _THEY_NEED = re.compile(
@@ -284,8 +284,9 @@ _KEEP_AS_IS = re.compile(r"^(?:leave|keep) (?:it|them|the \w+) (?:open|closed|sh
 _ADDITION = re.compile(r"[,\s]+(?:as well|too|also)$|^also\s+", re.IGNORECASE)
 _FORGET_THING = re.compile(r"^(?:please )?(?:don't|do not|dont) forget\s+(?!to\b)(?P<thing>.+)$",
                            re.IGNORECASE)
-_FINITE = re.compile(r"^(?:\S+\s+){0,3}?(?:is|are|was|were|hurts?|has|have|had|feels?|looks?|"
-                     r"seems?|needs?|wants?|likes?|loves?|hates?)\b", re.IGNORECASE)
+_FINITE = re.compile(r"^(?:\S+\s+){0,3}?(?:(?:is|are|was|were|has|have|had)(?:n't)?|hurts?|"
+                     r"feels?|looks?|seems?|needs?|wants?|likes?|loves?|hates?)\b",
+                     re.IGNORECASE)
 _STARTS = re.compile(r"^(?:the|a|an|my|your|our|some)\b", re.IGNORECASE)
 _IS_THERE = re.compile(
     r"^(?:is|are) there (?:still )?(?:any|some|much|many|enough)?\s*(?P<thing>.+?)"
@@ -918,6 +919,9 @@ def _uncovered(text: str) -> str | None:
 _NOTE_PART = re.compile(
     r"^(?P<thing>.+?)(?:\s+from\s+(?P<src>.+?))?(?:\s+(?:to|for)\s+(?P<dest>.+?))?"
     r"(?:\s+from\s+(?P<src2>.+?))?$", re.IGNORECASE)
+_ROUTE_NOTE = re.compile(r"^(?P<src>(?:the\s+)?[\w' -]+?)\s+to\s+(?P<dest>[\w' -]+)$",
+                         re.IGNORECASE)
+"""A note's way from one place to another ("fridge to my desk")."""
 _POLITE_WORD = re.compile(r"\b(?:please|pls|plz|thanks|thank you|cheers|ta)\b", re.IGNORECASE)
 
 
@@ -951,6 +955,12 @@ def _telegram(pieces: list[str], kinds: Kinds | None, said: str) -> list[str] | 
             return kind(text)
         return None if kind(m.group("thing")) is None else "mixed"
 
+    routes = [m for m in (_ROUTE_NOTE.match(p) for p in merged) if m is not None and
+              kind(m.group("src")) == "place" and kind(m.group("dest")) in {"place", "person"}]
+    if len(routes) == 1 and len(merged) == 2:
+        # "fridge to my desk, @drink@": the way, then what goes along it
+        thing = next(p for p in merged if p != routes[0].group(0))
+        merged = [f"{thing} from {routes[0].group('src')} to {routes[0].group('dest')}"]
     items = [(p, head_kind(p)) for p in merged]
     if any(k == "mixed" for _p, k in items):
         return None
@@ -1115,7 +1125,8 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
     plain = _disfluent(_SPOKEN.sub(_spoken, instruction)).strip()
     heading = _HEADING.match(plain)
     if heading is not None and not lexicon.TIME.match(heading.group("label")) and \
-            verb_of(heading.group("label")) is None:
+            verb_of(heading.group("label")) is None and \
+            (kinds is None or kinds(heading.group("label")) != "place"):
         plain = plain[heading.end():]  # "Lunch: go to Subway; buy one BLT": a list's label
     plain = _INLINE_CORRECTION.sub(
         lambda m: ", " + ", ".join(re.split(r",?\s+", m.group("first"))) + ", ", plain)
@@ -1251,6 +1262,12 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             kept[-1] = re.sub(r"^(?:bring|take|carry|run)\b", "deliver", kept[-1], count=1,
                               flags=re.IGNORECASE)
             reading.changed = True
+            continue
+        if kept and re.fullmatch(r"(?:leave|give|hand) (?:it|them)(?: over)? (?:with|to) "
+                                 r"(?:him|her|them)", text, re.IGNORECASE) and \
+                re.search(r"\bto\s+(?-i:[A-Z])[\w-]+(?:'s|\u2019s)\s+(?:room|bedroom|study|office|"
+                          r"desk|place|seat)\b", kept[-1]):
+            reading.changed = True  # "take it up to Ken's room and leave it with him": to Ken
             continue
         go_wait = _GO_AND_WAIT.match(text)
         if go_wait is not None:
