@@ -102,10 +102,13 @@ _clean_environment()
 LONGEST_FIRST = ("test_crash.py", "test_usual.py", "test_web_browser.py", "test_ros2.py",
                  "test_mcp.py", "test_hardening.py", "test_web_audit.py", "test_ros1.py",
                  "test_web_server.py", "test_approvals.py", "test_planner_local.py",
-                 "test_planner_openai.py", "test_durable.py", "test_cli_e2e.py")
+                 "test_planner_openai.py", "test_durable.py", "test_cli_e2e.py", "test_runs.py",
+                 "test_interventions.py", "test_scenegen.py")
 """The modules that take longest, longest first: with a file to a worker (``make test``), a
 long file started last would keep one worker busy while the others wait; order only, so a
-stale entry costs time, never a result."""
+stale entry costs time, never a result. ``make test`` passes ``--no-loadscope-reorder``: by
+default pytest-xdist reorders the files by how many tests each has, which put the long files
+with few tests (a browser, a crash loop) last."""
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
