@@ -1502,3 +1502,34 @@ def test_a_verb_that_takes_an_object_is_a_noun_without_one() -> None:
     assert at_verbs("go to the sandwich place on the second floor") == [
         "go to the sandwich place on the second floor"]
     assert at_verbs("go to the lab pick up the cups") == ["go to the lab", "pick up the cups"]
+
+
+def test_chuck_it_in_the_bin_puts_it_there(planner: Planner) -> None:
+    plan = planner.plan("There's a cup on the counter, chuck it in the combustible trash box.")
+    assert plan.steps[-2:] == ["Go to the combustible trash box", "Place it"]
+    assert plan.steps[0] == "Go to the counter"
+
+
+def test_forget_that_takes_back_the_whole_sentence_before(planner: Planner) -> None:
+    plan = planner.plan("Go to the door of 73B2 and wait for the visitor. No, actually, forget "
+                        "that, just bring me @snack@ from the counter.")
+    assert plan.steps == ["Go to the counter", "Pick @snack@", "Go to the @user@", "Pass"]
+    assert not plan.not_done  # the wait it could not do went with it
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Look for the TV remote on the TV desk. If you find it, bring it to me.",
+     ["Go to the TV desk", "Find the TV remote", "Pick the TV remote", "Go to the @user@",
+      "Pass"]),
+    ("Check whether Professor Inaba is at his desk and if he is, tell him the seminar moved.",
+     ["Go to Inaba's desk", "Find the person Professor Inaba", "Say the seminar moved"]),
+])
+def test_a_condition_that_is_the_look_succeeding_is_the_plan_itself(
+        planner: Planner, text: str, expected: list[str]) -> None:
+    plan = planner.plan(text)
+    assert plan.steps == expected and not plan.not_done
+
+
+def test_a_real_condition_after_a_look_is_still_named(planner: Planner) -> None:
+    plan = planner.plan("Look for the TV remote on the TV desk. If it is broken, bring it to me.")
+    assert [d.text for d in plan.not_done] == ["If it is broken"]

@@ -27,7 +27,7 @@ _LEXICON: dict[str, tuple[str, ...]] = {
              "go pick up", "go and get", "go and grab", "go and take", "return", "run"),
     "deliver": ("deliver", "give", "hand", "pass", "hand over", "offer"),
     "put": ("put", "place", "set", "leave", "drop", "lay", "hang", "put down", "store",
-            "throw", "release", "let go of", "drop off"),
+            "throw", "chuck", "toss", "release", "let go of", "drop off"),
     "find": ("find", "locate", "look for", "search for", "search", "seek", "spot",
              "look around for", "try to find", "go find", "go and find", "look", "have a look",
              "take a look", "have a look for", "take a look for"),

@@ -1080,6 +1080,17 @@ _INLINE_CORRECTION = re.compile(
     r"(?<=[a-z0-9@])\s+(?P<first>no,? sorry|sorry,? no|no,? wait|no,? actually|actually,? no)"
     r"\b,?\s*", re.IGNORECASE)
 """A correction said without a pause ("to the big table no sorry to my desk")."""
+_FOUND_IT = re.compile(
+    r"^(?:if|once|when)\s+(?:you\s+(?:find|see|spot|locate|get|have|can find|can see)\s+"
+    r"(?:it|them|him|her)|(?:it|they|he|she)(?:'s|'re|\s+is|\s+are)(?:\s+(?:there|in|at|on)\b.*)?)"
+    r"[\s,]*$", re.IGNORECASE)
+"""A condition that is only the success of the look before it ("if you find it", "if he is")."""
+_TAKE_BACK = re.compile(
+    r"^(?:(?:no|oh|actually|sorry|wait|um+|uh+)[,\s]+)*(?:never ?mind|forget (?:it|that|about "
+    r"(?:it|that))|scratch that|cancel that)(?:[,\s]+(?:actually|instead|then))?"
+    r"(?:\s*[,.!;]+\s*|\s*$)",
+    re.IGNORECASE)
+"""A sentence that opens by taking back the one before ("No, actually, forget that, ...")."""
 _CAUSATIVE = re.compile(r"^(?:have|get|make|let)\s+(?:them|him|her|someone|somebody|the|it)\b",
                         re.IGNORECASE)
 """A request that someone else do a thing ("have them toast it")."""
@@ -1154,6 +1165,17 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         instruction, reading.changed = plain, True
     kept: list[str] = []
     released: list[str] = []
+    sentences = re.split(r"(?<=[.!?])\s+", instruction.strip())
+    for k in range(1, len(sentences)):
+        back = _TAKE_BACK.match(sentences[k])
+        if back is not None:
+            # "Go to the door and wait for the courier. No, forget that, just bring me ...":
+            # the whole sentence before is taken back, what it could not do included
+            released += variables_in(sentences[k - 1])
+            sentences[k - 1], sentences[k] = "", sentences[k][back.end():]
+            reading.changed = True
+    if reading.changed:
+        instruction = " ".join(part for part in sentences if part.strip())
     for aside in reversed(list(_ASIDE_NOT.finditer(instruction))):
         # "Tell Professor Inaba, not Inoue, that ...": who it is not, said on the way. Not
         # "not for me, for Ken" (the same preposition again: a swap), nor after "no" or "wait"
@@ -1761,6 +1783,14 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             text = _with_source(text, source) or text
             source = None
         cond = _condition(text)
+        if cond is not None and kept and _FOUND_IT.match(cond[1]) and \
+                (verb_of(kept[-1]) or ("",))[0] in {"find", "observe", "meet"}:
+            # "look for the remote; if you find it, bring it": the look's own outcome, which
+            # the plan already waits on (a failed look stops the run before the next step)
+            reading.changed = True
+            if not cond[0]:
+                continue
+            text, cond = cond[0], None
         if cond is not None:
             action, condition = cond
             reading.not_done.append(NotDone(condition, _CONDITION_REASON))
