@@ -1533,3 +1533,10 @@ def test_a_condition_that_is_the_look_succeeding_is_the_plan_itself(
 def test_a_real_condition_after_a_look_is_still_named(planner: Planner) -> None:
     plan = planner.plan("Look for the TV remote on the TV desk. If it is broken, bring it to me.")
     assert [d.text for d in plan.not_done] == ["If it is broken"]
+
+
+def test_a_need_then_a_request_for_someone_else_is_both(home: Planner) -> None:
+    plan = home.plan("Mum fancies a @snack@. Also could you get me a @drink@?")
+    assert plan.steps == ["Go to the pantry", "Pick @snack@", "Go to Mum's bench",
+                          "Find the person Mum", "Pass", "Go to the fridge", "Pick @drink@",
+                          "Go to the @user@", "Pass"]
