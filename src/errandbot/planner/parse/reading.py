@@ -1416,10 +1416,11 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         while after_where < len(pieces) and _WHERE_IT_IS.match(_strip_polite(pieces[after_where])):
             after_where += 1  # "Nakanishi needs his charger, it's on my desk, run it to him"
         follow = _plain(_strip_polite(pieces[after_where])) if after_where < len(pieces) else ""
+        asked_next = verb_of(follow)
         another = after_where < len(pieces) and (
             _ADDITION.search(pieces[after_where]) is not None or
             re.match(r"^(?:\S+\s+)?(?:me|us)\b|.*\b(?:for|to) (?:me|us)\b",
-                     verb_of(follow)[2] if verb_of(follow) else "", re.IGNORECASE) is not None)
+                     asked_next[2] if asked_next else "", re.IGNORECASE) is not None)
         if need is not None and verb_of(text) is None and verb_of(follow) is not None and \
                 _FOR_THEM.match(follow) is None and not another:
             reading.changed = True  # "my gran wants her crossword, buy a newspaper and ...":
