@@ -1540,3 +1540,24 @@ def test_a_need_then_a_request_for_someone_else_is_both(home: Planner) -> None:
     assert plan.steps == ["Go to the pantry", "Pick @snack@", "Go to Mum's bench",
                           "Find the person Mum", "Pass", "Go to the fridge", "Pick @drink@",
                           "Go to the @user@", "Pass"]
+
+
+def test_what_the_speaker_will_do_themselves_is_no_step(home: Planner) -> None:
+    plan = home.plan("Put @drink@ from the fridge on the landing, I'll collect it later.")
+    assert plan.steps == ["Go to the fridge", "Pick @drink@", "Go to the landing", "Place it"]
+    assert not plan.not_done
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # the need says why; a sigh between it and the request does not make it a second errand
+    ("Kurotobi needs the printout, ugh. Grab the printout from the printer in 73A3 and put it "
+     "on Kurotobi's desk.",
+     ["Go to the printer in 73A3", "Find the printout", "Pick the printout",
+      "Go to Kurotobi's desk", "Place it"]),
+    # a condition on nothing ("don't worry about it") is neither a step nor left undone
+    ("Bring me a Georgia from the fridge, and if you pass the Subway, don't worry about it.",
+     ["Go to the fridge", "Find the Georgia", "Pick the Georgia", "Go to the @user@", "Pass"]),
+])
+def test_asides_that_ask_for_nothing(planner: Planner, text: str, expected: list[str]) -> None:
+    plan = planner.plan(text)
+    assert plan.steps == expected and not plan.not_done

@@ -1080,6 +1080,15 @@ _INLINE_CORRECTION = re.compile(
     r"(?<=[a-z0-9@])\s+(?P<first>no,? sorry|sorry,? no|no,? wait|no,? actually|actually,? no)"
     r"\b,?\s*", re.IGNORECASE)
 """A correction said without a pause ("to the big table no sorry to my desk")."""
+_MINE_LATER = re.compile(
+    r"^(?:i|we)(?:(?:'ll|\s+will|\s+can|\s+could)\s+(?:just\s+|then\s+)?(?:grab|get|take|"
+    r"collect|pick up|fetch|have)\s+(?:it|them)\b|(?:'ll|\s+will)\s+(?:just\s+|then\s+)?"
+    r"(?!have\b|take\b|need\b|want\b|like\b|be\b)[a-z]+\b)", re.IGNORECASE)
+"""What the speaker will do themselves, after the robot ("I'll grab it on my way past", "I'll
+eat later")."""
+_NO_NEED = re.compile(r"^(?:(?:don't|do not|dont) (?:worry|bother)(?: about (?:it|that))?|"
+                      r"no need|never ?mind|forget (?:it|that))[\s,.!]*$", re.IGNORECASE)
+"""What a condition leads to when it asks for nothing ("... don't worry about it")."""
 _FOUND_IT = re.compile(
     r"^(?:if|once|when)\s+(?:you\s+(?:find|see|spot|locate|get|have|can find|can see)\s+"
     r"(?:it|them|him|her)|(?:it|they|he|she)(?:'s|'re|\s+is|\s+are)(?:\s+(?:there|in|at|on)\b.*)?)"
@@ -1413,7 +1422,10 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             continue
         need = _THEY_NEED.match(text)
         after_where = i
-        while after_where < len(pieces) and _WHERE_IT_IS.match(_strip_polite(pieces[after_where])):
+        while after_where < len(pieces) and (
+                _WHERE_IT_IS.match(_strip_polite(pieces[after_where])) or
+                lexicon.CHATTER.match(pieces[after_where].strip(" ,.!?:;")) or
+                not _strip_polite(pieces[after_where]).strip(" ,.!?:;")):
             after_where += 1  # "Nakanishi needs his charger, it's on my desk, run it to him"
         follow = _plain(_strip_polite(pieces[after_where])) if after_where < len(pieces) else ""
         asked_next = verb_of(follow)
@@ -1608,6 +1620,9 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             # "once you've put the milk away, ...": that is done first; "when you get to
             # the kitchen, ...": going there is
             text = done if done is not None else f"go to {rest}"
+        if kept and _MINE_LATER.match(text) and not _WANT_THING.match(text):
+            reading.changed = True  # "leave it on the landing, I'll grab it on my way past"
+            continue
         person = _FIRST_PERSON.match(text)
         if person is not None and (verb_of(person.group("rest")) is not None or
                                    _uncovered(person.group("rest")) is not None):
@@ -1796,6 +1811,12 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             if not cond[0]:
                 continue
             text, cond = cond[0], None
+        if cond is not None and not cond[0] and i < len(pieces) and _NO_NEED.match(
+                _strip_polite(pieces[i])):
+            # "if you're passing the Subway, don't worry about it": a condition on nothing
+            reading.changed = True
+            i += 1
+            continue
         if cond is not None:
             action, condition = cond
             reading.not_done.append(NotDone(condition, _CONDITION_REASON))
