@@ -1561,3 +1561,11 @@ def test_what_the_speaker_will_do_themselves_is_no_step(home: Planner) -> None:
 def test_asides_that_ask_for_nothing(planner: Planner, text: str, expected: list[str]) -> None:
     plan = planner.plan(text)
     assert plan.steps == expected and not plan.not_done
+
+
+@pytest.mark.parametrize("text", [
+    "I left my mug in the 8F mini kitchen, could you have a look for it?",
+    "I think I left my mug in the 8F mini kitchen, could you have a look for it?",
+])
+def test_a_look_for_a_thing_goes_where_the_person_left_it(planner: Planner, text: str) -> None:
+    assert planner.plan(text).steps == ["Go to the 8F mini kitchen", "Find the mug"]

@@ -539,8 +539,12 @@ def _find(w: Writer, c: Clause, verb: str, rest: str) -> None:
         return
     if not head:
         raise Unparsed("nothing to find")
-    w.go(where.text if where else None)
     thing = w.thing(head)
+    if where is None and w.state.context is not None and w.state.context[0] == thing and \
+            w.state.context[1] is not None:
+        w.go(w.state.context[1])  # "I left my mug in the kitchen, have a look for it": there
+    else:
+        w.go(where.text if where else None)
     w.emit(f"{w.verb('find').verb} {w.named(thing) if not thing.startswith('@') else thing}"
            if thing != head else f"{w.verb('find').verb} {head}")
     w.state.found = thing

@@ -470,6 +470,7 @@ def _plain(text: str) -> str:
     "bring them up to me", "walk over to the shop"), "whoever is at X" as the person at X, "let
     X know" as "tell X", and "pop down to" as "go to"."""
     text = _PARTICLE.sub("", text)
+    text = _HEDGE.sub("", text)  # "I think I left it in the kitchen": what was said, hedged
     text = _FRONTED_THERE.sub(r"there's \g<thing> \g<where>", text)  # "in the pantry there's"
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}", text)  # "let Inoue know ..."
     text = re.sub(r"^(?:inform|notify)\s+(?=\S+\s+(?:that|about)\b)", "tell ", text,
@@ -1080,6 +1081,10 @@ _INLINE_CORRECTION = re.compile(
     r"(?<=[a-z0-9@])\s+(?P<first>no,? sorry|sorry,? no|no,? wait|no,? actually|actually,? no)"
     r"\b,?\s*", re.IGNORECASE)
 """A correction said without a pause ("to the big table no sorry to my desk")."""
+_HEDGE = re.compile(r"^(?:i think|i guess|i believe|i reckon|i'm (?:pretty|fairly|quite) sure|"
+                    r"pretty sure|probably|maybe|perhaps)\s+(?=(?:i|we|he|she|they|it|the|my|"
+                    r"our)\b|(?-i:[A-Z]))", re.IGNORECASE)
+"""How sure the speaker is, said before a statement ("I think I left it ...")."""
 _MINE_LATER = re.compile(
     r"^(?:i|we)(?:(?:'ll|\s+will|\s+can|\s+could)\s+(?:just\s+|then\s+)?(?:grab|get|take|"
     r"collect|pick up|fetch|have)\s+(?:it|them)\b|(?:'ll|\s+will)\s+(?:just\s+|then\s+)?"
