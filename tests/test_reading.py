@@ -1448,9 +1448,6 @@ def test_what_people_say_around_and_inside_a_request(planner: Planner, text: str
     # "No wait, tell Grandma": the same message to someone else
     ("Tell Mum the taxi is here. No wait, tell Grandma.",
      ["Go to Grandma's armchair", "Find the person Grandma", "Say the taxi is here"]),
-    # "the one by the pantry" says again which place
-    ("Bring me @drink@ from the fridge in the kitchen, the one by the pantry.",
-     ["Go to the fridge in the kitchen", "Pick @drink@", "Go to the @user@", "Pass"]),
     # the choice is the person's, on site; taken up to Ken's room it is for Ken
     ("Buy Ken @pastry@ at the cafe, whatever looks good, and take it to his room.",
      ["Go to the cafe", "Buy @pastry@", "Go to Ken's room", "Find the person Ken", "Pass"]),
@@ -1554,9 +1551,6 @@ def test_what_the_speaker_will_do_themselves_is_no_step(home: Planner) -> None:
      "on Kurotobi's desk.",
      ["Go to the printer in 73A3", "Find the printout", "Pick the printout",
       "Go to Kurotobi's desk", "Place it"]),
-    # a condition on nothing ("don't worry about it") is neither a step nor left undone
-    ("Bring me a Georgia from the fridge, and if you pass the Subway, don't worry about it.",
-     ["Go to the fridge", "Find the Georgia", "Pick the Georgia", "Go to the @user@", "Pass"]),
 ])
 def test_asides_that_ask_for_nothing(planner: Planner, text: str, expected: list[str]) -> None:
     plan = planner.plan(text)
@@ -1569,3 +1563,43 @@ def test_asides_that_ask_for_nothing(planner: Planner, text: str, expected: list
 ])
 def test_a_look_for_a_thing_goes_where_the_person_left_it(planner: Planner, text: str) -> None:
     assert planner.plan(text).steps == ["Go to the 8F mini kitchen", "Find the mug"]
+
+
+def test_a_condition_before_dont_bother_is_still_named(planner: Planner) -> None:
+    # "If it's warm, don't bother" may call the whole errand off: named, not dropped
+    plan = planner.plan("Bring me a Georgia from the fridge. If it's warm, don't bother.")
+    assert [d.text for d in plan.not_done] == ["If it's warm"]
+
+
+@pytest.mark.parametrize("text", [
+    # "the one on the counter" may say which mug as well as which part of the kitchen
+    "Bring me my mug from the 8F mini kitchen, the one on the counter.",
+    # by the sofa, or to be put there: not said
+    "Bring the box next to the TV desk.",
+    # what the speaker will do instead takes the errand back in words the parser cannot undo
+    "Bring me a Georgia. No wait, I'll get it myself.",
+])
+def test_what_may_mean_two_things_is_not_guessed(planner: Planner, text: str) -> None:
+    with pytest.raises((PlanError, InputError)):
+        planner.plan(text)
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Tell Mum that Ken wants a cola. No wait, tell Grandma.",
+     ["Go to Grandma's armchair", "Find the person Grandma", "Say Ken wants a cola"]),
+    ("Tell Ken dinner is ready. Tell Grandma too.",
+     ["Go to Ken's room", "Find the person Ken", "Say dinner is ready",
+      "Go to Grandma's armchair", "Find the person Grandma", "Say dinner is ready"]),
+])
+def test_the_same_message_to_someone_else(home: Planner, text: str, expected: list[str]) -> None:
+    assert home.plan(text).steps == expected
+
+
+def test_a_request_after_i_will_wait_keeps_the_wait_named(home: Planner) -> None:
+    plan = home.plan("Bring me a cola, I'll wait in the garden.")
+    assert [d.text for d in plan.not_done] == ["wait in the garden"]
+
+
+def test_no_sorry_inside_a_message_is_not_guessed(planner: Planner) -> None:
+    with pytest.raises(PlanError, match="no sorry"):
+        planner.plan("Tell Inoue the answer is no sorry, the room is booked.")

@@ -206,6 +206,7 @@ CHATTER = re.compile(
     r"many thanks|thanks a (?:bunch|million)|"
     r"cheers|sorry(?: to bother you)?|excuse me|listen|look|great|cool|perfect|awesome|"
     r"ugh|oh|ok|okay|hmm+|hm|um+|uh+|er+m?|ah+|well|right|quick|quickly|hurry|"
+    r"roger(?: that)?|copy(?: that)?|heard|noted|understood|service|coming|yes|yep|yeah|sure|"
     r"(?:so |really |very |a bit |soo+ )?(?:tired|exhausted|knackered|shattered|starving|hungry|"
     r"thirsty|bored|sleepy|busy|swamped)|"
     r"you're (?:a|the) \w+|you are (?:a|the) \w+|that's (?:all|it)|be a dear|"
@@ -247,11 +248,14 @@ NEGATION = re.compile(
 )
 """A clause the person asks the robot not to do ("don't go to the kitchen")."""
 
-CANCEL = re.compile(
-    r"^(?:never ?mind|forget (?:it|that|about (?:it|that))|scratch that|cancel that|"
-    r"no,? wait|wait,? no|no no)\b[\s,]*",
-    re.IGNORECASE,
-)
+OWN_ROOMS = "room|bedroom|study|office|desk|place|seat"
+"""What is someone's own ("Ken's room", "her desk"): a thing brought there is brought to them."""
+
+TAKE_BACK_WORDS = r"never ?mind|forget (?:it|that|about (?:it|that))|scratch that|cancel that"
+"""Words that take back what was just said, for ``CANCEL`` and a sentence that takes back the
+one before."""
+
+CANCEL = re.compile(rf"^(?:{TAKE_BACK_WORDS}|no,? wait|wait,? no|no no)\b[\s,]*", re.IGNORECASE)
 """Words that take back what was just said ("never mind", "scratch that")."""
 
 CORRECTION = re.compile(

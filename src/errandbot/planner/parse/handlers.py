@@ -135,6 +135,11 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
                            "beside", "under", "behind", "in front of")
     if dest is not None and dest is src:
         dest = None  # the one place is where it comes from
+    if src is None and dest is not None and concept == "bring" and dest.prep in {
+            "next to", "beside", "near", "by", "close to"} and \
+            not re.search(r"(?<!\bnext )(?<!\bclose )\bto\s", rest, re.IGNORECASE):
+        # "bring the cola next to the sofa": the one by the sofa, or put it there? Not said
+        raise Unparsed("where it is or where it goes")
     if src is None and dest is None:
         unknown = re.match(r"^(?P<thing>.+?)\s+(?:from|out of)\s+(?P<place>(?:(?:the|a|an|my|our)"
                            r"\s+.+|room\s+\S+|\S*\d\S*.*))$", head, re.IGNORECASE)
@@ -201,8 +206,7 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         _pick_and_pass(w, c, concept, verb, item, src, dest, to_me, given_to, recipient_text)
 
 
-_THEIR_ROOM = re.compile(r"^(?P<who>(?-i:[A-Z])[\w-]+)(?:'s|\u2019s)\s+(?:room|bedroom|study|"
-                         r"office|desk|place|seat)$")
+_THEIR_ROOM = re.compile(rf"^(?P<who>(?-i:[A-Z])[\w-]+)(?:'s|\u2019s)\s+(?:{lexicon.OWN_ROOMS})$")
 """Someone's own room or desk: a thing brought there is brought to them."""
 
 

@@ -135,12 +135,14 @@ _WANT_THING = re.compile(
     r"\s+could really use|\s+could really do with|'d really like|\s+really need|\s+really want)"
     r"\s+(?!to\b|you\b|the robot\b|someone\b|somebody\b|help\b)(?P<thing>.+)$"
     r"|^(?:can|could|may) (?:i|we) (?:have|get|please have|please get)\s+(?P<thing2>.+)$"
-    r"|^(?:(?:so|and|but|honestly|frankly|really|right now|now)[,\s]+)*"
-    r"(?P<thing3>(?:a|an|one|some|@)\S*(?:\s+\S+)*?)\s+(?:would|'d|will|could)\s+(?:really\s+)?"
+    r"|^(?:(?:so|and|but|honestly|frankly|really|right now|now)[,\s]+){0,3}"
+    r"(?P<thing3>(?:(?:a|an|one|some)\s+\S|@)\S*(?:\s+\S+)*?)(?:\s+would|'d|\s+will|\s+could)\s+"
+    r"(?:really\s+)?"
     r"(?:be\s+(?:so\s+|really\s+)?(?:lovely|nice|great|perfect|wonderful|amazing|brilliant|"
     r"welcome|ideal|good|fab|ace)|save my life|keep me (?:alive|going|sane|awake)|hit the spot|"
     r"make my (?:day|week)|go down (?:well|a treat)|help|sort me out)\b[\s,.!]*(?:right now|now)?$"
-    r"|^(?P<thing4>(?:a|an|one|some|@)\S*(?:\s+\S+)*?)\s+(?:is|'s|would be|will do|works|does)"
+    r"|^(?P<thing4>(?:(?:a|an|one|some)\s+\S|@)\S*(?:\s+\S+)*?)(?:\s+is|'s|\s+would be|\s+will do|"
+    r"\s+works|\s+does)"
     r"(?:\s+(?:fine|ok|okay|good|great|perfect|alright|good enough)(?: by me| for me| too)?)?$",
     re.IGNORECASE,
 )
@@ -207,10 +209,10 @@ _FOR_ME = re.compile(
     re.IGNORECASE)
 """What to do about the speaker's own wish, said after it ("I need a coffee ... bring me
 one"): the wish already says what; only where from is new."""
-_BRING_IT_BACK = re.compile(r"^(?:bring|take|carry)\s+(?:it|them)(?:\s+(?:up|down|over|back|"
-                            r"here|over here|to me|to us|back to me))*$", re.IGNORECASE)
-"""A delivery to the speaker of what was just got ("bring it up"), said after the wish."""
 """Someone else's need, which is a delivery to them ("Grandma needs her painkillers")."""
+_BRING_IT_BACK = re.compile(r"^(?:bring|take|carry)\s+(?:it|them)(?:\s+(?:up|down|over|back))?"
+                            r"(?:\s+(?:here|over here|to me|to us))?$", re.IGNORECASE)
+"""A delivery to the speaker of what was just got ("bring it up"), said after the wish."""
 _RELATIVE = re.compile(
     r"^(?:go|walk|head|move|run|drive|come)(?:\s+(?:up|down|upstairs|downstairs|outside|inside|"
     r"(?<!come )back|forward|forwards|backwards|left|right|straight|around|over there|away|ahead)"
@@ -695,6 +697,8 @@ def _gapped(previous: str, piece: str) -> str | None:
     the fridge" is one list, since "the cola" says no where."""
     found = verb_of(_strip_polite(previous))
     piece = _ON_THE_WAY.sub("", piece)
+    if re.match(r"^the (?:one|ones)\b", piece, re.IGNORECASE):
+        return None  # "..., the one next to the pantry" says which, of what was said: no new thing
     whom = re.match(r"^(?:me|us|him|her|(?-i:[A-Z])[\w'-]+)\s+(?=(?:the|a|an|some|my|@)\S*)",
                     piece, re.IGNORECASE)
     if found is None or not _OBJECT_THEN_PLACE.match(piece[whom.end():] if whom else piece):
@@ -734,6 +738,29 @@ def _asks_after(text: str) -> bool:
                   _CAUSATIVE.match(part)) for part in parts[1:])
 
 
+def _in_a_message(text: str, at: int) -> bool:
+    """Whether position ``at`` of ``text`` is inside a message the robot is to pass on ("tell
+    Ken the answer is no sorry"), where words may be the message's own."""
+    sentence = re.split(r"[.!?;]", text[:at])[-1]
+    return re.search(r"\b(?:tell|say|ask|remind|let \S+ know|inform)\b", sentence,
+                     re.IGNORECASE) is not None
+
+
+def _readdressed(said: tuple[str, str, str], who: str, kinds: Kinds | None) -> str | None:
+    """"tell Ken lunch is ready" said again to ``who`` ("No wait, tell Grandma"): the same
+    message, the person it opens with swapped; None unless ``who`` is one person and the
+    message opens with one."""
+    if kinds is None or kinds(who) not in {"person", "name"}:
+        return None
+    _concept, verb, rest = said
+    words = rest.split()
+    n = 2 if words and re.fullmatch(r"(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)", words[0]) \
+        else 1
+    if len(words) <= n or kinds(" ".join(words[:n])) not in {"person", "name"}:
+        return None
+    return f"{verb} {who} {' '.join(words[n:])}"
+
+
 def _asks_for_kind(wished: str, then: str) -> bool:
     """Whether ``wished`` names only a kind ("food", "something to drink") and ``then`` asks
     for a thing of that kind ("get me @sandwich@ from Subway"): the wish says why, not what."""
@@ -742,8 +769,13 @@ def _asks_for_kind(wished: str, then: str) -> bool:
     kind = next((members for name, members in lexicon.KINDS.items()
                  if said in ([name], [name + "s"], ["to", "eat" if name == "food" else name])),
                 None)
-    return kind is not None and verb_of(then) is not None and lexicon.kind_of(
-        re.sub(r"^\S+\s+", "", then)) == kind
+    asked = verb_of(then)
+    if kind is None or asked is None:
+        return False
+    # for the speaker unless it names someone else ("get Grandma a cola", "... for Ken")
+    someone_else = re.match(r"^(?:him|her|them|(?-i:[A-Z])[\w'-]+)\b", asked[2]) or re.search(
+        r"\b(?:for|to)\s+(?:him|her|them|(?-i:[A-Z])[\w'-]+)", asked[2])
+    return someone_else is None and lexicon.kind_of(asked[2]) == kind
 
 
 def _past_chatter(piece: str) -> str:
@@ -760,7 +792,8 @@ def _past_chatter(piece: str) -> str:
 
 
 def _replace_in(previous: str, new: str, kinds: Kinds | None = None) -> str | None:
-    """``previous`` with the part ``new`` replaces: a variable for its last variable, a place
+    """``previous`` with the part ``new`` replaces: a variable for its last variable (or, with
+    none there, for the thing after its verb), a place
     phrase ("to the office") for the phrase with the same preposition, a place ("the armchair")
     for the last place, a person ("Mum") for the last person, a thing ("the coffee") for the
     thing after its verb; None when it cannot tell. ``kinds`` says whether a phrase is a place
@@ -1072,44 +1105,37 @@ _GO_FOR = re.compile(
 pint of milk"): fetching it from there."""
 _HEADING = re.compile(r"^(?P<label>(?-i:[A-Z])[\w'-]*(?:\s+[\w'-]+){0,2})\s*:\s+")
 """A list's label before its first item ("Errands: ...", "To do: ..."): not a request."""
-_APPOSED_ONE = re.compile(
-    r"(?P<said>\b(?:from|out of|at|in|to|by|into)\s+(?P<place>(?:the|my|our)\s+[^,.;!?]+?))"
-    r",\s*the one\s+(?:that's\s+|that is\s+|right\s+|just\s+)*(?:next to|above|below|beside|by|"
-    r"near|opposite|behind|in front of|on|in|at|across from|under)\s+[^,.;!?]+", re.IGNORECASE)
-"""Which place, said after it ("from the fridge in the kitchen, the one next to the pantry")."""
 _INLINE_CORRECTION = re.compile(
     r"(?<=[a-z0-9@])\s+(?P<first>no,? sorry|sorry,? no|no,? wait|no,? actually|actually,? no)"
-    r"\b,?\s*", re.IGNORECASE)
-"""A correction said without a pause ("to the big table no sorry to my desk")."""
+    r"\b,?\s*(?=[\w@])", re.IGNORECASE)
+"""A correction said without a pause, before what replaces ("to the big table no sorry to my
+desk"); not "no, sorry" inside a message ("tell Ken the answer is no, sorry, ...")."""
 _HEDGE = re.compile(r"^(?:i think|i guess|i believe|i reckon|i'm (?:pretty|fairly|quite) sure|"
-                    r"pretty sure|probably|maybe|perhaps)\s+(?=(?:i|we|he|she|they|it|the|my|"
-                    r"our)\b|(?-i:[A-Z]))", re.IGNORECASE)
-"""How sure the speaker is, said before a statement ("I think I left it ...")."""
+                    r"pretty sure)\s+(?=(?:i|we|he|she|they)(?:'ve|'d|\s+have|\s+had)?\s+"
+                    r"(?:left|put|dropped|lost|forgot)\b|(?:it|they)(?:'s|'re|\s+is|\s+are)\s+"
+                    r"(?:in|on|at|by|under|behind|next to|inside)\b)", re.IGNORECASE)
+"""How sure the speaker is, said before where a thing is ("I think I left it ...", "I think
+it's in the kitchen"); not before a wish ("maybe Ken would like a beer" stays unread)."""
 _MINE_LATER = re.compile(
     r"^(?:i|we)(?:(?:'ll|\s+will|\s+can|\s+could)\s+(?:just\s+|then\s+)?(?:grab|get|take|"
     r"collect|pick up|fetch|have)\s+(?:it|them)\b|(?:'ll|\s+will)\s+(?:just\s+|then\s+)?"
-    r"(?!have\b|take\b|need\b|want\b|like\b|be\b)[a-z]+\b)", re.IGNORECASE)
+    r"(?!have\b|take\b|need\b|want\b|like\b|be\b|wait\b|stay\b|sit\b)[a-z]+\b"
+    r"(?!.*\b(?:in|at|on|by|near|inside|outside|upstairs|downstairs|here|there)\b))",
+    re.IGNORECASE)
 """What the speaker will do themselves, after the robot ("I'll grab it on my way past", "I'll
 eat later")."""
-_NO_NEED = re.compile(r"^(?:(?:don't|do not|dont) (?:worry|bother)(?: about (?:it|that))?|"
-                      r"no need|never ?mind|forget (?:it|that))[\s,.!]*$", re.IGNORECASE)
-"""What a condition leads to when it asks for nothing ("... don't worry about it")."""
 _FOUND_IT = re.compile(
     r"^(?:if|once|when)\s+(?:you\s+(?:find|see|spot|locate|get|have|can find|can see)\s+"
-    r"(?:it|them|him|her)|(?:it|they|he|she)(?:'s|'re|\s+is|\s+are)(?:\s+(?:there|in|at|on)\b.*)?)"
-    r"[\s,]*$", re.IGNORECASE)
+    r"(?:it|them|him|her)|(?:it|they|he|she)(?:'s|'re|\s+is|\s+are)(?:\s+there)?)[\s,]*$",
+    re.IGNORECASE)
 """A condition that is only the success of the look before it ("if you find it", "if he is")."""
 _TAKE_BACK = re.compile(
-    r"^(?:(?:no|oh|actually|sorry|wait|um+|uh+)[,\s]+)*(?:never ?mind|forget (?:it|that|about "
-    r"(?:it|that))|scratch that|cancel that)(?:[,\s]+(?:actually|instead|then))?"
-    r"(?:\s*[,.!;]+\s*|\s*$)",
-    re.IGNORECASE)
+    rf"^(?:(?:no|oh|actually|sorry|wait|um+|uh+)[,\s]+)*(?:{lexicon.TAKE_BACK_WORDS})"
+    r"(?:[,\s]+(?:actually|instead|then))?(?:\s*[,.!;]+\s*|\s*$)", re.IGNORECASE)
 """A sentence that opens by taking back the one before ("No, actually, forget that, ...")."""
 _CAUSATIVE = re.compile(r"^(?:have|get|make|let)\s+(?:them|him|her|someone|somebody|the|it)\b",
                         re.IGNORECASE)
 """A request that someone else do a thing ("have them toast it")."""
-_EXCLAIMED = re.compile(r"^(?P<word>[A-Za-z][\w'-]*)\s*!+\s+(?=\S)")
-"""One word called out before the errand ("Heard!", "Service!"): an exclamation, not a step."""
 _FILLERS = re.compile(r"(?<![\w@])(?:u+m+|u+h+|e+r+m*|hmm+|mm+)(?![\w@])[,.]?\s*",
                       re.IGNORECASE)
 _REPEATED = re.compile(r"\b(?P<word>[a-z]+)(?:\s+(?P=word)\b)+", re.IGNORECASE)
@@ -1153,22 +1179,15 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             verb_of(heading.group("label")) is None and \
             (kinds is None or kinds(heading.group("label")) != "place"):
         plain = plain[heading.end():]  # "Lunch: go to Subway; buy one BLT": a list's label
-    plain = _INLINE_CORRECTION.sub(
-        lambda m: ", " + ", ".join(re.split(r",?\s+", m.group("first"))) + ", ", plain)
+    for unpaused in reversed(list(_INLINE_CORRECTION.finditer(plain))):
+        if _in_a_message(plain, unpaused.start()):
+            # "tell Ken the answer is no sorry ...": part of the message, or a correction of it?
+            reading.unclear.append(unpaused.group("first"))
+            continue
+        paused = ", ".join(re.split(r",?\s+", unpaused.group("first")))
+        plain = f"{plain[: unpaused.start()]}, {paused}, {plain[unpaused.end():]}"
     plain = re.sub(r"\s+of (?:your|ur) (?:choosing|choice)\b", "", plain,
                    flags=re.IGNORECASE)  # "@snack@ of your choosing": the person picks on site
-    for apposed in reversed(list(_APPOSED_ONE.finditer(plain))):
-        place = apposed.group("place")
-        if kinds is None or "place" in {kinds(place), kinds(re.split(
-                r"\s+(?:in|on|at)\s+", place)[0])}:
-            # "the fridge in the kitchen, the one next to the pantry": the place, said again
-            plain = plain[: apposed.start()] + apposed.group("said") + plain[apposed.end():]
-    called = _EXCLAIMED.match(plain)
-    if called is not None and verb_of(called.group("word")) is None and \
-            _uncovered(called.group("word")) is None and \
-            (kinds is None or kinds(called.group("word")) != "place") and \
-            verb_of(_strip_polite(re.split(r"[.!?;]", plain[called.end():])[0])) is not None:
-        plain = plain[called.end():]  # "Heard! Take that mug to the sink": the call, then what
     plain = _IDENTIFIER.sub(r"\1 \2", plain)  # "go_to the desk and hand_over", as typed in a lab
     plain = _HANDOVER.sub("hand it over", plain)  # "then do the handover"
     plain = re.sub(r"(?<=\s)4(?=\s+(?:me|us|him|her|them)\b)", "for", plain)  # "a tea 4 me"
@@ -1179,7 +1198,8 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         instruction, reading.changed = plain, True
     kept: list[str] = []
     released: list[str] = []
-    sentences = re.split(r"(?<=[.!?])\s+", instruction.strip())
+    sentences = re.split(r"(?<!\bDr\.)(?<!\bMr\.)(?<!\bMs\.)(?<!\bMrs\.)(?<!\bProf\.)(?<!\bSt\.)"
+                         r"(?<=[.!?])\s+", instruction.strip())
     for k in range(1, len(sentences)):
         back = _TAKE_BACK.match(sentences[k])
         if back is not None:
@@ -1299,10 +1319,12 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                               flags=re.IGNORECASE)
             reading.changed = True
             continue
-        if kept and re.fullmatch(r"(?:leave|give|hand) (?:it|them)(?: over)? (?:with|to) "
-                                 r"(?:him|her|them)", text, re.IGNORECASE) and \
-                re.search(r"\bto\s+(?-i:[A-Z])[\w-]+(?:'s|\u2019s)\s+(?:room|bedroom|study|office|"
-                          r"desk|place|seat)\b", kept[-1]):
+        left_with = re.fullmatch(r"(?:leave|give|hand) (?:it|them)(?: over)? (?:with|to) "
+                                 r"(?P<pronoun>him|her|them)", text, re.IGNORECASE)
+        their_room = re.search(rf"\bto\s+(?P<who>(?-i:[A-Z])[\w-]+)(?:'s|\u2019s)\s+"
+                               rf"(?:{lexicon.OWN_ROOMS})\b", kept[-1]) if kept else None
+        if left_with is not None and their_room is not None and lexicon.may_be(
+                left_with.group("pronoun").lower(), their_room.group("who")):
             reading.changed = True  # "take it up to Ken's room and leave it with him": to Ken
             continue
         go_wait = _GO_AND_WAIT.match(text)
@@ -1521,8 +1543,11 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             # "never mind" takes back what came before; "never mind the coffee", the coffee
             rest = lexicon.CANCEL.sub("", text).strip(" ,")
             reading.changed = True
-            if not rest and _STOP_AND_CORRECT.match(text) and kept and i < len(pieces):
-                pending = True  # "Tell Ken ... No wait, tell Grandma": what follows corrects
+            if not rest and _STOP_AND_CORRECT.match(text) and kept and i < len(pieces) and \
+                    verb_of(_strip_polite(pieces[i])) is not None:
+                # "Tell Ken ... No wait, tell Grandma": what follows corrects; "... tell
+                # Grandma too" adds (read below)
+                pending = not _ADDITION.search(pieces[i])
                 continue
             if not rest:
                 if kept:
@@ -1625,8 +1650,20 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             # "once you've put the milk away, ...": that is done first; "when you get to
             # the kitchen, ...": going there is
             text = done if done is not None else f"go to {rest}"
+        told_too = verb_of(_ADDITION.sub("", text).strip(" ,")) \
+            if kept and _ADDITION.search(text) else None
+        told_first = verb_of(kept[-1]) if told_too is not None else None
+        if told_too is not None and told_first is not None and \
+                told_too[0] in {"tell", "remind"} and told_first[0] == told_too[0]:
+            again = _readdressed(told_first, told_too[2].strip(" ,"), kinds)
+            if again is not None:
+                kept.append(again)  # "Tell Ken dinner is ready. Tell Grandma too": the same
+                reading.changed = True
+                continue
         if kept and _MINE_LATER.match(text) and not _WANT_THING.match(text):
             reading.changed = True  # "leave it on the landing, I'll grab it on my way past"
+            if correction:
+                reading.unclear.append(original)  # "No wait, I'll get it myself": undone how?
             continue
         person = _FIRST_PERSON.match(text)
         if person is not None and (verb_of(person.group("rest")) is not None or
@@ -1688,10 +1725,9 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 thing = _object_of(replaced_clause)
                 said = verb_of(text)
                 earlier = verb_of(replaced_clause)
-                retold = _replace_in(replaced_clause, said[2].strip(" ,"), kinds) if (
+                retold = _readdressed(earlier, said[2].strip(" ,"), kinds) if (
                     said is not None and earlier is not None and said[0] == earlier[0] and
-                    said[0] in {"tell", "ask", "remind"} and kinds is not None and
-                    kinds(said[2].strip(" ,")) in {"person", "name"}) else None
+                    said[0] in {"tell", "ask", "remind"}) else None
                 if retold is not None:
                     text = retold  # "tell Ken lunch is ready. No wait, tell Grandma": the same
                 elif thing is not None and said is not None and re.match(
@@ -1816,12 +1852,6 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             if not cond[0]:
                 continue
             text, cond = cond[0], None
-        if cond is not None and not cond[0] and i < len(pieces) and _NO_NEED.match(
-                _strip_polite(pieces[i])):
-            # "if you're passing the Subway, don't worry about it": a condition on nothing
-            reading.changed = True
-            i += 1
-            continue
         if cond is not None:
             action, condition = cond
             reading.not_done.append(NotDone(condition, _CONDITION_REASON))

@@ -87,7 +87,9 @@ def _said_of(item: str) -> set[str]:
 
 _DEFINITE = re.compile(r"^(?:the|my|your|our|his|her|their|this|that)\s", re.IGNORECASE)
 """A thing said as one that exists ("the newspaper"): fetched, never bought."""
-_NEAR_SPEAKER = re.compile(r"^(?:this|these)\s+(?!one\b|ones\b|\S+'s\b)\S", re.IGNORECASE)
+_NEAR_SPEAKER = re.compile(r"^(?:this|these)\s+(?!(?:one|ones|kind|kinds|sort|sorts|type|types|"
+                           r"brand|brands|time|week|morning|evening|afternoon)\b|\S+'s\b)\S",
+                           re.IGNORECASE)
 """A thing the person points at as near them ("this mug"): where they are is where it is."""
 _INITIALS = re.compile(r"^(?:(?:the|a|an|some|my|our|your)\s+)?(?P<abbr>(?-i:[A-Z]{2,3}))$",
                        re.IGNORECASE)
