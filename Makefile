@@ -9,7 +9,8 @@
 # graph, Chromium) or on a simulated robot's steps, time the extra worker fills. On 2 cores, one
 # worker per core left a quarter of the CPU idle: 13 min 4 s against 10 min 57 s with three.
 # Files start longest first (tests/conftest.py orders them; --no-loadscope-reorder keeps that
-# order instead of xdist's, by number of tests, which started the slowest files last).
+# order instead of xdist's, by number of tests, which started the slowest files last): three
+# fresh-clone runs then took 10 min 2 s, 9 min 51 s and 10 min 43 s, against a median of 12 min 5 s.
 WORKERS = -n $(shell .venv/bin/python -c "import os; print(min(4, (os.cpu_count() or 1) + 1))" 2>/dev/null || echo 2) --dist loadfile --no-loadscope-reorder
 
 # mypy keeps its incremental cache in the user's cache directory, so a fresh clone checks again
