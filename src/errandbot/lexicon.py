@@ -248,8 +248,9 @@ NEGATION = re.compile(
 )
 """A clause the person asks the robot not to do ("don't go to the kitchen")."""
 
-OWN_ROOMS = "room|bedroom|study|office|desk|place|seat"
-"""What is someone's own ("Ken's room", "her desk"): a thing brought there is brought to them."""
+OWN_ROOM = (r"(?P<who>(?-i:[A-Z])[\w-]+)(?:'s|\u2019s)\s+"
+            r"(?:room|bedroom|study|office|desk|place|seat)")
+"""Someone's own room or desk ("Ken's room"): a thing brought there is brought to them."""
 
 TAKE_BACK_WORDS = r"never ?mind|forget (?:it|that|about (?:it|that))|scratch that|cancel that"
 """Words that take back what was just said, for ``CANCEL`` and a sentence that takes back the

@@ -206,7 +206,7 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         _pick_and_pass(w, c, concept, verb, item, src, dest, to_me, given_to, recipient_text)
 
 
-_THEIR_ROOM = re.compile(rf"^(?P<who>(?-i:[A-Z])[\w-]+)(?:'s|\u2019s)\s+(?:{lexicon.OWN_ROOMS})$")
+_THEIR_ROOM = re.compile(rf"^{lexicon.OWN_ROOM}$")
 """Someone's own room or desk: a thing brought there is brought to them."""
 
 

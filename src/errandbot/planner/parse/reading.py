@@ -1200,6 +1200,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
     released: list[str] = []
     sentences = re.split(r"(?<!\bDr\.)(?<!\bMr\.)(?<!\bMs\.)(?<!\bMrs\.)(?<!\bProf\.)(?<!\bSt\.)"
                          r"(?<=[.!?])\s+", instruction.strip())
+    took_back = False
     for k in range(1, len(sentences)):
         back = _TAKE_BACK.match(sentences[k])
         if back is not None:
@@ -1207,8 +1208,8 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             # the whole sentence before is taken back, what it could not do included
             released += variables_in(sentences[k - 1])
             sentences[k - 1], sentences[k] = "", sentences[k][back.end():]
-            reading.changed = True
-    if reading.changed:
+            took_back = reading.changed = True
+    if took_back:  # (otherwise as said: a list's line breaks are kept)
         instruction = " ".join(part for part in sentences if part.strip())
     for aside in reversed(list(_ASIDE_NOT.finditer(instruction))):
         # "Tell Professor Inaba, not Inoue, that ...": who it is not, said on the way. Not
@@ -1321,8 +1322,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             continue
         left_with = re.fullmatch(r"(?:leave|give|hand) (?:it|them)(?: over)? (?:with|to) "
                                  r"(?P<pronoun>him|her|them)", text, re.IGNORECASE)
-        their_room = re.search(rf"\bto\s+(?P<who>(?-i:[A-Z])[\w-]+)(?:'s|\u2019s)\s+"
-                               rf"(?:{lexicon.OWN_ROOMS})\b", kept[-1]) if kept else None
+        their_room = re.search(rf"\bto\s+{lexicon.OWN_ROOM}\b", kept[-1]) if kept else None
         if left_with is not None and their_room is not None and lexicon.may_be(
                 left_with.group("pronoun").lower(), their_room.group("who")):
             reading.changed = True  # "take it up to Ken's room and leave it with him": to Ken
