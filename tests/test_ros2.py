@@ -275,6 +275,117 @@ def test_failed_and_cancelled_navigation(env: dict[str, str]) -> None:
 
 
 @GRAPH
+def test_a_goal_accepted_after_its_answer_timed_out_is_cancelled(env: dict[str, str]) -> None:
+    """Pick servers that take 1.5 s to accept a goal, against a ``server_timeout`` of 0.5 s:
+    the step fails unanswered, and the goal the server then accepts is cancelled on it (ends
+    CANCELED, never runs to the end) whether the robot stays connected, disconnects at once,
+    or its process ends at once (a server that handles one request at a time)."""
+    out = _py(_DRIVER + """
+    import subprocess, sys
+    from errandbot_msgs.action import Skill
+    from nav2_msgs.action import NavigateToPose
+    from rclpy.action import ActionServer, CancelResponse, GoalResponse
+    from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+    from errandbot.robot.ros2.graph import GraphNode, goal_uuid, uuid_of
+
+    lock = threading.Lock()
+    seen = {}
+
+    def note(handle, what):
+        with lock:
+            seen.setdefault(uuid_of(handle.goal_id), []).append([what, time.monotonic()])
+
+    def slow_accept(_goal):
+        time.sleep(1.5)
+        return GoalResponse.ACCEPT
+
+    def cancel_requested(handle):
+        note(handle, "cancel requested")
+        return CancelResponse.ACCEPT
+
+    def run_until_cancelled(handle):
+        note(handle, "executing")
+        deadline = time.monotonic() + 15
+        while time.monotonic() < deadline and not handle.is_cancel_requested:
+            time.sleep(0.02)
+        if handle.is_cancel_requested:
+            handle.canceled()
+            note(handle, "CANCELED")
+        else:
+            handle.succeed()
+            note(handle, "SUCCEEDED")
+        return Skill.Result()
+
+    def serve(node):
+        keep.append(ActionServer(node, NavigateToPose, "/late/navigate_to_pose",
+                                 lambda handle: NavigateToPose.Result(),
+                                 callback_group=ReentrantCallbackGroup()))
+        for name, group in (("/late/pick", ReentrantCallbackGroup()),
+                            ("/late/pick_in_order", MutuallyExclusiveCallbackGroup())):
+            keep.append(ActionServer(node, Skill, name, run_until_cancelled,
+                                     goal_callback=slow_accept, cancel_callback=cancel_requested,
+                                     callback_group=group))
+
+    keep = []
+    server = GraphNode("late_server")
+    server.start(serve)
+
+    def ended(goal_id):
+        deadline = time.monotonic() + 20
+        uid = str(goal_uuid(goal_id))
+        while time.monotonic() < deadline:
+            with lock:
+                steps = [what for what, _ in seen.get(uid, [])]
+            if "CANCELED" in steps or "SUCCEEDED" in steps:
+                break
+            time.sleep(0.05)
+        with lock:
+            return seen.get(uid, [])
+
+    def late_site(pick):
+        site = read_site_data(None, ROS2)
+        site["pose"] = None
+        site["navigation"] = {**site["navigation"], "action": "/late/navigate_to_pose"}
+        site["skills"]["pick"] = {**site["skills"]["pick"], "action": pick,
+                                  "server_timeout": 0.5}
+        return site
+
+    events = []
+    robot = Ros2Robot(world, late_site("/late/pick"), on_progress=events.append)
+    robot.connect()
+    result = robot.pick("Boss Coffee", key="late:0")
+    out["kept"] = [result.ok, result.error, ended("late:0"), robot.active_goals()]
+    out["events"] = [e for e in events if "late_acceptance" in e]
+    result = robot.pick("Boss Coffee", key="gone:0")
+    robot.disconnect()
+    out["gone"] = [result.ok, ended("gone:0")]
+    crash = subprocess.run([sys.executable, "-c", "\\n".join([
+        "import json, os, sys",
+        "from errandbot.places import PlaceMap",
+        "from errandbot.robot.ros2 import Ros2Robot",
+        "robot = Ros2Robot(PlaceMap.default(), json.loads(sys.argv[1]))",
+        "robot.connect()",
+        "print(robot.pick('Boss Coffee', key='crash:0').ok, flush=True)",
+        "os._exit(0)"]), json.dumps(late_site("/late/pick_in_order"))],
+        capture_output=True, text=True, timeout=60)
+    out["crash"] = [crash.stdout.strip(), ended("crash:0")]
+    server.stop()
+    print(json.dumps(out))
+""", env)
+    for steps in (out["kept"][2], out["gone"][1], out["crash"][1]):
+        names = [what for what, _ in steps]
+        assert "cancel requested" in names and names[-1] == "CANCELED", steps
+        assert "SUCCEEDED" not in names
+        assert steps[-1][1] - steps[0][1] < 5.0, steps
+    ok, error, _, active = out["kept"]
+    assert (ok, active, out["gone"][0], out["crash"][0]) == (False, [], False, "False")
+    assert error == ("pick: action /late/pick (errandbot_msgs/action/Skill) did not answer the "
+                     "goal within 0.5 s (it is cancelled if accepted late)")
+    assert out["events"] == [{"action": "pick", "goal_id": "late:0",
+                              "late_acceptance": "cancelled"}]
+
+
+@GRAPH
 def test_a_missing_server_is_one_line_naming_it(env: dict[str, str], tmp_path: Path) -> None:
     """A skill whose action server is not there fails its step with one line naming it;
     ``errandbot run`` against a site whose navigation server is not there exits 6 with one

@@ -86,6 +86,7 @@ class Ros2Robot(SiteSkills):
         self._sending: set[str] = set()  # goals sent whose acceptance has not come back yet
         self._cancelled = False
         self._cancelled_ids: set[str] = set()
+        self._unanswered: dict[str, threading.Event] = {}  # given up on; set once dealt with
         self._clients: dict[str, Any] = {}
         self._services: dict[str, Any] = {}
         self._frame: tuple[Any, float] | None = None
@@ -168,8 +169,13 @@ class Ros2Robot(SiteSkills):
 
     def disconnect(self) -> None:
         """Cancel what is running and close this robot's topics and clients (the process's
-        node stays, for the next robot)."""
+        node stays, for the next robot).
+
+        Goals given up on unanswered get up to the site's ``server_timeout`` to be answered
+        first, so that one accepted late is still cancelled by this robot's client.
+        """
         self.cancel()
+        self._await_unanswered(self.site.server_timeout)
         node = self._graph.node if self._graph is not None else None
         if node is not None:
             for client in self._clients.values():
@@ -305,8 +311,9 @@ class Ros2Robot(SiteSkills):
             sent = client.send_goal_async(goal, feedback_callback=on_fb,
                                           goal_uuid=uuid_msg(uid))
             if not wait_future(sent, wait) or sent.result() is None:
+                self._abandon(client, ep, sent, goal_id, uid)
                 return Outcome(False, "NO_ANSWER", f"{what} did not answer the goal within "
-                               f"{wait:g} s", detail)
+                               f"{wait:g} s (it is cancelled if accepted late)", detail)
             handle = sent.result()
             if not handle.accepted:
                 return Outcome(False, "REJECTED", f"{ep.label}: {ep.name} rejected the goal",
@@ -349,6 +356,55 @@ class Ros2Robot(SiteSkills):
             return Outcome(False, status, f"{ep.label}: {ep.name} {status.lower()}: {reason}",
                            detail)
         return Outcome(True, status, None, detail)
+
+    def _abandon(self, client: Any, ep: Endpoint, sent: Any, goal_id: str,
+                 uid: uuid.UUID) -> None:
+        """Make sure a goal given up on unanswered never runs: cancel its UUID now and cancel it
+        again when a late acceptance arrives, since the server may still accept it after the
+        step has been reported failed, and the robot would move for a failed run.
+
+        The cancel sent now stops the goal on a server that handles requests in order (and
+        outlives this process); one that answers the cancel before accepting the goal knows no
+        such goal yet, and the cancel on acceptance stops it.
+        """
+        from rclpy.action.client import ClientGoalHandle
+
+        assert self._graph is not None
+        logger = self._graph.node.get_logger()
+        with self._lock:
+            self._unanswered[goal_id] = threading.Event()
+        unanswered = message_class(ep.type).Impl.SendGoalService.Response(accepted=False)
+        ClientGoalHandle(client, uuid_msg(uid), unanswered).cancel_goal_async()
+
+        def on_answer(future: Any) -> None:
+            handle = future.result()
+            if handle is None or not handle.accepted:
+                self._settle(goal_id)
+                return
+            logger.warning(f"{ep.label}: {ep.name} accepted goal {goal_id} after it was given "
+                           "up on; cancelling it")
+            self._progress({"action": ep.label, "goal_id": goal_id,
+                            "late_acceptance": "cancelled"})
+            handle.cancel_goal_async().add_done_callback(lambda _f: self._settle(goal_id))
+
+        # rclpy runs a callback added to a future already done at once (or on its executor),
+        # so an answer that came in after the timeout check is dealt with too.
+        sent.add_done_callback(on_answer)
+
+    def _settle(self, goal_id: str) -> None:
+        """Mark a goal given up on as dealt with: rejected, or accepted late and cancelled."""
+        with self._lock:
+            event = self._unanswered.pop(goal_id, None)
+        if event is not None:
+            event.set()
+
+    def _await_unanswered(self, timeout: float) -> None:
+        """Wait up to ``timeout`` seconds in all for the goals given up on to be dealt with."""
+        deadline = time.monotonic() + timeout
+        with self._lock:
+            events = list(self._unanswered.values())
+        for event in events:
+            event.wait(max(0.0, deadline - time.monotonic()))
 
     def _call_service(self, ep: Endpoint, context: Mapping[str, Any]) -> Outcome:
         """Call a service with its request filled from the template; time out like a goal."""
