@@ -1603,3 +1603,106 @@ def test_a_request_after_i_will_wait_keeps_the_wait_named(home: Planner) -> None
 def test_no_sorry_inside_a_message_is_not_guessed(planner: Planner) -> None:
     with pytest.raises(PlanError, match="no sorry"):
         planner.plan("Tell Inoue the answer is no sorry, the room is booked.")
+
+
+@pytest.mark.parametrize("text", [
+    "My glasses are in the bathroom. Fetch them.",
+    "The glasses should be in the bathroom. Bring them.",
+])
+def test_them_after_where_a_thing_is_means_the_thing(home: Planner, text: str) -> None:
+    assert home.plan(text).steps == ["Go to the bathroom", "Find the glasses", "Pick the glasses",
+                                     "Go to the @user@", "Pass"]
+
+
+def test_to_him_after_whose_thing_is_the_owner(home: Planner) -> None:
+    plan = home.plan("Ken's book is on the coffee table. Take it up to him.")
+    assert [c.skill for c in plan.calls][-3:] == ["go_to", "find_person", "pass"]
+    assert plan.calls[-2].args["person"] == "Ken"
+
+
+@pytest.mark.parametrize("text", [
+    # two people "him" may mean
+    "Ken and Dad are upstairs. Ken's book is on the coffee table, take it to him.",
+    "Mum's glasses are on the dining table, bring them to her. Grandma wants to see them.",
+])
+def test_to_him_is_not_guessed_between_two_people(home: Planner, text: str) -> None:
+    with pytest.raises(PlanError):
+        home.plan(text)
+
+
+@pytest.mark.parametrize("text", [
+    "When Ken is back, give him a cola.",
+    "Once Grandma is awake, bring her a cup of tea from the kitchen counter.",
+    "After Ken gets home, bring him a cola.",
+    "As soon as Mum is home, bring her a cola.",
+])
+def test_a_condition_on_a_named_person_is_named(home: Planner, text: str) -> None:
+    plan = home.plan(text)
+    assert len(plan.not_done) == 1 and plan.not_done[0].text.split()[0] in {
+        "When", "Once", "After", "As"}
+
+
+@pytest.mark.parametrize("text", [
+    "Bring me @drink@ from the fridge. Actually, don't.",
+    "Buy a sandwich at Subway. No, don't.",
+    "Buy a sandwich at Subway. Don't bother.",
+    "Buy a sandwich at Subway. Hmm, no, don't bother.",
+    "Bring me @drink@ from the fridge. On second thought, don't bother.",
+    "Bring me @drink@ from the fridge. No, wait, don't, I have one.",
+    "Bring me @drink@ from the fridge. Actually, I don't need it.",
+    "Tell Nakanishi hi. Actually, don't, he's busy.",
+])
+def test_a_bare_dont_takes_the_errand_back(planner: Planner, text: str) -> None:
+    with pytest.raises(PlanError, match="nothing in"):
+        planner.plan(text)
+
+
+def test_dont_bother_doing_something_is_still_a_negation(planner: Planner) -> None:
+    assert planner.plan("Don't bother going to Subway, bring me @drink@ from the fridge."
+                        ).steps == ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass"]
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Go to the base, sorry, go to the fridge.", ["Go to the fridge"]),
+    ("Go to the base, er, sorry, go to the fridge.", ["Go to the fridge"]),
+    ("Go to the base. Sorry, go to the fridge.", ["Go to the fridge"]),
+    ("Bring me a tea from the fridge. Sorry, bring me a coffee.",
+     ["Go to the fridge", "Find the coffee", "Pick the coffee", "Go to the @user@", "Pass"]),
+    # an apology, not a correction
+    ("Bring me a tea from the fridge. Sorry to bother you.",
+     ["Go to the fridge", "Find the tea", "Pick the tea", "Go to the @user@", "Pass"]),
+    ("Sorry, could you bring me a tea from the fridge?",
+     ["Go to the fridge", "Find the tea", "Pick the tea", "Go to the @user@", "Pass"]),
+])
+def test_a_lone_sorry_corrects_what_came_before(planner: Planner, text: str,
+                                                expected: list[str]) -> None:
+    assert planner.plan(text).steps == expected
+
+
+def test_sorry_before_another_kind_of_request_is_not_guessed(planner: Planner) -> None:
+    # instead, or as well?
+    with pytest.raises(PlanError, match="Sorry"):
+        planner.plan("Take the printout to Inaba. Sorry, tell her it's from me.")
+
+
+@pytest.mark.parametrize(("text", "said"), [
+    ("Let Inoue know the fridge is broken, so don't put anything in it.",
+     "Say the fridge is broken, so don't put anything in it"),
+    ("Tell Inaba the package is at the base and she should pick it up.",
+     "Say the package is at the base and she should pick it up"),
+    ("Tell Inoue that the sandwiches are in the fridge but the drinks are on the table.",
+     "Say the sandwiches are in the fridge but the drinks are on the table"),
+    ("Tell Kurotobi that if it rains, the picnic is off.", "Say if it rains, the picnic is off"),
+    # a promise of the speaker's, inside the message: not the robot's errand
+    ("Tell Inaba that I'll bring her a coffee from the fridge later.",
+     "Say I'll bring her a coffee from the fridge later"),
+])
+def test_a_message_is_passed_on_whole(planner: Planner, text: str, said: str) -> None:
+    plan = planner.plan(text)
+    assert [c.skill for c in plan.calls] == ["go_to", "find_person", "say"]
+    assert plan.steps[-1] == said and plan.not_done == []
+
+
+def test_where_the_person_is_is_for_the_robot_not_the_message(planner: Planner) -> None:
+    assert planner.plan("Tell Inaba lunch is ready, she's in the 3F kitchen.").steps == [
+        "Go to the 3F kitchen", "Find the person Inaba", "Say lunch is ready"]

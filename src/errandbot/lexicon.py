@@ -194,6 +194,7 @@ POLITE_ENDINGS = re.compile(
     r"perfect|wonderful|helpful)|when you get a (?:chance|moment|minute)|if you get a chance|"
     r"when you have a (?:moment|minute|sec|second)|if you have a (?:moment|minute|sec|second)|"
     r"if you can|if you could|if possible|if you don't mind|when you can|when you have time|"
+    r"(?:when|once|whenever) you(?:'re| are) (?:done|finished|free|ready)|"
     r"right now|right away|at once|asap|now|robot|ok|okay|would you|will you|could you|can you|"
     r"yeah|alright)$",
     re.IGNORECASE,
@@ -252,7 +253,12 @@ OWN_ROOM = (r"(?P<who>(?-i:[A-Z])[\w-]+)(?:'s|\u2019s)\s+"
             r"(?:room|bedroom|study|office|desk|place|seat)")
 """Someone's own room or desk ("Ken's room"): a thing brought there is brought to them."""
 
-TAKE_BACK_WORDS = r"never ?mind|forget (?:it|that|about (?:it|that))|scratch that|cancel that"
+TAKE_BACK_WORDS = (r"never ?mind|forget (?:it|that|about (?:it|that))|scratch that|cancel that|"
+                   r"(?:(?:no|actually|on second thoughts?),?\s+)?(?:don't|do not|dont)"
+                   r"(?:\s+(?:bother|worry(?: about (?:it|that))?|do (?:it|that)))?"
+                   r"(?=\s*(?:[,.!;]|$))|"
+                   r"(?:actually,?\s+)?(?:i|we) (?:don't|do not) need (?:it|that|them|one)"
+                   r"(?: (?:any ?more|after all))?(?=\s*(?:[,.!;]|$))")
 """Words that take back what was just said, for ``CANCEL`` and a sentence that takes back the
 one before."""
 
@@ -271,10 +277,14 @@ INSTEAD = re.compile(r"[\s,]*\b(?:instead(?: of (?:that|it|this))?|rather)\b[\s,
                      re.IGNORECASE)
 """A clause that replaces an earlier one ("... instead")."""
 
+_SOMEONE_OR_IT = (r"(?:it|they|there|he|she|someone|somebody|people|guests|visitors|"
+                  r"(?:the|my|our|your|his|her|their)\s+\w+|(?-i:[A-Z])[a-z][\w-]*)")
 CONDITION = re.compile(
     r"\b(?:if|unless|only if|only when|in case|as long as|provided(?: that)?|whenever|"
-    r"when(?:ever)? (?:it|they|there|the \w+|he|she|someone|somebody|people|guests|visitors)"
-    r"(?:'s|'re| \w+)|until|once (?:it|they|the \w+)(?:'s| is| are))\b",
+    rf"when(?:ever)? {_SOMEONE_OR_IT}(?:'s|'re| \w+)|until|"
+    rf"(?:once|as soon as|after|by the time) {_SOMEONE_OR_IT}(?:'s|'re| is| are| has| have|"
+    r" gets?| comes?| wakes?| arrives?| finish(?:es)?| leaves?| returns?| \w+s)|"
+    r"as soon as (?:i|we)\b)\b",
     re.IGNORECASE,
 )
 """Words that make a clause a condition the robot cannot check ("unless the door is closed")."""

@@ -122,8 +122,10 @@ _CONTEXT = re.compile(
     r"\s+(?P<thing>(?!to\b).+?)(?:\s+(?P<rest>(?:on|in|at|inside|near|under|next to|in front of|"
     r"behind|beside|by)"
     r"\s+.+))?$"
-    r"|^(?P<subject>(?:the|my|your|our|his|her|that|this)\s+(?!person\b)[\w -]+?)"
-    r"(?:'s|'re| is| are)(?:\s+(?:still|just|probably|already))?(?:\s+(?:out|sitting|lying|left))?"
+    r"|^(?P<subject>(?:the|my|your|our|his|her|that|this|(?-i:[A-Z])[\w-]+(?:'s|\u2019s))\s+"
+    r"(?!person\b)[\w -]+?)"
+    r"(?:'s|'re| is| are| should be| ought to be| must be| might be| will be|'ll be)"
+    r"(?:\s+(?:still|just|probably|already))?(?:\s+(?:out|sitting|lying|left))?"
     r"\s+(?P<where>(?:on|in|at|inside|near|under|next to|by|behind|beside|in front of)\s+.+)$",
     re.IGNORECASE,
 )
@@ -135,9 +137,11 @@ def split(instruction: str) -> list[str]:
     before ("salt and pepper")."""
     body = instruction.strip().rstrip(".!?")
     body = re.sub(r"\s+", " ", body)
-    pieces = [p for p in _SPLIT.split(body) if p and p.strip()]
+    cut = re.split(f"({_SPLIT.pattern})", body, flags=re.IGNORECASE)
+    pieces = [(cut[k], cut[k - 1] if k else "") for k in range(0, len(cut), 2)
+              if cut[k] and cut[k].strip()]
     out: list[str] = []
-    for piece in pieces:
+    for piece, sep in pieces:
         clean = polite(piece)
         if not clean:
             continue
@@ -152,6 +156,9 @@ def split(instruction: str) -> list[str]:
                 if last is not None and last[0] == "go" and re.match(
                         r"^(?:to|in|into|inside|near|at)\b", part, re.IGNORECASE):
                     out.append(f"{last[1]} {part}")
+                elif last is not None and last[0] == "tell" and sep.strip() and \
+                        part == clean and not re.search(r"you|then|after", sep, re.I):
+                    out[-1] = f"{out[-1]}{sep.rstrip()} {part}"  # a message goes on as said
                 else:
                     out[-1] = f"{out[-1]} and {part}"
             else:
@@ -169,7 +176,13 @@ _NO_BREAK_AFTER = {"to", "and", "you", "i", "we", "please", "would", "can", "cou
                    "is", "are", "was", "were", "be", "been", "being", "isn't", "aren't",
                    "wasn't", "still", "left", "stays", "stay",
                    # "see if the post has come": after an auxiliary, a participle
-                   "has", "have", "had", "hasn't", "haven't", "hadn't"}
+                   "has", "have", "had", "hasn't", "haven't", "hadn't",
+                   # "tell Inaba I'll bring her a coffee": a subject or modal makes it a
+                   # statement, not a command of its own
+                   "he", "she", "they", "it", "i'll", "we'll", "you'll", "he'll", "she'll",
+                   "they'll", "it'll", "i'd", "we'd", "you'd", "he'd", "she'd", "they'd",
+                   "won't", "wouldn't", "can't", "couldn't", "shouldn't", "didn't", "doesn't",
+                   "did", "does", "do", "never", "always", "usually", "often"}
 
 
 _TRANSITIVE = frozenset({"take", "find", "bring", "put", "grab", "pick", "give", "open", "close",

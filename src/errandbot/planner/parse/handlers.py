@@ -150,7 +150,9 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
             after(rest, "to") is None:
         to_me = True  # "bring it back": back to the person who asked
     # "take Sato from the sofa to the lab", "take them to the door": a person is guided.
-    held_them = head.lower() == "them" and w.state.holding is not None  # the glasses
+    held_them = head.lower() == "them" and (  # the glasses held, or just said to be somewhere
+        w.state.holding is not None or w.state.context is not None and
+        not is_person(w.state.context[0], w.places))
     if concept in {"take", "bring"} and head and is_person(head, w.places) and not held_them \
             and (dest is not None or head.lower() in _PERSON_PRONOUNS) and not to_me and \
             "guide" in w.state.actions:

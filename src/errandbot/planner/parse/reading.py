@@ -280,6 +280,17 @@ _THEY_ARE_AT = re.compile(
 _TO_PRONOUN = re.compile(r"^(?P<verb>tell|ask|remind|give|bring|hand|show|take|get|fetch|pass)"
                          r"\s+(?P<pronoun>him|her)\b",
                          re.IGNORECASE)
+_TO_THEM = re.compile(
+    r"^(?P<head>(?:take|bring|carry|run|hand|give|pass|deliver)\s+(?:it|them|the\s+[\w -]+?|"
+    r"(?-i:[A-Z])[\w-]+(?:'s|\u2019s)\s+[\w -]+?)(?:\s+(?:from|out of|off)\s+[\w -]+?)?"
+    r"(?:\s+(?:up|down|over|back|round|across))?\s+to)\s+(?P<pronoun>him|her)\b",
+    re.IGNORECASE)
+"""A thing taken to "him" or "her" ("Ken's book is on the table, take it up to him"): to the
+one person said so far whom the pronoun may mean."""
+_SORRY = re.compile(r"^(?:(?:er+|erm|um+|uh+|oh|oops|ah)[,\s]+)*sorry(?:[,\s]+sorry)*"
+                    r"(?:[,.!\s]+(?P<rest>(?!to\b|for\b|about\b|if\b|but\b).*))?$", re.IGNORECASE)
+"""A lone "sorry" between two requests ("go to the base, sorry, go to the fridge"): what
+follows corrects what came before; not "sorry to bother you", "sorry, but ..."."""
 _KEEP_AS_IS = re.compile(r"^(?:leave|keep) (?:it|them|the \w+) (?:open|closed|shut|as it is|"
                          r"as they are|where it is)$", re.IGNORECASE)
 """Nothing to do: "open the pantry and leave it open"."""
@@ -584,6 +595,24 @@ def _one_name(names: list[str], pronoun: str) -> str | None:
     return fits.pop() if len(fits) == 1 else None
 
 
+def _someone_else(instruction: str, pronoun: str, name: str) -> bool:
+    """Whether ``instruction`` names anyone but ``name`` whom ``pronoun`` may mean: a kin word
+    ("my son", "Dad") or a capitalised word that is no verb or word of the lexicon."""
+    for m in re.finditer(r"\b(?P<word>[A-Za-z][\w-]*)", instruction):
+        word = m.group("word")
+        low = word.lower()
+        if low == name.lower() or word in lexicon.NOT_NAMES or \
+                low in {"he", "him", "his", "she", "her", "hers", "they", "them", "their"}:
+            continue
+        kin = low in lexicon.MALE or low in lexicon.FEMALE
+        if (kin or word[0].isupper() and low not in lexicon.FUNCTION_WORDS and
+                low not in lexicon.DETERMINERS and low not in lexicon.SUBJECTS and
+                not lexicon.POLITE_OPENERS.match(word + " ") and verb_of(word) is None) and \
+                lexicon.may_be(pronoun, word):
+            return True
+    return False
+
+
 def _theirs(text: str, name: str) -> str:
     """``text`` with "his place" as ``name`` and "her desk" as "NAME's desk"."""
     return _THEIR.sub(lambda m: name if m["noun"] == "place" else f"{name}'s {m['noun']}", text)
@@ -595,6 +624,42 @@ def _starts_account(text: str) -> bool:
     m = _FIRST_PERSON.match(text)
     return m is not None and (verb_of(m.group("rest")) is not None or
                               _uncovered(m.group("rest")) is not None)
+
+
+_TELL = r"^(?:tell|let\s+(?:\S+\s+){1,2}?know|inform|remind|warn)\s+\S+"
+_MESSAGE = re.compile(rf"{_TELL}\s+\S", re.IGNORECASE)
+_TOLD_ALONE = re.compile(rf"{_TELL}(?:\s+\S+)?$", re.IGNORECASE)
+"""Whom a message is for, its words still to come ("Tell Mum... that the doctor rang")."""
+_LINKED = re.compile(r"^(?:so|because|cause|'cause|since|as|though|although|which|that|and that|"
+                     r"but that)\s+", re.IGNORECASE)
+_STATED = re.compile(r"^(?:i|we|you|he|she|they|it|there|that|this|(?:the|my|our|his|her|their)"
+                     r"\s+[\w-]+)(?:'s|'re|'m|'ll|'d|'ve|\s+(?:is|are|was|were|will|would|can|"
+                     r"could|should|must|might|may|has|have|had|won't|can't|isn't|aren't|"
+                     r"doesn't|don't|didn't|needs?|wants?))\b", re.IGNORECASE)
+_SOMEONE_THERE = re.compile(r"^(?:he|she|they)(?:'s|'re|\s+is|\s+are)\s+(?:still\s+|probably\s+|"
+                            r"just\s+)?(?:in|at|on|by|near|upstairs|downstairs|outside|out)\b",
+                            re.IGNORECASE)
+
+
+def _message_goes_on(previous: str, piece: str, sep: str) -> bool:
+    """Whether ``piece`` goes on with the message ``previous`` asks to pass on ("tell Inaba the
+    package is here and she should pick it up", "..., so he can use it"): no request of its own,
+    and linked to it ("and", "so", "because") or said as a statement. Where the person is
+    ("she's in the garden") is for the robot, not the message."""
+    said = _strip_polite(previous)
+    if _MESSAGE.match(said) is None and not (
+            _TOLD_ALONE.match(said) and re.match(r"^that\s", piece.strip(), re.IGNORECASE)):
+        return False
+    linked = _LINKED.match(piece.strip(" ,")) is not None
+    body = _strip_polite(_LINKED.sub("", piece.strip(" ,"))).strip(" ,.!?")
+    if not body or verb_of(body) is not None or _uncovered(body) is not None or \
+            lexicon.CORRECTION.match(body) or lexicon.CANCEL.match(body) or \
+            _SOMEONE_THERE.match(body) or _WHERE_IT_IS.match(body) or \
+            lexicon.CONDITION.match(body) or lexicon.POLITE_ENDINGS.fullmatch(body):
+        return False
+    if linked or re.search(r"\b(?:and|but|or)\b", sep, re.IGNORECASE):
+        return True
+    return _STATED.match(body) is not None
 
 
 def _opens_clause(piece: str) -> bool:
@@ -666,6 +731,10 @@ def _pieces(instruction: str) -> list[str]:
         piece = parts[i].strip()
         sep = parts[i - 1] if i else ""
         if not piece:
+            continue
+        if out and not re.search(r"(?<!\.)\.(?!\.)|[!?;:]|\bthen\b|\bafter", sep, re.IGNORECASE) \
+                and _message_goes_on(out[-1], piece, sep):
+            out[-1] = f"{out[-1]}{sep or ' '}{piece}"  # "tell Ken X, so he can Y": one message
             continue
         if out and not _opens_clause(piece) and not re.search(r"[.!?;]", sep):
             gapped = _gapped(out[-1], piece) if re.search(r"\b(?:and|then)\b|,", sep, re.I) \
@@ -864,17 +933,20 @@ def _one_swap(gone: str, new: str) -> tuple[str, str]:
     return gone, new
 
 
+def _same_kind(earlier: tuple[str, str, str] | None, found: tuple[str, str, str]) -> bool:
+    """Whether a clause read as ``earlier`` has the same kind of verb as ``found``."""
+    return earlier is not None and (earlier[0] == found[0] or
+                                    {earlier[0], found[0]} <= {"bring", "deliver", "take"})
+
+
 def _same_kind_of_clause(kept: list[str], text: str) -> int:
     """Which kept clause a whole-clause correction replaces, counted from the end: the latest
     with the same kind of verb ("no, go to the cafe instead" replaces the last "go"), else the
     last one (-1)."""
     found = verb_of(text)
-    family = {"bring", "deliver", "take"}
     if found is not None:
         for back in range(1, len(kept) + 1):
-            earlier = verb_of(kept[-back])
-            if earlier is not None and (earlier[0] == found[0] or
-                                        {earlier[0], found[0]} <= family):
+            if _same_kind(verb_of(kept[-back]), found):
                 return -back
     return -1
 
@@ -925,6 +997,9 @@ def _condition(text: str) -> tuple[str, str] | None:
     m = lexicon.CONDITION.search(text)
     if m is None:
         return None
+    if re.fullmatch(r"(?:tell|remind|warn|let\s+\S+(?:\s+\S+)?\s+know)\s+(?:\S+\s+){1,3}?that\s*",
+                    text[: m.start()], re.IGNORECASE):
+        return None  # "tell Kurotobi that if it rains, the picnic is off": the message's own
     return text[: m.start()].strip(" ,"), text[m.start():].strip(" ,")
 
 
@@ -1188,6 +1263,9 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         plain = f"{plain[: unpaused.start()]}, {paused}, {plain[unpaused.end():]}"
     plain = re.sub(r"\s+of (?:your|ur) (?:choosing|choice)\b", "", plain,
                    flags=re.IGNORECASE)  # "@snack@ of your choosing": the person picks on site
+    plain = re.sub(r"(?:(?<=\byou)|(?<=\bplease))\s*(?:\.{2,}|\u2026)\s*(?=[a-z])|"
+                   r"\s*(?:\.{2,}|\u2026)\s*(?=(?:that|and that)\s)", " ", plain,
+                   flags=re.IGNORECASE)  # "Tell Mum... that", "could you... let him know"
     plain = _IDENTIFIER.sub(r"\1 \2", plain)  # "go_to the desk and hand_over", as typed in a lab
     plain = _HANDOVER.sub("hand it over", plain)  # "then do the handover"
     plain = re.sub(r"(?<=\s)4(?=\s+(?:me|us|him|her|them)\b)", "for", plain)  # "a tea 4 me"
@@ -1224,6 +1302,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         reading.changed = True
     negated_last = False
     pending = False
+    conditioned_at = -1  # the piece after a condition said alone ("if it's warm, ...")
     names: list[str] = []
     source: str | None = None
     pieces = _pieces(instruction)
@@ -1234,6 +1313,20 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
     while i < len(pieces):
         raw = _past_chatter(pieces[i])
         i += 1
+        sorry = _SORRY.match(raw.strip())
+        if sorry is not None and kept:
+            after_sorry = (sorry.group("rest") or "").strip(" ,")
+            corrects = verb_of(_strip_polite(after_sorry if after_sorry else
+                                          pieces[i] if i < len(pieces) else ""))
+            if corrects is not None and not _ADDITION.search(after_sorry or pieces[i]):
+                # "go to the base, sorry, go to the fridge": the fridge instead; "take it to
+                # Ken. Sorry, tell him it's from me": instead, or as well? Not said
+                if not any(_same_kind(verb_of(k), corrects) for k in kept):
+                    reading.unclear.append(raw.strip(" ,"))
+                if after_sorry:
+                    pieces.insert(i, after_sorry)
+                pending = reading.changed = True
+                continue
         text = _plain(_strip_polite(raw))
         if re.match(r"^so (?:that )?(?:it|they|he|she|i|we|you) ", raw.strip(" ,"), re.I) and \
                 verb_of(text) is None and kept:
@@ -1550,7 +1643,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
                 pending = not _ADDITION.search(pieces[i])
                 continue
             if not rest:
-                if kept:
+                if kept and conditioned_at != i - 1:  # "if it's warm, don't bother": named
                     released += variables_in(kept.pop())
                 continue
             if _STOP_AND_CORRECT.match(text):
@@ -1857,6 +1950,7 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             reading.not_done.append(NotDone(condition, _CONDITION_REASON))
             reading.changed = True
             if not action:
+                conditioned_at = i
                 continue
             text = action
         verb = _uncovered(text)
@@ -1868,11 +1962,21 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             continue
         pronoun = _TO_PRONOUN.match(text)
         meant = _one_name(names, pronoun["pronoun"]) if pronoun is not None else None
+        if pronoun is None:
+            pronoun = _TO_THEM.match(text)
+            meant = _one_name(names, pronoun["pronoun"]) if pronoun is not None else None
+            if pronoun is not None and meant is not None and (
+                    _someone_else(reading.instruction, pronoun["pronoun"], meant) or any(
+                        re.search(rf"\b{re.escape(meant)}\b(?!'s|\u2019s)", k) for k in kept)):
+                # "Ken and Dad are upstairs; take Ken's book to him": which? "Take it to Inoue
+                # and hand it to her": the plan already knows her
+                meant = None
         if pronoun is not None and meant is not None and not any(
                 (m.group("name") or m.group("name2")) != meant
                 for k in kept for m in _NAMED.finditer(k)):
             # "water Mum's tomatoes and tell her ...": her is Mum (and only if no one else fits)
-            text = f"{pronoun.group('verb')} {meant}{text[pronoun.end():]}"
+            lead = pronoun["verb"] if "verb" in pronoun.re.groupindex else pronoun["head"]
+            text = f"{lead} {meant}{text[pronoun.end():]}"
             reading.changed = True
         owner = _THEIR_PLACE.sub(
             lambda m: m.group(0) if m["name"] in lexicon.NOT_NAMES or verb_of(m["name"])
