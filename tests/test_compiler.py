@@ -244,3 +244,12 @@ def test_a_compound_place_is_not_read_by_its_head_noun() -> None:
     assert compiler.compile("Go to the office").args["place"] == "/home/2f/study-desk"
     with pytest.raises(CompileError, match="post office"):
         compiler.compile("Go to the post office")
+
+
+def test_a_quotation_is_what_is_said_whole() -> None:
+    """'Say "please bring the cola to Ken"' is said to whoever is here: the "to Ken" is the
+    quotation's, not whom to say it to."""
+    compiler = Compiler(SKILLS, WORLD)
+    call = compiler.compile('Say "please bring the cola to Inaba"')
+    assert (call.skill, call.args) == ("say", {"text": "please bring the cola to Inaba"})
+    assert compiler.compile("Say please bring the cola to Inaba").args.get("person") == "Inaba"

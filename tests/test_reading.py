@@ -1706,3 +1706,56 @@ def test_a_message_is_passed_on_whole(planner: Planner, text: str, said: str) ->
 def test_where_the_person_is_is_for_the_robot_not_the_message(planner: Planner) -> None:
     assert planner.plan("Tell Inaba lunch is ready, she's in the 3F kitchen.").steps == [
         "Go to the 3F kitchen", "Find the person Inaba", "Say lunch is ready"]
+
+
+@pytest.mark.parametrize(("text", "who"), [
+    ("Take Grandma crackers.", "Grandma"),
+    ("Bring Ken two packets of crisps from the pantry.", "Ken"),
+    ("Give Mum three cookies.", "Mum"),
+])
+def test_whom_with_a_bare_thing_gets_it(home: Planner, text: str, who: str) -> None:
+    plan = home.plan(text)
+    assert [c.skill for c in plan.calls][-2:] == ["find_person", "pass"]
+    assert plan.calls[-2].args["person"] == who
+
+
+def test_a_possessive_before_a_bare_thing_is_one_thing(home: Planner) -> None:
+    plan = home.plan("Pick up Ken's football boots from the hallway and bring them to me.")
+    assert [c.skill for c in plan.calls] == ["go_to", "find", "pick", "go_to", "pass"]
+
+
+@pytest.mark.parametrize(("text", "said"), [
+    ("Ask Mum to bring the cola to Ken.", "please bring the cola to Ken"),
+    ("Remind Grandma to give the newspaper to Mum.", "please give the newspaper to Mum"),
+])
+def test_a_message_ending_to_someone_is_said_to_its_hearer(home: Planner, text: str,
+                                                           said: str) -> None:
+    plan = home.plan(text)
+    assert plan.calls[-1].skill == "say" and plan.calls[-1].args == {"text": said}
+
+
+@pytest.mark.parametrize(("text", "said"), [
+    ('Tell Mum that Ken said "I\'ll be late, don\'t wait up".',
+     'Ken said "I\'ll be late, don\'t wait up"'),
+    ('Say to Grandma: "bring me the crackers".', "bring me the crackers"),
+    ("Let Ken know Mum wants him.", "Mum wants him"),
+])
+def test_what_is_quoted_or_passed_on_is_said_not_done(home: Planner, text: str,
+                                                      said: str) -> None:
+    plan = home.plan(text)
+    assert [c.skill for c in plan.calls] == ["go_to", "find_person", "say"]
+    assert plan.calls[-1].args["text"] == said
+
+
+def test_a_colon_after_whom_opens_the_message(planner: Planner) -> None:
+    plan = planner.plan("Say to Nakanishi: I'll be back in ten minutes. Then bring me @drink@ "
+                        "from the fridge.")
+    assert [c.skill for c in plan.calls] == ["go_to", "find_person", "say", "go_to", "pick",
+                                             "go_to", "pass"]
+    assert plan.calls[2].args["text"] == "I'll be back in ten minutes"
+
+
+def test_a_time_heading_is_named_as_not_waited_for(planner: Planner) -> None:
+    plan = planner.plan("Tonight:\n- get my printout from the 73A3 printer\n- bring it to my desk")
+    assert [d.text for d in plan.not_done] == ["Tonight"]
+    assert [c.skill for c in plan.calls] == ["go_to", "find", "pick", "go_to", "place"]

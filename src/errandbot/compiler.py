@@ -205,6 +205,9 @@ class Compiler:
             slots = {k: v.strip(_TRAIL) for k, v in m.groupdict().items() if v is not None}
             if any(not v for v in slots.values()):
                 continue
+            if any(len(_QUOTE_OPEN.findall(v)) != len(_QUOTE_CLOSE.findall(v))
+                   for v in slots.values()):
+                continue    # 'Say "bring the cola to Ken"': a quote is one slot's, whole
             if (pattern.after_lead and pattern.skill.param(pattern.after_lead).kind != "place"
                     and _PARTICLE.match(slots[pattern.after_lead])):
                 continue    # "shut off the boiler" is switching, not "shut {target}"
@@ -327,7 +330,8 @@ class Compiler:
             raise CompileError(step, f"{bare!r} refers to no earlier object", index)
         if kind in {"object", "item", "person"}:
             return bare
-        return value
+        quoted = _QUOTED.fullmatch(value)
+        return quoted.group("inner") if quoted is not None else value
 
 
     def _resolve_place(self, value: str, previous: Sequence[Call]) -> str:
@@ -478,6 +482,13 @@ def _looks_like_person(text: str) -> bool:
     words = text.split()
     return len(words) == 1 and words[0][:1].isupper() and words[0][1:].islower() and \
         words[0] not in lexicon.NOT_NAMES
+
+
+_QUOTE_OPEN = re.compile(r'(?:^|(?<=\s))"(?=\S)|\u201c')
+_QUOTE_CLOSE = re.compile(r'(?<=\S)"(?=\s|$|[,.!?;:])|\u201d')
+"""Where a quotation opens and closes (straight quotes by the space beside them)."""
+_QUOTED = re.compile(r'["\u201c](?P<inner>[^"\u201c\u201d]+)["\u201d]')
+"""A text that is one quotation: what is said is inside it."""
 
 
 def _normalise(step: str) -> str:

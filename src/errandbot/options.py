@@ -297,8 +297,8 @@ def _touches(a: Box, b: Box) -> bool:
     return w > 0 and h > 0 and w * h >= 0.5 * max(1, (b[2] - b[0]) * (b[3] - b[1]))
 
 
-ODD_CASE_REASON = ("unsure: the name starts with a small letter where the label's style sets a "
-                   "capital (a letter misread or the word cut)")
+ODD_CASE_REASON = ("unsure: a word of the name starts with a small letter where the label's "
+                   "style sets a capital (a letter misread or the word cut)")
 CAPITALISED_SHARE = 0.8
 """A board sets its names with capitals when at least this share of them (five or more) start
 with one."""
@@ -311,15 +311,27 @@ def _initial(text: str) -> str | None:
     return first if first.isupper() or first.islower() else None
 
 
+_SMALL_WORDS = frozenset(
+    "a an and the of with in on or n to de la le les au aux du des di del al con y e et en"
+    " von van".split())
+"""Words that title case leaves small ("Fish and Chips", "Chili con Carne")."""
+
+
 def _odd_case(text: str, capitalised: bool) -> bool:
-    """Whether a name read starts with a small letter where print sets a capital: its own
-    later words start with capitals ("com Soup": no style sets a name so), or the board's
-    names do (``capitalised``: "oolong" among "Green Tea", "Cola Zero"). Such a first letter
-    is a misreading or the cut end of a word, not how the label is printed."""
-    first = _initial(text)
-    if first is None or not first.islower():
-        return False
-    return capitalised or any((_initial(word) or "a").isupper() for word in text.split()[1:])
+    """Whether a name read starts a word with a small letter where print sets a capital: its
+    own later words start with capitals ("com Soup", "Ins tant Noodles": no style sets a name
+    so, bar small words such as "and"), or, for its first word, the board's names do
+    (``capitalised``: "oolong" among "Green Tea", "Cola Zero"). Such a letter is a misreading
+    or a word cut in two, not how the label is printed."""
+    words = text.split()
+    for k, word in enumerate(words):
+        first = _initial(word)
+        if first is None or not first.islower() or (k > 0 and word.casefold() in _SMALL_WORDS):
+            continue
+        if (k == 0 and capitalised) or any(
+                (_initial(later) or "a").isupper() for later in words[k + 1:]):
+            return True
+    return False
 
 
 def _capitalised(names: Sequence[str]) -> bool:

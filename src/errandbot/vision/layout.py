@@ -136,6 +136,8 @@ class Segment:
     """A price read as a bare number ("980"), without a currency sign."""
     variant: str | None = None
     """The size a price is for, printed before it ("S ¥300 M ¥350 L ¥400"), if any."""
+    with_price: bool = False
+    """A name piece read on one OCR line together with a price."""
 
     @property
     def lines(self) -> tuple[Segment, ...]:
@@ -226,10 +228,18 @@ def split_line(line: TextBox) -> list[Segment]:
         piece = part(number, cursor + bare.start("number"), cursor + bare.end("number"), True)
         piece.text, piece.bare = normalize_price(number), True
         segs.append(piece)
-        return segs
+        return _mark_with_price(segs)
     rest = clean_name(rest)
     if _letter_count(rest) >= 2:
         segs.append(part(rest, cursor, len(text), False))
+    return _mark_with_price(segs)
+
+
+def _mark_with_price(segs: list[Segment]) -> list[Segment]:
+    """Mark the name pieces of a line that also holds a price (``Segment.with_price``)."""
+    if any(seg.price for seg in segs):
+        for seg in segs:
+            seg.with_price = not seg.price
     return segs
 
 
@@ -282,9 +292,31 @@ def _between(price: Segment, left: Segment, right: Segment) -> bool:
     return share_row(left, price) and left.box[2] - 2 <= price.center[0] <= right.box[0] + 2
 
 
+TAG_BELOW = 4.0
+"""A price under a name, within its width and at most this many line heights below it, is the
+price tag of that name's own label (a shelf tag, the button under a can)."""
+
+
+def _tagged(seg: Segment, prices: list[Segment]) -> set[int]:
+    """The prices standing under ``seg``: their middle within its width, below its row, at
+    most ``TAG_BELOW`` line heights down."""
+    h = max(1.0, seg.height)
+    return {id(p) for p in prices
+            if seg.box[0] <= p.center[0] <= seg.box[2] and not share_row(seg, p)
+            and NEXT_LINE * h <= line_step(seg, p) <= TAG_BELOW * h}
+
+
+def _priced_apart(left: Segment, right: Segment, prices: list[Segment]) -> bool:
+    """Whether two pieces on a row each have a price of their own under them: two labels side
+    by side ("Wasabi Peas" | "Shrimp Chips" over their tags' prices), not one name's words."""
+    under_left, under_right = _tagged(left, prices), _tagged(right, prices)
+    return bool(under_left and under_right and under_left != under_right)
+
+
 def join_words(segs: list[Segment]) -> list[Segment]:
     """Name pieces the detector cut apart on one row ("Gummy" | "Bears") joined into one, when
-    they are a word space apart, of one size, and no price stands between them."""
+    they are a word space apart, of one size, no price stands between them, and not each over
+    a price of its own (two neighbouring labels, ``_priced_apart``)."""
     prices = [s for s in segs if s.price]
     chains: list[Segment] = []
     for seg in sorted((s for s in segs if not s.price), key=lambda s: s.box[0]):
@@ -298,6 +330,7 @@ def join_words(segs: list[Segment]) -> list[Segment]:
                 and seg.box[0] > last.box[0]
                 and share_row(last, seg)
                 and not any(_between(p, last, seg) for p in prices)
+                and not _priced_apart(last, seg, prices)
             ):
                 box = (min(last.box[0], seg.box[0]), min(last.box[1], seg.box[1]),
                        max(last.box[2], seg.box[2]), max(last.box[3], seg.box[3]))
@@ -440,6 +473,37 @@ def stack_labels(segs: list[Segment]) -> list[Segment]:
     return blocks + prices
 
 
+MERGED_THICK = 1.25
+"""A name read on one line with a price, this many times as thick as its label's line next to
+it, was read together with more than its own line."""
+
+
+def merged_reads(segs: list[Segment]) -> list[Segment]:
+    """Name pieces the detector read on one line with a price set lower or higher beside them
+    (the label's second line and its tag's price, "Cracker ¥460" under "Sesame"): such a line
+    is clearly thicker than the label's other line right above or below it in its column
+    (``MERGED_THICK``; a line height or so apart, both set as names, the other without a price
+    of its own), so the label was not stacked, and its reading is doubtful ("Cracker" for
+    "Crackers"): these are for offering as unsure, not as read."""
+    names = [s for s in segs if not s.price]
+    found = []
+    for seg in names:
+        if not seg.with_price or not _capitalised(seg.text):
+            continue
+        for other in names:
+            if other is seg or other.with_price or not _capitalised(other.text):
+                continue
+            upper, lower = (other, seg) if other.center[1] < seg.center[1] else (seg, other)
+            thin = min(seg.thickness, other.thickness)
+            step = line_step(upper.lines[-1], lower.lines[0])
+            if (seg.thickness >= MERGED_THICK * other.thickness
+                    and STACK_MIN * thin <= step <= STACK_STEP * thin
+                    and same_column(upper.lines[-1].box, lower.lines[0].box)):
+                found.append(seg)
+                break
+    return found
+
+
 def _under(lower: Segment, upper: Segment) -> bool:
     """Whether ``lower`` is a smaller line right under ``upper`` in its column (a description
     under a name), which a tilted row's price may touch as much as the name itself."""
@@ -450,7 +514,9 @@ def _under(lower: Segment, upper: Segment) -> bool:
 
 def _assign(names: list[Segment], prices: list[Segment], after: bool) -> dict[int, int]:
     """Name index -> price index: each price to the nearest name on its row, the price
-    standing after the name (or before it) with no other price of the row between them, never
+    standing after the name (or before it) with no other price of the row between them (for a
+    label of several lines, after or before the line on the price's row: a price beside
+    "Bar" under "Chocolate" starts before the label's widest line ends), never
     to a smaller line under another name that the price also reaches; a name keeps the first
     price it gets."""
     result: dict[int, int] = {}
@@ -460,8 +526,9 @@ def _assign(names: list[Segment], prices: list[Segment], after: bool) -> dict[in
             overlap = row_overlap(seg, price)
             if overlap < 0.5:
                 continue
-            gap = price.box[0] - seg.box[2] if after else seg.box[0] - price.box[2]
-            lo, hi = (seg.box[2], price.box[0]) if after else (price.box[2], seg.box[0])
+            line = max(seg.lines, key=lambda part: row_overlap(part, price))
+            gap = price.box[0] - line.box[2] if after else line.box[0] - price.box[2]
+            lo, hi = (line.box[2], price.box[0]) if after else (price.box[2], line.box[0])
             if any(q is not price and lo <= q.center[0] <= hi and share_row(q, price)
                    for q in prices):
                 continue
@@ -520,9 +587,21 @@ def _badge(seg: Segment) -> bool:
     return seg.text.isupper() and _letter_count(seg.text) <= 4
 
 
+ROW_REACH = 5.0
+"""A name on a price's row keeps the price from the names above only when it stands within this
+many of its line heights of the price: far along a tilted or foreshortened row, a half-line
+error in the row's slope brings other tags' names level with a price."""
+
+
+def _beside(seg: Segment, price: Segment) -> bool:
+    """Whether ``price`` stands within ``ROW_REACH`` line heights of ``seg`` along the row."""
+    gap = max(seg.box[0] - price.box[2], price.box[0] - seg.box[2])
+    return gap <= ROW_REACH * max(1.0, seg.height)
+
+
 def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int, str],
                   used: set[int]) -> None:
-    """A price with no name on its row at all goes to an unpriced name above it, the price
+    """A price with no name on its row near it (``ROW_REACH``) goes to an unpriced name above it, the price
     overlapping the name's width or starting within three line heights after it (a price button
     under a can, the price under the name on a shelf tag): the best-aligned pairs first (the
     price under the name (its middle anywhere over the name, not only right of the name's
@@ -535,8 +614,10 @@ def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int,
         return
     typical = statistics.median(seg.size for seg in names)
     pairs: list[tuple[float, int, int]] = []
+    large: list[tuple[float, int, int]] = []
     for p_index, price in enumerate(prices):
-        if p_index in used or any(share_row(seg, price) for seg in names if not _badge(seg)):
+        if p_index in used or any(share_row(seg, price) and _beside(seg, price)
+                                  for seg in names if not _badge(seg)):
             continue
         above = []
         for i, seg in enumerate(names):
@@ -551,13 +632,17 @@ def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int,
             if i in result:
                 break
             seg = names[i]
-            if _badge(seg) or seg.size > 1.3 * typical:
+            if _badge(seg):
                 continue
             h = max(1.0, seg.height)
             if price.center[0] >= seg.box[0]:  # under the name, or after it on the tag
                 misalign = max(0.0, price.box[0] - seg.box[2]) / h
             else:  # before the name: the next tag's price, more likely
                 misalign = 2.0 + max(0.0, seg.box[0] - price.box[2]) / h
+            if seg.size > 1.3 * typical:
+                if seg.box[0] <= price.center[0] <= seg.box[2]:
+                    large.append((misalign + 0.1 * step / h, p_index, i))
+                continue
             pairs.append((misalign + 0.1 * step / h, p_index, i))
     chosen: list[tuple[int, int]] = []
     for _, p_index, i in sorted(pairs):
@@ -569,9 +654,43 @@ def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int,
         usual = statistics.median(steps)
         chosen = [pair for pair, step in zip(chosen, steps, strict=True)
                   if step <= GRID_SLACK * usual + 1.0]
+    chosen += _large_in_row(names, prices, large, chosen, result)
     for p_index, i in chosen:
         result[i] = prices[p_index].text
         used.add(p_index)
+
+
+ROW_STEP = 0.15
+"""A label set larger than the names around it takes the price under it when that price stands
+about as far below it as the prices of its row stand below their labels: within the range of
+their steps, widened by this share."""
+
+
+def _large_in_row(names: list[Segment], prices: list[Segment],
+                  large: list[tuple[float, int, int]], chosen: list[tuple[int, int]],
+                  result: dict[int, str]) -> list[tuple[int, int]]:
+    """(price, name) pairs for names set larger than most (a short name fitted to its label's
+    width, "Cider" among "Jasmine Tea" and "Orange Juice"), which ``_prices_below`` passes over
+    as headings: one takes the price centred under it when at least two other prices on that
+    price's row went to names above them, and it stands about as far above its price as those
+    names stand above theirs (``ROW_STEP``). A heading stands alone above a list, and a word
+    printed on a product stands higher than the product's name."""
+    taken = {q for q, _ in chosen}
+    named = {j for _, j in chosen} | set(result)
+    added: list[tuple[int, int]] = []
+    for _, p_index, i in sorted(large):
+        if p_index in taken or i in named:
+            continue
+        row = [line_step(names[j], prices[q]) for q, j in chosen
+               if j != i and share_row(prices[q], prices[p_index])]
+        if len(row) < 2:
+            continue
+        step = line_step(names[i], prices[p_index])
+        if (1 - ROW_STEP) * min(row) <= step <= (1 + ROW_STEP) * max(row):
+            added.append((p_index, i))
+            taken.add(p_index)
+            named.add(i)
+    return added
 
 
 def assign_sizes(names: list[Segment], prices: list[Segment]) -> dict[int, list[tuple[str, str]]]:

@@ -47,6 +47,7 @@ from errandbot.vision.layout import (
     assign_prices,
     assign_sizes,
     line_step,
+    merged_reads,
     orphan_prices,
     quad_of,
     same_column,
@@ -460,8 +461,12 @@ recognizer's doubtful readings are where its misreadings are ("Butter Cokkes", 0
 
 
 def unsure_names(lines: list[TextBox]) -> list[Box]:
-    """The regions of names (a label's lines joined) read with low confidence."""
-    return [seg.box for seg in segments(lines) if not seg.price and seg.score < UNSURE_SCORE]
+    """The regions of names (a label's lines joined) read with low confidence, or read on one
+    line with a price and more of the label (``layout.merged_reads``)."""
+    segs = segments(lines)
+    merged = {id(seg) for seg in merged_reads(segs)}
+    return [seg.box for seg in segs
+            if not seg.price and (seg.score < UNSURE_SCORE or id(seg) in merged)]
 
 
 def answer_from(boxes: list[TextBox], prompt: str,

@@ -132,11 +132,28 @@ _CONTEXT = re.compile(
 _WISH = re.compile(r"^(?:i|we) (?:want|would like|need|'d like|am|'m|are) to\b", re.IGNORECASE)
 
 
+_QUOTE_SPAN = re.compile(r'(?:^|(?<=[\s,:]))"[^"\n]+"(?=$|[\s,.!?;:])|\u201c[^\u201d\n]+\u201d')
+_MASKED = {c: chr(0xE000 + i) for i, c in enumerate(" ,.;:!?-")}  # private-use characters
+_MASK = str.maketrans(_MASKED)
+_UNMASK = str.maketrans({v: k for k, v in _MASKED.items()})
+
+
+def mask_quotes(text: str) -> str:
+    """``text`` with each quotation made one word, so that nothing said inside it is cut into
+    clauses or read as a request ('tell Mum Ken said "I'll be late, don't wait up"')."""
+    return _QUOTE_SPAN.sub(lambda m: m.group(0).translate(_MASK), text)
+
+
+def unmask(text: str) -> str:
+    """``text`` with its quotations as they were said (the inverse of ``mask_quotes``)."""
+    return text.translate(_UNMASK)
+
+
 def split(instruction: str) -> list[str]:
     """The clauses of an errand; a piece without a known verb is joined back to the one
     before ("salt and pepper")."""
     body = instruction.strip().rstrip(".!?")
-    body = re.sub(r"\s+", " ", body)
+    body = mask_quotes(re.sub(r"\s+", " ", body))
     cut = re.split(f"({_SPLIT.pattern})", body, flags=re.IGNORECASE)
     pieces = [(cut[k], cut[k - 1] if k else "") for k in range(0, len(cut), 2)
               if cut[k] and cut[k].strip()]
@@ -163,7 +180,7 @@ def split(instruction: str) -> list[str]:
                     out[-1] = f"{out[-1]} and {part}"
             else:
                 out.append(part)
-    return out
+    return [unmask(p) for p in out]
 
 
 _BREAK_VERBS = ("go", "take", "find", "bring", "put", "grab", "pick", "search", "give",

@@ -173,7 +173,16 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         recipient_text = lexicon.FLOOR.sub("", recipient_text).strip() or recipient_text
     given = re.match(r"^(?P<who>him|her|them|(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?|"
                      r"Miss)\s+)?[A-Z][\w'-]+|(?:my|our|the) [a-z]+)\s+(?P<obj>(?:the|a|an|some|"
-                     r"my|his|her|their|this|that|these|those|your|our|@)\S*.*)$", head)
+                     r"my|his|her|their|this|that|these|those|your|our|@)\S*.*|"
+                     # "take Grandma crackers", "bring Ken two colas": a bare noun or a number,
+                     # not where ("take Ken upstairs")
+                     r"(?!(?:up|down|upstairs|downstairs|outside|inside|indoors|outdoors|home|"
+                     r"back|there|here|over|along|around|round|out|in|away|to|with|from|"
+                     r"through|across|too|as well)\b)(?P<bare>(?:\d+|[a-z])[\w'-]*.*))$", head)
+    if given is not None and given.group("bare") and (
+            given.group("who").lower() in lexicon.DETERMINERS or
+            given.group("who").endswith(("'s", "\u2019s"))):
+        given = None  # "The plasters in the cabinet", "Ken's football boots": one thing
     given_to: str | None = None
     purpose = re.search(r"\bfor (?P<who>(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?"
                         r"[A-Z][\w'-]*|him|her|them|(?:my|our) [\w'-]+)"
@@ -395,6 +404,11 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 message = f"please {message}"
             elif how in {"whether", "if"}:
                 message = f"{how} {message}"
+            last = re.search(r"\bto\s+(?P<who>\S+(?:\s+\S+)?)$", message)
+            if last is not None and (last["who"].lower() in _PERSON_PRONOUNS | _ME or (
+                    is_person(last["who"], w.places) and last["who"] not in lexicon.NOT_NAMES
+                    and not lexicon.TIME.match(last["who"]))):
+                message = f'"{message}"'  # "ask Mum to bring the cola to Ken": said to Mum
             for person in people:
                 w.state.person_here = w.state.person_here and len(people) == 1
                 if person.lower() not in _EVERYONE:  # "tell everyone ...": whoever is here

@@ -22,13 +22,14 @@ from dataclasses import dataclass, field
 
 from errandbot import lexicon
 from errandbot.planner.base import NotDone
-from errandbot.planner.parse.clauses import _CONTEXT, verb_of
+from errandbot.planner.parse.clauses import _CONTEXT, mask_quotes, unmask, verb_of
 from errandbot.template import USER_VARIABLE, VARIABLE, variables_in
 
 Kinds = Callable[[str], "str | None"]
 """Whether a phrase names a place ("place"), a person ("person"), a capitalised word that may be
 a name ("name": "Sally", or "Beer" at the start of a note) or neither (None)."""
 _CONDITION_REASON = "the robot cannot act on conditions; it would do the rest regardless"
+_LATER_REASON = "the robot does it now; it cannot wait for a time"
 _PIECES = re.compile(
     r"(\s*(?:[.!?;]+(?:\s+|$)|:\s+|,\s*and then\s+|,\s*then\s+|,\s*and\s+|,\s*but\s+|,\s*or\s+|"
     r"\s+and then\s+|\s+and\s+|\s+then\s+|\s+but\s+|\s+after that\s*,?\s*|"
@@ -485,7 +486,11 @@ def _plain(text: str) -> str:
     text = _PARTICLE.sub("", text)
     text = _HEDGE.sub("", text)  # "I think I left it in the kitchen": what was said, hedged
     text = _FRONTED_THERE.sub(r"there's \g<thing> \g<where>", text)  # "in the pantry there's"
-    text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}", text)  # "let Inoue know ..."
+    # "let Inoue know ...", "let Ken know Mum wants him": Ken is told that Mum wants him
+    text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}" + (
+        "" if m.group("who").lower() in {"me", "us"} or re.match(
+            r"\s*(?:$|whether|if|about|to|what|when|where|how|who|why|which)\b",
+            m.string[m.end():], re.IGNORECASE) else " that"), text)
     text = re.sub(r"^(?:inform|notify)\s+(?=\S+\s+(?:that|about)\b)", "tell ", text,
                   flags=re.IGNORECASE)  # "inform Inoue that the seminar moved"
     text = _POP_OVER.sub("go ", text)  # "pop down to the corner shop"
@@ -1178,6 +1183,11 @@ _GO_FOR = re.compile(
     r"(?P<thing>(?:a|an|some|the|one|two|three|@)\S*(?:\s+\S+)*?)$", re.IGNORECASE)
 """Going somewhere for a thing ("nip to the fridge for a Pocari", "pop to the corner shop for a
 pint of milk"): fetching it from there."""
+_SAY_TO = re.compile(
+    r"^(?P<lead>(?:please\s+|could you\s+|can you\s+|would you\s+)*)(?P<verb>say|tell|ask)\s+"
+    r"(?:to\s+)?(?P<who>(?-i:[A-Z])[\w'-]+(?:\s+(?-i:[A-Z])[\w'-]+)?|him|her|them)"
+    r"(?:\s*[:,]\s*(?P<msg>[\"\u201c])|\s*:\s*(?=\S))", re.IGNORECASE)
+"""A message quoted after whom it is for ('Say to Grandma: "..."', 'Tell Inoue, "..."')."""
 _HEADING = re.compile(r"^(?P<label>(?-i:[A-Z])[\w'-]*(?:\s+[\w'-]+){0,2})\s*:\s+")
 """A list's label before its first item ("Errands: ...", "To do: ..."): not a request."""
 _INLINE_CORRECTION = re.compile(
@@ -1236,7 +1246,18 @@ def _disfluent(text: str) -> str:
 
 def read(instruction: str, kinds: Kinds | None = None) -> Reading:
     """Read ``instruction``: the clauses to plan, the parts not done, the released variables.
-    ``kinds`` (from the world) tells places and people apart where a correction names one."""
+    ``kinds`` (from the world) tells places and people apart where a correction names one.
+    A quotation is read as one word: what is said inside it is a message, never a request."""
+    reading = _read(mask_quotes(instruction), kinds)
+    reading.instruction = unmask(reading.instruction)
+    reading.clauses = [unmask(c) for c in reading.clauses]
+    reading.not_done = [NotDone(unmask(n.text), n.reason) for n in reading.not_done]
+    reading.unclear = [unmask(u) for u in reading.unclear]
+    return reading
+
+
+def _read(instruction: str, kinds: Kinds | None) -> Reading:
+    """``read`` with quotations masked."""
     reading = Reading(instruction.strip())
     parts = [p for p in _ARROW.split(instruction.strip().rstrip(".!?")) if p.strip()]
     if len(parts) in (2, 3):
@@ -1249,8 +1270,22 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
         instruction = vocative.group("rest")  # "Michael, follow the guy ...": the robot's name
         reading.changed = True
     plain = _disfluent(_SPOKEN.sub(_spoken, instruction)).strip()
+    said_to = _SAY_TO.match(plain)
+    if said_to is not None:  # 'Say to Grandma: "..."': Grandma is told it
+        asks = "ask" if said_to["verb"].lower() == "ask" else "tell"
+        if said_to["msg"]:
+            message = plain[said_to.start("msg"):]
+        else:  # 'Say to Nakanishi: I'll be back soon.': the sentence after the colon, quoted
+            end = re.search(r"[.!?](?:\s|$)", plain[said_to.end():])
+            cut = said_to.end() + (end.start() if end else len(plain) - said_to.end())
+            message = mask_quotes(f'"{plain[said_to.end():cut].strip()}"') + plain[cut:]
+        plain = f"{said_to['lead']}{asks} {said_to['who']} {message}"
     heading = _HEADING.match(plain)
-    if heading is not None and not lexicon.TIME.match(heading.group("label")) and \
+    if heading is not None and lexicon.TIME.fullmatch(heading.group("label")):
+        # "Tonight: - get my printout ...": when, which the robot cannot wait for
+        reading.not_done.append(NotDone(heading.group("label"), _LATER_REASON))
+        plain = plain[heading.end():]
+    elif heading is not None and not lexicon.TIME.match(heading.group("label")) and \
             verb_of(heading.group("label")) is None and \
             (kinds is None or kinds(heading.group("label")) != "place"):
         plain = plain[heading.end():]  # "Lunch: go to Subway; buy one BLT": a list's label
@@ -1502,14 +1537,12 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
             if i < len(pieces) and verb_of(_strip_polite(pieces[i])) is not None:
                 pieces[i] = f"{text} {pieces[i]}"  # "This evening, bring Mum ...": then
                 continue
-            reading.not_done.append(NotDone(text, "the robot does it now; it cannot wait for "
-                                                  "a time"))  # "Tomorrow, bring me ..."
+            reading.not_done.append(NotDone(text, _LATER_REASON))  # "Tomorrow, bring me ..."
             reading.changed = True
             continue
         if when is not None and verb_of(text[when.end():] if when.start() == 0 else text):
             # "at 3 pm bring her a green tea": done now it would be another errand than asked
-            reading.not_done.append(NotDone(text, "the robot does it now; it cannot wait for "
-                                                  "a time"))
+            reading.not_done.append(NotDone(text, _LATER_REASON))
             released += variables_in(text)
             reading.changed = True
             continue
