@@ -1759,3 +1759,44 @@ def test_a_time_heading_is_named_as_not_waited_for(planner: Planner) -> None:
     plan = planner.plan("Tonight:\n- get my printout from the 73A3 printer\n- bring it to my desk")
     assert [d.text for d in plan.not_done] == ["Tonight"]
     assert [c.skill for c in plan.calls] == ["go_to", "find", "pick", "go_to", "place"]
+
+
+def test_buy_someone_a_thing_hands_it_to_them(planner: Planner) -> None:
+    assert planner.plan("Buy Inaba a sandwich at Subway.").steps == [
+        "Go to Subway", "Buy a sandwich", "Go to Inaba's desk", "Find the person Inaba", "Pass"]
+
+
+@pytest.mark.parametrize("text", [
+    "Buy her a sandwich at Subway.",  # whom "her" means is not said
+    "Ask Kurotobi whether he's free, then tell Inaba.",  # tell her what?
+    "Tell Inaba the meeting is tomorrow, no, make that Thursday.",  # which word changes?
+    "Tell Inaba the meeting is tomorrow \u2014 no, make that Thursday.",
+    "Buy a sandwich at Subway, actually make it two.",  # two of what?
+    "Get me a coffee, black, from Subway.",  # a second thing, or what the coffee is like?
+])
+def test_what_the_rules_cannot_tell_is_refused(planner: Planner, text: str) -> None:
+    with pytest.raises(PlanError):
+        planner.plan(text)
+
+
+def test_everyone_in_a_room_is_told_there(planner: Planner) -> None:
+    assert planner.plan("Tell everyone in 73B2 that lunch is here.").steps == [
+        "Go to 73B2", "Say lunch is here"]
+
+
+def test_who_would_have_told_is_not_the_message(planner: Planner) -> None:
+    plan = planner.plan("I'd normally tell Inoue myself that the seminar is cancelled, but I'm "
+                        "busy, so you do it.")
+    assert plan.steps[-1] == "Say the seminar is cancelled"
+
+
+def test_a_correction_of_whom_a_message_is_for(planner: Planner) -> None:
+    plan = planner.plan("Go tell Kurotobi the meeting's cancelled. Sorry, I mean Nakanishi, not "
+                        "Kurotobi.")
+    assert plan.steps == ["Go to Nakanishi's desk", "Find the person Nakanishi",
+                          "Say the meeting's cancelled"]
+
+
+def test_a_correction_between_dashes(home: Planner) -> None:
+    assert home.plan("Go to the pantry \u2014 no, the fridge \u2014 and get Grandma a yogurt."
+                     ).steps[0] == "Go to the fridge"

@@ -207,6 +207,11 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     items = several if several and all(
         VARIABLE.fullmatch(h) or re.match(r"^(?:the|a|an|some|my|two|three)\s", h, re.IGNORECASE)
         for h in several) else [head]
+    if len(items) == 1 and not VARIABLE.search(head) and any(
+            re.fullmatch(r"[a-z][\w-]*", h) and w.stocked(h) is None and
+            w.stocked(h, shops=True) is None and verb_of(h) is None and
+            h not in lexicon.UNCOVERED_VERBS for h in several[1:]):
+        raise Unparsed("a word that may say what the thing is like")  # "a coffee, black"
     for i, item in enumerate(items):  # "give me @drink@ and @snack@": one trip for each
         if i:
             w.flush()
@@ -217,6 +222,9 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         _pick_and_pass(w, c, concept, verb, item, src, dest, to_me, given_to, recipient_text)
 
 
+_HANDED_ON = re.compile(r"^(?:put|place|set|leave|drop|give|deliver|hand|bring|take|carry|"
+                        r"hang|lay|store)\s+(?:it|them|this|that|those|these)\b", re.IGNORECASE)
+"""The next clause does something with what this one gets ("... and take it to his room")."""
 _THEIR_ROOM = re.compile(rf"^{lexicon.OWN_ROOM}$")
 """Someone's own room or desk: a thing brought there is brought to them."""
 
@@ -227,9 +235,7 @@ def _pick_and_pass(w: Writer, c: Clause, concept: str, verb: str, head: str, src
     """Get one thing of a bring / take / deliver (unless held), then hand it over or put it
     down: the robot carries one thing at a time."""
     thing = w.thing(head or "it")
-    handed_on = re.match(r"^(?:put|place|set|leave|drop|give|deliver|hand|bring|take|carry|"
-                         r"hang|lay|store)\s+(?:it|them|this|that|those|these)\b",
-                         w.state.next, re.IGNORECASE) is not None
+    handed_on = _HANDED_ON.match(w.state.next) is not None
     locatives = [sp for sp in c.spans if sp.prep in _LOCATIVE and sp.prep not in
                  {"from", "out of", "off"}]
     for_someone = recipient_text is not None and dest is not None and \
@@ -347,6 +353,20 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     """tell me what is ..., tell me the pose of ..., say X to someone, say X."""
     if rest.strip().lower() in {"me", "us", "me about it", "me so"}:
         raise Unparsed("'tell me' with nothing to tell")  # never "Say me"
+    alone = rest.strip(" ,.!?")
+    if verb.lower() in {"tell", "ask", "remind"} and re.fullmatch(
+            r"(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?[\w'-]+|(?:my|the) [\w'-]+",
+            alone) and _hearer(w, alone):
+        raise Unparsed("whom to tell, with nothing to tell them")  # "..., then tell Inaba"
+    # "tell Inoue myself that ...": who would have told, not what
+    rest = re.sub(r"^(?P<who>\S+(?:\s+\S+)?)\s+(?:myself|ourselves)\b", r"\g<who>", rest)
+    everyone = re.match(r"^(?:everyone|everybody|all)\s+(?:in|at|on)\s+(?P<room>.+?)\s+"
+                        r"(?:that\s+)?(?P<msg>(?:the|a|an|it|lunch|dinner|there|we|i|you|he|she|"
+                        r"they)\b.*)$", rest, re.IGNORECASE) if verb.lower() == "tell" else None
+    if everyone is not None:
+        w.go(everyone.group("room"))  # "tell everyone in 73B2 that lunch is here": whoever is there
+        w.emit(f"{w.verb('say').verb} {everyone.group('msg')}")
+        return
     text = f"{verb} {rest}"
     what = _WHAT_IS.match(rest) if rest.lower().startswith(("me what", "me which")) else None
     if rest.lower().startswith(("me what", "me which")):
@@ -723,6 +743,17 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
     for_whom = re.match(r"^(?P<thing>.+?)\s+for\s+(?P<who>(?-i:[A-Z])[\w'-]+|my \w+|the \w+)$",
                         head, re.IGNORECASE)
     recipient = None
+    bought_for = re.match(r"^(?P<who>him|her|them|(?-i:[A-Z])[\w-]+|(?:my|our) [a-z]+)\s+"
+                          r"(?P<thing>(?:a|an|the|some|one|two|three|\d+|@)\S*.*)$", head)
+    if bought_for is not None and (bought_for["who"].lower() in {"him", "her", "them"} or
+                                   is_person(bought_for["who"], w.places)):
+        # "buy Inaba a sandwich": for Inaba, handed to her (by the next clause, if it says how)
+        recipient = None if _HANDED_ON.match(w.state.next) else bought_for["who"]
+        if recipient is not None and recipient.lower() in {"him", "her", "them"}:
+            if w.state.person is None:
+                raise Unparsed("a pronoun for nobody")
+            recipient = w.state.person
+        head = bought_for["thing"]
     if for_whom is not None and is_person(for_whom.group("who"), w.places) and \
             for_whom.group("who").lower() not in _ME:
         head, recipient = for_whom.group("thing"), for_whom.group("who")  # "for Ken": his
@@ -743,6 +774,10 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
             VARIABLE.fullmatch(h) or _COUNTED.match(h) or w.stocked(h, shops=True) is not None
             for h in several):  # not "a ham and cheese toastie", one thing on the menu
         things = [w.thing(h) for h in several]  # "buy a loaf of bread and six eggs"
+    elif len(several) > 1 and not one_item and not VARIABLE.search(head) and any(
+            re.fullmatch(r"[a-z][\w-]*", h) and w.stocked(h, shops=True) is None and
+            verb_of(h) is None and h not in lexicon.UNCOVERED_VERBS for h in several):
+        raise Unparsed("a word that may say what the thing is like")  # "a coffee, black"
     else:
         things = [w.thing(head)]
     if where is not None:  # "buy @food@ at the Subway and @drink@ too"

@@ -33,7 +33,7 @@ _LATER_REASON = "the robot does it now; it cannot wait for a time"
 _PIECES = re.compile(
     r"(\s*(?:[.!?;]+(?:\s+|$)|:\s+|,\s*and then\s+|,\s*then\s+|,\s*and\s+|,\s*but\s+|,\s*or\s+|"
     r"\s+and then\s+|\s+and\s+|\s+then\s+|\s+but\s+|\s+after that\s*,?\s*|"
-    r",?\s+afterwards\s*,?\s*|,\s*|\s+-+\s+))",
+    r",?\s+afterwards\s*,?\s*|,\s*|\s+-+\s+|\s*[\u2013\u2014]+\s*))",
     re.IGNORECASE,
 )
 _TEMPORAL = re.compile(
@@ -632,6 +632,9 @@ def _starts_account(text: str) -> bool:
 
 
 _TELL = r"^(?:tell|let\s+(?:\S+\s+){1,2}?know|inform|remind|warn)\s+\S+"
+_TELL_WHOM = re.compile(r"^(?:(?:go|please)\s+)*(?:tell|inform|remind|warn)\s+(?:(?:Professor|"
+                        r"Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?\S+\s+", re.IGNORECASE)
+"""A message's opening up to whom it is for, to tell a new hearer from new words."""
 _MESSAGE = re.compile(rf"{_TELL}\s+\S", re.IGNORECASE)
 _TOLD_ALONE = re.compile(rf"{_TELL}(?:\s+\S+)?$", re.IGNORECASE)
 """Whom a message is for, its words still to come ("Tell Mum... that the doctor rang")."""
@@ -1883,6 +1886,16 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 where_now = _WHERE_IT_IS.match(text)
                 replaced = (_moved_source(kept[-1], where_now.group("place"))
                             if where_now is not None else _replace_in(kept[-1], text, kinds))
+                told = _MESSAGE.match(_strip_polite(kept[-1]))
+                if replaced is not None and told is not None and \
+                        _TELL_WHOM.sub("", replaced) == _TELL_WHOM.sub("", kept[-1]):
+                    told = None  # "tell Kurotobi ... Sorry, I mean Nakanishi": whom, not what
+                if told is not None or re.fullmatch(
+                        r"(?:just\s+)?(?:one|two|three|four|five|six|a couple|a few|\d+)"
+                        r"(?:\s+of (?:them|those))?", text, re.IGNORECASE):
+                    # "tell Inaba the meeting is tomorrow, no, make that Thursday": which word
+                    # of the message? "buy a sandwich, actually make it two": two of what?
+                    replaced = None
                 if replaced is None:
                     reading.unclear.append(original)
                     released += variables_in(text)
