@@ -1800,3 +1800,32 @@ def test_a_correction_of_whom_a_message_is_for(planner: Planner) -> None:
 def test_a_correction_between_dashes(home: Planner) -> None:
     assert home.plan("Go to the pantry \u2014 no, the fridge \u2014 and get Grandma a yogurt."
                      ).steps[0] == "Go to the fridge"
+
+
+@pytest.mark.parametrize("text", [
+    # what would be picked is no thing's name: "the parcel and do the greeting bit", "it home",
+    # "the juice first and her the cola", "a bunch" (of what?)
+    "I go to the front door, say hello to the postman, and take the parcel. Can you do the "
+    "greeting bit at least?",
+    "I normally ask the barista for an Americano, and then bring it home to my desk. Can you do "
+    "it?",
+    "Ken wants orange juice and Mum wants cola. Give him the juice first, then her the cola.",
+    "Only if the shop has bananas, buy a bunch.",
+    # the cheddar is not where the robot went to tell Ken
+    "Tell Ken dinner's ready, then put the cheddar on the dining table.",
+])
+def test_no_plan_handles_what_is_no_thing_or_from_nowhere(home: Planner, text: str) -> None:
+    with pytest.raises(PlanError):
+        home.plan(text)
+
+
+def test_a_thing_where_the_robot_went_for_someone_when_the_place_is_said(home: Planner) -> None:
+    plan = home.plan("Go to Ken's room, tell him dinner is ready and bring me his plate.")
+    assert [c.skill for c in plan.calls] == ["go_to", "find_person", "say", "find", "pick",
+                                             "go_to", "pass"]
+
+
+def test_where_a_thing_is_said_on_without_a_pause(planner: Planner) -> None:
+    from errandbot.planner.parse.reading import read
+    assert read("search for the scissors they should be in the blue drawer").clauses == [
+        "search for the scissors in the blue drawer"]

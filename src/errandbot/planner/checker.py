@@ -482,9 +482,22 @@ class Planner:
         said_here = _names_place(instruction, start)
         stores = any(p.container is not None or p.menu is not None for p in self.world.places())
         reasons = []
+        arrived: Place | None = None
+        met = False  # the robot came here to meet someone, and has not moved on
         for went, call in self._walk(calls):
             here = went or start
-            if call.skill in {"pick", "find"} and here.symbol == self.world.start and (
+            if went is not arrived:
+                arrived, met = went, call.skill in {"find_person", "greet", "say"}
+            thing = str(call.args.get("object", ""))
+            if call.skill in {"pick", "find"} and met and went is not None and \
+                    not _names_place(instruction, went) and not re.search(
+                        rf"\b(?:his|her|their|\w+'s)\s+(?:[\w-]+\s+)?{re.escape(thing)}\b",
+                        instruction, re.IGNORECASE):
+                # "tell Ken dinner's ready, then put the cheddar on the table": not in his room
+                # (unlike "give Ken the cola and take his mug")
+                reasons.append(f"step {call.step!r}: the errand does not say where to get it "
+                               f"(the robot is at {here.name}, where it went for someone)")
+            elif call.skill in {"pick", "find"} and here.symbol == self.world.start and (
                     any(is_variable(v) for v in call.args.values()) or stores) and \
                     not said_here:
                 # "bring me @drink@", "bring me my phone": the robot would look at its dock.

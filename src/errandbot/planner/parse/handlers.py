@@ -563,7 +563,7 @@ def _put(w: Writer, c: Clause, verb: str, rest: str) -> None:
 def _find(w: Writer, c: Clause, verb: str, rest: str) -> None:
     """Look for a thing or a person."""
     concept = c.concept
-    head = c.head()
+    head = re.sub(r"^(?:me|us)\s+(?=\S)", "", c.head(), flags=re.IGNORECASE)  # "find me X"
     sought = re.search(r"\bfor\s+(?!(?:me|us)\b)(.+)$", rest, re.IGNORECASE)
     if concept == "find" and sought is not None:
         head = re.split(r"\s+(?:in|on|at|inside|near|under)\s+", sought.group(1))[0]

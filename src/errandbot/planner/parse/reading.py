@@ -428,6 +428,12 @@ _FRONTED_THERE = re.compile(
     r"^(?P<where>(?:in|on|at|inside|under|behind|beside|next to|in front of)\s+[^,]+?),?\s+"
     r"there(?:'s| is| are)\s+(?P<thing>.+)$", re.IGNORECASE)
 """Where a thing is, said first ("in the pantry there's a granola bar")."""
+_RUN_ON_WHERE = re.compile(
+    r"(?<=[a-z])\s+(?:it|they)(?:'s|'re|\s+is|\s+are|\s+should\s+be|\s+might\s+be|"
+    r"\s+must\s+be)(?:\s+(?:probably|still|usually))?\s+(?=(?:in|on|inside|under|behind|beside|"
+    r"next to|on top of)\s+(?:the|my|our|your|his|her|their)\s)", re.IGNORECASE)
+"""Where a thing is, said on without a pause after naming it ("find the scissors they should
+be in the blue drawer"): where to look, as "the scissors in the blue drawer"."""
 _POP_OVER = re.compile(
     r"^(?:pop|nip|dash|hop|zip|scoot|run)(?:\s+(?:over|down|up|out|across|round|back))?"
     r"\s+(?=(?:to|into|in to|by)\s)", re.IGNORECASE)
@@ -486,6 +492,7 @@ def _plain(text: str) -> str:
     text = _PARTICLE.sub("", text)
     text = _HEDGE.sub("", text)  # "I think I left it in the kitchen": what was said, hedged
     text = _FRONTED_THERE.sub(r"there's \g<thing> \g<where>", text)  # "in the pantry there's"
+    text = _RUN_ON_WHERE.sub(" ", text)  # "search for the scissors they should be in the drawer"
     # "let Inoue know ...", "let Ken know Mum wants him": Ken is told that Mum wants him
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}" + (
         "" if m.group("who").lower() in {"me", "us"} or re.match(

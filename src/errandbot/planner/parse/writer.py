@@ -20,6 +20,7 @@ from errandbot.planner.parse.clauses import (
     USER_PLACE,
     norm,
     strip_det,
+    verb_of,
 )
 from errandbot.template import VARIABLE
 
@@ -299,6 +300,32 @@ def is_person(text: str, places: list[str]) -> bool:
     }
 
 
+_NOT_IN_A_NAME = frozenset({"it", "them", "him", "you", "me", "us", "i", "we", "he", "she",
+                            "they", "her", "forget", "please", "do", "does", "did", "could",
+                            "would", "should"})
+"""Words no name of a thing has outside a phrase like "for her" ("the juice first and her
+the cola", "the parcel and do the greeting bit")."""
+_POSSESSIVE = frozenset({"her", "his", "their", "my", "your", "our"})
+_AMOUNTS = frozenset({"bunch", "pack", "packet", "couple", "few", "dozen", "handful", "pint",
+                      "carton", "lot", "load"})
+"""Words for how much that name no thing without "of" ("a bunch", "a dozen")."""
+
+
+def _a_thing(text: str) -> bool:
+    """Whether ``text`` can be the name of a thing: no pronoun or auxiliary outside "for her"
+    or a possessive opening ("her glasses"), and no part after "and" that opens with a verb."""
+    words = lexicon.words(text)
+    named = [w for w in words if w not in lexicon.DETERMINERS]
+    if len(named) == 1 and named[0] in _AMOUNTS:
+        return False  # "buy a bunch" after "if the shop has bananas": a bunch of what?
+    for k, word in enumerate(words):
+        if word in _NOT_IN_A_NAME and not (k == 0 and word in _POSSESSIVE) and not (
+                k and (words[k - 1] in lexicon.LOCATIVE or words[k - 1] in {"for", "to", "of",
+                                                                            "with"})):
+            return False
+    return not any(verb_of(part) is not None for part in re.split(r"\s+and\s+", text)[1:])
+
+
 class Writer:
     """Writes the steps of clauses into a ``State`` with the request's verbs."""
 
@@ -360,6 +387,8 @@ class Writer:
             return held
         if not text:
             raise Unparsed("no object")
+        if not _a_thing(text):
+            raise Unparsed("an object that is not a thing's name")  # "it home", "X and do Y"
         initials = _INITIALS.match(text)
         if initials is not None:  # "an OJ": the Orange Juice the fridge keeps
             spelled = self.spelled_out(initials.group("abbr"))
