@@ -1829,3 +1829,12 @@ def test_where_a_thing_is_said_on_without_a_pause(planner: Planner) -> None:
     from errandbot.planner.parse.reading import read
     assert read("search for the scissors they should be in the blue drawer").clauses == [
         "search for the scissors in the blue drawer"]
+
+
+@pytest.mark.parametrize("text", [
+    "Get 2 americanos from the cafe, one for me and one for Mum.",  # two people, one trip
+    "I'd like both the cheddar and the crackers on the dining table.",  # two things at once
+])
+def test_two_things_or_two_people_at_once_are_refused(home: Planner, text: str) -> None:
+    with pytest.raises(PlanError):
+        home.plan(text)

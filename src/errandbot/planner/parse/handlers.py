@@ -166,6 +166,9 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         w.emit(f"{w.verb('guide').verb} them to {dest.text}")
         w.guided(dest.text)
         return
+    if re.search(r"\bone\s+for\s+.+\band\s+(?:one|the other|another)\s+for\s", rest,
+                 re.IGNORECASE):
+        raise Unparsed("one for each of two people")  # "one for me and one for Mum"
     to = re.search(r"(?<!\bnext )(?<!\bclose )(?<!\bup )\bto\s+(.*)$", rest, re.IGNORECASE)
     recipient_text = to.group(1).strip() if to else None if re.search(
         r"\b(?:next|close) to\s", rest, re.IGNORECASE) else after(rest, "to")  # not "next to" X

@@ -302,7 +302,7 @@ def is_person(text: str, places: list[str]) -> bool:
 
 _NOT_IN_A_NAME = frozenset({"it", "them", "him", "you", "me", "us", "i", "we", "he", "she",
                             "they", "her", "forget", "please", "do", "does", "did", "could",
-                            "would", "should"})
+                            "would", "should", "both", "each", "either"})
 """Words no name of a thing has outside a phrase like "for her" ("the juice first and her
 the cola", "the parcel and do the greeting bit")."""
 _POSSESSIVE = frozenset({"her", "his", "their", "my", "your", "our"})
