@@ -1838,3 +1838,23 @@ def test_where_a_thing_is_said_on_without_a_pause(planner: Planner) -> None:
 def test_two_things_or_two_people_at_once_are_refused(home: Planner, text: str) -> None:
     with pytest.raises(PlanError):
         home.plan(text)
+
+
+@pytest.mark.parametrize(("text", "who"), [
+    ("Once the plumber arrives, show him to the bathroom.", "plumber"),
+    ("When Ken gets back, tell him there's pizza in the fridge.", "Ken"),
+])
+def test_him_after_a_condition_is_whom_it_is_about(home: Planner, text: str, who: str) -> None:
+    plan = home.plan(text)
+    assert len(plan.not_done) == 1
+    found = next(c for c in plan.calls if c.skill in {"find", "find_person"})
+    assert who in " ".join(found.args.values())
+
+
+def test_a_correction_of_the_one_place_or_time_in_a_message(planner: Planner) -> None:
+    assert planner.plan("Tell Nakanishi the meeting is at 2, sorry, at 3.").steps[-1] == \
+        "Say the meeting is at 3"
+
+
+def test_sorry_said_without_a_pause_corrects(planner: Planner) -> None:
+    assert planner.plan("Go to the base, sorry go to the fridge.").steps == ["Go to the fridge"]

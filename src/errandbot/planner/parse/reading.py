@@ -288,6 +288,10 @@ _TO_THEM = re.compile(
     re.IGNORECASE)
 """A thing taken to "him" or "her" ("Ken's book is on the table, take it up to him"): to the
 one person said so far whom the pronoun may mean."""
+_CONDITION_SUBJECT = re.compile(
+    r"^(?:when(?:ever)?|once|as soon as|after|if|until)\s+(?P<who>(?:the|a|an|my|our)\s+[\w-]+|"
+    r"(?-i:[A-Z])[\w-]+)\s+(?:is|arrives|gets|comes|wakes|'s|shows up|turns up)\b", re.IGNORECASE)
+"""Who a condition is about ("once the plumber arrives"), whom "him" after it means."""
 _SORRY = re.compile(r"^(?:(?:er+|erm|um+|uh+|oh|oops|ah)[,\s]+)*sorry(?:[,\s]+sorry)*"
                     r"(?:[,.!\s]+(?P<rest>(?!to\b|for\b|about\b|if\b|but\b).*))?$", re.IGNORECASE)
 """A lone "sorry" between two requests ("go to the base, sorry, go to the fridge"): what
@@ -683,6 +687,9 @@ def _opens_clause(piece: str) -> bool:
     text = _plain(_strip_polite(piece))
     if not text:
         return True
+    sorry = _SORRY.match(piece.strip())
+    if sorry is not None and sorry["rest"] and verb_of(_strip_polite(sorry["rest"])) is not None:
+        return True  # "go to the base, sorry go to the fridge"
     first = text.split()[0].lower().strip(",")
     if verb_of(text) is not None or first in lexicon.UNCOVERED_VERBS:
         return True
@@ -1894,9 +1901,14 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 replaced = (_moved_source(kept[-1], where_now.group("place"))
                             if where_now is not None else _replace_in(kept[-1], text, kinds))
                 told = _MESSAGE.match(_strip_polite(kept[-1]))
-                if replaced is not None and told is not None and \
-                        _TELL_WHOM.sub("", replaced) == _TELL_WHOM.sub("", kept[-1]):
-                    told = None  # "tell Kurotobi ... Sorry, I mean Nakanishi": whom, not what
+                prep = re.match(r"^(at|on|in|to|by|from|for|before|after)\s", text, re.I)
+                if replaced is not None and told is not None and (
+                        _TELL_WHOM.sub("", replaced) == _TELL_WHOM.sub("", kept[-1]) or
+                        prep is not None and len(re.findall(rf"\b{prep[1]}\s", kept[-1],
+                                                            re.IGNORECASE)) == 1):
+                    # "tell Kurotobi ... Sorry, I mean Nakanishi": whom, not what; "the meeting
+                    # is at 2, sorry, at 3": the one "at" of the message
+                    told = None
                 if told is not None or re.fullmatch(
                         r"(?:just\s+)?(?:one|two|three|four|five|six|a couple|a few|\d+)"
                         r"(?:\s+of (?:them|those))?", text, re.IGNORECASE):
@@ -2004,6 +2016,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.changed = True
             if not action:
                 conditioned_at = i
+                who = _CONDITION_SUBJECT.match(condition)
+                if who is not None and i < len(pieces) and (
+                        lexicon.names_person(who["who"]) or who["who"][0].isupper()):
+                    # "once the plumber arrives, show him to the bathroom": him is the plumber
+                    pieces[i] = re.sub(r"\b(?:him|her|them)\b", who["who"], pieces[i], count=1)
                 continue
             text = action
         verb = _uncovered(text)
