@@ -1858,3 +1858,69 @@ def test_a_correction_of_the_one_place_or_time_in_a_message(planner: Planner) ->
 
 def test_sorry_said_without_a_pause_corrects(planner: Planner) -> None:
     assert planner.plan("Go to the base, sorry go to the fridge.").steps == ["Go to the fridge"]
+
+
+@pytest.mark.parametrize(("text", "listed"), [
+    ("Bring me a drink from the fridge but not coffee.", "not coffee"),
+    ("Bring me a drink, not a coffee.", "not a coffee"),
+])
+def test_not_one_of_a_kind_is_named_as_not_checked(planner: Planner, text: str,
+                                                   listed: str) -> None:
+    assert [d.text for d in planner.plan(text).not_done] == [listed]
+
+
+def test_not_after_a_named_thing_only_says_which(planner: Planner) -> None:
+    assert planner.plan("Bring me the Boss from the fridge, not the Georgia.").not_done == []
+
+
+@pytest.mark.parametrize(("text", "first", "second"), [
+    ("Get me a croissant at the cafe; if they're out, get a muffin.", "Buy the croissant",
+     "if they're out, get a muffin"),
+    ("Bring me the cola; if there isn't any, bring me the juice.", "Pick the cola",
+     "if there isn't any, bring me the juice"),
+])
+def test_a_second_choice_is_named_not_done_as_well(home: Planner, text: str, first: str,
+                                                    second: str) -> None:
+    plan = home.plan(text)
+    assert first in plan.steps and [d.text for d in plan.not_done] == [second]
+    assert sum(c.skill == "pass" for c in plan.calls) == 1
+
+
+@pytest.mark.parametrize("text", [
+    "Tell Nakanishi at 4:30 that the meeting moved to 5.",  # said now, not at 4:30
+    "Tell Inoue Inaba is looking for her. Then bring him a coffee.",  # him: Inoue or Inaba?
+])
+def test_when_to_tell_or_whom_him_means_is_refused(planner: Planner, text: str) -> None:
+    with pytest.raises(PlanError):
+        planner.plan(text)
+
+
+def test_him_is_not_the_grandmother_just_told(home: Planner) -> None:
+    with pytest.raises(PlanError):
+        home.plan("Tell Grandma Ken is coming down. Then bring him a cola.")
+
+
+@pytest.mark.parametrize(("text", "steps"), [
+    ("Check the living room for Ken's phone.", ["Go to the living room", "Find Ken's phone"]),
+    ("Check the pantry and tell me what's in there.",
+     ["Go to the pantry", "Observe the pantry", "Go to the @user@", "Say what it is"]),
+    ("Just bring me the crackers, nothing else.",
+     ["Go to the pantry", "Find the crackers", "Pick the crackers", "Go to the @user@", "Pass"]),
+    ("To do: 1) buy bread 2) put it on the counter",
+     ["Go to the corner shop", "Buy bread", "Go to the counter", "Place it"]),
+    ("grab me a latte frm the cafe ty",
+     ["Go to the cafe", "Buy the latte", "Go to the @user@", "Pass"]),
+])
+def test_looks_lists_and_text_speak(home: Planner, text: str, steps: list[str]) -> None:
+    assert home.plan(text).steps == steps
+
+
+@pytest.mark.parametrize("text", [
+    "Bring me the crackers, only the crackers.",
+    "Bring me some snacks except crisps.",
+    "Bring me a cola or an orange juice, whichever is colder.",
+    "Get me a latte, or a flat white if they're out of lattes.",
+])
+def test_no_thing_is_named_with_words_of_choice(home: Planner, text: str) -> None:
+    with pytest.raises(PlanError):
+        home.plan(text)

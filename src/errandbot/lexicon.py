@@ -102,11 +102,18 @@ TIME = re.compile(
     r"|[,\s]+(?:later|tomorrow|tonight|this (?:morning|afternoon|evening)|in (?:an|a|\d+|"
     r"one|two|three|five|ten|fifteen|twenty|thirty|a few|half an) "
     r"(?:hour|hours|minutes?)|at \d{1,2}(?::\d\d)? ?(?:[ap]m|o'clock)|on (?:monday|tuesday|"
-    r"wednesday|thursday|friday|saturday|sunday)|(?:after|before) (?:breakfast|lunch|dinner|"
-    r"supper|work|school|the meeting))$",
+    r"wednesday|thursday|friday|saturday|sunday)|at \d{1,2}:\d\d|(?:after|before|by|until|no "
+    r"later than) (?:breakfast|lunch|dinner|supper|work|school|the meeting|noon|midday|"
+    r"\d{1,2}(?::\d\d)?(?: ?[ap]m| o'clock)?|(?:one|two|three|four|five|six|seven|eight|"
+    r"nine|ten|eleven|twelve)(?: ?[ap]m| o'clock)?))$",
     re.IGNORECASE,
 )
 """A time the errand is for ("tomorrow, bring me ..."): the robot acts now, so it is not done."""
+
+TEXT_SPEAK = {"frm": "from", "b4": "before", "ur": "your", "thru": "through", "sum": "some",
+              "2day": "today", "2nite": "tonight", "tmrw": "tomorrow", "tmr": "tomorrow",
+              "abt": "about", "w/": "with", "bc": "because", "cuz": "because", "coz": "because"}
+"""Words as typed in a text message ("a latte frm the cafe"), and the words they stand for."""
 
 TITLES = frozenset({"mr", "mrs", "ms", "miss", "mister", "dr", "prof", "professor", "sir",
                     "madam", "madame", "san", "sensei"})
@@ -195,6 +202,7 @@ POLITE_ENDINGS = re.compile(
     r"when you have a (?:moment|minute|sec|second)|if you have a (?:moment|minute|sec|second)|"
     r"if you can|if you could|if possible|if you don't mind|when you can|when you have time|"
     r"(?:when|once|whenever) you(?:'re| are) (?:done|finished|free|ready)|"
+    r"(?:and )?nothing else|"
     r"right now|right away|at once|asap|now|robot|ok|okay|would you|will you|could you|can you|"
     r"yeah|alright)$",
     re.IGNORECASE,

@@ -202,9 +202,10 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         # "give him @drink@", "bring Mum a sparkling water": the first object is who gets it
         given_to = given.group("who")
         if given_to.lower() in _PERSON_PRONOUNS:
-            if w.state.person is None:
+            meant = w.person_meant(given_to)
+            if meant is None:
                 raise Unparsed("a pronoun for nobody")
-            given_to = w.state.person
+            given_to = meant
         head = given.group("obj")
     several = [h.strip() for h in re.split(r"\s+and\s+", head)] if " and " in head else []
     items = several if several and all(
@@ -223,6 +224,20 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
                     raise Unparsed("where to get it is not said")  # "a yogurt and a spoon"
                 w.go(w.state.got_at)  # "@drink@ and @drink2@": the next from where the last was
         _pick_and_pass(w, c, concept, verb, item, src, dest, to_me, given_to, recipient_text)
+
+
+def _names_someone(message: str, hearers: list[str]) -> list[str]:
+    """Whom ``message`` names besides ``hearers`` (a capitalised name, or a word for a person:
+    "Ken is coming down", "the plumber is here")."""
+    heard = {lexicon.person_key(h) for h in hearers}
+    named = []
+    for word in re.findall(r"[A-Za-z][\w-]*", message):
+        if word in lexicon.NOT_NAMES or lexicon.person_key(word) in heard:
+            continue
+        if (word[0].isupper() and word.lower() not in lexicon.FUNCTION_WORDS and
+                verb_of(word) is None) or word.lower() in lexicon.PERSON_NOUNS:
+            named.append(word)
+    return named
 
 
 _HANDED_ON = re.compile(r"^(?:put|place|set|leave|drop|give|deliver|hand|bring|take|carry|"
@@ -377,6 +392,11 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if what is not None:
         where = c.place("on", "in", "at", "inside")
         thing = what.group("what")
+        looked = w.state.steps and w.state.steps[-1].startswith(w.verb("observe").verb)
+        if looked and re.fullmatch(r"(?:(?:in|on|inside)\s+)?(?:there|it|them|inside)", thing,
+                                   re.IGNORECASE):
+            w.report("what it is")  # "check the pantry and tell me what's in there"
+            return
         if where is not None:
             thing = re.sub(rf"\s+(?:on|in|at|inside)\s+{re.escape(where.text)}.*$", "", thing,
                            flags=re.IGNORECASE)
@@ -437,6 +457,7 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 if person.lower() not in _EVERYONE:  # "tell everyone ...": whoever is here
                     w.find_person(person)
                 w.emit(f"{w.verb('say').verb} {message}")
+            w.state.others_said = _names_someone(message, people)
             return
     # "say the time to the person by the window", "tell Suzuki hello".
     m = re.match(r"^(?P<say>.+?) to (?P<who>.+?)(?: (?P<why>(?:for|about) .+))?$", rest,
@@ -753,9 +774,10 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
         # "buy Inaba a sandwich": for Inaba, handed to her (by the next clause, if it says how)
         recipient = None if _HANDED_ON.match(w.state.next) else bought_for["who"]
         if recipient is not None and recipient.lower() in {"him", "her", "them"}:
-            if w.state.person is None:
+            meant = w.person_meant(recipient)
+            if meant is None:
                 raise Unparsed("a pronoun for nobody")
-            recipient = w.state.person
+            recipient = meant
         head = bought_for["thing"]
     if for_whom is not None and is_person(for_whom.group("who"), w.places) and \
             for_whom.group("who").lower() not in _ME:

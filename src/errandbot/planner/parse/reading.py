@@ -30,6 +30,9 @@ Kinds = Callable[[str], "str | None"]
 a name ("name": "Sally", or "Beer" at the start of a note) or neither (None)."""
 _CONDITION_REASON = "the robot cannot act on conditions; it would do the rest regardless"
 _LATER_REASON = "the robot does it now; it cannot wait for a time"
+_SECOND_CHOICE = ("a second choice if the first is not there: the robot cannot check first; "
+                  "it does the first only")
+_NOT_CHECKED = "the robot takes one of the kind; it cannot make sure it is not that one"
 _PIECES = re.compile(
     r"(\s*(?:[.!?;]+(?:\s+|$)|:\s+|,\s*and then\s+|,\s*then\s+|,\s*and\s+|,\s*but\s+|,\s*or\s+|"
     r"\s+and then\s+|\s+and\s+|\s+then\s+|\s+but\s+|\s+after that\s*,?\s*|"
@@ -288,10 +291,23 @@ _TO_THEM = re.compile(
     re.IGNORECASE)
 """A thing taken to "him" or "her" ("Ken's book is on the table, take it up to him"): to the
 one person said so far whom the pronoun may mean."""
+_FALLBACK = re.compile(
+    r"^(?:if not|if (?:they|it|that|those)(?:'re| are|'s| is)? (?:out|sold out|gone|not there|"
+    r"none left|empty|finished)|if (?:they|you) (?:don't|do not|can't|cannot) (?:have|find|get)|"
+    r"if (?:there's|there is|there are) (?:none|no\b)|if there (?:isn't|aren't|is not|are not)|"
+    r"if (?:it|they)(?:'s| is|'re| are) not (?:there|in)|if (?:it|that) doesn't work)",
+    re.IGNORECASE)
+"""A condition that the first choice is not there ("if they're out"): what follows is a second
+choice, not a second errand."""
 _CONDITION_SUBJECT = re.compile(
     r"^(?:when(?:ever)?|once|as soon as|after|if|until)\s+(?P<who>(?:the|a|an|my|our)\s+[\w-]+|"
     r"(?-i:[A-Z])[\w-]+)\s+(?:is|arrives|gets|comes|wakes|'s|shows up|turns up)\b", re.IGNORECASE)
 """Who a condition is about ("once the plumber arrives"), whom "him" after it means."""
+_TEXT_SPEAK = re.compile(r"(?<![\w@'-])(?:" + "|".join(re.escape(w) for w in lexicon.TEXT_SPEAK)
+                         + r")(?![\w@'-])", re.IGNORECASE)
+_TOLD_WHEN = re.compile(r"^(?:tell|remind|ask|warn)\s+(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|"
+                        r"Ms\.?)\s+)?\S+\s+(?P<rest>.+)$", re.IGNORECASE)
+"""Whom to tell, then the rest, which may open with when ("tell Ken at 4:30 that ...")."""
 _SORRY = re.compile(r"^(?:(?:er+|erm|um+|uh+|oh|oops|ah)[,\s]+)*sorry(?:[,\s]+sorry)*"
                     r"(?:[,.!\s]+(?P<rest>(?!to\b|for\b|about\b|if\b|but\b).*))?$", re.IGNORECASE)
 """A lone "sorry" between two requests ("go to the base, sorry, go to the fridge"): what
@@ -432,6 +448,12 @@ _FRONTED_THERE = re.compile(
     r"^(?P<where>(?:in|on|at|inside|under|behind|beside|next to|in front of)\s+[^,]+?),?\s+"
     r"there(?:'s| is| are)\s+(?P<thing>.+)$", re.IGNORECASE)
 """Where a thing is, said first ("in the pantry there's a granola bar")."""
+_CHECK_FOR = re.compile(
+    r"^(?:just\s+)?(?:check|search)\s+(?P<place>(?:the|my|our|his|her|their|"
+    r"(?-i:[A-Z])[\w-]+'s)\s+[\w -]+?)\s+for\s+(?P<thing>(?!(?:me|us|you|him|her|them)\b)"
+    r"(?:the|my|our|his|her|their|a|an|any|some|(?-i:[A-Z])[\w-]+'s)\s+.+)$", re.IGNORECASE)
+"""A place searched for a thing ("check the living room for Ken's phone"): a look for it
+there."""
 _RUN_ON_WHERE = re.compile(
     r"(?<=[a-z])\s+(?:it|they)(?:'s|'re|\s+is|\s+are|\s+should\s+be|\s+might\s+be|"
     r"\s+must\s+be)(?:\s+(?:probably|still|usually))?\s+(?=(?:in|on|inside|under|behind|beside|"
@@ -497,6 +519,7 @@ def _plain(text: str) -> str:
     text = _HEDGE.sub("", text)  # "I think I left it in the kitchen": what was said, hedged
     text = _FRONTED_THERE.sub(r"there's \g<thing> \g<where>", text)  # "in the pantry there's"
     text = _RUN_ON_WHERE.sub(" ", text)  # "search for the scissors they should be in the drawer"
+    text = _CHECK_FOR.sub(r"look for \g<thing> at \g<place>", text)  # "check X for Y"
     # "let Inoue know ...", "let Ken know Mum wants him": Ken is told that Mum wants him
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}" + (
         "" if m.group("who").lower() in {"me", "us"} or re.match(
@@ -973,6 +996,15 @@ def _same_kind_of_clause(kept: list[str], text: str) -> int:
     return -1
 
 
+def _open_choice(clause: str) -> bool:
+    """Whether ``clause`` leaves the robot to take any one of a kind ("a drink", "some
+    snacks"), which a "not X" after it narrows; not ``@drink@``, which the person picks."""
+    thing = _object_of(clause)
+    return thing is not None and VARIABLE.search(thing) is None and re.match(
+        r"^(?:(?:me|us|him|her|them|(?-i:[A-Z])[\w-]+)\s+)?(?:a|an|some|any|something|"
+        r"anything)\b", thing, re.IGNORECASE) is not None
+
+
 def _object_of(clause: str) -> str | None:
     """The thing a clause acts on ("give me @drink@ from the fridge" -> "@drink@")."""
     found = verb_of(clause)
@@ -1318,6 +1350,9 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     plain = re.sub(r"(?:(?<=\byou)|(?<=\bplease))\s*(?:\.{2,}|\u2026)\s*(?=[a-z])|"
                    r"\s*(?:\.{2,}|\u2026)\s*(?=(?:that|and that)\s)", " ", plain,
                    flags=re.IGNORECASE)  # "Tell Mum... that", "could you... let him know"
+    plain = _TEXT_SPEAK.sub(lambda m: lexicon.TEXT_SPEAK[m.group(0).lower()], plain)
+    # "1) buy bread 2) put it away": a list on one line
+    plain = re.sub(r"^\d{1,2}\)\s+", "", re.sub(r"(?<=\S)\s+\d{1,2}\)\s+(?=\S)", "; ", plain))
     plain = _IDENTIFIER.sub(r"\1 \2", plain)  # "go_to the desk and hand_over", as typed in a lab
     plain = _HANDOVER.sub("hand it over", plain)  # "then do the handover"
     plain = re.sub(r"(?<=\s)4(?=\s+(?:me|us|him|her|them)\b)", "for", plain)  # "a tea 4 me"
@@ -1557,6 +1592,14 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.not_done.append(NotDone(text, _LATER_REASON))  # "Tomorrow, bring me ..."
             reading.changed = True
             continue
+        told_when = _TOLD_WHEN.match(text)
+        said_when = lexicon.TIME.match(told_when["rest"]) if told_when is not None else None
+        if told_when is not None and said_when is not None and re.match(
+                r"(?:that|to|about)\s", told_when["rest"][said_when.end():]):
+            # "tell Nakanishi at 4:30 that ...": said now, it would be another errand
+            reading.not_done.append(NotDone(text, _LATER_REASON))
+            reading.changed = True
+            continue
         if when is not None and verb_of(text[when.end():] if when.start() == 0 else text):
             # "at 3 pm bring her a green tea": done now it would be another errand than asked
             reading.not_done.append(NotDone(text, _LATER_REASON))
@@ -1740,6 +1783,9 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             released += variables_in(gone.group("gone"))
             text = (text[: gone.start()] + text[gone.end():]).strip(" ,")
             reading.changed = True
+            if _open_choice(text) and re.match(r"\s*,?\s*but not", gone.group(0), re.I):
+                # "a drink from the fridge but not coffee": which drink is left to the robot
+                reading.not_done.append(NotDone(f"not {gone.group('gone')}", _NOT_CHECKED))
         if text.lower() in _HOLD_ON and i < len(pieces) and (
                 lexicon.CORRECTION.match(pieces[i]) or lexicon.NEGATION.match(pieces[i]) or
                 re.match(r"^not\b", pieces[i], re.IGNORECASE)):
@@ -1764,6 +1810,12 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             released += variables_in(old_part)
             kept[-1] = kept[-1][: at.start()] + new_part + kept[-1][at.end():]
             negated_last = False
+            continue
+        if re.match(r"^not\s", text, re.IGNORECASE) and kept and _open_choice(kept[-1]) and \
+                verb_of(text[4:]) is None and (i == len(pieces) or _opens_clause(pieces[i])):
+            # "bring me a drink, not a coffee": which drink is left to the robot
+            reading.not_done.append(NotDone(text, _NOT_CHECKED))
+            reading.changed = True
             continue
         if re.match(r"^instead of\b", text, re.IGNORECASE) or lexicon.NEGATION.match(text) or \
                 re.match(r"^not\b", text, re.IGNORECASE):
@@ -2014,6 +2066,15 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             action, condition = cond
             reading.not_done.append(NotDone(condition, _CONDITION_REASON))
             reading.changed = True
+            if not action and _FALLBACK.match(condition) and kept and i < len(pieces) and \
+                    verb_of(_strip_polite(pieces[i])) is not None:
+                # "get me a croissant; if they're out, get a muffin": a second choice, which
+                # the robot cannot weigh; it does the first only
+                reading.not_done[-1] = NotDone(f"{condition}, {pieces[i].strip(' ,.')}",
+                                               _SECOND_CHOICE)
+                released += variables_in(pieces[i])
+                i += 1
+                continue
             if not action:
                 conditioned_at = i
                 who = _CONDITION_SUBJECT.match(condition)

@@ -61,6 +61,9 @@ class State:
     context: tuple[str, str | None] | None = None
     moved: dict[str, str] = field(default_factory=dict)
     """People the plan took elsewhere (guided), by name, to where they are now."""
+    others_said: list[str] = field(default_factory=list)
+    """Whom the last message named besides its hearer ("tell Grandma Ken is coming"): a "him"
+    after it may mean either."""
 
 
 def _singular(word: str) -> str:
@@ -302,7 +305,9 @@ def is_person(text: str, places: list[str]) -> bool:
 
 _NOT_IN_A_NAME = frozenset({"it", "them", "him", "you", "me", "us", "i", "we", "he", "she",
                             "they", "her", "forget", "please", "do", "does", "did", "could",
-                            "would", "should", "both", "each", "either"})
+                            "would", "should", "both", "each", "either", "only", "except",
+                            "else", "whichever", "whatever", "everyone", "everybody", "anyone",
+                            "nothing", "though", "usual", "frm", "instead"})
 """Words no name of a thing has outside a phrase like "for her" ("the juice first and her
 the cola", "the parcel and do the greeting bit")."""
 _POSSESSIVE = frozenset({"her", "his", "their", "my", "your", "our"})
@@ -323,6 +328,8 @@ def _a_thing(text: str) -> bool:
                 k and (words[k - 1] in lexicon.LOCATIVE or words[k - 1] in {"for", "to", "of",
                                                                             "with"})):
             return False
+    if re.search(r"\band\s+or\b|(?:^|\s)\d+[.)](?:\s|$)", text):
+        return False  # "the latte and or a flat white", "bread 2)" from "1) ... 2) ..."
     return not any(verb_of(part) is not None for part in re.split(r"\s+and\s+", text)[1:])
 
 
@@ -387,6 +394,7 @@ class Writer:
             return held
         if not text:
             raise Unparsed("no object")
+        text = re.sub(r"^(?:just|only)\s+(?=\S)", "", text, flags=re.IGNORECASE)  # "just the milk"
         if not _a_thing(text):
             raise Unparsed("an object that is not a thing's name")  # "it home", "X and do Y"
         initials = _INITIALS.match(text)
@@ -409,6 +417,16 @@ class Writer:
             return thing
         return f"the {strip_det(thing)}"
 
+    def person_meant(self, pronoun: str) -> str | None:
+        """The person found last, whom ``pronoun`` stands for; Unparsed when it may not be
+        them ("her" for Ken) or when the message said to them named someone else."""
+        person = self.state.person
+        if person is not None and pronoun.lower() in {"him", "her", "he", "she"} and (
+                not lexicon.may_be(pronoun, person) or
+                any(lexicon.may_be(pronoun, other) for other in self.state.others_said)):
+            raise Unparsed("whom the pronoun means")  # "tell Grandma Ken is up; bring him ..."
+        return person
+
     def find_person(self, who: str | None) -> None:
         """Find a person here, unless they were just found."""
         if who is None:
@@ -417,6 +435,7 @@ class Writer:
         if low in _ME:
             return
         if low in _PERSON_PRONOUNS:
+            self.person_meant(low)
             if self.state.person is None or self.state.person_here:
                 if self.state.person is None and low not in {"the person", "this person",
                                                              "that person"}:
@@ -441,6 +460,8 @@ class Writer:
             self.emit(f"{action.verb.split()[0]} the {desc}")  # "Find the waiter"
         else:
             self.emit(f"{action.verb} {desc}")
+        if lexicon.person_key(who) != lexicon.person_key(self.state.person or ""):
+            self.state.others_said = []
         self.state.person = who
         self.state.person_here = True
         if self.state.here is not None and key and key not in self.state.moved:
