@@ -241,3 +241,95 @@ def test_prices_under_items_follow_the_grid() -> None:
     assert [(e["item"], e["price"]) for e in entries] == [
         ("Family Size", None), ("Cola Zero", "¥130"), ("Green Tea", "¥140"),
         ("Ginger Ale", "¥150")]
+
+
+def test_neighbouring_tags_each_over_its_price_are_two_names() -> None:
+    """Two shelf tags side by side, their names read as two lines a word space apart: each
+    stands over a price of its own, so they are two labels, not one name; a name cut in two
+    over one price is still joined."""
+    lines = [TextBox("Wasabi Peas", 0.99, (676, 528, 835, 565)),
+             TextBox("Shrimp Chips", 0.99, (858, 530, 1017, 567)),
+             TextBox("¥210", 0.99, (756, 570, 838, 611)),
+             TextBox("¥232", 0.99, (952, 584, 1021, 621)),
+             TextBox("Gummy", 0.99, (100, 800, 200, 840)),
+             TextBox("Bears", 0.99, (215, 800, 310, 840)),
+             TextBox("¥300", 0.99, (230, 860, 300, 900))]
+    entries, _ = group_entries(lines)
+    assert [(e["item"], e["price"]) for e in entries] == [
+        ("Wasabi Peas", "¥210"), ("Shrimp Chips", "¥232"), ("Gummy Bears", "¥300")]
+
+
+def _slanted(text: str, quad: tuple[tuple[float, float], ...]) -> TextBox:
+    """A line read as a slightly slanted rectangle, with its box."""
+    xs, ys = [p[0] for p in quad], [p[1] for p in quad]
+    return TextBox(text, 1.0, (int(min(xs)), int(min(ys)), int(max(xs)), int(max(ys))),
+                   quad)  # type: ignore[arg-type]
+
+
+def test_a_price_beside_a_labels_second_line_is_that_labels() -> None:
+    """Tags with a two-line name and the price at the tag's lower right, beside the second
+    line: "¥470" stands after "Bar" (under the longer "Chocolate"), so it is Chocolate Bar's,
+    not the price before "Sesame Crackers"."""
+    lines = [TextBox("Milk", 1.0, (119, 804, 194, 839)),
+             _slanted("Candy", ((120, 829), (207, 832), (206, 873), (119, 870))),
+             _slanted("260円", ((206, 843), (298, 849), (295, 893), (204, 888))),
+             _slanted("Chocolate", ((314, 804), (453, 807), (452, 841), (313, 838))),
+             TextBox("Bar", 1.0, (313, 834, 370, 868)),
+             TextBox("470円", 1.0, (398, 849, 487, 890)),
+             TextBox("Sesame", 1.0, (506, 807, 601, 838)),
+             TextBox("Crackers", 1.0, (505, 833, 629, 867)),
+             TextBox("436円", 1.0, (601, 855, 678, 891)),
+             TextBox("Egg", 1.0, (697, 806, 755, 843)),
+             TextBox("Sandwich", 1.0, (698, 833, 822, 867)),
+             TextBox("320円", 1.0, (796, 855, 870, 890))]
+    entries, _ = group_entries(lines)
+    assert [(e["item"], e["price"]) for e in entries] == [
+        ("Milk Candy", "¥260"), ("Chocolate Bar", "¥470"), ("Sesame Crackers", "¥436"),
+        ("Egg Sandwich", "¥320")]
+
+
+def test_a_short_name_set_large_takes_the_price_under_it_like_its_row() -> None:
+    """Can labels fitted to their width: "Cider" measures larger than the names beside it, yet
+    its price button stands under it as the others stand under theirs, so it is an item, not a
+    heading; a large word printed high on a product over another button is not."""
+    lines = [TextBox("Jasmine Tea", 1.0, (173, 170, 318, 201)),
+             TextBox("Cider", 1.0, (409, 164, 500, 211)),
+             TextBox("Orange Juice", 1.0, (585, 168, 727, 200)),
+             TextBox("COLD", 1.0, (428, 303, 487, 325)),
+             TextBox("Barley Tea", 1.0, (790, 170, 908, 201)),
+             TextBox("Big Deal", 1.0, (990, 40, 1140, 90)),
+             TextBox("¥170", 0.9, (215, 342, 296, 378)),
+             TextBox("¥220", 0.9, (418, 342, 501, 378)),
+             TextBox("¥150", 0.9, (623, 342, 707, 378)),
+             TextBox("¥120", 0.9, (828, 342, 911, 378)),
+             TextBox("¥300", 0.9, (1030, 342, 1111, 378))]
+    checked = check_answer(answer_from(lines, FOOD), MENU_KEYS)
+    assert _choosable(checked) == [("Jasmine Tea", "¥170"), ("Cider", "¥220"),
+                                   ("Orange Juice", "¥150"), ("Barley Tea", "¥120")]
+
+
+def test_a_labels_line_read_with_its_price_is_offered_unsure() -> None:
+    """The detector read a tag's second line with the price set lower beside it as one thick
+    line ("Cookies￥404" under "Butter"): the label is not stacked, and the priced piece is not
+    offered as read; the tag beside it, read line by line, is."""
+    lines = [TextBox("Butter", 1.0, (219, 735, 309, 767)),
+             TextBox("Cookies￥404", 0.96, (211, 756, 391, 821)),
+             TextBox("Wasabi", 1.0, (404, 736, 501, 766)),
+             TextBox("Peas", 1.0, (403, 766, 471, 796)),
+             TextBox("¥280", 0.93, (492, 778, 570, 816))]
+    checked = check_answer(answer_from(lines, FOOD, unsure_names(lines)), MENU_KEYS)
+    assert _choosable(checked) == [("Wasabi Peas", "¥280")]
+    assert any(o.item == "Cookies" and o.reason == UNSURE_REASON for o in checked)
+
+
+def test_a_word_split_with_a_small_letter_inside_a_name_is_offered_unsure() -> None:
+    """"Ins tant Noodles": a word starting small between capitalised words is a word the
+    recognizer cut in two; title case leaves short words such as "and" or "no" small."""
+    rows = ["Ins tant Noodles", "Fish and Chips", "Kinoko no Yama", "Cup Ramen"]
+    lines = [TextBox(f"{name} ¥{420 + 10 * k}", 0.99, (100, 100 + 60 * k, 520, 140 + 60 * k))
+             for k, name in enumerate(rows)]
+    checked = check_answer(answer_from(lines, FOOD), MENU_KEYS)
+    assert [(o.item, o.verified) for o in checked] == [
+        ("Ins tant Noodles", False), ("Fish and Chips", True), ("Kinoko no Yama", True),
+        ("Cup Ramen", True)]
+    assert checked[0].reason == ODD_CASE_REASON

@@ -311,10 +311,9 @@ def _initial(text: str) -> str | None:
     return first if first.isupper() or first.islower() else None
 
 
-_SMALL_WORDS = frozenset(
-    "a an and the of with in on or n to de la le les au aux du des di del al con y e et en"
-    " von van".split())
-"""Words that title case leaves small ("Fish and Chips", "Chili con Carne")."""
+_SMALL_WORDS = frozenset("with from over into avec alla dell della".split())
+"""Longer words that title case leaves small; any word of up to three letters may be one too
+("Fish and Chips", "Chili con Carne", "Kinoko no Yama")."""
 
 
 def _odd_case(text: str, capitalised: bool) -> bool:
@@ -326,7 +325,8 @@ def _odd_case(text: str, capitalised: bool) -> bool:
     words = text.split()
     for k, word in enumerate(words):
         first = _initial(word)
-        if first is None or not first.islower() or (k > 0 and word.casefold() in _SMALL_WORDS):
+        small = len(word) <= 3 or word.casefold() in _SMALL_WORDS
+        if first is None or not first.islower() or (k > 0 and small):
             continue
         if (k == 0 and capitalised) or any(
                 (_initial(later) or "a").isupper() for later in words[k + 1:]):

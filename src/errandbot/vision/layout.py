@@ -136,8 +136,6 @@ class Segment:
     """A price read as a bare number ("980"), without a currency sign."""
     variant: str | None = None
     """The size a price is for, printed before it ("S ¥300 M ¥350 L ¥400"), if any."""
-    with_price: bool = False
-    """A name piece read on one OCR line together with a price."""
 
     @property
     def lines(self) -> tuple[Segment, ...]:
@@ -228,18 +226,10 @@ def split_line(line: TextBox) -> list[Segment]:
         piece = part(number, cursor + bare.start("number"), cursor + bare.end("number"), True)
         piece.text, piece.bare = normalize_price(number), True
         segs.append(piece)
-        return _mark_with_price(segs)
+        return segs
     rest = clean_name(rest)
     if _letter_count(rest) >= 2:
         segs.append(part(rest, cursor, len(text), False))
-    return _mark_with_price(segs)
-
-
-def _mark_with_price(segs: list[Segment]) -> list[Segment]:
-    """Mark the name pieces of a line that also holds a price (``Segment.with_price``)."""
-    if any(seg.price for seg in segs):
-        for seg in segs:
-            seg.with_price = not seg.price
     return segs
 
 
@@ -473,32 +463,31 @@ def stack_labels(segs: list[Segment]) -> list[Segment]:
     return blocks + prices
 
 
-MERGED_THICK = 1.25
-"""A name read on one line with a price, this many times as thick as its label's line next to
-it, was read together with more than its own line."""
-
-
-def merged_reads(segs: list[Segment]) -> list[Segment]:
-    """Name pieces the detector read on one line with a price set lower or higher beside them
-    (the label's second line and its tag's price, "Cracker ¥460" under "Sesame"): such a line
-    is clearly thicker than the label's other line right above or below it in its column
-    (``MERGED_THICK``; a line height or so apart, both set as names, the other without a price
-    of its own), so the label was not stacked, and its reading is doubtful ("Cracker" for
-    "Crackers"): these are for offering as unsure, not as read."""
+def unstacked_parts(segs: list[Segment]) -> list[Segment]:
+    """Priced name lines standing where the next line of a label would (right under an unpriced
+    name line in its column, a line height or so down, both set as names, in one font size by
+    their widths: a heading is set larger) that were not stacked with it only because their
+    lines measure clearly different in thickness: the
+    detector read one with more than its own line (a tag's second line together with the price
+    set lower beside it, "Cracker ¥460" under "Sesame") or cut a box short. The priced line
+    is then offered alone, and it may be only the end of the label ("Candy" of "Milk Candy")
+    or misread ("Cracker" for "Crackers"): for offering as unsure. (A priced first line with
+    an unpriced one under it is joined by the reader as a wrapped name.)"""
     names = [s for s in segs if not s.price]
+    priced = assign_prices(names, [s for s in segs if s.price])
     found = []
-    for seg in names:
-        if not seg.with_price or not _capitalised(seg.text):
+    for i, seg in enumerate(names):
+        if i not in priced or not _capitalised(seg.text):
             continue
-        for other in names:
-            if other is seg or other.with_price or not _capitalised(other.text):
+        for j, upper in enumerate(names):
+            if j in priced or upper is seg or not _capitalised(upper.text):
                 continue
-            upper, lower = (other, seg) if other.center[1] < seg.center[1] else (seg, other)
-            thin = min(seg.thickness, other.thickness)
-            step = line_step(upper.lines[-1], lower.lines[0])
-            if (seg.thickness >= MERGED_THICK * other.thickness
-                    and STACK_MIN * thin <= step <= STACK_STEP * thin
-                    and same_column(upper.lines[-1].box, lower.lines[0].box)):
+            top, bottom = upper.lines[-1], seg.lines[0]
+            thin = min(top.thickness, bottom.thickness)
+            ratio = bottom.thickness / max(1.0, top.thickness)
+            if (not 0.8 <= ratio <= 1.25 and 0.8 <= seg.size / max(1.0, upper.size) <= 1.25
+                    and STACK_MIN * thin <= line_step(top, bottom) <= STACK_STEP * thin
+                    and same_column(top.box, bottom.box)):
                 found.append(seg)
                 break
     return found
@@ -601,13 +590,14 @@ def _beside(seg: Segment, price: Segment) -> bool:
 
 def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int, str],
                   used: set[int]) -> None:
-    """A price with no name on its row near it (``ROW_REACH``) goes to an unpriced name above it, the price
-    overlapping the name's width or starting within three line heights after it (a price button
-    under a can, the price under the name on a shelf tag): the best-aligned pairs first (the
-    price under the name (its middle anywhere over the name, not only right of the name's
-    middle) or starting closest after it, one standing before the name only after those; then
-    the shorter step), so a price under one can is not taken by its neighbour. A
-    badge ("HOT") or a line set larger than names are (a heading) never takes one, nothing
+    """A price with no name on its row near it (``ROW_REACH``) goes to an unpriced name above
+    it, the price overlapping the name's width or starting within three line heights after it
+    (a price button under a can, the price under the name on a shelf tag): the best-aligned
+    pairs first (the price under the name (its middle anywhere over the name, not only right of
+    the name's middle) or starting closest after it, one standing before the name only after
+    those; then the shorter step), so a price under one can is not taken by its neighbour. A
+    badge ("HOT") never takes one, a line set larger than names are (a heading) only as its
+    row's labels do (``_large_in_row``), nothing
     already priced may stand between, and where three or more are paired, one much further
     below its name than the others is dropped (``GRID_SLACK``)."""
     if not names:

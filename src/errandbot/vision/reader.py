@@ -47,12 +47,12 @@ from errandbot.vision.layout import (
     assign_prices,
     assign_sizes,
     line_step,
-    merged_reads,
     orphan_prices,
     quad_of,
     same_column,
     segments,
     share_row,
+    unstacked_parts,
 )
 
 __all__ = ["NOTHING_READ", "ReaderVision", "answer_from", "answer_text", "group_entries",
@@ -461,10 +461,10 @@ recognizer's doubtful readings are where its misreadings are ("Butter Cokkes", 0
 
 
 def unsure_names(lines: list[TextBox]) -> list[Box]:
-    """The regions of names (a label's lines joined) read with low confidence, or read on one
-    line with a price and more of the label (``layout.merged_reads``)."""
+    """The regions of names (a label's lines joined) read with low confidence, or read
+    beside a label's other line but not stacked with it (``layout.unstacked_parts``)."""
     segs = segments(lines)
-    merged = {id(seg) for seg in merged_reads(segs)}
+    merged = {id(seg) for seg in unstacked_parts(segs)}
     return [seg.box for seg in segs
             if not seg.price and (seg.score < UNSURE_SCORE or id(seg) in merged)]
 
