@@ -1924,3 +1924,21 @@ def test_looks_lists_and_text_speak(home: Planner, text: str, steps: list[str]) 
 def test_no_thing_is_named_with_words_of_choice(home: Planner, text: str) -> None:
     with pytest.raises(PlanError):
         home.plan(text)
+
+
+@pytest.mark.parametrize("text", [
+    "Give Ken the crisps and Grandma the cookies.",  # two people, one trip each: not one thing
+    "Bring Mum a sparkling water and Ken a cola.",
+])
+def test_two_people_each_with_a_thing_are_refused(home: Planner, text: str) -> None:
+    with pytest.raises(PlanError):
+        home.plan(text)
+
+
+def test_give_someone_another_persons_thing(home: Planner) -> None:
+    plan = home.plan("Give Mum Ken's crisps.")
+    assert plan.calls[-2].args["person"] == "Mum" and "Ken's crisps" in plan.steps[1]
+
+
+def test_tell_someone_not_to(home: Planner) -> None:
+    assert home.plan("Tell Ken not to come down.").steps[-1] == "Say please don't come down"

@@ -177,6 +177,7 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     given = re.match(r"^(?P<who>him|her|them|(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?|"
                      r"Miss)\s+)?[A-Z][\w'-]+|(?:my|our|the) [a-z]+)\s+(?P<obj>(?:the|a|an|some|"
                      r"my|his|her|their|this|that|these|those|your|our|@)\S*.*|"
+                     r"[A-Z][\w-]*(?:'s|\u2019s)\s.+|"  # "give Mum Ken's crisps"
                      # "take Grandma crackers", "bring Ken two colas": a bare noun or a number,
                      # not where ("take Ken upstairs")
                      r"(?!(?:up|down|upstairs|downstairs|outside|inside|indoors|outdoors|home|"
@@ -445,6 +446,8 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
             message = told.group("msg")
             if how == "to":
                 message = f"please {message}"
+            elif not how and re.match(r"not to\s", message, re.IGNORECASE):
+                message = f"please don't {message[7:]}"  # "tell Ken not to come down"
             elif how in {"whether", "if"}:
                 message = f"{how} {message}"
             last = re.search(r"\bto\s+(?P<who>\S+(?:\s+\S+)?)$", message)

@@ -498,7 +498,8 @@ _WHO_DID = re.compile(
 place it names, if any ("the tea I left on the counter" -> "the tea on the counter")."""
 _FOR_A_MEAL = re.compile(r"\s+for (?:breakfast|lunch|dinner|supper|later|tonight|the morning|"
                         r"the evening|the afternoon|the weekend|school|work|the (?:meeting|trip|"
-                        r"journey|party|road|train|bus|guests|visitors))$", re.IGNORECASE)
+                        r"journey|party|road|train|bus|guests|visitors|seminar|talk|lecture|"
+                        r"workshop|presentation|picnic|team|office|lab))$", re.IGNORECASE)
 """What a thing is for ("for breakfast", "for school"): it changes nothing the robot does."""
 _LYING = re.compile(
     r"(?P<before>\w+)\s+(?:sitting|lying|left|kept|stored|standing)(?:\s+(?:out|around|about))?"

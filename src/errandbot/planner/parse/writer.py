@@ -330,6 +330,9 @@ def _a_thing(text: str) -> bool:
             return False
     if re.search(r"\band\s+or\b|(?:^|\s)\d+[.)](?:\s|$)", text):
         return False  # "the latte and or a flat white", "bread 2)" from "1) ... 2) ..."
+    if re.search(r"\band\s+(?-i:[A-Z])[\w-]+\s+(?:the|a|an|some|my|his|her|their|two|three)\s",
+                 text):
+        return False  # "the crisps and Grandma the cookies": a second person and thing
     return not any(verb_of(part) is not None for part in re.split(r"\s+and\s+", text)[1:])
 
 
