@@ -313,7 +313,7 @@ def test_a_correction_that_replaces_nothing_said_refuses_the_errand(planner: Pla
     ("Buy a loaf of bread, then put it on the counter.",
      ["Go to the corner shop", "Buy a loaf of bread", "Go to the counter", "Place it"]),
     ("Ask Mum if she wants tea.", ["Go to Mum's bench", "Find the person Mum",
-                                   "Say if she wants tea"]),
+                                   "Say Do you want tea?"]),
 ])
 def test_one_verb_for_two_errands_and_an_if_that_asks(home: Planner, text: str,
                                           expected: list[str]) -> None:
@@ -954,7 +954,7 @@ def test_answering_someones_question_goes_to_them(home: Planner) -> None:
     ("Leave @drink@ on the TV table for the visitors.",
      ["Go to the fridge", "Pick @drink@", "Go to the TV table", "Place it"]),
     ("Ask Inaba whether he is free this afternoon.",
-     ["Go to Inaba's desk", "Find the person Inaba", "Say whether he is free this afternoon"]),
+     ["Go to Inaba's desk", "Find the person Inaba", "Say Are you free this afternoon?"]),
     ("Put the Boss back in the fridge. The one I left on the TV desk, I mean.",
      ["Go to the TV desk", "Find the Boss", "Pick the Boss", "Go to the fridge", "Place it"]),
 ])
@@ -1942,3 +1942,19 @@ def test_give_someone_another_persons_thing(home: Planner) -> None:
 
 def test_tell_someone_not_to(home: Planner) -> None:
     assert home.plan("Tell Ken not to come down.").steps[-1] == "Say please don't come down"
+
+
+@pytest.mark.parametrize(("text", "asked"), [
+    ("Ask Mum if she wants tea.", "Do you want tea?"),
+    ("Ask Grandma whether she'd like a croissant from the cafe.",
+     "Would you like a croissant from the cafe?"),
+    ("Ask Ken if he's hungry.", "Are you hungry?"),
+    ("Ask Ken if he's seen the remote.", "Have you seen the remote?"),
+    ("Ask Ken if he has finished his homework.", "Have you finished your homework?"),
+    # about someone else: passed on as said
+    ("Ask Ken if Mum is back.", "if Mum is back"),
+])
+def test_a_question_to_pass_on_is_asked_of_its_hearer(home: Planner, text: str,
+                                                      asked: str) -> None:
+    plan = home.plan(text)
+    assert plan.calls[-1].skill == "say" and plan.calls[-1].args["text"] == asked

@@ -146,6 +146,9 @@ class Compiler:
                     raise CompileError(step, f"missing argument {param.name!r}", index)
                 continue
             args[param.name] = self._resolve(step, param.kind, raw, previous, index)
+        said = next((k for k in args if pattern.skill.param(k).kind == "text"), None)
+        if said is not None and step.rstrip().endswith("?") and text.endswith(args[said]):
+            args[said] += "?"  # "Say Do you want tea?": asked, as a question
         for name in variables_in(step):
             if f"@{name}@" not in args.values() and f"@{name}@" != held \
                     and f"@{name}@" in text:

@@ -337,7 +337,8 @@ FUNCTION_WORDS = frozenset(
     "something anything nothing everything stuff bit lot way time minute moment while "
     "straight directly off up down out over away around through across along into onto "
     "upstairs downstairs inside outside nearby fast quick robot s instead rather actually "
-    "wait mean meant oops "
+    "wait mean meant oops he's she's they're we're he'd she'd they'd we'd he'll she'll they'll "
+    "we'll i've you've we've they've isn't aren't wasn't weren't doesn't didn't "
     "left right far near end side corner middle center centre front top bottom edge".split()
 )
 """Words that name nothing a plan acts on (and the parts of a place, "the far end of the

@@ -227,6 +227,44 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         _pick_and_pass(w, c, concept, verb, item, src, dest, to_me, given_to, recipient_text)
 
 
+_PARTICIPLE = (r"(?:\w+ed|done|seen|eaten|had|been|got|gotten|taken|made|written|read|heard|"
+               r"brought|bought|left|lost|found|put|gone)")
+_ASKED = re.compile(
+    r"^(?P<who>he|she|they)(?:(?P<be>'s|\s+is|'re|\s+are)|(?P<aux>'d|\s+would|\s+can|\s+could|"
+    r"\s+will|'ll|\s+should)|\s+(?P<have>has|have)(?=\s+" + _PARTICIPLE + r"\b)|"
+    r"\s+(?P<verb>wants?|needs?|likes?|has|"
+    r"have|knows?|thinks?|fancies|fancy|remembers?|minds?))\s+(?P<rest>.+)$", re.IGNORECASE)
+_AUX = {"'d": "would", "would": "would", "can": "can", "could": "could", "will": "will",
+        "'ll": "will", "should": "should"}
+_BASE = {"has": "have", "fancies": "fancy"}
+
+
+def _as_question(said: str, hearers: list[str]) -> str | None:
+    """What "ask Mum if she wants tea" asks her, as asked: "Do you want tea?"; None when the
+    question is not about its one hearer in a form this reads ("if Ken is back")."""
+    m = _ASKED.match(said.strip(" ?.!"))
+    if m is None or len(hearers) != 1 or not lexicon.may_be(m["who"], hearers[0]) or \
+            (m["who"].lower() == "they" and not lexicon.names_person(hearers[0])):
+        return None
+    if _names_someone(m["rest"], hearers):
+        return None  # "ask Ken if he's seen Mum": whose is "his" after it, not said
+    rest = re.sub(r"\b(?:his|her|their)\b", "your", m["rest"], flags=re.IGNORECASE)
+    rest = re.sub(r"\b(?:him|them)\b|\bher\b(?=\s*$)", "you", rest, flags=re.IGNORECASE)
+    if m["be"] and re.match(rf"{_PARTICIPLE}\b", rest, re.IGNORECASE) and \
+            not re.match(r"(?:tired|bored|finished|done|interested|worried|scared|excited)\b",
+                         rest, re.IGNORECASE):
+        return f"Have you {rest}?"  # "if he's seen the remote": has seen
+    if m["be"]:
+        return f"Are you {rest}?"
+    if m["aux"]:
+        return f"{_AUX[m['aux'].strip().lower()].capitalize()} you {rest}?"
+    if m["have"]:
+        return f"Have you {rest}?"
+    verb = m["verb"].lower()
+    base = _BASE.get(verb) or (verb[:-1] if verb.endswith("s") else verb)
+    return f"Do you {base} {rest}?"
+
+
 def _names_someone(message: str, hearers: list[str]) -> list[str]:
     """Whom ``message`` names besides ``hearers`` (a capitalised name, or a word for a person:
     "Ken is coming down", "the plumber is here")."""
@@ -449,7 +487,7 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
             elif not how and re.match(r"not to\s", message, re.IGNORECASE):
                 message = f"please don't {message[7:]}"  # "tell Ken not to come down"
             elif how in {"whether", "if"}:
-                message = f"{how} {message}"
+                message = _as_question(message, people) or f"{how} {message}"
             last = re.search(r"\bto\s+(?P<who>\S+(?:\s+\S+)?)$", message)
             if last is not None and (last["who"].lower() in _PERSON_PRONOUNS | _ME or (
                     is_person(last["who"], w.places) and last["who"] not in lexicon.NOT_NAMES
