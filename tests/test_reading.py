@@ -1958,3 +1958,50 @@ def test_a_question_to_pass_on_is_asked_of_its_hearer(home: Planner, text: str,
                                                       asked: str) -> None:
     plan = home.plan(text)
     assert plan.calls[-1].skill == "say" and plan.calls[-1].args["text"] == asked
+
+
+@pytest.mark.parametrize(("text", "steps"), [
+    ("ask Grandma if she's hungry",
+     ["Go to Grandma's armchair", "Find the person Grandma", "Say Are you hungry?"]),
+    ("go tell mum lunch is ready shes in the garden",
+     ["Go to the garden", "Find the person Mum", "Say lunch is ready"]),
+    ("bring Grandma the crackers but dont bring her the peanuts",
+     ["Go to the pantry", "Find the crackers", "Pick the crackers", "Go to Grandma's armchair",
+      "Find the person Grandma", "Pass"]),
+    ("hey um Mum wants her hand cream its in the bathroom cabinet",
+     ["Go to the bathroom cabinet", "Find the hand cream", "Pick the hand cream",
+      "Go to Mum's bench", "Find the person Mum", "Pass"]),
+])
+def test_spoken_without_punctuation(home: Planner, text: str, steps: list[str]) -> None:
+    assert home.plan(text).steps == steps
+
+
+@pytest.mark.parametrize(("text", "steps"), [
+    ("tell the man waiting by the 1F elevator hall that Inaba is on 3F",
+     ["Go to the 1F elevator hall", "Find the man", "Say Inaba is on 3F"]),
+    ("tell Inoue lunch is here, and Nakanishi too",
+     ["Go to Inoue's desk", "Find the person Inoue", "Say lunch is here",
+      "Go to Nakanishi's desk", "Find the person Nakanishi", "Say lunch is here"]),
+    ("take the green tea to Inoue but don't tell her it's from me",
+     ["Go to the fridge", "Find the green tea", "Pick the green tea", "Go to Inoue's desk",
+      "Find the person Inoue", "Pass"]),
+])
+def test_hearers_described_or_added(planner: Planner, text: str, steps: list[str]) -> None:
+    assert planner.plan(text).steps == steps
+
+
+def test_what_a_thing_comes_with_does_not_say_where_it_is(home: Planner) -> None:
+    # "cream" is no Hand Cream, "milk" no fridge: a latte is bought at the cafe
+    assert home.plan("Get me a latte with extra cream.").steps[:2] == [
+        "Go to the corner cafe", "Buy the latte with extra cream"]
+
+
+@pytest.mark.parametrize("text", [
+    "grab six eggs and a loaf of bread from the corner shop",  # two things
+    "buy a bunch of bananas, ripe ones if they have them",
+    "go to the shop and get milk, whole not skimmed",
+    "take Ken's empty cola can back to the kitchen",  # not from the fridge's full ones
+])
+def test_no_junk_names_nor_full_ones_for_an_empty_one(home: Planner, text: str) -> None:
+    with pytest.raises(PlanError):
+        home.plan(text)

@@ -112,8 +112,14 @@ TIME = re.compile(
 
 TEXT_SPEAK = {"frm": "from", "b4": "before", "ur": "your", "thru": "through", "sum": "some",
               "2day": "today", "2nite": "tonight", "tmrw": "tomorrow", "tmr": "tomorrow",
-              "abt": "about", "w/": "with", "bc": "because", "cuz": "because", "coz": "because"}
-"""Words as typed in a text message ("a latte frm the cafe"), and the words they stand for."""
+              "abt": "about", "w/": "with", "bc": "because", "cuz": "because", "coz": "because",
+              "shes": "she's", "hes": "he's", "theyre": "they're", "youre": "you're",
+              "im": "I'm", "ive": "I've", "dont": "don't", "cant": "can't", "wont": "won't",
+              "isnt": "isn't", "arent": "aren't", "wasnt": "wasn't", "doesnt": "doesn't",
+              "didnt": "didn't", "couldnt": "couldn't", "wouldnt": "wouldn't",
+              "thats": "that's", "whats": "what's", "theres": "there's"}
+"""Words as typed in a text message ("a latte frm the cafe", "shes in the garden"), and the
+words they stand for."""
 
 TITLES = frozenset({"mr", "mrs", "ms", "miss", "mister", "dr", "prof", "professor", "sir",
                     "madam", "madame", "san", "sensei"})
@@ -339,6 +345,7 @@ FUNCTION_WORDS = frozenset(
     "upstairs downstairs inside outside nearby fast quick robot s instead rather actually "
     "wait mean meant oops he's she's they're we're he'd she'd they'd we'd he'll she'll they'll "
     "we'll i've you've we've they've isn't aren't wasn't weren't doesn't didn't "
+    "waiting standing sitting "
     "left right far near end side corner middle center centre front top bottom edge".split()
 )
 """Words that name nothing a plan acts on (and the parts of a place, "the far end of the

@@ -49,6 +49,9 @@ _ONE_HEARER = (r"(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?|Miss)\s+)?[A-Z
                r"(?:\s+(?!I\b|I'|It\b|It'|He\b|He'|She\b|She'|They\b|We\b)[A-Z][\w'-]*)?")
 _TOLD = re.compile(
     rf"^(?P<who>{_ONE_HEARER}(?:\s+and\s+{_ONE_HEARER})*|him|her|them|everyone|everybody|"
+    # "the man waiting by the 1F elevator that ...": who, by where they are
+    r"(?:the|a|an)\s+[a-z][\w'-]*\s+(?:waiting|standing|sitting|who is|who's)\s+(?:by|at|in|"
+    r"near|outside|next to)\s+[\w' -]+?(?=\s+(?:that|to|whether|if)\s)|"
     r"(?:my|the|your|our)\s+[\w'-]+)\s+(?P<how>that\s+|to\s+|whether\s+|if\s+|about\s+)?"
     r"(?P<msg>.+)$"
 )
@@ -175,7 +178,8 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     if recipient_text is not None:  # "to Inoue on the third floor": the floor says nothing more
         recipient_text = lexicon.FLOOR.sub("", recipient_text).strip() or recipient_text
     given = re.match(r"^(?P<who>him|her|them|(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?|"
-                     r"Miss)\s+)?[A-Z][\w'-]+|(?:my|our|the) [a-z]+)\s+(?P<obj>(?:the|a|an|some|"
+                     r"Miss)\s+)?[A-Z][\w'-]+|(?:my|our|the) [a-z]+)\s+(?:back\s+)?"
+                     r"(?P<obj>(?:the|a|an|some|"
                      r"my|his|her|their|this|that|these|those|your|our|@)\S*.*|"
                      r"[A-Z][\w-]*(?:'s|\u2019s)\s.+|"  # "give Mum Ken's crisps"
                      # "take Grandma crackers", "bring Ken two colas": a bare noun or a number,
@@ -495,6 +499,12 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 message = f'"{message}"'  # "ask Mum to bring the cola to Ken": said to Mum
             for person in people:
                 w.state.person_here = w.state.person_here and len(people) == 1
+                described = re.match(r"^(?P<who>(?:the|a|an)\s+[a-z][\w'-]*)\s+(?:waiting|"
+                                     r"standing|sitting|who is|who's)\s+(?:by|at|in|near|outside|"
+                                     r"next to)\s+(?P<room>.+)$", person)
+                if described is not None:  # "the man waiting by the 1F elevator": there
+                    w.go(described["room"])
+                    person = described["who"]
                 if person.lower() not in _EVERYONE:  # "tell everyone ...": whoever is here
                     w.find_person(person)
                 w.emit(f"{w.verb('say').verb} {message}")

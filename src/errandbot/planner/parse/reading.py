@@ -738,7 +738,13 @@ def _opens_clause(piece: str) -> bool:
 
 _NO_BREAK = frozenset({"to", "and", "or", "then", "please", "you", "can", "could", "would",
                        "will", "go", "come", "me", "us", "him", "her", "i", "let",
-                       "help", "make", "have", "so", "just", "also", "pls"})
+                       "help", "make", "have", "so", "just", "also", "pls",
+                       # "but don't tell her", "never give him": the verb is negated, not new
+                       "don't", "dont", "do", "not", "never", "didn't", "won't", "can't"})
+_JOINS_CLAUSE = frozenset({"if", "whether", "what", "when", "where", "why", "how", "who", "that",
+                           "because", "cause", "since", "time", "as", "unless", "until",
+                           "though", "although", "whatever", "wherever", "while"})
+"""Words after which "he's" goes on the clause they open ("ask Grandma if she's hungry")."""
 
 
 _HANDLING = frozenset({"get", "give", "bring", "take", "buy", "grab", "fetch", "hand", "put",
@@ -759,7 +765,8 @@ def _run_on(body: str) -> str:
                 verb_of(" ".join(out)) is not None:
             out[-1] += ","
         elif i >= 3 and re.fullmatch(r"(?:he|she|they|i|we|it)(?:'s|'re|'m)", word.lower()) and \
-                words[i - 1].lower() not in _NO_BREAK and verb_of(" ".join(out)) is not None:
+                words[i - 1].lower() not in _NO_BREAK | _JOINS_CLAUSE and \
+                verb_of(" ".join(out)) is not None:
             out[-1] += "."  # "... from the pantry she's hungry": why, said after
         out.append(word)
     return " ".join(out)
@@ -777,6 +784,12 @@ def _pieces(instruction: str) -> list[str]:
         piece = parts[i].strip()
         sep = parts[i - 1] if i else ""
         if not piece:
+            continue
+        also = re.fullmatch(r"(?:also\s+)?(?P<who>(?-i:[A-Z])[\w'-]+(?:\s+(?-i:[A-Z])[\w'-]+)?)\s+"
+                            r"(?:too|as well)[.!]?", piece)
+        if out and also is not None and verb_of(also["who"]) is None and \
+                _MESSAGE.match(_strip_polite(out[-1])):
+            out.append(f"tell {also['who']} too")  # "tell Inoue lunch is here, and Nakanishi too"
             continue
         if out and not re.search(r"(?<!\.)\.(?!\.)|[!?;:]|\bthen\b|\bafter", sep, re.IGNORECASE) \
                 and _message_goes_on(out[-1], piece, sep):
@@ -1352,6 +1365,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                    r"\s*(?:\.{2,}|\u2026)\s*(?=(?:that|and that)\s)", " ", plain,
                    flags=re.IGNORECASE)  # "Tell Mum... that", "could you... let him know"
     plain = _TEXT_SPEAK.sub(lambda m: lexicon.TEXT_SPEAK[m.group(0).lower()], plain)
+    plain = re.sub(r"\bits(?=\s+(?:in|on|at|under|behind|next to|by)\s+(?:the|my|his|her)\b)",
+                   "it's", plain)  # "its in the bathroom cabinet", typed without the apostrophe
     # "1) buy bread 2) put it away": a list on one line
     plain = re.sub(r"^\d{1,2}\)\s+", "", re.sub(r"(?<=\S)\s+\d{1,2}\)\s+(?=\S)", "; ", plain))
     plain = _IDENTIFIER.sub(r"\1 \2", plain)  # "go_to the desk and hand_over", as typed in a lab

@@ -307,10 +307,13 @@ _NOT_IN_A_NAME = frozenset({"it", "them", "him", "you", "me", "us", "i", "we", "
                             "they", "her", "forget", "please", "do", "does", "did", "could",
                             "would", "should", "both", "each", "either", "only", "except",
                             "else", "whichever", "whatever", "everyone", "everybody", "anyone",
-                            "nothing", "though", "usual", "frm", "instead"})
+                            "nothing", "though", "usual", "frm", "instead", "not", "there",
+                            "here"})
 """Words no name of a thing has outside a phrase like "for her" ("the juice first and her
 the cola", "the parcel and do the greeting bit")."""
 _POSSESSIVE = frozenset({"her", "his", "their", "my", "your", "our"})
+_COUNTED_OR_ONE = (r"(?:a|an|the|some|one|two|three|four|five|six|seven|eight|nine|ten|"
+                   r"dozen|\d+)\s")
 _AMOUNTS = frozenset({"bunch", "pack", "packet", "couple", "few", "dozen", "handful", "pint",
                       "carton", "lot", "load"})
 """Words for how much that name no thing without "of" ("a bunch", "a dozen")."""
@@ -333,6 +336,10 @@ def _a_thing(text: str) -> bool:
     if re.search(r"\band\s+(?-i:[A-Z])[\w-]+\s+(?:the|a|an|some|my|his|her|their|two|three)\s",
                  text):
         return False  # "the crisps and Grandma the cookies": a second person and thing
+    if re.search(r"\band\s+(?:[\w-]+\s+)?ones?\b", text, re.IGNORECASE) or (
+            re.match(_COUNTED_OR_ONE, text, re.IGNORECASE) and
+            re.search(rf"\band\s+{_COUNTED_OR_ONE}", text, re.IGNORECASE)):
+        return False  # "six eggs and a loaf of bread", "a BLT and one for Inoue": two things
     return not any(verb_of(part) is not None for part in re.split(r"\s+and\s+", text)[1:])
 
 
@@ -548,6 +555,11 @@ class Writer:
         that has Orange Juice), or None when none or several do; with ``shops``, the one shop
         whose menu has it ("two Egg sandwiches" -> the Subway)."""
         stock = self.request.sold if shops else self.request.stock
+        if re.search(r"\b(?:empty|used|dirty|finished)\b", thing, re.IGNORECASE):
+            return None  # "Ken's empty cola can": stores keep full ones, not this one
+        # "a latte with extra cream": a latte; what it comes with says nothing of where
+        thing = re.split(r"\s+(?:with|without|plus|and no|but no)\s+", thing, maxsplit=1,
+                         flags=re.IGNORECASE)[0]
         want = {w for w in lexicon.words(thing)
                 if w not in lexicon.DETERMINERS and w not in _MEASURES}
         if not want:
