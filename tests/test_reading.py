@@ -2005,3 +2005,13 @@ def test_what_a_thing_comes_with_does_not_say_where_it_is(home: Planner) -> None
 def test_no_junk_names_nor_full_ones_for_an_empty_one(home: Planner, text: str) -> None:
     with pytest.raises(PlanError):
         home.plan(text)
+
+
+@pytest.mark.parametrize(("text", "first"), [
+    ("take the new nurse to Ken's room, she's at the front door", "Go to the front door"),
+    ("lead the electrician to the laundry room, he's waiting at the front door",
+     "Go to the front door"),
+])
+def test_where_the_one_led_waits(home: Planner, text: str, first: str) -> None:
+    plan = home.plan(text)
+    assert plan.steps[0] == first and plan.calls[-1].skill == "guide"

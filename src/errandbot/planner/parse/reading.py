@@ -281,6 +281,9 @@ _THEY_ARE_AT = re.compile(
     r"(?P<prep>at|in|on|by|near|out(?:\s+to)?|to|into|outside)\s+(?P<place>.+)$",
     re.IGNORECASE,
 )
+_LED = re.compile(r"^(?P<verb>show|take|lead|guide|walk|bring|escort)\s+(?P<who>(?:the|a|an|our|"
+                  r"my)\s+[\w -]+?)\s+(?:up\s+|down\s+|over\s+)?to\s+(?P<dest>.+)$", re.IGNORECASE)
+"""Someone to be led somewhere ("take the new nurse to Ken's room")."""
 _TO_PRONOUN = re.compile(r"^(?P<verb>tell|ask|remind|give|bring|hand|show|take|get|fetch|pass)"
                          r"\s+(?P<pronoun>him|her)\b",
                          re.IGNORECASE)
@@ -1703,6 +1706,15 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 _WHERE_IT_IS.match(text) and (verb_of(kept[-1]) or ("",))[0] in {
                     "bring", "take", "deliver", "put"}:
             there = None  # "Ken needs his keys, they're in the hallway": the keys are
+        led = _LED.match(kept[-1]) if there is not None and kept else None
+        if led is not None and there is not None and lexicon.names_person(led["who"]) and \
+                there.group("who").lower() in {"he", "she", "they"} and \
+                lexicon.may_be(there.group("who"), led["who"]):
+            # "lead the electrician to the laundry room, he's waiting at the front door": where
+            # the one led is found, not where someone else named is
+            kept[-1] = f"{led['verb']} {led['who']} from {there.group('place')} to {led['dest']}"
+            reading.changed = True
+            continue
         if there is not None and kept:
             who = there.group("who")
             name = _one_name(prior, who) if who.lower() in {"he", "she", "they"} else who
