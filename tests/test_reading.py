@@ -450,7 +450,7 @@ def test_what_is_done_once_something_else_is_done_first(home: Planner, text: str
     ("Go to the living room and tell everyone dinner is ready.",
      ["Go to the living room", "Say dinner is ready"]),
     ("Ask Ken what he wants for dinner and tell me.",
-     ["Go to Ken's room", "Find the person Ken", "Say what he wants for dinner",
+     ["Go to Ken's room", "Find the person Ken", "Say What do you want for dinner?",
       "Go to the @user@", "Say what you found"]),
 ])
 def test_relative_clauses_everyone_and_asking_on_the_persons_behalf(
@@ -1710,8 +1710,8 @@ def test_where_the_person_is_is_for_the_robot_not_the_message(planner: Planner) 
 
 @pytest.mark.parametrize(("text", "who"), [
     ("Take Grandma crackers.", "Grandma"),
-    ("Bring Ken two packets of crisps from the pantry.", "Ken"),
-    ("Give Mum three cookies.", "Mum"),
+    ("Bring Ken crisps from the pantry.", "Ken"),
+    ("Give Mum cookies.", "Mum"),
 ])
 def test_whom_with_a_bare_thing_gets_it(home: Planner, text: str, who: str) -> None:
     plan = home.plan(text)
@@ -2015,3 +2015,47 @@ def test_no_junk_names_nor_full_ones_for_an_empty_one(home: Planner, text: str) 
 def test_where_the_one_led_waits(home: Planner, text: str, first: str) -> None:
     plan = home.plan(text)
     assert plan.steps[0] == first and plan.calls[-1].skill == "guide"
+
+
+@pytest.mark.parametrize("text", [
+    "bring me a Boss, actually never mind",  # taken back
+    "Bring me two Boss coffees from the fridge.",  # several things, one trip
+    "bring the professor a coffee from the fridge",  # 'the professor a coffee' is no thing
+])
+def test_taken_back_several_or_no_thing(planner: Planner, text: str) -> None:
+    with pytest.raises(PlanError):
+        planner.plan(text)
+
+
+@pytest.mark.parametrize(("text", "said"), [
+    ('say "go to the lab" to Inaba', "go to the lab"),
+    ("Ask Nakanishi where the stapler is.", "Where is the stapler?"),
+    ("Ask Kurotobi what time he is back and tell me.", "What time are you back?"),
+])
+def test_quoted_and_wh_questions_to_pass_on(planner: Planner, text: str, said: str) -> None:
+    says = [c for c in planner.plan(text).calls if c.skill == "say"]
+    assert says[0].args["text"] == said and "person" not in says[0].args
+
+
+@pytest.mark.parametrize(("text", "said"), [
+    ("Tell Ken to do his homework.", "please do your homework"),
+    ("Ask Mum when she is back.", "When are you back?"),
+    ("Ask Ken what he wants for dinner and tell me.", "What do you want for dinner?"),
+])
+def test_said_to_its_hearer(home: Planner, text: str, said: str) -> None:
+    says = [c for c in home.plan(text).calls if c.skill == "say"]
+    assert says[0].args["text"] == said
+
+
+def test_two_people_where_they_are(home: Planner) -> None:
+    assert "Go to the garden" in home.plan("Ken and Mum are in the garden; bring Ken a cola."
+                                           ).steps
+
+
+@pytest.mark.parametrize("text", [
+    "Grandma is upstairs; bring her the plasters from the bathroom cabinet.",  # where upstairs?
+    "tell Dad the car is ready",  # no Dad in this home
+])
+def test_someone_not_where_the_map_says_or_not_in_it(home: Planner, text: str) -> None:
+    with pytest.raises(PlanError):
+        home.plan(text)

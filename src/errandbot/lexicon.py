@@ -276,7 +276,8 @@ TAKE_BACK_WORDS = (r"never ?mind|forget (?:it|that|about (?:it|that))|scratch th
 """Words that take back what was just said, for ``CANCEL`` and a sentence that takes back the
 one before."""
 
-CANCEL = re.compile(rf"^(?:{TAKE_BACK_WORDS}|no,? wait|wait,? no|no no)\b[\s,]*", re.IGNORECASE)
+CANCEL = re.compile(rf"^(?:(?:actually|oh|um+|hmm+|ah|well|sorry|no),?\s+)*(?:{TAKE_BACK_WORDS}|"
+                    r"no,? wait|wait,? no|no no)\b[\s,]*", re.IGNORECASE)
 """Words that take back what was just said ("never mind", "scratch that")."""
 
 CORRECTION = re.compile(
@@ -305,7 +306,8 @@ CONDITION = re.compile(
 
 EMBEDDED_QUESTION = re.compile(
     r"\b(?:(?:check|see|look|ask|find out|tell me|know|wonder|asking)|"
-    r"(?:ask|asking|check with)\s+(?:\S+\s+){1,2}?)\s*(?:whether|if)\b",
+    r"(?:ask|asking|check with)\s+(?:\S+\s+){1,2}?)\s*(?:whether|if)\b|"
+    r"\b(?:ask|asking)\s+(?:\S+\s+){1,2}?when\b",
     re.IGNORECASE,
 )
 """An "if" that asks, not one that sets a condition ("check if the door is open", "ask Mum if

@@ -444,8 +444,11 @@ class Planner:
             who = call.args.get("person")
             if not who or is_variable(who) or variables_in(who):
                 continue
+            kin_name = who[:1].isupper() and who.lower() in lexicon.MALE | lexicon.FEMALE
             if call.skill == "find_person" and not moved and known and \
-                    lexicon.person_key(who) not in known and not lexicon.names_person(who):
+                    lexicon.person_key(who) not in known and (
+                        not lexicon.names_person(who) or kin_name):
+                # ("tell Dad ...", where the world has no Dad: who he is, not said)
                 # "show Sally to the bathroom": the robot would look for Sally at its dock
                 reasons.append(f"step {call.step!r}: the errand does not say where {who} is")
                 continue
@@ -711,6 +714,12 @@ def _without_repeated_moves(steps: list[str], calls: list[Call],
     return [steps[i] for i in kept], [calls[i] for i in kept]
 
 
+_SEVERAL = re.compile(r"^(?:(?:two|three|four|five|six|seven|eight|nine|ten|several|both|all|"
+                      r"a few|few|a couple of|couple of|some of the|all the|both the|[2-9]|\d\d+)"
+                      r"\s)", re.IGNORECASE)
+"""A thing named as several ("two colas", "all the cans")."""
+
+
 def _handling(calls: list[Call], instruction: str = "") -> list[str]:
     """What the robot holds, step by step: a hand-over or a put-down with nothing picked up or
     bought, or the same thing picked up twice ("put the coffee on his desk, so grab it from the
@@ -730,6 +739,10 @@ def _handling(calls: list[Call], instruction: str = "") -> list[str]:
     for call in calls:
         if call.skill in {"pick", "buy"}:
             thing = normalize(" ".join(call.args.values()))
+            if call.skill == "pick" and _SEVERAL.match(thing):
+                # "two Boss coffees from the fridge", "all the cans": one at a time
+                reasons.append(f"step {call.step!r} picks up several things (the robot carries "
+                               "one thing at a time)")
             if held:
                 reasons.append(f"step {call.step!r}: the robot still holds what it got before "
                                "(it carries one thing at a time)")

@@ -19,8 +19,10 @@ from errandbot.planner.parse.clauses import (
     _TO_ME,
     _WHAT_IS,
     _WISH,
+    mask_quotes,
     norm,
     strip_det,
+    unmask,
     verb_of,
 )
 from errandbot.planner.parse.writer import (
@@ -241,6 +243,35 @@ _ASKED = re.compile(
 _AUX = {"'d": "would", "would": "would", "can": "can", "could": "could", "will": "will",
         "'ll": "will", "should": "should"}
 _BASE = {"has": "have", "fancies": "fancy"}
+
+
+def _to_hearer(said: str, hearers: list[str]) -> str:
+    """``said`` with the hearer's "his" as "your" ("tell him to do his homework"), when the
+    message is for one person and names no one else."""
+    if len(hearers) != 1 or _names_someone(said, hearers):
+        return said
+    return re.sub(r"\b(?:his|their)\b", "your", said, flags=re.IGNORECASE)
+
+
+_WH = re.compile(r"^(?P<wh>what time|what|where|when|which [\w-]+|who|how much|how many|how "
+                 r"long|how)\s+(?P<rest>.+)$", re.IGNORECASE)
+
+
+def _wh_question(said: str, hearers: list[str]) -> str | None:
+    """What "ask Ken where the stapler is" asks him: "Where is the stapler?"; "what he wants
+    for dinner": "What do you want for dinner?"; None for any other form."""
+    m = _WH.match(said.strip(" ?.!"))
+    if m is None:
+        return None
+    wh, rest = m["wh"][0].upper() + m["wh"][1:], m["rest"]
+    put = re.match(r"^(?P<np>.+?)\s+(?P<be>is|are|was|were)$", rest, re.IGNORECASE)
+    if put is not None and not re.match(r"(?:he|she|they)\b", put["np"], re.IGNORECASE):
+        return f"{wh} {put['be']} {put['np']}?"  # "where the stapler is"
+    asked = _as_question(rest, hearers)
+    if asked is None:
+        return None
+    # "what he wants for dinner" -> "Do you want for dinner?" -> "What do you want for dinner?"
+    return f"{wh} {asked[0].lower()}{asked[1:]}"
 
 
 def _as_question(said: str, hearers: list[str]) -> str | None:
@@ -487,11 +518,13 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
             how = (told.group("how") or "").strip().lower()
             message = told.group("msg")
             if how == "to":
-                message = f"please {message}"
+                message = f"please {_to_hearer(message, people)}"
             elif not how and re.match(r"not to\s", message, re.IGNORECASE):
                 message = f"please don't {message[7:]}"  # "tell Ken not to come down"
             elif how in {"whether", "if"}:
                 message = _as_question(message, people) or f"{how} {message}"
+            elif not how and verb.lower() == "ask" and _WH.match(message):
+                message = _wh_question(message, people) or message
             last = re.search(r"\bto\s+(?P<who>\S+(?:\s+\S+)?)$", message)
             if last is not None and (last["who"].lower() in _PERSON_PRONOUNS | _ME or (
                     is_person(last["who"], w.places) and last["who"] not in lexicon.NOT_NAMES
@@ -510,21 +543,23 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 w.emit(f"{w.verb('say').verb} {message}")
             w.state.others_said = _names_someone(message, people)
             return
-    # "say the time to the person by the window", "tell Suzuki hello".
-    m = re.match(r"^(?P<say>.+?) to (?P<who>.+?)(?: (?P<why>(?:for|about) .+))?$", rest,
-                 re.IGNORECASE)
+    # "say the time to the person by the window", "tell Suzuki hello"; 'say "go to the lab"
+    # to Inaba': not at a "to" inside the quotation
+    found = re.match(r"^(?P<say>.+?) to (?P<who>.+?)(?: (?P<why>(?:for|about) .+))?$",
+                     mask_quotes(rest), re.IGNORECASE)
+    m = {k: unmask(v) for k, v in found.groupdict().items() if v} if found is not None else None
     if m is not None:
-        sub = Clause("tell", "", m.group("who"), w.places)
-        who, room = person_and_place(m.group("who"), sub)
+        sub = Clause("tell", "", m["who"], w.places)
+        who, room = person_and_place(m["who"], sub)
         if who.lower() in _EVERYONE:
             w.go(room)  # "say good morning to everyone in room 73B2": whoever is there
-            w.emit(f"{w.verb('say').verb} {m.group('say')}")
+            w.emit(f"{w.verb('say').verb} {m['say']}")
             return
         if is_person(who, w.places) and who.lower() not in _ME:
             w.go(room)
             w.find_person(who)
-            why = f" {m.group('why')}" if m.group("why") else ""  # "thanks to Inoue for ..."
-            w.emit(f"{w.verb('say').verb} {m.group('say')}{why}")
+            why = f" {m['why']}" if m.get("why") else ""  # "thanks to Inoue for ..."
+            w.emit(f"{w.verb('say').verb} {m['say']}{why}")
             return
     if re.match(r"^(?:me|us)\s+(?:whether|if)\s", rest, re.IGNORECASE):
         # "tell me whether the Fetch is plugged in": what to look at and where is for the

@@ -187,6 +187,15 @@ _SOMEONE_IS = re.compile(
     r"(?P<prep>at|in|on|by|near|outside)\s+(?P<place>.+)$",
 )
 """Where a person is, said before what to do with them ("someone's at the door - greet them")."""
+_BOTH_ARE = re.compile(r"^(?P<a>(?-i:[A-Z])[\w-]+) and (?P<b>(?-i:[A-Z])[\w-]+) are\s+"
+                       r"(?:(?:waiting|sitting|standing|both)\s+)?(?:at|in|on|by|near|outside)\s+"
+                       r"(?P<place>.+)$", re.IGNORECASE)
+"""Where two people are ("Ken and Mum are in the garden")."""
+_AWAY = re.compile(r"^(?P<who>(?-i:[A-Z])[\w-]+|he|she)(?:'s|\s+is)\s+(?:(?:probably|still|now|"
+                   r"just)\s+)?(?:upstairs|downstairs|outside|out|away|somewhere(?:\s.*)?|in town|"
+                   r"at work|at school|not (?:in|here|there|home|at home|at (?:his|her) desk))$",
+                   re.IGNORECASE)
+"""Someone said to be somewhere the map does not name ("Grandma is upstairs")."""
 _NAMED = re.compile(
     r"(?:^|(?<=\s))(?P<name>[A-Z][a-z]+)(?= (?:asked|said|told|wants|needs|is|was|has|had|"
     r"likes|called|hasn't|hadn't|isn't|wasn't|doesn't|didn't)(?=\s)|'s\b)|\b(?i:for|to|give|tell|ask|find|meet|after|follow|with|help|guide|lead|bring|take|show|"
@@ -1722,6 +1731,19 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 reading.people_at[name.lower()] = there.group("place")  # "he's in the garden"
                 reading.changed = True
                 continue
+        both = _BOTH_ARE.match(text)
+        if both is not None and kept == [] and i < len(pieces):
+            # "Ken and Mum are in the garden; bring Ken a cola": where each of them is
+            for name in (both["a"], both["b"]):
+                reading.people_at[name.lower()] = both["place"]
+            reading.changed = True
+            continue
+        away = _AWAY.match(text)
+        if away is not None and i < len(pieces) and (
+                away["who"].lower() in {"he", "she"} or away["who"] not in lexicon.NOT_NAMES):
+            # "Grandma is upstairs; bring her ...": not where the map keeps her, nor a place
+            reading.unclear.append(text)
+            continue
         someone = _SOMEONE_IS.match(text)
         if someone is not None and someone.group("who") in lexicon.NOT_NAMES:
             someone = None  # "What's in the fridge?"

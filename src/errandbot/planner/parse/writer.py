@@ -334,7 +334,8 @@ def _a_thing(text: str) -> bool:
     if re.search(r"\band\s+or\b|(?:^|\s)\d+[.)](?:\s|$)", text):
         return False  # "the latte and or a flat white", "bread 2)" from "1) ... 2) ..."
     if re.search(r"\band\s+(?-i:[A-Z])[\w-]+\s+(?:the|a|an|some|my|his|her|their|two|three)\s",
-                 text):
+                 text) or re.match(r"(?:(?:the|my|our|your)\s+)?[\w'-]+\s+(?:a|an|the|some)\s+\w",
+                                   text, re.IGNORECASE):
         return False  # "the crisps and Grandma the cookies": a second person and thing
     if re.search(r"\band\s+(?:[\w-]+\s+)?ones?\b", text, re.IGNORECASE) or (
             re.match(_COUNTED_OR_ONE, text, re.IGNORECASE) and
