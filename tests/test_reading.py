@@ -2059,3 +2059,21 @@ def test_two_people_where_they_are(home: Planner) -> None:
 def test_someone_not_where_the_map_says_or_not_in_it(home: Planner, text: str) -> None:
     with pytest.raises(PlanError):
         home.plan(text)
+
+
+@pytest.mark.parametrize("text", [
+    "bring a Boss to Inaba's desk, she's not there so just leave it",
+    "bring a Boss to Inaba's desk, she's out, just leave it on her desk",
+])
+def test_left_for_someone_away(planner: Planner, text: str) -> None:
+    assert planner.plan(text).steps[-2:] == ["Go to Inaba's desk", "Place it"]
+
+
+def test_handed_to_someone_said_to_be_away_is_refused(planner: Planner) -> None:
+    with pytest.raises(PlanError, match="not there"):
+        planner.plan("bring a Boss to Inaba's desk, she's not there")
+
+
+def test_a_relative_clause_saying_where(home: Planner) -> None:
+    assert home.plan("Bring me the cup that's on the coffee table.").steps[:2] == [
+        "Go to the coffee table", "Find the cup"]

@@ -187,6 +187,11 @@ _SOMEONE_IS = re.compile(
     r"(?P<prep>at|in|on|by|near|outside)\s+(?P<place>.+)$",
 )
 """Where a person is, said before what to do with them ("someone's at the door - greet them")."""
+_ABSENT = re.compile(
+    r"^(?:he|she|they|(?-i:[A-Z])[\w-]+)(?:'s|\s+is|\s+are|'re)\s+(?:not\s+(?:there|in|here|around|"
+    r"at\s+(?:his|her|their)\s+desk)|out|away)(?:,?\s*(?:so\s+)?(?:just\s+)?(?P<leave>leave it"
+    r"(?:\s+there|\s+on\s+(?:the|his|her|their)\s+desk)?))?$", re.IGNORECASE)
+"""Whom a thing is for is away ("she's not there, so just leave it")."""
 _BOTH_ARE = re.compile(r"^(?P<a>(?-i:[A-Z])[\w-]+) and (?P<b>(?-i:[A-Z])[\w-]+) are\s+"
                        r"(?:(?:waiting|sitting|standing|both)\s+)?(?:at|in|on|by|near|outside)\s+"
                        r"(?P<place>.+)$", re.IGNORECASE)
@@ -532,6 +537,8 @@ def _plain(text: str) -> str:
     text = _HEDGE.sub("", text)  # "I think I left it in the kitchen": what was said, hedged
     text = _FRONTED_THERE.sub(r"there's \g<thing> \g<where>", text)  # "in the pantry there's"
     text = _RUN_ON_WHERE.sub(" ", text)  # "search for the scissors they should be in the drawer"
+    text = re.sub(r"\s+(?:that|which)(?:'s|\s+is|\s+are)\s+(?=(?:in|on|at|under|by|next to|inside|"
+                  r"behind|beside|near)\s)", " ", text, flags=re.IGNORECASE)  # "the cup that's on"
     text = _CHECK_FOR.sub(r"look for \g<thing> at \g<place>", text)  # "check X for Y"
     # "let Inoue know ...", "let Ken know Mum wants him": Ken is told that Mum wants him
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}" + (
@@ -1731,6 +1738,20 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 reading.people_at[name.lower()] = there.group("place")  # "he's in the garden"
                 reading.changed = True
                 continue
+        absent = _ABSENT.match(text)
+        if absent is not None and kept and re.search(r"\bto\s+\S+(?:'s|\u2019s)\s+(?:desk|room|"
+                                                     r"place|office)\b", kept[-1], re.I):
+            leave_next = i < len(pieces) and re.fullmatch(
+                r"(?:so\s+)?(?:just\s+)?leave it(?:\s+there|\s+on\s+(?:the|his|her|their)\s+desk)?"
+                r"[.!]?", pieces[i].strip(), re.IGNORECASE)
+            if absent["leave"] or leave_next:  # "bring a Boss to Inaba's desk, she's not
+                if leave_next:  # there so just leave it": put down there, not handed over
+                    del pieces[i]
+                pieces.insert(i, "leave it there")
+                reading.changed = True
+            else:
+                reading.unclear.append(text)  # handed to someone said to be away?
+            continue
         both = _BOTH_ARE.match(text)
         if both is not None and kept == [] and i < len(pieces):
             # "Ken and Mum are in the garden; bring Ken a cola": where each of them is
