@@ -2077,3 +2077,16 @@ def test_handed_to_someone_said_to_be_away_is_refused(planner: Planner) -> None:
 def test_a_relative_clause_saying_where(home: Planner) -> None:
     assert home.plan("Bring me the cup that's on the coffee table.").steps[:2] == [
         "Go to the coffee table", "Find the cup"]
+
+
+@pytest.mark.parametrize(("text", "steps"), [
+    ("The juice, bring it to Mum.",
+     ["Go to the fridge", "Find the juice", "Pick the juice", "Go to Mum's bench",
+      "Find the person Mum", "Pass"]),
+    ("Any chance of a coffee from the cafe?",
+     ["Go to the cafe", "Buy the coffee", "Go to the @user@", "Pass"]),
+    ("Show the plumber the way to the bathroom.", ["Find the plumber",
+                                                    "Guide them to the bathroom"]),
+])
+def test_fronted_asked_and_shown(home: Planner, text: str, steps: list[str]) -> None:
+    assert home.plan(text).steps == steps

@@ -465,6 +465,18 @@ _FRONTED_THERE = re.compile(
     r"^(?P<where>(?:in|on|at|inside|under|behind|beside|next to|in front of)\s+[^,]+?),?\s+"
     r"there(?:'s| is| are)\s+(?P<thing>.+)$", re.IGNORECASE)
 """Where a thing is, said first ("in the pantry there's a granola bar")."""
+_FRONTED = re.compile(r"^(?!.*\b(?:is|are|was|were|be|has|have|had|left|put|dropped|been|got|"
+                      r"goes|went|needs|wants|there|here|still|should|would|could|must|might|may|"
+                      r"will)\b)(?:the|my|your|his|her|our|their|this|that|(?-i:[A-Z])[\w-]+'s"
+                      r"(?!\s+(?:at|in|on|by|near|outside|out)\b))\s+[\w -]+$", re.IGNORECASE)
+"""A thing said first, on its own ("The juice, bring it to Mum")."""
+_SHOW_THE_WAY = re.compile(r"^show\s+(?P<who>.+?)\s+(?:the way|how to get)\s+to\s+(?P<dest>.+)$",
+                           re.IGNORECASE)
+"""Someone shown the way somewhere ("show the plumber the way to the bathroom"): led there."""
+_MAY_I_HAVE = re.compile(r"^(?:any chance (?:of|i could (?:get|have))|could i (?:get|have)|can i "
+                         r"(?:get|have)|may i (?:get|have))\s+(?P<thing>(?:a|an|some|the|my|@)\S*"
+                         r"(?:\s.*)?)$", re.IGNORECASE)
+"""A request put as a question about the speaker ("any chance of a coffee?"): a wish."""
 _CHECK_FOR = re.compile(
     r"^(?:just\s+)?(?:check|search)\s+(?P<place>(?:the|my|our|his|her|their|"
     r"(?-i:[A-Z])[\w-]+'s)\s+[\w -]+?)\s+for\s+(?P<thing>(?!(?:me|us|you|him|her|them)\b)"
@@ -540,6 +552,8 @@ def _plain(text: str) -> str:
     text = re.sub(r"\s+(?:that|which)(?:'s|\s+is|\s+are)\s+(?=(?:in|on|at|under|by|next to|inside|"
                   r"behind|beside|near)\s)", " ", text, flags=re.IGNORECASE)  # "the cup that's on"
     text = _CHECK_FOR.sub(r"look for \g<thing> at \g<place>", text)  # "check X for Y"
+    text = _SHOW_THE_WAY.sub(r"take \g<who> to \g<dest>", text)  # "show the plumber the way to"
+    text = _MAY_I_HAVE.sub(r"I'd like \g<thing>", text)  # "any chance of a coffee?"
     # "let Inoue know ...", "let Ken know Mum wants him": Ken is told that Mum wants him
     text = _LET_KNOW.sub(lambda m: f"tell {m.group('who')}" + (
         "" if m.group("who").lower() in {"me", "us"} or re.match(
@@ -1658,6 +1672,14 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                    f"{owned.group('place')} to {owned.group('owner')}"
             del pieces[i]
             reading.changed = True
+        if _FRONTED.match(text) and verb_of(text) is None and i < len(pieces) and \
+                text.split("'")[0] not in lexicon.NOT_NAMES and (
+                kinds is None or kinds(text) not in {"person", "place"}) and \
+                not lexicon.names_person(text):
+            said_next = verb_of(_strip_polite(pieces[i]))
+            if said_next is not None and re.match(r"(?:it|them)\b", said_next[2], re.I):
+                text = f"there's {text}"  # "the juice, bring it to Mum": the thing said first
+                reading.changed = True
         left = _LEFT_THING.match(text)
         if left is not None and verb_of(text) is None:
             # "Ken's left his plate in his room": where the plate is, for "take it to the sink"
