@@ -1689,13 +1689,13 @@ def test_sorry_before_another_kind_of_request_is_not_guessed(planner: Planner) -
     ("Let Inoue know the fridge is broken, so don't put anything in it.",
      "Say the fridge is broken, so don't put anything in it"),
     ("Tell Inaba the package is at the base and she should pick it up.",
-     "Say the package is at the base and she should pick it up"),
+     "Say the package is at the base and you should pick it up"),
     ("Tell Inoue that the sandwiches are in the fridge but the drinks are on the table.",
      "Say the sandwiches are in the fridge but the drinks are on the table"),
     ("Tell Kurotobi that if it rains, the picnic is off.", "Say if it rains, the picnic is off"),
     # a promise of the speaker's, inside the message: not the robot's errand
     ("Tell Inaba that I'll bring her a coffee from the fridge later.",
-     "Say I'll bring her a coffee from the fridge later"),
+     "Say I'll bring you a coffee from the fridge later"),
 ])
 def test_a_message_is_passed_on_whole(planner: Planner, text: str, said: str) -> None:
     plan = planner.plan(text)
@@ -1738,7 +1738,7 @@ def test_a_message_ending_to_someone_is_said_to_its_hearer(home: Planner, text: 
     ('Tell Mum that Ken said "I\'ll be late, don\'t wait up".',
      'Ken said "I\'ll be late, don\'t wait up"'),
     ('Say to Grandma: "bring me the crackers".', "bring me the crackers"),
-    ("Let Ken know Mum wants him.", "Mum wants him"),
+    ("Let Ken know Mum wants him.", "Mum wants you"),
 ])
 def test_what_is_quoted_or_passed_on_is_said_not_done(home: Planner, text: str,
                                                       said: str) -> None:
@@ -2090,3 +2090,37 @@ def test_a_relative_clause_saying_where(home: Planner) -> None:
 ])
 def test_fronted_asked_and_shown(home: Planner, text: str, steps: list[str]) -> None:
     assert home.plan(text).steps == steps
+
+
+@pytest.mark.parametrize(("text", "said"), [
+    ("Tell Grandma that her tea is ready.", "your tea is ready"),
+    ("Tell Ken he's late.", "you're late"),
+    ("Tell Mum she watches too much TV.", "you watch too much TV"),
+    # "her" may be Ken's, whom the lexicon cannot tell: as said
+    ("Tell Mum that Ken broke her vase.", "Ken broke her vase"),
+])
+def test_a_message_speaks_to_its_hearer(home: Planner, text: str, said: str) -> None:
+    assert home.plan(text).calls[-1].args["text"] == said
+
+
+def test_a_question_in_the_past_is_asked(planner: Planner) -> None:
+    assert planner.plan("ask Nakanishi whether he finished his homework").calls[-1].args[
+        "text"] == "Have you finished your homework?"
+
+
+def test_a_thing_for_someone_where_they_are(home: Planner) -> None:
+    assert home.plan("bring mum a cola in the garden").steps == [
+        "Go to the fridge", "Find the cola", "Pick the cola", "Go to the garden",
+        "Find the person Mum", "Pass"]
+
+
+def test_wait_for_someone_then_lead_them(home: Planner) -> None:
+    plan = home.plan("wait for the guest at the front door and then take them to the living room")
+    assert plan.steps == ["Go to the front door", "Find the guest",
+                          "Guide them to the living room"]
+    assert [d.text for d in plan.not_done] == ["wait for the guest"]
+
+
+def test_thanks_as_the_words_of_a_message(planner: Planner) -> None:
+    assert planner.plan("tell Nakanishi that I said thanks").calls[-1].args["text"] == \
+        "I said thanks"

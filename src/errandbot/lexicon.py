@@ -201,7 +201,8 @@ POLITE_OPENERS = re.compile(
 """How a request opens before its verb ("could you please", "I'd like you to")."""
 
 POLITE_ENDINGS = re.compile(
-    r"(?:^|[,\s]+)(?:please|pls|plz|pleeease|for me please|thanks|thx|ta|ty|thank you|"
+    r"(?:^|(?<!\bsaid)(?<!\bsays)(?<!\bsay)(?<!\bsend)(?<!\bsends)[,\s]+)"
+    r"(?:please|pls|plz|pleeease|for me please|thanks|thx|ta|ty|thank you|"
     r"thank you very much|thanks a lot|thanks so much|cheers|would you mind|if that's ok|"
     r"if that's okay|if that's alright|that would be (?:great|lovely|brilliant|amazing|awesome|"
     r"perfect|wonderful|helpful)|when you get a (?:chance|moment|minute)|if you get a chance|"

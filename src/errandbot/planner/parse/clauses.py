@@ -68,8 +68,9 @@ _POLITE = re.compile(
     r"i ask you to|go ahead and|let 's|let's|try to|be so kind to)(?:\s+|$)",
     re.IGNORECASE,
 )
-_TRAILING = re.compile(r"(?:^|\s+)(?:please|now|thanks|thank you|right now|robot)$",
-                       re.IGNORECASE)
+_TRAILING = re.compile(r"(?:^|(?<!\bsaid)(?<!\bsays)(?<!\bsay)(?<!\bsend)(?<!\bsends)\s+)"
+                       r"(?:please|now|thanks|thank you|right now|robot)$", re.IGNORECASE)
+"""A polite ending, not the words of a message ("tell him I said thanks")."""
 _SPLIT = re.compile(
     r"\s*(?:,\s*and then|,\s*then|,\s*and|\band then\b|\bafter that\b|\bafterwards\b|"
     r"\bthen\b|\band\b|,|;|\b(?:can|could|would|will|may) you(?: please)?\b)\s*",

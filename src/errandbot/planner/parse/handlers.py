@@ -238,19 +238,64 @@ _PARTICIPLE = (r"(?:\w+ed|done|seen|eaten|had|been|got|gotten|taken|made|written
 _ASKED = re.compile(
     r"^(?P<who>he|she|they)(?:(?P<be>'s|\s+is|'re|\s+are)|(?P<aux>'d|\s+would|\s+can|\s+could|"
     r"\s+will|'ll|\s+should)|\s+(?P<have>has|have)(?=\s+" + _PARTICIPLE + r"\b)|"
+    r"\s+(?P<past>\w{3,}ed|went|saw|took|ate|drank|gave|wrote|came|rang|got|bought|made|found|"
+    r"forgot|heard|read|sent|told|left|paid|met|lost|brought|did)(?=\s)|"
     r"\s+(?P<verb>wants?|needs?|likes?|has|"
     r"have|knows?|thinks?|fancies|fancy|remembers?|minds?))\s+(?P<rest>.+)$", re.IGNORECASE)
+_PARTICIPLES = {"went": "gone", "saw": "seen", "took": "taken", "ate": "eaten", "drank": "drunk",
+                "gave": "given", "wrote": "written", "came": "come", "rang": "rung", "did": "done"}
 _AUX = {"'d": "would", "would": "would", "can": "can", "could": "could", "will": "will",
         "'ll": "will", "should": "should"}
 _BASE = {"has": "have", "fancies": "fancy"}
 
 
+_YOU_VERB = {"is": "are", "was": "were", "has": "have", "does": "do", "doesn't": "don't",
+             "isn't": "aren't", "wasn't": "weren't", "hasn't": "haven't"}
+_YOU_FORM = {"he": "you", "she": "you", "he's": "you're", "she's": "you're", "he'll": "you'll",
+             "she'll": "you'll", "he'd": "you'd", "she'd": "you'd", "him": "you", "his": "your",
+             "hers": "yours", "himself": "yourself", "herself": "yourself"}
+_NOT_A_NOUN = frozenset({"to", "for", "at", "in", "on", "with", "from", "and", "or", "but", "that",
+                         "if", "when", "too", "again", "now", "back", "up", "down", "soon"})
+
+
 def _to_hearer(said: str, hearers: list[str]) -> str:
-    """``said`` with the hearer's "his" as "your" ("tell him to do his homework"), when the
-    message is for one person and names no one else."""
-    if len(hearers) != 1 or _names_someone(said, hearers):
+    """``said`` as said to its hearer: "tell Inaba he has a visitor" says "you have a visitor",
+    "tell Mum Ken broke her vase" "... your vase". A pronoun stays as said where someone else
+    the message names may be meant, or where the message is for several people."""
+    if len(hearers) != 1:
         return said
-    return re.sub(r"\b(?:his|their)\b", "your", said, flags=re.IGNORECASE)
+    hearer = hearers[0]
+    words = said.split()
+    out: list[str] = []
+    for k, word in enumerate(words):
+        others = _names_someone(" ".join(words[:k]), hearers)  # whom it may stand for
+        core = word.rstrip(",.!?;:")
+        tail, low = word[len(core):], core.lower()
+        pronoun = "her" if low in {"her", "hers", "herself", "she", "she's", "she'll", "she'd"} \
+            else "him"
+        if (low in _YOU_FORM or low == "her") and lexicon.may_be(pronoun, hearer) and not any(
+                lexicon.may_be(pronoun, other) for other in others):
+            if low == "her":
+                after = words[k + 1].lower().strip(",.!?;:") if k + 1 < len(words) else ""
+                low_out = "your" if after and not tail and after not in _NOT_A_NOUN and \
+                    after not in lexicon.DETERMINERS else "you"  # "bring her a coffee": you
+            else:
+                low_out = _YOU_FORM[low]
+            out.append((low_out if core[:1].islower() or k else low_out.capitalize()) + tail)
+            continue
+        if out and out[-1].lower().rstrip(",.!?;:") == "you" and words[k - 1].lower() in \
+                {"he", "she"}:
+            if low in _YOU_VERB:
+                out.append(_YOU_VERB[low] + tail)
+                continue
+            if re.fullmatch(r"[a-z]{3,}(?:ches|shes|sses|xes)", low):
+                out.append(low[:-2] + tail)  # "she watches" -> "you watch"
+                continue
+            if re.fullmatch(r"[a-z]{2,}[^su]s", low):
+                out.append(low[:-1] + tail)  # "he needs" -> "you need"
+                continue
+        out.append(word)
+    return " ".join(out)
 
 
 _WH = re.compile(r"^(?P<wh>what time|what|where|when|which [\w-]+|who|how much|how many|how "
@@ -281,8 +326,9 @@ def _as_question(said: str, hearers: list[str]) -> str | None:
     if m is None or len(hearers) != 1 or not lexicon.may_be(m["who"], hearers[0]) or \
             (m["who"].lower() == "they" and not lexicon.names_person(hearers[0])):
         return None
-    if _names_someone(m["rest"], hearers):
-        return None  # "ask Ken if he's seen Mum": whose is "his" after it, not said
+    if _names_someone(m["rest"], hearers) and re.search(r"\b(?:his|her|him|their|them)\b",
+                                                         m["rest"], re.IGNORECASE):
+        return None  # "ask Ken if he's seen Mum's keys and her bag": whose bag, not said
     rest = re.sub(r"\b(?:his|her|their)\b", "your", m["rest"], flags=re.IGNORECASE)
     rest = re.sub(r"\b(?:him|them)\b|\bher\b(?=\s*$)", "you", rest, flags=re.IGNORECASE)
     if m["be"] and re.match(rf"{_PARTICIPLE}\b", rest, re.IGNORECASE) and \
@@ -295,6 +341,9 @@ def _as_question(said: str, hearers: list[str]) -> str | None:
         return f"{_AUX[m['aux'].strip().lower()].capitalize()} you {rest}?"
     if m["have"]:
         return f"Have you {rest}?"
+    if m["past"]:  # "whether he finished his homework": "Have you finished your homework?"
+        past = m["past"].lower()
+        return f"Have you {_PARTICIPLES.get(past, past)} {rest}?"
     verb = m["verb"].lower()
     base = _BASE.get(verb) or (verb[:-1] if verb.endswith("s") else verb)
     return f"Do you {base} {rest}?"
@@ -308,8 +357,9 @@ def _names_someone(message: str, hearers: list[str]) -> list[str]:
     for word in re.findall(r"[A-Za-z][\w-]*", message):
         if word in lexicon.NOT_NAMES or lexicon.person_key(word) in heard:
             continue
-        if (word[0].isupper() and word.lower() not in lexicon.FUNCTION_WORDS and
-                verb_of(word) is None) or word.lower() in lexicon.PERSON_NOUNS:
+        if (word[0].isupper() and not word.isupper() and word.lower() not in
+                lexicon.FUNCTION_WORDS and verb_of(word) is None) or \
+                word.lower() in lexicon.PERSON_NOUNS:
             named.append(word)
     return named
 
@@ -333,6 +383,15 @@ def _pick_and_pass(w: Writer, c: Clause, concept: str, verb: str, head: str, src
     for_someone = recipient_text is not None and dest is not None and \
         dest.text.lower() in recipient_text.lower() and \
         is_person(person_and_place(recipient_text, c)[0], w.places)
+    if given_to is not None and src is None and dest is not None and dest.prep != "to" and \
+            w.state.holding != thing and re.match(r"(?:a|an|some)\s|@", head, re.IGNORECASE) and \
+            w.stocked(thing) is not None:
+        # "bring Mum a cola in the garden": any cola, from where colas are kept, to Mum, who
+        # is in the garden (not "the book in the living room": that book is there)
+        w.pick(thing, None)
+        w.state.person_here = False
+        w.hand(given_to, dest.text)
+        return
     if src is None and dest is not None and dest.prep != "to" and w.state.holding != thing \
             and not for_someone:  # "to the person at the TV desk": where they are, not it
         to_someone = recipient_text is not None and \
@@ -520,11 +579,13 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
             if how == "to":
                 message = f"please {_to_hearer(message, people)}"
             elif not how and re.match(r"not to\s", message, re.IGNORECASE):
-                message = f"please don't {message[7:]}"  # "tell Ken not to come down"
+                message = f"please don't {_to_hearer(message[7:], people)}"  # "not to come"
             elif how in {"whether", "if"}:
                 message = _as_question(message, people) or f"{how} {message}"
             elif not how and verb.lower() == "ask" and _WH.match(message):
                 message = _wh_question(message, people) or message
+            elif how in {"that", ""} and not re.match(r"^[\"\u201c]", message):
+                message = _to_hearer(message, people)  # "tell Inaba he has a visitor"
             last = re.search(r"\bto\s+(?P<who>\S+(?:\s+\S+)?)$", message)
             if last is not None and (last["who"].lower() in _PERSON_PRONOUNS | _ME or (
                     is_person(last["who"], w.places) and last["who"] not in lexicon.NOT_NAMES

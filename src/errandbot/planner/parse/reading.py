@@ -470,6 +470,9 @@ _FRONTED = re.compile(r"^(?!.*\b(?:is|are|was|were|be|has|have|had|left|put|drop
                       r"will)\b)(?:the|my|your|his|her|our|their|this|that|(?-i:[A-Z])[\w-]+'s"
                       r"(?!\s+(?:at|in|on|by|near|outside|out)\b))\s+[\w -]+$", re.IGNORECASE)
 """A thing said first, on its own ("The juice, bring it to Mum")."""
+_WAIT_FOR = re.compile(r"^wait\s+(?:for|on)\s+(?P<who>.+?)\s+(?P<where>(?:at|in|by|outside|near|"
+                       r"down at|downstairs at)\s+.+)$", re.IGNORECASE)
+"""Someone to wait for somewhere ("wait for the guest at the front door")."""
 _SHOW_THE_WAY = re.compile(r"^show\s+(?P<who>.+?)\s+(?:the way|how to get)\s+to\s+(?P<dest>.+)$",
                            re.IGNORECASE)
 """Someone shown the way somewhere ("show the plumber the way to the bathroom"): led there."""
@@ -2177,6 +2180,14 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                     pieces[i] = re.sub(r"\b(?:him|her|them)\b", who["who"], pieces[i], count=1)
                 continue
             text = action
+        awaited = _WAIT_FOR.match(text)
+        if awaited is not None and lexicon.names_person(awaited["who"]) and i < len(pieces) and \
+                re.search(r"\b(?:them|him|her)\b", pieces[i], re.IGNORECASE):
+            # "wait for the guest at the front door and take them up": met there, and the
+            # waiting, which no skill does, named
+            reading.not_done.append(NotDone(f"wait for {awaited['who']}",
+                                            "the robot looks for them once; it cannot wait"))
+            text = f"meet {awaited['who']} {awaited['where']}"
         verb = _uncovered(text)
         if verb is not None:
             reading.not_done.append(
