@@ -2124,3 +2124,18 @@ def test_wait_for_someone_then_lead_them(home: Planner) -> None:
 def test_thanks_as_the_words_of_a_message(planner: Planner) -> None:
     assert planner.plan("tell Nakanishi that I said thanks").calls[-1].args["text"] == \
         "I said thanks"
+
+
+def test_said_in_a_place(home: Planner) -> None:
+    assert home.plan("say hello in the kitchen").steps == ["Go to the kitchen", "Say hello"]
+    # where a message says something is, not where to say it
+    assert home.plan("Tell Ken the meeting is in the kitchen.").steps[0] == "Go to Ken's room"
+
+
+@pytest.mark.parametrize("text", [
+    "tell Inoue nothing",
+    "bring me orange juice first and then a croissant from the cafe",  # two things
+])
+def test_nothing_to_say_or_two_things_in_one(planner: Planner, home: Planner, text: str) -> None:
+    with pytest.raises(PlanError):
+        (planner if "Inoue" in text else home).plan(text)

@@ -576,6 +576,8 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         if all(_hearer(w, p) for p in people):
             how = (told.group("how") or "").strip().lower()
             message = told.group("msg")
+            if re.fullmatch(r"(?:nothing|anything)[.!]?", message, re.IGNORECASE):
+                raise Unparsed("nothing to say")  # "tell Inoue nothing"
             if how == "to":
                 message = f"please {_to_hearer(message, people)}"
             elif not how and re.match(r"not to\s", message, re.IGNORECASE):
@@ -633,10 +635,17 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if words and words[0].lower() in {"him", "her", "them"} and verb.lower() in {
             "tell", "ask", "remind"}:
         raise Unparsed("told to someone not found")  # "tell him ..." with no him
-    if not rest:
-        raise Unparsed("nothing to say")
+    if not rest or re.fullmatch(r"(?:him|her|them\s+)?(?:nothing|anything)", rest, re.I):
+        raise Unparsed("nothing to say")  # "tell Inoue nothing"
     if verb.lower() in {"tell", "ask", "remind"} and not w.state.person_here:
         raise Unparsed("told to no one the rules can name")  # not said to the air
+    said_at = re.match(r"^(?P<say>.+?)\s+(?:in|at)\s+(?P<place>(?:the|room)\s.+)$",
+                       mask_quotes(rest), re.IGNORECASE)
+    if said_at is not None and not re.search(r"\b(?:is|are|was|were|will|be|'s|'re)\b|'s\b",
+                                             said_at["say"], re.IGNORECASE):
+        w.go(unmask(said_at["place"]))  # 'say "hello everyone" in the lab': there
+        w.emit(f"{w.verb('say').verb} {unmask(said_at['say'])}")
+        return
     w.emit(f"{w.verb('say').verb} {rest}")
 
 

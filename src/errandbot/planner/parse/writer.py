@@ -337,9 +337,8 @@ def _a_thing(text: str) -> bool:
                  text) or re.match(r"(?:(?:the|my|our|your)\s+)?[\w'-]+\s+(?:a|an|the|some)\s+\w",
                                    text, re.IGNORECASE):
         return False  # "the crisps and Grandma the cookies": a second person and thing
-    if re.search(r"\band\s+(?:[\w-]+\s+)?ones?\b", text, re.IGNORECASE) or (
-            re.match(_COUNTED_OR_ONE, text, re.IGNORECASE) and
-            re.search(rf"\band\s+{_COUNTED_OR_ONE}", text, re.IGNORECASE)):
+    if re.search(r"\band\s+(?:[\w-]+\s+)?ones?\b", text, re.IGNORECASE) or \
+            re.search(rf"\band\s+(?:then\s+)?{_COUNTED_OR_ONE}", text, re.IGNORECASE):
         return False  # "six eggs and a loaf of bread", "a BLT and one for Inoue": two things
     return not any(verb_of(part) is not None for part in re.split(r"\s+and\s+", text)[1:])
 
