@@ -333,3 +333,48 @@ def test_a_word_split_with_a_small_letter_inside_a_name_is_offered_unsure() -> N
         ("Ins tant Noodles", False), ("Fish and Chips", True), ("Kinoko no Yama", True),
         ("Cup Ramen", True)]
     assert checked[0].reason == ODD_CASE_REASON
+
+
+def test_a_badge_under_a_name_and_a_heading_over_one_are_not_its_lines(
+    reader: ReaderVision,
+) -> None:
+    """A capitalised word set under a name in other case ("SALT" under "Takenoko no Sato") is
+    a badge on the pack, and a heading set larger over the first name ("Bento Corner" over
+    "Ebi Fry") is the board's: neither is read as a line of the name."""
+    image = Image.new("RGB", (1280, 960), (240, 236, 226))
+    draw = ImageDraw.Draw(image)
+    f = _font(34)
+    for k, (lines, price) in enumerate([(["Meiji", "Chocolate"], "¥220"),
+                                        (["Country", "Ma'am"], "¥380")]):
+        x = 150 + 520 * k
+        for n, line in enumerate(lines):
+            draw.text((x, 300 + 40 * n), line, font=f, fill=(30, 30, 30))
+        draw.text((x + 230, 300), price, font=f, fill=(30, 30, 30))
+    draw.text((150, 385), "BIG", font=_font(30), fill=(30, 30, 30))
+    seen = perceive(reader, image, FOOD, MENU_KEYS)
+    assert _choosable(seen.options) == [("Meiji Chocolate", "¥220"), ("Country Ma'am", "¥380")]
+    lines = [TextBox("Bento Corner", 1.0, (369, 97, 851, 162)),
+             TextBox("¥360 Ebi Fry", 0.99, (228, 188, 517, 243)),
+             TextBox("¥290 Fish Tacos", 0.99, (231, 278, 587, 323)),
+             TextBox("¥550 Green Curry", 0.99, (228, 363, 627, 416))]
+    checked = check_answer(answer_from(lines, FOOD), MENU_KEYS)
+    assert _choosable(checked) == [("Ebi Fry", "¥360"), ("Fish Tacos", "¥290"),
+                                   ("Green Curry", "¥550")]
+
+
+def test_a_priced_line_under_a_name_line_misread_small_is_offered_unsure() -> None:
+    """"oolong" over "Tea" on a can: the upper line, read starting small, is not stacked as a
+    name line, and the priced "Tea" under it is offered unsure, not as the drink; so is
+    "Sandwich" under an "Egg" whose box the detector drew taller."""
+    lines = [TextBox("oolong", 0.935, (594, 657, 686, 695)),
+             TextBox("Tea", 1.0, (614, 681, 667, 715)),
+             TextBox("Cola", 1.0, (900, 657, 961, 686)),
+             TextBox("Zero", 1.0, (900, 679, 961, 708)),
+             TextBox("¥200", 0.94, (615, 818, 675, 847)),
+             TextBox("¥160", 0.9, (904, 814, 964, 843)),
+             TextBox("Egg", 1.0, (311, 299, 384, 354)),
+             TextBox("Sandwich", 1.0, (316, 344, 453, 384)),
+             TextBox("220円", 1.0, (446, 365, 561, 421))]
+    checked = check_answer(answer_from(lines, FOOD, unsure_names(lines)), MENU_KEYS)
+    assert _choosable(checked) == [("Cola Zero", "¥160")]
+    assert {o.item for o in checked if o.reason == UNSURE_REASON} >= {"Tea", "Sandwich"}

@@ -12,6 +12,8 @@ from errandbot.options import (
     LOOK_AGAIN,
     NO_PRICE_REASON,
     NOTICE_REASON,
+    NUMBER_REASON,
+    QUANTITY_REASON,
     TYPED_REASON,
     TYPED_SEEN_REASON,
     FormatError,
@@ -339,3 +341,21 @@ def test_a_typed_value_takes_a_price_only_from_what_was_read() -> None:
         "katsu curry", "¥900", False, TYPED_SEEN_REASON, (1, 2, 3, 4))
     unseen = typed_option("Gyoza", read)
     assert (unseen.price, unseen.reason, unseen.box) == (None, TYPED_REASON, None)
+
+
+def test_an_amount_is_not_a_name_and_a_number_in_a_name_is_unsure() -> None:
+    """"500ml" read on a bottle whose name was not read is no drink to offer; "Salmon Onigi 1"
+    (a letter read as a digit) and "Nikujaga 1310" (a price read without its sign into the
+    name) carry a word of digits no name is set with: offered unsure."""
+    evidence = [TextBox("500ml", 0.99, (253, 288, 308, 311)),
+                TextBox("Peach Tea", 0.99, (203, 634, 357, 665)),
+                TextBox("Salmon Onigi 1", 0.95, (400, 634, 600, 665)),
+                TextBox("Nikujaga 1310", 0.97, (700, 634, 900, 665)),
+                TextBox("7 Up", 0.99, (203, 734, 300, 765))]
+    options = [Option("500ml"), Option("Peach Tea"), Option("Salmon Onigi 1"),
+               Option("Nikujaga 1310"), Option("7 Up")]
+    checked = {o.item: o for o in verify_options(options, evidence)}
+    assert checked["500ml"].reason == QUANTITY_REASON and not checked["500ml"].verified
+    assert checked["Salmon Onigi 1"].reason == NUMBER_REASON
+    assert checked["Nikujaga 1310"].reason == NUMBER_REASON
+    assert checked["Peach Tea"].verified and checked["7 Up"].verified

@@ -343,6 +343,19 @@ def _capitalised(names: Sequence[str]) -> bool:
         CAPITALISED_SHARE * len(initials))
 
 
+QUANTITY_REASON = "reads as an amount (a volume or a weight printed on the label), not a name"
+_QUANTITY = re.compile(r"^\s*\d+(?:[.,]\d+)?\s?(?:ml|mL|cl|l|L|ℓ|g|kg|oz|cc|pcs|pc)\.?\s*$")
+NUMBER_REASON = ("unsure: a number stands among the words of the name (a price or a count "
+                 "read with it, or a letter misread)")
+
+
+def _number_word(text: str) -> bool:
+    """Whether a word after the first is only digits ("Salmon Onigi 1", "Nikujaga 1310"): a
+    name is set in words, and a number beside it on the label is a price, a count or a size
+    read into the line, or a letter the recognizer read as a digit."""
+    return any(word.isdigit() for word in text.split()[1:])
+
+
 NO_PRICE_REASON = "no price read on its row (a heading, notice or sign, not an item for sale)"
 PRICED_SHARE = 0.5
 NOTICE_REASON = "reads as an instruction or a notice, not as the name of an item"
@@ -413,7 +426,9 @@ def verify_options(
     Names are matched against whole labels (``layout.stack_labels`` joins a label's lines), so
     a part of a label ("Orange" for "Orange Juice") does not match; a name the reader read beside
     text it could not read (``unsure``), or read starting with a small letter where the
-    board's style sets a capital (``_odd_case``), is marked unsure. A name printed with sizes is one
+    board's style sets a capital (``_odd_case``), or with a word of digits after its first
+    (``_number_word``), is marked unsure; a name that is only an amount ("500ml") is marked
+    unverified (``QUANTITY_REASON``). A name printed with sizes is one
     option per size, "Latte (M)" with the price read after "M"; the name without a size, or a
     size not read there, is marked unverified with the sizes listed.
     """
@@ -454,6 +469,11 @@ def verify_options(
                                        box=_union([names[i].box for i in best])))
                 has_price.append(False)
                 continue
+        if _QUANTITY.match(base):
+            checked.append(replace(option, price=None, verified=False, reason=QUANTITY_REASON,
+                                   box=box))
+            has_price.append(False)
+            continue
         if any(_touches(box, region) for region in unsure):
             checked.append(replace(option, verified=False, reason=UNSURE_REASON, box=box))
             has_price.append(read is not None)
@@ -465,6 +485,10 @@ def verify_options(
             continue
         if _odd_case(" ".join(names[i].text for i in best), capitalised):
             checked.append(replace(option, verified=False, reason=ODD_CASE_REASON, box=box))
+            has_price.append(read is not None)
+            continue
+        if _number_word(" ".join(names[i].text for i in best)):
+            checked.append(replace(option, verified=False, reason=NUMBER_REASON, box=box))
             has_price.append(read is not None)
             continue
         price, reason = option.price, None

@@ -431,6 +431,10 @@ def _continues(upper: Segment, lower: Segment, names: list[Segment],
     if not (same_column(last.box, lower.box) and _capitalised(lower.text)
             and all(_capitalised(line.text) for line in upper.lines)):
         return False
+    if _badge(lower) and not _badge(last):
+        return False  # a capitalised word under a name in other case: a badge ("SALT")
+    if not 1 / STACK_SIZE <= lower.size / max(1.0, last.size) <= STACK_SIZE:
+        return False  # a heading over the first name ("Bento Corner" over "Ebi Fry")
     above = {id(p) for line in upper.lines for p in _own_prices(line, names, prices)}
     below = {id(p) for p in _own_prices(lower, names, prices)}
     return not (above and below - above)
@@ -438,6 +442,9 @@ def _continues(upper: Segment, lower: Segment, names: list[Segment],
 
 STACK_SCORE = 0.8
 """Lines read with less confidence than this are not stacked into a label."""
+STACK_SIZE = 1.5
+"""The lines of one label are set in one font size: by their widths, one is at most this many
+times the other (a short word's size estimate is noisy; a heading is set clearly larger)."""
 
 
 def stack_labels(segs: list[Segment]) -> list[Segment]:
@@ -463,29 +470,50 @@ def stack_labels(segs: list[Segment]) -> list[Segment]:
     return blocks + prices
 
 
+def _cased(text: str) -> bool:
+    """Whether ``text`` starts with a letter that has a case (Latin; a Japanese line over its
+    name in English is the name again, not a line of it)."""
+    first = text[:1]
+    return first.isupper() or first.islower()
+
+
+UNSTACKED_SIZE = 1.43
+"""A priced line and the name line over it are set in one font size when their sizes by width
+are within this factor (looser than stacking needs: the sizes of a short word such as "Egg"
+are noisy, and the line is only offered unsure)."""
+
+
 def unstacked_parts(segs: list[Segment]) -> list[Segment]:
     """Priced name lines standing where the next line of a label would (right under an unpriced
-    name line in its column, a line height or so down, both set as names, in one font size by
-    their widths: a heading is set larger) that were not stacked with it only because their
-    lines measure clearly different in thickness: the
-    detector read one with more than its own line (a tag's second line together with the price
-    set lower beside it, "Cracker ¥460" under "Sesame") or cut a box short. The priced line
-    is then offered alone, and it may be only the end of the label ("Candy" of "Milk Candy")
+    name line in its column, a line height or so down, in one font size by their widths
+    (``UNSTACKED_SIZE``: a heading is set larger, a description smaller) that were not stacked
+    with it: their lines measure clearly different in thickness (the detector read one with
+    more than its own line, "Cracker ¥460" under "Sesame", or cut a box short, "Egg" over
+    "Sandwich"), or the upper line, set as large as names are (a description is smaller), was
+    read starting small or with little confidence (a letter misread, "oolong" over "Tea"; a
+    badge such as "HOT", or a line in a script without case, is no name line). The priced
+    line is then offered alone, and it may be only the end of the label ("Candy" of "Milk Candy")
     or misread ("Cracker" for "Crackers"): for offering as unsure. (A priced first line with
     an unpriced one under it is joined by the reader as a wrapped name.)"""
     names = [s for s in segs if not s.price]
     priced = assign_prices(names, [s for s in segs if s.price])
-    found = []
+    found: list[Segment] = []
+    if not names:
+        return found
+    typical = statistics.median(n.size for n in names)
     for i, seg in enumerate(names):
         if i not in priced or not _capitalised(seg.text):
             continue
         for j, upper in enumerate(names):
-            if j in priced or upper is seg or not _capitalised(upper.text):
+            if j in priced or upper is seg or _badge(upper) or not _cased(upper.text):
                 continue
             top, bottom = upper.lines[-1], seg.lines[0]
             thin = min(top.thickness, bottom.thickness)
             ratio = bottom.thickness / max(1.0, top.thickness)
-            if (not 0.8 <= ratio <= 1.25 and 0.8 <= seg.size / max(1.0, upper.size) <= 1.25
+            misread = upper.size >= 0.85 * typical and (  # name-sized, not a description
+                not _capitalised(upper.text) or top.score < STACK_SCORE)
+            unlike = not 0.8 <= ratio <= 1.25 or misread
+            if (unlike and 1 / UNSTACKED_SIZE <= seg.size / max(1.0, upper.size) <= UNSTACKED_SIZE
                     and STACK_MIN * thin <= line_step(top, bottom) <= STACK_STEP * thin
                     and same_column(top.box, bottom.box)):
                 found.append(seg)
@@ -571,9 +599,12 @@ BELOW_LINES = 12.0
 """A price tag under an item stands at most this many line heights below its name."""
 
 
-def _badge(seg: Segment) -> bool:
+def is_badge(seg: Segment) -> bool:
     """A short capitalised word on a product ("HOT", "COLD", "NEW"), not a name."""
     return seg.text.isupper() and _letter_count(seg.text) <= 4
+
+
+_badge = is_badge
 
 
 ROW_REACH = 5.0

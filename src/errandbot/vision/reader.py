@@ -46,6 +46,7 @@ from errandbot.vision.layout import (
     Segment,
     assign_prices,
     assign_sizes,
+    is_badge,
     line_step,
     orphan_prices,
     quad_of,
@@ -148,12 +149,18 @@ def group_entries(lines: list[TextBox]) -> tuple[list[dict[str, str | None]], li
             continue
         if parent is None:
             entries.append(_Entry([seg], price=price, sizes=sizes.get(index, [])))
-        elif parent.descriptions or seg.score < LOW_SCORE or (
+        elif parent.descriptions or seg.score < LOW_SCORE or _badge_under(seg, parent) or (
                 _smaller(seg, parent, reference) and not _wrapped_title(seg, parent)):
             parent.descriptions.append(seg)
         else:
             parent.names.append(seg)
     return [row for entry in _reading_order(entries) for row in entry.as_dicts()], headings
+
+
+def _badge_under(seg: Segment, entry: _Entry) -> bool:
+    """Whether ``seg`` is a short capitalised word ("BIG", "SALT") under a name set in other
+    case: a badge on the pack, not the rest of the name (a name's lines share one case)."""
+    return is_badge(seg) and not is_badge(entry.names[-1])
 
 
 def _title_case(text: str) -> bool:
