@@ -208,9 +208,6 @@ class Compiler:
             slots = {k: v.strip(_TRAIL) for k, v in m.groupdict().items() if v is not None}
             if any(not v for v in slots.values()):
                 continue
-            if any(len(_QUOTE_OPEN.findall(v)) != len(_QUOTE_CLOSE.findall(v))
-                   for v in slots.values()):
-                continue    # 'Say "bring the cola to Ken"': a quote is one slot's, whole
             if (pattern.after_lead and pattern.skill.param(pattern.after_lead).kind != "place"
                     and _PARTICLE.match(slots[pattern.after_lead])):
                 continue    # "shut off the boiler" is switching, not "shut {target}"
@@ -218,6 +215,10 @@ class Compiler:
             split[id(pattern)] = m.end(pattern.first_slot) if pattern.first_slot else 0
         if not found:
             return None
+        whole = [(p, slots) for p, slots in found
+                 if all(len(_QUOTE_OPEN.findall(v)) == len(_QUOTE_CLOSE.findall(v))
+                        for v in slots.values())]
+        found = whole or found  # 'Say "bring the cola to Ken"': a quotation is one slot's
         # Phrasings of one skill that fill the same slots compete by where they split the
         # step, leftmost first: "put them on the table next to the couch" puts them on the
         # table (the target is the rest), as "put {object} on {target}" reads it, rather than
