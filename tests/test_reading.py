@@ -2139,3 +2139,11 @@ def test_said_in_a_place(home: Planner) -> None:
 def test_nothing_to_say_or_two_things_in_one(planner: Planner, home: Planner, text: str) -> None:
     with pytest.raises(PlanError):
         (planner if "Inoue" in text else home).plan(text)
+
+
+@pytest.mark.parametrize(("text", "said"), [
+    ("Tell Mum she's got a parcel.", "you've got a parcel"),
+    ("Tell Mum she's tired.", "you're tired"),
+])
+def test_has_or_is_said_to_the_hearer(home: Planner, text: str, said: str) -> None:
+    assert home.plan(text).calls[-1].args["text"] == said

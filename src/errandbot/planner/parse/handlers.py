@@ -235,6 +235,9 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
 
 _PARTICIPLE = (r"(?:\w+ed|done|seen|eaten|had|been|got|gotten|taken|made|written|read|heard|"
                r"brought|bought|left|lost|found|put|gone)")
+_STATES = (r"(?:tired|bored|finished|done|interested|worried|scared|excited|married|engaged|"
+           r"stressed|annoyed|surprised|pleased|tied up|booked|stuck|locked|delayed|needed|wanted)")
+"""Participles that say how someone is ("she's tired"), not what they have done."""
 _ASKED = re.compile(
     r"^(?P<who>he|she|they)(?:(?P<be>'s|\s+is|'re|\s+are)|(?P<aux>'d|\s+would|\s+can|\s+could|"
     r"\s+will|'ll|\s+should)|\s+(?P<have>has|have)(?=\s+" + _PARTICIPLE + r"\b)|"
@@ -275,8 +278,11 @@ def _to_hearer(said: str, hearers: list[str]) -> str:
             else "him"
         if (low in _YOU_FORM or low == "her") and lexicon.may_be(pronoun, hearer) and not any(
                 lexicon.may_be(pronoun, other) for other in others):
-            if low == "her":
-                after = words[k + 1].lower().strip(",.!?;:") if k + 1 < len(words) else ""
+            after = words[k + 1].lower().strip(",.!?;:") if k + 1 < len(words) else ""
+            if low in {"he's", "she's"} and re.fullmatch(_PARTICIPLE, after) and \
+                    not re.fullmatch(_STATES, after):
+                low_out = "you've"  # "she's got a parcel": has got
+            elif low == "her":
                 low_out = "your" if after and not tail and after not in _NOT_A_NOUN and \
                     after not in lexicon.DETERMINERS else "you"  # "bring her a coffee": you
             else:
@@ -332,8 +338,7 @@ def _as_question(said: str, hearers: list[str]) -> str | None:
     rest = re.sub(r"\b(?:his|her|their)\b", "your", m["rest"], flags=re.IGNORECASE)
     rest = re.sub(r"\b(?:him|them)\b|\bher\b(?=\s*$)", "you", rest, flags=re.IGNORECASE)
     if m["be"] and re.match(rf"{_PARTICIPLE}\b", rest, re.IGNORECASE) and \
-            not re.match(r"(?:tired|bored|finished|done|interested|worried|scared|excited)\b",
-                         rest, re.IGNORECASE):
+            not re.match(rf"{_STATES}\b", rest, re.IGNORECASE):
         return f"Have you {rest}?"  # "if he's seen the remote": has seen
     if m["be"]:
         return f"Are you {rest}?"
