@@ -2147,3 +2147,22 @@ def test_nothing_to_say_or_two_things_in_one(planner: Planner, home: Planner, te
 ])
 def test_has_or_is_said_to_the_hearer(home: Planner, text: str, said: str) -> None:
     assert home.plan(text).calls[-1].args["text"] == said
+
+
+@pytest.mark.parametrize(("text", "said"), [
+    ("tell Mum that Grandma needs her", "Grandma needs you"),  # not Grandma herself
+    ("tell grandma mum is looking for her", "Mum is looking for you"),
+    ("ask grandma when her doctor appointment is", "When is your doctor appointment?"),
+    ("Ask Ken why he is late.", "Why are you late?"),
+])
+def test_the_hearer_in_a_message_about_someone_else(home: Planner, text: str,
+                                                     said: str) -> None:
+    assert home.plan(text).calls[-1].args["text"] == said
+
+
+@pytest.mark.parametrize(("text", "said"), [
+    ("tell Inoue that you will bring her lunch", "you will bring her lunch"),  # "you" is not Inoue
+    ("tell nakanishi that the meeting is now", "the meeting is now"),  # "now" is the message's
+])
+def test_a_message_kept_as_said(planner: Planner, text: str, said: str) -> None:
+    assert planner.plan(text).calls[-1].args["text"] == said

@@ -41,6 +41,11 @@ _POLITE = re.compile(
     rf"|\s+(please|now|right away|at once|{_MANNER})$",
     re.IGNORECASE,
 )
+_POLITE_OPENING = re.compile(
+    r"^(please|kindly|then|and|now|also|just|let\s*'s|let\s+us(?!\s+know)|"
+    rf"{_MANNER})\s+|\s+please$", re.IGNORECASE)
+"""A step's polite opening (and a closing "please"), for a step that says words."""
+_SAID = re.compile(r"^(?:(?:please|then|now|and)\s+)*(?:say|tell|announce|speak)\s", re.IGNORECASE)
 _ADVERB = re.compile(rf"^(\w+)\s+({_MANNER})\s+", re.IGNORECASE)
 _PARTICLE = re.compile(r"^(off|on)\b", re.IGNORECASE)
 _TRAIL = " .,!?;:"
@@ -499,8 +504,9 @@ def _normalise(step: str) -> str:
     """A step without numbering, politeness and final punctuation."""
     text = re.sub(r"^\s*\d+[.)]\s*", "", step).strip().strip(_TRAIL)
     text = _ADVERB.sub(r"\1 ", text)
+    said = _SAID.match(text) is not None  # "Say the meeting is now": the words said, whole
     prev = None
     while prev != text:
         prev = text
-        text = _POLITE.sub("", text).strip().strip(_TRAIL)
+        text = (_POLITE_OPENING if said else _POLITE).sub("", text).strip().strip(_TRAIL)
     return " ".join(text.split())

@@ -216,6 +216,15 @@ POLITE_ENDINGS = re.compile(
 )
 """How a request ends after its last clause ("..., please", "... if you can")."""
 
+MESSAGE_OPENER = re.compile(r"^(?:(?:please|could you|can you|would you)\s+)*(?:tell|ask|remind|"
+                            r"warn|inform|say|let\s+\S+(?:\s+\S+)?\s+know)\b", re.IGNORECASE)
+"""A clause that passes a message on, whose last words may be the message's own."""
+MESSAGE_ENDINGS = re.compile(r"(?:^|(?<!\bsaid)(?<!\bsays)(?<!\bsay)[,\s]+)(?:please|pls|plz|"
+                             r"thanks|thx|ta|ty|thank you|cheers|would you|will you|could you|"
+                             r"can you)$", re.IGNORECASE)
+"""How a request to pass a message on ends: politeness only, never "now" or "okay", which
+may end the message ("tell Ken the meeting is now")."""
+
 CHATTER = re.compile(
     r"^(?:(?:good )?(?:morning|afternoon|evening)|hi|hiya|heya|hello|hey|hey there|hey robot|"
     r"yo|oi|thanks|thank you(?: so much)?|(?:i |really )?appreciate it|(?:much )?appreciated|"

@@ -236,7 +236,10 @@ def polite(text: str) -> str:
     while prev != text:
         prev = text
         text = _POLITE.sub("", text).strip()
-        text = _TRAILING.sub("", text).strip()
+        if lexicon.MESSAGE_OPENER.match(text):  # "tell Ken the meeting is now": the message's
+            text = lexicon.MESSAGE_ENDINGS.sub("", text).strip()
+        else:
+            text = _TRAILING.sub("", text).strip()
     return text
 
 

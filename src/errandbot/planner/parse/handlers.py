@@ -265,13 +265,23 @@ def _to_hearer(said: str, hearers: list[str]) -> str:
     """``said`` as said to its hearer: "tell Inaba he has a visitor" says "you have a visitor",
     "tell Mum Ken broke her vase" "... your vase". A pronoun stays as said where someone else
     the message names may be meant, or where the message is for several people."""
-    if len(hearers) != 1:
-        return said
+    if len(hearers) != 1 or re.search(r"\b(?:you|your|yours|yourself|you're|you'll|you'd|you've)\b",
+                                      said, re.IGNORECASE):
+        return said  # "tell Inoue that you will bring her lunch": "you" is not Inoue here
     hearer = hearers[0]
     words = said.split()
     out: list[str] = []
     for k, word in enumerate(words):
         others = _names_someone(" ".join(words[:k]), hearers)  # whom it may stand for
+        object_form = word.lower() == "him" or word.lower().rstrip(",.!?") in {"him", "her"} and (
+            k + 1 >= len(words) or word[-1] in ",.!?" or words[k + 1].lower() in _NOT_A_NOUN)
+        if object_form and others:
+            # "Grandma needs her", "Mum is looking for her": not the subject of its own clause
+            start = max([j + 1 for j in range(k) if words[j].lower() in {"that", "and", "but",
+                                                                         "so", "because"}
+                         or words[j].endswith(",")] or [0])
+            subject = words[start].strip(",.!?") if start < k else ""
+            others = [o for o in others if o.lower() != subject.lower()]
         core = word.rstrip(",.!?;:")
         tail, low = word[len(core):], core.lower()
         pronoun = "her" if low in {"her", "hers", "herself", "she", "she's", "she'll", "she'd"} \
@@ -304,7 +314,7 @@ def _to_hearer(said: str, hearers: list[str]) -> str:
     return " ".join(out)
 
 
-_WH = re.compile(r"^(?P<wh>what time|what|where|when|which [\w-]+|who|how much|how many|how "
+_WH = re.compile(r"^(?P<wh>what time|what|where|when|why|which [\w-]+|who|how much|how many|how "
                  r"long|how)\s+(?P<rest>.+)$", re.IGNORECASE)
 
 
@@ -317,7 +327,8 @@ def _wh_question(said: str, hearers: list[str]) -> str | None:
     wh, rest = m["wh"][0].upper() + m["wh"][1:], m["rest"]
     put = re.match(r"^(?P<np>.+?)\s+(?P<be>is|are|was|were)$", rest, re.IGNORECASE)
     if put is not None and not re.match(r"(?:he|she|they)\b", put["np"], re.IGNORECASE):
-        return f"{wh} {put['be']} {put['np']}?"  # "where the stapler is"
+        # "where the stapler is", "when her appointment is": "When is your appointment?"
+        return f"{wh} {put['be']} {_to_hearer(put['np'], hearers)}?"
     asked = _as_question(rest, hearers)
     if asked is None:
         return None
@@ -571,8 +582,11 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     told = _TOLD.match(rest)
     if told is not None and verb.lower() in {"tell", "ask", "remind"}:
         two = told.group("who").split()
-        if len(two) == 2 and not _hearer(w, told.group("who")) and _hearer(w, two[0]) and \
-                two[0].lower() not in {"uncle", "aunt", "auntie", "cousin"}:  # "Uncle Bob"
+        known = lexicon.person_key(told.group("who")) in w.request.people
+        if len(two) == 2 and (not _hearer(w, told.group("who")) or not known and _hearer(
+                w, two[1]) and two[1].lower() not in lexicon.TITLES) and _hearer(w, two[0]) and \
+                two[0].lower() not in {"uncle", "aunt", "auntie", "cousin"} | lexicon.TITLES:
+            # ("Uncle Bob", "Professor Inaba" are one; "Grandma Mum" is two, the world says)
             # "tell Mum Ken is home": Mum is told that Ken is home
             told = _TOLD.match(f"{two[0]} that {two[1]} {told.group('how') or ''}"
                                f"{told.group('msg')}")

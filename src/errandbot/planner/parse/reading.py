@@ -427,7 +427,9 @@ def _strip_polite(text: str) -> str:
     while prev != text:
         prev = text
         text = lexicon.POLITE_OPENERS.sub("", text).strip(" ,")
-        text = lexicon.POLITE_ENDINGS.sub("", text).strip(" ,")
+        endings = lexicon.MESSAGE_ENDINGS if lexicon.MESSAGE_OPENER.match(text) else \
+            lexicon.POLITE_ENDINGS
+        text = endings.sub("", text).strip(" ,")
     return _base_form(text)
 
 
