@@ -253,3 +253,9 @@ def test_a_quotation_is_what_is_said_whole() -> None:
     call = compiler.compile('Say "please bring the cola to Inaba"')
     assert (call.skill, call.args) == ("say", {"text": "please bring the cola to Inaba"})
     assert compiler.compile("Say please bring the cola to Inaba").args.get("person") == "Inaba"
+
+
+def test_a_place_at_the_end_of_what_is_said_is_no_hearer() -> None:
+    """"Say the robot is going to Subway": Subway is where, not whom to say it to."""
+    call = Compiler(SKILLS, WORLD).compile("Say the robot is going to Subway")
+    assert call.args == {"text": "the robot is going to Subway"}

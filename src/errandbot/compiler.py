@@ -279,6 +279,9 @@ class Compiler:
                 return -1 if referent == "person" else 0
         personish = _looks_like_person(bare) and (
             bare == value.strip() or lexicon.names_person(bare))  # "the Cola" is a thing
+        if kind == "person" and personish and not lexicon.names_person(bare) and \
+                self.world.named_exactly(value.strip()) is not None:
+            return -1  # "Say the robot is going to Subway": a place's name, not whom to tell
         if kind == "person":
             return 1 if personish else -1
         if kind in {"object", "item"}:
