@@ -59,6 +59,41 @@ if TYPE_CHECKING:
 SiteArg = str | Path | Mapping[str, Any] | SiteConfig | None
 
 
+def _action_client(node: Any, cls: Any, name: str, group: Any) -> Any:
+    """An rclpy ``ActionClient`` whose requests (goal, cancel, result) are registered before the
+    executor may answer them. rclpy stores a request's future, then attaches its callbacks and
+    hands it to the executor: an answer taken on the executor's thread in between completes the
+    future early, and rclpy's own clean-up then raises in the sending thread, the goal's future
+    lost (seen under load). Each request is sent under a lock that the answer's handling waits
+    on. (Alternative rejected: sending from the executor's thread, a round trip per goal.)"""
+    from rclpy.action import ActionClient
+
+    class Client(ActionClient):
+        def __init__(self) -> None:
+            super().__init__(node, cls, name, callback_group=group)
+            self._sending = threading.Lock()
+
+        def send_goal_async(self, *args: Any, **kwargs: Any) -> Any:
+            with self._sending:
+                return super().send_goal_async(*args, **kwargs)
+
+        def _cancel_goal_async(self, goal_handle: Any) -> Any:
+            with self._sending:
+                return super()._cancel_goal_async(goal_handle)
+
+        def _get_result_async(self, goal_handle: Any) -> Any:
+            with self._sending:
+                return super()._get_result_async(goal_handle)
+
+        async def execute(self, taken_data: Any) -> Any:
+            if any(key in taken_data for key in ("goal", "cancel", "result")):
+                with self._sending:  # a request still being registered: after it
+                    pass
+            return await super().execute(taken_data)
+
+    return Client()
+
+
 class Ros2Robot(SiteSkills):
     """A ``Robot`` that drives a ROS 2 robot: Nav2, a camera topic, actions for the skills.
 
@@ -134,7 +169,6 @@ class Ros2Robot(SiteSkills):
         return endpoints
 
     def _open(self, node: Any) -> None:
-        from rclpy.action import ActionClient
         from rclpy.callback_groups import ReentrantCallbackGroup
         from rclpy.qos import (
             DurabilityPolicy,
@@ -147,7 +181,7 @@ class Ros2Robot(SiteSkills):
         for ep in self._endpoints():
             cls = message_class(ep.type)
             if ep.kind == "action" and ep.name not in self._clients:
-                self._clients[ep.name] = ActionClient(node, cls, ep.name, callback_group=group)
+                self._clients[ep.name] = _action_client(node, cls, ep.name, group)
             elif ep.kind == "service" and ep.name not in self._services:
                 self._services[ep.name] = node.create_client(cls, ep.name, callback_group=group)
         self._entities.append(node.create_subscription(
