@@ -49,11 +49,13 @@ _UNKNOWN_PLACE = re.compile(
 
 _ONE_HEARER = (r"(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?|Miss)\s+)?[A-Z][\w'-]*"
                r"(?:\s+(?!I\b|I'|It\b|It'|He\b|He'|She\b|She'|They\b|We\b)[A-Z][\w'-]*)?")
+_DESCRIBED_AT = (r"(?:the|a|an)\s+[a-z][\w'-]*\s+(?:waiting|standing|sitting|who is|who's)\s+"
+                 r"(?:by|at|in|near|outside|next to)\s+")
+"""A person told of by where they are ("the man waiting by the 1F elevator hall")."""
 _TOLD = re.compile(
     rf"^(?P<who>{_ONE_HEARER}(?:\s+and\s+{_ONE_HEARER})*|him|her|them|everyone|everybody|"
     # "the man waiting by the 1F elevator that ...": who, by where they are
-    r"(?:the|a|an)\s+[a-z][\w'-]*\s+(?:waiting|standing|sitting|who is|who's)\s+(?:by|at|in|"
-    r"near|outside|next to)\s+[\w' -]+?(?=\s+(?:that|to|whether|if)\s)|"
+    rf"{_DESCRIBED_AT}[\w' -]+?(?=\s+(?:that|to|whether|if)\s)|"
     r"(?:my|the|your|our)\s+[\w'-]+)\s+(?P<how>that\s+|to\s+|whether\s+|if\s+|about\s+)?"
     r"(?P<msg>.+)$"
 )
@@ -209,19 +211,14 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         # "give him @drink@", "bring Mum a sparkling water": the first object is who gets it
         given_to = given.group("who")
         if given_to.lower() in _PERSON_PRONOUNS:
-            meant = w.person_meant(given_to)
-            if meant is None:
-                raise Unparsed("a pronoun for nobody")
-            given_to = meant
+            given_to = w.recipient(given_to)
         head = given.group("obj")
     several = [h.strip() for h in re.split(r"\s+and\s+", head)] if " and " in head else []
     items = several if several and all(
         VARIABLE.fullmatch(h) or re.match(r"^(?:the|a|an|some|my|two|three)\s", h, re.IGNORECASE)
         for h in several) else [head]
     if len(items) == 1 and not VARIABLE.search(head) and any(
-            re.fullmatch(r"[a-z][\w-]*", h) and w.stocked(h) is None and
-            w.stocked(h, shops=True) is None and verb_of(h) is None and
-            h not in lexicon.UNCOVERED_VERBS for h in several[1:]):
+            _may_describe(w, h) and w.stocked(h) is None for h in several[1:]):
         raise Unparsed("a word that may say what the thing is like")  # "a coffee, black"
     for i, item in enumerate(items):  # "give me @drink@ and @snack@": one trip for each
         if i:
@@ -231,6 +228,13 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
                     raise Unparsed("where to get it is not said")  # "a yogurt and a spoon"
                 w.go(w.state.got_at)  # "@drink@ and @drink2@": the next from where the last was
         _pick_and_pass(w, c, concept, verb, item, src, dest, to_me, given_to, recipient_text)
+
+
+def _may_describe(w: Writer, word: str) -> bool:
+    """Whether ``word``, listed with a thing ("a coffee, black"), may say what the thing is like
+    rather than name a second one: one bare word, no verb, nothing a shop sells."""
+    return re.fullmatch(r"[a-z][\w-]*", word) is not None and verb_of(word) is None and \
+        word not in lexicon.UNCOVERED_VERBS and w.stocked(word, shops=True) is None
 
 
 _PARTICIPLE = (r"(?:\w+ed|done|seen|eaten|had|been|got|gotten|taken|made|written|read|heard|"
@@ -614,12 +618,10 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 message = f'"{message}"'  # "ask Mum to bring the cola to Ken": said to Mum
             for person in people:
                 w.state.person_here = w.state.person_here and len(people) == 1
-                described = re.match(r"^(?P<who>(?:the|a|an)\s+[a-z][\w'-]*)\s+(?:waiting|"
-                                     r"standing|sitting|who is|who's)\s+(?:by|at|in|near|outside|"
-                                     r"next to)\s+(?P<room>.+)$", person)
+                described = re.match(_DESCRIBED_AT, person)
                 if described is not None:  # "the man waiting by the 1F elevator": there
-                    w.go(described["room"])
-                    person = described["who"]
+                    w.go(person[described.end():])
+                    person = " ".join(person.split()[:2])
                 if person.lower() not in _EVERYONE:  # "tell everyone ...": whoever is here
                     w.find_person(person)
                 w.emit(f"{w.verb('say').verb} {message}")
@@ -949,10 +951,7 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
         # "buy Inaba a sandwich": for Inaba, handed to her (by the next clause, if it says how)
         recipient = None if _HANDED_ON.match(w.state.next) else bought_for["who"]
         if recipient is not None and recipient.lower() in {"him", "her", "them"}:
-            meant = w.person_meant(recipient)
-            if meant is None:
-                raise Unparsed("a pronoun for nobody")
-            recipient = meant
+            recipient = w.recipient(recipient)
         head = bought_for["thing"]
     if for_whom is not None and is_person(for_whom.group("who"), w.places) and \
             for_whom.group("who").lower() not in _ME:
@@ -975,8 +974,7 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
             for h in several):  # not "a ham and cheese toastie", one thing on the menu
         things = [w.thing(h) for h in several]  # "buy a loaf of bread and six eggs"
     elif len(several) > 1 and not one_item and not VARIABLE.search(head) and any(
-            re.fullmatch(r"[a-z][\w-]*", h) and w.stocked(h, shops=True) is None and
-            verb_of(h) is None and h not in lexicon.UNCOVERED_VERBS for h in several):
+            _may_describe(w, h) for h in several):
         raise Unparsed("a word that may say what the thing is like")  # "a coffee, black"
     else:
         things = [w.thing(head)]

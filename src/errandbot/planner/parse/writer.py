@@ -437,6 +437,14 @@ class Writer:
             raise Unparsed("whom the pronoun means")  # "tell Grandma Ken is up; bring him ..."
         return person
 
+    def recipient(self, pronoun: str) -> str:
+        """Whom ``pronoun`` hands a thing to ("give him @drink@"): the person it means, or
+        Unparsed when it means nobody said."""
+        meant = self.person_meant(pronoun)
+        if meant is None:
+            raise Unparsed("a pronoun for nobody")
+        return meant
+
     def find_person(self, who: str | None) -> None:
         """Find a person here, unless they were just found."""
         if who is None:
