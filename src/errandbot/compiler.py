@@ -35,15 +35,9 @@ _PLACE_WORDS = {"from", "on", "in", "at", "near", "under", "inside", "off", "out
 _ARTICLES = re.compile(r"^(the|a|an|some|any)\s+", re.IGNORECASE)
 _MANNER = (r"quickly|slowly|carefully|gently|straight|directly|immediately|fast|closely|fully|"
            r"completely|halfway")
-_POLITE = re.compile(
-    r"^(please|kindly|then|and|now|also|just|let\s*'s|let\s+us(?!\s+know)|"
-    rf"{_MANNER})\s+"
-    rf"|\s+(please|now|right away|at once|{_MANNER})$",
-    re.IGNORECASE,
-)
-_POLITE_OPENING = re.compile(
-    r"^(please|kindly|then|and|now|also|just|let\s*'s|let\s+us(?!\s+know)|"
-    rf"{_MANNER})\s+|\s+please$", re.IGNORECASE)
+_OPENING = rf"^(please|kindly|then|and|now|also|just|let\s*'s|let\s+us(?!\s+know)|{_MANNER})\s+"
+_POLITE = re.compile(rf"{_OPENING}|\s+(please|now|right away|at once|{_MANNER})$", re.IGNORECASE)
+_POLITE_OPENING = re.compile(rf"{_OPENING}|\s+please$", re.IGNORECASE)
 """A step's polite opening (and a closing "please"), for a step that says words."""
 _SAID = re.compile(r"^(?:(?:please|then|now|and)\s+)*(?:say|tell|announce|speak)\s", re.IGNORECASE)
 _ADVERB = re.compile(rf"^(\w+)\s+({_MANNER})\s+", re.IGNORECASE)
