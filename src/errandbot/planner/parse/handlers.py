@@ -273,25 +273,30 @@ def _to_hearer(said: str, hearers: list[str]) -> str:
                                       said, re.IGNORECASE):
         return said  # "tell Inoue that you will bring her lunch": "you" is not Inoue here
     hearer = hearers[0]
+    heard = {lexicon.person_key(hearer)}
     words = said.split()
     out: list[str] = []
+    others: list[str] = []  # whom the message named before this word, whom it may stand for
     for k, word in enumerate(words):
-        others = _names_someone(" ".join(words[:k]), hearers)  # whom it may stand for
+        if k:
+            others = others + [name for name in re.findall(r"[A-Za-z][\w-]*", words[k - 1])
+                               if _a_name(name, heard)]
         object_form = word.lower() == "him" or word.lower().rstrip(",.!?") in {"him", "her"} and (
             k + 1 >= len(words) or word[-1] in ",.!?" or words[k + 1].lower() in _NOT_A_NOUN)
+        candidates = others
         if object_form and others:
             # "Grandma needs her", "Mum is looking for her": not the subject of its own clause
             start = max([j + 1 for j in range(k) if words[j].lower() in {"that", "and", "but",
                                                                          "so", "because"}
                          or words[j].endswith(",")] or [0])
             subject = words[start].strip(",.!?") if start < k else ""
-            others = [o for o in others if o.lower() != subject.lower()]
+            candidates = [o for o in others if o.lower() != subject.lower()]
         core = word.rstrip(",.!?;:")
         tail, low = word[len(core):], core.lower()
         pronoun = "her" if low in {"her", "hers", "herself", "she", "she's", "she'll", "she'd"} \
             else "him"
         if (low in _YOU_FORM or low == "her") and lexicon.may_be(pronoun, hearer) and not any(
-                lexicon.may_be(pronoun, other) for other in others):
+                lexicon.may_be(pronoun, other) for other in candidates):
             after = words[k + 1].lower().strip(",.!?;:") if k + 1 < len(words) else ""
             if low in {"he's", "she's"} and re.fullmatch(_PARTICIPLE, after) and \
                     not re.fullmatch(_STATES, after):
@@ -373,15 +378,16 @@ def _names_someone(message: str, hearers: list[str]) -> list[str]:
     """Whom ``message`` names besides ``hearers`` (a capitalised name, or a word for a person:
     "Ken is coming down", "the plumber is here")."""
     heard = {lexicon.person_key(h) for h in hearers}
-    named = []
-    for word in re.findall(r"[A-Za-z][\w-]*", message):
-        if word in lexicon.NOT_NAMES or lexicon.person_key(word) in heard:
-            continue
-        if (word[0].isupper() and not word.isupper() and word.lower() not in
-                lexicon.FUNCTION_WORDS and verb_of(word) is None) or \
-                word.lower() in lexicon.PERSON_NOUNS:
-            named.append(word)
-    return named
+    return [word for word in re.findall(r"[A-Za-z][\w-]*", message) if _a_name(word, heard)]
+
+
+def _a_name(word: str, heard: set[str]) -> bool:
+    """Whether ``word`` names a person other than those ``heard`` (see ``_names_someone``)."""
+    if word in lexicon.NOT_NAMES or lexicon.person_key(word) in heard:
+        return False
+    return (word[0].isupper() and not word.isupper() and word.lower() not in
+            lexicon.FUNCTION_WORDS and verb_of(word) is None) or \
+        word.lower() in lexicon.PERSON_NOUNS
 
 
 _HANDED_ON = re.compile(r"^(?:put|place|set|leave|drop|give|deliver|hand|bring|take|carry|"
