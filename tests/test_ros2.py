@@ -251,6 +251,7 @@ def test_failed_and_cancelled_navigation(env: dict[str, str]) -> None:
     result = box["r"]
     out["cancelled"] = [result.ok, result.error, result.detail["goals"][0]["status"],
                         robot.location(), robot.active_goals()]
+    out["goal"] = result.detail["goals"][0]
     robot.disconnect()
     print(json.dumps(out))
 """, env)
@@ -261,6 +262,7 @@ def test_failed_and_cancelled_navigation(env: dict[str, str]) -> None:
     assert error == ("navigate: /navigate_to_pose aborted: no known spot within 0.25 m of "
                      f"({fridge.x:.2f}, {fridge.y:.2f}) in frame '/nowhere'")
     feedback = out["feedback"]
+    assert feedback is not None, json.dumps(out)
     assert feedback["action"] == "navigate" and feedback["remaining_m"] > 0
     assert feedback["goal_id"] == "c:0/0" and feedback["recoveries"] == 0
     assert out["located"] == ["/eng2/7f/room73B2-base", "pose on /amcl_pose"]

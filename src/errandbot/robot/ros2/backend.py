@@ -156,9 +156,31 @@ class Ros2Robot(SiteSkills):
             raise RobotError(f"ros2: no action server {nav.name} ({nav.type}) within {wait:g} s "
                              f"on ROS_DOMAIN_ID {domain}; is Nav2 (or errandbot sim-ros2) "
                              "running?")
+        self._handshake(nav, wait)
         self.connected = True
         if self.site.pose_topic and self._pose_event.wait(self.site.pose_timeout):
             self._locate_from_pose()
+
+    def _handshake(self, ep: Endpoint, wait: float) -> bool:
+        """Wait until ``ep``'s server answers this client: a cancel of a goal id nobody sent
+        (harmless: it cancels nothing). ``wait_for_server`` says only that this client has
+        seen the server; a server that has not yet seen this client drops its answers, and a
+        goal sent at once then goes unanswered (seen on a loaded machine for a client opened
+        seconds before). A server that does not answer in ``wait`` seconds is left to fail the
+        first goal with its own reason. (Alternative rejected: resending an unanswered goal,
+        which a server that did receive it may run twice.)"""
+        from rclpy.action.client import ClientGoalHandle
+
+        client = self._clients[ep.name]
+        nobody = message_class(ep.type).Impl.SendGoalService.Response(accepted=False)
+        deadline = time.monotonic() + wait
+        while True:
+            probe = ClientGoalHandle(client, uuid_msg(uuid.uuid4()), nobody)
+            left = deadline - time.monotonic()
+            if wait_future(probe.cancel_goal_async(), max(0.1, min(1.0, left))):
+                return True
+            if time.monotonic() >= deadline:
+                return False
 
     def _endpoints(self) -> list[Endpoint]:
         endpoints = [self.site.navigation, *self.site.elevator, *self.site.skills.values()]
