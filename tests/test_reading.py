@@ -1695,12 +1695,63 @@ def test_sorry_before_another_kind_of_request_is_not_guessed(planner: Planner) -
     ("Tell Kurotobi that if it rains, the picnic is off.", "Say if it rains, the picnic is off"),
     # a promise of the speaker's, inside the message: not the robot's errand
     ("Tell Inaba that I'll bring her a coffee from the fridge later.",
-     "Say I'll bring you a coffee from the fridge later"),
+     'Say a message from the person who sent me: "I\'ll bring you a coffee from the fridge '
+     'later"'),
 ])
 def test_a_message_is_passed_on_whole(planner: Planner, text: str, said: str) -> None:
     plan = planner.plan(text)
     assert [c.skill for c in plan.calls] == ["go_to", "find_person", "say"]
     assert plan.steps[-1] == said and plan.not_done == []
+
+
+@pytest.mark.parametrize(("text", "said"), [
+    ("tell Inoue I'm running late", 'a message from the person who sent me: "I\'m running late"'),
+    ("let Kurotobi know lunch is on me", 'a message from the person who sent me: "lunch is on me"'),
+    ("ask Nakanishi if he can review my paper",
+     'a message from the person who sent me: "Can you review my paper?"'),
+    ("tell Inoue hello from me", "hello from the person who sent me"),
+    ("say sorry to Inoue from me", "sorry from the person who sent me"),
+    # not the sender's: quoted words of someone else's, and a message with no "I" in it
+    ('tell Inoue that Inaba said "I\'m late"', 'Inaba said "I\'m late"'),
+    ("tell Nakanishi the laptop is on his desk", "the laptop is on your desk"),
+    # no punctuation: "bring" after "I'll" is the message's verb, not a new request
+    ("tell Inaba I'll bring her a coffee later",
+     'a message from the person who sent me: "I\'ll bring you a coffee later"'),
+])
+def test_the_senders_words_are_passed_on_as_theirs(planner: Planner, text: str,
+                                                   said: str) -> None:
+    """The robot saying "I'm running late" in its own voice would tell the hearer something
+    else: words with the sender's "I" or "me" are said as the sender's."""
+    plan = planner.plan(text)
+    assert [c.skill for c in plan.calls] == ["go_to", "find_person", "say"]
+    assert plan.calls[-1].args["text"] == said and plan.not_done == []
+
+
+@pytest.mark.parametrize(("text", "said"), [
+    ("ask Nakanishi what time the meeting starts", "What time does the meeting start?"),
+    ("ask Kurotobi how the experiment went", "How did the experiment go?"),
+    ("ask Kurotobi when the printer will be fixed", "When will the printer be fixed?"),
+    ("ask Nakanishi why the server is down", "Why is the server down?"),
+    ("ask Inoue who is presenting tomorrow", "Who is presenting tomorrow?"),
+    ("ask Inoue what Kurotobi said", "What did Kurotobi say?"),
+    ("ask Kurotobi where he put the HDMI cable", "Where have you put the HDMI cable?"),
+    # asked in the asker's own words
+    ("ask nakanishi is the printer working", "Is the printer working?"),
+    ("ask Inoue does she want a coffee", "Do you want a coffee?"),
+    ("ask Inoue would she like a coffee", "Would you like a coffee?"),
+])
+def test_a_question_passed_on_is_asked_as_a_question(planner: Planner, text: str,
+                                                     said: str) -> None:
+    plan = planner.plan(text)
+    assert [c.skill for c in plan.calls] == ["go_to", "find_person", "say"]
+    assert plan.calls[-1].args["text"] == said and plan.not_done == []
+
+
+def test_a_photo_is_not_a_thing_to_pick_up(planner: Planner) -> None:
+    plan = planner.plan("go to room 73a3 and take a photo of the printer")
+    assert [c.skill for c in plan.calls] == ["go_to"]
+    assert [(d.text, d.reason) for d in plan.not_done] == [
+        ("take a photo of the printer", "the robot has no skill to take a photo")]
 
 
 def test_where_the_person_is_is_for_the_robot_not_the_message(planner: Planner) -> None:
@@ -1737,7 +1788,9 @@ def test_a_message_ending_to_someone_is_said_to_its_hearer(home: Planner, text: 
 @pytest.mark.parametrize(("text", "said"), [
     ('Tell Mum that Ken said "I\'ll be late, don\'t wait up".',
      'Ken said "I\'ll be late, don\'t wait up"'),
-    ('Say to Grandma: "bring me the crackers".', "bring me the crackers"),
+    # the sender's "me", passed on as theirs
+    ('Say to Grandma: "bring me the crackers".',
+     'a message from the person who sent me: "bring me the crackers"'),
     ("Let Ken know Mum wants him.", "Mum wants you"),
 ])
 def test_what_is_quoted_or_passed_on_is_said_not_done(home: Planner, text: str,
@@ -1752,7 +1805,8 @@ def test_a_colon_after_whom_opens_the_message(planner: Planner) -> None:
                         "from the fridge.")
     assert [c.skill for c in plan.calls] == ["go_to", "find_person", "say", "go_to", "pick",
                                              "go_to", "pass"]
-    assert plan.calls[2].args["text"] == "I'll be back in ten minutes"
+    assert plan.calls[2].args["text"] == ('a message from the person who sent me: '
+                                          '"I\'ll be back in ten minutes"')
 
 
 def test_a_time_heading_is_named_as_not_waited_for(planner: Planner) -> None:
@@ -2123,7 +2177,7 @@ def test_wait_for_someone_then_lead_them(home: Planner) -> None:
 
 def test_thanks_as_the_words_of_a_message(planner: Planner) -> None:
     assert planner.plan("tell Nakanishi that I said thanks").calls[-1].args["text"] == \
-        "I said thanks"
+        'a message from the person who sent me: "I said thanks"'
 
 
 def test_said_in_a_place(home: Planner) -> None:

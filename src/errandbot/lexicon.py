@@ -454,3 +454,13 @@ def third_person(verb: str) -> str:
     if len(verb) > 2 and verb.endswith("y") and verb[-2] not in "aeiou":
         return verb[:-1] + "ies"
     return verb + "s"
+
+
+PAST_BASE: dict[str, str] = {
+    "went": "go", "came": "come", "took": "take", "ate": "eat", "saw": "see", "gave": "give",
+    "got": "get", "made": "make", "said": "say", "put": "put", "left": "leave", "found": "find",
+    "bought": "buy", "brought": "bring", "thought": "think", "told": "tell", "wrote": "write",
+    "ran": "run", "began": "begin", "kept": "keep", "lost": "lose", "sent": "send", "met": "meet",
+    "paid": "pay", "broke": "break", "hid": "hide"}
+"""Irregular past forms and their base ("how the experiment went": "How did it go?"), so that
+a question asked with "did" still says every word of the errand."""

@@ -768,7 +768,8 @@ def _stems(text: str) -> set[str]:
     out: set[str] = set()
     for word in lexicon.words(text):
         word = word.removesuffix("'s").removesuffix("\u2019s")
-        out |= {word, word.removesuffix("s"), word.removesuffix("es")}
+        out |= {word, word.removesuffix("s"), word.removesuffix("es"),
+                lexicon.PAST_BASE.get(word, word)}
     return out
 
 

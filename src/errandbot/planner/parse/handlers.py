@@ -246,7 +246,7 @@ _ASKED = re.compile(
     r"^(?P<who>he|she|they)(?:(?P<be>'s|\s+is|'re|\s+are)|(?P<aux>'d|\s+would|\s+can|\s+could|"
     r"\s+will|'ll|\s+should)|\s+(?P<have>has|have)(?=\s+" + _PARTICIPLE + r"\b)|"
     r"\s+(?P<past>\w{3,}ed|went|saw|took|ate|drank|gave|wrote|came|rang|got|bought|made|found|"
-    r"forgot|heard|read|sent|told|left|paid|met|lost|brought|did)(?=\s)|"
+    r"forgot|heard|read|sent|told|left|paid|met|lost|brought|did|put|hid|kept)(?=\s)|"
     r"\s+(?P<verb>wants?|needs?|likes?|has|"
     r"have|knows?|thinks?|fancies|fancy|remembers?|minds?))\s+(?P<rest>.+)$", re.IGNORECASE)
 _PARTICIPLES = {"went": "gone", "saw": "seen", "took": "taken", "ate": "eaten", "drank": "drunk",
@@ -269,6 +269,8 @@ def _to_hearer(said: str, hearers: list[str]) -> str:
     """``said`` as said to its hearer: "tell Inaba he has a visitor" says "you have a visitor",
     "tell Mum Ken broke her vase" "... your vase". A pronoun stays as said where someone else
     the message names may be meant, or where the message is for several people."""
+    if len(hearers) == 1:  # "tell Nakanishi the laptop is on his desk", his read as whose
+        said = re.sub(rf"\b{re.escape(hearers[0])}(?:'s|\u2019s)(?=\s)", "your", said)
     if len(hearers) != 1 or re.search(r"\b(?:you|your|yours|yourself|you're|you'll|you'd|you've)\b",
                                       said, re.IGNORECASE):
         return said  # "tell Inoue that you will bring her lunch": "you" is not Inoue here
@@ -323,6 +325,25 @@ def _to_hearer(said: str, hearers: list[str]) -> str:
     return " ".join(out)
 
 
+_SENDER = re.compile(r"\b(?:I|I'm|I'll|I'd|I've|me|my|mine|myself)\b", re.IGNORECASE)
+
+
+def _from_sender(message: str) -> str:
+    """A message with the sender's own "I" or "me" in it, passed on as theirs: the robot
+    saying "I'm running late" in its own voice would tell the hearer something else. (The
+    sender's name is not known to the parser; "the person who sent me" says whose words.)"""
+    bare = message.strip('"\u201c\u201d')
+    quoted = message.startswith(('"', "\u201c")) and message.endswith(('"', "\u201d"))
+    unquoted = re.sub(r'"[^"]*"|\u201c[^\u201d]*\u201d', " ", message)
+    if not _SENDER.search(bare if quoted else unquoted):
+        return message  # 'tell Mum that Ken said "I'll be late"': Ken's "I"
+    signed = re.fullmatch(r"(?P<said>.+?)\s+from\s+(?:me|us)[.!]?", bare, re.IGNORECASE)
+    if signed is not None and not _SENDER.search(signed["said"]):
+        return f"{signed['said']} from the person who sent me"  # "tell Inoue hello from me"
+    words = message if message.startswith(('"', "\u201c")) else f'"{message}"'
+    return f"a message from the person who sent me: {words}"
+
+
 _WH = re.compile(r"^(?P<wh>what time|what|where|when|why|which [\w-]+|who|how much|how many|how "
                  r"long|how)\s+(?P<rest>.+)$", re.IGNORECASE)
 
@@ -340,9 +361,57 @@ def _wh_question(said: str, hearers: list[str]) -> str | None:
         return f"{wh} {put['be']} {_to_hearer(put['np'], hearers)}?"
     asked = _as_question(rest, hearers)
     if asked is None:
-        return None
+        return _inverted(wh, rest, hearers)
     # "what he wants for dinner" -> "Do you want for dinner?" -> "What do you want for dinner?"
     return f"{wh} {asked[0].lower()}{asked[1:]}"
+
+
+_QUESTION_AUX = (r"(?:is|are|was|were|will|would|can|could|should|shall|may|might|must|has|have|"
+                 r"had|do|does|did|isn't|aren't|wasn't|weren't|won't|wouldn't|can't|couldn't|"
+                 r"shouldn't|hasn't|haven't|don't|doesn't|didn't)")
+_SUBJECT = (r"(?P<np>(?:(?:the|a|an|my|his|her|their|our|this|that|these|those)\s+[\w'-]+"
+            r"(?:\s+[\w'-]+){0,2}?|(?-i:[A-Z])[\w'-]+(?:'s\s+[\w'-]+)?|it|this|that|there))")
+_AUX_LAST = re.compile(rf"^{_SUBJECT}\s+(?P<aux>{_QUESTION_AUX})\s+(?P<tail>.+)$", re.IGNORECASE)
+_VERB_LAST = re.compile(rf"^{_SUBJECT}\s+(?P<verb>[a-z]+)\b(?P<tail>.*)$", re.IGNORECASE)
+
+
+def _inverted(wh: str, rest: str, hearers: list[str]) -> str | None:
+    """A reported wh-question about something other than its hearer, asked as a question:
+    "when the printer will be fixed" -> "When will the printer be fixed?", "what time the meeting
+    starts" -> "What time does the meeting start?", "how the experiment went" -> "How did the
+    experiment go?"; "who is presenting" keeps its order. None for any other form."""
+    if wh.lower() in {"who", "what"} and re.match(
+            rf"(?:{_QUESTION_AUX}|'s|[a-z]+ed|[a-z]+[^su]s)\b", rest, re.IGNORECASE):
+        return f"{wh} {_to_hearer(rest, hearers)}?"  # "who is presenting tomorrow"
+    aux = _AUX_LAST.match(rest)
+    if aux is not None:
+        return f"{wh} {aux['aux'].lower()} {_to_hearer(aux['np'], hearers)} {aux['tail']}?"
+    said = _VERB_LAST.match(rest)
+    if said is None:
+        return None
+    verb, np, tail = said["verb"].lower(), _to_hearer(said["np"], hearers), said["tail"]
+    if verb in lexicon.PAST_BASE:
+        return f"{wh} did {np} {lexicon.PAST_BASE[verb]}{tail}?"
+    if re.fullmatch(r"[a-z]{2,}(?:ches|shes|sses|xes|oes)", verb):
+        return f"{wh} does {np} {verb[:-2]}{tail}?"
+    if re.fullmatch(r"[a-z]+[^aeiou]ies", verb):
+        return f"{wh} does {np} {verb[:-3]}y{tail}?"
+    if re.fullmatch(r"[a-z]{2,}[^su']s", verb) and verb_of(verb) is None or verb in {
+            "starts", "ends", "opens", "closes", "leaves", "arrives", "takes", "gets", "comes"}:
+        return f"{wh} does {np} {verb[:-1]}{tail}?"
+    return None
+
+
+def _direct_question(said: str, hearers: list[str]) -> str | None:
+    """A question put to its hearer in the asker's words ("ask Grandma does she want her tea",
+    "ask Nakanishi is the printer working"): asked as a question, to the hearer."""
+    m = re.match(rf"^(?P<aux>{_QUESTION_AUX})\s+(?P<rest>.+?)[\s?.!]*$", said, re.IGNORECASE)
+    if m is None:
+        return None
+    aux, rest = m["aux"].lower(), _to_hearer(m["rest"], hearers)
+    if re.match(r"you\b", rest, re.IGNORECASE) and m["rest"].split()[0].lower() in {"he", "she"}:
+        aux = _YOU_VERB.get(aux, aux)  # "does she want" -> "do you want"
+    return f"{aux.capitalize()} {rest}?"
 
 
 def _as_question(said: str, hearers: list[str]) -> str | None:
@@ -615,8 +684,11 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 message = _as_question(message, people) or f"{how} {message}"
             elif not how and verb.lower() == "ask" and _WH.match(message):
                 message = _wh_question(message, people) or message
+            elif not how and verb.lower() == "ask" and _direct_question(message, people):
+                message = _direct_question(message, people) or message
             elif how in {"that", ""} and not re.match(r"^[\"\u201c]", message):
                 message = _to_hearer(message, people)  # "tell Inaba he has a visitor"
+            message = _from_sender(message)
             last = re.search(r"\bto\s+(?P<who>\S+(?:\s+\S+)?)$", message)
             if last is not None and (last["who"].lower() in _PERSON_PRONOUNS | _ME or (
                     is_person(last["who"], w.places) and last["who"] not in lexicon.NOT_NAMES
@@ -635,7 +707,8 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
             return
     # "say the time to the person by the window", "tell Suzuki hello"; 'say "go to the lab"
     # to Inaba': not at a "to" inside the quotation
-    found = re.match(r"^(?P<say>.+?) to (?P<who>.+?)(?: (?P<why>(?:for|about) .+))?$",
+    found = re.match(r"^(?P<say>.+?) to (?P<who>.+?)"
+                     r"(?: (?P<why>(?:for|about) .+|from (?:me|us)))?$",
                      mask_quotes(rest), re.IGNORECASE)
     m = {k: unmask(v) for k, v in found.groupdict().items() if v} if found is not None else None
     if m is not None:
@@ -649,7 +722,7 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
             w.go(room)
             w.find_person(who)
             why = f" {m['why']}" if m.get("why") else ""  # "thanks to Inoue for ..."
-            w.emit(f"{w.verb('say').verb} {m['say']}{why}")
+            w.emit(f"{w.verb('say').verb} {_from_sender(m['say'] + why)}")
             return
     if re.match(r"^(?:me|us)\s+(?:whether|if)\s", rest, re.IGNORECASE):
         # "tell me whether the Fetch is plugged in": what to look at and where is for the

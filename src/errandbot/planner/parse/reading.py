@@ -778,7 +778,11 @@ _NO_BREAK = frozenset({"to", "and", "or", "then", "please", "you", "can", "could
                        "will", "go", "come", "me", "us", "him", "her", "i", "let",
                        "help", "make", "have", "so", "just", "also", "pls",
                        # "but don't tell her", "never give him": the verb is negated, not new
-                       "don't", "dont", "do", "not", "never", "didn't", "won't", "can't"})
+                       "don't", "dont", "do", "not", "never", "didn't", "won't", "can't",
+                       # "tell Inaba I'll bring her a coffee": the verb of a subject, said
+                       "he", "she", "they", "we", "it", "i'll", "we'll", "you'll", "he'll",
+                       "she'll", "they'll", "i'd", "we'd", "you'd", "he'd", "she'd", "they'd",
+                       "wouldn't", "couldn't", "shouldn't", "doesn't", "does", "did"})
 _JOINS_CLAUSE = frozenset({"if", "whether", "what", "when", "where", "why", "how", "who", "that",
                            "because", "cause", "since", "time", "as", "unless", "until",
                            "though", "although", "whatever", "wherever", "while"})
@@ -1114,7 +1118,11 @@ _CHORES = re.compile(r"^(?:give\s+(?:\S+\s+)?(?:a|an)\s+(?:big\s+|little\s+|quic
                      r"(?:set|lay|clear|wipe|make|do|strip|change|air)\s+(?:the|my|our|"
                      r"his|her|their|your)\s+(?:table|bed|beds|dishes|washing up|washing|"
                      r"laundry|ironing|hoovering|shopping list|sheets|room)\b|run\s+(?:(?:me|us|"
-                     r"him|her|them)\s+)?a\s+bath\b)", re.IGNORECASE)
+                     r"him|her|them)\s+)?a\s+bath\b|"
+                     # "take a photo of the printer": no photo to pick up
+                     r"(?:take|snap|grab|get|shoot)\s+(?:(?:me|us)\s+)?(?:a|an|some|a\s+few)\s+"
+                     r"(?:quick\s+|good\s+|couple\s+of\s+)?(?:photos?|pictures?|pics?|"
+                     r"snapshots?|snaps|selfies?|videos?|shots?)\b)", re.IGNORECASE)
 
 
 def _uncovered(text: str) -> str | None:
@@ -1326,6 +1334,7 @@ _FILLERS = re.compile(r"(?<![\w@])(?:u+m+|u+h+|e+r+m*|hmm+|mm+)(?![\w@])[,.]?\s*
                       re.IGNORECASE)
 _REPEATED = re.compile(r"\b(?P<word>[a-z]+)(?:\s+(?P=word)\b)+", re.IGNORECASE)
 _LIKE = re.compile(r"(?<!\bwould)(?<!'d)(?<!\bi)(?<!\byou)(?<!\bwe)(?<!\bthey)(?<!\bto)"
+                   r"(?<!\bhe)(?<!\bshe)"
                    r"(?<!\bdo)(?<!\bn't)\s+like,?(?=\s+(?:a|an|the|some|two|three|@|\d))",
                    re.IGNORECASE)
 
