@@ -1747,6 +1747,15 @@ def test_a_question_passed_on_is_asked_as_a_question(planner: Planner, text: str
     assert plan.calls[-1].args["text"] == said and plan.not_done == []
 
 
+@pytest.mark.parametrize(("text", "expected"), [
+    ("go to the bedroom no i mean the bathroom and get the toothpaste", "Go to the bathroom"),
+    ("bring me the cola i mean the juice", "Find the juice"),
+])
+def test_a_spoken_self_repair_is_a_correction(home: Planner, text: str, expected: str) -> None:
+    plan = home.plan(text)
+    assert expected in plan.steps and not any("bedroom" in s or "cola" in s for s in plan.steps)
+
+
 def test_a_photo_is_not_a_thing_to_pick_up(planner: Planner) -> None:
     plan = planner.plan("go to room 73a3 and take a photo of the printer")
     assert [c.skill for c in plan.calls] == ["go_to"]

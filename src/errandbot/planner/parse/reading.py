@@ -1351,7 +1351,14 @@ def _disfluent(text: str) -> str:
     "I'd like a coffee")."""
     text = _FILLERS.sub("", text)
     text = _REPEATED.sub(lambda m: m.group("word"), text)
+    text = _REPAIR.sub(",", text)
     return _LIKE.sub("", text)
+
+
+_REPAIR = re.compile(r"(?<=[\w'@])(?<!\bwhat)(?<!\bif)(?<!\bknow)(?=\s+(?:(?:no|sorry|oh|oops)\s+)?"
+                     r"i\s+(?:mean|meant)\b(?!\s+(?:it|that|to)\b))", re.IGNORECASE)
+"""Where a spoken self-repair starts with nothing to mark it ("tell Kurotobi i mean Nakanishi",
+"the bedroom no i mean the bathroom"): a comma, so that the correction is read as one."""
 
 
 def read(instruction: str, kinds: Kinds | None = None) -> Reading:
