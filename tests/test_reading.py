@@ -1756,6 +1756,20 @@ def test_a_spoken_self_repair_is_a_correction(home: Planner, text: str, expected
     assert expected in plan.steps and not any("bedroom" in s or "cola" in s for s in plan.steps)
 
 
+@pytest.mark.parametrize(("text", "steps"), [
+    ("tell the people in 73B2 that there's cake in the mini kitchen",
+     ["Go to 73B2", "Say there's cake in the mini kitchen"]),
+    ("announce in the lab that the pizza is here", ["Go to the lab", "Say the pizza is here"]),
+    # whoever is at a desk, not the one whose desk it is
+    ("Tell whoever is at Kurotobi's desk that Kurotobi is in the lab",
+     ["Go to Kurotobi's desk", "Find the person", "Say Kurotobi is in the lab"]),
+])
+def test_a_message_for_whoever_is_somewhere_is_said_there(planner: Planner, text: str,
+                                                          steps: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, plan.not_done) == (steps, [])
+
+
 def test_a_photo_is_not_a_thing_to_pick_up(planner: Planner) -> None:
     plan = planner.plan("go to room 73a3 and take a photo of the printer")
     assert [c.skill for c in plan.calls] == ["go_to"]

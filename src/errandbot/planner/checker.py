@@ -836,7 +836,9 @@ def _plan_free_words(skills: SkillLibrary) -> frozenset[str]:
         | {w for p in lexicon.PREPOSITIONS for w in p.split()}
         | {w for p in lexicon.OBJECT_PRONOUNS | lexicon.PERSON_PRONOUNS for w in p.split()}
         | {"my", "mine", "your", "yours", "his", "her", "hers", "its", "our", "their",
-           "him", "they", "he", "she", "we", "us", "myself", "yourself"})
+           "him", "they", "he", "she", "we", "us", "myself", "yourself"}
+        # whom a message is for where the robot goes ("tell the people in 73B2 that ...")
+        | {"people", "team", "folks", "staff", "whoever", "anyone", "anybody"})
 
 
 def _LOCATIVE_BEFORE(name: str) -> re.Pattern[str]:  # noqa: N802  (reads as a pattern)

@@ -606,12 +606,29 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         raise Unparsed("whom to tell, with nothing to tell them")  # "..., then tell Inaba"
     # "tell Inoue myself that ...": who would have told, not what
     rest = re.sub(r"^(?P<who>\S+(?:\s+\S+)?)\s+(?:myself|ourselves)\b", r"\g<who>", rest)
-    everyone = re.match(r"^(?:everyone|everybody|all)\s+(?:in|at|on)\s+(?P<room>.+?)\s+"
+    everyone = re.match(r"^(?:everyone|everybody|all|anyone|anybody|(?:the\s+)?people|whoever"
+                        r"(?:'s|\s+is)|the\s+(?:team|folks|guys|students|staff))\s+(?:(?:who\s+"
+                        r"(?:is|are)\s+|working\s+|sitting\s+)?(?:in|at|on|by))\s+(?P<room>.+?)\s+"
                         r"(?:that\s+)?(?P<msg>(?:the|a|an|it|lunch|dinner|there|we|i|you|he|she|"
-                        r"they)\b.*)$", rest, re.IGNORECASE) if verb.lower() == "tell" else None
+                        r"they|[A-Z][\w'-]*)\b.*)$", rest) if verb.lower() == "tell" else None
+    someone = re.match(r"^(?P<who>the (?:person|man|woman|guy|lady|one)|someone|somebody)\s+"
+                       r"(?:who is\s+|sitting\s+|standing\s+)?(?:at|in|by)\s+(?P<room>.+?)\s+"
+                       r"that\s+(?P<msg>.+)$", rest, re.IGNORECASE) if verb.lower() == "tell" \
+        else None
+    if someone is not None:  # "tell whoever is at Kurotobi's desk that ...": met there
+        w.go(someone["room"])
+        who = someone["who"].lower()
+        w.find_person("person" if who in {"the person", "the one", "someone", "somebody"}
+                      else who)  # whoever is there, not the one whose desk it is
+        w.emit(f"{w.verb('say').verb} {_from_sender(someone['msg'])}")
+        return
+    if everyone is None and verb.lower() in {"say", "announce"}:
+        # "announce in the lab that the pizza is here": there, the words after "that"
+        everyone = re.match(r"^(?:in|at)\s+(?P<room>(?:the|room)\s.+?)\s+that\s+(?P<msg>.+)$",
+                            rest, re.IGNORECASE)
     if everyone is not None:
         w.go(everyone.group("room"))  # "tell everyone in 73B2 that lunch is here": whoever is there
-        w.emit(f"{w.verb('say').verb} {everyone.group('msg')}")
+        w.emit(f"{w.verb('say').verb} {_from_sender(everyone.group('msg'))}")
         return
     text = f"{verb} {rest}"
     what = _WHAT_IS.match(rest) if rest.lower().startswith(("me what", "me which")) else None
