@@ -1739,12 +1739,16 @@ def test_the_senders_words_are_passed_on_as_theirs(planner: Planner, text: str,
     ("ask nakanishi is the printer working", "Is the printer working?"),
     ("ask Inoue does she want a coffee", "Do you want a coffee?"),
     ("ask Inoue would she like a coffee", "Would you like a coffee?"),
+    # each of several hearers is asked
+    ("Ask Kurotobi and Nakanishi if they want coffee", "Do you want coffee?"),
 ])
 def test_a_question_passed_on_is_asked_as_a_question(planner: Planner, text: str,
                                                      said: str) -> None:
     plan = planner.plan(text)
-    assert [c.skill for c in plan.calls] == ["go_to", "find_person", "say"]
-    assert plan.calls[-1].args["text"] == said and plan.not_done == []
+    hearers = text.count(" and ") + 1
+    assert [c.skill for c in plan.calls] == ["go_to", "find_person", "say"] * hearers
+    assert [c.args["text"] for c in plan.calls if c.skill == "say"] == [said] * hearers
+    assert plan.not_done == []
 
 
 @pytest.mark.parametrize(("text", "expected"), [

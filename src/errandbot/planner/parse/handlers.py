@@ -416,11 +416,16 @@ def _direct_question(said: str, hearers: list[str]) -> str | None:
 
 def _as_question(said: str, hearers: list[str]) -> str | None:
     """What "ask Mum if she wants tea" asks her, as asked: "Do you want tea?"; None when the
-    question is not about its one hearer in a form this reads ("if Ken is back")."""
+    question is not about its hearer in a form this reads ("if Ken is back"). Several hearers
+    asked "if they ..." are each asked "... you ...?"."""
     m = _ASKED.match(said.strip(" ?.!"))
-    if m is None or len(hearers) != 1 or not lexicon.may_be(m["who"], hearers[0]) or \
+    group = len(hearers) > 1 and m is not None and m["who"].lower() == "they"
+    if group:
+        hearers = hearers[:1]
+    elif m is None or len(hearers) != 1 or not lexicon.may_be(m["who"], hearers[0]) or \
             (m["who"].lower() == "they" and not lexicon.names_person(hearers[0])):
         return None
+    assert m is not None
     if _names_someone(m["rest"], hearers) and re.search(r"\b(?:his|her|him|their|them)\b",
                                                          m["rest"], re.IGNORECASE):
         return None  # "ask Ken if he's seen Mum's keys and her bag": whose bag, not said
