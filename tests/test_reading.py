@@ -1774,6 +1774,25 @@ def test_a_message_for_whoever_is_somewhere_is_said_there(planner: Planner, text
     assert (plan.steps, plan.not_done) == (steps, [])
 
 
+@pytest.mark.parametrize(("text", "steps"), [
+    # the hearer's time is part of the message, not a condition for the robot
+    ("tell Inoue to come to 73B2 when she gets a chance",
+     ["Go to Inoue's desk", "Find the person Inoue",
+      "Say please come to 73B2 when you get a chance"]),
+    ("Please inform Inoue that the delivery was delayed until tomorrow morning",
+     ["Go to Inoue's desk", "Find the person Inoue",
+      "Say the delivery was delayed until tomorrow morning"]),
+    ("buy professor inaba a chicken teriyaki",
+     ["Go to Subway", "Buy a chicken teriyaki", "Go to Inaba's desk",
+      "Find the person Professor Inaba", "Pass"]),
+    ("I'm in room 31A with Inaba. please bring my laptop from my desk",
+     ["Go to my desk", "Find the laptop", "Pick the laptop", "Go to room 31A", "Pass"]),
+])
+def test_what_a_seventh_review_found(planner: Planner, text: str, steps: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, plan.not_done) == (steps, [])
+
+
 def test_a_photo_is_not_a_thing_to_pick_up(planner: Planner) -> None:
     plan = planner.plan("go to room 73a3 and take a photo of the printer")
     assert [c.skill for c in plan.calls] == ["go_to"]

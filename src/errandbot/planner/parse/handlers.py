@@ -1045,7 +1045,8 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
     for_whom = re.match(r"^(?P<thing>.+?)\s+for\s+(?P<who>(?-i:[A-Z])[\w'-]+|my \w+|the \w+)$",
                         head, re.IGNORECASE)
     recipient = None
-    bought_for = re.match(r"^(?P<who>him|her|them|(?-i:[A-Z])[\w-]+|(?:my|our) [a-z]+)\s+"
+    bought_for = re.match(r"^(?P<who>him|her|them|(?:(?i:professor|prof\.?|dr\.?|mr\.?|mrs\.?|"
+                          r"ms\.?|miss)\s+)?(?-i:[A-Z])[\w-]+|(?:my|our) [a-z]+)\s+"
                           r"(?P<thing>(?:a|an|the|some|one|two|three|\d+|@)\S*.*)$", head)
     if bought_for is not None and (bought_for["who"].lower() in {"him", "her", "them"} or
                                    is_person(bought_for["who"], w.places)):

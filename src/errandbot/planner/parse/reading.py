@@ -1110,7 +1110,18 @@ def _condition(text: str) -> tuple[str, str] | None:
     if re.fullmatch(r"(?:tell|remind|warn|let\s+\S+(?:\s+\S+)?\s+know)\s+(?:\S+\s+){1,3}?that\s*",
                     text[: m.start()], re.IGNORECASE):
         return None  # "tell Kurotobi that if it rains, the picnic is off": the message's own
+    if _MESSAGE.match(_strip_polite(text[: m.start()])) and _HEARERS_TIME.match(text[m.start():]):
+        return None  # "tell Inoue to come when she gets a chance": when she is to come
     return text[: m.start()].strip(" ,"), text[m.start():].strip(" ,")
+
+
+_HEARERS_TIME = re.compile(
+    r"(?:until|till)\s+(?:tomorrow|tonight|next|later|the\s+(?:morning|afternoon|evening|end)|"
+    r"monday|tuesday|wednesday|thursday|friday|saturday|sunday|\d)|"
+    r"(?:when|whenever|once)\s+(?:he|she|they|you)(?:'s|'re|\s+is|\s+are)?\s*(?:gets?\s+|has\s+|"
+    r"have\s+)?(?:a\s+)?(?:chance|minute|moment|sec|second|free|time|a\s+break)\b", re.IGNORECASE)
+"""A time in a message that is the hearer's, not a condition for the robot: "tell Inoue to come
+when she gets a chance", "that the delivery was delayed until tomorrow morning"."""
 
 
 _CHORES = re.compile(r"^(?:give\s+(?:\S+\s+)?(?:a|an)\s+(?:big\s+|little\s+|quick\s+|good\s+)?"
@@ -1754,8 +1765,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             continue
         here = _I_AM_AT.match(text)
         if here is not None:
-            if kinds is None or kinds(here.group("place")) == "place":
-                reading.user_at = here.group("place")  # "I'm on the sofa, bring @snack@ here"
+            # "I'm in room 31A with Inaba": where, without whom with
+            place = re.sub(r"\s+(?:with|together with|along with)\s+\S.*$", "", here["place"],
+                           flags=re.IGNORECASE)
+            if kinds is None or kinds(place) == "place":
+                reading.user_at = place  # "I'm on the sofa, bring @snack@ here"
             reading.changed = True  # "I'll be in a meeting": where no robot goes; nothing asked
             continue
         there = _THEY_ARE_AT.match(text)
