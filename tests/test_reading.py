@@ -1793,6 +1793,21 @@ def test_what_a_seventh_review_found(planner: Planner, text: str, steps: list[st
     assert (plan.steps, plan.not_done) == (steps, [])
 
 
+@pytest.mark.parametrize("text", [
+    "Tell everyone dinner's ready!",  # everyone, with nowhere said: not said to the air
+    "Can you remind me to call the dentist?",  # a reminder is for later
+    "Bring me some water. Sparkling, from the fridge.",  # not a thing called "water. Sparkling"
+])
+def test_refused_rather_than_done_otherwise(home: Planner, text: str) -> None:
+    with pytest.raises(PlanError):
+        home.plan(text)
+
+
+def test_somewhere_in_a_place_is_in_it(home: Planner) -> None:
+    plan = home.plan("Find the TV remote somewhere in the lounge and bring it to me.")
+    assert plan.steps[:3] == ["Go to the lounge", "Find the TV remote", "Pick the TV remote"]
+
+
 def test_a_photo_is_not_a_thing_to_pick_up(planner: Planner) -> None:
     plan = planner.plan("go to room 73a3 and take a photo of the printer")
     assert [c.skill for c in plan.calls] == ["go_to"]

@@ -604,6 +604,8 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     """tell me what is ..., tell me the pose of ..., say X to someone, say X."""
     if rest.strip().lower() in {"me", "us", "me about it", "me so"}:
         raise Unparsed("'tell me' with nothing to tell")  # never "Say me"
+    if verb.lower() == "remind" and re.match(r"(?:me|us)\b", rest, re.IGNORECASE):
+        raise Unparsed("a reminder for the one who asked, at a time the robot cannot wait for")
     alone = rest.strip(" ,.!?")
     if verb.lower() in {"tell", "ask", "remind"} and re.fullmatch(
             r"(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?[\w'-]+|(?:my|the) [\w'-]+",
@@ -724,6 +726,8 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                     person = " ".join(person.split()[:2])
                 if person.lower() not in _EVERYONE:  # "tell everyone ...": whoever is here
                     w.find_person(person)
+                elif not w.state.steps or not w.state.steps[-1].startswith(w.verb("go").verb):
+                    raise Unparsed("everyone, with nowhere said")  # not said to the air
                 w.emit(f"{w.verb('say').verb} {message}")
             w.state.others_said = _names_someone(message, people)
             return

@@ -333,6 +333,8 @@ def _a_thing(text: str) -> bool:
             return False
     if re.search(r"\band\s+or\b|(?:^|\s)\d+[.)](?:\s|$)", text):
         return False  # "the latte and or a flat white", "bread 2)" from "1) ... 2) ..."
+    if re.search(r"[a-z][.!?]\s+\S|\b(?:somewhere|anywhere|someplace)\b", text, re.IGNORECASE):
+        return False  # "water. Sparkling": a sentence's end; "somewhere" is where
     if re.search(r"\band\s+(?-i:[A-Z])[\w-]+\s+(?:the|a|an|some|my|his|her|their|two|three)\s",
                  text) or re.match(r"(?:(?:the|my|our|your)\s+)?[\w'-]+\s+(?:a|an|the|some)\s+\w",
                                    text, re.IGNORECASE):
@@ -405,6 +407,8 @@ class Writer:
         if not text:
             raise Unparsed("no object")
         text = re.sub(r"^(?:just|only)\s+(?=\S)", "", text, flags=re.IGNORECASE)  # "just the milk"
+        text = re.sub(r"(?<=\S)\s+(?:somewhere|someplace)$", "", text,
+                      flags=re.IGNORECASE)  # "the TV remote somewhere in the lounge"
         if not _a_thing(text):
             raise Unparsed("an object that is not a thing's name")  # "it home", "X and do Y"
         initials = _INITIALS.match(text)
