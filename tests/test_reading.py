@@ -1711,6 +1711,9 @@ def test_a_message_is_passed_on_whole(planner: Planner, text: str, said: str) ->
      'a message from the person who sent me: "Can you review my paper?"'),
     ("tell Inoue hello from me", "hello from the person who sent me"),
     ("say sorry to Inoue from me", "sorry from the person who sent me"),
+    ("say goodnight to Inoue for me", "goodnight from the person who sent me"),
+    ("ask Inoue whether she wants me to bring her a coffee",
+     'a message from the person who sent me: "Do you want me to bring you a coffee?"'),
     # not the sender's: quoted words of someone else's, and a message with no "I" in it
     ('tell Inoue that Inaba said "I\'m late"', 'Inaba said "I\'m late"'),
     ("tell Nakanishi the laptop is on his desk", "the laptop is on your desk"),
@@ -1758,6 +1761,13 @@ def test_a_question_passed_on_is_asked_as_a_question(planner: Planner, text: str
 def test_a_spoken_self_repair_is_a_correction(home: Planner, text: str, expected: str) -> None:
     plan = home.plan(text)
     assert expected in plan.steps and not any("bedroom" in s or "cola" in s for s in plan.steps)
+
+
+def test_him_after_a_message_from_the_sender_is_its_hearer(planner: Planner) -> None:
+    plan = planner.plan("Let Nakanishi know that his parcel is at my desk, and ask him to come "
+                        "get it")
+    assert [c.args.get("text") for c in plan.calls if c.skill == "say"] == [
+        'a message from the person who sent me: "your parcel is at my desk"', "please come get it"]
 
 
 @pytest.mark.parametrize(("text", "steps"), [

@@ -429,7 +429,9 @@ def _as_question(said: str, hearers: list[str]) -> str | None:
     if _names_someone(m["rest"], hearers) and re.search(r"\b(?:his|her|him|their|them)\b",
                                                          m["rest"], re.IGNORECASE):
         return None  # "ask Ken if he's seen Mum's keys and her bag": whose bag, not said
-    rest = re.sub(r"\b(?:his|her|their)\b", "your", m["rest"], flags=re.IGNORECASE)
+    rest = re.sub(r"\b(?:her|them|him)\b(?=\s+(?:a|an|the|some|this|that|these|those)\b)", "you",
+                  m["rest"], flags=re.IGNORECASE)  # "to bring her a blanket": to bring you
+    rest = re.sub(r"\b(?:his|her|their)\b", "your", rest, flags=re.IGNORECASE)
     rest = re.sub(r"\b(?:him|them)\b|\bher\b(?=\s*$)", "you", rest, flags=re.IGNORECASE)
     if m["be"] and re.match(rf"{_PARTICIPLE}\b", rest, re.IGNORECASE) and \
             not re.match(rf"{_STATES}\b", rest, re.IGNORECASE):
@@ -712,6 +714,7 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 message = _direct_question(message, people) or message
             elif how in {"that", ""} and not re.match(r"^[\"\u201c]", message):
                 message = _to_hearer(message, people)  # "tell Inaba he has a visitor"
+            named = _names_someone(message, people)
             message = _from_sender(message)
             last = re.search(r"\bto\s+(?P<who>\S+(?:\s+\S+)?)$", message)
             if last is not None and (last["who"].lower() in _PERSON_PRONOUNS | _ME or (
@@ -729,7 +732,7 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 elif not w.state.steps or not w.state.steps[-1].startswith(w.verb("go").verb):
                     raise Unparsed("everyone, with nowhere said")  # not said to the air
                 w.emit(f"{w.verb('say').verb} {message}")
-            w.state.others_said = _names_someone(message, people)
+            w.state.others_said = named
             return
     # "say the time to the person by the window", "tell Suzuki hello"; 'say "go to the lab"
     # to Inaba': not at a "to" inside the quotation
@@ -748,6 +751,7 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
             w.go(room)
             w.find_person(who)
             why = f" {m['why']}" if m.get("why") else ""  # "thanks to Inoue for ..."
+            why = re.sub(r"^ for (me|us)$", r" from \1", why)  # "say goodnight to Grandma for me"
             w.emit(f"{w.verb('say').verb} {_from_sender(m['say'] + why)}")
             return
     if re.match(r"^(?:me|us)\s+(?:whether|if)\s", rest, re.IGNORECASE):
