@@ -1818,6 +1818,21 @@ def test_somewhere_in_a_place_is_in_it(home: Planner) -> None:
     assert plan.steps[:3] == ["Go to the lounge", "Find the TV remote", "Pick the TV remote"]
 
 
+@pytest.mark.parametrize(("text", "steps"), [
+    # what someone asked for says what "one" is; a word about someone says who "her" is
+    ("Kurotobi asked for an egg sandwich, could you buy one and take it to him",
+     ["Go to Subway", "Buy an egg sandwich", "Go to Kurotobi's desk", "Find the person Kurotobi",
+      "Pass"]),
+    ("Inoue looks exhausted, can you bring her a Pocari Sweat from the fridge",
+     ["Go to the fridge", "Find the Pocari Sweat", "Pick the Pocari Sweat", "Go to Inoue's desk",
+      "Find the person Inoue", "Pass"]),
+])
+def test_what_is_said_before_the_request_says_whom_and_what(planner: Planner, text: str,
+                                                            steps: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, plan.not_done) == (steps, [])
+
+
 def test_a_photo_is_not_a_thing_to_pick_up(planner: Planner) -> None:
     plan = planner.plan("go to room 73a3 and take a photo of the printer")
     assert [c.skill for c in plan.calls] == ["go_to"]

@@ -203,7 +203,9 @@ _AWAY = re.compile(r"^(?P<who>(?-i:[A-Z])[\w-]+|he|she)(?:'s|\s+is)\s+(?:(?:prob
 """Someone said to be somewhere the map does not name ("Grandma is upstairs")."""
 _NAMED = re.compile(
     r"(?:^|(?<=\s))(?P<name>[A-Z][a-z]+)(?= (?:asked|said|told|wants|needs|is|was|has|had|"
-    r"likes|called|hasn't|hadn't|isn't|wasn't|doesn't|didn't)(?=\s)|'s\b)|\b(?i:for|to|give|tell|ask|find|meet|after|follow|with|help|guide|lead|bring|take|show|"
+    r"likes|called|hasn't|hadn't|isn't|wasn't|doesn't|didn't|looks|seems|feels|left|forgot|lost|"
+    r"dropped|came|went|just)(?=\s)|'s\b)|"
+    r"\b(?i:for|to|give|tell|ask|find|meet|after|follow|with|help|guide|lead|bring|take|show|"
     r"fetch|call|check on|look in on|see|get|buy|grab|make|pass|hand) (?P<name2>[A-Z][a-z]+)\b")
 _THEIR = re.compile(r"\b(?P<pronoun>his|her|their) (?P<noun>place|desk|room|office|seat|table)\b")
 _THEY_NEED = re.compile(
@@ -1738,6 +1740,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         if need is not None and verb_of(text) is None and verb_of(follow) is not None and \
                 _FOR_THEM.match(follow) is None and not another:
             reading.changed = True  # "my gran wants her crossword, buy a newspaper and ...":
+            wanted = re.sub(r"^(?:his|her|their)\s+", "the ", need.group("thing"), flags=re.I)
+            pieces[after_where] = re.sub(  # "Kurotobi asked for an egg sandwich, buy one": that
+                r"^(?P<asked>(?:(?:please|could you|can you|would you)\s+)?(?:buy|get|grab|fetch|"
+                r"order|pick up)(?:\s+(?:him|her|them))?)\s+one\b", rf"\g<asked> {wanted}",
+                pieces[after_where], count=1, flags=re.IGNORECASE)
             for k in range(after_where, len(pieces)):  # why, not what: what follows says what
                 told_to = re.sub(r"\b(to|give|hand|pass|bring|take|for)\s+(?:him|her|them)\b",
                                rf"\1 {need.group('who')}", pieces[k], count=1, flags=re.I)
