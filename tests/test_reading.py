@@ -1833,6 +1833,17 @@ def test_what_is_said_before_the_request_says_whom_and_what(planner: Planner, te
     assert (plan.steps, plan.not_done) == (steps, [])
 
 
+def test_a_question_for_someone_says_who_him_is(planner: Planner) -> None:
+    plan = planner.plan("Where is Kurotobi? Find him at his desk and tell him lunch is ready.")
+    assert plan.steps == ["Go to Kurotobi's desk", "Find the person Kurotobi",
+                          "Say lunch is ready"]
+
+
+def test_a_thing_thrown_away_next_is_taken_from_where_it_is(planner: Planner) -> None:
+    plan = planner.plan("Take the empty can on my desk and throw it in the combustible trash box.")
+    assert plan.steps[:3] == ["Go to my desk", "Find the empty can", "Pick the empty can"]
+
+
 def test_a_photo_is_not_a_thing_to_pick_up(planner: Planner) -> None:
     plan = planner.plan("go to room 73a3 and take a photo of the printer")
     assert [c.skill for c in plan.calls] == ["go_to"]

@@ -467,7 +467,8 @@ def _a_name(word: str, heard: set[str]) -> bool:
 
 
 _HANDED_ON = re.compile(r"^(?:put|place|set|leave|drop|give|deliver|hand|bring|take|carry|"
-                        r"hang|lay|store)\s+(?:it|them|this|that|those|these)\b", re.IGNORECASE)
+                        r"hang|lay|store|throw|toss|dump|chuck|bin)\s+(?:it|them|this|that|those|"
+                        r"these)\b", re.IGNORECASE)
 """The next clause does something with what this one gets ("... and take it to his room")."""
 _THEIR_ROOM = re.compile(rf"^{lexicon.OWN_ROOM}$")
 """Someone's own room or desk: a thing brought there is brought to them."""

@@ -206,7 +206,8 @@ _NAMED = re.compile(
     r"likes|called|hasn't|hadn't|isn't|wasn't|doesn't|didn't|looks|seems|feels|left|forgot|lost|"
     r"dropped|came|went|just)(?=\s)|'s\b)|"
     r"\b(?i:for|to|give|tell|ask|find|meet|after|follow|with|help|guide|lead|bring|take|show|"
-    r"fetch|call|check on|look in on|see|get|buy|grab|make|pass|hand) (?P<name2>[A-Z][a-z]+)\b")
+    r"fetch|call|check on|look in on|see|get|buy|grab|make|pass|hand|where is|where's) "
+    r"(?P<name2>[A-Z][a-z]+)\b")
 _THEIR = re.compile(r"\b(?P<pronoun>his|her|their) (?P<noun>place|desk|room|office|seat|table)\b")
 _THEY_NEED = re.compile(
     r"^(?P<who>(?-i:[A-Z])[\w-]+|(?:my|our) [\w-]+)(?:'s\s+|\u2019s\s+|\s+)(?:needs|wants|"
@@ -300,7 +301,8 @@ _THEY_ARE_AT = re.compile(
 _LED = re.compile(r"^(?P<verb>show|take|lead|guide|walk|bring|escort)\s+(?P<who>(?:the|a|an|our|"
                   r"my)\s+[\w -]+?)\s+(?:up\s+|down\s+|over\s+)?to\s+(?P<dest>.+)$", re.IGNORECASE)
 """Someone to be led somewhere ("take the new nurse to Ken's room")."""
-_TO_PRONOUN = re.compile(r"^(?P<verb>tell|ask|remind|give|bring|hand|show|take|get|fetch|pass)"
+_TO_PRONOUN = re.compile(r"^(?P<verb>tell|ask|remind|give|bring|hand|show|take|get|fetch|pass|"
+                         r"find|meet)"
                          r"\s+(?P<pronoun>him|her)\b",
                          re.IGNORECASE)
 _TO_THEM = re.compile(
@@ -1620,6 +1622,15 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 kept[-1] = sourced  # "Put the Pocari back in the fridge. The one on the TV desk"
                 reading.changed = True
                 continue
+        where_is = re.match(r"^where(?:'s|\s+is|\s+has)\s+(?P<who>(?:(?:professor|prof|dr|mr|mrs|"
+                            r"ms)\.?\s+)?[A-Za-z][\w'-]+)(?:\s+gone|\s+got to)?[?.!]*$", text,
+                            re.IGNORECASE)
+        if where_is is not None and kinds is not None and i < len(pieces) and \
+                kinds(where_is.group("who")) in {"person", "name"}:
+            who = where_is.group("who")
+            names.append(who[:1].upper() + who[1:])  # "Where's Grandma? Find her": Grandma
+            reading.changed = True
+            continue
         is_in = re.match(r"^(?:is|are)\s+(?P<who>(?:(?:professor|prof|dr|mr|mrs|ms)\.?\s+)?"
                          r"[A-Za-z][\w'-]+)\s+(?:in|around|here|about|in today|at (?:his|her|their)"
                          r" desk)(?:\s+or (?:not|nah|no))?[?.!]*$", text, re.IGNORECASE)
