@@ -1844,6 +1844,18 @@ def test_a_thing_thrown_away_next_is_taken_from_where_it_is(planner: Planner) ->
     assert plan.steps[:3] == ["Go to my desk", "Find the empty can", "Pick the empty can"]
 
 
+@pytest.mark.parametrize(("text", "steps"), [
+    ("I need to get to the 1F elevator hall, can you take me there?",
+     ["Guide me to the 1F elevator hall"]),
+    ("Inoue wants to get lunch at Subway but doesn't know the way, could you show her?",
+     ["Go to Inoue's desk", "Find the person Inoue", "Guide them to Subway"]),
+])
+def test_where_someone_wishes_to_go_is_where_they_are_taken(planner: Planner, text: str,
+                                                            steps: list[str]) -> None:
+    plan = planner.plan(text)
+    assert (plan.steps, plan.not_done) == (steps, [])
+
+
 def test_a_photo_is_not_a_thing_to_pick_up(planner: Planner) -> None:
     plan = planner.plan("go to room 73a3 and take a photo of the printer")
     assert [c.skill for c in plan.calls] == ["go_to"]

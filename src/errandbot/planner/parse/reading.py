@@ -301,6 +301,16 @@ _THEY_ARE_AT = re.compile(
 _LED = re.compile(r"^(?P<verb>show|take|lead|guide|walk|bring|escort)\s+(?P<who>(?:the|a|an|our|"
                   r"my)\s+[\w -]+?)\s+(?:up\s+|down\s+|over\s+)?to\s+(?P<dest>.+)$", re.IGNORECASE)
 """Someone to be led somewhere ("take the new nurse to Ken's room")."""
+_WISH_TO_GO = re.compile(
+    r"^(?P<who>i|we|(?-i:[A-Z])[\w'-]+)(?:'d like|\s+would like|\s+wants?|\s+needs?|\s+has|"
+    r"\s+have)\s+to\s+(?:go|get|head|walk)(?:\s+(?:up|down|over|back|\w+))?\s+(?:to|at)\s+"
+    r"(?P<place>(?:the|my|our|his|her|room)\s+.+?|(?-i:[A-Z])[\w'-]+(?:\s+\w+)?)(?:\s+now)?"
+    r"(?:\s+but\s+.+)?$", re.IGNORECASE)
+"""Where someone wishes to go ("I'd like to go up to my bedroom", "Nakanishi wants to get lunch
+at Subway but doesn't know the way"), for a request to take them there said after it."""
+_LEAD_THERE = re.compile(r"^(?:take|bring|walk|lead|show|guide)\s+(?P<who>me|us|him|her|them)"
+                         r"(?:\s+(?:there|the way(?: there)?|how to get there))?[?.!]*$",
+                         re.IGNORECASE)
 _TO_PRONOUN = re.compile(r"^(?P<verb>tell|ask|remind|give|bring|hand|show|take|get|fetch|pass|"
                          r"find|meet)"
                          r"\s+(?P<pronoun>him|her)\b",
@@ -1620,6 +1630,19 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             sourced = _with_source(kept[-1], the_one.group("place"))
             if sourced is not None:
                 kept[-1] = sourced  # "Put the Pocari back in the fridge. The one on the TV desk"
+                reading.changed = True
+                continue
+        wish = _WISH_TO_GO.match(text)
+        led = _LEAD_THERE.match(_plain(_strip_polite(pieces[i]))) \
+            if wish is not None and i < len(pieces) else None
+        if wish is not None and led is not None:
+            who, them = wish.group("who"), led.group("who").lower()
+            if who.lower() in {"i", "we"} and them in {"me", "us"}:
+                pieces[i] = f"take me to {wish.group('place')}"  # "... would you take me there?"
+                reading.changed = True
+                continue
+            if who.lower() not in {"i", "we"} and them in {"him", "her", "them"}:
+                pieces[i] = f"show {who} the way to {wish.group('place')}"  # "could you show her?"
                 reading.changed = True
                 continue
         where_is = re.match(r"^where(?:'s|\s+is|\s+has)\s+(?P<who>(?:(?:professor|prof|dr|mr|mrs|"
