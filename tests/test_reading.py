@@ -1856,6 +1856,11 @@ def test_where_someone_wishes_to_go_is_where_they_are_taken(planner: Planner, te
     assert (plan.steps, plan.not_done) == (steps, [])
 
 
+def test_staff_asked_to_make_something_sell_it(home: Planner) -> None:
+    plan = home.plan("ask the barista to make me a latte")
+    assert plan.steps == ["Go to the corner cafe", "Buy a latte", "Go to the @user@", "Pass"]
+
+
 def test_a_photo_is_not_a_thing_to_pick_up(planner: Planner) -> None:
     plan = planner.plan("go to room 73a3 and take a photo of the printer")
     assert [c.skill for c in plan.calls] == ["go_to"]

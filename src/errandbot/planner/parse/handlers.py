@@ -1046,6 +1046,11 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
     where = c.place("at", "in", "from")
     if not head:
         raise Unparsed("nothing to buy")
+    seller = re.match(r"^(?P<thing>.+?)\s+from\s+(?P<who>the\s+[a-z]+)$", head, re.IGNORECASE)
+    if where is None and seller is not None and \
+            lexicon.person_key(seller["who"]) in w.request.people:
+        w.go(w.request.people[lexicon.person_key(seller["who"])])  # "from the barista": there
+        head = seller["thing"]
     if re.match(r"^(?:me|us)\s+", head, re.IGNORECASE):
         head = head.split(maxsplit=1)[1]  # "buy me a muffin": for the person who asked
         w.state.pending = True

@@ -301,6 +301,12 @@ _THEY_ARE_AT = re.compile(
 _LED = re.compile(r"^(?P<verb>show|take|lead|guide|walk|bring|escort)\s+(?P<who>(?:the|a|an|our|"
                   r"my)\s+[\w -]+?)\s+(?:up\s+|down\s+|over\s+)?to\s+(?P<dest>.+)$", re.IGNORECASE)
 """Someone to be led somewhere ("take the new nurse to Ken's room")."""
+_STAFF_MAKE = re.compile(
+    r"^(?:get|ask|have)\s+(?P<who>the\s+(?:barista|cashier|clerk|chef|cook|waiter|waitress|"
+    r"staff|shopkeeper))\s+(?:to\s+)?(?:make|prepare|pour|brew|fix|do)\s+(?P<for>(?:me|us)\s+)?"
+    r"(?P<thing>(?:a|an|some|one|@)\S*.*)$", re.IGNORECASE)
+"""Staff asked to make a thing for the person ("get the barista to make me a latte"): it is
+bought from them."""
 _WISH_TO_GO = re.compile(
     r"^(?P<who>i|we|(?-i:[A-Z])[\w'-]+)(?:'d like|\s+would like|\s+wants?|\s+needs?|\s+has|"
     r"\s+have)\s+to\s+(?:go|get|head|walk)(?:\s+(?:up|down|over|back|\w+))?\s+(?:to|at)\s+"
@@ -1632,6 +1638,10 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 kept[-1] = sourced  # "Put the Pocari back in the fridge. The one on the TV desk"
                 reading.changed = True
                 continue
+        staff = _STAFF_MAKE.match(text)
+        if staff is not None:  # "get the barista to make me a latte": buy it from them
+            text = f"buy {staff.group('for') or ''}{staff.group('thing')} from {staff.group('who')}"
+            reading.changed = True
         wish = _WISH_TO_GO.match(text)
         led = _LEAD_THERE.match(_plain(_strip_polite(pieces[i]))) \
             if wish is not None and i < len(pieces) else None
