@@ -1861,6 +1861,15 @@ def test_staff_asked_to_make_something_sell_it(home: Planner) -> None:
     assert plan.steps == ["Go to the corner cafe", "Buy a latte", "Go to the @user@", "Pass"]
 
 
+@pytest.mark.parametrize("text", [
+    "Mum's upstairs in the bedroom, bring her the painkillers.",
+    "Mum's downstairs in the bedroom now, bring her the painkillers.",
+])
+def test_where_someone_is_said_with_upstairs_or_now(home: Planner, text: str) -> None:
+    plan = home.plan(text)
+    assert plan.steps[-3:] == ["Go to the bedroom", "Find the person Mum", "Pass"]
+
+
 def test_a_photo_is_not_a_thing_to_pick_up(planner: Planner) -> None:
     plan = planner.plan("go to room 73a3 and take a photo of the printer")
     assert [c.skill for c in plan.calls] == ["go_to"]

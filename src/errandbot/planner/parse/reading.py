@@ -183,8 +183,8 @@ _SOMEONE_IS = re.compile(
     + "|".join(sorted(lexicon.PERSON_NOUNS - {"someone", "somebody"}, key=len, reverse=True))
     + r"))|[A-Z][\w-]+)(?:'s| is| are|'re)\s+"
     r"(?i:(?:waiting|standing|sitting|knocking|ringing|hanging around)\s+)?"
-    r"(?i:(?:down|up|over|out)\s+)?"
-    r"(?P<prep>at|in|on|by|near|outside)\s+(?P<place>.+)$",
+    r"(?i:(?:down|up|over|out|upstairs|downstairs|back)\s+)?"
+    r"(?P<prep>at|in|on|by|near|outside)\s+(?P<place>.+?)(?i:\s+(?:now|right now|at the moment))?$",
 )
 """Where a person is, said before what to do with them ("someone's at the door - greet them")."""
 _ABSENT = re.compile(
@@ -295,7 +295,9 @@ _I_AM_AT = re.compile(
 _THEY_ARE_AT = re.compile(
     r"^(?P<who>he|she|they|(?-i:[A-Z])[\w-]+)(?:'s| is| are|'re| has)\s+(?:now\s+|still\s+|"
     r"just\s+)?(?:gone\s+|went\s+)?(?:sitting\s+|standing\s+|working\s+|waiting\s+)?"
-    r"(?P<prep>at|in|on|by|near|out(?:\s+to)?|to|into|outside)\s+(?P<place>.+)$",
+    r"(?:(?:upstairs|downstairs|back|over|round|up|down)\s+)?"  # "Mum's upstairs in the bedroom"
+    r"(?P<prep>at|in|on|by|near|out(?:\s+to)?|to|into|outside)\s+"
+    r"(?P<place>.+?)(?:\s+(?:now|right now|at the moment|today))?$",
     re.IGNORECASE,
 )
 _LED = re.compile(r"^(?P<verb>show|take|lead|guide|walk|bring|escort)\s+(?P<who>(?:the|a|an|our|"
@@ -1826,6 +1828,9 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         there = _THEY_ARE_AT.match(text)
         if there is not None and there.group("who") in lexicon.NOT_NAMES - {"He", "She", "They"}:
             there = None  # "It's on the sofa" is where a thing is
+        if there is not None and re.fullmatch(r"(?:the\s+)?(?:\d+(?:st|nd|rd|th)?\s*f(?:loor)?|"
+                                              r"\w+\s+floor)", there.group("place"), re.I):
+            there = None  # "she's downstairs on 3F": a floor, not where on it
         if there is not None and there.group("who").lower() == "they" and kept and \
                 _WHERE_IT_IS.match(text) and (verb_of(kept[-1]) or ("",))[0] in {
                     "bring", "take", "deliver", "put"}:
