@@ -342,3 +342,21 @@ def test_what_the_web_reads_through_the_store(store: RunStore, world: PlaceMap,
     assert [(p["item"], p["x"]) for p in log] == [("Boss Coffee", 0.25), ("Pocari Sweat", 0.1)]
     assert store.placements(waiting)["drink"]["item"] == "Pocari Sweat"  # the latest one
     assert store.placement_log(running) == []
+
+
+def test_a_named_thing_in_a_closed_fridge_is_reached_by_opening_it(
+        world: PlaceMap, skills: SkillLibrary) -> None:
+    """A plan for a named drink has no open step (a look for ``@drink@`` opens the fridge
+    itself): the runtime opens the container before the find, once for the visit, and the
+    robot picks from it; the open is in the step's detail."""
+    plan = ["Go to the fridge", "Find the Boss Coffee", "Pick the Boss Coffee", "Go to the @user@",
+            "Pass"]
+    script = TaskScript("Bring me a Boss Coffee from the fridge", plan,
+                        Compiler(skills, world).compile_all(plan))
+    robot = SimRobot(world)
+    robot.connect()
+    report = Runner(robot, ReaderVision(), skills, world, ScriptedChannel()).run(script)
+    assert report.status == RunStatus.SUCCEEDED, report.error
+    assert [e["action"] for e in robot.log].count("open") == 1
+    assert report.trace[1].detail["opened"]["container"] == "fridge"
+    assert "opened" not in report.trace[2].detail

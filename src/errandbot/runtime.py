@@ -236,6 +236,7 @@ class Runner:
         self.images_dir = images_dir
         self.expander = Expander(robot, vision, images_dir, reader=reader)
         self.on_look = on_look
+        self._opened_at: str | None = None  # where the runtime last opened a container
 
     def run(
         self,
@@ -271,8 +272,11 @@ class Runner:
                 resolved = self._bind(call, index, report)
                 check_call(resolved, self.skills, self.world)
                 self._guarded(call, resolved, index, report)
-                result = self._act(resolved, f"{report.run_id}:{index}",
-                                   self._placement(resolved, report))
+                opened = self._open_first(call, resolved, f"{report.run_id}:{index}")
+                result = opened if opened is not None and not opened.ok else self._act(
+                    resolved, f"{report.run_id}:{index}", self._placement(resolved, report))
+                if opened is not None and opened.ok:
+                    result = replace(result, detail={**result.detail, "opened": opened.detail})
                 if self.journal is not None:
                     self.journal.acted(index, self._robot_state())
             except WaitingForAnswer as exc:
@@ -538,6 +542,30 @@ class Runner:
             self.channel.notify(Event("nothing-found", {"variable": variable,
                                                         "answer": action}))
         return action, item
+
+    def _open_first(self, call: Call, resolved: Call, key: str) -> ActionResult | None:
+        """Open the container here before a named thing is looked for or picked in it, as
+        a look for a variable does (the skill's expansion says it opens the container): a
+        plan for "a Boss Coffee from the fridge" would otherwise reach into a closed fridge.
+        Once per visit; None when there is nothing to open. (Alternative rejected: an open
+        step written into every plan, which the person would read and approve for each fetch
+        though the skill already says how it is done.)"""
+        skill = self.skills.get(resolved.skill)
+        here = self.robot.location()
+        if skill.robot in {"navigate", "close", "guide", "follow", "bring"}:
+            self._opened_at = None  # somewhere else next, or shut: open again when back
+        if skill.robot == "open":
+            self._opened_at = here
+        if skill.robot not in {"find", "pick"}:
+            return None
+        place = self.world.get(here) if here in {p.symbol for p in self.world.places()} else None
+        if place is None or place.container is None or self._opened_at == here:
+            return None
+        named = [p for p in skill.params if p.kind == "object"]
+        if not named or any(is_variable(str(call.args.get(p.name, ""))) for p in named):
+            return None  # a variable: the look opens the container
+        self._opened_at = here
+        return self.robot.open(None, key=f"{key}-open")
 
     def _act(self, call: Call, key: str, pose: Pose | None = None) -> ActionResult:
         """Carry out a checked call: the skill's robot method, its parameters in order (and,
