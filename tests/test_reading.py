@@ -1870,6 +1870,34 @@ def test_where_someone_is_said_with_upstairs_or_now(home: Planner, text: str) ->
     assert plan.steps[-3:] == ["Go to the bedroom", "Find the person Mum", "Pass"]
 
 
+@pytest.mark.parametrize(("text", "thing"), [
+    ("Get me another cola from the fridge.", "cola"),
+    ("Bring Ken the cola as well.", "cola"),
+    ("Mum wants a latte too.", "latte"),
+])
+def test_words_about_the_errand_are_not_in_the_things_name(home: Planner, text: str,
+                                                          thing: str) -> None:
+    plan = home.plan(text)
+    assert [c.args.get("object") or c.args.get("item") for c in plan.calls
+            if c.skill in {"pick", "buy"}] == [thing]
+
+
+def test_brought_into_a_room_is_brought_there(home: Planner) -> None:
+    plan = home.plan("Bring the cookies into the kitchen.")
+    assert plan.steps == ["Go to the pantry", "Find the cookies", "Pick the cookies",
+                          "Go to the kitchen", "Place it"]
+
+
+@pytest.mark.parametrize("text", [
+    "bring me a cola or an orange juice",  # which one is for the person to say
+    "get me the other yogurt from the fridge",
+    "buy me a couple of bananas",
+])
+def test_a_choice_or_several_things_are_not_one_name(home: Planner, text: str) -> None:
+    with pytest.raises(PlanError):
+        home.plan(text)
+
+
 def test_a_photo_is_not_a_thing_to_pick_up(planner: Planner) -> None:
     plan = planner.plan("go to room 73a3 and take a photo of the printer")
     assert [c.skill for c in plan.calls] == ["go_to"]

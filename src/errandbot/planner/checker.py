@@ -839,7 +839,8 @@ def _plan_free_words(skills: SkillLibrary) -> frozenset[str]:
            "him", "they", "he", "she", "we", "us", "myself", "yourself"}
         # whom a message is for where the robot goes ("tell the people in 73B2 that ...")
         | {"people", "team", "folks", "staff", "whoever", "anyone", "anybody"}
-        | {"somewhere", "someplace"})  # "the remote somewhere in the lounge": in the lounge
+        | {"somewhere", "someplace"}  # "the remote somewhere in the lounge": in the lounge
+        | {"another"})  # "another cola": a cola
 
 
 def _LOCATIVE_BEFORE(name: str) -> re.Pattern[str]:  # noqa: N802  (reads as a pattern)

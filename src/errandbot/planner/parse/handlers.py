@@ -495,7 +495,8 @@ def _pick_and_pass(w: Writer, c: Clause, concept: str, verb: str, head: str, src
         w.state.person_here = False
         w.hand(given_to, dest.text)
         return
-    if src is None and dest is not None and dest.prep != "to" and w.state.holding != thing \
+    if src is None and dest is not None and dest.prep not in {"to", "into", "onto"} and \
+            w.state.holding != thing \
             and not for_someone:  # "to the person at the TV desk": where they are, not it
         to_someone = recipient_text is not None and \
             is_person(person_and_place(recipient_text, c)[0], w.places)

@@ -333,6 +333,8 @@ def _a_thing(text: str) -> bool:
             return False
     if re.search(r"\band\s+or\b|(?:^|\s)\d+[.)](?:\s|$)", text):
         return False  # "the latte and or a flat white", "bread 2)" from "1) ... 2) ..."
+    if re.search(r"\bor\b", text, re.IGNORECASE):
+        return False  # "a cola or an orange juice": which one is for the person to say
     if re.search(r"[a-z][.!?]\s+\S|\b(?:somewhere|anywhere|someplace)\b", text, re.IGNORECASE):
         return False  # "water. Sparkling": a sentence's end; "somewhere" is where
     if re.search(r"\band\s+(?-i:[A-Z])[\w-]+\s+(?:the|a|an|some|my|his|her|their|two|three)\s",
@@ -409,6 +411,12 @@ class Writer:
         text = re.sub(r"^(?:just|only)\s+(?=\S)", "", text, flags=re.IGNORECASE)  # "just the milk"
         text = re.sub(r"(?<=\S)\s+(?:somewhere|someplace)$", "", text,
                       flags=re.IGNORECASE)  # "the TV remote somewhere in the lounge"
+        # "a latte too", "the cola as well", "the paper on your way", "another cola": the thing
+        text = re.sub(r"(?<=\S)\s+(?:too|as well|also|again|on (?:the|your) way\b.*)$", "", text,
+                      flags=re.IGNORECASE)
+        text = re.sub(r"^another\s+(?=\S)", "a ", text, flags=re.IGNORECASE)
+        if re.match(r"(?:the\s+)?other\b|(?:a\s+)?(?:couple|few)\s+(?:of\s+)?\w", text, re.I):
+            raise Unparsed("which other one, or several things")  # "the other yogurt"
         if not _a_thing(text):
             raise Unparsed("an object that is not a thing's name")  # "it home", "X and do Y"
         initials = _INITIALS.match(text)
