@@ -1898,6 +1898,17 @@ def test_a_choice_or_several_things_are_not_one_name(home: Planner, text: str) -
         home.plan(text)
 
 
+@pytest.mark.parametrize("text", [
+    "Grandma wants her painkillers, and she'd also like a yogurt.",
+    "Grandma wants her painkillers. She would like a yogurt too.",
+])
+def test_a_further_wish_after_a_request_is_not_dropped(home: Planner, text: str) -> None:
+    plan = home.plan(text)
+    assert [c.args["object"] for c in plan.calls if c.skill == "pick"] == ["painkillers",
+                                                                           "yogurt"]
+    assert [c.args["person"] for c in plan.calls if c.skill == "find_person"] == ["Grandma"] * 2
+
+
 def test_a_photo_is_not_a_thing_to_pick_up(planner: Planner) -> None:
     plan = planner.plan("go to room 73a3 and take a photo of the printer")
     assert [c.skill for c in plan.calls] == ["go_to"]

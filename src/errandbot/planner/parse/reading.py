@@ -216,6 +216,12 @@ _THEY_NEED = re.compile(
     r"(?P<thing>.+)$",
     re.IGNORECASE,
 )
+_THEIR_WISH = re.compile(
+    r"^(?P<who>he|she|they|(?-i:[A-Z])[\w-]+)(?:'d|\s+would|\s+will)?\s+(?:also\s+|really\s+|"
+    r"probably\s+)?(?:like|love|fancy|want|need)\s+(?P<thing>(?:a|an|some|the|one|@)\S*(?:\s.*)?)$",
+    re.IGNORECASE)
+"""Someone's further wish said as a statement after a request ("..., and she'd also like a
+yogurt"): a thing for them too, never dropped as chatter."""
 _FOR_THEM = re.compile(
     r"^(?:get|take|bring|give|fetch|grab|hand|pass|sort|run|carry|deliver)(?:\s+(?:him|her|them))?"
     r"(?:\s+(?:one|some|it|them|a few))?(?:\s+(?:out|up|down|over))?"
@@ -1367,7 +1373,7 @@ _FILLERS = re.compile(r"(?<![\w@])(?:u+m+|u+h+|e+r+m*|hmm+|mm+)(?![\w@])[,.]?\s*
                       re.IGNORECASE)
 _REPEATED = re.compile(r"\b(?P<word>[a-z]+)(?:\s+(?P=word)\b)+", re.IGNORECASE)
 _LIKE = re.compile(r"(?<!\bwould)(?<!'d)(?<!\bi)(?<!\byou)(?<!\bwe)(?<!\bthey)(?<!\bto)"
-                   r"(?<!\bhe)(?<!\bshe)"
+                   r"(?<!\bhe)(?<!\bshe)(?<!\balso)(?<!\breally)(?<!\bprobably)(?<!\bdoes)"
                    r"(?<!\bdo)(?<!\bn't)\s+like,?(?=\s+(?:a|an|the|some|two|three|@|\d))",
                    re.IGNORECASE)
 
@@ -1770,7 +1776,22 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 _TRANSITION.match(account.group("rest"))) and i < len(pieces):
             reading.changed = True  # "come back in and open the back door": the door says where
             continue
+        wish = _THEIR_WISH.match(text) if kept and re.search(
+            r"\b(?:also|too|as well)\b", text, re.IGNORECASE) else None
+        if wish is not None and verb_of(text) is None:
+            wisher: str | None = wish.group("who")
+            if wisher is not None and wisher.lower() in {"he", "she", "they"}:
+                wisher = _one_name(names, wisher)  # "Grandma wants her pills; she'd like a yogurt"
+            if wisher is None:
+                reading.unclear.append(text)  # a wish of someone not named: whose?
+                reading.changed = True
+                continue
+            text = f"bring {wish.group('thing')} to {wisher}"
+            reading.changed = True
         need = _THEY_NEED.match(text)
+        if need is not None and need.group("who").lower() in {"he", "she", "they", "it", "i",
+                                                               "we", "you"}:
+            need = None  # "She would like a yogurt": whose wish is read above, not a "She"
         after_where = i
         while after_where < len(pieces) and (
                 _WHERE_IT_IS.match(_strip_polite(pieces[after_where])) or
