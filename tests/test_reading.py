@@ -1909,6 +1909,28 @@ def test_a_further_wish_after_a_request_is_not_dropped(home: Planner, text: str)
     assert [c.args["person"] for c in plan.calls if c.skill == "find_person"] == ["Grandma"] * 2
 
 
+def test_each_message_after_a_colon_goes_to_its_own_hearer(planner: Planner) -> None:
+    plan = planner.plan("Tell Inoue: the shipment arrived. Tell Kurotobi: the shipment didn't "
+                        "arrive.")
+    said = [(c.skill, next(iter(c.args.values()), None)) for c in plan.calls
+            if c.skill in {"find_person", "say"}]
+    assert said == [("find_person", "Inoue"), ("say", "the shipment arrived"),
+                    ("find_person", "Kurotobi"), ("say", "the shipment didn't arrive")]
+
+
+def test_whom_not_to_tell_is_not_part_of_the_message(planner: Planner) -> None:
+    plan = planner.plan("Please let Inoue know the printer in 73A3 is jammed, but don't tell "
+                        "Kurotobi.")
+    assert plan.steps == ["Go to Inoue's desk", "Find the person Inoue",
+                          "Say the printer in 73A3 is jammed"]
+
+
+def test_a_titled_name_is_who_him_means(planner: Planner) -> None:
+    plan = planner.plan("Bring a Pocari to Professor Inaba and ask him if he wants another.")
+    assert {c.args["person"] for c in plan.calls if c.skill == "find_person"} == {
+        "Professor Inaba"}
+
+
 def test_a_photo_is_not_a_thing_to_pick_up(planner: Planner) -> None:
     plan = planner.plan("go to room 73a3 and take a photo of the printer")
     assert [c.skill for c in plan.calls] == ["go_to"]

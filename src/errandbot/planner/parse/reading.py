@@ -207,7 +207,7 @@ _NAMED = re.compile(
     r"dropped|came|went|just)(?=\s)|'s\b)|"
     r"\b(?i:for|to|give|tell|ask|find|meet|after|follow|with|help|guide|lead|bring|take|show|"
     r"fetch|call|check on|look in on|see|get|buy|grab|make|pass|hand|where is|where's) "
-    r"(?P<name2>[A-Z][a-z]+)\b")
+    r"(?P<name2>(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?[A-Z][a-z]+)\b")
 _THEIR = re.compile(r"\b(?P<pronoun>his|her|their) (?P<noun>place|desk|room|office|seat|table)\b")
 _THEY_NEED = re.compile(
     r"^(?P<who>(?-i:[A-Z])[\w-]+|(?:my|our) [\w-]+)(?:'s\s+|\u2019s\s+|\s+)(?:needs|wants|"
@@ -759,6 +759,9 @@ def _message_goes_on(previous: str, piece: str, sep: str) -> bool:
     if _MESSAGE.match(said) is None and not (
             _TOLD_ALONE.match(said) and re.match(r"^that\s", piece.strip(), re.IGNORECASE)):
         return False
+    if re.match(r"^(?:but|and)?\s*(?:don't|do not|dont|never)\s+(?:tell|mention|let|ask)\b",
+                piece.strip(" ,"), re.IGNORECASE):
+        return False  # "..., but don't tell Kurotobi": for the robot, not the message
     linked = _LINKED.match(piece.strip(" ,")) is not None
     body = _strip_polite(_LINKED.sub("", piece.strip(" ,"))).strip(" ,.!?")
     if not body or verb_of(body) is not None or _uncovered(body) is not None or \
@@ -1412,6 +1415,26 @@ def read(instruction: str, kinds: Kinds | None = None) -> Reading:
     return reading
 
 
+def _said_to(plain: str) -> str:
+    """Each message given after whom it is for, as a message to them: 'Say to Grandma: "..."',
+    'Say to Nakanishi: I'll be back soon.' (the sentence after the colon, quoted), and the next
+    sentence's own ('Tell Inoue: X. Tell Kurotobi: Y.': Kurotobi is told Y, not Inoue)."""
+    said_to = _SAY_TO.match(plain)
+    if said_to is None:
+        return plain
+    asks = "ask" if said_to["verb"].lower() == "ask" else "tell"
+    if said_to["msg"]:
+        return f"{said_to['lead']}{asks} {said_to['who']} {plain[said_to.start('msg'):]}"
+    end = re.search(r"[.!?](?:\s|$)", plain[said_to.end():])
+    cut = said_to.end() + (end.start() if end else len(plain) - said_to.end())
+    rest = plain[cut:]
+    after = re.match(r"^[.!?]+\s+", rest)
+    if after is not None and _SAY_TO.match(rest[after.end():]):
+        rest = rest[:after.end()] + _said_to(rest[after.end():])
+    message = mask_quotes(f'"{plain[said_to.end():cut].strip()}"') + rest
+    return f"{said_to['lead']}{asks} {said_to['who']} {message}"
+
+
 def _read(instruction: str, kinds: Kinds | None) -> Reading:
     """``read`` with quotations masked."""
     reading = Reading(instruction.strip())
@@ -1425,17 +1448,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     if vocative is not None and _is_vocative(vocative.group("name"), vocative.group("rest")):
         instruction = vocative.group("rest")  # "Michael, follow the guy ...": the robot's name
         reading.changed = True
-    plain = _disfluent(_SPOKEN.sub(_spoken, instruction)).strip()
-    said_to = _SAY_TO.match(plain)
-    if said_to is not None:  # 'Say to Grandma: "..."': Grandma is told it
-        asks = "ask" if said_to["verb"].lower() == "ask" else "tell"
-        if said_to["msg"]:
-            message = plain[said_to.start("msg"):]
-        else:  # 'Say to Nakanishi: I'll be back soon.': the sentence after the colon, quoted
-            end = re.search(r"[.!?](?:\s|$)", plain[said_to.end():])
-            cut = said_to.end() + (end.start() if end else len(plain) - said_to.end())
-            message = mask_quotes(f'"{plain[said_to.end():cut].strip()}"') + plain[cut:]
-        plain = f"{said_to['lead']}{asks} {said_to['who']} {message}"
+    plain = _said_to(_disfluent(_SPOKEN.sub(_spoken, instruction)).strip())
     heading = _HEADING.match(plain)
     if heading is not None and lexicon.TIME.fullmatch(heading.group("label")):
         # "Tonight: - get my printout ...": when, which the robot cannot wait for
