@@ -1931,6 +1931,18 @@ def test_a_titled_name_is_who_him_means(planner: Planner) -> None:
         "Professor Inaba"}
 
 
+@pytest.mark.parametrize(("text", "last"), [
+    ("Take the beer to Mum; no wait, take the orange juice instead.",
+     ["Pick the orange juice", "Go to Mum's bench", "Find the person Mum", "Pass"]),
+    ("Fetch the milk from the fridge, no wait, buy fresh milk at the corner shop instead.",
+     ["Buy fresh milk", "Go to the @user@", "Pass"]),
+])
+def test_a_corrected_thing_keeps_the_delivery(home: Planner, text: str,
+                                              last: list[str]) -> None:
+    plan = home.plan(text)
+    assert plan.steps[-len(last):] == last and plan.not_done == []
+
+
 def test_a_photo_is_not_a_thing_to_pick_up(planner: Planner) -> None:
     plan = planner.plan("go to room 73a3 and take a photo of the printer")
     assert [c.skill for c in plan.calls] == ["go_to"]

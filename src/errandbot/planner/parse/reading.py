@@ -2161,6 +2161,18 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                     went = len(kept) + same - 1
                     if new_source and went >= 0 and (verb_of(kept[went]) or ("",))[0] == "go":
                         del kept[went]  # "go to the fridge and give me @drink@": not the fridge
+                elif said is not None and earlier is not None and \
+                        earlier[0] in {"take", "bring", "deliver"} and \
+                        said[0] in {"take", "bring", "deliver", "buy"} and \
+                        not re.search(r"\b(?:to|into|onto|for)\s|\b(?:me|us)\b", said[2], re.I):
+                    # "take the beer to Mum; no wait, take the orange juice instead": to Mum
+                    # still; "fetch the milk, no wait, buy milk at the shop": still for me
+                    old_to = re.search(r"\s(?:to|into|onto|for)\s(?!.*\s(?:from|out of)\s).+$",
+                                       replaced_clause)
+                    if old_to is not None:
+                        text = f"{text.rstrip(' ,.')}{old_to.group(0)}"
+                    elif earlier[0] == "bring" or earlier[1].lower().endswith((" me", " us")):
+                        text = f"{text.rstrip(' ,.')} for me"
                 released += [v for v in variables_in(kept.pop(same)) if v not in
                              variables_in(text)]
                 if same != -1:  # "go to the shop, buy bread. No, go to the cafe instead"
