@@ -1943,6 +1943,17 @@ def test_a_corrected_thing_keeps_the_delivery(home: Planner, text: str,
     assert plan.steps[-len(last):] == last and plan.not_done == []
 
 
+@pytest.mark.parametrize(("text", "steps"), [
+    ("Please ask the person at the front door to wait in the hallway.",
+     ["Go to the front door", "Find the person", "Say please wait in the hallway"]),
+    ("Ask the person in the hallway if they'd like a drink.",
+     ["Go to the hallway", "Find the person", "Say Would you like a drink?"]),
+])
+def test_someone_asked_where_they_are(home: Planner, text: str, steps: list[str]) -> None:
+    plan = home.plan(text)
+    assert (plan.steps, plan.not_done) == (steps, [])
+
+
 def test_a_photo_is_not_a_thing_to_pick_up(planner: Planner) -> None:
     plan = planner.plan("go to room 73a3 and take a photo of the printer")
     assert [c.skill for c in plan.calls] == ["go_to"]

@@ -624,8 +624,13 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                         r"they|[A-Z][\w'-]*)\b.*)$", rest) if verb.lower() == "tell" else None
     someone = re.match(r"^(?P<who>the (?:person|man|woman|guy|lady|one)|someone|somebody)\s+"
                        r"(?:who is\s+|sitting\s+|standing\s+)?(?:at|in|by)\s+(?P<room>.+?)\s+"
-                       r"that\s+(?P<msg>.+)$", rest, re.IGNORECASE) if verb.lower() == "tell" \
-        else None
+                       r"(?:that\s+(?P<msg>.+)|(?P<how>to|if|whether)\s+(?P<tail>.+))$", rest,
+                       re.IGNORECASE) if verb.lower() in {"tell", "ask"} else None
+    if someone is not None and someone["how"]:
+        # "ask the person at the front door to wait in the hallway": there, then asked
+        w.go(someone["room"])
+        rest = f"{someone['who']} {someone['how']} {someone['tail']}"
+        someone = None
     if someone is not None:  # "tell whoever is at Kurotobi's desk that ...": met there
         w.go(someone["room"])
         who = someone["who"].lower()
