@@ -1954,6 +1954,17 @@ def test_someone_asked_where_they_are(home: Planner, text: str, steps: list[str]
     assert (plan.steps, plan.not_done) == (steps, [])
 
 
+@pytest.mark.parametrize(("text", "people"), [
+    ("bring me a cola, and one for Grandma too", ["Grandma"]),
+    ("get Ken a yogurt and the same for Grandma", ["Ken", "Grandma"]),
+])
+def test_one_more_for_someone_is_a_second_trip(home: Planner, text: str,
+                                               people: list[str]) -> None:
+    plan = home.plan(text)
+    assert [c.skill for c in plan.calls].count("pick") == 2
+    assert [c.args["person"] for c in plan.calls if c.skill == "find_person"] == people
+
+
 def test_a_photo_is_not_a_thing_to_pick_up(planner: Planner) -> None:
     plan = planner.plan("go to room 73a3 and take a photo of the printer")
     assert [c.skill for c in plan.calls] == ["go_to"]

@@ -733,6 +733,9 @@ def _handling(calls: list[Call], instruction: str = "") -> list[str]:
     picked: set[str] = set()
     said = [normalize(v) for v in re.findall(r"@[\w-]+@", instruction)]
     said_twice = {v for v in said if said.count(v) > 1}  # may be picked again once delivered
+    # "bring me a cola, and one for Grandma too": one more of it, once the first is delivered
+    one_more = re.search(r"\b(?:another|one more|one for|one to|the same for)\b", instruction,
+                         re.IGNORECASE) is not None
     delivered = False
     after: list[str] = []
     reasons = []
@@ -758,6 +761,10 @@ def _handling(calls: list[Call], instruction: str = "") -> list[str]:
             held = max(0, held - 1)
             delivered, after = True, []
             picked -= said_twice  # "bring me a @drink@ and bring Ken a @drink@ too": one more
+            picked -= {t for t in picked if len(re.findall(
+                rf"\b(?:a|an|another)\s+{re.escape(t)}\b", instruction, re.IGNORECASE)) > 1}
+            if one_more:
+                picked.clear()
     if after:
         reasons.append(f"the plan ends with {after[-1]!r} still in the robot's hand")
     return reasons

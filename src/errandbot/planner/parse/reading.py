@@ -880,6 +880,39 @@ def _pieces(instruction: str) -> list[str]:
     return out
 
 
+_ONE_MORE = re.compile(
+    r"^(?P<first>.+?)(?:,\s*|\s+)and\s+(?:(?:another|one more)(?:\s+one)?|one|"
+    r"the same(?:\s+thing)?)\s+(?:for|to)\s+(?P<who>me|us|him|her|them|(?:my|our)\s+\w+|"
+    r"(?:(?:Professor|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?(?-i:[A-Z])[\w'-]+)(?:\s+(?:too|as well))?"
+    r"[.!]?$", re.IGNORECASE)
+
+
+def _one_more(piece: str) -> list[str]:
+    """A request and one more of its thing for someone else, as two requests ("bring me a cola,
+    and one for Grandma too": a cola for each, one trip each); the piece itself otherwise."""
+    m = _ONE_MORE.match(piece)
+    found = verb_of(_strip_polite(m.group("first"))) if m is not None else None
+    if m is None or found is None or found[0] not in {"bring", "take", "buy"}:
+        return [piece]
+    thing = _object_of(_strip_polite(m.group("first")))
+    if thing is None:
+        return [piece]
+    # "get Ken a yogurt": the yogurt, not "Ken a yogurt"
+    thing = re.sub(r"^(?-i:[A-Z])[\w'-]+\s+(?=(?:a|an|the|some|@))", "", thing)
+    if re.search(r"\b(?:and|or)\b", thing, re.IGNORECASE):
+        return [piece]
+    source = re.search(r"\s(?:from|out of|at)\s+.+?(?=\s+(?:to|for)\s|$)", found[2], re.IGNORECASE)
+    where = source.group(0) if source is not None else ""
+    who = m.group("who")
+    if found[0] == "buy":
+        again = f"buy {thing}{where} for {who}"
+    elif who.lower() in {"me", "us"}:
+        again = f"bring {who} {thing}{where}"
+    else:
+        again = f"bring {thing}{where} to {who}"
+    return [m.group("first"), again]
+
+
 _OBJECT_THEN_PLACE = re.compile(
     r"^(?:(?:the|a|an|some|my|his|her|their|our|two|three)\s+\S.*?|@[\w-]+@|[\w-]+(?:\s[\w-]+)?)"
     r"\s+(?:from|to|into|onto|at|in|on|for|out of)\s+\S", re.IGNORECASE)
@@ -1515,6 +1548,9 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     names: list[str] = []
     source: str | None = None
     pieces = _pieces(instruction)
+    split = [part for piece in pieces for part in _one_more(piece)]
+    if split != pieces:  # "bring me a cola, and one for Grandma too": two requests
+        pieces, reading.changed = split, True
     if any(_GAP_MARK in p for p in pieces):
         pieces = [p.replace(_GAP_MARK, "") for p in pieces]
         reading.changed = True
