@@ -38,7 +38,7 @@ from errandbot.options import (
     stored_choice,
     typed_option,
 )
-from errandbot.places import PlaceMap, Pose
+from errandbot.places import PlaceMap, Pose, UnknownPlaceError
 from errandbot.robot.base import ACTIONS, ActionResult, Robot
 from errandbot.script import Call, TaskScript
 from errandbot.skills import Expansion, SkillLibrary
@@ -558,8 +558,11 @@ class Runner:
             self._opened_at = here
         if skill.robot not in {"find", "pick"}:
             return None
-        place = self.world.get(here) if here in {p.symbol for p in self.world.places()} else None
-        if place is None or place.container is None or self._opened_at == here:
+        try:
+            place = self.world.get(here)
+        except UnknownPlaceError:
+            return None  # somewhere the map does not name: no container known there
+        if place.container is None or self._opened_at == here:
             return None
         named = [p for p in skill.params if p.kind == "object"]
         if not named or any(is_variable(str(call.args.get(p.name, ""))) for p in named):

@@ -333,14 +333,15 @@ def _from_sender(message: str) -> str:
     saying "I'm running late" in its own voice would tell the hearer something else. (The
     sender's name is not known to the parser; "the person who sent me" says whose words.)"""
     bare = message.strip('"\u201c\u201d')
-    quoted = message.startswith(('"', "\u201c")) and message.endswith(('"', "\u201d"))
+    opens = message.startswith(('"', "\u201c"))
+    quoted = opens and message.endswith(('"', "\u201d"))
     unquoted = re.sub(r'"[^"]*"|\u201c[^\u201d]*\u201d', " ", message)
     if not _SENDER.search(bare if quoted else unquoted):
         return message  # 'tell Mum that Ken said "I'll be late"': Ken's "I"
     signed = re.fullmatch(r"(?P<said>.+?)\s+from\s+(?:me|us)[.!]?", bare, re.IGNORECASE)
     if signed is not None and not _SENDER.search(signed["said"]):
         return f"{signed['said']} from the person who sent me"  # "tell Inoue hello from me"
-    words = message if message.startswith(('"', "\u201c")) else f'"{message}"'
+    words = message if opens else f'"{message}"'
     return f"a message from the person who sent me: {words}"
 
 
@@ -419,13 +420,13 @@ def _as_question(said: str, hearers: list[str]) -> str | None:
     question is not about its hearer in a form this reads ("if Ken is back"). Several hearers
     asked "if they ..." are each asked "... you ...?"."""
     m = _ASKED.match(said.strip(" ?.!"))
-    group = len(hearers) > 1 and m is not None and m["who"].lower() == "they"
-    if group:
-        hearers = hearers[:1]
-    elif m is None or len(hearers) != 1 or not lexicon.may_be(m["who"], hearers[0]) or \
+    if m is None:
+        return None
+    if len(hearers) > 1 and m["who"].lower() == "they":
+        hearers = hearers[:1]  # each of them is asked
+    elif len(hearers) != 1 or not lexicon.may_be(m["who"], hearers[0]) or \
             (m["who"].lower() == "they" and not lexicon.names_person(hearers[0])):
         return None
-    assert m is not None
     if _names_someone(m["rest"], hearers) and re.search(r"\b(?:his|her|him|their|them)\b",
                                                          m["rest"], re.IGNORECASE):
         return None  # "ask Ken if he's seen Mum's keys and her bag": whose bag, not said
@@ -717,8 +718,9 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 message = _as_question(message, people) or f"{how} {message}"
             elif not how and verb.lower() == "ask" and _WH.match(message):
                 message = _wh_question(message, people) or message
-            elif not how and verb.lower() == "ask" and _direct_question(message, people):
-                message = _direct_question(message, people) or message
+            elif not how and verb.lower() == "ask" and (
+                    direct := _direct_question(message, people)) is not None:
+                message = direct
             elif how in {"that", ""} and not re.match(r"^[\"\u201c]", message):
                 message = _to_hearer(message, people)  # "tell Inaba he has a visitor"
             named = _names_someone(message, people)

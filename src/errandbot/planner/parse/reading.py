@@ -891,10 +891,11 @@ def _one_more(piece: str) -> list[str]:
     """A request and one more of its thing for someone else, as two requests ("bring me a cola,
     and one for Grandma too": a cola for each, one trip each); the piece itself otherwise."""
     m = _ONE_MORE.match(piece)
-    found = verb_of(_strip_polite(m.group("first"))) if m is not None else None
+    first = _strip_polite(m.group("first")) if m is not None else ""
+    found = verb_of(first) if m is not None else None
     if m is None or found is None or found[0] not in {"bring", "take", "buy"}:
         return [piece]
-    thing = _object_of(_strip_polite(m.group("first")))
+    thing = _object_of(first)
     if thing is None:
         return [piece]
     # "get Ken a yogurt": the yogurt, not "Ken a yogurt"
@@ -1699,17 +1700,17 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         if staff is not None:  # "get the barista to make me a latte": buy it from them
             text = f"buy {staff.group('for') or ''}{staff.group('thing')} from {staff.group('who')}"
             reading.changed = True
-        wish = _WISH_TO_GO.match(text)
+        going = _WISH_TO_GO.match(text)
         led = _LEAD_THERE.match(_plain(_strip_polite(pieces[i]))) \
-            if wish is not None and i < len(pieces) else None
-        if wish is not None and led is not None:
-            who, them = wish.group("who"), led.group("who").lower()
+            if going is not None and i < len(pieces) else None
+        if going is not None and led is not None:
+            who, them = going.group("who"), led.group("who").lower()
             if who.lower() in {"i", "we"} and them in {"me", "us"}:
-                pieces[i] = f"take me to {wish.group('place')}"  # "... would you take me there?"
+                pieces[i] = f"take me to {going.group('place')}"  # "... would you take me there?"
                 reading.changed = True
                 continue
             if who.lower() not in {"i", "we"} and them in {"him", "her", "them"}:
-                pieces[i] = f"show {who} the way to {wish.group('place')}"  # "could you show her?"
+                pieces[i] = f"show {who} the way to {going.group('place')}"  # "could you show her?"
                 reading.changed = True
                 continue
         where_is = re.match(r"^where(?:'s|\s+is|\s+has)\s+(?P<who>(?:(?:professor|prof|dr|mr|mrs|"
