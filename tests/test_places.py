@@ -113,6 +113,17 @@ def test_resolve_light_typos(world: PlaceMap, typo: str) -> None:
     assert world.resolve(typo).symbol in {FRIDGE, SUBWAY}
 
 
+def test_a_name_said_with_a_modifier_dropped(world: PlaceMap) -> None:
+    # "the non-burnable garbage bin" said without "garbage"; the noun it ends with is kept
+    assert world.resolve("the non-burnable bin").symbol == "/eng2/7f/non-combustible-trashbox-front"
+    assert world.resolve("the burnable bin").symbol == "/eng2/7f/combustible-trashbox-front"
+    # the fewest words dropped wins: "the door of room 73B2", not "the kitchen door of room 73B2"
+    assert world.resolve("the door of 73B2").symbol == "/eng2/7f/room73B2-door-front"
+    # a last word no name ends with is not a place
+    with pytest.raises(UnknownPlaceError):
+        world.resolve("the non-burnable box")
+
+
 def test_the_table_is_ambiguous_with_its_candidates(world: PlaceMap) -> None:
     with pytest.raises(AmbiguousPlaceError) as info:
         world.resolve("the table")

@@ -3,8 +3,9 @@
 People name places the way they speak ("the fridge", "my desk", "the sandwich shop"); the robot
 needs the map symbol (``/eng2/7f/room73B2-fridge-front``). ``PlaceMap.resolve`` bridges the two
 with a small, predictable matcher: exact symbol, then aliases compared after normalising articles,
-possessives and punctuation, then light typos. When several places fit equally well it refuses
-with the candidates instead of guessing, because a robot sent to the wrong table wastes a trip.
+possessives and punctuation, then a name with a modifier left out, then light typos. When
+several places fit equally well it refuses with the candidates instead of guessing, because a
+robot sent to the wrong table wastes a trip.
 
 Design decision: aliases are written by hand in the world YAML, and the ambiguity they create
 ("the table" for two spots at the same table, "the kitchen" on three floors) is kept and
@@ -675,8 +676,9 @@ class PlaceMap:
     def resolve(self, name: str, floor: str | None = None) -> Place:
         """The one place a person means by ``name``; ``floor`` breaks ties between floors.
 
-        Order: ``@user@`` (the user's place), exact symbol, normalised name or alias, then a
-        light typo (difflib ratio >= 0.85). Several equally good: ``AmbiguousPlaceError``.
+        Order: ``@user@`` (the user's place), exact symbol, normalised name or alias, a name
+        said with a modifier dropped, then a light typo (difflib ratio >= 0.85).
+        Several equally good: ``AmbiguousPlaceError``.
         """
         said = name.strip()
         if said == USER_VARIABLE:
@@ -689,7 +691,7 @@ class PlaceMap:
             raise UnknownPlaceError(name, self._suggest(name))
         symbols = self._index.get(key)
         if symbols is None:
-            symbols = self._fuzzy(key)
+            symbols = self._shortened(key) or self._fuzzy(key)
         if not symbols:
             raise UnknownPlaceError(name, self._suggest(name))
         candidates = [self._places[s] for s in symbols]
@@ -700,6 +702,24 @@ class PlaceMap:
         if len(candidates) > 1:
             raise AmbiguousPlaceError(name, candidates)
         return candidates[0]
+
+    def _shortened(self, key: str) -> list[str]:
+        """Places whose name is ``key`` with a word or two more before its last ("the
+        non-burnable bin" for "the non-burnable garbage bin"), the fewest more first: people
+        drop a modifier, never the noun the name ends with, so the last word must be the same."""
+        said = key.split()
+        if len(said) < 2:
+            return []
+        found: dict[int, list[str]] = {}
+        for alias, symbols in self._index.items():
+            words = alias.split()
+            if words[-1] != said[-1] or not len(said) < len(words) <= len(said) + 2:
+                continue
+            rest = iter(words)
+            if all(word in rest for word in said):
+                more = found.setdefault(len(words) - len(said), [])
+                more.extend(s for s in symbols if s not in more)
+        return found[min(found)] if found else []
 
     def _fuzzy(self, key: str) -> list[str]:
         best = 0.0
