@@ -124,6 +124,13 @@ def test_a_name_said_with_a_modifier_dropped(world: PlaceMap) -> None:
         world.resolve("the non-burnable box")
 
 
+def test_the_x_place_is_the_x_shop(world: PlaceMap) -> None:
+    assert world.resolve("the sandwich place").symbol == SUBWAY
+    assert world.resolve("Nakanishi's place").symbol == "/eng2/7f/room73B1-nakanishi"
+    with pytest.raises(UnknownPlaceError):
+        world.resolve("the noodle place")  # no noodle shop in the building
+
+
 def test_the_table_is_ambiguous_with_its_candidates(world: PlaceMap) -> None:
     with pytest.raises(AmbiguousPlaceError) as info:
         world.resolve("the table")

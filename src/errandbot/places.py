@@ -50,6 +50,8 @@ to be next to a landmark ("the cupboard next to the fridge")."""
 
 USER_VARIABLE = "@user@"
 
+_TRADES = ("shop", "store", "cafe", "bar", "restaurant")
+"""The last words of a shop's name that "the X place" stands for."""
 _APOSTROPHES = re.compile(r"['\u2019`]")
 _NON_ALNUM = re.compile(r"[^a-z0-9]+")
 _DROPPED = frozenset({"the", "my", "your", "our", "users"})
@@ -691,7 +693,7 @@ class PlaceMap:
             raise UnknownPlaceError(name, self._suggest(name))
         symbols = self._index.get(key)
         if symbols is None:
-            symbols = self._shortened(key) or self._fuzzy(key)
+            symbols = self._shortened(key) or self._establishment(key) or self._fuzzy(key)
         if not symbols:
             raise UnknownPlaceError(name, self._suggest(name))
         candidates = [self._places[s] for s in symbols]
@@ -720,6 +722,21 @@ class PlaceMap:
                 more = found.setdefault(len(words) - len(said), [])
                 more.extend(s for s in symbols if s not in more)
         return found[min(found)] if found else []
+
+    def _establishment(self, key: str) -> list[str]:
+        """The shop meant by "the X place" ("the sandwich place", "the coffee place"): in
+        English a place named by what it sells is that trade's shop, here the place called "the
+        X shop", "X store", "X cafe" or "X bar"."""
+        said = key.split()
+        if len(said) < 2 or said[-1] != "place":
+            return []
+        found: list[str] = []
+        for trade in _TRADES:
+            named = " ".join((*said[:-1], trade))
+            for symbol in self._index.get(named) or self._shortened(named):
+                if symbol not in found:
+                    found.append(symbol)
+        return found
 
     def _fuzzy(self, key: str) -> list[str]:
         best = 0.0
