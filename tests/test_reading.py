@@ -495,6 +495,9 @@ def test_how_many_of_nothing_counted_is_not_read(home: Planner) -> None:
     ("let inoue know the seminar starts at four", ["Go to Inoue's desk",
                                                    "Find the person Inoue",
                                                    "Say the seminar starts at four"]),
+    ("can u get @drink@ 4 inaba-sensei", ["Go to the fridge", "Pick @drink@",
+                                          "Go to Inaba's desk", "Find the person Inaba",
+                                          "Pass"]),
     ("Check the fridge and let me know.", ["Go to the fridge", "Observe the fridge",
                                            "Go to the @user@", "Say what you found"]),
 ])
@@ -1301,6 +1304,8 @@ def test_four_for_for_in_a_text_message(planner: Planner) -> None:
     assert read("get @drink@ 4 me from the fridge").clauses == [
         "get @drink@ for me from the fridge"]
     assert read("get 4 cups from the counter").clauses == ["get 4 cups from the counter"]
+    assert planner.plan("bring a tea 4 inoue from the fridge").steps[-3:] == [
+        "Go to Inoue's desk", "Find the person Inoue", "Pass"]
 
 
 def test_several_things_for_one_person_are_brought_one_trip_each(planner: Planner) -> None:

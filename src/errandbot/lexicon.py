@@ -121,6 +121,9 @@ TEXT_SPEAK = {"frm": "from", "b4": "before", "ur": "your", "thru": "through", "s
 """Words as typed in a text message ("a latte frm the cafe", "shes in the garden"), and the
 words they stand for."""
 
+HONORIFICS = ("sensei", "san", "kun", "chan", "sama")
+"""Japanese honorifics said after a name ("Inaba-sensei", "ken-kun")."""
+
 TITLES = frozenset({"mr", "mrs", "ms", "miss", "mister", "dr", "prof", "professor", "sir",
                     "madam", "madame", "san", "sensei"})
 

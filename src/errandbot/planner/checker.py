@@ -286,7 +286,9 @@ class Planner:
                 # "my gran" for the world's Grandma: the name, as the errand could have said
                 text = re.sub(rf"\b(?:(?:my|our|your|the)\s+)?(?:{'|'.join(sorted(others))})\b",
                               names[kin], text, flags=re.IGNORECASE)
-        return re.sub(r"\b[a-z][\w-]*\b", lambda m: names.get(m.group(0), m.group(0)), text)
+        honorific = "|".join(lexicon.HONORIFICS)  # "inaba-sensei" -> "Inaba-sensei"
+        return re.sub(rf"\b[a-z]\w*(?=-(?:{honorific})\b)|\b[a-z][\w-]*\b",
+                      lambda m: names.get(m.group(0), m.group(0)), text)
 
     def _described_places(self, text: str) -> str:
         """``text`` with a place described by what is near it or what it keeps written by its

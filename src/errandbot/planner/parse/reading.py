@@ -1511,7 +1511,10 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     plain = re.sub(r"^\d{1,2}\)\s+", "", re.sub(r"(?<=\S)\s+\d{1,2}\)\s+(?=\S)", "; ", plain))
     plain = _IDENTIFIER.sub(r"\1 \2", plain)  # "go_to the desk and hand_over", as typed in a lab
     plain = _HANDOVER.sub("hand it over", plain)  # "then do the handover"
-    plain = re.sub(r"(?<=\s)4(?=\s+(?:me|us|him|her|them)\b)", "for", plain)  # "a tea 4 me"
+    plain = re.sub(r"(?<=\s)4\s+(?P<who>[\w-]+)", lambda m: (
+        f"for {m.group('who')}" if m.group("who").lower() in {"me", "us", "him", "her", "them"}
+        or (kinds is not None and kinds(m.group("who")) == "person") else m.group(0)),
+        plain)  # "a tea 4 me", "@drink@ 4 Inaba": not "4 colas"
     opener = _OPENER.match(plain)
     if opener is not None and verb_of(_strip_polite(plain[opener.end():])) is not None:
         plain = plain[opener.end():]  # "okay so go to subway ...", "so like go to the cafe"
