@@ -1298,6 +1298,18 @@ def test_steps_numbered_in_words(home: Planner) -> None:
     assert [c.skill for c in plan.calls] == ["go_to", "pick", "go_to", "find_person", "pass"]
 
 
+def test_a_place_said_again_by_where_it_is(planner: Planner, home: Planner) -> None:
+    """", the one right above the lobby" after a place says which place again; the same
+    words after a thing ("the one on the TV desk") say which thing, and are kept."""
+    plan = planner.plan("Go to the sandwich shop on the second floor, the one right above the "
+                        "lobby, and get me a @food@.")
+    assert [c.skill for c in plan.calls] == ["go_to", "buy", "go_to", "pass"]
+    plan = home.plan("Get me @drink@ from the fridge in the kitchen, the one next to the pantry.")
+    assert plan.steps[0] == "Go to the fridge in the kitchen"
+    plan = planner.plan("Put the Pocari back in the fridge. The one I left on the TV desk, I mean.")
+    assert plan.steps[0] == "Go to the TV desk"
+
+
 def test_four_for_for_in_a_text_message(planner: Planner) -> None:
     from errandbot.planner.parse.reading import read
 

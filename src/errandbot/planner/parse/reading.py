@@ -1437,6 +1437,31 @@ _REPAIR = re.compile(r"(?<=[\w'@])(?<!\bwhat)(?<!\bif)(?<!\bknow)(?=\s+(?:(?:no|
 "the bedroom no i mean the bathroom"): a comma, so that the correction is read as one."""
 
 
+_PLACE_AGAIN = re.compile(
+    r",\s*the one\s+(?:(?:that's|that is|which is|that|which|right|just|directly|over)\s+)*"
+    r"(?:above|below|next to|near|by|beside|across from|opposite|behind|in front of|past|"
+    r"upstairs|downstairs)\b[^,.;!?]*(?=[,.;!?]|$)", re.IGNORECASE)
+"""A place said again by where it is from others ("the sandwich shop on 2F, the one right
+above the lobby", "the fridge in the kitchen, the one next to the pantry"); not "the one on
+the TV desk", which is where a thing lies."""
+
+
+def _without_restated_place(text: str, kinds: Kinds | None) -> str:
+    """``text`` without a ``_PLACE_AGAIN`` aside right after a place the world knows: it says
+    which place again, and the name before it already does (an aside after a thing stays)."""
+    if kinds is None:
+        return text
+    for m in reversed(list(_PLACE_AGAIN.finditer(text))):
+        words = text[: m.start()].split()
+        said = [" ".join(words[-n:]) for n in range(1, min(8, len(words)) + 1)]
+        # "the sandwich shop on the second floor": the place, then where it is
+        said += [re.split(r"\s+(?:on|in|at|upstairs|downstairs)\b", s, maxsplit=1)[0]
+                 for s in said]
+        if any(kinds(s) == "place" for s in said if s):
+            text = text[: m.start()] + text[m.end():]
+    return text
+
+
 def read(instruction: str, kinds: Kinds | None = None) -> Reading:
     """Read ``instruction``: the clauses to plan, the parts not done, the released variables.
     ``kinds`` (from the world) tells places and people apart where a correction names one.
@@ -1515,6 +1540,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         f"for {m.group('who')}" if m.group("who").lower() in {"me", "us", "him", "her", "them"}
         or (kinds is not None and kinds(m.group("who")) == "person") else m.group(0)),
         plain)  # "a tea 4 me", "@drink@ 4 Inaba": not "4 colas"
+    plain = _without_restated_place(plain, kinds)
     opener = _OPENER.match(plain)
     if opener is not None and verb_of(_strip_polite(plain[opener.end():])) is not None:
         plain = plain[opener.end():]  # "okay so go to subway ...", "so like go to the cafe"
