@@ -1298,6 +1298,24 @@ def test_steps_numbered_in_words(home: Planner) -> None:
     assert [c.skill for c in plan.calls] == ["go_to", "pick", "go_to", "find_person", "pass"]
 
 
+@pytest.mark.parametrize("text,expected", [
+    ("My colleague is waiting at the 1F elevator hall. Please bring her up to me.",
+     ["Go to the 1F elevator hall", "Find the colleague", "Guide them to the @user@"]),
+    ("meet my colleague Dr. Okafor at the 1F elevator hall and bring her up to 73B2",
+     ["Go to the 1F elevator hall", "Find the person Dr Okafor", "Guide them to 73B2"]),
+    ("bring Inoue to me", ["Go to Inoue's desk", "Find the person Inoue",
+                           "Guide them to the @user@"]),
+    # "them" after a thing found is the thing
+    ("Find my keys on the big table and bring them to me.",
+     ["Go to the big table", "Find my keys", "Pick the keys", "Go to the @user@", "Pass"]),
+])
+def test_a_person_brought_to_someone_is_guided(planner: Planner, text: str,
+                                               expected: list[str]) -> None:
+    """A person brought somewhere walks there with the robot: "bring her to me" guides her to
+    where the person who asked is; "Dr." is a title, not the end of a sentence."""
+    assert planner.plan(text).steps == expected
+
+
 def test_a_place_said_again_by_where_it_is(planner: Planner, home: Planner) -> None:
     """", the one right above the lobby" after a place says which place again; the same
     words after a thing ("the one on the TV desk") say which thing, and are kept."""

@@ -34,7 +34,7 @@ from errandbot.planner.parse.writer import (
     is_person,
     person_and_place,
 )
-from errandbot.template import VARIABLE
+from errandbot.template import USER_VARIABLE, VARIABLE
 
 _HERE_WORDS = re.compile(
     r"^(?:(?:right )?(?:now|first|please|again|quickly|then|downstairs|upstairs|nearby|"
@@ -161,17 +161,20 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         w.state.holding is not None or w.state.context is not None and
         not is_person(w.state.context[0], w.places))
     if concept in {"take", "bring"} and head and is_person(head, w.places) and not held_them \
-            and (dest is not None or head.lower() in _PERSON_PRONOUNS) and not to_me and \
-            "guide" in w.state.actions:
-        if dest is None:
+            and (dest is not None or to_me or head.lower() in _PERSON_PRONOUNS) and \
+            (not to_me or head.lower() != "them") and "guide" in w.state.actions:
+        if dest is None and not to_me:
             raise Unparsed("a person taken nowhere")
+        # "my colleague is at the elevator, bring her down to me": to where the person asked
+        # ("bring them to me" after "find my keys" is the keys)
+        where = dest.text if dest is not None else f"the {USER_VARIABLE}"
         onward = c.place("to", "into")
         if src is None and onward is not None and onward is not dest:
-            src, dest = dest, onward  # "the visitor waiting at the door to Inoue's desk"
+            src, where = dest, onward.text  # "the visitor waiting at the door to Inoue's desk"
         w.go(src.text if src else None)
         w.find_person(head)
-        w.emit(f"{w.verb('guide').verb} them to {dest.text}")
-        w.guided(dest.text)
+        w.emit(f"{w.verb('guide').verb} them to {where}")
+        w.guided(where)
         return
     if re.search(r"\bone\s+for\s+.+\band\s+(?:one|the other|another)\s+for\s", rest,
                  re.IGNORECASE):

@@ -179,7 +179,7 @@ _WHERE_IT_IS = re.compile(
     re.IGNORECASE,
 )
 _SOMEONE_IS = re.compile(
-    r"^(?P<who>(?i:someone|somebody|(?:a|an|the|some)\s+(?:[\w-]+\s+)?(?:"
+    r"^(?P<who>(?i:someone|somebody|(?:a|an|the|some|my|our|your)\s+(?:[\w-]+\s+)?(?:"
     + "|".join(sorted(lexicon.PERSON_NOUNS - {"someone", "somebody"}, key=len, reverse=True))
     + r"))|[A-Z][\w-]+)(?:'s| is| are|'re)\s+"
     r"(?i:(?:waiting|standing|sitting|knocking|ringing|hanging around)\s+)?"
@@ -849,6 +849,7 @@ def _pieces(instruction: str) -> list[str]:
     """The instruction cut at sentence ends, commas and conjunctions, with a piece that does not
     open a clause joined back to the one before ("salt and pepper", "the red, the blue")."""
     body = " ".join(instruction.split())
+    body = re.sub(r"\b(Dr|Mr|Mrs|Ms|Prof|St)\.(?=\s)", r"\1", body)  # "Dr. Okafor": no full stop
     if not re.search(r"[,.;:!?]", body):
         body = _run_on(body)
     parts = _PIECES.split(body)
@@ -1982,7 +1983,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         if someone is not None and someone.group("who") in lexicon.NOT_NAMES:
             someone = None  # "What's in the fridge?"
         if someone is not None and someone.group("who")[:1].isupper() and \
-                not re.match(r"(?:a|an|the|some)\s", someone.group("who"), re.IGNORECASE) and (
+                not re.match(r"(?:a|an|the|some|my|our|your)\s", someone.group("who"),
+                             re.IGNORECASE) and (
                     someone.group("who").lower() not in lexicon.PERSON_NOUNS or (
                         kinds is not None and kinds(someone.group("who")) == "person" and
                         someone.group("who").lower() not in _SOMEBODY)):
