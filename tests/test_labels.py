@@ -23,6 +23,7 @@ from errandbot.options import (
     verify_options,
 )
 from errandbot.vision.base import TextBox
+from errandbot.vision.ink import unread_bands
 from errandbot.vision.layout import segments
 from errandbot.vision.reader import ReaderVision, answer_from, group_entries, unsure_names
 
@@ -136,6 +137,48 @@ def test_glued_and_bare_prices_on_read_lines() -> None:
     lone = [TextBox("Meeting Room", 0.99, (100, 100, 380, 140)),
             TextBox("204", 0.99, (420, 100, 480, 140))]
     assert all(not s.price for s in segments(lone))
+
+
+def test_a_bare_number_a_space_after_a_name_is_its_price_on_a_board_of_bare_prices() -> None:
+    """A chalkboard "(yen)": "Soba 1170" is Soba at 1170 yen, a size before a bare number
+    ("M330") is that size's price, and a Japanese line under an English name is not a line of
+    it. Where a price has a currency sign, a number after a name stays in the name."""
+    board = [TextBox("(yen)", 1.0, (968, 322, 1035, 357)),
+             TextBox("Soba 1170", 0.95, (102, 353, 312, 402)),
+             TextBox("Chicken Karaage 830", 0.99, (108, 437, 519, 493)),
+             TextBox("Vegetable Curry", 1.0, (116, 608, 442, 664)),
+             TextBox("990", 1.0, (954, 612, 1046, 666))]
+    entries, _ = group_entries(board)
+    assert [(e["item"], e["price"]) for e in entries if e["price"]] == [
+        ("Soba", "¥1170"), ("Chicken Karaage", "¥830"), ("Vegetable Curry", "¥990")]
+    sized = [TextBox("(yen)", 1.0, (1124, 124, 1191, 160)),
+             TextBox("Curry Rice 1410", 1.0, (440, 217, 725, 258)),
+             TextBox("Chai", 1.0, (437, 277, 529, 320)),
+             TextBox("S 290", 0.98, (801, 274, 941, 311)),
+             TextBox("M330", 1.0, (925, 274, 1084, 311)),
+             TextBox("L380", 1.0, (1068, 274, 1180, 311)),
+             TextBox("Potato Salad680", 0.99, (439, 387, 743, 424)),
+             TextBox("\u8c46\u8150\u30b5\u30e9\u30c0", 1.0, (440, 445, 607, 487)),
+             TextBox("Tofu Salad 510", 0.99, (440, 492, 703, 529))]
+    checked = check_answer(answer_from(sized, FOOD), MENU_KEYS)
+    assert _choosable(checked) == [
+        ("Curry Rice", "¥1410"), ("Chai (S)", "¥290"), ("Chai (M)", "¥330"),
+        ("Chai (L)", "¥380"), ("Potato Salad", "¥680"), ("Tofu Salad", "¥510")]
+    two = [TextBox("(yen)", 1.0, (653, 258, 688, 278)),
+           TextBox("Pork Bowl", 1.0, (313, 286, 418, 318)),
+           TextBox("1460", 1.0, (629, 299, 683, 323)),
+           TextBox("Lemonade", 1.0, (317, 428, 424, 460)),
+           TextBox("S380 M440", 0.98, (485, 431, 623, 464)),
+           TextBox("L480", 1.0, (610, 439, 687, 465))]
+    assert _choosable(check_answer(answer_from(two, FOOD), MENU_KEYS)) == [
+        ("Pork Bowl", "¥1460"), ("Lemonade (S)", "¥380"), ("Lemonade (M)", "¥440"),
+        ("Lemonade (L)", "¥480")]
+    signed = [TextBox("Pocari Sweat 500", 0.99, (100, 100, 420, 140)),
+              TextBox("\u00a5150", 0.99, (700, 100, 790, 140)),
+              TextBox("Green Tea", 0.99, (100, 180, 300, 220)),
+              TextBox("\u00a5130", 0.99, (700, 180, 790, 220))]
+    entries, _ = group_entries(signed)
+    assert entries[0]["item"] == "Pocari Sweat 500"
 
 
 def test_a_set_menu_line_is_an_item_and_an_unpriced_label_line_is_a_notice(
@@ -378,3 +421,41 @@ def test_a_priced_line_under_a_name_line_misread_small_is_offered_unsure() -> No
     checked = check_answer(answer_from(lines, FOOD, unsure_names(lines)), MENU_KEYS)
     assert _choosable(checked) == [("Cola Zero", "¥160")]
     assert {o.item for o in checked if o.reason == UNSURE_REASON} >= {"Tea", "Sandwich"}
+
+
+def test_the_next_can_s_name_beside_a_name_is_not_unread_text(reader: ReaderVision) -> None:
+    """On a vending machine the next can's name starts a little after a name's last line: that
+    ink is read already (as the next name), so the name is not held back as cut. The scene is
+    a development seed of the second family (``scenebench.storefront``)."""
+    from errandbot.scenebench import storefront
+
+    scene = storefront.generate(60075, "vending")
+    lines = reader.read(scene.image)
+    names = {seg.box: seg.text for seg in segments(lines) if not seg.price}
+    assert {"Royal Milk Tea", "Coconut Water"} <= set(names.values())
+    flagged = {names.get(box) for box, _ in unread_bands(scene.image, lines)}
+    assert not flagged & {"Royal Milk Tea", "Coconut Water"}
+
+
+def test_a_two_line_name_centred_on_a_short_can_takes_the_price_under_it() -> None:
+    """A name set larger than the row's, on two lines centred lower on a shorter can, stands
+    nearer its price button than the other cans' names stand above theirs: it is the can's
+    name, not a heading."""
+    lines = [TextBox("Green Tea", 1.0, (142, 293, 259, 325)),
+             TextBox("Honey Lemon", 1.0, (315, 299, 428, 318)),
+             TextBox("Grape", 1.0, (841, 297, 921, 326)),
+             TextBox("Juice", 1.0, (844, 320, 917, 355)),
+             TextBox("Apple", 1.0, (503, 335, 581, 370)),
+             TextBox("Mineral", 1.0, (663, 337, 761, 365)),
+             TextBox("Soda", 1.0, (507, 363, 577, 391)),
+             TextBox("Water", 1.0, (671, 361, 753, 390)),
+             TextBox("HOT", 1.0, (348, 447, 393, 472)),
+             TextBox("COLD", 1.0, (516, 447, 569, 470)),
+             TextBox("¥220", 0.93, (169, 483, 237, 513)),
+             TextBox("¥190", 0.89, (339, 481, 407, 511)),
+             TextBox("¥100", 0.9, (509, 483, 577, 513)),
+             TextBox("¥180", 0.88, (680, 483, 747, 511)),
+             TextBox("¥110", 0.88, (849, 483, 917, 511))]
+    entries, _ = group_entries(lines)
+    assert {("Apple Soda", "¥100"), ("Mineral Water", "¥180"), ("Grape Juice", "¥110"),
+            ("Green Tea", "¥220")} <= {(e["item"], e["price"]) for e in entries}

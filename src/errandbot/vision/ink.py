@@ -73,6 +73,17 @@ def _covered(band: Box, lines: list[TextBox]) -> bool:
     return False
 
 
+def _up_to_next(lines: list[TextBox], band: Box) -> Box:
+    """The band after a name cut where the next line read on its row begins: that ink is the
+    neighbour's (the next can's name), read already, even where the band holds only its start."""
+    x0, y0, x1, y1 = band
+    for line in lines:
+        lx0, ly0, _, ly1 = line.box
+        if x0 < lx0 < x1 and min(y1, ly1) - max(y0, ly0) >= 0.5 * (y1 - y0):
+            x1 = lx0 - 2
+    return x0, y0, x1, y1
+
+
 def unread_bands(image: Image.Image, lines: list[TextBox]) -> list[tuple[Box, Box]]:
     """(name box, band box) for every name (a label's lines joined) with text-like ink right
     above or right below it that no read line covers."""
@@ -93,8 +104,8 @@ def unread_bands(image: Image.Image, lines: list[TextBox]) -> list[tuple[Box, Bo
         bands = [
             (x0, max(0, top.box[1] - above_h), x1, max(0, top.box[1] - 2)),
             (x0, min(height, bottom.box[3] + 2), x1, min(height, bottom.box[3] + below_h)),
-            (min(width, bottom.box[2] + 2), bottom.box[1], min(width, bottom.box[2] + beside),
-             bottom.box[3]),
+            _up_to_next(lines, (min(width, bottom.box[2] + 2), bottom.box[1],
+                                min(width, bottom.box[2] + beside), bottom.box[3])),
         ]
         for band in bands:
             if band[3] - band[1] < 4 or band[2] - band[0] < 6:

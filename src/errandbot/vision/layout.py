@@ -52,6 +52,17 @@ _BARE = re.compile(r"^\s*(?P<number>\d{1,3}(?:,\d{3})+|\d{2,5})\s*[-–]?\s*$")
 _GLUED = re.compile(r"^(?P<name>.*[^\W\d_]{2})(?P<number>\d{3,5})\s*$")
 """A name with a price set so close after it that the OCR read one word ("Marinara940"): the
 currency sign lost, three to five digits glued to the last letters."""
+_SPACED = re.compile(r"^(?P<name>.*[^\W\d_]{2})\s+(?P<number>\d{1,3}(?:,\d{3})+|\d{3,5})\s*$")
+"""A name with a bare number set a space after it ("Soba 1170"): its price on a board that
+prints prices as bare numbers, and only there (``segments``); elsewhere the number may be
+part of the name or a size."""
+_SIZED_BARE = re.compile(
+    r"\s*(?P<size>[SML]|Small|Medium|Large|Regular|Reg)\s*[:.]?\s*"
+    r"(?P<number>\d{1,3}(?:,\d{3})+|\d{2,5})\s*")
+"""A size and a bare number ("M330", "S 290"; several on a line: "S380 M440"): one size's
+price each, on a board of bare prices."""
+_CURRENCY_NOTE = re.compile(r"^\W*(?:yen|円|jpy|in yen|prices in yen|税込)\W*$", re.IGNORECASE)
+"""A line saying what currency a board's bare numbers are in ("(yen)")."""
 
 Box = tuple[int, int, int, int]
 Quad = tuple[tuple[float, float], tuple[float, float], tuple[float, float], tuple[float, float]]
@@ -174,8 +185,9 @@ class Segment:
         return math.sqrt(halfway * self.height)
 
 
-def split_line(line: TextBox) -> list[Segment]:
-    """Cut one OCR line into name and price parts, along the line by estimated text width."""
+def split_line(line: TextBox, spaced: bool = False) -> list[Segment]:
+    """Cut one OCR line into name and price parts, along the line by estimated text width;
+    ``spaced``: a bare number a space after the name is its price too."""
     tl, tr, br, bl = quad_of(line)
     text = line.text
     run = tr[0] - tl[0]
@@ -217,7 +229,18 @@ def split_line(line: TextBox) -> list[Segment]:
         segs.append(piece)
         cursor = end
     rest = text[cursor:]
-    bare = _BARE.match(rest) or _GLUED.match(rest)
+    sized = list(_SIZED_BARE.finditer(rest)) if spaced else []
+    if sized and sized[0].start() == 0 and sized[-1].end() == len(rest) and all(
+            a.end() == b.start() for a, b in zip(sized, sized[1:], strict=False)):
+        for m in sized:
+            number = m.group("number")
+            piece = part(number, cursor + m.start("number"), cursor + m.end("number"), True)
+            piece.text, piece.bare = normalize_price(number), True
+            size_word = m.group("size")
+            piece.variant = _SIZE_WORDS.get(size_word.casefold(), size_word.capitalize())
+            segs.append(piece)
+        return segs
+    bare = _BARE.match(rest) or _GLUED.match(rest) or (_SPACED.match(rest) if spaced else None)
     if bare:
         name = clean_name(bare.group("name") or "") if "name" in bare.groupdict() else ""
         if _letter_count(name) >= 2:
@@ -337,13 +360,23 @@ def join_words(segs: list[Segment]) -> list[Segment]:
 def segments(lines: list[TextBox]) -> list[Segment]:
     """Every name and price piece of the lines read: pieces of one name on a row joined, then
     the lines of one label stacked (``stack_labels``). Prices read as bare numbers count only
-    where the picture has at least two prices and not only dollar ones (a "(yen)" board)."""
-    segs = _steady_slopes(join_words([seg for line in lines for seg in split_line(line)]))
+    where the picture has at least two prices and not only dollar ones (a "(yen)" board); a
+    bare number a space after a name is its price only where no price has a currency sign and
+    the board shows it prints bare prices (a line of a number alone, or a "(yen)" note)."""
+    segs = _pieces(lines, spaced=False)
     prices = [seg for seg in segs if seg.price]
     signed = [seg for seg in prices if not seg.bare]
+    if not signed and (prices or any(_CURRENCY_NOTE.match(line.text) for line in lines)):
+        segs = _pieces(lines, spaced=True)
+        prices = [seg for seg in segs if seg.price]
     if len(prices) < 2 or (signed and all(seg.text.startswith("$") for seg in signed)):
         segs = [seg for seg in segs if not seg.bare]
     return stack_labels(segs)
+
+
+def _pieces(lines: list[TextBox], spaced: bool) -> list[Segment]:
+    """The name and price pieces of ``lines``, pieces of one name on a row joined."""
+    return _steady_slopes(join_words([seg for line in lines for seg in split_line(line, spaced)]))
 
 
 LONG_LINE = 3.0
@@ -468,6 +501,14 @@ def stack_labels(segs: list[Segment]) -> list[Segment]:
             (block.thickness * len(block.lines) + seg.thickness * len(seg.lines)) / count,
             min(block.score, seg.score), parts=block.lines + seg.lines)
     return blocks + prices
+
+
+_JAPANESE = re.compile(r"[\u3040-\u30ff\u3400-\u4dbf\u4e00-\u9fff\uff66-\uff9f]")
+
+
+def in_japanese(text: str) -> bool:
+    """Whether ``text`` has kana or kanji: a line in the other script from an English name's."""
+    return _JAPANESE.search(text) is not None
 
 
 def _cased(text: str) -> bool:
@@ -683,8 +724,8 @@ def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int,
 
 ROW_STEP = 0.15
 """A label set larger than the names around it takes the price under it when that price stands
-about as far below it as the prices of its row stand below their labels: within the range of
-their steps, widened by this share."""
+no further below it than the prices of its row stand below their labels, widened by this
+share."""
 
 
 def _large_in_row(names: list[Segment], prices: list[Segment],
@@ -694,8 +735,9 @@ def _large_in_row(names: list[Segment], prices: list[Segment],
     width, "Cider" among "Jasmine Tea" and "Orange Juice"), which ``_prices_below`` passes over
     as headings: one takes the price centred under it when at least two other prices on that
     price's row went to names above them, and it stands about as far above its price as those
-    names stand above theirs (``ROW_STEP``). A heading stands alone above a list, and a word
-    printed on a product stands higher than the product's name."""
+    names stand above theirs (``ROW_STEP``), or nearer (a two-line name centred on a shorter
+    can). A heading stands alone above a list, and a word printed on a product stands higher
+    than the product's name."""
     taken = {q for q, _ in chosen}
     named = {j for _, j in chosen} | set(result)
     added: list[tuple[int, int]] = []
@@ -707,7 +749,7 @@ def _large_in_row(names: list[Segment], prices: list[Segment],
         if len(row) < 2:
             continue
         step = line_step(names[i], prices[p_index])
-        if (1 - ROW_STEP) * min(row) <= step <= (1 + ROW_STEP) * max(row):
+        if step <= (1 + ROW_STEP) * max(row):
             added.append((p_index, i))
             taken.add(p_index)
             named.add(i)

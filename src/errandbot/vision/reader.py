@@ -46,6 +46,7 @@ from errandbot.vision.layout import (
     Segment,
     assign_prices,
     assign_sizes,
+    in_japanese,
     is_badge,
     line_step,
     orphan_prices,
@@ -221,8 +222,8 @@ def _parent(
     best_step = float("inf")
     for entry in entries:
         last = entry.last
-        if not same_column(last.box, seg.box):
-            continue
+        if not same_column(last.box, seg.box) or in_japanese(last.text) != in_japanese(seg.text):
+            continue  # a name's lines share one script: a Japanese line is not an English one's
         step = line_step(last, seg)
         em = max(1.0, last.size)
         if step < NEXT_LINE * em:
