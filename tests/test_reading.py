@@ -1316,6 +1316,18 @@ def test_a_person_brought_to_someone_is_guided(planner: Planner, text: str,
     assert planner.plan(text).steps == expected
 
 
+def test_a_second_purchase_after_a_delivery_is_bought_at_the_same_shop(home: Planner) -> None:
+    """"buy a @snack@ for Ken and a @snack@ for me": the robot carries one thing at a time, so
+    it goes back to the shop for the second; a purchase after a move somewhere that is no shop
+    is still refused there, not taken back to the shop."""
+    assert home.plan("Go to the corner shop, buy a @snack@ for Ken and a @snack@ for me.").steps \
+        == ["Go to the corner shop", "Buy @snack@", "Go to Ken's room", "Find the person Ken",
+            "Pass", "Go to the corner shop", "Buy @snack@", "Go to the @user@", "Pass"]
+    with pytest.raises(PlanError):
+        home.plan("Go to the corner shop and buy a @snack@ for Ken, then go to the kitchen and "
+                  "buy @snack@")
+
+
 def test_a_place_said_again_by_where_it_is(planner: Planner, home: Planner) -> None:
     """", the one right above the lobby" after a place says which place again; the same
     words after a thing ("the one on the TV desk") say which thing, and are kept."""
