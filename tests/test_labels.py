@@ -459,3 +459,21 @@ def test_a_two_line_name_centred_on_a_short_can_takes_the_price_under_it() -> No
     entries, _ = group_entries(lines)
     assert {("Apple Soda", "¥100"), ("Mineral Water", "¥180"), ("Grape Juice", "¥110"),
             ("Green Tea", "¥220")} <= {(e["item"], e["price"]) for e in entries}
+
+
+def test_a_name_running_into_glare_is_held_back() -> None:
+    """The last letters of a can's name under a reflection read as nothing ("Orange Juic"):
+    the band after the name is clipped white while the label's own ground is not, so the name
+    may go on there and is not offered as read. A name on white paper is not held back."""
+    image = Image.new("RGB", (1280, 960), (60, 140, 70))
+    draw = ImageDraw.Draw(image)
+    draw.text((300, 300), "Orange Juice", font=_font(34), fill=(235, 240, 235))
+    start = draw.textbbox((300, 300), "Orange Jui", font=_font(34))[2]
+    end = draw.textbbox((300, 300), "Orange Juic", font=_font(34))[2]
+    draw.rectangle((start + 1, 250, start + 200, 420), fill=(255, 255, 255))  # the glare
+    read = [TextBox("Orange Juic", 0.94, (296, 302, end + 2, 340))]  # its box ends in it
+    assert unread_bands(image, read)
+    paper = Image.new("RGB", (1280, 960), (255, 255, 255))
+    ImageDraw.Draw(paper).text((300, 300), "Orange Juice", font=_font(34), fill=(20, 20, 20))
+    whole = ImageDraw.Draw(paper).textbbox((300, 300), "Orange Juice", font=_font(34))[2]
+    assert not unread_bands(paper, [TextBox("Orange Juice", 0.99, (296, 296, whole + 4, 342))])

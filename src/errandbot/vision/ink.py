@@ -73,6 +73,26 @@ def _covered(band: Box, lines: list[TextBox]) -> bool:
     return False
 
 
+GLARE = 250
+"""A grey level this bright is the camera's clipping: glare, where no ink shows."""
+
+
+def _washed_out(gray: np.ndarray, band: Box, line: Box) -> bool:
+    """Whether a name's line fades into glare: its last half-em shows no ink, the band right
+    after it is mostly clipped white, and the name's own ground is not (a can's label under a
+    reflection): the rest of the name may be printed there unseen. A name that ends in ink
+    before the glare, or stands on white paper, is not held back."""
+    x0, y0, x1, y1 = band
+    after = gray[max(0, y0):max(0, y1), max(0, x0):max(0, x1)]
+    lx0, ly0, lx1, ly1 = line
+    own = gray[max(0, ly0):max(0, ly1), max(0, lx0):max(0, lx1)]
+    tail = own[:, -max(2, (ly1 - ly0) // 2):]  # the line's last half-em: did its ink fade?
+    if after.size == 0 or own.size == 0 or tail.size == 0:
+        return False
+    faded = float(np.abs(tail - np.median(tail)).max()) < INK_DELTA
+    return bool(faded and (after >= GLARE).mean() >= 0.5 and np.median(own) < GLARE - 15)
+
+
 def _up_to_next(lines: list[TextBox], band: Box) -> Box:
     """The band after a name cut where the next line read on its row begins: that ink is the
     neighbour's (the next can's name), read already, even where the band holds only its start."""
@@ -107,9 +127,12 @@ def unread_bands(image: Image.Image, lines: list[TextBox]) -> list[tuple[Box, Bo
             _up_to_next(lines, (min(width, bottom.box[2] + 2), bottom.box[1],
                                 min(width, bottom.box[2] + beside), bottom.box[3])),
         ]
-        for band in bands:
+        for k, band in enumerate(bands):
             if band[3] - band[1] < 4 or band[2] - band[0] < 6:
                 continue
+            if k == 2 and _washed_out(gray, band, bottom.box):
+                found.append((seg.box, band))  # "Orange Juic": the rest lies under the glare
+                break
             ink, run, rows = _strokes(gray, band)
             if (ink >= max(MIN_TRANSITIONS, TEXT_LIKE * own) and run <= STROKE_RUN
                     and rows >= TEXT_ROWS and not _covered(band, lines)):
