@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -116,3 +119,17 @@ def test_copies_of_an_earlier_layout_are_removed(
     Embedder().start()
     folders = list((tmp_path / "errandbot" / "models").iterdir())
     assert old not in folders and len(folders) == 1
+
+
+def test_processes_starting_together_on_a_fresh_machine_share_one_copy(tmp_path: Path) -> None:
+    """The test suite's workers, or a server and a CLI started at once, each make the int8
+    copy when the cache is empty: none may remove a copy another is still making (a first
+    ``make test`` on a fresh machine failed that way), and one copy is left."""
+    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path)}
+    code = "from errandbot.embed import Embedder; Embedder().start(); print('ok')"
+    procs = [subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True) for _ in range(3)]
+    results = [p.communicate(timeout=300) for p in procs]
+    assert [p.returncode for p in procs] == [0, 0, 0], [err[-2000:] for _, err in results]
+    folders = list((tmp_path / "errandbot" / "models").iterdir())
+    assert len(folders) == 1 and (folders[0] / "model-int8.onnx").is_file()

@@ -113,9 +113,12 @@ def _session(ort: Any, source: Path) -> Any:
         _quantise(ort, source, work)
         model = (work / _QUANTIZED).read_bytes()
         try:
-            if cached.parent.exists():   # an incomplete copy (a crash while writing)
-                shutil.rmtree(cached.parent, ignore_errors=True)
-            os.replace(work, cached.parent)
+            # several processes starting on a fresh machine each make the copy: the first one
+            # in is kept, a later one leaves it (and never removes another's folder in use)
+            if not cached.is_file():
+                if cached.parent.exists():   # an incomplete copy (a crash while writing)
+                    shutil.rmtree(cached.parent, ignore_errors=True)
+                os.replace(work, cached.parent)
             _drop_old_copies(cached.parent.parent, keep=cached.parent)
         except OSError:
             pass
@@ -151,9 +154,10 @@ def _quantise(ort: Any, source: Path, folder: Path) -> None:
 
 
 def _drop_old_copies(folder: Path, keep: Path) -> None:
-    """Remove the copies of earlier layouts (float weights, other model versions' copies)."""
+    """Remove the copies of earlier layouts (float weights, other model versions' copies),
+    not a copy another process is making now (``keep``'s name and a dot: its work folder)."""
     for old in folder.glob("minilm-*"):
-        if old == keep or (old / _QUANTIZED).is_file():
+        if old == keep or (old / _QUANTIZED).is_file() or old.name.startswith(f"{keep.name}."):
             continue
         if old.is_dir():
             shutil.rmtree(old, ignore_errors=True)
