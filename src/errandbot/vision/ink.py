@@ -121,16 +121,17 @@ def unread_bands(image: Image.Image, lines: list[TextBox]) -> list[tuple[Box, Bo
         above_h = int(top.thickness)
         below_h = int(bottom.thickness)
         beside = int(2.5 * bottom.thickness)
+        after = _up_to_next(lines, (min(width, bottom.box[2] + 2), bottom.box[1],
+                                    min(width, bottom.box[2] + beside), bottom.box[3]))
         bands = [
             (x0, max(0, top.box[1] - above_h), x1, max(0, top.box[1] - 2)),
             (x0, min(height, bottom.box[3] + 2), x1, min(height, bottom.box[3] + below_h)),
-            _up_to_next(lines, (min(width, bottom.box[2] + 2), bottom.box[1],
-                                min(width, bottom.box[2] + beside), bottom.box[3])),
+            after,
         ]
-        for k, band in enumerate(bands):
+        for band in bands:
             if band[3] - band[1] < 4 or band[2] - band[0] < 6:
                 continue
-            if k == 2 and _washed_out(gray, band, bottom.box):
+            if band is after and _washed_out(gray, band, bottom.box):
                 found.append((seg.box, band))  # "Orange Juic": the rest lies under the glare
                 break
             ink, run, rows = _strokes(gray, band)

@@ -185,6 +185,12 @@ class Segment:
         return math.sqrt(halfway * self.height)
 
 
+def _size_of(word: str) -> str:
+    """A printed size as an option's variant: "M" -> "M", "large" -> "L"."""
+    size = word.capitalize()
+    return _SIZE_WORDS.get(size.casefold(), size) if len(size) > 1 else size
+
+
 def split_line(line: TextBox, spaced: bool = False) -> list[Segment]:
     """Cut one OCR line into name and price parts, along the line by estimated text width;
     ``spaced``: a bare number a space after the name is its price too."""
@@ -223,21 +229,23 @@ def split_line(line: TextBox, spaced: bool = False) -> list[Segment]:
         if _letter_count(name) >= 2:
             segs.append(part(name, cursor, cursor + len(before), False))
         piece = part(price, start, end, True)
-        piece.variant = size.group("size").capitalize() if size else None
-        if piece.variant is not None and len(piece.variant) > 1:
-            piece.variant = _SIZE_WORDS.get(piece.variant.casefold(), piece.variant)
+        piece.variant = _size_of(size.group("size")) if size else None
         segs.append(piece)
         cursor = end
     rest = text[cursor:]
+
+    def bare_price(m: re.Match[str]) -> Segment:
+        """The price piece of a bare number matched in ``rest``, in the price's own spelling."""
+        piece = part(m.group("number"), cursor + m.start("number"), cursor + m.end("number"), True)
+        piece.text, piece.bare = normalize_price(m.group("number")), True
+        return piece
+
     sized = list(_SIZED_BARE.finditer(rest)) if spaced else []
     if sized and sized[0].start() == 0 and sized[-1].end() == len(rest) and all(
             a.end() == b.start() for a, b in zip(sized, sized[1:], strict=False)):
         for m in sized:
-            number = m.group("number")
-            piece = part(number, cursor + m.start("number"), cursor + m.end("number"), True)
-            piece.text, piece.bare = normalize_price(number), True
-            size_word = m.group("size")
-            piece.variant = _SIZE_WORDS.get(size_word.casefold(), size_word.capitalize())
+            piece = bare_price(m)
+            piece.variant = _size_of(m.group("size"))
             segs.append(piece)
         return segs
     bare = _BARE.match(rest) or _GLUED.match(rest) or (_SPACED.match(rest) if spaced else None)
@@ -245,10 +253,7 @@ def split_line(line: TextBox, spaced: bool = False) -> list[Segment]:
         name = clean_name(bare.group("name") or "") if "name" in bare.groupdict() else ""
         if _letter_count(name) >= 2:
             segs.append(part(name, cursor, cursor + bare.start("number"), False))
-        number = bare.group("number")
-        piece = part(number, cursor + bare.start("number"), cursor + bare.end("number"), True)
-        piece.text, piece.bare = normalize_price(number), True
-        segs.append(piece)
+        segs.append(bare_price(bare))
         return segs
     rest = clean_name(rest)
     if _letter_count(rest) >= 2:

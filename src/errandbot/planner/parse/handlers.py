@@ -1091,11 +1091,8 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
         w.go(unknown.group("place"))
     if where is None and not w.at_shop():
         shop = w.stocked(w.thing(head), shops=True)
-        delivered = bool(w.state.steps) and any(
-            w.state.steps[-1].startswith(w.verb(c).verb) for c in ("pass", "place")
-            if c in w.state.actions)
-        if shop is None and delivered and w.state.got_at is not None and \
-                w.is_shop(w.state.got_at):
+        if shop is None and w.state.got_at is not None and w.is_shop(w.state.got_at) and \
+                w.just_handed():
             shop = w.state.got_at  # "buy a @snack@ for Ken and a @snack@ for me": back there
         if shop is not None:
             w.go(shop)  # "order two Egg sandwiches": the one shop whose menu has them

@@ -535,8 +535,7 @@ class Writer:
             if stored is not None and said and norm(stored) != norm(source) and \
                     set(said) <= set(norm(stored).split()):
                 source = stored  # "from the bathroom": the bathroom cabinet that keeps it
-        if source is None and self.state.steps and self.state.steps[-1] in {
-                self.verb("pass").verb, self.put_down()} and \
+        if source is None and self.just_handed() and \
                 not re.match(r"^(?:his|her|their)\s", thing, re.IGNORECASE):
             # "... and a hot chocolate for Ken", kept nowhere known: not from where the last
             # thing was just handed over ("and take his mug back" is there)
@@ -657,6 +656,11 @@ class Writer:
         if self.state.holding in self.state.carried:
             self.state.carried.remove(self.state.holding)
         self.state.holding = None
+
+    def just_handed(self) -> bool:
+        """Whether the last step handed over or put down what the robot held."""
+        return bool(self.state.steps) and self.state.steps[-1] in {
+            self.verb("pass").verb, self.put_down()}
 
     def put_down(self) -> str:
         """The step that puts the held object down here."""
