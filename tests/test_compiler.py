@@ -259,3 +259,13 @@ def test_a_place_at_the_end_of_what_is_said_is_no_hearer() -> None:
     """"Say the robot is going to Subway": Subway is where, not whom to say it to."""
     call = Compiler(SKILLS, WORLD).compile("Say the robot is going to Subway")
     assert call.args == {"text": "the robot is going to Subway"}
+
+
+def test_a_variable_inside_words_to_say_is_kept_whole_or_refused(compiler):
+    """ "Say could I have @drink@" is never reduced to saying "@drink@": after a step that finds
+    @drink@ the words stay whole (the runtime fills them in); with none before, no plan."""
+    calls = compiler.compile_all(["Go to the fridge", "Pick @drink@", "Go to the @user@",
+                                  "Say here is @drink@ for you"])
+    assert calls[-1].args == {"text": "here is @drink@ for you"}
+    with pytest.raises(CompileError, match="@object@ is in the words to say but no step before"):
+        compiler.compile_all(["Go to the fridge", "Say could I have @object@, please"])

@@ -296,3 +296,21 @@ def test_a_value_typed_for_nothing_read_has_no_price_and_says_so(
     assert report.status == "failed" and "no shop" in str(report.error)
     [typed] = report.options_json()["food"]
     assert typed["price"] is None and typed["reason"] == TYPED_REASON and typed["box"] is None
+
+
+def test_a_variable_in_words_to_say_is_said_as_what_was_chosen(
+    reader: ReaderVision, tmp_path: Path
+) -> None:
+    """ "Say I bought @food@ for you" says the dish the person chose, never "@food@"; the
+    compiler keeps the words whole and the runtime fills them in from the purchase before."""
+    world = _world(tmp_path, PRICED, "said")
+    steps = [*STEPS, "Go to my desk.", "Say I bought @food@ for you."]
+    calls = Compiler(SKILLS, world).compile_all(steps)
+    assert calls[-1].args["text"] == "I bought @food@ for you"
+    script = TaskScript("Buy @food@ at the shop and tell me.", steps, calls)
+    robot = _robot(world)
+    runner = Runner(robot, reader, SKILLS, world, ScriptedChannel(choices={"food": "Roast Beef"}))
+    report = runner.run(script, _report(script))
+    assert report.status == "succeeded", report.error
+    said = [entry for entry in robot.log if entry["action"] == "say"]
+    assert said and said[-1]["args"]["text"] == "I bought Roast Beef for you", said

@@ -2270,8 +2270,8 @@ def test_tell_someone_not_to(home: Planner) -> None:
     ("Ask Ken if he's hungry.", "Are you hungry?"),
     ("Ask Ken if he's seen the remote.", "Have you seen the remote?"),
     ("Ask Ken if he has finished his homework.", "Have you finished your homework?"),
-    # about someone else: passed on as said
-    ("Ask Ken if Mum is back.", "if Mum is back"),
+    # about someone else: asked as said, as a question
+    ("Ask Ken if Mum is back.", "Do you know if Mum is back?"),
 ])
 def test_a_question_to_pass_on_is_asked_of_its_hearer(home: Planner, text: str,
                                                       asked: str) -> None:
@@ -2485,3 +2485,97 @@ def test_the_hearer_in_a_message_about_someone_else(home: Planner, text: str,
 ])
 def test_a_message_kept_as_said(planner: Planner, text: str, said: str) -> None:
     assert planner.plan(text).calls[-1].args["text"] == said
+
+
+@pytest.mark.parametrize(("text", "calls"), [
+    ("say to Nakanishi that the printer is broken",
+     ["go_to:/eng2/7f/room73B1-nakanishi", "find_person:Nakanishi", "say:the printer is broken"]),
+    ("go to Inaba's desk and say to him that the taxi is here",
+     ["go_to:/eng2/3f/room-31A-inaba-front", "find_person:Inaba", "say:the taxi is here"]),
+    ("say to me that the laundry is done", ["go_to:@user@", "say:the laundry is done"]),
+])
+def test_say_to_someone_that_is_telling_them(planner: Planner, text: str,
+                                             calls: list[str]) -> None:
+    """The hearer of "say to X that ..." is found and told; never part of the words said."""
+    assert _skills(planner, text) == calls
+
+
+@pytest.mark.parametrize(("text", "said"), [
+    ("ask Inoue whether Inaba is in", "Do you know whether Inaba is in?"),
+    ("ask Kurotobi how many cups are in the kitchen",
+     "Do you know how many cups are in the kitchen?"),
+    ("ask Inaba whether his students are in 73A3",
+     "Do you know whether your students are in 73A3?"),
+])
+def test_a_question_about_someone_else_is_asked_as_a_question(planner: Planner, text: str,
+                                                              said: str) -> None:
+    """Not the bare clause ("whether Inaba is in"), which asks the hearer nothing."""
+    assert planner.plan(text).calls[-1].args["text"] == said
+
+
+def test_a_question_about_the_sender_is_not_put_in_the_robots_words(planner: Planner) -> None:
+    with pytest.raises(PlanError):
+        planner.plan("ask Inoue if I left my keys at her desk")
+
+
+def test_where_a_quoted_message_is_said(planner: Planner, home: Planner) -> None:
+    assert _skills(planner, 'tell Inoue "lunch is at noon" at her desk') == [
+        "go_to:/eng2/3f/room-31A-inoue-front", "find_person:Inoue", "say:lunch is at noon"]
+    assert _skills(home, 'Tell Grandma "your programme is starting" in the living room') == [
+        "go_to:/home/1f/living-room", "find_person:Grandma", "say:your programme is starting"]
+    with pytest.raises(PlanError):  # words after the quotation that say no place
+        planner.plan('tell Inoue "lunch is at noon" when you see her')
+
+
+def test_a_texts_lol_is_not_part_of_the_thing(planner: Planner) -> None:
+    assert "pick:lunch" in _skills(planner, "go to the microwave and get my lunch lol")
+
+
+def test_brought_here_from_the_persons_own_desk_goes_to_them(planner: Planner) -> None:
+    """The person is not at their desk when they send the robot there for their phone."""
+    assert _skills(planner, "grab my phone from my desk and bring it here")[-2:] == [
+        "go_to:@user@", "pass:"]
+
+
+def test_but_first_comes_first(planner: Planner) -> None:
+    said_hi = ["go_to:/eng2/3f/room-31A-inoue-front", "find_person:Inoue", "say:hi",
+               "go_to:/eng2/7f/room73B2-fetch-dock-front"]
+    assert _skills(planner, "go to the charging dock, but first tell Inoue hi") == said_hi
+    assert _skills(planner, "go to the charging dock, but before that tell Inoue hi") == said_hi
+    assert _skills(planner, "go to the first floor elevator hall") == [
+        "go_to:/eng2/1f/elevator-outside"]
+
+
+@pytest.mark.parametrize(("text", "said"), [
+    ("go to the garbage station but don't take the elevator", "don't take the elevator"),
+    ("take the stairs to 3F kitchen", "take the stairs"),
+    ("go down to the 1F elevator hall by the stairs", "by the stairs"),
+])
+def test_a_way_between_floors_is_said_as_not_done(planner: Planner, text: str,
+                                                  said: str) -> None:
+    """The robot rides the elevator: a wish for another way is listed, never dropped."""
+    plan = planner.plan(text)
+    assert [c.skill for c in plan.calls] == ["go_to"]
+    assert [n.text for n in plan.not_done] == [said]
+
+
+def test_riding_the_elevator_is_what_the_robot_does(planner: Planner) -> None:
+    assert planner.plan("take the lift down to the 1F elevator hall").not_done == []
+
+
+def test_scratch_that_just_takes_back_the_whole_sentence(planner: Planner) -> None:
+    assert _skills(planner, "go to the printer and get my printout, no scratch that, just go "
+                            "to the charger") == ["go_to:/eng2/7f/room73B2-fetch-dock-front"]
+    with pytest.raises(PlanError, match="cannot tell what 'scratch that' changes"):
+        planner.plan("bring me a coke from the fridge. Then go to the printer, scratch that, "
+                     "just go to the charger")
+
+
+def test_a_count_asked_as_a_question_is_reported_once(planner: Planner) -> None:
+    assert [c.skill for c in planner.plan("how many people are in 31A? tell me").calls] == [
+        "go_to", "count", "go_to", "say"]
+
+
+def test_closing_it_after_a_delivery_closes_the_fridge_before_leaving(planner: Planner) -> None:
+    plan = planner.plan("go to the fridge and get me a soda, and don't forget to close it")
+    assert [c.skill for c in plan.calls] == ["go_to", "find", "pick", "close", "go_to", "pass"]

@@ -149,7 +149,8 @@ class Compiler:
         if said is not None and step.rstrip().endswith("?") and text.endswith(args[said]):
             args[said] += "?"  # "Say Do you want tea?": asked, as a question
         for name in variables_in(step):
-            if f"@{name}@" not in args.values() and f"@{name}@" != held \
+            inside = said is not None and f"@{name}@" in args[said]  # filled in when said
+            if f"@{name}@" not in args.values() and f"@{name}@" != held and not inside \
                     and f"@{name}@" in text:
                 raise CompileError(step, f"variable @{name}@ is not an argument of the step", index)
         return Call(skill=pattern.skill.name, args=args, step=step.strip())
@@ -321,6 +322,17 @@ class Compiler:
                 return self._resolve_place(value, previous)
             except InputError as exc:
                 raise CompileError(step, str(exc), index) from exc
+        if variables and kind == "text" and bare not in variables:
+            # "Say could I have @object@, please": the words whole, each variable filled in
+            # by the runtime from the call before that found it; none there, no plan
+            found = {v for call in previous for v in call.args.values() if is_variable(v)}
+            unknown = [v for v in variables if v not in found]
+            if unknown:
+                raise CompileError(
+                    step, f"{unknown[0]} is in the words to say but no step before finds it",
+                    index)
+            quoted = _QUOTED.fullmatch(value)
+            return quoted.group("inner") if quoted is not None else value
         if variables:
             if len(variables) == 1 and bare == variables[0]:
                 return variables[0]

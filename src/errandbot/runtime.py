@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import uuid
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -43,7 +44,7 @@ from errandbot.robot.base import ACTIONS, ActionResult, Robot
 from errandbot.script import Call, TaskScript
 from errandbot.skills import Expansion, SkillLibrary
 from errandbot.status import RunStatus
-from errandbot.template import USER, is_variable, var_name
+from errandbot.template import USER, VARIABLE, is_variable, var_name
 from errandbot.vision.base import Vision
 
 
@@ -366,6 +367,9 @@ class Runner:
         skill = self.skills.get(call.skill)
         args: dict[str, str] = {}
         for name, value in call.args.items():
+            if not is_variable(value) and skill.param(name).kind == "text":
+                args[name] = self._fill_words(value, call, index, report)
+                continue
             if not is_variable(value):
                 args[name] = value
                 continue
@@ -378,6 +382,20 @@ class Runner:
                 report.bindings[variable] = bound
             args[name] = bound
         return Call(call.skill, args, call.step)
+
+    def _fill_words(self, text: str, call: Call, index: int, report: RunReport) -> str:
+        """Words to say with each variable in them replaced by what an earlier step bound it
+        to ("could I have @drink@, please"); one bound by no earlier step is refused, never
+        said as "@drink@"."""
+
+        def bound(match: re.Match[str]) -> str:
+            variable = var_name(match.group(0))
+            if variable not in report.bindings:
+                raise InputError(f"@{variable}@ in step {index + 1} ({call.skill}) is in the "
+                                 "words to say, but no step before found it")
+            return report.bindings[variable]
+
+        return VARIABLE.sub(bound, text)
 
     def _user_symbol(self, text: str) -> str:
         """The place of ``@user@``: a symbol, or a person's place chosen by name."""

@@ -700,18 +700,22 @@ def _without_repeated_moves(steps: list[str], calls: list[Call],
     """The plan without a move to where the robot already is ("Go to the fidge", then "Go to
     the fridge": one place said two ways; "go to the fridge, open it, take out a tea": the
     taking needs no second move). A move to ``@user@`` right where the plan already took the
-    robot to ``user_place`` (the person's desk) is left out too."""
+    robot to ``user_place`` (the person's desk) is left out too, unless the robot took
+    something there ("grab my phone from my desk and bring it here": the person is elsewhere)."""
     kept: list[int] = []
     here: str | None = None
+    taken = False  # something was picked up where the robot is
     for i, call in enumerate(calls):
         if call.skill == "go_to":
             place = call.args.get("place")
             if place is not None and (place == here or (
-                    place == f"@{USER}@" and user_place and here == user_place)):
+                    place == f"@{USER}@" and user_place and here == user_place and not taken)):
                 continue  # (not the other way: where the person is may change by the run)
-            here = place
+            here, taken = place, False
         elif call.skill in {"guide", "follow"}:
             here = None  # the robot ends where the person was taken or led it
+        elif call.skill == "pick":
+            taken = True
         kept.append(i)
     return [steps[i] for i in kept], [calls[i] for i in kept]
 

@@ -406,6 +406,16 @@ def _inverted(wh: str, rest: str, hearers: list[str]) -> str | None:
     return None
 
 
+def _reported(said: str, hearers: list[str]) -> str:
+    """A question about someone or something else than its hearer, in a form the questions
+    above do not turn: asked as it was put ("ask Inoue whether Inaba is in": "Do you know
+    whether Inaba is in?"), never said as the bare clause. Refused where the question speaks of
+    the one who sent the robot ("whether I left my keys"): whose keys the robot cannot say."""
+    if re.search(r"\b(?:i|me|my|mine|we|us|our|i'm|i've|i'd|i'll)\b", said, re.IGNORECASE):
+        raise Unparsed("a question about the one who asked, to be put in the robot's words")
+    return f"Do you know {_to_hearer(said.strip(' ?.!'), hearers)}?"
+
+
 def _direct_question(said: str, hearers: list[str]) -> str | None:
     """A question put to its hearer in the asker's words ("ask Grandma does she want her tea",
     "ask Nakanishi is the printer working"): asked as a question, to the hearer."""
@@ -614,6 +624,10 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         raise Unparsed("'tell me' with nothing to tell")  # never "Say me"
     if verb.lower() == "remind" and re.match(r"(?:me|us)\b", rest, re.IGNORECASE):
         raise Unparsed("a reminder for the one who asked, at a time the robot cannot wait for")
+    said_to = re.match(r"^to\s+(?P<who>[^,;:\"\u201c]+?)\s+that\s+(?P<msg>\S.*)$", rest,
+                       re.IGNORECASE) if verb.lower() in {"say", "speak"} else None
+    if said_to is not None:  # "say to Nakanishi that the printer is broken": told, as tell
+        verb, rest = "tell", f"{said_to['who']} that {said_to['msg']}"
     alone = rest.strip(" ,.!?")
     if verb.lower() in {"tell", "ask", "remind"} and re.fullmatch(
             r"(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?[\w'-]+|(?:my|the) [\w'-]+",
@@ -711,6 +725,15 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         if all(_hearer(w, p) for p in people):
             how = (told.group("how") or "").strip().lower()
             message = told.group("msg")
+            there = None
+            quoted = re.match(r"^[\"\u201c][^\"\u201d]+[\"\u201d]", message)
+            if quoted is not None and message[quoted.end():].strip(" .!"):
+                # 'tell Inoue "lunch is at noon" at her desk': the words, then where
+                at = re.fullmatch(r"\s*,?\s*(?:at|in|by|on|near)\s+(?P<place>.+?)[.!]?",
+                                  message[quoted.end():], re.IGNORECASE)
+                if at is None:
+                    raise Unparsed("words after the quotation")
+                there, message = at["place"], quoted.group(0)
             if re.fullmatch(r"(?:nothing|anything)[.!]?", message, re.IGNORECASE):
                 raise Unparsed("nothing to say")  # "tell Inoue nothing"
             if how == "to":
@@ -718,9 +741,11 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
             elif not how and re.match(r"not to\s", message, re.IGNORECASE):
                 message = f"please don't {_to_hearer(message[7:], people)}"  # "not to come"
             elif how in {"whether", "if"}:
-                message = _as_question(message, people) or f"{how} {message}"
+                message = _as_question(message, people) or (
+                    _reported(f"{how} {message}", people) if verb.lower() == "ask"
+                    else f"{how} {message}")
             elif not how and verb.lower() == "ask" and _WH.match(message):
-                message = _wh_question(message, people) or message
+                message = _wh_question(message, people) or _reported(message, people)
             elif not how and verb.lower() == "ask" and (
                     direct := _direct_question(message, people)) is not None:
                 message = direct
@@ -733,6 +758,8 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                     is_person(last["who"], w.places) and last["who"] not in lexicon.NOT_NAMES
                     and not lexicon.TIME.match(last["who"]))):
                 message = f'"{message}"'  # "ask Mum to bring the cola to Ken": said to Mum
+            if there is not None:
+                w.go(there)
             for person in people:
                 w.state.person_here = w.state.person_here and len(people) == 1
                 described = re.match(_DESCRIBED_AT, person)
@@ -772,7 +799,7 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         raise Unparsed("asked whether, with nothing said of what to look at")
     words = rest.split()
     if words and words[0].lower() in _ME and len(words) > 1:
-        w.report(" ".join(words[1:]))
+        w.report(re.sub(r"^that\s+", "", " ".join(words[1:]), flags=re.IGNORECASE))
         return
     if words and words[0].lower() in {"him", "her", "them"} and verb.lower() in {
             "tell", "ask", "remind"}:
@@ -1014,6 +1041,18 @@ def _open_close(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if head.lower() in _OBJECT_PRONOUNS:
         if not w.state.steps:
             raise Unparsed("'it' with nothing said before")  # "Close it." alone
+        go = w.verb("go").verb
+        moves = [i for i, step in enumerate(w.state.steps) if step.startswith(f"{go} ")]
+        if concept == "close" and len(moves) > 1 and w.just_handed():
+            # "get me a soda from the fridge, and don't forget to close it": the fridge, closed
+            # before the robot leaves it, not wherever the delivery ended
+            stores = {v.lower() for v in w.request.stock.values()}
+            left = [i for i in moves[:-1] if w.state.steps[i][len(go) + 1:].lower() in stores]
+            if not left:
+                raise Unparsed("closing 'it' somewhere the robot has left")
+            store = w.state.steps[left[-1]][len(go) + 1:]
+            w.state.steps.insert(next(i for i in moves if i > left[-1]), f"{action.verb} {store}")
+            return
         w.emit(f"{action.verb} it")
         return
     later = re.search(r"\s+(?:after|afterwards|behind you|when you'?re done|on your way out)$",

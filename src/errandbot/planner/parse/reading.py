@@ -290,6 +290,23 @@ _ROUTE = re.compile(r",?\s+(?:through|via|by way of|by crossing|crossing|passing
                     r"(?P<way>(?:the|a|an|my|our)\s+[\w' -]+?)(?=$|,|\s+(?:and|then)\b)",
                     re.IGNORECASE)
 """The way to go ("through the main door"): the robot plans its own route."""
+_TRAVEL = re.compile(
+    r",?\s*(?<![\w'])(?:(?:but|and)\s+)?(?:please\s+)?(?:(?:(?:don't|dont|do not|never)\s+(?:take|"
+    r"use|ride|get in)|avoid|without(?:\s+using)?)\s+(?:the\s+)?(?:elevators?|lifts?)|(?:by\s+)?"
+    r"(?:taking|using)\s+(?:the\s+)?(?:stairs|staircase|stairwell|escalators?)|by\s+(?:the\s+)?"
+    r"(?:stairs|staircase|stairwell|escalators?))(?=$|[,.!;]|\s+(?:and|then)\b)"
+    r"|(?<![\w'])(?P<way>(?:take|use)\s+the\s+(?:stairs|escalator))"
+    r"(?=\s+(?:up\s+|down\s+)?to\s)",
+    re.IGNORECASE)
+"""How to get between floors other than the elevator ("but don't take the elevator", "take the
+stairs to 3F"): the robot rides the elevator its map gives, so that wish is said as not done,
+never dropped."""
+_TRAVEL_REASON = "the robot takes the way its map gives between floors"
+_BUT_FIRST = re.compile(
+    r"(?P<main>[^.!?;]+?),?\s+(?:but\s+|and\s+)?(?P<first>first(?:\s+of\s+all)?|before that|"
+    r"beforehand|before you do(?:\s+that|\s+so)?)\s*,?\s+(?P<sub>[^.!?;]+)(?P<end>[.!?;]|$)",
+    re.IGNORECASE)
+"""A step said after the ones it must come before ("go to the dock, but first tell Inoue hi")."""
 _VOCATIVE = re.compile(r"^(?P<name>[A-Za-z][\w'-]*)\s*,?\s+(?P<rest>.+)$")
 _I_AM_AT = re.compile(
     r"^(?:i(?:'m| am)|im|i(?:'ll| will) be|i'?m going to be)\s+(?:now\s+|still\s+|just\s+|over\s+)?"
@@ -608,7 +625,7 @@ def _plain(text: str) -> str:
         text = f"{base} {great.group('rest')}"
     text = re.sub(r"^(pick|grab|fetch)\s+(it|them|this|that|those)\s+up\b", r"\1 \2", text,
                   flags=re.IGNORECASE)  # "pick it up and put it on the table"
-    text = re.sub(r"^(tell|say)\s+to\s+(?=(?-i:[A-Z])\w+\s)", r"\1 ", text,
+    text = re.sub(r"^(?:tell|say)\s+to\s+(?=(?-i:[A-Z])\w+\s)", "tell ", text,
                   flags=re.IGNORECASE)  # "please tell to Grandma dinner is ready"
     text = re.sub(r"^(bring|take|carry)\s+(it|them)\s+(?=(?:my|his|her|our|your)\s+\w+$)",
                   r"\1 \2 to ", text, flags=re.IGNORECASE)  # "bring it my desk"
@@ -1297,12 +1314,12 @@ def _telegram(pieces: list[str], kinds: Kinds | None, said: str) -> list[str] | 
 _SPOKEN = re.compile(
     r"(?P<pause>\s*(?:\.{3}|…)\s*(?=(?:a|an|the|some|my|your|@)\b|@))"
     r"|(?P<filler>(?<![\w'-])(?:u+m+|u+h+|e+r+m*|e+r+|h+m+|uhm|oh|omg|rn|asap|yeah|"
-    r"ple{2,}a*s+e+|pl[sz]{2,})(?![\w'-]),?\s*)"
+    r"ple{2,}a*s+e+|pl[sz]{2,}|lol|lmao|(?:ha){2,}|(?:he){2,}|thx|thanx)(?![\w'-]),?\s*)"
     r"|(?P<name>(?<![\w'-])[a-z]+)[- ](?:sensei|san|kun|chan|sama)\b"
     r"|\bthe (?P<what>desk|room|office|place|seat|chair) of (?P<who>(?:(?:professor|prof|dr|"
     r"mr|mrs|ms)\.? )?(?-i:[A-Z])[\w'-]+)", re.IGNORECASE)
-"""What speech adds that the errand does not need: fillers ("um", "er"), a Japanese
-honorific after a name ("Inaba-sensei": Inaba), and "the desk of Professor Inaba" for
+"""What speech adds that the errand does not need: fillers ("um", "er", a text's "lol"), a
+Japanese honorific after a name ("Inaba-sensei": Inaba), and "the desk of Professor Inaba" for
 "Professor Inaba's desk"."""
 
 
@@ -1509,6 +1526,19 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         instruction = vocative.group("rest")  # "Michael, follow the guy ...": the robot's name
         reading.changed = True
     plain = _said_to(_disfluent(_SPOKEN.sub(_spoken, instruction)).strip())
+    for said_first in reversed(list(_BUT_FIRST.finditer(plain))):
+        if _in_a_message(plain, said_first.start("first")) or \
+                verb_of(said_first["sub"]) is None or verb_of(said_first["main"].strip()) is None:
+            continue
+        plain = (f"{plain[: said_first.start()]}{said_first['sub'].strip()}, then "
+                 f"{said_first['main'].strip()}{said_first['end']}{plain[said_first.end():]}")
+        reading.changed = True
+    for travel in reversed(list(_TRAVEL.finditer(plain))):
+        way = re.sub(r"^(?:but|and)\s+", "", travel.group(0).strip(" ,"), flags=re.IGNORECASE)
+        reading.not_done.append(NotDone(way, _TRAVEL_REASON))
+        plain = plain[: travel.start()] + (" go" if travel["way"] else "") + plain[travel.end():]
+        plain = plain.strip(" ,")  # "take the stairs to 3F kitchen": going there
+        reading.changed = True
     heading = _HEADING.match(plain)
     if heading is not None and lexicon.TIME.fullmatch(heading.group("label")):
         # "Tonight: - get my printout ...": when, which the robot cannot wait for
@@ -2008,9 +2038,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         looked = kept and ((verb_of(kept[-1]) or ("",))[0] in {"observe", "find", "count", "answer"}
                            or re.match(r"ask\s", kept[-1], re.I))
         if looked and (_REPORT_BACK.match(text) or _REPORT_BACK.match(original)):
+            reading.changed = True
+            if re.match(r"^(?:how many|how much)\b", kept[-1], re.IGNORECASE):
+                continue  # "how many people are in 31A? tell me": the count is the report
             # "check the fridge and let me know": come back and say what the look found
             text = "tell me what you found"
-            reading.changed = True
         if lexicon.CANCEL.match(text):
             # "never mind" takes back what came before; "never mind the coffee", the coffee
             rest = lexicon.CANCEL.sub("", text).strip(" ,")
@@ -2020,6 +2052,18 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 # "Tell Ken ... No wait, tell Grandma": what follows corrects; "... tell
                 # Grandma too" adds (read below)
                 pending = not _ADDITION.search(pieces[i])
+                continue
+            if not rest and kept and i < len(pieces) and \
+                    re.match(r"^(?:just|only|instead)\s", pieces[i].strip(), re.IGNORECASE):
+                # "go to the printer and get my printout, no scratch that, just go to the
+                # charger": all of it, where it was all one sentence; else what is taken back?
+                cancel_at = instruction.lower().find(text.lower())
+                if len(kept) > 1 and (cancel_at < 0 or re.search(r"[.!?;]",
+                                                                  instruction[:cancel_at])):
+                    reading.unclear.append(text)
+                    continue
+                released += [v for clause in kept for v in variables_in(clause)]
+                kept.clear()
                 continue
             if not rest:
                 if kept and conditioned_at != i - 1:  # "if it's warm, don't bother": named
