@@ -358,7 +358,7 @@ def status_of(srv: Server, user: str, run_id: str) -> dict[str, Any]:
 
 
 def test_planning_is_fair_bounded_and_cancellable(tmp_path: Path) -> None:
-    budget = 4.0
+    budget = 6.0  # wide enough that a loaded 2-core machine does not blur one plan and two
     with silent_model_server() as model, running_server(
             tmp_path, hung_planner(tmp_path, model, f"plan_budget = {budget}"),
             users=("alice", "bob")) as srv:
@@ -374,7 +374,7 @@ def test_planning_is_fair_bounded_and_cancellable(tmp_path: Path) -> None:
         assert first["error"] == (f"planning took longer than {budget:g} s (serve.plan_budget); "
                                   "the errand was not planned")
         assert budget - 0.5 < refused_after < budget + 5
-        assert bob_planned < budget + 3, bob_planned
+        assert bob_planned < 2 * budget - 1, bob_planned  # behind two plans: >= 2 * budget
         # Her third errand still waits for its turn: cancelled at once.
         with srv.client("alice") as c:
             r = c.post(f"/api/runs/{mine[2]}/cancel")
