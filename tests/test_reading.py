@@ -449,9 +449,6 @@ def test_what_is_done_once_something_else_is_done_first(home: Planner, text: str
       "Find the person Ken", "Pass"]),
     ("Go to the living room and tell everyone dinner is ready.",
      ["Go to the living room", "Say dinner is ready"]),
-    ("Ask Ken what he wants for dinner and tell me.",
-     ["Go to Ken's room", "Find the person Ken", "Say What do you want for dinner?",
-      "Go to the @user@", "Say what you found"]),
 ])
 def test_relative_clauses_everyone_and_asking_on_the_persons_behalf(
         home: Planner, text: str, expected: list[str]) -> None:
@@ -2579,3 +2576,16 @@ def test_a_count_asked_as_a_question_is_reported_once(planner: Planner) -> None:
 def test_closing_it_after_a_delivery_closes_the_fridge_before_leaving(planner: Planner) -> None:
     plan = planner.plan("go to the fridge and get me a soda, and don't forget to close it")
     assert [c.skill for c in plan.calls] == ["go_to", "find", "pick", "close", "go_to", "pass"]
+
+
+def test_an_answer_to_bring_back_is_not_done(planner: Planner, home: Planner) -> None:
+    """The robot asks, but no skill listens for the answer: "tell me" is listed, never said as
+    a finding the robot does not have."""
+    plan = planner.plan("ask Kurotobi whether he wants lunch and tell me")
+    assert [c.skill for c in plan.calls] == ["go_to", "find_person", "say"]
+    assert [n.reason for n in plan.not_done] == [
+        "the robot asks, but cannot hear the answer to bring it back"]
+    plan = home.plan("Ask Ken what he wants for dinner and tell me.")
+    assert plan.steps == ["Go to Ken's room", "Find the person Ken",
+                          "Say What do you want for dinner?"]
+    assert [n.text for n in plan.not_done] == ["tell me"]

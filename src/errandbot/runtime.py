@@ -40,6 +40,7 @@ from errandbot.options import (
     typed_option,
 )
 from errandbot.places import PlaceMap, Pose, UnknownPlaceError
+from errandbot.reports import is_report, report_of
 from errandbot.robot.base import ACTIONS, ActionResult, Robot
 from errandbot.script import Call, TaskScript
 from errandbot.skills import Expansion, SkillLibrary
@@ -368,6 +369,10 @@ class Runner:
         args: dict[str, str] = {}
         for name, value in call.args.items():
             if not is_variable(value) and skill.param(name).kind == "text":
+                if skill.robot == "say" and is_report(value):  # "Say how many there are"
+                    args[name] = report_of(report.trace, lambda s: self.skills.get(s).robot,
+                                           self._place_name)
+                    continue
                 args[name] = self._fill_words(value, call, index, report)
                 continue
             if not is_variable(value):
@@ -396,6 +401,13 @@ class Runner:
             return report.bindings[variable]
 
         return VARIABLE.sub(bound, text)
+
+    def _place_name(self, symbol: str) -> str:
+        """A map symbol's name as said ("the fridge"); the symbol where the map has none."""
+        try:
+            return self.world.get(symbol).name
+        except UnknownPlaceError:
+            return symbol
 
     def _user_symbol(self, text: str) -> str:
         """The place of ``@user@``: a symbol, or a person's place chosen by name."""

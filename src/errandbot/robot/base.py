@@ -88,10 +88,11 @@ class Robot(Protocol):
         """Listen for a question (``question``, if known) and answer it."""
 
     def observe(self, thing: str, key: str | None = None) -> ActionResult:
-        """Look at ``thing`` here and report what is there."""
+        """Look at ``thing`` here and report what is there: ``detail["seen"]`` (the names
+        seen) or ``detail["description"]`` (a sentence), which a later report says aloud."""
 
     def count(self, thing: str, key: str | None = None) -> ActionResult:
-        """Count the things here that match ``thing``."""
+        """Count the things here that match ``thing``: ``detail["count"]``, an int."""
 
     def follow(self, person: str | None = None, place: str | None = None,
                key: str | None = None) -> ActionResult:

@@ -302,6 +302,7 @@ _TRAVEL = re.compile(
 stairs to 3F"): the robot rides the elevator its map gives, so that wish is said as not done,
 never dropped."""
 _TRAVEL_REASON = "the robot takes the way its map gives between floors"
+_NO_ANSWER_REASON = "the robot asks, but cannot hear the answer to bring it back"
 _BUT_FIRST = re.compile(
     r"(?P<main>[^.!?;]+?),?\s+(?:but\s+|and\s+)?(?P<first>first(?:\s+of\s+all)?|before that|"
     r"beforehand|before you do(?:\s+that|\s+so)?)\s*,?\s+(?P<sub>[^.!?;]+)(?P<end>[.!?;]|$)",
@@ -2041,6 +2042,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.changed = True
             if re.match(r"^(?:how many|how much)\b", kept[-1], re.IGNORECASE):
                 continue  # "how many people are in 31A? tell me": the count is the report
+            if re.match(r"ask\s", kept[-1], re.IGNORECASE):
+                # "ask Ken whether he wants lunch and tell me": the robot asks, but hears no
+                # answer to bring back (no skill listens for one)
+                reading.not_done.append(NotDone(original.strip(" ,.!?"), _NO_ANSWER_REASON))
+                continue
             # "check the fridge and let me know": come back and say what the look found
             text = "tell me what you found"
         if lexicon.CANCEL.match(text):
