@@ -266,3 +266,32 @@ def test_a_wrapped_title_word_and_a_garbled_line_under_a_name() -> None:
 )
 def test_a_zero_read_inside_a_word_is_the_letter(read: str, name: str) -> None:
     assert clean_name(read) == name
+
+
+def test_a_look_takes_one_thread_while_other_work_keeps_the_cores_busy(
+    reader: ReaderVision,
+) -> None:
+    """Two threads halve a look on an idle 2-core machine but cost more than they give where
+    another process keeps the cores busy: with every core this process may use kept busy by
+    another process, the reader reads with one, and reads the same."""
+    import subprocess
+    import sys
+    import time
+
+    from errandbot.cores import cores
+
+    image = render_menu("SUBWAY", MENU, seed=3)
+    alone = _triples(reader.ask(image, FOOD_PROMPT))
+    spin = "import time\nend = time.time() + 60\nwhile time.time() < end: pass"
+    busy = [subprocess.Popen([sys.executable, "-c", spin]) for _ in cores()]
+    try:
+        time.sleep(1.0)
+        reader.ask(image, FOOD_PROMPT)  # the window after the busy ones started
+        time.sleep(0.5)
+        loaded = _triples(reader.ask(image, FOOD_PROMPT))
+        assert reader.last_threads == 1
+    finally:
+        for process in busy:
+            process.kill()
+            process.wait()
+    assert loaded == alone

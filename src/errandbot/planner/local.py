@@ -25,7 +25,6 @@ logits do not depend on the count). Rejected: a fixed count (2: p95 83 s under l
 from __future__ import annotations
 
 import ctypes
-import os
 import re
 import sys
 import threading
@@ -37,6 +36,7 @@ from typing import Any
 
 import numpy as np
 
+from errandbot.cores import Contention, cores
 from errandbot.errors import ErrandError, InputError, PlanError
 from errandbot.planner.base import PlanRequest
 from errandbot.planner.grammar import (
@@ -94,71 +94,14 @@ class CompletionStats:
     total_s: float = 0.0
 
 
-def _cores() -> list[int]:
-    """The CPUs this process may run on (all the machine's where that cannot be asked)."""
-    if hasattr(os, "sched_getaffinity"):
-        return sorted(os.sched_getaffinity(0))
-    return list(range(os.cpu_count() or 2))
-
-
 def _default_threads() -> int:
     """Threads for llama.cpp: the cores this process may use, at most 8 (more rarely helps a
     270M model)."""
-    return max(1, min(len(_cores()), 8))
+    return max(1, min(len(cores()), 8))
 
 
-_CLOCK_TICKS = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
 CHECK_S = 0.5
 """How often, at most, a completion looks again at how busy the cores are."""
-
-
-def _busy_seconds(cores: set[str]) -> float | None:
-    """Seconds the CPUs named ``cores`` ("cpu0", ...) have been busy since boot, together: user,
-    system, interrupts and time taken by the host, not idle or waiting (None off Linux)."""
-    busy = 0
-    try:
-        with open("/proc/stat", "rb") as stat:
-            for line in stat:
-                fields = line.split()
-                if fields and fields[0].decode() in cores:
-                    ticks = [int(x) for x in fields[1:9]]
-                    busy += sum(ticks) - ticks[3] - ticks[4]
-    except (OSError, ValueError, IndexError):
-        return None
-    return busy / _CLOCK_TICKS
-
-
-class _Contention:
-    """How many of this process's cores other work keeps busy, per second since the last look:
-    their busy time (``/proc/stat``) less this model's own (the calling thread's CPU time times
-    the threads it ran with); off Linux, the 1-minute load average less the model's threads."""
-
-    def __init__(self) -> None:
-        self._cores = {f"cpu{c}" for c in _cores()}
-        self._wall = time.monotonic()
-        self._busy = _busy_seconds(self._cores)
-        self._own = 0.0
-        self._threads_lately = 0
-
-    def add_own(self, cpu_seconds: float, threads: int) -> None:
-        """Count ``cpu_seconds`` of the calling thread, run with ``threads`` threads."""
-        self._own += cpu_seconds * threads
-        self._threads_lately = threads
-
-    def others(self) -> float | None:
-        """Cores busy with other work since the last call, or None if too little time passed
-        or it cannot be told."""
-        now = time.monotonic()
-        if now - self._wall < 0.25:
-            return None
-        busy = _busy_seconds(self._cores)
-        value: float | None = None
-        if busy is not None and self._busy is not None:
-            value = max(0.0, (busy - self._busy - self._own) / (now - self._wall))
-        elif hasattr(os, "getloadavg"):
-            value = max(0.0, os.getloadavg()[0] - self._threads_lately)
-        self._wall, self._busy, self._own = now, busy, 0.0
-        return value
 
 
 class _Vocabulary:
@@ -252,7 +195,7 @@ class LocalModel:
         self.adaptive = not n_threads
         self.n_threads = n_threads or _default_threads()
         self._threads = self.n_threads
-        self._contention = _Contention()
+        self._contention = Contention()
         self._checked = 0.0
         self._cpu_mark = 0.0
         self.seed = seed
@@ -296,7 +239,7 @@ class LocalModel:
             verbose=False,
         )
         self.model_path = path
-        self._contention = _Contention()  # the loading was this process's own work
+        self._contention = Contention()  # the loading was this process's own work
 
     def _grammar(self, grammar: str) -> Any:
         """A llama.cpp grammar sampler for ``grammar``; a grammar that does not parse raises."""

@@ -12,11 +12,14 @@ confidence never is); a price that a tilted row brings level with both a name an
 description under it is the name's. When the text is small for the detector, or a price was read
 with no name beside it, the text region is read a second time, contrast-stretched and enlarged.
 
-Speed, on two shared cores: the models load once, in ``start``; onnxruntime runs one thread
-per model (a second, spin-waiting one cost more than it gave on a loaded machine); the
-recognizer pads short lines to 160 px, not 320; the unread-ink check of the first look is not
-run again when no second look was taken. Rejected: a smaller detector input (800 px instead
-of 960 cut a third of the detector's time and lost names and prices on family B's dev half).
+Speed, on two shared cores: the models load once, in ``start``; each look runs onnxruntime on
+as many threads as other work leaves cores free (``errandbot.cores``: two on an idle 2-core
+machine, which halves a look's time; one while the planner or another process keeps a core
+busy, where a second, spin-waiting thread cost more than it gave), with one engine loaded per
+thread count (47 MB more for the second); the recognizer pads short lines to 160 px, not 320;
+the unread-ink check of the first look is not run again when no second look was taken.
+Rejected: a smaller detector input (800 px instead of 960 cut a third of the detector's time
+and lost names and prices on family B's dev half).
 
 Design decision: group by geometry that holds for any printed list (rows by overlap along the
 text's slope, columns by horizontal overlap, relative text size), not by the pixel layout of our
@@ -30,12 +33,14 @@ from __future__ import annotations
 import math
 import re
 import statistics
+import threading
 import time
 from dataclasses import dataclass, field
 from typing import Any
 
 from PIL import Image, ImageDraw, ImageFont, ImageOps
 
+from errandbot.cores import Contention, cores
 from errandbot.errors import ErrandError
 from errandbot.vision.base import NOTHING_READ, TextBox, VisionAnswer
 from errandbot.vision.ink import unread_bands
@@ -67,10 +72,10 @@ REC_WIDTH = 160
 lines is padded to its widest, and most lines here are short (a price, a one-word name), so
 a narrower floor skips work on padding (a sixth less CPU time on 24 family-B dev scenes, the
 same figures; 96 px lost a name)."""
-THREADS = 1
-"""onnxruntime threads per model. One: on a small shared computer (two cores, the planner and
-the robot's stack beside it), a second spin-waiting thread costs more than it gains: at load
-4-6 on two cores one thread took a third less wall and CPU time per image than two."""
+MAX_THREADS = 2
+"""The most onnxruntime threads a look runs with (where the cores allow). On an idle 2-core
+machine two threads took a look from 2.2-2.4 s to 1.1-1.4 s (p50, 16 scenes); at load 4-6 one
+thread took a third less wall and CPU time per image than two, so a busy core gets one."""
 LOW_SCORE = 0.8
 """A line read with less confidence than this does not extend an item's name (a garbled
 description under a name must not make the name wrong); it can still be a description."""
@@ -315,15 +320,18 @@ class ReaderVision:
         upright: bool = True,
         second_look: bool = True,
         small_text: float = SMALL_TEXT_PX,
-        threads: int = THREADS,
+        threads: int | None = None,
     ) -> None:
         self.min_score = min_score
         self.det_side = det_side
         self.upright = upright
         self.second_look = second_look
         self.small_text = small_text
-        self.threads = threads
-        self._engine: Any = None
+        self.threads = threads  # None: as many as other work leaves cores free
+        self._engines: dict[int, Any] = {}
+        self._contention: Contention | None = None
+        self._mark = (0, 0.0)  # the thread that last read, and its CPU time when it finished
+        self.last_threads = 0  # the threads the last reading ran with, for benchmarks
         self.last_seconds: float | None = None  # the last ask's OCR time, for benchmarks
         self.last_looks = 0  # how many readings the last ask took
         self.first_look: list[TextBox] = []  # the last ask's first reading, for benchmarks
@@ -334,7 +342,7 @@ class ReaderVision:
         """Create the OCR engine and load its models (they ship in the rapidocr wheel; nothing
         is downloaded): rapidocr loads a model on its first use, so one warm-up reading of a
         drawn word here keeps that second out of the first look at a menu."""
-        if self._engine is not None:
+        if self._engines:
             return
         try:
             from rapidocr import RapidOCR
@@ -342,25 +350,50 @@ class ReaderVision:
             raise ErrandError(
                 "the reader vision backend needs rapidocr: pip install rapidocr onnxruntime"
             ) from exc
-        params = {
-            "Global.log_level": "critical",
-            "Global.use_cls": not self.upright,
-            "Det.limit_type": "max",
-            "Det.limit_side_len": self.det_side,
-            "Rec.rec_img_shape": [3, 48, REC_WIDTH],
-            "EngineConfig.onnxruntime.intra_op_num_threads": self.threads,
-        }
-        self._engine = RapidOCR(params=params)
-        self._engine(_warm_up_image())
+        counts = [self.threads] if self.threads else sorted(
+            {1, max(1, min(MAX_THREADS, len(cores())))})
+        for threads in counts:
+            params = {
+                "Global.log_level": "critical",
+                "Global.use_cls": not self.upright,
+                "Det.limit_type": "max",
+                "Det.limit_side_len": self.det_side,
+                "Rec.rec_img_shape": [3, 48, REC_WIDTH],
+                "EngineConfig.onnxruntime.intra_op_num_threads": threads,
+            }
+            engine = RapidOCR(params=params)
+            engine(_warm_up_image())
+            self._engines[threads] = engine
+        self.last_threads = max(self._engines)
+        self._contention = Contention()  # the loading was this process's own work
+        self._mark = (threading.get_ident(), time.thread_time())
+
+    def _threads_now(self) -> int:
+        """The engine's thread count for the next reading: one per core other work leaves
+        free since the last reading (at least one); the last count where too little time
+        passed to tell."""
+        if len(self._engines) == 1 or self._contention is None:
+            return next(iter(self._engines))
+        if self._mark[0] == threading.get_ident():  # this thread's work since (the layout)
+            self._contention.add_own(max(0.0, time.thread_time() - self._mark[1]), 1)
+        others = self._contention.others()
+        if others is not None:
+            free = len(cores()) - others
+            self.last_threads = max(1, min(max(self._engines), int(free + 0.2)))
+        return self.last_threads
 
     def read(self, image: Image.Image) -> list[TextBox]:
         """All text lines in ``image`` with score at least ``min_score``, in image pixels."""
-        if self._engine is None:
+        if not self._engines:
             self.start()
         rgb = image.convert("RGB")
-        started = time.perf_counter()
-        result = self._engine(rgb)
+        threads = self._threads_now()
+        started, cpu = time.perf_counter(), time.thread_time()
+        result = self._engines[threads](rgb)
         self.last_seconds = time.perf_counter() - started
+        if self._contention is not None:  # the engine's other thread did about as much
+            self._contention.add_own(time.thread_time() - cpu, threads)
+            self._mark = (threading.get_ident(), time.thread_time())
         if result.txts is None or result.boxes is None:
             return []
         boxes = []
