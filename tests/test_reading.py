@@ -351,7 +351,8 @@ def test_a_thing_said_to_need_moving_is_moved(home: Planner) -> None:
     plan = home.plan("First the milk needs to go back in the fridge, it's on the counter, and "
                      "then Grandma wants her cookies.")
     assert plan.steps == ["Go to the counter", "Find the milk", "Pick the milk",
-                          "Go to the fridge", "Place it", "Go to the pantry", "Find the cookies",
+                          "Go to the fridge", "Open the fridge", "Place it in the fridge",
+                          "Close the fridge", "Go to the pantry", "Find the cookies",
                           "Pick the cookies", "Go to Grandma's armchair",
                           "Find the person Grandma", "Pass"]
     plan = home.plan("This box has to be taken to the laundry room, it's by the front door.")
@@ -522,7 +523,8 @@ def test_how_people_type_and_talk_at_home(home: Planner, text: str,
      ["Go to the fridge", "Find the strawberry yogurt", "Pick the strawberry yogurt",
       "Go to Ken's room", "Find the person Ken", "Pass"]),
     ("The milk's still out on the counter, put it back in the fridge.",
-     ["Go to the counter", "Find the milk", "Pick the milk", "Go to the fridge", "Place it"]),
+     ["Go to the counter", "Find the milk", "Pick the milk", "Go to the fridge",
+      "Open the fridge", "Place it in the fridge", "Close the fridge"]),
     ("bring me a @snack@ and a @drink@",
      ["Go to the pantry", "Pick @snack@", "Go to the @user@", "Pass", "Go to the fridge",
       "Pick @drink@", "Go to the @user@", "Pass"]),
@@ -956,7 +958,8 @@ def test_answering_someones_question_goes_to_them(home: Planner) -> None:
     ("Ask Inaba whether he is free this afternoon.",
      ["Go to Inaba's desk", "Find the person Inaba", "Say Are you free this afternoon?"]),
     ("Put the Boss back in the fridge. The one I left on the TV desk, I mean.",
-     ["Go to the TV desk", "Find the Boss", "Pick the Boss", "Go to the fridge", "Place it"]),
+     ["Go to the TV desk", "Find the Boss", "Pick the Boss", "Go to the fridge",
+      "Open the fridge", "Place it in the fridge", "Close the fridge"]),
 ])
 def test_which_thing_for_whom_and_what_to_ask(planner: Planner, text: str,
                                              expected: list[str]) -> None:
@@ -1407,7 +1410,7 @@ def test_what_should_be_done_is_not_read_as_a_request(home: Planner) -> None:
       "Pass"]),
     ("Put the cheese back in the fridge, someone left it on the kitchen counter.",
      ["Go to the kitchen counter", "Find the cheese", "Pick the cheese", "Go to the fridge",
-      "Place it"]),
+      "Open the fridge", "Place it in the fridge", "Close the fridge"]),
     ("I left my glasses behind the TV, can you bring them to me?",
      ["Go to the TV", "Find the glasses", "Pick the glasses", "Go to the @user@", "Pass"]),
 ])
@@ -2501,8 +2504,6 @@ def test_say_to_someone_that_is_telling_them(planner: Planner, text: str,
     ("ask Inoue whether Inaba is in", "Do you know whether Inaba is in?"),
     ("ask Kurotobi how many cups are in the kitchen",
      "Do you know how many cups are in the kitchen?"),
-    ("ask Inaba whether his students are in 73A3",
-     "Do you know whether your students are in 73A3?"),
 ])
 def test_a_question_about_someone_else_is_asked_as_a_question(planner: Planner, text: str,
                                                               said: str) -> None:
@@ -2510,9 +2511,22 @@ def test_a_question_about_someone_else_is_asked_as_a_question(planner: Planner, 
     assert planner.plan(text).calls[-1].args["text"] == said
 
 
-def test_a_question_about_the_sender_is_not_put_in_the_robots_words(planner: Planner) -> None:
+@pytest.mark.parametrize("text", [
+    "ask Inoue if I left my keys at her desk",  # about the sender: whose keys?
+    "ask Inaba whether his students are in 73A3",  # about the hearer, in a form not turned
+])
+def test_a_question_the_rules_cannot_put_as_asked_is_refused(planner: Planner, text: str) -> None:
     with pytest.raises(PlanError):
-        planner.plan("ask Inoue if I left my keys at her desk")
+        planner.plan(text)
+
+
+@pytest.mark.parametrize("text", [
+    "say good morning to Grandma and ask her if she slept well",  # not "Do you know if you ..."
+    "ask Ken what he wants",  # not "Do you know what you want?"
+])
+def test_a_question_to_its_hearer_is_never_turned_into_another(home: Planner, text: str) -> None:
+    with pytest.raises(PlanError):
+        home.plan(text)
 
 
 def test_where_a_quoted_message_is_said(planner: Planner, home: Planner) -> None:
@@ -2589,3 +2603,72 @@ def test_an_answer_to_bring_back_is_not_done(planner: Planner, home: Planner) ->
     assert plan.steps == ["Go to Ken's room", "Find the person Ken",
                           "Say What do you want for dinner?"]
     assert [n.text for n in plan.not_done] == ["tell me"]
+
+
+@pytest.mark.parametrize("text", [
+    "ask inaba what time the meeting is and tell me the answer",
+    "Go to Inaba's desk and ask him if he wants coffee, then come back and tell me what he said.",
+])
+def test_an_answer_asked_for_by_what_it_was_is_not_done(planner: Planner, text: str) -> None:
+    plan = planner.plan(text)
+    assert plan.calls[-1].skill == "say" and plan.calls[-1].args["text"].endswith("?")
+    assert [n.reason for n in plan.not_done] == [
+        "the robot asks, but cannot hear the answer to bring it back"]
+
+
+def test_the_same_thing_is_the_words_said_last(planner: Planner) -> None:
+    calls = _skills(planner, "First tell Kurotobi lunch is ready, then tell Nakanishi the same "
+                             "thing.")
+    assert calls[-3:] == ["go_to:/eng2/7f/room73B1-nakanishi", "find_person:Nakanishi",
+                          "say:lunch is ready"]
+    for text in ("Tell Inoue the same thing you told Inaba.",  # what was that?
+                 "Tell Inaba he has a visitor, then tell Inoue the same."):  # "you have ..."
+        with pytest.raises(PlanError):
+            planner.plan(text)
+
+
+def test_said_to_several_is_said_to_each(planner: Planner, home: Planner) -> None:
+    assert _skills(planner, "Say good morning to Nakanishi and Kurotobi.") == [
+        "go_to:/eng2/7f/room73B1-nakanishi", "find_person:Nakanishi", "say:good morning",
+        "go_to:/eng2/7f/room73B1-kurotobi", "find_person:Kurotobi", "say:good morning"]
+    assert [c.skill for c in home.plan("Say hi to Mum and Ken.").calls] == [
+        "go_to", "find_person", "greet", "go_to", "find_person", "greet"]
+
+
+def test_a_pronoun_means_someone_said_before_it(planner: Planner) -> None:
+    """ "take her to Professor Inaba's desk" after greeting a guest guides the guest, not
+    Inaba to her own desk; "guide him" with nobody said before is refused."""
+    assert _skills(planner, "Go down to the first floor elevator hall, greet the guest and take "
+                            "her to Professor Inaba's desk.") == [
+        "go_to:/eng2/1f/elevator-outside", "find_person:guest", "greet:",
+        "guide:/eng2/3f/room-31A-inaba-front"]
+    with pytest.raises(PlanError):
+        planner.plan("go to the lab door and guide him to my desk")
+
+
+def test_someone_met_where_they_are_and_waited_for_there(planner: Planner, home: Planner) -> None:
+    assert _skills(planner, "Meet the guest in front of room 31A and tell him Inaba is at the "
+                            "Subway.") == [
+        "go_to:/eng2/3f/room-31A-center", "find_person:guest", "say:Inaba is at the Subway"]
+    plan = home.plan("wait at the front door for mum and guide her to the kitchen")
+    assert [f"{c.skill}:{','.join(c.args.values())}" for c in plan.calls] == [
+        "go_to:/home/1f/front-door", "find_person:Mum", "guide:/home/1f/kitchen"]
+    assert [n.text for n in plan.not_done] == ["wait for Mum"]
+
+
+def test_a_name_before_desk_is_whose_desk(planner: Planner) -> None:
+    assert _skills(planner, "i want you go to nakanishi desk and give her this pen")[0] == \
+        "go_to:/eng2/7f/room73B1-nakanishi"
+
+
+def test_put_in_the_fridge_is_put_inside_it(planner: Planner) -> None:
+    assert _skills(planner, "buy a BLT at the subway and put it in the fridge")[-4:] == [
+        "go_to:/eng2/7f/room73B2-fridge-front", "open:the fridge", "place:the fridge",
+        "close:the fridge"]
+
+
+def test_a_way_not_to_go_is_said_as_not_done(planner: Planner) -> None:
+    plan = planner.plan("go to the printer and bring me the paper but don't go through the "
+                        "kitchen")
+    assert [c.skill for c in plan.calls] == ["go_to", "find", "pick", "go_to", "pass"]
+    assert [n.text for n in plan.not_done] == ["don't go through the kitchen"]

@@ -356,7 +356,7 @@ FUNCTION_WORDS = frozenset(
     "is are was were be been being am do does did done have has had will would can could shall "
     "should may might must need needs want wants like i'd i'm i'll you'd you're you'll it's "
     "that's there's what's let's don't can't won't what which who whom whose where when how "
-    "why whether if all both each every either neither not no yes one ones thing things "
+    "why whether if all both each every either neither not no yes one ones thing things same "
     "something anything nothing everything stuff bit lot way time minute moment while "
     "straight directly off up down out over away around through across along into onto "
     "upstairs downstairs inside outside nearby fast quick robot s instead rather actually "

@@ -413,7 +413,12 @@ def _reported(said: str, hearers: list[str]) -> str:
     the one who sent the robot ("whether I left my keys"): whose keys the robot cannot say."""
     if re.search(r"\b(?:i|me|my|mine|we|us|our|i'm|i've|i'd|i'll)\b", said, re.IGNORECASE):
         raise Unparsed("a question about the one who asked, to be put in the robot's words")
-    return f"Do you know {_to_hearer(said.strip(' ?.!'), hearers)}?"
+    asked = _to_hearer(said.strip(" ?.!"), hearers)
+    if re.search(r"\b(?:you|your|yours|yourself)\b", asked, re.IGNORECASE):
+        # "ask her if she slept well": about the hearer, in a form not turned above; "Do you
+        # know if you slept well?" would ask something else
+        raise Unparsed("a question to its hearer in a form the rules do not turn")
+    return f"Do you know {asked}?"
 
 
 def _direct_question(said: str, hearers: list[str]) -> str | None:
@@ -736,6 +741,20 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 there, message = at["place"], quoted.group(0)
             if re.fullmatch(r"(?:nothing|anything)[.!]?", message, re.IGNORECASE):
                 raise Unparsed("nothing to say")  # "tell Inoue nothing"
+            if re.match(r"(?:the same|that too|the same again)\b", message, re.IGNORECASE):
+                # "then tell Nakanishi the same thing": the words said last, said again
+                say = f"{w.verb('say').verb} "
+                said = [step[len(say):] for step in w.state.steps if step.startswith(say)]
+                if not said or not re.fullmatch(r"(?:the same(?: thing| message| news)?|that "
+                                                r"too|the same again)[.!]?", message, re.I):
+                    raise Unparsed("the same as what")  # "the same thing you told Inaba"
+                if re.search(r"\b(?:you|your|yours)\b", said[-1], re.IGNORECASE):
+                    raise Unparsed("words said to another hearer")  # "you have a visitor"
+                for person in people:
+                    w.state.person_here = w.state.person_here and len(people) == 1
+                    w.find_person(person)
+                    w.emit(f"{say}{said[-1]}")
+                return
             if how == "to":
                 message = f"please {_to_hearer(message, people)}"
             elif not how and re.match(r"not to\s", message, re.IGNORECASE):
@@ -779,6 +798,17 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                      r"(?: (?P<why>(?:for|about) .+|from (?:me|us)))?$",
                      mask_quotes(rest), re.IGNORECASE)
     m = {k: unmask(v) for k, v in found.groupdict().items() if v} if found is not None else None
+    several = re.split(r"\s*,\s*(?:and\s+)?|\s+and\s+", m["who"]) if m is not None else []
+    if m is not None and len(several) > 1 and all(
+            is_person(p, w.places) and p.lower() not in _ME | _EVERYONE and _hearer(w, p)
+            for p in several):
+        for person in several:  # "say good morning to Nakanishi and Kurotobi": to each
+            w.state.person_here = False
+            w.find_person(person)
+            w.emit(f"{w.verb('say').verb} {_from_sender(m['say'])}")
+        return
+    if m is not None and len(several) > 1:
+        raise Unparsed("said to several, not each one a person the rules can find")
     if m is not None:
         sub = Clause("tell", "", m["who"], w.places)
         who, room = person_and_place(m["who"], sub)
@@ -905,6 +935,15 @@ def _put(w: Writer, c: Clause, verb: str, rest: str) -> None:
     # "on the washing line", a place the world may not know: kept as said, so the checker
     # refuses it by name rather than the thing being put down wherever the robot is
     w.go(dest.text if dest else said.group("where") if said else None)
+    stores = {norm(v) for v in w.request.stock.values()}
+    if dest is not None and dest.prep.lower() in {"in", "into", "inside"} and \
+            norm(dest.text) in stores:
+        # "put it in the fridge": opened, put inside, closed; not left in front of it
+        w.emit(f"{w.verb('open').verb} {dest.text}")
+        w.emit(f"{w.verb('place').verb} it in {dest.text}")
+        w.emit(f"{w.verb('close').verb} {dest.text}")
+        w.let_go()
+        return
     w.emit(w.put_down())
     w.let_go()
 
@@ -950,6 +989,8 @@ def _accompany(w: Writer, c: Clause, verb: str, rest: str) -> None:
         who = None
     if concept == "guide" and dest is None:
         raise Unparsed("a guide without a destination")
+    if who is not None and who.lower() in {"him", "her"} and w.state.person is None:
+        raise Unparsed("a pronoun for nobody")  # "guide him to 73B2": whoever is in front?
     w.go(src.text if src else None)
     if who is not None and not (who.lower() in _PERSON_PRONOUNS and w.state.person is None):
         w.find_person(who)
@@ -967,6 +1008,16 @@ def _greet(w: Writer, c: Clause, verb: str, rest: str) -> None:
     """Greet a person."""
     who, room = person_and_place(rest, c)
     who = re.sub(r"\s+(?:there|here|again|please)$", "", who, flags=re.IGNORECASE)
+    several = re.split(r"\s*,\s*(?:and\s+)?|\s+and\s+", who)
+    if len(several) > 1:  # "say hi to Mum and Ken": each where they are, greeted
+        if room is not None or not all(_hearer(w, p) and p.lower() not in _EVERYONE
+                                       for p in several):
+            raise Unparsed("greeted several, not each one a person the rules can find")
+        for person in several:
+            w.state.person_here = False
+            w.find_person(person)
+            w.emit(f"{w.verb('greet').verb} them")
+        return
     w.go(room)
     if who.lower() not in _EVERYONE:  # "say hello to everyone": whoever is there
         w.find_person(who or "them")

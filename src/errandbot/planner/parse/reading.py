@@ -302,7 +302,15 @@ _TRAVEL = re.compile(
 stairs to 3F"): the robot rides the elevator its map gives, so that wish is said as not done,
 never dropped."""
 _TRAVEL_REASON = "the robot takes the way its map gives between floors"
+_AVOID = re.compile(
+    r",?\s*(?<![\w'])(?:(?:but|and)\s+)?(?:please\s+)?(?:(?:don't|dont|do not|never)\s+(?:go|walk|"
+    r"pass|cut)\s+(?:through|past|via|across)|avoid(?:\s+going\s+through)?)\s+(?:the|my|our|"
+    r"[A-Z]\w*'s)\s+[\w' -]+?(?=$|[,.!;]|\s+(?:and|then|on)\b)", re.IGNORECASE)
+"""A way not to go ("but don't go through the kitchen"): the robot plans its own route."""
+_ROUTE_REASON = "the robot chooses its own way there"
 _NO_ANSWER_REASON = "the robot asks, but cannot hear the answer to bring it back"
+_WHOSE_ROOM = re.compile(r"(?<![\w'])(?P<name>[A-Za-z][a-z]+)\s+(?P<what>desk|room|office|seat)\b")
+"""A name right before a desk or room, the possessive left out ("nakanishi desk")."""
 _BUT_FIRST = re.compile(
     r"(?P<main>[^.!?;]+?),?\s+(?:but\s+|and\s+)?(?P<first>first(?:\s+of\s+all)?|before that|"
     r"beforehand|before you do(?:\s+that|\s+so)?)\s*,?\s+(?P<sub>[^.!?;]+)(?P<end>[.!?;]|$)",
@@ -492,6 +500,13 @@ _REPORT_BACK = re.compile(
     r"(?: what you (?:find|see|found|saw))?(?:\s+(?:in|at|up in|down in)\s+(?:the|my|our)\s+\S+"
     r"(?:\s+\S+)?)?$", re.IGNORECASE)
 """A request to report with nothing more to say: after a look, come back and say what it found."""
+_ANSWER_BACK = re.compile(
+    r"^(?:(?:come|get|go) back and |then |and )?(?:tell|let|give|bring) (?:me|us)(?: know)?"
+    r"(?: back)?\s+(?:what (?:he|she|they|it) (?:said|says|answered|answers|replied|replies|"
+    r"tells? you|told you|wants?)|(?:the|his|her|their) (?:answer|reply|response)|"
+    r"(?:if|whether|when|what|how) \S+.*)$", re.IGNORECASE)
+"""A report of an answer ("tell me what he said", "let me know the answer"): after a question,
+what the robot would have to hear."""
 _LET_KNOW = re.compile(r"^let\s+(?P<who>.+?)\s+know(?:\s+that)?(?=\s|$)", re.IGNORECASE)
 _PICK_ME_UP = re.compile(r"^pick\s+(?P<who>me|us)\s+up\s+", re.IGNORECASE)
 _GO_AND = re.compile(r"^(?:go|come|run)\s+(?:and\s+)?(?=(?:buy|order|fetch|grab|tell|ask|greet|"
@@ -521,6 +536,9 @@ _FRONTED = re.compile(r"^(?!.*\b(?:is|are|was|were|be|has|have|had|left|put|drop
 _WAIT_FOR = re.compile(r"^wait\s+(?:for|on)\s+(?P<who>.+?)\s+(?P<where>(?:at|in|by|outside|near|"
                        r"down at|downstairs at)\s+.+)$", re.IGNORECASE)
 """Someone to wait for somewhere ("wait for the guest at the front door")."""
+_WAIT_AT_FOR = re.compile(r"^wait\s+(?P<where>(?:at|in|by|outside|near|down at|downstairs at)\s+"
+                          r".+?)\s+(?:for|on)\s+(?P<who>.+)$", re.IGNORECASE)
+"""The same said the other way round ("wait at the lab door for Inaba")."""
 _SHOW_THE_WAY = re.compile(r"^show\s+(?P<who>.+?)\s+(?:the way|how to get)\s+to\s+(?P<dest>.+)$",
                            re.IGNORECASE)
 """Someone shown the way somewhere ("show the plumber the way to the bathroom"): led there."""
@@ -710,6 +728,12 @@ def _is_vocative(word: str, rest: str) -> bool:
     if lexicon.CORRECTION.match(word) or lexicon.POLITE_OPENERS.match(word + " "):
         return False
     return verb_of(_strip_polite(rest)) is not None
+
+
+def _names_in(text: str) -> list[str]:
+    """The people ``text`` names ("Ken asked ...", "give it to Inoue")."""
+    return [n for m in _NAMED.finditer(text) for n in [m.group("name") or m.group("name2")]
+            if n not in lexicon.NOT_NAMES and verb_of(n) is None]
 
 
 def _one_name(names: list[str], pronoun: str) -> str | None:
@@ -1527,12 +1551,23 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         instruction = vocative.group("rest")  # "Michael, follow the guy ...": the robot's name
         reading.changed = True
     plain = _said_to(_disfluent(_SPOKEN.sub(_spoken, instruction)).strip())
+    if kinds is not None:  # "go to nakanishi desk": Nakanishi's desk, a possessive left out
+        plain = _WHOSE_ROOM.sub(lambda m: f"{m['name']}'s {m['what']}" if m["name"].lower()
+                                not in _NOT_A_NAME and kinds(m["name"]) == "person"
+                                else m.group(0), plain)
     for said_first in reversed(list(_BUT_FIRST.finditer(plain))):
         if _in_a_message(plain, said_first.start("first")) or \
                 verb_of(said_first["sub"]) is None or verb_of(said_first["main"].strip()) is None:
             continue
         plain = (f"{plain[: said_first.start()]}{said_first['sub'].strip()}, then "
                  f"{said_first['main'].strip()}{said_first['end']}{plain[said_first.end():]}")
+        reading.changed = True
+    for avoided in reversed(list(_AVOID.finditer(plain))):
+        if _in_a_message(plain, avoided.start()):
+            continue
+        way = re.sub(r"^(?:but|and)\s+", "", avoided.group(0).strip(" ,"), flags=re.IGNORECASE)
+        reading.not_done.append(NotDone(way, _ROUTE_REASON))
+        plain = (plain[: avoided.start()] + plain[avoided.end():]).strip(" ,")
         reading.changed = True
     for travel in reversed(list(_TRAVEL.finditer(plain))):
         way = re.sub(r"^(?:but|and)\s+", "", travel.group(0).strip(" ,"), flags=re.IGNORECASE)
@@ -1853,8 +1888,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.changed = True
             continue
         prior = list(names)
-        names += [n for m in _NAMED.finditer(raw) for n in [m.group("name") or m.group("name2")]
-                  if n not in lexicon.NOT_NAMES and verb_of(n) is None]
+        names += _names_in(raw)
         their = _THEIR.search(text)
         owner_of = _one_name(names, their.group("pronoun")) if their else None
         if owner_of is not None and not _THEIR_PLACE.search(text):
@@ -2036,6 +2070,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.changed = True  # "Morning!", "he's at his desk": nothing asked
             continue
 
+        if kept and re.match(r"ask\s", kept[-1], re.IGNORECASE) and _ANSWER_BACK.match(text):
+            # "ask Inaba if he wants coffee, then tell me what he said": no skill hears it
+            reading.not_done.append(NotDone(original.strip(" ,.!?"), _NO_ANSWER_REASON))
+            reading.changed = True
+            continue
         looked = kept and ((verb_of(kept[-1]) or ("",))[0] in {"observe", "find", "count", "answer"}
                            or re.match(r"ask\s", kept[-1], re.I))
         if looked and (_REPORT_BACK.match(text) or _REPORT_BACK.match(original)):
@@ -2346,8 +2385,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 continue
         route = _ROUTE.search(text)
         if route is not None and verb_of(text) is not None:
-            reading.not_done.append(NotDone(route.group(0).strip(" ,"),
-                                            "the robot chooses its own way there"))
+            reading.not_done.append(NotDone(route.group(0).strip(" ,"), _ROUTE_REASON))
             text = (text[: route.start()] + text[route.end():]).strip()
             reading.changed = True
         order = _AFTER_YOU.match(text)
@@ -2432,8 +2470,10 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                     pieces[i] = re.sub(r"\b(?:him|her|them)\b", who["who"], pieces[i], count=1)
                 continue
             text = action
-        awaited = _WAIT_FOR.match(text)
-        if awaited is not None and lexicon.names_person(awaited["who"]) and i < len(pieces) and \
+        awaited = _WAIT_FOR.match(text) or _WAIT_AT_FOR.match(text)
+        if awaited is not None and (lexicon.names_person(awaited["who"]) or kinds is not None
+                                    and kinds(awaited["who"]) in {"person", "name"}) and \
+                i < len(pieces) and \
                 re.search(r"\b(?:them|him|her)\b", pieces[i], re.IGNORECASE):
             # "wait for the guest at the front door and take them up": met there, and the
             # waiting, which no skill does, named
@@ -2448,10 +2488,13 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.changed = True
             continue
         pronoun = _TO_PRONOUN.match(text)
-        meant = _one_name(names, pronoun["pronoun"]) if pronoun is not None else None
+        # only a name said before the pronoun: "greet the guest and take her to Professor
+        # Inaba's desk" does not take Inaba to her own desk
+        meant = _one_name(prior, pronoun["pronoun"]) if pronoun is not None else None
         if pronoun is None:
             pronoun = _TO_THEM.match(text)
-            meant = _one_name(names, pronoun["pronoun"]) if pronoun is not None else None
+            meant = _one_name(prior + _names_in(text[: pronoun.start("pronoun")]),
+                              pronoun["pronoun"]) if pronoun is not None else None
             if pronoun is not None and meant is not None and (
                     _someone_else(reading.instruction, pronoun["pronoun"], meant) or any(
                         re.search(rf"\b{re.escape(meant)}\b(?!'s|\u2019s)", k) for k in kept)):

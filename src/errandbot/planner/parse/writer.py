@@ -98,6 +98,11 @@ _NEAR_SPEAKER = re.compile(r"^(?:this|these)\s+(?!(?:one|ones|kind|kinds|sort|so
 _INITIALS = re.compile(r"^(?:(?:the|a|an|some|my|our|your)\s+)?(?P<abbr>(?-i:[A-Z]{2,3}))$",
                        re.IGNORECASE)
 """A thing said by its initials ("an OJ")."""
+_SOMEONE_AT = re.compile(
+    r"^(?P<who>(?:the|a|an)\s+[a-z][\w-]*(?:\s+[a-z][\w-]*)?)\s+(?:(?:who is|who's|waiting|"
+    r"standing|sitting)\s+)?(?P<place>(?P<prep>at|in|by|near|next to|in front of|outside|beside)"
+    r"\s+(?:the\s+|room\s+)\S.*)$", re.IGNORECASE)
+"""A person described by where they are ("the guest in front of room 31A")."""
 _PART_OF = re.compile(r"^(?:one|some|a few|a couple|two|a bit|a piece) of (?:the|those|these|"
                       r"my|our|your|his|her|their)\s+", re.IGNORECASE)
 
@@ -461,6 +466,15 @@ class Writer:
         """Find a person here, unless they were just found."""
         if who is None:
             return
+        described = _SOMEONE_AT.match(who.strip())
+        if described is not None and described["prep"].lower() == "in" and norm(
+                described["place"][3:]) not in {norm(p) for p in self.request.places}:
+            described = None  # "the man in the red hat": what he wears, not where he is
+        if described is not None and lexicon.names_person(described["who"]):
+            # "meet the guest in front of room 31A": there, then the guest; a place the map
+            # does not know is refused when the step compiles, never searched for here
+            self.go(described["place"])
+            who = described["who"]
         low = who.lower().strip()
         if low in _ME:
             return
