@@ -741,13 +741,16 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 there, message = at["place"], quoted.group(0)
             if re.fullmatch(r"(?:nothing|anything)[.!]?", message, re.IGNORECASE):
                 raise Unparsed("nothing to say")  # "tell Inoue nothing"
-            if re.match(r"(?:the same|that too|the same again)\b", message, re.IGNORECASE):
+            if re.match(r"the same(?: thing| message| news)? (?:you|as|that) ", message,
+                        re.IGNORECASE):
+                raise Unparsed("the same as what")  # "the same thing you told Inaba"
+            if re.fullmatch(r"(?:the same(?: thing| message| news)?|that too|the same again)"
+                            r"[.!]?", message, re.IGNORECASE):
                 # "then tell Nakanishi the same thing": the words said last, said again
                 say = f"{w.verb('say').verb} "
                 said = [step[len(say):] for step in w.state.steps if step.startswith(say)]
-                if not said or not re.fullmatch(r"(?:the same(?: thing| message| news)?|that "
-                                                r"too|the same again)[.!]?", message, re.I):
-                    raise Unparsed("the same as what")  # "the same thing you told Inaba"
+                if not said:
+                    raise Unparsed("the same as what")
                 if re.search(r"\b(?:you|your|yours)\b", said[-1], re.IGNORECASE):
                     raise Unparsed("words said to another hearer")  # "you have a visitor"
                 for person in people:
