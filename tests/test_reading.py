@@ -2672,3 +2672,10 @@ def test_a_way_not_to_go_is_said_as_not_done(planner: Planner) -> None:
                         "kitchen")
     assert [c.skill for c in plan.calls] == ["go_to", "find", "pick", "go_to", "pass"]
     assert [n.text for n in plan.not_done] == ["don't go through the kitchen"]
+
+
+def test_when_something_happened_is_not_when_to_do_the_errand(home: Planner) -> None:
+    assert [c.skill for c in home.plan("Buy some milk at the corner shop, we ran out this "
+                                       "morning.").calls] == ["go_to", "buy"]
+    with pytest.raises(PlanError, match="cannot wait for a time"):
+        home.plan("bring Mum a tea at 3 pm")

@@ -507,6 +507,11 @@ _ANSWER_BACK = re.compile(
     r"(?:if|whether|when|what|how) \S+.*)$", re.IGNORECASE)
 """A report of an answer ("tell me what he said", "let me know the answer"): after a question,
 what the robot would have to hear."""
+_PAST_SAID = re.compile(
+    r"\b(?:i|we|you|he|she|they|it|someone|somebody)\s+(?:just\s+|already\s+)?(?:\w+ed|ran|ate|"
+    r"had|was|were|did|left|went|came|got|took|forgot|lost|broke|made|said|told|bought|drank|"
+    r"threw|spilt|spilled)\b", re.IGNORECASE)
+"""A clause telling what happened ("we ran out", "she called"), not what to do."""
 _LET_KNOW = re.compile(r"^let\s+(?P<who>.+?)\s+know(?:\s+that)?(?=\s|$)", re.IGNORECASE)
 _PICK_ME_UP = re.compile(r"^pick\s+(?P<who>me|us)\s+up\s+", re.IGNORECASE)
 _GO_AND = re.compile(r"^(?:go|come|run)\s+(?:and\s+)?(?=(?:buy|order|fetch|grab|tell|ask|greet|"
@@ -1866,6 +1871,12 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                         re.IGNORECASE)
         if when is not None and told is not None and when.start() >= told.end() - 1:
             when = None  # "ask Inaba whether he has time this afternoon": what to ask
+        cut = text.rfind(",", 0, when.start()) if when is not None else -1
+        if when is not None and cut > 0 and _PAST_SAID.search(text[cut + 1: when.start()]) and \
+                not text[when.end():].strip(" ,.!"):
+            # "buy some milk, we ran out this morning": when something happened, not when to go
+            text, when = text[:cut].strip(), None
+            reading.changed = True
         if when is not None and not (text[: when.start()] + text[when.end():]).strip(" ,"):
             if i < len(pieces) and verb_of(_strip_polite(pieces[i])) is not None:
                 pieces[i] = f"{text} {pieces[i]}"  # "This evening, bring Mum ...": then
