@@ -2679,3 +2679,11 @@ def test_when_something_happened_is_not_when_to_do_the_errand(home: Planner) -> 
                                        "morning.").calls] == ["go_to", "buy"]
     with pytest.raises(PlanError, match="cannot wait for a time"):
         home.plan("bring Mum a tea at 3 pm")
+
+
+def test_a_question_about_a_thing_it_does_not_name_is_refused(planner: Planner) -> None:
+    """Nakanishi, asked "Do you want some?" by the robot alone, cannot tell some of what."""
+    with pytest.raises(PlanError):
+        planner.plan("Tell Kurotobi the pizza is here and ask Nakanishi if she wants some.")
+    assert planner.plan("ask Nakanishi if she wants some pizza").calls[-1].args["text"] == \
+        "Do you want some pizza?"

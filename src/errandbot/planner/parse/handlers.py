@@ -773,6 +773,10 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 message = direct
             elif how in {"that", ""} and not re.match(r"^[\"\u201c]", message):
                 message = _to_hearer(message, people)  # "tell Inaba he has a visitor"
+            if verb.lower() == "ask" and re.search(r"\b(?:some|any|one|ones|it|them)\?$", message,
+                                                   re.IGNORECASE):
+                # "... and ask Nakanishi if she wants some": some of what, the hearer cannot tell
+                raise Unparsed("a question about a thing it does not name")
             named = _names_someone(message, people)
             message = _from_sender(message)
             last = re.search(r"\bto\s+(?P<who>\S+(?:\s+\S+)?)$", message)
