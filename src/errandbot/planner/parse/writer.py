@@ -473,7 +473,10 @@ class Writer:
         if described is not None and lexicon.names_person(described["who"]):
             # "meet the guest in front of room 31A": there, then the guest; a place the map
             # does not know is refused when the step compiles, never searched for here
-            self.go(described["place"])
+            place = described["place"]
+            if described["prep"].lower() in {"at", "in", "by", "near"}:
+                place = place[len(described["prep"]):].strip()  # "Go to room 31A"
+            self.go(place)
             who = described["who"]
         low = who.lower().strip()
         if low in _ME:
