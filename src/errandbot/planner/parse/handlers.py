@@ -942,9 +942,8 @@ def _put(w: Writer, c: Clause, verb: str, rest: str) -> None:
     # "on the washing line", a place the world may not know: kept as said, so the checker
     # refuses it by name rather than the thing being put down wherever the robot is
     w.go(dest.text if dest else said.group("where") if said else None)
-    stores = {norm(v) for v in w.request.stock.values()}
     if dest is not None and dest.prep.lower() in {"in", "into", "inside"} and \
-            norm(dest.text) in stores:
+            w.is_store(dest.text):
         # "put it in the fridge": opened, put inside, closed; not left in front of it
         w.emit(f"{w.verb('open').verb} {dest.text}")
         w.emit(f"{w.verb('place').verb} it in {dest.text}")
@@ -1100,16 +1099,13 @@ def _open_close(w: Writer, c: Clause, verb: str, rest: str) -> None:
         if not w.state.steps:
             raise Unparsed("'it' with nothing said before")  # "Close it." alone
         go = w.verb("go").verb
-        moves = [i for i, step in enumerate(w.state.steps) if step.startswith(f"{go} ")]
+        moves = [step[len(go) + 1:] for step in w.state.steps if step.startswith(f"{go} ")]
         if concept == "close" and len(moves) > 1 and w.just_handed():
             # "get me a soda from the fridge, and don't forget to close it": the fridge, closed
             # before the robot leaves it, not wherever the delivery ended
-            stores = {v.lower() for v in w.request.stock.values()}
-            left = [i for i in moves[:-1] if w.state.steps[i][len(go) + 1:].lower() in stores]
-            if not left:
+            left = [place for place in moves[:-1] if w.is_store(place)]
+            if not left or not w.close_after_visit(left[-1]):
                 raise Unparsed("closing 'it' somewhere the robot has left")
-            store = w.state.steps[left[-1]][len(go) + 1:]
-            w.state.steps.insert(next(i for i in moves if i > left[-1]), f"{action.verb} {store}")
             return
         w.emit(f"{action.verb} it")
         return
@@ -1119,21 +1115,13 @@ def _open_close(w: Writer, c: Clause, verb: str, rest: str) -> None:
         # "bring me a beer and close the fridge after": closed before leaving it
         head = re.sub(later.re.pattern, "", head, flags=re.IGNORECASE)
         go = w.verb("go").verb
-        stores = {v.lower() for v in w.request.stock.values()}
         if re.fullmatch(r"(?:the|its) doors?", head.strip(), re.IGNORECASE):
             # "grab @snack@ from the pantry and shut the door after": the pantry's door
             opened = [s[len(go) + 1:] for s in w.state.steps
-                      if s.startswith(f"{go} ") and s[len(go) + 1:].lower() in stores]
+                      if s.startswith(f"{go} ") and w.is_store(s[len(go) + 1:])]
             if opened:
                 head, where = opened[-1], None
-        went = [i for i, step in enumerate(w.state.steps)
-                if step == f"{go} {where.text if where else head}"]
-        if went:
-            at = went[-1] + 1
-            while at < len(w.state.steps) and not w.state.steps[at].startswith(
-                    w.verb("go").verb):
-                at += 1
-            w.state.steps.insert(at, f"{action.verb} {head}")
+        if w.close_after_visit(where.text if where else head):
             return
     if concept == "close" and re.fullmatch(r"(?:the|its) (?:doors?|lid)",
                                            (where.text if where else head).strip(), re.I):

@@ -2081,22 +2081,19 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.changed = True  # "Morning!", "he's at his desk": nothing asked
             continue
 
-        if kept and re.match(r"ask\s", kept[-1], re.IGNORECASE) and _ANSWER_BACK.match(text):
-            # "ask Inaba if he wants coffee, then tell me what he said": no skill hears it
+        if kept and re.match(r"ask\s", kept[-1], re.IGNORECASE) and (
+                _ANSWER_BACK.match(text) or _REPORT_BACK.match(text) or
+                _REPORT_BACK.match(original)):
+            # "ask Ken whether he wants lunch and tell me (what he said)": the robot asks, but
+            # hears no answer to bring back (no skill listens for one)
             reading.not_done.append(NotDone(original.strip(" ,.!?"), _NO_ANSWER_REASON))
             reading.changed = True
             continue
-        looked = kept and ((verb_of(kept[-1]) or ("",))[0] in {"observe", "find", "count", "answer"}
-                           or re.match(r"ask\s", kept[-1], re.I))
+        looked = kept and (verb_of(kept[-1]) or ("",))[0] in {"observe", "find", "count", "answer"}
         if looked and (_REPORT_BACK.match(text) or _REPORT_BACK.match(original)):
             reading.changed = True
             if re.match(r"^(?:how many|how much)\b", kept[-1], re.IGNORECASE):
                 continue  # "how many people are in 31A? tell me": the count is the report
-            if re.match(r"ask\s", kept[-1], re.IGNORECASE):
-                # "ask Ken whether he wants lunch and tell me": the robot asks, but hears no
-                # answer to bring back (no skill listens for one)
-                reading.not_done.append(NotDone(original.strip(" ,.!?"), _NO_ANSWER_REASON))
-                continue
             # "check the fridge and let me know": come back and say what the look found
             text = "tell me what you found"
         if lexicon.CANCEL.match(text):

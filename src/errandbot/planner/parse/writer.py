@@ -636,6 +636,23 @@ class Writer:
         """Whether the robot is at a place the world lists as a shop (one with a menu)."""
         return self.state.here is not None and self.is_shop(self.state.here)
 
+    def is_store(self, place: str) -> bool:
+        """Whether ``place`` (as said) is a place the world lists as a store (the fridge)."""
+        return norm(place) in {norm(store) for store in self.request.stock.values()}
+
+    def close_after_visit(self, place: str) -> bool:
+        """Close ``place`` right after the robot's last visit there, before its next move
+        ("bring me a beer and close the fridge after"); False when it never went there."""
+        go = f"{self.verb('go').verb} "
+        went = [i for i, step in enumerate(self.state.steps) if step == f"{go}{place}"]
+        if not went:
+            return False
+        at = went[-1] + 1
+        while at < len(self.state.steps) and not self.state.steps[at].startswith(go):
+            at += 1
+        self.state.steps.insert(at, f"{self.verb('close').verb} {place}")
+        return True
+
     def is_shop(self, place: str) -> bool:
         """Whether ``place`` (as said) is a place the world lists as a shop."""
         shops = {norm(s) for s in self.request.shops}
