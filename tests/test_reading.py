@@ -2570,6 +2570,14 @@ def test_a_way_between_floors_is_said_as_not_done(planner: Planner, text: str,
     assert [n.text for n in plan.not_done] == [said]
 
 
+def test_a_way_between_floors_inside_a_message_is_the_message(planner: Planner) -> None:
+    """"tell Inoue to take the stairs" passes the words on; the robot's own way is not asked."""
+    plan = planner.plan("tell Inoue to take the stairs to 3F")
+    assert plan.not_done == []
+    assert [str(c.args.get("text", "")) for c in plan.calls if c.skill == "say"] == [
+        "please take the stairs to 3F"]
+
+
 def test_riding_the_elevator_is_what_the_robot_does(planner: Planner) -> None:
     assert planner.plan("take the lift down to the 1F elevator hall").not_done == []
 

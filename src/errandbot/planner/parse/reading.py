@@ -1575,6 +1575,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         plain = (plain[: avoided.start()] + plain[avoided.end():]).strip(" ,")
         reading.changed = True
     for travel in reversed(list(_TRAVEL.finditer(plain))):
+        if _in_a_message(plain, travel.start()):
+            continue
         way = re.sub(r"^(?:but|and)\s+", "", travel.group(0).strip(" ,"), flags=re.IGNORECASE)
         reading.not_done.append(NotDone(way, _TRAVEL_REASON))
         plain = plain[: travel.start()] + (" go" if travel["way"] else "") + plain[travel.end():]
