@@ -2695,3 +2695,28 @@ def test_a_question_about_a_thing_it_does_not_name_is_refused(planner: Planner) 
         planner.plan("Tell Kurotobi the pizza is here and ask Nakanishi if she wants some.")
     assert planner.plan("ask Nakanishi if she wants some pizza").calls[-1].args["text"] == \
         "Do you want some pizza?"
+
+
+@pytest.mark.parametrize("text", ["close the door of the fridge", "close the fridge door"])
+def test_a_door_named_by_what_it_closes_is_that_place(planner: Planner, text: str) -> None:
+    """Not the lab's door, which the map calls "the door"."""
+    assert _skills(planner, text) == ["go_to:/eng2/7f/room73B2-fridge-front", "close:the fridge"]
+
+
+def test_a_thing_to_close_at_no_known_place_is_not_closed_where_the_robot_stands(
+        planner: Planner) -> None:
+    with pytest.raises(PlanError):
+        planner.plan("close the fridge door pls someone left it open")
+    with pytest.raises(PlanError):
+        planner.plan("close the window")
+
+
+def test_the_door_where_the_robot_went_is_that_room_s_door(planner: Planner,
+                                                          home: Planner) -> None:
+    assert _skills(planner, "go to 73A4 and close the door") == [
+        "go_to:/eng2/7f/room73A4-front", "close:the door"]
+    plan = home.plan("Go to Ken's room and check whether the door is shut, then tell me.")
+    assert [c.args.get("place") for c in plan.calls if c.skill == "go_to"] == [
+        "/home/2f/ken-room", "@user@"]
+    assert _skills(planner, "close the door") == [
+        "go_to:/eng2/7f/room73B2-door-front", "close:the door"]

@@ -31,6 +31,7 @@ from errandbot.planner.parse.writer import (
     Unparsed,
     Writer,
     after,
+    find_places,
     is_person,
     person_and_place,
 )
@@ -1079,6 +1080,8 @@ def _observe(w: Writer, c: Clause, verb: str, rest: str) -> None:
         head = where.text  # "check what's in the fridge": a look at the fridge
     if not head:
         raise Unparsed("nothing to observe")
+    if where is not None and _door_here(w, where.text):
+        where = None  # "go to 31A and see if the door is open": 31A's door
     w.go(where.text if where else None)
     first = head.split()[0]
     if where is None and first[:1].isupper() and lexicon.person_key(first) in w.request.people:
@@ -1087,6 +1090,19 @@ def _observe(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if w.state.steps and w.state.steps[-1] == f"{look} {w.state.here}":
         w.state.steps.pop()  # "check Ken's room and see if he's in bed": one look, for what
     w.emit(f"{look} {head}")
+
+
+_DOOR_OF = re.compile(r"(?:the\s+)?(?:doors?|lid)\s+(?:of|on)\s+(?P<of>.+)|"
+                      r"(?P<own>.+?)(?:'s|\u2019s)?\s+(?:doors?|lid)", re.IGNORECASE)
+"""A door or lid named by what it closes ("the door of the fridge", "the fridge door")."""
+
+
+def _door_here(w: Writer, place: str | None) -> bool:
+    """Whether ``place`` is a bare "the door" said where the robot already went to another
+    place: the door there, not the one the map calls "the door"."""
+    return place is not None and w.state.here is not None and \
+        re.fullmatch(r"(?:the\s+)?doors?", place.strip(), re.IGNORECASE) is not None and \
+        norm(w.state.here) != norm(place)
 
 
 def _open_close(w: Writer, c: Clause, verb: str, rest: str) -> None:
@@ -1132,7 +1148,19 @@ def _open_close(w: Writer, c: Clause, verb: str, rest: str) -> None:
                                         for s in w.state.steps[last + 1:]):
             w.emit(f"{action.verb} it")  # "open it, take out a tea, close the door": its door
             return
-    w.go(where.text if where else None)
+    at = where.text if where else None
+    door = _DOOR_OF.fullmatch(head)
+    if door is not None and norm(head) not in {norm(p) for p in w.places}:
+        # "the fridge door", "the door of the fridge": the fridge (not the lab's own door)
+        whose = (door["of"] or door["own"]).strip()
+        spans = find_places(whose, w.places)
+        if len(spans) == 1 and norm(spans[0].text) == norm(whose):
+            head = at = spans[0].text
+    if at is None and w.state.here is None:
+        raise Unparsed(f"where {head!r} is")  # not wherever the robot happens to stand
+    if _door_here(w, at):
+        at = None  # "go to Ken's room and close the door": Ken's door, not the front door
+    w.go(at)
     w.emit(f"{action.verb} {head}")
 
 
