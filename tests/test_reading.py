@@ -2720,3 +2720,34 @@ def test_the_door_where_the_robot_went_is_that_room_s_door(planner: Planner,
         "/home/2f/ken-room", "@user@"]
     assert _skills(planner, "close the door") == [
         "go_to:/eng2/7f/room73B2-door-front", "close:the door"]
+
+
+def _said(plan_calls: list[str]) -> list[str]:
+    return [c.split(":", 1)[1] for c in plan_calls if c.startswith("say:")]
+
+
+def test_a_message_taken_back_as_a_joke_is_not_said(planner: Planner) -> None:
+    skills = _skills(planner, "tell Nakanishi the printer is jammed, jk, just say lunch is here")
+    assert skills == ["go_to:/eng2/7f/room73B1-nakanishi", "find_person:Nakanishi",
+                      "say:lunch is here"]
+    with pytest.raises(PlanError, match="'jk'"):
+        planner.plan("tell Inoue the lab is on fire jk")
+
+
+def test_thanks_that_is_the_whole_message_is_said_to_each_hearer(planner: Planner) -> None:
+    skills = _skills(planner, "tell Inaba and Inoue thank you")
+    assert [s for s in skills if s.startswith("find_person")] == [
+        "find_person:Inaba", "find_person:Inoue"]
+    assert _said(skills) == ["thank you", "thank you"]
+    assert _said(_skills(planner, "tell Inoue the meeting is at 3 please")) == [
+        "the meeting is at 3"]
+    with pytest.raises(PlanError):
+        planner.plan("tell Inaba and Inoue")
+
+
+def test_whoever_is_there_is_told_where_the_robot_went(planner: Planner) -> None:
+    skills = _skills(planner, "Go to 31A and tell whoever is there that the room is booked at 3.")
+    assert skills == ["go_to:/eng2/3f/room-31A-center", "find_person:person",
+                      "say:the room is booked at 3"]
+    with pytest.raises(PlanError):
+        planner.plan("tell whoever is there that lunch is ready")

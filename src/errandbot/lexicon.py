@@ -227,6 +227,17 @@ MESSAGE_ENDINGS = re.compile(r"(?:^|(?<!\bsaid)(?<!\bsays)(?<!\bsay)[,\s]+)(?:pl
                              r"can you)$", re.IGNORECASE)
 """How a request to pass a message on ends: politeness only, never "now" or "okay", which
 may end the message ("tell Ken the meeting is now")."""
+_ONLY_HEARERS = re.compile(
+    r"^(?:(?:please|could you|can you|would you)\s+)*(?:tell|say|ask|remind)(?:\s+(?:to\s+)?"
+    r"(?:(?:(?-i:[A-Z])[\w'-]*|him|her|them|everyone|everybody|all|(?:the|my|our)\s+\w+)"
+    r"(?:\s*,\s*|\s+and\s+)?)+)?$", re.IGNORECASE)
+
+
+def message_without_ending(text: str) -> str:
+    """``text``, a clause passing a message on, without its polite ending, unless that ending
+    is the whole message ("tell Inaba and Inoue thank you")."""
+    shorter = MESSAGE_ENDINGS.sub("", text).strip(" ,")
+    return text if _ONLY_HEARERS.fullmatch(shorter) else shorter
 
 CHATTER = re.compile(
     r"^(?:(?:good )?(?:morning|afternoon|evening)|hi|hiya|heya|hello|hey|hey there|hey robot|"

@@ -176,7 +176,10 @@ def split(instruction: str) -> list[str]:
                     out.append(f"{last[1]} {part}")
                 elif last is not None and last[0] == "tell" and sep.strip() and \
                         part == clean and not re.search(r"you|then|after", sep, re.I):
-                    out[-1] = f"{out[-1]}{sep.rstrip()} {part}"  # a message goes on as said
+                    # a message goes on as said, its last words its own where they are all of
+                    # it ("tell Inaba and Inoue thank you")
+                    out[-1] = lexicon.message_without_ending(
+                        f"{out[-1]}{sep.rstrip()} {_POLITE.sub('', piece.strip())}")
                 else:
                     out[-1] = f"{out[-1]} and {part}"
             else:
@@ -237,7 +240,7 @@ def polite(text: str) -> str:
         prev = text
         text = _POLITE.sub("", text).strip()
         if lexicon.MESSAGE_OPENER.match(text):  # "tell Ken the meeting is now": the message's
-            text = lexicon.MESSAGE_ENDINGS.sub("", text).strip()
+            text = lexicon.message_without_ending(text)
         else:
             text = _TRAILING.sub("", text).strip()
     return text

@@ -635,9 +635,9 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if said_to is not None:  # "say to Nakanishi that the printer is broken": told, as tell
         verb, rest = "tell", f"{said_to['who']} that {said_to['msg']}"
     alone = rest.strip(" ,.!?")
-    if verb.lower() in {"tell", "ask", "remind"} and re.fullmatch(
+    if verb.lower() in {"tell", "ask", "remind"} and all(re.fullmatch(
             r"(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?[\w'-]+|(?:my|the) [\w'-]+",
-            alone) and _hearer(w, alone):
+            who) and _hearer(w, who) for who in re.split(r"\s*,\s*(?:and\s+)?|\s+and\s+", alone)):
         raise Unparsed("whom to tell, with nothing to tell them")  # "..., then tell Inaba"
     # "tell Inoue myself that ...": who would have told, not what
     rest = re.sub(r"^(?P<who>\S+(?:\s+\S+)?)\s+(?:myself|ourselves)\b", r"\g<who>", rest)
@@ -650,6 +650,17 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                        r"(?:who is\s+|sitting\s+|standing\s+)?(?:at|in|by)\s+(?P<room>.+?)\s+"
                        r"(?:that\s+(?P<msg>.+)|(?P<how>to|if|whether)\s+(?P<tail>.+))$", rest,
                        re.IGNORECASE) if verb.lower() in {"tell", "ask"} else None
+    present = re.match(r"^(?P<who>whoever(?:'s|\s+is)|everyone|everybody|anyone|anybody|all|"
+                       r"the (?:person|people|one|ones))\s+(?:(?:who\s+(?:is|are)\s+)?(?:there|"
+                       r"here|in there|around))\s+(?:that\s+)?(?P<msg>\S.*)$", rest,
+                       re.IGNORECASE) if verb.lower() == "tell" else None
+    if present is not None:  # "go to 31A and tell whoever is there that ...": there, now
+        if w.state.here is None:
+            raise Unparsed("'there' with no place said before")
+        if not re.match(r"every|all|the people|the ones", present["who"], re.IGNORECASE):
+            w.find_person("person")
+        w.emit(f"{w.verb('say').verb} {_from_sender(present['msg'])}")
+        return
     if someone is not None and someone["how"]:
         # "ask the person at the front door to wait in the hallway": there, then asked
         w.go(someone["room"])

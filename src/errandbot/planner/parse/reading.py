@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from errandbot import lexicon
 from errandbot.planner.base import NotDone
 from errandbot.planner.parse.clauses import _CONTEXT, mask_quotes, unmask, verb_of
+from errandbot.planner.parse.handlers import _TOLD
 from errandbot.template import USER_VARIABLE, VARIABLE, variables_in
 
 Kinds = Callable[[str], "str | None"]
@@ -316,6 +317,12 @@ _BUT_FIRST = re.compile(
     r"beforehand|before you do(?:\s+that|\s+so)?)\s*,?\s+(?P<sub>[^.!?;]+)(?P<end>[.!?;]|$)",
     re.IGNORECASE)
 """A step said after the ones it must come before ("go to the dock, but first tell Inoue hi")."""
+_KIDDING = re.compile(
+    r"(?<![\w'])(?P<verb>tell|ask)\s+(?P<rest>[^.!?;]+?),?\s+(?:lol\s+)?(?:jk|j/k|just kidding|"
+    r"kidding)[,.!]?\s+(?:(?:no|and|but|then),?\s+)?(?:just|only|instead)\s+(?:say|tell "
+    r"(?:him|her|them))\s+(?P<new>[^.!?;]+)", re.IGNORECASE)
+"""A message taken back for another ("tell Ken the telly is broken, jk, just say hi")."""
+_JOKE = re.compile(r"(?<![\w'/])(?:jk|j/k|just kidding|only kidding)(?![\w'/])", re.IGNORECASE)
 _VOCATIVE = re.compile(r"^(?P<name>[A-Za-z][\w'-]*)\s*,?\s+(?P<rest>.+)$")
 _I_AM_AT = re.compile(
     r"^(?:i(?:'m| am)|im|i(?:'ll| will) be|i'?m going to be)\s+(?:now\s+|still\s+|just\s+|over\s+)?"
@@ -481,9 +488,8 @@ def _strip_polite(text: str) -> str:
     while prev != text:
         prev = text
         text = lexicon.POLITE_OPENERS.sub("", text).strip(" ,")
-        endings = lexicon.MESSAGE_ENDINGS if lexicon.MESSAGE_OPENER.match(text) else \
-            lexicon.POLITE_ENDINGS
-        text = endings.sub("", text).strip(" ,")
+        text = lexicon.message_without_ending(text) if lexicon.MESSAGE_OPENER.match(text) \
+            else lexicon.POLITE_ENDINGS.sub("", text).strip(" ,")
     return _base_form(text)
 
 
@@ -1567,6 +1573,15 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         plain = (f"{plain[: said_first.start()]}{said_first['sub'].strip()}, then "
                  f"{said_first['main'].strip()}{said_first['end']}{plain[said_first.end():]}")
         reading.changed = True
+    for kidding in reversed(list(_KIDDING.finditer(plain))):
+        told = _TOLD.match(kidding["rest"])
+        if told is None:
+            continue
+        plain = (f"{plain[: kidding.start()]}tell {told['who']} {kidding['new'].strip()}"
+                 f"{plain[kidding.end():]}")
+        reading.changed = True
+    if _JOKE.search(plain):
+        reading.unclear.append(_JOKE.search(plain).group(0))  # a joke: which part is meant?
     for avoided in reversed(list(_AVOID.finditer(plain))):
         if _in_a_message(plain, avoided.start()):
             continue
