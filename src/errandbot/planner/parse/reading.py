@@ -1580,8 +1580,9 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         plain = (f"{plain[: kidding.start()]}tell {told['who']} {kidding['new'].strip()}"
                  f"{plain[kidding.end():]}")
         reading.changed = True
-    if _JOKE.search(plain):
-        reading.unclear.append(_JOKE.search(plain).group(0))  # a joke: which part is meant?
+    joke = _JOKE.search(plain)
+    if joke is not None:
+        reading.unclear.append(joke.group(0))  # a joke: which part is meant?
     for avoided in reversed(list(_AVOID.finditer(plain))):
         if _in_a_message(plain, avoided.start()):
             continue
