@@ -129,6 +129,9 @@ def test_price_helpers() -> None:
         "¥300",
     ]
     assert find_prices("Yoghurt 2 cups") == []
+    # a yen sign the OCR read as Y before a price with a thousands comma, read with its name
+    assert [p for *_, p in find_prices("Y1,090 Ham and Cheese")] == ["¥1,090"]
+    assert find_prices("Y1 Cola") == []
     assert wants_prices(FOOD_PROMPT) and not wants_prices(DRINK_PROMPT)
 
 
