@@ -2751,3 +2751,22 @@ def test_whoever_is_there_is_told_where_the_robot_went(planner: Planner) -> None
                       "say:the room is booked at 3"]
     with pytest.raises(PlanError):
         planner.plan("tell whoever is there that lunch is ready")
+
+
+def test_quoted_words_said_in_a_place_are_said_there(planner: Planner) -> None:
+    assert _skills(planner, 'Say "lunch is ready" in the 3F kitchen.') == [
+        "go_to:/eng2/3f/small-kitchen", "say:lunch is ready"]
+    assert _skills(planner, "say the key is in the lab") == ["say:the key is in the lab"]
+
+
+def test_a_look_says_what_it_looks_at(planner: Planner, home: Planner) -> None:
+    """Not "observe(what's)", "observe(who is)", "observe(it's on)", "observe(Mum's)"."""
+    assert _skills(home, "find out what's on the coffee table") == [
+        "go_to:/home/1f/coffee-table", "observe:coffee table"]
+    assert _skills(home, "Go see if Mum's in the garden") == [
+        "go_to:/home/1f/garden", "find_person:Mum"]
+    assert _skills(planner, "Observe who is at the TV")[-1] == "observe:who is at the TV"
+    assert _skills(planner, "go to the printer and check if it's on")[-1] == \
+        "observe:printer is on"
+    with pytest.raises(PlanError):
+        planner.plan("check if it's on")

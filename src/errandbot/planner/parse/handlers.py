@@ -113,6 +113,10 @@ def clause_steps(w: Writer, text: str) -> None:
         return  # "take it to Inaba and hand it to him": the hand-over just written, said again
     if concept == "tell" and _HOW_MANY.match(low_rest):
         concept = c.concept = "count"
+    if concept == "find" and re.match(r"out\s+(?:what|who|which|where|whether|if|how)\b",
+                                      low_rest):
+        rest = rest[4:]  # "find out what's on the coffee table": a look, not a search
+        concept, c = "observe", Clause("observe", verb, rest, w.places)
     handler = HANDLERS.get(concept)
     if handler is None:
         raise Unparsed(f"no rule for {concept}")
@@ -859,10 +863,15 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         raise Unparsed("told to no one the rules can name")  # not said to the air
     said_at = re.match(r"^(?P<say>.+?)\s+(?:in|at)\s+(?P<place>(?:the|room)\s.+)$",
                        mask_quotes(rest), re.IGNORECASE)
-    if said_at is not None and not re.search(r"\b(?:is|are|was|were|will|be|'s|'re)\b|'s\b",
-                                             said_at["say"], re.IGNORECASE):
-        w.go(unmask(said_at["place"]))  # 'say "hello everyone" in the lab': there
-        w.emit(f"{w.verb('say').verb} {unmask(said_at['say'])}")
+    all_quoted = said_at is not None and re.fullmatch(r"[\"\u201c][^\"\u201d]+[\"\u201d]",
+                                                  unmask(said_at["say"]).strip()) is not None
+    if said_at is not None and (all_quoted or not re.search(
+            r"\b(?:is|are|was|were|will|be|'s|'re)\b|'s\b", said_at["say"], re.IGNORECASE)):
+        # 'say "hello everyone" in the lab', 'say "lunch is ready" in the 3F kitchen': there
+        # (unquoted, "say the key is in the lab" is one message)
+        w.go(unmask(said_at["place"]))
+        spoken = unmask(said_at["say"]).strip()
+        w.emit(f"{w.verb('say').verb} {spoken[1:-1] if all_quoted else spoken}")
         return
     w.emit(f"{w.verb('say').verb} {rest}")
 
@@ -1089,8 +1098,21 @@ def _observe(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if re.fullmatch(r"(?:what|which)(?:'s|\u2019s| is| are)?(?: there)?", head, re.I) and \
             where is not None:
         head = where.text  # "check what's in the fridge": a look at the fridge
+    if re.fullmatch(r"who(?:'s|\u2019s| is| are)?(?: there)?", head, re.I) and where is not None:
+        head = f"{head} {where.prep} {where.text}".replace("  ", " ")  # who is at the TV
     if not head:
         raise Unparsed("nothing to observe")
+    whose = re.fullmatch(r"(?P<name>(?-i:[A-Z])[\w-]+)(?:'s|\u2019s| is)", head)
+    if whose is not None and lexicon.person_key(whose["name"]) in w.request.people:
+        w.go(where.text if where else None)  # "see if Mum's in the garden": looked for there
+        w.find_person(whose["name"])
+        return
+    it = re.match(r"(?:it's|it\u2019s|it is|it was)\s", head, re.I)
+    if it is not None:  # "go to the printer and check if it's on": the printer is
+        meant = w.state.holding or w.state.found or (None if where else w.state.here)
+        if meant is None:
+            raise Unparsed("'it' with nothing said before")
+        head = f"{meant} is {head[it.end():]}"
     if where is not None and _door_here(w, where.text):
         where = None  # "go to 31A and see if the door is open": 31A's door
     w.go(where.text if where else None)
