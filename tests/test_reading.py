@@ -2770,3 +2770,13 @@ def test_a_look_says_what_it_looks_at(planner: Planner, home: Planner) -> None:
         "observe:printer is on"
     with pytest.raises(PlanError):
         planner.plan("check if it's on")
+
+
+@pytest.mark.parametrize("text", ["Guide Grandma to her armchair", "Take Ken to his room",
+                                  "Follow Grandma to her chair."])
+def test_a_person_led_to_their_own_place_is_not_looked_for_there(home: Planner,
+                                                                 text: str) -> None:
+    with pytest.raises(PlanError):
+        home.plan(text)
+    assert _skills(home, "find Ken in the garden and take him to his room") == [
+        "go_to:/home/1f/garden", "find_person:Ken", "guide:/home/2f/ken-room"]

@@ -177,7 +177,7 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
         if src is None and onward is not None and onward is not dest:
             src, where = dest, onward.text  # "the visitor waiting at the door to Inoue's desk"
         w.go(src.text if src else None)
-        w.find_person(head)
+        _find_to_lead(w, head, where)
         w.emit(f"{w.verb('guide').verb} them to {where}")
         w.guided(where)
         return
@@ -1005,6 +1005,18 @@ def _find(w: Writer, c: Clause, verb: str, rest: str) -> None:
     w.state.found = thing
 
 
+def _find_to_lead(w: Writer, who: str, dest: str | None) -> None:
+    """Find ``who`` to lead or follow them to ``dest``; refused where they would be looked
+    for at their own place, which is where they are to be taken ("guide Grandma to her
+    armchair": she is not there yet)."""
+    went = len(w.state.steps)
+    w.find_person(who)
+    sought_home = any(step.startswith(f"{w.verb('go').verb} ") for step in w.state.steps[went:])
+    if sought_home and dest is not None and re.match(
+            rf"(?:his|her|their|{re.escape(who)}(?:'s|\u2019s))\s", dest, re.IGNORECASE):
+        raise Unparsed("a person taken to their own place, looked for there")
+
+
 def _accompany(w: Writer, c: Clause, verb: str, rest: str) -> None:
     """Follow or guide a person."""
     concept = c.concept
@@ -1020,7 +1032,7 @@ def _accompany(w: Writer, c: Clause, verb: str, rest: str) -> None:
         raise Unparsed("a pronoun for nobody")  # "guide him to 73B2": whoever is in front?
     w.go(src.text if src else None)
     if who is not None and not (who.lower() in _PERSON_PRONOUNS and w.state.person is None):
-        w.find_person(who)
+        _find_to_lead(w, who, dest.text if dest else None)
     action = w.verb(concept)
     tail = f" to {dest.text}" if dest else ""
     if who is None:
