@@ -2780,3 +2780,17 @@ def test_a_person_led_to_their_own_place_is_not_looked_for_there(home: Planner,
         home.plan(text)
     assert _skills(home, "find Ken in the garden and take him to his room") == [
         "go_to:/home/1f/garden", "find_person:Ken", "guide:/home/2f/ken-room"]
+
+
+def test_a_kind_left_out_is_named_and_a_source_left_out_is_not_gone_to(
+        planner: Planner, home: Planner) -> None:
+    plan = planner.plan("bring me the snack from the counter but not the big one")
+    assert [n.text for n in plan.not_done] == ["not the big one"]
+    plan = home.plan("Bring me the biscuits from the pantry, but not the chocolate ones.")
+    assert [n.text for n in plan.not_done] == ["not the chocolate ones"]
+    for text in ["bring me chocolate but not from the pantry",
+                 "bring me chocolate, not from the pantry"]:
+        with pytest.raises(PlanError):  # the pantry is where chocolate is kept
+            home.plan(text)
+    assert _skills(home, "bring me the juice from the fridge, not from the pantry")[0] == \
+        "go_to:/home/1f/fridge"

@@ -249,6 +249,7 @@ class Planner:
             steps = self.backend.plan_steps(request)
             calls, reasons = self.check(doable, variables, steps, correction,
                                         getattr(self.backend, "last_source", "model") != "rules")
+            reasons += self._avoided_visits(reading.avoided, calls)
             if not reasons:
                 steps, calls = _without_repeated_moves(steps, calls, self.world.user_place)
                 return Plan(instruction.strip(), steps, calls, variables, attempts=attempt,
@@ -260,6 +261,20 @@ class Planner:
             f"no valid plan for {instruction.strip()!r} after {repairs + 1} attempts: "
             + "; ".join(reasons)
         )
+
+    def _avoided_visits(self, avoided: list[str], calls: list[Call]) -> list[str]:
+        """Why the plan is wrong where it goes to a place the errand said the thing is not to
+        come from ("bring me chocolate, not from the pantry")."""
+        reasons = []
+        for said in avoided:
+            try:
+                symbol = self.world.resolve(said).symbol
+            except InputError:
+                continue
+            if any(c.skill == "go_to" and c.args.get("place") == symbol for c in calls):
+                reasons.append(f"the plan goes to {said}, which the errand says not to take it "
+                               "from")
+        return reasons
 
     def _vocabulary(self) -> tuple[frozenset[str], frozenset[str]]:
         """The words typing slips are corrected towards, and the world's own among them

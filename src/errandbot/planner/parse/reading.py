@@ -153,6 +153,32 @@ _WANT_THING = re.compile(
 )
 _INSTEAD_OF = re.compile(r"\s*,?\s*\b(?:instead of|rather than|and not|but not)\s+"
                          r"(?P<gone>.+?)(?=$|,)", re.IGNORECASE)
+_RESTRICTION = re.compile(
+    r"(?P<where>(?:from|out of)\s+.+)|(?:the|any|those|these|that|this)?\s*"
+    r"(?:[\w'-]+\s+){0,2}ones?", re.IGNORECASE)
+"""What a "but not" leaves out that is a kind of the thing asked for ("the big one", "the
+chocolate ones") or where it is not to come from ("from the pantry"; "not on the table" may
+be where it goes), not another thing."""
+
+_FETCHES = frozenset({"bring", "take", "fetch", "get", "pick", "deliver"})
+"""Concepts whose thing comes from somewhere ("not from the pantry" says where not)."""
+
+
+def _a_place_left_out(text: str, kinds: Kinds | None) -> bool:
+    """Whether ``text``, said after "not", is where the thing is not to come from: a known
+    place ("from the pantry"; "in a glass" is how it comes)."""
+    restricted = _RESTRICTION.fullmatch(text.strip())
+    return restricted is not None and bool(restricted["where"]) and kinds is not None and \
+        not re.search(r",|\s(?:but|and)\s", text) and \
+        kinds(re.sub(r"^\S+(?:\s+of)?\s+", "", restricted["where"])) == "place"
+
+
+def _kind_left_out(text: str) -> bool:
+    """Whether ``text``, said after "not", is a kind of the thing asked for ("the big one")."""
+    restricted = _RESTRICTION.fullmatch(text.strip())
+    return restricted is not None and not restricted["where"]
+
+
 _FIRST_PERSON = re.compile(
     r"^(?:i|we|you)(?:'ll| will| can| could| should|'d| would)?"
     r"(?:\s+(?:usually|always|normally|often|first|then|just|now))?\s+(?P<rest>.+)$",
@@ -469,6 +495,9 @@ class Reading:
     """Where the person says they are now ("I'm on the sofa"), as said."""
     people_at: dict[str, str] = field(default_factory=dict)
     """Where the person says others are ("he's at his desk"), by name (lower case)."""
+    avoided: list[str] = field(default_factory=list)
+    """Places the person said a thing is not to come from ("not from the pantry"): a plan that
+    goes there for it is refused."""
     unclear: list[str] = field(default_factory=list)
     """Corrections the reading cannot apply ("no, not that one, the other one" with no other
     one): the errand is refused, as a plan could do what the person took back."""
@@ -2184,8 +2213,14 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             released += variables_in(gone.group("gone"))
             text = (text[: gone.start()] + text[gone.end():]).strip(" ,")
             reading.changed = True
-            if _open_choice(text) and re.match(r"\s*,?\s*but not", gone.group(0), re.I):
-                # "a drink from the fridge but not coffee": which drink is left to the robot
+            if _a_place_left_out(gone.group("gone"), kinds) and \
+                    (verb_of(text) or ("",))[0] in _FETCHES:
+                reading.avoided.append(re.sub(r"^(?:from|out of)\s+", "", gone.group("gone"),
+                                              flags=re.IGNORECASE))  # where else, then?
+            elif _kind_left_out(gone.group("gone")) or (_open_choice(text) and re.match(
+                    r"\s*,?\s*but not", gone.group(0), re.I)):
+                # "a drink from the fridge but not coffee": which drink is left to the robot;
+                # "the snack from the counter but not the big one": which snack, too
                 reading.not_done.append(NotDone(f"not {gone.group('gone')}", _NOT_CHECKED))
         if text.lower() in _HOLD_ON and i < len(pieces) and (
                 lexicon.CORRECTION.match(pieces[i]) or lexicon.NEGATION.match(pieces[i]) or
@@ -2212,7 +2247,14 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             kept[-1] = kept[-1][: at.start()] + new_part + kept[-1][at.end():]
             negated_last = False
             continue
-        if re.match(r"^not\s", text, re.IGNORECASE) and kept and _open_choice(kept[-1]) and \
+        if re.match(r"^not\s", text, re.IGNORECASE) and kept and \
+                _a_place_left_out(text[4:], kinds) and (verb_of(kept[-1]) or ("",))[0] in _FETCHES:
+            # "bring me chocolate, not from the pantry": anywhere the plan gets it but there
+            reading.avoided.append(re.sub(r"^not\s+(?:from|out of)\s+", "", text, flags=re.I))
+            reading.changed = True
+            continue
+        if re.match(r"^not\s", text, re.IGNORECASE) and kept and (
+                _open_choice(kept[-1]) or _kind_left_out(text[4:])) and \
                 verb_of(text[4:]) is None and (i == len(pieces) or _opens_clause(pieces[i])):
             # "bring me a drink, not a coffee": which drink is left to the robot
             reading.not_done.append(NotDone(text, _NOT_CHECKED))
