@@ -2703,12 +2703,11 @@ def test_a_door_named_by_what_it_closes_is_that_place(planner: Planner, text: st
     assert _skills(planner, text) == ["go_to:/eng2/7f/room73B2-fridge-front", "close:the fridge"]
 
 
-def test_a_thing_to_close_at_no_known_place_is_not_closed_where_the_robot_stands(
+def test_a_thing_to_close_naming_a_place_it_does_not_read_is_refused(
         planner: Planner) -> None:
     with pytest.raises(PlanError):
         planner.plan("close the fridge door pls someone left it open")
-    with pytest.raises(PlanError):
-        planner.plan("close the window")
+    assert _skills(planner, "close the window") == ["close:the window"]  # where it is
 
 
 def test_the_door_where_the_robot_went_is_that_room_s_door(planner: Planner,
@@ -2794,3 +2793,12 @@ def test_a_kind_left_out_is_named_and_a_source_left_out_is_not_gone_to(
             home.plan(text)
     assert _skills(home, "bring me the juice from the fridge, not from the pantry")[0] == \
         "go_to:/home/1f/fridge"
+
+
+def test_a_plan_that_buys_what_the_person_said_not_to_buy_is_refused(planner: Planner) -> None:
+    with pytest.raises(PlanError, match="buys"):
+        planner.plan("go fetch the lunch set from the lunch set shelf, don't buy it, just pick "
+                     "it up")
+    assert [c.skill for c in planner.plan(
+        "get me a sandwich from the Subway, don't buy anything else").calls][:2] == [
+        "go_to", "buy"]

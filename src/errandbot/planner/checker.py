@@ -250,6 +250,8 @@ class Planner:
             calls, reasons = self.check(doable, variables, steps, correction,
                                         getattr(self.backend, "last_source", "model") != "rules")
             reasons += self._avoided_visits(reading.avoided, calls)
+            if reading.no_buying and any(c.skill == "buy" for c in calls):
+                reasons.append("the plan buys, which the errand says not to do")
             if not reasons:
                 steps, calls = _without_repeated_moves(steps, calls, self.world.user_place)
                 return Plan(instruction.strip(), steps, calls, variables, attempts=attempt,

@@ -1201,8 +1201,11 @@ def _open_close(w: Writer, c: Clause, verb: str, rest: str) -> None:
         spans = find_places(whose, w.places)
         if len(spans) == 1 and norm(spans[0].text) == norm(whose):
             head = at = spans[0].text
-    if at is None and w.state.here is None:
-        raise Unparsed(f"where {head!r} is")  # not wherever the robot happens to stand
+    if at is None and any(re.search(rf"(?<![\w@]){re.escape(strip_det(p))}(?![\w@])", head, re.I)
+                          for p in w.places if strip_det(p)):
+        # "close the fridge door pls someone left it open": a place named but not read, not
+        # closed wherever the robot happens to stand
+        raise Unparsed(f"a place in {head!r} not read")
     if _door_here(w, at):
         at = None  # "go to Ken's room and close the door": Ken's door, not the front door
     w.go(at)

@@ -498,6 +498,8 @@ class Reading:
     avoided: list[str] = field(default_factory=list)
     """Places the person said a thing is not to come from ("not from the pantry"): a plan that
     goes there for it is refused."""
+    no_buying: bool = False
+    """Whether the person said not to buy ("don't buy it, just pick it up")."""
     unclear: list[str] = field(default_factory=list)
     """Corrections the reading cannot apply ("no, not that one, the other one" with no other
     one): the errand is refused, as a plan could do what the person took back."""
@@ -2266,6 +2268,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             released += variables_in(text)
             reading.changed = True
             negated_last = True
+            if re.match(r"^(?:don't|dont|do not|never|no need to)\s+(?:buy|pay(?:\s+for)?|"
+                        r"purchase)\s+(?:it|them|that|this|one|anything)(?:\s+(?:there|here))?$",
+                        text, re.IGNORECASE):
+                reading.no_buying = True  # "don't buy it, just pick it up": a plan that buys
+                # is refused ("don't buy milk, get me the paper" buys the paper)
             continue
         but = _NOT_BUT.match(text)
         if but is not None and verb_of(but.group("verb")) is not None:
