@@ -2802,3 +2802,14 @@ def test_a_plan_that_buys_what_the_person_said_not_to_buy_is_refused(planner: Pl
     assert [c.skill for c in planner.plan(
         "get me a sandwich from the Subway, don't buy anything else").calls][:2] == [
         "go_to", "buy"]
+
+
+@pytest.mark.parametrize("text", [
+    "take the box from the TV desk to Kurotobi's desk, he's not there today",
+    "bring the mug from the sink to Kurotobi's desk, not to Kurotobi himself",
+])
+def test_a_thing_for_someone_away_is_left_at_their_desk(planner: Planner, text: str) -> None:
+    skills = _skills(planner, text)
+    assert skills[-2:] == ["go_to:/eng2/7f/room73B1-kurotobi", "place:"]
+    assert _skills(planner, "take the box from the TV desk to Kurotobi's desk")[-2:] == [
+        "find_person:Kurotobi", "pass:"]

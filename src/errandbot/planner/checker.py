@@ -241,6 +241,7 @@ class Planner:
             stock=stocked(self.world),
             sold=sold(self.world),
             user_place=reading.user_at,
+            absent=list(reading.absent),
         )
         rejected: list[list[str]] = []
         reasons: list[str] = []

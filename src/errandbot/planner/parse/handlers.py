@@ -575,7 +575,8 @@ def _pick_and_pass(w: Writer, c: Clause, concept: str, verb: str, head: str, src
         owner = _THEIR_ROOM.match(dest.text)
         if owner is not None and dest.prep == "to" and concept in {"bring", "take"} and \
                 verb.lower() in {"bring", "take", "carry", "run", "fetch"} and \
-                is_person(owner.group("who"), w.places):
+                is_person(owner.group("who"), w.places) and \
+                lexicon.person_key(owner.group("who")) not in w.request.absent:
             w.hand(owner.group("who"), dest.text)  # "take it up to Ken's room": to Ken, there
             return
         w.hand(dest.text, None)
