@@ -56,8 +56,8 @@ class PlanRequest:
     """Where the people the instruction names usually are: a person's name (lower case, no
     title) to the name of their place, which is also among ``places``."""
     absent: list[str] = field(default_factory=list)
-    """People (lower case) said to be away, or not to be handed the thing: a thing brought to
-    their desk is left there."""
+    """People (lower case) not to be handed the thing ("not to Inoue herself"): a thing
+    brought to their desk is left there."""
 
     def retrieved(self) -> list[tuple[str, list[str]]]:
         """The retrieved examples, fetched from ``example_source`` on first use: a plan the

@@ -216,7 +216,8 @@ _SOMEONE_IS = re.compile(
 """Where a person is, said before what to do with them ("someone's at the door - greet them")."""
 _ABSENT = re.compile(
     r"^(?:he|she|they|(?-i:[A-Z])[\w-]+)(?:'s|\s+is|\s+are|'re)\s+(?:not\s+(?:there|in|here|around|"
-    r"at\s+(?:his|her|their)\s+desk)|out|away)(?:,?\s*(?:so\s+)?(?:just\s+)?(?P<leave>leave it"
+    r"at\s+(?:his|her|their)\s+desk)|out|away)(?:\s+(?:today|now|right now|this week|at the "
+    r"moment))?(?:,?\s*(?:so\s+)?(?:just\s+)?(?P<leave>leave it"
     r"(?:\s+there|\s+on\s+(?:the|his|her|their)\s+desk)?))?$", re.IGNORECASE)
 """Whom a thing is for is away ("she's not there, so just leave it")."""
 _BOTH_ARE = re.compile(r"^(?P<a>(?-i:[A-Z])[\w-]+) and (?P<b>(?-i:[A-Z])[\w-]+) are\s+"
@@ -352,12 +353,6 @@ _NOT_IN_PERSON = re.compile(
     r"\bnot\s+(?:to\s+)?(?P<who>(?-i:[A-Z])[\w-]+)\s+(?:himself|herself|themselves|in person|"
     r"personally|directly)(?=$|[,.!;])", re.IGNORECASE)
 """A thing brought to someone's place but not handed to them ("..., not to Inoue herself")."""
-_AWAY = re.compile(
-    r"(?:^|[,.;!]\s*|\s(?:as|since|because)\s+)(?P<who>(?-i:[A-Z])[\w-]+|he|she|they)\s*"
-    r"(?:(?:'s|\u2019s|\s+is|\s+are|'re)\s+(?:not\s+(?:there|in|around|at (?:his|her|their) "
-    r"desk)|away|out|off)|\s+(?:isn't|isn\u2019t|aren't)\s+(?:there|in|around))"
-    r"(?:\s+(?:today|now|right now|this week|at the moment))?(?=$|[,.!;])", re.IGNORECASE)
-"""Someone said to be away ("he's not there today", "Inoue is out"): not handed things."""
 _JOKE = re.compile(r"(?<![\w'/])(?:jk|j/k|just kidding|only kidding)(?![\w'/])", re.IGNORECASE)
 _VOCATIVE = re.compile(r"^(?P<name>[A-Za-z][\w'-]*)\s*,?\s+(?P<rest>.+)$")
 _I_AM_AT = re.compile(
@@ -509,8 +504,8 @@ class Reading:
     """Places the person said a thing is not to come from ("not from the pantry"): a plan that
     goes there for it is refused."""
     absent: list[str] = field(default_factory=list)
-    """People (lower case) the person said are away from their desk, or not to be handed the
-    thing ("he's not there today", "not to Inoue herself"): it is left at their place."""
+    """People (lower case) the person said are not to be handed the thing ("not to Inoue
+    herself"): it is left at their place."""
     no_buying: bool = False
     """Whether the person said not to buy ("don't buy it, just pick it up")."""
     unclear: list[str] = field(default_factory=list)
@@ -1624,15 +1619,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         plain = (f"{plain[: kidding.start()]}tell {told['who']} {kidding['new'].strip()}"
                  f"{plain[kidding.end():]}")
         reading.changed = True
-    for gone in list(_NOT_IN_PERSON.finditer(plain)) + list(_AWAY.finditer(plain)):
-        who = gone["who"]
-        if who.lower() in {"he", "she", "they"}:  # the last person named before it
-            before = [m.group(0) for m in re.finditer(r"(?-i:[A-Z])[\w-]+", plain[:gone.start()])
-                      if kinds is not None and kinds(m.group(0)) == "person"]
-            if not before:
-                continue
-            who = before[-1]
-        reading.absent.append(lexicon.person_key(who))
+    for in_person in _NOT_IN_PERSON.finditer(plain):
+        reading.absent.append(lexicon.person_key(in_person["who"]))
     joke = _JOKE.search(plain)
     if joke is not None:
         reading.unclear.append(joke.group(0))  # a joke: which part is meant?
