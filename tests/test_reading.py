@@ -2813,3 +2813,11 @@ def test_a_thing_not_for_the_desk_s_owner_in_person_is_left_at_their_desk(
         planner.plan("take the box from the TV desk to Kurotobi's desk, he's not there today")
     assert _skills(planner, "take the box from the TV desk to Kurotobi's desk")[-2:] == [
         "find_person:Kurotobi", "pass:"]
+
+
+def test_someone_met_where_a_condition_says_they_will_be(planner: Planner) -> None:
+    """The waiting is listed as not done; the meeting is where the person was said to come."""
+    plan = planner.plan("When Inaba arrives at the 7F elevator hall, greet him.")
+    assert [n.text for n in plan.not_done] == ["When Inaba arrives at the 7F elevator hall"]
+    assert [f"{c.skill}:{','.join(c.args.values())}" for c in plan.calls][:2] == [
+        "go_to:/eng2/7f/elevator-outside", "find_person:Inaba"]

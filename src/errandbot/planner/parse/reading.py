@@ -353,6 +353,12 @@ _NOT_IN_PERSON = re.compile(
     r"\bnot\s+(?:to\s+)?(?P<who>(?-i:[A-Z])[\w-]+)\s+(?:himself|herself|themselves|in person|"
     r"personally|directly)(?=$|[,.!;])", re.IGNORECASE)
 """A thing brought to someone's place but not handed to them ("..., not to Inoue herself")."""
+_ARRIVES = re.compile(
+    r"^(?:when|once|as soon as|after|if|whenever)\s+(?P<who>(?:the|my|our)\s+[\w-]+|"
+    r"(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?(?-i:[A-Z])[\w-]+)\s+(?:arrives?|"
+    r"gets?|comes?|turns? up|shows? up|is|appears?)\s+(?:(?:back|here|down|up)\s+)?"
+    r"(?:at|in|to|by)\s+(?P<place>.+?)[.!]?$", re.IGNORECASE)
+"""A condition saying where someone will be ("when Inaba arrives at the lobby")."""
 _JOKE = re.compile(r"(?<![\w'/])(?:jk|j/k|just kidding|only kidding)(?![\w'/])", re.IGNORECASE)
 _VOCATIVE = re.compile(r"^(?P<name>[A-Za-z][\w'-]*)\s*,?\s+(?P<rest>.+)$")
 _I_AM_AT = re.compile(
@@ -2537,6 +2543,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             action, condition = cond
             reading.not_done.append(NotDone(condition, _CONDITION_REASON))
             reading.changed = True
+            coming = _ARRIVES.match(condition)
+            if coming is not None and (kinds is None or kinds(coming["place"]) == "place"):
+                # "when Inaba arrives at the 7F elevator hall, greet him": met there, not at
+                # his desk (the waiting is what is not done)
+                reading.people_at[lexicon.person_key(coming["who"])] = coming["place"]
             if not action and _FALLBACK.match(condition) and kept and i < len(pieces) and \
                     verb_of(_strip_polite(pieces[i])) is not None:
                 # "get me a croissant; if they're out, get a muffin": a second choice, which
