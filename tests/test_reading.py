@@ -2821,3 +2821,17 @@ def test_someone_met_where_a_condition_says_they_will_be(planner: Planner) -> No
     assert [n.text for n in plan.not_done] == ["When Inaba arrives at the 7F elevator hall"]
     assert [f"{c.skill}:{','.join(c.args.values())}" for c in plan.calls][:2] == [
         "go_to:/eng2/7f/elevator-outside", "find_person:Inaba"]
+
+
+def test_a_group_is_told_in_the_second_person(home: Planner) -> None:
+    def said(text: str) -> list[str]:
+        return [str(c.args["text"]) for c in home.plan(text).calls if c.skill == "say"]
+    assert said("tell the kids to wash their hands") == ["please wash your hands"]
+    assert said("tell the kids they can play outside") == ["you can play outside"]
+    assert said("tell the kids the neighbours want their ball back") == [
+        "the neighbours want their ball back"]  # whose ball: the neighbours', maybe
+
+
+def test_a_question_asked_of_the_person_just_greeted(home: Planner) -> None:
+    assert _skills(home, "Greet Grandma and ask how she's feeling") == [
+        "go_to:/home/1f/armchair", "find_person:Grandma", "greet:", "say:How are you feeling?"]

@@ -273,12 +273,43 @@ _NOT_A_NOUN = frozenset({"to", "for", "at", "in", "on", "with", "from", "and", "
                          "if", "when", "too", "again", "now", "back", "up", "down", "soon"})
 
 
+_GROUP = re.compile(r"(?:the|my|our|your)\s+(?:kids|children|boys|girls|guests|visitors|students|"
+                    r"team|staff|family|twins|grandkids|grandchildren|lads|guys|folks)",
+                    re.IGNORECASE)
+"""A group told something together ("tell the kids ..."): "they" in the message is them."""
+_THEY_YOU = {"they": "you", "them": "you", "their": "your", "theirs": "yours",
+             "themselves": "yourselves", "they're": "you're", "they'll": "you'll",
+             "they'd": "you'd", "they've": "you've"}
+
+
+def _to_group(said: str) -> str:
+    """``said`` to a group: "they", "their", "them" are the group ("tell the kids to wash their
+    hands": "wash your hands"), unless another group the message names may be meant."""
+    words = said.split()
+    out = []
+    for k, word in enumerate(words):
+        core = word.rstrip(",.!?;:")
+        low = core.lower()
+        others = [w for w in words[:k] if re.fullmatch(r"[a-z]{3,}s", w.strip(",.!?").lower())
+                  and w.lower() not in {"is", "was", "has", "does", "this", "us", "yes"}]
+        if low in _THEY_YOU and not others:
+            swapped = _THEY_YOU[low]
+            out.append((swapped.capitalize() if core[:1].isupper() else swapped) +
+                       word[len(core):])
+            continue
+        out.append(word)
+    return " ".join(out)
+
+
 def _to_hearer(said: str, hearers: list[str]) -> str:
     """``said`` as said to its hearer: "tell Inaba he has a visitor" says "you have a visitor",
     "tell Mum Ken broke her vase" "... your vase". A pronoun stays as said where someone else
     the message names may be meant, or where the message is for several people."""
     if len(hearers) == 1:  # "tell Nakanishi the laptop is on his desk", his read as whose
         said = re.sub(rf"\b{re.escape(hearers[0])}(?:'s|\u2019s)(?=\s)", "your", said)
+    if len(hearers) == 1 and _GROUP.fullmatch(hearers[0]) and not re.search(
+            r"\b(?:you|your|yours|yourselves|you're|you'll)\b", said, re.IGNORECASE):
+        return _to_group(said)
     if len(hearers) != 1 or re.search(r"\b(?:you|your|yours|yourself|you're|you'll|you'd|you've)\b",
                                       said, re.IGNORECASE):
         return said  # "tell Inoue that you will bring her lunch": "you" is not Inoue here
@@ -635,6 +666,9 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         raise Unparsed("'tell me' with nothing to tell")  # never "Say me"
     if verb.lower() == "remind" and re.match(r"(?:me|us)\b", rest, re.IGNORECASE):
         raise Unparsed("a reminder for the one who asked, at a time the robot cannot wait for")
+    if verb.lower() == "ask" and w.state.person_here and w.state.person and re.match(
+            r"(?:how|what|when|where|why|which|who|whether|if)\b", rest, re.IGNORECASE):
+        rest = f"{w.state.person} {rest}"  # "greet Grandma and ask how she's feeling": her
     said_to = re.match(r"^to\s+(?P<who>[^,;:\"\u201c]+?)\s+that\s+(?P<msg>\S.*)$", rest,
                        re.IGNORECASE) if verb.lower() in {"say", "speak"} else None
     if said_to is not None:  # "say to Nakanishi that the printer is broken": told, as tell
@@ -809,7 +843,10 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 if described is not None:  # "the man waiting by the 1F elevator": there
                     w.go(person[described.end():])
                     person = " ".join(person.split()[:2])
-                if person.lower() not in _EVERYONE:  # "tell everyone ...": whoever is here
+                if w.state.person_here and w.state.person is not None and \
+                        lexicon.person_key(person) == lexicon.person_key(w.state.person):
+                    pass  # "greet Grandma and ask how she's feeling": she was just found
+                elif person.lower() not in _EVERYONE:  # "tell everyone ...": whoever is here
                     w.find_person(person)
                 elif not w.state.steps or not w.state.steps[-1].startswith(w.verb("go").verb):
                     raise Unparsed("everyone, with nowhere said")  # not said to the air
