@@ -2835,3 +2835,24 @@ def test_a_group_is_told_in_the_second_person(home: Planner) -> None:
 def test_a_question_asked_of_the_person_just_greeted(home: Planner) -> None:
     assert _skills(home, "Greet Grandma and ask how she's feeling") == [
         "go_to:/home/1f/armchair", "find_person:Grandma", "greet:", "say:How are you feeling?"]
+
+
+@pytest.mark.parametrize(("text", "place", "said"), [
+    ("tell Mum in the garden that the guests have arrived", "/home/1f/garden",
+     "the guests have arrived"),
+    ("ask Ken in his room if he has finished his homework", "/home/2f/ken-room",
+     "Have you finished your homework?"),
+    ("tell the guests at the front door to come in", "/home/1f/front-door", "please come in"),
+])
+def test_someone_told_where_they_are_is_told_there(home: Planner, text: str, place: str,
+                                                   said: str) -> None:
+    """The place is gone to, not said aloud ("in the garden that the guests have arrived")."""
+    skills = _skills(home, text)
+    assert skills[0] == f"go_to:{place}"
+    assert skills[-1] == f"say:{said}"
+
+
+def test_asked_to_follow_the_robot_is_guided(planner: Planner) -> None:
+    assert _skills(planner, "Ask the visitor at the 1F elevator hall to follow you to room 31A.") \
+        == ["go_to:/eng2/1f/elevator-outside", "find_person:visitor",
+            "guide:/eng2/3f/room-31A-center"]

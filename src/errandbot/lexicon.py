@@ -332,7 +332,8 @@ EMBEDDED_QUESTION = re.compile(
     r"\b(?:(?:check|see|look|ask|find out|tell me|know|wonder|asking)|"
     r"(?:ask|asking|check with)\s+(?:\S+\s+){1,2}?(?:and\s+(?:\S+\s+){1,2}?)?)\s*"
     r"(?:whether|if)\b|"
-    r"\b(?:ask|asking)\s+the\s+\w+\s+(?:at|in|by|on)\s+(?:\S+\s+){1,3}?(?:whether|if)\b|"
+    r"\b(?:ask|asking)\s+(?:the\s+\w+|(?-i:[A-Z])[\w-]*(?:\s+(?-i:[A-Z])[\w-]*)?)\s+(?:at|in|by|"
+    r"on|near|outside)\s+(?:\S+\s+){1,3}?(?:whether|if)\b|"
     r"\b(?:ask|asking)\s+(?:\S+\s+){1,2}?when\b",
     re.IGNORECASE,
 )

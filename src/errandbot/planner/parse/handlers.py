@@ -48,6 +48,11 @@ _UNKNOWN_PLACE = re.compile(
 )
 
 
+_TOLD_AT = re.compile(
+    r"^(?P<who>.+?)\s+(?:in front of|in|at|by|on|near|outside)\s+(?P<place>.+?)\s+"
+    r"(?P<how>that|to|whether|if|what|when|where|why|how|who|which)\s+(?P<msg>\S.*)$",
+    re.IGNORECASE)
+"""Whom to tell, said with where they are ("Mum in the garden that ...")."""
 _ONE_HEARER = (r"(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?|Miss)\s+)?[A-Z][\w'-]*"
                r"(?:\s+(?!I\b|I'|It\b|It'|He\b|He'|She\b|She'|They\b|We\b)[A-Z][\w'-]*)?")
 _DESCRIBED_AT = (r"(?:the|a|an)\s+[a-z][\w'-]*\s+(?:waiting|standing|sitting|who is|who's)\s+"
@@ -765,6 +770,15 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         return
     # "tell Kurotobi that the meeting moved", "tell Ken to turn his music down", "ask
     # Professor Inaba whether ...", "tell Inoue and Inaba that ...", "tell him the printer ..."
+    met = _TOLD_AT.match(rest) if verb.lower() in {"tell", "ask", "remind"} and \
+        re.match(_DESCRIBED_AT, rest) is None else None
+    if met is not None and _hearer(w, met["who"]):
+        spans = find_places(met["place"], w.places)
+        if len(spans) == 1 and norm(spans[0].text) == norm(met["place"]):
+            # "tell Mum in the garden that the guests have arrived": there, then told
+            w.go(spans[0].text, again=True)
+            w.state.person_here = False
+            rest = f"{met['who']} {met['how']} {met['msg']}"
     told = _TOLD.match(rest)
     if told is not None and verb.lower() in {"tell", "ask", "remind"}:
         two = told.group("who").split()
@@ -808,6 +822,16 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                     w.state.person_here = w.state.person_here and len(people) == 1
                     w.find_person(person)
                     w.emit(f"{say}{said[-1]}")
+                return
+            along = re.fullmatch(r"(?:follow|come with|go with|come along with)\s+(?:you|the robot)"
+                                 r"(?:\s+to\s+(?P<dest>.+?))?[.!]?", message, re.IGNORECASE) \
+                if how == "to" else None
+            if along is not None:  # "ask the visitor to follow you to room 31A": guided there
+                if along["dest"] is None or len(people) != 1:
+                    raise Unparsed("followed where?")
+                w.find_person(people[0])
+                w.emit(f"{w.verb('guide').verb} them to {along['dest']}")
+                w.guided(along["dest"])
                 return
             if how == "to":
                 message = f"please {_to_hearer(message, people)}"
