@@ -108,6 +108,22 @@ def test_resolve_what_people_say(world: PlaceMap, said: str, symbol: str) -> Non
     assert world.resolve(said).symbol == symbol
 
 
+@pytest.mark.parametrize("code", ["room 74A2", "room 31B", "the 9F elevator hall"])
+def test_a_room_or_floor_code_is_never_a_typo_for_another(world: PlaceMap, code: str) -> None:
+    """A slip in a room's number names another room: refused, not sent to the nearest."""
+    with pytest.raises(UnknownPlaceError):
+        world.resolve(code)
+
+
+@pytest.mark.parametrize(("said", "symbol"), [
+    ("the 7th floor elevator hall", "/eng2/7f/elevator-outside"),
+    ("the 3rd floor elevator hall", "/eng2/3f/cross-road"),
+    ("the elevator hall on floor 7", "/eng2/7f/elevator-outside"),
+])
+def test_a_floor_said_by_its_number(world: PlaceMap, said: str, symbol: str) -> None:
+    assert world.resolve(said).symbol == symbol  # "7th" was a typo away from "8th" (8F)
+
+
 @pytest.mark.parametrize("typo", ["the fridgee", "the frige", "the refridgerator", "the Subwway"])
 def test_resolve_light_typos(world: PlaceMap, typo: str) -> None:
     assert world.resolve(typo).symbol in {FRIDGE, SUBWAY}

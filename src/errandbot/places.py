@@ -591,6 +591,15 @@ class _Parser:
 # ---------------------------------------------------------------------------- the map
 
 
+_ORDINAL_FLOOR = re.compile(r"\b(?P<n>\d{1,2})(?:st|nd|rd|th)\s+floor\b|\bfloor\s+(?P<m>\d{1,2})\b")
+"""A floor said by its number ("the 7th floor", "floor 7"): the map's "7F"."""
+
+
+def _codes(text: str) -> list[str]:
+    """The words of ``text`` with digits in them: a room's or a floor's code ("73a2", "7f")."""
+    return [word for word in text.split() if any(ch.isdigit() for ch in word)]
+
+
 class PlaceMap:
     """The places of one world, with name resolution and routes between them."""
 
@@ -692,7 +701,11 @@ class PlaceMap:
         if not key:
             raise UnknownPlaceError(name, self._suggest(name))
         symbols = self._index.get(key)
-        if symbols is None:
+        floored = _ORDINAL_FLOOR.sub(lambda m: f"{m['n'] or m['m']}f", key)
+        if symbols is None and floored != key:  # "the 7th floor elevator hall": the 7F one
+            symbols = self._index.get(floored) or self._shortened(floored)
+            key = floored
+        if symbols is None or not symbols:
             symbols = self._shortened(key) or self._establishment(key) or self._fuzzy(key)
         if not symbols:
             raise UnknownPlaceError(name, self._suggest(name))
@@ -739,10 +752,15 @@ class PlaceMap:
         return found
 
     def _fuzzy(self, key: str) -> list[str]:
+        """Places a light typo away from ``key``; never one whose numbers differ ("room 74A2"
+        is not room 73A2, nor "31B" 31A: a slip in a room's code names another room)."""
         best = 0.0
         found: list[str] = []
         matcher = difflib.SequenceMatcher(None, "", key)
+        codes = _codes(key)
         for alias, symbols in self._index.items():
+            if _codes(alias) != codes:
+                continue
             matcher.set_seq1(alias)
             if matcher.real_quick_ratio() < FUZZY_CUTOFF or matcher.quick_ratio() < FUZZY_CUTOFF:
                 continue
