@@ -2856,3 +2856,16 @@ def test_asked_to_follow_the_robot_is_guided(planner: Planner) -> None:
     assert _skills(planner, "Ask the visitor at the 1F elevator hall to follow you to room 31A.") \
         == ["go_to:/eng2/1f/elevator-outside", "find_person:visitor",
             "guide:/eng2/3f/room-31A-center"]
+
+
+def test_words_said_the_way_the_person_gave_them(planner: Planner) -> None:
+    assert _said(_skills(planner, "go to the door of room 73A2 and say knock knock")) == [
+        "knock knock"]
+    assert _said(_skills(planner, "tell Inoue the the meeting is at 3")) == ["the meeting is at 3"]
+    assert _said(_skills(planner, "go to Kurotobi's desk, say the meeting is at 3, then go to "
+                                  "Nakanishi's desk and say the same thing")) == [
+        "the meeting is at 3", "the meeting is at 3"]
+    with pytest.raises(PlanError):
+        planner.plan("say the same thing")
+    assert _said(_skills(planner, "- go to 73A1; say good morning - go to 73A2; say good "
+                                  "morning")) == ["good morning", "good morning"]

@@ -674,6 +674,15 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if verb.lower() == "ask" and w.state.person_here and w.state.person and re.match(
             r"(?:how|what|when|where|why|which|who|whether|if)\b", rest, re.IGNORECASE):
         rest = f"{w.state.person} {rest}"  # "greet Grandma and ask how she's feeling": her
+    if verb.lower() == "say" and re.fullmatch(r"(?:the same(?: thing| message| words)?(?: again)?|"
+                                              r"that again|it again)[.!]?", rest, re.I):
+        # "go to Kurotobi's desk, say the meeting is at 3, then ... say the same thing"
+        say = f"{w.verb('say').verb} "
+        said = [step[len(say):] for step in w.state.steps if step.startswith(say)]
+        if not said or re.search(r"\b(?:you|your|yours)\b", said[-1], re.IGNORECASE):
+            raise Unparsed("the same as what")
+        w.emit(f"{say}{said[-1]}")
+        return
     said_to = re.match(r"^to\s+(?P<who>[^,;:\"\u201c]+?)\s+that\s+(?P<msg>\S.*)$", rest,
                        re.IGNORECASE) if verb.lower() in {"say", "speak"} else None
     if said_to is not None:  # "say to Nakanishi that the printer is broken": told, as tell

@@ -948,6 +948,10 @@ def _pieces(instruction: str) -> list[str]:
     open a clause joined back to the one before ("salt and pepper", "the red, the blue")."""
     body = " ".join(instruction.split())
     body = re.sub(r"\b(Dr|Mr|Mrs|Ms|Prof|St)\.(?=\s)", r"\1", body)  # "Dr. Okafor": no full stop
+    for dash in reversed(list(re.finditer(r"\s+[-\u2013\u2014]+\s+", body))):
+        after = re.split(r"[,.;:!?]|\s+[-\u2013\u2014]+\s+", body[dash.end():])[0]
+        if verb_of(_strip_polite(after)) is not None:  # "say good morning - go to 73A2": a list
+            body = f"{body[: dash.start()]}; {body[dash.end():]}"
     if not re.search(r"[,.;:!?]", body):
         body = _run_on(body)
     parts = _PIECES.split(body)
@@ -1523,9 +1527,13 @@ def _asks_more(later: list[str]) -> bool:
 def _disfluent(text: str) -> str:
     """``text`` without what speech-to-text keeps of speaking: fillers ("um", "uh"), a word
     said twice ("a a sandwich"), and a filler "like" before a thing ("get like a coffee"; not
-    "I'd like a coffee")."""
+    "I'd like a coffee"); a word said twice in words to pass on stays ("say knock knock")
+    unless it is a little word ("tell Ken the the meeting is at 3")."""
     text = _FILLERS.sub("", text)
-    text = _REPEATED.sub(lambda m: m.group("word"), text)
+    text = _REPEATED.sub(
+        lambda m: m.group(0) if _in_a_message(text, m.start()) and
+        m.group("word").lower() not in lexicon.FUNCTION_WORDS | lexicon.DETERMINERS and
+        len(m.group(0).split()) == 2 else m.group("word"), text)
     text = _REPAIR.sub(",", text)
     return _LIKE.sub("", text)
 
@@ -1715,6 +1723,9 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     names: list[str] = []
     source: str | None = None
     pieces = _pieces(instruction)
+    dashes = re.compile(r"\s[-\u2013\u2014]+\s")
+    if len(dashes.findall(instruction)) > sum(len(dashes.findall(p)) for p in pieces):
+        reading.changed = True  # "say good morning - go to 73A2": a dash cut a list
     split = [part for piece in pieces for part in _one_more(piece)]
     if split != pieces:  # "bring me a cola, and one for Grandma too": two requests
         pieces, reading.changed = split, True
