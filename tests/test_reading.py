@@ -2869,3 +2869,15 @@ def test_words_said_the_way_the_person_gave_them(planner: Planner) -> None:
         planner.plan("say the same thing")
     assert _said(_skills(planner, "- go to 73A1; say good morning - go to 73A2; say good "
                                   "morning")) == ["good morning", "good morning"]
+
+
+def test_a_thing_for_someone_is_never_a_person_to_guide(planner: Planner, home: Planner) -> None:
+    """"a drink for everyone" was found as a person and guided to the living room."""
+    for errand, world in [("bring a drink for everyone in the living room", home),
+                          ("Go to the fridge and get a juice for the courier at the 1F elevator "
+                           "hall.", planner),
+                          ("Bring the visitor at the 1F elevator hall a lunch set from the "
+                           "Subway lunch set shelf.", planner)]:
+        with pytest.raises(PlanError):  # whom it is for is not read: refused, not guessed
+            world.plan(errand)
+    assert _skills(home, "get a cola for Ken")[-2:] == ["find_person:Ken", "pass:"]

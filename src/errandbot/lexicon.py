@@ -426,6 +426,8 @@ def names_person(text: str) -> bool:
         return True
     # the head noun decides: "the guest" is a person, "the guest towel" a towel
     for i, word in enumerate(said):
+        if i and word in _COMPLEMENT:
+            break  # "a drink for everyone", "a juice for the courier": the drink is the head
         if word in PERSON_NOUNS:
             rest = said[i + 1:]
             if not rest or rest[0] in _AFTER_HEAD or rest[0] in _POSTURES or (
@@ -434,6 +436,9 @@ def names_person(text: str) -> bool:
     return False
 
 
+_COMPLEMENT = frozenset({"for", "of", "from", "with", "to", "in", "at", "on", "by", "near",
+                        "behind", "beside", "outside", "inside"})
+"""Words after which a person noun no longer heads the phrase ("a drink for everyone")."""
 _AFTER_HEAD = frozenset({"in", "at", "on", "by", "near", "from", "with", "of", "next", "behind",
                          "beside", "outside", "inside", "over", "who", "that", "there", "here",
                          "and", "or", "to", "for", "'s"})

@@ -175,6 +175,10 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
             (not to_me or head.lower() != "them") and "guide" in w.state.actions:
         if dest is None and not to_me:
             raise Unparsed("a person taken nowhere")
+        if dest is not None and re.search(rf"{re.escape(dest.text)}\s+(?:a|an|some|the|@)",
+                                          rest, re.IGNORECASE):
+            # "bring the visitor at the 1F elevator hall a lunch set": a thing for them
+            raise Unparsed("a person brought a thing the rules did not read")
         # "my colleague is at the elevator, bring her down to me": to where the person asked
         # ("bring them to me" after "find my keys" is the keys)
         where = dest.text if dest is not None else f"the {USER_VARIABLE}"

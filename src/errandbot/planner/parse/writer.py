@@ -424,6 +424,11 @@ class Writer:
             raise Unparsed("which other one, or several things")  # "the other yogurt"
         if not _a_thing(text):
             raise Unparsed("an object that is not a thing's name")  # "it home", "X and do Y"
+        meant_for = re.search(r"\s+for\s+(?P<who>.+)$", text, re.IGNORECASE)
+        if meant_for is not None and (lexicon.names_person(meant_for["who"]) or
+                                      is_person(meant_for["who"], self.places)):
+            # "a drink for everyone", "a juice for the courier": whom it is for, not read
+            raise Unparsed("a thing for someone the rules did not read as its recipient")
         initials = _INITIALS.match(text)
         if initials is not None:  # "an OJ": the Orange Juice the fridge keeps
             spelled = self.spelled_out(initials.group("abbr"))
