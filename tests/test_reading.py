@@ -2881,3 +2881,12 @@ def test_a_thing_for_someone_is_never_a_person_to_guide(planner: Planner, home: 
         with pytest.raises(PlanError):  # whom it is for is not read: refused, not guessed
             world.plan(errand)
     assert _skills(home, "get a cola for Ken")[-2:] == ["find_person:Ken", "pass:"]
+
+
+@pytest.mark.parametrize("text", [
+    "bring the bread from the pantry to the dining table and the butter from the fridge too",
+    "bring the butter from the fridge and the bread from the pantry to the dining table",
+])
+def test_two_things_sent_to_one_place_said_once_both_go_there(home: Planner, text: str) -> None:
+    moves = [c.args["place"] for c in home.plan(text).calls if c.skill == "go_to"]
+    assert moves.count("/home/1f/dining-table") == 2 and "@user@" not in moves

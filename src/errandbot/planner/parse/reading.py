@@ -975,7 +975,7 @@ def _pieces(instruction: str) -> list[str]:
             gapped = _gapped(out[-1], piece) if re.search(r"\b(?:and|then)\b|,", sep, re.I) \
                 else None  # "bring me the cream from the cabinet, then a yogurt from the fridge"
             if gapped is not None:
-                out.append(gapped)  # "a beer from the fridge and a bar from the pantry"
+                out.extend(_shared_destination(out.pop(), gapped))
                 continue
             out[-1] = f"{out[-1]}{sep or ' '}{piece}".replace("  ", " ")
         else:
@@ -1049,6 +1049,26 @@ def _gapped(previous: str, piece: str) -> str | None:
     carried = lead.group(0) if lead is not None and whom is None else ""
     # "take Ken a juice from the fridge and a biscuit from the pantry": his too
     return f"{_GAP_MARK}{verb} {carried}{piece}"  # its own "Ken" kept
+
+
+_DESTINATION = re.compile(r"\s+(?P<dest>(?:back\s+|over\s+|up\s+|down\s+)?(?:to|into|onto)\s+"
+                          r"(?!me\b|us\b)[^,]+?)(?:\s+(?:too|as well))?$", re.IGNORECASE)
+_TO_SOMEONE = re.compile(r"^\S+\s+(?:me|us|him|her|them|(?-i:[A-Z])[\w'-]+)\s+(?=(?:the|a|an|some|"
+                         r"my|@))|\b(?:to|for)\s+(?:me|us)\b", re.IGNORECASE)
+
+
+def _shared_destination(previous: str, gapped: str) -> list[str]:
+    """Two things sent to one place, the place said once: "the bread from the pantry to the
+    table and the butter from the fridge too", "the milk from the fridge and the cereal from
+    the pantry to the table" (the first went to the person who asked)."""
+    before, after = _DESTINATION.search(previous), _DESTINATION.search(gapped)
+    if before is not None and after is None and not _TO_SOMEONE.search(gapped.lstrip(_GAP_MARK)):
+        bare = re.sub(r"\s+(?:too|as well)$", "", gapped, flags=re.IGNORECASE)
+        return [previous, f"{bare} {before['dest']}"]
+    if after is not None and before is None and re.search(r"\bfrom\s", previous, re.I) and \
+            not _TO_SOMEONE.search(previous):
+        return [f"{previous} {after['dest']}", gapped]
+    return [previous, gapped]
 
 
 _GAP_MARK = "\x00"
