@@ -2890,3 +2890,13 @@ def test_a_thing_for_someone_is_never_a_person_to_guide(planner: Planner, home: 
 def test_two_things_sent_to_one_place_said_once_both_go_there(home: Planner, text: str) -> None:
     moves = [c.args["place"] for c in home.plan(text).calls if c.skill == "go_to"]
     assert moves.count("/home/1f/dining-table") == 2 and "@user@" not in moves
+
+
+def test_a_time_is_the_time_of_what_it_opens(planner: Planner) -> None:
+    """A time the robot cannot wait for is not done, with all it governs: "At 2, go to the hall
+    and meet the visitor" met the visitor now, wherever the robot stood."""
+    with pytest.raises(PlanError, match="cannot wait for a time"):
+        planner.plan("At 2, go to the 1F elevator hall and meet the visitor from Sony.")
+    plan = planner.plan("go to the lab and at 3 pm bring Inoue a tea")
+    assert [c.skill for c in plan.calls] == ["go_to"]
+    assert [n.text for n in plan.not_done] == ["at 3 pm bring Inoue a tea"]

@@ -1742,6 +1742,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     conditioned_at = -1  # the piece after a condition said alone ("if it's warm, ...")
     names: list[str] = []
     source: str | None = None
+    later_from = 0  # the not-done entry of a time the whole errand opened with, plus one
     pieces = _pieces(instruction)
     dashes = re.compile(r"\s[-\u2013\u2014]+\s")
     if len(dashes.findall(instruction)) > sum(len(dashes.findall(p)) for p in pieces):
@@ -1973,6 +1974,14 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             # "buy some milk, we ran out this morning": when something happened, not when to go
             text, when = text[:cut].strip(), None
             reading.changed = True
+        joined = re.search(r",?\s+(?:and|then|and then)$", text[: when.start()], re.I) \
+            if when is not None and not text[when.end():].strip(" ,.!") else None
+        if when is not None and joined is not None and i < len(pieces) and \
+                verb_of(_strip_polite(pieces[i])) is not None:
+            # "go to the lab and at 3 pm bring Inoue a tea": the time is the next clause's
+            pieces[i] = f"{text[when.start():].strip(' ,')} {pieces[i]}"
+            text, when = text[: joined.start()].strip(), None
+            reading.changed = True
         if when is not None and not (text[: when.start()] + text[when.end():]).strip(" ,"):
             if i < len(pieces) and verb_of(_strip_polite(pieces[i])) is not None:
                 pieces[i] = f"{text} {pieces[i]}"  # "This evening, bring Mum ...": then
@@ -1993,6 +2002,14 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.not_done.append(NotDone(text, _LATER_REASON))
             released += variables_in(text)
             reading.changed = True
+            if when.start() == 0 and not kept:
+                later_from = len(reading.not_done)  # "At 2, go to the hall and meet ...": all
+            continue
+        if later_from:
+            # the rest of an errand that opened with its time: all of it for then
+            reading.not_done[later_from - 1] = NotDone(
+                f"{reading.not_done[later_from - 1].text}, {text}", _LATER_REASON)
+            released += variables_in(text)
             continue
         prior = list(names)
         names += _names_in(raw)
