@@ -2900,3 +2900,9 @@ def test_a_time_is_the_time_of_what_it_opens(planner: Planner) -> None:
     plan = planner.plan("go to the lab and at 3 pm bring Inoue a tea")
     assert [c.skill for c in plan.calls] == ["go_to"]
     assert [n.text for n in plan.not_done] == ["at 3 pm bring Inoue a tea"]
+
+
+def test_a_bare_hour_after_the_errand_is_its_time(planner: Planner) -> None:
+    with pytest.raises(PlanError, match="cannot wait for a time"):
+        planner.plan("go to room 31A at 2")
+    assert _said(_skills(planner, "tell Inoue the meeting is at 2")) == ["the meeting is at 2"]

@@ -102,7 +102,8 @@ TIME = re.compile(
     r"|[,\s]+(?:later|tomorrow|tonight|this (?:morning|afternoon|evening)|in (?:an|a|\d+|"
     r"one|two|three|five|ten|fifteen|twenty|thirty|a few|half an) "
     r"(?:hour|hours|minutes?)|at \d{1,2}(?::\d\d)? ?(?:[ap]m|o'clock)|on (?:monday|tuesday|"
-    r"wednesday|thursday|friday|saturday|sunday)|at \d{1,2}:\d\d|(?:after|before|by|until|no "
+    r"wednesday|thursday|friday|saturday|sunday)|at \d{1,2}:\d\d|at (?:\d{1,2}|noon|midday)|"
+    r"(?:after|before|by|until|no "
     r"later than) (?:breakfast|lunch|dinner|supper|work|school|the meeting|noon|midday|"
     r"\d{1,2}(?::\d\d)?(?: ?[ap]m| o'clock)?|(?:one|two|three|four|five|six|seven|eight|"
     r"nine|ten|eleven|twelve)(?: ?[ap]m| o'clock)?))$",
