@@ -2906,3 +2906,14 @@ def test_a_bare_hour_after_the_errand_is_its_time(planner: Planner) -> None:
     with pytest.raises(PlanError, match="cannot wait for a time"):
         planner.plan("go to room 31A at 2")
     assert _said(_skills(planner, "tell Inoue the meeting is at 2")) == ["the meeting is at 2"]
+
+
+def test_someone_met_before_the_hearer_is_named_in_the_message(planner: Planner,
+                                                               home: Planner) -> None:
+    """"tell Kurotobi she has arrived" after greeting the visitor told Kurotobi "you have
+    arrived"."""
+    assert _said(_skills(planner, "Go to the 1F elevator hall, greet the visitor, then tell "
+                                  "Kurotobi she has arrived.")) == ["the visitor has arrived"]
+    assert _said(_skills(home, "Take the nurse to the kitchen and then tell Grandma she is "
+                               "here.")) == ["the nurse is here"]
+    assert _said(_skills(planner, "tell Inaba he has a visitor")) == ["you have a visitor"]

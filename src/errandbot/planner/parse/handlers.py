@@ -846,6 +846,19 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 w.emit(f"{w.verb('guide').verb} them to {along['dest']}")
                 w.guided(along["dest"])
                 return
+            earlier = w.state.person
+            subject = re.match(r"(?P<p>he|she)(?P<be>'s|\u2019s|\s+is|\s+has|\s+was)?\s", message,
+                               re.IGNORECASE) if how in {"that", ""} else None
+            if subject is not None and earlier is not None and \
+                    lexicon.person_key(earlier) not in {lexicon.person_key(p) for p in people} \
+                    and lexicon.may_be(subject["p"], earlier) and earlier.lower() not in \
+                    _PERSON_PRONOUNS:
+                # "greet the visitor, then tell Kurotobi she has arrived": the visitor has
+                who_was = earlier if earlier[:1].isupper() else f"the {strip_det(earlier)}"
+                be = (subject["be"] or "").strip()
+                be = " is" if be in {"'s", "\u2019s"} else f" {be}" if be else ""
+                message = f"{who_was}{be} {message[subject.end():]}"
+                how = "said"
             if how == "to":
                 message = f"please {_to_hearer(message, people)}"
             elif not how and re.match(r"not to\s", message, re.IGNORECASE):
