@@ -2656,8 +2656,8 @@ def test_a_pronoun_means_someone_said_before_it(planner: Planner) -> None:
 
 def test_someone_met_where_they_are_and_waited_for_there(planner: Planner, home: Planner) -> None:
     assert _skills(planner, "Meet the guest in front of room 31A and tell him Inaba is at the "
-                            "Subway.") == [
-        "go_to:/eng2/3f/room-31A-center", "find_person:guest", "say:Inaba is at the Subway"]
+                            "Subway.") == [  # the map's "in front of room 31A", not its middle
+        "go_to:/eng2/3f/room-31A-front", "find_person:guest", "say:Inaba is at the Subway"]
     plan = home.plan("wait at the front door for mum and guide her to the kitchen")
     assert [f"{c.skill}:{','.join(c.args.values())}" for c in plan.calls] == [
         "go_to:/home/1f/front-door", "find_person:Mum", "guide:/home/1f/kitchen"]
@@ -2917,3 +2917,13 @@ def test_someone_met_before_the_hearer_is_named_in_the_message(planner: Planner,
     assert _said(_skills(home, "Take the nurse to the kitchen and then tell Grandma she is "
                                "here.")) == ["the nurse is here"]
     assert _said(_skills(planner, "tell Inaba he has a visitor")) == ["you have a visitor"]
+
+
+def test_a_place_named_with_in_front_of_is_that_place(planner: Planner) -> None:
+    assert _skills(planner, "Greet the visitor in front of room 73A3.")[0] == \
+        "go_to:/eng2/7f/room73A3-front"
+    assert _said(_skills(planner, "Ask the courier at the 1F elevator hall to wait for five "
+                                  "minutes.")) == ["please wait for five minutes"]
+    assert _said(_skills(planner, "Let Inoue know the delivery for her is waiting at the 1F "
+                                  "elevator hall.")) == [
+        "the delivery for you is waiting at the 1F elevator hall"]

@@ -362,11 +362,13 @@ class Compiler:
         where the world gives that head to one place and the dropped words do not identify a
         place (a name, a possessive, a number: "Tanaka's desk" is not "my desk").
         """
-        whole = _MOTION_PREP.sub("", value.strip(_TRAIL)).strip()
-        if whole and not _VAR_IN_TEXT.search(whole):
-            exact = self.world.named_exactly(whole)
-            if exact is not None:
-                return exact  # "the side of the table" is a place's own name in eng2
+        said = value.strip(_TRAIL).strip()
+        for whole in (said, _MOTION_PREP.sub("", said).strip()):
+            # "the side of the table", "in front of room 73A3": a place's own name in eng2
+            if whole and not _VAR_IN_TEXT.search(whole):
+                exact = self.world.named_exactly(whole)
+                if exact is not None:
+                    return exact
         phrase = _PREPOSITION.sub("", value.strip(_TRAIL)).strip()
         phrase = _DEMONSTRATIVE.sub("the ", phrase)
         phrase = _WHERE_QUALIFIER.sub("", phrase).strip() or phrase

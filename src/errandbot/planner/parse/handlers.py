@@ -279,7 +279,11 @@ _YOU_FORM = {"he": "you", "she": "you", "he's": "you're", "she's": "you're", "he
              "she'll": "you'll", "he'd": "you'd", "she'd": "you'd", "him": "you", "his": "your",
              "hers": "yours", "himself": "yourself", "herself": "yourself"}
 _NOT_A_NOUN = frozenset({"to", "for", "at", "in", "on", "with", "from", "and", "or", "but", "that",
-                         "if", "when", "too", "again", "now", "back", "up", "down", "soon"})
+                         "if", "when", "too", "again", "now", "back", "up", "down", "soon",
+                         "is", "are", "was", "were", "will", "has", "had", "can", "could",
+                         "should", "would", "must", "might", "may", "does", "did", "here",
+                         "there", "today", "tomorrow", "yet", "already", "first", "later"})
+"""Words after "her" that show it is not a possessive ("the delivery for her is waiting")."""
 
 
 _GROUP = re.compile(r"(?:the|my|our|your)\s+(?:kids|children|boys|girls|guests|visitors|students|"
@@ -776,7 +780,7 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         w.find_person(who2)
         w.emit(f"{w.verb('say').verb} what you found out")
         return
-    asked = re.match(r"^(?P<who>.+?)\s+for\s+(?P<what>.+)$", rest, re.IGNORECASE)
+    asked = re.match(r"^(?P<who>(?:(?!\s+to\s).)+?)\s+for\s+(?P<what>.+)$", rest, re.IGNORECASE)
     if asked is not None and verb.lower() == "ask" and _hearer(w, asked.group("who")):
         w.find_person(asked.group("who"))  # "ask the barista for an Americano"
         w.emit(f"{w.verb('say').verb} could I have {asked.group('what')}, please")

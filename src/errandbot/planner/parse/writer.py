@@ -729,7 +729,9 @@ def person_and_place(text: str, clause: Clause) -> tuple[str, str | None]:
         m = re.match(rf"^(?P<who>.+?)\s+{prep}\s+(?P<place>.+)$", text.strip(" ,"), re.I)
         if m is not None and lexicon.names_person(m.group("who")) and (
                 m.group("place").lower() in known or f"{prep} {m.group('place')}".lower() in known):
-            return m.group("who"), m.group("place")
+            named = f"{prep} {m.group('place')}"  # "in front of room 73A3": a place of its own
+            return m.group("who"), named if named.lower() in known and \
+                m.group("place").lower() not in known else m.group("place")
     return text.strip(" ,"), None
 
 
