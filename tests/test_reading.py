@@ -2927,3 +2927,14 @@ def test_a_place_named_with_in_front_of_is_that_place(planner: Planner) -> None:
     assert _said(_skills(planner, "Let Inoue know the delivery for her is waiting at the 1F "
                                   "elevator hall.")) == [
         "the delivery for you is waiting at the 1F elevator hall"]
+
+
+def test_an_action_after_opening_is_not_folded_into_what_is_opened(home: Planner,
+                                                                   planner: Planner) -> None:
+    with pytest.raises(PlanError):  # "let the cat out" is no skill; it was dropped
+        home.plan("Could you open the back door and let the cat out?")
+    plan = planner.plan("go to room 73B2 center and count the chairs, do it twice")
+    assert [c.skill for c in plan.calls] == ["go_to", "count"]
+    assert [n.text for n in plan.not_done] == ["twice"]
+    assert _said(_skills(planner, "Go to Kurotobi's desk and say to him: your 3 o'clock has "
+                                  "been cancelled.")) == ["your 3 o'clock has been cancelled"]

@@ -693,6 +693,8 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         return
     said_to = re.match(r"^to\s+(?P<who>[^,;:\"\u201c]+?)\s+that\s+(?P<msg>\S.*)$", rest,
                        re.IGNORECASE) if verb.lower() in {"say", "speak"} else None
+    said_to = said_to or (re.match(r"^to\s+(?P<who>[^,;:\"\u201c]+?)\s*:\s*(?P<msg>\S.*)$", rest)
+                          if verb.lower() in {"say", "speak"} else None)
     if said_to is not None:  # "say to Nakanishi that the printer is broken": told, as tell
         verb, rest = "tell", f"{said_to['who']} that {said_to['msg']}"
     alone = rest.strip(" ,.!?")
@@ -1285,6 +1287,10 @@ def _open_close(w: Writer, c: Clause, verb: str, rest: str) -> None:
                                         for s in w.state.steps[last + 1:]):
             w.emit(f"{action.verb} it")  # "open it, take out a tea, close the door": its door
             return
+    joined = re.search(r"\s+and\s+(?P<then>\S+)", head)
+    if joined is not None and (verb_of(head[joined.start("then"):]) is not None or
+                               joined["then"].lower() in lexicon.UNCOVERED_VERBS | {"let"}):
+        raise Unparsed(f"more than one thing in {head!r}")  # "the back door and let the cat out"
     at = where.text if where else None
     door = _DOOR_OF.fullmatch(head)
     if door is not None and norm(head) not in {norm(p) for p in w.places}:

@@ -330,6 +330,12 @@ _TRAVEL = re.compile(
 stairs to 3F"): the robot rides the elevator its map gives, so that wish is said as not done,
 never dropped."""
 _TRAVEL_REASON = "the robot takes the way its map gives between floors"
+_REPEAT = re.compile(
+    r",?\s+(?:(?:and\s+)?do (?:it|that|this|so)\s+(?P<n>twice|(?:two|three|four|five|several|"
+    r"\d+) times|again and again|over and over)(?=$|[,.!;])|(?P<m>twice|(?:two|three|four|five|"
+    r"several|\d+) times|again and again|over and over)(?=\s*(?:$|[.!;])))", re.IGNORECASE)
+"""How often ("count the chairs, do it twice"): the robot does each step once."""
+_ONCE_REASON = "the robot does each step once; it cannot repeat it"
 _AVOID = re.compile(
     r",?\s*(?<![\w'])(?:(?:but|and)\s+)?(?:please\s+)?(?:(?:don't|dont|do not|never)\s+(?:go|walk|"
     r"pass|cut)\s+(?:through|past|via|across)|avoid(?:\s+going\s+through)?)\s+(?:the|my|our|"
@@ -1664,6 +1670,12 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         way = re.sub(r"^(?:but|and)\s+", "", avoided.group(0).strip(" ,"), flags=re.IGNORECASE)
         reading.not_done.append(NotDone(way, _ROUTE_REASON))
         plain = (plain[: avoided.start()] + plain[avoided.end():]).strip(" ,")
+        reading.changed = True
+    for repeat_m in reversed(list(_REPEAT.finditer(plain))):
+        if _in_a_message(plain, repeat_m.start()) or _statement(plain[: repeat_m.start()]):
+            continue  # "tell Ken I called twice", "my build broke twice": what happened
+        reading.not_done.append(NotDone(repeat_m["n"] or repeat_m["m"], _ONCE_REASON))
+        plain = (plain[: repeat_m.start()] + plain[repeat_m.end():]).strip(" ,")
         reading.changed = True
     for travel in reversed(list(_TRAVEL.finditer(plain))):
         if _in_a_message(plain, travel.start()):
