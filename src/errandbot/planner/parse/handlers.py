@@ -673,6 +673,18 @@ _EVERYONE = frozenset({"everyone", "everybody", "all", "everyone here", "everybo
 """Hearers who are no one person to find: the robot says it to whoever is here."""
 
 
+def _said_last(w: Writer) -> str:
+    """The words the plan said last, to say again ("... then say the same thing"); refused
+    where there are none, or where they were turned for another hearer ("you have a visitor")."""
+    say = f"{w.verb('say').verb} "
+    said = [step[len(say):] for step in w.state.steps if step.startswith(say)]
+    if not said:
+        raise Unparsed("the same as what")
+    if re.search(r"\b(?:you|your|yours)\b", said[-1], re.IGNORECASE):
+        raise Unparsed("words said to another hearer")
+    return said[-1]
+
+
 def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     """tell me what is ..., tell me the pose of ..., say X to someone, say X."""
     if rest.strip().lower() in {"me", "us", "me about it", "me so"}:
@@ -685,11 +697,7 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if verb.lower() == "say" and re.fullmatch(r"(?:the same(?: thing| message| words)?(?: again)?|"
                                               r"that again|it again)[.!]?", rest, re.I):
         # "go to Kurotobi's desk, say the meeting is at 3, then ... say the same thing"
-        say = f"{w.verb('say').verb} "
-        said = [step[len(say):] for step in w.state.steps if step.startswith(say)]
-        if not said or re.search(r"\b(?:you|your|yours)\b", said[-1], re.IGNORECASE):
-            raise Unparsed("the same as what")
-        w.emit(f"{say}{said[-1]}")
+        w.emit(f"{w.verb('say').verb} {_said_last(w)}")
         return
     said_to = re.match(r"^to\s+(?P<who>[^,;:\"\u201c]+?)\s+that\s+(?P<msg>\S.*)$", rest,
                        re.IGNORECASE) if verb.lower() in {"say", "speak"} else None
@@ -831,16 +839,11 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
             if re.fullmatch(r"(?:the same(?: thing| message| news)?|that too|the same again)"
                             r"[.!]?", message, re.IGNORECASE):
                 # "then tell Nakanishi the same thing": the words said last, said again
-                say = f"{w.verb('say').verb} "
-                said = [step[len(say):] for step in w.state.steps if step.startswith(say)]
-                if not said:
-                    raise Unparsed("the same as what")
-                if re.search(r"\b(?:you|your|yours)\b", said[-1], re.IGNORECASE):
-                    raise Unparsed("words said to another hearer")  # "you have a visitor"
+                last_words = _said_last(w)
                 for person in people:
                     w.state.person_here = w.state.person_here and len(people) == 1
                     w.find_person(person)
-                    w.emit(f"{say}{said[-1]}")
+                    w.emit(f"{w.verb('say').verb} {last_words}")
                 return
             along = re.fullmatch(r"(?:follow|come with|go with|come along with)\s+(?:you|the robot)"
                                  r"(?:\s+to\s+(?P<dest>.+?))?[.!]?", message, re.IGNORECASE) \
