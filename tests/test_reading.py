@@ -2938,3 +2938,9 @@ def test_an_action_after_opening_is_not_folded_into_what_is_opened(home: Planner
     assert [n.text for n in plan.not_done] == ["twice"]
     assert _said(_skills(planner, "Go to Kurotobi's desk and say to him: your 3 o'clock has "
                                   "been cancelled.")) == ["your 3 o'clock has been cancelled"]
+
+
+def test_a_title_with_a_full_stop_is_no_second_hearer(planner: Planner) -> None:
+    """"ask Dr. Mori to come ..." raised a bare AssertionError; now an honest refusal."""
+    with pytest.raises(PlanError):
+        planner.plan("Go to room 73A1 and ask Dr. Mori to come to the front desk.")

@@ -812,12 +812,14 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         known = lexicon.person_key(told.group("who")) in w.request.people
         if len(two) == 2 and (not _hearer(w, told.group("who")) or not known and _hearer(
                 w, two[1]) and two[1].lower() not in lexicon.TITLES) and _hearer(w, two[0]) and \
-                two[0].lower() not in {"uncle", "aunt", "auntie", "cousin"} | lexicon.TITLES:
+                two[0].lower().rstrip(".") not in {"uncle", "aunt", "auntie", "cousin"} | {
+                    t.rstrip(".") for t in lexicon.TITLES}:
             # ("Uncle Bob", "Professor Inaba" are one; "Grandma Mum" is two, the world says)
             # "tell Mum Ken is home": Mum is told that Ken is home
             told = _TOLD.match(f"{two[0]} that {two[1]} {told.group('how') or ''}"
                                f"{told.group('msg')}")
-            assert told is not None
+            if told is None:
+                raise Unparsed("whom to tell, and what")
         people = [p.strip() for p in re.split(r"\s+and\s+", told.group("who"))]
         if all(_hearer(w, p) for p in people):
             how = (told.group("how") or "").strip().lower()
