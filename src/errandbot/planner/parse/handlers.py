@@ -699,11 +699,9 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         # "go to Kurotobi's desk, say the meeting is at 3, then ... say the same thing"
         w.emit(f"{w.verb('say').verb} {_said_last(w)}")
         return
-    said_to = re.match(r"^to\s+(?P<who>[^,;:\"\u201c]+?)\s+that\s+(?P<msg>\S.*)$", rest,
-                       re.IGNORECASE) if verb.lower() in {"say", "speak"} else None
-    said_to = said_to or (re.match(r"^to\s+(?P<who>[^,;:\"\u201c]+?)\s*:\s*(?P<msg>\S.*)$", rest)
-                          if verb.lower() in {"say", "speak"} else None)
-    if said_to is not None:  # "say to Nakanishi that the printer is broken": told, as tell
+    said_to = re.match(r"^to\s+(?P<who>[^,;:\"\u201c]+?)(?:\s+that\s+|\s*:\s*)(?P<msg>\S.*)$",
+                       rest, re.IGNORECASE) if verb.lower() in {"say", "speak"} else None
+    if said_to is not None:  # "say to Nakanishi that ...", "say to him: ...": told, as tell
         verb, rest = "tell", f"{said_to['who']} that {said_to['msg']}"
     alone = rest.strip(" ,.!?")
     if verb.lower() in {"tell", "ask", "remind"} and all(re.fullmatch(

@@ -160,8 +160,9 @@ _RESTRICTION = re.compile(
 chocolate ones") or where it is not to come from ("from the pantry"; "not on the table" may
 be where it goes), not another thing."""
 
-_FETCHES = frozenset({"bring", "take", "fetch", "get", "pick", "deliver"})
-"""Concepts whose thing comes from somewhere ("not from the pantry" says where not)."""
+_FETCHES = frozenset({"bring", "take", "deliver"})
+"""Concepts whose thing comes from somewhere ("not from the pantry" says where not); "get",
+"fetch" and "pick up" are read as bring or take."""
 
 
 def _a_place_left_out(text: str, kinds: Kinds | None) -> bool:
