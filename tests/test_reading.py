@@ -2944,3 +2944,17 @@ def test_a_title_with_a_full_stop_is_no_second_hearer(planner: Planner) -> None:
     """"ask Dr. Mori to come ..." raised a bare AssertionError; now an honest refusal."""
     with pytest.raises(PlanError):
         planner.plan("Go to room 73A1 and ask Dr. Mori to come to the front desk.")
+
+
+def test_a_thing_got_where_the_robot_was_sent(planner: Planner, home: Planner) -> None:
+    """Sent to a place and asked for a thing, the robot gets it there: not from a store on
+    another floor ("the 3F kitchen" for coffee went to the 7F fridge), nor bought at a shop
+    away from it (a roll of toilet paper "from the toilet" was bought at the corner shop)."""
+    assert _skills(planner, "go to the 3F kitchen and bring me a coffee")[:3] == [
+        "go_to:/eng2/3f/small-kitchen", "find:coffee", "pick:coffee"]
+    assert _skills(home, "go to the toilet and bring me a roll of toilet paper")[:3] == [
+        "go_to:/home/1f/toilet", "find:roll of toilet paper", "pick:roll of toilet paper"]
+    # the store near where the robot was sent, or on its floor, is still where it is kept
+    assert "go_to:/home/1f/fridge" in _skills(home, "go to the kitchen and bring me milk")
+    assert "go_to:/eng2/7f/room73B2-fridge-front" in _skills(
+        planner, "go to room 73B2 and bring me a coffee")

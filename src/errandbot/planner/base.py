@@ -58,6 +58,12 @@ class PlanRequest:
     absent: list[str] = field(default_factory=list)
     """People (lower case) not to be handed the thing ("not to Inoue herself"): a thing
     brought to their desk is left there."""
+    positions: dict[str, list[tuple[str, float, float]]] = field(default_factory=dict)
+    """Where each place in ``places`` and each store is (floor, x, y in metres), by name or
+    alias (as ``norm`` gives it; a name several places share has each): a store far from
+    where the robot was sent is not there."""
+    nearby_m: float = 6.0
+    """How close a store is to a place to be at it (the fridge is in the kitchen)."""
 
     def retrieved(self) -> list[tuple[str, list[str]]]:
         """The retrieved examples, fetched from ``example_source`` on first use: a plan the

@@ -24,7 +24,7 @@ from errandbot.compiler import Compiler
 from errandbot.errors import CompileError, InputError, PlanError
 from errandbot.places import AmbiguousPlaceError, Place, PlaceMap, UnknownPlaceError, normalize
 from errandbot.planner.base import ActionSpec, NotDone, PlanBackend, PlanRequest
-from errandbot.planner.parse.clauses import split, verb_of
+from errandbot.planner.parse.clauses import norm, split, verb_of
 from errandbot.planner.parse.reading import read
 from errandbot.planner.parse.typos import fix_typos, vocabulary
 from errandbot.script import Call, TaskScript
@@ -120,6 +120,17 @@ def people_places(world: PlaceMap, text: str) -> dict[str, str]:
             found[key.split()[-1]] = place.name
         for other in lexicon.KIN_NAMES.get(key, frozenset()) & words:
             found[other] = place.name  # "my gran" for the world's Grandma
+    return found
+
+
+def positions(world: PlaceMap, text: str) -> dict[str, list[tuple[str, float, float]]]:
+    """Where each place ``text`` mentions and each store or shop (a place with a container
+    or a menu) is, as (floor, x, y), by every name and alias (as ``norm`` gives it)."""
+    found: dict[str, list[tuple[str, float, float]]] = {}
+    stores = [p for p in world.places() if p.container is not None or p.menu is not None]
+    for place in dict.fromkeys([*world.mentions(text), *stores]):
+        for name in dict.fromkeys(n for n in (place.name, *place.aliases) if n):
+            found.setdefault(norm(name), []).append((place.floor, place.x, place.y))
     return found
 
 
@@ -242,6 +253,8 @@ class Planner:
             sold=sold(self.world),
             user_place=reading.user_at,
             absent=list(reading.absent),
+            positions=positions(self.world, mentioned),
+            nearby_m=NEARBY_M,
         )
         rejected: list[list[str]] = []
         reasons: list[str] = []

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass, field
 
@@ -543,11 +544,15 @@ class Writer:
             shop = self.stocked(thing, shops=True) if stored is None and \
                 "buy" in self.state.actions and not self.at_shop() and \
                 not _DEFINITE.match(thing) else None
+            if shop is not None and self.sent_elsewhere(shop):
+                shop = None  # "go to the toilet, bring me a roll of toilet paper": not bought
             if shop is not None:  # "an Americano for me": bought at the one cafe that sells it
                 self.go(shop)
                 self.emit(f"{self.verb('buy').verb} {self.named(thing)}")
                 self.got(thing)
                 return
+            if stored is not None and self.sent_elsewhere(stored, floor=True):
+                stored = None  # "go to the 3F kitchen and bring me a coffee": from there
             if stored is not None and not (self.state.here and norm(self.state.here) == norm(
                     stored)):
                 source = stored  # "bring Ken a glass of milk": from the fridge that has milk
@@ -574,6 +579,25 @@ class Writer:
             self.state.found = thing
         self.emit(f"{self.verb('pick').verb} {self.named(thing)}")
         self.got(thing)
+
+    def just_sent(self) -> bool:
+        """Whether the robot's last step took it where it is: it was sent there, and what it
+        gets next without a place said is got there."""
+        go = f"{self.verb('go').verb} "
+        return self.state.here is not None and bool(self.state.steps) and \
+            self.state.steps[-1] == f"{go}{self.state.here}"
+
+    def sent_elsewhere(self, store: str, floor: bool = False) -> bool:
+        """Whether the robot was just sent to a place away from ``store`` (further than
+        ``nearby_m``; with ``floor``, on another floor): what it gets next is got there.
+        A store is away only on another floor: people send the robot "to the kitchen" for
+        what the lab's fridge keeps; a shop is a place of its own."""
+        sent = self.request.positions.get(norm(self.state.here or ""))
+        kept = self.request.positions.get(norm(store))
+        if not self.just_sent() or not sent or not kept:
+            return False
+        return not any(a[0] == b[0] and (floor or math.hypot(a[1] - b[1], a[2] - b[2]) <=
+                                         self.request.nearby_m) for a in sent for b in kept)
 
     def got(self, thing: str) -> None:
         """``thing`` is in hand now, with whatever else the robot carries."""
