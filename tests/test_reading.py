@@ -2958,3 +2958,48 @@ def test_a_thing_got_where_the_robot_was_sent(planner: Planner, home: Planner) -
     assert "go_to:/home/1f/fridge" in _skills(home, "go to the kitchen and bring me milk")
     assert "go_to:/eng2/7f/room73B2-fridge-front" in _skills(
         planner, "go to room 73B2 and bring me a coffee")
+
+
+def test_how_often_words_are_said_is_not_said_with_them(planner: Planner) -> None:
+    plan = planner.plan("go to Inoue's desk and say hello twice")
+    assert _said(_skills(planner, "go to Inoue's desk and say hello twice")) == ["hello"]
+    assert [n.text for n in plan.not_done] == ["twice"]
+    assert _said(_skills(planner, "say I called twice")) == ["I called twice"]
+
+
+@pytest.mark.parametrize("text", [
+    "tell the visitor where Inaba's desk is",
+    "tell me what the visitor at the 1F elevator hall is wearing",
+    "Go to room 73A4 and then come back and tell me who is there.",
+])
+def test_an_answer_to_find_out_is_never_the_question_said_aloud(planner: Planner,
+                                                                 text: str) -> None:
+    """"tell the visitor where Inaba's desk is" said "where Inaba's desk is"."""
+    with pytest.raises(PlanError):
+        planner.plan(text)
+
+
+def test_where_a_thing_is_said_in_a_message_stays_in_it(home: Planner) -> None:
+    """"Tell Ken it's in the fridge" told Ken "in the fridge"."""
+    assert _said(_skills(home, "Tell Ken it's in the fridge.")) == ["it's in the fridge"]
+    assert _skills(home, "find the scissors they should be in the bathroom cabinet") == [
+        "go_to:/home/2f/bathroom-cabinet", "find:scissors"]
+
+
+@pytest.mark.parametrize(("text", "first"), [
+    ("Bring me the salt from the pantry, but tell Ken dinner is ready first.",
+     "go_to:/home/2f/ken-room"),
+    ("Tell Ken dinner is ready, but bring me the salt from the pantry first.",
+     "go_to:/home/1f/pantry"),
+    ("Go to the garden, but bring Mum a hat from the hallway first.", "go_to:/home/1f/hallway"),
+    ("First tell Ken to come down, but before that bring me my glasses from the bedside "
+     "table.", "go_to:/home/2f/bedside-table"),
+])
+def test_a_step_said_to_come_first_comes_first(home: Planner, text: str, first: str) -> None:
+    """"X, but Y first" did Y last, and said "first" aloud."""
+    calls = _skills(home, text)
+    assert calls[0] == first
+    assert not any("first" in c or "before that" in c for c in _said(calls))
+    with pytest.raises(PlanError):  # closed before which step?
+        home.plan("Take the milk from the fridge and give it to Grandma, but close the fridge "
+                  "first.")

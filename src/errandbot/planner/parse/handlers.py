@@ -793,6 +793,13 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         w.find_person(asked.group("who"))  # "ask the barista for an Americano"
         w.emit(f"{w.verb('say').verb} could I have {asked.group('what')}, please")
         return
+    answer = re.match(r"^(?P<who>.+?)\s+(?:what|where|when|why|which|who|whose|how)\b"
+                      r"(?!\s+(?:you|it is|it's)\b)", rest,  # "what you found": its report
+                      re.IGNORECASE) if verb.lower() == "tell" else None
+    if answer is not None and (answer["who"].lower() in _ME | {"us"} or _hearer(w, answer["who"])):
+        # "tell the visitor where Inaba's desk is", "tell me what Ken is doing": an answer to
+        # find out, never the question said aloud
+        raise Unparsed("an answer the robot would have to find out")
     # "tell Kurotobi that the meeting moved", "tell Ken to turn his music down", "ask
     # Professor Inaba whether ...", "tell Inoue and Inaba that ...", "tell him the printer ..."
     met = _TOLD_AT.match(rest) if verb.lower() in {"tell", "ask", "remind"} and \

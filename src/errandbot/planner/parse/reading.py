@@ -334,7 +334,7 @@ _TRAVEL_REASON = "the robot takes the way its map gives between floors"
 _REPEAT = re.compile(
     r",?\s+(?:(?:and\s+)?do (?:it|that|this|so)\s+(?P<n>twice|(?:two|three|four|five|several|"
     r"\d+) times|again and again|over and over)(?=$|[,.!;])|(?P<m>twice|(?:two|three|four|five|"
-    r"several|\d+) times|again and again|over and over)(?=\s*(?:$|[.!;])))", re.IGNORECASE)
+    r"several|\d+) times|again and again|over and over)(?=\s*(?:$|[.!;,])))", re.IGNORECASE)
 """How often ("count the chairs, do it twice"): the robot does each step once."""
 _ONCE_REASON = "the robot does each step once; it cannot repeat it"
 _AVOID = re.compile(
@@ -351,6 +351,11 @@ _BUT_FIRST = re.compile(
     r"beforehand|before you do(?:\s+that|\s+so)?)\s*,?\s+(?P<sub>[^.!?;]+)(?P<end>[.!?;]|$)",
     re.IGNORECASE)
 """A step said after the ones it must come before ("go to the dock, but first tell Inoue hi")."""
+_BUT_THAT_FIRST = re.compile(
+    r"(?P<main>[^.!?;]+?),?\s+but\s+(?P<sub>(?!first\b|before\b)[^.!?;]+?)\s+(?:first|"
+    r"beforehand)(?:\s+of\s+all)?(?P<end>[.!?;]|$)", re.IGNORECASE)
+"""The same, "first" said after the step ("bring me the salt, but tell Ken dinner is ready
+first")."""
 _KIDDING = re.compile(
     r"(?<![\w'])(?P<verb>tell|ask)\s+(?P<rest>[^.!?;]+?),?\s+(?:lol\s+)?(?:jk|j/k|just kidding|"
     r"kidding)[,.!]?\s+(?:(?:no|and|but|then),?\s+)?(?:just|only|instead)\s+(?:say|tell "
@@ -680,7 +685,9 @@ def _plain(text: str) -> str:
     text = _PARTICLE.sub("", text)
     text = _HEDGE.sub("", text)  # "I think I left it in the kitchen": what was said, hedged
     text = _FRONTED_THERE.sub(r"there's \g<thing> \g<where>", text)  # "in the pantry there's"
-    text = _RUN_ON_WHERE.sub(" ", text)  # "search for the scissors they should be in the drawer"
+    text = _RUN_ON_WHERE.sub(lambda m: m.group(0) if _in_a_message(text, m.start()) else " ",
+                             text)  # "search for the scissors they should be in the drawer";
+    # "tell Ken it's in the fridge" is what Ken is told
     text = re.sub(r"\s+(?:that|which)(?:'s|\s+is|\s+are)\s+(?=(?:in|on|at|under|by|next to|inside|"
                   r"behind|beside|near)\s)", " ", text, flags=re.IGNORECASE)  # "the cup that's on"
     text = _CHECK_FOR.sub(r"look for \g<thing> at \g<place>", text)  # "check X for Y"
@@ -1109,6 +1116,16 @@ def _in_a_message(text: str, at: int) -> bool:
     sentence = re.split(r"[.!?;]", text[:at])[-1]
     return re.search(r"\b(?:tell|say|ask|remind|let \S+ know|inform)\b", sentence,
                      re.IGNORECASE) is not None
+
+
+def _said_often(text: str, at: int) -> bool:
+    """Whether what ends at ``at`` is a few words said straight out, with no one doing
+    anything in them ("say hello twice"): how often follows them, it is not theirs."""
+    sentence = re.split(r"[.!?;]", text[:at])[-1]
+    words = re.search(r"\b(?:say|shout|repeat)\s+(?P<words>[^,]+)$", sentence, re.IGNORECASE)
+    return words is not None and len(words["words"].split()) <= 3 and not re.search(
+        r"\b(?:i|we|he|she|they|it|is|are|was|were|has|have|had)\b", words["words"],
+        re.IGNORECASE)
 
 
 def _readdressed(said: tuple[str, str, str], who: str, kinds: Kinds | None) -> str | None:
@@ -1646,12 +1663,28 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         plain = _WHOSE_ROOM.sub(lambda m: f"{m['name']}'s {m['what']}" if m["name"].lower()
                                 not in _NOT_A_NAME and kinds(m["name"]) == "person"
                                 else m.group(0), plain)
-    for said_first in reversed(list(_BUT_FIRST.finditer(plain))):
-        if _in_a_message(plain, said_first.start("first")) or \
-                verb_of(said_first["sub"]) is None or verb_of(said_first["main"].strip()) is None:
+    for said_first in [*reversed(list(_BUT_FIRST.finditer(plain))),
+                       *reversed(list(_BUT_THAT_FIRST.finditer(plain)))]:
+        if said_first.re is _BUT_THAT_FIRST and _BUT_FIRST.search(plain):
+            break  # both ways at once: the places found for one are gone
+        sub = said_first["sub"].strip()
+        main = re.sub(r"^(?:first(?:\s+of\s+all)?|to start with)\s*,?\s*", "",
+                      said_first["main"].strip(), flags=re.IGNORECASE)
+        step = verb_of(sub)
+        # a message goes on past "but first" only with no pause before it ("tell Ken to come
+        # down but first wash up"); "..., but first bring him his socks" is the robot's
+        if step is None or verb_of(main) is None or (
+                _in_a_message(plain, said_first.start("sub")) and not re.match(
+                    r",\s*but\b", plain[said_first.end("main"):], re.IGNORECASE)):
             continue
-        plain = (f"{plain[: said_first.start()]}{said_first['sub'].strip()}, then "
-                 f"{said_first['main'].strip()}{said_first['end']}{plain[said_first.end():]}")
+        if step[0] in {"tell", "say", "ask", "remind"} and re.search(r"\bthat\b", sub, re.I) \
+                and said_first.re is _BUT_THAT_FIRST:
+            continue  # "tell Inoue that I'm coming first": the message's own "first", maybe
+        if step[0] == "close":
+            reading.unclear.append(said_first.group(0).strip(" ,"))  # closed before what?
+            continue
+        plain = (f"{plain[: said_first.start()]}{sub}, then "
+                 f"{main}{said_first['end']}{plain[said_first.end():]}")
         reading.changed = True
     for kidding in reversed(list(_KIDDING.finditer(plain))):
         told = _TOLD.match(kidding["rest"])
@@ -1673,7 +1706,9 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         plain = (plain[: avoided.start()] + plain[avoided.end():]).strip(" ,")
         reading.changed = True
     for repeat_m in reversed(list(_REPEAT.finditer(plain))):
-        if _in_a_message(plain, repeat_m.start()) or _statement(plain[: repeat_m.start()]):
+        if (_in_a_message(plain, repeat_m.start()) and not _said_often(plain, repeat_m.start())) \
+                or _statement(plain[: repeat_m.start()]) or \
+                _statement(re.split(r"[,.!?;]", plain[: repeat_m.start()])[-1].strip()):
             continue  # "tell Ken I called twice", "my build broke twice": what happened
         reading.not_done.append(NotDone(repeat_m["n"] or repeat_m["m"], _ONCE_REASON))
         plain = (plain[: repeat_m.start()] + plain[repeat_m.end():]).strip(" ,")
