@@ -154,3 +154,18 @@ def test_a_plan_that_gets_a_second_thing_with_the_first_in_hand_is_sent_back() -
     trips = ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass", "Go to the fridge",
              "Pick @drink2@", "Go to the @user@", "Pass"]
     assert _one_shot(trips).plan("Give me @drink@ and @drink2@").steps == trips
+
+
+def test_a_model_plan_that_buys_what_the_person_said_not_to_buy_is_refused() -> None:
+    """The parser gets no purchase to plan with; a model's plan is checked again."""
+    seen: list[PlanRequest] = []
+
+    def model(request: PlanRequest) -> list[str]:
+        seen.append(request)
+        return ["Go to the Subway", "Buy the lunch set", "Go to the @user@", "Pass"]
+
+    planner = Planner(FunctionPlanner(model), SkillLibrary.builtin(), PlaceMap.named("eng2"),
+                      max_retries=0)
+    with pytest.raises(PlanError, match="buys"):
+        planner.plan("um get the lunch set at the Subway but dont buy it")
+    assert seen and not any(a.verb == "Buy" for a in seen[0].actions)

@@ -2795,10 +2795,11 @@ def test_a_kind_left_out_is_named_and_a_source_left_out_is_not_gone_to(
         "go_to:/home/1f/fridge"
 
 
-def test_a_plan_that_buys_what_the_person_said_not_to_buy_is_refused(planner: Planner) -> None:
-    with pytest.raises(PlanError, match="buys"):
-        planner.plan("go fetch the lunch set from the lunch set shelf, don't buy it, just pick "
-                     "it up")
+def test_what_the_person_said_not_to_buy_is_not_bought(planner: Planner) -> None:
+    """No purchase is offered to plan with (a model's plan that buys is refused as well)."""
+    calls = _skills(planner, "go fetch the lunch set from the lunch set shelf, don't buy it, "
+                             "just pick it up")
+    assert "pick:lunch set" in calls and not any(c.startswith("buy:") for c in calls)
     assert [c.skill for c in planner.plan(
         "get me a sandwich from the Subway, don't buy anything else").calls][:2] == [
         "go_to", "buy"]
@@ -3003,3 +3004,24 @@ def test_a_step_said_to_come_first_comes_first(home: Planner, text: str, first: 
     with pytest.raises(PlanError):  # closed before which step?
         home.plan("Take the milk from the fridge and give it to Grandma, but close the fridge "
                   "first.")
+
+
+def test_what_the_person_says_not_to_pay_for_is_picked_up(planner: Planner, home: Planner) -> None:
+    """"... and dont pay", "but like dont buy it": the plan bought it."""
+    for text in ("like um bring the lunch set from the lunch set shelf to my desk and dont pay",
+                 "um pick up a lunch set at the subway but like dont buy it"):
+        assert not any(c.startswith("buy:") for c in _skills(planner, text))
+    assert "pick:milk" in _skills(home, "um get the milk from the shop but dont buy it its "
+                                        "already paid")
+    # not buying milk says nothing of the paper: it is got (picked up: no shop sells papers)
+    assert "pick:paper" in _skills(planner, "don't buy milk, get me the paper from the Subway")
+
+
+def test_a_thing_left_at_a_shop_is_picked_up_not_bought(planner: Planner, home: Planner) -> None:
+    """"Pick up the umbrella I left at the Subway" bought an umbrella; a thing no shop sells,
+    said as one that exists, is picked up there. Food there is still bought."""
+    assert _skills(planner, "Pick up the umbrella I left at the Subway and bring it to my "
+                            "desk.")[:3] == ["go_to:/eng2/2f/subway-front", "find:umbrella",
+                                             "pick:umbrella"]
+    assert "pick:parcel" in _skills(home, "Pick up the parcel from the corner shop for Mum.")
+    assert "buy:lunch set" in _skills(planner, "get the lunch set at the Subway")

@@ -59,11 +59,12 @@ class Plan:
                           not_done=list(self.not_done))
 
 
-def action_specs(skills: SkillLibrary) -> list[ActionSpec]:
-    """The planner's view of the skill library: verb, argument kind, description."""
+def action_specs(skills: SkillLibrary, buying: bool = True) -> list[ActionSpec]:
+    """The planner's view of the skill library: verb, argument kind, description (without
+    the skills that buy, unless ``buying``)."""
     specs = []
     for skill in skills:
-        if not skill.planner:
+        if not skill.planner or not buying and skill.robot == "buy":
             continue
         required = [p for p in skill.params if p.required]
         arg = required[0].kind if required else None
@@ -242,7 +243,8 @@ class Planner:
         request = PlanRequest(
             instruction=doable,
             variables=variables,
-            actions=action_specs(self.skills),
+            # "don't buy it, just pick it up": no purchase is offered to plan with
+            actions=action_specs(self.skills, buying=not reading.no_buying),
             places=places,
             example_source=self._examples_for(doable),
             correction=correction,

@@ -1579,6 +1579,12 @@ def _disfluent(text: str) -> str:
         m.group("word").lower() not in lexicon.FUNCTION_WORDS | lexicon.DETERMINERS and
         len(m.group(0).split()) == 2 else m.group("word"), text)
     text = _REPAIR.sub(",", text)
+    # "but like dont buy it", "like bring the lunch set ...": a filler before what is asked
+    text = re.sub(r"\b(but|and|so)\s+like,?\s+(?=(?:don't|dont|do not|never|just|please)\b)",
+                  r"\1 ", text, flags=re.IGNORECASE)
+    opening = re.match(r"^\s*like,?\s+", text, re.IGNORECASE)
+    if opening is not None and verb_of(text[opening.end():]) is not None:
+        text = text[opening.end():]
     return _LIKE.sub("", text)
 
 
@@ -2381,8 +2387,9 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.changed = True
             negated_last = True
             if re.match(r"^(?:don't|dont|do not|never|no need to)\s+(?:buy|pay(?:\s+for)?|"
-                        r"purchase)\s+(?:it|them|that|this|one|anything)(?:\s+(?:there|here))?$",
-                        text, re.IGNORECASE):
+                        r"purchase)(?:\s+(?:it|them|that|this|one|anything))?(?:\s+(?:there|"
+                        r"here))?(?:$|\s+(?:it's|its|it is|they're|they are|because|since|as|"
+                        r"we|i|it|already)\b)", text, re.IGNORECASE):
                 reading.no_buying = True  # "don't buy it, just pick it up": a plan that buys
                 # is refused ("don't buy milk, get me the paper" buys the paper)
             continue

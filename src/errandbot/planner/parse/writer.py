@@ -534,7 +534,8 @@ class Writer:
             source = self.state.context[1]
         if source is None and _NEAR_SPEAKER.match(thing):
             source = self.user_place  # "take this mug to the sink": the one beside the person
-        if source is None and stock and self.at_shop() and "buy" in self.state.actions:
+        if source is None and stock and self.at_shop() and "buy" in self.state.actions and \
+                not self.not_for_sale(thing):
             # "go to the shop, get a chocolate bar": bought there, not fetched from home
             self.emit(f"{self.verb('buy').verb} {self.named(thing)}")
             self.got(thing)
@@ -568,7 +569,7 @@ class Writer:
             # thing was just handed over ("and take his mug back" is there)
             raise Unparsed("where to get it is not said")
         self.go(source)
-        if self.at_shop() and "buy" in self.state.actions:
+        if self.at_shop() and "buy" in self.state.actions and not self.not_for_sale(thing):
             # "get @lunch@ at the Subway": at a place that sells things, getting is buying
             self.emit(f"{self.verb('buy').verb} {self.named(thing)}")
             self.got(thing)
@@ -619,16 +620,33 @@ class Writer:
         """The one place whose store the world says holds ``thing`` ("juice" -> the fridge
         that has Orange Juice), or None when none or several do; with ``shops``, the one shop
         whose menu has it ("two Egg sandwiches" -> the Subway)."""
+        homes = self.homes(thing, shops)
+        if len(homes) != 1:
+            return None
+        home = homes.pop()
+        if home not in self.places:
+            self.places.append(home)
+        return home
+
+    def not_for_sale(self, thing: str) -> bool:
+        """Whether ``thing`` is one that exists ("the parcel", "my umbrella"), no shop of the
+        world sells and no kind of thing shops sell (food, a drink) names: at a shop it is
+        picked up, not bought."""
+        return bool(_DEFINITE.match(thing)) and not self.homes(thing, shops=True) and \
+            lexicon.kind_of(thing) is None
+
+    def homes(self, thing: str, shops: bool = False) -> set[str]:
+        """Every place whose store (with ``shops``, whose menu) has ``thing``."""
         stock = self.request.sold if shops else self.request.stock
         if re.search(r"\b(?:empty|used|dirty|finished)\b", thing, re.IGNORECASE):
-            return None  # "Ken's empty cola can": stores keep full ones, not this one
+            return set()  # "Ken's empty cola can": stores keep full ones, not this one
         # "a latte with extra cream": a latte; what it comes with says nothing of where
         thing = re.split(r"\s+(?:with|without|plus|and no|but no)\s+", thing, maxsplit=1,
                          flags=re.IGNORECASE)[0]
         want = {w for w in lexicon.words(thing)
                 if w not in lexicon.DETERMINERS and w not in _MEASURES}
         if not want:
-            return None
+            return set()
         # the store whose items name the thing's head noun ("the Georgia coffee": the fridge
         # with canned coffee; "the hand towel" is in no store); one store, or no guess
         head = {_singular(w) for w in [w for w in lexicon.words(thing)
@@ -642,12 +660,7 @@ class Writer:
             # "@drink@" with nowhere said: the one store that holds drinks
             homes = {home for item, home in stock.items()
                      if set(lexicon.words(item.replace("|", " "))) & kind}
-        if len(homes) != 1:
-            return None
-        home = homes.pop()
-        if home not in self.places:
-            self.places.append(home)
-        return home
+        return homes
 
     def guided(self, dest: str) -> None:
         """The person found last goes with the robot to ``dest`` and is there from now on."""
