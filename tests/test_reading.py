@@ -3025,3 +3025,19 @@ def test_a_thing_left_at_a_shop_is_picked_up_not_bought(planner: Planner, home: 
                                              "pick:umbrella"]
     assert "pick:parcel" in _skills(home, "Pick up the parcel from the corner shop for Mum.")
     assert "buy:lunch set" in _skills(planner, "get the lunch set at the Subway")
+
+
+def test_a_thing_someone_left_keeps_who_left_it(home: Planner) -> None:
+    """"the mug Ken left on the dining table" was looked for as "mug Ken"."""
+    assert "find:mug Ken left" in _skills(home, "Bring me the mug Ken left on the dining table.")
+    assert "find:Coke" in _skills(home, "bring me the Coke left on the table")
+
+
+def test_him_or_her_after_an_owned_thing_is_its_owner(home: Planner, planner: Planner) -> None:
+    """"Bring Grandma's phone from Ken's room to her" handed it to Ken."""
+    calls = _skills(home, "Bring Grandma's phone from Ken's room to her.")
+    assert calls[-2:] == ["find_person:Grandma", "pass:"]
+    assert _skills(planner, "Bring Nakanishi's mug from Inoue's desk to him.")[-2:] == [
+        "find_person:Nakanishi", "pass:"]
+    with pytest.raises(PlanError):  # Mum, met just before, may be "her" as well
+        home.plan("find Mum in the garden, then bring Grandma's phone from the sofa to her")

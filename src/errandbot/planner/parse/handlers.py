@@ -599,6 +599,19 @@ def _pick_and_pass(w: Writer, c: Clause, concept: str, verb: str, head: str, src
     if recipient_text is not None and (dest is None or dest.prep != "to" or
                                        recipient_text.lower().find(dest.text.lower()) > 0):
         who, room = person_and_place(recipient_text, c)
+        owner = re.match(r"^(?:the\s+)?(?P<who>(?-i:[A-Z])[\w-]*)(?:'s|\u2019s)\s", head)
+        if who.lower() in {"him", "her"} and owner is not None and \
+                is_person(owner["who"], w.places) and lexicon.may_be(who, owner["who"]):
+            # "bring Grandma's phone from Ken's room to her": back to its owner, unless the
+            # one found before may be meant as well
+            earlier = w.state.person  # met, not only the owner of a place gone to
+            met = earlier is not None and "find_person" in w.state.actions and any(
+                step.startswith(w.verb("find_person").verb) and earlier in step
+                for step in w.state.steps)
+            if met and earlier is not None and lexicon.person_key(earlier) != \
+                    lexicon.person_key(owner["who"]) and lexicon.may_be(who, earlier):
+                raise Unparsed("whom the pronoun means")
+            who = owner["who"]
         if src is not None and room is not None and room.lower() == src.text.lower():
             room = None  # "to Grandma from the pantry": where it comes from, not where she is
         if is_person(who, w.places):

@@ -674,8 +674,13 @@ _LYING = re.compile(
 
 def _where_a_thing_lies(m: re.Match[str]) -> str:
     """"the printout sitting on the printer" -> "the printout on the printer"; a person's
-    posture stays ("the man sitting on the sofa")."""
-    return m.group(0) if m.group("before").lower() in lexicon.PERSON_NOUNS else m.group("before")
+    posture stays ("the man sitting on the sofa"), and so does who left it ("the mug Ken left
+    on the table" is no "mug Ken")."""
+    ahead = m.string[: m.start()].split()[-1:]  # "mug Ken", not "the Coke"
+    named = m.group("before")[:1].isupper() and re.search(r"\bleft\b", m.group(0)) is not None \
+        and bool(ahead) and ahead[0].islower() and ahead[0] not in lexicon.DETERMINERS
+    return m.group(0) if named or m.group("before").lower() in lexicon.PERSON_NOUNS \
+        else m.group("before")
 
 
 def _plain(text: str) -> str:
