@@ -3041,3 +3041,38 @@ def test_him_or_her_after_an_owned_thing_is_its_owner(home: Planner, planner: Pl
         "find_person:Nakanishi", "pass:"]
     with pytest.raises(PlanError):  # Mum, met just before, may be "her" as well
         home.plan("find Mum in the garden, then bring Grandma's phone from the sofa to her")
+
+
+def test_a_step_said_for_when_the_robot_is_done_comes_next(planner: Planner) -> None:
+    """"..., and when you're done go back to the base" went to the base first."""
+    assert _skills(planner, "Tell Kurotobi that lunch is ready, and when you're done go back "
+                            "to the base.")[-1] == "go_to:/eng2/7f/room73B2-base"
+    plan = planner.plan("Say good morning to Inoue when you're done at the Subway.")
+    assert [n.text for n in plan.not_done] == ["when you're done at the Subway"]
+    assert _said([f"{c.skill}:{','.join(c.args.values())}" for c in plan.calls]) == [
+        "good morning"]
+
+
+def test_a_condition_after_but_not_is_named(home: Planner) -> None:
+    plan = home.plan("Bring me the book from my desk, but not if Ken is reading it.")
+    assert [n.text for n in plan.not_done] == ["not if Ken is reading it"]
+
+
+def test_a_second_place_to_look_is_named_as_not_done(planner: Planner) -> None:
+    plan = planner.plan("Find the stapler on the lab table or on my desk and bring it to me.")
+    assert [n.text for n in plan.not_done] == ["or on my desk"]
+
+
+def test_the_staff_of_a_place_are_met_there(planner: Planner, home: Planner) -> None:
+    """"say thank you to the subway staff" looked for them wherever the robot was."""
+    assert _skills(planner, "um say thank you to the subway staff")[:2] == [
+        "go_to:/eng2/2f/subway-front", "find_person:staff"]
+    assert _skills(home, "say thanks to the cafe staff")[0] == "go_to:/home/1f/cafe"
+
+
+def test_to_me_at_someones_desk_is_where_the_person_is(planner: Planner) -> None:
+    """"bring the coke to me at inaba's desk" took a coke from Inaba's desk."""
+    assert _skills(planner, "bring a coffee to me in room 73A2")[-2:] == [
+        "go_to:/eng2/7f/room73A2-front", "pass:"]
+    with pytest.raises(PlanError):  # where a coke is kept, the world does not say
+        planner.plan("bring the coke to me at inaba's desk")

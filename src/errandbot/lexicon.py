@@ -322,6 +322,8 @@ _SOMEONE_OR_IT = (r"(?:it|they|there|he|she|someone|somebody|people|guests|visit
 CONDITION = re.compile(
     r"\b(?:if|unless|only if|only when|in case|as long as|provided(?: that)?|whenever|"
     rf"when(?:ever)? {_SOMEONE_OR_IT}(?:'s|'re| \w+)|until|"
+    # "when you're done at the Subway": after something this errand does not say
+    r"(?:when|once|after) you(?:'re|'ve| are| have)? (?:done|finished|through)|"
     rf"(?:once|as soon as|after|by the time) {_SOMEONE_OR_IT}(?:'s|'re| is| are| has| have|"
     r" gets?| comes?| wakes?| arrives?| finish(?:es)?| leaves?| returns?| \w+s)|"
     r"as soon as (?:i|we)\b)\b",

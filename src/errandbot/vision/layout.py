@@ -333,8 +333,9 @@ def _priced_apart(left: Segment, right: Segment, prices: list[Segment]) -> bool:
 
 def join_words(segs: list[Segment]) -> list[Segment]:
     """Name pieces the detector cut apart on one row ("Gummy" | "Bears") joined into one, when
-    they are a word space apart, of one size, no price stands between them, and not each over
-    a price of its own (two neighbouring labels, ``_priced_apart``)."""
+    they are a word space apart (or overlap by up to a line height: the box of a price and a
+    name read as one line overruns the name), of one size, no price stands between them, and
+    not each over a price of its own (two neighbouring labels, ``_priced_apart``)."""
     prices = [s for s in segs if s.price]
     chains: list[Segment] = []
     for seg in sorted((s for s in segs if not s.price), key=lambda s: s.box[0]):
@@ -343,7 +344,7 @@ def join_words(segs: list[Segment]) -> list[Segment]:
             height = min(last.height, seg.height)
             ratio = seg.height / max(1.0, last.height)
             if (
-                -0.5 * height <= gap <= 0.8 * height
+                -1.0 * height <= gap <= 0.8 * height
                 and 0.75 <= ratio <= 1.33
                 and seg.box[0] > last.box[0]
                 and share_row(last, seg)
@@ -365,7 +366,8 @@ def join_words(segs: list[Segment]) -> list[Segment]:
 def segments(lines: list[TextBox]) -> list[Segment]:
     """Every name and price piece of the lines read: pieces of one name on a row joined, then
     the lines of one label stacked (``stack_labels``). Prices read as bare numbers count only
-    where the picture has at least two prices and not only dollar ones (a "(yen)" board); a
+    where the picture has at least two prices and not only dollar ones (a "(yen)" board), and
+    not where more prices carry a currency sign than not; a
     bare number a space after a name is its price only where no price has a currency sign and
     the board shows it prints bare prices (a line of a number alone, or a "(yen)" note)."""
     segs = _pieces(lines, spaced=False)
@@ -374,7 +376,11 @@ def segments(lines: list[TextBox]) -> list[Segment]:
     if not signed and (prices or any(_CURRENCY_NOTE.match(line.text) for line in lines)):
         segs = _pieces(lines, spaced=True)
         prices = [seg for seg in segs if seg.price]
-    if len(prices) < 2 or (signed and all(seg.text.startswith("$") for seg in signed)):
+    bare = [seg for seg in prices if seg.bare]
+    if len(prices) < 2 or (signed and all(seg.text.startswith("$") for seg in signed)) or \
+            len(signed) >= 2 and len(bare) < len(signed):
+        # a board prints its prices one way: a bare number among more signed prices is a
+        # number read off something else (a drawing, a code), not a price
         segs = [seg for seg in segs if not seg.bare]
     return stack_labels(segs)
 

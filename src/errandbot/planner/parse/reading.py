@@ -343,6 +343,12 @@ _AVOID = re.compile(
     r"[A-Z]\w*'s)\s+[\w' -]+?(?=$|[,.!;]|\s+(?:and|then|on)\b)", re.IGNORECASE)
 """A way not to go ("but don't go through the kitchen"): the robot plans its own route."""
 _ROUTE_REASON = "the robot chooses its own way there"
+_OR_PLACE = re.compile(
+    r"\s+or\s+(?P<alt>(?:on|in|at|from|inside|under|by|near|next to|behind|beside)\s+(?:the|my|"
+    r"our|your|his|her|their|(?-i:[A-Z])[\w-]*'s)\s+[\w' -]+?)(?=$|[,.!;?]|\s+(?:and|then)\b)",
+    re.IGNORECASE)
+"""A second place to look, said as an alternative ("on the lab table or on my desk")."""
+_OR_PLACE_REASON = "the robot looks only where it is said first"
 _NO_ANSWER_REASON = "the robot asks, but cannot hear the answer to bring it back"
 _WHOSE_ROOM = re.compile(r"(?<![\w'])(?P<name>[A-Za-z][a-z]+)\s+(?P<what>desk|room|office|seat)\b")
 """A name right before a desk or room, the possessive left out ("nakanishi desk")."""
@@ -351,6 +357,12 @@ _BUT_FIRST = re.compile(
     r"beforehand|before you do(?:\s+that|\s+so)?)\s*,?\s+(?P<sub>[^.!?;]+)(?P<end>[.!?;]|$)",
     re.IGNORECASE)
 """A step said after the ones it must come before ("go to the dock, but first tell Inoue hi")."""
+_WHEN_DONE = re.compile(
+    r",?\s+(?:and\s+)?(?:when|once|after)\s+(?:you're|you are|you've|you have|you)\s+(?:done|"
+    r"finished|through)(?:\s+(?:with\s+(?:that|this|it|them)|there|here))?\s*,?\s+(?=[a-z])",
+    re.IGNORECASE)
+"""The errand's next step, said as after the robot is done ("tell Kurotobi lunch is ready, and
+when you're done go back to the base"): then."""
 _BUT_THAT_FIRST = re.compile(
     r"(?P<main>[^.!?;]+?),?\s+but\s+(?P<sub>(?!first\b|before\b)[^.!?;]+?)\s+(?:first|"
     r"beforehand)(?:\s+of\s+all)?(?P<end>[.!?;]|$)", re.IGNORECASE)
@@ -455,7 +467,8 @@ _IS_THERE = re.compile(
     r"(?:the|my|our|your)\s+.+?))?[?.!]*$", re.IGNORECASE)
 """A question of whether a thing is there ("Is there any milk left?"): a look for it."""
 _TO_ME_AT = re.compile(r"\bto (?:me|us) (?:in|at|on|by|out in|up in|down in) "
-                       r"(?P<place>bed|(?:the|my|our)\s+[\w' -]+?)(?=$|[,.!?])", re.IGNORECASE)
+                       r"(?P<place>bed|(?:the|my|our|[a-z][\w-]*'s|room)\s+[\w' -]+?)(?=$|[,.!?])",
+                       re.IGNORECASE)
 """A delivery to the person at a place they name ("bring it to me in the garden")."""
 _FOR_WHILE = re.compile(r"(?<=\S)\s+(?:around|about|round)?\s*(?:for a (?:bit|while|little while|"
                         r"few minutes|minute|moment)|around|about)$", re.IGNORECASE)
@@ -1674,6 +1687,10 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         plain = _WHOSE_ROOM.sub(lambda m: f"{m['name']}'s {m['what']}" if m["name"].lower()
                                 not in _NOT_A_NAME and kinds(m["name"]) == "person"
                                 else m.group(0), plain)
+    for when_done in reversed(list(_WHEN_DONE.finditer(plain))):
+        if when_done.start() > 0 and verb_of(_strip_polite(plain[when_done.end():])) is not None:
+            plain = f"{plain[: when_done.start()]}, then {plain[when_done.end():]}"
+            reading.changed = True
     for said_first in [*reversed(list(_BUT_FIRST.finditer(plain))),
                        *reversed(list(_BUT_THAT_FIRST.finditer(plain)))]:
         if said_first.re is _BUT_THAT_FIRST and _BUT_FIRST.search(plain):
@@ -1715,6 +1732,12 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         way = re.sub(r"^(?:but|and)\s+", "", avoided.group(0).strip(" ,"), flags=re.IGNORECASE)
         reading.not_done.append(NotDone(way, _ROUTE_REASON))
         plain = (plain[: avoided.start()] + plain[avoided.end():]).strip(" ,")
+        reading.changed = True
+    for alternative in reversed(list(_OR_PLACE.finditer(plain))):
+        if _in_a_message(plain, alternative.start()):
+            continue
+        reading.not_done.append(NotDone(f"or {alternative['alt']}", _OR_PLACE_REASON))
+        plain = (plain[: alternative.start()] + plain[alternative.end():]).strip(" ,")
         reading.changed = True
     for repeat_m in reversed(list(_REPEAT.finditer(plain))):
         if (_in_a_message(plain, repeat_m.start()) and not _said_often(plain, repeat_m.start())) \
@@ -2383,6 +2406,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 verb_of(text[4:]) is None and (i == len(pieces) or _opens_clause(pieces[i])):
             # "bring me a drink, not a coffee": which drink is left to the robot
             reading.not_done.append(NotDone(text, _NOT_CHECKED))
+            reading.changed = True
+            continue
+        if re.match(r"^not\s+(?:if|when|while|unless|in case)\b", text, re.IGNORECASE) and kept:
+            # "bring the book to Kurotobi, but not if he's on the phone": a condition
+            reading.not_done.append(NotDone(text, _CONDITION_REASON))
             reading.changed = True
             continue
         if re.match(r"^instead of\b", text, re.IGNORECASE) or lexicon.NEGATION.match(text) or \

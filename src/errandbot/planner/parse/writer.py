@@ -769,6 +769,14 @@ def person_and_place(text: str, clause: Clause) -> tuple[str, str | None]:
             named = f"{prep} {m.group('place')}"  # "in front of room 73A3": a place of its own
             return m.group("who"), named if named.lower() in known and \
                 m.group("place").lower() not in known else m.group("place")
+    staff = re.match(r"^(?:the\s+)?(?P<place>.+?)\s+(?P<who>staff(?:\s+member)?|people|person|"
+                     r"barista|cashier|clerk|waiter|waitress|shopkeeper|cook|chef|manager)$",
+                     text.strip(" ,"), re.IGNORECASE)
+    if staff is not None:  # "the subway staff": whoever works at the Subway, met there
+        for said in (staff["place"], f"the {staff['place']}"):
+            if said.lower() in known:
+                return f"the {staff['who']}", next(p for p in clause.places
+                                                   if p.lower() == said.lower())
     return text.strip(" ,"), None
 
 
