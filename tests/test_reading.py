@@ -3076,3 +3076,10 @@ def test_to_me_at_someones_desk_is_where_the_person_is(planner: Planner) -> None
         "go_to:/eng2/7f/room73A2-front", "pass:"]
     with pytest.raises(PlanError):  # where a coke is kept, the world does not say
         planner.plan("bring the coke to me at inaba's desk")
+
+
+def test_the_number_counted_is_reported(planner: Planner) -> None:
+    """"count the people in 73A3 and tell me the number" said "the number"."""
+    for text in ("Count the people in 73A3 and tell me the number.",
+                 "Count the people in 73A3 and then come back and tell me how many."):
+        assert _skills(planner, text)[-2:] == ["go_to:@user@", "say:what you found"]

@@ -707,6 +707,13 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if verb.lower() == "ask" and w.state.person_here and w.state.person and re.match(
             r"(?:how|what|when|where|why|which|who|whether|if)\b", rest, re.IGNORECASE):
         rest = f"{w.state.person} {rest}"  # "greet Grandma and ask how she's feeling": her
+    counted = w.state.steps and "count" in w.state.actions and w.state.steps[-1].startswith(
+        w.verb("count").verb)
+    if counted and verb.lower() == "tell" and re.fullmatch(
+            r"(?:me|us)\s+(?:the\s+(?:number|count|total|result|answer)|how many"
+            r"(?:\s+there\s+(?:are|were))?|what you counted)[.!]?", rest.strip(), re.IGNORECASE):
+        w.report("what you found")  # "count the people in 73A3 and tell me the number"
+        return
     if verb.lower() == "say" and re.fullmatch(r"(?:the same(?: thing| message| words)?(?: again)?|"
                                               r"that again|it again)[.!]?", rest, re.I):
         # "go to Kurotobi's desk, say the meeting is at 3, then ... say the same thing"
