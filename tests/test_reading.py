@@ -3083,3 +3083,9 @@ def test_the_number_counted_is_reported(planner: Planner) -> None:
     for text in ("Count the people in 73A3 and tell me the number.",
                  "Count the people in 73A3 and then come back and tell me how many."):
         assert _skills(planner, text)[-2:] == ["go_to:@user@", "say:what you found"]
+
+
+def test_a_person_brought_back_inside_is_guided(home: Planner) -> None:
+    """"bring Mum back inside to the living room" picked up "Mum back inside"."""
+    assert _skills(home, "Go to the garden and bring Mum back inside to the living room.")[1:] \
+        == ["find_person:Mum", "guide:/home/1f/living-room"]

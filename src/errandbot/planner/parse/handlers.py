@@ -134,8 +134,9 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     head = c.head()
     head = re.split(r"(?<!\bnext)(?<!\bclose)\s+to\s+", head, maxsplit=1, flags=re.IGNORECASE)[0]
     head = re.sub(r"(?<=\S)\s+(?:next|close)$", "", head, flags=re.IGNORECASE)
-    head = re.sub(r"(?<=\S)\s+(?:over|back|down|up|out|away|off)$", "", head,
-                  flags=re.IGNORECASE)  # "hand it over to Grandma"
+    head = re.sub(r"(?<=\S)(?:\s+(?:over|back|down|up|out|away|off|inside|indoors|outside|"
+                  r"outdoors))+$", "", head, flags=re.IGNORECASE)  # "hand it over to Grandma",
+    # "bring Mum back inside to the living room"
     if head.lower().startswith("me "):
         head, to_me = head[3:], True
     head = re.sub(r"\s+from(?:\s+(?:upstairs|downstairs|outside|inside|out there|in there))?$",

@@ -486,6 +486,7 @@ class Writer:
             who = described["who"]
         low = who.lower().strip()
         if low in _ME:
+            self.go(self.user_place)  # "..., then tell me it's there": where they are
             return
         if low in _PERSON_PRONOUNS:
             self.person_meant(low)
