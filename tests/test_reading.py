@@ -2480,7 +2480,8 @@ def test_the_hearer_in_a_message_about_someone_else(home: Planner, text: str,
 
 
 @pytest.mark.parametrize(("text", "said"), [
-    ("tell Inoue that you will bring her lunch", "you will bring her lunch"),  # "you" is not Inoue
+    # "you" is the robot, not Inoue: it says so of itself
+    ("tell Inoue that you will bring her lunch", "I will bring your lunch"),
     ("tell nakanishi that the meeting is now", "the meeting is now"),  # "now" is the message's
 ])
 def test_a_message_kept_as_said(planner: Planner, text: str, said: str) -> None:
@@ -3089,3 +3090,23 @@ def test_a_person_brought_back_inside_is_guided(home: Planner) -> None:
     """"bring Mum back inside to the living room" picked up "Mum back inside"."""
     assert _skills(home, "Go to the garden and bring Mum back inside to the living room.")[1:] \
         == ["find_person:Mum", "guide:/home/1f/living-room"]
+
+
+@pytest.mark.parametrize(("text", "said"), [
+    ("tell Mum that Ken says he's hungry", "Ken says he's hungry"),
+    ("tell Grandma you'll be right back", "I'll be right back"),
+    ("tell Ken that you will bring him a snack", "I will bring you a snack"),
+    ("tell Ken you're welcome", "you're welcome"),
+    ("tell Ken that I gave his book to Grandma",
+     'a message from the person who sent me: "I gave your book to Grandma"'),
+])
+def test_relayed_words_mean_what_the_sender_meant(home: Planner, text: str, said: str) -> None:
+    """"Ken says he's hungry" was cut to "Ken says"; the sender's "you" (the robot) was told
+    to the hearer as theirs; a message from the sender ending "to Grandma" came out garbled."""
+    assert _said(_skills(home, text)) == [said]
+
+
+def test_a_message_with_both_he_and_she_to_one_hearer_is_refused(home: Planner) -> None:
+    """"tell Ken that she is waiting for him" told Ken "you are waiting for you"."""
+    with pytest.raises(PlanError):
+        home.plan("tell Ken that she is waiting for him in the kitchen")

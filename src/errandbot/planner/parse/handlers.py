@@ -326,8 +326,15 @@ def _to_hearer(said: str, hearers: list[str]) -> str:
         return _to_group(said)
     if len(hearers) != 1 or re.search(r"\b(?:you|your|yours|yourself|you're|you'll|you'd|you've)\b",
                                       said, re.IGNORECASE):
-        return said  # "tell Inoue that you will bring her lunch": "you" is not Inoue here
+        return said  # "tell Ken I'll call you": "you" is Ken already
     hearer = hearers[0]
+    if re.search(r"\b(?:she|her|hers|herself|she's|she'll|she'd)\b", said, re.IGNORECASE) and \
+            re.search(r"\b(?:he|him|his|himself|he's|he'll|he'd)\b", said, re.IGNORECASE) and \
+            lexicon.may_be("her", hearer) and lexicon.may_be("him", hearer) and \
+            not re.search(r"\b(?-i:[A-Z])[a-z]", said[1:]):
+        # "tell Ken that she is waiting for him": the hearer is one of them, and who the
+        # other is, the message does not say
+        raise Unparsed("which of he and she the hearer is")
     heard = {lexicon.person_key(hearer)}
     words = said.split()
     out: list[str] = []
@@ -379,6 +386,17 @@ def _to_hearer(said: str, hearers: list[str]) -> str:
 
 
 _SENDER = re.compile(r"\b(?:I|I'm|I'll|I'd|I've|me|my|mine|myself)\b", re.IGNORECASE)
+_ROBOT_SAYS = re.compile(
+    r"^(?P<you>you'll|you will|you're|you are|you've|you have|you can't|you cannot|you can|"
+    r"you won't|you(?=\s+(?:just\s+)?(?:\w+ed|found|got|took|brought|left|saw|need|must)\b))"
+    r"(?!\s+welcome\b)", re.IGNORECASE)
+"""A message said of the robot ("tell Inoue you'll be right back"), the sender naming no one
+else who speaks: the robot says it of itself."""
+_SELF = "robotself"
+"""The robot's own "I" while a message is turned round: no word of the sender's."""
+_ROBOT_FORM = {"you'll": "I'll", "you will": "I will", "you're": "I'm", "you are": "I am",
+               "you've": "I've", "you have": "I have", "you can't": "I can't",
+               "you cannot": "I cannot", "you can": "I can", "you won't": "I won't", "you": "I"}
 
 
 def _from_sender(message: str) -> str:
@@ -910,15 +928,21 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                     direct := _direct_question(message, people)) is not None:
                 message = direct
             elif how in {"that", ""} and not re.match(r"^[\"\u201c]", message):
+                robot = _ROBOT_SAYS.match(message) if len(people) == 1 and \
+                    not _SENDER.search(message) else None
+                if robot is not None:  # "tell Inoue that you will bring her lunch": I will
+                    message = _ROBOT_FORM[robot["you"].lower()].replace("I", _SELF, 1) + \
+                        message[robot.end("you"):]
                 message = _to_hearer(message, people)  # "tell Inaba he has a visitor"
             if verb.lower() == "ask" and re.search(r"\b(?:some|any|one|ones|it|them)\?$", message,
                                                    re.IGNORECASE):
                 # "... and ask Nakanishi if she wants some": some of what, the hearer cannot tell
                 raise Unparsed("a question about a thing it does not name")
             named = _names_someone(message, people)
-            message = _from_sender(message)
+            message = _from_sender(message).replace(_SELF, "I")  # the robot's own "I"
             last = re.search(r"\bto\s+(?P<who>\S+(?:\s+\S+)?)$", message)
-            if last is not None and (last["who"].lower() in _PERSON_PRONOUNS | _ME or (
+            if last is not None and '"' not in message and (
+                    last["who"].lower() in _PERSON_PRONOUNS | _ME or (
                     is_person(last["who"], w.places) and last["who"] not in lexicon.NOT_NAMES
                     and not lexicon.TIME.match(last["who"]))):
                 message = f'"{message}"'  # "ask Mum to bring the cola to Ken": said to Mum

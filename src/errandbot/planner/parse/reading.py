@@ -956,6 +956,13 @@ _NEXT_OBJECT = re.compile(r"^(?:it|them|me|us|him|her|a|an|the|some|my|his|her|@
                           r"(?-i:[A-Z])\S*)$", re.IGNORECASE)
 
 
+_REPORTING = frozenset("says said thinks thought think knows know hope hopes guess believe "
+                       "believes sorry heard hears feel feels bet reckon reckons mean means sure "
+                       "glad afraid worried that".split())
+"""Words after which a message goes on with what someone says or thinks ("Ken says he's
+hungry")."""
+
+
 def _run_on(body: str) -> str:
     """A spoken errand with no punctuation, cut where its next clause starts ("go to the shop
     get a chocolate bar give it to ken"): before a verb of handling that follows a finished
@@ -969,8 +976,11 @@ def _run_on(body: str) -> str:
             out[-1] += ","
         elif i >= 3 and re.fullmatch(r"(?:he|she|they|i|we|it)(?:'s|'re|'m)", word.lower()) and \
                 words[i - 1].lower() not in _NO_BREAK | _JOINS_CLAUSE and \
-                verb_of(" ".join(out)) is not None:
-            out[-1] += "."  # "... from the pantry she's hungry": why, said after
+                verb_of(" ".join(out)) is not None and not (
+                    words[i - 1].lower() in _REPORTING and
+                    _in_a_message(" ".join(out), len(" ".join(out)))):
+            out[-1] += "."  # "... from the pantry she's hungry": why, said after; "tell Mum
+            # that Ken says he's hungry" is the message's own
         out.append(word)
     return " ".join(out)
 
