@@ -3110,3 +3110,22 @@ def test_a_message_with_both_he_and_she_to_one_hearer_is_refused(home: Planner) 
     """"tell Ken that she is waiting for him" told Ken "you are waiting for you"."""
     with pytest.raises(PlanError):
         home.plan("tell Ken that she is waiting for him in the kitchen")
+
+
+@pytest.mark.parametrize("text", [
+    "collect my sandwich from the Subway",
+    "pick up the lunch set I ordered at the Subway, it's already paid",
+    "pick up the sandwiches I ordered at the Subway register",
+    "pick up Inoue's order at the Subway and take it to Inoue",
+])
+def test_what_is_theirs_or_ordered_is_picked_up_not_bought_again(planner: Planner,
+                                                                  text: str) -> None:
+    calls = _skills(planner, text)
+    assert not any(c.startswith("buy:") for c in calls) and any(c.startswith("pick:")
+                                                                for c in calls)
+    assert calls[-1] == "pass:"  # and brought to whoever it is for
+
+
+def test_paying_for_what_was_ordered_is_still_a_purchase(planner: Planner) -> None:
+    assert any(c.startswith("buy:") for c in _skills(
+        planner, "go to the register at subway and pay for the @food@ I ordered"))

@@ -606,9 +606,14 @@ def _pick_and_pass(w: Writer, c: Clause, concept: str, verb: str, head: str, src
         w.hand(given_to, None)
         return
     if concept == "take" and not to_me and dest is None and recipient_text is None:
-        if not handed_on and verb.lower() in {"get", "grab"} and \
+        collected = src is not None and verb.lower() in {"pick up", "collect", "fetch", "pick"} \
+            and (re.match(r"^(?:my|our)\s", head, re.IGNORECASE) is not None or
+                 w.is_shop(src.text))
+        if not handed_on and (verb.lower() in {"get", "grab"} or collected) and \
                 not w.state.next.strip(" .,;:!?"):
-            w.state.pending = True  # "get a cola from the fridge", said last: for the asker
+            # "get a cola from the fridge", "pick up my printout from the lab printer", "pick
+            # up some milk from the corner shop", said last: for the asker
+            w.state.pending = True
         return
     if handed_on and dest is None and recipient_text is None:
         return

@@ -357,6 +357,12 @@ _BUT_FIRST = re.compile(
     r"beforehand|before you do(?:\s+that|\s+so)?)\s*,?\s+(?P<sub>[^.!?;]+)(?P<end>[.!?;]|$)",
     re.IGNORECASE)
 """A step said after the ones it must come before ("go to the dock, but first tell Inoue hi")."""
+_PAID = re.compile(
+    r"\b(?:(?:i|we|he|she|they|(?-i:[A-Z])[a-z]+)(?:'ve|'d| have| has| had)?\s+(?:already\s+)?"
+    r"(?:ordered|pre-?ordered|paid|reserved)\b|(?:already|been)\s+paid\b|paid for already\b|"
+    r"(?:it's|its|it is|they're|they are)\s+paid(?:\s+for)?\b)", re.IGNORECASE)
+"""A thing said as ordered or paid for already ("the lunch set I ordered", "it's already
+paid"): picked up, never bought again."""
 _WHEN_DONE = re.compile(
     r",?\s+(?:and\s+)?(?:when|once|after)\s+(?:you're|you are|you've|you have|you)\s+(?:done|"
     r"finished|through)(?:\s+(?:with\s+(?:that|this|it|them)|there|here))?\s*,?\s+(?=[a-z])",
@@ -1697,6 +1703,10 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         plain = _WHOSE_ROOM.sub(lambda m: f"{m['name']}'s {m['what']}" if m["name"].lower()
                                 not in _NOT_A_NAME and kinds(m["name"]) == "person"
                                 else m.group(0), plain)
+    paid = _PAID.search(plain)
+    if paid is not None and not _in_a_message(plain, paid.start()) and not re.search(
+            r"(?<!don't )(?<!dont )(?<!not )\b(?:pay|buy|purchase)\b", plain, re.IGNORECASE):
+        reading.no_buying = True  # "pick up the lunch set I ordered at the Subway": not again
     for when_done in reversed(list(_WHEN_DONE.finditer(plain))):
         if when_done.start() > 0 and verb_of(_strip_polite(plain[when_done.end():])) is not None:
             plain = f"{plain[: when_done.start()]}, then {plain[when_done.end():]}"

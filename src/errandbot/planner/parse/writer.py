@@ -92,6 +92,8 @@ def _said_of(item: str) -> set[str]:
 
 _DEFINITE = re.compile(r"^(?:the|my|your|our|his|her|their|this|that)\s", re.IGNORECASE)
 """A thing said as one that exists ("the newspaper"): fetched, never bought."""
+_OWNED = re.compile(r"^(?:my|our|his|her|their|(?-i:[A-Z])[\w-]*(?:'s|\u2019s))\s", re.IGNORECASE)
+"""A thing said as someone's own ("my sandwich", "Mum's order"): not bought, theirs already."""
 _NEAR_SPEAKER = re.compile(r"^(?:this|these)\s+(?!(?:one|ones|kind|kinds|sort|sorts|type|types|"
                            r"brand|brands|time|week|morning|evening|afternoon)\b|\S+'s\b)\S",
                            re.IGNORECASE)
@@ -630,9 +632,11 @@ class Writer:
         return home
 
     def not_for_sale(self, thing: str) -> bool:
-        """Whether ``thing`` is one that exists ("the parcel", "my umbrella"), no shop of the
-        world sells and no kind of thing shops sell (food, a drink) names: at a shop it is
-        picked up, not bought."""
+        """Whether ``thing`` is someone's own ("my sandwich"), or one that exists ("the
+        parcel") that no shop of the world sells and no kind of thing shops sell (food, a
+        drink) names: at a shop it is picked up, not bought."""
+        if _OWNED.match(thing):
+            return True  # "collect my sandwich from the Subway", "Mum's order": theirs already
         return bool(_DEFINITE.match(thing)) and not self.homes(thing, shops=True) and \
             lexicon.kind_of(thing) is None
 
