@@ -3129,3 +3129,15 @@ def test_what_is_theirs_or_ordered_is_picked_up_not_bought_again(planner: Planne
 def test_paying_for_what_was_ordered_is_still_a_purchase(planner: Planner) -> None:
     assert any(c.startswith("buy:") for c in _skills(
         planner, "go to the register at subway and pay for the @food@ I ordered"))
+
+
+@pytest.mark.parametrize("text", [
+    "put the milk from my desk in the fridge",
+    "buy a sandwich at the Subway and put it in the refrigerator",
+    "buy a coffee at the Subway and put it in the fridge in 73B2",
+])
+def test_what_is_put_in_a_store_goes_inside(planner: Planner, text: str) -> None:
+    """These were left in front of the fridge, closed ("Go to my desk in the fridge")."""
+    assert [c.split(":")[0] for c in _skills(planner, text)][-4:] == [
+        "go_to", "open", "place", "close"]
+    assert _skills(planner, text)[-4] == "go_to:/eng2/7f/room73B2-fridge-front"

@@ -62,6 +62,9 @@ class PlanRequest:
     """Where each place in ``places`` and each store is (floor, x, y in metres), by name or
     alias (as ``norm`` gives it; a name several places share has each): a store far from
     where the robot was sent is not there."""
+    stores: list[str] = field(default_factory=list)
+    """Every name and alias of the world's stores (places with a container: the fridge, "the
+    refrigerator"), as ``norm`` gives it: what is put in one is put inside it."""
     nearby_m: float = 6.0
     """How close a store is to a place to be at it (the fridge is in the kitchen)."""
 

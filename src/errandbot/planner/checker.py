@@ -257,6 +257,8 @@ class Planner:
             absent=list(reading.absent),
             positions=positions(self.world, mentioned),
             nearby_m=NEARBY_M,
+            stores=[norm(n) for p in self.world.places() if p.container is not None
+                    for n in (p.name, *p.aliases) if n],
         )
         rejected: list[list[str]] = []
         reasons: list[str] = []

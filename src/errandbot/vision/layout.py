@@ -712,7 +712,7 @@ def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int,
                 misalign = max(0.0, price.box[0] - seg.box[2]) / h
             else:  # before the name: the next tag's price, more likely
                 misalign = 2.0 + max(0.0, seg.box[0] - price.box[2]) / h
-            if seg.size > 1.3 * typical:
+            if seg.size > 1.2 * typical:
                 if seg.box[0] <= price.center[0] <= seg.box[2]:
                     large.append((misalign + 0.1 * step / h, p_index, i))
                 continue

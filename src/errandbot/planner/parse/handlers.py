@@ -1104,6 +1104,16 @@ def _put(w: Writer, c: Clause, verb: str, rest: str) -> None:
     src = c.place("from", "out of", "off")
     dest = c.place("on", "in", "into", "onto", "on top of", "inside", "at", "near", "next to",
                    "under", "beside", "behind", "to", "in front of")
+    into = re.fullmatch(r"(?P<src>.+?)\s+(?P<prep>in|into|inside)\s+(?P<store>.+)", src.text,
+                        re.IGNORECASE) if src is not None else None
+    if into is not None and src is not None and w.is_store(into["store"]) and (
+            dest is None or dest.text == src.text):
+        # "put the milk from my desk in the fridge": from the desk, into the fridge (read as
+        # one place, "my desk in the fridge")
+        at = src.start + len(into["src"]) + 1
+        src = Span(src.start, src.start + len(into["src"]), into["src"], src.prep, src.at)
+        dest = Span(at + len(into["prep"]) + 1, at + len(into["prep"]) + 1 + len(into["store"]),
+                    into["store"], into["prep"].lower(), at)
     said = re.search(rf"\b{_PUT_AT}\s+(?P<where>(?:the|a|an|my|your|our|his|her|their)\s+.+)$",
                      rest, re.IGNORECASE) if dest is None else None
     if dest is None and said is None and re.search(rf"\b{_PUT_AT}\s+\S", rest, re.IGNORECASE):

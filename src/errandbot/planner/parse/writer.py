@@ -685,7 +685,8 @@ class Writer:
 
     def is_store(self, place: str) -> bool:
         """Whether ``place`` (as said) is a place the world lists as a store (the fridge)."""
-        return norm(place) in {norm(store) for store in self.request.stock.values()}
+        return norm(place) in {norm(store) for store in self.request.stock.values()} or \
+            norm(place) in self.request.stores  # "the refrigerator", "the fridge in 73B2"
 
     def close_after_visit(self, place: str) -> bool:
         """Close ``place`` right after the robot's last visit there, before its next move
