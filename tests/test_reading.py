@@ -3141,3 +3141,26 @@ def test_what_is_put_in_a_store_goes_inside(planner: Planner, text: str) -> None
     assert [c.split(":")[0] for c in _skills(planner, text)][-4:] == [
         "go_to", "open", "place", "close"]
     assert _skills(planner, text)[-4] == "go_to:/eng2/7f/room73B2-fridge-front"
+
+
+def test_one_of_several_things_held_is_refused(planner: Planner) -> None:
+    """"buy three sandwiches and give one to Inoue" handed her all three."""
+    with pytest.raises(PlanError):
+        planner.plan("buy three sandwiches at the Subway and give one to Inoue")
+
+
+def test_a_price_the_robot_cannot_keep_to_is_named(planner: Planner) -> None:
+    plan = planner.plan("get me a sandwich from the Subway, but don't pay more than 600 yen")
+    assert [n.text for n in plan.not_done] == ["don't pay more than 600 yen"]
+
+
+def test_a_thing_got_to_be_thrown_away_is_not_handed_to_the_person(planner: Planner) -> None:
+    """"get the empty cans from my desk and throw them away" handed the cans over."""
+    plan = planner.plan("get the empty cans from my desk and throw them away")
+    assert [c.skill for c in plan.calls] == ["go_to", "find", "pick"]
+    assert [n.text for n in plan.not_done] == ["throw them away"]
+
+
+def test_not_to_be_given_to_the_desk_s_owner_is_left_there(planner: Planner) -> None:
+    assert _skills(planner, "bring the cake on the counter to Inaba's desk, but don't give it "
+                            "to Inaba")[-2:] == ["go_to:/eng2/3f/room-31A-inaba-front", "place:"]

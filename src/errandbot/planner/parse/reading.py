@@ -383,6 +383,11 @@ _NOT_IN_PERSON = re.compile(
     r"\bnot\s+(?:to\s+)?(?P<who>(?-i:[A-Z])[\w-]+)\s+(?:himself|herself|themselves|in person|"
     r"personally|directly)(?=$|[,.!;])", re.IGNORECASE)
 """A thing brought to someone's place but not handed to them ("..., not to Inoue herself")."""
+_NOT_HANDED = re.compile(
+    r"\b(?:don't|dont|do not|never)\s+(?:give|hand|pass)\s+(?:it|them)(?:\s+over)?\s+to\s+"
+    r"(?P<who>(?-i:[A-Z])[\w-]+)(?:\s+(?:himself|herself|themselves|in person|directly))?"
+    r"(?=$|[,.!;])", re.IGNORECASE)
+"""The same, said as what not to do ("..., but don't give it to Inaba")."""
 _ARRIVES = re.compile(
     r"^(?:when|once|as soon as|after|if|whenever)\s+(?P<who>(?:the|my|our)\s+[\w-]+|"
     r"(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?(?-i:[A-Z])[\w-]+)\s+(?:arrives?|"
@@ -1152,6 +1157,15 @@ def _in_a_message(text: str, at: int) -> bool:
                      re.IGNORECASE) is not None
 
 
+def _kept_for_that(kept: list[str], undone: str) -> None:
+    """A thing got for what is not done with it ("get the empty cans from my desk and throw
+    them away"): picked up, not brought to the person as if it were for them."""
+    if kept and re.search(r"\b(?:it|them|those|these)\b", undone, re.IGNORECASE):
+        got = re.match(r"^(?:get|grab)\s+(?!me\b|us\b)", kept[-1], re.IGNORECASE)
+        if got is not None:
+            kept[-1] = f"pick up {kept[-1][got.end():]}"
+
+
 def _said_often(text: str, at: int) -> bool:
     """Whether what ends at ``at`` is a few words said straight out, with no one doing
     anything in them ("say hello twice"): how often follows them, it is not theirs."""
@@ -1741,7 +1755,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         plain = (f"{plain[: kidding.start()]}tell {told['who']} {kidding['new'].strip()}"
                  f"{plain[kidding.end():]}")
         reading.changed = True
-    for in_person in _NOT_IN_PERSON.finditer(plain):
+    for in_person in [*_NOT_IN_PERSON.finditer(plain), *_NOT_HANDED.finditer(plain)]:
         reading.absent.append(lexicon.person_key(in_person["who"]))
     joke = _JOKE.search(plain)
     if joke is not None:
@@ -2428,6 +2442,13 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.not_done.append(NotDone(text, _NOT_CHECKED))
             reading.changed = True
             continue
+        if re.match(r"^(?:but\s+)?(?:don't|dont|do not|never)\s+(?:pay|spend)\s+(?:more|over)\b",
+                    text, re.IGNORECASE) and kept:
+            # "get me a sandwich, but don't pay more than 600 yen": a price it cannot keep to
+            reading.not_done.append(NotDone(text, "the robot pays what the shop asks; it "
+                                                  "cannot keep to a price"))
+            reading.changed = True
+            continue
         if re.match(r"^not\s+(?:if|when|while|unless|in case)\b", text, re.IGNORECASE) and kept:
             # "bring the book to Kurotobi, but not if he's on the phone": a condition
             reading.not_done.append(NotDone(text, _CONDITION_REASON))
@@ -2679,6 +2700,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.not_done.append(NotDone(text, reason))
             released += variables_in(text)
             reading.changed = True
+            _kept_for_that(kept, text)
             continue
         opened = verb_of(text)
         if source is not None and opened is not None and not re.search(
@@ -2738,6 +2760,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 NotDone(text, f"the robot has no skill to {verb}"))
             released += variables_in(text)
             reading.changed = True
+            _kept_for_that(kept, text)
             continue
         pronoun = _TO_PRONOUN.match(text)
         # only a name said before the pronoun: "greet the guest and take her to Professor

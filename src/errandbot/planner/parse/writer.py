@@ -92,6 +92,9 @@ def _said_of(item: str) -> set[str]:
 
 _DEFINITE = re.compile(r"^(?:the|my|your|our|his|her|their|this|that)\s", re.IGNORECASE)
 """A thing said as one that exists ("the newspaper"): fetched, never bought."""
+_SEVERAL = re.compile(r"^(?:two|three|four|five|six|seven|eight|nine|ten|a dozen|\d+)\s",
+                      re.IGNORECASE)
+"""A thing said as several ("three sandwiches")."""
 _OWNED = re.compile(r"^(?:my|our|his|her|their|(?-i:[A-Z])[\w-]*(?:'s|\u2019s))\s", re.IGNORECASE)
 """A thing said as someone's own ("my sandwich", "Mum's order"): not bought, theirs already."""
 _NEAR_SPEAKER = re.compile(r"^(?:this|these)\s+(?!(?:one|ones|kind|kinds|sort|sorts|type|types|"
@@ -413,6 +416,10 @@ class Writer:
                 held = self.state.context[0]
             if held is None:
                 raise Unparsed("a pronoun with nothing before it")
+            if text.lower() == "one" and held == self.state.holding and _SEVERAL.match(held):
+                # "buy three sandwiches and give one to Inoue": one of them, the robot cannot
+                # hand over a part of what it holds
+                raise Unparsed("one of several things held")
             return held
         if not text:
             raise Unparsed("no object")
