@@ -3164,3 +3164,13 @@ def test_a_thing_got_to_be_thrown_away_is_not_handed_to_the_person(planner: Plan
 def test_not_to_be_given_to_the_desk_s_owner_is_left_there(planner: Planner) -> None:
     assert _skills(planner, "bring the cake on the counter to Inaba's desk, but don't give it "
                             "to Inaba")[-2:] == ["go_to:/eng2/3f/room-31A-inaba-front", "place:"]
+
+
+def test_a_message_of_two_parts_joined_by_and_that_is_said_whole(planner: Planner) -> None:
+    """"... starts at 3 and that it's in 31A" lost its second part; "and that" was said."""
+    assert _said(_skills(planner, "tell Inaba the seminar starts at 3 and that it's in 31A")) \
+        == ["the seminar starts at 3, and it's in 31A"]
+    assert _said(_skills(planner, "go to 83B1 and say that the package arrived")) == [
+        "the package arrived"]
+    with pytest.raises(PlanError):  # it is no longer held: opening it is no open door
+        planner.plan("get me a water from the fridge and open it")

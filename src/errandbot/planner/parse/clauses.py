@@ -168,6 +168,10 @@ def split(instruction: str) -> list[str]:
                 and words[0].lower() not in _DETERMINERS + ("i", "you", "we", "it"):
             clean = " ".join(words[1:])  # a name the person calls the robot by: "robot, go ..."
         for part in at_verbs(clean):
+            if out and sep.strip() and re.match(r"^that\s+\S", part, re.IGNORECASE) and \
+                    (verb_of(out[-1]) or ("",))[0] == "tell":
+                out[-1] = f"{out[-1]}{sep.rstrip()} {part}"  # "... and that it's in 31A": more
+                continue
             if out and verb_of(part) is None and _CONTEXT.match(part) is None and \
                     _WISH.match(part) is None:
                 last = verb_of(out[-1])

@@ -738,6 +738,9 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
             r"(?:\s+there\s+(?:are|were))?|what you counted)[.!]?", rest.strip(), re.IGNORECASE):
         w.report("what you found")  # "count the people in 73A3 and tell me the number"
         return
+    if verb.lower() == "say" and re.match(r"that\s+(?:the|a|an|it|he|she|they|we|i|you|"
+                                          r"(?-i:[A-Z]))", rest, re.IGNORECASE):
+        rest = rest[5:]  # "say that the package arrived": the words after "that"
     if verb.lower() == "say" and re.fullmatch(r"(?:the same(?: thing| message| words)?(?: again)?|"
                                               r"that again|it again)[.!]?", rest, re.I):
         # "go to Kurotobi's desk, say the meeting is at 3, then ... say the same thing"
@@ -938,7 +941,10 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 if robot is not None:  # "tell Inoue that you will bring her lunch": I will
                     message = _ROBOT_FORM[robot["you"].lower()].replace("I", _SELF, 1) + \
                         message[robot.end("you"):]
-                message = _to_hearer(message, people)  # "tell Inaba he has a visitor"
+                # "tell Inaba he has a visitor"; "that the meeting moved and that he
+                # shouldn't wait": each part, without the second "that"
+                message = ", and ".join(_to_hearer(part, people) for part in re.split(
+                    r",?\s+and\s+that\s+", message, flags=re.IGNORECASE))
             if verb.lower() == "ask" and re.search(r"\b(?:some|any|one|ones|it|them)\?$", message,
                                                    re.IGNORECASE):
                 # "... and ask Nakanishi if she wants some": some of what, the hearer cannot tell
@@ -1323,6 +1329,8 @@ def _open_close(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if head.lower() in _OBJECT_PRONOUNS:
         if not w.state.steps:
             raise Unparsed("'it' with nothing said before")  # "Close it." alone
+        if concept == "open" and w.just_handed():
+            raise Unparsed("opening what was just handed over")  # "get me a water and open it"
         go = w.verb("go").verb
         moves = [step[len(go) + 1:] for step in w.state.steps if step.startswith(f"{go} ")]
         if concept == "close" and len(moves) > 1 and w.just_handed():

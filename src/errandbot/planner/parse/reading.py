@@ -903,6 +903,9 @@ def _message_goes_on(previous: str, piece: str, sep: str) -> bool:
     if re.match(r"^(?:but|and)?\s*(?:don't|do not|dont|never)\s+(?:tell|mention|let|ask)\b",
                 piece.strip(" ,"), re.IGNORECASE):
         return False  # "..., but don't tell Kurotobi": for the robot, not the message
+    if re.match(r"^that\s+\S", piece.strip(" ,"), re.IGNORECASE) and re.search(
+            r"\band\b", sep, re.IGNORECASE):
+        return True  # "tell Inaba the seminar starts at 3 and that it's in 31A": more of it
     linked = _LINKED.match(piece.strip(" ,")) is not None
     body = _strip_polite(_LINKED.sub("", piece.strip(" ,"))).strip(" ,.!?")
     if not body or verb_of(body) is not None or _uncovered(body) is not None or \
