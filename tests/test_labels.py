@@ -477,3 +477,28 @@ def test_a_name_running_into_glare_is_held_back() -> None:
     ImageDraw.Draw(paper).text((300, 300), "Orange Juice", font=_font(34), fill=(20, 20, 20))
     whole = ImageDraw.Draw(paper).textbbox((300, 300), "Orange Juice", font=_font(34))[2]
     assert not unread_bands(paper, [TextBox("Orange Juice", 0.99, (296, 296, whole + 4, 342))])
+
+
+def test_a_bare_number_among_signed_prices_is_no_price() -> None:
+    """A "808" read off bottles, under a notice, priced the notice: a board prints its prices
+    one way, and where more carry a sign than not, a bare number is something else."""
+    lines = [TextBox("Free drinks: dock", 1.0, (699, 325, 835, 348)),
+             TextBox("808", 0.79, (796, 371, 924, 442)),
+             TextBox("Kirin Lemon", 1.0, (696, 439, 800, 465)),
+             TextBox("¥1,280", 0.99, (956, 440, 1021, 464)),
+             TextBox("Yakult", 1.0, (696, 603, 753, 626)),
+             TextBox("¥1820", 0.97, (961, 603, 1021, 626))]
+    entries, _ = group_entries(lines)
+    assert [(e["item"], e["price"]) for e in entries] == [
+        ("Free drinks: dock", None), ("Kirin Lemon", "¥1,280"), ("Yakult", "¥1820")]
+
+
+def test_name_pieces_whose_boxes_overlap_are_one_name() -> None:
+    """The box of "¥2,140 Green" ran past "Green" over the start of "Curry": one dish."""
+    lines = [TextBox("¥2,140 Green", 0.99, (453, 276, 706, 325)),
+             TextBox("Curry", 1.0, (672, 277, 794, 318)),
+             TextBox("¥1,000 Chili Chicken", 1.0, (73, 287, 418, 339)),
+             TextBox("¥530 Tuna Melt", 1.0, (457, 338, 792, 388))]
+    entries, _ = group_entries(lines)
+    assert ("Green Curry", "¥2,140") in [(e["item"], e["price"]) for e in entries]
+
