@@ -686,6 +686,7 @@ def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int,
     if not names:
         return
     typical = statistics.median(seg.size for seg in names)
+    top = min(seg.box[1] for seg in names)
     pairs: list[tuple[float, int, int]] = []
     large: list[tuple[float, int, int]] = []
     for p_index, price in enumerate(prices):
@@ -712,7 +713,10 @@ def _prices_below(names: list[Segment], prices: list[Segment], result: dict[int,
                 misalign = max(0.0, price.box[0] - seg.box[2]) / h
             else:  # before the name: the next tag's price, more likely
                 misalign = 2.0 + max(0.0, seg.box[0] - price.box[2]) / h
-            if seg.size > 1.2 * typical:
+            # a heading: set larger than names are, or, alone on the top line, a little larger
+            heading = seg.size > 1.15 * typical and seg.box[1] <= top and not any(
+                other is not seg and share_row(other, seg) for other in names)
+            if seg.size > 1.3 * typical or heading:
                 if seg.box[0] <= price.center[0] <= seg.box[2]:
                     large.append((misalign + 0.1 * step / h, p_index, i))
                 continue
