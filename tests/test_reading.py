@@ -3097,6 +3097,8 @@ def test_a_person_brought_back_inside_is_guided(home: Planner) -> None:
     ("tell Grandma you'll be right back", "I'll be right back"),
     ("tell Ken that you will bring him a snack", "I will bring you a snack"),
     ("tell Ken you're welcome", "you're welcome"),
+    # said to the hearer, as the "your" shows
+    ("tell Grandma you need to take your pills", "you need to take your pills"),
     ("tell Ken that I gave his book to Grandma",
      'a message from the person who sent me: "I gave your book to Grandma"'),
 ])

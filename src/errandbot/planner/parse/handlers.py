@@ -388,10 +388,11 @@ def _to_hearer(said: str, hearers: list[str]) -> str:
 _SENDER = re.compile(r"\b(?:I|I'm|I'll|I'd|I've|me|my|mine|myself)\b", re.IGNORECASE)
 _ROBOT_SAYS = re.compile(
     r"^(?P<you>you'll|you will|you're|you are|you've|you have|you can't|you cannot|you can|"
-    r"you won't|you(?=\s+(?:just\s+)?(?:\w+ed|found|got|took|brought|left|saw|need|must)\b))"
-    r"(?!\s+welcome\b)", re.IGNORECASE)
+    r"you won't|you(?=\s+(?:just\s+)?(?:\w+ed|found|got|took|brought|left|saw)\b))"
+    r"(?!\s+welcome\b)(?!.*\byour(?:s|self)?\b)", re.IGNORECASE)
 """A message said of the robot ("tell Inoue you'll be right back"), the sender naming no one
-else who speaks: the robot says it of itself."""
+else who speaks: the robot says it of itself; not one that goes on with "your" ("you need to
+take your pills" is said to the hearer)."""
 _SELF = "robotself"
 """The robot's own "I" while a message is turned round: no word of the sender's."""
 _ROBOT_FORM = {"you'll": "I'll", "you will": "I will", "you're": "I'm", "you are": "I am",
