@@ -111,8 +111,12 @@ def sim_state(env: dict[str, str]) -> dict[str, Any]:
         node = rclpy.create_node("state_probe")
         client = node.create_client(Trigger, "/errandbot_sim/state")
         assert client.wait_for_service(timeout_sec=20), "no /errandbot_sim/state"
-        future = client.call_async(Trigger.Request())
-        rclpy.spin_until_future_complete(node, future, timeout_sec=20)
+        for _ in range(3):  # a request sent as discovery completes may go unanswered
+            future = client.call_async(Trigger.Request())
+            rclpy.spin_until_future_complete(node, future, timeout_sec=20)
+            if future.result() is not None:
+                break
+        assert future.result() is not None, "/errandbot_sim/state did not answer"
         print(future.result().message)
     """, env))
 
