@@ -10,6 +10,7 @@ comes from its ``~/state`` service, read by a small rclpy client process.
 
 from __future__ import annotations
 
+import collections
 import contextlib
 import json
 import os
@@ -78,16 +79,25 @@ def _stop(proc: subprocess.Popen[Any]) -> None:
             proc.wait(timeout=5)
 
 
+SIM_LOG: collections.deque[str] = collections.deque(maxlen=200)
+"""The last lines the simulator of the running test logged, for the messages of failures."""
+
+
 @contextlib.contextmanager
 def _sim(env: dict[str, str], *extra: str) -> Iterator[subprocess.Popen[str]]:
-    """``errandbot sim-ros2`` (the CLI entry) serving a fresh eng2 world until the block ends."""
+    """``errandbot sim-ros2`` (the CLI entry) serving a fresh eng2 world until the block ends.
+
+    What it logs is read all along: a full pipe would block the executor thread that logs, and
+    with it every server of the simulator."""
     proc = subprocess.Popen([sys.executable, "-m", "errandbot", "sim-ros2", "--speed", "300",
                              "--ride-seconds", "0.05", "--camera-rate", "5", *extra],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    SIM_LOG.clear()
     try:
         assert proc.stdout is not None
         first = proc.stdout.readline()
         assert first.startswith(READY), first + proc.stdout.read()
+        threading.Thread(target=SIM_LOG.extend, args=(proc.stdout,), daemon=True).start()
         yield proc
     finally:
         _stop(proc)
@@ -95,10 +105,12 @@ def _sim(env: dict[str, str], *extra: str) -> Iterator[subprocess.Popen[str]]:
 
 def _py(code: str, env: dict[str, str], timeout: float = 120) -> Any:
     """Run ``code`` in a fresh interpreter (a ROS 2 process of its own); its last stdout line
-    is JSON."""
+    is JSON. A failure's message ends with what the running simulator logged."""
     proc = subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True,
                           text=True, env=env, timeout=timeout)
-    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-3000:]
+    logged = "".join(list(SIM_LOG)[-40:])
+    assert proc.returncode == 0, (proc.stdout[-2000:] + proc.stderr[-3000:]
+                                  + (f"\nthe simulator logged:\n{logged}" if logged else ""))
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
@@ -554,6 +566,39 @@ class _Sniffer:
                 else:
                     where = (address[0], dst, dport)
                     self.outside[where] = self.outside.get(where, 0) + 1
+
+
+@GRAPH
+def test_a_callback_that_raises_does_not_stop_the_node(env: dict[str, str]) -> None:
+    """A service callback that raises (as a reply to a killed client does) is logged, and the
+    node's executor goes on serving: the next request is answered."""
+    out = _py("""
+        import json, rclpy
+        from std_srvs.srv import Trigger
+        from errandbot.robot.ros2.graph import GraphNode
+        calls = []
+        def serve(request, response):
+            calls.append(1)
+            if len(calls) == 1:
+                raise RuntimeError("the first request fails")
+            response.success, response.message = True, "answered"
+            return response
+        keep = []
+        graph = GraphNode("raising_server")
+        graph.start(lambda node: keep.append(node.create_service(Trigger, "~/ask", serve)))
+        rclpy.init()
+        node = rclpy.create_node("asker")
+        client = node.create_client(Trigger, "/raising_server/ask")
+        assert client.wait_for_service(timeout_sec=20)
+        answers = []
+        for _ in range(2):
+            future = client.call_async(Trigger.Request())
+            rclpy.spin_until_future_complete(node, future, timeout_sec=8)
+            answers.append(future.result().message if future.result() else None)
+        graph.stop()
+        print(json.dumps({"answers": answers, "calls": len(calls)}))
+    """, env)
+    assert out == {"answers": [None, "answered"], "calls": 2}, out
 
 
 @GRAPH

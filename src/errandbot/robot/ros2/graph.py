@@ -152,12 +152,25 @@ class GraphNode:
         return self.node
 
     def _spin(self) -> None:
+        """Spin until shutdown; a callback that raises is logged and the spinning goes on.
+
+        rclpy's executor re-raises a callback's exception out of ``spin()``, so one failed
+        callback (a reply to a client that was killed meanwhile: "client will not receive
+        response") would leave every server and client of the node unserved.
+        """
         from rclpy.executors import ExternalShutdownException
 
-        try:
-            self._executor.spin()
-        except ExternalShutdownException:
-            pass
+        while self.context is not None and self.context.ok():
+            try:
+                self._executor.spin()
+                return
+            except ExternalShutdownException:
+                return
+            except Exception as exc:  # noqa: BLE001 - one callback, not the node
+                if self.node is None or self.context is None or not self.context.ok():
+                    return
+                self.node.get_logger().error(
+                    f"a callback failed ({type(exc).__name__}: {exc}); spinning on")
 
     def stop(self) -> None:
         """Stop spinning and close the node and the context (again: nothing)."""
