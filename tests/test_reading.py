@@ -3176,3 +3176,61 @@ def test_a_message_of_two_parts_joined_by_and_that_is_said_whole(planner: Planne
         "the package arrived"]
     with pytest.raises(PlanError):  # it is no longer held: opening it is no open door
         planner.plan("get me a water from the fridge and open it")
+
+
+def test_which_one_after_a_comma_says_which_thing(planner: Planner) -> None:
+    """"the yoghurt from the fridge, the strawberry one" left "strawberry" out (refused)."""
+    assert _skills(planner, "bring me the umbrella from the big table, the green one")[:3] == [
+        "go_to:/eng2/7f/room73B2-table-front1", "find:green umbrella", "pick:green umbrella"]
+    assert "find:Wonda" in _skills(planner, "Grab me a canned coffee from the fridge, not the "
+                                            "Georgia, the Wonda one")
+
+
+@pytest.mark.parametrize("text", [
+    "Would you kindly tell everyone in room 73B2 that lunch has arrived? Many thanks.",
+    "Go to room 73B2 and tell everyone that lunch has arrived. Thank you kindly, dear.",
+    "Tell everyone in room 73B2 lunch has arrived. I'd be ever so grateful.",
+])
+def test_thanks_said_after_the_errand_is_not_part_of_it(planner: Planner, text: str) -> None:
+    """A closing "Many thanks." was said to the room ("lunch has arrived and Many")."""
+    assert _said(_skills(planner, text)) == ["lunch has arrived"]
+
+
+def test_thanks_inside_a_message_is_said(planner: Planner) -> None:
+    assert _said(_skills(planner, 'Tell Kurotobi "many thanks". Cheers.')) == ["many thanks"]
+
+
+@pytest.mark.parametrize("text", [
+    "Go to the printer. Actually, no need to go there.",
+    "Tell Kurotobi lunch is at noon. Actually, no need to tell him.",
+    "Bring me a coke from the fridge. Actually, no need.",
+    "Bring me a coke from the fridge. Actually, skip the coke.",
+])
+def test_a_negation_that_takes_back_what_was_said_leaves_nothing(planner: Planner,
+                                                                  text: str) -> None:
+    """These went to the printer, told Kurotobi, fetched the coke all the same."""
+    with pytest.raises(PlanError, match="nothing in"):
+        planner.plan(text)
+
+
+def test_skipping_one_of_two_things_keeps_the_other(planner: Planner) -> None:
+    assert _skills(planner, "Bring me a coke from the fridge and a water from the counter. "
+                            "Actually, skip the water.") == [
+        "go_to:/eng2/7f/room73B2-fridge-front", "find:coke", "pick:coke", "go_to:@user@",
+        "pass:"]
+    for text in ("Bring me a coke and a water from the fridge. Actually, skip the water.",
+                 "Buy me a sandwich at Subway. No need to come back."):
+        with pytest.raises(PlanError, match="cannot tell what"):  # which part, or then what?
+            planner.plan(text)
+
+
+def test_how_not_to_pass_a_message_on_is_not_said(planner: Planner) -> None:
+    """"tell him not to forget the meeting, but don't disturb Nakanishi on the way" said
+    only "don't disturb Nakanishi on the way" to Kurotobi; now it is refused, never said."""
+    for text in ("go to Kurotobi's place and tell him not to forget the meeting, but don't "
+                 "disturb Nakanishi on the way", "Tell Kurotobi the meeting is at 3, but don't "
+                 "wake him"):
+        with pytest.raises(PlanError):
+            planner.plan(text)
+    assert _said(_skills(planner, "Tell Kurotobi not to forget the meeting")) == [
+        "please don't forget the meeting"]

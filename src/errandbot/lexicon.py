@@ -220,6 +220,24 @@ POLITE_ENDINGS = re.compile(
 )
 """How a request ends after its last clause ("..., please", "... if you can")."""
 
+SIGN_OFF = re.compile(
+    r"(?:(?:oh,?\s+)?(?:and\s+)?(?:(?:many|much|big|huge)\s+)?"
+    r"(?:thanks|thank you|thankyou|ta|cheers)"
+    r"(?:\s+(?:so|very|ever so|awfully|kindly|a lot|a million|a bunch|heaps|loads|in advance|"
+    r"again|muchly|much|ever so much|so very much|very much indeed))*|"
+    r"(?:much|most|very) obliged|"
+    r"(?:i'd|i would|i'll|i will|we'd|we would)\s+be\s+(?:ever so |very |most |so |really )?"
+    r"(?:grateful|thankful|obliged)|"
+    r"(?:i'd|i would|i'll|i will|we'd|we would)\s+(?:really |so |very much )?appreciate it|"
+    r"(?:you're|you are) (?:a|an) (?:star|gem|lifesaver|life saver|darling|dear|treasure|angel|"
+    r"legend|saint)|bless you|god bless|no rush|no hurry|there's no rush|there's no hurry)"
+    r"(?:,?\s+(?:dear|dearie|love|mate|pal|robot|my dear|sweetheart|darling))?"
+    r"(?:,?\s+(?:dear|dearie|love|mate|pal|robot|my dear|sweetheart|darling))?",
+    re.IGNORECASE,
+)
+"""A sentence that only thanks the robot or softens the request ("Many thanks.", "Much
+obliged.", "Thank you kindly, dear."): said to the robot, never part of a message or a thing."""
+
 MESSAGE_OPENER = re.compile(r"^(?:(?:please|could you|can you|would you)\s+)*(?:tell|ask|remind|"
                             r"warn|inform|say|let\s+\S+(?:\s+\S+)?\s+know)\b", re.IGNORECASE)
 """A clause that passes a message on, whose last words may be the message's own."""
@@ -296,6 +314,8 @@ TAKE_BACK_WORDS = (r"never ?mind|forget (?:it|that|about (?:it|that))|scratch th
                    r"(?:(?:no|actually|on second thoughts?),?\s+)?(?:don't|do not|dont)"
                    r"(?:\s+(?:bother|worry(?: about (?:it|that))?|do (?:it|that)))?"
                    r"(?=\s*(?:[,.!;]|$))|"
+                   r"(?:(?:there's|there is)\s+)?no need(?: for (?:it|that|one|them))?"
+                   r"(?: (?:any ?more|after all))?(?=\s*(?:[,.!;]|$))|"
                    r"(?:actually,?\s+)?(?:i|we) (?:don't|do not) need (?:it|that|them|one)"
                    r"(?: (?:any ?more|after all))?(?=\s*(?:[,.!;]|$))")
 """Words that take back what was just said, for ``CANCEL`` and a sentence that takes back the

@@ -150,6 +150,14 @@ def unmask(text: str) -> str:
     return text.translate(_UNMASK)
 
 
+_HOW_NOT_TO_TELL = re.compile(
+    r"^(?:but\s+)?(?:please\s+)?(?:don't|dont|do not|never)\s+(?:(?:shout|yell|wake|disturb|"
+    r"interrupt|bother|startle|scare|frighten|rush|barge|knock|make a (?:fuss|scene|noise))\b|"
+    r".*\bon (?:the|your) way\b)", re.IGNORECASE)
+"""After a message, how the robot is not to pass it on ("..., but don't shout", "but don't
+disturb Inoue on the way"): for the robot, not more of the message."""
+
+
 def split(instruction: str) -> list[str]:
     """The clauses of an errand; a piece without a known verb is joined back to the one
     before ("salt and pepper")."""
@@ -178,6 +186,8 @@ def split(instruction: str) -> list[str]:
                 if last is not None and last[0] == "go" and re.match(
                         r"^(?:to|in|into|inside|near|at)\b", part, re.IGNORECASE):
                     out.append(f"{last[1]} {part}")
+                elif last is not None and last[0] == "tell" and _HOW_NOT_TO_TELL.match(part):
+                    out.append(part)
                 elif last is not None and last[0] == "tell" and sep.strip() and \
                         part == clean and not re.search(r"you|then|after", sep, re.I):
                     # a message goes on as said, its last words its own where they are all of

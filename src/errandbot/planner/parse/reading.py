@@ -1152,6 +1152,90 @@ def _asks_after(text: str) -> bool:
                   _CAUSATIVE.match(part)) for part in parts[1:])
 
 
+_WHICH_ONE = re.compile(
+    r"\b(?P<det>the|a|an|my|your|his|her|our|their|that|this)\s+"
+    r"(?P<thing>(?:[\w'-]+\s+){0,2}[\w'-]+?)"
+    r"(?P<where>\s+(?:from|on|in|at|off|out of|under|by)\s+[^,;.!?]+?)?\s*,\s*"
+    r"(?:the|that)\s+(?P<which>[\w'-]+(?:\s+[\w'-]+)?)\s+one\b(?P<end>\s*(?:[,.;!?]|and\b|$))",
+    re.IGNORECASE)
+"""A thing, then which one after a comma: "the yoghurt from the fridge, the strawberry one"."""
+
+
+def _which_one(plain: str, kinds: Kinds | None) -> str:
+    """"the yoghurt from the fridge, the strawberry one" as "the strawberry yoghurt from the
+    fridge": the words after the comma say which thing, not another one to fetch. Left as it
+    is where they could say which place ("the mug from the kitchen, the small one" where the
+    small kitchen is a place) or inside a message."""
+    def fold(m: re.Match[str]) -> str:
+        words = m["thing"].split()
+        if (words[-1].lower() == "one" or m["which"].split()[-1].lower() in ("other", "same")
+                or lexicon.DETERMINERS & {w.lower() for w in words}
+                or re.search(r"\b(?:not|no|nor)\s*$", plain[:m.start()], re.IGNORECASE)
+                or _in_a_message(plain, m.start())):
+            return m.group(0)
+        where = m["where"] or ""
+        if where and kinds is not None:
+            place = where.split(None, 1)[1]
+            noun = place.split()[-1]
+            if kinds(f"the {m['which']} {noun}") == "place" or kinds(
+                    f"{m['which']} {noun}") == "place":
+                return m.group(0)
+        return f"{m['det']} {m['which']} {m['thing']}{where}{m['end']}"
+    return _WHICH_ONE.sub(fold, plain)
+
+
+def _without_sign_off(text: str) -> str:
+    """``text`` without its sentences that only thank the robot ("... has arrived? Many
+    thanks."); the courtesy would otherwise end a message or the name of a thing."""
+    sentences = re.split(r"(?<=[.!?])\s+", text.strip())
+    kept = [s for s in sentences if not lexicon.SIGN_OFF.fullmatch(s.strip().rstrip(".!?").strip())]
+    return " ".join(kept) if kept and len(kept) < len(sentences) else text
+
+
+_BACK_TO_IT = re.compile(r"(?:(?:to\s+)?(?:him|her|them|it|that|this|there)(?:\s+there)?)?",
+                        re.IGNORECASE)
+"""What a negation points back with ("don't tell him", "no need to go there", "skip it")."""
+
+
+def _taken_back(kept: list[str], negated: str) -> str | None:
+    """A negation that takes back a clause said before it ("Go to the printer. Actually, no
+    need to go there."; "..., skip the water"): that clause is removed from ``kept``
+    ("removed"); "unclear" where what it takes back is one of several things in a clause or
+    a way back ("don't come back"); None where it points at nothing said before."""
+    body = lexicon.NEGATION.sub("", negated, count=1) if lexicon.NEGATION.match(negated) \
+        else re.sub(r"^(?:instead of|not)\s+", "", negated, flags=re.IGNORECASE)
+    body = body.strip(" ,.!?")
+    found = verb_of(body)
+    if found is not None:
+        if found[0] in {"buy", "pay"}:
+            return None  # "don't buy it, I paid": what to buy is kept, buying is not
+        rest = found[2].strip(" ,.!?")
+        if re.search(r"\bback\b", f"{found[1]} {rest}", re.IGNORECASE):
+            return "unclear"  # "buy me a sandwich, don't come back": then what?
+        if not _BACK_TO_IT.fullmatch(rest):
+            return None
+        for back in range(1, len(kept) + 1):
+            if _same_kind(verb_of(kept[-back]), found):
+                del kept[-back]
+                return "removed"
+        return None
+    thing = re.sub(r"^(?:the|a|an|some|any|my)\s+", "", body, flags=re.IGNORECASE)
+    if not thing or not re.fullmatch(r"[\w' -]+", thing) or len(thing.split()) > 3:
+        return None
+    said = re.compile(rf"\b{re.escape(thing)}\b", re.IGNORECASE)
+    for back in range(1, len(kept) + 1):
+        if said.search(kept[-back]) is None:
+            continue
+        whole = _object_of(kept[-back])
+        if whole is not None and re.sub(r"^(?:me|us|him|her|them)\s+", "", re.sub(
+                r"^(?:the|a|an|some|any|my)\s+", "", whole, flags=re.IGNORECASE),
+                flags=re.IGNORECASE).lower() == thing.lower():
+            del kept[-back]
+            return "removed"
+        return "unclear"
+    return None
+
+
 def _in_a_message(text: str, at: int) -> bool:
     """Whether position ``at`` of ``text`` is inside a message the robot is to pass on ("tell
     Ken the answer is no sorry"), where words may be the message's own."""
@@ -1715,7 +1799,13 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     if vocative is not None and _is_vocative(vocative.group("name"), vocative.group("rest")):
         instruction = vocative.group("rest")  # "Michael, follow the guy ...": the robot's name
         reading.changed = True
-    plain = _said_to(_disfluent(_SPOKEN.sub(_spoken, instruction)).strip())
+    signed = _without_sign_off(instruction)
+    reading.changed |= signed != instruction
+    plain = _said_to(_disfluent(_SPOKEN.sub(_spoken, signed)).strip())
+    if _WHICH_ONE.search(plain):
+        folded = _which_one(plain, kinds)
+        reading.changed |= folded != plain
+        plain = folded
     if kinds is not None:  # "go to nakanishi desk": Nakanishi's desk, a possessive left out
         plain = _WHOSE_ROOM.sub(lambda m: f"{m['name']}'s {m['what']}" if m["name"].lower()
                                 not in _NOT_A_NAME and kinds(m["name"]) == "person"
@@ -2308,7 +2398,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.changed = True
         elif (lexicon.CHATTER.match(text) or _statement(text)) and verb_of(text) is None and \
                 not _WHERE_IT_IS.match(text) and not (_CONTEXT.match(text) and i < len(pieces)) \
-                and \
+                and not (kept and lexicon.NEGATION.match(text)) and \
                 not _WANT_THING.match(text) and not _starts_account(text):
             reading.changed = True  # "Morning!", "he's at his desk": nothing asked
             continue
@@ -2463,6 +2553,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             released += variables_in(text)
             reading.changed = True
             negated_last = True
+            if kept and _taken_back(kept, text) == "unclear":
+                reading.unclear.append(original)
             if re.match(r"^(?:don't|dont|do not|never|no need to)\s+(?:buy|pay(?:\s+for)?|"
                         r"purchase)(?:\s+(?:it|them|that|this|one|anything))?(?:\s+(?:there|"
                         r"here))?(?:$|\s+(?:it's|its|it is|they're|they are|because|since|as|"
@@ -2471,7 +2563,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 # is refused ("don't buy milk, get me the paper" buys the paper)
             continue
         but = _NOT_BUT.match(text)
-        if but is not None and verb_of(but.group("verb")) is not None:
+        but_verb = verb_of(but.group("verb")) if but is not None else None
+        if but is not None and but_verb is not None and \
+                but_verb[0] not in {"tell", "say", "ask", "remind"} and \
+                not re.match(r"(?:don't|dont|do not|never|not)\b", but.group("new"), re.I):
+            # "tell him not to forget, but don't disturb Ken": a message, then what not to do
             # "go not to the kitchen but to the office"
             released += variables_in(but.group("neg"))
             text = f"{but.group('verb')} {but.group('new')}"
