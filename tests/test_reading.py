@@ -3234,3 +3234,64 @@ def test_how_not_to_pass_a_message_on_is_not_said(planner: Planner) -> None:
             planner.plan(text)
     assert _said(_skills(planner, "Tell Kurotobi not to forget the meeting")) == [
         "please don't forget the meeting"]
+
+
+@pytest.mark.parametrize("text", [
+    "go to the Subway on 3F", "go to Inaba's desk on 7F", "bring me a coke from the fridge on 8F",
+])
+def test_a_place_on_another_floor_than_said_is_no_place(planner: Planner, text: str) -> None:
+    """"the Subway on 3F" went to the Subway on 2F: the floor said was dropped."""
+    with pytest.raises((InputError, PlanError), match="(?i)unknown place .* on [0-9]F|'8f'"):
+        planner.plan(text)
+    assert _skills(planner, "go to the kitchen on the 3rd floor") == [
+        "go_to:/eng2/3f/small-kitchen"]
+
+
+def test_upstairs_and_downstairs_must_fit_the_place(home: Planner) -> None:
+    """"the kitchen upstairs" went to the only kitchen, downstairs."""
+    for text in ("go to the kitchen upstairs", "go to Ken's room downstairs"):
+        with pytest.raises(InputError, match="unknown place"):
+            home.plan(text)
+    assert _skills(home, "go to the kitchen downstairs") == ["go_to:/home/1f/kitchen"]
+
+
+def test_the_other_one_of_a_place_there_is_one_of_is_no_place(planner: Planner) -> None:
+    """"the other fridge" went to the fridge; "the other charger" is a name of dock 2."""
+    with pytest.raises(InputError, match="unknown place 'the other fridge'"):
+        planner.plan("bring me a coke from the other fridge")
+    assert _skills(planner, "go to the other charger") == [
+        "go_to:/eng2/7f/room73B2-fetch-dock2-front"]
+
+
+def test_a_place_next_to_another_is_not_that_place(planner: Planner, home: Planner) -> None:
+    """"the room next to 73A3" went to 73A3, "the room next to the printer" to the printer's
+    room, "the desk next to Kurotobi's desk" to the user's desk, "the room next to the living
+    room" to the coffee table in it."""
+    for text in ("go to the room next to 73A3", "bring me the stapler from the room next to the "
+                 "printer", "go to the desk next to Kurotobi's desk"):
+        with pytest.raises((InputError, PlanError)):
+            planner.plan(text)
+    assert "go_to:/home/1f/coffee-table" not in _skills(home, "go to the room next to the "
+                                                              "living room")
+    assert _skills(planner, "Get me @drink@ from the fridge beside our microwave")[0] == \
+        "go_to:/eng2/7f/room73B2-fridge-front"
+
+
+def test_one_thing_is_not_handed_to_everyone(planner: Planner) -> None:
+    """"bring a coffee to everyone in 73B2" looked for a person called "everyone"."""
+    with pytest.raises(PlanError):
+        planner.plan("bring a coffee to everyone in 73B2")
+    assert _said(_skills(planner, "tell everyone in 73B2 lunch has arrived")) == [
+        "lunch has arrived"]
+
+
+def test_come_back_to_me_with_a_thing_hands_it_over(planner: Planner) -> None:
+    """"get a coke, then come back to me" came back and kept the coke."""
+    assert _skills(planner, "go to the fridge and get a coke, then come back to me")[-2:] == [
+        "go_to:@user@", "pass:"]
+
+
+def test_after_you_do_a_thing_it_is_done_first(planner: Planner) -> None:
+    """"after you buy a sandwich at the Subway, go to Inaba's desk" bought nothing."""
+    assert _skills(planner, "after you buy a sandwich at the Subway, go to Inaba's desk") == [
+        "go_to:/eng2/2f/subway-front", "buy:sandwich", "go_to:/eng2/3f/room-31A-inaba-front"]

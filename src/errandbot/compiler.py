@@ -23,7 +23,7 @@ from dataclasses import dataclass, replace
 
 from errandbot import lexicon
 from errandbot.errors import CompileError, InputError
-from errandbot.places import NEAR_M, AmbiguousPlaceError, PlaceMap, normalize
+from errandbot.places import NEAR_M, AmbiguousPlaceError, PlaceMap, UnknownPlaceError, normalize
 from errandbot.script import Call
 from errandbot.skills import Skill, SkillLibrary
 from errandbot.template import USER, VARIABLE, is_variable, variables_in
@@ -371,6 +371,7 @@ class Compiler:
                     return exact
         phrase = _PREPOSITION.sub("", value.strip(_TRAIL)).strip()
         phrase = _DEMONSTRATIVE.sub("the ", phrase)
+        stairs = re.search(r"\s(?P<way>upstairs|downstairs)$", phrase, re.IGNORECASE)
         phrase = _WHERE_QUALIFIER.sub("", phrase).strip() or phrase
         variables = _VAR_IN_TEXT.findall(phrase)
         if variables:
@@ -394,9 +395,19 @@ class Compiler:
             phrase = (phrase[: on_floor.start()] + phrase[on_floor.end():]).strip() or phrase
         candidates = _shorter(phrase)
         first: InputError | None = None
+        way = stairs["way"].lower() if stairs is not None else None
+        beside = _beside(phrase)
+        if beside is not None:
+            # "the fridge next to the microwave": the fridge, where it is near the microwave;
+            # "the desk next to Kurotobi's desk" is not the desk of the person who asked
+            candidates = [phrase, beside[0]]
         for candidate in candidates:
             try:
-                return self.world.resolve(candidate, floor=floor).symbol
+                symbol = self.world.resolve(candidate, floor=floor).symbol
+                if beside is not None and candidate != phrase and \
+                        not self._near(symbol, beside[1]):
+                    raise UnknownPlaceError(value.strip(), [self.world.get(symbol).name])
+                return self._on_floor_said(symbol, value, floor, way)
             except AmbiguousPlaceError:
                 raise
             except InputError as exc:
@@ -408,8 +419,32 @@ class Compiler:
         for symbols in self._heads(candidates[-1]):
             if len(symbols) > 1:
                 raise AmbiguousPlaceError(phrase, [self.world.get(s) for s in sorted(symbols)])
-            return next(iter(symbols))
+            return self._on_floor_said(next(iter(symbols)), value, floor, way)
         raise first
+
+    def _near(self, symbol: str, landmark: str) -> bool:
+        """Whether place ``symbol`` is within ``NEAR_M`` of ``landmark`` on its floor, or
+        ``landmark`` is no place the map knows ("the sofa by the window": the map cannot say)."""
+        try:
+            mark = self.world.resolve(landmark)
+        except InputError:
+            return True
+        place = self.world.get(symbol)
+        return place.symbol != mark.symbol and place.floor == mark.floor and \
+            math.hypot(place.x - mark.x, place.y - mark.y) <= NEAR_M
+
+    def _on_floor_said(self, symbol: str, said: str, floor: str | None, way: str | None) -> str:
+        """``symbol``, where it is on the floor said with it: "the Subway on 3F" is no place
+        when the Subway is on 2F (it was the 2F one, silently), "the kitchen upstairs" none
+        when the kitchen is on the lowest floor, "downstairs" none on the highest."""
+        place = self.world.get(symbol)
+        floors = sorted({p.floor for p in self.world.places()}, key=_floor_rank)
+        wrong = floor is not None and place.floor.lower() != floor.lower() or \
+            way == "upstairs" and place.floor == floors[0] or \
+            way == "downstairs" and place.floor == floors[-1]
+        if wrong:
+            raise UnknownPlaceError(said.strip(), [f"{place.name} on {place.floor}"])
+        return symbol
 
     def _heads(self, phrase: str) -> list[set[str]]:
         """The places named by shorter readings of a noun phrase that keep its head noun.
@@ -455,6 +490,14 @@ _QUALIFIER = re.compile(
     re.IGNORECASE,
 )
 _PERSON_WORDS = lexicon.PERSON_WORDS
+def _floor_rank(floor: str) -> tuple[int, str]:
+    """A floor's place from the bottom ("B1" below "1F" below "2F"), for "upstairs"."""
+    number = re.match(r"^(?P<b>b)?(?P<n>\d+)", floor.lower())
+    if number is None:
+        return (0, floor)
+    return (-int(number["n"]) if number["b"] else int(number["n"]), floor)
+
+
 _WHERE_QUALIFIER = re.compile(
     r"\s+(?:" + "|".join(sorted(lexicon.PLACE_QUALIFIERS, key=len, reverse=True)) + r")$",
     re.IGNORECASE,
@@ -466,6 +509,18 @@ def _shorter(phrase: str) -> list[str]:
     """``phrase`` and its prefixes before each qualifier ("in the kitchen"), longest first."""
     cuts = [m.start() for m in _QUALIFIER.finditer(phrase)]
     return [phrase] + [phrase[:at] for at in reversed(cuts) if phrase[:at].strip()]
+
+
+def _beside(phrase: str) -> tuple[str, str] | None:
+    """The place and the landmark of "the fridge next to the microwave", else None."""
+    for m in _QUALIFIER.finditer(phrase):
+        if _BESIDE.fullmatch(m.group(0).strip()) and phrase[:m.start()].strip():
+            return phrase[:m.start()].strip(), phrase[m.end():].strip()
+    return None
+
+
+_BESIDE = re.compile(r"next to|near|beside|behind|close to|above|below|by|opposite",
+                     re.IGNORECASE)
 
 
 def _pronoun(text: str) -> str | None:
@@ -489,9 +544,14 @@ def _referent(previous: Sequence[Call]) -> str | None:
 
 
 def _identifying(word: str) -> bool:
-    """A modifier that picks out one place among its kind: a name, a possessive, a number."""
+    """A modifier that picks out one place among its kind: a name, a possessive, a number,
+    or a word that sets it apart from another ("the other fridge" is not the fridge)."""
     return (word[:1].isupper() or any(c.isdigit() for c in word)
-            or word.endswith(("'s", "s'", "\u2019s")))
+            or word.endswith(("'s", "s'", "\u2019s")) or word.lower() in _SETS_APART)
+
+
+_SETS_APART = frozenset({"other", "another", "second", "third", "opposite", "far", "left",
+                         "right", "upper", "lower", "back", "front", "next"})
 
 
 def _looks_like_person(text: str) -> bool:

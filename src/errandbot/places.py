@@ -595,6 +595,14 @@ _ORDINAL_FLOOR = re.compile(r"\b(?P<n>\d{1,2})(?:st|nd|rd|th)\s+floor\b|\bfloor\
 """A floor said by its number ("the 7th floor", "floor 7"): the map's "7F"."""
 
 
+def _within(part: Place, whole: Place) -> bool:
+    """Whether one of ``part``'s names places it in ``whole`` ("the table in the living
+    room" is in the living room)."""
+    names = {normalize(n) for n in (whole.name, *whole.aliases)} - {""}
+    return any(re.search(rf"\b(?:in|inside|of)\s+(?:the\s+)?{re.escape(n)}\b", alias.lower())
+               for alias in (part.name, *part.aliases) for n in names)
+
+
 def _codes(text: str) -> list[str]:
     """The words of ``text`` with digits in them: a room's or a floor's code ("73a2", "7f")."""
     return [word for word in text.split() if any(ch.isdigit() for ch in word)]
@@ -801,10 +809,15 @@ class PlaceMap:
         except InputError:
             return None
         noun = _tokens(head)[-1:]
+        # the room a landmark is in is not next to it: "the printer in 73A3" is in room 73A3
+        inside = {c for n in (mark.name, *mark.aliases) for c in _codes(" ".join(_tokens(n)))
+                  if c.lower() != mark.floor.lower()}
         near = sorted(
             (math.hypot(p.x - mark.x, p.y - mark.y), p.symbol) for p in self._places.values()
             if p.kind != "floor" and p.symbol != mark.symbol and p.floor == mark.floor
-            and noun and any(noun[0] in _tokens(n) for n in (p.name, *p.aliases)))
+            and noun and any(noun[0] in _tokens(n) for n in (p.name, *p.aliases))
+            and not inside & set(_codes(" ".join(_tokens(p.name))))
+            and not _within(p, mark) and not _within(mark, p))
         if not near or near[0][0] > NEAR_M or (len(near) > 1 and near[1][0] - near[0][0] < 1.0):
             return None
         return self._places[near[0][1]]

@@ -1043,8 +1043,9 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if span is not None:
         left = rest[span.end:].strip(" ,.!?")
         floor = lexicon.FLOOR.match(" " + left) if left else None
-        if floor is not None and floor.end() == len(left) + 1:
-            w.go(f"{span.text} {left}")  # "the kitchen on the 3rd floor"
+        if floor is not None and floor.end() == len(left) + 1 or \
+                left.lower() in {"upstairs", "downstairs"} and c.spans[-1] is span:
+            w.go(f"{span.text} {left}")  # "the kitchen on the 3rd floor", "... upstairs"
             return
         shopping = re.match(r"^for\s+(?P<things>(?!me\b|us\b).+)$", left, re.IGNORECASE)
         if shopping is not None and c.spans[-1] is span and "buy" in w.state.actions and \
@@ -1059,6 +1060,9 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
             raise Unparsed(f"words after the place: {left!r}")
         if re.search(r"\bfor (?:me|us)\b", left, re.IGNORECASE):
             w.state.pending = True  # "run to the Subway for me and get @food@": mine
+        if re.search(r"\b(?:next to|beside|behind|opposite|across from|near|close to|by)\s*$",
+                     rest[:span.start], re.IGNORECASE):
+            raise Unparsed("a place said by another beside it")  # "the room next to 73A3"
         owner = re.search(r"(?:^|\s)(?P<name>(?-i:[A-Z])[\w-]*(?:'s|\u2019s))\s*$",
                           rest[:span.start])
         if owner is not None:  # "Yamamoto's desk", no place the world knows: not "desk"
@@ -1075,7 +1079,8 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if verb.lower() == "come back" and target.lower() in {"up", "down", "in", "inside", "here",
                                                           "upstairs", "downstairs"}:
         target = ""  # "come back up": to the person, wherever that is
-    if not target and verb.lower() in {"come back", "come here", "come"}:
+    if not target and verb.lower() in {"come back", "come here", "come"} or \
+            re.sub(r"\s+to$", "", verb.lower()) in {"come back", "come"} and target.lower() in _ME:
         if w.state.holding is not None and not w.state.next.strip(" .,;:!?"):
             w.hand(None, None)  # "grab @drink@ and come back", last of all: it is for them
             return

@@ -2578,7 +2578,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.changed = True
             if not rest or _DONE.match(rest):
                 continue
-            done = _done_first(rest)
+            done = rest if verb_of(rest) is not None else _done_first(rest)
             if done is None and re.match(r"^(?:\w+ed|\w+en|seen|been|met|had|\w+ought)\s",
                                          rest, re.IGNORECASE):
                 reading.not_done.append(NotDone(text, "the robot cannot tell what it is to do "

@@ -358,6 +358,11 @@ def _a_thing(text: str) -> bool:
     return not any(verb_of(part) is not None for part in re.split(r"\s+and\s+", text)[1:])
 
 
+_A_GROUP = re.compile(r"^(?:everyone|everybody|all|all of (?:them|you|us)|each|each of|each one|"
+                      r"every|both|both of)\b", re.IGNORECASE)
+"""Recipients that are many people: one thing held cannot be handed to each of them."""
+
+
 class Writer:
     """Writes the steps of clauses into a ``State`` with the request's verbs."""
 
@@ -717,6 +722,9 @@ class Writer:
     def hand(self, recipient: str | None, room: str | None) -> None:
         """Take what is held to ``recipient``: the person who asked, someone (in ``room``) or,
         when ``recipient`` is a known place, put it down there."""
+        for who in (recipient, self.state.recipient):
+            if who is not None and _A_GROUP.match(who):
+                raise Unparsed("one thing handed to a group")  # "a coffee to everyone in 73B2"
         if self.state.recipient is not None and recipient is not None and \
                 not is_person(recipient, self.places):
             who, self.state.recipient = self.state.recipient, None
