@@ -2523,11 +2523,12 @@ def test_a_question_the_rules_cannot_put_as_asked_is_refused(planner: Planner, t
 
 @pytest.mark.parametrize("text", [
     "say good morning to Grandma and ask her if she slept well",  # not "Do you know if you ..."
-    "ask Ken what he wants",  # not "Do you know what you want?"
 ])
 def test_a_question_to_its_hearer_is_never_turned_into_another(home: Planner, text: str) -> None:
     with pytest.raises(PlanError):
         home.plan(text)
+    assert _said(_skills(home, "ask Ken what he wants")) == ["What do you want?"]  # not "Do
+    # you know what you want?"
 
 
 def test_where_a_quoted_message_is_said(planner: Planner, home: Planner) -> None:
@@ -3295,3 +3296,42 @@ def test_after_you_do_a_thing_it_is_done_first(planner: Planner) -> None:
     """"after you buy a sandwich at the Subway, go to Inaba's desk" bought nothing."""
     assert _skills(planner, "after you buy a sandwich at the Subway, go to Inaba's desk") == [
         "go_to:/eng2/2f/subway-front", "buy:sandwich", "go_to:/eng2/3f/room-31A-inaba-front"]
+
+
+def test_an_answer_to_pass_on_to_someone_else_is_named_not_said(planner: Planner) -> None:
+    """"ask Inoue ... and tell Inaba her answer" told Inaba "your answer"."""
+    plan = planner.plan("Ask Inoue what time the seminar starts and tell Inaba her answer")
+    assert [n.text for n in plan.not_done] == ["tell Inaba her answer"]
+    assert _said([f"{c.skill}:{','.join(c.args.values())}" for c in plan.calls]) == [
+        "What time does the seminar start?"]
+
+
+def test_what_they_want_is_asked_of_the_hearer(planner: Planner) -> None:
+    """"ask the visitor what they want" asked "Do you know what they want?"."""
+    assert _said(_skills(planner, "Ask the visitor at the lab door what they want")) == [
+        "What do you want?"]
+    assert _said(_skills(planner, "ask Inoue what she needs")) == ["What do you need?"]
+    assert _said(_skills(planner, "ask the visitor his name")) == ["What is your name?"]
+    with pytest.raises(PlanError):  # "at the lab door their name" was said to anyone
+        planner.plan("Ask whoever is at the lab door their name")
+
+
+def test_tell_someone_only_says_the_same_to_them(planner: Planner) -> None:
+    """"Tell Inaba the seminar moved. Actually, tell Inoue only." said "only" to Inoue."""
+    assert _skills(planner, "Tell Inaba the seminar moved. Actually, tell Inoue only.") == [
+        "go_to:/eng2/3f/room-31A-inoue-front", "find_person:Inoue", "say:the seminar moved"]
+
+
+def test_come_here_in_a_message_is_where_the_sender_is(planner: Planner) -> None:
+    """"tell Kurotobi to come here" told him "please come here", at his own desk; and "when
+    he's done", his condition, was dropped from the message."""
+    assert _said(_skills(planner, "tell Kurotobi to come here when he's done")) == [
+        'a message from the person who sent me: "please come to me when you\'re done"']
+
+
+def test_both_ways_of_a_condition_are_refused(planner: Planner) -> None:
+    """"if he's there, give him this letter; if he's not, bring it back to me" went to his
+    desk without the letter and handed it back to the sender."""
+    with pytest.raises(PlanError, match="cannot tell what"):
+        planner.plan("go to Inaba's desk and, if he's there, give him this letter; if he's "
+                     "not, bring it back to me")

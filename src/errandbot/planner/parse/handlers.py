@@ -421,6 +421,12 @@ _WH = re.compile(r"^(?P<wh>what time|what|where|when|why|which [\w-]+|who|how mu
                  r"long|how)\s+(?P<rest>.+)$", re.IGNORECASE)
 
 
+_ASKED_FOR = re.compile(r"(?:his|her|their|your)\s+(?:name|names|phone number|number|email|"
+                        r"email address|address|room number|order|choice|birthday|age)",
+                        re.IGNORECASE)
+"""What a person is asked for by naming it ("ask the visitor their name")."""
+
+
 def _wh_question(said: str, hearers: list[str]) -> str | None:
     """What "ask Ken where the stapler is" asks him: "Where is the stapler?"; "what he wants
     for dinner": "What do you want for dinner?"; None for any other form."""
@@ -433,6 +439,14 @@ def _wh_question(said: str, hearers: list[str]) -> str | None:
         # "where the stapler is", "when her appointment is": "When is your appointment?"
         return f"{wh} {put['be']} {_to_hearer(put['np'], hearers)}?"
     asked = _as_question(rest, hearers)
+    alone = re.fullmatch(r"(?P<who>he|she|they)\s+(?P<verb>wants?|needs?|likes?|thinks?|"
+                         r"knows?|means?|prefers?)", rest.strip(), re.IGNORECASE)
+    if asked is None and alone is not None and len(hearers) == 1 and \
+            lexicon.may_be(alone["who"], hearers[0]) and wh.lower() in {"what", "which", "who",
+                                                                         "how much", "how many"}:
+        verb = alone["verb"].lower()
+        base = verb[:-1] if verb.endswith("s") and alone["who"].lower() != "they" else verb
+        return f"{wh} do you {base}?"  # "what they want", asked the visitor: "What do you want?"
     if asked is None:
         return _inverted(wh, rest, hearers)
     # "what he wants for dinner" -> "Do you want for dinner?" -> "What do you want for dinner?"
@@ -910,6 +924,10 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 w.emit(f"{w.verb('guide').verb} them to {along['dest']}")
                 w.guided(along["dest"])
                 return
+            if not how and re.match(r"(?:at|in|on|by|near|from|inside|outside)\s+(?:the|my|our|"
+                                    r"his|her|their|room)\b", message, re.IGNORECASE):
+                raise Unparsed("where the hearer is, read as the message")  # "ask the person
+                # at the lab door their name" said "at the lab door their name" to anyone
             earlier = w.state.person
             subject = re.match(r"(?P<p>he|she)(?P<be>'s|\u2019s|\s+is|\s+has|\s+was)?\s", message,
                                re.IGNORECASE) if how in {"that", ""} else None
@@ -923,6 +941,11 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 be = " is" if be in {"'s", "\u2019s"} else f" {be}" if be else ""
                 message = f"{who_was}{be} {message[subject.end():]}"
                 how = "said"
+            if not re.match(r"^[\"\u201c]", message):
+                # "tell Ken to come here": here is where the sender is, not where Ken is told
+                message = re.sub(r"\b(?P<v>come|get|go|walk|run|hurry|pop)"
+                                 r"(?P<way>(?:\s+(?:back|over|down|up|right|straight))*)\s+here\b",
+                                 r"\g<v>\g<way> to me", message, flags=re.IGNORECASE)
             if how == "to":
                 message = f"please {_to_hearer(message, people)}"
             elif not how and re.match(r"not to\s", message, re.IGNORECASE):
@@ -936,6 +959,11 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
             elif not how and verb.lower() == "ask" and (
                     direct := _direct_question(message, people)) is not None:
                 message = direct
+            elif not how and verb.lower() == "ask" and _ASKED_FOR.fullmatch(message):
+                # "ask the visitor his name": "What is your name?", never "your name"
+                thing = _to_hearer(message, people)
+                be = "are" if re.search(r"s$", thing) and not thing.endswith("ss") else "is"
+                message = f"What {be} {thing}?"
             elif how in {"that", ""} and not re.match(r"^[\"\u201c]", message):
                 robot = _ROBOT_SAYS.match(message) if len(people) == 1 and \
                     not _SENDER.search(message) else None

@@ -466,6 +466,8 @@ _KEEP_AS_IS = re.compile(r"^(?:leave|keep) (?:it|them|the \w+) (?:open|closed|sh
                          r"as they are|where it is)$", re.IGNORECASE)
 """Nothing to do: "open the pantry and leave it open"."""
 _ADDITION = re.compile(r"[,\s]+(?:as well|too|also)$|^also\s+", re.IGNORECASE)
+_ONLY = re.compile(r"[,\s]+(?:only|alone|instead)$", re.IGNORECASE)
+"""A correction that names someone else alone ("Actually, tell Inoue only")."""
 _FORGET_THING = re.compile(r"^(?:please )?(?:don't|do not|dont) forget\s+(?!to\b)(?P<thing>.+)$",
                            re.IGNORECASE)
 _FINITE = re.compile(r"^(?:\S+\s+){0,3}?(?:(?:is|are|was|were|has|have|had)(?:n't)?|hurts?|"
@@ -588,12 +590,16 @@ _REPORT_BACK = re.compile(
     r"(?:\s+\S+)?)?$", re.IGNORECASE)
 """A request to report with nothing more to say: after a look, come back and say what it found."""
 _ANSWER_BACK = re.compile(
-    r"^(?:(?:come|get|go) back and |then |and )?(?:tell|let|give|bring) (?:me|us)(?: know)?"
+    r"^(?:(?:come|get|go) back and |then |and )?(?:(?:tell|let|give|bring) (?:me|us)(?: know)?"
     r"(?: back)?\s+(?:what (?:he|she|they|it) (?:said|says|answered|answers|replied|replies|"
     r"tells? you|told you|wants?)|(?:the|his|her|their) (?:answer|reply|response)|"
-    r"(?:if|whether|when|what|how) \S+.*)$", re.IGNORECASE)
-"""A report of an answer ("tell me what he said", "let me know the answer"): after a question,
-what the robot would have to hear."""
+    r"(?:if|whether|when|what|how) \S+.*)|"
+    r"(?:tell|let|give|pass|bring) (?:(?-i:[A-Z])[\w'-]+|him|her|them|the \w+)(?: know)?"
+    r"(?: back)?\s+(?:what (?:he|she|they|it) (?:said|says|answered|answers|replied|replies|"
+    r"wants?)|(?:the|his|her|their) (?:answer|reply|response))"
+    r"(?:\s+(?:in|at|on)\s+.+)?)$", re.IGNORECASE)
+"""A report of an answer ("tell me what he said", "let me know the answer", "tell Grandma her
+answer"): after a question, what the robot would have to hear."""
 _PAST_SAID = re.compile(
     r"\b(?:i|we|you|he|she|they|it|someone|somebody)\s+(?:just\s+|already\s+)?(?:\w+ed|ran|ate|"
     r"had|was|were|did|left|went|came|got|took|forgot|lost|broke|made|said|told|bought|drank|"
@@ -2587,6 +2593,22 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             # "once you've put the milk away, ...": that is done first; "when you get to
             # the kitchen, ...": going there is
             text = done if done is not None else f"go to {rest}"
+        only = _ONLY.search(text) if kept and correction else None
+        told_only = verb_of(text[:only.start()].strip(" ,")) if only is not None else None
+        if told_only is not None and told_only[0] in {"tell", "remind"}:
+            for told_at in range(len(kept) - 1, -1, -1):  # "Actually, tell Inoue only"
+                said = verb_of(kept[told_at])
+                if said is not None and said[0] == told_only[0]:
+                    again = _readdressed(said, told_only[2].strip(" ,"), kinds)
+                    if again is None:
+                        reading.unclear.append(original)
+                    else:
+                        kept[told_at] = again
+                    break
+            else:
+                reading.unclear.append(original)
+            reading.changed = True
+            continue
         told_too = verb_of(_ADDITION.sub("", text).strip(" ,")) \
             if kept and _ADDITION.search(text) else None
         told_first = verb_of(kept[-1]) if told_too is not None else None
@@ -2816,6 +2838,21 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             if not cond[0]:
                 continue
             text, cond = cond[0], None
+        if cond is not None and re.match(
+                r"^(?:please\s+)?(?:tell|ask|remind)\s+\S+(?:\s+\S+)?\s+(?:to|not to)\s", cond[0],
+                re.IGNORECASE) and re.match(r"^(?:when|once|after|as soon as|before)\s+(?:he|she|"
+                                            r"they)\b", cond[1], re.IGNORECASE):
+            # "tell Ken to come down when he's ready": his condition, passed on with the rest
+            text, cond = f"{cond[0]} {cond[1]}", None
+        if cond is not None and re.search(r"\b(?:not|isn't|aren't|wasn't|doesn't|don't|can't|"
+                                          r"won't)\s*$|^(?:if not|otherwise|or else)\b",
+                                          cond[1], re.IGNORECASE) and any(
+                n.reason == _CONDITION_REASON for n in reading.not_done):
+            # "if he's there, give him the letter; if he's not, bring it back": both ways,
+            # done one after the other, would be neither
+            reading.unclear.append(original)
+            reading.changed = True
+            continue
         if cond is not None:
             action, condition = cond
             reading.not_done.append(NotDone(condition, _CONDITION_REASON))
