@@ -149,8 +149,11 @@ def test_a_plan_that_gets_a_second_thing_with_the_first_in_hand_is_sent_back() -
     with pytest.raises(PlanError, match=r"step 'Pick @drink2@'.*one thing at a time"):
         _one_shot(both).plan("Give me @drink@ and @drink2@")
     shop = ["Go to the Subway", "Buy @food@", "Buy @food2@", "Go to the @user@", "Pass"]
-    with pytest.raises(PlanError, match=r"step 'Buy @food2@'.*one thing at a time"):
-        _one_shot(shop).plan("Buy me @food@ and @food2@ at the Subway")
+    assert _one_shot(shop).plan("Buy me @food@ and @food2@ at the Subway").steps == shop  # bag
+    picked = ["Go to the fridge", "Pick @drink@", "Go to the Subway", "Buy @food@",
+              "Go to the @user@", "Pass"]
+    with pytest.raises(PlanError, match=r"step 'Buy @food@'.*one thing at a time"):
+        _one_shot(picked).plan("Bring me @drink@ from the fridge and buy me @food@ at the Subway")
     trips = ["Go to the fridge", "Pick @drink@", "Go to the @user@", "Pass", "Go to the fridge",
              "Pick @drink2@", "Go to the @user@", "Pass"]
     assert _one_shot(trips).plan("Give me @drink@ and @drink2@").steps == trips

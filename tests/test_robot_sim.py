@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import replace
+from pathlib import Path
 
 import pytest
 from PIL import Image, ImageChops
@@ -203,7 +204,25 @@ def test_buy_on_and_off_the_menu(robot: SimRobot) -> None:
     assert robot.holding is None
     bought = robot.buy("Chili Chicken")
     assert bought.ok and bought.detail["price"] == "¥580" and robot.holding == "Chili Chicken"
-    assert not robot.buy("Egg").ok  # hands full
+    assert robot.buy("BLT").ok and robot.holding == "Chili Chicken and BLT"  # one shop's bag
+    robot.navigate(DESK)
+    robot.navigate(SUBWAY)
+    assert robot.buy("BLT").ok  # the same shop, still the bag it gave
+    assert robot.holding == "Chili Chicken and BLT and BLT"
+
+
+def test_a_bag_from_one_shop_is_one_thing(robot: SimRobot) -> None:
+    """Things bought at one shop go in its bag and are handed over as one; a thing picked up
+    elsewhere does not go in the bag, nor does the bag take a purchase at another shop."""
+    robot.navigate(SUBWAY)
+    assert robot.buy("Chili Chicken").ok and robot.buy("BLT").ok
+    assert robot.holding == "Chili Chicken and BLT"
+    robot.navigate(DESK)
+    assert robot.place().ok and robot.holding is None
+    assert robot.pick("Chili Chicken and BLT").ok
+    robot.navigate(SUBWAY)
+    off = robot.buy("Egg")
+    assert not off.ok and "hands full" in str(off.error)  # no longer in the shop's bag
 
 
 def test_hand_over(robot: SimRobot) -> None:
@@ -314,3 +333,29 @@ def test_match_items() -> None:
     assert match_items("teri", names) == ["Chicken Teriyaki"]
     assert match_items("", names) == []
     assert match_items("pizza", names) == []
+
+
+def test_two_things_bought_at_one_shop_are_planned_run_and_handed_over() -> None:
+    """"buy bread and eggs at the corner shop" was refused (one thing at a time): planned by the
+    parser and run on the simulated robot, both are bought, in one bag, and handed over."""
+    from errandbot.channels.scripted import ScriptedChannel
+    from errandbot.planner.checker import Planner
+    from errandbot.planner.parse import RulesFirst
+    from errandbot.runtime import Runner
+    from errandbot.script import TaskScript
+    from errandbot.skills import SkillLibrary
+    from errandbot.vision.scripted import ScriptedVision
+    from test_reading import NoModel
+
+    home = PlaceMap.load(Path(__file__).parents[1] / "benchmarks" / "data" / "home.yaml")
+    skills = SkillLibrary.builtin()
+    text = "Buy a loaf of bread and some eggs at the corner shop and bring them to me"
+    plan = Planner(RulesFirst(NoModel()), skills, home, max_retries=0).plan(text)
+    assert [c.skill for c in plan.calls] == ["go_to", "buy", "buy", "go_to", "pass"]
+    robot = SimRobot(home)
+    robot.connect()
+    report = Runner(robot, ScriptedVision(["nothing"]), skills, home, ScriptedChannel()).run(
+        TaskScript(text, plan.steps, plan.calls))
+    assert report.status == "succeeded", report.error
+    handed = [e for e in robot.log if e["action"] == "hand_over"]
+    assert robot.holding is None and handed and "Bread and Eggs" in json.dumps(handed)

@@ -769,8 +769,11 @@ def _handling(calls: list[Call], instruction: str = "") -> list[str]:
     Subway and a coffee from the fridge" with the coffee left in the robot's hand): the person
     asked for both, and a plan that ends holding one does part of something else. A pick or a
     purchase with something already in hand is sent back too: the robot carries one thing at a
-    time (every backend hands over or puts down the one thing it holds)."""
+    time (every backend hands over or puts down the one thing it holds). Things bought at one
+    shop in one visit are one thing, the shop's bag ("buy bread and eggs at the corner shop")."""
     held = 0
+    here: str | None = None
+    bag_at: str | None = None  # where what is held was bought, while it is all bought there
     picked: set[str] = set()
     said = [normalize(v) for v in re.findall(r"@[\w-]+@", instruction)]
     said_twice = {v for v in said if said.count(v) > 1}  # may be picked again once delivered
@@ -781,8 +784,19 @@ def _handling(calls: list[Call], instruction: str = "") -> list[str]:
     after: list[str] = []
     reasons = []
     for call in calls:
+        if call.skill == "go_to":
+            here = call.args.get("place")
+            continue
         if call.skill in {"pick", "buy"}:
             thing = normalize(" ".join(call.args.values()))
+            if call.skill == "buy" and held and bag_at is not None and bag_at == here:
+                if thing in picked:
+                    reasons.append(f"step {call.step!r} picks up {thing!r} a second time")
+                picked.add(thing)  # into the bag of what was bought here
+                if delivered:
+                    after.append(thing)
+                continue
+            bag_at = here if call.skill == "buy" and not held else None
             if call.skill == "pick" and _SEVERAL.match(thing):
                 # "two Boss coffees from the fridge", "all the cans": one at a time
                 reasons.append(f"step {call.step!r} picks up several things (the robot carries "
@@ -800,6 +814,7 @@ def _handling(calls: list[Call], instruction: str = "") -> list[str]:
             if not held:
                 reasons.append(f"step {call.step!r}: the robot holds nothing by then")
             held = max(0, held - 1)
+            bag_at = None
             delivered, after = True, []
             picked -= said_twice  # "bring me a @drink@ and bring Ken a @drink@ too": one more
             picked -= {t for t in picked if len(re.findall(

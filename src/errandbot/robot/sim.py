@@ -358,6 +358,7 @@ class SimRobot:
                     if entry["item"] == found[0]:
                         self._holding = dict(items.pop(index))
                         self._holding.pop("pose", None)   # where it stood: no longer
+                        self._holding.pop("bought_at", None)  # no longer in the shop's bag
                         if place.symbol in self._placed and not self._placed[place.symbol]:
                             del self._placed[place.symbol]
                         return ActionResult(
@@ -458,7 +459,9 @@ class SimRobot:
             place = self._here()
             if place.menu is None:
                 return ActionResult(False, error=f"there is no shop at {place.name}")
-            if self._holding is not None:
+            bag = self._holding if self._holding is not None and \
+                self._holding.get("bought_at") == place.symbol else None
+            if self._holding is not None and bag is None:
                 return ActionResult(False, error=f"hands full: already holding {self.holding}")
             names = [i.item for i in place.menu.items]
             found = match_items(item, names)
@@ -473,7 +476,11 @@ class SimRobot:
                     False, error=f"{item!r} matches several dishes: {', '.join(found)}"
                 )
             dish: Item = next(i for i in place.menu.items if i.item == found[0])
-            self._holding = dish.to_dict()
+            if bag is not None:  # "bread and eggs": one shop's bag, handed over as one thing
+                self._holding = {"item": f"{bag['item']} and {dish.item}", "price": None,
+                                 "bought_at": place.symbol}
+            else:
+                self._holding = {**dish.to_dict(), "bought_at": place.symbol}
             return ActionResult(
                 True,
                 {
