@@ -3335,3 +3335,10 @@ def test_both_ways_of_a_condition_are_refused(planner: Planner) -> None:
     with pytest.raises(PlanError, match="cannot tell what"):
         planner.plan("go to Inaba's desk and, if he's there, give him this letter; if he's "
                      "not, bring it back to me")
+
+
+def test_things_bought_at_the_shop_said_are_its_own(home: Planner) -> None:
+    """"buy bread and milk at the corner shop" was refused: milk is sold at the cafe too, so
+    "milk" was read as a word that may describe the bread."""
+    assert _skills(home, "buy bread and milk at the corner shop and bring them to me") == [
+        "go_to:/home/1f/corner-shop", "buy:bread", "buy:milk", "go_to:@user@", "pass:"]

@@ -1470,9 +1470,15 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
     w.go(where.text if where else None)
     several = [h.strip() for h in re.split(r"\s+and\s+", head)]
     one_item = any(strip_det(head).lower() in key.split("|")[0] for key in w.request.sold)
+    shop_here = where.text if where is not None else w.state.here
+
+    def sold_here(h: str) -> bool:  # "buy bread and milk" at the corner shop: its milk
+        return shop_here is not None and norm(shop_here) in {
+            norm(p) for p in w.homes(h, shops=True)}
+
     if len(several) > 1 and not one_item and all(
             VARIABLE.fullmatch(h) or _COUNTED.match(h) or w.stocked(h, shops=True) is not None
-            for h in several):  # not "a ham and cheese toastie", one thing on the menu
+            or sold_here(h) for h in several):  # not "a ham and cheese toastie", one thing
         things = [w.thing(h) for h in several]  # "buy a loaf of bread and six eggs"
     elif len(several) > 1 and not one_item and not VARIABLE.search(head) and any(
             _may_describe(w, h) for h in several):
