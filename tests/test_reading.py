@@ -3342,3 +3342,12 @@ def test_things_bought_at_the_shop_said_are_its_own(home: Planner) -> None:
     "milk" was read as a word that may describe the bread."""
     assert _skills(home, "buy bread and milk at the corner shop and bring them to me") == [
         "go_to:/home/1f/corner-shop", "buy:bread", "buy:milk", "go_to:@user@", "pass:"]
+
+
+def test_a_thing_for_someone_said_by_where_they_are_is_handed_to_them(planner: Planner) -> None:
+    """"for whoever is at the TV" put the juice down at the TV; "whoever is at Inaba's desk"
+    was looked for as Inaba."""
+    assert _skills(planner, "Get a juice from the fridge for whoever is at the TV")[-3:] == [
+        "go_to:/eng2/7f/room73B2-tv-front", "find_person:person", "pass:"]
+    assert _skills(planner, "Bring a coffee to whoever is at Inaba's desk")[-3:] == [
+        "go_to:/eng2/3f/room-31A-inaba-front", "find_person:person", "pass:"]

@@ -217,7 +217,16 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     purpose = re.search(r"\bfor (?P<who>(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?"
                         r"[A-Z][\w'-]*|him|her|them|(?:my|our) [\w'-]+)"
                         r"(?:\s+on (?:the )?\w+(?: floor)?)?(?=$|\s+(?:from|out of|at)\s)", rest)
-    if purpose is not None and is_person(purpose.group("who"), w.places) and \
+    someone = _FOR_SOMEONE_AT.search(rest) if purpose is None else None
+    if someone is not None and concept in {"take", "bring", "deliver"} and \
+            lexicon.names_person(someone["who"].split(" at ")[0]):
+        # "get a juice from the fridge for whoever is at the TV": handed to them, not put
+        # down at the TV
+        given_to = someone["who"]
+        head = head.replace(someone.group(0), "").strip() or head
+        rest = rest.replace(someone.group(0), "").strip()
+        c = Clause(c.concept, c.verb, rest, w.places)
+    elif purpose is not None and is_person(purpose.group("who"), w.places) and \
             concept in {"take", "bring", "deliver"}:
         # "take @drink@ out of the fridge for Kurotobi": Kurotobi gets it
         given_to = purpose.group("who")
@@ -246,6 +255,14 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
                     raise Unparsed("where to get it is not said")  # "a yogurt and a spoon"
                 w.go(w.state.got_at)  # "@drink@ and @drink2@": the next from where the last was
         _pick_and_pass(w, c, concept, verb, item, src, dest, to_me, given_to, recipient_text)
+
+
+_FOR_SOMEONE_AT = re.compile(
+    r"\s*\bfor\s+(?P<who>(?:the|a|an)\s+(?:[\w-]+\s+)?(?:person|man|woman|guy|lady|boy|girl|"
+    r"visitor|guest|kid|child|resident|patient|gentleman|one)(?:\s+(?:who(?:'s|\s+is)\s+)?"
+    r"(?:sitting|standing|waiting|lying|working))?\s+(?:at|in|on|by|near|in front of)\s+"
+    r"(?:the|my|our|room)\s+[\w' -]+?)\s*$", re.IGNORECASE)
+"""A person the thing is for, said by where they are ("for the man at the TV")."""
 
 
 def _may_describe(w: Writer, word: str) -> bool:

@@ -498,6 +498,9 @@ class Writer:
                 place = place[len(described["prep"]):].strip()  # "Go to room 31A"
             self.go(place)
             who = described["who"]
+            if who.lower().strip() in {"the person", "someone", "somebody", "the one", "anyone",
+                                       "anybody"}:
+                who = "person"  # "whoever is at Inaba's desk": anyone there, not Inaba
         low = who.lower().strip()
         if low in _ME:
             self.go(self.user_place)  # "..., then tell me it's there": where they are
@@ -741,8 +744,10 @@ class Writer:
             norm(p) for p in self.places
         }:
             self.go(room, again=True)
-            self.find_person(recipient)
-            self.emit(self.verb("pass").verb)
+            anyone = room is not None and recipient.lower().strip() in {
+                "the person", "someone", "somebody", "the one", "anyone", "anybody"}
+            self.find_person("person" if anyone else recipient)  # "whoever is at Inaba's
+            self.emit(self.verb("pass").verb)  # desk": anyone there, not Inaba
         else:
             self.go(recipient)
             self.emit(self.put_down())
