@@ -3351,3 +3351,9 @@ def test_a_thing_for_someone_said_by_where_they_are_is_handed_to_them(planner: P
         "go_to:/eng2/7f/room73B2-tv-front", "find_person:person", "pass:"]
     assert _skills(planner, "Bring a coffee to whoever is at Inaba's desk")[-3:] == [
         "go_to:/eng2/3f/room-31A-inaba-front", "find_person:person", "pass:"]
+
+
+def test_a_thing_taken_back_to_a_store_goes_inside(home: Planner) -> None:
+    """"take the juice from the coffee table back to the fridge" put it down in front of it."""
+    assert _skills(home, "Take the juice from the coffee table back to the fridge")[-4:] == [
+        "go_to:/home/1f/fridge", "open:the fridge", "place:the fridge", "close:the fridge"]

@@ -748,6 +748,12 @@ class Writer:
                 "the person", "someone", "somebody", "the one", "anyone", "anybody"}
             self.find_person("person" if anyone else recipient)  # "whoever is at Inaba's
             self.emit(self.verb("pass").verb)  # desk": anyone there, not Inaba
+        elif self.is_store(recipient):
+            # "take the juice back to the fridge": into it, not left in front of it
+            self.go(recipient)
+            self.emit(f"{self.verb('open').verb} {recipient}")
+            self.emit(f"{self.verb('place').verb} it in {recipient}")
+            self.emit(f"{self.verb('close').verb} {recipient}")
         else:
             self.go(recipient)
             self.emit(self.put_down())
