@@ -3357,3 +3357,26 @@ def test_a_thing_taken_back_to_a_store_goes_inside(home: Planner) -> None:
     """"take the juice from the coffee table back to the fridge" put it down in front of it."""
     assert _skills(home, "Take the juice from the coffee table back to the fridge")[-4:] == [
         "go_to:/home/1f/fridge", "open:the fridge", "place:the fridge", "close:the fridge"]
+
+
+def test_going_to_someone_s_desk_and_handing_it_over_is_to_them(planner: Planner) -> None:
+    """"then go to Inoue's desk and hand it over" handed it to the person who asked; "... and
+    give it to her" was dropped, the sandwich kept."""
+    for text in ("go to the subway and buy a sandwich, then go to Inoue's desk and hand it over",
+                 "go to the subway and buy a sandwich, then go to Inoue's desk and give it to "
+                 "her"):
+        assert _skills(planner, text)[-3:] == [
+            "go_to:/eng2/3f/room-31A-inoue-front", "find_person:Inoue", "pass:"]
+
+
+def test_a_thing_for_someone_at_a_shop_is_bought_there(home: Planner) -> None:
+    """"get a juice for Ken at the corner shop" took the fridge's juice and looked for Ken at
+    the shop; "a sandwich for Mum and a juice for Ken at the corner shop" bought the sandwich
+    at the cafe."""
+    assert _skills(home, "get a juice for Ken at the corner shop") == [
+        "go_to:/home/1f/corner-shop", "buy:juice", "go_to:/home/2f/ken-room", "find_person:Ken",
+        "pass:"]
+    assert _skills(home, "get a sandwich for Mum and a juice for Ken at the corner shop")[:2] == [
+        "go_to:/home/1f/corner-shop", "buy:sandwich"]
+    assert _skills(home, "get Ken a juice at the corner shop")[:2] == [
+        "go_to:/home/1f/corner-shop", "buy:juice"]

@@ -130,6 +130,19 @@ def clause_steps(w: Writer, text: str) -> None:
 
 def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     """bring / take / deliver: get the thing (unless held), then hand it over or put it down."""
+    at_shop = re.search(r"\s+for\s+(?P<who>[^,]+?)\s+at\s+(?P<shop>(?:the\s+)?[\w' -]+?)\s*$",
+                        rest, re.IGNORECASE)
+    given_at = re.match(r"^(?P<who>(?-i:[A-Z])[\w'-]+|him|her|them)\s+(?P<thing>(?:a|an|the|"
+                        r"some|@)\S*.*?)\s+at\s+(?P<shop>(?:the\s+)?[\w' -]+?)\s*$", rest)
+    if at_shop is not None and concept in {"take", "bring"} and w.is_shop(at_shop["shop"]):
+        # "get a juice for Ken at the corner shop": got there, then Ken's; not Ken looked for
+        # at the shop with a juice from the fridge
+        rest = f"{rest[:at_shop.start()]} from {at_shop['shop']} for {at_shop['who']}"
+        c = Clause(c.concept, c.verb, rest, w.places)
+    elif given_at is not None and concept in {"take", "bring"} and \
+            w.is_shop(given_at["shop"]) and not re.search(r"\bto\s", rest):
+        rest = f"{given_at['who']} {given_at['thing']} from {given_at['shop']}"  # "get Ken a
+        c = Clause(c.concept, c.verb, rest, w.places)  # juice at the corner shop": bought
     to_me = verb.endswith((" me", " us")) or bool(re.search(_TO_ME, rest, re.I))
     head = c.head()
     head = re.split(r"(?<!\bnext)(?<!\bclose)\s+to\s+", head, maxsplit=1, flags=re.IGNORECASE)[0]

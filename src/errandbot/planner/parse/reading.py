@@ -1130,7 +1130,17 @@ def _shared_destination(previous: str, gapped: str) -> list[str]:
     if after is not None and before is None and re.search(r"\bfrom\s", previous, re.I) and \
             not _TO_SOMEONE.search(previous):
         return [f"{previous} {after['dest']}", gapped]
+    source = _SHARED_SOURCE.search(gapped)
+    if source is not None and re.search(r"\sfor\s+\S", previous, re.IGNORECASE) and \
+            not re.search(r"\s(?:from|at|out of|in|on)\s", previous, re.IGNORECASE):
+        # "get a sandwich for Mum and a juice for Ken at the corner shop": both there
+        return [f"{previous} {source['src']}", gapped]
     return [previous, gapped]
+
+
+_SHARED_SOURCE = re.compile(r"\sfor\s+\S+(?:\s+\S+)?\s+(?P<src>(?:at|from)\s+[^,]+?)$",
+                            re.IGNORECASE)
+"""Where a list of things, each for someone, is got, said once at its end."""
 
 
 _GAP_MARK = "\x00"
@@ -2075,10 +2085,19 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         left_with = re.fullmatch(r"(?:leave|give|hand) (?:it|them)(?: over)? (?:with|to) "
                                  r"(?P<pronoun>him|her|them)", text, re.IGNORECASE)
         their_room = re.search(rf"\bto\s+{lexicon.OWN_ROOM}\b", kept[-1]) if kept else None
+        if their_room is not None and (verb_of(kept[-1]) or ("",))[0] == "go" and re.fullmatch(
+                r"(?:hand|give|pass)(?: (?:it|them))?(?: over)?(?: there)?|hand over (?:it|them)",
+                text, re.IGNORECASE):
+            # "go to Inoue's desk and hand it over": to Inoue, not to the person who asked
+            text = f"give it to {their_room.group('who')}"
+            reading.changed = True
         if left_with is not None and their_room is not None and lexicon.may_be(
                 left_with.group("pronoun").lower(), their_room.group("who")):
-            reading.changed = True  # "take it up to Ken's room and leave it with him": to Ken
-            continue
+            reading.changed = True
+            if (verb_of(kept[-1]) or ("",))[0] != "go":
+                continue  # "take it up to Ken's room and leave it with him": to Ken
+            # "go to Inaba's desk and give it to her": what is held is handed to Inaba there
+            text = f"give it to {their_room.group('who')}"
         go_wait = _GO_AND_WAIT.match(text)
         if go_wait is not None:
             # "go wait by the charging dock": the going is done, the waiting is not
