@@ -3380,3 +3380,14 @@ def test_a_thing_for_someone_at_a_shop_is_bought_there(home: Planner) -> None:
         "go_to:/home/1f/corner-shop", "buy:sandwich"]
     assert _skills(home, "get Ken a juice at the corner shop")[:2] == [
         "go_to:/home/1f/corner-shop", "buy:juice"]
+
+
+def test_where_someone_has_been_or_is_now_is_where_they_are_found(home: Planner) -> None:
+    """"Ken's been on the sofa all day, tell him ..." went to Ken's room; "Ken was in the
+    garden earlier but he's in the living room now" too."""
+    assert _skills(home, "Ken's been on the sofa all day, tell him to do his homework")[0] == \
+        "go_to:/home/1f/sofa"
+    assert _skills(home, "Ken was in the garden earlier but he's in the living room now, tell "
+                         "him to come to the kitchen")[0] == "go_to:/home/1f/living-room"
+    assert _skills(home, "Ken is doing his homework in the study, bring him a glass of milk "
+                         "from the fridge")[-3] == "go_to:/home/2f/study-desk"

@@ -209,12 +209,26 @@ _WHERE_IT_IS = re.compile(
 _SOMEONE_IS = re.compile(
     r"^(?P<who>(?i:someone|somebody|(?:a|an|the|some|my|our|your)\s+(?:[\w-]+\s+)?(?:"
     + "|".join(sorted(lexicon.PERSON_NOUNS - {"someone", "somebody"}, key=len, reverse=True))
-    + r"))|[A-Z][\w-]+)(?:'s| is| are|'re)\s+"
-    r"(?i:(?:waiting|standing|sitting|knocking|ringing|hanging around)\s+)?"
+    + r"))|[A-Z][\w-]+)(?:'s| is| are|'re)(?i:\s+(?:been|still))?\s+"
+    r"(?i:(?:waiting|standing|sitting|knocking|ringing|hanging around|working|studying|reading|"
+    r"playing|resting|napping|sleeping|doing (?:his|her|their) [\w-]+|watching (?:the )?[\w-]+)"
+    r"\s+)?"
     r"(?i:(?:down|up|over|out|upstairs|downstairs|back)\s+)?"
-    r"(?P<prep>at|in|on|by|near|outside)\s+(?P<place>.+?)(?i:\s+(?:now|right now|at the moment))?$",
+    r"(?P<prep>at|in|on|by|near|outside)\s+(?P<place>.+?)(?i:\s+(?:now|right now|at the moment|"
+    r"all day|all morning|all afternoon|all evening|since (?:lunch|breakfast|this morning|noon)|"
+    r"for hours|today|this morning|this afternoon|again))?$",
 )
 """Where a person is, said before what to do with them ("someone's at the door - greet them")."""
+_STILL_THERE = re.compile(
+    r"\b(?:been|still|working|studying|reading|playing|resting|napping|sleeping|doing|watching|"
+    r"all day|all morning|all afternoon|all evening|since|for hours|today|this morning|"
+    r"this afternoon|again)\b", re.IGNORECASE)
+"""Words of a longer stay ("has been ... all day"): read as where someone is only at a place the
+map names."""
+_NOW_THERE = re.compile(
+    r"^(?:but\s+)?(?:now\s+)?(?P<who>he|she)(?:'s| is)\s+(?:now\s+)?(?:in|at|on)\s+"
+    r"(?P<place>.+?)(?:\s+(?:now|right now|at the moment))?$", re.IGNORECASE)
+"""Where a person named before is now ("..., but she's in the study now")."""
 _ABSENT = re.compile(
     r"^(?:he|she|they|(?-i:[A-Z])[\w-]+)(?:'s|\s+is|\s+are|'re)\s+(?:not\s+(?:there|in|here|around|"
     r"at\s+(?:his|her|their)\s+desk)|out|away)(?:\s+(?:today|now|right now|this week|at the "
@@ -2402,9 +2416,23 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             # "Grandma is upstairs; bring her ...": not where the map keeps her, nor a place
             reading.unclear.append(text)
             continue
+        moved = _NOW_THERE.match(text)
+        if moved is not None and kinds is not None and not kept:
+            # "Ken was in the garden earlier but he's in the living room now": there now
+            said_before = [n for n in re.findall(r"\b(?-i:[A-Z])[\w-]+\b", instruction[
+                :instruction.find(text)] if text in instruction else "")
+                if n not in lexicon.NOT_NAMES and kinds(n) == "person"
+                and lexicon.may_be(moved["who"].lower(), n)]
+            if said_before:
+                reading.people_at[said_before[-1].lower()] = moved.group("place")
+                reading.changed = True
+                continue
         someone = _SOMEONE_IS.match(text)
         if someone is not None and someone.group("who") in lexicon.NOT_NAMES:
             someone = None  # "What's in the fridge?"
+        if someone is not None and _STILL_THERE.search(text) and (
+                kinds is None or kinds(someone.group("place")) != "place"):
+            someone = None  # "Ken's been studying in his room": where the map already has him
         if someone is not None and someone.group("who")[:1].isupper() and \
                 not re.match(r"(?:a|an|the|some|my|our|your)\s", someone.group("who"),
                              re.IGNORECASE) and (
