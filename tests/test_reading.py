@@ -3391,3 +3391,13 @@ def test_where_someone_has_been_or_is_now_is_where_they_are_found(home: Planner)
                          "him to come to the kitchen")[0] == "go_to:/home/1f/living-room"
     assert _skills(home, "Ken is doing his homework in the study, bring him a glass of milk "
                          "from the fridge")[-3] == "go_to:/home/2f/study-desk"
+
+
+def test_a_second_choice_is_not_bought_as_well_or_instead(home: Planner) -> None:
+    """"buy bread, if they have no bread, buy crackers" bought both; "if the cafe has no
+    latte, get a cappuccino" bought the cappuccino, never asking for a latte."""
+    plan = home.plan("buy bread at the corner shop, if they have no bread, buy crackers")
+    assert [c.skill for c in plan.calls] == ["go_to", "buy"]
+    assert [n.text for n in plan.not_done] == ["if they have no bread, buy crackers"]
+    with pytest.raises(PlanError, match="cannot tell what"):
+        home.plan("if the cafe has no latte, get a cappuccino")

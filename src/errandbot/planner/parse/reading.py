@@ -459,7 +459,10 @@ _FALLBACK = re.compile(
     r"^(?:if not|if (?:they|it|that|those)(?:'re| are|'s| is)? (?:out|sold out|gone|not there|"
     r"none left|empty|finished)|if (?:they|you) (?:don't|do not|can't|cannot) (?:have|find|get)|"
     r"if (?:there's|there is|there are) (?:none|no\b)|if there (?:isn't|aren't|is not|are not)|"
-    r"if (?:it|they)(?:'s| is|'re| are) not (?:there|in)|if (?:it|that) doesn't work)",
+    r"if (?:it|they)(?:'s| is|'re| are) not (?:there|in)|if (?:it|that) doesn't work|"
+    r"if (?:they|you|it|the [\w' -]+?)\s+(?:have|has|'ve)\s+(?:got\s+)?(?:no|none)\b|"
+    r"if (?:they|it|the [\w' -]+?)(?:'re| are|'ve| have| has| is|'s)\s+(?:run\s+)?out\b|"
+    r"if (?:the )?[\w' -]+? (?:is|are) sold out)",
     re.IGNORECASE)
 """A condition that the first choice is not there ("if they're out"): what follows is a second
 choice, not a second errand."""
@@ -2909,6 +2912,12 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 # "when Inaba arrives at the 7F elevator hall, greet him": met there, not at
                 # his desk (the waiting is what is not done)
                 reading.people_at[lexicon.person_key(coming["who"])] = coming["place"]
+            if not action and _FALLBACK.match(condition) and not kept and i < len(pieces):
+                # "if the cafe has no latte, get a cappuccino": the first choice is not said
+                # as a request; buying the second outright does something else
+                reading.unclear.append(original)
+                i += 1
+                continue
             if not action and _FALLBACK.match(condition) and kept and i < len(pieces) and \
                     verb_of(_strip_polite(pieces[i])) is not None:
                 # "get me a croissant; if they're out, get a muffin": a second choice, which
