@@ -3401,3 +3401,20 @@ def test_a_second_choice_is_not_bought_as_well_or_instead(home: Planner) -> None
     assert [n.text for n in plan.not_done] == ["if they have no bread, buy crackers"]
     with pytest.raises(PlanError, match="cannot tell what"):
         home.plan("if the cafe has no latte, get a cappuccino")
+
+
+def test_terse_lab_commands_are_read_whole_or_refused(planner: Planner) -> None:
+    """From a second reader of lab commands: "find_person Inoue" looked for an object called
+    "person Inoue"; "say 'bye' after going to the charger" said "'bye' after going to the
+    charger" where it stood; "say 'good morning Inaba' at Inaba's desk" said the place too;
+    "go to Fetch dock 2 then the charger" went to dock 1 alone."""
+    assert _skills(planner, "find_person Inoue in 31A and say 'meeting at 3'") == [
+        "go_to:/eng2/3f/room-31A-center", "find_person:Inoue", "say:'meeting at 3'"]
+    assert _skills(planner, "say 'bye' after going to the charger") == [
+        "go_to:/eng2/7f/room73B2-fetch-dock-front", "say:'bye'"]
+    assert _skills(planner, "say 'good morning Inaba' at Inaba's desk") == [
+        "go_to:/eng2/3f/room-31A-inaba-front", "say:'good morning Inaba'"]
+    assert _skills(planner, "go to the printer then the fridge") == [
+        "go_to:/eng2/7f/room73A3-printer-front", "go_to:/eng2/7f/room73B2-fridge-front"]
+    with pytest.raises(PlanError):
+        planner.plan("go to Fetch dock 2 then the charger")

@@ -186,6 +186,11 @@ def split(instruction: str) -> list[str]:
                 if last is not None and last[0] == "go" and re.match(
                         r"^(?:to|in|into|inside|near|at)\b", part, re.IGNORECASE):
                     out.append(f"{last[1]} {part}")
+                elif last is not None and last[0] == "go" and last[1].lower() in {
+                        "go to", "go", "head to", "walk to", "move to", "navigate to"} and \
+                        re.search(r"\bthen\b", sep, re.IGNORECASE) and \
+                        re.match(r"^(?:the|room|my|our)\s", part, re.IGNORECASE):
+                    out.append(f"go to {part}")  # "go to the dock then the charger": there next
                 elif last is not None and last[0] == "tell" and _HOW_NOT_TO_TELL.match(part):
                     out.append(part)
                 elif last is not None and last[0] == "tell" and sep.strip() and \

@@ -1080,8 +1080,8 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         raise Unparsed("nothing to say")  # "tell Inoue nothing"
     if verb.lower() in {"tell", "ask", "remind"} and not w.state.person_here:
         raise Unparsed("told to no one the rules can name")  # not said to the air
-    said_at = re.match(r"^(?P<say>.+?)\s+(?:in|at)\s+(?P<place>(?:the|room)\s.+)$",
-                       mask_quotes(rest), re.IGNORECASE)
+    said_at = re.match(r"^(?P<say>.+?)\s+(?:in|at)\s+(?P<place>(?:the|room|my|our|"
+                       r"(?-i:[A-Z])[\w-]+(?:'s|\u2019s))\s.+)$", mask_quotes(rest), re.IGNORECASE)
     all_quoted = said_at is not None and re.fullmatch(r"[\"\u201c][^\"\u201d]+[\"\u201d]",
                                                   unmask(said_at["say"]).strip()) is not None
     if said_at is not None and (all_quoted or not re.search(
@@ -1116,6 +1116,14 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
         if left and not _HERE_WORDS.match(left) and c.spans[-1] is span:
             # "go to the study and see if the lamp is on": never read only half a clause
             raise Unparsed(f"words after the place: {left!r}")
+        more = re.fullmatch(r"(?:and|then|and then)\s+(?:to\s+)?(?P<next>.+)", left, re.I)
+        if more is not None and c.spans[-1] is not span and \
+                more["next"].strip().lower() == c.spans[-1].text.lower():
+            w.go(span.text)  # "go to the printer and the fridge": both, in that order
+            w.go(c.spans[-1].text)
+            return
+        if left and re.match(r"\d|(?:and|then)\b", left, re.IGNORECASE):
+            raise Unparsed(f"words after the place: {left!r}")  # "Fetch dock 2 and ...": cut
         if re.search(r"\bfor (?:me|us)\b", left, re.IGNORECASE):
             w.state.pending = True  # "run to the Subway for me and get @food@": mine
         if re.search(r"\b(?:next to|beside|behind|opposite|across from|near|close to|by)\s*$",

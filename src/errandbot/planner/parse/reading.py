@@ -1650,6 +1650,13 @@ _ASIDE_NOT = re.compile(
 tea, not the coffee, from the fridge"): the clause goes on after it, so it replaces nothing."""
 
 
+_AFTER_GOING = re.compile(
+    r"^(?P<act>(?:say|tell|ask|announce|greet|call)\b[^,;.!?]*?)\s+(?:after|once|when)\s+"
+    r"(?:going|you(?:'ve| have)? (?:go|gone|get|got)"
+    r"|getting|you(?:'re| are) back)\s+(?:back\s+)?(?:to\s+)(?P<place>[^,;.!?]+?)\s*$",
+    re.IGNORECASE)
+""""say 'bye' after going to the charger": going there comes first (words to say, not a thing
+to get, whose place the going would seem to be)."""
 _IDENTIFIER = re.compile(r"(?<![@/\w])([a-z]+)_([a-z]+)(?![\w@/])", re.IGNORECASE)
 """A skill's name typed as its identifier ("go_to", "hand_over", "pick_up"), read as the words;
 an ``@a_variable@`` and a map symbol are left as they are."""
@@ -1941,7 +1948,12 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                    "it's", plain)  # "its in the bathroom cabinet", typed without the apostrophe
     # "1) buy bread 2) put it away": a list on one line
     plain = re.sub(r"^\d{1,2}\)\s+", "", re.sub(r"(?<=\S)\s+\d{1,2}\)\s+(?=\S)", "; ", plain))
+    plain = re.sub(r"\bfind_person\s+(?=(?-i:[A-Z])|the\s|a\s)", "find ", plain,
+                   flags=re.IGNORECASE)  # "find_person Inoue in 31A": find her, a person
     plain = _IDENTIFIER.sub(r"\1 \2", plain)  # "go_to the desk and hand_over", as typed in a lab
+    plain = _AFTER_GOING.sub(lambda m: m.group(0) if _in_a_message(plain, m.start("place"))
+                             and not re.search(r"[\"'\u201d]$", m["act"].strip())
+                             else f"go to {m['place']}, then {m['act']}", plain)
     plain = _HANDOVER.sub("hand it over", plain)  # "then do the handover"
     plain = re.sub(r"(?<=\s)4\s+(?P<who>[\w-]+)", lambda m: (
         f"for {m.group('who')}" if m.group("who").lower() in {"me", "us", "him", "her", "them"}
