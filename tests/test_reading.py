@@ -3418,3 +3418,12 @@ def test_terse_lab_commands_are_read_whole_or_refused(planner: Planner) -> None:
         "go_to:/eng2/7f/room73A3-printer-front", "go_to:/eng2/7f/room73B2-fridge-front"]
     with pytest.raises(PlanError):
         planner.plan("go to Fetch dock 2 then the charger")
+
+
+def test_what_a_dont_is_said_after_is_still_done(planner: Planner) -> None:
+    """"go to the fridge, do not close it after picking a drink" dropped the drink; "take out
+    a drink, and keep the fridge open" looked for "drink and keep the fridge open"."""
+    for text in ("go to the fridge, do not close it after picking a drink",
+                 "go to the fridge, take out a drink, and keep the fridge open"):
+        assert _skills(planner, text) == ["go_to:/eng2/7f/room73B2-fridge-front", "find:drink",
+                                          "pick:drink"]

@@ -376,7 +376,7 @@ UNCOVERED_VERBS = frozenset(
     "load unload rinse soak scrub start stop run restart reboot reset repair refill feed bathe "
     "mend cover uncover replace install uninstall update download upload send post mail ship "
     "translate measure weigh check-in deliver-mail take-a-photo photograph snap entertain "
-    "babysit walk-the-dog help".split()
+    "babysit walk-the-dog help keep".split()
 )
 """Common verbs of errands and housework that no built-in skill does: a clause opening with one
 is named in the plan's ``not_done`` ("'wash it': the robot has no skill to wash") instead of

@@ -1650,6 +1650,22 @@ _ASIDE_NOT = re.compile(
 tea, not the coffee, from the fridge"): the clause goes on after it, so it replaces nothing."""
 
 
+_NOT_AFTER_DOING = re.compile(
+    r"(?P<neg>\b(?:do not|don't|dont|never)\s+[^,;.!?]+?)\s+after\s+(?P<ing>[a-z]+ing)\s+"
+    r"(?P<obj>[^,;.!?]+)", re.IGNORECASE)
+"""A "don't" said with what comes before it ("don't close it after picking a drink")."""
+
+
+def _not_after_doing(m: re.Match[str]) -> str:
+    """"don't close it after picking a drink" as "pick a drink, don't close it": the picking
+    is asked for, only the closing is not."""
+    ing = m["ing"].lower()[:-3]
+    for base in (ing, f"{ing}e", ing[:-1] if ing[-1:] == ing[-2:-1] else ing):
+        if verb_of(f"{base} {m['obj']}") is not None:
+            return f"{base} {m['obj']}, {m['neg']}"
+    return m.group(0)
+
+
 _AFTER_GOING = re.compile(
     r"^(?P<act>(?:say|tell|ask|announce|greet|call)\b[^,;.!?]*?)\s+(?:after|once|when)\s+"
     r"(?:going|you(?:'ve| have)? (?:go|gone|get|got)"
@@ -1951,6 +1967,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     plain = re.sub(r"\bfind_person\s+(?=(?-i:[A-Z])|the\s|a\s)", "find ", plain,
                    flags=re.IGNORECASE)  # "find_person Inoue in 31A": find her, a person
     plain = _IDENTIFIER.sub(r"\1 \2", plain)  # "go_to the desk and hand_over", as typed in a lab
+    plain = _NOT_AFTER_DOING.sub(_not_after_doing, plain)
     plain = _AFTER_GOING.sub(lambda m: m.group(0) if _in_a_message(plain, m.start("place"))
                              and not re.search(r"[\"'\u201d]$", m["act"].strip())
                              else f"go to {m['place']}, then {m['act']}", plain)
