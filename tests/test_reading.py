@@ -3427,3 +3427,18 @@ def test_what_a_dont_is_said_after_is_still_done(planner: Planner) -> None:
                  "go to the fridge, take out a drink, and keep the fridge open"):
         assert _skills(planner, text) == ["go_to:/eng2/7f/room73B2-fridge-front", "find:drink",
                                           "pick:drink"]
+
+
+def test_the_one_said_in_a_correction_is_the_one_it_fits(planner: Planner, home: Planner) -> None:
+    """"Bring me a coke from the kitchen on 7F. Wait, no, the 8F one." went to the 7F kitchen
+    for a "8F one"; "... from the fridge. Actually, the counter one." looked in the fridge."""
+    assert _skills(planner, "Bring me a coke from the kitchen on 7F. Wait, no, the 8F one.")[
+        :2] == ["go_to:/eng2/8f/mini-kitchen-A-inside", "find:coke"]
+    assert _skills(planner, "Bring me a water from the fridge. Actually, the counter one.")[
+        :2] == ["go_to:/eng2/7f/room73B2-counter-side", "find:water"]
+    assert _skills(planner, "Bring me the red mug from the counter. Actually, the blue one.")[
+        1] == "find:blue mug"
+    assert _skills(home, "Bring me a yogurt from the fridge. Actually, the pantry one.")[0] == \
+        "go_to:/home/1f/pantry"
+    with pytest.raises(PlanError, match="cannot tell what"):  # which book, or which place?
+        home.plan("Bring me the book from the study desk. Actually, the bedside one.")

@@ -1341,6 +1341,37 @@ def _past_chatter(piece: str) -> str:
         piece = rest.strip()
 
 
+def _which_one_meant(previous: str, mod: str, kinds: Kinds | None) -> str | None:
+    """``previous`` with "the MOD one" put where it fits: a place of that kind ("a coffee from
+    the 3F kitchen. No, the 7F one": the 7F kitchen), a place it names ("... from the fridge.
+    Actually, the counter one": from the counter), else a thing of that kind ("the red mug ...
+    the blue one": the blue mug); None where none fits."""
+    if kinds is None:
+        return None
+    for m in reversed(list(re.finditer(r"\b(?:from|to|in|at|on|into|out of)\s+(?P<np>(?:the|my|"
+                                       r"our)\s+[^,;.!?]+?)(?=\s+(?:and|then|to|from|for)\s|"
+                                       r"[,;.!?]|$)", previous, re.IGNORECASE))):
+        noun = re.sub(r"\s+(?:on|in|at)\s+.*$", "", m["np"]).split()[-1]
+        if kinds(f"the {mod} {noun}") == "place":
+            return f"{previous[:m.start('np')]}the {mod} {noun}{previous[m.end('np'):]}"
+        if m.group(0).split()[0].lower() in {"from", "out"} and kinds(f"the {mod}") == "place":
+            return f"{previous[:m.start('np')]}the {mod}{previous[m.end('np'):]}"
+    thing = _object_of(previous)
+    if thing is None or kinds(f"the {mod}") is not None:
+        return None
+    words = thing.split()
+    head = re.sub(r"^(?:me|us|him|her)\s+", "", thing, flags=re.IGNORECASE).split()
+    det = head[0] if head and head[0].lower() in lexicon.DETERMINERS else ""
+    said = head[1:] if det else head
+    at = previous.find(thing)
+    if at < 0 or not words or len(said) != 2:
+        return None  # "the book ... the bedside one": which book, or which place? Not said
+    lead = thing[: len(thing) - len(" ".join(head))]
+    # "the red mug ... the blue one": the blue mug (the modifier said again, changed)
+    return previous[:at] + f"{lead}{det + ' ' if det else ''}{mod} {said[-1]}" + \
+        previous[at + len(thing):]
+
+
 def _replace_in(previous: str, new: str, kinds: Kinds | None = None) -> str | None:
     """``previous`` with the part ``new`` replaces: a variable for its last variable (or, with
     none there, for the thing after its verb), a place
@@ -1349,6 +1380,9 @@ def _replace_in(previous: str, new: str, kinds: Kinds | None = None) -> str | No
     thing after its verb; None when it cannot tell. ``kinds`` says whether a phrase is a place
     or a person where the world knows."""
     new = new.strip(" ,")
+    one = re.fullmatch(r"the (?P<mod>[\w'-]+(?: [\w'-]+)?) one", new, re.IGNORECASE)
+    if one is not None:
+        return _which_one_meant(previous, one["mod"], kinds)
     kind = kinds(new) if kinds is not None and new.split()[0].lower() not in lexicon.LOCATIVE \
         else None
     if kind is not None:
