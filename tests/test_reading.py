@@ -3442,3 +3442,14 @@ def test_the_one_said_in_a_correction_is_the_one_it_fits(planner: Planner, home:
         "go_to:/home/1f/pantry"
     with pytest.raises(PlanError, match="cannot tell what"):  # which book, or which place?
         home.plan("Bring me the book from the study desk. Actually, the bedside one.")
+
+
+def test_a_correction_keeps_whom_it_was_for_unless_it_says(planner: Planner, home: Planner) -> None:
+    """"Bring Inaba a coke ... On second thought, bring it to me" still went to Inaba; "Say
+    hello to Inaba. Actually, say good morning." said it to no one."""
+    assert _skills(planner, "Bring Inaba a coke from the fridge. On second thought, bring it "
+                            "to me.")[-2:] == ["go_to:@user@", "pass:"]
+    assert _skills(planner, "Say hello to Inaba. Actually, say good morning.") == [
+        "go_to:/eng2/3f/room-31A-inaba-front", "find_person:Inaba", "say:good morning"]
+    assert _skills(home, "Say good night to Grandma. Actually, say sweet dreams.")[-2:] == [
+        "find_person:Grandma", "say:sweet dreams"]

@@ -1454,6 +1454,11 @@ def _same_kind(earlier: tuple[str, str, str] | None, found: tuple[str, str, str]
                                     {earlier[0], found[0]} <= {"bring", "deliver", "take"})
 
 
+_SAID_TO = re.compile(r"\sto\s+(?P<who>(?:(?:Professor|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?"
+                      r"(?-i:[A-Z])[\w'-]+|(?:the|my|our)\s+[\w-]+)\s*[.!]?$", re.IGNORECASE)
+"""Whom words were said to, at the end of a "say" clause ("say good night to Grandma")."""
+
+
 def _same_kind_of_clause(kept: list[str], text: str) -> int:
     """Which kept clause a whole-clause correction replaces, counted from the end: the latest
     with the same kind of verb ("no, go to the cafe instead" replaces the last "go"), else the
@@ -2810,6 +2815,10 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                                          replaced_clause)
                     kept_from = old_from.group(0) if old_from is not None and not re.search(
                         r"\b(?:from|out of)\b", said[2]) else ""
+                    if re.search(r"\b(?:to|for)\s", said[2], re.IGNORECASE):
+                        # "bring Inaba a coke ... On second thought, bring it to me": mine
+                        thing = re.sub(r"^(?:me|us|him|her|them|(?-i:[A-Z])[\w'-]+)\s+(?=(?:a|"
+                                       r"an|the|some|@))", "", thing)
                     text = f"{said[1]} {thing}{kept_from}{said[2][len(said[2].split()[0]):]}"
                     earlier = verb_of(replaced_clause)
                     if earlier is not None and (earlier[1].lower().endswith((" me", " us")) or
@@ -2820,6 +2829,12 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                     went = len(kept) + same - 1
                     if new_source and went >= 0 and (verb_of(kept[went]) or ("",))[0] == "go":
                         del kept[went]  # "go to the fridge and give me @drink@": not the fridge
+                elif said is not None and earlier is not None and said[1].lower() == "say" \
+                        and earlier[1].lower().startswith("say") and \
+                        (hearer := _SAID_TO.search(f"{earlier[1]} {earlier[2]}")) is not None \
+                        and not re.search(r"\bto\s", said[2], re.IGNORECASE):
+                    # "say hello to Inaba. Actually, say good morning": still to Inaba
+                    text = f"{text.rstrip(' ,.')} to {hearer['who']}"
                 elif said is not None and earlier is not None and \
                         earlier[0] in {"take", "bring", "deliver"} and \
                         said[0] in {"take", "bring", "deliver", "buy"} and \
