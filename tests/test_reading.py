@@ -3453,3 +3453,16 @@ def test_a_correction_keeps_whom_it_was_for_unless_it_says(planner: Planner, hom
         "go_to:/eng2/3f/room-31A-inaba-front", "find_person:Inaba", "say:good morning"]
     assert _skills(home, "Say good night to Grandma. Actually, say sweet dreams.")[-2:] == [
         "find_person:Grandma", "say:sweet dreams"]
+
+
+def test_background_is_not_the_thing(home: Planner) -> None:
+    """"Grandma's glasses fell behind the sofa, pick them up ..." looked for "Grandma's glasses
+    fell"; "The dog chewed the remote last week so ..." for "dog chewed the remote last week
+    so"; "I usually get my tea from the cafe, get me one" picked a tea of the person's up."""
+    assert _skills(home, "Grandma's glasses fell behind the sofa, pick them up and give them to "
+                         "her")[:2] == ["go_to:/home/1f/sofa", "find:Grandma's glasses"]
+    with pytest.raises(PlanError):
+        home.plan("The dog chewed the remote last week so it's on the bookshelf now, bring it "
+                  "to Grandma")
+    assert _skills(home, "I usually get my tea from the cafe, get me one")[:2] == [
+        "go_to:/home/1f/cafe", "buy:tea"]

@@ -645,7 +645,8 @@ _FRONTED_THERE = re.compile(
 """Where a thing is, said first ("in the pantry there's a granola bar")."""
 _FRONTED = re.compile(r"^(?!.*\b(?:is|are|was|were|be|has|have|had|left|put|dropped|been|got|"
                       r"goes|went|needs|wants|there|here|still|should|would|could|must|might|may|"
-                      r"will)\b)(?:the|my|your|his|her|our|their|this|that|(?-i:[A-Z])[\w-]+'s"
+                      r"will|fell|fallen|slipped|rolled|chewed|broke|spilled|spilt|so|because|"
+                      r"since|week|yesterday)\b)(?:the|my|your|his|her|our|their|this|that|(?-i:[A-Z])[\w-]+'s"
                       r"(?!\s+(?:at|in|on|by|near|outside|out)\b))\s+[\w -]+$", re.IGNORECASE)
 """A thing said first, on its own ("The juice, bring it to Mum")."""
 _WAIT_FOR = re.compile(r"^wait\s+(?:for|on)\s+(?P<who>.+?)\s+(?P<where>(?:at|in|by|outside|near|"
@@ -678,6 +679,12 @@ _POP_OVER = re.compile(
     r"\s+(?=(?:to|into|in to|by)\s)", re.IGNORECASE)
 
 
+_FELL = re.compile(
+    r"^(?P<thing>(?:the|a|an|his|her|their|my|our|(?-i:[A-Z])[\w-]+'s)\s+[\w -]+?)\s+"
+    r"(?:fell|has fallen|have fallen|slipped|rolled|dropped|blew)\s+(?:down\s+|off\s+|out\s+)?"
+    r"(?P<prep>in|on|at|by|under|next to|near|inside|behind|beside|in front of|into|onto)\s+"
+    r"(?P<place>[^,;.!?]+?)(?:\s+(?:again|earlier|this morning|last night))?$", re.IGNORECASE)
+"""Where a thing ended up ("Grandma's glasses fell behind the sofa")."""
 _LEFT_THING = re.compile(
     r"^(?P<who>(?-i:[A-Z])[\w'-]+|he|she|they|i|we|someone|somebody)(?:'s|'ve| has| have| had)?"
     r"\s+(?:left|put|dropped|forgotten|forgot|forget|leave)\s+(?P<thing>(?:the|a|an|his|her|their|"
@@ -2354,6 +2361,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             if said_next is not None and re.match(r"(?:it|them)\b", said_next[2], re.I):
                 text = f"there's {text}"  # "the juice, bring it to Mum": the thing said first
                 reading.changed = True
+        fell = _FELL.match(text)
+        if fell is not None and verb_of(text) is None:
+            # "Grandma's glasses fell behind the sofa": where the glasses are, for "pick them up"
+            text = f"there's {fell.group('thing')} {fell.group('prep')} {fell.group('place')}"
+            reading.changed = True
         left = _LEFT_THING.match(text)
         if left is not None and verb_of(text) is None:
             # "Ken's left his plate in his room": where the plate is, for "take it to the sink"
@@ -2746,6 +2758,12 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         if person is not None and (verb_of(person.group("rest")) is not None or
                                    _uncovered(person.group("rest")) is not None):
             text = person.group("rest")
+            if re.match(r"^(?:i|we)\s+(?:usually|always|normally|often)\b", person.group(0),
+                        re.IGNORECASE):
+                # "I usually get my tea from the cafe": the tea of the habit, bought there,
+                # not a tea of mine waiting at the cafe
+                text = re.sub(r"^(?P<v>get|grab|buy|fetch|pick up)\s+(?:my|our)\s+", r"\g<v> ",
+                              text, flags=re.IGNORECASE)
             reading.changed = True
         want = _WANT_THING.match(text)
         wished = (want.group("thing") or want.group("thing2") or want.group("thing3") or
