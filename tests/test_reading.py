@@ -3466,3 +3466,9 @@ def test_background_is_not_the_thing(home: Planner) -> None:
                   "to Grandma")
     assert _skills(home, "I usually get my tea from the cafe, get me one")[:2] == [
         "go_to:/home/1f/cafe", "buy:tea"]
+
+
+def test_going_next_to_a_place_is_going_there(planner: Planner) -> None:
+    """"go next to the fridge" (HuRIC's "go next to the door") is a motion to it; only "the
+    room next to ..." names another place."""
+    assert _skills(planner, "go next to the fridge") == ["go_to:/eng2/7f/room73B2-fridge-front"]

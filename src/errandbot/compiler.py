@@ -550,8 +550,7 @@ def _identifying(word: str) -> bool:
             or word.endswith(("'s", "s'", "\u2019s")) or word.lower() in _SETS_APART)
 
 
-_SETS_APART = frozenset({"other", "another", "second", "third", "opposite", "far", "left",
-                         "right", "upper", "lower", "back", "front", "next"})
+_SETS_APART = frozenset({"other", "another", "second", "third", "opposite"})
 
 
 def _looks_like_person(text: str) -> bool:

@@ -1126,7 +1126,7 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
             raise Unparsed(f"words after the place: {left!r}")  # "Fetch dock 2 and ...": cut
         if re.search(r"\bfor (?:me|us)\b", left, re.IGNORECASE):
             w.state.pending = True  # "run to the Subway for me and get @food@": mine
-        if re.search(r"\b(?:next to|beside|behind|opposite|across from|near|close to|by)\s*$",
+        if re.search(r"\w\s+(?:next to|beside|behind|opposite|across from|near|close to|by)\s*$",
                      rest[:span.start], re.IGNORECASE):
             raise Unparsed("a place said by another beside it")  # "the room next to 73A3"
         owner = re.search(r"(?:^|\s)(?P<name>(?-i:[A-Z])[\w-]*(?:'s|\u2019s))\s*$",
