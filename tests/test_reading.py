@@ -3472,3 +3472,11 @@ def test_going_next_to_a_place_is_going_there(planner: Planner) -> None:
     """"go next to the fridge" (HuRIC's "go next to the door") is a motion to it; only "the
     room next to ..." names another place."""
     assert _skills(planner, "go next to the fridge") == ["go_to:/eng2/7f/room73B2-fridge-front"]
+
+
+def test_not_to_be_handed_to_the_one_it_is_for_is_refused(home: Planner) -> None:
+    """"buy sweets for Ken ... but don't give them to him" handed them to Ken; where they are
+    to be kept is not said. Put on his desk and not handed over stays a plan."""
+    with pytest.raises(PlanError, match="cannot tell what"):
+        home.plan("buy sweets for Ken at the corner shop but don't give them to him until after "
+                  "dinner")

@@ -1252,6 +1252,10 @@ def _taken_back(kept: list[str], negated: str) -> str | None:
         rest = found[2].strip(" ,.!?")
         if re.search(r"\bback\b", f"{found[1]} {rest}", re.IGNORECASE):
             return "unclear"  # "buy me a sandwich, don't come back": then what?
+        if found[0] in {"deliver", "bring", "take"} and re.match(
+                r"(?:it|them|that|those)\s+(?:over\s+)?(?:to\s+)?(?:him|her|them)\b", rest) and \
+                (verb_of(kept[-1]) or ("",))[0] in {"bring", "take", "deliver", "buy"}:
+            return "unclear"  # "buy sweets for Ken but don't give them to him": kept where?
         if not _BACK_TO_IT.fullmatch(rest):
             return None
         for back in range(1, len(kept) + 1):
