@@ -3480,3 +3480,37 @@ def test_not_to_be_handed_to_the_one_it_is_for_is_refused(home: Planner) -> None
     with pytest.raises(PlanError, match="cannot tell what"):
         home.plan("buy sweets for Ken at the corner shop but don't give them to him until after "
                   "dinner")
+
+
+def test_a_text_message_s_spelling_is_read(home: Planner) -> None:
+    """From a second reader texting like a teenager: "i love her :)" was said as "i love your
+    :)", "not 2 come in" as "not 2", "r" and "ppl" were part of what was counted."""
+    assert _said(_skills(home, "tell grandma i love her :)")) == [
+        'a message from the person who sent me: "i love you"']
+    assert _said(_skills(home, "tell ken not 2 come in my room")) == [
+        'a message from the person who sent me: "please don\'t come in my room"']
+    assert _skills(home, "how many cookies r in the pantry")[:2] == [
+        "go_to:/home/1f/pantry", "count:cookies"]
+    assert _skills(home, "count how many ppl r in the living room")[-1] == "count:people"
+    assert _skills(home, "buy Grandma flowers at the shop") == [
+        "go_to:/home/1f/corner-shop", "buy:flowers", "go_to:/home/1f/armchair",
+        "find_person:Grandma", "pass:"]
+    assert _skills(home, "get Grandma her pills from the bathroom cabinet and a water from the "
+                         "fridge")[-3:] == ["go_to:/home/1f/armchair", "find_person:Grandma",
+                                            "pass:"]
+
+
+def test_where_a_thing_is_told_is_part_of_the_message(planner: Planner, home: Planner) -> None:
+    """"Tell Kurotobi his package arrived and it's on his desk" fetched a "package arrived";
+    "buy a tea for Grandma, then tell her it's on the coffee table" handed it to her and said
+    it was on the table (refused now); "ask the visitor there to wait" said "there to wait";
+    "until four" in a message was dropped as a condition."""
+    assert _said(_skills(planner, "Tell Kurotobi his package arrived and it's on his desk")) == [
+        "your package arrived and it's on your desk"]
+    with pytest.raises(PlanError):
+        home.plan("Go to the cafe and buy a tea for Grandma, then tell her it's on the coffee "
+                  "table")
+    assert _said(_skills(planner, "Go to the 1F elevator hall and ask the visitor there to wait "
+                                  "a few minutes.")) == ["please wait a few minutes"]
+    assert _said(_skills(planner, "Tell the visitor at the 1F elevator hall that Inoue is in a "
+                                  "meeting until four.")) == ["Inoue is in a meeting until four"]

@@ -118,7 +118,8 @@ TEXT_SPEAK = {"frm": "from", "b4": "before", "ur": "your", "thru": "through", "s
               "im": "I'm", "ive": "I've", "dont": "don't", "cant": "can't", "wont": "won't",
               "isnt": "isn't", "arent": "aren't", "wasnt": "wasn't", "doesnt": "doesn't",
               "didnt": "didn't", "couldnt": "couldn't", "wouldnt": "wouldn't",
-              "thats": "that's", "whats": "what's", "theres": "there's"}
+              "thats": "that's", "whats": "what's", "theres": "there's", "ppl": "people",
+              "r": "are", "u": "you", "rn": "right now"}
 """Words as typed in a text message ("a latte frm the cafe", "shes in the garden"), and the
 words they stand for."""
 

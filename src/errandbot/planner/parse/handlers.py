@@ -349,13 +349,14 @@ def _to_hearer(said: str, hearers: list[str]) -> str:
     """``said`` as said to its hearer: "tell Inaba he has a visitor" says "you have a visitor",
     "tell Mum Ken broke her vase" "... your vase". A pronoun stays as said where someone else
     the message names may be meant, or where the message is for several people."""
+    spoken_to = re.search(r"\b(?:you|your|yours|yourself|you're|you'll|you'd|you've)\b", said,
+                          re.IGNORECASE) is not None  # before "Ken's desk" below becomes "your"
     if len(hearers) == 1:  # "tell Nakanishi the laptop is on his desk", his read as whose
         said = re.sub(rf"\b{re.escape(hearers[0])}(?:'s|\u2019s)(?=\s)", "your", said)
     if len(hearers) == 1 and _GROUP.fullmatch(hearers[0]) and not re.search(
             r"\b(?:you|your|yours|yourselves|you're|you'll)\b", said, re.IGNORECASE):
         return _to_group(said)
-    if len(hearers) != 1 or re.search(r"\b(?:you|your|yours|yourself|you're|you'll|you'd|you've)\b",
-                                      said, re.IGNORECASE):
+    if len(hearers) != 1 or spoken_to:
         return said  # "tell Ken I'll call you": "you" is Ken already
     hearer = hearers[0]
     if re.search(r"\b(?:she|her|hers|herself|she's|she'll|she'd)\b", said, re.IGNORECASE) and \
@@ -921,6 +922,13 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         if all(_hearer(w, p) for p in people):
             how = (told.group("how") or "").strip().lower()
             message = told.group("msg")
+            handed = bool(w.state.steps) and w.state.steps[-1] == w.verb("pass").verb
+            if (w.state.holding is not None or handed) and re.match(
+                    r"(?:it's|it is|they're|they are|its)\s+(?:on|in|at|by|under|inside|next to)"
+                    r"\s+(?!(?:me|us|the house)\b)", message, re.IGNORECASE):  # not "on me"
+                # "buy a coffee for Inaba, then tell him it's on his desk": it is still held;
+                # put there first, or handed over? Not said
+                raise Unparsed("a message saying where the thing held is")
             there = None
             quoted = re.match(r"^[\"\u201c][^\"\u201d]+[\"\u201d]", message)
             if quoted is not None and message[quoted.end():].strip(" .!"):
@@ -1481,7 +1489,11 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
     recipient = None
     bought_for = re.match(r"^(?P<who>him|her|them|(?:(?i:professor|prof\.?|dr\.?|mr\.?|mrs\.?|"
                           r"ms\.?|miss)\s+)?(?-i:[A-Z])[\w-]+|(?:my|our) [a-z]+)\s+"
-                          r"(?P<thing>(?:a|an|the|some|one|two|three|\d+|@)\S*.*)$", head)
+                          r"(?P<thing>(?:a|an|the|some|one|two|three|\d+|@)\S*.*|"
+                          r"(?P<bare>(?-i:[a-z])[\w'-]+(?:\s+(?-i:[a-z])[\w'-]+)?))$", head)
+    if bought_for is not None and bought_for["bare"] and \
+            lexicon.person_key(bought_for["who"]) not in w.request.people:
+        bought_for = None  # "buy AA batteries": no one called AA; "buy Grandma flowers": hers
     if bought_for is not None and (bought_for["who"].lower() in {"him", "her", "them"} or
                                    is_person(bought_for["who"], w.places)):
         # "buy Inaba a sandwich": for Inaba, handed to her (by the next clause, if it says how)

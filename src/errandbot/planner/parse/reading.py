@@ -470,6 +470,13 @@ _CONDITION_SUBJECT = re.compile(
     r"^(?:when(?:ever)?|once|as soon as|after|if|until)\s+(?P<who>(?:the|a|an|my|our)\s+[\w-]+|"
     r"(?-i:[A-Z])[\w-]+)\s+(?:is|arrives|gets|comes|wakes|'s|shows up|turns up)\b", re.IGNORECASE)
 """Who a condition is about ("once the plumber arrives"), whom "him" after it means."""
+_EMOTICON = re.compile(r"(?<!\S)(?::-?[)(DPpO3]|;-?\)|<3+|xD|XD|:'\()(?=\s|$|[,.!?])")
+"""A smiley typed in a text message (":)", "<3")."""
+_TWO_FOR_TO = re.compile(r"(?P<before>(?<=\w)\s+)2(?=\s+(?P<next>[\w'@-]+))")
+""""2" typed for "to": before a verb ("not 2 come in") or a person or place ("2 my friend");
+a number before anything else ("2 colas")."""
+_DETS_AND_PRONOUNS = frozenset({"the", "my", "your", "his", "her", "their", "our", "me", "him",
+                                "them", "us", "mum", "dad", "grandma", "grandpa"})
 _TEXT_SPEAK = re.compile(r"(?<![\w@'-])(?:" + "|".join(re.escape(w) for w in lexicon.TEXT_SPEAK)
                          + r")(?![\w@'-])", re.IGNORECASE)
 _TOLD_WHEN = re.compile(r"^(?:tell|remind|ask|warn)\s+(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|"
@@ -938,6 +945,10 @@ def _message_goes_on(previous: str, piece: str, sep: str) -> bool:
         return True  # "tell Inaba the seminar starts at 3 and that it's in 31A": more of it
     linked = _LINKED.match(piece.strip(" ,")) is not None
     body = _strip_polite(_LINKED.sub("", piece.strip(" ,"))).strip(" ,.!?")
+    if re.match(r"^(?:it's|it is|they're|they are|its)\s+(?:on|in|at|by|under|next to|near|"
+                r"inside|outside|behind)\s", body, re.IGNORECASE) and (
+            linked or re.search(r"\b(?:and|but)\b|,", sep, re.IGNORECASE)):
+        return True  # "tell Ken his package arrived and it's on his desk": where it is, told
     if not body or verb_of(body) is not None or _uncovered(body) is not None or \
             lexicon.CORRECTION.match(body) or lexicon.CANCEL.match(body) or \
             _SOMEONE_THERE.match(body) or _WHERE_IT_IS.match(body) or \
@@ -1128,8 +1139,8 @@ def _gapped(previous: str, piece: str) -> str | None:
     if found is None or not _OBJECT_THEN_PLACE.match(piece[whom.end():] if whom else piece):
         return None
     concept, verb, rest = found
-    lead = re.match(r"^(?:me|us|him|her|(?-i:[A-Z])[\w'-]+)\s+(?=(?:the|a|an|some|my|@)\S*)",
-                    rest, re.IGNORECASE)
+    lead = re.match(r"^(?:me|us|him|her|(?-i:[A-Z])[\w'-]+)\s+(?=(?:the|a|an|some|my|his|her|"
+                    r"their|@)\S*)", rest, re.IGNORECASE)
     if not _SOMETHING_THEN_PLACE.match(rest[lead.end():] if lead else rest):
         return None
     carried = lead.group(0) if lead is not None and whom is None else ""
@@ -2010,6 +2021,15 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                    r"\s*(?:\.{2,}|\u2026)\s*(?=(?:that|and that)\s)", " ", plain,
                    flags=re.IGNORECASE)  # "Tell Mum... that", "could you... let him know"
     plain = _TEXT_SPEAK.sub(lambda m: lexicon.TEXT_SPEAK[m.group(0).lower()], plain)
+    plain = _EMOTICON.sub("", plain).strip()  # "tell grandma i love her :)": no word of it
+    plain = re.sub(r"\b(?P<v>ask|tell)\s+(?P<who>(?:the|a)\s+[\w-]+|(?-i:[A-Z])[\w-]+)\s+"
+                   r"(?:there|here)\s+(?=(?:to|not to|that|if|whether|what|when|where|how)\b)",
+                   r"\g<v> \g<who> ", plain, flags=re.IGNORECASE)  # "ask the visitor there to
+    # wait": there is where the robot is, not a word of what it says
+    plain = _TWO_FOR_TO.sub(lambda m: f"{m['before']}to" if verb_of(m["next"]) is not None or
+                            m["next"].lower() in lexicon.UNCOVERED_VERBS or
+                            m["next"].lower() in _DETS_AND_PRONOUNS or m["next"][:1].isupper()
+                            else m.group(0), plain)  # "tell ken not 2 come in": not to
     plain = re.sub(r"\bits(?=\s+(?:in|on|at|under|behind|next to|by)\s+(?:the|my|his|her)\b)",
                    "it's", plain)  # "its in the bathroom cabinet", typed without the apostrophe
     # "1) buy bread 2) put it away": a list on one line
@@ -2988,11 +3008,15 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             if not cond[0]:
                 continue
             text, cond = cond[0], None
-        if cond is not None and re.match(
+        if cond is not None and (re.match(
                 r"^(?:please\s+)?(?:tell|ask|remind)\s+\S+(?:\s+\S+)?\s+(?:to|not to)\s", cond[0],
                 re.IGNORECASE) and re.match(r"^(?:when|once|after|as soon as|before)\s+(?:he|she|"
-                                            r"they)\b", cond[1], re.IGNORECASE):
-            # "tell Ken to come down when he's ready": his condition, passed on with the rest
+                                            r"they)\b", cond[1], re.IGNORECASE) or
+                lexicon.MESSAGE_OPENER.match(cond[0]) and re.match(
+                    r"^(?:until|till)\s+\S+(?:\s+(?:o'clock|pm|am|today|tonight))?$", cond[1],
+                    re.IGNORECASE)):
+            # "tell Ken to come down when he's ready", "tell the visitor that Inoue is in a
+            # meeting until four": the message's own condition, passed on with the rest
             text, cond = f"{cond[0]} {cond[1]}", None
         if cond is not None and re.search(r"\b(?:not|isn't|aren't|wasn't|doesn't|don't|can't|"
                                           r"won't)\s*$|^(?:if not|otherwise|or else)\b",
