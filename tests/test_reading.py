@@ -3276,6 +3276,8 @@ def test_a_place_next_to_another_is_not_that_place(planner: Planner, home: Plann
                                                               "living room")
     assert _skills(planner, "Get me @drink@ from the fridge beside our microwave")[0] == \
         "go_to:/eng2/7f/room73B2-fridge-front"
+    with pytest.raises(InputError):  # the TV desk is nearer the TV than the user's desk
+        planner.plan("buy a sandwich at the Subway and bring it up to the desk next to the TV")
 
 
 def test_one_thing_is_not_handed_to_everyone(planner: Planner) -> None:

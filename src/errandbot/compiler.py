@@ -405,7 +405,7 @@ class Compiler:
             try:
                 symbol = self.world.resolve(candidate, floor=floor).symbol
                 if beside is not None and candidate != phrase and \
-                        not self._near(symbol, beside[1]):
+                        not self._near(symbol, beside[0], beside[1]):
                     raise UnknownPlaceError(value.strip(), [self.world.get(symbol).name])
                 return self._on_floor_said(symbol, value, floor, way)
             except AmbiguousPlaceError:
@@ -422,16 +422,25 @@ class Compiler:
             return self._on_floor_said(next(iter(symbols)), value, floor, way)
         raise first
 
-    def _near(self, symbol: str, landmark: str) -> bool:
-        """Whether place ``symbol`` is within ``NEAR_M`` of ``landmark`` on its floor, or
-        ``landmark`` is no place the map knows ("the sofa by the window": the map cannot say)."""
+    def _near(self, symbol: str, head: str, landmark: str) -> bool:
+        """Whether place ``symbol`` is within ``NEAR_M`` of ``landmark`` on its floor and no
+        other place named by ``head``'s noun is nearer, or ``landmark`` is no place the map
+        knows ("the sofa by the window": the map cannot say). "The desk next to the TV" is not
+        the user's desk when the TV desk is nearer."""
         try:
             mark = self.world.resolve(landmark)
         except InputError:
             return True
         place = self.world.get(symbol)
-        return place.symbol != mark.symbol and place.floor == mark.floor and \
-            math.hypot(place.x - mark.x, place.y - mark.y) <= NEAR_M
+        if place.symbol == mark.symbol or place.floor != mark.floor:
+            return False
+        away = math.hypot(place.x - mark.x, place.y - mark.y)
+        noun = normalize(head).split()[-1:] if normalize(head) else []
+        nearer = [p for p in self.world.places() if p.symbol not in {place.symbol, mark.symbol}
+                  and p.floor == mark.floor and noun and any(
+                      noun[0] in normalize(n).split() for n in (p.name, *p.aliases))
+                  and math.hypot(p.x - mark.x, p.y - mark.y) < away]
+        return away <= NEAR_M and not nearer
 
     def _on_floor_said(self, symbol: str, said: str, floor: str | None, way: str | None) -> str:
         """``symbol``, where it is on the floor said with it: "the Subway on 3F" is no place

@@ -339,12 +339,15 @@ class Planner:
             return True
 
         def near(m: re.Match[str]) -> str:
-            if named_alone(m.group("head")):
-                return m.group(0)
+            alone = named_alone(m.group("head"))
             words = m.group("mark").split()
             for n in range(len(words), 1, -1):  # the longest landmark the map knows
                 place = self.world.described(m.group("head"), " ".join(words[:n]))
+                if place is not None and alone and \
+                        self.world.resolve(m.group("head")).symbol == place.symbol:
+                    return m.group(0)  # "the fridge next to the microwave": the fridge
                 if place is not None:
+                    # "the desk next to the TV": the TV desk, not the desk "the desk" names
                     return f"{place.name}{' ' if n < len(words) else ''}{' '.join(words[n:])}"
             return m.group(0)
 
