@@ -3516,3 +3516,12 @@ def test_where_a_thing_is_told_is_part_of_the_message(planner: Planner, home: Pl
                                   "a few minutes.")) == ["please wait a few minutes"]
     assert _said(_skills(planner, "Tell the visitor at the 1F elevator hall that Inoue is in a "
                                   "meeting until four.")) == ["Inoue is in a meeting until four"]
+
+
+def test_which_thing_said_by_what_is_beside_it_is_kept(home: Planner, planner: Planner) -> None:
+    """"the bottle from the fridge, the one next to the milk" looked for any bottle; "the one
+    next to the microwave" after a place says which place, and stays as it was."""
+    assert _skills(home, "Bring me the bottle from the fridge, the one next to the milk")[1] == \
+        "find:bottle next to the milk"
+    assert _skills(planner, "bring me a coke from the fridge in 73B2, the one next to the "
+                            "microwave")[1] == "find:coke"

@@ -499,6 +499,8 @@ _QUALIFIER = re.compile(
     re.IGNORECASE,
 )
 _PERSON_WORDS = lexicon.PERSON_WORDS
+
+
 def _floor_rank(floor: str) -> tuple[int, str]:
     """A floor's place from the bottom ("B1" below "1F" below "2F"), for "upstairs"."""
     number = re.match(r"^(?P<b>b)?(?P<n>\d+)", floor.lower())

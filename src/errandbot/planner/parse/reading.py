@@ -1212,6 +1212,16 @@ _WHICH_ONE = re.compile(
 """A thing, then which one after a comma: "the yoghurt from the fridge, the strawberry one"."""
 
 
+_THE_ONE_BESIDE = re.compile(
+    r"\b(?P<det>the|a|an|my|your|his|her|our|their)\s+(?P<thing>[\w'-]+(?:\s+[\w'-]+)?)"
+    r"(?P<where>\s+(?:from|on|in|at|off|out of)\s+[^,;.!?]+?)?\s*,\s*the one\s+"
+    r"(?P<rel>next to|beside|near|behind|in front of|under|on top of)\s+"
+    r"(?P<mark>(?:the|a|an|my|your|his|her|our)\s+[^,;.!?]+?)(?P<end>\s*(?:[,.;!?]|and\b|$))",
+    re.IGNORECASE)
+"""A thing, then which one by what is beside it ("the bottle from the fridge, the one next to
+the milk")."""
+
+
 def _which_one(plain: str, kinds: Kinds | None) -> str:
     """"the yoghurt from the fridge, the strawberry one" as "the strawberry yoghurt from the
     fridge": the words after the comma say which thing, not another one to fetch. Left as it
@@ -1232,7 +1242,15 @@ def _which_one(plain: str, kinds: Kinds | None) -> str:
                     f"{m['which']} {noun}") == "place":
                 return m.group(0)
         return f"{m['det']} {m['which']} {m['thing']}{where}{m['end']}"
-    return _WHICH_ONE.sub(fold, plain)
+    def beside(m: re.Match[str]) -> str:
+        if kinds is None or kinds(f"{m['det']} {m['thing']}") is not None or \
+                m["where"] and kinds(m["mark"]) == "place" or _in_a_message(plain, m.start()):
+            # "the fridge in the kitchen, the one next to the pantry", "a coke from the fridge,
+            # the one next to the microwave": which place, more likely than which thing
+            return m.group(0)
+        return f"{m['det']} {m['thing']} {m['rel']} {m['mark']}{m['where'] or ''}{m['end']}"
+
+    return _THE_ONE_BESIDE.sub(beside, _WHICH_ONE.sub(fold, plain))
 
 
 def _without_sign_off(text: str) -> str:
@@ -1919,7 +1937,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     signed = _without_sign_off(instruction)
     reading.changed |= signed != instruction
     plain = _said_to(_disfluent(_SPOKEN.sub(_spoken, signed)).strip())
-    if _WHICH_ONE.search(plain):
+    if _WHICH_ONE.search(plain) or _THE_ONE_BESIDE.search(plain):
         folded = _which_one(plain, kinds)
         reading.changed |= folded != plain
         plain = folded
