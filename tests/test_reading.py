@@ -3525,3 +3525,87 @@ def test_which_thing_said_by_what_is_beside_it_is_kept(home: Planner, planner: P
         "find:bottle next to the milk"
     assert _skills(planner, "bring me a coke from the fridge in 73B2, the one next to the "
                             "microwave")[1] == "find:coke"
+
+
+def test_what_not_to_do_said_first_without_a_comma_keeps_the_command(home: Planner) -> None:
+    """From a second reader dictating: "instead of going to the cafe go to the corner shop and
+    buy me a sandwich" went to the cafe, the one place ruled out."""
+    assert _skills(home, "okay so instead of going to the cafe go to the corner shop and buy me "
+                         "a sandwich")[:2] == ["go_to:/home/1f/corner-shop", "buy:sandwich"]
+
+
+def test_not_a_kind_of_the_thing_asked_for_is_named_not_done(planner: Planner) -> None:
+    """From a second reader writing as a learner of English: "bring me snack from fridge, but
+    not chocolate" and "tea ... but not green tea" could bring the one left out, unnamed."""
+    for text, left in (("bring me snack from fridge, but not chocolate", "not chocolate"),
+                       ("bring me tea from 3F kitchen but not green tea", "not green tea")):
+        plan = planner.plan(text)
+        assert [d.text for d in plan.not_done] == [left]
+    assert planner.plan("bring me the green tea, not the black tea").not_done == []
+
+
+def test_a_floor_said_in_words_after_a_kitchen_keeps_the_fetch_there(planner: Planner) -> None:
+    """"go to the mini kitchen on the eighth floor and get me a tea" rode back down to the 7F
+    fridge for the tea."""
+    assert _skills(planner, "go to the mini kitchen on the eighth floor and get me a tea")[:3] == [
+        "go_to:/eng2/8f/mini-kitchen-A-inside", "find:tea", "pick:tea"]
+
+
+def test_how_often_a_greeting_is_told_is_not_said(planner: Planner) -> None:
+    """"tell Kurotobi hello three times" said the words "three times"; "twice and then" too.
+    What happened twice stays in the message."""
+    plan = planner.plan("tell Kurotobi hello twice and then tell Nakanishi goodbye")
+    assert [d.text for d in plan.not_done] == ["twice"]
+    assert _said(_skills(planner, "tell Kurotobi hello three times")) == ["hello"]
+    assert _said(_skills(planner, "tell Inaba the printer jammed twice")) == [
+        "the printer jammed twice"]
+
+
+def test_whom_and_whose_in_a_message_are_turned_to_the_hearer(home: Planner) -> None:
+    """"tell her her son is on the phone" said "son is on the phone" (a stutter taken out);
+    "his dad will pick him up" kept "him", as if the dad might be meant."""
+    assert _said(_skills(home, "go find Grandma and tell her her son is on the phone")) == [
+        "your son is on the phone"]
+    assert _said(_skills(home, "Tell Ken that his dad will pick him up")) == [
+        "your dad will pick you up"]
+
+
+def test_why_said_after_a_comma_is_not_part_of_what_to_close(home: Planner) -> None:
+    """"Close the fridge, Ken left it open" closed "the fridge and Ken left it open"; "close the
+    front door please, is cold" the same. A remark that asks for more is not dropped."""
+    assert _skills(home, "Close the fridge, Ken left it open") == [
+        "go_to:/home/1f/fridge", "close:the fridge"]
+    assert _skills(home, "close the front door please, is cold")[-1] == "close:the front door"
+    with pytest.raises(PlanError):
+        home.plan("get me a coke, Ken wants one too")
+
+
+def test_a_way_to_go_after_a_message_to_do_is_not_dropped(home: Planner) -> None:
+    """From a second reader dictating: "tell him to turn off the TV and come down for dinner"
+    said only "please turn off the TV". Whose "come down" it is, the rules cannot tell."""
+    with pytest.raises(PlanError, match="come down"):
+        home.plan("okay so go to Ken's room and tell him to turn off the TV and come down for "
+                  "dinner")
+    assert _said(_skills(home, "tell Ken to come down")) == ["please come down"]
+
+
+def test_words_said_are_said_where_the_robot_is(home: Planner) -> None:
+    """"say the parcel can go in the hallway" went to the hallway and said "the parcel can go";
+    "say him good night" said "him good night"; 'say to everybody in the living room "..."'
+    said the place as well."""
+    assert _skills(home, "go to the front door and say the parcel can go in the hallway") == [
+        "go_to:/home/1f/front-door", "say:the parcel can go in the hallway"]
+    assert _skills(home, "bring cookie to Ken and say him good night")[-1] == "say:good night"
+    assert _skills(home, 'say "dinner is ready" in the kitchen') == [
+        "go_to:/home/1f/kitchen", "say:dinner is ready"]
+    with pytest.raises(PlanError):
+        home.plan('please say to everybody in living room "film start now"')
+
+
+def test_a_person_led_from_their_own_place_is_found_there(home: Planner) -> None:
+    """"guide Grandma from her chair to the toilet" looked for "Grandma from her chair"
+    wherever the robot stood; "from her room", a room the home has not, is refused."""
+    assert _skills(home, "guide Grandma from her chair to the toilet") == [
+        "go_to:/home/1f/armchair", "find_person:Grandma", "guide:/home/1f/toilet"]
+    with pytest.raises(PlanError):
+        home.plan("take Grandma from her room to the garden")

@@ -382,6 +382,8 @@ def _to_hearer(said: str, hearers: list[str]) -> str:
             start = max([j + 1 for j in range(k) if words[j].lower() in {"that", "and", "but",
                                                                          "so", "because"}
                          or words[j].endswith(",")] or [0])
+            while start + 1 < k and words[start].lower() in lexicon.DETERMINERS:
+                start += 1  # "his dad will pick him up": the subject is "dad"
             subject = words[start].strip(",.!?") if start < k else ""
             candidates = [o for o in others if o.lower() != subject.lower()]
         core = word.rstrip(",.!?;:")
@@ -796,6 +798,11 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                        rest, re.IGNORECASE) if verb.lower() in {"say", "speak"} else None
     if said_to is not None:  # "say to Nakanishi that ...", "say to him: ...": told, as tell
         verb, rest = "tell", f"{said_to['who']} that {said_to['msg']}"
+    elif verb.lower() in {"say", "speak"} and re.match(
+            r"^(?:to\s+(?:everyone|everybody|all)\s+(?:in|at)\s|(?:him|her|them)\s+\S)", rest,
+            re.IGNORECASE):
+        # 'say to everybody in 73A3 "lunch time"', "say him good night": told, as tell
+        verb, rest = "tell", re.sub(r"^to\s+", "", rest, flags=re.IGNORECASE)
     alone = rest.strip(" ,.!?")
     if verb.lower() in {"tell", "ask", "remind"} and all(re.fullmatch(
             r"(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?[\w'-]+|(?:my|the) [\w'-]+",
@@ -1093,7 +1100,8 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     all_quoted = said_at is not None and re.fullmatch(r"[\"\u201c][^\"\u201d]+[\"\u201d]",
                                                   unmask(said_at["say"]).strip()) is not None
     if said_at is not None and (all_quoted or not re.search(
-            r"\b(?:is|are|was|were|will|be|'s|'re)\b|'s\b", said_at["say"], re.IGNORECASE)):
+            r"\b(?:is|are|was|were|will|be|'s|'re|can|could|should|would|must|may|might|has|"
+            r"have|had|needs?)\b|'s\b", said_at["say"], re.IGNORECASE)):
         # 'say "hello everyone" in the lab', 'say "lunch is ready" in the 3F kitchen': there
         # (unquoted, "say the key is in the lab" is one message)
         w.go(unmask(said_at["place"]))

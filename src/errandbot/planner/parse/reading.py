@@ -192,7 +192,7 @@ _NOT_THIS = re.compile(r"^not\s+(?P<gone>[^,]+?)\s*,\s*(?:but\s+)?(?P<new>[^,]+?
 """A negated part and what replaces it: "not for me, for Ken", "not the tea, the coffee"."""
 _ARROW = re.compile(r"\s*(?:->|=>|\u2192)\s*")
 _THEIR_PLACE = re.compile(
-    r"\b(?P<name>[A-Z][\w-]+)(?P<mid>\s+(?:at|in|to|on)\s+)(?:his|her|their)\s+(?P<noun>[a-z][\w-]*)")
+    r"\b(?P<name>[A-Z][\w-]+)(?P<mid>\s+(?:at|in|to|on|from)\s+)(?:his|her|their)\s+(?P<noun>[a-z][\w-]*)")
 _NOT_BUT = re.compile(r"^(?P<verb>.+?)\s+not\s+(?P<neg>.+?)\s*,?\s+but\s+(?P<new>.+)$",
                       re.IGNORECASE)
 _WHERE_IT_IS = re.compile(
@@ -348,7 +348,8 @@ _TRAVEL_REASON = "the robot takes the way its map gives between floors"
 _REPEAT = re.compile(
     r",?\s+(?:(?:and\s+)?do (?:it|that|this|so)\s+(?P<n>twice|(?:two|three|four|five|several|"
     r"\d+) times|again and again|over and over)(?=$|[,.!;])|(?P<m>twice|(?:two|three|four|five|"
-    r"several|\d+) times|again and again|over and over)(?=\s*(?:$|[.!;,])))", re.IGNORECASE)
+    r"several|\d+) times|again and again|over and over)(?=\s*(?:$|[.!;,]|and\b|then\b)))",
+    re.IGNORECASE)
 """How often ("count the chairs, do it twice"): the robot does each step once."""
 _ONCE_REASON = "the robot does each step once; it cannot repeat it"
 _AVOID = re.compile(
@@ -495,7 +496,7 @@ _ONLY = re.compile(r"[,\s]+(?:only|alone|instead)$", re.IGNORECASE)
 _FORGET_THING = re.compile(r"^(?:please )?(?:don't|do not|dont) forget\s+(?!to\b)(?P<thing>.+)$",
                            re.IGNORECASE)
 _FINITE = re.compile(r"^(?:\S+\s+){0,3}?(?:(?:is|are|was|were|has|have|had)(?:n't)?|hurts?|"
-                     r"feels?|looks?|seems?|needs?|wants?|likes?|loves?|hates?)\b",
+                     r"feels?|looks?|seems?|needs?|wants?|likes?|loves?|hates?|forgets?)\b",
                      re.IGNORECASE)
 _STARTS = re.compile(r"^(?:the|a|an|my|your|our|some)\b", re.IGNORECASE)
 _IS_THERE = re.compile(
@@ -545,7 +546,7 @@ _LOOK_IN = re.compile(r"^(?:check|look in|look inside|have a look in|have a look
 """A look at a place that says what for only in the question before ("check the fridge")."""
 _PAST = re.compile(
     r"^(?:so\s+|well\s+|oh\s+|um+\s+|uh+\s+)?(?:i|we|he|she|they|you|it|someone|somebody|"
-    r"(?:my|our|his|her|their)\s+[\w-]+)"
+    r"(?:my|our|his|her|their)\s+[\w-]+|(?-i:[A-Z])[a-z]+)"
     r"(?:'ve|'s|\s+have|\s+has)?(?:\s+(?:just|already|accidentally|finally|again))?\s+"
     r"(?:\w{3,}ed|left|lost|broke|broken|forgot|forgotten|spilt|spelt|made|went|gone|came|"
     r"took|taken|ran|run|fell|fallen|had|got|gotten|cut|hurt|burnt|met|saw|seen|spoke|"
@@ -1040,11 +1041,31 @@ def _run_on(body: str) -> str:
     return " ".join(out)
 
 
+_WANTS_TOO = re.compile(r"\b(?:wants?|needs?|likes?|would like|'d like|asked|asks|too|also|"
+                        r"as well|either)\b", re.IGNORECASE)
+"""A remark that asks for more ("get me a coke, Ken wants one too"): not only why."""
+
+
+def _instead_said_first(body: str) -> str:
+    """A comma after what not to do, said before the command ("instead of going to the cafe
+    go to the shop"), so the command is a piece of its own and not dropped with it."""
+    for lead in reversed(list(re.finditer(r"\b(?:instead of|rather than)\s+\w+ing\b", body,
+                                          re.IGNORECASE))):
+        words = re.split(r"[,.;:!?]", body[lead.end():])[0].split()
+        for i in range(1, len(words)):
+            if not words[i].lower().endswith("ing") and words[i - 1].lower() not in _NO_BREAK \
+                    and verb_of(" ".join(words[i:])) is not None:
+                head = f"{body[: lead.end()]} {' '.join(words[:i])}"
+                return f"{head}, {body[len(head):].lstrip()}"
+    return body
+
+
 def _pieces(instruction: str) -> list[str]:
     """The instruction cut at sentence ends, commas and conjunctions, with a piece that does not
     open a clause joined back to the one before ("salt and pepper", "the red, the blue")."""
     body = " ".join(instruction.split())
     body = re.sub(r"\b(Dr|Mr|Mrs|Ms|Prof|St)\.(?=\s)", r"\1", body)  # "Dr. Okafor": no full stop
+    body = _instead_said_first(body)
     for dash in reversed(list(re.finditer(r"\s+[-\u2013\u2014]+\s+", body))):
         after = re.split(r"[,.;:!?]|\s+[-\u2013\u2014]+\s+", body[dash.end():])[0]
         if verb_of(_strip_polite(after)) is not None:  # "say good morning - go to 73A2": a list
@@ -1068,7 +1089,11 @@ def _pieces(instruction: str) -> list[str]:
                 and _message_goes_on(out[-1], piece, sep):
             out[-1] = f"{out[-1]}{sep or ' '}{piece}"  # "tell Ken X, so he can Y": one message
             continue
-        if out and not _opens_clause(piece) and not re.search(r"[.!?;]", sep):
+        if out and not _opens_clause(piece) and not re.search(r"[.!?;]", sep) and not (
+                "," in sep and _statement(piece) and not _WANTS_TOO.search(piece) and
+                verb_of(_strip_polite(out[-1])) is not None and
+                not _in_a_message(out[-1], len(out[-1]))):
+            # "close the fridge, Ken left it open": why, said after; not part of the thing
             gapped = _gapped(out[-1], piece) if re.search(r"\b(?:and|then)\b|,", sep, re.I) \
                 else None  # "bring me the cream from the cabinet, then a yogurt from the fridge"
             if gapped is not None:
@@ -1330,10 +1355,11 @@ def _said_often(text: str, at: int) -> bool:
     """Whether what ends at ``at`` is a few words said straight out, with no one doing
     anything in them ("say hello twice"): how often follows them, it is not theirs."""
     sentence = re.split(r"[.!?;]", text[:at])[-1]
-    words = re.search(r"\b(?:say|shout|repeat)\s+(?P<words>[^,]+)$", sentence, re.IGNORECASE)
+    words = re.search(r"\b(?:say|shout|repeat|(?:tell|wish)\s+(?-i:[A-Z])[\w-]+)\s+"
+                      r"(?P<words>[^,]+)$", sentence, re.IGNORECASE)
     return words is not None and len(words["words"].split()) <= 3 and not re.search(
-        r"\b(?:i|we|he|she|they|it|is|are|was|were|has|have|had)\b", words["words"],
-        re.IGNORECASE)
+        r"\b(?:i|we|he|she|they|it|is|are|was|were|has|have|had|the|a|an|my|your|his|her|"
+        r"their|our|\w+ed)\b", words["words"], re.IGNORECASE)
 
 
 def _readdressed(said: tuple[str, str, str], who: str, kinds: Kinds | None) -> str | None:
@@ -1515,9 +1541,22 @@ def _open_choice(clause: str) -> bool:
     """Whether ``clause`` leaves the robot to take any one of a kind ("a drink", "some
     snacks"), which a "not X" after it narrows; not ``@drink@``, which the person picks."""
     thing = _object_of(clause)
-    return thing is not None and VARIABLE.search(thing) is None and re.match(
-        r"^(?:(?:me|us|him|her|them|(?-i:[A-Z])[\w-]+)\s+)?(?:a|an|some|any|something|"
-        r"anything)\b", thing, re.IGNORECASE) is not None
+    if thing is None or VARIABLE.search(thing) is not None:
+        return False
+    bare = re.sub(r"^(?:me|us|him|her|them|(?-i:[A-Z])[\w-]+)\s+", "", thing).lower()
+    return re.match(r"^(?:a|an|some|any|something|anything)\b", bare) is not None or \
+        bare.removesuffix("s") in lexicon.KINDS  # "bring me snack, not chocolate"
+
+
+def _narrows(clause: str, gone: str) -> bool:
+    """Whether ``gone`` is a kind of the thing ``clause`` acts on ("tea, but not green tea"):
+    the same noun with words before it, so the robot cannot tell them apart."""
+    thing = _object_of(clause)
+    if thing is None:
+        return False
+    said, left = ([w for w in lexicon.words(t) if w not in lexicon.DETERMINERS]
+                  for t in (thing, gone))
+    return bool(said) and len(left) > len(said) and left[-len(said):] == said
 
 
 def _object_of(clause: str) -> str | None:
@@ -1845,9 +1884,10 @@ def _disfluent(text: str) -> str:
     unless it is a little word ("tell Ken the the meeting is at 3")."""
     text = _FILLERS.sub("", text)
     text = _REPEATED.sub(
-        lambda m: m.group(0) if _in_a_message(text, m.start()) and
-        m.group("word").lower() not in lexicon.FUNCTION_WORDS | lexicon.DETERMINERS and
-        len(m.group(0).split()) == 2 else m.group("word"), text)
+        lambda m: m.group(0) if len(m.group(0).split()) == 2 and (
+            m.group("word").lower() == "her" or _in_a_message(text, m.start()) and
+            m.group("word").lower() not in lexicon.FUNCTION_WORDS | lexicon.DETERMINERS)
+        else m.group("word"), text)  # "tell her her son called": whom, then whose
     text = _REPAIR.sub(",", text)
     # "but like dont buy it", "like bring the lunch set ...": a filler before what is asked
     text = re.sub(r"\b(but|and|so)\s+like,?\s+(?=(?:don't|dont|do not|never|just|please)\b)",
@@ -2476,6 +2516,13 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         if _RELATIVE.match(text):
             # "go upstairs and tell Ken ...", "go and check on Grandma": the rest says where
             reading.changed = True
+            if kept and re.match(r"^(?:tell|ask|remind)\s+\S+(?:\s+\S+)?\s+(?:to|not to)\s",
+                                 kept[-1], re.IGNORECASE) and \
+                    re.match(r"^(?:come|go)\s+\S", original.strip(), re.IGNORECASE):
+                # "tell him to turn off the TV and come down for dinner": his to do as well,
+                # or the robot's; not dropped as a way to go
+                reading.unclear.append(original)
+                continue
             if i >= len(pieces) and not kept and text.lower() not in {"go", "come"}:
                 reading.not_done.append(NotDone(text, "it names no place the robot knows"))
             continue
@@ -2670,8 +2717,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                     (verb_of(text) or ("",))[0] in _FETCHES:
                 reading.avoided.append(re.sub(r"^(?:from|out of)\s+", "", gone.group("gone"),
                                               flags=re.IGNORECASE))  # where else, then?
-            elif _kind_left_out(gone.group("gone")) or (_open_choice(text) and re.match(
-                    r"\s*,?\s*but not", gone.group(0), re.I)):
+            elif _kind_left_out(gone.group("gone")) or _narrows(text, gone.group("gone")) or (
+                    _open_choice(text) and re.match(r"\s*,?\s*but not", gone.group(0), re.I)):
                 # "a drink from the fridge but not coffee": which drink is left to the robot;
                 # "the snack from the counter but not the big one": which snack, too
                 reading.not_done.append(NotDone(f"not {gone.group('gone')}", _NOT_CHECKED))
@@ -2707,7 +2754,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.changed = True
             continue
         if re.match(r"^not\s", text, re.IGNORECASE) and kept and (
-                _open_choice(kept[-1]) or _kind_left_out(text[4:])) and \
+                _open_choice(kept[-1]) or _kind_left_out(text[4:]) or
+                _narrows(kept[-1], text[4:])) and \
                 verb_of(text[4:]) is None and (i == len(pieces) or _opens_clause(pieces[i])):
             # "bring me a drink, not a coffee": which drink is left to the robot
             reading.not_done.append(NotDone(text, _NOT_CHECKED))

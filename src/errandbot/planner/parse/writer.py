@@ -501,6 +501,9 @@ class Writer:
             if who.lower().strip() in {"the person", "someone", "somebody", "the one", "anyone",
                                        "anybody"}:
                 who = "person"  # "whoever is at Inaba's desk": anyone there, not Inaba
+        if re.match(r"^(?-i:[A-Z])[\w'-]+\s+(?:from|at|in|on|by|near)\s", who.strip()):
+            # "take Grandma from her room": where she is, a place the world does not name
+            raise Unparsed("a person said with a place the rules do not know")
         low = who.lower().strip()
         if low in _ME:
             self.go(self.user_place)  # "..., then tell me it's there": where they are
@@ -611,12 +614,22 @@ class Writer:
         ``nearby_m``; with ``floor``, on another floor): what it gets next is got there.
         A store is away only on another floor: people send the robot "to the kitchen" for
         what the lab's fridge keeps; a shop is a place of its own."""
-        sent = self.request.positions.get(norm(self.state.here or ""))
+        sent = self.where(self.state.here or "")
         kept = self.request.positions.get(norm(store))
         if not self.just_sent() or not sent or not kept:
             return False
         return not any(a[0] == b[0] and (floor or math.hypot(a[1] - b[1], a[2] - b[2]) <=
                                          self.request.nearby_m) for a in sent for b in kept)
+
+    def where(self, place: str) -> list[tuple[str, float, float]]:
+        """Where ``place`` (as said) is, as (floor, x, y); a floor said after it ("the mini
+        kitchen on the eighth floor") keeps those of its name on that floor."""
+        at = self.request.positions.get(norm(place))
+        floor = lexicon.FLOOR.search(place)
+        if at or floor is None:
+            return at or []
+        named = norm(place[: floor.start()] + place[floor.end():])
+        return [p for p in self.request.positions.get(named, []) if p[0] == lexicon.floor_of(floor)]
 
     def got(self, thing: str) -> None:
         """``thing`` is in hand now, with whatever else the robot carries."""
