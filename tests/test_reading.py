@@ -3609,3 +3609,59 @@ def test_a_person_led_from_their_own_place_is_found_there(home: Planner) -> None
         "go_to:/home/1f/armchair", "find_person:Grandma", "guide:/home/1f/toilet"]
     with pytest.raises(PlanError):
         home.plan("take Grandma from her room to the garden")
+
+
+def test_whose_a_thing_is_said_after_is_whom_it_goes_to(home: Planner) -> None:
+    """From a second reader as a busy parent: "bring me the milk, it's for Ken" brought it to the
+    one who asked. Said where it goes, it goes there still."""
+    assert _skills(home, "bring me the milk, it's for Ken")[-3:] == [
+        "go_to:/home/2f/ken-room", "find_person:Ken", "pass:"]
+    assert _skills(home, "get a juice from the fridge, it's for Grandma")[-2:] == [
+        "find_person:Grandma", "pass:"]
+    assert _skills(home, "bring the cookies to the living room, they're for the guests")[-2:] == [
+        "go_to:/home/1f/living-room", "place:"]
+
+
+def test_a_care_to_take_on_the_way_is_named_not_done(home: Planner) -> None:
+    """"..., and don't let Ken see" was dropped as a step taken back."""
+    plan = home.plan("Bring the cookies from the pantry to the coffee table, and don't let Ken "
+                     "see")
+    assert [d.text for d in plan.not_done] == ["don't let Ken see"]
+
+
+def test_where_someone_to_be_reminded_is_said_is_where_they_are_found(home: Planner) -> None:
+    """"Remind Ken to brush his teeth, he's in the bathroom" went to Ken's room ("tell" did
+    not)."""
+    assert _skills(home, "Remind Ken to brush his teeth, he's in the bathroom")[0] == \
+        "go_to:/home/2f/bathroom"
+
+
+def test_a_step_said_first_after_another_goes_before_it(planner: Planner) -> None:
+    """From a second reader dictating: "go to the charger, then go to the sink first" went to
+    the charger first. After a spoken "no wait", "first" may mean instead or before: refused."""
+    assert _skills(planner, "go to the charger, then go to the sink first") == [
+        "go_to:/eng2/7f/room73B2-sink-front0", "go_to:/eng2/7f/room73B2-fetch-dock-front"]
+    with pytest.raises(PlanError, match="sink first"):
+        planner.plan("go to the charger and then no wait go to the sink first")
+    with pytest.raises(PlanError):
+        planner.plan("go to the TV, then go to the charger, then go to the sink first")
+
+
+def test_what_a_look_sees_is_a_condition_and_a_second_choice_is_refused(home: Planner) -> None:
+    """From a second reader leaning on references: "Check whether the back door is open. If it
+    is, close it." closed it whatever was seen; "Go to the shop. If it is closed, go to the cafe
+    instead." went to the cafe only."""
+    plan = home.plan("Check whether the back door is open. If it is, close it.")
+    assert [d.reason for d in plan.not_done] == [
+        "the robot cannot act on conditions; it would do the rest regardless"]
+    with pytest.raises(PlanError):
+        home.plan("Go to the shop. If it is closed, go to the cafe instead.")
+
+
+def test_a_sentence_ends_a_message(planner: Planner) -> None:
+    """"Tell Nakanishi to go to the lab. Tell Kurotobi to stay at her desk." told Nakanishi
+    both sentences and Kurotobi nothing."""
+    assert _skills(planner, "Tell Nakanishi to go to the lab. Tell Kurotobi to stay at her "
+                            "desk.")[3:] == ["go_to:/eng2/7f/room73B1-kurotobi",
+                                             "find_person:Kurotobi",
+                                             "say:please stay at your desk"]

@@ -163,6 +163,10 @@ def split(instruction: str) -> list[str]:
     before ("salt and pepper")."""
     body = instruction.strip().rstrip(".!?")
     body = mask_quotes(re.sub(r"\s+", " ", body))
+    # "Tell Nakanishi X. Tell Kurotobi Y.": a sentence ends a clause, a message with it
+    body = re.sub(r"(?<![A-Z])(?<!\bDr)(?<!\bMr)(?<!\bMrs)(?<!\bMs)(?<!\bSt)(?<!\bProf)[.!?]\s+"
+                  r"(?=[A-Z])", lambda m: "; " if verb_of(polite(
+                      re.split(r"[,.;!?]", body[m.end():])[0])) is not None else m.group(0), body)
     cut = re.split(f"({_SPLIT.pattern})", body, flags=re.IGNORECASE)
     pieces = [(cut[k], cut[k - 1] if k else "") for k in range(0, len(cut), 2)
               if cut[k] and cut[k].strip()]

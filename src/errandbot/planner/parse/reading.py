@@ -248,7 +248,8 @@ _NAMED = re.compile(
     r"(?:^|(?<=\s))(?P<name>[A-Z][a-z]+)(?= (?:asked|said|told|wants|needs|is|was|has|had|"
     r"likes|called|hasn't|hadn't|isn't|wasn't|doesn't|didn't|looks|seems|feels|left|forgot|lost|"
     r"dropped|came|went|just)(?=\s)|'s\b)|"
-    r"\b(?i:for|to|give|tell|ask|find|meet|after|follow|with|help|guide|lead|bring|take|show|"
+    r"\b(?i:for|to|give|tell|ask|remind|wake|warn|find|meet|after|follow|with|help|guide|lead|"
+    r"bring|take|show|"
     r"fetch|call|check on|look in on|see|get|buy|grab|make|pass|hand|where is|where's) "
     r"(?P<name2>(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?[A-Z][a-z]+)\b")
 _THEIR = re.compile(r"\b(?P<pronoun>his|her|their) (?P<noun>place|desk|room|office|seat|table)\b")
@@ -324,6 +325,10 @@ def _binned(text: str, instruction: str, kinds: Kinds | None) -> tuple[str, str]
 _WITHOUT = re.compile(r"^(?:no|without|with no|hold the|not too much|extra)\s+\w+", re.IGNORECASE)
 """How the person wants a thing made ("no sugar", "without ice"): the robot fetches what is
 there and cannot make sure of that."""
+_TAKE_CARE = re.compile(r"^(?:but\s+|and\s+)?(?:please\s+)?(?:don't|dont|do not|never)\s+(?:let|"
+                        r"wake|disturb|bother|interrupt|startle|spill|drop|shake)\b",
+                        re.IGNORECASE)
+"""A care to take on the way ("don't let Ken see", "don't wake her"): not a step taken back."""
 _MANNER = re.compile(r"[,\s]+(?P<how>quietly|silently|softly|without a sound|on tiptoe)$",
                      re.IGNORECASE)
 """How to move that the robot cannot choose ("go to Ken's room quietly")."""
@@ -1044,6 +1049,26 @@ def _run_on(body: str) -> str:
 _WANTS_TOO = re.compile(r"\b(?:wants?|needs?|likes?|would like|'d like|asked|asks|too|also|"
                         r"as well|either)\b", re.IGNORECASE)
 """A remark that asks for more ("get me a coke, Ken wants one too"): not only why."""
+
+
+_MEANT_FOR = re.compile(r"^(?:it's|it is|its|that's|that is|this is|they're|they are|these "
+                        r"are|those are)\s+(?:for|4)\s+(?P<who>[^,]+?)[.!]?$", re.IGNORECASE)
+"""Whose a thing got is, said after ("..., it's for Ken")."""
+
+
+def _for_someone(clause: str, who: str) -> str:
+    """``clause`` getting a thing for ``who`` instead of the one who asked: "bring me the milk"
+    becomes "bring Ken the milk"; one that says where it goes keeps it."""
+    if who.lower() in {"me", "us", "myself"}:
+        return clause
+    to_me = re.match(r"^(?P<verb>\S+(?:\s+up)?)\s+(?:me|us)\s+(?P<rest>.+)$", clause,
+                     re.IGNORECASE)
+    if to_me is not None:
+        return f"{to_me['verb']} {who} {to_me['rest']}"
+    found = verb_of(clause)
+    if re.search(r"\s(?:to|for|into|onto)\s", f" {found[2] if found else clause}"):
+        return clause  # "bring the cookies to the living room, they're for the guests"
+    return f"{clause} for {who}"
 
 
 def _instead_said_first(body: str) -> str:
@@ -1889,6 +1914,10 @@ def _disfluent(text: str) -> str:
             m.group("word").lower() not in lexicon.FUNCTION_WORDS | lexicon.DETERMINERS)
         else m.group("word"), text)  # "tell her her son called": whom, then whose
     text = _REPAIR.sub(",", text)
+    # "go to the charger and then no wait go to the sink": spoken, the repair starts a sentence
+    text = re.sub(r"(?<=[\w'@])\s+(?:and\s+(?:then\s+)?|then\s+)?(?P<r>no,?\s+wait|wait,?\s+no)"
+                  r"\s+(?=[a-z@])", lambda m: f". {m['r'].capitalize()}, ", text,
+                  flags=re.IGNORECASE)
     # "but like dont buy it", "like bring the lunch set ...": a filler before what is asked
     text = re.sub(r"\b(but|and|so)\s+like,?\s+(?=(?:don't|dont|do not|never|just|please)\b)",
                   r"\1 ", text, flags=re.IGNORECASE)
@@ -2615,6 +2644,13 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.people_at[someone.group("who").lower()] = someone.group("place")
             reading.changed = True
             continue
+        meant_for = _MEANT_FOR.match(text)
+        if meant_for is not None and kept and (verb_of(kept[-1]) or ("",))[0] in _FETCHES | {
+                "buy"}:
+            # "bring me the milk, it's for Ken": Ken's, so his to be handed
+            kept[-1] = _for_someone(kept[-1], meant_for["who"])
+            reading.changed = True
+            continue
         if someone is not None and not kept:
             # then "greet them" greets that person there
             who = someone.group("who")
@@ -2773,6 +2809,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.not_done.append(NotDone(text, _CONDITION_REASON))
             reading.changed = True
             continue
+        if kept and _TAKE_CARE.match(text):
+            # "..., and don't let Ken see", "but don't wake her": how, which no skill keeps to
+            reading.not_done.append(NotDone(text, "the robot cannot make sure of that as it goes"))
+            reading.changed = True
+            continue
         if re.match(r"^instead of\b", text, re.IGNORECASE) or lexicon.NEGATION.match(text) or \
                 re.match(r"^not\b", text, re.IGNORECASE):
             # "don't go to the kitchen", "not the tea", "instead of going to the kitchen"
@@ -2892,6 +2933,10 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             # "actually, bring Ken a beer as well": more, not instead
             text = _ADDITION.sub("", text).strip(" ,")
             correction = False
+        if correction and kept and not negated_last and re.search(
+                r"\s(?:first|before that)$", text, re.IGNORECASE) and verb_of(text) is not None:
+            # "go to the charger, no wait, go to the sink first": instead, or before it?
+            reading.unclear.append(original)
         if correction and want is not None and kept and not negated_last:
             swapped = _replace_in(kept[-1], wished, kinds)
             if swapped is not None:
@@ -3067,7 +3112,12 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             source = None
         cond = _condition(text)
         if cond is not None and kept and _FOUND_IT.match(cond[1]) and \
-                (verb_of(kept[-1]) or ("",))[0] in {"find", "observe", "meet"}:
+                (verb_of(kept[-1]) or ("",))[0] in {"find", "observe", "meet"} and not (
+                    (verb_of(kept[-1]) or ("",))[0] == "observe" and
+                    re.search(r"\b(?:whether|if)\s", kept[-1], re.IGNORECASE) and
+                    re.search(r"\b(?:it|they)(?:'s|'re|\s+is|\s+are)", cond[1], re.I)):
+            # ("check whether the back door is open; if it is, close it": what the look sees,
+            # not whether it found the door, is the condition)
             # "look for the remote; if you find it, bring it": the look's own outcome, which
             # the plan already waits on (a failed look stops the run before the next step)
             reading.changed = True
@@ -3090,6 +3140,13 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 n.reason == _CONDITION_REASON for n in reading.not_done):
             # "if he's there, give him the letter; if he's not, bring it back": both ways,
             # done one after the other, would be neither
+            reading.unclear.append(original)
+            reading.changed = True
+            continue
+        if cond is not None and kept and (lexicon.INSTEAD.search(cond[0]) or (
+                not cond[0] and i < len(pieces) and lexicon.INSTEAD.search(pieces[i]))):
+            # "go to the shop; if it is closed, go to the cafe instead": the second choice,
+            # which done outright would drop the first
             reading.unclear.append(original)
             reading.changed = True
             continue
@@ -3172,6 +3229,16 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             text = owner  # "hand it to Nakanishi at his desk": Nakanishi's desk
         if text != raw.strip(" .!?"):
             reading.changed = True
+        first_said = re.search(r",?\s+(?:first|before that|beforehand)[.!]?$", text, re.I)
+        if kept and first_said is not None and (verb_of(text) or ("",))[0] not in {
+                "tell", "say", "ask", "remind"}:
+            # "go to the charger, then go to the sink first": before the one step said; before
+            # which of several, not said
+            if len(kept) > 1:
+                reading.unclear.append(original)
+            kept.insert(0, text[: first_said.start()])
+            reading.changed = True
+            continue
         kept.append(text)
     telegram = _telegram(kept, kinds, reading.instruction)
     if telegram is not None:
