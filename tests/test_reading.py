@@ -3665,3 +3665,70 @@ def test_a_sentence_ends_a_message(planner: Planner) -> None:
                             "desk.")[3:] == ["go_to:/eng2/7f/room73B1-kurotobi",
                                              "find_person:Kurotobi",
                                              "say:please stay at your desk"]
+
+
+def test_there_after_what_is_counted_is_where_the_robot_went(home: Planner,
+                                                             planner: Planner) -> None:
+    """"go to the pantry and count the cans there" counted "cans there"; "tell me how many are
+    left" counted "are left"."""
+    assert _skills(home, "Go to the pantry and count the cans there.") == [
+        "go_to:/home/1f/pantry", "count:cans"]
+    with pytest.raises(PlanError):
+        home.plan("count the cans there")
+    with pytest.raises(PlanError):
+        planner.plan("check the Subway lunch sets, tell me how many are left")
+
+
+def test_words_said_in_a_room_named_by_its_code_are_said_there(planner: Planner) -> None:
+    """From a second reader in a robotics lab: 'say "lunch is here" in 73B2' said the quotes and
+    the room; "announce in 31A that the seminar starts now" went nowhere and dropped "now"."""
+    assert _skills(planner, 'say "lunch is here" in 73B2') == [
+        "go_to:/eng2/7f/room73B2-base", "say:lunch is here"]
+    assert _skills(planner, "announce in 31A that the seminar starts now") == [
+        "go_to:/eng2/3f/room-31A-center", "say:the seminar starts now"]
+
+
+def test_it_said_again_to_someone_else_is_the_same_words(home: Planner) -> None:
+    """"Say good night to Ken. Then say it to Grandma too." said "it to Grandma too" to Ken."""
+    assert _skills(home, "Say good night to Ken. Then say it to Grandma too.")[-3:] == [
+        "go_to:/home/1f/armchair", "find_person:Grandma", "say:good night"]
+
+
+def test_a_hedged_place_is_where_to_look(home: Planner) -> None:
+    """"find my glasses, probably on the bedside table" looked for "my glasses and probably";
+    "Find Grandma, she might be in the garden" looked only at her armchair; "look for Grandma
+    inside" looked for "Grandma inside"."""
+    assert _skills(home, "find my glasses, probably on the bedside table, bring them to me")[:2] \
+        == ["go_to:/home/2f/bedside-table", "find:my glasses"]
+    assert _skills(home, "Find Grandma, she might be in the garden.") == [
+        "go_to:/home/1f/garden", "find_person:Grandma"]
+    assert _skills(home, "Find Grandma, I think she went to the garden bench.")[0] == \
+        "go_to:/home/1f/garden-bench"
+    with pytest.raises(PlanError):
+        home.plan("Don't go into the garden; look for Grandma inside.")
+
+
+def test_a_part_of_a_place_said_after_its_name_is_kept(planner: Planner) -> None:
+    """"take the router from 73A4 to 73B2 center" went to the base of 73B2."""
+    assert _skills(planner, "take the router from 73A4 to 73B2 center")[-2] == \
+        "go_to:/eng2/7f/room73B2-center"
+    with pytest.raises(InputError):
+        planner.plan("go to the 73B2 corner")
+
+
+def test_arrows_with_a_verb_and_put_it_there_after_going(planner: Planner) -> None:
+    """"microwave -> grab my bento -> my desk" looked for "grab my bento"; "go to the 3F kitchen
+    and put it there" never put it down; "ask Inaba a question" said "a question"."""
+    assert _skills(planner, "microwave -> grab my bento -> my desk")[1:3] == [
+        "find:bento", "pick:bento"]
+    assert _skills(planner, "Go to the Subway and buy a lunch set. Then go to the 3F kitchen "
+                            "and put it there.")[-2:] == ["go_to:/eng2/3f/small-kitchen", "place:"]
+    with pytest.raises(PlanError):
+        planner.plan("Ask Inaba a question. He is at his desk.")
+
+
+def test_why_said_after_a_message_is_told_too(home: Planner) -> None:
+    """From a second reader as a carer: "Tell Ken to keep the noise down, Grandma is resting"
+    dropped the reason."""
+    assert _said(_skills(home, "Tell Ken to keep the noise down, Grandma is resting.")) == [
+        "please keep the noise down, Grandma is resting"]

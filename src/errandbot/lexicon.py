@@ -240,7 +240,8 @@ SIGN_OFF = re.compile(
 obliged.", "Thank you kindly, dear."): said to the robot, never part of a message or a thing."""
 
 MESSAGE_OPENER = re.compile(r"^(?:(?:please|could you|can you|would you)\s+)*(?:tell|ask|remind|"
-                            r"warn|inform|say|let\s+\S+(?:\s+\S+)?\s+know)\b", re.IGNORECASE)
+                            r"warn|inform|say|announce|let\s+\S+(?:\s+\S+)?\s+know)\b",
+                            re.IGNORECASE)
 """A clause that passes a message on, whose last words may be the message's own."""
 MESSAGE_ENDINGS = re.compile(r"(?:^|(?<!\bsaid)(?<!\bsays)(?<!\bsay)[,\s]+)(?:please|pls|plz|"
                              r"thanks|thx|ta|ty|thank you|cheers|would you|will you|could you|"

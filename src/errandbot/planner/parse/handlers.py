@@ -739,6 +739,13 @@ def _count(w: Writer, c: Clause, text: str) -> None:
         if doing:
             what = f"{what} {doing}"
     what = re.sub(r"\s+(?:there are|are there)$", "", what.strip())
+    there = re.search(r"\s+(?:in there|over there|there|here)$", what, re.IGNORECASE)
+    if there is not None and where is None:
+        if w.state.here is None:
+            raise Unparsed("'there' with no place said before")
+        what = what[: there.start()]  # "go to the pantry and count the cans there": the cans
+    if re.match(r"(?:are|is|were|was)\b", what, re.IGNORECASE):
+        raise Unparsed("how many of what")  # "check the lunch sets, tell me how many are left"
     if re.fullmatch(r"(?:there (?:are|is)|are there|(?:of )?them|(?:of )?those)", what,
                     re.IGNORECASE):
         # "count the cups and tell me how many there are": the count just made, reported
@@ -774,6 +781,10 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     """tell me what is ..., tell me the pose of ..., say X to someone, say X."""
     if rest.strip().lower() in {"me", "us", "me about it", "me so"}:
         raise Unparsed("'tell me' with nothing to tell")  # never "Say me"
+    if verb.lower() == "ask" and re.search(r"\b(?:a|one|some|a few|another|a couple of)\s+"
+                                           r"(?:quick\s+|small\s+)?(?:questions?|things?)[.!]?$",
+                                           rest, re.I):
+        raise Unparsed("asked a question not said")  # "ask Inaba a question"
     if verb.lower() == "remind" and re.match(r"(?:me|us)\b", rest, re.IGNORECASE):
         raise Unparsed("a reminder for the one who asked, at a time the robot cannot wait for")
     if verb.lower() == "ask" and w.state.person_here and w.state.person and re.match(
@@ -844,8 +855,8 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         return
     if everyone is None and verb.lower() in {"say", "announce"}:
         # "announce in the lab that the pizza is here": there, the words after "that"
-        everyone = re.match(r"^(?:in|at)\s+(?P<room>(?:the|room)\s.+?)\s+that\s+(?P<msg>.+)$",
-                            rest, re.IGNORECASE)
+        everyone = re.match(r"^(?:in|at)\s+(?P<room>(?:the|room)\s.+?|\d+[A-Za-z][\w-]*)\s+that\s+"
+                            r"(?P<msg>.+)$", rest, re.IGNORECASE)
     if everyone is not None:
         w.go(everyone.group("room"))  # "tell everyone in 73B2 that lunch is here": whoever is there
         w.emit(f"{w.verb('say').verb} {_from_sender(everyone.group('msg'))}")
@@ -1049,6 +1060,11 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 w.emit(f"{w.verb('say').verb} {message}")
             w.state.others_said = named
             return
+    again = re.fullmatch(r"(?:it|that|the same(?: thing| words| message)?)(?: again)?\s+to\s+"
+                         r"(?P<who>.+?)(?:\s+(?:too|as well|also))?[.!]?", rest, re.IGNORECASE) \
+        if verb.lower() == "say" else None
+    if again is not None:  # "say good night to Ken. Then say it to Grandma too": those words
+        rest = f"{_said_last(w)} to {again['who']}"
     # "say the time to the person by the window", "tell Suzuki hello"; 'say "go to the lab"
     # to Inaba': not at a "to" inside the quotation
     found = re.match(r"^(?P<say>.+?) to (?P<who>.+?)"
@@ -1096,7 +1112,8 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if verb.lower() in {"tell", "ask", "remind"} and not w.state.person_here:
         raise Unparsed("told to no one the rules can name")  # not said to the air
     said_at = re.match(r"^(?P<say>.+?)\s+(?:in|at)\s+(?P<place>(?:the|room|my|our|"
-                       r"(?-i:[A-Z])[\w-]+(?:'s|\u2019s))\s.+)$", mask_quotes(rest), re.IGNORECASE)
+                       r"(?-i:[A-Z])[\w-]+(?:'s|\u2019s))\s.+|\d+[A-Za-z][\w-]*)$",
+                       mask_quotes(rest), re.IGNORECASE)
     all_quoted = said_at is not None and re.fullmatch(r"[\"\u201c][^\"\u201d]+[\"\u201d]",
                                                   unmask(said_at["say"]).strip()) is not None
     if said_at is not None and (all_quoted or not re.search(

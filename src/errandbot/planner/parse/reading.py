@@ -424,8 +424,10 @@ _I_AM_AT = re.compile(
 )
 """Where the person who asked is now ("I'm on the sofa"): deliveries to "me" go there."""
 _THEY_ARE_AT = re.compile(
-    r"^(?P<who>he|she|they|(?-i:[A-Z])[\w-]+)(?:'s| is| are|'re| has)\s+(?:now\s+|still\s+|"
-    r"just\s+)?(?:gone\s+|went\s+)?(?:sitting\s+|standing\s+|working\s+|waiting\s+)?"
+    r"^(?:(?:i think|i guess|i believe|maybe|probably|perhaps)\s+)?"  # "I think she went to ..."
+    r"(?P<who>he|she|they|(?-i:[A-Z])[\w-]+)(?:'s| is| are|'re| has|\s+(?:might|may|could|"
+    r"should|must)\s+be|(?=\s+went\s))(?:\s+(?:probably|maybe|likely|most likely))?\s+"
+    r"(?:now\s+|still\s+|just\s+)?(?:gone\s+|went\s+)?(?:sitting\s+|standing\s+|working\s+|waiting\s+)?"
     r"(?:(?:upstairs|downstairs|back|over|round|up|down)\s+)?"  # "Mum's upstairs in the bedroom"
     r"(?P<prep>at|in|on|by|near|out(?:\s+to)?|to|into|outside)\s+"
     r"(?P<place>.+?)(?:\s+(?:now|right now|at the moment|today))?$",
@@ -962,7 +964,9 @@ def _message_goes_on(previous: str, piece: str, sep: str) -> bool:
         return False
     if linked or re.search(r"\b(?:and|but|or)\b", sep, re.IGNORECASE):
         return True
-    return _STATED.match(body) is not None
+    return _STATED.match(body) is not None or (
+        re.match(r"^(?-i:[A-Z])[a-z]+\s+(?:is|was|has|needs|wants|can't|isn't)\s", body) is not None
+        and _THEY_ARE_AT.match(body) is None)  # "..., Grandma is resting": why, told too
 
 
 def _opens_clause(piece: str) -> bool:
@@ -1914,6 +1918,10 @@ def _disfluent(text: str) -> str:
             m.group("word").lower() not in lexicon.FUNCTION_WORDS | lexicon.DETERMINERS)
         else m.group("word"), text)  # "tell her her son called": whom, then whose
     text = _REPAIR.sub(",", text)
+    # "find my glasses, probably on the bedside table, ...": where they are, hedged
+    text = re.sub(r"(?<=[\w'@]),\s*(?:probably|maybe|perhaps|possibly|most likely|i think)\s+"
+                  r"(?=(?:on|in|at|under|by|near|next to|beside|behind|inside)\s)", " ", text,
+                  flags=re.IGNORECASE)
     # "go to the charger and then no wait go to the sink": spoken, the repair starts a sentence
     text = re.sub(r"(?<=[\w'@])\s+(?:and\s+(?:then\s+)?|then\s+)?(?P<r>no,?\s+wait|wait,?\s+no)"
                   r"\s+(?=[a-z@])", lambda m: f". {m['r'].capitalize()}, ", text,
@@ -1994,6 +2002,10 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     """``read`` with quotations masked."""
     reading = Reading(instruction.strip())
     parts = [p for p in _ARROW.split(instruction.strip().rstrip(".!?")) if p.strip()]
+    got = re.match(r"^(?:grab|get|take|pick up|fetch|collect)\s+(?P<thing>\S.*)$", parts[1],
+                   re.IGNORECASE) if len(parts) == 3 else None
+    if got is not None:
+        parts[1] = got["thing"]  # "microwave -> grab my bento -> my desk": the bento
     if len(parts) in (2, 3):
         # "juice -> Grandma", "the fridge -> @drink@ -> Nakanishi"
         instruction = (f"bring {parts[0]} to {parts[1]}" if len(parts) == 2 else
@@ -2278,7 +2290,12 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.changed = True
             continue
         if kept and re.fullmatch(r"(?:leave|put|drop|set|pop) (?:it|them)(?: down)? there", text,
-                                 re.IGNORECASE) and re.search(r"\bto\s", kept[-1]):
+                                 re.IGNORECASE) and (verb_of(kept[-1]) or ("",))[0] == "go":
+            text = f"{text.split()[0]} {text.split()[1]} down"  # "go to the kitchen and put it
+            # there": where the robot went
+        if kept and re.fullmatch(r"(?:leave|put|drop|set|pop) (?:it|them)(?: down)? there", text,
+                                 re.IGNORECASE) and re.search(r"\bto\s", kept[-1]) and \
+                re.match(r"^(?:bring|take|carry|run)\b", kept[-1], re.IGNORECASE):
             # "bring @drink@ to Nakanishi's desk and leave it there": put down there, not
             # handed to Nakanishi
             kept[-1] = re.sub(r"^(?:bring|take|carry|run)\b", "deliver", kept[-1], count=1,

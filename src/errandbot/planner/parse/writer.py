@@ -217,6 +217,9 @@ def _modifies(word: str) -> bool:
                 or any(low == p.split()[0] for p in _PREPS))
 
 
+_PARTS = frozenset({"center", "centre", "middle", "corner", "end", "side", "edge", "entrance"})
+"""Words after a place name that say which part of it ("73B2 center"): kept with the name, so
+the map resolves the part or the step is refused, never the whole place instead."""
 _LINKS = frozenset({"and", "or", "then", "is", "are", "was", "where", "which", "that", "who",
                     "so", "but", "please", "if", "when", "once", "unless", "for", "with"})
 
@@ -239,6 +242,8 @@ def find_places(text: str, places: list[str]) -> list[Span]:
             follow = re.match(r"\s+([a-z][\w'-]*)", text[m.end():])
             if follow is not None and _modifies(follow.group(1)):
                 continue  # "the laundry basket" is a basket, not the laundry
+            end = m.end() + follow.end() if follow is not None and \
+                follow.group(1).lower() in _PARTS else m.end()  # "73B2 center": its part, said
             before = text[: m.start()].rstrip().lower()
             prep = next((p for p in _PREPS if before == p or before.endswith(" " + p)), "")
             at = len(before) - len(prep)
@@ -249,8 +254,8 @@ def find_places(text: str, places: list[str]) -> list[Span]:
                                  r"(?:the\s+|a\s+)?(?:[\w'-]+\s+){0,3}of$", before)
                 if part is not None:
                     prep, at = part.group(1), part.start(1)
-            taken.append((m.start(), m.end()))
-            spans.append(Span(m.start(), m.end(), m.group(0), prep, at))
+            taken.append((m.start(), end))
+            spans.append(Span(m.start(), end, text[m.start():end], prep, at))
     return _widened(text, sorted(spans, key=lambda s: s.start))
 
 
@@ -501,7 +506,8 @@ class Writer:
             if who.lower().strip() in {"the person", "someone", "somebody", "the one", "anyone",
                                        "anybody"}:
                 who = "person"  # "whoever is at Inaba's desk": anyone there, not Inaba
-        if re.match(r"^(?-i:[A-Z])[\w'-]+\s+(?:from|at|in|on|by|near)\s", who.strip()):
+        if re.match(r"^(?-i:[A-Z])[\w'-]+\s+(?:(?:from|at|in|on|by|near)\s|(?:inside|outside|"
+                    r"upstairs|downstairs|indoors|outdoors)$)", who.strip(), re.IGNORECASE):
             # "take Grandma from her room": where she is, a place the world does not name
             raise Unparsed("a person said with a place the rules do not know")
         low = who.lower().strip()
