@@ -3732,3 +3732,43 @@ def test_why_said_after_a_message_is_told_too(home: Planner) -> None:
     dropped the reason."""
     assert _said(_skills(home, "Tell Ken to keep the noise down, Grandma is resting.")) == [
         "please keep the noise down, Grandma is resting"]
+
+
+def test_a_thing_taken_out_of_a_store_just_opened_comes_from_it(home: Planner) -> None:
+    """From a second reader learning English: "go to fridge, open, take out butter" went to the
+    cafe and bought butter."""
+    assert _skills(home, "go to fridge, open, take out butter, put on dining table, close "
+                         "fridge")[:4] == ["go_to:/home/1f/fridge", "open:", "find:butter",
+                                           "pick:butter"]
+
+
+def test_a_deadline_is_met_by_doing_it_now(planner: Planner) -> None:
+    """"bring it to my desk before noon" handed the sandwich to the one who asked, with the
+    delivery to the desk named as not done."""
+    assert _skills(planner, "buy me a sandwich at the Subway and bring it to my desk before "
+                            "noon")[-2:] == ["go_to:/eng2/7f/room73B2-desk-front", "place:"]
+
+
+def test_two_places_and_whichever_is_closer_is_refused(home: Planner) -> None:
+    """"Go to the fridge and the pantry, whichever is closer" went to both."""
+    with pytest.raises(PlanError, match="whichever is closer"):
+        home.plan("Go to the fridge and the pantry, whichever is closer, and bring me a snack.")
+
+
+def test_how_not_to_go_and_words_said_are_kept_apart(planner: Planner, home: Planner) -> None:
+    """"Go to 73A3 but not through the other door" dropped the way; "how many chairs ..., you
+    count" counted "count"; "tell me answer" said "answer"; "and don't eat it yourself" was said
+    to Kurotobi; "say hi at each" said "hi at each"; "tell Inaba the biggest snack on table"
+    said the description."""
+    plan = planner.plan("Go to 73A3 but not through the other door.")
+    assert [d.text for d in plan.not_done] == ["not through the other door"]
+    for text in ("how many chairs are in the middle of the lab, you count",
+                 "Tell Kurotobi his lunch is in the 73B2 fridge, and don't eat it yourself",
+                 "visit Inoue's desk and then Inaba's desk, say hi at each",
+                 "tell Inaba the biggest snack on table"):
+        with pytest.raises(PlanError):
+            planner.plan(text)
+    plan = planner.plan("ask Nakanishi what time the meeting, come back and tell me answer")
+    assert [d.text for d in plan.not_done] == ["tell me answer"]
+    assert _said(_skills(home, "Tell Ken in his room: no video games until homework is done")) \
+        == ["no video games until homework is done"]

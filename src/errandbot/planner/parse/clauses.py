@@ -145,6 +145,14 @@ def mask_quotes(text: str) -> str:
     return _QUOTE_SPAN.sub(lambda m: m.group(0).translate(_MASK), text)
 
 
+def quoted_at(text: str, start: int, end: int) -> bool:
+    """Whether ``text[start:end]`` lies inside a masked quotation (the words said, as said)."""
+    return any(c in _UNMASKED for c in text[max(0, start - 1): end + 1])
+
+
+_UNMASKED = frozenset(_MASKED.values())
+
+
 def unmask(text: str) -> str:
     """``text`` with its quotations as they were said (the inverse of ``mask_quotes``)."""
     return text.translate(_UNMASK)

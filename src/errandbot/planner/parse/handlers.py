@@ -739,6 +739,10 @@ def _count(w: Writer, c: Clause, text: str) -> None:
         if doing:
             what = f"{what} {doing}"
     what = re.sub(r"\s+(?:there are|are there)$", "", what.strip())
+    if not what or what.lower() in {"count", "it", "them", "again"}:
+        if w.state.steps and w.state.steps[-1].startswith(w.verb("count").verb):
+            return  # "how many chairs are in the lab, you count": the count said already
+        raise Unparsed("count what")
     there = re.search(r"\s+(?:in there|over there|there|here)$", what, re.IGNORECASE)
     if there is not None and where is None:
         if w.state.here is None:
@@ -785,6 +789,15 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                                            r"(?:quick\s+|small\s+)?(?:questions?|things?)[.!]?$",
                                            rest, re.I):
         raise Unparsed("asked a question not said")  # "ask Inaba a question"
+    if verb.lower() == "tell" and re.match(
+            r"^\S+\s+(?:the\s+)?(?!(?:best|interest)\b)\w{3,}est\s+\w", rest, re.I) and \
+            not re.search(
+            r"\b(?:is|are|was|were|has|have|will|can|'s|'re)\b", rest, re.IGNORECASE):
+        raise Unparsed("a thing to look at, told as a message")  # "tell Inaba the biggest snack"
+    if verb.lower() == "tell" and re.search(r"\b(?:don't|dont|do not|never)\b[^,;.]*\byourself\b",
+                                           rest, re.IGNORECASE):
+        raise Unparsed("what the robot is not to do, inside a message")  # "..., and don't eat
+        # it yourself"
     if verb.lower() == "remind" and re.match(r"(?:me|us)\b", rest, re.IGNORECASE):
         raise Unparsed("a reminder for the one who asked, at a time the robot cannot wait for")
     if verb.lower() == "ask" and w.state.person_here and w.state.person and re.match(
@@ -1125,6 +1138,9 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
         spoken = unmask(said_at["say"]).strip()
         w.emit(f"{w.verb('say').verb} {spoken[1:-1] if all_quoted else spoken}")
         return
+    if re.search(r"\s(?:at|to|for|in)\s+(?:each|both|every one|all)(?:\s+of\s+them)?[.!]?$", rest,
+                 re.IGNORECASE):
+        raise Unparsed("words said at each of several places")  # "say hi at each"
     w.emit(f"{w.verb('say').verb} {rest}")
 
 
@@ -1229,6 +1245,12 @@ def _put(w: Writer, c: Clause, verb: str, rest: str) -> None:
                      rest, re.IGNORECASE) if dest is None else None
     if dest is None and said is None and re.search(rf"\b{_PUT_AT}\s+\S", rest, re.IGNORECASE):
         raise Unparsed("put somewhere the rules cannot place")  # "leave it on it"
+    if said is not None and head and verb.lower() in {"throw", "chuck", "toss", "dump"} and \
+            rest.lower().startswith(head.lower()) and \
+            len(head) > said.start():
+        # "throw this can in the non-combustible trash": the can, put in a place said as the
+        # map may not name it
+        thing = w.thing(rest[: said.start()].strip() or "it")
     if w.state.holding != thing:
         # no store is guessed for a named thing: "put the cookies in the pantry" does not fetch
         # them from it; "put @drink@ on the table" fetches @drink@ from the one store of drinks

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 from errandbot import lexicon
 from errandbot.planner.base import NotDone
-from errandbot.planner.parse.clauses import _CONTEXT, mask_quotes, unmask, verb_of
+from errandbot.planner.parse.clauses import _CONTEXT, mask_quotes, quoted_at, unmask, verb_of
 from errandbot.planner.parse.handlers import _TOLD
 from errandbot.template import USER_VARIABLE, VARIABLE, variables_in
 
@@ -359,7 +359,8 @@ _REPEAT = re.compile(
 _ONCE_REASON = "the robot does each step once; it cannot repeat it"
 _AVOID = re.compile(
     r",?\s*(?<![\w'])(?:(?:but|and)\s+)?(?:please\s+)?(?:(?:don't|dont|do not|never)\s+(?:go|walk|"
-    r"pass|cut)\s+(?:through|past|via|across)|avoid(?:\s+going\s+through)?)\s+(?:the|my|our|"
+    r"pass|cut)\s+(?:through|past|via|across)|not\s+(?:through|via|past)|"
+    r"avoid(?:\s+going\s+through)?)\s+(?:the|my|our|"
     r"[A-Z]\w*'s)\s+[\w' -]+?(?=$|[,.!;]|\s+(?:and|then|on)\b)", re.IGNORECASE)
 """A way not to go ("but don't go through the kitchen"): the robot plans its own route."""
 _ROUTE_REASON = "the robot chooses its own way there"
@@ -624,7 +625,7 @@ _REPORT_BACK = re.compile(
 _ANSWER_BACK = re.compile(
     r"^(?:(?:come|get|go) back and |then |and )?(?:(?:tell|let|give|bring) (?:me|us)(?: know)?"
     r"(?: back)?\s+(?:what (?:he|she|they|it) (?:said|says|answered|answers|replied|replies|"
-    r"tells? you|told you|wants?)|(?:the|his|her|their) (?:answer|reply|response)|"
+    r"tells? you|told you|wants?)|(?:(?:the|his|her|their)\s+)?(?:answer|reply|response)|"
     r"(?:if|whether|when|what|how) \S+.*)|"
     r"(?:tell|let|give|pass|bring) (?:(?-i:[A-Z])[\w'-]+|him|her|them|the \w+)(?: know)?"
     r"(?: back)?\s+(?:what (?:he|she|they|it) (?:said|says|answered|answers|replied|replies|"
@@ -1050,6 +1051,8 @@ def _run_on(body: str) -> str:
     return " ".join(out)
 
 
+_WHICHEVER_NEAR = re.compile(r"\bwhichever(?:'s|\s+is|\s+one\s+is)?\s+(?:closer|nearer|nearest|"
+                             r"closest|quicker|faster|easier)\b", re.IGNORECASE)
 _WANTS_TOO = re.compile(r"\b(?:wants?|needs?|likes?|would like|'d like|asked|asks|too|also|"
                         r"as well|either)\b", re.IGNORECASE)
 """A remark that asks for more ("get me a coke, Ken wants one too"): not only why."""
@@ -1632,6 +1635,8 @@ def _condition(text: str) -> tuple[str, str] | None:
     if lexicon.EMBEDDED_QUESTION.search(text):
         return None
     m = lexicon.CONDITION.search(text)
+    if m is not None and quoted_at(text, m.start(), m.end()):
+        return None  # 'tell Ken "no games until homework is done"': inside the words said
     if m is None:
         return None
     if re.fullmatch(r"(?:tell|remind|warn|let\s+\S+(?:\s+\S+)?\s+know)\s+(?:\S+\s+){1,3}?that\s*",
@@ -1856,6 +1861,7 @@ pint of milk"): fetching it from there."""
 _SAY_TO = re.compile(
     r"^(?P<lead>(?:please\s+|could you\s+|can you\s+|would you\s+)*)(?P<verb>say|tell|ask)\s+"
     r"(?:to\s+)?(?P<who>(?-i:[A-Z])[\w'-]+(?:\s+(?-i:[A-Z])[\w'-]+)?|him|her|them)"
+    r"(?P<where>\s+(?:in|at)\s+(?:the|his|her|their|my|our|room)\s[^:,\"\u201c]*?)?"
     r"(?:\s*[:,]\s*(?P<msg>[\"\u201c])|\s*:\s*(?=\S))", re.IGNORECASE)
 """A message quoted after whom it is for ('Say to Grandma: "..."', 'Tell Inoue, "..."')."""
 _HEADING = re.compile(r"^(?P<label>(?-i:[A-Z])[\w'-]*(?:\s+[\w'-]+){0,2})\s*:\s+")
@@ -1986,8 +1992,9 @@ def _said_to(plain: str) -> str:
     if said_to is None:
         return plain
     asks = "ask" if said_to["verb"].lower() == "ask" else "tell"
+    whom = f"{said_to['who']}{said_to['where']} that" if said_to["where"] else said_to["who"]
     if said_to["msg"]:
-        return f"{said_to['lead']}{asks} {said_to['who']} {plain[said_to.start('msg'):]}"
+        return f"{said_to['lead']}{asks} {whom} {plain[said_to.start('msg'):]}"
     end = re.search(r"[.!?](?:\s|$)", plain[said_to.end():])
     cut = said_to.end() + (end.start() if end else len(plain) - said_to.end())
     rest = plain[cut:]
@@ -1995,7 +2002,7 @@ def _said_to(plain: str) -> str:
     if after is not None and _SAY_TO.match(rest[after.end():]):
         rest = rest[:after.end()] + _said_to(rest[after.end():])
     message = mask_quotes(f'"{plain[said_to.end():cut].strip()}"') + rest
-    return f"{said_to['lead']}{asks} {said_to['who']} {message}"
+    return f"{said_to['lead']}{asks} {whom} {message}"
 
 
 def _read(instruction: str, kinds: Kinds | None) -> Reading:
@@ -2018,6 +2025,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     signed = _without_sign_off(instruction)
     reading.changed |= signed != instruction
     plain = _said_to(_disfluent(_SPOKEN.sub(_spoken, signed)).strip())
+    for nearest in _WHICHEVER_NEAR.finditer(plain):
+        said = re.split(r"[.!?;]", plain[: nearest.start()])[-1]
+        if re.search(r"\band\b", said, re.I) and not re.search(r"\bor\b", said, re.I):
+            reading.unclear.append(nearest.group(0))  # "the fridge and the pantry, whichever
+            # is closer": both would be visited ("the kitchen, whichever is closest" is one)
     if _WHICH_ONE.search(plain) or _THE_ONE_BESIDE.search(plain):
         folded = _which_one(plain, kinds)
         reading.changed |= folded != plain
@@ -2451,6 +2463,13 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.not_done.append(NotDone(text, _LATER_REASON))
             reading.changed = True
             continue
+        if when is not None and when.start() > 0 and re.match(
+                r"[,\s]+(?:before|by|no later than)\s", when.group(0), re.IGNORECASE) and \
+                (verb_of(text) or ("tell",))[0] not in {"tell", "say", "ask", "remind"}:
+            text = text[: when.start()].strip(" ,")  # "bring it to my desk before 12": done now
+            # it is done before then
+            reading.changed = True
+            when = None
         if when is not None and verb_of(text[when.end():] if when.start() == 0 else text):
             # "at 3 pm bring her a green tea": done now it would be another errand than asked
             reading.not_done.append(NotDone(text, _LATER_REASON))

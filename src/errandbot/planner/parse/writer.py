@@ -574,6 +574,10 @@ class Writer:
                 not _DEFINITE.match(thing) else None
             if shop is not None and self.sent_elsewhere(shop):
                 shop = None  # "go to the toilet, bring me a roll of toilet paper": not bought
+            if shop is not None and self.state.here is not None and \
+                    self.is_store(self.state.here) and self.state.steps and \
+                    self.state.steps[-1].startswith(self.verb("open").verb):
+                shop = None  # "go to the fridge, open it, take out the butter": from there
             if shop is not None:  # "an Americano for me": bought at the one cafe that sells it
                 self.go(shop)
                 self.emit(f"{self.verb('buy').verb} {self.named(thing)}")
