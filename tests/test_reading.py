@@ -3772,3 +3772,61 @@ def test_how_not_to_go_and_words_said_are_kept_apart(planner: Planner, home: Pla
     assert [d.text for d in plan.not_done] == ["tell me answer"]
     assert _said(_skills(home, "Tell Ken in his room: no video games until homework is done")) \
         == ["no video games until homework is done"]
+
+
+def test_him_after_her_for_the_same_person_is_refused(planner: Planner) -> None:
+    """From a second reader leaning on references: "Go to Kurotobi. Tell her Nakanishi will be
+    late. Then tell him that she is waiting." told Kurotobi "you are waiting"."""
+    with pytest.raises(PlanError, match="tell him"):
+        planner.plan("Go to Kurotobi. Tell her Nakanishi will be late. Then tell him that she "
+                     "is waiting.")
+
+
+def test_a_source_said_for_them_all_is_each_one_s(planner: Planner) -> None:
+    """"Inaba wants a coffee and Inoue wants a tea. Bring them from the 3F kitchen." took the
+    tea from the 7F fridge."""
+    skills = _skills(planner, "Inaba wants a coffee and Inoue wants a tea. Bring them from the "
+                              "3F kitchen.")
+    assert [s for s in skills if s.startswith("go_to:/eng2/3f/small")] == [
+        "go_to:/eng2/3f/small-kitchen"] * 2
+
+
+def test_family_words_said_low_are_each_told(home: Planner) -> None:
+    """From a second reader as a young child: "tell mummy and daddy that I'm going to bed" told
+    Mum "and daddy that I'm going to bed"; "give daddy his coffee" looked for "daddy his
+    coffee"."""
+    skills = _skills(home, "tell mummy and daddy that I'm going to bed")
+    assert [s for s in skills if s.startswith("find_person")] == [
+        "find_person:Mum", "find_person:daddy"]
+    with pytest.raises(PlanError):
+        home.plan("give daddy his coffee from the counter")
+
+
+def test_several_or_a_part_of_things_is_refused(home: Planner) -> None:
+    """From a second reader ordering quantities: "every cup", "half of the cookies", "that many
+    juices" and "a coffee for everyone" moved or bought one."""
+    for text in ("bring every cup from the coffee table to the sink",
+                 "take half of the cookies to Ken's room",
+                 "count the people in the living room and bring that many juices",
+                 "buy a coffee at the cafe for everyone"):
+        with pytest.raises(PlanError):
+            home.plan(text)
+
+
+def test_a_formal_request_and_why_the_hearer_is_away(planner: Planner, home: Planner) -> None:
+    """From a second reader as a concierge: "I was wondering whether you might tell Ken ... and
+    then go to the dock" only went to the dock; "..., since he is out" and "Since Kurotobi has
+    gone home, ..." handed the parcel to someone away; "tell Nakanishi the number" after a count
+    said "the number"."""
+    assert _skills(home, "I was wondering whether you might tell Ken that dinner is ready and "
+                         "then go to the dock.")[:3] == [
+        "go_to:/home/2f/ken-room", "find_person:Ken", "say:dinner is ready"]
+    assert _skills(planner, "Kindly take the parcel from my desk to Nakanishi's desk, since he "
+                            "is out.")[-2:] == ["go_to:/eng2/7f/room73B1-nakanishi", "place:"]
+    assert _skills(planner, "Since Kurotobi has gone home, kindly take the parcel from the "
+                            "counter to Kurotobi's desk.")[-1] == "place:"
+    assert _skills(planner, "Please count the bottles in the fridge and tell Nakanishi the "
+                            "number.")[-2:] == ["find_person:Nakanishi", "say:how many there are"]
+    with pytest.raises(PlanError):
+        home.plan("I was hoping perhaps you might tell Ken that dinner is ready and then go to "
+                  "the dock.")

@@ -53,8 +53,11 @@ _TOLD_AT = re.compile(
     r"(?P<how>that|to|whether|if|what|when|where|why|how|who|which)\s+(?P<msg>\S.*)$",
     re.IGNORECASE)
 """Whom to tell, said with where they are ("Mum in the garden that ...")."""
-_ONE_HEARER = (r"(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?|Miss)\s+)?[A-Z][\w'-]*"
-               r"(?:\s+(?!I\b|I'|It\b|It'|He\b|He'|She\b|She'|They\b|We\b)[A-Z][\w'-]*)?")
+_KIN = "|".join(sorted({w for k, v in lexicon.KIN_NAMES.items() for w in (k, *v)}, key=len,
+                      reverse=True))
+_ONE_HEARER = (r"(?:(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?|Miss)\s+)?[A-Z][\w'-]*"
+               r"(?:\s+(?!I\b|I'|It\b|It'|He\b|He'|She\b|She'|They\b|We\b)[A-Z][\w'-]*)?"
+               rf"|(?i:{_KIN})\b)")  # "tell mummy and daddy that ...": a family word, said low
 _DESCRIBED_AT = (r"(?:the|a|an)\s+[a-z][\w'-]*\s+(?:waiting|standing|sitting|who is|who's)\s+"
                  r"(?:by|at|in|near|outside|next to)\s+")
 """A person told of by where they are ("the man waiting by the 1F elevator hall")."""
@@ -130,6 +133,10 @@ def clause_steps(w: Writer, text: str) -> None:
 
 def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     """bring / take / deliver: get the thing (unless held), then hand it over or put it down."""
+    if re.match(r"^(?!(?:the|a|an|some|my|your|our|me|us|him|her|them|it)\b)(?-i:[a-z])[\w'-]*\s+"
+                r"(?:his|her|their)\s+\S", rest, re.IGNORECASE):
+        raise Unparsed("whom to give it to, said as no one the rules know")  # "give daddy his
+        # coffee": daddy, not a thing called "daddy his coffee"
     at_shop = re.search(r"\s+for\s+(?P<who>[^,]+?)\s+at\s+(?P<shop>(?:the\s+)?[\w' -]+?)\s*$",
                         rest, re.IGNORECASE)
     given_at = re.match(r"^(?P<who>(?-i:[A-Z])[\w'-]+|him|her|them)\s+(?P<thing>(?:a|an|the|"
@@ -809,6 +816,16 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
             r"(?:me|us)\s+(?:the\s+(?:number|count|total|result|answer)|how many"
             r"(?:\s+there\s+(?:are|were))?|what you counted)[.!]?", rest.strip(), re.IGNORECASE):
         w.report("what you found")  # "count the people in 73A3 and tell me the number"
+        return
+    counted_for = re.fullmatch(
+        r"(?P<who>(?!(?:me|us)\b)\S+(?:\s+(?-i:[A-Z])\S+)?)\s+(?:the\s+(?:number|count|total|result)|"
+        r"how many(?:\s+there\s+(?:are|were))?|what you counted)[.!]?", rest.strip(),
+        re.IGNORECASE) if counted and verb.lower() == "tell" else None
+    if counted_for is not None and _hearer(w, counted_for["who"]):
+        # "count the bottles in the fridge and tell Nakanishi the number": the count, to him
+        w.state.person_here = False
+        w.find_person(counted_for["who"])
+        w.emit(f"{w.verb('say').verb} how many there are")
         return
     if verb.lower() == "say" and re.match(r"that\s+(?:the|a|an|it|he|she|they|we|i|you|"
                                           r"(?-i:[A-Z]))", rest, re.IGNORECASE):
@@ -1531,6 +1548,9 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
         w.state.pending = True
     if re.search(_TO_ME, rest, re.IGNORECASE):
         w.state.pending = True  # "buy @food@ for me"
+    if re.search(r"\bfor\s+(?:everyone|everybody|all of (?:us|them|you)|us all|each of|each\b|"
+                 r"the (?:whole|entire)\b)", rest, re.IGNORECASE):
+        raise Unparsed("one thing bought for several people")  # "a coffee for everyone"
     for_whom = re.match(r"^(?P<thing>.+?)\s+for\s+(?P<who>(?-i:[A-Z])[\w'-]+|my \w+|the \w+)$",
                         head, re.IGNORECASE)
     recipient = None

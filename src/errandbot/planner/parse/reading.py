@@ -230,9 +230,10 @@ _NOW_THERE = re.compile(
     r"(?P<place>.+?)(?:\s+(?:now|right now|at the moment))?$", re.IGNORECASE)
 """Where a person named before is now ("..., but she's in the study now")."""
 _ABSENT = re.compile(
-    r"^(?:he|she|they|(?-i:[A-Z])[\w-]+)(?:'s|\s+is|\s+are|'re)\s+(?:not\s+(?:there|in|here|around|"
-    r"at\s+(?:his|her|their)\s+desk)|out|away)(?:\s+(?:today|now|right now|this week|at the "
-    r"moment))?(?:,?\s*(?:so\s+)?(?:just\s+)?(?P<leave>leave it"
+    r"^(?P<why>(?:since|as|because)\s+)?(?P<who>he|she|they|(?-i:[A-Z])[\w-]+)(?:'s|\s+is|\s+are|'re|"
+    r"\s+has|\s+have)\s+(?:not\s+(?:there|in|here|around|at\s+(?:his|her|their)\s+desk)|out|away|"
+    r"gone home|left)(?:\s+(?:today|now|right now|this week|at the moment|for the day|at a "
+    r"conference|on holiday))?(?:,?\s*(?:so\s+)?(?:just\s+)?(?P<leave>leave it"
     r"(?:\s+there|\s+on\s+(?:the|his|her|their)\s+desk)?))?$", re.IGNORECASE)
 """Whom a thing is for is away ("she's not there, so just leave it")."""
 _BOTH_ARE = re.compile(r"^(?P<a>(?-i:[A-Z])[\w-]+) and (?P<b>(?-i:[A-Z])[\w-]+) are\s+"
@@ -2193,6 +2194,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     pending = False
     conditioned_at = -1  # the piece after a condition said alone ("if it's warm, ...")
     names: list[str] = []
+    called: dict[str, str] = {}  # whom "her" or "him" has meant so far, by name
+    away_first: str | None = None  # who was said first to be away
     source: str | None = None
     later_from = 0  # the not-done entry of a time the whole errand opened with, plus one
     pieces = _pieces(instruction)
@@ -2574,6 +2577,12 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             if then is not None:  # "Mum fancies an oat bar, take her one"
                 if then.group("src"):
                     text = f"bring {wanted} {then.group('src')} to {need.group('who')}"
+                    for k in range(i, after_where):
+                        if re.search(r"\bthem\b", follow, re.IGNORECASE) and \
+                                _THEY_NEED.match(_strip_polite(pieces[k])):
+                            # "Inaba wants a coffee and Inoue a tea, bring them from the 3F
+                            # kitchen": both from there
+                            pieces[k] = f"{pieces[k].rstrip(' .,')} {then.group('src')}"
                 del pieces[after_where]
         if re.fullmatch(r"(?:go|head|walk|run|get)\s+back", text, re.IGNORECASE) and kept and \
                 not _asks_more(pieces[i:]):
@@ -2632,13 +2641,17 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             leave_next = i < len(pieces) and re.fullmatch(
                 r"(?:so\s+)?(?:just\s+)?leave it(?:\s+there|\s+on\s+(?:the|his|her|their)\s+desk)?"
                 r"[.!]?", pieces[i].strip(), re.IGNORECASE)
-            if absent["leave"] or leave_next:  # "bring a Boss to Inaba's desk, she's not
+            if absent["leave"] or leave_next or absent["why"]:  # "... to Inaba's desk, she's not
                 if leave_next:  # there so just leave it": put down there, not handed over
                     del pieces[i]
                 pieces.insert(i, "leave it there")
                 reading.changed = True
             else:
                 reading.unclear.append(text)  # handed to someone said to be away?
+            continue
+        if absent is not None and absent["why"] and not kept and i < len(pieces):
+            away_first = absent["who"]  # "Since Kurotobi has gone home, take the parcel to
+            reading.changed = True  # Kurotobi's desk": put down there, not handed over
             continue
         both = _BOTH_ARE.match(text)
         if both is not None and kept == [] and i < len(pieces):
@@ -2698,6 +2711,10 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 and not (kept and lexicon.NEGATION.match(text)) and \
                 not _WANT_THING.match(text) and not _starts_account(text):
             reading.changed = True  # "Morning!", "he's at his desk": nothing asked
+            request_said = re.search(r"\byou\s+(?:might|could|would|can|will)\s+(?:please\s+|"
+                                     r"kindly\s+)?(?P<rest>\S.*)$", text, re.IGNORECASE)
+            if request_said is not None and verb_of(request_said["rest"]) is not None:
+                reading.unclear.append(original)  # a request said in a way not read as one
             continue
 
         if kept and re.match(r"ask\s", kept[-1], re.IGNORECASE) and (
@@ -3255,6 +3272,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 (m.group("name") or m.group("name2")) != meant
                 for k in kept for m in _NAMED.finditer(k)):
             # "water Mum's tomatoes and tell her ...": her is Mum (and only if no one else fits)
+            said = pronoun["pronoun"].lower()
+            if said in {"him", "her"} and called.setdefault(meant, said) != said:
+                # "Tell her Nakanishi will be late. Then tell him ...": not her again
+                reading.unclear.append(original)
+                continue
             lead = pronoun["verb"] if "verb" in pronoun.re.groupindex else pronoun["head"]
             text = f"{lead} {meant}{text[pronoun.end():]}"
             reading.changed = True
@@ -3275,6 +3297,10 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             kept.insert(0, text[: first_said.start()])
             reading.changed = True
             continue
+        if away_first is not None and re.search(
+                rf"\bto\s+(?:{re.escape(away_first)}(?:'s|\u2019s)|his|her|their)\s+(?:desk|room|"
+                r"place|office)\b", text, re.IGNORECASE):
+            text = re.sub(r"^(?:bring|take|carry|run)\b", "deliver", text, count=1, flags=re.I)
         kept.append(text)
     telegram = _telegram(kept, kinds, reading.instruction)
     if telegram is not None:

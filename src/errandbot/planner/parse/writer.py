@@ -324,7 +324,7 @@ _NOT_IN_A_NAME = frozenset({"it", "them", "him", "you", "me", "us", "i", "we", "
                             "would", "should", "both", "each", "either", "only", "except",
                             "else", "whichever", "whatever", "everyone", "everybody", "anyone",
                             "nothing", "though", "usual", "frm", "instead", "not", "there",
-                            "here"})
+                            "here", "every", "half", "many", "most", "enough"})
 """Words no name of a thing has outside a phrase like "for her" ("the juice first and her
 the cola", "the parcel and do the greeting bit")."""
 _POSSESSIVE = frozenset({"her", "his", "their", "my", "your", "our"})
