@@ -3830,3 +3830,16 @@ def test_a_formal_request_and_why_the_hearer_is_away(planner: Planner, home: Pla
     with pytest.raises(PlanError):
         home.plan("I was hoping perhaps you might tell Ken that dinner is ready and then go to "
                   "the dock.")
+
+
+def test_a_thing_of_a_kind_brought_in_a_room_is_brought_there(home: Planner) -> None:
+    """From second readers as a child and a concierge: "bring me a cup of milk in the living
+    room" and "bring Mum a cup of tea in the garden" looked for them in the room. Where the
+    kind is kept, it comes from there; where nowhere, the errand is refused; "the book in the
+    living room" is there."""
+    assert _skills(home, "bring me a cup of milk in the living room") == [
+        "go_to:/home/1f/fridge", "find:cup of milk", "pick:cup of milk",
+        "go_to:/home/1f/living-room", "pass:"]
+    with pytest.raises(PlanError):
+        home.plan("Would you kindly bring Mum a cup of tea in the garden?")
+    assert _skills(home, "bring me the book in the living room")[0] == "go_to:/home/1f/living-room"

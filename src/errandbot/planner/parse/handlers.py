@@ -637,6 +637,20 @@ def _pick_and_pass(w: Writer, c: Clause, concept: str, verb: str, head: str, src
         w.state.person_here = False
         w.hand(given_to, dest.text)
         return
+    if (given_to is not None or to_me) and src is None and dest is not None and \
+            dest.prep in {"in", "at", "on"} and w.state.holding != thing and \
+            re.match(r"(?:a|an|some)\s", head, re.IGNORECASE) and not w.is_store(dest.text) and \
+            not w.is_shop(dest.text) and \
+            lexicon.kind_of(thing) is not None:
+        if to_me and w.stocked(thing) is not None:
+            # "bring me a cup of milk in the living room": from the fridge, to me there
+            w.pick(thing, None)
+            w.go(dest.text)
+            w.emit(w.verb("pass").verb)
+            w.let_go()
+            return
+        raise Unparsed("where to get it, or where the one it is for is")  # "bring Mum a cup
+        # of tea in the garden": no tea is kept there
     if src is None and dest is not None and dest.prep not in {"to", "into", "onto"} and \
             w.state.holding != thing \
             and not for_someone:  # "to the person at the TV desk": where they are, not it
