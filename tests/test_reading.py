@@ -3843,3 +3843,41 @@ def test_a_thing_of_a_kind_brought_in_a_room_is_brought_there(home: Planner) -> 
     with pytest.raises(PlanError):
         home.plan("Would you kindly bring Mum a cup of tea in the garden?")
     assert _skills(home, "bring me the book in the living room")[0] == "go_to:/home/1f/living-room"
+
+
+def test_chat_app_typing_is_read_as_the_errand(planner: Planner, home: Planner) -> None:
+    """From a second reader pasting from chat apps: emoji were looked for ("Kurotobi 👋") or
+    said; a message in capitals kept "TO"; "1 tell Inaba hi 2 go to the base" said "hi to go to
+    the base"; "-Ken" after "Thx!" was part of the coke."""
+    assert _skills(planner, "say hello to Kurotobi 👋")[1] == "find_person:Kurotobi"
+    assert _said(_skills(home, "tell Grandma I love her ❤️")) == [
+        'a message from the person who sent me: "I love you"']
+    assert _said(_skills(home, "TELL KEN TO TURN OFF THE TV!!!")) == ["please turn off the tv"]
+    assert _skills(planner, "1 tell Inaba hi 2 go to the base")[-2:] == [
+        "say:hi", "go_to:/eng2/7f/room73B2-base"]
+    assert _said(_skills(planner, "1. tell Inoue the meeting is at 3 2. go to the base")) == [
+        "the meeting is at 3"]
+    assert _skills(planner, "go to the fridge and grab a coke. Thx! -Ken")[1] == "find:coke"
+
+
+def test_what_a_check_is_for_is_kept(home: Planner, planner: Planner) -> None:
+    """From a second reader on the night shift: "check the light is off" looked at "light is";
+    "check 73A1, then 73A2" looked at both from 73A1; "the front door and the back door are
+    both locked" looked at the front door; "don't go in if he is asleep" was dropped; "wait at
+    the lab door and greet anyone" greeted wherever the robot was; "tell the guard whether it is
+    empty" and "tell Inaba the time" said those words."""
+    assert _skills(home, "go to the bathroom and check the light is off")[-1] == \
+        "observe:light is off"
+    assert _skills(home, "check the light in the bathroom is off and tell me")[1] == \
+        "observe:light is off"
+    for text in ("first check 73A1, then 73A2, then come back and tell me what you saw",
+                 "tell Inaba the time"):
+        with pytest.raises(PlanError):
+            planner.plan(text)
+    with pytest.raises(PlanError):
+        home.plan("check the front door and the back door are both locked")
+    plan = home.plan("take the parcel from the hallway to Ken's room but don't go in if he is "
+                     "asleep")
+    assert [d.text for d in plan.not_done] == ["don't go in if he is asleep"]
+    assert _skills(planner, "wait at the lab door and greet anyone who comes in")[0] == \
+        "go_to:/eng2/7f/room73B2-door-front"

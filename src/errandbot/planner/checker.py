@@ -26,7 +26,7 @@ from errandbot.places import AmbiguousPlaceError, Place, PlaceMap, UnknownPlaceE
 from errandbot.planner.base import ActionSpec, NotDone, PlanBackend, PlanRequest
 from errandbot.planner.parse.clauses import norm, split, verb_of
 from errandbot.planner.parse.reading import read
-from errandbot.planner.parse.typos import fix_typos, vocabulary
+from errandbot.planner.parse.typos import as_typed, fix_typos, vocabulary
 from errandbot.script import Call, TaskScript
 from errandbot.skills import SkillLibrary
 from errandbot.template import USER, Template, checked_instruction, is_variable, variables_in
@@ -218,7 +218,7 @@ class Planner:
         template = Template.parse(instruction)
         known, nouns = self._vocabulary()
         reading = read(self._described_places(self._named_people(
-            fix_typos(instruction, known, nouns))), self._kind)
+            fix_typos(as_typed(instruction), known, nouns))), self._kind)
         if reading.unclear:
             said = "; ".join(repr(u) for u in reading.unclear)
             raise PlanError(f"cannot tell what {said} changes in the errand: say the errand "

@@ -806,6 +806,10 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     """tell me what is ..., tell me the pose of ..., say X to someone, say X."""
     if rest.strip().lower() in {"me", "us", "me about it", "me so"}:
         raise Unparsed("'tell me' with nothing to tell")  # never "Say me"
+    if verb.lower() == "tell" and re.fullmatch(
+            r"\S+(?:\s+(?-i:[A-Z])\S+)?\s+(?:the|what)\s+(?:time|date|day|weather)(?:\s+it\s+is)?[.!]?",
+            rest, re.I):
+        raise Unparsed("a fact the robot would have to find out")  # "tell Inaba the time"
     if verb.lower() == "ask" and re.search(r"\b(?:a|one|some|a few|another|a couple of)\s+"
                                            r"(?:quick\s+|small\s+)?(?:questions?|things?)[.!]?$",
                                            rest, re.I):
@@ -1050,6 +1054,12 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 message = f"please {_to_hearer(message, people)}"
             elif not how and re.match(r"not to\s", message, re.IGNORECASE):
                 message = f"please don't {_to_hearer(message[7:], people)}"  # "not to come"
+            elif how in {"whether", "if"} and verb.lower() == "tell":
+                looked = w.state.steps and w.state.steps[-1].startswith(w.verb("observe").verb)
+                if not looked:
+                    raise Unparsed("told whether, with nothing looked at")
+                message = "what you found"  # "check 73A3 and tell the guard whether it is
+                # empty": what the look found, told to the guard
             elif how in {"whether", "if"}:
                 message = _as_question(message, people) or (
                     _reported(f"{how} {message}", people) if verb.lower() == "ask"
@@ -1442,6 +1452,18 @@ def _observe(w: Writer, c: Clause, verb: str, rest: str) -> None:
         head = f"{head} {where.prep} {where.text}".replace("  ", " ")  # who is at the TV
     if not head:
         raise Unparsed("nothing to observe")
+    if re.search(r"\band\b", head, re.IGNORECASE) and len(c.spans) >= 2:
+        raise Unparsed("a look at two places")  # "check 73A1, then 73A2": the robot looked at
+        # both from the first
+    state = re.search(rf"{re.escape(head)}\s+(?P<state>off|on)\b", rest, re.IGNORECASE) if \
+        re.search(r"\b(?:is|are|was|switched|turned)$", head, re.IGNORECASE) else None
+    if state is not None:  # "check the light is off": off is what to see, not a particle
+        head = f"{head} {state['state']}"
+    said_after = re.search(r"\b(?P<be>is|are)\s+(?P<st>(?:switched\s+|turned\s+)?(?:off|on|open|"
+                           r"closed|shut|locked|unlocked|empty|full))[.!?]?$", rest, re.I)
+    if said_after is not None and not re.search(r"\b(?:is|are)\b", head, re.IGNORECASE):
+        head = f"{head} {said_after['be']} {said_after['st']}"  # "the light in the bathroom
+        # is off": how it should be, said after where
     whose = re.fullmatch(r"(?P<name>(?-i:[A-Z])[\w-]+)(?:'s|\u2019s| is)", head)
     if whose is not None and lexicon.person_key(whose["name"]) in w.request.people:
         w.go(where.text if where else None)  # "see if Mum's in the garden": looked for there

@@ -1079,6 +1079,23 @@ def _for_someone(clause: str, who: str) -> str:
     return f"{clause} for {who}"
 
 
+def _numbered_steps(text: str) -> str:
+    """A numbered list typed on one line ("1. tell Ken dinner is ready 2. go to the dock", "1
+    tell Inaba hi 2 go to the base"): each number before a verb starts the next step."""
+    if re.match(r"^1[.)]?\s+\S", text) is None:
+        return text
+    words = text.split()
+    out: list[str] = []
+    for k, word in enumerate(words):
+        if re.fullmatch(r"\d{1,2}[.)]?", word) and \
+                verb_of(_strip_polite(" ".join(words[k + 1:]))) is not None:
+            if out:
+                out[-1] = out[-1].rstrip(".,;") + ";"
+            continue
+        out.append(word)
+    return " ".join(out)
+
+
 def _instead_said_first(body: str) -> str:
     """A comma after what not to do, said before the command ("instead of going to the cafe
     go to the shop"), so the command is a piece of its own and not dropped with it."""
@@ -1314,6 +1331,8 @@ def _which_one(plain: str, kinds: Kinds | None) -> str:
 def _without_sign_off(text: str) -> str:
     """``text`` without its sentences that only thank the robot ("... has arrived? Many
     thanks."); the courtesy would otherwise end a message or the name of a thing."""
+    text = re.sub(r"(?<=[.!?,])\s*(?:-|--|~|\u2013|\u2014)\s*(?-i:[A-Z])[\w'-]*\.?\s*$", "",
+                  text.strip())  # "... grab a coke. Thx! -Ken": a signature
     sentences = re.split(r"(?<=[.!?])\s+", text.strip())
     kept = [s for s in sentences if not lexicon.SIGN_OFF.fullmatch(s.strip().rstrip(".!?").strip())]
     return " ".join(kept) if kept and len(kept) < len(sentences) else text
@@ -2138,6 +2157,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                    r"(?:there|here)\s+(?=(?:to|not to|that|if|whether|what|when|where|how)\b)",
                    r"\g<v> \g<who> ", plain, flags=re.IGNORECASE)  # "ask the visitor there to
     # wait": there is where the robot is, not a word of what it says
+    plain = _numbered_steps(plain)
     plain = _TWO_FOR_TO.sub(lambda m: f"{m['before']}to" if verb_of(m["next"]) is not None or
                             m["next"].lower() in lexicon.UNCOVERED_VERBS or
                             m["next"].lower() in _DETS_AND_PRONOUNS or m["next"][:1].isupper()
@@ -2713,8 +2733,13 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.changed = True  # "Morning!", "he's at his desk": nothing asked
             request_said = re.search(r"\byou\s+(?:might|could|would|can|will)\s+(?:please\s+|"
                                      r"kindly\s+)?(?P<rest>\S.*)$", text, re.IGNORECASE)
-            if request_said is not None and verb_of(request_said["rest"]) is not None:
-                reading.unclear.append(original)  # a request said in a way not read as one
+            if request_said is not None and verb_of(request_said["rest"]) is not None or \
+                    kept and (verb_of(kept[-1]) or ("",))[0] == "observe" and \
+                    re.search(r"\b(?:are|is)\s+(?:both\s+|all\s+)?(?:off|on|open|closed|shut|locked|"
+                              r"unlocked|empty|full)\b", text, re.IGNORECASE):
+                # a request said in a way not read as one; "check the front door and the back
+                # door are locked": what the look is for, of two places
+                reading.unclear.append(original)
             continue
 
         if kept and re.match(r"ask\s", kept[-1], re.IGNORECASE) and (
@@ -2859,6 +2884,14 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             continue
         if re.match(r"^not\s+(?:if|when|while|unless|in case)\b", text, re.IGNORECASE) and kept:
             # "bring the book to Kurotobi, but not if he's on the phone": a condition
+            reading.not_done.append(NotDone(text, _CONDITION_REASON))
+            reading.changed = True
+            continue
+        if kept and lexicon.NEGATION.match(text) and re.search(
+                r"\s(?:if|when|while|unless|in case)\s", text, re.IGNORECASE) and \
+                not _in_a_message(text, len(text)):
+            # "..., but don't go in if he is asleep": what not to do on a condition the robot
+            # cannot check; said, not dropped as a step taken back
             reading.not_done.append(NotDone(text, _CONDITION_REASON))
             reading.changed = True
             continue
@@ -3246,6 +3279,15 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.not_done.append(NotDone(f"wait for {awaited['who']}",
                                             "the robot looks for them once; it cannot wait"))
             text = f"meet {awaited['who']} {awaited['where']}"
+        wait_at = re.match(r"^(?:wait|stand|stay)\s+(?:at|in|by|outside|near|next to)\s+"
+                           r"(?P<place>.+)$", text, re.IGNORECASE)
+        if wait_at is not None and i < len(pieces) and kinds is not None and \
+                kinds(wait_at["place"]) == "place":
+            # "wait at the lab door and greet anyone who comes in": there, without the wait
+            reading.not_done.append(NotDone(text, f"the robot has no skill to "
+                                                  f"{text.split()[0].lower()}"))
+            text = f"go to {wait_at['place']}"
+            reading.changed = True
         verb = _uncovered(text)
         if verb is not None:
             reading.not_done.append(

@@ -23,6 +23,7 @@ import gzip
 import json
 import os
 import re
+import unicodedata
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -99,6 +100,19 @@ def _english_words() -> frozenset[str]:
     except OSError:
         pass  # a read-only cache: parse the list each time
     return words
+
+
+def as_typed(text: str) -> str:
+    """``text`` without what a chat app adds and no errand needs: emoji and other pictographs
+    ("say hi to Inoue 😀" is not said to "Inoue 😀"), and capitals held down for a whole
+    message ("TELL KEN TO TURN OFF THE TV", read as written low)."""
+    text = "".join(" " if unicodedata.category(c) in {"So", "Sk", "Cs"} else c for c in text
+                   if c not in "\ufe0f\u200d")
+    text = re.sub(r"[ \t]{2,}", " ", text).strip()
+    letters = [c for c in text if c.isalpha()]
+    if len(letters) >= 6 and not any(c.islower() for c in letters):
+        text = text.lower()
+    return text
 
 
 def fix_typos(text: str, known: frozenset[str], nouns: frozenset[str] = frozenset()) -> str:
