@@ -2723,6 +2723,13 @@ def test_the_door_where_the_robot_went_is_that_room_s_door(planner: Planner,
         "go_to:/eng2/7f/room73B2-door-front", "close:the door"]
 
 
+def _all_refused(planner: Planner, *texts: str) -> None:
+    """Each of ``texts`` is refused, none planned."""
+    for text in texts:
+        with pytest.raises(PlanError):
+            planner.plan(text)
+
+
 def _said(plan_calls: list[str]) -> list[str]:
     return [c.split(":", 1)[1] for c in plan_calls if c.startswith("say:")]
 
@@ -3762,12 +3769,10 @@ def test_how_not_to_go_and_words_said_are_kept_apart(planner: Planner, home: Pla
     said the description."""
     plan = planner.plan("Go to 73A3 but not through the other door.")
     assert [d.text for d in plan.not_done] == ["not through the other door"]
-    for text in ("how many chairs are in the middle of the lab, you count",
+    _all_refused(planner, "how many chairs are in the middle of the lab, you count",
                  "Tell Kurotobi his lunch is in the 73B2 fridge, and don't eat it yourself",
                  "visit Inoue's desk and then Inaba's desk, say hi at each",
-                 "tell Inaba the biggest snack on table"):
-        with pytest.raises(PlanError):
-            planner.plan(text)
+                 "tell Inaba the biggest snack on table")
     plan = planner.plan("ask Nakanishi what time the meeting, come back and tell me answer")
     assert [d.text for d in plan.not_done] == ["tell me answer"]
     assert _said(_skills(home, "Tell Ken in his room: no video games until homework is done")) \
@@ -3805,12 +3810,10 @@ def test_family_words_said_low_are_each_told(home: Planner) -> None:
 def test_several_or_a_part_of_things_is_refused(home: Planner) -> None:
     """From a second reader ordering quantities: "every cup", "half of the cookies", "that many
     juices" and "a coffee for everyone" moved or bought one."""
-    for text in ("bring every cup from the coffee table to the sink",
+    _all_refused(home, "bring every cup from the coffee table to the sink",
                  "take half of the cookies to Ken's room",
                  "count the people in the living room and bring that many juices",
-                 "buy a coffee at the cafe for everyone"):
-        with pytest.raises(PlanError):
-            home.plan(text)
+                 "buy a coffee at the cafe for everyone")
 
 
 def test_a_formal_request_and_why_the_hearer_is_away(planner: Planner, home: Planner) -> None:
