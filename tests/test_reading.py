@@ -3856,6 +3856,7 @@ def test_chat_app_typing_is_read_as_the_errand(planner: Planner, home: Planner) 
     assert _said(_skills(home, "tell Grandma I love her ❤️")) == [
         'a message from the person who sent me: "I love you"']
     assert _said(_skills(home, "TELL KEN TO TURN OFF THE TV!!!")) == ["please turn off the tv"]
+    assert _skills(planner, "BRING ME @DRINK@ FROM THE FRIDGE")[1] == "pick:@DRINK@"
     assert _skills(planner, "1 tell Inaba hi 2 go to the base")[-2:] == [
         "say:hi", "go_to:/eng2/7f/room73B2-base"]
     assert _said(_skills(planner, "1. tell Inoue the meeting is at 3 2. go to the base")) == [

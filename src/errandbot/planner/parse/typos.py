@@ -111,7 +111,10 @@ def as_typed(text: str) -> str:
     text = re.sub(r"[ \t]{2,}", " ", text).strip()
     letters = [c for c in text if c.isalpha()]
     if len(letters) >= 6 and not any(c.islower() for c in letters):
-        text = text.lower()
+        # each @VARIABLE@ as written: the template names it so
+        text = re.sub(r"@[^@\s]+@|[^@]+|@", lambda m: m.group(0) if len(m.group(0)) > 1 and
+                      m.group(0).startswith("@") and m.group(0).endswith("@")
+                      else m.group(0).lower(), text)
     return text
 
 
