@@ -1079,6 +1079,12 @@ def _for_someone(clause: str, who: str) -> str:
     return f"{clause} for {who}"
 
 
+def _put_down_there(clause: str) -> str:
+    """``clause`` delivering its thing to the place it names, put down there rather than
+    handed to whoever the place belongs to ("bring it to Nakanishi's desk": he is out)."""
+    return re.sub(r"^(?:bring|take|carry|run)\b", "deliver", clause, count=1, flags=re.IGNORECASE)
+
+
 def _numbered_steps(text: str) -> str:
     """A numbered list typed on one line ("1. tell Ken dinner is ready 2. go to the dock", "1
     tell Inaba hi 2 go to the base"): each number before a verb starts the next step."""
@@ -2324,17 +2330,17 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             kept[-1] = f"{kept[-1]} for {is_it.group('thing')}"  # "... : are my glasses there?"
             reading.changed = True
             continue
-        if kept and re.fullmatch(r"(?:leave|put|drop|set|pop) (?:it|them)(?: down)? there", text,
-                                 re.IGNORECASE) and (verb_of(kept[-1]) or ("",))[0] == "go":
+        left_there = bool(kept) and re.fullmatch(
+            r"(?:leave|put|drop|set|pop) (?:it|them)(?: down)? there", text,
+            re.IGNORECASE) is not None
+        if left_there and (verb_of(kept[-1]) or ("",))[0] == "go":
             text = f"{text.split()[0]} {text.split()[1]} down"  # "go to the kitchen and put it
             # there": where the robot went
-        if kept and re.fullmatch(r"(?:leave|put|drop|set|pop) (?:it|them)(?: down)? there", text,
-                                 re.IGNORECASE) and re.search(r"\bto\s", kept[-1]) and \
+        elif left_there and re.search(r"\bto\s", kept[-1]) and \
                 re.match(r"^(?:bring|take|carry|run)\b", kept[-1], re.IGNORECASE):
             # "bring @drink@ to Nakanishi's desk and leave it there": put down there, not
             # handed to Nakanishi
-            kept[-1] = re.sub(r"^(?:bring|take|carry|run)\b", "deliver", kept[-1], count=1,
-                              flags=re.IGNORECASE)
+            kept[-1] = _put_down_there(kept[-1])
             reading.changed = True
             continue
         left_with = re.fullmatch(r"(?:leave|give|hand) (?:it|them)(?: over)? (?:with|to) "
@@ -3342,7 +3348,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         if away_first is not None and re.search(
                 rf"\bto\s+(?:{re.escape(away_first)}(?:'s|\u2019s)|his|her|their)\s+(?:desk|room|"
                 r"place|office)\b", text, re.IGNORECASE):
-            text = re.sub(r"^(?:bring|take|carry|run)\b", "deliver", text, count=1, flags=re.I)
+            text = _put_down_there(text)
         kept.append(text)
     telegram = _telegram(kept, kinds, reading.instruction)
     if telegram is not None:
