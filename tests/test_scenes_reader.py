@@ -8,8 +8,8 @@ from PIL import Image
 
 from errandbot.robot.scenes import render_blank, render_fridge, render_menu
 from errandbot.vision.base import NOTHING_READ, TextBox, VisionAnswer
-from errandbot.vision.layout import clean_name, find_prices, normalize_price
-from errandbot.vision.reader import ReaderVision, group_entries, wants_prices
+from errandbot.vision.layout import clean_name, find_prices, normalize_price, segments
+from errandbot.vision.reader import ReaderVision, group_entries, merge_looks, wants_prices
 
 MENU = [
     {"item": "Chili Chicken", "price": "¥580", "description": "Spicy grilled chicken"},
@@ -244,6 +244,44 @@ def test_a_tilted_price_goes_to_the_name_not_to_the_description_under_it() -> No
         ("Oreo", "¥580", "sugar free"), ("Almond Crunch", "¥1020", None),
         ("Cheese Crackers", "¥270", "hot or cold"),
     ]
+
+
+def test_a_closer_look_replaces_only_the_lines_it_reads_again() -> None:
+    """A two-line label on a tilted fridge door (lines as read in a benchmark scene): the closer
+    look reads "Seaweed470円" again but not "Snack" under it, whose upright box the tilted
+    line's box covers by more than half. "Snack" is another reading, so it stays, and the
+    label is whole; a line the closer look reads again is replaced."""
+    first = [
+        _quad("Seaweed470円", 0.9999, ((531, 238), (729, 250), (726, 291), (529, 279))),
+        _quad("Snack", 0.9986, ((532, 267), (618, 270), (616, 304), (530, 301))),
+        _quad("Butter 488円", 0.85, ((731, 549), (926, 563), (923, 604), (728, 590))),
+        _quad("Cookies", 0.9999, ((732, 579), (843, 584), (842, 617), (730, 612))),
+    ]
+    closer = [
+        _quad("Seaweed470円", 0.9999, ((531, 239), (728, 250), (725, 290), (529, 280))),
+        _quad("Butter 488円", 0.98, ((729, 551), (927, 563), (925, 603), (726, 591))),
+    ]
+    merged = merge_looks(first, closer)
+    assert sorted((line.text, line.score) for line in merged) == [
+        ("Butter 488円", 0.98), ("Cookies", 0.9999), ("Seaweed470円", 0.9999), ("Snack", 0.9986)]
+    entries, _ = group_entries(merged)
+    assert [(e["item"], e["price"]) for e in entries] == [
+        ("Seaweed Snack", "¥470"), ("Butter Cookies", "¥488")]
+
+
+def test_a_label_does_not_stack_over_the_description_between_two_names() -> None:
+    """"Oyakodon", "with salad" under it, then "Katsu Curry" (lines as read in a benchmark
+    scene): the two names are a line and a half apart and the same size, but a label's lines
+    follow one another, and the description stands between them: two entries, not one name."""
+    lines = [
+        _quad("Oyakodon", 1.0, ((348, 539), (543, 534), (544, 585), (349, 589))),
+        _quad("with salad", 1.0, ((350, 581), (466, 578), (467, 609), (351, 613))),
+        _quad("Katsu Curry", 1.0, ((350, 614), (570, 611), (571, 653), (351, 656))),
+    ]
+    assert sorted(seg.text for seg in segments(lines)) == ["Katsu Curry", "Oyakodon", "with salad"]
+    entries, _ = group_entries(lines)
+    assert [(e["item"], e["description"]) for e in entries] == [
+        ("Oyakodon", "with salad"), ("Katsu Curry", None)]
 
 
 def test_a_wrapped_title_word_and_a_garbled_line_under_a_name() -> None:

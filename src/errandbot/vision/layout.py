@@ -460,14 +460,18 @@ def _own_prices(line: Segment, names: list[Segment], prices: list[Segment]) -> l
 def _continues(upper: Segment, lower: Segment, names: list[Segment],
                prices: list[Segment]) -> bool:
     """Whether ``lower`` is the next line of the label ``upper`` ends with: under it in its
-    column, a line height or so down, the same size, both read with confidence, both set as a
-    name, and not two rows that each carry their own price nearby (two entries of a list; one
-    large price beside both lines is one label's)."""
+    column, a line height or so down with no other line between, the same size, both read with
+    confidence, both set as a name, and not two rows that each carry their own price nearby
+    (two entries of a list; one large price beside both lines is one label's)."""
     last = upper.lines[-1]
     h = max(last.thickness, lower.thickness)
     step = line_step(last, lower)
     if not (STACK_MIN * h <= step <= STACK_STEP * h):
         return False
+    if any(other is not lower and same_column(last.box, other.box)
+           and same_column(other.box, lower.box) and 0 < line_step(last, other) < step
+           for other in names if other not in upper.lines):
+        return False  # another line between them (a description under the upper name)
     if not 0.8 <= lower.thickness / max(1.0, last.thickness) <= 1.25:
         return False
     if min(upper.score, lower.score) < STACK_SCORE:

@@ -30,6 +30,7 @@ reports.
 
 from __future__ import annotations
 
+import difflib
 import math
 import re
 import statistics
@@ -63,7 +64,7 @@ from errandbot.vision.layout import (
 )
 
 __all__ = ["NOTHING_READ", "ReaderVision", "answer_from", "answer_text", "group_entries",
-           "wants_prices"]
+           "merge_looks", "wants_prices"]
 
 SMALL_TEXT_PX = 14.0
 """Text lines lower than this, in the detector's pixels, get a second, enlarged look."""
@@ -272,14 +273,40 @@ def _thickness(line: TextBox) -> float:
     return (math.dist(tl, bl) + math.dist(tr, br)) / 2
 
 
-def _overlaps(a: Box, b: Box) -> bool:
-    """Whether two boxes overlap by at least half of the smaller one's area."""
+def _overlap(a: Box, b: Box) -> float:
+    """How much two boxes overlap, as a fraction of the smaller one's area."""
     w = min(a[2], b[2]) - max(a[0], b[0])
     h = min(a[3], b[3]) - max(a[1], b[1])
     if w <= 0 or h <= 0:
-        return False
+        return 0.0
     smaller = min((a[2] - a[0]) * (a[3] - a[1]), (b[2] - b[0]) * (b[3] - b[1]))
-    return w * h >= 0.5 * max(1, smaller)
+    return w * h / max(1, smaller)
+
+
+SAME_PLACE = 0.8
+"""Two readings whose boxes overlap this much are of one place whatever they read; between
+half and this, only when their letters are alike (``_alike``): a tilted line's upright box
+reaches over the next line of a tightly set label ("Seaweed470円" over "Snack")."""
+
+
+def _letters(text: str) -> str:
+    """The letters of ``text``, lower case (what two readings of one line share)."""
+    return "".join(ch for ch in text.lower() if ch.isalpha())
+
+
+def _alike(a: str, b: str) -> bool:
+    """Whether two readings could be of the same text: one's letters inside the other's, or
+    half of them in common (difflib ratio)."""
+    a, b = _letters(a), _letters(b)
+    if not a or not b:
+        return True
+    return a in b or b in a or difflib.SequenceMatcher(None, a, b).ratio() >= 0.5
+
+
+def _same_place(old: TextBox, new: TextBox) -> bool:
+    """Whether a closer-look line reads the place of a first-look line again."""
+    overlap = _overlap(old.box, new.box)
+    return overlap >= SAME_PLACE or (overlap >= 0.5 and _alike(old.text, new.text))
 
 
 def _at_edge(box: Box, region: Box, width: int, height: int, margin: int = 3) -> bool:
@@ -294,6 +321,15 @@ def _better(old: TextBox, new: TextBox) -> bool:
     and read as confidently (the closer look cut it short), or read more confidently."""
     return (len(old.text) > len(new.text) and old.score >= new.score - 0.02) or (
         old.score > new.score + 0.05)
+
+
+def merge_looks(first: list[TextBox], closer: list[TextBox]) -> list[TextBox]:
+    """The closer look's lines, each in place of the first-look lines it reads again, unless one
+    of those was read longer or surer (``_better``); first-look lines it did not read again stay."""
+    closer = [new for new in closer if not any(
+        _same_place(old, new) and _better(old, new) for old in first)]
+    kept = [old for old in first if not any(_same_place(old, new) for new in closer)]
+    return closer + kept
 
 
 def _warm_up_image() -> Image.Image:
@@ -474,10 +510,7 @@ class ReaderVision:
         inner = [e for e, edge in zip(region, (0, 0, width, height), strict=True) if e != edge]
         if inner:  # a crop's inner edge may cut a label: a line touching it is a part
             closer = [new for new in closer if not _at_edge(new.box, region, width, height)]
-        closer = [new for new in closer if not any(
-            _overlaps(old.box, new.box) and _better(old, new) for old in lines)]
-        kept = [old for old in lines if not any(_overlaps(old.box, new.box) for new in closer)]
-        return closer + kept
+        return merge_looks(lines, closer)
 
     def ask(self, image: Image.Image, prompt: str) -> VisionAnswer:
         """Read ``image`` and answer ``prompt`` with the items listed (prices when asked)."""
