@@ -284,6 +284,22 @@ def test_a_label_does_not_stack_over_the_description_between_two_names() -> None
         ("Oyakodon", "with salad"), ("Katsu Curry", None)]
 
 
+def test_neighbouring_labels_on_one_row_are_not_one_name() -> None:
+    """Two shelf tags side by side (lines as read in a benchmark scene): "Tuna Mayo Onigiri" in
+    small type ends two thirds of a line height before "Salmon" of the next tag begins, wider
+    than a word space, so the names stay apart and each keeps the price under it."""
+    lines = [
+        _quad("Salmon", 0.999, ((381, 656), (482, 651), (483, 685), (382, 690))),
+        _quad("Tuna Mayo Onigiri", 0.997, ((173, 669), (355, 657), (357, 688), (175, 700))),
+        _quad("Onigiri", 0.995, ((379, 680), (496, 673), (498, 711), (381, 718))),
+        _quad("¥192", 0.907, ((487, 699), (569, 695), (571, 734), (489, 738))),
+        _quad("¥430", 0.908, ((269, 710), (364, 704), (366, 749), (271, 755))),
+    ]
+    entries, _ = group_entries(lines)
+    assert [(e["item"], e["price"]) for e in entries] == [
+        ("Tuna Mayo Onigiri", "¥430"), ("Salmon Onigiri", "¥192")]
+
+
 def test_a_wrapped_title_word_and_a_garbled_line_under_a_name() -> None:
     """"Tea", wrapped under "Suntory Oolong", measures a little smaller (a short word with no
     descender) but is title case like the name: the rest of it. A line read with low

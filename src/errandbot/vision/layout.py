@@ -331,6 +331,13 @@ def _priced_apart(left: Segment, right: Segment, prices: list[Segment]) -> bool:
     return bool(under_left and under_right and under_left != under_right)
 
 
+WORD_GAP = 0.5
+"""Pieces of one name on a row stand at most this many line heights apart (box to box: a word
+space, the detector's boxes padded): pieces cut apart on dev scenes stood -0.2 to 0.05
+apart, neighbouring labels' names on one row 0.70 to 0.77 ("Tuna Mayo Onigiri" | "Salmon"),
+which the 0.8 used before joined."""
+
+
 def join_words(segs: list[Segment]) -> list[Segment]:
     """Name pieces the detector cut apart on one row ("Gummy" | "Bears") joined into one, when
     they are a word space apart (or overlap by up to a line height: the box of a price and a
@@ -344,7 +351,7 @@ def join_words(segs: list[Segment]) -> list[Segment]:
             height = min(last.height, seg.height)
             ratio = seg.height / max(1.0, last.height)
             if (
-                -1.0 * height <= gap <= 0.8 * height
+                -1.0 * height <= gap <= WORD_GAP * height
                 and 0.75 <= ratio <= 1.33
                 and seg.box[0] > last.box[0]
                 and share_row(last, seg)
