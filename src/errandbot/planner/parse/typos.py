@@ -29,6 +29,7 @@ from pathlib import Path
 
 from errandbot import lexicon
 from errandbot.planner.parse.clauses import verb_phrases
+from errandbot.template import VARIABLE, VARIABLE_PATTERN
 
 _WORD = re.compile(r"(?<![@\w'])[A-Za-z]+(?![@\w'])")
 _ALPHABET = "abcdefghijklmnopqrstuvwxyz"
@@ -112,9 +113,8 @@ def as_typed(text: str) -> str:
     letters = [c for c in text if c.isalpha()]
     if len(letters) >= 6 and not any(c.islower() for c in letters):
         # each @VARIABLE@ as written: the template names it so
-        text = re.sub(r"@[^@\s]+@|[^@]+|@", lambda m: m.group(0) if len(m.group(0)) > 1 and
-                      m.group(0).startswith("@") and m.group(0).endswith("@")
-                      else m.group(0).lower(), text)
+        text = "".join(part if VARIABLE.fullmatch(part) else part.lower()
+                       for part in re.split(f"({VARIABLE_PATTERN})", text))
     return text
 
 
