@@ -313,6 +313,10 @@ OWN_ROOM = (r"(?P<who>(?-i:[A-Z])[\w-]+)(?:'s|\u2019s)\s+"
             r"(?:room|bedroom|study|office|desk|place|seat)")
 """Someone's own room or desk ("Ken's room"): a thing brought there is brought to them."""
 
+STATES = r"off|on|open|closed|shut|locked|unlocked|empty|full"
+"""How a thing looked at may be found ("check the light is off"), a regex alternation: what a
+look is for, said after the thing or the place, in the planner's reading and its handlers."""
+
 TAKE_BACK_WORDS = (r"never ?mind|forget (?:it|that|about (?:it|that))|scratch that|cancel that|"
                    r"(?:(?:no|actually|on second thoughts?),?\s+)?(?:don't|do not|dont)"
                    r"(?:\s+(?:bother|worry(?: about (?:it|that))?|do (?:it|that)))?"

@@ -1459,8 +1459,8 @@ def _observe(w: Writer, c: Clause, verb: str, rest: str) -> None:
         re.search(r"\b(?:is|are|was|switched|turned)$", head, re.IGNORECASE) else None
     if state is not None:  # "check the light is off": off is what to see, not a particle
         head = f"{head} {state['state']}"
-    said_after = re.search(r"\b(?P<be>is|are)\s+(?P<st>(?:switched\s+|turned\s+)?(?:off|on|open|"
-                           r"closed|shut|locked|unlocked|empty|full))[.!?]?$", rest, re.I)
+    said_after = re.search(rf"\b(?P<be>is|are)\s+(?P<st>(?:switched\s+|turned\s+)?"
+                           rf"(?:{lexicon.STATES}))[.!?]?$", rest, re.I)
     if said_after is not None and not re.search(r"\b(?:is|are)\b", head, re.IGNORECASE):
         head = f"{head} {said_after['be']} {said_after['st']}"  # "the light in the bathroom
         # is off": how it should be, said after where

@@ -2741,8 +2741,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                                      r"kindly\s+)?(?P<rest>\S.*)$", text, re.IGNORECASE)
             if request_said is not None and verb_of(request_said["rest"]) is not None or \
                     kept and (verb_of(kept[-1]) or ("",))[0] == "observe" and \
-                    re.search(r"\b(?:are|is)\s+(?:both\s+|all\s+)?(?:off|on|open|closed|shut|locked|"
-                              r"unlocked|empty|full)\b", text, re.IGNORECASE):
+                    re.search(rf"\b(?:are|is)\s+(?:both\s+|all\s+)?(?:{lexicon.STATES})\b", text,
+                              re.IGNORECASE):
                 # a request said in a way not read as one; "check the front door and the back
                 # door are locked": what the look is for, of two places
                 reading.unclear.append(original)
