@@ -3885,3 +3885,46 @@ def test_what_a_check_is_for_is_kept(home: Planner, planner: Planner) -> None:
     assert [d.text for d in plan.not_done] == ["don't go in if he is asleep"]
     assert _skills(planner, "wait at the lab door and greet anyone who comes in")[0] == \
         "go_to:/eng2/7f/room73B2-door-front"
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("Who is in the garden? Go and look.",
+     ["go_to:/home/1f/garden", "observe:who is in the garden"]),
+    ("Who's at the front door? Please go and have a look and tell me.",
+     ["go_to:/home/1f/front-door", "observe:who is at the front door", "go_to:@user@",
+      "say:what you found"]),
+    ("Is the front door locked? Go and check.",
+     ["go_to:/home/1f/front-door", "observe:front door is locked"]),
+    ("Is Ken in? Go and see.", ["go_to:/home/2f/ken-room", "find_person:Ken"]),
+    ("Where is the toilet? Take me there.", ["guide:me,/home/1f/toilet"]),
+    ("Go and see who is at the front door.",
+     ["go_to:/home/1f/front-door", "observe:who is at the front door"]),
+    ("Go see what is in the fridge.", ["go_to:/home/1f/fridge", "observe:fridge"]),
+])
+def test_a_question_answered_by_a_look(home: Planner, text: str, expected: list[str]) -> None:
+    """A question, then a look or a trip with nothing said of what for: the look is for what
+    was asked ("Who is at the door? Go and look"); "go and see who ..." is that look, never a
+    bare trip to the door."""
+    assert _skills(home, text) == expected
+
+
+def test_a_trip_with_words_before_its_place_is_not_only_a_trip(home: Planner) -> None:
+    """"go and look in the kitchen" had been a trip to the kitchen, the look dropped."""
+    with pytest.raises(PlanError):
+        home.plan("Go and look in the kitchen.")
+
+
+def test_a_time_set_by_what_the_person_does_next(home: Planner) -> None:
+    """"before I hoover" is met by doing the errand now; inside a message it is the message's."""
+    assert _skills(home, "Check whether anyone is in the bedroom before I start cooking.") == \
+        ["go_to:/home/2f/bedroom", "observe:anyone is"]
+    assert _skills(home, "Bring me a cola before I leave.")[-1] == "pass:"
+    assert _said(_skills(home, "Tell Ken dinner is ready before I call him.")) == [
+        'a message from the person who sent me: "dinner is ready before I call you"']
+
+
+def test_a_short_is_in_a_statement_asks_for_nothing(home: Planner) -> None:
+    """"The sofa's buried under his things" says why; what follows is the errand."""
+    assert _skills(home, "The sofa's buried under Ken's things again, so could you take the "
+                         "jumper off the sofa and put it in his room?") == [
+        "go_to:/home/1f/sofa", "find:jumper", "pick:jumper", "go_to:/home/2f/ken-room", "place:"]

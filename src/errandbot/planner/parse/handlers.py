@@ -1188,6 +1188,9 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
 def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
     """Go to the place the clause names."""
     span = c.place(*_LOCATIVE, direct=True)
+    if span is not None and re.match(r"(?:and|then)\s+\S", rest[:span.start].strip(),
+                                     re.IGNORECASE):
+        raise Unparsed("words before the place")  # "go and see who is at the door": not a trip
     if span is not None:
         left = rest[span.end:].strip(" ,.!?")
         floor = lexicon.FLOOR.match(" " + left) if left else None

@@ -505,7 +505,10 @@ _ONLY = re.compile(r"[,\s]+(?:only|alone|instead)$", re.IGNORECASE)
 _FORGET_THING = re.compile(r"^(?:please )?(?:don't|do not|dont) forget\s+(?!to\b)(?P<thing>.+)$",
                            re.IGNORECASE)
 _FINITE = re.compile(r"^(?:\S+\s+){0,3}?(?:(?:is|are|was|were|has|have|had)(?:n't)?|hurts?|"
-                     r"feels?|looks?|seems?|needs?|wants?|likes?|loves?|hates?|forgets?)\b",
+                     r"feels?|looks?|seems?|needs?|wants?|likes?|loves?|hates?|forgets?)\b|"
+                     # "the sofa's buried under his stuff": is, said short
+                     r"^(?:\S+\s+){0,3}?[a-z]+(?:'s|\u2019s|'re)\s+(?:been|got|gone|still|not|"
+                     r"never|all|always|just|really|so|too|[a-z]+ed|[a-z]+en)\b",
                      re.IGNORECASE)
 _STARTS = re.compile(r"^(?:the|a|an|my|your|our|some)\b", re.IGNORECASE)
 _IS_THERE = re.compile(
@@ -521,6 +524,10 @@ _FOR_WHILE = re.compile(r"(?<=\S)\s+(?:around|about|round)?\s*(?:for a (?:bit|wh
                         r"few minutes|minute|moment)|around|about)$", re.IGNORECASE)
 """How long or how loosely to follow ("follow Mum around for a bit"): the follow skill ends
 when the person stops; the words ask for nothing else."""
+_BEFORE_I = re.compile(r",?\s+(?:before|by the time)\s+(?:i|we)\s+(?:\S+\s+){0,5}?\S+$",
+                       re.IGNORECASE)
+"""A time the person sets by what they will do next ("before I hoover"): the robot does the
+errand now, which is before it."""
 _PUT_FOR = re.compile(r"^(?P<main>(?:put|leave|set|place|pop)\s+.+?\s+(?:on|in|at|by|next to)\s+"
                       r".+?)\s+for\s+(?P<who>(?-i:[A-Z])[\w'-]+|the\s+[\w'-]+|him|her|them)$",
                       re.IGNORECASE)
@@ -653,6 +660,11 @@ _HELP_TO = re.compile(r"^(?:help\s+(?P<who>(?:the\s+)?\S+)\s+(?:(?:get|walk|go)\
 _PEEK = re.compile(r"^(?:have|take|grab)\s+a\s+(?:quick\s+)?(?:peek|look|squint|gander|glance)\s+"
                    r"(?:at|in|inside)\s+(?=(?:the|my|our|your|his|her)\s)", re.IGNORECASE)
 """A look at a place said as a noun ("have a peek at the bedside table"): check it."""
+_SEE_WHO = re.compile(r"^(?:(?:go|come|pop|nip|run|head)(?:\s+(?:in|up|down|over|out|round))?\s+"
+                      r"(?:and\s+)?)?(?:see|find out|look and see)\s+"
+                      r"(?=(?:who|what)(?:'s|\u2019s|\s+is|\s+are)\s)", re.IGNORECASE)
+"""A look said as what it should find out ("go and see who is at the front door"): a check of
+who or what is there, never a bare trip."""
 _IS_IT_THERE = re.compile(r"^(?:is|are)\s+(?P<thing>(?:my|the|our|your|his|her|their)\s+.+?)\s+"
                           r"(?:there|in there|on there|in it|on it)[?.!]*$", re.IGNORECASE)
 """A question after a look of whether a thing is there ("are my glasses there?")."""
@@ -778,6 +790,7 @@ def _plain(text: str) -> str:
                   flags=re.IGNORECASE)  # "inform Inoue that the seminar moved"
     text = _POP_OVER.sub("go ", text)  # "pop down to the corner shop"
     text = _PEEK.sub("check ", text)  # "have a peek at the bedside table"
+    text = _SEE_WHO.sub("check ", text)  # "go and see who is at the door": look who is
     text = re.sub(r"^(?:i|we) (?:need|want|would like|'d like) (?:someone|somebody|you) to\s+", "",
                   text, flags=re.IGNORECASE)  # "I need someone to answer a visitor's questions"
     great = re.match(r"^it(?:'d| would) be (?:great|nice|lovely|good|awesome|brilliant) if "
@@ -1261,6 +1274,55 @@ _SHARED_SOURCE = re.compile(r"\sfor\s+\S+(?:\s+\S+)?\s+(?P<src>(?:at|from)\s+[^,
 
 _GAP_MARK = "\x00"
 """Marks a piece whose verb was supplied, so the reading counts the instruction as changed."""
+
+
+_ASKED_WHO = re.compile(r"^(?P<wh>who|what)(?:'s|\u2019s|\s+is|\s+are)\s+(?P<rest>(?:still\s+)?"
+                        r"(?:at|in|on|inside|by|outside|out in|up in|down in)\s+\S.*|there)$",
+                        re.IGNORECASE)
+_ASKED_WHETHER = re.compile(r"^(?P<be>is|are)\s+(?P<who>(?:(?:professor|prof|dr|mr|mrs|ms)\.?\s+)?"
+                            r"(?-i:[A-Z])[\w'-]+|(?:the|my|our|your)\s+[\w'-]+(?:\s+[\w'-]+)?)"
+                            r"\s+(?P<how>(?:still\s+)?[a-z]+)$", re.IGNORECASE)
+_ASKED_WHERE = re.compile(r"^where(?:'s|\u2019s|\s+is|\s+are)\s+(?P<place>(?:the|a|an)\s+.+)$",
+                          re.IGNORECASE)
+_JUST_GO = re.compile(r"^(?:go|pop|nip|run|come|head|hop)(?:\s+(?:in|up|down|over|out|round|"
+                      r"along|upstairs|downstairs|over there|out there))?$", re.IGNORECASE)
+_JUST_LOOK = re.compile(r"^(?:look|check|see|have a look|take a look|have a peek|take a peek|"
+                        r"check it out|look and see|find out|go look|go and look|go check|"
+                        r"go and check|go see|go and see)(?P<rest>\s+(?:and|then)\s+\S.*)?$",
+                        re.IGNORECASE)
+_TAKE_ME_THERE = re.compile(r"^(?:take|bring|walk|lead|show|guide)\s+(?:me|us)\s+(?:there|to it)$",
+                            re.IGNORECASE)
+
+
+def _question_looked(text: str, upcoming: list[str], kinds: Kinds | None
+                     ) -> tuple[int, str] | None:
+    """A question the next pieces answer by a look or a trip, as one request: "Who is at the
+    front door? Go and look" checks who is there, "Is Grandma awake? Pop in and check" checks
+    whether she is, "Where is the toilet? Take me there" takes the person there. Returns how
+    many bare motions ("pop in") to drop before the piece, and the piece as rewritten; None
+    when the question is not of these kinds or nothing after it looks."""
+    ahead = [_plain(_strip_polite(p)) for p in upcoming]
+    skip = 1 if ahead and _JUST_GO.match(ahead[0]) and len(ahead) > 1 else 0
+    if len(ahead) <= skip:
+        return None
+    where = _ASKED_WHERE.match(text)
+    if where is not None and _TAKE_ME_THERE.match(ahead[skip]) and kinds is not None and \
+            kinds(where["place"]) == "place":
+        return skip, f"take me to {where['place']}"
+    look = _JUST_LOOK.match(ahead[skip])
+    if look is None:
+        return None
+    rest = look["rest"] or ""
+    who = _ASKED_WHO.match(text)
+    if who is not None:
+        return skip, f"check {who['wh'].lower()} is {who['rest']}{rest}"
+    whether = _ASKED_WHETHER.match(text)
+    if whether is None or whether["who"][:1].isupper() and kinds is not None and \
+            kinds(whether["who"]) not in {"person", "name"}:
+        return None
+    if whether["how"].lower() in {"in", "around", "about", "here"}:
+        return skip, f"find {whether['who']}{rest}"  # "Is Ken in? Go and see": look for him
+    return skip, f"check whether {whether['who']} {whether['be'].lower()} {whether['how']}{rest}"
 
 
 def _statement(text: str) -> bool:
@@ -2319,6 +2381,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 text = f"{text[: to_me_at.start()]} to me{text[to_me_at.end():]}".strip()
                 reading.changed = True
         text = _FOR_WHILE.sub("", text)  # "follow Mum around for a bit"
+        before_i = _BEFORE_I.search(text)
+        if before_i is not None and before_i.start() > 0 and \
+                not _in_a_message(text, before_i.start()):
+            text = text[:before_i.start()]  # "check the bedroom before I hoover": done now,
+            reading.changed = True  # which is before
         put_for = _PUT_FOR.match(text)
         if put_for is not None and (kinds is None or kinds(put_for.group("who")) == "person" or
                                     lexicon.names_person(put_for.group("who")) or
@@ -2406,6 +2473,13 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 pieces[i] = f"show {who} the way to {going.group('place')}"  # "could you show her?"
                 reading.changed = True
                 continue
+        looked_for = _question_looked(text, pieces[i:], kinds)
+        if looked_for is not None:
+            # "Who is at the front door? Go and look": the look is for what was asked
+            skipped, for_that = looked_for
+            pieces[i:i + skipped + 1] = [for_that]
+            reading.changed = True
+            continue
         where_is = re.match(r"^where(?:'s|\s+is|\s+has)\s+(?P<who>(?:(?:professor|prof|dr|mr|mrs|"
                             r"ms)\.?\s+)?[A-Za-z][\w'-]+)(?:\s+gone|\s+got to)?[?.!]*$", text,
                             re.IGNORECASE)
