@@ -1064,7 +1064,8 @@ def test_spoken_run_ons_and_getting_things_at_a_shop(home: Planner, text: str,
      ["Go to the bathroom cabinet", "Find the paracetamol", "Pick the paracetamol",
       "Go to the @user@", "Pass", "Go to the fridge", "Find the cola", "Pick the cola",
       "Go to the @user@", "Pass"]),
-    ("Pop down to the corner shop for bread.", ["Go to the corner shop", "Buy bread"]),
+    ("Pop down to the corner shop for bread.",
+     ["Go to the corner shop", "Buy the bread", "Go to the @user@", "Pass"]),
     ("Could you get the newspaper from the shop for Grandma?",
      ["Go to the shop", "Buy the newspaper", "Go to Grandma's armchair",
       "Find the person Grandma", "Pass"]),
@@ -3928,3 +3929,146 @@ def test_a_short_is_in_a_statement_asks_for_nothing(home: Planner) -> None:
     assert _skills(home, "The sofa's buried under Ken's things again, so could you take the "
                          "jumper off the sofa and put it in his room?") == [
         "go_to:/home/1f/sofa", "find:jumper", "pick:jumper", "go_to:/home/2f/ken-room", "place:"]
+
+
+def test_a_thing_of_a_kind_put_somewhere_comes_from_its_store(home: Planner) -> None:
+    """"put a cola on the table" takes one of the fridge's; "the cola" is one that exists,
+    and where it is is not guessed."""
+    assert _skills(home, "Put a can of cola on the dining table.")[:3] == [
+        "go_to:/home/1f/fridge", "find:can of cola", "pick:can of cola"]
+    assert _skills(home, "Put some cookies on the coffee table.")[0] == "go_to:/home/1f/pantry"
+    with pytest.raises(PlanError):
+        home.plan("Put the cola on the dining table.")
+
+
+def test_a_thing_got_before_a_delivery_to_me_is_mine_too(home: Planner) -> None:
+    """"get a newspaper at the shop, then bring me a juice": both are the asker's, one trip
+    each (the robot carries one thing at a time)."""
+    assert _skills(home, "Get a newspaper at the corner shop, then bring me a juice from the "
+                         "fridge.") == [
+        "go_to:/home/1f/corner-shop", "buy:newspaper", "go_to:@user@", "pass:",
+        "go_to:/home/1f/fridge", "find:juice", "pick:juice", "go_to:@user@", "pass:"]
+    assert _skills(home, "Pop down to the corner shop for bread and eggs, then bring me a "
+                         "juice from the fridge.")[:5] == [
+        "go_to:/home/1f/corner-shop", "buy:bread", "buy:eggs", "go_to:@user@", "pass:"]
+
+
+@pytest.mark.parametrize("text,bought", [
+    ("Get me bread and eggs from the corner shop.", ["buy:bread", "buy:eggs"]),
+    ("Get me a ham and cheese toastie from the cafe.", ["buy:ham and cheese toastie"]),
+    ("Buy a coffee and a muffin at the cafe.", ["buy:coffee", "buy:muffin"]),
+])
+def test_what_is_bought_is_each_thing_named(home: Planner, text: str, bought: list[str]) -> None:
+    """Getting at a shop is buying, each thing of a list on its own ("bread and eggs" had been
+    bought as one thing of that name); one item of the menu stays one."""
+    assert [s for s in _skills(home, text) if s.startswith("buy:")] == bought
+
+
+def test_one_thing_whose_name_has_and_in_it(planner: Planner) -> None:
+    """"a ham and egg sandwich" is one sandwich, not a ham and an egg sandwich."""
+    assert _skills(planner, "Buy a ham and egg sandwich at the Subway.")[1:] == [
+        "buy:ham and egg sandwich"]
+
+
+def test_where_someone_is_and_what_they_are_doing(home: Planner) -> None:
+    assert _skills(home, "Ken's in his room revising, take him some cookies.")[-3:] == [
+        "go_to:/home/2f/ken-room", "find_person:Ken", "pass:"]
+
+
+def test_someone_named_in_what_happened_is_whom_him_means(home: Planner) -> None:
+    """"Ken fixed my bike ... tell him thanks": Ken, said by any verb of what he did."""
+    assert _skills(home, "So Ken fixed my bike yesterday and I never thanked him, which still "
+                         "bugs me, so could you go to his room and tell him thanks?") == [
+        "go_to:/home/2f/ken-room", "find_person:Ken", "say:thanks"]
+
+
+def test_excuse_me_robot_asks_for_nothing(home: Planner) -> None:
+    assert _skills(home, "Excuse me robot, where is the bathroom cabinet? Please take me "
+                         "there.") == ["guide:me,/home/2f/bathroom-cabinet"]
+
+
+@pytest.mark.parametrize("text,said", [
+    ("The printer is out of paper. Could you tell Ken?", "The printer is out of paper"),
+    ("I'd like Mum to know the taxi is here.", "the taxi is here"),
+    ("I want Ken to know we're proud of him. Could you pop up and tell him?",
+     "we're proud of you"),
+])
+def test_what_to_tell_said_before_or_as_a_wish(home: Planner, text: str, said: str) -> None:
+    """"Could you tell Ken?" right after a statement tells him that; "I'd like Mum to know X"
+    tells her X, and a "tell him" after it is the same message, said once."""
+    assert _said(_skills(home, text)) == [said]
+
+
+def test_where_a_wished_message_ends_is_not_guessed(home: Planner) -> None:
+    """"I want Ken to know we're proud of him, could you pop up ...": the request to the robot
+    may be part of the message; refused rather than said as "... and pop up"."""
+    with pytest.raises(PlanError):
+        home.plan("I want Ken to know we're proud of him, could you pop up and tell him?")
+
+
+def test_a_short_trip_said_without_a_place(home: Planner) -> None:
+    """"pop up and tell Ken ...": the rest says where."""
+    assert _skills(home, "Could you nip upstairs and tell Ken dinner is ready?") == [
+        "go_to:/home/2f/ken-room", "find_person:Ken", "say:dinner is ready"]
+    assert _skills(home, "Mum keeps saying she can't find the remote. She's in the garden now, "
+                         "so could you go and tell her it's on the sofa?")[-1] == \
+        "say:it's on the sofa"
+
+
+def test_a_question_is_never_dropped_as_a_statement(home: Planner) -> None:
+    """From a second reader: "Is the oven on? Check the kitchen" looked at the kitchen, the
+    question dropped; "Is the front door shut? Have a look at the back door too" looked only
+    at the back door. A question whose look the rules cannot join to it is refused."""
+    for text in ("Is the oven on? Check the kitchen.",
+                 "Is the front door shut? Have a look at the back door too.",
+                 "Is it raining? Go and check the garden."):
+        with pytest.raises(PlanError):
+            home.plan(text)
+    assert _skills(home, "Are you free? Bring me a cola.")[-1] == "pass:"
+
+
+@pytest.mark.parametrize("text,place", [
+    ("Ken's in the garden playing football, tell him to come in.", "/home/1f/garden"),
+    ("Ken's at the dining table doing homework, tell him to tidy up.", "/home/1f/dining-table"),
+    ("Grandma's on the sofa watching TV, bring her the remote from the coffee table.",
+     "/home/1f/sofa"),
+])
+def test_where_someone_is_said_with_what_they_do(home: Planner, text: str, place: str) -> None:
+    """What they are doing, with its object ("watching TV"), had hidden where they are: the
+    plan went to where the map keeps them."""
+    calls = _skills(home, text)
+    assert f"go_to:{place}" in calls and "go_to:/home/2f/ken-room" not in calls
+
+
+def test_review_of_short_messages(home: Planner, planner: Planner) -> None:
+    """From a second reader: "Seminar moved to 3pm. Let Inaba know." said "that"; "before I get
+    back" handed the printout to someone away; "Ken, could you come ...?" sent the robot; two
+    people said before "him" took the first; "go and thank him" was a place called "and thank
+    him"; "@snack@ from the pantry, the biggest one" went to "the biggest pantry"; three
+    things got at a shop were never brought."""
+    assert _said(_skills(planner, "Seminar moved to 3pm. Let Inaba know.")) == [
+        "Seminar moved to 3pm"]
+    for text in ("Tell Inaba that.",
+                 "Grab my printout from the printer before I get back from lunch.",
+                 "I talked to Nakanishi and Kurotobi earlier. Tell him the demo is off."):
+        with pytest.raises(PlanError):
+            planner.plan(text)
+    for text in ("Ken, could you come to the kitchen?",
+                 "Ken fixed the tap yesterday, so could you go and thank him?",
+                 "Bring me @snack@ from the pantry, the biggest one."):
+        with pytest.raises(PlanError):
+            home.plan(text)
+    assert _skills(home, "Michael, follow Grandma.")[-1] == "follow:"
+    assert _skills(home, "Nip to the corner shop for milk, bread and eggs.")[-2:] == [
+        "go_to:@user@", "pass:"]
+    with pytest.raises(PlanError):
+        planner.plan("How many people in 73A3? count them")
+
+
+def test_he_or_she_in_a_message_that_may_be_someone_said_before(planner: Planner) -> None:
+    """"Nakanishi asked for the iron. Tell Kurotobi she needs it back" told Kurotobi "you need
+    it back"; whom "she" means is not said, so it is refused. With only the hearer, "he" is
+    the hearer ("you have a visitor")."""
+    with pytest.raises(PlanError):
+        planner.plan("Nakanishi asked for the soldering iron. Tell Kurotobi she needs it back.")
+    assert _said(_skills(planner, "Tell Kurotobi he has a visitor.")) == ["you have a visitor"]

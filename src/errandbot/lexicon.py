@@ -86,6 +86,10 @@ def floor_of(match: re.Match[str]) -> str:
     return f"{int(match['num'] or match['short'])}F"
 
 
+ANY_ONE = frozenset({"the person", "someone", "somebody", "the one", "anyone", "anybody"})
+"""Words for whoever is at a place ("whoever is at Inaba's desk"): a person found there, not
+the one whose place it is."""
+
 NOT_NAMES = frozenset(
     "I I'm I'll I'd I've It It's He He's She She's They They're We We're You You're There "
     "There's That That's This What What's Who Who's Where When How Why Then Now Today "
@@ -265,7 +269,7 @@ CHATTER = re.compile(
     r"^(?:(?:good )?(?:morning|afternoon|evening)|hi|hiya|heya|hello|hey|hey there|hey robot|"
     r"yo|oi|thanks|thank you(?: so much)?|(?:i |really )?appreciate it|(?:much )?appreciated|"
     r"many thanks|thanks a (?:bunch|million)|"
-    r"cheers|sorry(?: to bother you)?|excuse me|listen|look|great|cool|perfect|awesome|"
+    r"cheers|sorry(?: to bother you)?|excuse me(?: robot)?|listen|look|great|cool|perfect|awesome|"
     r"ugh|oh|ok|okay|hmm+|hm|um+|uh+|er+m?|ah+|well|right|quick|quickly|hurry|"
     r"roger(?: that)?|copy(?: that)?|heard|noted|understood|service|coming|yes|yep|yeah|sure|"
     r"(?:so |really |very |a bit |soo+ )?(?:tired|exhausted|knackered|shattered|starving|hungry|"

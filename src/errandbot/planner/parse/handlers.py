@@ -740,6 +740,8 @@ def _pick_and_pass(w: Writer, c: Clause, concept: str, verb: str, head: str, src
 def _count(w: Writer, c: Clause, text: str) -> None:
     """"tell me how many drinks there are on the counter": go, count, come back, tell."""
     body = re.sub(r"^count\s+", "", text, flags=re.IGNORECASE)
+    if "?" in body.rstrip("?"):
+        raise Unparsed("a question, then more")  # "How many people in 73A3? count them"
     m = _HOW_MANY.match(body)
     what = m.group("what") if m else body
     where = c.place("on", "in", "at", "inside")
@@ -1205,6 +1207,8 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
             w.go(span.text)
             _buy(w, Clause("buy", "buy", shopping.group("things"), w.places), "buy",
                  shopping.group("things"))
+            if not w.state.next.strip(" .,;:!?"):
+                w.state.pending = True  # said last: for the person who asked, as a fetch is
             return
         if left and not _HERE_WORDS.match(left) and c.spans[-1] is span:
             # "go to the study and see if the lamp is on": never read only half a clause
@@ -1230,6 +1234,8 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
         w.go(span.text)
         return
     target = re.sub(r"^(?:to|into|inside|near|towards|toward)\s+", "", rest, flags=re.I)
+    if re.match(r"(?:and|then)\s", target, re.IGNORECASE):
+        raise Unparsed("a motion, then what is not read")  # "go and thank him"
     who = re.sub(r"\s+(?:on|at) the \w+ floor$|\s+on \d+f$", "", target, flags=re.I)
     if who and who.lower() not in _ME and lexicon.person_key(who) in w.request.people and \
             is_person(who, w.places):
@@ -1297,8 +1303,11 @@ def _put(w: Writer, c: Clause, verb: str, rest: str) -> None:
         thing = w.thing(rest[: said.start()].strip() or "it")
     if w.state.holding != thing:
         # no store is guessed for a named thing: "put the cookies in the pantry" does not fetch
-        # them from it; "put @drink@ on the table" fetches @drink@ from the one store of drinks
-        store = w.stocked(thing) if VARIABLE.fullmatch(thing) else None
+        # them from it; "put @drink@ on the table" fetches @drink@ from the one store of drinks,
+        # and "put a can of cola on the table" one of the cans the fridge keeps
+        any_one = re.match(r"(?:a|an|one|some)\s", head, re.IGNORECASE) is not None and \
+            src is None
+        store = w.stocked(thing) if VARIABLE.fullmatch(thing) or any_one else None
         w.pick(thing, src.text if src else None, stock=store is not None and (
             dest is None or norm(store) != norm(dest.text)))
     # "on the washing line", a place the world may not know: kept as said, so the checker
@@ -1624,20 +1633,12 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
         if shop is not None:
             w.go(shop)  # "order two Egg sandwiches": the one shop whose menu has them
     w.go(where.text if where else None)
-    several = [h.strip() for h in re.split(r"\s+and\s+", head)]
-    one_item = any(strip_det(head).lower() in key.split("|")[0] for key in w.request.sold)
-    shop_here = where.text if where is not None else w.state.here
-
-    def sold_here(h: str) -> bool:  # "buy bread and milk" at the corner shop: its milk
-        return shop_here is not None and norm(shop_here) in {
-            norm(p) for p in w.homes(h, shops=True)}
-
-    if len(several) > 1 and not one_item and all(
-            VARIABLE.fullmatch(h) or _COUNTED.match(h) or w.stocked(h, shops=True) is not None
-            or sold_here(h) for h in several):  # not "a ham and cheese toastie", one thing
+    several = w.several_bought(head, where.text if where is not None else w.state.here)
+    if several is not None:
         things = [w.thing(h) for h in several]  # "buy a loaf of bread and six eggs"
-    elif len(several) > 1 and not one_item and not VARIABLE.search(head) and any(
-            _may_describe(w, h) for h in several):
+    elif re.search(r"\s+and\s+", head) and not w.sold_as_one(head) and \
+            not VARIABLE.search(head) and any(
+                _may_describe(w, h.strip()) for h in re.split(r"\s+and\s+", head)):
         raise Unparsed("a word that may say what the thing is like")  # "a coffee, black"
     else:
         things = [w.thing(head)]
@@ -1653,9 +1654,6 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
 
 _PUT_AT = r"(?:on|in|into|onto|at|inside|under|next to|beside|near|behind|to)"
 """The prepositions that say where a thing is put down."""
-_COUNTED = re.compile(r"^(?:the|a|an|some|my|two|three|four|five|six|seven|eight|nine|ten|"
-                      r"a few|a couple of|\d+)\s+\S", re.IGNORECASE)
-"""A noun phrase that opens with a determiner or a number: one item of a list to buy."""
 
 
 HANDLERS: dict[str, Callable[[Writer, Clause, str, str], None]] = {

@@ -214,7 +214,10 @@ _SOMEONE_IS = re.compile(
     r"playing|resting|napping|sleeping|doing (?:his|her|their) [\w-]+|watching (?:the )?[\w-]+)"
     r"\s+)?"
     r"(?i:(?:down|up|over|out|upstairs|downstairs|back)\s+)?"
-    r"(?P<prep>at|in|on|by|near|outside)\s+(?P<place>.+?)(?i:\s+(?:now|right now|at the moment|"
+    r"(?P<prep>at|in|on|by|near|outside)\s+(?P<place>.+?)(?<!\bthe)(?<!\bhis)(?<!\bher)"
+    r"(?<!\btheir)(?<!\bmy)(?<!\bour)(?:\s+(?i:[a-z]{2,}ing)(?:\s+(?:the|a|an|his|her|their|some)?"
+    r"\s*(?i:[a-z]+))?)?"  # "in his room revising", "at the TV watching the match"
+    r"(?i:\s+(?:now|right now|at the moment|"
     r"all day|all morning|all afternoon|all evening|since (?:lunch|breakfast|this morning|noon)|"
     r"for hours|today|this morning|this afternoon|again))?$",
 )
@@ -248,8 +251,9 @@ _AWAY = re.compile(r"^(?P<who>(?-i:[A-Z])[\w-]+|he|she)(?:'s|\s+is)\s+(?:(?:prob
 _NAMED = re.compile(
     r"(?:^|(?<=\s))(?P<name>[A-Z][a-z]+)(?= (?:asked|said|told|wants|needs|is|was|has|had|"
     r"likes|called|hasn't|hadn't|isn't|wasn't|doesn't|didn't|looks|seems|feels|left|forgot|lost|"
-    r"dropped|came|went|just)(?=\s)|'s\b)|"
-    r"\b(?i:for|to|give|tell|ask|remind|wake|warn|find|meet|after|follow|with|help|guide|lead|"
+    r"dropped|came|went|just|keeps|kept|got|made|did|does|can|could|will|would|should|might|"
+    r"must|never|always|really|also|(?-i:[a-z]{2,}ed))(?=\s)|'s\b)|"
+    r"\b(?i:for|to|and|give|tell|ask|remind|wake|warn|find|meet|after|follow|with|help|guide|lead|"
     r"bring|take|show|"
     r"fetch|call|check on|look in on|see|get|buy|grab|make|pass|hand|where is|where's) "
     r"(?P<name2>(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?[A-Z][a-z]+)\b")
@@ -288,7 +292,9 @@ _BRING_IT_BACK = re.compile(r"^(?:bring|take|carry)\s+(?:it|them)(?:\s+(?:up|dow
 _RELATIVE = re.compile(
     r"^(?:go|walk|head|move|run|drive|come)(?:\s+(?:up|down|upstairs|downstairs|outside|inside|"
     r"(?<!come )back|forward|forwards|backwards|left|right|straight|around|over there|away|ahead)"
-    r"(?:\s+(?:a bit|a little|please))?)?$",
+    r"(?:\s+(?:a bit|a little|please))?)?$|"
+    r"^(?:pop|nip|dash|hop|zip|scoot)\s+(?:up|down|upstairs|downstairs|over|round|across|in|out|"
+    r"outside|inside|back|up there|down there|over there)(?:\s+(?:quickly|please))?$",
     re.IGNORECASE,
 )
 _AFTER_YOU = re.compile(
@@ -432,7 +438,10 @@ _THEY_ARE_AT = re.compile(
     r"(?:now\s+|still\s+|just\s+)?(?:gone\s+|went\s+)?(?:sitting\s+|standing\s+|working\s+|waiting\s+)?"
     r"(?:(?:upstairs|downstairs|back|over|round|up|down)\s+)?"  # "Mum's upstairs in the bedroom"
     r"(?P<prep>at|in|on|by|near|out(?:\s+to)?|to|into|outside)\s+"
-    r"(?P<place>.+?)(?:\s+(?:now|right now|at the moment|today))?$",
+    r"(?P<place>.+?)(?<!\bthe)(?<!\bhis)(?<!\bher)(?<!\btheir)(?<!\bmy)(?<!\bour)(?<!\ba)"
+    r"(?:\s+(?-i:[a-z]+ing)(?:\s+(?:the|a|an|his|her|their|some)?\s*[a-z]+)?)?"  # "Ken's
+    # in his room revising", "... watching the match": there, doing that
+    r"(?:\s+(?:now|right now|at the moment|today))?$",
     re.IGNORECASE,
 )
 _LED = re.compile(r"^(?P<verb>show|take|lead|guide|walk|bring|escort)\s+(?P<who>(?:the|a|an|our|"
@@ -505,7 +514,8 @@ _ONLY = re.compile(r"[,\s]+(?:only|alone|instead)$", re.IGNORECASE)
 _FORGET_THING = re.compile(r"^(?:please )?(?:don't|do not|dont) forget\s+(?!to\b)(?P<thing>.+)$",
                            re.IGNORECASE)
 _FINITE = re.compile(r"^(?:\S+\s+){0,3}?(?:(?:is|are|was|were|has|have|had)(?:n't)?|hurts?|"
-                     r"feels?|looks?|seems?|needs?|wants?|likes?|loves?|hates?|forgets?)\b|"
+                     r"feels?|looks?|seems?|needs?|wants?|likes?|loves?|hates?|forgets?|keeps|"
+                     r"kept|says|said|thinks|knows|reckons|mentioned)\b|"
                      # "the sofa's buried under his stuff": is, said short
                      r"^(?:\S+\s+){0,3}?[a-z]+(?:'s|\u2019s|'re)\s+(?:been|got|gone|still|not|"
                      r"never|all|always|just|really|so|too|[a-z]+ed|[a-z]+en)\b",
@@ -524,10 +534,12 @@ _FOR_WHILE = re.compile(r"(?<=\S)\s+(?:around|about|round)?\s*(?:for a (?:bit|wh
                         r"few minutes|minute|moment)|around|about)$", re.IGNORECASE)
 """How long or how loosely to follow ("follow Mum around for a bit"): the follow skill ends
 when the person stops; the words ask for nothing else."""
-_BEFORE_I = re.compile(r",?\s+(?:before|by the time)\s+(?:i|we)\s+(?:\S+\s+){0,5}?\S+$",
+_BEFORE_I = re.compile(r",?\s+(?:before|by the time)\s+(?:i|we)\s+(?!(?:get|come|am|'m|are|'re)\s+"
+                       r"back\b|return\b|arrive\b|get (?:home|in|here)\b)(?:\S+\s+){0,5}?\S+$",
                        re.IGNORECASE)
 """A time the person sets by what they will do next ("before I hoover"): the robot does the
-errand now, which is before it."""
+errand now, which is before it. Not "before I get back": then the person is away, and what
+is for them is not handed to them now."""
 _PUT_FOR = re.compile(r"^(?P<main>(?:put|leave|set|place|pop)\s+.+?\s+(?:on|in|at|by|next to)\s+"
                       r".+?)\s+for\s+(?P<who>(?-i:[A-Z])[\w'-]+|the\s+[\w'-]+|him|her|them)$",
                       re.IGNORECASE)
@@ -790,6 +802,10 @@ def _plain(text: str) -> str:
                   flags=re.IGNORECASE)  # "inform Inoue that the seminar moved"
     text = _POP_OVER.sub("go ", text)  # "pop down to the corner shop"
     text = _PEEK.sub("check ", text)  # "have a peek at the bedside table"
+    if not re.search(r",\s*(?:could|can|would|will)\s+you\b", text, re.IGNORECASE):
+        # "I want Ken to know we're proud of him", but not "..., could you pop up": where the
+        # message ends is not said
+        text = _WANT_KNOW.sub(lambda m: f"tell {m['who']} that ", text)
     text = _SEE_WHO.sub("check ", text)  # "go and see who is at the door": look who is
     text = re.sub(r"^(?:i|we) (?:need|want|would like|'d like) (?:someone|somebody|you) to\s+", "",
                   text, flags=re.IGNORECASE)  # "I need someone to answer a visitor's questions"
@@ -1276,6 +1292,17 @@ _GAP_MARK = "\x00"
 """Marks a piece whose verb was supplied, so the reading counts the instruction as changed."""
 
 
+_BARE_TELL = re.compile(r"^(?:tell|inform|warn)\s+(?P<who>(?:(?:professor|prof|dr|mr|mrs|ms)\.?"
+                        r"\s+)?[A-Za-z][\w'-]*)(?:\s+(?:that|about (?:it|that|this)))?$",
+                        re.IGNORECASE)
+"""A hearer with nothing said to tell them ("could you tell Ken?", "let Inaba know")."""
+_WANT_KNOW = re.compile(r"^(?:i|we)(?:\s+really)?(?:\s+want|'d like|\s+would like|\s+need)\s+"
+                        r"(?P<who>(?:(?:professor|prof|dr|mr|mrs|ms)\.?\s+)?[A-Za-z][\w'-]*)\s+"
+                        r"to know(?:\s+that)?\s+(?=\S)", re.IGNORECASE)
+"""A message said as a wish that someone know it ("I want Ken to know we're proud of him")."""
+_TOLD_OF = re.compile(r"^(?:tell|remind|warn)\s+(?P<who>(?-i:[A-Z])[\w'-]+)\s+(?:that\s+)?"
+                      r"(?P<said>\S.*)$", re.IGNORECASE)
+"""A message to a named hearer, whose "he" or "she" may be them or someone said before."""
 _ASKED_WHO = re.compile(r"^(?P<wh>who|what)(?:'s|\u2019s|\s+is|\s+are)\s+(?P<rest>(?:still\s+)?"
                         r"(?:at|in|on|inside|by|outside|out in|up in|down in)\s+\S.*|there)$",
                         re.IGNORECASE)
@@ -1325,11 +1352,18 @@ def _question_looked(text: str, upcoming: list[str], kinds: Kinds | None
     return skip, f"check whether {whether['who']} {whether['be'].lower()} {whether['how']}{rest}"
 
 
+_ASKED = re.compile(r"^(?:is|are|was|were|has|have|does|do|did|can|will|should|isn't|aren't|"
+                    r"hasn't|doesn't)\s+(?:the|a|an|my|our|his|her|their|this|that|these|those|"
+                    r"it|there|he|she|they|(?-i:[A-Z])[\w'-]+)\b", re.IGNORECASE)
+"""A question ("Is the oven on?"), which asks something: never dropped as a statement, so what
+looks for its answer does, or the errand is refused."""
+
+
 def _statement(text: str) -> bool:
     """A sentence that asks for nothing and names no thing to fetch ("My head hurts", "The
     cold one" is not a statement: it has no verb, and is kept for the parser to refuse)."""
     return verb_of(text) is None and _uncovered(text) is None \
-        and bool(_FINITE.search(text) or _PAST.match(text)) \
+        and bool(_FINITE.search(text) or _PAST.match(text)) and not _ASKED.match(text) \
         and not VARIABLE.search(text) and _condition(text) is None and not _TEMPORAL.match(text) \
         and not re.match(r"^there(?:'s| is| are)\b", text, re.IGNORECASE) \
         and not _asks_after(text)  # "there's ..." is the parser's context
@@ -1378,6 +1412,8 @@ def _which_one(plain: str, kinds: Kinds | None) -> str:
                 or _in_a_message(plain, m.start())):
             return m.group(0)
         where = m["where"] or ""
+        if not where and kinds is not None and kinds(f"{m['det']} {m['thing']}") == "place":
+            return m.group(0)  # "from the pantry, the biggest one": which thing, or which place?
         if where and kinds is not None:
             place = where.split(None, 1)[1]
             noun = place.split()[-1]
@@ -1532,8 +1568,8 @@ def _which_one_meant(previous: str, mod: str, kinds: Kinds | None) -> str | None
     the 3F kitchen. No, the 7F one": the 7F kitchen), a place it names ("... from the fridge.
     Actually, the counter one": from the counter), else a thing of that kind ("the red mug ...
     the blue one": the blue mug); None where none fits."""
-    if kinds is None:
-        return None
+    if kinds is None or re.search(r"est$", mod, re.IGNORECASE):
+        return None  # "the biggest one": of the thing, never a place "the biggest pantry"
     for m in reversed(list(re.finditer(r"\b(?:from|to|in|at|on|into|out of)\s+(?P<np>(?:the|my|"
                                        r"our)\s+[^,;.!?]+?)(?=\s+(?:and|then|to|from|for)\s|"
                                        r"[,;.!?]|$)", previous, re.IGNORECASE))):
@@ -1943,7 +1979,8 @@ item of a list of errands, or the thing of the clause after it."""
 _GO_FOR = re.compile(
     r"^(?:go|going|pop|popping|nip|nipping|run|running|dash|dashing|hop|hopping|head|heading)"
     r"\s+(?:(?:down|up|over|out|round|across|back)\s+)?to\s+(?P<place>.+?)\s+for\s+"
-    r"(?P<thing>(?:a|an|some|the|one|two|three|@)\S*(?:\s+\S+)*?)$", re.IGNORECASE)
+    r"(?P<thing>(?:(?:a|an|some|the|one|two|three|@)\S*|(?!(?:me|us|him|her|them|now|later|"
+    r"a bit|a while|ever)\b)(?-i:[a-z])[\w'-]*)(?:\s+\S+)*?)$", re.IGNORECASE)
 """Going somewhere for a thing ("nip to the fridge for a Pocari", "pop to the corner shop for a
 pint of milk"): fetching it from there."""
 _SAY_TO = re.compile(
@@ -2108,6 +2145,9 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         reading.changed = True
     vocative = _VOCATIVE.match(instruction.strip())
     if vocative is not None and _is_vocative(vocative.group("name"), vocative.group("rest")):
+        if kinds is not None and kinds(vocative.group("name")) == "person":
+            # "Ken, could you come to the kitchen?": said to Ken, or for the robot to pass on?
+            reading.unclear.append(vocative.group(0))
         instruction = vocative.group("rest")  # "Michael, follow the guy ...": the robot's name
         reading.changed = True
     signed = _without_sign_off(instruction)
@@ -2286,6 +2326,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     away_first: str | None = None  # who was said first to be away
     source: str | None = None
     later_from = 0  # the not-done entry of a time the whole errand opened with, plus one
+    stated: tuple[int, str] | None = None  # the statement just said, and after which piece
     pieces = _pieces(instruction)
     dashes = re.compile(r"\s[-\u2013\u2014]+\s")
     if len(dashes.findall(instruction)) > sum(len(dashes.findall(p)) for p in pieces):
@@ -2365,6 +2406,14 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             last = not _asks_more(pieces[i:])
             text = (f"get {'me ' if last else ''}{going_for.group('thing')} from "
                     f"{going_for.group('place')}")
+            reading.changed = True
+        got = re.match(r"^(?:get|grab|pick up)\s+(?!(?:me|us|him|her|them|it)\b)(?=(?-i:[a-z@]))",
+                       text, re.IGNORECASE)
+        if got is not None and not re.search(r"\s(?:to|for|into|onto)\s", text, re.I) and any(
+                re.match(r"^(?:bring|get|grab|fetch)\s+(?:me|us)\s", _plain(_strip_polite(p)),
+                         re.IGNORECASE) for p in pieces[i:]):
+            # "get a newspaper at the shop, then bring me a juice": the newspaper is theirs too
+            text = f"get me {text[got.end():]}"
             reading.changed = True
         mine = re.match(r"^(?:get|grab)\s+(?=(?:my|our)\s)", text, re.IGNORECASE)
         if mine is not None and not _asks_more(pieces[i:]):
@@ -2473,6 +2522,21 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 pieces[i] = f"show {who} the way to {going.group('place')}"  # "could you show her?"
                 reading.changed = True
                 continue
+        bare_tell = _BARE_TELL.match(text)
+        if bare_tell is not None and stated is not None and stated[0] == i - 1:
+            # "The printer is out of paper. Could you tell Ken?": that is what to tell him
+            text = f"tell {bare_tell['who']} that {stated[1]}"
+            reading.changed = True
+        elif bare_tell is not None and re.search(r"\s(?:that|about (?:it|that|this))$", text,
+                                                 re.IGNORECASE):
+            reading.unclear.append(original)  # "let Inaba know", with nothing said to tell
+            continue
+        elif bare_tell is not None and kept and re.match(
+                r"^(?:tell|remind|warn)\s", kept[-1], re.IGNORECASE) and (
+                    bare_tell["who"].lower() in {"him", "her", "them"} or
+                    kept[-1].lower().startswith(f"tell {bare_tell['who'].lower()} ")):
+            reading.changed = True  # "I want Ken to know ..., could you tell him?": said once
+            continue
         looked_for = _question_looked(text, pieces[i:], kinds)
         if looked_for is not None:
             # "Who is at the front door? Go and look": the look is for what was asked
@@ -2589,6 +2653,16 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             continue
         prior = list(names)
         names += _names_in(raw)
+        told_of = _TOLD_OF.match(text)
+        if told_of is not None and any(
+                lexicon.may_be(p.lower(), told_of["who"]) and any(
+                    n.lower() != told_of["who"].lower() and lexicon.may_be(p.lower(), n)
+                    for n in prior)
+                for p in re.findall(r"\b(?:he|she)\b", told_of["said"], re.I)):
+            # "Nakanishi asked for the iron. Tell Kurotobi she needs it back": Nakanishi, or
+            # Kurotobi told "you"? Not said
+            reading.unclear.append(original)
+            continue
         their = _THEIR.search(text)
         owner_of = _one_name(names, their.group("pronoun")) if their else None
         if owner_of is not None and not _THEIR_PLACE.search(text):
@@ -2811,6 +2885,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 and not (kept and lexicon.NEGATION.match(text)) and \
                 not _WANT_THING.match(text) and not _starts_account(text):
             reading.changed = True  # "Morning!", "he's at his desk": nothing asked
+            if _statement(text):
+                stated = (i, original)  # "The printer is jammed. Tell Ken?": what to tell
             request_said = re.search(r"\byou\s+(?:might|could|would|can|will)\s+(?:please\s+|"
                                      r"kindly\s+)?(?P<rest>\S.*)$", text, re.IGNORECASE)
             if request_said is not None and verb_of(request_said["rest"]) is not None or \

@@ -109,6 +109,9 @@ _SOMEONE_AT = re.compile(
     r"standing|sitting)\s+)?(?P<place>(?P<prep>at|in|by|near|next to|in front of|outside|beside)"
     r"\s+(?:the\s+|room\s+)\S.*)$", re.IGNORECASE)
 """A person described by where they are ("the guest in front of room 31A")."""
+_COUNTED = re.compile(r"^(?:the|a|an|some|my|two|three|four|five|six|seven|eight|nine|ten|"
+                      r"a few|a couple of|\d+)\s+\S", re.IGNORECASE)
+"""A noun phrase that opens with a determiner or a number: one item of a list to buy."""
 _PART_OF = re.compile(r"^(?:one|some|a few|a couple|two|a bit|a piece) of (?:the|those|these|"
                       r"my|our|your|his|her|their)\s+", re.IGNORECASE)
 
@@ -503,8 +506,7 @@ class Writer:
                 place = place[len(described["prep"]):].strip()  # "Go to room 31A"
             self.go(place)
             who = described["who"]
-            if who.lower().strip() in {"the person", "someone", "somebody", "the one", "anyone",
-                                       "anybody"}:
+            if who.lower().strip() in lexicon.ANY_ONE:
                 who = "person"  # "whoever is at Inaba's desk": anyone there, not Inaba
         if re.match(r"^(?-i:[A-Z])[\w'-]+\s+(?:(?:from|at|in|on|by|near)\s|(?:inside|outside|"
                     r"upstairs|downstairs|indoors|outdoors)$)", who.strip(), re.IGNORECASE):
@@ -602,6 +604,12 @@ class Writer:
         self.go(source)
         if self.at_shop() and "buy" in self.state.actions and not self.not_for_sale(thing):
             # "get @lunch@ at the Subway": at a place that sells things, getting is buying
+            several = self.several_bought(thing, self.state.here)
+            if several is not None:  # "get me bread and eggs from the corner shop": both,
+                for one in several:  # not one thing called "bread and eggs"
+                    self.emit(f"{self.verb('buy').verb} {self.thing(one)}")
+                    self.got(self.thing(one))
+                return
             self.emit(f"{self.verb('buy').verb} {self.named(thing)}")
             self.got(thing)
             return
@@ -668,6 +676,28 @@ class Writer:
         if home not in self.places:
             self.places.append(home)
         return home
+
+    def sold_as_one(self, thing: str) -> bool:
+        """Whether a shop's menu has ``thing`` as one item ("a ham and cheese toastie")."""
+        return any(strip_det(thing).lower() in key.split("|")[0] for key in self.request.sold)
+
+    def several_bought(self, head: str, shop: str | None) -> list[str] | None:
+        """The things of "a loaf of bread and six eggs", bought at ``shop``: each a variable,
+        counted, or sold by a shop, and each after the first opening a noun phrase of its own
+        or one word; None when ``head`` is one thing ("a ham and cheese toastie", on the menu
+        as one; "a ham and egg sandwich", one sandwich)."""
+        several = [h.strip() for h in re.split(r"\s+and\s+", head)]
+        if len(several) < 2 or self.sold_as_one(head):
+            return None
+
+        def sold(h: str) -> bool:  # "buy bread and milk" at the corner shop: its milk
+            return self.stocked(h, shops=True) is not None or shop is not None and \
+                norm(shop) in {norm(p) for p in self.homes(h, shops=True)}
+
+        if all(VARIABLE.fullmatch(h) or _COUNTED.match(h) or
+               (k == 0 or len(h.split()) == 1) and sold(h) for k, h in enumerate(several)):
+            return several
+        return None
 
     def not_for_sale(self, thing: str) -> bool:
         """Whether ``thing`` is someone's own ("my sandwich"), or one that exists ("the
@@ -767,8 +797,7 @@ class Writer:
             norm(p) for p in self.places
         }:
             self.go(room, again=True)
-            anyone = room is not None and recipient.lower().strip() in {
-                "the person", "someone", "somebody", "the one", "anyone", "anybody"}
+            anyone = room is not None and recipient.lower().strip() in lexicon.ANY_ONE
             self.find_person("person" if anyone else recipient)  # "whoever is at Inaba's
             self.emit(self.verb("pass").verb)  # desk": anyone there, not Inaba
         elif self.is_store(recipient):
