@@ -1454,9 +1454,10 @@ def test_a_description_the_map_does_not_settle_is_not_guessed(home: Planner) -> 
 def test_a_thing_is_kept_where_an_item_of_its_kind_is_not_where_its_word_appears(
         home: Planner) -> None:
     """A hot chocolate is no Chocolate Cookie: it is not fetched from the pantry, nor picked up
-    where the last thing was just handed over."""
-    with pytest.raises(PlanError):
-        home.plan("Get me an Americano from the cafe and a hot chocolate for Ken.")
+    where the last thing was just handed over: it is the cafe's Hot Chocolate, the one item
+    whose name has every word of it (the corner shop's Chocolate Bar has one)."""
+    assert _skills(home, "Get me an Americano from the cafe and a hot chocolate for Ken.")[
+        4:6] == ["go_to:/home/1f/cafe", "buy:hot chocolate"]
     assert home.plan("Bring me some oat bars.").steps[0] == "Go to the pantry"
     assert home.plan("Give Ken the cola and take his mug to the kitchen.").steps[-4:] == [
         "Find the mug", "Pick the mug", "Go to the kitchen", "Place it"]
@@ -4072,3 +4073,16 @@ def test_he_or_she_in_a_message_that_may_be_someone_said_before(planner: Planner
     with pytest.raises(PlanError):
         planner.plan("Nakanishi asked for the soldering iron. Tell Kurotobi she needs it back.")
     assert _said(_skills(planner, "Tell Kurotobi he has a visitor.")) == ["you have a visitor"]
+
+
+def test_a_shop_named_by_what_it_sells(home: Planner, planner: Planner) -> None:
+    """"the coffee shop" sells coffee, though its menu lists a Latte and an Americano; the
+    office's coffee still comes from the fridge that keeps canned coffee."""
+    assert _skills(home, "Bring me a coffee.")[:2] == ["go_to:/home/1f/cafe", "buy:coffee"]
+    assert _skills(planner, "Bring me a coffee.")[0] == "go_to:/eng2/7f/room73B2-fridge-front"
+
+
+def test_a_note_of_things_for_people_buys_them(home: Planner) -> None:
+    """"Americano for me, hot chocolate for Ken": each bought where it is sold."""
+    assert [c for c in _skills(home, "Americano for me, hot chocolate for Ken.")
+            if c.startswith("buy:")] == ["buy:Americano", "buy:hot chocolate"]

@@ -90,8 +90,20 @@ def stocked(world: PlaceMap) -> dict[str, str]:
 
 
 def sold(world: PlaceMap) -> dict[str, str]:
-    """Items of the world's menus (``name|description``, lower case) to their shop's name."""
-    return _items(world, "menu")
+    """Items of the world's menus (``name|description``, lower case) to their shop's name, and
+    what a shop's own name says it sells ("the coffee shop": coffee, though its menu lists
+    only a Latte and an Americano), where that is a kind of thing bought (``lexicon.kind_of``)."""
+    found = _items(world, "menu")
+    for place in world.places():
+        for name in (place.name, *place.aliases) if place.menu is not None else ():
+            said = _SELLS.fullmatch(name.strip().lower())
+            if said is not None and lexicon.kind_of(said["what"]) is not None:
+                found.setdefault(f"{said['what']}|", place.name)
+    return found
+
+
+_SELLS = re.compile(r"(?:the\s+)?(?P<what>[a-z]+)\s+(?:shop|bar|stand|stall|house|store|place)")
+"""A shop named by what it sells ("the coffee shop", "the sandwich place")."""
 
 
 def _items(world: PlaceMap, store: str) -> dict[str, str]:

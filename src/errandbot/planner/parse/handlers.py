@@ -154,7 +154,7 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     head = c.head()
     head = re.split(r"(?<!\bnext)(?<!\bclose)\s+to\s+", head, maxsplit=1, flags=re.IGNORECASE)[0]
     head = re.sub(r"(?<=\S)\s+(?:next|close)$", "", head, flags=re.IGNORECASE)
-    head = re.sub(r"(?<=\S)(?:\s+(?:over|back|down|up|out|away|off|inside|indoors|outside|"
+    head = re.sub(r"(?<=\S)(?:\s+(?:over|back|down|up|out|in|away|off|inside|indoors|outside|"
                   r"outdoors))+$", "", head, flags=re.IGNORECASE)  # "hand it over to Grandma",
     # "bring Mum back inside to the living room"
     if head.lower().startswith("me "):

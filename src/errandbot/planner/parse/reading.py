@@ -1878,7 +1878,8 @@ def _telegram(pieces: list[str], kinds: Kinds | None, said: str) -> list[str] | 
         if src is None and dest is None and len(merged) == 1 and not _POLITE_WORD.search(said):
             return None  # "The cold one." asks for nothing by itself
         if not (_STARTS.match(thing) or VARIABLE.search(thing)):
-            thing = f"the {thing}"  # "Beer." is a thing here, not someone called Beer
+            thing = f"some {thing}"  # "Beer." is a thing here, not someone called Beer;
+            # and one of a kind, bought where it is sold ("Americano for me")
         to = "me" if dest is None else dest
         out.append(f"bring {thing}{f' from {src}' if src else ''} to {to}")
     return out if len(used) == len(items) else None  # "Ken. Beer.": for whom is not said

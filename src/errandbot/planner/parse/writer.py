@@ -728,6 +728,9 @@ class Writer:
         homes = {home for item, home in stock.items()
                  if head & _heads(item) or want <= _said_of(item)  # "a Georgia", "oat bars"
                  or set(lexicon.words(item.split("|")[0])) <= want}  # "an Egg sandwich"
+        named = {home for item, home in stock.items() if want <= _said_of(item.split("|")[0])}
+        if len(homes) > 1 and len(named) == 1:
+            return named  # "a hot chocolate": the cafe's Hot Chocolate, not a Chocolate Bar
         kind = lexicon.kind_of(thing) if VARIABLE.fullmatch(thing) else None
         if not homes and kind is not None:
             # "@drink@" with nowhere said: the one store that holds drinks
