@@ -4086,3 +4086,39 @@ def test_a_note_of_things_for_people_buys_them(home: Planner) -> None:
     """"Americano for me, hot chocolate for Ken": each bought where it is sold."""
     assert [c for c in _skills(home, "Americano for me, hot chocolate for Ken.")
             if c.startswith("buy:")] == ["buy:Americano", "buy:hot chocolate"]
+
+
+def test_as_well_as_and_a_note_with_no_comma(planner: Planner, home: Planner) -> None:
+    """"a @food@ from the Subway as well as a Pocari from the fridge" is two things (inside a
+    message, the words are the message's); "fridge to desk @drink@ pls" is a note."""
+    assert _skills(planner, "Get me a @food@ from the Subway as well as a Pocari from the "
+                            "fridge.")[4:7] == [
+        "go_to:/eng2/7f/room73B2-fridge-front", "find:Pocari", "pick:Pocari"]
+    assert _said(_skills(planner, "Tell Inaba the printer as well as the scanner is broken.")) \
+        == ["the printer as well as the scanner is broken"]
+    assert _skills(home, "fridge to desk @drink@ pls") == [
+        "go_to:/home/1f/fridge", "pick:@drink@", "go_to:/home/2f/study-desk", "place:"]
+
+
+def test_a_look_at_a_place_then_a_fetch_with_no_place(home: Planner) -> None:
+    """"Have a look on the bedside table and bring me my glasses": from the bedside table."""
+    assert _skills(home, "Have a look on the bedside table and bring me my glasses.")[:3] == [
+        "go_to:/home/2f/bedside-table", "find:glasses", "pick:glasses"]
+
+
+def test_review_of_shopping_notes(home: Planner) -> None:
+    """From a second reader sending the robot shopping: "get eggs at the shop, then bring
+    Grandma a cola" bought the cola at the shop (which does not sell it) and handed her both;
+    "a chocolate bar" was the pantry's Granola Bar; "a milk chocolate" the fridge's milk;
+    "bread and eggs for Grandma" one thing called that."""
+    for text in ("get eggs at the shop, then bring Grandma a cola",
+                 "get a latte at the cafe, then bring Ken a granola bar",
+                 "a milk chocolate for Ken"):
+        with pytest.raises(PlanError):
+            home.plan(text)
+    assert _skills(home, "bring Grandma a chocolate bar")[:2] == [
+        "go_to:/home/1f/corner-shop", "buy:chocolate bar"]
+    assert _skills(home, "bread and eggs for Grandma, a latte for me")[:3] == [
+        "go_to:/home/1f/corner-shop", "buy:bread", "buy:eggs"]
+    assert _skills(home, "Go to the corner shop and get some milk.")[:2] == [
+        "go_to:/home/1f/corner-shop", "buy:milk"]

@@ -1292,6 +1292,20 @@ _GAP_MARK = "\x00"
 """Marks a piece whose verb was supplied, so the reading counts the instruction as changed."""
 
 
+_AS_WELL_AS = re.compile(r"\s+as well as\s+(?=(?:a|an|the|some|my|one|two|@)\b|@)", re.IGNORECASE)
+""""A @food@ as well as a Pocari": one more thing, as "and" says."""
+_NOTE_THEN_THING = re.compile(r"(?P<way>[^@,.;!?]+?\s+to\s+[^@,.;!?]+?)\s+(?P<thing>@[\w-]+@)"
+                              r"(?P<end>(?:\s+(?:please|pls|plz|thanks|thx|ty))?[.!]*)",
+                              re.IGNORECASE)
+"""A note of the way, then the thing chosen on site, with no comma ("fridge to desk @drink@")."""
+_LOOK_ON = re.compile(r"^(?:have a look|take a look|look|check|search)\s+(?P<prep>on|in|at|under|"
+                      r"inside|behind)\s+(?P<place>(?:the|my|our|his|her|their)\s+[^,]+)$",
+                      re.IGNORECASE)
+"""A look at a place that says what for only in the fetch after it."""
+_FETCHED = re.compile(r"^(?:bring|get|fetch|grab)\s+(?:me\s+|us\s+)?(?:(?:my|the|our|his|her|"
+                      r"their|a|an|some)\s+)?[\w'-]+(?:\s+[\w'-]+)?(?:\s+(?:here|back|over))?$",
+                      re.IGNORECASE)
+"""A fetch that says no place: got from where the look before it was."""
 _BARE_TELL = re.compile(r"^(?:tell|inform|warn)\s+(?P<who>(?:(?:professor|prof|dr|mr|mrs|ms)\.?"
                         r"\s+)?[A-Za-z][\w'-]*)(?:\s+(?:that|about (?:it|that|this)))?$",
                         re.IGNORECASE)
@@ -2154,6 +2168,15 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     signed = _without_sign_off(instruction)
     reading.changed |= signed != instruction
     plain = _said_to(_disfluent(_SPOKEN.sub(_spoken, signed)).strip())
+    as_well = _AS_WELL_AS.sub(lambda m: m.group(0) if _in_a_message(plain, m.start()) else
+                              " and ", plain)  # "a @food@ as well as a Pocari": and
+    reading.changed |= as_well != plain
+    plain = as_well
+    trailing = _NOTE_THEN_THING.fullmatch(plain)
+    if trailing is not None and verb_of(_strip_polite(plain)) is None:
+        plain = f"{trailing['way']}, {trailing['thing']}{trailing['end']}"  # "fridge to desk
+        # @drink@": a note
+        reading.changed = True
     for nearest in _WHICHEVER_NEAR.finditer(plain):
         said = re.split(r"[.!?;]", plain[: nearest.start()])[-1]
         if re.search(r"\band\b", said, re.I) and not re.search(r"\bor\b", said, re.I):
@@ -2537,6 +2560,15 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                     bare_tell["who"].lower() in {"him", "her", "them"} or
                     kept[-1].lower().startswith(f"tell {bare_tell['who'].lower()} ")):
             reading.changed = True  # "I want Ken to know ..., could you tell him?": said once
+            continue
+        look_on = _LOOK_ON.match(text)
+        fetched = _FETCHED.match(_plain(_strip_polite(pieces[i]))) if look_on is not None and \
+            i < len(pieces) else None
+        if look_on is not None and fetched is not None and (
+                kinds is None or kinds(look_on["place"]) == "place"):
+            # "have a look on the bedside table and bring me my glasses": from there
+            pieces[i] = f"{fetched.group(0)} {look_on['prep']} {look_on['place']}"
+            reading.changed = True
             continue
         looked_for = _question_looked(text, pieces[i:], kinds)
         if looked_for is not None:

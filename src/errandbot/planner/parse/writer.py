@@ -564,13 +564,19 @@ class Writer:
         if source is None and _NEAR_SPEAKER.match(thing):
             source = self.user_place  # "take this mug to the sink": the one beside the person
         if source is None and stock and self.at_shop() and "buy" in self.state.actions and \
-                not self.not_for_sale(thing):
-            # "go to the shop, get a chocolate bar": bought there, not fetched from home
-            self.emit(f"{self.verb('buy').verb} {self.named(thing)}")
-            self.got(thing)
+                not self.not_for_sale(thing) and not (
+                    self.stocked(thing) is not None and self.state.here is not None and
+                    norm(self.state.here) not in {norm(p) for p in self.homes(thing, True)}):
+            # "go to the shop, get a chocolate bar": bought there, not fetched from home; but
+            # "get eggs at the shop, then bring Grandma a cola": the cola the fridge keeps and
+            # the shop does not sell is not bought there
+            self.buy_here(thing)
             return
         if source is None and stock:
             stored = self.stocked(thing)
+            if stored is not None and not self.names_whole(thing, shops=False) and \
+                    self.names_whole(thing, shops=True):
+                stored = None  # "a chocolate bar": the shop's, not the pantry's Granola Bar
             shop = self.stocked(thing, shops=True) if stored is None and \
                 "buy" in self.state.actions and not self.at_shop() and \
                 not _DEFINITE.match(thing) else None
@@ -582,8 +588,7 @@ class Writer:
                 shop = None  # "go to the fridge, open it, take out the butter": from there
             if shop is not None:  # "an Americano for me": bought at the one cafe that sells it
                 self.go(shop)
-                self.emit(f"{self.verb('buy').verb} {self.named(thing)}")
-                self.got(thing)
+                self.buy_here(thing)
                 return
             if stored is not None and self.sent_elsewhere(stored, floor=True):
                 stored = None  # "go to the 3F kitchen and bring me a coffee": from there
@@ -603,15 +608,7 @@ class Writer:
             raise Unparsed("where to get it is not said")
         self.go(source)
         if self.at_shop() and "buy" in self.state.actions and not self.not_for_sale(thing):
-            # "get @lunch@ at the Subway": at a place that sells things, getting is buying
-            several = self.several_bought(thing, self.state.here)
-            if several is not None:  # "get me bread and eggs from the corner shop": both,
-                for one in several:  # not one thing called "bread and eggs"
-                    self.emit(f"{self.verb('buy').verb} {self.thing(one)}")
-                    self.got(self.thing(one))
-                return
-            self.emit(f"{self.verb('buy').verb} {self.named(thing)}")
-            self.got(thing)
+            self.buy_here(thing)  # "get @lunch@ at the Subway": at a shop, getting is buying
             return
         if not thing.startswith("@") and self.state.found != thing and "find" in \
                 self.state.actions:
@@ -619,6 +616,23 @@ class Writer:
             self.state.found = thing
         self.emit(f"{self.verb('pick').verb} {self.named(thing)}")
         self.got(thing)
+
+    def buy_here(self, thing: str) -> None:
+        """Buy ``thing`` where the robot is, each thing of a list on its own ("bread and eggs":
+        both, not one thing called "bread and eggs")."""
+        several = self.several_bought(thing, self.state.here)
+        for one in several if several is not None else [thing]:
+            self.emit(f"{self.verb('buy').verb} {self.named(self.thing(one))}")
+            self.got(self.thing(one))
+
+    def names_whole(self, thing: str, shops: bool) -> set[str]:
+        """The places whose store (with ``shops``, menu) has an item naming every word of
+        ``thing`` ("a chocolate bar": the corner shop's Chocolate Bar, not the Granola Bar)."""
+        stock = self.request.sold if shops else self.request.stock
+        want = {w for w in lexicon.words(thing) if w not in lexicon.DETERMINERS and
+                w not in _MEASURES}
+        return {home for item, home in stock.items() if want and (
+            want <= _said_of(item) or {_singular(w) for w in want} <= _said_of(item))}
 
     def just_sent(self) -> bool:
         """Whether the robot's last step took it where it is: it was sent there, and what it
