@@ -4122,3 +4122,27 @@ def test_review_of_shopping_notes(home: Planner) -> None:
         "go_to:/home/1f/corner-shop", "buy:bread", "buy:eggs"]
     assert _skills(home, "Go to the corner shop and get some milk.")[:2] == [
         "go_to:/home/1f/corner-shop", "buy:milk"]
+
+
+def test_a_noun_that_is_also_a_verb_of_the_lexicon(planner: Planner) -> None:
+    """"this report", "the order": things, though "report" and "order" are verbs the parser
+    reads; "pick it up" still names no thing."""
+    assert _skills(planner, "Could you take this report to Professor Inaba?")[:3] == [
+        "go_to:@user@", "find:report", "pick:report"]
+    assert _skills(planner, "Take the order from the counter to Inaba.")[2] == "pick:order"
+
+
+def test_review_of_office_regulars(planner: Planner, home: Planner) -> None:
+    """From a fourth reader (voice AR): "meet Mr. Tanaka ... and take him to Professor Inaba"
+    picked Mr. Tanaka up and handed him over (now refused: a person met is led, never
+    carried); "pick up the visitor at the 1F elevator hall" led the visitor to the hall;
+    "bread, as well as eggs" was one thing called "bread and as well as eggs"."""
+    with pytest.raises(PlanError):
+        planner.plan("Meet Mr. Tanaka at the 1F elevator hall and take him to Professor Inaba.")
+    assert _skills(planner, "Pick up the visitor at the 1F elevator hall and bring her to the "
+                            "lab.") == [
+        "go_to:/eng2/1f/elevator-outside", "find_person:visitor", "guide:/eng2/7f/room73B2-base"]
+    assert _skills(planner, "Pick up the parcel at the 1F elevator hall and bring it to me.")[
+        2] == "pick:parcel"
+    assert _skills(home, "Go to the shop and buy bread, as well as eggs.") == [
+        "go_to:/home/1f/corner-shop", "buy:bread", "buy:eggs"]

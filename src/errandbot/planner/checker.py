@@ -432,7 +432,7 @@ class Planner:
                 reasons.append(str(exc))
         if not reasons:
             reasons += self._bought_elsewhere(instruction, calls)
-            reasons += self._people_as_things(calls)
+            reasons += self._people_as_things(calls, instruction)
             reasons += _handling(calls, instruction)
             reasons += self._unnamed_people(instruction, calls)
         if not reasons:
@@ -449,15 +449,27 @@ class Planner:
             reasons += _actions_asked(instruction, calls)
         return calls, reasons
 
-    def _people_as_things(self, calls: list[Call]) -> list[str]:
-        """A pick or a purchase of a person ("Pick the Mum"): a misreading, never an errand."""
+    def _people_as_things(self, calls: list[Call], instruction: str = "") -> list[str]:
+        """A pick or a purchase of a person ("Pick the Mum"): a misreading, never an errand;
+        and one of no thing ("Pick it up"), unless its words are a noun the instruction says
+        as one ("this report", "the order": verbs of the lexicon too)."""
         people = {normalize(p.person) for p in self.world.places() if p.person}
         people |= {n.split()[-1] for n in people if n}
+        met = {normalize(v) for c in calls if c.skill == "find_person" for v in c.args.values()}
         reasons = []
         for call in calls:
-            if call.skill in {"pick", "buy", "find"} and call.args and all(
-                    w in self.free_words for v in call.args.values()
-                    for w in lexicon.words(v)):
+            said_as = {normalize(v) for v in call.args.values()}
+            if call.skill in {"pick", "buy", "find"} and met & said_as and not said_as & people:
+                # "meet Mr Tanaka ... and take him to Inaba": a person met is led, never carried
+                reasons.append(f"step {call.step!r} picks up someone the plan met")
+                continue
+            words = [w for v in call.args.values() for w in lexicon.words(v)]
+            as_noun = bool(words) and re.search(
+                r"\b(?:the|a|an|this|that|these|those|my|your|his|her|our|their)\s+" +
+                r"\s+".join(re.escape(w) for w in words) + r"\b", instruction, re.I) is not None \
+                and not set(words) <= lexicon.FUNCTION_WORDS | lexicon.DETERMINERS
+            if call.skill in {"pick", "buy", "find"} and call.args and not as_noun and all(
+                    w in self.free_words for w in words):
                 reasons.append(f"step {call.step!r} names no thing")
                 continue
             said = " ".join(v for k, v in call.args.items() if k in {"object", "item"})

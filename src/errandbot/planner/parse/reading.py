@@ -806,6 +806,8 @@ def _plain(text: str) -> str:
         # "I want Ken to know we're proud of him", but not "..., could you pop up": where the
         # message ends is not said
         text = _WANT_KNOW.sub(lambda m: f"tell {m['who']} that ", text)
+    text = _PICK_UP_SOMEONE.sub(lambda m: f"meet {m['who']} at " if
+                                lexicon.names_person(m["who"]) else m.group(0), text)
     text = _SEE_WHO.sub("check ", text)  # "go and see who is at the door": look who is
     text = re.sub(r"^(?:i|we) (?:need|want|would like|'d like) (?:someone|somebody|you) to\s+", "",
                   text, flags=re.IGNORECASE)  # "I need someone to answer a visitor's questions"
@@ -1292,7 +1294,7 @@ _GAP_MARK = "\x00"
 """Marks a piece whose verb was supplied, so the reading counts the instruction as changed."""
 
 
-_AS_WELL_AS = re.compile(r"\s+as well as\s+(?=(?:a|an|the|some|my|one|two|@)\b|@)", re.IGNORECASE)
+_AS_WELL_AS = re.compile(r",?\s+as well as\s+(?![a-z]+ing\b)(?=[\w@])", re.IGNORECASE)
 """"A @food@ as well as a Pocari": one more thing, as "and" says."""
 _NOTE_THEN_THING = re.compile(r"(?P<way>[^@,.;!?]+?\s+to\s+[^@,.;!?]+?)\s+(?P<thing>@[\w-]+@)"
                               r"(?P<end>(?:\s+(?:please|pls|plz|thanks|thx|ty))?[.!]*)",
@@ -1306,6 +1308,9 @@ _FETCHED = re.compile(r"^(?:bring|get|fetch|grab)\s+(?:me\s+|us\s+)?(?:(?:my|the
                       r"their|a|an|some)\s+)?[\w'-]+(?:\s+[\w'-]+)?(?:\s+(?:here|back|over))?$",
                       re.IGNORECASE)
 """A fetch that says no place: got from where the look before it was."""
+_PICK_UP_SOMEONE = re.compile(r"^(?:pick\s+up|collect)\s+(?P<who>(?:the|my|our|a)\s+[a-z]+)\s+"
+                              r"at\s+(?=the\s)", re.IGNORECASE)
+"""Someone picked up at a place ("pick up the visitor at the elevator hall"): met there."""
 _BARE_TELL = re.compile(r"^(?:tell|inform|warn)\s+(?P<who>(?:(?:professor|prof|dr|mr|mrs|ms)\.?"
                         r"\s+)?[A-Za-z][\w'-]*)(?:\s+(?:that|about (?:it|that|this)))?$",
                         re.IGNORECASE)
