@@ -804,29 +804,34 @@ def _said_last(w: Writer) -> str:
     return said[-1]
 
 
+_NOT_TOLD: tuple[tuple[str, re.Pattern[str], str], ...] = (
+    # "tell Inaba the time"
+    ("tell", re.compile(r"\S+(?:\s+(?-i:[A-Z])\S+)?\s+(?:the|what)\s+(?:time|date|day|weather)"
+                        r"(?:\s+it\s+is)?[.!]?$", re.I), "a fact the robot would have to find out"),
+    # "ask Inaba a question"
+    ("ask", re.compile(r".*\b(?:a|one|some|a few|another|a couple of)\s+(?:quick\s+|small\s+)?"
+                       r"(?:questions?|things?)[.!]?$", re.I | re.S), "asked a question not said"),
+    # "tell Inaba the biggest snack"
+    ("tell", re.compile(r"(?!.*\b(?:is|are|was|were|has|have|will|can|'s|'re)\b)\S+\s+(?:the\s+)?"
+                        r"(?!(?:best|interest)\b)\w{3,}est\s+\w", re.I | re.S),
+     "a thing to look at, told as a message"),
+    # "..., and don't eat it yourself"
+    ("tell", re.compile(r".*\b(?:don't|dont|do not|never)\b[^,;.]*\byourself\b", re.I | re.S),
+     "what the robot is not to do, inside a message"),
+    ("remind", re.compile(r"(?:me|us)\b", re.I),
+     "a reminder for the one who asked, at a time the robot cannot wait for"),
+)
+"""Messages the rules do not pass on, by the verb that says them: each a fact to find out, a
+question not said, a thing to look at, or what the robot itself is not to do."""
+
+
 def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     """tell me what is ..., tell me the pose of ..., say X to someone, say X."""
     if rest.strip().lower() in {"me", "us", "me about it", "me so"}:
         raise Unparsed("'tell me' with nothing to tell")  # never "Say me"
-    if verb.lower() == "tell" and re.fullmatch(
-            r"\S+(?:\s+(?-i:[A-Z])\S+)?\s+(?:the|what)\s+(?:time|date|day|weather)(?:\s+it\s+is)?[.!]?",
-            rest, re.I):
-        raise Unparsed("a fact the robot would have to find out")  # "tell Inaba the time"
-    if verb.lower() == "ask" and re.search(r"\b(?:a|one|some|a few|another|a couple of)\s+"
-                                           r"(?:quick\s+|small\s+)?(?:questions?|things?)[.!]?$",
-                                           rest, re.I):
-        raise Unparsed("asked a question not said")  # "ask Inaba a question"
-    if verb.lower() == "tell" and re.match(
-            r"^\S+\s+(?:the\s+)?(?!(?:best|interest)\b)\w{3,}est\s+\w", rest, re.I) and \
-            not re.search(
-            r"\b(?:is|are|was|were|has|have|will|can|'s|'re)\b", rest, re.IGNORECASE):
-        raise Unparsed("a thing to look at, told as a message")  # "tell Inaba the biggest snack"
-    if verb.lower() == "tell" and re.search(r"\b(?:don't|dont|do not|never)\b[^,;.]*\byourself\b",
-                                           rest, re.IGNORECASE):
-        raise Unparsed("what the robot is not to do, inside a message")  # "..., and don't eat
-        # it yourself"
-    if verb.lower() == "remind" and re.match(r"(?:me|us)\b", rest, re.IGNORECASE):
-        raise Unparsed("a reminder for the one who asked, at a time the robot cannot wait for")
+    for said_by, pattern, reason in _NOT_TOLD:
+        if verb.lower() == said_by and pattern.match(rest):
+            raise Unparsed(reason)
     if verb.lower() == "ask" and w.state.person_here and w.state.person and re.match(
             r"(?:how|what|when|where|why|which|who|whether|if)\b", rest, re.IGNORECASE):
         rest = f"{w.state.person} {rest}"  # "greet Grandma and ask how she's feeling": her
