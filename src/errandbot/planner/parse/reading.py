@@ -1311,13 +1311,14 @@ _FETCHED = re.compile(r"^(?:bring|get|fetch|grab)\s+(?:me\s+|us\s+)?(?:(?:my|the
 _PICK_UP_SOMEONE = re.compile(r"^(?:pick\s+up|collect)\s+(?P<who>(?:the|my|our|a)\s+[a-z]+)\s+"
                               r"at\s+(?=the\s)", re.IGNORECASE)
 """Someone picked up at a place ("pick up the visitor at the elevator hall"): met there."""
-_BARE_TELL = re.compile(r"^(?:tell|inform|warn)\s+(?P<who>(?:(?:professor|prof|dr|mr|mrs|ms)\.?"
-                        r"\s+)?[A-Za-z][\w'-]*)(?:\s+(?:that|about (?:it|that|this)))?$",
-                        re.IGNORECASE)
+_TITLED = r"(?:(?:professor|prof|dr|mr|mrs|ms)\.?\s+)?"
+"""A title before a name ("Professor Inaba", "Dr. Lee"), or none."""
+_BARE_TELL = re.compile(rf"^(?:tell|inform|warn)\s+(?P<who>{_TITLED}[A-Za-z][\w'-]*)"
+                        r"(?:\s+(?:that|about (?:it|that|this)))?$", re.IGNORECASE)
 """A hearer with nothing said to tell them ("could you tell Ken?", "let Inaba know")."""
 _WANT_KNOW = re.compile(r"^(?:i|we)(?:\s+really)?(?:\s+want|'d like|\s+would like|\s+need)\s+"
-                        r"(?P<who>(?:(?:professor|prof|dr|mr|mrs|ms)\.?\s+)?[A-Za-z][\w'-]*)\s+"
-                        r"to know(?:\s+that)?\s+(?=\S)", re.IGNORECASE)
+                        rf"(?P<who>{_TITLED}[A-Za-z][\w'-]*)\s+to know(?:\s+that)?\s+(?=\S)",
+                        re.IGNORECASE)
 """A message said as a wish that someone know it ("I want Ken to know we're proud of him")."""
 _TOLD_OF = re.compile(r"^(?:tell|remind|warn)\s+(?P<who>(?-i:[A-Z])[\w'-]+)\s+(?:that\s+)?"
                       r"(?P<said>\S.*)$", re.IGNORECASE)
@@ -1325,7 +1326,7 @@ _TOLD_OF = re.compile(r"^(?:tell|remind|warn)\s+(?P<who>(?-i:[A-Z])[\w'-]+)\s+(?
 _ASKED_WHO = re.compile(r"^(?P<wh>who|what)(?:'s|\u2019s|\s+is|\s+are)\s+(?P<rest>(?:still\s+)?"
                         r"(?:at|in|on|inside|by|outside|out in|up in|down in)\s+\S.*|there)$",
                         re.IGNORECASE)
-_ASKED_WHETHER = re.compile(r"^(?P<be>is|are)\s+(?P<who>(?:(?:professor|prof|dr|mr|mrs|ms)\.?\s+)?"
+_ASKED_WHETHER = re.compile(rf"^(?P<be>is|are)\s+(?P<who>{_TITLED}"
                             r"(?-i:[A-Z])[\w'-]+|(?:the|my|our|your)\s+[\w'-]+(?:\s+[\w'-]+)?)"
                             r"\s+(?P<how>(?:still\s+)?[a-z]+)$", re.IGNORECASE)
 _ASKED_WHERE = re.compile(r"^where(?:'s|\u2019s|\s+is|\s+are)\s+(?P<place>(?:the|a|an)\s+.+)$",
