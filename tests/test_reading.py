@@ -4122,6 +4122,9 @@ def test_review_of_shopping_notes(home: Planner) -> None:
         "go_to:/home/1f/corner-shop", "buy:bread", "buy:eggs"]
     assert _skills(home, "Go to the corner shop and get some milk.")[:2] == [
         "go_to:/home/1f/corner-shop", "buy:milk"]
+    # sent to the shop for it: bought there, though the fridge keeps colas too
+    assert _skills(home, "Go to the corner shop and get me a cola.")[:2] == [
+        "go_to:/home/1f/corner-shop", "buy:cola"]
 
 
 def test_a_noun_that_is_also_a_verb_of_the_lexicon(planner: Planner) -> None:

@@ -565,11 +565,12 @@ class Writer:
             source = self.user_place  # "take this mug to the sink": the one beside the person
         if source is None and stock and self.at_shop() and "buy" in self.state.actions and \
                 not self.not_for_sale(thing) and not (
-                    self.stocked(thing) is not None and self.state.here is not None and
+                    not self.just_sent() and self.stocked(thing) is not None and
+                    self.state.here is not None and
                     norm(self.state.here) not in {norm(p) for p in self.homes(thing, True)}):
             # "go to the shop, get a chocolate bar": bought there, not fetched from home; but
             # "get eggs at the shop, then bring Grandma a cola": the cola the fridge keeps and
-            # the shop does not sell is not bought there
+            # the shop does not sell is not bought there, where the robot was not sent for it
             self.buy_here(thing)
             return
         if source is None and stock:
