@@ -1639,11 +1639,11 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
             w.go(shop)  # "order two Egg sandwiches": the one shop whose menu has them
     w.go(where.text if where else None)
     several = w.several_bought(head, where.text if where is not None else w.state.here)
+    parts = [h.strip() for h in re.split(r"\s+and\s+", head)]
     if several is not None:
         things = [w.thing(h) for h in several]  # "buy a loaf of bread and six eggs"
-    elif re.search(r"\s+and\s+", head) and not w.sold_as_one(head) and \
-            not VARIABLE.search(head) and any(
-                _may_describe(w, h.strip()) for h in re.split(r"\s+and\s+", head)):
+    elif len(parts) > 1 and not w.sold_as_one(head) and not VARIABLE.search(head) and any(
+            _may_describe(w, h) for h in parts):
         raise Unparsed("a word that may say what the thing is like")  # "a coffee, black"
     else:
         things = [w.thing(head)]

@@ -1348,7 +1348,7 @@ def _question_looked(text: str, upcoming: list[str], kinds: Kinds | None
     whether she is, "Where is the toilet? Take me there" takes the person there. Returns how
     many bare motions ("pop in") to drop before the piece, and the piece as rewritten; None
     when the question is not of these kinds or nothing after it looks."""
-    ahead = [_plain(_strip_polite(p)) for p in upcoming]
+    ahead = [_plain(_strip_polite(p)) for p in upcoming[:2]]  # a motion, then the look
     skip = 1 if ahead and _JUST_GO.match(ahead[0]) and len(ahead) > 1 else 0
     if len(ahead) <= skip:
         return None

@@ -84,6 +84,12 @@ def _heads(item: str) -> set[str]:
             for words in [lexicon.words(part)] if words}
 
 
+def _wanted(thing: str) -> set[str]:
+    """The words of ``thing`` that say what it is: no determiner, no measure ("a can of
+    cola": cola)."""
+    return {w for w in lexicon.words(thing) if w not in lexicon.DETERMINERS and w not in _MEASURES}
+
+
 def _said_of(item: str) -> set[str]:
     """Every word of a stored item's name and description, singular too."""
     words = lexicon.words(item.replace("|", " "))
@@ -630,8 +636,7 @@ class Writer:
         """The places whose store (with ``shops``, menu) has an item naming every word of
         ``thing`` ("a chocolate bar": the corner shop's Chocolate Bar, not the Granola Bar)."""
         stock = self.request.sold if shops else self.request.stock
-        want = {w for w in lexicon.words(thing) if w not in lexicon.DETERMINERS and
-                w not in _MEASURES}
+        want = _wanted(thing)
         return {home for item, home in stock.items() if want and (
             want <= _said_of(item) or {_singular(w) for w in want} <= _said_of(item))}
 
@@ -731,8 +736,7 @@ class Writer:
         # "a latte with extra cream": a latte; what it comes with says nothing of where
         thing = re.split(r"\s+(?:with|without|plus|and no|but no)\s+", thing, maxsplit=1,
                          flags=re.IGNORECASE)[0]
-        want = {w for w in lexicon.words(thing)
-                if w not in lexicon.DETERMINERS and w not in _MEASURES}
+        want = _wanted(thing)
         if not want:
             return set()
         # the store whose items name the thing's head noun ("the Georgia coffee": the fridge
@@ -743,9 +747,11 @@ class Writer:
         homes = {home for item, home in stock.items()
                  if head & _heads(item) or want <= _said_of(item)  # "a Georgia", "oat bars"
                  or set(lexicon.words(item.split("|")[0])) <= want}  # "an Egg sandwich"
-        named = {home for item, home in stock.items() if want <= _said_of(item.split("|")[0])}
-        if len(homes) > 1 and len(named) == 1:
-            return named  # "a hot chocolate": the cafe's Hot Chocolate, not a Chocolate Bar
+        if len(homes) > 1:
+            named = {home for item, home in stock.items()
+                     if want <= _said_of(item.split("|")[0])}
+            if len(named) == 1:
+                return named  # "a hot chocolate": the cafe's Hot Chocolate, not a Chocolate Bar
         kind = lexicon.kind_of(thing) if VARIABLE.fullmatch(thing) else None
         if not homes and kind is not None:
             # "@drink@" with nowhere said: the one store that holds drinks
