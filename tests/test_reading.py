@@ -626,8 +626,8 @@ def test_a_thing_no_one_says_where_to_find_is_refused_where_the_map_lists_stores
 
 @pytest.mark.parametrize("text,expected", [
     ("Can you bring Professor Inaba a @drink@? He's at his desk in 31A.",
-     ["Go to the fridge", "Pick @drink@", "Go to Inaba's desk", "Find the person Professor Inaba",
-      "Pass"]),
+     ["Go to the fridge", "Pick @drink@", "Go to Professor Inaba's desk in 31A",
+      "Find the person Professor Inaba", "Pass"]),
     ("go to the register at subway and pay for the @food@ I ordered",
      ["Go to the register at subway", "Buy @food@"]),
 ])
@@ -4149,3 +4149,52 @@ def test_review_of_office_regulars(planner: Planner, home: Planner) -> None:
         2] == "pick:parcel"
     assert _skills(home, "Go to the shop and buy bread, as well as eggs.") == [
         "go_to:/home/1f/corner-shop", "buy:bread", "buy:eggs"]
+
+
+def test_review_of_corrections_with_a_reason(planner: Planner, home: Planner) -> None:
+    """From a reader (voice AT): "get Ken a cola, oh wait he's not allowed, get him an orange
+    juice" brought Ken both drinks ("wait" was read as a step the robot cannot do), and "no not
+    Grandma, Ken" handed the cola to Grandma. A correction said with a reason, or after "oh",
+    replaces what it corrects; "wait" alone is still a step."""
+    juice = ["go_to:/home/1f/fridge", "find:orange juice", "pick:orange juice",
+             "go_to:/home/2f/ken-room", "find_person:Ken", "pass:"]
+    assert _skills(home, "get Ken a cola from the fridge, oh wait he's not allowed, get him an "
+                         "orange juice") == juice
+    assert _skills(home, "get Ken a cola from the fridge, oh wait, get him an orange "
+                         "juice") == juice
+    assert _skills(home, "Get Ken a cola from the fridge. Actually he's not allowed, get him an "
+                         "orange juice.") == juice
+    assert _skills(home, "take a beer to Mum, oh wait, she's driving, take her a sparkling "
+                         "water")[2] == "pick:sparkling water"
+    hot = _skills(home, "get Grandma a latte from the cafe, oh no she doesn't drink coffee, get "
+                        "her a hot chocolate")
+    assert [c for c in hot if c.startswith("buy")] == ["buy:hot chocolate"]
+    assert _skills(home, "bring Grandma a cola, no not Grandma, Ken")[-2:] == [
+        "find_person:Ken", "pass:"]
+    with pytest.raises(PlanError):  # which of the two is "that"? Not said
+        home.plan("bring me the milk, oh no not that, the yogurt")
+    waited = home.plan("Go to the front door and wait.")
+    assert [d.text for d in waited.not_done] == ["wait"]
+
+
+def test_review_of_places_and_people_said_where(planner: Planner) -> None:
+    """From a reader (voice AS): "the TV desk in 73B2" went to the user's desk (a word more
+    passed for a typo of "the desk in 73B2"), and "Professor Inaba ... He's at the big table"
+    went to his desk on 3F (where he is was kept under "professor inaba", looked up as
+    "inaba")."""
+    assert _skills(planner, "Go to the TV desk in 73B2.") == ["go_to:/eng2/7f/room73B2-tv-desk"]
+    assert _skills(planner, "go to the fridg") == ["go_to:/eng2/7f/room73B2-fridge-front"]
+    assert _skills(planner, "Would you bring Professor Inaba a coffee? He's at the big table in "
+                            "73B2.")[3] == "go_to:/eng2/7f/room73B2-table-front1"
+    assert _skills(planner, "Professor Inaba is in 73A3, tell him the visitor is here.")[0] == \
+        "go_to:/eng2/7f/room73A3-base"
+    assert _skills(planner, "Bring me a @drink@ from the fridge, I'm on 3F by the kitchen.")[
+        -2] == "go_to:/eng2/3f/small-kitchen"
+
+
+def test_a_spoken_run_on_after_a_place(home: Planner) -> None:
+    """"go to the corner cafe get mum a cappuccino", said with no pause: the trip, then the
+    purchase for Mum (it had been a place called "the corner cafe get Mum a cappuccino")."""
+    assert _skills(home, "go to the corner cafe get mum a cappuccino") == [
+        "go_to:/home/1f/cafe", "buy:cappuccino", "go_to:/home/1f/garden-bench",
+        "find_person:Mum", "pass:"]

@@ -337,12 +337,15 @@ CANCEL = re.compile(rf"^(?:(?:actually|oh|um+|hmm+|ah|well|sorry|no),?\s+)*(?:{T
 """Words that take back what was just said ("never mind", "scratch that")."""
 
 CORRECTION = re.compile(
-    r"^(?:actually|no(?=\s*(?:[,.!;]|$|(?:i mean|i meant|actually|sorry|wait|make|the|a|an|my|"
-    r"to|in|at|on|from)\b))|oops|sorry(?=\s*,)|i mean|i meant|rather|or rather|make (?:it|that)|"
-    r"change (?:it|that) to|on second thought|on second thoughts|wait(?=\s*,))\b[\s,]*",
+    r"^(?:(?:oh|ah|um+|uh+|er+|hmm+),?\s+)?"
+    r"(?:actually|no(?=\s*(?:[,.!;]|$|(?:i mean|i meant|actually|sorry|wait|make|the|a|an|my|"
+    r"to|in|at|on|from|not)\b))|oops|sorry(?=\s*,)|i mean|i meant|rather|or rather|"
+    r"make (?:it|that)|change (?:it|that) to|on second thought|on second thoughts|"
+    r"wait(?=\s*,))\b[\s,]*",
     re.IGNORECASE,
 )
-"""Words that open a correction of what came before ("actually, ...", "I mean ...")."""
+"""Words that open a correction of what came before ("actually, ...", "I mean ...", "oh wait,
+...", "no, not that, ..."), after a sound the person makes first ("oh", "um")."""
 
 INSTEAD = re.compile(r"[\s,]*\b(?:instead(?: of (?:that|it|this))?|rather)\b[\s,]*$",
                      re.IGNORECASE)

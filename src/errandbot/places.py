@@ -761,13 +761,19 @@ class PlaceMap:
 
     def _fuzzy(self, key: str) -> list[str]:
         """Places a light typo away from ``key``; never one whose numbers differ ("room 74A2"
-        is not room 73A2, nor "31B" 31A: a slip in a room's code names another room)."""
+        is not room 73A2, nor "31B" 31A: a slip in a room's code names another room), nor one
+        that is ``key`` with a word more or less ("the TV desk in 73B2" is not "the desk in
+        73B2": a word said is no slip)."""
         best = 0.0
         found: list[str] = []
         matcher = difflib.SequenceMatcher(None, "", key)
         codes = _codes(key)
+        said = set(key.split())
         for alias, symbols in self._index.items():
             if _codes(alias) != codes:
+                continue
+            words = set(alias.split())
+            if words != said and (words < said or said < words):
                 continue
             matcher.set_seq1(alias)
             if matcher.real_quick_ratio() < FUZZY_CUTOFF or matcher.quick_ratio() < FUZZY_CUTOFF:

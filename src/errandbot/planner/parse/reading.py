@@ -185,6 +185,29 @@ _FIRST_PERSON = re.compile(
     r"(?:\s+(?:usually|always|normally|often|first|then|just|now))?\s+(?P<rest>.+)$",
     re.IGNORECASE,
 )
+_WAIT_WHY = re.compile(r"^(?P<sound>(?:(?:oh|ah|um+|uh+|er+|hmm+),?\s+)+)?(?:actually|wait|no|"
+                       r"oops|hang on|hold on)\b[\s,]*(?P<why>\S.*)?$", re.IGNORECASE)
+"""A correction the person gives a reason for ("oh wait, he's not allowed"), or none after a
+sound ("oh wait"; "wait" alone is a step), before what replaces what was asked."""
+_SUBJECT_SAYS = re.compile(r"^(?:he|she|they|i|we|you|it)(?:'s|'re|'m|\s+(?:is|are|was|were|has|"
+                           r"have|had|does|do|did|can|could|will|would|should|must|\w+n't|not|"
+                           r"never|likes?|hates?|loves?|wants?|needs?|drinks?|eats?))\b",
+                           re.IGNORECASE)
+"""A clause that a pronoun and its verb open ("she doesn't drink coffee"): said, not asked."""
+_PLACED = re.compile(r"\b(?:in|at|on|by|upstairs|downstairs|there|here|out|back|home)\b",
+                     re.IGNORECASE)
+"""Words that say where someone or something is: a reason that says so is kept."""
+_FLOOR_BY = re.compile(r"(?P<floor>\d+\s?f|(?:the\s+)?\w+\s+floor)\s+(?:by|near|next to|beside|"
+                       r"close to)\s+(?P<what>.+)", re.IGNORECASE)
+"""Where someone is, said by floor and then what they are by ("3F by the kitchen")."""
+
+
+def _a_reason(text: str) -> bool:
+    """Whether ``text`` is a reason said for a correction ("he's allergic", "she doesn't drink
+    coffee"), not where someone is ("Ken's in the kitchen") nor a request."""
+    return not _PLACED.search(text) and bool(_statement(text) or _SUBJECT_SAYS.match(text))
+
+
 _HOLD_ON = frozenset({"wait", "hang on", "hold on", "hold on a sec", "wait a sec", "wait a second"})
 """Words a person says before correcting themselves ("wait, no, ..."); alone, "wait" is a step."""
 _NOT_THIS = re.compile(r"^not\s+(?P<gone>[^,]+?)\s*,\s*(?:but\s+)?(?P<new>[^,]+?)\s*$",
@@ -206,10 +229,12 @@ _WHERE_IT_IS = re.compile(
     r"(?P<prep>on|in|at|inside|under|by|next to|near|in front of|behind|beside)\s+(?P<place>.+)$",
     re.IGNORECASE,
 )
+_TITLED = r"(?:(?:professor|prof|dr|mr|mrs|ms)\.?\s+)?"
+"""A title before a name ("Professor Inaba", "Dr. Lee"), or none."""
 _SOMEONE_IS = re.compile(
     r"^(?P<who>(?i:someone|somebody|(?:a|an|the|some|my|our|your)\s+(?:[\w-]+\s+)?(?:"
     + "|".join(sorted(lexicon.PERSON_NOUNS - {"someone", "somebody"}, key=len, reverse=True))
-    + r"))|[A-Z][\w-]+)(?:'s| is| are|'re)(?i:\s+(?:been|still))?\s+"
+    + rf"))|(?i:{_TITLED})[A-Z][\w-]+)(?:'s| is| are|'re)(?i:\s+(?:been|still))?\s+"
     r"(?i:(?:waiting|standing|sitting|knocking|ringing|hanging around|working|studying|reading|"
     r"playing|resting|napping|sleeping|doing (?:his|her|their) [\w-]+|watching (?:the )?[\w-]+)"
     r"\s+)?"
@@ -1063,13 +1088,15 @@ hungry")."""
 
 def _run_on(body: str) -> str:
     """A spoken errand with no punctuation, cut where its next clause starts ("go to the shop
-    get a chocolate bar give it to ken"): before a verb of handling that follows a finished
-    phrase (not "to", "and", "help", ...), once a clause with a verb has begun."""
+    get a chocolate bar give it to ken", "go to the cafe get mum a latte"): before a verb of
+    handling that follows a finished phrase (not "to", "and", "help", ...) and comes before its
+    object or a person, once a clause with a verb has begun."""
     words = body.split()
     out: list[str] = []
     for i, word in enumerate(words):
         if i >= 2 and word.lower() in _HANDLING and words[i - 1].lower() not in _NO_BREAK and \
-                i + 1 < len(words) and _NEXT_OBJECT.match(words[i + 1]) and \
+                i + 1 < len(words) and (_NEXT_OBJECT.match(words[i + 1]) or
+                                        words[i + 1].lower() in lexicon.PERSON_NOUNS) and \
                 verb_of(" ".join(out)) is not None:
             out[-1] += ","
         elif i >= 3 and re.fullmatch(r"(?:he|she|they|i|we|it)(?:'s|'re|'m)", word.lower()) and \
@@ -1311,8 +1338,6 @@ _FETCHED = re.compile(r"^(?:bring|get|fetch|grab)\s+(?:me\s+|us\s+)?(?:(?:my|the
 _PICK_UP_SOMEONE = re.compile(r"^(?:pick\s+up|collect)\s+(?P<who>(?:the|my|our|a)\s+[a-z]+)\s+"
                               r"at\s+(?=the\s)", re.IGNORECASE)
 """Someone picked up at a place ("pick up the visitor at the elevator hall"): met there."""
-_TITLED = r"(?:(?:professor|prof|dr|mr|mrs|ms)\.?\s+)?"
-"""A title before a name ("Professor Inaba", "Dr. Lee"), or none."""
 _BARE_TELL = re.compile(rf"^(?:tell|inform|warn)\s+(?P<who>{_TITLED}[A-Za-z][\w'-]*)"
                         r"(?:\s+(?:that|about (?:it|that|this)))?$", re.IGNORECASE)
 """A hearer with nothing said to tell them ("could you tell Ken?", "let Inaba know")."""
@@ -1907,12 +1932,14 @@ def _telegram(pieces: list[str], kinds: Kinds | None, said: str) -> list[str] | 
 
 _SPOKEN = re.compile(
     r"(?P<pause>\s*(?:\.{3}|…)\s*(?=(?:a|an|the|some|my|your|@)\b|@))"
-    r"|(?P<filler>(?<![\w'-])(?:u+m+|u+h+|e+r+m*|e+r+|h+m+|uhm|oh|omg|rn|asap|yeah|"
+    r"|(?P<filler>(?<![\w'-])(?:u+m+|u+h+|e+r+m*|e+r+|h+m+|uhm|oh(?!,?\s+(?:wait|no)\b)|omg|rn|"
+    r"asap|yeah|"
     r"ple{2,}a*s+e+|pl[sz]{2,}|lol|lmao|(?:ha){2,}|(?:he){2,}|thx|thanx)(?![\w'-]),?\s*)"
     r"|(?P<name>(?<![\w'-])[a-z]+)[- ](?:sensei|san|kun|chan|sama)\b"
     r"|\bthe (?P<what>desk|room|office|place|seat|chair) of (?P<who>(?:(?:professor|prof|dr|"
     r"mr|mrs|ms)\.? )?(?-i:[A-Z])[\w'-]+)", re.IGNORECASE)
-"""What speech adds that the errand does not need: fillers ("um", "er", a text's "lol"), a
+"""What speech adds that the errand does not need: fillers ("um", "er", a text's "lol"; not the
+"oh" of "oh wait", which opens a correction), a
 Japanese honorific after a name ("Inaba-sensei": Inaba), and "the desk of Professor Inaba" for
 "Professor Inaba's desk"."""
 
@@ -2361,6 +2388,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     dashes = re.compile(r"\s[-\u2013\u2014]+\s")
     if len(dashes.findall(instruction)) > sum(len(dashes.findall(p)) for p in pieces):
         reading.changed = True  # "say good morning - go to 73A2": a dash cut a list
+    if not re.search(r"[,.;:!?]", instruction) and len(pieces) > 1:
+        reading.changed = True  # "go to the cafe get Mum a latte": a run-on, cut where said
     split = [part for piece in pieces for part in _one_more(piece)]
     if split != pieces:  # "bring me a cola, and one for Grandma too": two requests
         pieces, reading.changed = split, True
@@ -2383,6 +2412,18 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                     reading.unclear.append(raw.strip(" ,"))
                 if after_sorry:
                     pieces.insert(i, after_sorry)
+                pending = reading.changed = True
+                continue
+        why = _WAIT_WHY.match(raw.strip(" ,"))
+        if why is not None and kept and i < len(pieces) and (
+                why["sound"] and not why["why"] or why["why"] and _a_reason(why["why"])):
+            why_after = int(not why["why"] and i + 1 < len(pieces) and _a_reason(pieces[i]))
+            corrects = verb_of(_strip_polite(pieces[i + why_after]))
+            if corrects is not None:
+                # "get Ken a cola, oh wait, he's not allowed, get him a juice": the juice instead
+                if not any(_same_kind(verb_of(k), corrects) for k in kept):
+                    reading.unclear.append(raw.strip(" ,"))
+                del pieces[i: i + why_after]
                 pending = reading.changed = True
                 continue
         text = _plain(_strip_polite(raw))
@@ -2818,6 +2859,9 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             # "I'm in room 31A with Inaba": where, without whom with
             place = re.sub(r"\s+(?:with|together with|along with)\s+\S.*$", "", here["place"],
                            flags=re.IGNORECASE)
+            beside = _FLOOR_BY.fullmatch(place)
+            if beside is not None and kinds is not None and kinds(place) != "place":
+                place = f"{beside['what']} on {beside['floor']}"  # "on 3F by the kitchen"
             if kinds is None or kinds(place) == "place":
                 reading.user_at = place  # "I'm on the sofa, bring @snack@ here"
             reading.changed = True  # "I'll be in a meeting": where no robot goes; nothing asked
@@ -2845,7 +2889,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             who = there.group("who")
             name = _one_name(prior, who) if who.lower() in {"he", "she", "they"} else who
             if name is not None:
-                reading.people_at[name.lower()] = there.group("place")  # "he's in the garden"
+                # "he's in the garden"
+                reading.people_at[lexicon.person_key(name)] = there.group("place")
                 reading.changed = True
                 continue
         absent = _ABSENT.match(text)
@@ -2870,7 +2915,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         if both is not None and kept == [] and i < len(pieces):
             # "Ken and Mum are in the garden; bring Ken a cola": where each of them is
             for name in (both["a"], both["b"]):
-                reading.people_at[name.lower()] = both["place"]
+                reading.people_at[lexicon.person_key(name)] = both["place"]
             reading.changed = True
             continue
         away = _AWAY.match(text)
@@ -2887,7 +2932,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 if n not in lexicon.NOT_NAMES and kinds(n) == "person"
                 and lexicon.may_be(moved["who"].lower(), n)]
             if said_before:
-                reading.people_at[said_before[-1].lower()] = moved.group("place")
+                reading.people_at[lexicon.person_key(said_before[-1])] = moved.group("place")
                 reading.changed = True
                 continue
         someone = _SOMEONE_IS.match(text)
@@ -2903,7 +2948,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                         kinds is not None and kinds(someone.group("who")) == "person" and
                         someone.group("who").lower() not in _SOMEBODY)):
             # "Ken is in the garden. Bring him a cola": where Ken is, not a step
-            reading.people_at[someone.group("who").lower()] = someone.group("place")
+            reading.people_at[lexicon.person_key(someone.group("who"))] = someone.group("place")
             reading.changed = True
             continue
         meant_for = _MEANT_FOR.match(text)
