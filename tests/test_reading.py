@@ -326,8 +326,9 @@ def test_one_verb_for_two_errands_and_an_if_that_asks(home: Planner, text: str,
      []),
     ("Go to the printer and see if the post has come.",
      ["Go to the printer", "Observe the post has come"], []),
-    ("Say hi to Professor Inaba for me.",
-     ["Go to Inaba's desk", "Find the person Professor Inaba", "Greet them"], []),
+    ("Say hi to Professor Inaba for me.",  # whose greeting it is, said
+     ["Go to Inaba's desk", "Find the person Professor Inaba",
+      "Say hi from the person who sent me"], []),
     ("Come sit with me.", ["Go to the @user@"], ["sit"]),
 ])
 def test_adjectives_greetings_and_company(planner: Planner, text: str, expected: list[str],
@@ -1157,7 +1158,7 @@ def test_how_visitors_and_the_elderly_ask(home: Planner, text: str,
 
 @pytest.mark.parametrize(("text", "expected"), [
     ("Could you say hello to Inoue from me? We met at IROS.",
-     ["Go to Inoue's desk", "Find the person Inoue", "Greet them"]),
+     ["Go to Inoue's desk", "Find the person Inoue", "Say hello from the person who sent me"]),
     ("I forget my charger on the counter, please bring it my desk.",
      ["Go to the counter", "Find the charger", "Pick the charger", "Go to my desk",
       "Place it"]),
@@ -1197,7 +1198,7 @@ def test_a_person_found_somewhere_is_looked_for_there_again(home: Planner) -> No
 
 def test_go_see_someone(planner: Planner) -> None:
     assert planner.plan("Go see Inoue, say hello from me.").steps == [
-        "Go to Inoue's desk", "Find the person Inoue", "Say hello"]
+        "Go to Inoue's desk", "Find the person Inoue", "Say hello from the person who sent me"]
 
 
 def test_someone_needed_to_do_something_is_the_robot(planner: Planner) -> None:
@@ -4198,3 +4199,53 @@ def test_a_spoken_run_on_after_a_place(home: Planner) -> None:
     assert _skills(home, "go to the corner cafe get mum a cappuccino") == [
         "go_to:/home/1f/cafe", "buy:cappuccino", "go_to:/home/1f/garden-bench",
         "find_person:Mum", "pass:"]
+
+
+def test_review_of_things_said_again(planner: Planner, home: Planner) -> None:
+    """From a reader (voice AS): a thing said again after a comma was a second thing ("a latte,
+    a latte from the cafe" bought two; "some crisps, the salted ones, from the shop" bought
+    crisps and took "salted ones" off the shelf unpaid). Said again by its noun, or by name
+    between commas before where it is, it is the one thing; "bread, milk" stays two."""
+    assert _skills(home, "Could you get me a latte, a latte from the cafe please.") == [
+        "go_to:/home/1f/cafe", "buy:latte", "go_to:@user@", "pass:"]
+    assert _skills(home, "Bring me a cola, a cola from the fridge.").count("pick:cola") == 1
+    assert _skills(home, "Get me some crisps, the salted ones, from the shop.")[1] == \
+        "buy:salted crisps"
+    assert _skills(home, "Get me some bread, the sliced loaf, from the corner shop.") == [
+        "go_to:/home/1f/corner-shop", "buy:sliced loaf", "go_to:@user@", "pass:"]
+    assert _skills(planner, "Could you get me a drink, the green tea, from the fridge?")[1:3] == [
+        "find:green tea", "pick:green tea"]
+    assert _skills(home, "Get bread, milk from the shop.")[1:3] == ["buy:bread", "buy:milk"]
+    with pytest.raises(PlanError):  # "the cold ones": both, or the beer?
+        home.plan("Bring me the cola and the beer, the cold ones.")
+
+
+def test_review_of_words_passed_on(planner: Planner, home: Planner) -> None:
+    """From readers (voices AS, AT): "say goodnight from me" was said as the robot's own, "say
+    hi to Professor Inaba for me" dropped whose greeting it was, "bring her anything" became
+    "bring your anything" and "if he's done his homework" "Are you done your homework?"."""
+    assert _skills(home, "Go to Ken's room and say goodnight from me.")[-1] == \
+        "say:goodnight from the person who sent me"
+    assert _skills(planner, "say hi to Professor Inaba for me")[-1] == \
+        "say:hi from the person who sent me"
+    assert _skills(planner, "say hi to Inoue")[-1] == "greet:"
+    assert _skills(home, "Ask Grandma if she wants me to bring her anything.")[-1].endswith(
+        '"Do you want me to bring you anything?"')
+    assert _skills(home, "ask Ken if he's done his homework")[-1] == \
+        "say:Have you done your homework?"
+    assert _skills(home, "ask Ken if he's done")[-1] == "say:Are you done?"
+
+
+def test_review_of_parts_no_longer_dropped(planner: Planner, home: Planner) -> None:
+    """From readers (voices AS, AT): "don't use the stair lift", "not the big box" and a look at
+    the first of two places were dropped without a word, and "the folder on it" was a thing's
+    name."""
+    lift = home.plan("Bring me a yogurt but don't use the stair lift.")
+    assert [d.text for d in lift.not_done] == ["don't use the stair lift"]
+    eggs = home.plan("buy eggs at the shop, not the big box")
+    assert [d.text for d in eggs.not_done] == ["not the big box"]
+    assert not planner.plan("Go to the sink, not the microwave.").not_done
+    with pytest.raises(PlanError):
+        planner.plan("Please go to 73A1 and 73A2 and see if anyone's there.")
+    assert _skills(planner, "Could you go to Inaba's desk and bring back the folder on it?")[
+        1:3] == ["find:folder", "pick:folder"]

@@ -320,8 +320,10 @@ _NOT_A_NOUN = frozenset({"to", "for", "at", "in", "on", "with", "from", "and", "
                          "if", "when", "too", "again", "now", "back", "up", "down", "soon",
                          "is", "are", "was", "were", "will", "has", "had", "can", "could",
                          "should", "would", "must", "might", "may", "does", "did", "here",
-                         "there", "today", "tomorrow", "yet", "already", "first", "later"})
-"""Words after "her" that show it is not a possessive ("the delivery for her is waiting")."""
+                         "there", "today", "tomorrow", "yet", "already", "first", "later",
+                         "anything", "something", "nothing", "everything", "one", "any"})
+"""Words after "her" that show it is not a possessive ("the delivery for her is waiting", "bring
+her anything")."""
 
 
 _GROUP = re.compile(r"(?:the|my|our|your)\s+(?:kids|children|boys|girls|guests|visitors|students|"
@@ -571,13 +573,15 @@ def _as_question(said: str, hearers: list[str]) -> str | None:
     if _names_someone(m["rest"], hearers) and re.search(r"\b(?:his|her|him|their|them)\b",
                                                          m["rest"], re.IGNORECASE):
         return None  # "ask Ken if he's seen Mum's keys and her bag": whose bag, not said
-    rest = re.sub(r"\b(?:her|them|him)\b(?=\s+(?:a|an|the|some|this|that|these|those)\b)", "you",
+    rest = re.sub(r"\b(?:her|them|him)\b(?=\s+(?:a|an|the|some|this|that|these|those|anything|"
+                  r"something|one|any)\b)", "you",
                   m["rest"], flags=re.IGNORECASE)  # "to bring her a blanket": to bring you
     rest = re.sub(r"\b(?:his|her|their)\b", "your", rest, flags=re.IGNORECASE)
     rest = re.sub(r"\b(?:him|them)\b|\bher\b(?=\s*$)", "you", rest, flags=re.IGNORECASE)
     if m["be"] and re.match(rf"{_PARTICIPLE}\b", rest, re.IGNORECASE) and \
-            not re.match(rf"{_STATES}\b", rest, re.IGNORECASE):
-        return f"Have you {rest}?"  # "if he's seen the remote": has seen
+            not re.match(rf"{_STATES}\b(?!\s+(?:the|a|an|his|her|their|your|my|some|this|that)\b)",
+                         rest, re.IGNORECASE):
+        return f"Have you {rest}?"  # "if he's seen the remote", "if he's done his homework"
     if m["be"]:
         return f"Are you {rest}?"
     if m["aux"]:
@@ -1189,6 +1193,9 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if re.search(r"\s(?:at|to|for|in)\s+(?:each|both|every one|all)(?:\s+of\s+them)?[.!]?$", rest,
                  re.IGNORECASE):
         raise Unparsed("words said at each of several places")  # "say hi at each"
+    signed = re.fullmatch(r"(?P<said>.+?)\s+from\s+(?:me|us)[.!]?", rest, re.IGNORECASE)
+    if signed is not None and not _SENDER.search(signed["said"]):
+        rest = f"{signed['said']} from the person who sent me"  # "say goodnight from me"
     w.emit(f"{w.verb('say').verb} {rest}")
 
 
@@ -1221,6 +1228,10 @@ def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:
         more = re.fullmatch(r"(?:and|then|and then)\s+(?:to\s+)?(?P<next>.+)", left, re.I)
         if more is not None and c.spans[-1] is not span and \
                 more["next"].strip().lower() == c.spans[-1].text.lower():
+            found = verb_of(w.state.next) if w.state.next else None
+            if found is not None and found[0] in {"check", "observe", "count", "find"}:
+                # "go to 73A1 and 73A2 and see if anyone's there": a look at each, not at the last
+                raise Unparsed("a look after two places")
             w.go(span.text)  # "go to the printer and the fridge": both, in that order
             w.go(c.spans[-1].text)
             return

@@ -202,6 +202,13 @@ _FLOOR_BY = re.compile(r"(?P<floor>\d+\s?f|(?:the\s+)?\w+\s+floor)\s+(?:by|near|
 """Where someone is, said by floor and then what they are by ("3F by the kitchen")."""
 
 
+_MEASURE = re.compile(r"\b(?:big|small|large|little|huge|tiny|giant|family|jumbo|mini|"
+                      r"ones?|box|boxes|pack|packs|packet|packets|bottle|bottles|can|cans|bag|"
+                      r"bags|carton|cartons|tin|tins|jar|jars|size)\b", re.IGNORECASE)
+"""Words that say which of a kind by its size or its pack ("not the big box"): a choice the
+robot cannot make sure of, where "not the microwave" only says what was not meant."""
+
+
 def _a_reason(text: str) -> bool:
     """Whether ``text`` is a reason said for a correction ("he's allergic", "she doesn't drink
     coffee"), not where someone is ("Ken's in the kitchen") nor a request."""
@@ -372,7 +379,8 @@ _ROUTE = re.compile(r",?\s+(?:through|via|by way of|by crossing|crossing|passing
 """The way to go ("through the main door"): the robot plans its own route."""
 _TRAVEL = re.compile(
     r",?\s*(?<![\w'])(?:(?:but|and)\s+)?(?:please\s+)?(?:(?:(?:don't|dont|do not|never)\s+(?:take|"
-    r"use|ride|get in)|avoid|without(?:\s+using)?)\s+(?:the\s+)?(?:elevators?|lifts?)|(?:by\s+)?"
+    r"use|ride|get in)|avoid|without(?:\s+using)?)\s+(?:the\s+)?(?:elevators?|(?:stair\s?)?lifts?)|"
+    r"(?:by\s+)?"
     r"(?:taking|using)\s+(?:the\s+)?(?:stairs|staircase|stairwell|escalators?)|by\s+(?:the\s+)?"
     r"(?:stairs|staircase|stairwell|escalators?))(?=$|[,.!;]|\s+(?:and|then)\b)"
     r"|(?<![\w'])(?P<way>(?:take|use)\s+the\s+(?:stairs|escalator))"
@@ -803,11 +811,19 @@ def _where_a_thing_lies(m: re.Match[str]) -> str:
         else m.group("before")
 
 
+_ON_IT = re.compile(r"^(?P<keep>(?:bring|get|fetch|grab|pick up|take)\s+(?:back\s+)?"
+                    r"(?:me\s+|us\s+)?(?:the|a|an|my|some)\s+[a-z]+)\s+(?:on|in|inside|off|from)\s+(?:it|there)\b"
+                    r"(?=\s*(?:[,.!?;]|$|\s(?:and|then|to|for)\b))", re.IGNORECASE)
+"""Where a thing lies said as the place just named ("... and bring back the folder on it"): the
+fetch is from where the robot is, and "on it" is no part of the thing's name."""
+
+
 def _plain(text: str) -> str:
     """``text`` with what a direction adverb adds to "to" dropped ("take it down to the sink",
     "bring them up to me", "walk over to the shop"), "whoever is at X" as the person at X, "let
     X know" as "tell X", and "pop down to" as "go to"."""
     text = _PARTICLE.sub("", text)
+    text = _ON_IT.sub(r"\g<keep>", text)  # "... and bring back the folder on it": from there
     text = _HEDGE.sub("", text)  # "I think I left it in the kitchen": what was said, hedged
     text = _FRONTED_THERE.sub(r"there's \g<thing> \g<where>", text)  # "in the pantry there's"
     text = _RUN_ON_WHERE.sub(lambda m: m.group(0) if _in_a_message(text, m.start()) else " ",
@@ -855,9 +871,10 @@ def _plain(text: str) -> str:
     text = re.sub(r"^ask\s+(?P<shop>the\s+(?:cafe|café|shop|corner cafe|corner shop|bakery|"
                   r"canteen|subway))\s+for\s+(?P<thing>.+)$", r"buy \g<thing> at \g<shop>", text,
                   flags=re.IGNORECASE)  # "ask the cafe for a @coffee@"
-    text = re.sub(r"^((?:say|send|give)\s+(?:hello|hi|my regards|my love|my best)"
-                  r"(?:\s+to(?:\s+\S+){1,3}?)?)\s+(?:from|for)\s+(?:me|us)\b", r"\1", text,
-                  flags=re.IGNORECASE)  # "say hi to Professor Inaba for me"
+    text = re.sub(r"^(?:say|send|give)\s+(?P<what>hello|hi|good morning|good night|goodnight)\s+to"
+                  r"\s+(?P<who>(?:\S+\s+){0,2}?\S+)\s+(?:from|for)\s+(?P<me>me|us)$",
+                  r"tell \g<who> \g<what> from \g<me>", text,
+                  flags=re.IGNORECASE)  # "say hi to Professor Inaba for me": from the sender
     text = re.sub(r"^go\s+(?:and\s+)?(?:see|visit)\s+(?=(?-i:[A-Z]))", "go to ", text,
                   flags=re.IGNORECASE)  # "go see Inoue on the third floor"
     text = re.sub(r"^(bring|get|fetch|grab)\s+(me|us|him|her)\s+back\s+", r"\1 \2 ", text,
@@ -1426,12 +1443,22 @@ def _asks_after(text: str) -> bool:
 
 
 _WHICH_ONE = re.compile(
-    r"\b(?P<det>the|a|an|my|your|his|her|our|their|that|this)\s+"
+    r"\b(?P<det>the|a|an|my|your|his|her|our|their|that|this|some)\s+"
     r"(?P<thing>(?:[\w'-]+\s+){0,2}[\w'-]+?)"
     r"(?P<where>\s+(?:from|on|in|at|off|out of|under|by)\s+[^,;.!?]+?)?\s*,\s*"
-    r"(?:the|that)\s+(?P<which>[\w'-]+(?:\s+[\w'-]+)?)\s+one\b(?P<end>\s*(?:[,.;!?]|and\b|$))",
+    r"(?:the|that|those)\s+(?P<which>[\w'-]+(?:\s+[\w'-]+)?)\s+ones?\b"
+    r"(?P<end>\s*(?:[,.;!?]|and\b|$))", re.IGNORECASE)
+"""A thing, then which one after a comma: "the yoghurt from the fridge, the strawberry one",
+"some crisps, the salted ones"."""
+
+_SAID_AGAIN = re.compile(
+    r"\b(?P<det>a|an|some)\s+(?P<thing>(?:[\w'-]+\s+){0,2}?[\w'-]+)\s*,\s*"
+    r"(?P<again>(?:(?:a|an|some|the)\s+)?(?:[\w'-]+\s+){0,2}?[\w'-]+)"
+    r"(?P<end>\s*,\s*(?=(?:from|at|in|on|out of)\s)|\s+(?=(?:from|at|out of)\s)|\s*(?:[.!?]|$))",
     re.IGNORECASE)
-"""A thing, then which one after a comma: "the yoghurt from the fridge, the strawberry one"."""
+"""A thing, then the same thing said again after a comma: by its own noun ("a latte, a latte
+from the cafe") or, set between commas before where it is, by the name of the one meant ("some
+bread, the sliced loaf, from the shop")."""
 
 
 _THE_ONE_BESIDE = re.compile(
@@ -1452,6 +1479,8 @@ def _which_one(plain: str, kinds: Kinds | None) -> str:
     def fold(m: re.Match[str]) -> str:
         words = m["thing"].split()
         if (words[-1].lower() == "one" or m["which"].split()[-1].lower() in ("other", "same")
+                or m.group(0).lower().rstrip(" ,.;!?").endswith("ones") and re.search(
+                    r"(?:\band|\bor|,)\s*$", plain[:m.start()], re.IGNORECASE)
                 or lexicon.DETERMINERS & {w.lower() for w in words}
                 or re.search(r"\b(?:not|no|nor)\s*$", plain[:m.start()], re.IGNORECASE)
                 or _in_a_message(plain, m.start())):
@@ -1474,7 +1503,25 @@ def _which_one(plain: str, kinds: Kinds | None) -> str:
             return m.group(0)
         return f"{m['det']} {m['thing']} {m['rel']} {m['mark']}{m['where'] or ''}{m['end']}"
 
-    return _THE_ONE_BESIDE.sub(beside, _WHICH_ONE.sub(fold, plain))
+    def again(m: re.Match[str]) -> str:
+        before = plain[: m.start()]
+        said = m["again"].split()
+        first = f"{m['det']} {m['thing']}"
+        if re.search(r"(?:\band|\bor|,)\s*$", before, re.IGNORECASE) or \
+                _in_a_message(plain, m.start()) or \
+                {w.lower() for w in said + m["thing"].split()} & lexicon.PERSON_NOUNS or \
+                kinds is not None and (kinds(first) is not None or kinds(m["again"]) is not None):
+            return m.group(0)  # "a cola, the beer and ...": a list; "a friend, the guest"
+        same = said[-1].lower().rstrip("s") == m["thing"].split()[-1].lower().rstrip("s")
+        named = said[0].lower() == "the" and "," in m["end"]
+        if not same and not named:
+            return m.group(0)  # "get bread, milk from the shop": two things
+        again_det = said[0].lower() in {"a", "an", "some", "the"}
+        thing = m["again"] if again_det else f"{m['det']} {m['again']}"
+        return f"{thing}{' ' if m['end'].strip() in ('', ',') else m['end']}"
+
+    folded = _THE_ONE_BESIDE.sub(beside, _WHICH_ONE.sub(fold, plain))
+    return _SAID_AGAIN.sub(again, folded)
 
 
 def _without_sign_off(text: str) -> str:
@@ -2215,7 +2262,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         if re.search(r"\band\b", said, re.I) and not re.search(r"\bor\b", said, re.I):
             reading.unclear.append(nearest.group(0))  # "the fridge and the pantry, whichever
             # is closer": both would be visited ("the kitchen, whichever is closest" is one)
-    if _WHICH_ONE.search(plain) or _THE_ONE_BESIDE.search(plain):
+    if _WHICH_ONE.search(plain) or _THE_ONE_BESIDE.search(plain) or _SAID_AGAIN.search(plain):
         folded = _which_one(plain, kinds)
         reading.changed |= folded != plain
         plain = folded
@@ -3146,8 +3193,13 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             released += variables_in(text)
             reading.changed = True
             negated_last = True
-            if kept and _taken_back(kept, text) == "unclear":
+            taken = _taken_back(kept, text) if kept else "none"
+            if taken == "unclear":
                 reading.unclear.append(original)
+            elif taken is None and re.match(r"^not\s", text, re.IGNORECASE) and \
+                    verb_of(text[4:]) is None and _MEASURE.search(text[4:]):
+                # "buy eggs at the shop, not the big box": which ones, never dropped unsaid
+                reading.not_done.append(NotDone(text, _NOT_CHECKED))
             if re.match(r"^(?:don't|dont|do not|never|no need to)\s+(?:buy|pay(?:\s+for)?|"
                         r"purchase)(?:\s+(?:it|them|that|this|one|anything))?(?:\s+(?:there|"
                         r"here))?(?:$|\s+(?:it's|its|it is|they're|they are|because|since|as|"
