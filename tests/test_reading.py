@@ -4249,3 +4249,14 @@ def test_review_of_parts_no_longer_dropped(planner: Planner, home: Planner) -> N
         planner.plan("Please go to 73A1 and 73A2 and see if anyone's there.")
     assert _skills(planner, "Could you go to Inaba's desk and bring back the folder on it?")[
         1:3] == ["find:folder", "pick:folder"]
+
+
+def test_review_of_questions_and_messages_corrected(planner: Planner) -> None:
+    """From readers (voices AS, AT): "Is there anyone in the 3F kitchen?" looked for "one" (the
+    "any" of "anyone" was read as a quantity), and "meet me at 5 sorry 6" was passed on with
+    the correction in it."""
+    assert _skills(planner, "Is there anyone in the 3F kitchen?")[-1] == \
+        "observe:3F kitchen for anyone"
+    assert _skills(planner, "Is there any milk in the fridge?")[-1] == "observe:fridge for milk"
+    with pytest.raises(PlanError, match="sorry"):
+        planner.plan("tell kurotobi to meet me in 73B2 at 5 sorry 6")

@@ -555,7 +555,7 @@ _FINITE = re.compile(r"^(?:\S+\s+){0,3}?(?:(?:is|are|was|were|has|have|had)(?:n'
                      re.IGNORECASE)
 _STARTS = re.compile(r"^(?:the|a|an|my|your|our|some)\b", re.IGNORECASE)
 _IS_THERE = re.compile(
-    r"^(?:is|are) there (?:still )?(?:any|some|much|many|enough)?\s*(?P<thing>.+?)"
+    r"^(?:is|are) there (?:still )?(?:(?:any|some|much|many|enough)\s+)?(?P<thing>.+?)"
     r"(?:\s+(?:left|anymore|any more|still))?(?:\s+(?:in|on|at|inside)\s+(?P<place>"
     r"(?:the|my|our|your)\s+.+?))?[?.!]*$", re.IGNORECASE)
 """A question of whether a thing is there ("Is there any milk left?"): a look for it."""
@@ -2087,10 +2087,11 @@ _SAY_TO = re.compile(
 _HEADING = re.compile(r"^(?P<label>(?-i:[A-Z])[\w'-]*(?:\s+[\w'-]+){0,2})\s*:\s+")
 """A list's label before its first item ("Errands: ...", "To do: ..."): not a request."""
 _INLINE_CORRECTION = re.compile(
-    r"(?<=[a-z0-9@])\s+(?P<first>no,? sorry|sorry,? no|no,? wait|no,? actually|actually,? no)"
-    r"\b,?\s*(?=[\w@])", re.IGNORECASE)
+    r"(?<=[a-z0-9@])\s+(?P<first>no,? sorry|sorry,? no|no,? wait|no,? actually|actually,? no|"
+    r"(?<=\d\s)sorry(?=,?\s*\d))\b,?\s*(?=[\w@])", re.IGNORECASE)
 """A correction said without a pause, before what replaces ("to the big table no sorry to my
-desk"); not "no, sorry" inside a message ("tell Ken the answer is no, sorry, ...")."""
+desk", "at 5 sorry 6"); not "no, sorry" inside a message ("tell Ken the answer is no, sorry,
+...")."""
 _HEDGE = re.compile(r"^(?:i think|i guess|i believe|i reckon|i'm (?:pretty|fairly|quite) sure|"
                     r"pretty sure)\s+(?=(?:i|we|he|she|they)(?:'ve|'d|\s+have|\s+had)?\s+"
                     r"(?:left|put|dropped|lost|forgot)\b|(?:it|they)(?:'s|'re|\s+is|\s+are)\s+"
