@@ -4260,3 +4260,15 @@ def test_review_of_questions_and_messages_corrected(planner: Planner) -> None:
     assert _skills(planner, "Is there any milk in the fridge?")[-1] == "observe:fridge for milk"
     with pytest.raises(PlanError, match="sorry"):
         planner.plan("tell kurotobi to meet me in 73B2 at 5 sorry 6")
+
+
+def test_a_message_said_again_for_another_hearer(home: Planner) -> None:
+    """From a reader (voice AT): "tell Ken his dinner is on the table, and tell Grandma too" told
+    Grandma "his dinner is on the table", and "..., tell Grandma hers too" told her "yours
+    too". Words turned for one hearer are not said again to another; the same plain words
+    are."""
+    for text in ("tell Ken his dinner is on the table, and tell Grandma too",
+                 "tell Ken his dinner is on the table, and oh, tell Grandma hers too"):
+        with pytest.raises(PlanError):
+            home.plan(text)
+    assert _skills(home, "Tell Ken dinner is ready. Tell Grandma too.")[-1] == "say:dinner is ready"

@@ -824,9 +824,14 @@ _NOT_TOLD: tuple[tuple[str, re.Pattern[str], str], ...] = (
      "what the robot is not to do, inside a message"),
     ("remind", re.compile(r"(?:me|us)\b", re.I),
      "a reminder for the one who asked, at a time the robot cannot wait for"),
+    # "..., and tell Grandma hers too": the words said to the one before, turned for her
+    ("tell", re.compile(r"\S+(?:\s+(?-i:[A-Z])\S+)?\s+(?:(?:his|hers|theirs|yours|mine|ours|the "
+                        r"same)\s+)?(?:too|as well|also)[.!]?$", re.I),
+     "the words said to someone else, not said for this hearer"),
 )
 """Messages the rules do not pass on, by the verb that says them: each a fact to find out, a
-question not said, a thing to look at, or what the robot itself is not to do."""
+question not said, a thing to look at, what the robot itself is not to do, or words said only
+of another hearer."""
 
 
 def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:

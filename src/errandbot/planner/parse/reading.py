@@ -1622,6 +1622,9 @@ def _readdressed(said: tuple[str, str, str], who: str, kinds: Kinds | None) -> s
         else 1
     if len(words) <= n or kinds(" ".join(words[:n])) not in {"person", "name"}:
         return None
+    if re.search(r"\b(?:he|him|his|she|her|hers|he's|she's|they|them|their)\b",
+                 " ".join(words[n:]), re.IGNORECASE):
+        return None  # "tell Ken his dinner is ready, and tell Grandma too": whose, to her?
     return f"{verb} {who} {' '.join(words[n:])}"
 
 
