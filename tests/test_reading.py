@@ -4272,3 +4272,14 @@ def test_a_message_said_again_for_another_hearer(home: Planner) -> None:
         with pytest.raises(PlanError):
             home.plan(text)
     assert _skills(home, "Tell Ken dinner is ready. Tell Grandma too.")[-1] == "say:dinner is ready"
+
+
+def test_bought_at_a_shop_for_someone_said_after_the_shop(home: Planner) -> None:
+    """"Buy a newspaper at the corner shop for Grandma, and a chocolate bar for me": each to
+    whom it is for (the newspaper had gone to the asker with the chocolate, leaving Grandma
+    out, which the checker refused)."""
+    assert _skills(home, "Buy a newspaper at the corner shop for Grandma, and a chocolate bar "
+                         "for me.") == [
+        "go_to:/home/1f/corner-shop", "buy:newspaper", "go_to:/home/1f/armchair",
+        "find_person:Grandma", "pass:", "go_to:/home/1f/corner-shop", "buy:chocolate bar",
+        "go_to:@user@", "pass:"]

@@ -1640,6 +1640,12 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if for_whom is not None and is_person(for_whom.group("who"), w.places) and \
             for_whom.group("who").lower() not in _ME:
         head, recipient = for_whom.group("thing"), for_whom.group("who")  # "for Ken": his
+    after_shop = re.fullmatch(r"\s*for\s+(?P<who>(?:(?i:professor|prof\.?|dr\.?|mr\.?|mrs\.?|ms\.?)"
+                              r"\s+)?(?-i:[A-Z])[\w'-]+|(?i:my|our) [a-z]+)[.!]?",
+                              rest[where.end:]) if where is not None and recipient is None else None
+    if after_shop is not None and is_person(after_shop["who"], w.places) and \
+            after_shop["who"].lower() not in _ME:
+        recipient = after_shop["who"]  # "buy a newspaper at the shop for Grandma": hers
     unknown = _UNKNOWN_PLACE.match(head) if where is None else None
     if unknown is not None:
         # "buy @food@ at the Starbucks": a place the world does not know is kept as said,
