@@ -4283,3 +4283,42 @@ def test_bought_at_a_shop_for_someone_said_after_the_shop(home: Planner) -> None
         "go_to:/home/1f/corner-shop", "buy:newspaper", "go_to:/home/1f/armchair",
         "find_person:Grandma", "pass:", "go_to:/home/1f/corner-shop", "buy:chocolate bar",
         "go_to:@user@", "pass:"]
+
+
+def test_review_of_messages_that_send_the_hearer(planner: Planner, home: Planner) -> None:
+    """From readers (voices AU, AV): "Tell Ken to go to the shop and buy milk" said "please go to
+    the shop" and the robot bought the milk itself; "Tell Nakanishi I've put her Pocari in the
+    fridge" said "I've" and moved a Pocari; "Tell Ken to go and help his grandma" said "please
+    go". A message that only sends its hearer somewhere goes on with what they are to do there;
+    "come down for dinner and set the table" leaves the table to the robot (which cannot)."""
+    assert _skills(home, "Tell Ken to go to the shop and buy milk.")[-1] == \
+        "say:please go to the shop and buy milk"
+    assert _skills(home, "Tell Ken to go and help his grandma.")[-1] == \
+        "say:please go and help your Grandma"
+    assert _skills(planner, "Tell Nakanishi I've put her Pocari in the fridge.")[-1].endswith(
+        '"I\'ve put your Pocari in the fridge"')
+    table = home.plan("Tell Ken to come down for dinner and set the table for four")
+    assert table.steps[-1] == "Say please come down for dinner"
+    assert [d.text for d in table.not_done] == ["set the table for four"]
+
+
+def test_review_of_wishes_manners_and_pronouns(planner: Planner, home: Planner) -> None:
+    """From readers (voices AU, AV): "I fancy a beer but I'm driving, so just a cola" brought
+    the beer; "Tell her twice, she's a bit deaf" said "twice, you're a bit deaf"; "Tell Ken
+    he's grounded" said "you've grounded"; "Tell Nakanishi that she is waiting for him" said
+    "you are waiting for you"."""
+    assert _skills(home, "I fancy a beer but I'm driving, so just a cola from the fridge "
+                         "please.")[1:3] == ["find:cola", "pick:cola"]
+    assert [c for c in _skills(home, "I'd love some crisps but I'm on a diet, so get me a "
+                                     "yogurt.") if c.startswith("pick")] == ["pick:yogurt"]
+    for text in ("Tell Grandma her tea is ready. Tell her twice, she's a bit deaf.",
+                 "Tell Ken to come down, say it loud, he has headphones on.",
+                 "Tell Grandma dinner's ready, and speak slowly so she understands.",
+                 "speak to Ken"):
+        with pytest.raises(PlanError):
+            home.plan(text)
+    assert _skills(home, "Tell Ken he's grounded.")[-1] == "say:you're grounded"
+    assert _skills(home, "tell Ken he's left his keys on the table")[-1] == \
+        "say:you've left your keys on the table"
+    with pytest.raises(PlanError):
+        planner.plan("Tell Nakanishi that she is waiting for him at Subway.")

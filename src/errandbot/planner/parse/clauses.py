@@ -192,6 +192,10 @@ def split(instruction: str) -> list[str]:
                     (verb_of(out[-1]) or ("",))[0] == "tell":
                 out[-1] = f"{out[-1]}{sep.rstrip()} {part}"  # "... and that it's in 31A": more
                 continue
+            if out and sep.strip().lower() == "and" and _SENT_ON.match(out[-1]) and \
+                    verb_of(part) is not None:
+                out[-1] = f"{out[-1]} and {part}"  # "tell Ken to go to the shop and buy milk": his
+                continue
             if out and verb_of(part) is None and _CONTEXT.match(part) is None and \
                     _WISH.match(part) is None:
                 last = verb_of(out[-1])
@@ -218,6 +222,13 @@ def split(instruction: str) -> list[str]:
     return [unmask(p) for p in out]
 
 
+_SENT_ON = re.compile(r"^(?:tell|ask|remind)\s+\S+(?:\s+\S+)?\s+(?:to|not to)\s+(?:go|come|run|pop|"
+                      r"head|walk|nip)(?:\s+(?:down|up|over|back|round|upstairs|downstairs))?"
+                      r"(?:\s+(?:to|into)\s+\S.*)?$", re.IGNORECASE)
+"""A message that only sends its hearer somewhere ("tell Ken to go to the shop", "to go"): what
+is joined on with "and" is theirs to do there, not the robot's ("tell Ken to come down for
+dinner and set the table" is not of this form)."""
+
 _BREAK_VERBS = ("go", "take", "find", "bring", "put", "grab", "pick", "search", "give",
                 "open", "close", "follow", "place", "fetch", "carry", "come", "move")
 _NO_BREAK_AFTER = {"to", "and", "you", "i", "we", "please", "would", "can", "could", "will",
@@ -234,7 +245,10 @@ _NO_BREAK_AFTER = {"to", "and", "you", "i", "we", "please", "would", "can", "cou
                    "he", "she", "they", "it", "i'll", "we'll", "you'll", "he'll", "she'll",
                    "they'll", "it'll", "i'd", "we'd", "you'd", "he'd", "she'd", "they'd",
                    "won't", "wouldn't", "can't", "couldn't", "shouldn't", "didn't", "doesn't",
-                   "did", "does", "do", "never", "always", "usually", "often"}
+                   "did", "does", "do", "never", "always", "usually", "often",
+                   # "tell Nakanishi I've put her Pocari in the fridge": what was done, said
+                   "i've", "we've", "you've", "they've", "he's", "she's", "i'm", "we're",
+                   "you're", "they're"}
 
 
 _TRANSITIVE = frozenset({"take", "find", "bring", "put", "grab", "pick", "give", "open", "close",

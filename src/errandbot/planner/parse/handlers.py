@@ -294,6 +294,12 @@ def _may_describe(w: Writer, word: str) -> bool:
 
 _PARTICIPLE = (r"(?:\w+ed|done|seen|eaten|had|been|got|gotten|taken|made|written|read|heard|"
                r"brought|bought|left|lost|found|put|gone)")
+_HAS_DONE = frozenset({"got", "gotten", "gone", "been", "had", "left", "arrived", "won", "lost",
+                       "finished", "come"})
+"""Participles that say what someone has done with no object after ("he's left")."""
+_AN_OBJECT = (r"(?:the|a|an|his|her|their|your|my|our|some|it|them|him|me|us|this|that|these|"
+              r"those)\b|@")
+"""How a participle's object opens ("she's lost her keys"): then "has", not "is"."""
 _STATES = (r"(?:tired|bored|finished|done|interested|worried|scared|excited|married|engaged|"
            r"stressed|annoyed|surprised|pleased|tied up|booked|stuck|locked|delayed|needed|wanted)")
 """Participles that say how someone is ("she's tired"), not what they have done."""
@@ -379,6 +385,7 @@ def _to_hearer(said: str, hearers: list[str]) -> str:
     words = said.split()
     out: list[str] = []
     others: list[str] = []  # whom the message named before this word, whom it may stand for
+    turned: set[str] = set()  # "her" and "him": the pronouns said of the hearer so far
     for k, word in enumerate(words):
         if k:
             others = others + [name for name in re.findall(r"[A-Za-z][\w-]*", words[k - 1])
@@ -402,14 +409,20 @@ def _to_hearer(said: str, hearers: list[str]) -> str:
         if (low in _YOU_FORM or low == "her") and lexicon.may_be(pronoun, hearer) and not any(
                 lexicon.may_be(pronoun, other) for other in candidates):
             after = words[k + 1].lower().strip(",.!?;:") if k + 1 < len(words) else ""
+            later = words[k + 2].lower() if k + 2 < len(words) else ""
             if low in {"he's", "she's"} and re.fullmatch(_PARTICIPLE, after) and \
-                    not re.fullmatch(_STATES, after):
-                low_out = "you've"  # "she's got a parcel": has got
+                    not re.fullmatch(_STATES, after) and (
+                        after in _HAS_DONE or re.match(_AN_OBJECT, later) is not None):
+                low_out = "you've"  # "she's got a parcel", "he's left": has; "he's grounded": is
             elif low == "her":
                 low_out = "your" if after and not tail and after not in _NOT_A_NOUN and \
                     after not in lexicon.DETERMINERS else "you"  # "bring her a coffee": you
             else:
                 low_out = _YOU_FORM[low]
+            turned.add(pronoun)
+            if len(turned) > 1:
+                # "tell Nakanishi that she is waiting for him": she or he, the hearer is one
+                raise Unparsed("which of he and she the hearer is")
             out.append((low_out if core[:1].islower() or k else low_out.capitalize()) + tail)
             continue
         if out and out[-1].lower().rstrip(",.!?;:") == "you" and words[k - 1].lower() in \
@@ -824,6 +837,19 @@ _NOT_TOLD: tuple[tuple[str, re.Pattern[str], str], ...] = (
      "what the robot is not to do, inside a message"),
     ("remind", re.compile(r"(?:me|us)\b", re.I),
      "a reminder for the one who asked, at a time the robot cannot wait for"),
+    # "tell her twice, she's a bit deaf", "say it loud", "tell Kurotobi loudly that ...": how to
+    # say it, which no skill keeps to, not words to say
+    ("tell", re.compile(r"(?:\S+\s+)?(?:it\s+)?(?:twice|again|loud|loudly|louder|slowly|clearly|"
+                        r"quietly|softly|gently|nicely|politely)\b", re.I),
+     "how to say it, not what to say"),
+    ("say", re.compile(r"(?:it\s+)?(?:twice|again|loud|loudly|louder|slowly|clearly|quietly|softly|"
+                       r"gently|nicely|politely)\b", re.I), "how to say it, not what to say"),
+    ("speak", re.compile(r"(?:up|twice|again|loud|loudly|louder|slowly|clearly|quietly|softly|"
+                         r"gently|nicely|politely)\b", re.I), "how to speak, not what to say"),
+    # "speak to Inoue (about the meeting)": whom to, but not the words ("speak to Inoue: ..."
+    # says them)
+    ("speak", re.compile(r"(?:to|with)\s+(?!.*(?::|\bthat\b))\S", re.I | re.S),
+     "whom to speak to, not what to say"),
     # "..., and tell Grandma hers too": the words said to the one before, turned for her
     ("tell", re.compile(r"\S+(?:\s+(?-i:[A-Z])\S+)?\s+(?:(?:his|hers|theirs|yours|mine|ours|the "
                         r"same)\s+)?(?:too|as well|also)[.!]?$", re.I),

@@ -22,7 +22,14 @@ from dataclasses import dataclass, field
 
 from errandbot import lexicon
 from errandbot.planner.base import NotDone
-from errandbot.planner.parse.clauses import _CONTEXT, mask_quotes, quoted_at, unmask, verb_of
+from errandbot.planner.parse.clauses import (
+    _CONTEXT,
+    _SENT_ON,
+    mask_quotes,
+    quoted_at,
+    unmask,
+    verb_of,
+)
 from errandbot.planner.parse.handlers import _TOLD
 from errandbot.template import USER_VARIABLE, VARIABLE, variables_in
 
@@ -207,6 +214,14 @@ _MEASURE = re.compile(r"\b(?:big|small|large|little|huge|tiny|giant|family|jumbo
                       r"bags|carton|cartons|tin|tins|jar|jars|size)\b", re.IGNORECASE)
 """Words that say which of a kind by its size or its pack ("not the big box"): a choice the
 robot cannot make sure of, where "not the microwave" only says what was not meant."""
+
+
+_WISH_BUT_SO = re.compile(
+    r"(?:i|we)(?:'d|\s+would)?\s+(?:really\s+)?(?:fancy|like|love|want|feel like|could do with)\s+"
+    r"[^,.;!?]+?,?\s+but\s+(?P<why>[^,.;!?]+?),?\s+so\s+(?:(?:just|instead|then)\s+)?"
+    r"(?P<then>\S.*)", re.IGNORECASE)
+"""A wish turned down with a reason, then what to get ("I fancy a beer but I'm driving, so just
+a cola"): the wish is not asked for."""
 
 
 def _a_reason(text: str) -> bool:
@@ -1026,6 +1041,9 @@ def _message_goes_on(previous: str, piece: str, sep: str) -> bool:
     if re.match(r"^that\s+\S", piece.strip(" ,"), re.IGNORECASE) and re.search(
             r"\band\b", sep, re.IGNORECASE):
         return True  # "tell Inaba the seminar starts at 3 and that it's in 31A": more of it
+    if sep.strip().lower() == "and" and _SENT_ON.match(said) and (
+            verb_of(piece.strip()) is not None or _uncovered(piece.strip()) is not None):
+        return True  # "tell Ken to go to the shop and buy milk": his to do, with no pause
     linked = _LINKED.match(piece.strip(" ,")) is not None
     body = _strip_polite(_LINKED.sub("", piece.strip(" ,"))).strip(" ,.!?")
     if re.match(r"^(?:it's|it is|they're|they are|its)\s+(?:on|in|at|by|under|next to|near|"
@@ -2256,6 +2274,12 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                               " and ", plain)  # "a @food@ as well as a Pocari": and
     reading.changed |= as_well != plain
     plain = as_well
+    turned_down = _WISH_BUT_SO.fullmatch(plain)
+    if turned_down is not None and (_statement(turned_down["why"]) or
+                                    _SUBJECT_SAYS.match(turned_down["why"])):
+        instead = turned_down["then"]
+        plain = instead if verb_of(_strip_polite(instead)) is not None else f"bring me {instead}"
+        reading.changed = True  # "I fancy a beer but I'm driving, so just a cola": the cola
     trailing = _NOTE_THEN_THING.fullmatch(plain)
     if trailing is not None and verb_of(_strip_polite(plain)) is None:
         plain = f"{trailing['way']}, {trailing['thing']}{trailing['end']}"  # "fridge to desk
