@@ -4322,3 +4322,22 @@ def test_review_of_wishes_manners_and_pronouns(planner: Planner, home: Planner) 
         "say:you've left your keys on the table"
     with pytest.raises(PlanError):
         planner.plan("Tell Nakanishi that she is waiting for him at Subway.")
+
+
+def test_review_of_shopping_said_as_needed_and_things_for_someone(
+        planner: Planner, home: Planner) -> None:
+    """From readers (voices AU, AV): "..., so you'll have to go to the corner shop for bread and
+    eggs, and then tell Ken ..." dropped the shopping as a purpose; "bring me the teriyaki.
+    The chicken teriyaki from Subway." bought both; "Go to Inoue's desk and give her a green
+    tea" looked for the tea on her desk."""
+    shop = _skills(home, "Ken said he'd do the shopping but he's gone off with his friends, so "
+                         "you'll have to go to the corner shop for bread and eggs, and then tell "
+                         "Ken he owes me.")
+    assert shop[:3] == ["go_to:/home/1f/corner-shop", "buy:bread", "buy:eggs"]
+    assert [c for c in _skills(planner, "Please bring me the teriyaki. The chicken teriyaki from "
+                                        "Subway.") if c.startswith("buy")] == [
+        "buy:chicken teriyaki"]
+    tea = _skills(planner, "Go to Inoue's desk and give her a green tea.")
+    assert tea[1:4] == ["go_to:/eng2/7f/room73B2-fridge-front", "find:green tea",
+                        "pick:green tea"]
+    assert tea[-2:] == ["find_person:Inoue", "pass:"]

@@ -198,6 +198,7 @@ POLITE_OPENERS = re.compile(
     r"would love|'d love|ask|am asking|'m asking) (?:you|the robot) to|"
     r"i'd like you to|i would like you to|i want you to|i need you to|"
     r"you (?:should|must|have to|need to|can|could)|"
+    r"you(?:'ll| will) (?:have|need) to|you(?:'d| had) better|"
     r"(?:please )?(?:carefully|quickly|just|now|go ahead and|try to|be so kind as to)|"
     r"let's|let 's|let us|i ask you to|be so kind to|would you be a dear and|be a dear and|"
     r"what i'd (?:like you to )?do is|what i want (?:you to do )?is|what i need (?:you to do )?is|"

@@ -1470,7 +1470,7 @@ _WHICH_ONE = re.compile(
 "some crisps, the salted ones"."""
 
 _SAID_AGAIN = re.compile(
-    r"\b(?P<det>a|an|some)\s+(?P<thing>(?:[\w'-]+\s+){0,2}?[\w'-]+)\s*,\s*"
+    r"\b(?P<det>a|an|some|the)\s+(?P<thing>(?:[\w'-]+\s+){0,2}?[\w'-]+)\s*(?P<sep>,|\.)\s*"
     r"(?P<again>(?:(?:a|an|some|the)\s+)?(?:[\w'-]+\s+){0,2}?[\w'-]+)"
     r"(?P<end>\s*,\s*(?=(?:from|at|in|on|out of)\s)|\s+(?=(?:from|at|out of)\s)|\s*(?:[.!?]|$))",
     re.IGNORECASE)
@@ -1531,7 +1531,10 @@ def _which_one(plain: str, kinds: Kinds | None) -> str:
                 kinds is not None and (kinds(first) is not None or kinds(m["again"]) is not None):
             return m.group(0)  # "a cola, the beer and ...": a list; "a friend, the guest"
         same = said[-1].lower().rstrip("s") == m["thing"].split()[-1].lower().rstrip("s")
-        named = said[0].lower() == "the" and "," in m["end"]
+        named = said[0].lower() == "the" and "," in m["end"] and m["sep"] == "," and \
+            m["det"].lower() != "the"
+        if m["sep"] == "." and (not same or verb_of(m["again"]) is not None):
+            return m.group(0)  # "... the tea. The tea is hot": a sentence of its own
         if not same and not named:
             return m.group(0)  # "get bread, milk from the shop": two things
         again_det = said[0].lower() in {"a", "an", "some", "the"}
@@ -2502,7 +2505,9 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 pending = reading.changed = True
                 continue
         text = _plain(_strip_polite(raw))
-        if re.match(r"^so (?:that )?(?:it|they|he|she|i|we|you) ", raw.strip(" ,"), re.I) and \
+        if re.match(r"^so (?:that )?(?:it|they|he|she|i|we|you) (?!(?:'ll|will) (?:have|need) to\b|"
+                    r"(?:must|should|need to|have to|'d better|had better)\b)", raw.strip(" ,"),
+                    re.I) and \
                 verb_of(text) is None and kept:
             reading.changed = True  # "..., so it warms a little": why, not a step
             continue

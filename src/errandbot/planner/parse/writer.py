@@ -597,8 +597,10 @@ class Writer:
                 self.go(shop)
                 self.buy_here(thing)
                 return
-            if stored is not None and self.sent_elsewhere(stored, floor=True):
-                stored = None  # "go to the 3F kitchen and bring me a coffee": from there
+            if stored is not None and self.sent_elsewhere(stored, floor=True) and \
+                    not self.at_someones():
+                stored = None  # "go to the 3F kitchen and bring me a coffee": from there; "go
+                # to Inoue's desk and give her a green tea" is the fridge's
             if stored is not None and not (self.state.here and norm(self.state.here) == norm(
                     stored)):
                 source = stored  # "bring Ken a glass of milk": from the fridge that has milk
@@ -646,6 +648,12 @@ class Writer:
         go = f"{self.verb('go').verb} "
         return self.state.here is not None and bool(self.state.steps) and \
             self.state.steps[-1] == f"{go}{self.state.here}"
+
+    def at_someones(self) -> bool:
+        """Whether the robot is at a place the world gives as someone's (Inoue's desk): what
+        it is to hand them is not kept there."""
+        here = norm(self.state.here or "")
+        return bool(here) and any(norm(p) == here for p in self.request.people.values())
 
     def sent_elsewhere(self, store: str, floor: bool = False) -> bool:
         """Whether the robot was just sent to a place away from ``store`` (further than
