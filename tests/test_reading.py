@@ -4341,3 +4341,16 @@ def test_review_of_shopping_said_as_needed_and_things_for_someone(
     assert tea[1:4] == ["go_to:/eng2/7f/room73B2-fridge-front", "find:green tea",
                         "pick:green tea"]
     assert tea[-2:] == ["find_person:Inoue", "pass:"]
+
+
+def test_two_things_said_as_one_are_not_one_thing(planner: Planner, home: Planner) -> None:
+    """From a reader (voice AV): "Get me cookies and milk" fetched one thing called "cookies and
+    milk" from the fridge (the cookies are in the pantry), and "Subway: one Roast Beef for
+    Kurotobi" asked the shop for "Subway: one Roast Beef"."""
+    for text in ("Get me cookies and milk.", "Get Grandma some crackers and cheese from the "
+                                             "kitchen."):
+        with pytest.raises(PlanError):
+            home.plan(text)
+    assert _skills(home, "get me salt and vinegar crisps")[1] == "find:salt and vinegar crisps"
+    with pytest.raises(PlanError):
+        planner.plan("Subway: one Roast Beef for Kurotobi.")

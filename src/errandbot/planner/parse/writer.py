@@ -561,6 +561,15 @@ class Writer:
         """Get ``thing`` in hand: go to its place, find a named object first, then pick it."""
         if self.state.holding == thing:
             return
+        if ":" in thing:
+            raise Unparsed("a label in a thing's name")  # "Subway: one Roast Beef for Ken"
+        parts = re.split(r"\s+and\s+", thing)
+        if len(parts) == 2 and not VARIABLE.search(thing) and \
+                not self.names_whole(thing, False) and all(self.homes(p) for p in parts) and \
+                self.homes(parts[0]) != self.homes(parts[1]):
+            # "get me cookies and milk": two things, kept apart, not one called "cookies and
+            # milk" from wherever the first is
+            raise Unparsed("two things said as one")
         held = self.carrying(thing)
         if held is not None:
             self.state.holding = held  # "buy bread and eggs, then put the eggs in the fridge"
