@@ -4205,14 +4205,18 @@ def test_review_of_things_said_again(planner: Planner, home: Planner) -> None:
     """From a reader (voice AS): a thing said again after a comma was a second thing ("a latte,
     a latte from the cafe" bought two; "some crisps, the salted ones, from the shop" bought
     crisps and took "salted ones" off the shelf unpaid). Said again by its noun, or by name
-    between commas before where it is, it is the one thing; "bread, milk" stays two."""
+    between commas before where it is after a word for a kind ("a drink, the green tea,
+    from the fridge"), it is the one thing; "bread, milk" stays two, and "some bread, the sliced
+    loaf, from the shop" is refused (the same loaf, or a second thing?)."""
     assert _skills(home, "Could you get me a latte, a latte from the cafe please.") == [
         "go_to:/home/1f/cafe", "buy:latte", "go_to:@user@", "pass:"]
     assert _skills(home, "Bring me a cola, a cola from the fridge.").count("pick:cola") == 1
     assert _skills(home, "Get me some crisps, the salted ones, from the shop.")[1] == \
         "buy:salted crisps"
-    assert _skills(home, "Get me some bread, the sliced loaf, from the corner shop.") == [
-        "go_to:/home/1f/corner-shop", "buy:sliced loaf", "go_to:@user@", "pass:"]
+    for text in ("Get me some bread, the sliced loaf, from the corner shop.",
+                 "buy some milk, the bread, from the shop"):
+        with pytest.raises(PlanError):  # the same thing by its name, or two things? Not said
+            home.plan(text)
     assert _skills(planner, "Could you get me a drink, the green tea, from the fridge?")[1:3] == [
         "find:green tea", "pick:green tea"]
     assert _skills(home, "Get bread, milk from the shop.")[1:3] == ["buy:bread", "buy:milk"]
@@ -4354,3 +4358,20 @@ def test_two_things_said_as_one_are_not_one_thing(planner: Planner, home: Planne
     assert _skills(home, "get me salt and vinegar crisps")[1] == "find:salt and vinegar crisps"
     with pytest.raises(PlanError):
         planner.plan("Subway: one Roast Beef for Kurotobi.")
+
+
+def test_second_read_of_this_round(home: Planner) -> None:
+    """From a second read of this round's change: "tell Ken to come to the kitchen and give him
+    a cola" said "give you a cola" (what follows names the hearer, so it is the robot's); "go to
+    Ken's room and get the cola" went to the fridge (only what is for Ken is not kept in his
+    room); "oh wait, you should ask Mum first" dropped as a reason; "she's finished her tea"."""
+    assert _skills(home, "tell Ken to come to the kitchen and give him a cola") == [
+        "go_to:/home/2f/ken-room", "find_person:Ken", "say:please come to the kitchen",
+        "go_to:/home/1f/fridge", "find:cola", "pick:cola", "go_to:/home/2f/ken-room",
+        "find_person:Ken", "pass:"]
+    assert _skills(home, "go to Ken's room and get the cola")[:3] == [
+        "go_to:/home/2f/ken-room", "find:cola", "pick:cola"]
+    with pytest.raises(PlanError):
+        home.plan("get Ken a cola, oh wait, you should ask Mum first, get him a juice")
+    assert _skills(home, "tell Grandma she's finished her tea")[-1] == \
+        "say:you've finished your tea"

@@ -193,7 +193,7 @@ def split(instruction: str) -> list[str]:
                 out[-1] = f"{out[-1]}{sep.rstrip()} {part}"  # "... and that it's in 31A": more
                 continue
             if out and sep.strip().lower() == "and" and _SENT_ON.match(out[-1]) and \
-                    verb_of(part) is not None:
+                    verb_of(part) is not None and not _HEARER_AGAIN.search(part):
                 out[-1] = f"{out[-1]} and {part}"  # "tell Ken to go to the shop and buy milk": his
                 continue
             if out and verb_of(part) is None and _CONTEXT.match(part) is None and \
@@ -228,6 +228,10 @@ _SENT_ON = re.compile(r"^(?:tell|ask|remind)\s+\S+(?:\s+\S+)?\s+(?:to|not to)\s+
 """A message that only sends its hearer somewhere ("tell Ken to go to the shop", "to go"): what
 is joined on with "and" is theirs to do there, not the robot's ("tell Ken to come down for
 dinner and set the table" is not of this form)."""
+
+_HEARER_AGAIN = re.compile(r"\b(?:him|her|them)\b", re.IGNORECASE)
+"""A pronoun that may be the hearer ("tell Ken to come down and give him a cola"): then what
+follows "and" is the robot's, for the hearer, not more of the message."""
 
 _BREAK_VERBS = ("go", "take", "find", "bring", "put", "grab", "pick", "search", "give",
                 "open", "close", "follow", "place", "fetch", "carry", "come", "move")

@@ -267,6 +267,7 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     if len(items) == 1 and not VARIABLE.search(head) and any(
             _may_describe(w, h) and w.stocked(h) is None for h in several[1:]):
         raise Unparsed("a word that may say what the thing is like")  # "a coffee, black"
+    w.state.giving = given_to
     for i, item in enumerate(items):  # "give me @drink@ and @snack@": one trip for each
         if i:
             w.flush()
@@ -275,6 +276,7 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
                     raise Unparsed("where to get it is not said")  # "a yogurt and a spoon"
                 w.go(w.state.got_at)  # "@drink@ and @drink2@": the next from where the last was
         _pick_and_pass(w, c, concept, verb, item, src, dest, to_me, given_to, recipient_text)
+    w.state.giving = None
 
 
 _FOR_SOMEONE_AT = re.compile(
@@ -295,7 +297,7 @@ def _may_describe(w: Writer, word: str) -> bool:
 _PARTICIPLE = (r"(?:\w+ed|done|seen|eaten|had|been|got|gotten|taken|made|written|read|heard|"
                r"brought|bought|left|lost|found|put|gone)")
 _HAS_DONE = frozenset({"got", "gotten", "gone", "been", "had", "left", "arrived", "won", "lost",
-                       "finished", "come"})
+                       "come"})
 """Participles that say what someone has done with no object after ("he's left")."""
 _AN_OBJECT = (r"(?:the|a|an|his|her|their|your|my|our|some|it|them|him|me|us|this|that|these|"
               r"those)\b|@")
@@ -410,9 +412,9 @@ def _to_hearer(said: str, hearers: list[str]) -> str:
                 lexicon.may_be(pronoun, other) for other in candidates):
             after = words[k + 1].lower().strip(",.!?;:") if k + 1 < len(words) else ""
             later = words[k + 2].lower() if k + 2 < len(words) else ""
-            if low in {"he's", "she's"} and re.fullmatch(_PARTICIPLE, after) and \
-                    not re.fullmatch(_STATES, after) and (
-                        after in _HAS_DONE or re.match(_AN_OBJECT, later) is not None):
+            if low in {"he's", "she's"} and re.fullmatch(_PARTICIPLE, after) and (
+                    re.match(_AN_OBJECT, later) is not None or
+                    after in _HAS_DONE and not re.fullmatch(_STATES, after)):
                 low_out = "you've"  # "she's got a parcel", "he's left": has; "he's grounded": is
             elif low == "her":
                 low_out = "your" if after and not tail and after not in _NOT_A_NOUN and \
@@ -839,11 +841,12 @@ _NOT_TOLD: tuple[tuple[str, re.Pattern[str], str], ...] = (
      "a reminder for the one who asked, at a time the robot cannot wait for"),
     # "tell her twice, she's a bit deaf", "say it loud", "tell Kurotobi loudly that ...": how to
     # say it, which no skill keeps to, not words to say
-    ("tell", re.compile(r"(?:\S+\s+)?(?:it\s+)?(?:twice|again|loud|loudly|louder|slowly|clearly|"
-                        r"quietly|softly|gently|nicely|politely)\b", re.I),
+    ("tell", re.compile(r"(?:\S+\s+)?(?:it\s+)?(?:twice|loud|loudly|louder|slowly|clearly|quietly|"
+                        r"softly|gently|nicely|politely)(?=\s*(?:[,:.!;]|that\b|$))", re.I),
      "how to say it, not what to say"),
-    ("say", re.compile(r"(?:it\s+)?(?:twice|again|loud|loudly|louder|slowly|clearly|quietly|softly|"
-                       r"gently|nicely|politely)\b", re.I), "how to say it, not what to say"),
+    ("say", re.compile(r"(?:it\s+)?(?:twice|loud|loudly|louder|slowly|clearly|quietly|softly|"
+                       r"gently|nicely|politely)(?=\s*(?:[,:.!;]|that\b|$))", re.I),
+     "how to say it, not what to say"),
     ("speak", re.compile(r"(?:up|twice|again|loud|loudly|louder|slowly|clearly|quietly|softly|"
                          r"gently|nicely|politely)\b", re.I), "how to speak, not what to say"),
     # "speak to Inoue (about the meeting)": whom to, but not the words ("speak to Inoue: ..."

@@ -24,6 +24,7 @@ from errandbot import lexicon
 from errandbot.planner.base import NotDone
 from errandbot.planner.parse.clauses import (
     _CONTEXT,
+    _HEARER_AGAIN,
     _SENT_ON,
     mask_quotes,
     quoted_at,
@@ -196,7 +197,7 @@ _WAIT_WHY = re.compile(r"^(?P<sound>(?:(?:oh|ah|um+|uh+|er+|hmm+),?\s+)+)?(?:act
                        r"oops|hang on|hold on)\b[\s,]*(?P<why>\S.*)?$", re.IGNORECASE)
 """A correction the person gives a reason for ("oh wait, he's not allowed"), or none after a
 sound ("oh wait"; "wait" alone is a step), before what replaces what was asked."""
-_SUBJECT_SAYS = re.compile(r"^(?:he|she|they|i|we|you|it)(?:'s|'re|'m|\s+(?:is|are|was|were|has|"
+_SUBJECT_SAYS = re.compile(r"^(?:he|she|they|i|we|it)(?:'s|'re|'m|\s+(?:is|are|was|were|has|"
                            r"have|had|does|do|did|can|could|will|would|should|must|\w+n't|not|"
                            r"never|likes?|hates?|loves?|wants?|needs?|drinks?|eats?))\b",
                            re.IGNORECASE)
@@ -227,7 +228,8 @@ a cola"): the wish is not asked for."""
 def _a_reason(text: str) -> bool:
     """Whether ``text`` is a reason said for a correction ("he's allergic", "she doesn't drink
     coffee"), not where someone is ("Ken's in the kitchen") nor a request."""
-    return not _PLACED.search(text) and bool(_statement(text) or _SUBJECT_SAYS.match(text))
+    return not _PLACED.search(text) and verb_of(_strip_polite(text)) is None and \
+        bool(_statement(text) or _SUBJECT_SAYS.match(text))
 
 
 _HOLD_ON = frozenset({"wait", "hang on", "hold on", "hold on a sec", "wait a sec", "wait a second"})
@@ -1042,7 +1044,8 @@ def _message_goes_on(previous: str, piece: str, sep: str) -> bool:
             r"\band\b", sep, re.IGNORECASE):
         return True  # "tell Inaba the seminar starts at 3 and that it's in 31A": more of it
     if sep.strip().lower() == "and" and _SENT_ON.match(said) and (
-            verb_of(piece.strip()) is not None or _uncovered(piece.strip()) is not None):
+            verb_of(piece.strip()) is not None or _uncovered(piece.strip()) is not None) and \
+            not _HEARER_AGAIN.search(piece):
         return True  # "tell Ken to go to the shop and buy milk": his to do, with no pause
     linked = _LINKED.match(piece.strip(" ,")) is not None
     body = _strip_polite(_LINKED.sub("", piece.strip(" ,"))).strip(" ,.!?")
@@ -1489,7 +1492,12 @@ _THE_ONE_BESIDE = re.compile(
 the milk")."""
 
 
-def _which_one(plain: str, kinds: Kinds | None) -> str:
+_GENERAL = frozenset({"drink", "drinks", "beverage", "food", "meal", "snack", "snacks", "lunch",
+                      "breakfast", "dinner", "sandwich", "something", "thing"})
+"""Nouns that name only a kind: "a drink, the green tea, from the fridge" says which one."""
+
+
+def _which_one(plain: str, kinds: Kinds | None, unclear: list[str]) -> str:
     """"the yoghurt from the fridge, the strawberry one" as "the strawberry yoghurt from the
     fridge": the words after the comma say which thing, not another one to fetch. Left as it
     is where they could say which place ("the mug from the kitchen, the small one" where the
@@ -1533,6 +1541,9 @@ def _which_one(plain: str, kinds: Kinds | None) -> str:
         same = said[-1].lower().rstrip("s") == m["thing"].split()[-1].lower().rstrip("s")
         named = said[0].lower() == "the" and "," in m["end"] and m["sep"] == "," and \
             m["det"].lower() != "the"
+        if named and m["thing"].split()[-1].lower() not in _GENERAL:
+            unclear.append(m.group(0).strip(" ,"))  # "some milk, the bread, from the shop":
+            return m.group(0)  # two things, or the one said again by its name? Not said
         if m["sep"] == "." and (not same or verb_of(m["again"]) is not None):
             return m.group(0)  # "... the tea. The tea is hot": a sentence of its own
         if not same and not named:
@@ -2294,7 +2305,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.unclear.append(nearest.group(0))  # "the fridge and the pantry, whichever
             # is closer": both would be visited ("the kitchen, whichever is closest" is one)
     if _WHICH_ONE.search(plain) or _THE_ONE_BESIDE.search(plain) or _SAID_AGAIN.search(plain):
-        folded = _which_one(plain, kinds)
+        folded = _which_one(plain, kinds, reading.unclear)
         reading.changed |= folded != plain
         plain = folded
     if kinds is not None:  # "go to nakanishi desk": Nakanishi's desk, a possessive left out

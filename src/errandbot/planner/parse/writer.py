@@ -62,6 +62,8 @@ class State:
     context: tuple[str, str | None] | None = None
     moved: dict[str, str] = field(default_factory=dict)
     """People the plan took elsewhere (guided), by name, to where they are now."""
+    giving: str | None = None
+    """Whom the thing being fetched is for, where the clause says ("give her a green tea")."""
     others_said: list[str] = field(default_factory=list)
     """Whom the last message named besides its hearer ("tell Grandma Ken is coming"): a "him"
     after it may mean either."""
@@ -659,10 +661,12 @@ class Writer:
             self.state.steps[-1] == f"{go}{self.state.here}"
 
     def at_someones(self) -> bool:
-        """Whether the robot is at a place the world gives as someone's (Inoue's desk): what
-        it is to hand them is not kept there."""
+        """Whether the robot is at the place the world gives as the home of whom the thing is
+        for (Inoue's desk, "give her a green tea"): what it is to hand them is not kept there
+        ("go to Ken's room and get the cola" is got there)."""
         here = norm(self.state.here or "")
-        return bool(here) and any(norm(p) == here for p in self.request.people.values())
+        home = self.request.people.get(lexicon.person_key(self.state.giving or ""))
+        return bool(here) and home is not None and norm(home) == here
 
     def sent_elsewhere(self, store: str, floor: bool = False) -> bool:
         """Whether the robot was just sent to a place away from ``store`` (further than
