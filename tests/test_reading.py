@@ -4375,3 +4375,14 @@ def test_second_read_of_this_round(home: Planner) -> None:
         home.plan("get Ken a cola, oh wait, you should ask Mum first, get him a juice")
     assert _skills(home, "tell Grandma she's finished her tea")[-1] == \
         "say:you've finished your tea"
+
+
+def test_over_refusals_of_plain_looks_and_us(planner: Planner, home: Planner) -> None:
+    """From a reader (voice AV): "Count the people in 73B2" (where the robot starts: the place
+    was said by an alias, "73B2"), "see if the printer is out of paper" ("out of" read as a
+    place in the thing) and "grab us a cola" were refused."""
+    assert _skills(planner, "Count the people in 73B2") == [
+        "go_to:/eng2/7f/room73B2-base", "count:people"]
+    assert _skills(planner, "see if the printer is out of paper") == [
+        "go_to:/eng2/7f/room73A3-printer-front", "observe:printer is out of paper"]
+    assert _skills(home, "grab us a cola from the fridge")[-2:] == ["go_to:@user@", "pass:"]

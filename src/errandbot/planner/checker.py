@@ -478,8 +478,11 @@ class Planner:
                 reasons.append(f"step {call.step!r}: {said!r} is not one thing the robot can "
                                f"look for; say which")
                 continue
-            if re.search(r"\s(?:from|out of|into|onto)\s+\S", said, re.IGNORECASE):
-                # "Find the bag from room 73B1": a place read as part of the thing
+            if re.search(r"\s(?:from|out of|into|onto)\s+\S", said, re.IGNORECASE) and not (
+                    call.skill == "observe" and re.search(
+                        r"\b(?:is|are|'s|'re|running|run|ran)\s+out of\s", said, re.I)):
+                # "Find the bag from room 73B1": a place read as part of the thing ("is out of
+                # paper" is how a thing looked at is, not a place)
                 reasons.append(f"step {call.step!r}: {said!r} has a place in it")
                 continue
             if call.skill not in {"pick", "buy"}:
@@ -574,7 +577,7 @@ class Planner:
                 reasons.append(f"step {call.step!r}: the errand does not say where to get it "
                                f"(the robot is at {here.name})")
             elif call.skill in {"observe", "count"} and here.symbol == self.world.start and \
-                    stores and not said_here:
+                    stores and not _names_place(instruction, start, aliases=True):
                 # "check if my train's delayed": a look at the dock, at nothing the map keeps
                 reasons.append(f"step {call.step!r}: the errand does not say where to look "
                                f"(the robot is at {here.name})")
@@ -709,10 +712,14 @@ class Planner:
         return reasons
 
 
-def _names_place(instruction: str, place: Place) -> bool:
-    """Whether ``instruction`` names ``place`` ("room 73B2" for "the room 73B2")."""
-    name = re.sub(r"^the\s+", "", place.name, flags=re.IGNORECASE)
-    return re.search(rf"(?<!\w){re.escape(name)}(?!\w)", instruction, re.IGNORECASE) is not None
+def _names_place(instruction: str, place: Place, aliases: bool = False) -> bool:
+    """Whether ``instruction`` names ``place`` ("room 73B2" for "the room 73B2"); with
+    ``aliases``, by any name of it too ("73B2", "the lab")."""
+    for said in (place.name, *(place.aliases if aliases else ())):
+        name = re.sub(r"^the\s+", "", said, flags=re.IGNORECASE)
+        if name and re.search(rf"(?<!\w){re.escape(name)}(?!\w)", instruction, re.IGNORECASE):
+            return True
+    return False
 
 
 def _near(place: Place, group: list[Place]) -> bool:

@@ -157,8 +157,8 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
     head = re.sub(r"(?<=\S)(?:\s+(?:over|back|down|up|out|in|away|off|inside|indoors|outside|"
                   r"outdoors))+$", "", head, flags=re.IGNORECASE)  # "hand it over to Grandma",
     # "bring Mum back inside to the living room"
-    if head.lower().startswith("me "):
-        head, to_me = head[3:], True
+    if head.lower().startswith(("me ", "us ")):
+        head, to_me = head[3:], True  # "grab us a cola": for the one who asked
     head = re.sub(r"\s+from(?:\s+(?:upstairs|downstairs|outside|inside|out there|in there))?$",
                   "", head, flags=re.IGNORECASE)  # "some from upstairs": where its store is
     src = c.place("from", "out of", "off")
