@@ -4386,3 +4386,14 @@ def test_over_refusals_of_plain_looks_and_us(planner: Planner, home: Planner) ->
     assert _skills(planner, "see if the printer is out of paper") == [
         "go_to:/eng2/7f/room73A3-printer-front", "observe:printer is out of paper"]
     assert _skills(home, "grab us a cola from the fridge")[-2:] == ["go_to:@user@", "pass:"]
+
+
+def test_whom_for_said_before_the_thing(planner: Planner, home: Planner) -> None:
+    """From a reader (voice AU), how learners of English and quick speakers put it: "buy for me
+    a sandwich", "give to Inoue the green tea" (refused, or read "Inoue the green tea" as a
+    place); "tell Grandma again that ..." said "again that ..."."""
+    assert _skills(planner, "Please buy for me a sandwich at the Subway.") == [
+        "go_to:/eng2/2f/subway-front", "buy:sandwich", "go_to:@user@", "pass:"]
+    assert _skills(planner, "Give to Inoue the green tea from the fridge.")[-3:] == [
+        "go_to:/eng2/3f/room-31A-inoue-front", "find_person:Inoue", "pass:"]
+    assert _skills(home, "tell Grandma again that dinner is ready")[-1] == "say:dinner is ready"

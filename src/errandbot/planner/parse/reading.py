@@ -835,11 +835,23 @@ _ON_IT = re.compile(r"^(?P<keep>(?:bring|get|fetch|grab|pick up|take)\s+(?:back\
 fetch is from where the robot is, and "on it" is no part of the thing's name."""
 
 
+_WHOM_FIRST = re.compile(
+    r"^(?P<verb>bring|buy|get|fetch|give|take|hand|pass)\s+(?P<prep>to|for)\s+"
+    r"(?P<who>me|us|him|her|them|(?:(?i:professor|dr|mr|mrs|ms)\.?\s+)?(?-i:[A-Z])[\w'-]+)\s+"
+    r"(?P<thing>(?:a|an|the|some|my|his|her|their|this|that|one|two|three|@)\S*(?:\s.*)?)$",
+    re.IGNORECASE)
+"""Whom for said before the thing ("buy for me a sandwich", "bring to Inoue the report"): the
+thing, then whom it is for, as the rest of the parser reads it."""
+
+
 def _plain(text: str) -> str:
     """``text`` with what a direction adverb adds to "to" dropped ("take it down to the sink",
     "bring them up to me", "walk over to the shop"), "whoever is at X" as the person at X, "let
     X know" as "tell X", and "pop down to" as "go to"."""
     text = _PARTICLE.sub("", text)
+    text = _WHOM_FIRST.sub(r"\g<verb> \g<thing> \g<prep> \g<who>", text)  # "buy for me a ..."
+    text = re.sub(r"^(?P<v>tell|remind)\s+(?P<who>(?-i:[A-Z])[\w'-]+)\s+again\s+(?=that\s)",
+                  r"\g<v> \g<who> ", text, flags=re.IGNORECASE)  # "tell Grandma again that"
     text = _ON_IT.sub(r"\g<keep>", text)  # "... and bring back the folder on it": from there
     text = _HEDGE.sub("", text)  # "I think I left it in the kitchen": what was said, hedged
     text = _FRONTED_THERE.sub(r"there's \g<thing> \g<where>", text)  # "in the pantry there's"
