@@ -773,7 +773,7 @@ class PlaceMap:
             if _codes(alias) != codes:
                 continue
             words = set(alias.split())
-            if words != said and (words < said or said < words):
+            if words < said or said < words:
                 continue
             matcher.set_seq1(alias)
             if matcher.real_quick_ratio() < FUZZY_CUTOFF or matcher.quick_ratio() < FUZZY_CUTOFF:

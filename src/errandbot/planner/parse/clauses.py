@@ -192,8 +192,8 @@ def split(instruction: str) -> list[str]:
                     (verb_of(out[-1]) or ("",))[0] == "tell":
                 out[-1] = f"{out[-1]}{sep.rstrip()} {part}"  # "... and that it's in 31A": more
                 continue
-            if out and sep.strip().lower() == "and" and _SENT_ON.match(out[-1]) and \
-                    verb_of(part) is not None and not _HEARER_AGAIN.search(part):
+            if out and sep.strip().lower() == "and" and verb_of(part) is not None and \
+                    sends_on(out[-1], part):
                 out[-1] = f"{out[-1]} and {part}"  # "tell Ken to go to the shop and buy milk": his
                 continue
             if out and verb_of(part) is None and _CONTEXT.match(part) is None and \
@@ -232,6 +232,12 @@ dinner and set the table" is not of this form)."""
 _HEARER_AGAIN = re.compile(r"\b(?:him|her|them)\b", re.IGNORECASE)
 """A pronoun that may be the hearer ("tell Ken to come down and give him a cola"): then what
 follows "and" is the robot's, for the hearer, not more of the message."""
+
+
+def sends_on(message: str, part: str) -> bool:
+    """Whether ``part``, said after ``message`` with "and", is more for its hearer to do
+    (``_SENT_ON``, and ``part`` does not name the hearer again)."""
+    return _SENT_ON.match(message) is not None and not _HEARER_AGAIN.search(part)
 
 _BREAK_VERBS = ("go", "take", "find", "bring", "put", "grab", "pick", "search", "give",
                 "open", "close", "follow", "place", "fetch", "carry", "come", "move")

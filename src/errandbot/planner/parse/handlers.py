@@ -467,11 +467,20 @@ def _from_sender(message: str) -> str:
     unquoted = re.sub(r'"[^"]*"|\u201c[^\u201d]*\u201d', " ", message)
     if not _SENDER.search(bare if quoted else unquoted):
         return message  # 'tell Mum that Ken said "I'll be late"': Ken's "I"
-    signed = re.fullmatch(r"(?P<said>.+?)\s+from\s+(?:me|us)[.!]?", bare, re.IGNORECASE)
-    if signed is not None and not _SENDER.search(signed["said"]):
-        return f"{signed['said']} from the person who sent me"  # "tell Inoue hello from me"
+    signed = _signed_by_sender(bare)
+    if signed is not None:
+        return signed  # "tell Inoue hello from me"
     words = message if opens else f'"{message}"'
     return f"a message from the person who sent me: {words}"
+
+
+def _signed_by_sender(said: str) -> str | None:
+    """Words said "from me" with no other word of the sender's ("hello from me"), as the
+    sender's: "hello from the person who sent me"; None otherwise."""
+    signed = re.fullmatch(r"(?P<said>.+?)\s+from\s+(?:me|us)[.!]?", said, re.IGNORECASE)
+    if signed is None or _SENDER.search(signed["said"]):
+        return None
+    return f"{signed['said']} from the person who sent me"
 
 
 _WH = re.compile(r"^(?P<wh>what time|what|where|when|why|which [\w-]+|who|how much|how many|how "
@@ -1227,10 +1236,7 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if re.search(r"\s(?:at|to|for|in)\s+(?:each|both|every one|all)(?:\s+of\s+them)?[.!]?$", rest,
                  re.IGNORECASE):
         raise Unparsed("words said at each of several places")  # "say hi at each"
-    signed = re.fullmatch(r"(?P<said>.+?)\s+from\s+(?:me|us)[.!]?", rest, re.IGNORECASE)
-    if signed is not None and not _SENDER.search(signed["said"]):
-        rest = f"{signed['said']} from the person who sent me"  # "say goodnight from me"
-    w.emit(f"{w.verb('say').verb} {rest}")
+    w.emit(f"{w.verb('say').verb} {_signed_by_sender(rest) or rest}")  # "say goodnight from me"
 
 
 def _go(w: Writer, c: Clause, verb: str, rest: str) -> None:

@@ -24,10 +24,9 @@ from errandbot import lexicon
 from errandbot.planner.base import NotDone
 from errandbot.planner.parse.clauses import (
     _CONTEXT,
-    _HEARER_AGAIN,
-    _SENT_ON,
     mask_quotes,
     quoted_at,
+    sends_on,
     unmask,
     verb_of,
 )
@@ -1055,9 +1054,9 @@ def _message_goes_on(previous: str, piece: str, sep: str) -> bool:
     if re.match(r"^that\s+\S", piece.strip(" ,"), re.IGNORECASE) and re.search(
             r"\band\b", sep, re.IGNORECASE):
         return True  # "tell Inaba the seminar starts at 3 and that it's in 31A": more of it
-    if sep.strip().lower() == "and" and _SENT_ON.match(said) and (
+    if sep.strip().lower() == "and" and (
             verb_of(piece.strip()) is not None or _uncovered(piece.strip()) is not None) and \
-            not _HEARER_AGAIN.search(piece):
+            sends_on(said, piece):
         return True  # "tell Ken to go to the shop and buy milk": his to do, with no pause
     linked = _LINKED.match(piece.strip(" ,")) is not None
     body = _strip_polite(_LINKED.sub("", piece.strip(" ,"))).strip(" ,.!?")
@@ -3249,10 +3248,10 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             released += variables_in(text)
             reading.changed = True
             negated_last = True
-            taken = _taken_back(kept, text) if kept else "none"
+            taken = _taken_back(kept, text) if kept else None
             if taken == "unclear":
                 reading.unclear.append(original)
-            elif taken is None and re.match(r"^not\s", text, re.IGNORECASE) and \
+            elif kept and taken is None and re.match(r"^not\s", text, re.IGNORECASE) and \
                     verb_of(text[4:]) is None and _MEASURE.search(text[4:]):
                 # "buy eggs at the shop, not the big box": which ones, never dropped unsaid
                 reading.not_done.append(NotDone(text, _NOT_CHECKED))

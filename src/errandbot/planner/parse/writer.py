@@ -566,9 +566,9 @@ class Writer:
         if ":" in thing:
             raise Unparsed("a label in a thing's name")  # "Subway: one Roast Beef for Ken"
         parts = re.split(r"\s+and\s+", thing)
-        if len(parts) == 2 and not VARIABLE.search(thing) and \
-                not self.names_whole(thing, False) and all(self.homes(p) for p in parts) and \
-                self.homes(parts[0]) != self.homes(parts[1]):
+        apart = [self.homes(p) for p in parts] if len(parts) == 2 and \
+            not VARIABLE.search(thing) and not self.names_whole(thing, False) else []
+        if apart and all(apart) and apart[0] != apart[1]:
             # "get me cookies and milk": two things, kept apart, not one called "cookies and
             # milk" from wherever the first is
             raise Unparsed("two things said as one")
