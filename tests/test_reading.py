@@ -464,7 +464,7 @@ def test_relative_clauses_everyone_and_asking_on_the_persons_behalf(
     ("Go to the garden, count the chairs, and report back to me.",
      ["Go to the garden", "Count the chairs", "Go to the @user@", "Say what you found"]),
     ("Check Ken's room and see if he's in bed, then come back and tell me.",
-     ["Go to Ken's room", "Observe he's in bed", "Go to the @user@", "Say what you found"]),
+     ["Go to Ken's room", "Observe he is in bed", "Go to the @user@", "Say what you found"]),
     ("Go to the kitchen, have a look at the kettle, then come back and tell me.",
      ["Go to the kitchen", "Observe the kettle", "Go to the @user@", "Say what you found"]),
 ])
@@ -3592,10 +3592,13 @@ def test_why_said_after_a_comma_is_not_part_of_what_to_close(home: Planner) -> N
 
 def test_a_way_to_go_after_a_message_to_do_is_not_dropped(home: Planner) -> None:
     """From a second reader dictating: "tell him to turn off the TV and come down for dinner"
-    said only "please turn off the TV". Whose "come down" it is, the rules cannot tell."""
+    said only "please turn off the TV". Coming down for dinner is Ken's (the robot does not
+    eat); whose a bare "come down" is, the rules cannot tell."""
+    assert _said(_skills(home, "okay so go to Ken's room and tell him to turn off the TV and "
+                               "come down for dinner")) == [
+        "please turn off the TV and come down for dinner"]
     with pytest.raises(PlanError, match="come down"):
-        home.plan("okay so go to Ken's room and tell him to turn off the TV and come down for "
-                  "dinner")
+        home.plan("okay so go to Ken's room and tell him to turn off the TV and come down")
     assert _said(_skills(home, "tell Ken to come down")) == ["please come down"]
 
 
@@ -4397,3 +4400,64 @@ def test_whom_for_said_before_the_thing(planner: Planner, home: Planner) -> None
     assert _skills(planner, "Give to Inoue the green tea from the fridge.")[-3:] == [
         "go_to:/eng2/3f/room-31A-inoue-front", "find_person:Inoue", "pass:"]
     assert _skills(home, "tell Grandma again that dinner is ready")[-1] == "say:dinner is ready"
+
+
+def test_steps_said_on_the_way_and_the_held_thing_brought(planner: Planner, home: Planner) -> None:
+    """From readers (voices AU, AV, AW): "while you're at it", "on your way back" and "while
+    you're at the shop" were refused; "..., bring to Inaba" with nothing after "bring" (the
+    thing just got) was read as a thing called "to Inaba"; "buy a BLT for Professor Inaba"
+    and "one green tea" were refused or kept "one" in the thing's name."""
+    assert _skills(home, "Bring me a beer from the fridge and while you're at it grab the "
+                         "peanuts from the pantry.") == [
+        "go_to:/home/1f/fridge", "find:beer", "pick:beer", "go_to:@user@", "pass:",
+        "go_to:/home/1f/pantry", "find:peanuts", "pick:peanuts", "go_to:@user@", "pass:"]
+    assert _skills(home, "On your way back, pick up a croissant from the cafe for Grandma.")[
+        :2] == ["go_to:/home/1f/cafe", "buy:croissant"]
+    assert _skills(home, "While you're at the shop, grab me a newspaper.") == [
+        "go_to:/home/1f/corner-shop", "buy:newspaper", "go_to:@user@", "pass:"]
+    # the way of someone told is theirs, and "on the way to X" says where, not when
+    assert _skills(home, "Tell Ken to buy milk on the way back.")[-1] == \
+        "say:please buy milk on the way back"
+    # the milk at home is not what "while you're out" asks for
+    with pytest.raises(PlanError):
+        home.plan("Pick up some milk while you're out.")
+    assert _skills(planner, "Take the green tea from the fridge, bring to Inaba.")[-3:] == [
+        "go_to:/eng2/3f/room-31A-inaba-front", "find_person:Inaba", "pass:"]
+    assert _skills(planner, "Buy roast beef at Subway and bring to Professor Inaba.")[:2] == [
+        "go_to:/eng2/2f/subway-front", "buy:roast beef"]
+    with pytest.raises(PlanError):
+        planner.plan("Bring to Inoue.")  # nothing held, nothing said
+    assert _skills(planner, "Buy a BLT for Professor Inaba.") == [
+        "go_to:/eng2/2f/subway-front", "buy:BLT", "go_to:/eng2/3f/room-31A-inaba-front",
+        "find_person:Professor Inaba", "pass:"]
+    assert _skills(planner, "Get one green tea from the fridge.")[1:3] == [
+        "find:green tea", "pick:green tea"]
+
+
+def test_messages_and_looks_said_short(planner: Planner, home: Planner) -> None:
+    """From readers (voices AU, AV, AW): "and come to dinner" after "tell Ken to ..." was sent
+    to a place called "the dinner"; "I'll come down" after a message lost "I'll" as if it were
+    a name; "I cannot come today" was cut at "come"; "Tell Kurotobi Professor Inaba is here"
+    looked for "Kurotobi Professor"; "see if Grandma's asleep" looked at "Grandma's asleep";
+    "innit" was part of the fridge; "announce ... that the meeting starts in five minutes" was
+    taken for when to say it, and "announce in five minutes that ..." was said now."""
+    assert _skills(home, "Tell Ken to turn the telly off and come to dinner.")[-1] == \
+        "say:please turn the telly off and come to dinner"
+    assert _skills(home, "Tell Ken to wash up and come back.")[-1] == "go_to:@user@"
+    assert "I'll come down" in _skills(home, "Tell Grandma not to get up, I'll come down.")[-1]
+    assert _skills(planner, "Please tell Professor Inaba I cannot come today because I am "
+                            "sick.")[-1].endswith('"I cannot come today because I am sick"')
+    assert _skills(planner, "Tell Kurotobi Professor Inaba is here.")[1:] == [
+        "find_person:Kurotobi", "say:Professor Inaba is here"]
+    assert _skills(home, "See if Grandma's asleep.")[1:] == [
+        "find_person:Grandma", "observe:Grandma is asleep"]
+    assert _skills(home, "Check whether the front door's locked.") == [
+        "go_to:/home/1f/front-door", "observe:front door is locked"]
+    assert _skills(home, "Bring me a cola from the fridge innit.")[0] == "go_to:/home/1f/fridge"
+    assert _skills(planner, "Announce in the lab that the group meeting starts in five "
+                            "minutes.")[-1] == "say:the group meeting starts in five minutes"
+    for later in ("Announce in five minutes that lunch is here.",
+                  "In five minutes, bring me a green tea."):
+        with pytest.raises(PlanError, match="cannot wait for a time"):
+            planner.plan(later)
+    assert _skills(planner, "Say lunch is at noon.") == ["say:lunch is at noon"]

@@ -99,7 +99,8 @@ NOT_NAMES = frozenset(
 """Capitalised words at the start of a sentence that are not anyone's name."""
 
 TIME = re.compile(
-    r"^(?:(?:later|tomorrow|tonight|this (?:morning|afternoon|evening)|in (?:an|a|\d+) "
+    r"^(?:(?:later|tomorrow|tonight|this (?:morning|afternoon|evening)|in (?:an|a|\d+|one|two|"
+    r"three|five|ten|fifteen|twenty|thirty|a few|half an) "
     r"(?:hour|hours|minutes?)|at (?:\d{1,2}(?::\d\d)?|one|two|three|four|five|six|seven|"
     r"eight|nine|ten|eleven|twelve|noon|midday)(?: ?[ap]m| o'clock)?|on (?:monday|tuesday|"
     r"wednesday|thursday|friday|saturday|sunday)|first thing(?: tomorrow)?)\b[,\s]*)"
@@ -132,6 +133,10 @@ HONORIFICS = ("sensei", "san", "kun", "chan", "sama")
 
 TITLES = frozenset({"mr", "mrs", "ms", "miss", "mister", "dr", "prof", "professor", "sir",
                     "madam", "madame", "san", "sensei"})
+
+TITLE = r"(?:(?i:professor|prof\.?|dr\.?|mr\.?|mrs\.?|ms\.?|miss)\s+)"
+"""A title said before a name, in any case ("Professor Inaba", "dr. Lee"), as a pattern: one
+spelling of it for every rule that reads a name, each adding its own "?"."""
 
 PREPOSITIONS = ("in front of", "next to", "close to", "on top of", "out of", "inside of", "from",
                 "into", "onto", "inside", "on", "in", "at", "to", "near", "by", "beside",

@@ -282,6 +282,9 @@ class Planner:
             reasons += self._avoided_visits(reading.avoided, calls)
             if reading.no_buying and any(c.skill == "buy" for c in calls):
                 reasons.append("the plan buys, which the errand says not to do")
+            if reading.shopping and not any(c.skill == "buy" for c in calls):
+                reasons.append("the errand is for while the robot is out shopping, and the "
+                               "plan buys nothing: say where to buy it")
             if not reasons:
                 steps, calls = _without_repeated_moves(steps, calls, self.world.user_place)
                 return Plan(instruction.strip(), steps, calls, variables, attempts=attempt,

@@ -185,7 +185,7 @@ def split(instruction: str) -> list[str]:
             continue
         words = clean.split()
         if verb_of(clean) is None and len(words) > 1 and verb_of(" ".join(words[1:])) is not None \
-                and words[0].lower() not in _DETERMINERS + ("i", "you", "we", "it"):
+                and words[0].lower() not in _DETERMINERS and not _SUBJECT.fullmatch(words[0]):
             clean = " ".join(words[1:])  # a name the person calls the robot by: "robot, go ..."
         for part in at_verbs(clean):
             if out and sep.strip() and re.match(r"^that\s+\S", part, re.IGNORECASE) and \
@@ -229,6 +229,16 @@ _SENT_ON = re.compile(r"^(?:tell|ask|remind)\s+\S+(?:\s+\S+)?\s+(?:to|not to)\s+
 is joined on with "and" is theirs to do there, not the robot's ("tell Ken to come down for
 dinner and set the table" is not of this form)."""
 
+_TOLD_TO = re.compile(r"^(?:tell|ask|remind)\s+\S+(?:\s+\S+)?\s+(?:to|not to)\s+\S",
+                      re.IGNORECASE)
+_COME = re.compile(r"^come\b(?:\s+(?:down|up|over|in|inside|home|round|downstairs|upstairs))?\s+"
+                   r"(?:to|for)\s+(?:dinner|lunch|breakfast|supper|tea|bed|eat|the table)\b",
+                   re.IGNORECASE)
+"""After "tell Ken to wash up", "and come to dinner" is Ken's, as the robot neither eats nor
+sleeps; a bare "and come down" may be the robot's way back."""
+_SUBJECT = re.compile(r"(?:i|you|we|they|he|she|it)(?:'(?:ll|m|d|ve|re|s))?", re.IGNORECASE)
+"""A subject opening a statement ("I'll come down"), not a name the robot is called by."""
+
 _HEARER_AGAIN = re.compile(r"\b(?:him|her|them)\b", re.IGNORECASE)
 """A pronoun that may be the hearer ("tell Ken to come down and give him a cola"): then what
 follows "and" is the robot's, for the hearer, not more of the message."""
@@ -237,7 +247,8 @@ follows "and" is the robot's, for the hearer, not more of the message."""
 def sends_on(message: str, part: str) -> bool:
     """Whether ``part``, said after ``message`` with "and", is more for its hearer to do
     (``_SENT_ON``, and ``part`` does not name the hearer again)."""
-    return _SENT_ON.match(message) is not None and not _HEARER_AGAIN.search(part)
+    return (_SENT_ON.match(message) is not None or _TOLD_TO.match(message) is not None and
+            _COME.match(part) is not None) and not _HEARER_AGAIN.search(part)
 
 _BREAK_VERBS = ("go", "take", "find", "bring", "put", "grab", "pick", "search", "give",
                 "open", "close", "follow", "place", "fetch", "carry", "come", "move")
@@ -254,8 +265,8 @@ _NO_BREAK_AFTER = {"to", "and", "you", "i", "we", "please", "would", "can", "cou
                    # statement, not a command of its own
                    "he", "she", "they", "it", "i'll", "we'll", "you'll", "he'll", "she'll",
                    "they'll", "it'll", "i'd", "we'd", "you'd", "he'd", "she'd", "they'd",
-                   "won't", "wouldn't", "can't", "couldn't", "shouldn't", "didn't", "doesn't",
-                   "did", "does", "do", "never", "always", "usually", "often",
+                   "won't", "wouldn't", "can't", "cannot", "couldn't", "shouldn't", "didn't",
+                   "doesn't", "did", "does", "do", "never", "always", "usually", "often",
                    # "tell Nakanishi I've put her Pocari in the fridge": what was done, said
                    "i've", "we've", "you've", "they've", "he's", "she's", "i'm", "we're",
                    "you're", "they're"}

@@ -56,7 +56,8 @@ _TOLD_AT = re.compile(
 _KIN = "|".join(sorted({w for k, v in lexicon.KIN_NAMES.items() for w in (k, *v)}, key=len,
                       reverse=True))
 _ONE_HEARER = (r"(?:(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?|Miss)\s+)?[A-Z][\w'-]*"
-               r"(?:\s+(?!I\b|I'|It\b|It'|He\b|He'|She\b|She'|They\b|We\b)[A-Z][\w'-]*)?"
+               r"(?:\s+(?!I\b|I'|It\b|It'|He\b|He'|She\b|She'|They\b|We\b|"
+               r"(?:Professor|Prof|Dr|Mr|Mrs|Ms|Miss)\b)[A-Z][\w'-]*)?"
                rf"|(?i:{_KIN})\b)")  # "tell mummy and daddy that ...": a family word, said low
 _DESCRIBED_AT = (r"(?:the|a|an)\s+[a-z][\w'-]*\s+(?:waiting|standing|sitting|who is|who's)\s+"
                  r"(?:by|at|in|near|outside|next to)\s+")
@@ -137,6 +138,10 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
                 r"(?:his|her|their)\s+\S", rest, re.IGNORECASE):
         raise Unparsed("whom to give it to, said as no one the rules know")  # "give daddy his
         # coffee": daddy, not a thing called "daddy his coffee"
+    if w.state.holding is not None and re.match(r"^(?:(?:back|over)\s+)?to\s+\S", rest,
+                                                re.IGNORECASE):
+        rest = f"it {rest}"  # "take the tea from the fridge, bring to Inaba": what is held
+        c = Clause(c.concept, c.verb, rest, w.places)
     at_shop = re.search(r"\s+for\s+(?P<who>[^,]+?)\s+at\s+(?P<shop>(?:the\s+)?[\w' -]+?)\s*$",
                         rest, re.IGNORECASE)
     given_at = re.match(r"^(?P<who>(?-i:[A-Z])[\w'-]+|him|her|them)\s+(?P<thing>(?:a|an|the|"
@@ -1655,11 +1660,11 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if re.search(r"\bfor\s+(?:everyone|everybody|all of (?:us|them|you)|us all|each of|each\b|"
                  r"the (?:whole|entire)\b)", rest, re.IGNORECASE):
         raise Unparsed("one thing bought for several people")  # "a coffee for everyone"
-    for_whom = re.match(r"^(?P<thing>.+?)\s+for\s+(?P<who>(?-i:[A-Z])[\w'-]+|my \w+|the \w+)$",
-                        head, re.IGNORECASE)
+    for_whom = re.match(rf"^(?P<thing>.+?)\s+for\s+(?P<who>{lexicon.TITLE}?(?-i:[A-Z])[\w'-]+|"
+                        r"my \w+|the \w+)$", head, re.IGNORECASE)
     recipient = None
-    bought_for = re.match(r"^(?P<who>him|her|them|(?:(?i:professor|prof\.?|dr\.?|mr\.?|mrs\.?|"
-                          r"ms\.?|miss)\s+)?(?-i:[A-Z])[\w-]+|(?:my|our) [a-z]+)\s+"
+    bought_for = re.match(rf"^(?P<who>him|her|them|{lexicon.TITLE}?(?-i:[A-Z])[\w-]+|"
+                          r"(?:my|our) [a-z]+)\s+"
                           r"(?P<thing>(?:a|an|the|some|one|two|three|\d+|@)\S*.*|"
                           r"(?P<bare>(?-i:[a-z])[\w'-]+(?:\s+(?-i:[a-z])[\w'-]+)?))$", head)
     if bought_for is not None and bought_for["bare"] and \
@@ -1675,8 +1680,8 @@ def _buy(w: Writer, c: Clause, verb: str, rest: str) -> None:
     if for_whom is not None and is_person(for_whom.group("who"), w.places) and \
             for_whom.group("who").lower() not in _ME:
         head, recipient = for_whom.group("thing"), for_whom.group("who")  # "for Ken": his
-    after_shop = re.fullmatch(r"\s*for\s+(?P<who>(?:(?i:professor|prof\.?|dr\.?|mr\.?|mrs\.?|ms\.?)"
-                              r"\s+)?(?-i:[A-Z])[\w'-]+|(?i:my|our) [a-z]+)[.!]?",
+    after_shop = re.fullmatch(rf"\s*for\s+(?P<who>{lexicon.TITLE}?(?-i:[A-Z])[\w'-]+|"
+                              r"(?i:my|our) [a-z]+)[.!]?",
                               rest[where.end:]) if where is not None and recipient is None else None
     if after_shop is not None and is_person(after_shop["who"], w.places) and \
             after_shop["who"].lower() not in _ME:

@@ -654,6 +654,9 @@ class Reading:
     herself"): it is left at their place."""
     no_buying: bool = False
     """Whether the person said not to buy ("don't buy it, just pick it up")."""
+    shopping: bool = False
+    """Whether the errand is said to be done out shopping ("pick up some milk while you're
+    out"): a plan that buys nothing is refused, as the milk at home is not meant."""
     unclear: list[str] = field(default_factory=list)
     """Corrections the reading cannot apply ("no, not that one, the other one" with no other
     one): the errand is refused, as a plan could do what the person took back."""
@@ -1372,6 +1375,26 @@ _GAP_MARK = "\x00"
 
 _AS_WELL_AS = re.compile(r",?\s+as well as\s+(?![a-z]+ing\b)(?=[\w@])", re.IGNORECASE)
 """"A @food@ as well as a Pocari": one more thing, as "and" says."""
+_MEANWHILE = re.compile(r"(?P<lead>,\s*|\s+)?\b(?:while you(?:'re| are)\s+(?:at it|there|here|up|"
+                        r"out)|"
+                        r"on (?:your|the) way(?:\s+back|\s+home)?)\b"
+                        r"(?!\s+(?:back|home|to|from|out)\b)(?:\s*,)?", re.IGNORECASE)
+"""A step said to be done on the way, or while the robot is out ("and while you're at it grab
+the peanuts", "on your way back, get a latte"): the steps are done in the order said anyway."""
+_IS_SAID_SHORT = re.compile(rf"(?P<ask>\b(?:see|check|find out|look)\s+(?:if|whether)\s+)"
+                            rf"(?P<np>(?:the\s+)?(?:[a-z]+\s+){{0,2}}[\w-]+)(?:'s|\u2019s)\s+(?=(?:{lexicon.STATES}|"
+                            r"asleep|awake|in|out|home|back|there|here|up|down|ready|busy|free|"
+                            r"okay|ok|alright)(?:\W|$))", re.IGNORECASE)
+"""A look at how someone or something is, "is" said short ("see if Grandma's asleep", "check
+if the telly's on"), not a possessive."""
+_AN_OUTING = re.compile(r"\b(?:go|going|head|pop|nip|run|buy|purchase|order|shop|store|cafe|"
+                        r"market)\b", re.IGNORECASE)
+"""What says the errand takes the robot out ("go to the shop and ..., and while you're out
+..."): "while you're out" said with none of it does not say where the robot goes."""
+_WHILE_AT = re.compile(r"\bwhile you(?:'re| are)\s+(?:at|in)\s+(?P<place>(?:the|a|an|my|our)\s+"
+                       r"[^,.;!?]+?|\S*\d\S*),\s*", re.IGNORECASE)
+"""A step said to be done where the robot will be ("while you're at the shop, grab me a
+newspaper"): there, then the step."""
 _NOTE_THEN_THING = re.compile(r"(?P<way>[^@,.;!?]+?\s+to\s+[^@,.;!?]+?)\s+(?P<thing>@[\w-]+@)"
                               r"(?P<end>(?:\s+(?:please|pls|plz|thanks|thx|ty))?[.!]*)",
                               re.IGNORECASE)
@@ -2027,11 +2050,13 @@ _SPOKEN = re.compile(
     r"(?P<pause>\s*(?:\.{3}|…)\s*(?=(?:a|an|the|some|my|your|@)\b|@))"
     r"|(?P<filler>(?<![\w'-])(?:u+m+|u+h+|e+r+m*|e+r+|h+m+|uhm|oh(?!,?\s+(?:wait|no)\b)|omg|rn|"
     r"asap|yeah|"
-    r"ple{2,}a*s+e+|pl[sz]{2,}|lol|lmao|(?:ha){2,}|(?:he){2,}|thx|thanx)(?![\w'-]),?\s*)"
+    r"ple{2,}a*s+e+|pl[sz]{2,}|lol|lmao|(?:ha){2,}|(?:he){2,}|thx|thanx|innit|tbh|ngl|"
+    r"fr(?=\s*[.!?]*\s*$))(?![\w'-]),?\s*)"
     r"|(?P<name>(?<![\w'-])[a-z]+)[- ](?:sensei|san|kun|chan|sama)\b"
     r"|\bthe (?P<what>desk|room|office|place|seat|chair) of (?P<who>(?:(?:professor|prof|dr|"
     r"mr|mrs|ms)\.? )?(?-i:[A-Z])[\w'-]+)", re.IGNORECASE)
-"""What speech adds that the errand does not need: fillers ("um", "er", a text's "lol"; not the
+"""What speech adds that the errand does not need: fillers ("um", "er", a text's "lol" or a
+last "fr"; not the
 "oh" of "oh wait", which opens a correction), a
 Japanese honorific after a name ("Inaba-sensei": Inaba), and "the desk of Professor Inaba" for
 "Professor Inaba's desk"."""
@@ -2299,6 +2324,23 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                               " and ", plain)  # "a @food@ as well as a Pocari": and
     reading.changed |= as_well != plain
     plain = as_well
+    plain = _IS_SAID_SHORT.sub(r"\g<ask>\g<np> is ", plain)
+    out_and_about = re.search(r"\bwhile you(?:'re| are) out\b", plain, re.IGNORECASE)
+    if out_and_about is not None and not _in_a_message(plain, out_and_about.start()) and \
+            not _AN_OUTING.search(plain):
+        reading.shopping = True  # "pick up some milk while you're out": bought, not the
+        # fridge's milk
+    for meanwhile in reversed([*_MEANWHILE.finditer(plain), *_WHILE_AT.finditer(plain)]):
+        if _in_a_message(plain, meanwhile.start()):
+            continue  # "tell Ken to get milk on his way back": his way
+        if meanwhile.re is _WHILE_AT:
+            between = f"go to {meanwhile['place']}, then "
+        else:
+            between = ", " if meanwhile["lead"] and "," in meanwhile["lead"] and \
+                plain[meanwhile.end():].strip(" .!?") else " "
+        plain = f"{plain[: meanwhile.start()]}{between}{plain[meanwhile.end():]}".strip(" ,")
+        plain = re.sub(r"\s+([,.!?])", r"\1", plain)
+        reading.changed = True
     turned_down = _WISH_BUT_SO.fullmatch(plain)
     if turned_down is not None and (_statement(turned_down["why"]) or
                                     _SUBJECT_SAYS.match(turned_down["why"])):
@@ -2779,8 +2821,15 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 continue
             text = forgot.group("thing")
         when = lexicon.TIME.search(text)
-        told = re.match(r"^(?:tell|say|ask|remind|inform|notify|let \S+ know)\b\s*\S", text,
-                        re.IGNORECASE)
+        told = re.match(r"^(?:tell|say|ask|remind|inform|notify|announce|warn|let \S+ know)\b"
+                        r"\s*\S", text, re.IGNORECASE)
+        said_at = re.match(r"^(?:say|announce|warn)\s+", text, re.IGNORECASE)
+        said_when = lexicon.TIME.match(text[said_at.end():]) if said_at is not None else None
+        if said_at is not None and said_when is not None and re.match(
+                r"(?:that\b|:)", text[said_at.end() + said_when.end():]):
+            reading.not_done.append(NotDone(text, _LATER_REASON))  # "announce in five
+            reading.changed = True  # minutes that lunch is here": when to say it
+            continue
         if when is not None and told is not None and when.start() >= told.end() - 1:
             when = None  # "ask Inaba whether he has time this afternoon": what to ask
         cut = text.rfind(",", 0, when.start()) if when is not None else -1

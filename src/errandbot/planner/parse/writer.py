@@ -451,6 +451,9 @@ class Writer:
         text = re.sub(r"(?<=\S)\s+(?:too|as well|also|again|on (?:the|your) way\b.*)$", "", text,
                       flags=re.IGNORECASE)
         text = re.sub(r"^another\s+(?=\S)", "a ", text, flags=re.IGNORECASE)
+        # "one green tea", "just one BLT": one is "a", where no "of" or "for" follows
+        text = re.sub(r"^one\s+(?!(?:of|for|more|or|and|to|in|on|at|from|with|that|which|who)\b)"
+                      r"(?=[a-z@])", "a ", text, flags=re.IGNORECASE)
         if re.match(r"(?:the\s+)?other\b|(?:a\s+)?(?:couple|few)\s+(?:of\s+)?\w", text, re.I):
             raise Unparsed("which other one, or several things")  # "the other yogurt"
         if not _a_thing(text):
