@@ -4461,3 +4461,26 @@ def test_messages_and_looks_said_short(planner: Planner, home: Planner) -> None:
         with pytest.raises(PlanError, match="cannot wait for a time"):
             planner.plan(later)
     assert _skills(planner, "Say lunch is at noon.") == ["say:lunch is at noon"]
+
+
+def test_review_of_titles_fillers_and_clauses_of_their_own(
+        planner: Planner, home: Planner) -> None:
+    """From readers (voices AX, AY, AW), plans that did something else: "bring Professor Inaba
+    a canned coffee? Actually, make it a green tea" brought the tea to the sender; "Tell
+    Professor Inaba, um, that ..." looked for "Professor"; "I'll visit her after dinner" said
+    "your after dinner"; "before the visitors come" was cut at "come"; "a cola for each of us"
+    brought one cola."""
+    assert _skills(planner, "Could you bring Professor Inaba a canned coffee? Actually, make "
+                            "it a green tea.")[1:] == [
+        "find:green tea", "pick:green tea", "go_to:/eng2/3f/room-31A-inaba-front",
+        "find_person:Professor Inaba", "pass:"]
+    assert _skills(planner, "Tell Professor Inaba, um, that the visitor is here.") == [
+        "go_to:/eng2/3f/room-31A-inaba-front", "find_person:Professor Inaba",
+        "say:the visitor is here"]
+    assert _skills(home, "Tell Grandma I'll visit her after dinner.")[-1].endswith(
+        '"I\'ll visit you after dinner"')
+    assert _skills(planner, "Tell Inoue to tidy her desk before the visitors come.")[-1] == \
+        "say:please tidy your desk before the visitors come"
+    for several in ("Bring a cola for each of us.", "Bring Mum a cola for her and Ken."):
+        with pytest.raises(PlanError):
+            home.plan(several)

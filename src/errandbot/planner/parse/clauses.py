@@ -272,6 +272,10 @@ _NO_BREAK_AFTER = {"to", "and", "you", "i", "we", "please", "would", "can", "cou
                    "you're", "they're"}
 
 
+_SUBORDINATE = frozenset({"before", "after", "when", "until", "till", "once", "unless",
+                          "because", "since", "while", "whenever"})
+"""Words that open a clause of their own, whose verb follows its subject ("before the
+visitors come"): no new command starts there."""
 _TRANSITIVE = frozenset({"take", "find", "bring", "put", "grab", "pick", "give", "open", "close",
                          "place", "fetch", "carry", "move"})
 """Break verbs that need an object: followed by a preposition or nothing, the word is a noun."""
@@ -287,8 +291,13 @@ def at_verbs(clause: str) -> list[str]:
     parts: list[list[str]] = [[]]
     for i, word in enumerate(words):
         after = words[i + 1].lower() if i + 1 < len(words) else ""
+        said_of = [w.lower() for w in parts[-1]]
         if word.lower() in _TRANSITIVE and (not after or after in _NOT_AN_OBJECT):
             pass  # "the sandwich place on 2F": a verb that takes an object has none; a noun
+        elif any(w in _SUBORDINATE for w in said_of[1:]) and \
+                not any(w in _BREAK_VERBS for w in said_of[1 + max(
+                    k for k, w in enumerate(said_of) if w in _SUBORDINATE):]):
+            pass  # "tidy your room before your friends come": the verb of "before ..."
         elif i > 1 and word.lower() in _BREAK_VERBS and words[i - 1].lower() not in \
                 _NO_BREAK_AFTER and verb_of(" ".join(parts[-1])) is not None or (
                     i > 1 and word.lower() in _BREAK_VERBS and _CONTEXT.match(

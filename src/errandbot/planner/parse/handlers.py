@@ -66,7 +66,8 @@ _TOLD = re.compile(
     rf"^(?P<who>{_ONE_HEARER}(?:\s+and\s+{_ONE_HEARER})*|him|her|them|everyone|everybody|"
     # "the man waiting by the 1F elevator that ...": who, by where they are
     rf"{_DESCRIBED_AT}[\w' -]+?(?=\s+(?:that|to|whether|if)\s)|"
-    r"(?:my|the|your|our)\s+[\w'-]+)\s+(?P<how>that\s+|to\s+|whether\s+|if\s+|about\s+)?"
+    r"(?:my|the|your|our)\s+[\w'-]+)(?:,(?=\s+(?:that|whether|if)\s))?\s+"
+    r"(?P<how>that\s+|to\s+|whether\s+|if\s+|about\s+)?"
     r"(?P<msg>.+)$"
 )
 """Whom to tell what: "Kurotobi that ...", "Ken to ...", "Inoue and Professor Inaba that ..."."""
@@ -334,7 +335,9 @@ _NOT_A_NOUN = frozenset({"to", "for", "at", "in", "on", "with", "from", "and", "
                          "is", "are", "was", "were", "will", "has", "had", "can", "could",
                          "should", "would", "must", "might", "may", "does", "did", "here",
                          "there", "today", "tomorrow", "yet", "already", "first", "later",
-                         "anything", "something", "nothing", "everything", "one", "any"})
+                         "anything", "something", "nothing", "everything", "one", "any",
+                         "after", "before", "until", "tonight", "once", "while", "because",
+                         "so", "as", "about", "off", "out", "over", "by", "tomorrow's"})
 """Words after "her" that show it is not a possessive ("the delivery for her is waiting", "bring
 her anything")."""
 

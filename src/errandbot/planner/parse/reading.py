@@ -1797,7 +1797,7 @@ def _replace_in(previous: str, new: str, kinds: Kinds | None = None) -> str | No
         if found is None:
             return None
         concept, verb, rest = found
-        m = re.match(r"^(?:(?:me|us|him|her|them|(?-i:[A-Z])[\w'-]+) "
+        m = re.match(rf"^(?:(?:me|us|him|her|them|{lexicon.TITLE}?(?-i:[A-Z])[\w'-]+) "
                      r"(?=(?:the|a|an|some|my|@)\S*))?"
                      r"(?P<obj>.+?)(?=\s+(?:from|to|on|in|at|into|for)\s|$)", rest,
                      re.IGNORECASE)  # "bring Ken the crisps": Ken keeps them

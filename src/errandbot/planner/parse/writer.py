@@ -458,6 +458,10 @@ class Writer:
             raise Unparsed("which other one, or several things")  # "the other yogurt"
         if not _a_thing(text):
             raise Unparsed("an object that is not a thing's name")  # "it home", "X and do Y"
+        if re.search(r"\s+for\s+(?:each|every|all|both\b|(?:him|her|me|us|them|"
+                     r"(?-i:[A-Z])[\w'-]+)\s+and\s)", text, re.IGNORECASE):
+            raise Unparsed("one thing for several people")  # "a cola for each of us", "for
+            # her and Ken"
         meant_for = re.search(r"\s+for\s+(?P<who>.+)$", text, re.IGNORECASE)
         if meant_for is not None and (lexicon.names_person(meant_for["who"]) or
                                       is_person(meant_for["who"], self.places)):
