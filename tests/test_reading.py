@@ -2248,13 +2248,17 @@ def test_no_thing_is_named_with_words_of_choice(home: Planner, text: str) -> Non
         home.plan(text)
 
 
-@pytest.mark.parametrize("text", [
-    "Give Ken the crisps and Grandma the cookies.",  # two people, one trip each: not one thing
-    "Bring Mum a sparkling water and Ken a cola.",
+@pytest.mark.parametrize(("text", "given"), [
+    ("Give Ken the crisps and Grandma the cookies.", ["crisps", "Ken", "cookies", "Grandma"]),
+    ("Bring Mum a sparkling water and Ken a cola.", ["sparkling water", "Mum", "cola", "Ken"]),
 ])
-def test_two_people_each_with_a_thing_are_refused(home: Planner, text: str) -> None:
-    with pytest.raises(PlanError):
-        home.plan(text)
+def test_two_people_each_with_a_thing_get_one_trip_each(home: Planner, text: str,
+                                                        given: list[str]) -> None:
+    """Two people, one thing each: one trip each, not one thing called "the crisps and
+    Grandma the cookies"."""
+    calls = home.plan(text).calls
+    assert [v for c in calls if c.skill in {"pick", "find_person"} for v in c.args.values()] \
+        == given
 
 
 def test_give_someone_another_persons_thing(home: Planner) -> None:
@@ -4353,11 +4357,14 @@ def test_review_of_shopping_said_as_needed_and_things_for_someone(
 def test_two_things_said_as_one_are_not_one_thing(planner: Planner, home: Planner) -> None:
     """From a reader (voice AV): "Get me cookies and milk" fetched one thing called "cookies and
     milk" from the fridge (the cookies are in the pantry), and "Subway: one Roast Beef for
-    Kurotobi" asked the shop for "Subway: one Roast Beef"."""
-    for text in ("Get me cookies and milk.", "Get Grandma some crackers and cheese from the "
-                                             "kitchen."):
-        with pytest.raises(PlanError):
-            home.plan(text)
+    Kurotobi" asked the shop for "Subway: one Roast Beef". Each thing from its own store, as
+    things bare of "a" or "the" are got too (voice AV's "Get me cookies and a cola")."""
+    for text in ("Get me cookies and milk.", "Get me cookies and a cola."):
+        calls = _skills(home, text)
+        assert calls[:3] == ["go_to:/home/1f/pantry", "find:cookies", "pick:cookies"]
+        assert calls[5] == "go_to:/home/1f/fridge" and calls[-2:] == ["go_to:@user@", "pass:"]
+    with pytest.raises(PlanError):
+        home.plan("Get Grandma some crackers and cheese from the kitchen.")
     assert _skills(home, "get me salt and vinegar crisps")[1] == "find:salt and vinegar crisps"
     with pytest.raises(PlanError):
         planner.plan("Subway: one Roast Beef for Kurotobi.")
@@ -4484,3 +4491,20 @@ def test_review_of_titles_fillers_and_clauses_of_their_own(
     for several in ("Bring a cola for each of us.", "Bring Mum a cola for her and Ken."):
         with pytest.raises(PlanError):
             home.plan(several)
+
+
+def test_a_thing_for_each_of_two_people_said_once(planner: Planner, home: Planner) -> None:
+    """From readers (voices AU, AX, AW): "Get Inoue a green tea and Kurotobi a Pocari" and
+    "bring me a Pocari and Inoue a green tea" (the verb said once, for both) were refused, as
+    was "one green tea, and one for Professor Inaba also"."""
+    calls = _skills(planner, "Get Inoue a green tea and Kurotobi a Pocari.")
+    assert [c for c in calls if c.startswith(("pick:", "find_person:"))] == [
+        "pick:green tea", "find_person:Inoue", "pick:Pocari", "find_person:Kurotobi"]
+    calls = _skills(planner, "Bring me a Pocari and Inoue a green tea.")
+    assert calls[2:5] == ["pick:Pocari", "go_to:@user@", "pass:"]
+    assert calls[-3:] == ["go_to:/eng2/3f/room-31A-inoue-front", "find_person:Inoue", "pass:"]
+    calls = _skills(planner, "Please bring me one green tea, and one for Professor Inaba also.")
+    assert calls.count("pick:green tea") == 2 and calls[-2] == "find_person:Professor Inaba"
+    calls = _skills(home, "Get Grandma a flat white and Mum a latte.")
+    assert [c for c in calls if c.startswith(("buy:", "find_person:"))] == [
+        "buy:flat white", "find_person:Grandma", "buy:latte", "find_person:Mum"]

@@ -855,7 +855,7 @@ def _handling(calls: list[Call], instruction: str = "") -> list[str]:
             delivered, after = True, []
             picked -= said_twice  # "bring me a @drink@ and bring Ken a @drink@ too": one more
             picked -= {t for t in picked if len(re.findall(
-                rf"\b(?:a|an|another)\s+{re.escape(t)}\b", instruction, re.IGNORECASE)) > 1}
+                rf"\b(?:a|an|another|one)\s+{re.escape(t)}\b", instruction, re.IGNORECASE)) > 1}
             if one_more:
                 picked.clear()
     if after:

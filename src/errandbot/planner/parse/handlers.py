@@ -267,9 +267,13 @@ def _fetch(w: Writer, c: Clause, concept: str, verb: str, rest: str) -> None:
             given_to = w.recipient(given_to)
         head = given.group("obj")
     several = [h.strip() for h in re.split(r"\s+and\s+", head)] if " and " in head else []
-    items = several if several and all(
+    items = several if several and (all(
         VARIABLE.fullmatch(h) or re.match(r"^(?:the|a|an|some|my|two|three)\s", h, re.IGNORECASE)
-        for h in several) else [head]
+        for h in several) or not w.names_whole(head, False) and all(
+            len(w.homes(h)) == 1 and re.fullmatch(r"(?-i:[a-z])[\w'-]*", h) for h in several[:1])
+        and all(len(w.homes(h)) == 1 for h in several)) else [head]
+    # "get me cookies and a cola": each kept in its own store ("mac and cheese", kept as one,
+    # is one thing)
     if len(items) == 1 and not VARIABLE.search(head) and any(
             _may_describe(w, h) and w.stocked(h) is None for h in several[1:]):
         raise Unparsed("a word that may say what the thing is like")  # "a coffee, black"

@@ -1274,7 +1274,7 @@ def _pieces(instruction: str) -> list[str]:
 _ONE_MORE = re.compile(
     r"^(?P<first>.+?)(?:,\s*|\s+)and\s+(?:(?:another|one more)(?:\s+one)?|one|"
     r"the same(?:\s+thing)?)\s+(?:for|to)\s+(?P<who>me|us|him|her|them|(?:my|our)\s+\w+|"
-    r"(?:(?:Professor|Dr\.?|Mr\.?|Mrs\.?|Ms\.?)\s+)?(?-i:[A-Z])[\w'-]+)(?:\s+(?:too|as well))?"
+    rf"{lexicon.TITLE}?(?-i:[A-Z])[\w'-]+)(?:\s+(?:too|as well|also))?"
     r"[.!]?$", re.IGNORECASE)
 
 
@@ -1293,6 +1293,8 @@ def _one_more(piece: str) -> list[str]:
     thing = re.sub(r"^(?-i:[A-Z])[\w'-]+\s+(?=(?:a|an|the|some|@))", "", thing)
     if re.search(r"\b(?:and|or)\b", thing, re.IGNORECASE):
         return [piece]
+    thing = re.sub(r"^one\s+", "a ", thing, flags=re.IGNORECASE)  # "one green tea, and one
+    # for Inaba": a green tea each
     source = re.search(r"\s(?:from|out of|at)\s+.+?(?=\s+(?:to|for)\s|$)", found[2], re.IGNORECASE)
     where = source.group(0) if source is not None else ""
     who = m.group("who")
@@ -1327,11 +1329,20 @@ def _gapped(previous: str, piece: str) -> str | None:
         return None  # "..., the one next to the pantry" says which, of what was said: no new thing
     whom = re.match(r"^(?:me|us|him|her|(?-i:[A-Z])[\w'-]+)\s+(?=(?:the|a|an|some|my|@)\S*)",
                     piece, re.IGNORECASE)
-    if found is None or not _OBJECT_THEN_PLACE.match(piece[whom.end():] if whom else piece):
+    if found is None:
         return None
     concept, verb, rest = found
     lead = re.match(r"^(?:me|us|him|her|(?-i:[A-Z])[\w'-]+)\s+(?=(?:the|a|an|some|my|his|her|"
                     r"their|@)\S*)", rest, re.IGNORECASE)
+    if whom is not None and (lead is not None or verb.lower().endswith((" me", " us"))) and \
+            concept in {"bring", "take", "buy", "deliver"} and \
+            re.fullmatch(r"(?:the|a|an|some|my|his|her|their|@)\S*(?:\s+[\w'-]+){0,3}"
+                         r"(?:\s+(?:from|out of|at)\s+\S.*)?", piece[whom.end():], re.I) and \
+            whom.group(0).strip().lower() not in lexicon.DETERMINERS:
+        base = re.sub(r"\s+(?:me|us)$", "", verb, flags=re.IGNORECASE)
+        return f"{_GAP_MARK}{base} {piece}"  # "get Inoue a green tea and Kurotobi a Pocari"
+    if not _OBJECT_THEN_PLACE.match(piece[whom.end():] if whom else piece):
+        return None
     if not _SOMETHING_THEN_PLACE.match(rest[lead.end():] if lead else rest):
         return None
     carried = lead.group(0) if lead is not None and whom is None else ""
