@@ -4508,3 +4508,33 @@ def test_a_thing_for_each_of_two_people_said_once(planner: Planner, home: Planne
     calls = _skills(home, "Get Grandma a flat white and Mum a latte.")
     assert [c for c in calls if c.startswith(("buy:", "find_person:"))] == [
         "buy:flat white", "find_person:Grandma", "buy:latte", "find_person:Mum"]
+
+
+def test_spoken_hedges_restarts_and_what_someone_would_rather(
+        planner: Planner, home: Planner) -> None:
+    """From a reader speaking loosely (voice AX): "I was gonna ask you to ..." and a reason
+    said first ("Grandma's a bit peckish, so ...", "My head's killing me, ...") were refused;
+    "we're out of milk, could you get some" lost what "some" is; "come here for a sec", "come
+    over here", "go upstairs to 8F", "tell, um, Professor Inaba", "get me a, uh, a green tea"
+    were refused; "..., but actually she'd rather have a latte" bought the cappuccino."""
+    assert _skills(home, "So, uh, I was gonna ask you to grab me an orange juice from the "
+                         "fridge.")[2] == "pick:orange juice"
+    assert _skills(home, "Grandma's a bit peckish, so could you take her some crackers from "
+                         "the pantry?")[2:4] == ["pick:crackers", "go_to:/home/1f/armchair"]
+    assert _skills(home, "My head's killing me, could you bring me a painkiller?")[-2:] == [
+        "go_to:@user@", "pass:"]
+    assert _skills(home, "We're out of milk, could you get some from the shop?")[:2] == [
+        "go_to:/home/1f/corner-shop", "buy:milk"]
+    assert _skills(planner, "Could you come here for a sec?") == ["go_to:@user@"]
+    assert _skills(planner, "Come over here, please.") == ["go_to:@user@"]
+    assert _skills(planner, "Um, could you go upstairs to 8F and check room 83B1 for me?")[
+        -1] == "observe:room 83B1"
+    assert _skills(planner, "Could you tell, um, Professor Inaba that the visitor is here?")[
+        -1] == "say:the visitor is here"
+    assert _skills(planner, "Can you, um, can you get me a, uh, a green tea? Thanks.")[2] == \
+        "pick:green tea"
+    for corrected in ("Get Grandma a cappuccino, but actually she'd rather have a latte.",
+                      "Get Grandma a cappuccino. Actually she wants a latte."):
+        assert _skills(home, corrected)[:2] == ["go_to:/home/1f/cafe", "buy:latte"]
+    with pytest.raises(PlanError):  # instead, or as well? Not said
+        home.plan("Get Grandma a cappuccino. She'd rather have a latte.")

@@ -140,6 +140,22 @@ def _done_first(rest: str) -> str | None:
 
 
 _FORGET = re.compile(r"^(?:please )?(?:don't|do not|dont) forget to\s+", re.IGNORECASE)
+_THEY_WANT = re.compile(
+    r"^(?:he|she|they|(?-i:[A-Z])[\w'-]+)(?:'d|\s+would)?\s+(?:rather have|rather|prefers?|"
+    r"wants?|like|likes|needs?|prefer to have)\s+(?P<thing>(?:a|an|the|some|@)\S*(?:\s+\S+)*?)"
+    r"(?:\s+instead)?[.!]?$", re.IGNORECASE)
+"""What someone else wants, said as a correction ("actually she'd rather have a latte")."""
+
+
+def _they_want_instead(text: str) -> bool:
+    """Whether ``text`` corrects a thing by what someone else wants ("but actually she'd
+    rather have a latte"), not a remark ("she wants a latte" alone says why)."""
+    said = re.sub(r"^(?:but|and|oh)[,\s]+", "", text.strip(), flags=re.IGNORECASE)
+    opener = lexicon.CORRECTION.match(said)
+    if opener is None:  # "... She'd rather have a latte": instead, said without "actually"
+        return _THEY_WANT.match(said) is not None and re.search(
+            r"\b(?:rather|prefers?)\b", said, re.IGNORECASE) is not None
+    return _THEY_WANT.match(said[opener.end():].strip(" ,")) is not None
 _WANT_THING = re.compile(
     r"^(?:i|we)(?:\s+would like|'d like|\s+want|\s+need|\s+would love|'d love|\s+could use|"
     r"\s+fancy|\s+could do with|'d kill for|\s+would kill for|"
@@ -567,7 +583,10 @@ _FINITE = re.compile(r"^(?:\S+\s+){0,3}?(?:(?:is|are|was|were|has|have|had)(?:n'
                      r"kept|says|said|thinks|knows|reckons|mentioned)\b|"
                      # "the sofa's buried under his stuff": is, said short
                      r"^(?:\S+\s+){0,3}?[a-z]+(?:'s|\u2019s|'re)\s+(?:been|got|gone|still|not|"
-                     r"never|all|always|just|really|so|too|[a-z]+ed|[a-z]+en)\b",
+                     r"never|all|always|just|really|so|too|[a-z]+ed|[a-z]+en|a bit|a little|"
+                     r"quite|very|pretty|rather|feeling|killing|out of|out|back|asleep|awake|"
+                     r"hungry|thirsty|peckish|cold|hot|tired|sick|ill|busy|late|dead|broken|"
+                     r"empty|full|ready|starving|freezing|boiling|knackered)\b",
                      re.IGNORECASE)
 _STARTS = re.compile(r"^(?:the|a|an|my|your|our|some)\b", re.IGNORECASE)
 _IS_THERE = re.compile(
@@ -1402,6 +1421,13 @@ _AN_OUTING = re.compile(r"\b(?:go|going|head|pop|nip|run|buy|purchase|order|shop
                         r"market)\b", re.IGNORECASE)
 """What says the errand takes the robot out ("go to the shop and ..., and while you're out
 ..."): "while you're out" said with none of it does not say where the robot goes."""
+_RAN_OUT = re.compile(r"\b(?:we|i)(?:'re|'m|'ve| are| am| have| had)?\s+(?:run |ran |just )?"
+                      r"out of\s+(?P<thing>[a-z][\w' -]*?)(?=\s*[,.;!?]|\s+(?:so|and|could|can)\b)",
+                      re.IGNORECASE)
+_GET_SOME = re.compile(r"\b(?:get|buy|grab|pick up|fetch)\s+(?:us\s+|me\s+)?(?:some|more)"
+                       r"(?=\s+(?:from|at|for)\b|\s*[,.!?]|\s*$)", re.IGNORECASE)
+"""What has run out, then "get some" ("we're out of milk, could you get some from the shop?"):
+some of it."""
 _WHILE_AT = re.compile(r"\bwhile you(?:'re| are)\s+(?:at|in)\s+(?P<place>(?:the|a|an|my|our)\s+"
                        r"[^,.;!?]+?|\S*\d\S*),\s*", re.IGNORECASE)
 """A step said to be done where the robot will be ("while you're at the shop, grab me a
@@ -2227,6 +2253,19 @@ def _disfluent(text: str) -> str:
             m.group("word").lower() not in lexicon.FUNCTION_WORDS | lexicon.DETERMINERS)
         else m.group("word"), text)  # "tell her her son called": whom, then whose
     text = _REPAIR.sub(",", text)
+    # "can you, um, can you get me a, uh, a beer": a restart, once the fillers are gone
+    text = re.sub(r"\b(?P<w>a|an|the|some|to|for|me|can you|could you)\s*,\s+(?P=w)\b",
+                  r"\g<w>", text, flags=re.IGNORECASE)
+    # "could you tell, um, Professor Inaba that ...": the pause was the filler's
+    text = re.sub(r"\b(?P<v>tell|ask|remind|bring|fetch|give)\s*,\s+(?=(?-i:[A-Z])|(?:me|us|him|"
+                  r"her|them|the|a|an|some|my)\b)", r"\g<v> ", text, flags=re.IGNORECASE)
+    # "come over here", "go upstairs to 8F", "come to my desk for a sec": how, not where
+    text = re.sub(r"\bover\s+(?=(?:here|there)\b)|\b(?:upstairs|downstairs)\s+(?=to\s)", "",
+                  text, flags=re.IGNORECASE)
+    for moment in reversed(list(re.finditer(r"\s+for (?:a|one) (?:sec|second|minute|moment|"
+                                            r"tick|mo)\b", text, re.IGNORECASE))):
+        if not _in_a_message(text, moment.start()):
+            text = text[: moment.start()] + text[moment.end():]
     # "find my glasses, probably on the bedside table, ...": where they are, hedged
     text = re.sub(r"(?<=[\w'@]),\s*(?:probably|maybe|perhaps|possibly|most likely|i think)\s+"
                   r"(?=(?:on|in|at|under|by|near|next to|beside|behind|inside)\s)", " ", text,
@@ -2336,6 +2375,12 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     reading.changed |= as_well != plain
     plain = as_well
     plain = _IS_SAID_SHORT.sub(r"\g<ask>\g<np> is ", plain)
+    ran_out = _RAN_OUT.search(plain)
+    if ran_out is not None and not _in_a_message(plain, ran_out.start()):
+        more = _GET_SOME.search(plain, ran_out.end())
+        if more is not None:  # "we're out of milk, could you get some from the shop?"
+            plain = f"{plain[: more.end()]} {ran_out['thing']}{plain[more.end():]}"
+            reading.changed = True
     out_and_about = re.search(r"\bwhile you(?:'re| are) out\b", plain, re.IGNORECASE)
     if out_and_about is not None and not _in_a_message(plain, out_and_about.start()) and \
             not _AN_OUTING.search(plain):
@@ -3129,7 +3174,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         elif (lexicon.CHATTER.match(text) or _statement(text)) and verb_of(text) is None and \
                 not _WHERE_IT_IS.match(text) and not (_CONTEXT.match(text) and i < len(pieces)) \
                 and not (kept and lexicon.NEGATION.match(text)) and \
-                not _WANT_THING.match(text) and not _starts_account(text):
+                not _WANT_THING.match(text) and not _starts_account(text) and \
+                not (kept and _they_want_instead(text)):
             reading.changed = True  # "Morning!", "he's at his desk": nothing asked
             if _statement(text):
                 stated = (i, original)  # "The printer is jammed. Tell Ken?": what to tell
@@ -3430,6 +3476,10 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 r"\s(?:first|before that)$", text, re.IGNORECASE) and verb_of(text) is not None:
             # "go to the charger, no wait, go to the sink first": instead, or before it?
             reading.unclear.append(original)
+        rather = _THEY_WANT.match(text) if correction and want is None else None
+        if rather is not None and kept and not negated_last:
+            want, wished = rather, rather["thing"]  # "..., but actually she'd rather have a
+            # latte": the latte, for whom the cappuccino was for
         if correction and want is not None and kept and not negated_last:
             swapped = _replace_in(kept[-1], wished, kinds)
             if swapped is not None:
