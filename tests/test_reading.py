@@ -2133,8 +2133,6 @@ def test_a_correction_between_dashes(home: Planner) -> None:
     "it?",
     "Ken wants orange juice and Mum wants cola. Give him the juice first, then her the cola.",
     "Only if the shop has bananas, buy a bunch.",
-    # the cheddar is not where the robot went to tell Ken
-    "Tell Ken dinner's ready, then put the cheddar on the dining table.",
 ])
 def test_no_plan_handles_what_is_no_thing_or_from_nowhere(home: Planner, text: str) -> None:
     with pytest.raises(PlanError):
@@ -3941,13 +3939,19 @@ def test_a_short_is_in_a_statement_asks_for_nothing(home: Planner) -> None:
 
 
 def test_a_thing_of_a_kind_put_somewhere_comes_from_its_store(home: Planner) -> None:
-    """"put a cola on the table" takes one of the fridge's; "the cola" is one that exists,
-    and where it is is not guessed."""
+    """"put a cola on the table" takes one of the fridge's; so does "the cola", as "take the
+    cola to Ken" does (three readers, voices AU, AX, AY, found "put the X on Y" refused, the
+    most common way to say it); "put the cookies in the pantry" does not take them from it."""
     assert _skills(home, "Put a can of cola on the dining table.")[:3] == [
         "go_to:/home/1f/fridge", "find:can of cola", "pick:can of cola"]
     assert _skills(home, "Put some cookies on the coffee table.")[0] == "go_to:/home/1f/pantry"
+    assert _skills(home, "Put the cola on the dining table.") == [
+        "go_to:/home/1f/fridge", "find:cola", "pick:cola", "go_to:/home/1f/dining-table",
+        "place:"]
+    assert _skills(home, "Tell Ken dinner's ready, then put the cheddar on the dining table.")[
+        3] == "go_to:/home/1f/fridge"
     with pytest.raises(PlanError):
-        home.plan("Put the cola on the dining table.")
+        home.plan("Put the cookies in the pantry.")
 
 
 def test_a_thing_got_before_a_delivery_to_me_is_mine_too(home: Planner) -> None:
@@ -4538,3 +4542,24 @@ def test_spoken_hedges_restarts_and_what_someone_would_rather(
         assert _skills(home, corrected)[:2] == ["go_to:/home/1f/cafe", "buy:latte"]
     with pytest.raises(PlanError):  # instead, or as well? Not said
         home.plan("Get Grandma a cappuccino. She'd rather have a latte.")
+
+
+def test_review_of_messages_said_whole(home: Planner, planner: Planner) -> None:
+    """From a reader mixing messages and deliveries (voice AY): "dinner is at 7, not 6" lost
+    "not 6"; "tell Grandma to wait until I come" dropped "until I come" as a condition on the
+    robot; "tell Ken that he needs to come down and help his mum" dropped "and help his mum",
+    and said whole it was read as said to "come down and help your Mum"; "Tell Ken that
+    Grandma is looking for him and she's in the living room" dropped where Grandma is (now
+    refused: she and he both stand in it)."""
+    assert _skills(home, "Tell Ken that dinner is at 7, not 6.")[-1] == "say:dinner is at 7, not 6"
+    assert _skills(home, "Tell Grandma to wait until I come.")[-1].endswith(
+        '"please wait until I come"')
+    assert _skills(home, "Tell Ken that he needs to come down and help his mum.")[-1] == \
+        "say:you need to come down and help your Mum"
+    with pytest.raises(PlanError):
+        home.plan("Tell Ken that Grandma is looking for him and she's in the living room.")
+    # where the hearer is, said after, is where to find them; "and also" is the robot's
+    assert _skills(home, "Tell Mum lunch is ready, she's in the garden.")[0] == \
+        "go_to:/home/1f/garden"
+    plan = planner.plan("tell nakanishi to come to the lab and also book room 31A for friday")
+    assert [d.text for d in plan.not_done] == ["book room 31A for friday"]

@@ -1156,7 +1156,9 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
                 raise Unparsed("a question about a thing it does not name")
             named = _names_someone(message, people)
             message = _from_sender(message).replace(_SELF, "I")  # the robot's own "I"
-            last = re.search(r"\bto\s+(?P<who>\S+(?:\s+\S+)?)$", message)
+            last = re.search(r"\bto\s+(?P<who>\S+(?:\s+\S+)?)$", message) or re.search(
+                r"\bto\s.*\s(?P<who>\S+)$", message)  # "you need to come down and help your
+            # Mum": the compiler would read "to ... Mum" as whom to say it to
             if last is not None and '"' not in message and (
                     last["who"].lower() in _PERSON_PRONOUNS | _ME or (
                     is_person(last["who"], w.places) and last["who"] not in lexicon.NOT_NAMES
@@ -1373,8 +1375,8 @@ def _put(w: Writer, c: Clause, verb: str, rest: str) -> None:
         # no store is guessed for a named thing: "put the cookies in the pantry" does not fetch
         # them from it; "put @drink@ on the table" fetches @drink@ from the one store of drinks,
         # and "put a can of cola on the table" one of the cans the fridge keeps
-        any_one = re.match(r"(?:a|an|one|some)\s", head, re.IGNORECASE) is not None and \
-            src is None
+        any_one = re.match(r"(?:a|an|one|some|the)\s", head, re.IGNORECASE) is not None and \
+            src is None  # "put the painkillers on my bedside table": from where they are kept
         store = w.stocked(thing) if VARIABLE.fullmatch(thing) or any_one else None
         w.pick(thing, src.text if src else None, stock=store is not None and (
             dest is None or norm(store) != norm(dest.text)))

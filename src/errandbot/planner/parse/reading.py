@@ -1056,6 +1056,9 @@ _STATED = re.compile(r"^(?:i|we|you|he|she|they|it|there|that|this|(?:the|my|our
                      r"\s+[\w-]+)(?:'s|'re|'m|'ll|'d|'ve|\s+(?:is|are|was|were|will|would|can|"
                      r"could|should|must|might|may|has|have|had|won't|can't|isn't|aren't|"
                      r"doesn't|don't|didn't|needs?|wants?))\b", re.IGNORECASE)
+_ASKED_TO = re.compile(r"^(?:tell|remind|warn|ask)\s+\S+(?:\s+\S+)?\s+(?:to|not to)\s+\S|"
+                       r"\b(?:needs? to|has to|have to|should|must|ought to)\s+\S", re.IGNORECASE)
+"""A message that asks its hearer to do something ("tell Mum to call me", "he needs to ...")."""
 _SOMEONE_THERE = re.compile(r"^(?:he|she|they)(?:'s|'re|\s+is|\s+are)\s+(?:still\s+|probably\s+|"
                             r"just\s+)?(?:in|at|on|by|near|upstairs|downstairs|outside|out)\b",
                             re.IGNORECASE)
@@ -1082,6 +1085,27 @@ def _message_goes_on(previous: str, piece: str, sep: str) -> bool:
         return True  # "tell Ken to go to the shop and buy milk": his to do, with no pause
     linked = _LINKED.match(piece.strip(" ,")) is not None
     body = _strip_polite(_LINKED.sub("", piece.strip(" ,"))).strip(" ,.!?")
+    hearer = re.match(r"^(?:tell|remind|warn|ask)\s+(?P<who>[\w'-]+)", said, re.IGNORECASE)
+    there = _SOMEONE_THERE.match(body)
+    pronoun = re.split(r"['\s]", body, maxsplit=1)[0]
+    told_of = [n for n in lexicon.words(said[hearer.end():]) if n in lexicon.KIN_NAMES or
+               n in lexicon.PERSON_NOUNS] if hearer is not None else []
+    if there is not None and hearer is not None and re.search(r"\band\b", sep, re.I) and (
+            not lexicon.may_be(pronoun, hearer["who"]) or
+            any(lexicon.may_be(pronoun, n) for n in told_of)):
+        return True  # "tell Ken that Grandma is looking for him and she's in the living
+        # room": she is Grandma, the last one named, so where she is is told
+    if re.fullmatch(r"not\s+(?:at\s+|on\s+)?(?:\d{1,2}(?::\d\d)?(?:\s*[ap]m)?|one|two|three|"
+                    r"four|five|six|seven|eight|nine|ten|eleven|twelve|noon|monday|tuesday|"
+                    r"wednesday|thursday|friday|saturday|sunday)", body, re.IGNORECASE) and \
+            re.search(r"\d|\b(?:at|on)\s", said):
+        return True  # "tell Inoue that the meeting is at 3, not 2": the hearer's correction
+    if sep.strip().lower() == "and" and verb_of(body) is None and _uncovered(body) is not None \
+            and _ASKED_TO.search(said) and not re.match(r"^(?:also|then|please|now)\b",
+                                                        piece.strip(), re.IGNORECASE) and \
+            not re.search(r"\b(?:too|as well|yourself)\b", piece, re.IGNORECASE):
+        return True  # "tell Ken he needs to come down and help his mum": his to do ("and
+        # also book room 31A" is the robot's, which it cannot do)
     if re.match(r"^(?:it's|it is|they're|they are|its)\s+(?:on|in|at|by|under|next to|near|"
                 r"inside|outside|behind)\s", body, re.IGNORECASE) and (
             linked or re.search(r"\b(?:and|but)\b|,", sep, re.IGNORECASE)):
@@ -3669,8 +3693,9 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             text, cond = cond[0], None
         if cond is not None and (re.match(
                 r"^(?:please\s+)?(?:tell|ask|remind)\s+\S+(?:\s+\S+)?\s+(?:to|not to)\s", cond[0],
-                re.IGNORECASE) and re.match(r"^(?:when|once|after|as soon as|before)\s+(?:he|she|"
-                                            r"they)\b", cond[1], re.IGNORECASE) or
+                re.IGNORECASE) and re.match(r"^(?:when|once|after|as soon as|before|until|till)"
+                                            r"\s+(?!you\b|you'|the robot\b)\S", cond[1],
+                                            re.IGNORECASE) or
                 lexicon.MESSAGE_OPENER.match(cond[0]) and re.match(
                     r"^(?:until|till)\s+\S+(?:\s+(?:o'clock|pm|am|today|tonight))?$", cond[1],
                     re.IGNORECASE)):
