@@ -3231,10 +3231,13 @@ def test_skipping_one_of_two_things_keeps_the_other(planner: Planner) -> None:
                             "Actually, skip the water.") == [
         "go_to:/eng2/7f/room73B2-fridge-front", "find:coke", "pick:coke", "go_to:@user@",
         "pass:"]
-    for text in ("Bring me a coke and a water from the fridge. Actually, skip the water.",
-                 "Buy me a sandwich at Subway. No need to come back."):
-        with pytest.raises(PlanError, match="cannot tell what"):  # which part, or then what?
-            planner.plan(text)
+    # one thing of a list said once, taken back: the list without it (voice BB)
+    assert _skills(planner, "Bring me a coke and a water from the fridge. Actually, skip the "
+                            "water.") == [
+        "go_to:/eng2/7f/room73B2-fridge-front", "find:coke", "pick:coke", "go_to:@user@",
+        "pass:"]
+    with pytest.raises(PlanError, match="cannot tell what"):  # then what?
+        planner.plan("Buy me a sandwich at Subway. No need to come back.")
 
 
 def test_how_not_to_pass_a_message_on_is_not_said(planner: Planner) -> None:
@@ -4563,3 +4566,36 @@ def test_review_of_messages_said_whole(home: Planner, planner: Planner) -> None:
         "go_to:/home/1f/garden"
     plan = planner.plan("tell nakanishi to come to the lab and also book room 31A for friday")
     assert [d.text for d in plan.not_done] == ["book room 31A for friday"]
+
+
+def test_a_later_take_back_of_one_part(planner: Planner, home: Planner) -> None:
+    """From a reader giving several errands at once (voice BB): "Actually, forget the beer",
+    "Skip the pills, she already had them", "Actually don't tell Nakanishi" and "Don't bring
+    the beer" were ignored and the part still ran; "Actually no beer" fetched "no beer"; "Oh
+    wait, he wants an Egg" bought what was taken back."""
+    for text in ("Bring me a cola and a beer. Actually, forget the beer.",
+                 "Bring me a cola and a beer. Don't bring the beer.",
+                 "Bring me a cola and a beer. Actually no beer."):
+        assert _skills(home, text) == [
+            "go_to:/home/1f/fridge", "find:cola", "pick:cola", "go_to:@user@", "pass:"]
+    assert _skills(home, "Tell Mum dinner is ready and bring Grandma her pills. Skip the "
+                         "pills, she already had them.") == [
+        "go_to:/home/1f/garden-bench", "find_person:Mum", "say:dinner is ready"]
+    calls = _skills(planner, "Bring Kurotobi a Boss Coffee and tell Nakanishi lunch is ready. "
+                             "Actually don't tell Nakanishi.")
+    assert calls[-1] == "pass:" and not any(c.startswith("say:") for c in calls)
+    assert _skills(planner, "Bring Kurotobi a Chili Chicken from Subway. Actually, he wants an "
+                            "Egg.")[1] == "buy:Egg"
+
+
+def test_oh_wait_then_what_someone_wants(home: Planner) -> None:
+    """"Bring Mum her latte from the cafe. Oh wait, she wants an americano" listed "wait" as
+    not done and fetched the latte; the americano is bought, for Mum (voice BB). "Oh wait"
+    with nothing after is refused; "go to the kitchen and wait" still lists the wait."""
+    assert _skills(home, "Bring Mum her latte from the cafe. Oh wait, she wants an "
+                         "americano.") == [
+        "go_to:/home/1f/cafe", "buy:americano", "go_to:/home/1f/garden-bench",
+        "find_person:Mum", "pass:"]
+    with pytest.raises(PlanError):
+        home.plan("Bring me a cola. Oh wait")
+    assert [d.text for d in home.plan("Go to the kitchen and wait.").not_done] == ["wait"]

@@ -316,7 +316,8 @@ about themselves or others ("I know you just came off the charger", "he's at his
 NEGATION = re.compile(
     r"^(?:(?:please )?(?:do not|don't|dont|never|no need to|you don't need to|"
     r"you do not need to|there's no need to|there is no need to|stop(?!\s+(?:by|off|in at)\b)|"
-    r"avoid|skip|"
+    r"avoid|skip|forget(?: about)?(?=\s+(?:the|my|your|his|her|our)\s)|scratch(?=\s+the\s)|"
+    r"leave out|"
     r"you needn't|needn't))\b\s*",
     re.IGNORECASE,
 )

@@ -1666,6 +1666,12 @@ _BACK_TO_IT = re.compile(r"(?:(?:to\s+)?(?:him|her|them|it|that|this|there)(?:\s
 """What a negation points back with ("don't tell him", "no need to go there", "skip it")."""
 
 
+_DET = re.compile(r"^(?:the|a|an|some|any|my|his|her|their|your|our)\s+", re.IGNORECASE)
+_WHOM_BEFORE = re.compile(r"^(?:me|us|him|her|them|(?-i:[A-Z])[\w'-]+)\s+(?=(?:the|a|an|some|any|"
+                          r"my|his|her|their|your|our)\s)", re.IGNORECASE)
+"""Whom a thing is for, said before it ("Grandma her pills")."""
+
+
 def _taken_back(kept: list[str], negated: str) -> str | None:
     """A negation that takes back a clause said before it ("Go to the printer. Actually, no
     need to go there."; "..., skip the water"): that clause is removed from ``kept``
@@ -1674,6 +1680,8 @@ def _taken_back(kept: list[str], negated: str) -> str | None:
     body = lexicon.NEGATION.sub("", negated, count=1) if lexicon.NEGATION.match(negated) \
         else re.sub(r"^(?:instead of|not)\s+", "", negated, flags=re.IGNORECASE)
     body = body.strip(" ,.!?")
+    body = re.split(r"\s*,\s*(?=(?:she|he|they|i|we|it|(?-i:[A-Z])[\w'-]+)(?:'\w+)?\s)", body,
+                    maxsplit=1)[0]  # "skip the pills, she already had them": why, after
     found = verb_of(body)
     if found is not None:
         if found[0] in {"buy", "pay"}:
@@ -1686,12 +1694,25 @@ def _taken_back(kept: list[str], negated: str) -> str | None:
                 (verb_of(kept[-1]) or ("",))[0] in {"bring", "take", "deliver", "buy"}:
             return "unclear"  # "buy sweets for Ken but don't give them to him": kept where?
         if not _BACK_TO_IT.fullmatch(rest):
+            told = re.match(r"(?P<who>(?-i:[A-Z])[\w'-]+)(?:\s+(?:that|about it|anything))?$",
+                            rest) if found[0] in {"tell", "remind"} else None
+            if told is not None:  # "... and tell Nakanishi lunch is ready. Actually don't tell
+                for back in range(1, len(kept) + 1):  # Nakanishi": that message
+                    said_to = verb_of(kept[-back])
+                    if said_to is not None and _same_kind(said_to, found) and re.match(
+                            rf"{re.escape(told['who'])}\b", said_to[2].strip()):
+                        del kept[-back]
+                        return "removed"
+                return None
+            if found[0] not in {"bring", "take", "deliver"}:
+                return None
+            body = rest  # "don't bring the beer": the beer
+        else:
+            for back in range(1, len(kept) + 1):
+                if _same_kind(verb_of(kept[-back]), found):
+                    del kept[-back]
+                    return "removed"
             return None
-        for back in range(1, len(kept) + 1):
-            if _same_kind(verb_of(kept[-back]), found):
-                del kept[-back]
-                return "removed"
-        return None
     thing = re.sub(r"^(?:the|a|an|some|any|my)\s+", "", body, flags=re.IGNORECASE)
     if not thing or not re.fullmatch(r"[\w' -]+", thing) or len(thing.split()) > 3:
         return None
@@ -1700,10 +1721,16 @@ def _taken_back(kept: list[str], negated: str) -> str | None:
         if said.search(kept[-back]) is None:
             continue
         whole = _object_of(kept[-back])
-        if whole is not None and re.sub(r"^(?:me|us|him|her|them)\s+", "", re.sub(
-                r"^(?:the|a|an|some|any|my)\s+", "", whole, flags=re.IGNORECASE),
-                flags=re.IGNORECASE).lower() == thing.lower():
+        bare = _WHOM_BEFORE.sub("", whole) if whole is not None else ""
+        if whole is not None and _DET.sub("", bare).lower() == thing.lower():
             del kept[-back]
+            return "removed"
+        listed = [p.strip() for p in re.split(r"\s*,\s*(?:and\s+)?|\s+and\s+", bare)]
+        left = [p for p in listed if _DET.sub("", p).lower() != thing.lower()]
+        if whole is not None and len(listed) > 1 and len(left) == len(listed) - 1:
+            # "bring me a cola and a beer. Actually, forget the beer": the cola alone
+            at = kept[-back].find(bare)
+            kept[-back] = kept[-back][:at] + " and ".join(left) + kept[-back][at + len(bare):]
             return "removed"
         return "unclear"
     return None
@@ -1859,7 +1886,7 @@ def _replace_in(previous: str, new: str, kinds: Kinds | None = None) -> str | No
             return None
         concept, verb, rest = found
         m = re.match(rf"^(?:(?:me|us|him|her|them|{lexicon.TITLE}?(?-i:[A-Z])[\w'-]+) "
-                     r"(?=(?:the|a|an|some|my|@)\S*))?"
+                     r"(?=(?:the|a|an|some|my|his|her|their|your|our|@)\S*))?"
                      r"(?P<obj>.+?)(?=\s+(?:from|to|on|in|at|into|for)\s|$)", rest,
                      re.IGNORECASE)  # "bring Ken the crisps": Ken keeps them
         if m is None:
@@ -3199,7 +3226,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 not _WHERE_IT_IS.match(text) and not (_CONTEXT.match(text) and i < len(pieces)) \
                 and not (kept and lexicon.NEGATION.match(text)) and \
                 not _WANT_THING.match(text) and not _starts_account(text) and \
-                not (kept and _they_want_instead(text)):
+                not (kept and (_they_want_instead(text) or
+                               pending and _THEY_WANT.match(text) is not None)):
             reading.changed = True  # "Morning!", "he's at his desk": nothing asked
             if _statement(text):
                 stated = (i, original)  # "The printer is jammed. Tell Ken?": what to tell
@@ -3276,6 +3304,13 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 text = _strip_polite(rest)
         correction = pending
         pending = False
+        if kept and re.fullmatch(r"(?:oh|ah|no|oh no|ah no)[,\s]+wait[,.!]*", raw.strip(),
+                                 re.IGNORECASE):
+            pending = True  # "..., oh wait, she wants an americano": what follows corrects
+            if i >= len(pieces):
+                reading.unclear.append(raw.strip())  # "bring me a cola. Oh wait": then what?
+            reading.changed = True
+            continue
         if lexicon.CORRECTION.match(text) and not _WANT_THING.match(text):
             stripped = text
             while lexicon.CORRECTION.match(stripped):  # "actually no, ..."
@@ -3289,6 +3324,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 continue
             if stripped != text:
                 text, correction = _strip_polite(stripped), True
+            no_more = re.match(r"^no\s+(?!wait\b|need\b|problem\b|worries\b|rush\b|hurry\b|"
+                               r"thanks\b|one\b|more\b)(?P<thing>(?:[\w'-]+\s*){1,3})$", text,
+                               re.IGNORECASE)
+            if no_more is not None and kept:
+                text = f"skip the {no_more['thing'].strip()}"  # "actually no beer": not it
         if lexicon.INSTEAD.search(text):
             text, correction = lexicon.INSTEAD.sub("", text).strip(" ,"), True
             if not text:
