@@ -4599,3 +4599,24 @@ def test_oh_wait_then_what_someone_wants(home: Planner) -> None:
     with pytest.raises(PlanError):
         home.plan("Bring me a cola. Oh wait")
     assert [d.text for d in home.plan("Go to the kitchen and wait.").not_done] == ["wait"]
+
+
+def test_texted_and_formal_requests_passed_on(planner: Planner, home: Planner) -> None:
+    """From readers typing on a phone (voice AZ) and writing formally (voice BA): "tell inoue
+    pls bring his laptop" said "pls" and the robot took the laptop itself; "thx for the
+    coffee" said "for the coffee"; "n" for "and" was part of a place or a thing; "I shall
+    bring her a tea" was cut at "bring" and the robot brought it; "my grandson Ken" was part
+    of the juice, which went to the sender."""
+    assert _skills(planner, "tell inoue pls bring his laptop") == [
+        "go_to:/eng2/3f/room-31A-inoue-front", "find_person:Inoue",
+        "say:please bring your laptop"]
+    assert _skills(planner, "tell inoue thx for the coffee")[-1] == "say:thanks for the coffee"
+    assert _skills(planner, "go 2 the fridge n get me a green tea")[:3] == [
+        "go_to:/eng2/7f/room73B2-fridge-front", "find:green tea", "pick:green tea"]
+    assert [c for c in _skills(home, "bring ken a cola n mum a beer")
+            if c.startswith(("pick:", "find_person:"))] == [
+        "pick:cola", "find_person:Ken", "pick:beer", "find_person:Mum"]
+    assert _skills(planner, "Tell Inoue I shall bring her a tea.")[-1].endswith(
+        '"I shall bring you a tea"')
+    assert _skills(home, "Would you kindly bring my grandson Ken a glass of orange juice from "
+                         "the fridge?")[-2:] == ["find_person:Ken", "pass:"]

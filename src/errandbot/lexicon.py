@@ -124,7 +124,7 @@ TEXT_SPEAK = {"frm": "from", "b4": "before", "ur": "your", "thru": "through", "s
               "isnt": "isn't", "arent": "aren't", "wasnt": "wasn't", "doesnt": "doesn't",
               "didnt": "didn't", "couldnt": "couldn't", "wouldnt": "wouldn't",
               "thats": "that's", "whats": "what's", "theres": "there's", "ppl": "people",
-              "r": "are", "u": "you", "rn": "right now"}
+              "r": "are", "u": "you", "rn": "right now", "n": "and"}
 """Words as typed in a text message ("a latte frm the cafe", "shes in the garden"), and the
 words they stand for."""
 

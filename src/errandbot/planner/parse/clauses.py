@@ -266,7 +266,8 @@ _NO_BREAK_AFTER = {"to", "and", "you", "i", "we", "please", "would", "can", "cou
                    "he", "she", "they", "it", "i'll", "we'll", "you'll", "he'll", "she'll",
                    "they'll", "it'll", "i'd", "we'd", "you'd", "he'd", "she'd", "they'd",
                    "won't", "wouldn't", "can't", "cannot", "couldn't", "shouldn't", "didn't",
-                   "doesn't", "did", "does", "do", "never", "always", "usually", "often",
+                   "doesn't", "shall", "shan't", "did", "does", "do", "never", "always",
+                   "usually", "often",
                    # "tell Nakanishi I've put her Pocari in the fridge": what was done, said
                    "i've", "we've", "you've", "they've", "he's", "she's", "i'm", "we're",
                    "you're", "they're"}

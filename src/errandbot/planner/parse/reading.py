@@ -2160,6 +2160,20 @@ _NOT_A_NAME = frozenset({"the", "a", "an", "in", "at", "to", "of", "for", "and",
 """Words before "san" or "sensei" that are no name ("the san francisco office")."""
 
 
+_THANKS_SAID = re.compile(r"(?P<told>\b(?:tell|say|send)\s+(?!me\b)[\w'-]+)\s+(?:thx|thanx|ty)\b",
+                          re.IGNORECASE)
+"""Thanks typed short as the words of a message ("tell inoue thx for the coffee")."""
+_PLEASE_TOLD = re.compile(r"(?P<told>\b(?:tell|ask|remind)\s+(?:(?-i:[A-Z])[\w'-]+|him|her|them))"
+                          r"\s+(?:pls|plz|please)\s+(?=(?-i:[a-z]))", re.IGNORECASE)
+"""A request passed on with "please" after the hearer ("tell Inoue pls bring his laptop"):
+what the hearer is asked to do, as "tell Inoue to bring his laptop"."""
+_NAMED_AS = re.compile(r"\b(?:my|our|your|the)\s+(?:grandson|granddaughter|grandchild|son|"
+                       r"daughter|nephew|niece|cousin|student|colleague|assistant|boss|friend|"
+                       r"husband|wife|partner|brother|sister|neighbour|neighbor|intern|guest)\s+"
+                       r"(?P<name>(?-i:[A-Z])[\w'-]+)\b", re.IGNORECASE)
+"""A person said with who they are to the speaker ("my grandson Ken"): the name."""
+
+
 def _spoken(m: re.Match[str]) -> str:
     """The replacement for one ``_SPOKEN`` match."""
     if m.group("pause"):
@@ -2420,7 +2434,12 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         reading.changed = True
     signed = _without_sign_off(instruction)
     reading.changed |= signed != instruction
+    signed = _THANKS_SAID.sub(r"\g<told> thanks", signed)  # "tell inoue thx for the coffee"
     plain = _said_to(_disfluent(_SPOKEN.sub(_spoken, signed)).strip())
+    plain = _PLEASE_TOLD.sub(r"\g<told> to ", plain)  # "tell inoue pls bring his laptop"
+    if kinds is not None:  # "bring my grandson Ken a juice": Ken
+        plain = _NAMED_AS.sub(lambda m: m["name"] if kinds(m["name"]) == "person" else m[0],
+                              plain)
     as_well = _AS_WELL_AS.sub(lambda m: m.group(0) if _in_a_message(plain, m.start()) else
                               " and ", plain)  # "a @food@ as well as a Pocari": and
     reading.changed |= as_well != plain
