@@ -4620,3 +4620,26 @@ def test_texted_and_formal_requests_passed_on(planner: Planner, home: Planner) -
         '"I shall bring you a tea"')
     assert _skills(home, "Would you kindly bring my grandson Ken a glass of orange juice from "
                          "the fridge?")[-2:] == ["find_person:Ken", "pass:"]
+
+
+def test_a_reason_said_after_or_before_the_request(planner: Planner, home: Planner) -> None:
+    """From a reader writing formally (voice BA): a reason at the end (", as I am thirsty",
+    "because I want to bake a cake", "since she likes one with her porridge", "so that I can
+    stay awake") or at the start ("Since I am tired, ...") refused the errand; one that asks
+    for more ("because Ken wants one too") is refused, not read as part of the thing."""
+    for text in ("Please bring me a cola, as I am thirsty.", "Bring me a cola because I am "
+                 "thirsty.", "Since I am tired, would you bring me a cola?"):
+        assert _skills(home, text) == [
+            "go_to:/home/1f/fridge", "find:cola", "pick:cola", "go_to:@user@", "pass:"]
+    assert _skills(home, "Please buy some eggs at the corner shop, because I want to bake a "
+                         "cake.") == ["go_to:/home/1f/corner-shop", "buy:eggs"]
+    assert _skills(home, "Would you kindly go to the corner shop and buy some bananas for "
+                         "Grandma, since she likes one with her porridge?")[-2:] == [
+        "find_person:Grandma", "pass:"]
+    assert _skills(planner, "Bring me a Boss Coffee from the fridge so that I can stay "
+                            "awake.")[2] == "pick:Boss Coffee"
+    with pytest.raises(PlanError):
+        home.plan("Get me a cola, because Ken wants one too.")
+    # in a message, the reason is the message's
+    assert _skills(home, "Tell Ken he can't come because he's sick.")[-1] == \
+        "say:you can't come because you're sick"

@@ -578,7 +578,7 @@ _ONLY = re.compile(r"[,\s]+(?:only|alone|instead)$", re.IGNORECASE)
 """A correction that names someone else alone ("Actually, tell Inoue only")."""
 _FORGET_THING = re.compile(r"^(?:please )?(?:don't|do not|dont) forget\s+(?!to\b)(?P<thing>.+)$",
                            re.IGNORECASE)
-_FINITE = re.compile(r"^(?:\S+\s+){0,3}?(?:(?:is|are|was|were|has|have|had)(?:n't)?|hurts?|"
+_FINITE = re.compile(r"^(?:\S+\s+){0,3}?(?:(?:is|are|was|were|has|have|had)(?:n't)?|am|hurts?|"
                      r"feels?|looks?|seems?|needs?|wants?|likes?|loves?|hates?|forgets?|keeps|"
                      r"kept|says|said|thinks|knows|reckons|mentioned)\b|"
                      # "the sofa's buried under his stuff": is, said short
@@ -1298,8 +1298,10 @@ def _pieces(instruction: str) -> list[str]:
                 and _message_goes_on(out[-1], piece, sep):
             out[-1] = f"{out[-1]}{sep or ' '}{piece}"  # "tell Ken X, so he can Y": one message
             continue
-        if out and not _opens_clause(piece) and not re.search(r"[.!?;]", sep) and not (
-                "," in sep and _statement(piece) and not _WANTS_TOO.search(piece) and
+        if out and not _opens_clause(piece) and not re.search(r"[.!?;]", sep) and \
+                not _REASON.match(piece.strip()) and not (
+                "," in sep and _statement(piece) and (
+                    not _WANTS_TOO.search(piece) or _REASON.match(piece.strip())) and
                 verb_of(_strip_polite(out[-1])) is not None and
                 not _in_a_message(out[-1], len(out[-1]))):
             # "close the fridge, Ken left it open": why, said after; not part of the thing
@@ -1537,9 +1539,23 @@ _ASKED = re.compile(r"^(?:is|are|was|were|has|have|does|do|did|can|will|should|i
 looks for its answer does, or the errand is refused."""
 
 
+_REASON = re.compile(r"^(?:because|'?cause|since|as|so that|seeing as|given that)\s+(?:i|we|he|she|"
+                     r"they|it|there|(?-i:[A-Z])[\w'-]+|(?:the|my|our|his|her)\s+[\w'-]+)"
+                     r"(?:'\w+)?\s+\S", re.IGNORECASE)
+"""Why, said after or before what is asked ("..., because I want to bake a cake"): a reason,
+whatever verb it has, not a task."""
+_REASON_AFTER = re.compile(r"(?<=[\w'@])\s+(?=(?:because|'cause|since|so that)\s+(?:i|we|he|she|"
+                           r"they|it|there)\b[^,.;!?]*[.!?]?$)", re.IGNORECASE)
+"""A reason said at the end with no comma before it ("bring me a cola because I'm thirsty")."""
+
+
 def _statement(text: str) -> bool:
     """A sentence that asks for nothing and names no thing to fetch ("My head hurts", "The
     cold one" is not a statement: it has no verb, and is kept for the parser to refuse)."""
+    if _REASON.match(text):  # "because Ken wants one too" asks for more: not only why
+        return not VARIABLE.search(text) and not _asks_after(text) and \
+            _ABSENT.match(text) is None and \
+            not re.search(r"\b(?:too|also|as well|either)\b", text, re.IGNORECASE)
     return verb_of(text) is None and _uncovered(text) is None \
         and bool(_FINITE.search(text) or _PAST.match(text)) and not _ASKED.match(text) \
         and not VARIABLE.search(text) and _condition(text) is None and not _TEMPORAL.match(text) \
@@ -2445,6 +2461,9 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     reading.changed |= as_well != plain
     plain = as_well
     plain = _IS_SAID_SHORT.sub(r"\g<ask>\g<np> is ", plain)
+    said_why = _REASON_AFTER.search(plain)
+    if said_why is not None and not _in_a_message(plain, said_why.start()):
+        plain = f"{plain[: said_why.start()]},{plain[said_why.start():]}"  # "... because I'm"
     ran_out = _RAN_OUT.search(plain)
     if ran_out is not None and not _in_a_message(plain, ran_out.start()):
         more = _GET_SOME.search(plain, ran_out.end())
@@ -2704,6 +2723,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         original = text
         if not text:
             reading.changed = reading.changed or bool(raw.strip(" .,!?"))  # "Be a star, ..."
+            continue
+        if kept and _REASON.match(text) and not _statement(text) and verb_of(text) is None and \
+                not VARIABLE.search(text) and _ABSENT.match(text) is None:
+            reading.unclear.append(original)  # "get me a cola, because Ken wants one too":
+            reading.changed = True  # why, and more asked in it
             continue
         text = _FORGET.sub("", text)
         if kept and _ANY_WILL_DO.match(text):
