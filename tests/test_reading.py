@@ -4643,3 +4643,13 @@ def test_a_reason_said_after_or_before_the_request(planner: Planner, home: Plann
     # in a message, the reason is the message's
     assert _skills(home, "Tell Ken he can't come because he's sick.")[-1] == \
         "say:you can't come because you're sick"
+
+
+def test_a_step_said_first_with_what_follows_it(planner: Planner) -> None:
+    """From a reader giving several errands at once (voice BB): "Go to the Subway, but go to
+    the fridge first and get a Boss Coffee" went to the fridge, then tried to buy the coffee
+    at the Subway; what follows "first and" comes first too."""
+    assert _skills(planner, "Go to the Subway, but go to the fridge first and get a Boss "
+                            "Coffee.") == [
+        "go_to:/eng2/7f/room73B2-fridge-front", "find:Boss Coffee", "pick:Boss Coffee",
+        "go_to:/eng2/2f/subway-front"]

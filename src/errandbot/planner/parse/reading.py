@@ -447,7 +447,8 @@ _WHOSE_ROOM = re.compile(r"(?<![\w'])(?P<name>[A-Za-z][a-z]+)\s+(?P<what>desk|ro
 """A name right before a desk or room, the possessive left out ("nakanishi desk")."""
 _BUT_FIRST = re.compile(
     r"(?P<main>[^.!?;]+?),?\s+(?:but\s+|and\s+)?(?P<first>first(?:\s+of\s+all)?|before that|"
-    r"beforehand|before you do(?:\s+that|\s+so)?)\s*,?\s+(?P<sub>[^.!?;]+)(?P<end>[.!?;]|$)",
+    r"beforehand|before you do(?:\s+that|\s+so)?)\s*,?\s+(?!and\b)(?P<sub>[^.!?;]+)"
+    r"(?P<end>[.!?;]|$)",
     re.IGNORECASE)
 """A step said after the ones it must come before ("go to the dock, but first tell Inoue hi")."""
 _PAID = re.compile(
@@ -464,7 +465,8 @@ _WHEN_DONE = re.compile(
 when you're done go back to the base"): then."""
 _BUT_THAT_FIRST = re.compile(
     r"(?P<main>[^.!?;]+?),?\s+but\s+(?P<sub>(?!first\b|before\b)[^.!?;]+?)\s+(?:first|"
-    r"beforehand)(?:\s+of\s+all)?(?P<end>[.!?;]|$)", re.IGNORECASE)
+    r"beforehand)(?:\s+of\s+all)?(?P<more>\s+and\s+[^.!?;,]+?)?(?P<end>[.!?;]|$)",
+    re.IGNORECASE)
 """The same, "first" said after the step ("bring me the salt, but tell Ken dinner is ready
 first")."""
 _KIDDING = re.compile(
@@ -2523,6 +2525,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
         if said_first.re is _BUT_THAT_FIRST and _BUT_FIRST.search(plain):
             break  # both ways at once: the places found for one are gone
         sub = said_first["sub"].strip()
+        if said_first.groupdict().get("more"):  # "but go to the fridge first and get a Boss
+            sub = f"{sub}{said_first['more']}"  # Coffee": both before the Subway
         main = re.sub(r"^(?:first(?:\s+of\s+all)?|to start with)\s*,?\s*", "",
                       said_first["main"].strip(), flags=re.IGNORECASE)
         step = verb_of(sub)
