@@ -4653,3 +4653,15 @@ def test_a_step_said_first_with_what_follows_it(planner: Planner) -> None:
                             "Coffee.") == [
         "go_to:/eng2/7f/room73B2-fridge-front", "find:Boss Coffee", "pick:Boss Coffee",
         "go_to:/eng2/2f/subway-front"]
+
+
+def test_you_are_in_a_message_said_of_whom(planner: Planner, home: Planner) -> None:
+    """"tell inoue u r the best" said "I am the best" (voice AZ): "you are" is the robot only
+    where it says what the robot is doing; otherwise whom it means is not said."""
+    for text in ("tell inoue u r the best",):
+        with pytest.raises(PlanError):
+            planner.plan(text)
+    with pytest.raises(PlanError):
+        home.plan("tell ken u r grounded")
+    assert _skills(planner, "Tell Inoue you are bringing her lunch.")[-1] == \
+        "say:I am bringing your lunch"

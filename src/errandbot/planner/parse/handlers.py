@@ -462,6 +462,11 @@ _ROBOT_SAYS = re.compile(
 """A message said of the robot ("tell Inoue you'll be right back"), the sender naming no one
 else who speaks: the robot says it of itself; not one that goes on with "your" ("you need to
 take your pills" is said to the hearer)."""
+_ROBOT_DOING = re.compile(r"\s+(?:(?:just|almost|nearly|still)\s+)?(?:on (?:my|your|the|its) "
+                          r"way|coming|going|here|back|bringing|getting|running|heading|"
+                          r"\w+ing\s+(?:it|them|her|him|the|a|an|some)\b)", re.IGNORECASE)
+"""What "you're" goes on with where the robot says it of itself ("tell Ken you're on your
+way", "you're bringing the parcel")."""
 _SELF = "robotself"
 """The robot's own "I" while a message is turned round: no word of the sender's."""
 _ROBOT_FORM = {"you'll": "I'll", "you will": "I will", "you're": "I'm", "you are": "I am",
@@ -1143,6 +1148,11 @@ def _tell(w: Writer, c: Clause, verb: str, rest: str) -> None:
             elif how in {"that", ""} and not re.match(r"^[\"\u201c]", message):
                 robot = _ROBOT_SAYS.match(message) if len(people) == 1 and \
                     not _SENDER.search(message) else None
+                if robot is not None and robot["you"].lower() in {"you're", "you are"} and \
+                        not _ROBOT_DOING.match(message[robot.end("you"):]):
+                    # "tell inoue you are the best", "tell Ken you're grounded": the hearer,
+                    # or the robot ("you're on your way")? Not said
+                    raise Unparsed("whom 'you are' means")
                 if robot is not None:  # "tell Inoue that you will bring her lunch": I will
                     message = _ROBOT_FORM[robot["you"].lower()].replace("I", _SELF, 1) + \
                         message[robot.end("you"):]
