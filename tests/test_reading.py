@@ -4665,3 +4665,16 @@ def test_you_are_in_a_message_said_of_whom(planner: Planner, home: Planner) -> N
         home.plan("tell ken u r grounded")
     assert _skills(planner, "Tell Inoue you are bringing her lunch.")[-1] == \
         "say:I am bringing your lunch"
+
+
+def test_got_for_someone_then_taken_to_them(home: Planner) -> None:
+    """"Get Grandma a yogurt and take it to her" was refused, "her" meaning nobody yet found
+    (voice AY): one delivery to Grandma. Where the pronoun may not be the one named ("get Ken
+    a cola and take it to her", Ken's gender unknown), it is still refused."""
+    assert _skills(home, "Get Grandma a yogurt and take it to her.") == [
+        "go_to:/home/1f/fridge", "find:yogurt", "pick:yogurt", "go_to:/home/1f/armchair",
+        "find_person:Grandma", "pass:"]
+    assert _skills(home, "Get Mum a flat white and take it to her in the garden.")[-3:] == [
+        "go_to:/home/1f/garden", "find_person:Mum", "pass:"]
+    with pytest.raises(PlanError):
+        home.plan("Get Ken a cola and take it to her.")

@@ -1449,6 +1449,14 @@ _AN_OUTING = re.compile(r"\b(?:go|going|head|pop|nip|run|buy|purchase|order|shop
                         r"market)\b", re.IGNORECASE)
 """What says the errand takes the robot out ("go to the shop and ..., and while you're out
 ..."): "while you're out" said with none of it does not say where the robot goes."""
+_GOT_THEN_TAKEN = re.compile(
+    r"\b(?P<verb>get|bring|fetch|grab|buy)\s+(?P<who>(?-i:[A-Z])[\w'-]+)\s+(?P<thing>(?:a|an|the|"
+    r"some|his|her|their|@)\S*(?:\s+(?!and\b|from\b|at\b)[\w'-]+){0,3}?)"
+    r"(?P<src>\s+(?:from|at|out of)\s+[^,.;!?]+?)?,?\s+and\s+(?:take|bring|give|hand|carry)\s+"
+    r"(?:it|them)\s+(?:(?:up|over|down|out|round)\s+)?to\s+(?P<pronoun>him|her|them)"
+    r"(?P<rest>\s+(?:in|at|on)\s+[^,.;!?]+?)?(?=\s*(?:[,.;!?]|$))", re.IGNORECASE)
+"""A thing got for someone, then taken to them by a pronoun ("get Grandma a yogurt and take it
+to her"): one delivery to that person."""
 _RAN_OUT = re.compile(r"\b(?:we|i)(?:'re|'m|'ve| are| am| have| had)?\s+(?:run |ran |just )?"
                       r"out of\s+(?P<thing>[a-z][\w' -]*?)(?=\s*[,.;!?]|\s+(?:so|and|could|can)\b)",
                       re.IGNORECASE)
@@ -2463,6 +2471,18 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     reading.changed |= as_well != plain
     plain = as_well
     plain = _IS_SAID_SHORT.sub(r"\g<ask>\g<np> is ", plain)
+    for handed in reversed(list(_GOT_THEN_TAKEN.finditer(plain))):
+        other = {"him": "her", "her": "him"}.get(handed["pronoun"].lower())
+        if _in_a_message(plain, handed.start()) or other is None or \
+                not lexicon.may_be(handed["pronoun"], handed["who"]) or \
+                lexicon.may_be(other, handed["who"]):
+            continue  # "get Grandma a yogurt and take it to her": one delivery, to Grandma
+            # (where "her" is known to be her; "get Ken a cola and take it to her" is not)
+        whose = "for" if handed["verb"].lower() == "buy" else "to"
+        got_by = "buy" if handed["verb"].lower() == "buy" else "bring"
+        plain = (f"{plain[: handed.start()]}{got_by} {handed['thing']}{handed['src'] or ''} "
+                 f"{whose} {handed['who']}{handed['rest'] or ''}{plain[handed.end():]}")
+        reading.changed = True
     said_why = _REASON_AFTER.search(plain)
     if said_why is not None and not _in_a_message(plain, said_why.start()):
         plain = f"{plain[: said_why.start()]},{plain[said_why.start():]}"  # "... because I'm"
