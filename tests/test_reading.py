@@ -4678,3 +4678,25 @@ def test_got_for_someone_then_taken_to_them(home: Planner) -> None:
         "go_to:/home/1f/garden", "find_person:Mum", "pass:"]
     with pytest.raises(PlanError):
         home.plan("Get Ken a cola and take it to her.")
+
+
+def test_take_backs_of_a_person_or_with_a_reason(home: Planner, planner: Planner) -> None:
+    """From an adversarial reader (voice BD): "Never mind Grandma" after "Bring Ken a cola and
+    Grandma a yogurt" gave the yogurt to the sender; "Never mind the beer" and "Actually not a
+    beer" still brought it; "Tell Ken and Mum ..., but don't tell Mum" told Mum; "No, he
+    can't have nuts" and "Ken wants a beer but don't give him one" were dropped, and the
+    peanuts and the beer were handed over (now refused: what instead is not said)."""
+    assert _skills(home, "Bring Ken a cola and Grandma a yogurt. Never mind Grandma.") == [
+        "go_to:/home/1f/fridge", "find:cola", "pick:cola", "go_to:/home/2f/ken-room",
+        "find_person:Ken", "pass:"]
+    assert _skills(home, "Bring me a cola and a beer. Never mind the beer.")[2] == "pick:cola"
+    assert len(_skills(home, "Bring me a cola and a beer. Never mind the beer.")) == 5
+    assert _skills(home, "Tell Ken and Mum that dinner is ready, but don't tell Mum.") == [
+        "go_to:/home/2f/ken-room", "find_person:Ken", "say:dinner is ready"]
+    for text in ("Bring me a beer. Actually not a beer.",
+                 "Bring Ken the peanuts. No, he can't have nuts.",
+                 "I'd like a cola, and Ken wants a beer but don't give him one."):
+        with pytest.raises(PlanError):
+            home.plan(text)
+    # a thing never asked for, said not to be brought, is no take-back
+    assert planner.plan("bring me the green tea, not the black tea").not_done == []

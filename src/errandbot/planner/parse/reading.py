@@ -1698,6 +1698,64 @@ _WHOM_BEFORE = re.compile(r"^(?:me|us|him|her|them|(?-i:[A-Z])[\w'-]+)\s+(?=(?:t
 """Whom a thing is for, said before it ("Grandma her pills")."""
 
 
+_KIN_WORDS = "|".join(sorted({w for k, v in lexicon.KIN_NAMES.items() for w in (k, *v)}, key=len,
+                             reverse=True))
+
+
+def _all_of(clause: str, thing: str) -> bool:
+    """Whether ``thing`` is all a clause acts on ("bring me a beer" and "a beer"): taking it
+    back takes back the clause, it does not say which one of a kind."""
+    whole = _object_of(clause)
+    return whole is not None and _DET.sub("", _WHOM_BEFORE.sub("", whole)).lower() == \
+        _DET.sub("", thing.strip(" ,.!?")).lower()
+
+
+def _points_back(kept: list[str], negated: str) -> bool:
+    """Whether a negation names a thing or person of a clause already kept ("..., but don't
+    give Ken the beer" after "get Ken a beer"): one that cannot be applied is then refused,
+    never dropped as if it named nothing said."""
+    body = lexicon.NEGATION.sub("", negated, count=1) if lexicon.NEGATION.match(negated) \
+        else re.sub(r"^(?:instead of|not)\s+", "", negated, flags=re.IGNORECASE)
+    found = verb_of(body.strip(" ,.!?"))
+    said = found[2] if found is not None else body
+    if re.match(r"(?:give|bring|get|hand|buy)\s+(?:him|her|them)\s+(?:one|any)\b", body.strip(),
+                re.IGNORECASE):
+        return True  # "Ken wants a beer but don't give him one": the one just asked for
+    thing = _DET.sub("", said.strip(" ,.!?"))
+    return bool(thing) and len(thing.split()) <= 3 and any(
+        re.search(rf"(?<![\w'-]){re.escape(thing)}(?![\w'-])", clause, re.IGNORECASE)
+        for clause in kept)
+
+
+def _person_taken_back(kept: list[str], who: str) -> str | None:
+    """A person taken back ("..., and Grandma a yogurt. Never mind Grandma"; "tell Ken and Mum
+    ..., but don't tell Mum"): the one clause for them removed, or them from its hearers;
+    "unclear" where they are in several clauses or in one for others too; None where no clause
+    names them."""
+    named = re.compile(rf"(?<![\w'-]){re.escape(who)}(?![\w'-])", re.IGNORECASE)
+    where = [k for k, clause in enumerate(kept) if named.search(clause)]
+    if not where:
+        return None
+    if len(where) > 1:
+        return "unclear"
+    clause = kept[where[0]]
+    hearers = re.match(r"^(?P<verb>tell|remind|ask|warn)\s+(?P<who>.+?)\s+(?P<rest>(?:that|to|"
+                       r"whether|if)\s.+)$", clause, re.IGNORECASE)
+    if hearers is not None and re.search(r"\s+and\s+", hearers["who"]):
+        left = [h for h in re.split(r"\s*,\s*|\s+and\s+", hearers["who"]) if h and
+                not named.fullmatch(h.strip())]
+        if not left or len(named.findall(clause)) > 1:
+            return "unclear"
+        kept[where[0]] = f"{hearers['verb']} {' and '.join(left)} {hearers['rest']}"
+        return "removed"
+    found = verb_of(clause)
+    if found is not None and re.match(rf"(?:to\s+)?{re.escape(who)}\b", found[2].strip(), re.I) \
+            and len(named.findall(clause)) == 1:
+        del kept[where[0]]  # "bring Grandma a yogurt", "tell Nakanishi lunch is ready"
+        return "removed"
+    return "unclear"
+
+
 def _taken_back(kept: list[str], negated: str) -> str | None:
     """A negation that takes back a clause said before it ("Go to the printer. Actually, no
     need to go there."; "..., skip the water"): that clause is removed from ``kept``
@@ -1723,13 +1781,7 @@ def _taken_back(kept: list[str], negated: str) -> str | None:
             told = re.match(r"(?P<who>(?-i:[A-Z])[\w'-]+)(?:\s+(?:that|about it|anything))?$",
                             rest) if found[0] in {"tell", "remind"} else None
             if told is not None:  # "... and tell Nakanishi lunch is ready. Actually don't tell
-                for back in range(1, len(kept) + 1):  # Nakanishi": that message
-                    said_to = verb_of(kept[-back])
-                    if said_to is not None and _same_kind(said_to, found) and re.match(
-                            rf"{re.escape(told['who'])}\b", said_to[2].strip()):
-                        del kept[-back]
-                        return "removed"
-                return None
+                return _person_taken_back(kept, told["who"])  # Nakanishi": that message
             if found[0] not in {"bring", "take", "deliver"}:
                 return None
             body = rest  # "don't bring the beer": the beer
@@ -1739,6 +1791,8 @@ def _taken_back(kept: list[str], negated: str) -> str | None:
                     del kept[-back]
                     return "removed"
             return None
+    if re.fullmatch(rf"{lexicon.TITLE}?(?-i:[A-Z])[\w'-]+|(?i:{_KIN_WORDS})", body):
+        return _person_taken_back(kept, body)  # "never mind Grandma", "don't tell Mum"
     thing = re.sub(r"^(?:the|a|an|some|any|my)\s+", "", body, flags=re.IGNORECASE)
     if not thing or not re.fullmatch(r"[\w' -]+", thing) or len(thing.split()) > 3:
         return None
@@ -3289,6 +3343,17 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             who = who.lower() if who.lower() in lexicon.PERSON_NOUNS else who
             text = f"find {who} {someone.group('prep')} {someone.group('place')}"
             reading.changed = True
+        elif kept and (pending or re.match(r"^(?:no|wait|oh wait|actually|sorry)\b[,\s]", text,
+                                           re.IGNORECASE)) and \
+                _statement(lexicon.CORRECTION.sub("", text).strip(" ,")) and \
+                verb_of(text) is None and not _WAIT_WHY.match(text) and \
+                not _THEY_WANT.match(lexicon.CORRECTION.sub("", text).strip(" ,")) and \
+                not lexicon.NEGATION.match(lexicon.CORRECTION.sub("", text).strip(" ,")):
+            # "bring Ken the peanuts. No, he can't have nuts": what was asked is wrong, and
+            # what instead is not said
+            reading.unclear.append(original)
+            reading.changed = True
+            continue
         elif (lexicon.CHATTER.match(text) or _statement(text)) and verb_of(text) is None and \
                 not _WHERE_IT_IS.match(text) and not (_CONTEXT.match(text) and i < len(pieces)) \
                 and not (kept and lexicon.NEGATION.match(text)) and \
@@ -3352,6 +3417,11 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 continue
             if _STOP_AND_CORRECT.match(text):
                 text, pending = _strip_polite(rest), True  # "tea, no wait, juice": a correction
+            elif verb_of(rest) is None and kept and \
+                    (taken_now := _taken_back(kept, f"skip {rest}")) is not None:
+                if taken_now == "unclear":  # "never mind the beer", "never mind Grandma"
+                    reading.unclear.append(original)
+                continue
             elif verb_of(rest) is None:
                 replaces = False
                 for k, clause in enumerate(kept):
@@ -3448,7 +3518,7 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             continue
         if re.match(r"^not\s", text, re.IGNORECASE) and kept and (
                 _open_choice(kept[-1]) or _kind_left_out(text[4:]) or
-                _narrows(kept[-1], text[4:])) and \
+                _narrows(kept[-1], text[4:])) and not _all_of(kept[-1], text[4:]) and \
                 verb_of(text[4:]) is None and (i == len(pieces) or _opens_clause(pieces[i])):
             # "bring me a drink, not a coffee": which drink is left to the robot
             reading.not_done.append(NotDone(text, _NOT_CHECKED))
@@ -3486,7 +3556,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             reading.changed = True
             negated_last = True
             taken = _taken_back(kept, text) if kept else None
-            if taken == "unclear":
+            if taken == "unclear" or taken is None and _points_back(kept, text):
+                # "bring Ken the peanuts. No, he can't have nuts": taken back, but which part?
                 reading.unclear.append(original)
             elif kept and taken is None and re.match(r"^not\s", text, re.IGNORECASE) and \
                     verb_of(text[4:]) is None and _MEASURE.search(text[4:]):
