@@ -4700,3 +4700,10 @@ def test_take_backs_of_a_person_or_with_a_reason(home: Planner, planner: Planner
             home.plan(text)
     # a thing never asked for, said not to be brought, is no take-back
     assert planner.plan("bring me the green tea, not the black tea").not_done == []
+
+
+def test_what_someone_would_rather_said_bare(home: Planner) -> None:
+    """"Actually he'd rather have orange juice" (no "an") was ignored and the cola brought
+    (voice BC)."""
+    assert _skills(home, "Get Ken a cola. Actually he'd rather have orange juice.")[1:3] == [
+        "find:orange juice", "pick:orange juice"]

@@ -142,7 +142,8 @@ def _done_first(rest: str) -> str | None:
 _FORGET = re.compile(r"^(?:please )?(?:don't|do not|dont) forget to\s+", re.IGNORECASE)
 _THEY_WANT = re.compile(
     r"^(?:he|she|they|(?-i:[A-Z])[\w'-]+)(?:'d|\s+would)?\s+(?:rather have|rather|prefers?|"
-    r"wants?|like|likes|needs?|prefer to have)\s+(?P<thing>(?:a|an|the|some|@)\S*(?:\s+\S+)*?)"
+    r"wants?|like|likes|needs?|prefer to have)\s+(?P<thing>(?:(?:a|an|the|some)\s+|@)?"
+    r"(?!to\b|it\b|that\b|one\b|them\b)\S+(?:\s+\S+){0,3}?)"
     r"(?:\s+instead)?[.!]?$", re.IGNORECASE)
 """What someone else wants, said as a correction ("actually she'd rather have a latte")."""
 
