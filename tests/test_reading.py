@@ -4707,3 +4707,31 @@ def test_what_someone_would_rather_said_bare(home: Planner) -> None:
     (voice BC)."""
     assert _skills(home, "Get Ken a cola. Actually he'd rather have orange juice.")[1:3] == [
         "find:orange juice", "pick:orange juice"]
+
+
+def test_second_read_of_the_round(planner: Planner, home: Planner) -> None:
+    """From a code review of this round's rules: two steps said for the way were cut at stale
+    places; what someone else would rather have went to the one it was for; a reason that asks
+    the robot for more was dropped; "you're doing a great job" was the robot's; a hearer of two
+    said not to be told was still told; "out of milk and bread" got milk only; "row N" lost
+    its N; "Ty called" said "thanks called"; "leave out the onions" was dropped."""
+    assert _skills(home, "While you're at the corner shop, grab me a newspaper, and on your "
+                         "way back get a latte from the cafe.") == [
+        "go_to:/home/1f/corner-shop", "buy:newspaper", "go_to:@user@", "pass:",
+        "go_to:/home/1f/cafe", "buy:latte", "go_to:@user@", "pass:"]
+    for text in ("Bring Ken a beer, but actually Grandma would rather have a juice.",
+                 "Come to the kitchen, because I need you to carry the shopping to the pantry.",
+                 "Get me a sandwich, but leave out the onions."):
+        with pytest.raises(PlanError):
+            home.plan(text)
+    with pytest.raises(PlanError):
+        planner.plan("tell Inoue you're doing a great job")
+    assert _skills(planner, "Tell Professor Inaba and Kurotobi that lunch is here. Actually "
+                            "don't tell Inaba.") == [
+        "go_to:/eng2/7f/room73B1-kurotobi", "find_person:Kurotobi", "say:lunch is here"]
+    assert _skills(home, "We're out of milk and bread, could you get some from the shop?")[
+        1:3] == ["buy:milk", "buy:bread"]
+    assert _skills(planner, "Tell Inoue her seat is in row N")[-1] == "say:your seat is in row N"
+    assert _skills(home, "Tell Ken Ty called.")[-1] == "say:Ty called"
+    assert _skills(home, "Tell Mum to come home early, given that Grandma is ill.")[-1] == \
+        "say:please come home early, given that Grandma is ill"

@@ -159,6 +159,9 @@ KIN_NAMES: dict[str, frozenset[str]] = {
     "dad": frozenset({"father", "daddy", "papa", "pa", "pop"}),
 }
 """Other words for the same member of a family ("my gran" is the Grandma of the world)."""
+KIN_WORDS = "|".join(sorted({w for k, v in KIN_NAMES.items() for w in (k, *v)}, key=len,
+                            reverse=True))
+"""Every family word of ``KIN_NAMES`` as a regex alternation, longest first."""
 
 
 COMPOUND_PLACES = frozenset({
@@ -317,7 +320,6 @@ NEGATION = re.compile(
     r"^(?:(?:please )?(?:do not|don't|dont|never|no need to|you don't need to|"
     r"you do not need to|there's no need to|there is no need to|stop(?!\s+(?:by|off|in at)\b)|"
     r"avoid|skip|forget(?: about)?(?=\s+(?:the|my|your|his|her|our)\s)|scratch(?=\s+the\s)|"
-    r"leave out|"
     r"you needn't|needn't))\b\s*",
     re.IGNORECASE,
 )

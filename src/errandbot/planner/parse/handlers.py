@@ -53,12 +53,11 @@ _TOLD_AT = re.compile(
     r"(?P<how>that|to|whether|if|what|when|where|why|how|who|which)\s+(?P<msg>\S.*)$",
     re.IGNORECASE)
 """Whom to tell, said with where they are ("Mum in the garden that ...")."""
-_KIN = "|".join(sorted({w for k, v in lexicon.KIN_NAMES.items() for w in (k, *v)}, key=len,
-                      reverse=True))
+# one hearer, by name, or by a family word said low ("tell mummy and daddy that ...")
 _ONE_HEARER = (r"(?:(?:(?:Professor|Prof\.?|Dr\.?|Mr\.?|Mrs\.?|Ms\.?|Miss)\s+)?[A-Z][\w'-]*"
                r"(?:\s+(?!I\b|I'|It\b|It'|He\b|He'|She\b|She'|They\b|We\b|"
                r"(?:Professor|Prof|Dr|Mr|Mrs|Ms|Miss)\b)[A-Z][\w'-]*)?"
-               rf"|(?i:{_KIN})\b)")  # "tell mummy and daddy that ...": a family word, said low
+               rf"|(?i:{lexicon.KIN_WORDS})\b)")
 _DESCRIBED_AT = (r"(?:the|a|an)\s+[a-z][\w'-]*\s+(?:waiting|standing|sitting|who is|who's)\s+"
                  r"(?:by|at|in|near|outside|next to)\s+")
 """A person told of by where they are ("the man waiting by the 1F elevator hall")."""
@@ -463,8 +462,8 @@ _ROBOT_SAYS = re.compile(
 else who speaks: the robot says it of itself; not one that goes on with "your" ("you need to
 take your pills" is said to the hearer)."""
 _ROBOT_DOING = re.compile(r"\s+(?:(?:just|almost|nearly|still)\s+)?(?:on (?:my|your|the|its) "
-                          r"way|coming|going|here|back|bringing|getting|running|heading|"
-                          r"\w+ing\s+(?:it|them|her|him|the|a|an|some)\b)", re.IGNORECASE)
+                          r"way|coming|going|here|back|bringing|getting|running|heading|fetching|"
+                          r"taking|buying|carrying)\b", re.IGNORECASE)
 """What "you're" goes on with where the robot says it of itself ("tell Ken you're on your
 way", "you're bringing the parcel")."""
 _SELF = "robotself"

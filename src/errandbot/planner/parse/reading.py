@@ -141,11 +141,31 @@ def _done_first(rest: str) -> str | None:
 
 _FORGET = re.compile(r"^(?:please )?(?:don't|do not|dont) forget to\s+", re.IGNORECASE)
 _THEY_WANT = re.compile(
-    r"^(?:he|she|they|(?-i:[A-Z])[\w'-]+)(?:'d|\s+would)?\s+(?:rather have|rather|prefers?|"
-    r"wants?|like|likes|needs?|prefer to have)\s+(?P<thing>(?:(?:a|an|the|some)\s+|@)?"
+    r"^(?P<who>he|she|they|(?-i:[A-Z])[\w'-]+)(?:'d|\s+would)?\s+(?:rather have|rather|prefers?|"
+    r"wants?|like|likes|prefer to have)\s+(?P<thing>(?:(?:a|an|the|some)\s+|@)?"
     r"(?!to\b|it\b|that\b|one\b|them\b)\S+(?:\s+\S+){0,3}?)"
     r"(?:\s+instead)?[.!]?$", re.IGNORECASE)
 """What someone else wants, said as a correction ("actually she'd rather have a latte")."""
+
+
+def _for_them(clause: str, who: str) -> bool:
+    """Whether ``clause`` gets its thing for ``who`` ("bring Ken a beer" for Ken or "he"; not
+    for Grandma, and "she" is not the sender's "me")."""
+    found = verb_of(clause)
+    if found is None:
+        return False
+    whom = re.match(rf"(?:to\s+)?(?P<p>me|us|him|her|them|{lexicon.TITLE}?(?-i:[A-Z])[\w'-]+)\s+"
+                    r"(?=(?:the|a|an|some|my|his|her|their|@))", found[2]) or re.search(
+        rf"\b(?:to|for)\s+(?P<p>me|us|him|her|them|{lexicon.TITLE}?(?-i:[A-Z])[\w'-]+)\b",
+        found[2])
+    if found[1].lower().endswith((" me", " us")) or whom is not None and \
+            whom["p"].lower() in {"me", "us"}:
+        return who.lower() in {"i", "we"}
+    if whom is None:
+        return False
+    if who.lower() in {"he", "she", "they"}:
+        return lexicon.may_be(who, whom["p"])
+    return lexicon.person_key(who) == lexicon.person_key(whom["p"])
 
 
 def _they_want_instead(text: str) -> bool:
@@ -587,9 +607,12 @@ _FINITE = re.compile(r"^(?:\S+\s+){0,3}?(?:(?:is|are|was|were|has|have|had)(?:n'
                      # "the sofa's buried under his stuff": is, said short
                      r"^(?:\S+\s+){0,3}?[a-z]+(?:'s|\u2019s|'re)\s+(?:been|got|gone|still|not|"
                      r"never|all|always|just|really|so|too|[a-z]+ed|[a-z]+en|a bit|a little|"
-                     r"quite|very|pretty|rather|feeling|killing|out of|out|back|asleep|awake|"
-                     r"hungry|thirsty|peckish|cold|hot|tired|sick|ill|busy|late|dead|broken|"
-                     r"empty|full|ready|starving|freezing|boiling|knackered)\b",
+                     r"quite|very|pretty|rather|feeling|killing|out of)\b|"
+                     # "Grandma's cold, so ...", not "Grandma's cold tea"
+                     r"^(?:\S+\s+){0,3}?[a-z]+(?:'s|\u2019s|'re)\s+(?:out|back|asleep|awake|hungry|"
+                     r"thirsty|peckish|cold|hot|tired|sick|ill|busy|late|dead|broken|empty|full|"
+                     r"ready|starving|freezing|boiling|knackered)(?=\s*(?:[,.;!?]|$|so\b|and\b|"
+                     r"but\b|now\b|today\b|again\b))",
                      re.IGNORECASE)
 _STARTS = re.compile(r"^(?:the|a|an|my|your|our|some)\b", re.IGNORECASE)
 _IS_THERE = re.compile(
@@ -1053,7 +1076,8 @@ _TELL_WHOM = re.compile(r"^(?:(?:go|please)\s+)*(?:tell|inform|remind|warn)\s+(?
 _MESSAGE = re.compile(rf"{_TELL}\s+\S", re.IGNORECASE)
 _TOLD_ALONE = re.compile(rf"{_TELL}(?:\s+\S+)?$", re.IGNORECASE)
 """Whom a message is for, its words still to come ("Tell Mum... that the doctor rang")."""
-_LINKED = re.compile(r"^(?:so|because|cause|'cause|since|as|though|although|which|that|and that|"
+_LINKED = re.compile(r"^(?:so|because|cause|'cause|since|as|given that|seeing as|though|although|"
+                     r"which|that|and that|"
                      r"but that)\s+", re.IGNORECASE)
 _STATED = re.compile(r"^(?:i|we|you|he|she|they|it|there|that|this|(?:the|my|our|his|her|their)"
                      r"\s+[\w-]+)(?:'s|'re|'m|'ll|'d|'ve|\s+(?:is|are|was|were|will|would|can|"
@@ -1093,11 +1117,10 @@ def _message_goes_on(previous: str, piece: str, sep: str) -> bool:
     pronoun = re.split(r"['\s]", body, maxsplit=1)[0]
     told_of = [n for n in lexicon.words(said[hearer.end():]) if n in lexicon.KIN_NAMES or
                n in lexicon.PERSON_NOUNS] if hearer is not None else []
-    if there is not None and hearer is not None and re.search(r"\band\b", sep, re.I) and (
-            not lexicon.may_be(pronoun, hearer["who"]) or
-            any(lexicon.may_be(pronoun, n) for n in told_of)):
-        return True  # "tell Ken that Grandma is looking for him and she's in the living
-        # room": she is Grandma, the last one named, so where she is is told
+    if there is not None and hearer is not None and re.search(r"\band\b", sep, re.I) and \
+            any(lexicon.may_be(pronoun, n) for n in told_of):
+        return True  # "tell Mum that Grandma is looking for her and she's in the living
+        # room": she may be Grandma, named in it, so it is told (turned where it is the hearer)
     if re.fullmatch(r"not\s+(?:at\s+|on\s+)?(?:\d{1,2}(?::\d\d)?(?:\s*[ap]m)?|one|two|three|"
                     r"four|five|six|seven|eight|nine|ten|eleven|twelve|noon|monday|tuesday|"
                     r"wednesday|thursday|friday|saturday|sunday)", body, re.IGNORECASE) and \
@@ -1303,8 +1326,7 @@ def _pieces(instruction: str) -> list[str]:
             continue
         if out and not _opens_clause(piece) and not re.search(r"[.!?;]", sep) and \
                 not _REASON.match(piece.strip()) and not (
-                "," in sep and _statement(piece) and (
-                    not _WANTS_TOO.search(piece) or _REASON.match(piece.strip())) and
+                "," in sep and _statement(piece) and not _WANTS_TOO.search(piece) and
                 verb_of(_strip_polite(out[-1])) is not None and
                 not _in_a_message(out[-1], len(out[-1]))):
             # "close the fridge, Ken left it open": why, said after; not part of the thing
@@ -1446,8 +1468,7 @@ _IS_SAID_SHORT = re.compile(rf"(?P<ask>\b(?:see|check|find out|look)\s+(?:if|whe
                             r"okay|ok|alright)(?:\W|$))", re.IGNORECASE)
 """A look at how someone or something is, "is" said short ("see if Grandma's asleep", "check
 if the telly's on"), not a possessive."""
-_AN_OUTING = re.compile(r"\b(?:go|going|head|pop|nip|run|buy|purchase|order|shop|store|cafe|"
-                        r"market)\b", re.IGNORECASE)
+_AN_OUTING = re.compile(r"\b(?:buy|purchase|order|shop|store|cafe|market)\b", re.IGNORECASE)
 """What says the errand takes the robot out ("go to the shop and ..., and while you're out
 ..."): "while you're out" said with none of it does not say where the robot goes."""
 _GOT_THEN_TAKEN = re.compile(
@@ -1459,7 +1480,7 @@ _GOT_THEN_TAKEN = re.compile(
 """A thing got for someone, then taken to them by a pronoun ("get Grandma a yogurt and take it
 to her"): one delivery to that person."""
 _RAN_OUT = re.compile(r"\b(?:we|i)(?:'re|'m|'ve| are| am| have| had)?\s+(?:run |ran |just )?"
-                      r"out of\s+(?P<thing>[a-z][\w' -]*?)(?=\s*[,.;!?]|\s+(?:so|and|could|can)\b)",
+                      r"out of\s+(?P<thing>[a-z][\w' -]*?)(?=\s*[,.;!?]|\s+(?:so|could|can)\b)",
                       re.IGNORECASE)
 _GET_SOME = re.compile(r"\b(?:get|buy|grab|pick up|fetch)\s+(?:us\s+|me\s+)?(?:some|more)"
                        r"(?=\s+(?:from|at|for)\b|\s*[,.!?]|\s*$)", re.IGNORECASE)
@@ -1563,10 +1584,11 @@ _REASON_AFTER = re.compile(r"(?<=[\w'@])\s+(?=(?:because|'cause|since|so that)\s
 def _statement(text: str) -> bool:
     """A sentence that asks for nothing and names no thing to fetch ("My head hurts", "The
     cold one" is not a statement: it has no verb, and is kept for the parser to refuse)."""
-    if _REASON.match(text):  # "because Ken wants one too" asks for more: not only why
+    if _REASON.match(text):  # "because Ken wants one too", "because I need you to carry
+        # the shopping" ask for more: not only why
         return not VARIABLE.search(text) and not _asks_after(text) and \
             _ABSENT.match(text) is None and \
-            not re.search(r"\b(?:too|also|as well|either)\b", text, re.IGNORECASE)
+            not re.search(r"\b(?:too|also|as well|either|you)\b", text, re.IGNORECASE)
     return verb_of(text) is None and _uncovered(text) is None \
         and bool(_FINITE.search(text) or _PAST.match(text)) and not _ASKED.match(text) \
         and not VARIABLE.search(text) and _condition(text) is None and not _TEMPORAL.match(text) \
@@ -1699,10 +1721,6 @@ _WHOM_BEFORE = re.compile(r"^(?:me|us|him|her|them|(?-i:[A-Z])[\w'-]+)\s+(?=(?:t
 """Whom a thing is for, said before it ("Grandma her pills")."""
 
 
-_KIN_WORDS = "|".join(sorted({w for k, v in lexicon.KIN_NAMES.items() for w in (k, *v)}, key=len,
-                             reverse=True))
-
-
 def _all_of(clause: str, thing: str) -> bool:
     """Whether ``thing`` is all a clause acts on ("bring me a beer" and "a beer"): taking it
     back takes back the clause, it does not say which one of a kind."""
@@ -1743,9 +1761,9 @@ def _person_taken_back(kept: list[str], who: str) -> str | None:
     hearers = re.match(r"^(?P<verb>tell|remind|ask|warn)\s+(?P<who>.+?)\s+(?P<rest>(?:that|to|"
                        r"whether|if)\s.+)$", clause, re.IGNORECASE)
     if hearers is not None and re.search(r"\s+and\s+", hearers["who"]):
-        left = [h for h in re.split(r"\s*,\s*|\s+and\s+", hearers["who"]) if h and
-                not named.fullmatch(h.strip())]
-        if not left or len(named.findall(clause)) > 1:
+        listed = [h for h in re.split(r"\s*,\s*|\s+and\s+", hearers["who"]) if h]
+        left = [h for h in listed if not named.search(h)]
+        if not left or len(left) != len(listed) - 1 or len(named.findall(clause)) > 1:
             return "unclear"
         kept[where[0]] = f"{hearers['verb']} {' and '.join(left)} {hearers['rest']}"
         return "removed"
@@ -1792,9 +1810,9 @@ def _taken_back(kept: list[str], negated: str) -> str | None:
                     del kept[-back]
                     return "removed"
             return None
-    if re.fullmatch(rf"{lexicon.TITLE}?(?-i:[A-Z])[\w'-]+|(?i:{_KIN_WORDS})", body):
+    if re.fullmatch(rf"{lexicon.TITLE}?(?-i:[A-Z])[\w'-]+|(?i:{lexicon.KIN_WORDS})", body):
         return _person_taken_back(kept, body)  # "never mind Grandma", "don't tell Mum"
-    thing = re.sub(r"^(?:the|a|an|some|any|my)\s+", "", body, flags=re.IGNORECASE)
+    thing = _DET.sub("", body)
     if not thing or not re.fullmatch(r"[\w' -]+", thing) or len(thing.split()) > 3:
         return None
     said = re.compile(rf"\b{re.escape(thing)}\b", re.IGNORECASE)
@@ -2225,10 +2243,8 @@ _SPOKEN = re.compile(
     r"|\bthe (?P<what>desk|room|office|place|seat|chair) of (?P<who>(?:(?:professor|prof|dr|"
     r"mr|mrs|ms)\.? )?(?-i:[A-Z])[\w'-]+)", re.IGNORECASE)
 """What speech adds that the errand does not need: fillers ("um", "er", a text's "lol" or a
-last "fr"; not the
-"oh" of "oh wait", which opens a correction), a
-Japanese honorific after a name ("Inaba-sensei": Inaba), and "the desk of Professor Inaba" for
-"Professor Inaba's desk"."""
+last "fr"; not the "oh" of "oh wait", which opens a correction), a Japanese honorific after a
+name ("Inaba-sensei": Inaba), and "the desk of Professor Inaba" for "Professor Inaba's desk"."""
 
 
 _OPENER = re.compile(r"^(?:(?:ok(?:ay)?|right|so|well|like|alright|yeah|hey)\b[,\s]*)+",
@@ -2241,7 +2257,7 @@ _NOT_A_NAME = frozenset({"the", "a", "an", "in", "at", "to", "of", "for", "and",
 """Words before "san" or "sensei" that are no name ("the san francisco office")."""
 
 
-_THANKS_SAID = re.compile(r"(?P<told>\b(?:tell|say|send)\s+(?!me\b)[\w'-]+)\s+(?:thx|thanx|ty)\b",
+_THANKS_SAID = re.compile(r"(?P<told>\b(?:tell|say|send)\s+(?!me\b)[\w'-]+)\s+(?:thx|thanx)\b",
                           re.IGNORECASE)
 """Thanks typed short as the words of a message ("tell inoue thx for the coffee")."""
 _PLEASE_TOLD = re.compile(r"(?P<told>\b(?:tell|ask|remind)\s+(?:(?-i:[A-Z])[\w'-]+|him|her|them))"
@@ -2539,7 +2555,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                  f"{whose} {handed['who']}{handed['rest'] or ''}{plain[handed.end():]}")
         reading.changed = True
     said_why = _REASON_AFTER.search(plain)
-    if said_why is not None and not _in_a_message(plain, said_why.start()):
+    if said_why is not None and not _in_a_message(plain, said_why.start()) and \
+            not re.search(r"\b(?:if|whether)\b", plain[: said_why.start()], re.IGNORECASE):
         plain = f"{plain[: said_why.start()]},{plain[said_why.start():]}"  # "... because I'm"
     ran_out = _RAN_OUT.search(plain)
     if ran_out is not None and not _in_a_message(plain, ran_out.start()):
@@ -2552,7 +2569,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             not _AN_OUTING.search(plain):
         reading.shopping = True  # "pick up some milk while you're out": bought, not the
         # fridge's milk
-    for meanwhile in reversed([*_MEANWHILE.finditer(plain), *_WHILE_AT.finditer(plain)]):
+    for meanwhile in sorted([*_MEANWHILE.finditer(plain), *_WHILE_AT.finditer(plain)],
+                            key=lambda m: m.start(), reverse=True):
         if _in_a_message(plain, meanwhile.start()):
             continue  # "tell Ken to get milk on his way back": his way
         if meanwhile.re is _WHILE_AT:
@@ -2682,7 +2700,8 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
     plain = re.sub(r"(?:(?<=\byou)|(?<=\bplease))\s*(?:\.{2,}|\u2026)\s*(?=[a-z])|"
                    r"\s*(?:\.{2,}|\u2026)\s*(?=(?:that|and that)\s)", " ", plain,
                    flags=re.IGNORECASE)  # "Tell Mum... that", "could you... let him know"
-    plain = _TEXT_SPEAK.sub(lambda m: lexicon.TEXT_SPEAK[m.group(0).lower()], plain)
+    plain = _TEXT_SPEAK.sub(lambda m: m.group(0) if m.group(0) == "N" else  # "row N"
+                            lexicon.TEXT_SPEAK[m.group(0).lower()], plain)
     plain = _EMOTICON.sub("", plain).strip()  # "tell grandma i love her :)": no word of it
     plain = re.sub(r"\b(?P<v>ask|tell)\s+(?P<who>(?:the|a)\s+[\w-]+|(?-i:[A-Z])[\w-]+)\s+"
                    r"(?:there|here)\s+(?=(?:to|not to|that|if|whether|what|when|where|how)\b)",
@@ -3680,6 +3699,10 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
             # "go to the charger, no wait, go to the sink first": instead, or before it?
             reading.unclear.append(original)
         rather = _THEY_WANT.match(text) if correction and want is None else None
+        if rather is not None and kept and not _for_them(kept[-1], rather["who"]):
+            reading.unclear.append(original)  # "bring Ken a beer, but actually Grandma would
+            reading.changed = True  # rather have a juice": hers, or his instead?
+            continue
         if rather is not None and kept and not negated_last:
             want, wished = rather, rather["thing"]  # "..., but actually she'd rather have a
             # latte": the latte, for whom the cappuccino was for

@@ -458,7 +458,7 @@ class Writer:
             raise Unparsed("which other one, or several things")  # "the other yogurt"
         if not _a_thing(text):
             raise Unparsed("an object that is not a thing's name")  # "it home", "X and do Y"
-        if re.search(r"\s+for\s+(?:each|every|all|both\b|(?:him|her|me|us|them|"
+        if re.search(r"\s+for\s+(?:(?:each|every|all|both)\b|(?:him|her|me|us|them|"
                      r"(?-i:[A-Z])[\w'-]+)\s+and\s)", text, re.IGNORECASE):
             raise Unparsed("one thing for several people")  # "a cola for each of us", "for
             # her and Ken"
