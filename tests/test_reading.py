@@ -4735,3 +4735,15 @@ def test_second_read_of_the_round(planner: Planner, home: Planner) -> None:
     assert _skills(home, "Tell Ken Ty called.")[-1] == "say:Ty called"
     assert _skills(home, "Tell Mum to come home early, given that Grandma is ill.")[-1] == \
         "say:please come home early, given that Grandma is ill"
+
+
+def test_wait_with_a_reason_and_no_after_a_list(home: Planner) -> None:
+    """From readers (voices BD, BC): "Bring Ken the peanuts. Wait, he's allergic, bring him
+    crisps" brought both; "Get me a cola and crisps, no crisps" fetched "no crisps" and
+    dropped the cola."""
+    assert _skills(home, "Bring Ken the peanuts. Wait, he's allergic, bring him crisps.") == [
+        "go_to:/home/1f/pantry", "find:crisps", "pick:crisps", "go_to:/home/2f/ken-room",
+        "find_person:Ken", "pass:"]
+    assert _skills(home, "Get me a cola and crisps, no crisps.") == [
+        "go_to:/home/1f/fridge", "find:cola", "pick:cola", "go_to:@user@", "pass:"]
+    assert [d.text for d in home.plan("Go to the kitchen and wait.").not_done] == ["wait"]

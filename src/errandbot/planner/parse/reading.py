@@ -1618,7 +1618,8 @@ _WHICH_ONE = re.compile(
 
 _SAID_AGAIN = re.compile(
     r"\b(?P<det>a|an|some|the)\s+(?P<thing>(?:[\w'-]+\s+){0,2}?[\w'-]+)\s*(?P<sep>,|\.)\s*"
-    r"(?P<again>(?:(?:a|an|some|the)\s+)?(?:[\w'-]+\s+){0,2}?[\w'-]+)"
+    r"(?P<again>(?!(?:no|not|never|without)\b)(?:(?:a|an|some|the)\s+)?(?:[\w'-]+\s+){0,2}?"
+    r"[\w'-]+)"
     r"(?P<end>\s*,\s*(?=(?:from|at|in|on|out of)\s)|\s+(?=(?:from|at|out of)\s)|\s*(?:[.!?]|$))",
     re.IGNORECASE)
 """A thing, then the same thing said again after a comma: by its own noun ("a latte, a latte
@@ -3371,6 +3372,10 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 not lexicon.NEGATION.match(lexicon.CORRECTION.sub("", text).strip(" ,")):
             # "bring Ken the peanuts. No, he can't have nuts": what was asked is wrong, and
             # what instead is not said
+            if pending and i < len(pieces) and verb_of(_strip_polite(pieces[i])) is not None \
+                    and _a_reason(text):
+                reading.changed = True  # "Wait, he's allergic, bring him crisps": why, then
+                continue  # what instead (still a correction)
             reading.unclear.append(original)
             reading.changed = True
             continue
@@ -3461,8 +3466,16 @@ def _read(instruction: str, kinds: Kinds | None) -> Reading:
                 text = _strip_polite(rest)
         correction = pending
         pending = False
-        if kept and re.fullmatch(r"(?:oh|ah|no|oh no|ah no)[,\s]+wait[,.!]*", raw.strip(),
-                                 re.IGNORECASE):
+        no_more = re.fullmatch(r"no\s+(?!wait\b|need\b|problem\b|worries\b|rush\b|hurry\b|"
+                               r"thanks\b|one\b|more\b)(?P<thing>(?:[\w'-]+\s*){1,3})", text,
+                               re.IGNORECASE) if kept and not correction else None
+        if no_more is not None and _points_back(kept, f"skip {no_more['thing'].strip()}"):
+            text = f"skip {no_more['thing'].strip()}"  # "a cola and crisps, no crisps"
+        if kept and (re.fullmatch(r"(?:oh|ah|no|oh no|ah no)[,\s]+wait[,.!]*", raw.strip(),
+                                  re.IGNORECASE) or
+                     text.lower() in _HOLD_ON and i + 1 < len(pieces) and
+                     _a_reason(_strip_polite(pieces[i])) and
+                     verb_of(_strip_polite(pieces[i + 1])) is not None):
             pending = True  # "..., oh wait, she wants an americano": what follows corrects
             if i >= len(pieces):
                 reading.unclear.append(raw.strip())  # "bring me a cola. Oh wait": then what?
