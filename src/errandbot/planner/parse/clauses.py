@@ -293,11 +293,10 @@ def at_verbs(clause: str) -> list[str]:
     for i, word in enumerate(words):
         after = words[i + 1].lower() if i + 1 < len(words) else ""
         said_of = [w.lower() for w in parts[-1]]
+        opened = [k for k, w in enumerate(said_of) if k and w in _SUBORDINATE]
         if word.lower() in _TRANSITIVE and (not after or after in _NOT_AN_OBJECT):
             pass  # "the sandwich place on 2F": a verb that takes an object has none; a noun
-        elif any(w in _SUBORDINATE for w in said_of[1:]) and \
-                not any(w in _BREAK_VERBS for w in said_of[1 + max(
-                    k for k, w in enumerate(said_of) if w in _SUBORDINATE):]):
+        elif opened and not any(w in _BREAK_VERBS for w in said_of[opened[-1] + 1:]):
             pass  # "tidy your room before your friends come": the verb of "before ..."
         elif i > 1 and word.lower() in _BREAK_VERBS and words[i - 1].lower() not in \
                 _NO_BREAK_AFTER and verb_of(" ".join(parts[-1])) is not None or (

@@ -1722,6 +1722,14 @@ _WHOM_BEFORE = re.compile(r"^(?:me|us|him|her|them|(?-i:[A-Z])[\w'-]+)\s+(?=(?:t
 """Whom a thing is for, said before it ("Grandma her pills")."""
 
 
+def _negated_body(negated: str) -> str:
+    """What a negation is of, its "don't", "skip" or "not" left off ("skip the beer": "the
+    beer")."""
+    if lexicon.NEGATION.match(negated):
+        return lexicon.NEGATION.sub("", negated, count=1)
+    return re.sub(r"^(?:instead of|not)\s+", "", negated, flags=re.IGNORECASE)
+
+
 def _all_of(clause: str, thing: str) -> bool:
     """Whether ``thing`` is all a clause acts on ("bring me a beer" and "a beer"): taking it
     back takes back the clause, it does not say which one of a kind."""
@@ -1734,8 +1742,7 @@ def _points_back(kept: list[str], negated: str) -> bool:
     """Whether a negation names a thing or person of a clause already kept ("..., but don't
     give Ken the beer" after "get Ken a beer"): one that cannot be applied is then refused,
     never dropped as if it named nothing said."""
-    body = lexicon.NEGATION.sub("", negated, count=1) if lexicon.NEGATION.match(negated) \
-        else re.sub(r"^(?:instead of|not)\s+", "", negated, flags=re.IGNORECASE)
+    body = _negated_body(negated)
     found = verb_of(body.strip(" ,.!?"))
     said = found[2] if found is not None else body
     if re.match(r"(?:give|bring|get|hand|buy)\s+(?:him|her|them)\s+(?:one|any)\b", body.strip(),
@@ -1781,9 +1788,7 @@ def _taken_back(kept: list[str], negated: str) -> str | None:
     need to go there."; "..., skip the water"): that clause is removed from ``kept``
     ("removed"); "unclear" where what it takes back is one of several things in a clause or
     a way back ("don't come back"); None where it points at nothing said before."""
-    body = lexicon.NEGATION.sub("", negated, count=1) if lexicon.NEGATION.match(negated) \
-        else re.sub(r"^(?:instead of|not)\s+", "", negated, flags=re.IGNORECASE)
-    body = body.strip(" ,.!?")
+    body = _negated_body(negated).strip(" ,.!?")
     body = re.split(r"\s*,\s*(?=(?:she|he|they|i|we|it|(?-i:[A-Z])[\w'-]+)(?:'\w+)?\s)", body,
                     maxsplit=1)[0]  # "skip the pills, she already had them": why, after
     found = verb_of(body)
